@@ -1,0 +1,1 @@
+"""dem: a numba discrete-element code for frictionless linear spring-dashpot spheres (the paper's reference)."""
