@@ -243,17 +243,25 @@ def tau_from_kstar(kstar: float | np.ndarray, e: float | np.ndarray) -> np.ndarr
     return contact_time(kstar, e, math.pi / 12.0)  # rho = d = gammadot = 1: k_n = k*, m_eff = pi/12
 
 
-# ------------------------------------------------------------------ section 7: EKT (Jenkins 2007, as SedFoam codes it)
-def ekt_length(phi: float | np.ndarray, e: float | np.ndarray, g0_form: G0Form = "torquato",
-               mu_form: MuForm = "gd99") -> np.ndarray:
-    """Correlation length L/d = max(1, (f3/f2)^(1/3) (L*/d)^(2/3)), L*/d = (1/4)(phi g0)^(1/3).
+# ------------------------------------------------------------------ section 7: EKT (Jenkins 2007)
+EKT_FORMS: tuple[str, ...] = ("sedfoam", "f3-f2")
 
-    f3 = (12/sqrt(pi))(1-e^2) phi^2 g0 (Gamma = rho f3 T^1.5/d) and f2 = eta/(rho d sqrt(T)) the
-    dimensionless shear viscosity, here Garzo-Dufty's: f2 = (5 sqrt(pi)/96) eta*.
+
+def ekt_length(phi: float | np.ndarray, e: float | np.ndarray, g0_form: G0Form = "torquato",
+               mu_form: MuForm = "gd99", form: str = "sedfoam") -> np.ndarray:
+    """EKT correlation length L/d (Jenkins 2007), two readings.
+
+    "sedfoam" (default): L/d = max(1, (1/2) [30 (1-e) phi^2 g0 / (1 + pi/12)]^(1/3)), as SedFoam's
+    kineticTheoryModel.C codes it (the form the paper's EKT comparison most likely used).
+    "f3-f2": model.md section 7, L/d = max(1, (f3/f2)^(1/3) (L*/d)^(2/3)), L*/d = (1/4)(phi g0)^(1/3),
+    f3 = (12/sqrt(pi))(1-e^2) phi^2 g0 and f2 = eta/(rho d sqrt(T)) = (5 sqrt(pi)/96) eta* (Garzo-Dufty).
     """
+    _check_form("ekt_form", form, EKT_FORMS)
     phi = check_phi(phi)
     e = check_restitution(e)
     chi = g0(phi, g0_form)
+    if form == "sedfoam":
+        return np.maximum(1.0, 0.5 * (30.0 * (1.0 - e) * phi**2 * chi / (1.0 + math.pi / 12.0)) ** (1.0 / 3.0))
     f3 = (12.0 / SQRT_PI) * (1.0 - e**2) * phi**2 * chi
     f2 = (5.0 * SQRT_PI / 96.0) * dimensionless(phi, e, g0_form, mu_form).eta_star
     l_star = 0.25 * (phi * chi) ** (1.0 / 3.0)
@@ -261,10 +269,10 @@ def ekt_length(phi: float | np.ndarray, e: float | np.ndarray, g0_form: G0Form =
 
 
 def ekt_dissipation(phi: float | np.ndarray, T: float | np.ndarray, mat: Granular,
-                    div_u: float | np.ndarray = 0.0) -> np.ndarray:
+                    div_u: float | np.ndarray = 0.0, form: str = "sedfoam") -> np.ndarray:
     """EKT dissipation 3(1-e^2) phi^2 rho g0 [(4/L) sqrt(T/pi) - div u] T in W/m^3 (SedFoam's form)."""
     phi_a = check_phi(phi)
     T = check_range("T", T, 0.0, math.inf, low_open=False)
-    length = ekt_length(phi_a, mat.e, mat.g0_form, mat.mu_form) * mat.d
+    length = ekt_length(phi_a, mat.e, mat.g0_form, mat.mu_form, form) * mat.d
     chi = g0(phi_a, mat.g0_form)
     return 3.0 * (1.0 - mat.e**2) * phi_a**2 * mat.rho * chi * (4.0 / length * np.sqrt(T / math.pi) - div_u) * T
