@@ -1,0 +1,98 @@
+/*---------------------------------------------------------------------------*\
+Application
+    granularClosures
+
+Description
+    Prints every closure coefficient of the granularKineticTheory library at
+    given points, for checking against pydriver/closures.py.
+
+    Reads the material and model options from <case>/constant/granularProperties
+    (model, d, rho, e, g0Form, muForm, KForm, kn | tc) and the points from the
+    file given with -points: one point a line, "phi e T divU" (e overrides the
+    dictionary's restitution; tc stays as the dictionary gives it).
+
+    Output: one header line, then one line a point, columns separated by
+    blanks, each value with 17 significant digits.
+\*---------------------------------------------------------------------------*/
+
+#include "argList.H"
+#include "Time.H"
+#include "IOdictionary.H"
+#include "IFstream.H"
+#include "granularClosures.H"
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+
+using namespace Foam;
+
+int main(int argc, char *argv[])
+{
+    argList::noParallel();
+    argList::addOption("points", "file", "file with lines 'phi e T divU'");
+    #include "setRootCase.H"
+    #include "createTime.H"
+
+    IOdictionary props
+    (
+        IOobject
+        (
+            "granularProperties",
+            runTime.constant(),
+            runTime,
+            IOobject::MUST_READ,
+            IOobject::NO_WRITE
+        )
+    );
+    const granular::closures base(props);
+
+    const fileName pointsFile(args.get<fileName>("points"));
+    std::ifstream in(pointsFile.c_str());
+    if (!in.good())
+    {
+        FatalErrorInFunction
+            << "cannot read the points file " << pointsFile << exit(FatalError);
+    }
+
+    std::printf
+    (
+        "# model %s d %.17g rho %.17g tc %.17g\n"
+        "phi e T divU g0 dg0 cStar pStar etaStar gammaStar kappaStar muStar"
+        " zetaStar pressure dpdphi eta lambda kappa kappaPhi GammaKT"
+        " collisionRate K dlnKdT ektLength GammaEKT Gamma dGammadT\n",
+        base.modelName().c_str(), base.d(), base.rho(), base.tc()
+    );
+
+    std::string line;
+    while (std::getline(in, line))
+    {
+        std::istringstream is(line);
+        double phi, e, T, divU;
+        if (!(is >> phi >> e >> T >> divU))
+        {
+            continue;
+        }
+        const granular::closures c
+        (
+            base.model(), base.d(), base.rho(), e, base.tc(),
+            base.g0Form(), base.muForm(), base.KForm(), base.ektForm()
+        );
+        const granular::coefficients s = c.dimensionless(phi);
+        std::printf
+        (
+            "%.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g"
+            " %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g"
+            " %.17g %.17g %.17g %.17g %.17g %.17g %.17g\n",
+            phi, e, T, divU, s.g0, s.dg0, s.cStar, s.pStar, s.etaStar,
+            s.gammaStar, s.kappaStar, s.muStar, s.zetaStar,
+            c.pressure(phi, T), c.dPressuredPhi(phi, T),
+            c.shearViscosity(phi, T), c.bulkViscosity(phi, T),
+            c.conductivity(phi, T), c.phiConductivity(phi, T),
+            c.dissipationKT(phi, T), c.collisionRate(phi, T), c.K(phi, T),
+            c.dlnKdT(phi, T), c.ektLength(phi),
+            c.ektDissipation(phi, T, divU), c.dissipation(phi, T, divU),
+            c.dDissipationdT(phi, T, divU)
+        );
+    }
+    return 0;
+}
