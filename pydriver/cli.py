@@ -135,8 +135,15 @@ def main(argv: Sequence[str] | None = None) -> int:
     argv = list(sys.argv[1:] if argv is None else argv)
     parser = _build_parser()
     args = parser.parse_args(argv)
-    warnings.simplefilter("once")
-    warnings.showwarning = lambda msg, cat, *_a, **_k: print(f"warning: {msg}", file=sys.stderr)
+    shown: set[str] = set()
+
+    def show_once(message: Warning | str, *_args: object, **_kwargs: object) -> None:
+        if str(message) not in shown:  # one line per distinct warning, however often the library repeats it
+            shown.add(str(message))
+            print(f"warning: {message}", file=sys.stderr)
+
+    warnings.simplefilter("always")
+    warnings.showwarning = show_once
     try:
         if args.command == "setup":
             from pydriver import setup_env
