@@ -1,0 +1,143 @@
+"""Linear spring-dashpot (LSD) normal contact: the paper's eq. 17, model.md sections 3 and 8.
+
+F_n = k_n delta + gamma_n m_eff v_app, with v_app = -(v_j - v_i).n the normal approach velocity
+(positive while the pair closes), so the dashpot always opposes the normal relative motion.
+For a pair tuned to restitution e the contact lasts exactly t_DEM = sqrt((pi^2 + ln^2 e) m_eff / k_n)
+and restitutes exactly e when gamma_n = -2 ln(e) / t_DEM (the damped half-oscillation).
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit, prange
+
+ArrayOrFloat = "float | np.ndarray"
+
+
+def _check(name: str, value, lo: float, hi: float, lo_open: bool, hi_open: bool, rng: str) -> np.ndarray:
+    # Validate element-wise so arrays and floats share one path; the message names the parameter and its range.
+    a = np.asarray(value, dtype=float)
+    bad = ~np.isfinite(a)
+    bad |= (a <= lo) if lo_open else (a < lo)
+    bad |= (a >= hi) if hi_open else (a > hi)
+    if np.any(bad):
+        shown = a if a.ndim == 0 else a[bad].ravel()[0]
+        raise ValueError(f"{name}={float(shown)!r} is out of range: allowed {rng}")
+    return a
+
+
+def _ret(x: np.ndarray, *inputs) -> float | np.ndarray:
+    # Plain floats in, plain float out (callers like pydriver use it as a scalar).
+    if all(np.ndim(v) == 0 for v in inputs):
+        return float(x)
+    return x
+
+
+def contact_time(k_n, e, m_eff) -> float | np.ndarray:
+    """Binary contact duration t_DEM = sqrt((pi^2 + ln^2 e) m_eff / k_n) of the LSD model (eq. 16).
+
+    k_n > 0 (N/m), 0 < e <= 1, m_eff > 0 (kg; m/2 for a pair of equal spheres). Floats or arrays.
+    """
+    k = _check("k_n", k_n, 0.0, math.inf, True, True, "0 < k_n < inf")
+    ee = _check("e", e, 0.0, 1.0, True, False, "0 < e <= 1")
+    m = _check("m_eff", m_eff, 0.0, math.inf, True, True, "0 < m_eff < inf")
+    t = np.sqrt((math.pi ** 2 + np.log(ee) ** 2) * m / k)
+    return _ret(t, k_n, e, m_eff)
+
+
+def damping_coefficient(k_n, e, m_eff) -> float | np.ndarray:
+    """gamma_n (1/s) of F = -gamma_n m_eff v_n so that a binary collision restitutes exactly e: -2 ln(e)/t_DEM."""
+    t = contact_time(k_n, e, m_eff)
+    g = -2.0 * np.log(np.asarray(e, dtype=float)) / np.asarray(t)
+    return _ret(g, k_n, e, m_eff)
+
+
+def dashpot_prefactor(e: float) -> float:
+    """c_ij / sqrt(k_n m_eff): the dashpot gamma_n m_eff = 2|ln e| sqrt(k_n m_eff/(pi^2+ln^2 e)) per pair."""
+    _check("e", e, 0.0, 1.0, True, False, "0 < e <= 1")
+    le = math.log(e)
+    return 2.0 * abs(le) / math.sqrt(math.pi ** 2 + le * le)
+
+
+def kn_from_kstar(kstar: float, rho: float, d: float, gammadot: float) -> float:
+    """k_n = k* rho d^3 gammadot^2 (Campbell's stiffness parameter)."""
+    return kstar * rho * d ** 3 * gammadot ** 2
+
+
+@njit(cache=True, inline="always")
+def normal_force(delta: float, v_app: float, k_n: float, c: float) -> float:
+    """Magnitude along the line of centres (positive = repulsive); c = gamma_n m_eff of this pair.
+
+    Not clipped at zero: the tensile tail at the end of the contact is part of the model whose
+    restitution and duration are exactly e and t_DEM.
+    """
+    return k_n * delta + c * v_app
+
+
+@njit(cache=True, parallel=True)
+def compute_forces(pos, vel, radius, mass, free, force, nb_off, nb_idx, nb_sx, nb_sy, nb_sz,
+                   box, shift_x, shear_vel, k_n, c_pref, t, track, nb_start, dur_sum, dur_cnt):
+    """Full-neighbour-list force kernel: each particle sums only its own force, so no races and the
+    result is the same for any thread count (the pair is evaluated twice; the sum order is fixed).
+
+    shift_x: x offset of the +y Lees-Edwards image now; shear_vel: its x velocity (gammadot*Ly).
+    free[i] == 0 marks wall particles: infinite mass (m_eff = m of the free partner), prescribed motion.
+    track: update contact-duration bookkeeping (nb_start per list entry, durations per particle).
+    """
+    n = pos.shape[0]
+    Lx = box[0]
+    Ly = box[1]
+    Lz = box[2]
+    for i in prange(n):
+        fx = 0.0
+        fy = 0.0
+        fz = 0.0
+        xi = pos[i, 0]
+        yi = pos[i, 1]
+        zi = pos[i, 2]
+        ri = radius[i]
+        mi = mass[i]
+        fi = free[i]
+        for k in range(nb_off[i], nb_off[i + 1]):
+            j = nb_idx[k]
+            sy = nb_sy[k]
+            dx = pos[j, 0] + nb_sx[k] * Lx + sy * shift_x - xi
+            dy = pos[j, 1] + sy * Ly - yi
+            dz = pos[j, 2] + nb_sz[k] * Lz - zi
+            r2 = dx * dx + dy * dy + dz * dz
+            rc = ri + radius[j]
+            if r2 < rc * rc:
+                if fi == 0 and free[j] == 0:
+                    continue
+                r = math.sqrt(r2)
+                inv = 1.0 / r
+                nx = dx * inv
+                ny = dy * inv
+                nz = dz * inv
+                dvx = vel[j, 0] + sy * shear_vel - vel[i, 0]
+                dvy = vel[j, 1] - vel[i, 1]
+                dvz = vel[j, 2] - vel[i, 2]
+                v_app = -(dvx * nx + dvy * ny + dvz * nz)
+                if fi == 0:
+                    meff = mass[j]
+                elif free[j] == 0:
+                    meff = mi
+                else:
+                    meff = mi * mass[j] / (mi + mass[j])
+                c = c_pref * math.sqrt(k_n * meff)
+                fn = normal_force(rc - r, v_app, k_n, c)
+                fx -= fn * nx
+                fy -= fn * ny
+                fz -= fn * nz
+                if track and i < j and nb_start[k] < 0.0:
+                    nb_start[k] = t
+            elif track and i < j and nb_start[k] >= 0.0:
+                # contact ended this step: its duration to the step resolution (start and end both lag by U(0,dt))
+                dur_sum[i] += t - nb_start[k]
+                dur_cnt[i] += 1
+                nb_start[k] = -1.0
+        # kept for wall particles too (the wall-stress probe); the integrator moves only free ones
+        force[i, 0] = fx
+        force[i, 1] = fy
+        force[i, 2] = fz

@@ -1,0 +1,342 @@
+"""Run a scene: chunked stepping, probes, averages with error bars, output files, checkpoint/restart.
+
+The run is a fixed list of chunks (one probe sample each), so a restart from a checkpoint taken
+between chunks continues with exactly the same steps as the uninterrupted run.
+"""
+from __future__ import annotations
+
+import math
+import sys as _sys
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from . import __version__
+from .contact import dashpot_prefactor
+from .output import FrameWriter, load_checkpoint, save_checkpoint, write_csv, write_json
+from .probes import block_average, contact_stats, slice_profiles, snapshot, steady_state_test, wall_forces
+from .scenes import SCENES, Built, Common, Cooling, PlaneShear, SimpleShear, build, g0_torquato, haff
+
+ASSUMED_RATE = 1.0e7  # particle-steps/s per thread, for the up-front cost estimate only
+
+
+@dataclass
+class Result:
+    scene: str
+    T_star: float
+    T_star_err: float
+    p_star: float
+    p_star_err: float
+    tau_star: float
+    tau_star_err: float
+    tc_ratio: float
+    t_dem: float
+    t_dem_measured: float
+    elastic_fraction: float
+    collision_frequency: float    # collisions per particle per unit time (x 1/gammadot where sheared)
+    steady: bool
+    particle_steps: int
+    particle_steps_per_s: float
+    wall_s: float
+    out: str | None
+    params: dict = field(default_factory=dict)
+    info: dict = field(default_factory=dict)
+    series: dict = field(default_factory=dict, repr=False)
+    profiles: dict = field(default_factory=dict, repr=False)
+
+    def summary(self) -> dict[str, Any]:
+        keys = ("scene", "T_star", "T_star_err", "p_star", "p_star_err", "tau_star", "tau_star_err", "tc_ratio",
+                "t_dem", "t_dem_measured", "elastic_fraction", "collision_frequency", "steady", "particle_steps",
+                "particle_steps_per_s", "wall_s", "out")
+        d = {k: getattr(self, k) for k in keys}
+        d.update({k: v for k, v in self.info.items() if k in ("phi", "phi_box", "kn", "dt", "n_free", "n_wall",
+                                                              "haff_max_dev", "steady_detail")})
+        return d
+
+
+def _set_threads(n: int) -> int:
+    import numba
+    n = max(1, min(int(n), numba.config.NUMBA_NUM_THREADS))
+    numba.set_num_threads(n)
+    return n
+
+
+class _Progress:
+    """Progress on stderr: a rich bar on a terminal, otherwise a line every 10 %."""
+
+    def __init__(self, total_t: float, enabled: bool) -> None:
+        self.enabled = enabled
+        self.total = total_t
+        self.bar = None
+        self.next_pct = 10
+        self.t0 = time.perf_counter()
+        if enabled and _sys.stderr.isatty():
+            from rich.progress import BarColumn, Progress, TextColumn, TimeRemainingColumn
+            self.bar = Progress(TextColumn("t = {task.fields[t]:.4g} s"), BarColumn(), TextColumn("{task.percentage:>5.1f}%"),
+                                TimeRemainingColumn(), transient=True)
+            self.bar.start()
+            self.task = self.bar.add_task("dem", total=total_t, t=0.0)
+
+    def update(self, t: float) -> None:
+        if not self.enabled:
+            return
+        if self.bar is not None:
+            self.bar.update(self.task, completed=t, t=t)
+            return
+        pct = 100.0 * t / self.total if self.total > 0 else 100.0
+        if pct >= self.next_pct:
+            el = time.perf_counter() - self.t0
+            left = el * (100.0 - pct) / max(pct, 1e-9)
+            print(f"dem: t = {t:.4g} s ({pct:.0f} %), about {left:.0f} s left", file=_sys.stderr)
+            while self.next_pct <= pct:
+                self.next_pct += 10
+
+    def close(self) -> None:
+        if self.bar is not None:
+            self.bar.stop()
+
+
+def estimate_cost(p: Common) -> tuple[int, int, int]:
+    """(particles, steps, particle-steps) of a run, without building it."""
+    b = build(p)
+    n = b.system.n
+    steps = b.total_steps + b.elastic_steps
+    return n, steps, n * steps
+
+
+def run(p: Common, out: str | Path | None = None, progress: bool = False, restart: str | Path | None = None,
+        stop_after_chunks: int | None = None) -> Result:
+    """Run scene parameters p; write files into out (if given) and return the averaged Result.
+
+    restart: a checkpoint.npz written by an earlier run of the same parameters; it continues bit-identically.
+    stop_after_chunks: end early (for checkpoint tests) after this many probe chunks.
+    """
+    wall0 = time.perf_counter()
+    threads = _set_threads(p.threads)
+    b = build(p)
+    s = b.system
+    outp = Path(out) if out is not None else None
+    if outp is not None:
+        outp.mkdir(parents=True, exist_ok=True)
+    n_el_chunks = 0
+    nsamp = int(p.samples)
+    if b.elastic_steps > 0:
+        n_el_chunks = max(1, min(nsamp // 10, b.elastic_steps))
+    el_chunk = b.elastic_steps // n_el_chunks if n_el_chunks else 0
+    n_chunks = min(nsamp, b.total_steps)
+    chunk = b.total_steps // n_chunks
+    plan = [el_chunk] * n_el_chunks + [chunk] * (n_chunks - 1) + [b.total_steps - chunk * (n_chunks - 1)]
+    total_ps = s.n * int(sum(plan))
+    if progress or total_ps > 1e9:
+        est = total_ps / (ASSUMED_RATE * threads)
+        print(f"dem: {p.scene}: {s.n} particles x {sum(plan)} steps = {total_ps:.3g} particle-steps "
+              f"(roughly {est:.0f} s at {ASSUMED_RATE:.0e} particle-steps/s per thread)", file=_sys.stderr)
+    avg_chunk0 = n_el_chunks + int(math.floor(p.avg_from * (n_chunks)))
+    state: dict[str, list] = {"t": [], "T": [], "p": [], "tau": [], "Eel": [], "Ekin": [], "contacts": [],
+                              "Tcore": []}
+    prof_acc: dict[str, np.ndarray] = {}
+    n_prof = 0
+    start = 0
+    t_avg0 = float("nan")
+    if restart is not None:
+        arrays, meta = load_checkpoint(Path(restart))
+        sysd = {k[4:]: v for k, v in arrays.items() if k.startswith("sys_")}
+        s.load_state(sysd)
+        start = int(meta["chunk"])
+        t_avg0 = float(meta["t_avg0"]) if meta.get("t_avg0") is not None else float("nan")
+        for k in state:
+            state[k] = list(arrays["ser_" + k])
+        n_prof = int(meta["n_prof"])
+        prof_acc = {k[5:]: v for k, v in arrays.items() if k.startswith("prof_")}
+    frames = FrameWriter(outp) if (outp is not None and p.frames > 0) else None
+    bar = _Progress(float(sum(plan)) * s.dt, progress)
+    ps_timed = 0
+    t_timed = 0.0
+    step_at = sum(plan[:start])
+    next_frame = step_at
+    next_ckpt = (step_at // p.checkpoint_every + 1) * p.checkpoint_every if p.checkpoint_every else None
+    yc_plane = 0.5 * p.H if isinstance(p, PlaneShear) else 0.0
+
+    def set_phase(ci: int) -> None:
+        # plane shear: elastic phase (e = 1, walls at rest), then shear (e, walls at -+U/2, affine reference on)
+        if not isinstance(p, PlaneShear):
+            return
+        shearing = ci >= n_el_chunks
+        s.c_pref = dashpot_prefactor(p.e) if shearing else 0.0
+        w = s.free == 0
+        want = b.wall_velocity if shearing else 0.0
+        new_vx = np.where(s.pos[:, 1] > yc_plane, want, -want)
+        if np.any(s.vel[w, 0] != new_vx[w]) or (s.geo.gammadot != (b.gammadot if shearing else 0.0)):
+            s.vel[w, 0] = new_vx[w]
+            s.geo.gammadot = b.gammadot if shearing else 0.0
+            s.rebuild(sort=False)  # restart the displacement test in the new reference frame
+
+    for ci in range(start, len(plan)):
+        set_phase(ci)
+        if ci == avg_chunk0 and not math.isfinite(t_avg0):
+            s.reset_contact_stats()
+            t_avg0 = s.t
+        nst = plan[ci]
+        while nst > 0:
+            todo = nst
+            if frames is not None:
+                if step_at >= next_frame:
+                    frames.write(s.t, s.pos, s.vel, s.radius, s.ids, s.free)
+                    next_frame += p.frames
+                todo = min(todo, max(1, next_frame - step_at))
+            c0 = time.perf_counter()
+            s.run(todo)
+            dtw = time.perf_counter() - c0
+            if ci > start:  # the first chunk carries the compilation (or cache load)
+                ps_timed += todo * s.n
+                t_timed += dtw
+            step_at += todo
+            nst -= todo
+        # probes
+        if isinstance(p, PlaneShear):
+            prof = slice_profiles(s, 0.0, p.H, p.slices)
+            snap = snapshot(s, gammadot=0.0)
+            fl, fu = wall_forces(s, yc_plane)
+            A = p.L * p.W
+            Ekin = 1.5 * float(np.nansum(prof["mass"] * prof["T"]))
+            mid = p.slices // 2
+            core = slice(max(0, mid - 2), min(p.slices, mid + 2))
+            state["T"].append(float(np.nanmean(prof["T"])))
+            state["Tcore"].append(float(np.nanmean(prof["T"][core])))
+            state["p"].append(0.5 * (fu[1] - fl[1]) / A)
+            state["tau"].append(0.5 * (-fu[0] + fl[0]) / A)
+            state["Ekin"].append(Ekin)
+            if ci >= avg_chunk0:
+                for k in ("ux", "T", "phi"):
+                    prof_acc[k] = prof_acc.get(k, 0.0) + np.nan_to_num(prof[k])
+                prof_acc["y"] = prof["y"]
+                n_prof += 1
+        else:
+            snap = snapshot(s)
+            state["T"].append(snap.T)
+            state["Tcore"].append(snap.T)
+            state["p"].append(snap.p)
+            state["tau"].append(snap.tau)
+            state["Ekin"].append(snap.E_kin)
+        state["t"].append(s.t)
+        state["Eel"].append(snap.E_el)
+        state["contacts"].append(snap.contacts)
+        bar.update(s.t)
+        done_chunks = ci + 1
+        want_ckpt = next_ckpt is not None and step_at >= next_ckpt
+        stop = stop_after_chunks is not None and done_chunks - start >= stop_after_chunks
+        if outp is not None and (want_ckpt or stop):
+            _checkpoint(outp / "checkpoint.npz", s, state, prof_acc, n_prof, done_chunks, t_avg0, p)
+            while next_ckpt is not None and step_at >= next_ckpt:
+                next_ckpt += p.checkpoint_every
+        if stop:
+            break
+    bar.close()
+    finished = stop_after_chunks is None or done_chunks >= len(plan)
+    wall_s = time.perf_counter() - wall0
+    rate = ps_timed / t_timed if t_timed > 0 else float("nan")
+    res = _summarise(p, b, s, state, prof_acc, n_prof, avg_chunk0, t_avg0, rate, wall_s, outp)
+    if outp is not None and finished:
+        _checkpoint(outp / "checkpoint.npz", s, state, prof_acc, n_prof, len(plan), t_avg0, p)
+        _write_outputs(outp, p, b, res, state, threads)
+    return res
+
+
+def _checkpoint(path: Path, s, state, prof_acc, n_prof, chunk, t_avg0, p) -> None:
+    arrays = {"sys_" + k: v for k, v in s.state_dict().items()}
+    arrays.update({"ser_" + k: np.asarray(v, dtype=float) for k, v in state.items()})
+    arrays.update({"prof_" + k: np.asarray(v) for k, v in prof_acc.items()})
+    meta = {"scene": p.scene, "params": p.to_dict(), "chunk": chunk, "n_prof": n_prof,
+            "t_avg0": t_avg0 if math.isfinite(t_avg0) else None, "version": __version__}
+    save_checkpoint(path, arrays, meta)
+
+
+def _summarise(p, b: Built, s, state, prof_acc, n_prof, avg_chunk0, t_avg0, rate, wall_s, outp) -> Result:
+    t = np.asarray(state["t"])
+    nb_avg = max(0, avg_chunk0)
+    win = slice(nb_avg, None)
+    m0 = p.rho * math.pi * p.d ** 3 / 6.0
+    info = dict(b.info)
+    info["n_free"] = b.n_free
+    info["n_wall"] = b.n_wall
+    tdm, freq, ncoll = contact_stats(s, s.t - t_avg0 if math.isfinite(t_avg0) else float("nan"))
+    Eel = np.asarray(state["Eel"])[win]
+    Ekin = np.asarray(state["Ekin"])[win]
+    with np.errstate(invalid="ignore", divide="ignore"):
+        ef = float(np.mean(Eel / (Eel + Ekin))) if Eel.size else float("nan")
+    profiles: dict = {}
+    if isinstance(p, Cooling):
+        T = np.asarray(state["T"])
+        tE0 = b.info["t_E0"]
+        pred = haff(t / tE0, p.e)
+        ratio = T / p.T0
+        info["haff_max_dev"] = float(np.max(np.abs(ratio / pred - 1.0))) if T.size else float("nan")
+        Ts, Terr = float(ratio[-1]), float(ratio[-1] * math.sqrt(2.0 / (3.0 * b.n_free)))
+        ps = pe = ts = te = float("nan")
+        steady = False
+        freq_s = freq
+    else:
+        gd = b.gammadot
+        Tsc = (gd * p.d) ** 2
+        ssc = p.rho * p.d ** 2 * gd ** 2
+        key = "Tcore" if isinstance(p, PlaneShear) else "T"
+        Tw = np.asarray(state[key])[win] / Tsc
+        Ts, Terr = block_average(Tw)
+        ps, pe = block_average(np.asarray(state["p"])[win] / ssc)
+        ts, te = block_average(np.asarray(state["tau"])[win] / ssc)
+        st = steady_state_test(Tw)
+        steady = bool(st["steady"])
+        info["steady_detail"] = st
+        freq_s = freq / gd
+        if isinstance(p, PlaneShear) and n_prof:
+            profiles = {k: (v / n_prof if k != "y" else v) for k, v in prof_acc.items()}
+            profiles["T_star"] = profiles["T"] / Tsc
+            profiles["ux_over_U"] = profiles["ux"] / p.U
+    return Result(scene=p.scene, T_star=Ts, T_star_err=Terr, p_star=ps, p_star_err=pe, tau_star=ts, tau_star_err=te,
+                  tc_ratio=tdm / b.t_dem if math.isfinite(tdm) else float("nan"), t_dem=b.t_dem, t_dem_measured=tdm,
+                  elastic_fraction=ef, collision_frequency=freq_s, steady=steady,
+                  particle_steps=int(s.steps) * s.n, particle_steps_per_s=rate, wall_s=wall_s,
+                  out=str(outp) if outp is not None else None, params=p.to_dict(), info=info,
+                  series={k: np.asarray(v) for k, v in state.items()}, profiles=profiles)
+
+
+def _write_outputs(outp: Path, p, b: Built, res: Result, state, threads: int) -> None:
+    import platform
+    import numba
+    meta = {"scene": p.scene, "version": __version__, "params": p.to_dict(), "seed": p.seed, "threads": threads,
+            "derived": b.info, "result": res.summary(), "wall_s": res.wall_s,
+            "numba": numba.__version__, "numpy": np.__version__, "python": platform.python_version(),
+            "host": platform.node(), "created_utc": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()),
+            "files": {"timeseries": "timeseries.csv", "profiles": "profiles.csv" if res.profiles else None,
+                      "checkpoint": "checkpoint.npz", "frames": f"particles.pvd" if p.frames else None}}
+    write_json(outp / "metadata.json", meta)
+    ser = res.series
+    cols: dict = {"t": ser["t"]}
+    if b.gammadot > 0:
+        gd = b.gammadot
+        cols["strain"] = ser["t"] * gd
+        cols["T_star"] = ser["T"] / (gd * p.d) ** 2
+        if isinstance(p, PlaneShear):
+            cols["T_core_star"] = ser["Tcore"] / (gd * p.d) ** 2
+        ssc = p.rho * p.d ** 2 * gd ** 2
+        cols["p_star"] = ser["p"] / ssc
+        cols["tau_star"] = ser["tau"] / ssc
+    else:
+        cols["T"] = ser["T"]
+        cols["T_over_T0"] = ser["T"] / p.T0
+        cols["t_over_tE0"] = ser["t"] / b.info["t_E0"]
+        cols["haff"] = haff(ser["t"] / b.info["t_E0"], p.e)
+        cols["p"] = ser["p"]
+    Eel, Ekin = ser["Eel"], ser["Ekin"]
+    with np.errstate(invalid="ignore", divide="ignore"):
+        cols["elastic_fraction"] = Eel / (Eel + Ekin)
+    cols["contacts"] = ser["contacts"]
+    write_csv(outp / "timeseries.csv", cols)
+    if res.profiles:
+        pr = res.profiles
+        write_csv(outp / "profiles.csv", {"y": pr["y"], "y_over_H": pr["y"] / p.H, "ux": pr["ux"],
+                                          "ux_over_U": pr["ux_over_U"], "T": pr["T"], "T_star": pr["T_star"],
+                                          "phi": pr["phi"]})

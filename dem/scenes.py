@@ -1,0 +1,262 @@
+"""Scene parameters (dataclasses, validated) and builders: Lees-Edwards simple shear, plane shear
+between glued-particle walls (paper Sec. IV.B), homogeneous cooling.
+
+Every field has an allowed range; `validate()` raises ValueError naming the parameter, its value and
+the range (the CLI turns that into one line on stderr and exit code 2).
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field, fields
+from typing import Any
+
+import numpy as np
+
+from .boundaries import Geometry, wall_layer
+from .contact import contact_time, kn_from_kstar
+from .initial import maxwellian, place
+from .system import System
+
+INF = math.inf
+
+
+def _f(default: Any, lo: float, hi: float, doc: str, integer: bool = False, lo_open: bool = False) -> Any:
+    return field(default=default, metadata={"lo": lo, "hi": hi, "doc": doc, "int": integer, "lo_open": lo_open})
+
+
+@dataclass
+class Common:
+    e: float = _f(0.9, 0.0, 1.0, "normal restitution coefficient", lo_open=True)
+    kstar: float = _f(2e5, 0.0, INF, "stiffness k* = k_n/(rho d^3 gammadot^2)", lo_open=True)
+    kn: float = _f(0.0, 0.0, INF, "normal stiffness k_n in N/m (0: from kstar)")
+    dt: float = _f(0.0, 0.0, INF, "time step (0: t_DEM/50; at most t_DEM/50)")
+    skin: float = _f(0.1, 0.0, 2.0, "Verlet skin in diameters", lo_open=True)
+    seed: int = _f(1, 0, 2 ** 63 - 1, "random seed", integer=True)
+    threads: int = _f(1, 1, 1024, "numba threads", integer=True)
+    frames: int = _f(0, 0, INF, "write a VTU frame every this many steps (0: none)", integer=True)
+    polydispersity: float = _f(0.0, 0.0, 0.5, "diameters uniform in d*(1 +- this) (0: monodisperse)")
+    samples: int = _f(400, 8, 10 ** 7, "number of probe samples over the run", integer=True)
+    avg_from: float = _f(0.5, 0.0, 0.95, "fraction of the run after which averages start")
+    checkpoint_every: int = _f(0, 0, INF, "checkpoint every this many steps (0: at the end only)", integer=True)
+    sort_every: int = _f(20, 0, 10 ** 6, "spatial sort every this many list rebuilds (0: never)", integer=True)
+
+    scene = "common"
+
+    def validate(self) -> None:
+        for f in fields(self):
+            md = f.metadata
+            if not md:
+                continue
+            v = getattr(self, f.name)
+            lo, hi = md["lo"], md["hi"]
+            rng = f"{'integer ' if md['int'] else ''}{lo:g} {'<' if md['lo_open'] else '<='} {f.name} <= {hi:g}"
+            if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(float(v)):
+                raise ValueError(f"{f.name}={v!r} is not a finite number: allowed {rng}")
+            if md["int"] and float(v) != int(v):
+                raise ValueError(f"{f.name}={v!r} is not an integer: allowed {rng}")
+            if (v <= lo if md["lo_open"] else v < lo) or v > hi:
+                raise ValueError(f"{f.name}={v!r} is out of range: allowed {rng}")
+
+    def to_dict(self) -> dict:
+        return {f.name: getattr(self, f.name) for f in fields(self)}
+
+    @classmethod
+    def keys(cls) -> dict[str, str]:
+        return {f.name: f.metadata.get("doc", "") for f in fields(cls)}
+
+
+def _check_dt(dt: float, t_dem: float) -> float:
+    if dt == 0.0:
+        return t_dem / 50.0
+    if dt > t_dem / 50.0 * (1 + 1e-12):
+        raise ValueError(f"dt={dt!r} is too large: allowed 0 < dt <= t_DEM/50 = {t_dem / 50.0:.6g} "
+                         f"(t_DEM = {t_dem:.6g} s from k_n and e)")
+    return dt
+
+
+def _diameters(n: int, d: float, pd: float, rng: np.random.Generator) -> np.ndarray:
+    if pd == 0.0:
+        return np.full(n, d)
+    return d * (1.0 + pd * (2.0 * rng.random(n) - 1.0))
+
+
+@dataclass
+class SimpleShear(Common):
+    """Homogeneous simple shear in a periodic cubic box with Lees-Edwards boundaries (paper Sec. IV.A)."""
+    phi: float = _f(0.3, 0.0, 0.62, "solid volume fraction", lo_open=True)
+    d: float = _f(1.0, 0.0, INF, "particle diameter (m)", lo_open=True)
+    rho: float = _f(1.0, 0.0, INF, "particle density (kg/m^3)", lo_open=True)
+    gammadot: float = _f(1.0, 0.0, INF, "shear rate (1/s)", lo_open=True)
+    particles: int = _f(2000, 2, 10 ** 8, "number of particles", integer=True)
+    strain: float = _f(100.0, 0.0, INF, "total shear strain", lo_open=True)
+    steps: int = _f(0, 0, INF, "number of steps (0: from strain or time)", integer=True)
+    time: float = _f(0.0, 0.0, INF, "simulated time (0: from strain)")
+    T0: float = _f(1.0, 0.0, INF, "initial temperature in (gammadot d)^2", lo_open=True)
+
+    scene = "simple-shear"
+
+
+@dataclass
+class PlaneShear(Common):
+    """Plane shear between two walls of glued particles moving at -U/2 and +U/2 (paper Table II)."""
+    e: float = _f(0.9, 0.0, 1.0, "normal restitution coefficient", lo_open=True)
+    d: float = _f(0.008, 0.0, INF, "particle diameter (m)", lo_open=True)
+    rho: float = _f(2700.0, 0.0, INF, "particle density (kg/m^3)", lo_open=True)
+    U: float = _f(0.2, 0.0, INF, "wall velocity difference (m/s)", lo_open=True)
+    L: float = _f(0.2, 0.0, INF, "box length in x (flow, m)", lo_open=True)
+    H: float = _f(0.2, 0.0, INF, "wall separation in y (m)", lo_open=True)
+    W: float = _f(0.1, 0.0, INF, "box width in z (m)", lo_open=True)
+    particles: int = _f(7500, 1, 10 ** 8, "particles including the paper's ~695 wall particles", integer=True)
+    wall_count: int = _f(695, 0, 10 ** 8, "wall particles counted in `particles` (free = particles - this)",
+                         integer=True)
+    time: float = _f(60.0, 0.0, INF, "shear time after the elastic phase (s)", lo_open=True)
+    steps: int = _f(0, 0, INF, "shear steps (0: from time)", integer=True)
+    elastic_time: float = _f(1.0, 0.0, INF, "elastic (e = 1, walls at rest) randomisation phase (s)")
+    T0: float = _f(0.0025, 0.0, INF, "initial temperature (m^2/s^2)", lo_open=True)
+    slices: int = _f(20, 1, 10 ** 4, "slices in y for the profiles", integer=True)
+
+    scene = "plane-shear"
+
+
+@dataclass
+class Cooling(Common):
+    """Homogeneous cooling in a periodic box (Haff's law check)."""
+    phi: float = _f(0.05, 0.0, 0.62, "solid volume fraction", lo_open=True)
+    d: float = _f(1.0, 0.0, INF, "particle diameter (m)", lo_open=True)
+    rho: float = _f(6.0 / math.pi, 0.0, INF, "particle density (kg/m^3)", lo_open=True)
+    particles: int = _f(1000, 2, 10 ** 8, "number of particles", integer=True)
+    T0: float = _f(1.0, 0.0, INF, "initial temperature (m^2/s^2)", lo_open=True)
+    tc: float = _f(0.01, 0.0, 1.0, "t_DEM / t_E0 when kn = 0 (sets the stiffness)", lo_open=True)
+    time_tE: float = _f(20.0, 0.0, INF, "run length in units of t_E0", lo_open=True)
+    time: float = _f(0.0, 0.0, INF, "run length in s (0: from time_tE)")
+    steps: int = _f(0, 0, INF, "number of steps (0: from time)", integer=True)
+
+    scene = "cooling"
+
+
+SCENES: dict[str, type[Common]] = {"simple-shear": SimpleShear, "plane-shear": PlaneShear, "cooling": Cooling}
+
+
+def g0_torquato(phi: float) -> float:
+    if phi < 0.49:
+        return (2.0 - phi) / (2.0 * (1.0 - phi) ** 3)
+    return (2.0 - 0.49) / (2.0 * (1.0 - 0.49) ** 3) * (0.636 - 0.49) / (0.636 - phi)
+
+
+def haff(t_over_tE: np.ndarray, e: float) -> np.ndarray:
+    """Haff's law T/T0 with t_E0 of eq. 9 as printed (model.md section 9)."""
+    cs = 32 * (1 - e) * (1 - 2 * e * e) / (81 - 17 * e + 30 * e * e * (1 - e))
+    return (1.0 + (1 - e * e) * (1 + 3 * cs / 32) * np.asarray(t_over_tE) / 3.0) ** -2
+
+
+@dataclass
+class Built:
+    """A constructed system plus what the runner needs to know about its scene."""
+    system: System
+    t_dem: float
+    gammadot: float              # scale of the stars (0 for cooling)
+    total_steps: int
+    elastic_steps: int = 0
+    wall_velocity: float = 0.0
+    n_free: int = 0
+    n_wall: int = 0
+    info: dict = field(default_factory=dict)
+
+
+def build(p: Common) -> Built:
+    p.validate()
+    rng = np.random.default_rng(int(p.seed))
+    if isinstance(p, SimpleShear):
+        return _build_shear(p, rng)
+    if isinstance(p, PlaneShear):
+        return _build_plane(p, rng)
+    if isinstance(p, Cooling):
+        return _build_cooling(p, rng)
+    raise TypeError(f"unknown scene {type(p).__name__}")
+
+
+def _steps(p, dt: float, t_total: float) -> int:
+    if p.steps:
+        return int(p.steps)
+    return max(1, int(round(t_total / dt)))
+
+
+def _build_shear(p: SimpleShear, rng: np.random.Generator) -> Built:
+    n = int(p.particles)
+    dia = _diameters(n, p.d, p.polydispersity, rng)
+    vol = float(np.sum(math.pi * dia ** 3 / 6.0))
+    L = (vol / p.phi) ** (1.0 / 3.0)
+    m = p.rho * math.pi * dia ** 3 / 6.0
+    m0 = p.rho * math.pi * p.d ** 3 / 6.0
+    kn = p.kn if p.kn > 0 else kn_from_kstar(p.kstar, p.rho, p.d, p.gammadot)
+    t_dem = contact_time(kn, p.e, m0 / 2.0)
+    dt = _check_dt(p.dt, t_dem)
+    geo = Geometry(L, L, L, periodic_y=True, lees_edwards=True, gammadot=p.gammadot)
+    pos = place(n, 0.5 * dia, [0, 0, 0], [L, L, L], (True, True, True), rng)
+    vel = maxwellian(m, p.T0 * (p.gammadot * p.d) ** 2, rng)
+    vel[:, 0] += p.gammadot * (pos[:, 1] - geo.yc)  # on the linear profile
+    sysm = System(geo, pos, vel, 0.5 * dia, m, np.ones(n, np.int8), kn, p.e, dt, p.skin * p.d,
+                  track_contacts=True, sort_every=p.sort_every)
+    t_total = p.time if p.time > 0 else p.strain / p.gammadot
+    return Built(sysm, t_dem, p.gammadot, _steps(p, dt, t_total), n_free=n,
+                 info={"L": L, "kn": kn, "dt": dt, "t_dem": t_dem, "phi": vol / L ** 3})
+
+
+def _build_plane(p: PlaneShear, rng: np.random.Generator) -> Built:
+    d = p.d
+    nfree = int(p.particles) - int(p.wall_count)
+    if nfree < 1:
+        raise ValueError(f"particles={p.particles!r} is out of range: allowed particles > wall_count = {p.wall_count}")
+    low = wall_layer(p.L, p.W, d, 0.0)
+    up = wall_layer(p.L, p.W, d, p.H)
+    walls = np.vstack([low, up])
+    nw = walls.shape[0]
+    dia = _diameters(nfree, d, p.polydispersity, rng)
+    pos_f = place(nfree, 0.5 * dia, [0.0, 0.5 * d, 0.0], [p.L, p.H - 0.5 * d, p.W], (True, False, True), rng)
+    m_f = p.rho * math.pi * dia ** 3 / 6.0
+    m0 = p.rho * math.pi * d ** 3 / 6.0
+    gd = p.U / p.H
+    kn = p.kn if p.kn > 0 else kn_from_kstar(p.kstar, p.rho, d, gd)
+    t_dem = contact_time(kn, p.e, m0 / 2.0)
+    dt = _check_dt(p.dt, t_dem)
+    vel_f = maxwellian(m_f, p.T0, rng)
+    pos = np.vstack([pos_f, walls])
+    vel = np.vstack([vel_f, np.zeros((nw, 3))])
+    radius = np.concatenate([0.5 * dia, np.full(nw, 0.5 * d)])
+    mass = np.concatenate([m_f, np.full(nw, m0)])
+    free = np.concatenate([np.ones(nfree, np.int8), np.zeros(nw, np.int8)])
+    # cells span the wall particles' full extent; the affine reference is switched on with the shear
+    geo = Geometry(p.L, p.H, p.W, periodic_y=False, lees_edwards=False, gammadot=0.0, ylo=-d, ylen=p.H + 2 * d)
+    sysm = System(geo, pos, vel, radius, mass, free, kn, 1.0, dt, p.skin * d, track_contacts=True,
+                  sort_every=p.sort_every)
+    el_steps = int(round(p.elastic_time / dt))
+    phi_box = float(np.sum(math.pi * dia ** 3 / 6.0)) / (p.L * p.H * p.W)
+    return Built(sysm, t_dem, gd, _steps(p, dt, p.time), elastic_steps=el_steps, wall_velocity=0.5 * p.U,
+                 n_free=nfree, n_wall=nw,
+                 info={"kn": kn, "dt": dt, "t_dem": t_dem, "phi_box": phi_box, "wall_particles": nw,
+                       "wall_particles_per_wall": nw // 2})
+
+
+def _build_cooling(p: Cooling, rng: np.random.Generator) -> Built:
+    n = int(p.particles)
+    dia = _diameters(n, p.d, p.polydispersity, rng)
+    vol = float(np.sum(math.pi * dia ** 3 / 6.0))
+    L = (vol / p.phi) ** (1.0 / 3.0)
+    m = p.rho * math.pi * dia ** 3 / 6.0
+    m0 = p.rho * math.pi * p.d ** 3 / 6.0
+    tE0 = 1.0 / ((12.0 / p.d) * p.phi * g0_torquato(p.phi) * math.sqrt(p.T0 / math.pi))
+    if p.kn > 0:
+        kn = p.kn
+    else:
+        # invert t_DEM = tc * t_E0 for k_n
+        kn = (math.pi ** 2 + math.log(p.e) ** 2) * (m0 / 2.0) / (p.tc * tE0) ** 2
+    t_dem = contact_time(kn, p.e, m0 / 2.0)
+    dt = _check_dt(p.dt, t_dem)
+    geo = Geometry(L, L, L, periodic_y=True, lees_edwards=False, gammadot=0.0)
+    pos = place(n, 0.5 * dia, [0, 0, 0], [L, L, L], (True, True, True), rng)
+    vel = maxwellian(m, p.T0, rng)
+    sysm = System(geo, pos, vel, 0.5 * dia, m, np.ones(n, np.int8), kn, p.e, dt, p.skin * p.d,
+                  track_contacts=True, sort_every=p.sort_every)
+    t_total = p.time if p.time > 0 else p.time_tE * tE0
+    return Built(sysm, t_dem, 0.0, _steps(p, dt, t_total), n_free=n,
+                 info={"L": L, "kn": kn, "dt": dt, "t_dem": t_dem, "t_E0": tE0, "phi": vol / L ** 3})
