@@ -81,6 +81,13 @@ def _build_parser() -> _Parser:
         passthrough = sub.add_parser(name, help=helptext, add_help=False)
         passthrough.add_argument("args", nargs=argparse.REMAINDER)
 
+    sweep = sub.add_parser("sweep", help="run a parameter sweep from a TOML file (resumable)")
+    sweep.add_argument("file", help="sweep file: scene, model, [parameters] (see docs/sweeps.md)")
+    sweep.add_argument("--out", default=None, help="output folder (default: runs/<file stem>)")
+    sweep.add_argument("--workers", type=int, default=1, help="cases run at once (default 1)")
+    sweep.add_argument("--retry-failed", action="store_true", help="rerun the cases recorded as failed")
+    sweep.add_argument("--json", action="store_true")
+
     reproduce = sub.add_parser("reproduce", help="reproduce the paper's comparisons: figures and report")
     size = reproduce.add_mutually_exclusive_group()
     size.add_argument("--quick", action="store_true", help="default: small sizes, minutes")
@@ -112,6 +119,25 @@ def _theory_simple_shear(args: argparse.Namespace) -> int:
         else:
             print(f"  {state.reason}")
     return 0 if state.steady else EXIT_NO_STEADY_STATE
+
+
+def _sweep(args: argparse.Namespace) -> int:
+    from pathlib import Path
+
+    from pydriver.sweeps import load_sweep, run_sweep
+
+    sweep = load_sweep(args.file)
+    out = Path(args.out) if args.out else Path("runs") / Path(args.file).stem
+    summary = run_sweep(sweep, out, workers=args.workers, retry_failed=args.retry_failed,
+                        progress=not args.json)
+    if args.json:
+        print(json.dumps(summary.as_dict()))
+    else:
+        print(f"sweep {args.file}: {summary.cases_total} cases, {summary.cases_done} run, "
+              f"{summary.cases_skipped} found complete, {summary.cases_failed} failed; table {summary.table}")
+        for failure in summary.failures:
+            print(f"  failed: {failure['case_id']}: {failure['reason']}")
+    return 0
 
 
 def _passthrough(module: str, argv: Sequence[str]) -> int:
@@ -157,6 +183,8 @@ def main(argv: Sequence[str] | None = None) -> int:
             return _passthrough("pydriver.run_cli", args.args)
         if args.command == "dem":
             return _passthrough("dem.cli", args.args)
+        if args.command == "sweep":
+            return _sweep(args)
         if args.command == "reproduce":
             from pydriver.reproduce import reproduce
 

@@ -1,0 +1,383 @@
+"""Parameter sweeps: a TOML file names a scene, models and a grid; every case runs in its own folder.
+
+Resumable by construction: a case is complete when its `result.json` exists (written atomically, by a
+rename, as the very last act of the case), so a sweep killed at any point, SIGKILL included, restarts
+with nothing lost, duplicated or corrupt: complete cases are skipped, incomplete folders are cleared
+and rerun. A failing case records its reason and the others go on. The results table (CSV) is rebuilt
+from the result files, also atomically.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import itertools
+import json
+import math
+import os
+import shutil
+import sys
+import tempfile
+import time
+import tomllib
+import traceback
+from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Callable, Protocol
+
+from pydriver.validation import ParameterError
+
+SCENES: tuple[str, ...] = ("simple-shear", "plane-shear", "cooling")
+CONTINUUM_MODELS: tuple[str, ...] = ("kt", "mkt", "ekt")
+MODELS: tuple[str, ...] = (*CONTINUUM_MODELS, "dem")
+RESULT_FILE = "result.json"
+
+
+class Backend(Protocol):
+    """How one kind of case is run: its allowed parameter keys and the run itself."""
+
+    name: str
+
+    def keys(self, scene: str, model: str) -> dict[str, str]: ...
+
+    def run(self, scene: str, model: str, params: dict[str, Any], case_dir: Path) -> dict[str, Any]: ...
+
+
+@dataclass(frozen=True)
+class Case:
+    scene: str
+    model: str
+    backend: str
+    params: dict[str, Any]
+
+    @property
+    def case_id(self) -> str:
+        """A readable, stable folder name: the model and parameters, plus a short hash for uniqueness."""
+        text = "_".join(f"{k}{_fmt(v)}" for k, v in sorted(self.params.items()))
+        digest = hashlib.sha1(json.dumps([self.scene, self.model, self.backend, sorted(self.params.items())],
+                                         default=str).encode()).hexdigest()[:8]
+        return f"{self.model}_{text}"[:80].replace("/", "-") + f"_{digest}"
+
+
+@dataclass(frozen=True)
+class Sweep:
+    scene: str
+    models: tuple[str, ...]
+    grid: dict[str, tuple[Any, ...]]
+    backend: str = "auto"
+    source: str = "<python>"
+
+    def cases(self) -> list[Case]:
+        names = sorted(self.grid)
+        combos = itertools.product(*(self.grid[n] for n in names))
+        points = [dict(zip(names, combo)) for combo in combos] or [{}]
+        return [Case(self.scene, model, _backend_name(self.backend, model), point)
+                for model in self.models for point in points]
+
+
+@dataclass
+class SweepSummary:
+    cases_total: int
+    cases_done: int = 0
+    cases_skipped: int = 0
+    cases_failed: int = 0
+    table: str = ""
+    out: str = ""
+    failures: list[dict[str, str]] = field(default_factory=list)
+
+    def as_dict(self) -> dict[str, Any]:
+        return {"cases_total": self.cases_total, "cases_done": self.cases_done,
+                "cases_skipped": self.cases_skipped, "cases_failed": self.cases_failed,
+                "table": self.table, "out": self.out, "failures": self.failures}
+
+
+def _fmt(value: Any) -> str:
+    return f"{value:g}" if isinstance(value, float) else str(value)
+
+
+def _backend_name(backend: str, model: str) -> str:
+    if backend != "auto":
+        return backend
+    return "dem" if model == "dem" else "openfoam"
+
+
+# ------------------------------------------------------------------ reading a sweep file
+def load_sweep(path: str | Path) -> Sweep:
+    """Read and check a sweep file; every problem is a ParameterError naming the key."""
+    path = Path(path)
+    try:
+        data = tomllib.loads(path.read_text())
+    except FileNotFoundError:
+        raise ParameterError("sweep file", str(path), "an existing TOML file") from None
+    except tomllib.TOMLDecodeError as exc:
+        raise ParameterError("sweep file", str(path), f"valid TOML ({exc})") from None
+    return sweep_from_dict(data, source=str(path))
+
+
+def sweep_from_dict(data: dict[str, Any], source: str = "<python>") -> Sweep:
+    unknown = set(data) - {"scene", "model", "parameters", "backend"}
+    if unknown:
+        raise ParameterError(sorted(unknown)[0], data[sorted(unknown)[0]],
+                             "top-level keys scene, model, parameters, backend")
+    scene = data.get("scene")
+    if scene not in SCENES:
+        raise ParameterError("scene", scene, "one of " + ", ".join(SCENES))
+    models = data.get("model")
+    models = (models,) if isinstance(models, str) else tuple(models or ())
+    if not models or any(m not in MODELS for m in models):
+        bad = next((m for m in models if m not in MODELS), models)
+        raise ParameterError("model", bad, "one or a list of " + ", ".join(MODELS))
+    backend = data.get("backend", "auto")
+    if backend not in BACKENDS and backend != "auto":
+        raise ParameterError("backend", backend, "one of auto, " + ", ".join(BACKENDS))
+    raw = data.get("parameters", {})
+    if not isinstance(raw, dict):
+        raise ParameterError("parameters", raw, "a table of KEY = value or KEY = [values]")
+    grid: dict[str, tuple[Any, ...]] = {}
+    for key, value in raw.items():
+        values = tuple(value) if isinstance(value, list) else (value,)
+        if not values or any(not isinstance(v, (int, float, str)) or isinstance(v, bool) for v in values):
+            raise ParameterError(f"parameters.{key}", value, "a number, a string or a non-empty list of them")
+        grid[key] = values
+    sweep = Sweep(scene, models, grid, backend, source)
+    for model in models:  # refuse unknown keys before anything runs
+        chosen = BACKENDS[_backend_name(backend, model)]
+        allowed = chosen.keys(scene, model)
+        for key in grid:
+            if key not in allowed:
+                raise ParameterError(f"parameters.{key}", grid[key][0],
+                                     f"a parameter of {scene}/{model} ({chosen.name}): " + ", ".join(sorted(allowed)))
+    return sweep
+
+
+# ------------------------------------------------------------------ running
+def _write_json_atomic(path: Path, payload: dict[str, Any]) -> None:
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    try:
+        with os.fdopen(fd, "w") as handle:
+            json.dump(payload, handle, indent=1, default=_json_default)
+            handle.flush()
+            os.fsync(handle.fileno())
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+
+
+def _json_default(value: Any) -> Any:
+    if hasattr(value, "item"):
+        return value.item()
+    if isinstance(value, Path):
+        return str(value)
+    raise TypeError(f"not JSON serialisable: {type(value).__name__}")
+
+
+def read_result(case_dir: Path) -> dict[str, Any] | None:
+    """The stored result of a case, or None if the case never completed (or its file is unreadable)."""
+    try:
+        return json.loads((case_dir / RESULT_FILE).read_text())
+    except (FileNotFoundError, json.JSONDecodeError):
+        return None
+
+
+def run_case(case: Case, case_dir: Path) -> dict[str, Any]:
+    """Run one case in a clean folder and store its result atomically; never raises for a case failure."""
+    if case_dir.exists():
+        shutil.rmtree(case_dir)  # an incomplete earlier attempt (killed mid-way): start it afresh
+    work = case_dir.with_name(case_dir.name + ".partial")
+    shutil.rmtree(work, ignore_errors=True)
+    work.mkdir(parents=True)
+    start = time.perf_counter()
+    record: dict[str, Any] = {"scene": case.scene, "model": case.model, "backend": case.backend,
+                              "params": case.params, "case_id": case.case_id}
+    try:
+        outputs = BACKENDS[case.backend].run(case.scene, case.model, dict(case.params), work)
+        record.update(status="done", outputs=outputs, reason=None)
+    except (ParameterError, ValueError, RuntimeError, ArithmeticError, OSError) as exc:
+        record.update(status="failed", outputs={}, reason=f"{type(exc).__name__}: {exc}")
+    except Exception as exc:  # a bug in a backend: keep the trace in the record, go on with the others
+        record.update(status="failed", outputs={}, reason=f"{type(exc).__name__}: {exc}",
+                      trace=traceback.format_exc(limit=8))
+    record["wall_s"] = time.perf_counter() - start
+    _write_json_atomic(work / RESULT_FILE, record)
+    os.replace(work, case_dir)  # the folder appears complete, with its result, or not at all
+    return record
+
+
+def write_table(out: Path, cases: list[Case]) -> Path:
+    """One CSV row per case (parameters, outputs, wall time, status), from the stored result files."""
+    from pydriver.plots import write_csv_atomic
+
+    records = [r for c in cases if (r := read_result(out / "cases" / c.case_id)) is not None]
+    param_keys = sorted({k for r in records for k in r["params"]})
+    meta = ["case_id", "scene", "model", "backend"]
+    tail = ["wall_s", "status", "reason"]
+    taken = set(meta) | set(param_keys) | set(tail)  # an output echoing an input is not repeated
+    output_keys = sorted({k for r in records for k, v in r.get("outputs", {}).items()
+                          if k not in taken and (isinstance(v, (int, float, str, bool)) or v is None)})
+    header = [*meta, *param_keys, *output_keys, *tail]
+    rows = [[r["case_id"], r["scene"], r["model"], r["backend"], *(r["params"].get(k, "") for k in param_keys),
+             *(_cell(r.get("outputs", {}).get(k)) for k in output_keys), f"{r['wall_s']:.4g}", r["status"],
+             r.get("reason") or ""] for r in records]
+    table = out / "results.csv"
+    write_csv_atomic(table, header, rows)
+    return table
+
+
+def _cell(value: Any) -> Any:
+    if value is None:
+        return ""
+    if isinstance(value, float) and not math.isfinite(value):
+        return ""
+    return value
+
+
+def run_sweep(sweep: Sweep, out: str | Path, workers: int = 1, retry_failed: bool = False,
+              progress: bool = True, on_case: Callable[[dict[str, Any]], None] | None = None) -> SweepSummary:
+    """Run every case not yet complete, `workers` at a time; return the counts and the table path."""
+    if workers < 1:
+        raise ParameterError("workers", workers, "an integer >= 1")
+    out = Path(out).resolve()
+    (out / "cases").mkdir(parents=True, exist_ok=True)
+    _write_json_atomic(out / "sweep.json", {"scene": sweep.scene, "models": sweep.models,
+                                            "grid": sweep.grid, "backend": sweep.backend, "source": sweep.source})
+    cases = sweep.cases()
+    summary = SweepSummary(cases_total=len(cases), out=str(out))
+    todo: list[Case] = []
+    for case in cases:
+        done = read_result(out / "cases" / case.case_id)
+        if done is not None and (done["status"] == "done" or not retry_failed):
+            summary.cases_skipped += 1
+            if done["status"] == "failed":
+                summary.failures.append({"case_id": case.case_id, "reason": done.get("reason", "")})
+        else:
+            todo.append(case)
+    bar = _progress(len(todo), progress)
+
+    def record(result: dict[str, Any]) -> None:
+        if result["status"] == "done":
+            summary.cases_done += 1
+        else:
+            summary.cases_failed += 1
+            summary.failures.append({"case_id": result["case_id"], "reason": result.get("reason", "")})
+        write_table(out, cases)
+        bar(result)
+        if on_case is not None:
+            on_case(result)
+
+    if workers == 1 or len(todo) <= 1:
+        for case in todo:
+            record(run_case(case, out / "cases" / case.case_id))
+    else:
+        with ProcessPoolExecutor(max_workers=workers) as pool:
+            pending: set[Future] = {pool.submit(run_case, c, out / "cases" / c.case_id) for c in todo}
+            while pending:
+                finished, pending = wait(pending, return_when=FIRST_COMPLETED)
+                for fut in finished:
+                    record(fut.result())
+    summary.table = str(write_table(out, cases))
+    return summary
+
+
+def _progress(total: int, enabled: bool) -> Callable[[dict[str, Any]], None]:
+    if not enabled or total == 0 or not sys.stderr.isatty():
+        return lambda _r: None
+    from rich.progress import Progress
+
+    prog = Progress(transient=False)
+    prog.start()
+    task = prog.add_task("sweep", total=total)
+
+    def advance(result: dict[str, Any]) -> None:
+        prog.update(task, advance=1, description=f"{result['case_id'][:40]} {result['status']}")
+        if prog.finished:
+            prog.stop()
+
+    return advance
+
+
+# ------------------------------------------------------------------ backends
+class TheoryBackend:
+    """The closures' answer for the homogeneous scenes: seconds for a whole sweep, no OpenFOAM needed."""
+
+    name = "theory"
+    _SHEAR = {"phi": "solid fraction", "e": "restitution", "kstar": "k_n/(rho d^3 gammadot^2)",
+              "tc_gammadot": "gammadot t_c", "g0_form": "torquato|carnahan-starling",
+              "mu_form": "gd99|mfix", "k_form": "exponential|luding|luding-printed"}
+    _COOLING = {"phi": "solid fraction", "e": "restitution", "d": "diameter, m", "rho": "density, kg/m^3",
+                "T0": "initial temperature, m^2/s^2", "t_end": "end time, s", "kn": "normal stiffness N/m",
+                "tc": "contact time, s", "k_form": "K form"}
+
+    def keys(self, scene: str, model: str) -> dict[str, str]:
+        if scene == "simple-shear":
+            return self._SHEAR
+        if scene == "cooling":
+            return self._COOLING
+        return {}
+
+    def run(self, scene: str, model: str, params: dict[str, Any], case_dir: Path) -> dict[str, Any]:
+        from pydriver import closures, homogeneous
+
+        if model == "dem":
+            raise ParameterError("model", model, "kt, mkt or ekt with the theory backend")
+        if scene == "simple-shear":
+            state = homogeneous.simple_shear(
+                params["phi"], params["e"], model, tau=params.get("tc_gammadot"),
+                kstar=params.get("kstar") if model == "mkt" else None,
+                g0_form=params.get("g0_form", "torquato"), mu_form=params.get("mu_form", "gd99"),
+                k_form=params.get("k_form", "exponential"))
+            return state.as_dict()
+        if scene == "cooling":
+            mat = closures.Granular(d=params.get("d", 0.008), rho=params.get("rho", 2700.0), e=params["e"])
+            t_c = params.get("tc", 0.0)
+            if "kn" in params:
+                t_c = float(closures.lsd_contact_time(params["kn"], mat.e, mat))
+            hist = homogeneous.cooling(params["phi"], mat, params.get("T0", 1e-3), params.get("t_end", 1.0),
+                                       model, t_c=t_c, k_form=params.get("k_form", "exponential"))
+            from pydriver.plots import write_csv_atomic
+
+            series = case_dir / "cooling.csv"
+            write_csv_atomic(series, ["t", "T"], [[t, T] for t, T in zip(hist.t, hist.T)])
+            return {"T_end": float(hist.T[-1]), "t_E0": hist.t_E0, "series": str(series.name)}
+        raise ParameterError("scene", scene, "simple-shear or cooling with the theory backend")
+
+
+class DemBackend:
+    """The bundled numba DEM (dem package): the particle-scale reference."""
+
+    name = "dem"
+
+    def _scene_class(self, scene: str) -> type:
+        from dem import scenes
+
+        return {"simple-shear": scenes.SimpleShear, "plane-shear": scenes.PlaneShear,
+                "cooling": scenes.Cooling}[scene]
+
+    def keys(self, scene: str, model: str) -> dict[str, str]:
+        return self._scene_class(scene).keys()
+
+    def run(self, scene: str, model: str, params: dict[str, Any], case_dir: Path) -> dict[str, Any]:
+        from dem.runner import run
+
+        scene_params = self._scene_class(scene)(**params)
+        scene_params.validate()
+        return run(scene_params, out=case_dir).summary()
+
+
+class OpenFoamBackend:
+    """The project's OpenFOAM solver through pydriver's case writer and runner."""
+
+    name = "openfoam"
+
+    def keys(self, scene: str, model: str) -> dict[str, str]:
+        from pydriver import run_cli
+
+        return run_cli.scene_keys(scene)
+
+    def run(self, scene: str, model: str, params: dict[str, Any], case_dir: Path) -> dict[str, Any]:
+        from pydriver import run_cli
+
+        return run_cli.run_scene(scene, model, params, case_dir)
+
+
+BACKENDS: dict[str, Backend] = {b.name: b for b in (TheoryBackend(), DemBackend(), OpenFoamBackend())}
