@@ -107,6 +107,34 @@ def k_forms(out: Path) -> Figure:
                               "with x = sqrt(pi tau_c) as eq. 15 is printed they do not.")
 
 
+def collision_frequency(out: Path) -> Figure:
+    """Fig. 1: the scaled collision frequency nu* = t_E^-1 d / sqrt(T) of eq. 9 against Kumaran's fit.
+
+    Eq. 9 gives nu* = 12 phi g0 / sqrt(pi); Kumaran's DEM-based expression is nu* = 11.039/(0.64 - phi).
+    The paper says they agree to 7 % up to phi = 0.62; the ratio is written with the figure so that a
+    reader sees how far that holds with Torquato's g0.
+    """
+    phis = np.linspace(0.3, 0.62, 161)
+    eq9 = closures.collision_rate(phis, 1.0, 1.0)  # d = T = 1: nu* directly
+    kumaran = 11.039 / (0.64 - phis)
+    fig, ax = plt.subplots(figsize=(6.0, 4.2))
+    ax.semilogy(phis, eq9, "-", label=r"eq. 9: $12\phi g_0/\sqrt{\pi}$ (Torquato $g_0$)")
+    ax.semilogy(phis, 2 * eq9, "-.", label="Enskog: twice eq. 9")
+    ax.semilogy(phis, kumaran, "--", label=r"Kumaran: $11.039/(0.64-\phi)$")
+    ax.set_xlabel(r"$\phi$")
+    ax.set_ylabel(r"$\nu^* = t_E^{-1} d/\sqrt{T}$")
+    ax.legend(fontsize=8)
+    ax.grid(True, which="both", alpha=0.3)
+    out.mkdir(parents=True, exist_ok=True)
+    png, table = out / "fig1_collision_frequency.png", out / "fig1_collision_frequency.csv"
+    _save(fig, png)
+    write_csv_atomic(table, ["phi", "nu_eq9", "nu_kumaran", "ratio_kumaran_over_eq9"],
+                     [[p, a, b, b / a] for p, a, b in zip(phis, eq9, kumaran)])
+    ratio_062 = float(kumaran[-1] / eq9[-1])
+    return Figure(png, table, "Fig. 1: scaled collision frequency, eq. 9 against Kumaran's expression.",
+                  {"ratio_at_0.62": ratio_062, "ratio_at_0.5": float(11.039 / 0.14 / closures.collision_rate(0.5, 1.0, 1.0))})
+
+
 def minimum_kstar_table(phi: float = 0.57) -> list[tuple[float, float]]:
     """Smallest k* with an MKT steady state at phi for each of the paper's restitutions."""
     from pydriver.homogeneous import minimum_kstar

@@ -43,6 +43,8 @@ def reproduce(out: str | Path = "results", size: str = "quick") -> int:
     kstar = 1e5
     fig4 = plots.simple_shear_theory(out, kstar=kstar)
     print(f"[reproduce] {fig4.png.name}", flush=True)
+    fig1 = plots.collision_frequency(out)
+    print(f"[reproduce] {fig1.png.name}", flush=True)
     fig2 = plots.k_forms(out)
     print(f"[reproduce] {fig2.png.name}", flush=True)
     thresholds = plots.minimum_kstar_table(0.57)
@@ -69,6 +71,18 @@ stiffness with a steady state at phi = 0.57:
 | e | smallest k* |
 |---|---|
 {rows}
+
+## Collision frequency (Fig. 1)
+![fig1]({fig1.png.name})
+
+{fig1.caption} Data: `{fig1.csv.name}`.
+
+Reading: the paper says eq. 9 and Kumaran's expression agree to 7 % up to phi = 0.62. With Torquato's g0
+(the paper's appendix) we find Kumaran's value {fig1.findings["ratio_at_0.62"]:.2f} times eq. 9 at
+phi = 0.62 and {fig1.findings["ratio_at_0.5"]:.2f} times at phi = 0.5; even Enskog's rate (twice eq. 9)
+is {fig1.findings["ratio_at_0.62"] / 2:.2f} times below Kumaran's at 0.62. We could not reproduce the
+7 % agreement; the paper does not state the scaling of its nu*, which may differ from ours
+(nu* = t_E^-1 d / sqrt(T), T per unit mass).
 
 ## The K correction (Fig. 2)
 ![fig2]({fig2.png.name})
