@@ -1,0 +1,117 @@
+"""Command line: `python -m dem {simple-shear,plane-shear,cooling} [--set KEY=VALUE ...] [--out DIR] [--json]`.
+
+Also reached as `pydriver dem ...` (the driver calls dem.cli.main(sys.argv[2:])). Bad input gives one
+line on stderr naming the parameter, its value and the allowed range, and exit code 2.
+"""
+from __future__ import annotations
+
+import argparse
+import math
+import sys
+import time
+from dataclasses import fields
+from pathlib import Path
+
+ALIASES = {"N": "particles", "n": "particles", "k_n": "kn", "k*": "kstar", "restitution": "e"}
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message: str) -> None:  # one line, exit 2, no usage dump
+        raise _BadInput(message)
+
+
+class _BadInput(Exception):
+    pass
+
+
+def _parser() -> argparse.ArgumentParser:
+    from .scenes import SCENES
+    p = _Parser(prog="dem", description="Bundled numba DEM: linear spring-dashpot spheres "
+                "(frictionless), Lees-Edwards simple shear, plane shear between particle walls, cooling.")
+    p.add_argument("scene", choices=sorted(SCENES), help="which scene to run")
+    p.add_argument("--set", action="append", default=[], nargs="+", metavar="KEY=VALUE",
+                   help="scene parameter (repeatable); see --keys")
+    p.add_argument("--out", default=None, help="output folder (default runs/dem/<scene>-<time>)")
+    p.add_argument("--json", action="store_true", help="print one JSON object with the results on stdout")
+    p.add_argument("--restart", default=None, help="continue from a checkpoint.npz of the same parameters")
+    p.add_argument("--keys", action="store_true", help="list the scene's keys with defaults and ranges, then exit")
+    p.add_argument("--quiet", action="store_true", help="no progress output on stderr")
+    return p
+
+
+def _coerce(cls, key: str, text: str):
+    f = {f.name: f for f in fields(cls)}[key]
+    md = f.metadata
+    rng = f"{'integer ' if md['int'] else ''}{md['lo']:g} {'<' if md['lo_open'] else '<='} {key} <= {md['hi']:g}"
+    try:
+        v = float(text)
+    except ValueError:
+        raise _BadInput(f"{key}={text!r} is not a number: allowed {rng}") from None
+    if not math.isfinite(v):
+        raise _BadInput(f"{key}={text!r} is not a finite number: allowed {rng}")
+    if md["int"]:
+        if v != int(v):
+            raise _BadInput(f"{key}={text!r} is not an integer: allowed {rng}")
+        return int(v)
+    return v
+
+
+def parse(argv: list[str]):
+    """(scene parameters, namespace) from argv; raises _BadInput with a one-line reason."""
+    from .scenes import SCENES
+    ns = _parser().parse_args(argv)
+    cls = SCENES[ns.scene]
+    names = {f.name for f in fields(cls)}
+    kw = {}
+    for group in ns.set:
+        for item in group:
+            if "=" not in item:
+                raise _BadInput(f"--set {item!r}: expected KEY=VALUE")
+            k, v = item.split("=", 1)
+            k = ALIASES.get(k.strip(), k.strip())
+            if k not in names:
+                raise _BadInput(f"unknown key {k!r} for {ns.scene}: allowed keys {', '.join(sorted(names))}")
+            kw[k] = _coerce(cls, k, v.strip())
+    return cls(**kw), ns
+
+
+def main(argv: list[str] | None = None) -> int:
+    from .output import dumps
+    argv = list(sys.argv[1:] if argv is None else argv)
+    try:
+        params, ns = parse(argv)
+        if ns.keys:
+            for f in fields(params):
+                md = f.metadata
+                print(f"{f.name:18s} default {getattr(params, f.name)!r:12}  [{md['lo']:g}, {md['hi']:g}]  {md['doc']}")
+            return 0
+        params.validate()
+        from .scenes import build
+        build(params)  # checks dt against t_DEM/50, phi against the start that fits, box size
+    except _BadInput as exc:
+        print(f"dem: error: {exc}", file=sys.stderr)
+        return 2
+    except ValueError as exc:
+        print(f"dem: error: {exc}", file=sys.stderr)
+        return 2
+    from .runner import run
+    out = ns.out or str(Path("runs") / "dem" / f"{params.scene}-{time.strftime('%Y%m%d-%H%M%S')}")
+    try:
+        res = run(params, out=out, progress=not ns.quiet, restart=ns.restart)
+    except KeyboardInterrupt:
+        print("dem: interrupted", file=sys.stderr)
+        return 130
+    except (ValueError, FileNotFoundError, KeyError) as exc:
+        print(f"dem: error: {exc}", file=sys.stderr)
+        return 2
+    summ = res.summary()
+    if ns.json:
+        print(dumps(summ))
+    else:
+        for k, v in summ.items():
+            print(f"{k:22s} {v}")
+    return 0
+
+
+if __name__ == "__main__":  # pragma: no cover
+    raise SystemExit(main())
