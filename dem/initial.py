@@ -78,38 +78,50 @@ def _rsa(n, radius, lo, hi, periodic, seed_pts, max_tries):
     return pos, n
 
 
+def _lattice_sites(L: np.ndarray, dmax: float, periodic, fcc: bool) -> tuple[np.ndarray, float]:
+    """Sites of an FCC (or simple cubic) lattice fitted to the box, nearest-neighbour distance >= dmax."""
+    a_min = math.sqrt(2.0) * dmax if fcc else dmax
+    ncell, a = [], []
+    for k in range(3):
+        if periodic[k]:
+            nk = int(L[k] // a_min)
+            ncell.append(max(nk, 0))
+            a.append(L[k] / nk if nk > 0 else math.inf)
+        else:
+            usable = L[k] - dmax  # centres within [r, L - r]
+            if fcc:
+                nk = int(usable / a_min + 0.5)  # layers at 0 .. (nk - 1/2) a
+                a.append(usable / max(nk - 0.5, 0.5))
+            else:
+                nk = int(usable / a_min) + 1    # layers at 0 .. (nk - 1) a
+                a.append(usable / max(nk - 1, 1))
+            ncell.append(nk)
+    if min(ncell) < 1:
+        return np.zeros((0, 3)), 0.0
+    basis = np.array([[0, 0, 0], [0.5, 0.5, 0], [0.5, 0, 0.5], [0, 0.5, 0.5]]) if fcc else np.zeros((1, 3))
+    grid = np.stack(np.meshgrid(*[np.arange(c) for c in ncell], indexing="ij"), axis=-1).reshape(-1, 3)
+    sites = (grid[:, None, :] + basis[None, :, :]).reshape(-1, 3) * np.array(a)
+    for k in range(3):
+        if not periodic[k]:
+            sites[:, k] += 0.5 * dmax
+            sites = sites[sites[:, k] <= L[k] - 0.5 * dmax + 1e-12]
+    nn = min(a) / math.sqrt(2.0) if fcc else min(a)
+    return sites, nn
+
+
 def _lattice(n: int, radius: np.ndarray, lo: np.ndarray, hi: np.ndarray, periodic: tuple[bool, bool, bool],
              rng: np.random.Generator) -> np.ndarray:
     dmax = 2.0 * float(radius.max())
     L = hi - lo
-    a_min = math.sqrt(2.0) * dmax  # FCC nearest-neighbour distance a/sqrt(2) >= d
-    ncell = []
-    span = []
-    for k in range(3):
-        if periodic[k]:
-            nk = int(L[k] // a_min)
-            span.append(L[k])
-            ncell.append(nk)
-        else:
-            # sites at 0 .. (nk - 1/2) a inside [r, L - r]
-            usable = L[k] - dmax
-            nk = int(usable / a_min + 0.5)
-            ncell.append(nk)
-            span.append(usable)
-    ncell_a = np.array(ncell)
-    if ncell_a.min() < 1 or 4 * int(ncell_a.prod()) < n:
+    best = max((_lattice_sites(L, dmax, periodic, fcc) for fcc in (True, False)), key=lambda x: x[0].shape[0])
+    sites, nn = best
+    if sites.shape[0] < n:
         raise ValueError(f"phi too high for an overlap-free start: {n} particles need more than "
-                         f"the {4 * max(0, int(ncell_a.prod()))} lattice sites that fit")
-    a = np.array([span[k] / ncell[k] if periodic[k] else span[k] / max(ncell[k] - 0.5, 0.5) for k in range(3)])
-    basis = np.array([[0, 0, 0], [0.5, 0.5, 0], [0.5, 0, 0.5], [0, 0.5, 0.5]])
-    grid = np.stack(np.meshgrid(*[np.arange(c) for c in ncell], indexing="ij"), axis=-1).reshape(-1, 3)
-    sites = (grid[:, None, :] + basis[None, :, :]).reshape(-1, 3) * a
-    for k in range(3):
-        sites[:, k] += lo[k] + (0.0 if periodic[k] else 0.5 * dmax)
+                         f"the {sites.shape[0]} lattice sites that fit the box")
+    sites = sites + lo
     keep = rng.choice(sites.shape[0], size=n, replace=False)
     pts = sites[np.sort(keep)]
     # jitter inside a ball small enough to keep every pair apart
-    nn = float(a.min()) / math.sqrt(2.0)
     jit = max(0.0, 0.5 * (nn - dmax)) * 0.999
     v = rng.normal(size=(n, 3))
     v /= np.linalg.norm(v, axis=1)[:, None]
@@ -117,6 +129,8 @@ def _lattice(n: int, radius: np.ndarray, lo: np.ndarray, hi: np.ndarray, periodi
     for k in range(3):
         if periodic[k]:
             pts[:, k] = lo[k] + np.mod(pts[:, k] - lo[k], L[k])
+        else:
+            pts[:, k] = np.clip(pts[:, k], lo[k] + 0.5 * dmax, hi[k] - 0.5 * dmax)
     return pts
 
 
