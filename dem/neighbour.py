@@ -95,7 +95,11 @@ def bin_particles(cid, ncells):
 @njit(cache=True)
 def _scan_row(i, pos, radius, box, ylo, ylen, ncell, periodic_y, le_shift, cstart, members, r_skin,
               write, out_idx, out_sx, out_sy, out_sz, base):
-    """Visit the candidate cells of particle i; count (write=False) or store its partners within rc + skin."""
+    """Visit the candidate cells of particle i; count (write=False) or store its partners within rc + skin.
+
+    The image of a visited cell follows from how its index wrapped, so the inner loop has no floor();
+    a dimension with a single cell falls back to the nearest image per candidate.
+    """
     Lx = box[0]
     Ly = box[1]
     Lz = box[2]
@@ -104,6 +108,7 @@ def _scan_row(i, pos, radius, box, ylo, ylen, ncell, periodic_y, le_shift, cstar
     xi = pos[i, 0]
     yi = pos[i, 1]
     zi = pos[i, 2]
+    ri = radius[i] + r_skin
     cx = min(max(int(xi / Lx * nx), 0), nx - 1)
     cy = min(max(int((yi - ylo) / ylen * ny), 0), ny - 1)
     cz = min(max(int(zi / Lz * nz), 0), nz - 1)
@@ -114,49 +119,72 @@ def _scan_row(i, pos, radius, box, ylo, ylen, ncell, periodic_y, le_shift, cstar
     zhi_s = 1 if nz >= 3 else 0
     for ddy in range(ylo_s, yhi_s + 1):
         cyy = cy + ddy
-        cross = 0
+        sy = 0
         if cyy < 0:
             if not periodic_y:
                 continue
             cyy += ny
-            cross = -1
+            sy = -1
         elif cyy >= ny:
             if not periodic_y:
                 continue
             cyy -= ny
-            cross = 1
-        # x stencil: 3 cells, or 4 cells shifted by the Lees-Edwards offset for the image row
+            sy = 1
+        # x stencil: 3 cells, or 4 cells shifted by the Lees-Edwards offset for an image row
         if nx == 1:
             xs0 = 0
             nxs = 1
-        elif cross != 0 and le_shift != 0.0:
-            xs0 = int(math.floor((cx * cwx - cwx - cross * le_shift) / cwx))
+        elif sy != 0 and le_shift != 0.0:
+            xs0 = int(math.floor((cx * cwx - cwx - sy * le_shift) / cwx))
             nxs = 4
         else:
             xs0 = cx - 1
             nxs = 3
         for a in range(nxs):
-            cxx = (xs0 + a) % nx
+            craw = xs0 + a
+            sx = craw // nx  # floor division: how many boxes the visited x cell lies to the right
+            cxx = craw - sx * nx
             for ddz in range(zlo_s, zhi_s + 1):
-                czz = (cz + ddz) % nz
+                czr = cz + ddz
+                sz = czr // nz
+                czz = czr - sz * nz
                 c = (cxx * ny + cyy) * nz + czz
+                if ny == 1 or nx == 1 or nz == 1:
+                    # tiny box: nearest image per candidate
+                    for m in range(cstart[c], cstart[c + 1]):
+                        j = members[m]
+                        if j == i:
+                            continue
+                        dy = pos[j, 1] - yi
+                        jy = 0
+                        if periodic_y:
+                            jy = -int(math.floor(dy / Ly + 0.5))
+                            dy += jy * Ly
+                        dx = pos[j, 0] + jy * le_shift - xi
+                        jx = -int(math.floor(dx / Lx + 0.5))
+                        dx += jx * Lx
+                        dz = pos[j, 2] - zi
+                        jz = -int(math.floor(dz / Lz + 0.5))
+                        dz += jz * Lz
+                        rl = ri + radius[j]
+                        if dx * dx + dy * dy + dz * dz < rl * rl:
+                            if write:
+                                out_idx[base + cnt] = j
+                                out_sx[base + cnt] = jx
+                                out_sy[base + cnt] = jy
+                                out_sz[base + cnt] = jz
+                            cnt += 1
+                    continue
+                ox = sx * Lx + sy * le_shift - xi
+                oy = sy * Ly - yi
+                oz = sz * Lz - zi
                 for m in range(cstart[c], cstart[c + 1]):
                     j = members[m]
-                    if j == i:
-                        continue
-                    dy = pos[j, 1] - yi
-                    sy = 0
-                    if periodic_y:
-                        sy = -int(math.floor(dy / Ly + 0.5))
-                        dy += sy * Ly
-                    dx = pos[j, 0] + sy * le_shift - xi
-                    sx = -int(math.floor(dx / Lx + 0.5))
-                    dx += sx * Lx
-                    dz = pos[j, 2] - zi
-                    sz = -int(math.floor(dz / Lz + 0.5))
-                    dz += sz * Lz
-                    rl = radius[i] + radius[j] + r_skin
-                    if dx * dx + dy * dy + dz * dz < rl * rl:
+                    dx = pos[j, 0] + ox
+                    dy = pos[j, 1] + oy
+                    dz = pos[j, 2] + oz
+                    rl = ri + radius[j]
+                    if dx * dx + dy * dy + dz * dz < rl * rl and j != i:
                         if write:
                             out_idx[base + cnt] = j
                             out_sx[base + cnt] = sx

@@ -112,7 +112,7 @@ class PlaneShear(Common):
     time: float = _f(60.0, 0.0, INF, "shear time after the elastic phase (s)", lo_open=True)
     steps: int = _f(0, 0, INF, "shear steps (0: from time)", integer=True)
     elastic_time: float = _f(1.0, 0.0, INF, "elastic (e = 1, walls at rest) randomisation phase (s)")
-    T0: float = _f(0.0025, 0.0, INF, "initial temperature (m^2/s^2)", lo_open=True)
+    T0: float = _f(1e-4, 0.0, INF, "initial temperature (m^2/s^2) of the elastic phase", lo_open=True)
     slices: int = _f(20, 1, 10 ** 4, "slices in y for the profiles", integer=True)
 
     scene = "plane-shear"
