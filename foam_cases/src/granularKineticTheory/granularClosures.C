@@ -382,6 +382,26 @@ Foam::scalar Foam::granular::closures::dissipationKT
 }
 
 
+void Foam::granular::closures::transport
+(
+    scalar phi, scalar T,
+    scalar& p, scalar& dpdphi, scalar& eta, scalar& lambda,
+    scalar& kappa, scalar& kappaPhi
+) const
+{
+    const coefficients c = dimensionless(phi);
+    const scalar visc0 = eta0(T);
+    const scalar kappa0 = 3.75*visc0;
+    p = rho_*phi*T*c.pStar;
+    dpdphi =
+        rho_*T*(1.0 + 2.0*(1.0 + e_)*(2.0*phi*c.g0 + sq(phi)*c.dg0));
+    eta = visc0*c.etaStar;
+    lambda = visc0*c.gammaStar;
+    kappa = kappa0*c.kappaStar;
+    kappaPhi = T*kappa0*c.muStar/phi;
+}
+
+
 Foam::scalar Foam::granular::closures::collisionRate
 (
     scalar phi, scalar T

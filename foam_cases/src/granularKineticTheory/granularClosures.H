@@ -133,6 +133,14 @@ public:
     //- Gamma with K = 1 (W/m^3)
     scalar dissipationKT(scalar phi, scalar T) const;
 
+    //- All transport coefficients at once (one dimensionless evaluation)
+    void transport
+    (
+        scalar phi, scalar T,
+        scalar& p, scalar& dpdphi, scalar& eta, scalar& lambda,
+        scalar& kappa, scalar& kappaPhi
+    ) const;
+
     // Section 3
     scalar collisionRate(scalar phi, scalar T) const;
     static scalar KofTau(scalar tauC, KType form);

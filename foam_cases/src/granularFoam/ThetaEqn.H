@@ -1,0 +1,160 @@
+// The granular energy balance (model.md sec. 4):
+//   (3/2) rho alpha DTheta/Dt = div(kappa grad Theta + kappaPhi grad alpha)
+//                               + production - p div U - Gamma K
+// Net local source S = production - Gamma, linearised in Theta:
+// Newton where dS/dTheta < 0, else explicit production and Picard dissipation.
+{
+    volScalarField::Internal production
+    (
+        IOobject("production", runTime.timeName(), mesh),
+        mesh,
+        dimensionedScalar(dimPower/dimVolume, Zero)
+    );
+    tmp<volScalarField> tdivU;
+    if (solveU)
+    {
+        const volVectorField& U = UPtr();
+        tdivU = fvc::div(phiPtr());
+        const volTensorField gradU(fvc::grad(U));
+        production =
+            2.0*eta()*magSqr(dev(symm(gradU())))
+          + lambda()*sqr(tdivU()());
+    }
+    else if (shearRate > 0)
+    {
+        production.field() = eta.primitiveField()*sqr(shearRate);
+    }
+
+    volScalarField::Internal Su
+    (
+        IOobject("Su", runTime.timeName(), mesh),
+        mesh,
+        dimensionedScalar(dimPower/dimVolume, Zero)
+    );
+    volScalarField::Internal Sp
+    (
+        IOobject("Sp", runTime.timeName(), mesh),
+        mesh,
+        dimensionedScalar(dimPower/dimVolume/sqr(dimVelocity), Zero)
+    );
+    label nRunaway = 0;
+    forAll(Su, celli)
+    {
+        const scalar a = alpha[celli];
+        const scalar T0 = max(Theta[celli], VSMALL);
+        const scalar divU = solveU ? tdivU()[celli] : 0;
+        const scalar H0 = production[celli];
+        const scalar G0 = closures.dissipation(a, T0, divU);
+        const scalar dG = closures.dDissipationdT(a, T0, divU);
+        const scalar dS = 0.5*H0/T0 - dG;
+        if (dS < 0)
+        {
+            Su[celli] = H0 - G0 - dS*T0;
+            Sp[celli] = dS;
+        }
+        else
+        {
+            Su[celli] = H0;
+            Sp[celli] = -max(G0, 0.0)/T0;
+        }
+        // Past the maximum of Gamma/production the heating always wins
+        if
+        (
+            H0 > G0
+         && closures.model() == granular::closures::MKT
+         && 1.0/T0 + closures.dlnKdT(a, T0) <= 0
+        )
+        {
+            ++nRunaway;
+        }
+    }
+    reduce(nRunaway, sumOp<label>());
+    if (nRunaway)
+    {
+        ++runawayCount;
+    }
+    else
+    {
+        runawayCount = 0;
+    }
+
+    const volScalarField cTheta("cTheta", 1.5*rho*alpha);
+
+    tmp<fvScalarMatrix> tThetaEqn(cTheta()*fvm::ddt(Theta));
+    fvScalarMatrix& ThetaEqn = tThetaEqn.ref();
+
+    if (solveU)
+    {
+        const surfaceScalarField& alphaPhi = alphaPhiPtr();
+        const surfaceScalarField cPhi("cPhi", 1.5*rho*alphaPhi);
+
+        // The grad-alpha heat flux; through a JJ wall only with the
+        // conductive form, where dalpha/dn follows from dp/dn = 0
+        surfaceScalarField qAlpha
+        (
+            "qAlpha",
+            fvc::interpolate(kappaPhi)*fvc::snGrad(alpha)*mesh.magSf()
+        );
+        forAll(qAlpha.boundaryField(), patchi)
+        {
+            if (qAlpha.boundaryField()[patchi].coupled())
+            {
+                continue;
+            }
+            scalarField& qb = qAlpha.boundaryFieldRef()[patchi];
+            qb = 0;
+            const JohnsonJacksonGranularThetaFvPatchScalarField* jj =
+                dynamic_cast<const JohnsonJacksonGranularThetaFvPatchScalarField*>
+                (
+                    &Theta.boundaryField()[patchi]
+                );
+            if (jj && jj->fluxForm() == "conductive")
+            {
+                const scalarField& Tb = Theta.boundaryField()[patchi];
+                const scalarField dTdn(Theta.boundaryField()[patchi].snGrad());
+                const scalarField& pb = p.boundaryField()[patchi];
+                const scalarField& db = dpdalpha.boundaryField()[patchi];
+                const scalarField& kpb = kappaPhi.boundaryField()[patchi];
+                const scalarField& magSf = mesh.magSf().boundaryField()[patchi];
+                forAll(qb, facei)
+                {
+                    const scalar dpdT = pb[facei]/max(Tb[facei], VSMALL);
+                    qb[facei] =
+                        -kpb[facei]*dpdT/db[facei]*dTdn[facei]*magSf[facei];
+                }
+            }
+        }
+
+        ThetaEqn +=
+            fvm::div(cPhi, Theta)
+          - fvm::Sp(fvc::div(cPhi), Theta)
+          - fvm::laplacian(kappa, Theta)
+          + fvm::SuSp((p/max(Theta, dimensionedScalar("ThetaSmall", sqr(dimVelocity), VSMALL)))()*tdivU()(), Theta)
+          - fvc::div(qAlpha);
+    }
+
+    ThetaEqn -= Su + fvm::Sp(Sp, Theta);
+    ThetaEqn.relax();
+    ThetaEqn.solve();
+
+    // Bounds: said in the log, never silent
+    {
+        label nLow = 0;
+        const scalar TLow = 1e-12*max(gMax(Theta.primitiveField()), VSMALL);
+        forAll(Theta, celli)
+        {
+            if (Theta[celli] < TLow)
+            {
+                Theta[celli] = TLow;
+                ++nLow;
+            }
+        }
+        reduce(nLow, sumOp<label>());
+        if (nLow)
+        {
+            Info<< "BOUNDING Theta: " << nLow << " cells raised to " << TLow
+                << endl;
+            Theta.correctBoundaryConditions();
+        }
+    }
+}

@@ -1,0 +1,83 @@
+// Continuity with the particle pressure implicit: the solid volume flux is
+//   alphaPhi = alpha_f [phiHbyA - rAU_f snGrad(p)|Sf|]
+// with snGrad(p) linearised about the current alpha* through dp/dalpha:
+//   snGrad(p) = snGrad(p*) + (dp/dalpha)_f snGrad(alpha - alpha*).
+// No flux through non-coupled patches (walls).
+{
+    const surfaceScalarField alphaf("alphaf", fvc::interpolate(alpha));
+    surfaceScalarField phiP("phiP", rAUf*fvc::snGrad(p)*mesh.magSf());
+    const surfaceScalarField Dp
+    (
+        "Dp",
+        alphaf*rAUf*fvc::interpolate(dpdalpha)
+    );
+    forAll(phiP.boundaryField(), patchi)
+    {
+        if (!phiP.boundaryField()[patchi].coupled())
+        {
+            phiP.boundaryFieldRef()[patchi] = 0;
+            phiHbyA.boundaryFieldRef()[patchi] = 0;
+        }
+    }
+
+    const volScalarField alphaStar("alphaStar", alpha);
+    const surfaceScalarField alphaPhiStar
+    (
+        "alphaPhiStar",
+        alphaf*(phiHbyA - phiP)
+    );
+
+    fvScalarMatrix alphaEqn
+    (
+        fvm::ddt(alpha)
+      + fvc::div(alphaPhiStar)
+      - fvm::laplacian(Dp, alpha)
+      + fvc::laplacian(Dp, alphaStar)
+    );
+    alphaEqn.solve();
+
+    alphaPhi =
+        alphaPhiStar
+      - Dp*(fvc::snGrad(alpha) - fvc::snGrad(alphaStar))*mesh.magSf();
+    forAll(alphaPhi.boundaryField(), patchi)
+    {
+        if (!alphaPhi.boundaryField()[patchi].coupled())
+        {
+            alphaPhi.boundaryFieldRef()[patchi] = 0;
+        }
+    }
+
+    // The conservative update from the final fluxes (Euler): the total
+    // solid volume changes only by round-off
+    alpha.primitiveFieldRef() =
+        alpha.oldTime().primitiveField()
+      - runTime.deltaTValue()*fvc::div(alphaPhi)().primitiveField();
+    alpha.correctBoundaryConditions();
+
+    // Bounds: said in the log, never silent
+    {
+        label nLow = 0, nHigh = 0;
+        const scalar aLow = 1e-6;
+        const scalar aHigh = granular::phiMax - 1e-6;
+        forAll(alpha, celli)
+        {
+            if (alpha[celli] < aLow) { alpha[celli] = aLow; ++nLow; }
+            else if (alpha[celli] > aHigh) { alpha[celli] = aHigh; ++nHigh; }
+        }
+        reduce(nLow, sumOp<label>());
+        reduce(nHigh, sumOp<label>());
+        if (nLow || nHigh)
+        {
+            Info<< "BOUNDING alpha: " << nLow << " cells raised to " << aLow
+                << ", " << nHigh << " cells lowered to " << aHigh
+                << " (random close packing " << granular::phiMax
+                << "); mass is no longer conserved exactly" << endl;
+            alpha.correctBoundaryConditions();
+        }
+    }
+
+    // Volumetric flux and velocity consistent with the solid flux
+    phi = alphaPhi/alphaf;
+    U = HbyA + rAU*fvc::reconstruct((phi - phiHbyA)/rAUf);
+    U.correctBoundaryConditions();
+}

@@ -1,0 +1,223 @@
+#include "JohnsonJacksonGranularThetaFvPatchScalarField.H"
+#include "JohnsonJacksonGranularSlipFvPatchVectorField.H"
+#include "JohnsonJacksonGranularWall.H"
+#include "addToRunTimeSelectionTable.H"
+#include "volFields.H"
+
+namespace Foam
+{
+    makePatchTypeField
+    (
+        fvPatchScalarField,
+        JohnsonJacksonGranularThetaFvPatchScalarField
+    );
+}
+
+
+Foam::JohnsonJacksonGranularThetaFvPatchScalarField::
+JohnsonJacksonGranularThetaFvPatchScalarField
+(
+    const fvPatch& p,
+    const DimensionedField<scalar, volMesh>& iF
+)
+:
+    mixedFvPatchScalarField(p, iF),
+    specularity_(0),
+    restitution_(-1),
+    form_("mfix"),
+    fluxForm_("conductive")
+{}
+
+
+Foam::JohnsonJacksonGranularThetaFvPatchScalarField::
+JohnsonJacksonGranularThetaFvPatchScalarField
+(
+    const fvPatch& p,
+    const DimensionedField<scalar, volMesh>& iF,
+    const dictionary& dict
+)
+:
+    mixedFvPatchScalarField(p, iF),
+    specularity_
+    (
+        granular::checkUnitEntry
+        (
+            dict, "specularity", dict.get<scalar>("specularity")
+        )
+    ),
+    restitution_(-1),
+    form_(granular::checkWallForm(dict)),
+    fluxForm_(dict.getOrDefault<word>("fluxForm", "conductive"))
+{
+    if (dict.found("restitution"))
+    {
+        restitution_ = granular::checkUnitEntry
+        (
+            dict, "restitution", dict.get<scalar>("restitution")
+        );
+    }
+    if (fluxForm_ != "conductive" && fluxForm_ != "total")
+    {
+        FatalIOErrorInFunction(dict)
+            << "entry 'fluxForm' = " << fluxForm_
+            << " is not one of conductive, total" << exit(FatalIOError);
+    }
+    fvPatchScalarField::operator=(scalarField("value", dict, p.size()));
+    refValue() = *this;
+    refGrad() = 0;
+    valueFraction() = 0;
+}
+
+
+Foam::JohnsonJacksonGranularThetaFvPatchScalarField::
+JohnsonJacksonGranularThetaFvPatchScalarField
+(
+    const JohnsonJacksonGranularThetaFvPatchScalarField& ptf,
+    const fvPatch& p,
+    const DimensionedField<scalar, volMesh>& iF,
+    const fvPatchFieldMapper& mapper
+)
+:
+    mixedFvPatchScalarField(ptf, p, iF, mapper),
+    specularity_(ptf.specularity_),
+    restitution_(ptf.restitution_),
+    form_(ptf.form_),
+    fluxForm_(ptf.fluxForm_)
+{}
+
+
+Foam::JohnsonJacksonGranularThetaFvPatchScalarField::
+JohnsonJacksonGranularThetaFvPatchScalarField
+(
+    const JohnsonJacksonGranularThetaFvPatchScalarField& ptf
+)
+:
+    mixedFvPatchScalarField(ptf),
+    specularity_(ptf.specularity_),
+    restitution_(ptf.restitution_),
+    form_(ptf.form_),
+    fluxForm_(ptf.fluxForm_)
+{}
+
+
+Foam::JohnsonJacksonGranularThetaFvPatchScalarField::
+JohnsonJacksonGranularThetaFvPatchScalarField
+(
+    const JohnsonJacksonGranularThetaFvPatchScalarField& ptf,
+    const DimensionedField<scalar, volMesh>& iF
+)
+:
+    mixedFvPatchScalarField(ptf, iF),
+    specularity_(ptf.specularity_),
+    restitution_(ptf.restitution_),
+    form_(ptf.form_),
+    fluxForm_(ptf.fluxForm_)
+{}
+
+
+Foam::scalar
+Foam::JohnsonJacksonGranularThetaFvPatchScalarField::restitution() const
+{
+    if (restitution_ >= 0)
+    {
+        return restitution_;
+    }
+    return granular::closures(granular::granularDict(db())).e();
+}
+
+
+void Foam::JohnsonJacksonGranularThetaFvPatchScalarField::wallHeat
+(
+    scalarField& G,
+    scalarField& D
+) const
+{
+    const granular::closures c(granular::granularDict(db()));
+    const scalar ew = restitution();
+    const scalarField& alpha =
+        patch().lookupPatchField<volScalarField, scalar>("alpha");
+    const fvPatchVectorField& U =
+        patch().lookupPatchField<volVectorField, vector>("U");
+
+    const vectorField nHat(patch().nf());
+    vectorField Uw(patch().size(), Zero);
+    const JohnsonJacksonGranularSlipFvPatchVectorField* slip =
+        dynamic_cast<const JohnsonJacksonGranularSlipFvPatchVectorField*>(&U);
+    if (slip)
+    {
+        Uw = transform(I - sqr(nHat), vectorField(patch().size(), slip->wallVelocity()));
+    }
+    else if (U.fixesValue())
+    {
+        Uw = U;
+    }
+    const scalarField magSqrUsl(magSqr(transform(I - sqr(nHat), U) - Uw));
+    const scalarField& Theta = *this;
+
+    G.setSize(patch().size());
+    D.setSize(patch().size());
+    forAll(G, facei)
+    {
+        const scalar Tb = max(Theta[facei], VSMALL);
+        G[facei] = granular::wallFriction
+        (
+            c, form_, specularity_, alpha[facei], Tb
+        )*magSqrUsl[facei];
+        D[facei] = granular::wallDissipationCoeff(c, form_, ew, alpha[facei])
+           *std::pow(Tb, 1.5);
+    }
+}
+
+
+void Foam::JohnsonJacksonGranularThetaFvPatchScalarField::updateCoeffs()
+{
+    if (updated())
+    {
+        return;
+    }
+
+    const scalarField& kappa =
+        patch().lookupPatchField<volScalarField, scalar>("kappa");
+    const scalarField& delta = patch().deltaCoeffs();
+
+    scalarField G, D;
+    wallHeat(G, D);
+    const scalarField& Theta = *this;
+
+    forAll(G, facei)
+    {
+        const scalar a = D[facei]/max(Theta[facei], VSMALL);
+        const scalar kd = max(kappa[facei], VSMALL)*delta[facei];
+        if (a > SMALL*kd)
+        {
+            refValue()[facei] = G[facei]/a;
+            refGrad()[facei] = 0;
+            valueFraction()[facei] = a/(a + kd);
+        }
+        else
+        {
+            refValue()[facei] = 0;
+            refGrad()[facei] = G[facei]/max(kappa[facei], VSMALL);
+            valueFraction()[facei] = 0;
+        }
+    }
+
+    mixedFvPatchScalarField::updateCoeffs();
+}
+
+
+void Foam::JohnsonJacksonGranularThetaFvPatchScalarField::write
+(
+    Ostream& os
+) const
+{
+    fvPatchScalarField::write(os);
+    os.writeEntry("specularity", specularity_);
+    if (restitution_ >= 0)
+    {
+        os.writeEntry("restitution", restitution_);
+    }
+    os.writeEntry("form", form_);
+    os.writeEntry("fluxForm", fluxForm_);
+    writeEntry("value", os);
+}

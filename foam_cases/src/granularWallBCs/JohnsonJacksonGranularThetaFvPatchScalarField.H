@@ -1,0 +1,117 @@
+/*---------------------------------------------------------------------------*\
+Class
+    Foam::JohnsonJacksonGranularThetaFvPatchScalarField
+
+Description
+    Johnson-Jackson energy condition of the granular temperature at a wall
+    (model.md sec. 6): the heat flux into the medium equals G - D,
+        G = F |u_sl|^2,  D = (sqrt(3) pi/(4 alpha_c)) (1-e_w^2) rho alpha chi_w Theta^1.5
+    fluxForm conductive (default, as MFIX): kappa dTheta/dn = G - D
+    fluxForm total: kappa dTheta/dn + kappa_phi dalpha/dn = G - D
+        (granularFoam adds the grad-alpha heat flux through the wall face
+        only for the conductive form; with total it is zero there)
+    Written as a mixed (Robin) condition with D linearised in Theta:
+        refValue = G/a, valueFraction = a/(a + kappa deltaCoeffs), a = D/Theta.
+    u_sl is taken from the U condition (JohnsonJacksonGranularSlip) of the
+    same patch.
+
+Usage
+    wall
+    {
+        type            JohnsonJacksonGranularTheta;
+        specularity     0.1;        // Psi in [0, 1]
+        restitution     0.9;        // e_wall in [0, 1]; default: e of granularProperties
+        form            mfix;       // mfix | paper
+        fluxForm        conductive; // conductive | total
+        value           uniform 1e-4;
+    }
+\*---------------------------------------------------------------------------*/
+
+#ifndef JohnsonJacksonGranularThetaFvPatchScalarField_H
+#define JohnsonJacksonGranularThetaFvPatchScalarField_H
+
+#include "mixedFvPatchFields.H"
+
+namespace Foam
+{
+
+class JohnsonJacksonGranularThetaFvPatchScalarField
+:
+    public mixedFvPatchScalarField
+{
+    scalar specularity_;
+    scalar restitution_;   // negative: e of granularProperties
+    word form_;
+    word fluxForm_;
+
+public:
+
+    TypeName("JohnsonJacksonGranularTheta");
+
+    JohnsonJacksonGranularThetaFvPatchScalarField
+    (
+        const fvPatch&,
+        const DimensionedField<scalar, volMesh>&
+    );
+
+    JohnsonJacksonGranularThetaFvPatchScalarField
+    (
+        const fvPatch&,
+        const DimensionedField<scalar, volMesh>&,
+        const dictionary&
+    );
+
+    JohnsonJacksonGranularThetaFvPatchScalarField
+    (
+        const JohnsonJacksonGranularThetaFvPatchScalarField&,
+        const fvPatch&,
+        const DimensionedField<scalar, volMesh>&,
+        const fvPatchFieldMapper&
+    );
+
+    JohnsonJacksonGranularThetaFvPatchScalarField
+    (
+        const JohnsonJacksonGranularThetaFvPatchScalarField&
+    );
+
+    JohnsonJacksonGranularThetaFvPatchScalarField
+    (
+        const JohnsonJacksonGranularThetaFvPatchScalarField&,
+        const DimensionedField<scalar, volMesh>&
+    );
+
+    virtual tmp<fvPatchScalarField> clone() const
+    {
+        return tmp<fvPatchScalarField>
+        (
+            new JohnsonJacksonGranularThetaFvPatchScalarField(*this)
+        );
+    }
+
+    virtual tmp<fvPatchScalarField> clone
+    (
+        const DimensionedField<scalar, volMesh>& iF
+    ) const
+    {
+        return tmp<fvPatchScalarField>
+        (
+            new JohnsonJacksonGranularThetaFvPatchScalarField(*this, iF)
+        );
+    }
+
+    const word& fluxForm() const { return fluxForm_; }
+    const word& form() const { return form_; }
+
+    //- Wall restitution (e of granularProperties unless given)
+    scalar restitution() const;
+
+    //- G and D at the faces (W/m^2), at the current values
+    void wallHeat(scalarField& G, scalarField& D) const;
+
+    virtual void updateCoeffs();
+    virtual void write(Ostream&) const;
+};
+
+} // End namespace Foam
+
+#endif

@@ -1,0 +1,121 @@
+"""Runs a written granularFoam case: blockMesh, the solver (serial, or decomposePar + mpirun + reconstructPar),
+foamToVTK and the y-profile sampling; keeps every log in the case; on failure raises FoamRunError with the
+tail of the failing log. Progress of long runs is shown with rich (the solver's pseudo-time and residual).
+"""
+
+from __future__ import annotations
+
+import re
+import subprocess
+import sys
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+from pydriver import foam_env
+
+
+class FoamRunError(RuntimeError):
+    """An OpenFOAM program failed; the message holds the program, the log path and the log's tail."""
+
+    def __init__(self, program: str, log: Path, tail: str):
+        self.program, self.log, self.tail = program, log, tail
+        super().__init__(f"{program} failed (log: {log}):\n{tail}")
+
+
+@dataclass
+class RunResult:
+    case: Path
+    steady: bool | None        # None: the case has no steady-state control (cooling)
+    wall_s: float              # wall time of the solver alone
+    total_s: float             # wall time of every program together
+    message: str               # the solver's STEADY / NOT STEADY line, or ""
+    log: Path
+
+
+def _tail(log: Path, n: int = 25) -> str:
+    try:
+        lines = log.read_text(errors="replace").splitlines()
+    except OSError:
+        return "(no log)"
+    # OpenFOAM's FATAL ERROR block is what a user needs: show it whole when present
+    for i, line in enumerate(lines):
+        if "FOAM FATAL" in line:
+            return "\n".join(lines[i:i + 20])
+    return "\n".join(lines[-n:])
+
+
+def _run(cmd: list[str], case: Path, log_name: str, env: dict[str, str], progress=None,
+         end_time: float | None = None) -> float:
+    log = case / log_name
+    start = time.perf_counter()
+    with open(log, "w") as out:
+        proc = subprocess.Popen(cmd, cwd=case, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                                text=True, bufsize=1)
+        assert proc.stdout is not None
+        time_re = re.compile(r"^Time = (\S+)\s+residual = (\S+)")
+        for line in proc.stdout:
+            out.write(line)
+            if progress is not None and end_time:
+                m = time_re.match(line)
+                if m:
+                    progress(float(m.group(1)) / end_time, float(m.group(2)))
+        rc = proc.wait()
+    wall = time.perf_counter() - start
+    if rc != 0:
+        raise FoamRunError(Path(cmd[0]).name if cmd[0] != "mpirun" else "mpirun " + Path(cmd[5]).name,
+                           log, _tail(log))
+    return wall
+
+
+def run_case(case: str | Path, processes: int = 1, vtk: bool = True, sample: bool = False,
+             end_time: float | None = None, show_progress: bool | None = None) -> RunResult:
+    """Mesh, solve and post-process `case` (written by pydriver.case_writer)."""
+    case = Path(case).resolve()
+    missing = foam_env.missing_build()
+    if missing:
+        raise foam_env.FoamNotBuilt(f"the project's OpenFOAM build is missing ({missing}): "
+                                    f"run `python3 -m pydriver setup`")
+    env = foam_env.run_environment()
+    t0 = time.perf_counter()
+    _run([foam_env.program("blockMesh")], case, "log.blockMesh", env)
+    solver = foam_env.program(foam_env.SOLVER)
+    if show_progress is None:
+        show_progress = sys.stderr.isatty()
+    bar = None
+    progress = None
+    if show_progress:
+        from rich.progress import Progress
+
+        bar = Progress(transient=True)
+        bar.start()
+        task = bar.add_task(f"granularFoam {case.name}", total=1.0)
+
+        def progress(fraction: float, residual: float) -> None:
+            bar.update(task, completed=min(fraction, 1.0), description=f"granularFoam residual {residual:.2e}")
+    try:
+        if processes > 1:
+            _run([foam_env.program("decomposePar"), "-force"], case, "log.decomposePar", env)
+            wall = _run(["mpirun", "-np", str(processes), "--allow-run-as-root", "--oversubscribe",
+                         solver, "-parallel"], case, "log.granularFoam", env, progress, end_time)
+            _run([foam_env.program("reconstructPar"), "-latestTime"], case, "log.reconstructPar", env)
+        else:
+            wall = _run([solver], case, "log.granularFoam", env, progress, end_time)
+    finally:
+        if bar is not None:
+            bar.stop()
+    if vtk:
+        _run([foam_env.program("foamToVTK"), "-latestTime"], case, "log.foamToVTK", env)
+    if sample:
+        _run([foam_env.program("postProcess"), "-dict", "system/sample", "-latestTime"], case, "log.sample", env)
+    (case / f"{case.name}.foam").touch()
+    log = case / "log.granularFoam"
+    text = log.read_text(errors="replace")
+    steady: bool | None = None
+    message = ""
+    for line in text.splitlines():
+        if line.startswith("STEADY"):
+            steady, message = True, line
+        elif line.startswith("NOT STEADY"):
+            steady, message = False, line
+    return RunResult(case, steady, wall, time.perf_counter() - t0, message, log)

@@ -1,0 +1,144 @@
+"""`pydriver run {simple-shear,plane-shear,cooling} --model {kt,mkt,ekt} [--set KEY=VALUE ...] [--case DIR] [--json]`
+
+Writes the scene's case (pydriver.case_writer), runs it (pydriver.foam_run), reads it back with meshio
+(pydriver.foam_read) and prints a summary (or, with --json, one JSON object). Bad input: one line naming
+the parameter, its value and the allowed range, exit code 2. A failed OpenFOAM run: exit code 1 with the
+tail of its log.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+from pydriver import case_writer, foam_env, foam_read, foam_run, scenes
+from pydriver.validation import ParameterError
+
+
+def _default_case(scene: str, model: str) -> Path:
+    stamp = time.strftime("%Y%m%d-%H%M%S")
+    return foam_env.REPO / "runs" / f"{scene}-{model}-{stamp}-{int(time.time() * 1e3) % 1000:03d}"
+
+
+def _parser() -> argparse.ArgumentParser:
+    ap = argparse.ArgumentParser(prog="pydriver run", description="Run a scene with the OpenFOAM solver granularFoam")
+    ap.add_argument("scene", choices=scenes.SCENES)
+    ap.add_argument("--model", default="kt", choices=scenes.MODELS)
+    ap.add_argument("--set", dest="sets", action="append", default=[], metavar="KEY=VALUE",
+                    help="a parameter (repeatable); keys per scene: " +
+                         "; ".join(f"{s}: {', '.join(sorted(t))}" for s, t in scenes.PARAMETERS.items()))
+    ap.add_argument("--case", default=None, help="case directory (default: runs/<scene>-<model>-<time>)")
+    ap.add_argument("--json", action="store_true", help="print one JSON object")
+    return ap
+
+
+def run_scene(scene: str, model: str, params: dict, case: str | Path | None = None,
+              show_progress: bool | None = None) -> dict:
+    """Resolve, write, run and read one scene; returns the summary dictionary (what --json prints)."""
+    p = scenes.resolve(scene, model, params)
+    case = Path(case) if case is not None else _default_case(scene, model)
+    case_writer.write_case(p, case)
+    processes = int(p["processes"])
+    try:
+        res = foam_run.run_case(case, processes=processes, vtk=True, end_time=p["end_time"],
+                                show_progress=show_progress)
+    except foam_run.FoamRunError as exc:
+        if scene == "simple-shear" and "THERMAL RUNAWAY" in exc.tail:
+            return {"scene": scene, "model": model, "steady": False,
+                    "reason": "thermal runaway: " + " ".join(exc.tail.split("THERMAL RUNAWAY", 1)[1].split()),
+                    "T_star": None, "p_star": None, "tau_star": None, "mu": None, "K": None,
+                    "wall_s": None, "case": str(case), "log": str(case / "log.granularFoam")}
+        raise
+    out: dict = {"scene": scene, "model": model, "case": str(case), "wall_s": res.wall_s,
+                 "total_s": res.total_s, "log": str(res.log)}
+    fields = foam_read.read_fields(case)
+    from pydriver.closures import Granular, contact_correction, transport
+
+    mat = Granular(d=p["d"], rho=p["rho"], e=p["e"], g0_form=p["g0_form"], mu_form=p["mu_form"])
+    if scene == "simple-shear":
+        T = float(fields.Theta[0])
+        phi = float(fields.alpha[0])
+        gd, d, rho = p["gammadot"], p["d"], p["rho"]
+        tr = transport(phi, T, mat)
+        K = float(contact_correction(phi, T, d, p["t_c"], p["g0_form"], p["k_form"])) if model == "mkt" else 1.0
+        scale = rho * (gd * d) ** 2
+        out.update(steady=bool(res.steady), T_star=T / (gd * d) ** 2, p_star=float(tr.pressure) / scale,
+                   tau_star=float(tr.shear_viscosity) * gd / scale,
+                   mu=float(tr.shear_viscosity) * gd / float(tr.pressure), K=K, Theta=T,
+                   reason=None if res.steady else res.message)
+    elif scene == "cooling":
+        series = foam_read.read_series(case)
+        path = case / "cooling_series.csv"
+        np.savetxt(path, np.column_stack([series[:, 0], series[:, 1]]), delimiter=",", header="t,T",
+                   comments="", fmt="%.17g")
+        out.update(series=str(path), T_end=float(series[-1, 1]), t_end=float(series[-1, 0]), t_E0=p["t_E0"],
+                   T0=p["T0"])
+    else:
+        prof = foam_read.profiles(fields)
+        path = foam_read.write_profiles_csv(prof, case / "profiles.csv")
+        series = foam_read.read_series(case)
+        vol0 = p["phi_mean"] * p["L"] * p["H"] * p["W"]
+        mass_error = float((series[-1, 5] - vol0) / vol0)
+        y, H = prof["y"], p["H"]
+        out.update(steady=bool(res.steady), mass_error=mass_error,
+                   phi_core=float(np.interp(H / 2, y, prof["phi"])), T_core=float(np.interp(H / 2, y, prof["T"])),
+                   slip=_wall_slip(case, p), profiles=str(path), phi_mean=p["phi_mean"],
+                   message=res.message)
+    return out
+
+
+def _wall_slip(case: Path, p: dict) -> float:
+    """|u_sl| at the bottom wall from the written boundary value of U (latest time)."""
+    times = sorted((float(t.name), t) for t in case.iterdir() if t.is_dir() and _is_number(t.name))
+    text = (times[-1][1] / "U").read_text()
+    block = text.split("bottom", 1)[1]
+    val = block.split("value", 1)[1].split(";", 1)[0]
+    nums = val.replace("uniform", "").replace("(", " ").replace(")", " ").split()
+    ux = float(nums[0]) if "nonuniform" not in val else float(nums[4])
+    return abs(ux + p["U"] / 2.0)
+
+
+def _is_number(s: str) -> bool:
+    try:
+        float(s)
+        return s not in ("nan", "inf")
+    except ValueError:
+        return False
+
+
+def main(argv: list[str]) -> int:
+    ap = _parser()
+    try:
+        args = ap.parse_args(argv)
+    except SystemExit as exc:
+        return int(exc.code or 0)
+    try:
+        params = scenes.parse_sets(args.scene, args.sets)
+        scenes.resolve(args.scene, args.model, params)
+    except ParameterError as exc:
+        print(f"pydriver run: {exc}", file=sys.stderr)
+        return 2
+    try:
+        out = run_scene(args.scene, args.model, params, args.case, show_progress=None if not args.json else False)
+    except foam_env.FoamNotBuilt as exc:
+        print(f"pydriver run: {exc}", file=sys.stderr)
+        return 1
+    except foam_run.FoamRunError as exc:
+        print(f"pydriver run: {exc}", file=sys.stderr)
+        return 1
+    if args.json:
+        print(json.dumps(out, default=lambda o: None if isinstance(o, float) and not math.isfinite(o) else str(o)))
+    else:
+        for k, v in out.items():
+            print(f"{k:>10s}: {v}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))
