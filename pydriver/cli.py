@@ -169,6 +169,7 @@ def main(argv: Sequence[str] | None = None) -> int:
             print(f"warning: {message}", file=sys.stderr)
 
     warnings.simplefilter("always")
+    warnings.simplefilter("ignore", ResourceWarning)  # interpreter housekeeping, not the user's business
     warnings.showwarning = show_once
     try:
         if args.command == "setup":

@@ -192,6 +192,8 @@ def run_case(case: Case, case_dir: Path) -> dict[str, Any]:
                               "params": case.params, "case_id": case.case_id}
     try:
         outputs = BACKENDS[case.backend].run(case.scene, case.model, dict(case.params), work)
+        # paths inside the work folder are reported where they will be after the rename below
+        outputs = {k: (v.replace(str(work), str(case_dir)) if isinstance(v, str) else v) for k, v in outputs.items()}
         record.update(status="done", outputs=outputs, reason=None)
     except (ParameterError, ValueError, RuntimeError, ArithmeticError, OSError) as exc:
         record.update(status="failed", outputs={}, reason=f"{type(exc).__name__}: {exc}")
@@ -211,7 +213,7 @@ def write_table(out: Path, cases: list[Case]) -> Path:
     records = [r for c in cases if (r := read_result(out / "cases" / c.case_id)) is not None]
     param_keys = sorted({k for r in records for k in r["params"]})
     meta = ["case_id", "scene", "model", "backend"]
-    tail = ["wall_s", "status", "reason"]
+    tail = ["wall_s", "status", "error"]  # error: why a failed case failed (outputs may have their own reason)
     taken = set(meta) | set(param_keys) | set(tail)  # an output echoing an input is not repeated
     output_keys = sorted({k for r in records for k, v in r.get("outputs", {}).items()
                           if k not in taken and (isinstance(v, (int, float, str, bool)) or v is None)})
@@ -370,14 +372,14 @@ class OpenFoamBackend:
     name = "openfoam"
 
     def keys(self, scene: str, model: str) -> dict[str, str]:
-        from pydriver import run_cli
+        from pydriver import scenes
 
-        return run_cli.scene_keys(scene)
+        return {name: par.help for name, par in scenes.PARAMETERS[scene].items()}
 
     def run(self, scene: str, model: str, params: dict[str, Any], case_dir: Path) -> dict[str, Any]:
         from pydriver import run_cli
 
-        return run_cli.run_scene(scene, model, params, case_dir)
+        return run_cli.run_scene(scene, model, params, case=case_dir / "case", show_progress=False)
 
 
 BACKENDS: dict[str, Backend] = {b.name: b for b in (TheoryBackend(), DemBackend(), OpenFoamBackend())}

@@ -89,7 +89,7 @@ def test_failed_case_is_recorded_and_others_finish(tmp_path: Path) -> None:
     summary = run_sweep(sweep, tmp_path, progress=False)
     assert (summary.cases_done, summary.cases_failed) == (1, 1)
     rows = {row["e"]: row for row in _table(Path(summary.table))}
-    assert rows["1.5"]["status"] == "failed" and "e = 1.5" in rows["1.5"]["reason"]
+    assert rows["1.5"]["status"] == "failed" and "e = 1.5" in rows["1.5"]["error"]
     assert float(rows["0.9"]["T_star"]) == pytest.approx(1.236, abs=6e-4)
 
 
@@ -139,3 +139,30 @@ def test_sweep_command_json(tmp_path: Path) -> None:
     out = json.loads(run.stdout)
     assert (out["cases_total"], out["cases_done"], out["cases_skipped"], out["cases_failed"]) == (12, 12, 0, 0)
     assert Path(out["table"]).is_file()
+
+
+def _solver_built() -> bool:
+    from pydriver.setup_env import APPBIN
+
+    return (APPBIN / "granularFoam").exists()
+
+
+@pytest.mark.openfoam
+@pytest.mark.skipif(not _solver_built(), reason="granularFoam not built: run `python3 -m pydriver setup`")
+def test_openfoam_sweep_equals_theory_sweep(tmp_path: Path) -> None:
+    """The same grid on both backends: OpenFOAM's one-cell simple shear against the closures' root."""
+    grid = {"e": [0.9], "phi": [0.3, 0.6]}
+    foam = run_sweep(sweep_from_dict({"scene": "simple-shear", "model": ["kt", "mkt"], "parameters": grid}),
+                     tmp_path / "foam", progress=False)
+    theory = run_sweep(sweep_from_dict({"scene": "simple-shear", "model": ["kt", "mkt"], "backend": "theory",
+                                        "parameters": {**grid, "kstar": [1e5]}}), tmp_path / "theory",
+                       progress=False)
+    assert foam.cases_done == theory.cases_done == 4
+    by_key = lambda rows: {(r["model"], r["phi"]): r for r in rows}  # noqa: E731
+    f, t = by_key(_table(Path(foam.table))), by_key(_table(Path(theory.table)))
+    for key, row in t.items():
+        assert f[key]["steady"] == row["steady"]
+        if row["steady"] == "True":
+            assert float(f[key]["T_star"]) == pytest.approx(float(row["T_star"]), rel=1e-6)
+        else:
+            assert "runaway" in f[key]["reason"]
