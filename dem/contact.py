@@ -77,67 +77,93 @@ def normal_force(delta: float, v_app: float, k_n: float, c: float) -> float:
 
 @njit(cache=True, parallel=True)
 def compute_forces(pos, vel, radius, mass, free, force, nb_off, nb_idx, nb_sx, nb_sy, nb_sz,
-                   box, shift_x, shear_vel, k_n, c_pref, t, track, nb_start, dur_sum, dur_cnt):
-    """Full-neighbour-list force kernel: each particle sums only its own force, so no races and the
-    result is the same for any thread count (the pair is evaluated twice; the sum order is fixed).
+                   box, shift_x, shear_vel, k_n, c_pref, t, track, nb_start, dur_sum, dur_cnt, buf):
+    """Half-list force kernel (each pair once, in the row of its lower index, Newton's third law applied).
 
+    Race-free: rows are split into one contiguous block per thread and every block accumulates into its
+    own buffer buf[b]; the buffers are then summed in a fixed order, so the result is deterministic for a
+    given thread count (buf.shape[0] blocks).
     shift_x: x offset of the +y Lees-Edwards image now; shear_vel: its x velocity (gammadot*Ly).
     free[i] == 0 marks wall particles: infinite mass (m_eff = m of the free partner), prescribed motion.
     track: update contact-duration bookkeeping (nb_start per list entry, durations per particle).
     """
     n = pos.shape[0]
+    nblk = buf.shape[0]
     Lx = box[0]
     Ly = box[1]
     Lz = box[2]
+    per = (n + nblk - 1) // nblk
+    for b in prange(nblk):
+        f = buf[b]
+        for q in range(n):
+            f[q, 0] = 0.0
+            f[q, 1] = 0.0
+            f[q, 2] = 0.0
+        lo = b * per
+        hi = min(n, lo + per)
+        for i in range(lo, hi):
+            fx = 0.0
+            fy = 0.0
+            fz = 0.0
+            xi = pos[i, 0]
+            yi = pos[i, 1]
+            zi = pos[i, 2]
+            ri = radius[i]
+            mi = mass[i]
+            fi = free[i]
+            for k in range(nb_off[i], nb_off[i + 1]):
+                j = nb_idx[k]
+                sy = nb_sy[k]
+                dx = pos[j, 0] + nb_sx[k] * Lx + sy * shift_x - xi
+                dy = pos[j, 1] + sy * Ly - yi
+                dz = pos[j, 2] + nb_sz[k] * Lz - zi
+                r2 = dx * dx + dy * dy + dz * dz
+                rc = ri + radius[j]
+                if r2 < rc * rc:
+                    if fi == 0 and free[j] == 0:
+                        continue
+                    r = math.sqrt(r2)
+                    inv = 1.0 / r
+                    nx = dx * inv
+                    ny = dy * inv
+                    nz = dz * inv
+                    dvx = vel[j, 0] + sy * shear_vel - vel[i, 0]
+                    dvy = vel[j, 1] - vel[i, 1]
+                    dvz = vel[j, 2] - vel[i, 2]
+                    v_app = -(dvx * nx + dvy * ny + dvz * nz)
+                    if fi == 0:
+                        meff = mass[j]
+                    elif free[j] == 0:
+                        meff = mi
+                    else:
+                        meff = mi * mass[j] / (mi + mass[j])
+                    c = c_pref * math.sqrt(k_n * meff)
+                    fn = normal_force(rc - r, v_app, k_n, c)
+                    fx -= fn * nx
+                    fy -= fn * ny
+                    fz -= fn * nz
+                    f[j, 0] += fn * nx
+                    f[j, 1] += fn * ny
+                    f[j, 2] += fn * nz
+                    if track and nb_start[k] < 0.0:
+                        nb_start[k] = t
+                elif track and nb_start[k] >= 0.0:
+                    # contact ended this step: its duration to the step resolution (start and end both lag by U(0,dt))
+                    dur_sum[i] += t - nb_start[k]
+                    dur_cnt[i] += 1
+                    nb_start[k] = -1.0
+            f[i, 0] += fx
+            f[i, 1] += fy
+            f[i, 2] += fz
+    # fixed-order reduction (kept for wall particles too: the wall-stress probe)
     for i in prange(n):
-        fx = 0.0
-        fy = 0.0
-        fz = 0.0
-        xi = pos[i, 0]
-        yi = pos[i, 1]
-        zi = pos[i, 2]
-        ri = radius[i]
-        mi = mass[i]
-        fi = free[i]
-        for k in range(nb_off[i], nb_off[i + 1]):
-            j = nb_idx[k]
-            sy = nb_sy[k]
-            dx = pos[j, 0] + nb_sx[k] * Lx + sy * shift_x - xi
-            dy = pos[j, 1] + sy * Ly - yi
-            dz = pos[j, 2] + nb_sz[k] * Lz - zi
-            r2 = dx * dx + dy * dy + dz * dz
-            rc = ri + radius[j]
-            if r2 < rc * rc:
-                if fi == 0 and free[j] == 0:
-                    continue
-                r = math.sqrt(r2)
-                inv = 1.0 / r
-                nx = dx * inv
-                ny = dy * inv
-                nz = dz * inv
-                dvx = vel[j, 0] + sy * shear_vel - vel[i, 0]
-                dvy = vel[j, 1] - vel[i, 1]
-                dvz = vel[j, 2] - vel[i, 2]
-                v_app = -(dvx * nx + dvy * ny + dvz * nz)
-                if fi == 0:
-                    meff = mass[j]
-                elif free[j] == 0:
-                    meff = mi
-                else:
-                    meff = mi * mass[j] / (mi + mass[j])
-                c = c_pref * math.sqrt(k_n * meff)
-                fn = normal_force(rc - r, v_app, k_n, c)
-                fx -= fn * nx
-                fy -= fn * ny
-                fz -= fn * nz
-                if track and i < j and nb_start[k] < 0.0:
-                    nb_start[k] = t
-            elif track and i < j and nb_start[k] >= 0.0:
-                # contact ended this step: its duration to the step resolution (start and end both lag by U(0,dt))
-                dur_sum[i] += t - nb_start[k]
-                dur_cnt[i] += 1
-                nb_start[k] = -1.0
-        # kept for wall particles too (the wall-stress probe); the integrator moves only free ones
-        force[i, 0] = fx
-        force[i, 1] = fy
-        force[i, 2] = fz
+        sx = 0.0
+        sy_ = 0.0
+        sz = 0.0
+        for b in range(nblk):
+            sx += buf[b, i, 0]
+            sy_ += buf[b, i, 1]
+            sz += buf[b, i, 2]
+        force[i, 0] = sx
+        force[i, 1] = sy_
+        force[i, 2] = sz

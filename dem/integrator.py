@@ -50,7 +50,7 @@ def kick(vel, force, inv_mass, free, dt):
 def advance(nsteps, mid_step, pos, vel, force, inv_mass, radius, mass, free,
             nb_off, nb_idx, nb_sx, nb_sy, nb_sz, nb_start, dur_sum, dur_cnt,
             ref, aff, disp2, box, yc, gammadot, le_shear, k_n, c_pref, dt, skin, rc_max,
-            t_now, t_build, shift0, track):
+            t_now, t_build, shift0, track, buf):
     """Run up to nsteps velocity-Verlet steps.
 
     mid_step: the first step's kick-drift was already done (the caller just rebuilt the list).
@@ -70,7 +70,7 @@ def advance(nsteps, mid_step, pos, vel, force, inv_mass, radius, mass, free,
         mid_step = False
         shift = shift0 + le_shear * (t - t_build)
         compute_forces(pos, vel, radius, mass, free, force, nb_off, nb_idx, nb_sx, nb_sy, nb_sz,
-                       box, shift, le_shear, k_n, c_pref, t, track, nb_start, dur_sum, dur_cnt)
+                       box, shift, le_shear, k_n, c_pref, t, track, nb_start, dur_sum, dur_cnt, buf)
         kick(vel, force, inv_mass, free, dt)
         done += 1
     return done, False, t

@@ -1,6 +1,6 @@
 """Neighbour search: cell list + Verlet list with a skin, Lees-Edwards aware.
 
-The list is a full CSR list (every pair stored in both rows) with integer image codes (sx, sy, sz):
+The list is a half CSR list (each pair once, in the row of its lower index) with integer image codes (sx, sy, sz):
 the partner of i in entry k sits at r_j + (sx Lx + sy shift_x(t), sy Ly, sz Lz), with shift_x(t) the
 current Lees-Edwards offset. Positions are not wrapped between rebuilds, so the codes stay valid.
 Rebuild test (sheared frame, see `needs_rebuild`): a pair unlisted at the last build (r0 >= r_list)
@@ -153,8 +153,6 @@ def _scan_row(i, pos, radius, box, ylo, ylen, ncell, periodic_y, le_shift, cstar
                     # tiny box: nearest image per candidate
                     for m in range(cstart[c], cstart[c + 1]):
                         j = members[m]
-                        if j == i:
-                            continue
                         dy = pos[j, 1] - yi
                         jy = 0
                         if periodic_y:
@@ -167,7 +165,7 @@ def _scan_row(i, pos, radius, box, ylo, ylen, ncell, periodic_y, le_shift, cstar
                         jz = -int(math.floor(dz / Lz + 0.5))
                         dz += jz * Lz
                         rl = ri + radius[j]
-                        if dx * dx + dy * dy + dz * dz < rl * rl:
+                        if j > i and dx * dx + dy * dy + dz * dz < rl * rl:
                             if write:
                                 out_idx[base + cnt] = j
                                 out_sx[base + cnt] = jx
@@ -184,7 +182,7 @@ def _scan_row(i, pos, radius, box, ylo, ylen, ncell, periodic_y, le_shift, cstar
                     dy = pos[j, 1] + oy
                     dz = pos[j, 2] + oz
                     rl = ri + radius[j]
-                    if dx * dx + dy * dy + dz * dz < rl * rl and j != i:
+                    if j > i and dx * dx + dy * dy + dz * dz < rl * rl:
                         if write:
                             out_idx[base + cnt] = j
                             out_sx[base + cnt] = sx
@@ -219,13 +217,16 @@ def fill_neighbours(pos, radius, box, ylo, ylen, ncell, periodic_y, le_shift, cs
 def transfer_history(old_off, old_idx, old_val, new_off, new_idx, new_val, perm, inv_perm):
     """Carry per-contact state (contact start time) from the old list to the new one.
 
-    perm[new] = old particle index (spatial sorting); the pair is matched by the partner's identity.
+    perm[new] = old particle index (spatial sorting); a pair sits in the row of its lower index, in the
+    old list as in the new, and is matched by the partner's identity.
     """
     n = new_off.shape[0] - 1
     for i in prange(n):
-        io = perm[i]
         for k in range(new_off[i], new_off[i + 1]):
+            io = perm[i]
             jo = perm[new_idx[k]]
+            if jo < io:
+                io, jo = jo, io
             v = -1.0
             for ko in range(old_off[io], old_off[io + 1]):
                 if old_idx[ko] == jo:

@@ -1,8 +1,8 @@
 """The simulated system: particle arrays, the neighbour list and its rebuilds, stepping, checkpoints.
 
 All mutable state lives in numpy arrays and a few floats, so a checkpoint (np.savez of everything)
-continues bit-identically. Every kernel writes per-particle results only, so a run is deterministic for
-a given seed, and in fact identical for any thread count.
+continues bit-identically. Every kernel is race-free (per-particle writes, or per-thread force buffers summed in a fixed
+order), so a run is deterministic for a given seed and thread count.
 """
 from __future__ import annotations
 
@@ -125,12 +125,20 @@ class System:
         self.shift0 = shift
         self.n_builds += 1
 
+    def _buffer(self) -> np.ndarray:
+        """Per-thread force buffers (one block of rows per numba thread)."""
+        import numba
+        nt = numba.get_num_threads()
+        if getattr(self, "_buf", None) is None or self._buf.shape[0] != nt or self._buf.shape[1] != self.n:
+            self._buf = np.zeros((nt, self.n, 3))
+        return self._buf
+
     def _initial_forces(self) -> None:
         from .contact import compute_forces
         g = self.geo
         compute_forces(self.pos, self.vel, self.radius, self.mass, self.free, self.force, self.nb_off, self.nb_idx,
                        self.nb_sx, self.nb_sy, self.nb_sz, g.box, self.shift0, g.shear_velocity, self.k_n,
-                       self.c_pref, self.t, False, self.nb_start, self.dur_sum, self.dur_cnt)
+                       self.c_pref, self.t, False, self.nb_start, self.dur_sum, self.dur_cnt, self._buffer())
 
     def run(self, nsteps: int) -> None:
         """Advance nsteps velocity-Verlet steps (rebuilding the list whenever the skin test asks)."""
@@ -143,7 +151,8 @@ class System:
                                     self.free, self.nb_off, self.nb_idx, self.nb_sx, self.nb_sy, self.nb_sz,
                                     self.nb_start, self.dur_sum, self.dur_cnt, self.ref, self.aff, self.disp2, box,
                                     g.yc, g.gammadot, g.shear_velocity, self.k_n, self.c_pref, self.dt, self.skin,
-                                    self.rc_max, self.t, self.t_build, self.shift0, self.track_contacts)
+                                    self.rc_max, self.t, self.t_build, self.shift0, self.track_contacts,
+                                    self._buffer())
             self.t = t
             self.steps += done
             self.pair_steps += done * int(self.nb_off[-1])

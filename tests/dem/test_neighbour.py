@@ -49,8 +49,10 @@ def test_list_equals_brute_force(rng, gammadot, t, L):
     # brute force on the (same) wrapped positions and the current offset
     want = brute_force_pairs(s.pos, s.radius, box, 0.3, True, geo.le_shift(t))
     assert got == want
-    # each listed pair appears in both rows (full list), with its nearest image
-    assert int(s.nb_off[-1]) == 2 * len(want)
+    # each listed pair appears once (half list), in the row of its lower index
+    assert int(s.nb_off[-1]) == len(want)
+    for i in range(s.n):
+        assert np.all(s.nb_idx[s.nb_off[i]:s.nb_off[i + 1]] > i)
 
 
 def test_list_stays_valid_while_shearing(rng):
