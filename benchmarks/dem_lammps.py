@@ -34,6 +34,8 @@ def write_data(path: Path, s, rho: float) -> None:
     pos[:, 1] -= ky * g.Ly
     pos[:, 0] -= ky * xy
     vel[:, 0] -= ky * g.shear_velocity
+    # LAMMPS's deforming box streams at h_rate (y - ylo): zero at the bottom, not at mid-height as in dem
+    vel[:, 0] += g.gammadot * 0.5 * g.Ly
     f = lambda v: repr(float(v))  # noqa: E731  (plain decimal text, not numpy's repr)
     lines = ["dem export", "", f"{s.n} atoms", "1 atom types", "",
              f"0 {f(g.Lx)} xlo xhi", f"0 {f(g.Ly)} ylo yhi", f"0 {f(g.Lz)} zlo zhi", f"{f(xy)} 0 0 xy xz yz", "",

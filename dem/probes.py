@@ -165,18 +165,26 @@ def wall_forces(sys: System, y_mid: float) -> tuple[np.ndarray, np.ndarray]:
 
 
 # --- statistics -----------------------------------------------------------------------------------
+def _block_error(x: np.ndarray, nb: int) -> float:
+    m = x.size // nb
+    b = x[: m * nb].reshape(nb, m).mean(axis=1)
+    return float(b.std(ddof=1) / math.sqrt(nb))
+
+
 def block_average(x: np.ndarray, nblocks: int = 10) -> tuple[float, float]:
-    """Mean and its standard error from nblocks contiguous block means (robust to correlation within blocks)."""
+    """Mean and its standard error from contiguous block means.
+
+    Conservative: the largest of the estimates with nblocks, 2 nblocks and nblocks/2 blocks, since
+    blocks shorter than the correlation time underestimate the error.
+    """
     x = np.asarray(x, dtype=float)
     x = x[np.isfinite(x)]
     if x.size == 0:
         return float("nan"), float("nan")
-    nb = min(nblocks, x.size)
-    if nb < 2:
+    if min(nblocks, x.size) < 2:
         return float(x.mean()), float("nan")
-    m = x.size // nb
-    b = x[: m * nb].reshape(nb, m).mean(axis=1)
-    return float(x.mean()), float(b.std(ddof=1) / math.sqrt(nb))
+    errs = [_block_error(x, nb) for nb in (max(2, nblocks // 2), nblocks, 2 * nblocks) if nb <= x.size]
+    return float(x.mean()), max(errs)
 
 
 def steady_state_test(x: np.ndarray, nblocks: int = 10, nsigma: float = 3.0) -> dict[str, float | bool]:
