@@ -193,8 +193,9 @@ def steady_state_test(x: np.ndarray, nblocks: int = 10, nsigma: float = 3.0) -> 
     h = x.size // 2
     if h < 4:
         return {"steady": False, "drift": float("nan"), "drift_sigma": float("nan")}
-    m1, e1 = block_average(x[:h], max(2, nblocks // 2))
-    m2, e2 = block_average(x[h:], max(2, nblocks // 2))
+    nb = max(2, nblocks // 2)
+    m1, e1 = float(x[:h].mean()), _block_error(x[:h], nb)
+    m2, e2 = float(x[h:].mean()), _block_error(x[h:], nb)
     sig = math.hypot(e1, e2)
     drift = m2 - m1
     return {"steady": bool(abs(drift) <= nsigma * sig) if sig > 0 else bool(drift == 0),
