@@ -173,6 +173,7 @@ divSchemes
     div(alphaPhiStar) Gauss linear;
     div(alphaPhi)   Gauss linear;
     div(qAlpha)     Gauss linear;
+    div(qExplicit)  Gauss linear;
 }
 laplacianSchemes { default Gauss linear corrected; }
 interpolationSchemes { default linear; }
@@ -218,6 +219,7 @@ granularFoam
     nOuterCorrectors 1;
     steadyTolerance  {_num(p['tolerance'])};    // relative change of alpha, U, Theta per pseudo-time step
     runawaySteps     50;
+    pseudoTransient  true;      // inertial particle-pressure mobility (same steady state, see docs/solver.md)
 }}
 """
 
@@ -247,13 +249,13 @@ def _allrun(p: dict) -> str:
     parallel = int(p.get("processes", 1)) > 1
     n = int(p.get("processes", 1))
     env = """# Debian's OpenFOAM: no bashrc to source; the project's programs and libraries from its build/
-: "${GRANULAR_ROOT:=$(cd "$(dirname "$0")/../.." 2>/dev/null && pwd)}"
+: "${GRANULAR_ROOT:=$(cd ../.. && pwd)}"
 export WM_PROJECT_DIR=${WM_PROJECT_DIR:-/usr/share/openfoam}
 export LD_LIBRARY_PATH="$GRANULAR_ROOT/build/lib${LD_LIBRARY_PATH:+:$LD_LIBRARY_PATH}"
 export PATH="$GRANULAR_ROOT/build/bin:$PATH"
 """
     lines = ["#!/bin/bash", "# Run this case with OpenFOAM's own programs (Debian ships no RunFunctions).",
-             "# GRANULAR_ROOT: the project checkout that built granularFoam (default: two folders up).",
+             "# GRANULAR_ROOT: the project checkout that built granularFoam (default: two folders above this case).",
              "cd \"$(dirname \"$0\")\" || exit 1", "set -e", env,
              "blockMesh > log.blockMesh 2>&1"]
     if parallel:
@@ -265,7 +267,7 @@ export PATH="$GRANULAR_ROOT/build/bin:$PATH"
         lines.append("granularFoam > log.granularFoam 2>&1")
     lines.append("foamToVTK -latestTime > log.foamToVTK 2>&1")
     if p["scene"] == "plane-shear":
-        lines.append("postProcess -dict system/sample -latestTime > log.sample 2>&1")
+        lines.append("postProcess -dict system/sample -fields '(alpha U Theta)' -latestTime > log.sample 2>&1")
     lines.append('touch "$(basename "$PWD").foam"')
     lines.append('grep -E "^(STEADY|NOT STEADY)" log.granularFoam || true')
     return "\n".join(lines) + "\n"
@@ -282,21 +284,29 @@ exit 0
 
 def _sample(p: dict) -> str:
     L, H, W = p["L"], p["H"], p["W"]
-    return _header(p, "dictionary", "sample", "system") + f"""type            sets;
-libs            ("libsampling.so");
-interpolationScheme cell;
-setFormat       csv;
-fields          (alpha U Theta);
-sets
-(
-    yProfile
+    return _header(p, "dictionary", "sample", "system") + f"""// y-profiles at the cell centres, to CSV: postProcess -dict system/sample -latestTime
+// (writes postProcessing/sample/<time>/yProfile_*.csv)
+functions
+{{
+    sample
     {{
-        type    midPoint;
-        axis    y;
-        start   ({_num(L / 2)} 0 {_num(W / 2)});
-        end     ({_num(L / 2)} {_num(H)} {_num(W / 2)});
+        type            sets;
+        libs            ("libsampling.so");
+        interpolationScheme cell;
+        setFormat       csv;
+        fields          (alpha U Theta);
+        sets
+        (
+            yProfile
+            {{
+                type    midPoint;
+                axis    y;
+                start   ({_num(L / 2)} 0 {_num(W / 2)});
+                end     ({_num(L / 2)} {_num(H)} {_num(W / 2)});
+            }}
+        );
     }}
-);
+}}
 """
 
 

@@ -107,7 +107,7 @@ def run_case(case: str | Path, processes: int = 1, vtk: bool = True, sample: boo
     if vtk:
         _run([foam_env.program("foamToVTK"), "-latestTime"], case, "log.foamToVTK", env)
     if sample:
-        _run([foam_env.program("postProcess"), "-dict", "system/sample", "-latestTime"], case, "log.sample", env)
+        _run([foam_env.program("postProcess"), "-dict", "system/sample", "-fields", "(alpha U Theta)", "-latestTime"], case, "log.sample", env)
     (case / f"{case.name}.foam").touch()
     log = case / "log.granularFoam"
     text = log.read_text(errors="replace")

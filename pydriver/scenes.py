@@ -122,7 +122,7 @@ DEFAULTS: dict[str, dict[str, object]] = {
     "plane-shear": {"e": 0.9, "d": 0.008, "rho": 2700.0, "U": 0.2, "H": 0.2, "L": 0.2, "W": 0.1,
                     "particles": 7500, "specularity": 0.1, "wall_form": "mfix", "flux_form": "conductive",
                     "cells": 40, "kstar": 1e5, "g0_form": "torquato", "mu_form": "gd99",
-                    "k_form": "exponential", "ekt_form": "sedfoam", "processes": 1, "tolerance": 1e-9},
+                    "k_form": "exponential", "ekt_form": "sedfoam", "processes": 1, "tolerance": 1e-8},
 }
 
 
@@ -200,8 +200,8 @@ def resolve(scene: str, model: str, given: dict[str, object]) -> dict[str, objec
     if scene == "plane-shear":
         T_guess = (p["gammadot"] * p["d"]) ** 2
         p.setdefault("T0", T_guess)
-        p.setdefault("end_time", 2000.0)
-        p.setdefault("deltaT", 0.5)
+        p.setdefault("deltaT", 20.0)
+        p.setdefault("end_time", 4e6)
     if p["processes"] > 1 and scene != "plane-shear":
         raise ParameterError("processes", p["processes"], "1 for the one-cell scenes (parallel is for plane-shear)")
     return p

@@ -125,12 +125,35 @@
             }
         }
 
+        // At uniform pressure grad alpha = -(p_T/p_alpha) grad Theta: the
+        // effective conductivity kappa - kappaPhi p_T/p_alpha goes implicit
+        // (bounded below by kappa/10), the rest of the flux explicit; the
+        // sum is the flux kappa grad Theta + kappaPhi grad alpha exactly
+        const volScalarField kappaI
+        (
+            "kappaI",
+            max
+            (
+                kappa
+              - kappaPhi*p
+               /max(Theta, dimensionedScalar("ThetaSmall", sqr(dimVelocity), VSMALL))
+               /dpdalpha,
+                0.1*kappa
+            )
+        );
+        const surfaceScalarField qExplicit
+        (
+            "qExplicit",
+            qAlpha
+          + fvc::interpolate(kappa - kappaI)*fvc::snGrad(Theta)*mesh.magSf()
+        );
+
         ThetaEqn +=
             fvm::div(cPhi, Theta)
           - fvm::Sp(fvc::div(cPhi), Theta)
-          - fvm::laplacian(kappa, Theta)
-          + fvm::SuSp((p/max(Theta, dimensionedScalar("ThetaSmall", sqr(dimVelocity), VSMALL)))()*tdivU()(), Theta)
-          - fvc::div(qAlpha);
+          - fvm::laplacian(kappaI, Theta)
+          - fvc::div(qExplicit)
+          + fvm::SuSp((p/max(Theta, dimensionedScalar("ThetaSmall", sqr(dimVelocity), VSMALL)))()*tdivU()(), Theta);
     }
 
     ThetaEqn -= Su + fvm::Sp(Sp, Theta);

@@ -5,11 +5,21 @@
 // No flux through non-coupled patches (walls).
 {
     const surfaceScalarField alphaf("alphaf", fvc::interpolate(alpha));
-    surfaceScalarField phiP("phiP", rAUf*fvc::snGrad(p)*mesh.magSf());
+    // the particle-pressure mobility (see pseudoTransient in readControls.H)
+    surfaceScalarField rAUp("rAUp", rAUf);
+    if (pseudoTransient)
+    {
+        rAUp = max
+        (
+            rAUf,
+            fvc::interpolate(runTime.deltaT()/alphaRho)
+        );
+    }
+    surfaceScalarField phiP("phiP", rAUp*fvc::snGrad(p)*mesh.magSf());
     const surfaceScalarField Dp
     (
         "Dp",
-        alphaf*rAUf*fvc::interpolate(dpdalpha)
+        alphaf*rAUp*fvc::interpolate(dpdalpha)
     );
     forAll(phiP.boundaryField(), patchi)
     {

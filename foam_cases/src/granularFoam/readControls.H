@@ -12,6 +12,12 @@ const scalar steadyTolerance =
     granularControls.getOrDefault<scalar>("steadyTolerance", 0);
 const scalar ThetaMax =
     granularControls.getOrDefault<scalar>("ThetaMax", 1e6);
+// pseudoTransient: the particle pressure moves alpha with the inertial
+// mobility deltaT/(rho alpha) instead of the viscous-limited rAU of the
+// momentum matrix; the extra flux vanishes with grad p, so the steady state
+// is unchanged while it is reached in far fewer steps (steady scenes only)
+const bool pseudoTransient =
+    granularControls.getOrDefault<bool>("pseudoTransient", false);
 const label runawaySteps =
     granularControls.getOrDefault<label>("runawaySteps", 20);
 if (nOuterCorrectors < 1)
