@@ -220,6 +220,9 @@ granularFoam
     steadyTolerance  {_num(p['tolerance'])};    // relative change of alpha, U, Theta per pseudo-time step
     runawaySteps     50;
     pseudoTransient  true;      // inertial particle-pressure mobility (same steady state, see docs/solver.md)
+    accelerate       true;      // Aitken jumps along the slowest mode (same steady state)
+    accelerateWindow 10;
+    accelerateTolerance 5e-3;
 }}
 """
 

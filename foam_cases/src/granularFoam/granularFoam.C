@@ -56,6 +56,8 @@ int main(int argc, char *argv[])
 
     label runawayCount = 0;
     bool steady = false;
+    DynamicList<scalar> ratios;
+    scalar lastNorm = -1;
 
     while (runTime.run())
     {
@@ -80,6 +82,7 @@ int main(int argc, char *argv[])
         runTime.write();
 
         #include "steadyCheck.H"
+        #include "accelerate.H"
 
         if (steady)
         {

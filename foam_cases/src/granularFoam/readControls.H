@@ -18,6 +18,15 @@ const scalar ThetaMax =
 // is unchanged while it is reached in far fewer steps (steady scenes only)
 const bool pseudoTransient =
     granularControls.getOrDefault<bool>("pseudoTransient", false);
+// accelerate: Aitken extrapolation of the slowest mode (accelerate.H)
+const bool accelerate =
+    granularControls.getOrDefault<bool>("accelerate", false);
+const label accelerateWindow =
+    granularControls.getOrDefault<label>("accelerateWindow", 20);
+const scalar accelerateTolerance =
+    granularControls.getOrDefault<scalar>("accelerateTolerance", 2e-3);
+const bool debugAccelerate =
+    granularControls.getOrDefault<bool>("debugAccelerate", false);
 const label runawaySteps =
     granularControls.getOrDefault<label>("runawaySteps", 20);
 if (nOuterCorrectors < 1)
