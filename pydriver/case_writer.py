@@ -371,7 +371,9 @@ def write_case(p: dict, case: str | os.PathLike, initial: dict | None = None) ->
         u_int = _nonuniform([(u, 0.0, 0.0) for u in ux0], vector=True)
         cyc = "        type            cyclic;\n"
         emp = "        type            empty;\n"
-        zg = "        type            zeroGradient;\n"
+        # zero normal pressure gradient at the walls: granularFoam sets this gradient each step
+        zg = ("        type            fixedGradient;\n"
+              "        gradient        uniform 0;\n")
 
         def slip(sign: float) -> str:
             return (f"        type            JohnsonJacksonGranularSlip;\n"

@@ -16,7 +16,7 @@
         );
     }
     surfaceScalarField phiP("phiP", rAUp*fvc::snGrad(p)*mesh.magSf());
-    const surfaceScalarField Dp
+    surfaceScalarField Dp
     (
         "Dp",
         alphaf*rAUp*fvc::interpolate(dpdalpha)
@@ -26,6 +26,7 @@
         if (!phiP.boundaryField()[patchi].coupled())
         {
             phiP.boundaryFieldRef()[patchi] = 0;
+            Dp.boundaryFieldRef()[patchi] = 0;
             phiHbyA.boundaryFieldRef()[patchi] = 0;
         }
     }
@@ -63,6 +64,7 @@
         alpha.oldTime().primitiveField()
       - runTime.deltaTValue()*fvc::div(alphaPhi)().primitiveField();
     alpha.correctBoundaryConditions();
+    #include "alphaWall.H"
 
     // Bounds: said in the log, never silent
     {

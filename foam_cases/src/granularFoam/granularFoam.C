@@ -35,6 +35,7 @@ Description
 #include "granularClosures.H"
 #include "JohnsonJacksonGranularThetaFvPatchScalarField.H"
 #include "OFstream.H"
+#include "fixedGradientFvPatchFields.H"
 
 // * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * //
 
@@ -73,6 +74,10 @@ int main(int argc, char *argv[])
             }
             #include "updateTransport.H"
             #include "ThetaEqn.H"
+            if (solveU)
+            {
+                #include "alphaWall.H"
+            }
             #include "updateTransport.H"
         }
 
