@@ -25,7 +25,7 @@ def measure(n: int, threads: int, particle_steps: float, warm_strain: float = 0.
     p = SimpleShear(phi=phi, e=0.9, kstar=2e5, particles=n, strain=1.0, skin=0.1, threads=threads)
     b = build(p)
     s = b.system
-    warm = int(warm_strain / (p.gammadot * s.dt))
+    warm = min(int(warm_strain / (p.gammadot * s.dt)), max(200, int(particle_steps / n)))
     s.run(warm)  # melt the lattice start and compile/load the kernels
     steps = max(200, int(particle_steps / n))
     b0 = s.n_builds
