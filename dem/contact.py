@@ -77,7 +77,8 @@ def normal_force(delta: float, v_app: float, k_n: float, c: float) -> float:
 
 @njit(cache=True, parallel=True)
 def compute_forces(pos, vel, radius, mass, free, force, nb_off, nb_idx, nb_sx, nb_sy, nb_sz,
-                   box, shift_x, shear_vel, k_n, c_pref, t, track, nb_start, dur_sum, dur_cnt, buf):
+                   box, shift_x, shear_vel, k_n, c_pref, t, track, nb_start, dur_sum, dur_cnt, buf,
+                   inv_mass, kick_dt):
     """Half-list force kernel (each pair once, in the row of its lower index, Newton's third law applied).
 
     Race-free: rows are split into one contiguous block per thread and every block accumulates into its
@@ -86,6 +87,7 @@ def compute_forces(pos, vel, radius, mass, free, force, nb_off, nb_idx, nb_sx, n
     shift_x: x offset of the +y Lees-Edwards image now; shear_vel: its x velocity (gammadot*Ly).
     free[i] == 0 marks wall particles: infinite mass (m_eff = m of the free partner), prescribed motion.
     track: update contact-duration bookkeeping (nb_start per list entry, durations per particle).
+    kick_dt > 0: also apply the closing half kick v += F dt/2 m (fused: one parallel region less per step).
     """
     n = pos.shape[0]
     nblk = buf.shape[0]
@@ -167,3 +169,8 @@ def compute_forces(pos, vel, radius, mass, free, force, nb_off, nb_idx, nb_sx, n
         force[i, 0] = sx
         force[i, 1] = sy_
         force[i, 2] = sz
+        if kick_dt > 0.0 and free[i] != 0:
+            h = 0.5 * kick_dt * inv_mass[i]
+            vel[i, 0] += h * sx
+            vel[i, 1] += h * sy_
+            vel[i, 2] += h * sz

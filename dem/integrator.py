@@ -70,7 +70,7 @@ def advance(nsteps, mid_step, pos, vel, force, inv_mass, radius, mass, free,
         mid_step = False
         shift = shift0 + le_shear * (t - t_build)
         compute_forces(pos, vel, radius, mass, free, force, nb_off, nb_idx, nb_sx, nb_sy, nb_sz,
-                       box, shift, le_shear, k_n, c_pref, t, track, nb_start, dur_sum, dur_cnt, buf)
-        kick(vel, force, inv_mass, free, dt)
+                       box, shift, le_shear, k_n, c_pref, t, track, nb_start, dur_sum, dur_cnt, buf,
+                       inv_mass, dt)  # with the closing half kick
         done += 1
     return done, False, t

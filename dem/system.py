@@ -138,7 +138,8 @@ class System:
         g = self.geo
         compute_forces(self.pos, self.vel, self.radius, self.mass, self.free, self.force, self.nb_off, self.nb_idx,
                        self.nb_sx, self.nb_sy, self.nb_sz, g.box, self.shift0, g.shear_velocity, self.k_n,
-                       self.c_pref, self.t, False, self.nb_start, self.dur_sum, self.dur_cnt, self._buffer())
+                       self.c_pref, self.t, False, self.nb_start, self.dur_sum, self.dur_cnt, self._buffer(),
+                       self.inv_mass, 0.0)
 
     def run(self, nsteps: int) -> None:
         """Advance nsteps velocity-Verlet steps (rebuilding the list whenever the skin test asks)."""
