@@ -174,3 +174,156 @@ def compute_forces(pos, vel, radius, mass, free, force, nb_off, nb_idx, nb_sx, n
             vel[i, 0] += h * sx
             vel[i, 1] += h * sy_
             vel[i, 2] += h * sz
+
+
+@njit(cache=True, parallel=True)
+def compute_forces_friction(pos, vel, omega, radius, mass, free, force, torque, nb_off, nb_idx, nb_sx, nb_sy,
+                            nb_sz, box, shift_x, shear_vel, k_n, c_pref, t, track, nb_start, dur_sum, dur_cnt,
+                            buf, tbuf, inv_mass, inv_inertia, kick_dt, nb_xi, k_t, mu, dt):
+    """Half-list kernel with a tangential spring (paper eq. 18 with gamma_t = 0) and Coulomb's limit.
+
+    xi (per contact, kept across rebuilds) integrates the tangential relative velocity at the contact
+    point, rotated into the current tangent plane each step; F_t on i = k_t xi, capped at mu F_n (xi is
+    then rescaled: sliding). Torques a_i n x F_t with lever arms a = r - delta/2. Same blocking and fixed-order reduction as compute_forces.
+    kick_dt > 0 also applies the closing half kicks to v and omega.
+    """
+    n = pos.shape[0]
+    nblk = buf.shape[0]
+    Lx = box[0]
+    Ly = box[1]
+    Lz = box[2]
+    per = (n + nblk - 1) // nblk
+    for b in prange(nblk):
+        f = buf[b]
+        tq = tbuf[b]
+        for q in range(n):
+            for c3 in range(3):
+                f[q, c3] = 0.0
+                tq[q, c3] = 0.0
+        lo = b * per
+        hi = min(n, lo + per)
+        for i in range(lo, hi):
+            xi_ = pos[i, 0]
+            yi = pos[i, 1]
+            zi = pos[i, 2]
+            ri = radius[i]
+            mi = mass[i]
+            fi = free[i]
+            for k in range(nb_off[i], nb_off[i + 1]):
+                j = nb_idx[k]
+                sy = nb_sy[k]
+                dx = pos[j, 0] + nb_sx[k] * Lx + sy * shift_x - xi_
+                dy = pos[j, 1] + sy * Ly - yi
+                dz = pos[j, 2] + nb_sz[k] * Lz - zi
+                r2 = dx * dx + dy * dy + dz * dz
+                rj = radius[j]
+                rc = ri + rj
+                if r2 < rc * rc and not (fi == 0 and free[j] == 0):
+                    r = math.sqrt(r2)
+                    nx = dx / r
+                    ny = dy / r
+                    nz = dz / r
+                    # contact point mid-overlap: lever arms r - delta/2 sum to the distance, so angular
+                    # momentum is conserved exactly; relative velocity of the contact points (j minus i)
+                    ai = ri - 0.5 * (rc - r)
+                    aj = rj - 0.5 * (rc - r)
+                    wx = ai * omega[i, 0] + aj * omega[j, 0]
+                    wy = ai * omega[i, 1] + aj * omega[j, 1]
+                    wz = ai * omega[i, 2] + aj * omega[j, 2]
+                    vx = vel[j, 0] + sy * shear_vel - vel[i, 0] - (wy * nz - wz * ny)
+                    vy = vel[j, 1] - vel[i, 1] - (wz * nx - wx * nz)
+                    vz = vel[j, 2] - vel[i, 2] - (wx * ny - wy * nx)
+                    vn = vx * nx + vy * ny + vz * nz
+                    if fi == 0:
+                        meff = mass[j]
+                    elif free[j] == 0:
+                        meff = mi
+                    else:
+                        meff = mi * mass[j] / (mi + mass[j])
+                    fn = normal_force(rc - r, -vn, k_n, c_pref * math.sqrt(k_n * meff))
+                    # tangential spring: rotate the history into the tangent plane, then integrate v_t
+                    sx_ = nb_xi[k, 0]
+                    sy2 = nb_xi[k, 1]
+                    sz_ = nb_xi[k, 2]
+                    proj = sx_ * nx + sy2 * ny + sz_ * nz
+                    sx_ -= proj * nx
+                    sy2 -= proj * ny
+                    sz_ -= proj * nz
+                    sx_ += (vx - vn * nx) * dt
+                    sy2 += (vy - vn * ny) * dt
+                    sz_ += (vz - vn * nz) * dt
+                    ftx = k_t * sx_
+                    fty = k_t * sy2
+                    ftz = k_t * sz_
+                    ft = math.sqrt(ftx * ftx + fty * fty + ftz * ftz)
+                    fmax = mu * max(fn, 0.0)
+                    if ft > fmax:
+                        sc = fmax / ft if ft > 0.0 else 0.0
+                        sx_ *= sc
+                        sy2 *= sc
+                        sz_ *= sc
+                        ftx *= sc
+                        fty *= sc
+                        ftz *= sc
+                    nb_xi[k, 0] = sx_
+                    nb_xi[k, 1] = sy2
+                    nb_xi[k, 2] = sz_
+                    # force on i: -fn n + F_t; on j the opposite
+                    gx = -fn * nx + ftx
+                    gy = -fn * ny + fty
+                    gz = -fn * nz + ftz
+                    f[i, 0] += gx
+                    f[i, 1] += gy
+                    f[i, 2] += gz
+                    f[j, 0] -= gx
+                    f[j, 1] -= gy
+                    f[j, 2] -= gz
+                    # torques: (r_i n) x F_t on i, (-r_j n) x (-F_t) on j
+                    cx = ny * ftz - nz * fty
+                    cy = nz * ftx - nx * ftz
+                    cz = nx * fty - ny * ftx
+                    tq[i, 0] += ai * cx
+                    tq[i, 1] += ai * cy
+                    tq[i, 2] += ai * cz
+                    tq[j, 0] += aj * cx
+                    tq[j, 1] += aj * cy
+                    tq[j, 2] += aj * cz
+                    if track and nb_start[k] < 0.0:
+                        nb_start[k] = t
+                else:
+                    nb_xi[k, 0] = 0.0
+                    nb_xi[k, 1] = 0.0
+                    nb_xi[k, 2] = 0.0
+                    if track and nb_start[k] >= 0.0:
+                        dur_sum[i] += t - nb_start[k]
+                        dur_cnt[i] += 1
+                        nb_start[k] = -1.0
+    for i in prange(n):
+        s0 = 0.0
+        s1 = 0.0
+        s2 = 0.0
+        u0 = 0.0
+        u1 = 0.0
+        u2 = 0.0
+        for b in range(nblk):
+            s0 += buf[b, i, 0]
+            s1 += buf[b, i, 1]
+            s2 += buf[b, i, 2]
+            u0 += tbuf[b, i, 0]
+            u1 += tbuf[b, i, 1]
+            u2 += tbuf[b, i, 2]
+        force[i, 0] = s0
+        force[i, 1] = s1
+        force[i, 2] = s2
+        torque[i, 0] = u0
+        torque[i, 1] = u1
+        torque[i, 2] = u2
+        if kick_dt > 0.0 and free[i] != 0:
+            h = 0.5 * kick_dt * inv_mass[i]
+            vel[i, 0] += h * s0
+            vel[i, 1] += h * s1
+            vel[i, 2] += h * s2
+            g = 0.5 * kick_dt * inv_inertia[i]
+            omega[i, 0] += g * u0
+            omega[i, 1] += g * u1
+            omega[i, 2] += g * u2

@@ -8,7 +8,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit, prange
 
-from .contact import compute_forces
+from .contact import compute_forces, compute_forces_friction
 from .neighbour import max_norm
 
 
@@ -72,5 +72,43 @@ def advance(nsteps, mid_step, pos, vel, force, inv_mass, radius, mass, free,
         compute_forces(pos, vel, radius, mass, free, force, nb_off, nb_idx, nb_sx, nb_sy, nb_sz,
                        box, shift, le_shear, k_n, c_pref, t, track, nb_start, dur_sum, dur_cnt, buf,
                        inv_mass, dt)  # with the closing half kick
+        done += 1
+    return done, False, t
+
+
+@njit(cache=True, parallel=True)
+def kick_omega(omega, torque, inv_inertia, free, dt):
+    n = omega.shape[0]
+    h = 0.5 * dt
+    for i in prange(n):
+        if free[i] != 0:
+            g = h * inv_inertia[i]
+            omega[i, 0] += g * torque[i, 0]
+            omega[i, 1] += g * torque[i, 1]
+            omega[i, 2] += g * torque[i, 2]
+
+
+@njit(cache=True)
+def advance_friction(nsteps, mid_step, pos, vel, force, inv_mass, radius, mass, free,
+                     nb_off, nb_idx, nb_sx, nb_sy, nb_sz, nb_start, dur_sum, dur_cnt,
+                     ref, aff, disp2, box, yc, gammadot, le_shear, k_n, c_pref, dt, skin, rc_max,
+                     t_now, t_build, shift0, track, buf, omega, torque, inv_inertia, tbuf, nb_xi, k_t, mu):
+    """`advance` with tangential springs and rotation (velocity Verlet for omega as well)."""
+    t = t_now
+    done = 0
+    while done < nsteps:
+        if not mid_step:
+            kick_drift(pos, vel, force, inv_mass, free, dt, ref, aff, yc, gammadot, disp2)
+            kick_omega(omega, torque, inv_inertia, free, dt)
+            t += dt
+            dmax = max_norm(disp2, free)
+            tau = t - t_build
+            if 2.0 * dmax + abs(gammadot) * tau * (rc_max + 2.0 * dmax) >= skin:
+                return done, True, t
+        mid_step = False
+        shift = shift0 + le_shear * (t - t_build)
+        compute_forces_friction(pos, vel, omega, radius, mass, free, force, torque, nb_off, nb_idx, nb_sx, nb_sy,
+                                nb_sz, box, shift, le_shear, k_n, c_pref, t, track, nb_start, dur_sum, dur_cnt,
+                                buf, tbuf, inv_mass, inv_inertia, dt, nb_xi, k_t, mu, dt)
         done += 1
     return done, False, t

@@ -214,25 +214,25 @@ def fill_neighbours(pos, radius, box, ylo, ylen, ncell, periodic_y, le_shift, cs
 
 
 @njit(cache=True, parallel=True)
-def transfer_history(old_off, old_idx, old_val, new_off, new_idx, new_val, perm, inv_perm):
-    """Carry per-contact state (contact start time) from the old list to the new one.
+def history_map(old_off, old_idx, new_off, new_idx, perm):
+    """For each new list entry, the old entry of the same pair (or -1): carries per-contact state.
 
     perm[new] = old particle index (spatial sorting); a pair sits in the row of its lower index, in the
     old list as in the new, and is matched by the partner's identity.
     """
     n = new_off.shape[0] - 1
+    out = np.full(new_idx.shape[0], -1, dtype=np.int64)
     for i in prange(n):
         for k in range(new_off[i], new_off[i + 1]):
             io = perm[i]
             jo = perm[new_idx[k]]
             if jo < io:
                 io, jo = jo, io
-            v = -1.0
             for ko in range(old_off[io], old_off[io + 1]):
                 if old_idx[ko] == jo:
-                    v = old_val[ko]
+                    out[k] = ko
                     break
-            new_val[k] = v
+    return out
 
 
 @njit(cache=True)

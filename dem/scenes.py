@@ -39,6 +39,8 @@ class Common:
     avg_from: float = _f(0.5, 0.0, 0.95, "fraction of the run after which averages start")
     checkpoint_every: int = _f(0, 0, INF, "checkpoint every this many steps (0: at the end only)", integer=True)
     sort_every: int = _f(20, 0, 10 ** 6, "spatial sort every this many list rebuilds (0: never)", integer=True)
+    mu: float = _f(0.0, 0.0, 10.0, "Coulomb friction (0: frictionless, no tangential force, no rotation)")
+    kt_ratio: float = _f(2.0 / 7.0, 0.0, 10.0, "k_t / k_n of the tangential spring (with mu > 0)", lo_open=True)
 
     scene = "common"
 
@@ -196,7 +198,7 @@ def _build_shear(p: SimpleShear, rng: np.random.Generator) -> Built:
     vel = maxwellian(m, p.T0 * (p.gammadot * p.d) ** 2, rng)
     vel[:, 0] += p.gammadot * (pos[:, 1] - geo.yc)  # on the linear profile
     sysm = System(geo, pos, vel, 0.5 * dia, m, np.ones(n, np.int8), kn, p.e, dt, p.skin * p.d,
-                  track_contacts=True, sort_every=p.sort_every)
+                  track_contacts=True, sort_every=p.sort_every, mu=p.mu, kt_ratio=p.kt_ratio)
     t_total = p.time if p.time > 0 else p.strain / p.gammadot
     return Built(sysm, t_dem, p.gammadot, _steps(p, dt, t_total), n_free=n,
                  info={"L": L, "kn": kn, "dt": dt, "t_dem": t_dem, "phi": vol / L ** 3})
@@ -228,7 +230,7 @@ def _build_plane(p: PlaneShear, rng: np.random.Generator) -> Built:
     # cells span the wall particles' full extent; the affine reference is switched on with the shear
     geo = Geometry(p.L, p.H, p.W, periodic_y=False, lees_edwards=False, gammadot=0.0, ylo=-d, ylen=p.H + 2 * d)
     sysm = System(geo, pos, vel, radius, mass, free, kn, 1.0, dt, p.skin * d, track_contacts=True,
-                  sort_every=p.sort_every)
+                  sort_every=p.sort_every, mu=p.mu, kt_ratio=p.kt_ratio)
     el_steps = int(round(p.elastic_time / dt))
     phi_box = float(np.sum(math.pi * dia ** 3 / 6.0)) / (p.L * p.H * p.W)
     return Built(sysm, t_dem, gd, _steps(p, dt, p.time), elastic_steps=el_steps, wall_velocity=0.5 * p.U,
@@ -256,7 +258,7 @@ def _build_cooling(p: Cooling, rng: np.random.Generator) -> Built:
     pos = place(n, 0.5 * dia, [0, 0, 0], [L, L, L], (True, True, True), rng)
     vel = maxwellian(m, p.T0, rng)
     sysm = System(geo, pos, vel, 0.5 * dia, m, np.ones(n, np.int8), kn, p.e, dt, p.skin * p.d,
-                  track_contacts=True, sort_every=p.sort_every)
+                  track_contacts=True, sort_every=p.sort_every, mu=p.mu, kt_ratio=p.kt_ratio)
     t_total = p.time if p.time > 0 else p.time_tE * tE0
     return Built(sysm, t_dem, 0.0, _steps(p, dt, t_total), n_free=n,
                  info={"L": L, "kn": kn, "dt": dt, "t_dem": t_dem, "t_E0": tE0, "phi": vol / L ** 3})

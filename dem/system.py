@@ -17,7 +17,10 @@ from .contact import dashpot_prefactor
 from .integrator import advance
 
 _ARRAYS = ("pos", "vel", "force", "radius", "mass", "inv_mass", "free", "ids", "ref", "aff", "disp2",
-           "nb_off", "nb_idx", "nb_sx", "nb_sy", "nb_sz", "nb_start", "dur_sum", "dur_cnt")
+           "nb_off", "nb_idx", "nb_sx", "nb_sy", "nb_sz", "nb_start", "dur_sum", "dur_cnt",
+           "omega", "torque", "inv_inertia", "nb_xi")
+_PER_PARTICLE = ("pos", "vel", "force", "radius", "mass", "inv_mass", "free", "ids", "dur_sum", "dur_cnt",
+                 "omega", "torque", "inv_inertia")
 _SCALARS = ("t", "t_build", "shift0", "steps", "n_builds", "pair_steps")
 
 
@@ -35,6 +38,8 @@ class System:
     skin: float
     track_contacts: bool = False
     sort_every: int = 20          # spatial sort (cache locality) every this many rebuilds; 0 = never
+    mu: float = 0.0               # Coulomb friction; 0 = frictionless: no tangential force, no rotation at all
+    kt_ratio: float = 2.0 / 7.0   # k_t / k_n (paper: 2/7, gamma_t = 0)
     t: float = 0.0
     steps: int = 0
     n_builds: int = 0
@@ -57,6 +62,11 @@ class System:
         self.disp2 = np.zeros(n)
         self.dur_sum = np.zeros(n)
         self.dur_cnt = np.zeros(n, dtype=np.int64)
+        self.omega = np.zeros((n, 3))
+        self.torque = np.zeros((n, 3))
+        # solid spheres, I = 2/5 m r^2; walls do not rotate
+        self.inv_inertia = np.where(self.free != 0, 1.0 / (0.4 * self.mass * self.radius ** 2), 0.0)
+        self.nb_xi = np.zeros((0, 3))
         self.c_pref = dashpot_prefactor(self.e)
         self.rc_max = 2.0 * float(self.radius.max())
         self.t_build = self.t
@@ -94,13 +104,11 @@ class System:
         n = self.n
         if sort:
             perm = np.argsort(cid, kind="stable")
-            for name in ("pos", "vel", "force", "radius", "mass", "inv_mass", "free", "ids", "dur_sum", "dur_cnt"):
+            for name in _PER_PARTICLE:
                 setattr(self, name, np.ascontiguousarray(getattr(self, name)[perm]))
             cid = cid[perm]
         else:
             perm = np.arange(n, dtype=np.int64)
-        inv_perm = np.empty_like(perm)
-        inv_perm[perm] = np.arange(n)
         cstart, members = nbm.bin_particles(cid, int(ncell.prod()))
         # the LE offset enters only through the x stencil of image rows; 0 disables the shifted stencil
         le = shift if (g.lees_edwards and g.gammadot != 0.0) else 0.0
@@ -116,8 +124,16 @@ class System:
         nbm.fill_neighbours(self.pos, self.radius, box, g.ylo, g.ylen, ncell, g.periodic_y, le, cstart, members,
                             self.skin, off, idx, sx, sy, sz)
         start = np.full(m, -1.0)
-        if self.track_contacts and self.nb_idx.shape[0] > 0:
-            nbm.transfer_history(self.nb_off, self.nb_idx, self.nb_start, off, idx, start, perm, inv_perm)
+        carry = (self.track_contacts or self.mu > 0.0) and self.nb_idx.shape[0] > 0
+        hmap = nbm.history_map(self.nb_off, self.nb_idx, off, idx, perm) if carry else None
+        found = hmap >= 0 if carry else None
+        if self.track_contacts and carry:
+            start[found] = self.nb_start[hmap[found]]
+        if self.mu > 0.0:
+            xi = np.zeros((m, 3))
+            if carry and self.nb_xi.shape[0] == self.nb_idx.shape[0]:
+                xi[found] = self.nb_xi[hmap[found]]
+            self.nb_xi = xi
         self.nb_off, self.nb_idx, self.nb_sx, self.nb_sy, self.nb_sz, self.nb_start = off, idx, sx, sy, sz, start
         self.ref = self.pos.copy()
         self.aff = np.zeros(n)
@@ -133,9 +149,23 @@ class System:
             self._buf = np.zeros((nt, self.n, 3))
         return self._buf
 
+    def _tbuffer(self) -> np.ndarray:
+        b = self._buffer()
+        if getattr(self, "_tbuf", None) is None or self._tbuf.shape != b.shape:
+            self._tbuf = np.zeros(b.shape)
+        return self._tbuf
+
     def _initial_forces(self) -> None:
-        from .contact import compute_forces
+        from .contact import compute_forces, compute_forces_friction
         g = self.geo
+        if self.mu > 0.0:
+            compute_forces_friction(self.pos, self.vel, self.omega, self.radius, self.mass, self.free, self.force,
+                                    self.torque, self.nb_off, self.nb_idx, self.nb_sx, self.nb_sy, self.nb_sz, g.box,
+                                    self.shift0, g.shear_velocity, self.k_n, self.c_pref, self.t, False,
+                                    self.nb_start, self.dur_sum, self.dur_cnt, self._buffer(), self._tbuffer(),
+                                    self.inv_mass, self.inv_inertia, 0.0, self.nb_xi.copy(),
+                                    self.kt_ratio * self.k_n, self.mu, 0.0)
+            return
         compute_forces(self.pos, self.vel, self.radius, self.mass, self.free, self.force, self.nb_off, self.nb_idx,
                        self.nb_sx, self.nb_sy, self.nb_sz, g.box, self.shift0, g.shear_velocity, self.k_n,
                        self.c_pref, self.t, False, self.nb_start, self.dur_sum, self.dur_cnt, self._buffer(),
@@ -148,12 +178,16 @@ class System:
         left = int(nsteps)
         mid = False
         while left > 0:
-            done, need, t = advance(left, mid, self.pos, self.vel, self.force, self.inv_mass, self.radius, self.mass,
+            if self.mu > 0.0:
+                done, need, t = self._advance_friction(left, mid)
+            else:
+                done, need, t = advance(left, mid, self.pos, self.vel, self.force, self.inv_mass, self.radius, self.mass,
                                     self.free, self.nb_off, self.nb_idx, self.nb_sx, self.nb_sy, self.nb_sz,
                                     self.nb_start, self.dur_sum, self.dur_cnt, self.ref, self.aff, self.disp2, box,
                                     g.yc, g.gammadot, g.shear_velocity, self.k_n, self.c_pref, self.dt, self.skin,
                                     self.rc_max, self.t, self.t_build, self.shift0, self.track_contacts,
                                     self._buffer())
+            # (frictional runs take the branch above)
             self.t = t
             self.steps += done
             self.pair_steps += done * int(self.nb_off[-1])
@@ -163,6 +197,17 @@ class System:
                 sort = self.sort_every > 0 and (self.n_builds % self.sort_every == 0)
                 self.rebuild(sort=sort)
                 mid = True  # this step's kick-drift is done; it continues with the force
+
+    def _advance_friction(self, left: int, mid: bool):
+        from .integrator import advance_friction
+        g = self.geo
+        return advance_friction(left, mid, self.pos, self.vel, self.force, self.inv_mass, self.radius, self.mass,
+                                self.free, self.nb_off, self.nb_idx, self.nb_sx, self.nb_sy, self.nb_sz,
+                                self.nb_start, self.dur_sum, self.dur_cnt, self.ref, self.aff, self.disp2, g.box,
+                                g.yc, g.gammadot, g.shear_velocity, self.k_n, self.c_pref, self.dt, self.skin,
+                                self.rc_max, self.t, self.t_build, self.shift0, self.track_contacts,
+                                self._buffer(), self.omega, self.torque, self.inv_inertia, self._tbuffer(),
+                                self.nb_xi, self.kt_ratio * self.k_n, self.mu)
 
     # --- checkpoint / restart -------------------------------------------------------------------
     def state_dict(self) -> dict[str, np.ndarray]:
