@@ -137,6 +137,8 @@ def _sweep(args: argparse.Namespace) -> int:
               f"{summary.cases_skipped} found complete, {summary.cases_failed} failed; table {summary.table}")
         for failure in summary.failures:
             print(f"  failed: {failure['case_id']}: {failure['reason']}")
+        for text in summary.warnings:
+            print(f"  warning (some cases): {text}")
     return 0
 
 

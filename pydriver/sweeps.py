@@ -20,6 +20,7 @@ import tempfile
 import time
 import tomllib
 import traceback
+import warnings
 from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -84,11 +85,12 @@ class SweepSummary:
     table: str = ""
     out: str = ""
     failures: list[dict[str, str]] = field(default_factory=list)
+    warnings: list[str] = field(default_factory=list)
 
     def as_dict(self) -> dict[str, Any]:
         return {"cases_total": self.cases_total, "cases_done": self.cases_done,
                 "cases_skipped": self.cases_skipped, "cases_failed": self.cases_failed,
-                "table": self.table, "out": self.out, "failures": self.failures}
+                "table": self.table, "out": self.out, "failures": self.failures, "warnings": self.warnings}
 
 
 def _fmt(value: Any) -> str:
@@ -190,8 +192,11 @@ def run_case(case: Case, case_dir: Path) -> dict[str, Any]:
     start = time.perf_counter()
     record: dict[str, Any] = {"scene": case.scene, "model": case.model, "backend": case.backend,
                               "params": case.params, "case_id": case.case_id}
+    caught: list[warnings.WarningMessage] = []
     try:
-        outputs = BACKENDS[case.backend].run(case.scene, case.model, dict(case.params), work)
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always")
+            outputs = BACKENDS[case.backend].run(case.scene, case.model, dict(case.params), work)
         # paths inside the work folder are reported where they will be after the rename below
         outputs = {k: (v.replace(str(work), str(case_dir)) if isinstance(v, str) else v) for k, v in outputs.items()}
         record.update(status="done", outputs=outputs, reason=None)
@@ -201,6 +206,8 @@ def run_case(case: Case, case_dir: Path) -> dict[str, Any]:
         record.update(status="failed", outputs={}, reason=f"{type(exc).__name__}: {exc}",
                       trace=traceback.format_exc(limit=8))
     record["wall_s"] = time.perf_counter() - start
+    # warnings (near packing, ...) belong to the case: stored with it, shown once by the sweep
+    record["warnings"] = sorted({str(w.message) for w in caught if not issubclass(w.category, ResourceWarning)})
     _write_json_atomic(work / RESULT_FILE, record)
     os.replace(work, case_dir)  # the folder appears complete, with its result, or not at all
     return record
@@ -257,6 +264,9 @@ def run_sweep(sweep: Sweep, out: str | Path, workers: int = 1, retry_failed: boo
     bar = _progress(len(todo), progress)
 
     def record(result: dict[str, Any]) -> None:
+        for text in result.get("warnings", []):
+            if text not in summary.warnings:
+                summary.warnings.append(text)
         if result["status"] == "done":
             summary.cases_done += 1
         else:
