@@ -41,6 +41,8 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--threads", type=int, nargs="+", default=[1, 2])
     ap.add_argument("--particle-steps", type=float, default=2e8, help="per measurement")
     ap.add_argument("--no-lammps", action="store_true")
+    ap.add_argument("--repeat", type=int, default=1,
+                    help="alternate dem and LAMMPS this many times and keep each one's best (a shared machine)")
     a = ap.parse_args(argv)
     import dem_lammps
     lmp = None if a.no_lammps else dem_lammps.lammps_binary()
@@ -50,13 +52,18 @@ def main(argv: list[str] | None = None) -> int:
     print(f"{'N':>8} {'threads':>7} {'dem ps/s':>11} {'rebuild/step':>12} {'lammps ps/s':>12} {'dem/lammps':>10}")
     for n in a.sizes:
         for th in a.threads:
-            s, steps, rate, rb = measure(n, th, a.particle_steps)
+            rate, lrate = 0.0, 0.0
+            for _ in range(max(1, a.repeat)):
+                s, steps, r_dem, rb = measure(n, th, a.particle_steps)
+                rate = max(rate, r_dem)
+                if lmp is not None:
+                    lsteps = max(200, int(a.particle_steps / n))
+                    r = dem_lammps.run_lammps(s, rho=1.0, e=0.9, gammadot=1.0, steps=lsteps, procs=th, skin=0.1)
+                    lrate = max(lrate, r["particle_steps_per_s"])
             lcol, ratio = "-", "-"
             if lmp is not None:
-                lsteps = max(200, int(a.particle_steps / n))
-                r = dem_lammps.run_lammps(s, rho=1.0, e=0.9, gammadot=1.0, steps=lsteps, procs=th, skin=0.1)
-                lcol = f"{r['particle_steps_per_s']:.3g}"
-                ratio = f"{rate / r['particle_steps_per_s']:.2f}"
+                lcol = f"{lrate:.3g}"
+                ratio = f"{rate / lrate:.2f}"
             print(f"{n:>8} {th:>7} {rate:>11.3g} {rb:>12.4f} {lcol:>12} {ratio:>10}", flush=True)
     return 0
 
