@@ -34,6 +34,7 @@ from __future__ import annotations
 import dataclasses
 import functools
 import math
+import time
 import warnings
 from dataclasses import dataclass, field
 from typing import Literal
@@ -191,16 +192,23 @@ class _Local:
     gamma: np.ndarray
 
 
-def _local(phi: np.ndarray, T: np.ndarray, case: PlaneShearCase) -> _Local:
-    with warnings.catch_warnings():
+def _local(phi: np.ndarray, T: np.ndarray, case: PlaneShearCase, mu_blend: float = 1.0) -> _Local:
+    """Coefficients at (phi, T). mu_blend < 1 (continuation only, mu_form "mfix"): kappa_phi is the blend
+    (1 - mu_blend) kappa_phi[gd99] + mu_blend kappa_phi[mfix] of the two closures (nothing else depends on mu_form)."""
+    with warnings.catch_warnings(), np.errstate(all="ignore"):
         warnings.simplefilter("ignore", NearPackingWarning)
         tr = transport(phi, T, case.mat)
+        kappa_phi = tr.phi_conductivity
+        if mu_blend < 1.0 and case.mat.mu_form != "gd99":
+            kp_gd = transport(phi, T, dataclasses.replace(case.mat, mu_form="gd99")).phi_conductivity
+            kappa_phi = (1.0 - mu_blend) * kp_gd + mu_blend * kappa_phi
         # p = rho phi T p*(phi): dp/dT = p/T exactly, dp/dphi = rho T d(phi p*)/dphi
         dp_dT = tr.pressure / T
         dp_dphi = case.mat.rho * T * _dphip_dphi(phi, case.mat)
         gam = _gamma(phi, T, case)
-    dphi_dT = -dp_dT / dp_dphi
-    kappa_eff = tr.conductivity + tr.phi_conductivity * dphi_dT
+    with np.errstate(all="ignore"):
+        dphi_dT = -dp_dT / dp_dphi
+        kappa_eff = tr.conductivity + kappa_phi * dphi_dT
     return _Local(tr.shear_viscosity, tr.conductivity, kappa_eff, dphi_dT, tr.pressure, gam)
 
 
@@ -239,8 +247,10 @@ class _Problem:
     Torquato's dense branch (phi clipped to >= 0.49 in the iterates).
     """
 
-    def __init__(self, case: PlaneShearCase, domain: Domain, branches: tuple[str, ...] = ("any",)):
+    def __init__(self, case: PlaneShearCase, domain: Domain, branches: tuple[str, ...] = ("any",),
+                 mu_blend: float = 1.0):
         self.case = case
+        self.mu_blend = mu_blend
         self.domain = domain
         self.branches = branches
         self.K = len(branches) - 1
@@ -270,7 +280,7 @@ class _Problem:
     def _rhs(self, Yk: np.ndarray, S: float, k: int) -> np.ndarray:
         c = self.case
         _, T, phi, Q = self.state(Yk, k)
-        loc = _local(phi, T, self.seg_case[k])
+        loc = _local(phi, T, self.seg_case[k], self.mu_blend)
         keff = np.maximum(loc.kappa_eff, 1e-6 * loc.kappa)  # kept finite; ill-posedness is flagged after
         dTdy = Q / keff
         dY = np.empty_like(Yk)
@@ -292,7 +302,7 @@ class _Problem:
     def wall_terms(self, Yw: np.ndarray, u_wall: float, k: int):
         c = self.seg_case[k]
         u, T, phi, Q = self.state(Yw[:, None], k)
-        loc = _local(phi, T, c)
+        loc = _local(phi, T, c, self.mu_blend)
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", NearPackingWarning)
             usl = u - u_wall
@@ -365,8 +375,14 @@ def uniform_guess(case: PlaneShearCase):
     lam = float(tr.shear_viscosity[0] / F1[0])
     gd = case.U / (case.H + 2.0 * lam)
     g1 = float(tr.dissipation_kt[0])
-    T = gd**2 * float(tr.shear_viscosity[0]) / g1 if g1 > 0 else (gd * case.mat.d) ** 2
-    return gd, T, lam * gd
+    usl = lam * gd
+    if g1 > 0:
+        T = gd**2 * float(tr.shear_viscosity[0]) / g1
+    elif case.wall_restitution < 1.0:   # elastic particles: the walls' G = D sets T
+        T = (2.0 / 3.0) * case.specularity * usl**2 / (1.0 - case.wall_restitution**2)
+    else:
+        T = (gd * case.mat.d) ** 2
+    return gd, T, usl
 
 
 @dataclass
@@ -376,6 +392,9 @@ class _Guess:
     yhat: np.ndarray
     Y: np.ndarray
     S: float       # Pa
+    from_solution: bool = False   # True: keep its nodes in the new mesh (steep layers stay resolved)
+    xi: np.ndarray | None = None  # the segment mesh of the solve it came from
+    n_segments: int = 0
 
 
 def _uniform_guess(case: PlaneShearCase, domain: Domain, n_points: int) -> _Guess:
@@ -391,7 +410,7 @@ def _uniform_guess(case: PlaneShearCase, domain: Domain, n_points: int) -> _Gues
 
 
 def _guess_from(prev: "PlaneShearSolution", case: PlaneShearCase, domain: Domain) -> _Guess:
-    """A previous solution re-expressed in the scales of `case` (phi and M scaled to the new phi_mean)."""
+    """A previous solution re-expressed in the scales of `case` (phi shifted to the new phi_mean)."""
     pc = prev.case
     if domain == "half":
         m = prev.y <= 0.5 * pc.H * (1 + 1e-12)
@@ -401,12 +420,13 @@ def _guess_from(prev: "PlaneShearSolution", case: PlaneShearCase, domain: Domain
     Y = np.empty((5, yhat.size))
     Y[0] = prev.u[m] / case.U
     Y[1] = prev.T[m] / case.T_scale
-    ratio = case.phi_mean / pc.phi_mean
-    phi = np.clip(prev.phi[m] * ratio, _PHI_FLOOR, 0.63)
-    Y[2] = phi
+    shift = case.phi_mean - pc.phi_mean
+    Y[2] = np.clip(prev.phi[m] + shift, _PHI_FLOOR, 0.63)
     Y[3] = prev.Q[m] / (case.mat.rho * case.T_scale * case.U)
-    Y[4] = prev.M[m] * ratio
-    return _Guess(yhat, Y, prev.S * (case.U / pc.U) ** 2)
+    Y[4] = prev.M[m] + shift * yhat
+    xi = prev.sol.x if prev.sol is not None and hasattr(prev.sol, "x") else None
+    return _Guess(yhat, Y, prev.S * (case.U / pc.U) ** 2, from_solution=True, xi=xi,
+                  n_segments=len(prev.segments))
 
 
 def _branches_for(guess: _Guess, mat: Granular):
@@ -437,11 +457,26 @@ def _branches_for(guess: _Guess, mat: Granular):
 
 
 def _mesh_for(guess: _Guess, prob: _Problem, cuts: list[float], n_points: int):
-    """solve_bvp's (x, Y, p) for the segmented problem, interpolating the guess onto each segment."""
+    """solve_bvp's (x, Y, p) for the segmented problem, interpolating the guess onto each segment.
+
+    The common mesh xi in [0, 1] is uniform, plus (for a guess from a solution) the guess's own nodes mapped
+    into every segment, so that steep layers of the previous solution stay resolved.
+    """
     K = prob.K
     p = np.array([guess.S / prob.Ss, *cuts])
     a, b = prob.bounds(p)
     xi = np.linspace(0.0, 1.0, max(n_points // (K + 1), 21))
+    if guess.from_solution and guess.xi is not None and guess.n_segments == K + 1:
+        xi = guess.xi
+        if xi.size > 2 * n_points:   # thin by index: keeps the adapted relative density, not the node count
+            xi = xi[np.unique(np.round(np.linspace(0, xi.size - 1, 2 * n_points)).astype(int))]
+    elif guess.from_solution:
+        parts = [xi]
+        for k in range(K + 1):
+            inside = (guess.yhat > a[k]) & (guess.yhat < b[k])
+            parts.append((guess.yhat[inside] - a[k]) / (b[k] - a[k]))
+        xi = np.unique(np.concatenate(parts))
+        xi = xi[np.concatenate([[True], np.diff(xi) > 1e-12])]
     Y = np.empty((5 * (K + 1), xi.size))
     for k in range(K + 1):
         yk = a[k] + (b[k] - a[k]) * xi
@@ -459,7 +494,7 @@ def _guess_from_result(prob: _Problem, res) -> _Guess:
     G = Y.copy()
     G[2] = np.clip(G[2], _PHI_FLOOR, 0.63)
     G[1] = np.maximum(G[1], 1e-12)
-    return _Guess(yhat, G, float(prob.Ss * res.p[0]))
+    return _Guess(yhat, G, float(prob.Ss * res.p[0]), from_solution=True, xi=res.x, n_segments=prob.K + 1)
 
 
 def _consistent(prob: _Problem, res) -> bool:
@@ -480,29 +515,32 @@ def _run_bvp(prob: _Problem, guess: _Guess, cuts, n_points, tol, max_nodes):
         warnings.simplefilter("ignore", RuntimeWarning)
         try:
             return solve_bvp(prob.fun, prob.bc, x, Y, p=p, tol=tol, bc_tol=tol, max_nodes=max_nodes)
-        except (ParameterError, ValueError, FloatingPointError, np.linalg.LinAlgError):
-            return None
+        except (ParameterError, ValueError, FloatingPointError, ArithmeticError, MemoryError,
+                np.linalg.LinAlgError, RuntimeError):
+            return None   # a diverged iterate (closure refused it, or the sparse LU failed): a failed try
 
 
 def _attempt(case: PlaneShearCase, domain: Domain, guess: _Guess, tol: float, max_nodes: int, n_points: int,
-             phi_crit: float, coarse_first: bool):
+             phi_crit: float, coarse_first: bool, mu_blend: float = 1.0):
     """Segment, solve, re-segment if the crossings moved; returns a packaged solution or None."""
     last = None
     if coarse_first:
         branches, cuts = _branches_for(guess, case.mat)
-        prob = _Problem(case, domain, branches)
+        prob = _Problem(case, domain, branches, mu_blend)
         res = _run_bvp(prob, guess, cuts, n_points, max(tol, 1e-4), min(max_nodes, 20000))
         if res is not None and np.all(np.isfinite(res.y)) and np.all(np.isfinite(res.p)):
             guess = _guess_from_result(prob, res)
     for _ in range(3):
         branches, cuts = _branches_for(guess, case.mat)
-        prob = _Problem(case, domain, branches)
+        prob = _Problem(case, domain, branches, mu_blend)
         res = _run_bvp(prob, guess, cuts, n_points, tol, max_nodes)
         if res is None or not (np.all(np.isfinite(res.y)) and np.all(np.isfinite(res.p))):
             break
         last = (prob, res)
         if res.success and _consistent(prob, res):
             break
+        if not res.success and not np.max(res.rms_residuals) < 1.0:
+            break   # diverged: fail fast, the continuation takes a smaller step
         guess = _guess_from_result(prob, res)
     if last is None:
         return None
@@ -531,7 +569,8 @@ def _package(case: PlaneShearCase, domain: Domain, res, prob: _Problem, tol: flo
         mid = prob.evaluate(res, np.array([0.5]))[:, 0]
         T_core, phi_core = float(mid[1] * prob.Ts), float(mid[2])
     status, msgs = "converged", []
-    locs = [_local(*prob.state(Y[:, ks == k], k)[2:0:-1], prob.seg_case[k]) for k in range(prob.K + 1)]
+    locs = [_local(*prob.state(Y[:, ks == k], k)[2:0:-1], prob.seg_case[k], prob.mu_blend)
+            for k in range(prob.K + 1)]
     keff_ratio = float(min(np.min(lc.kappa_eff / lc.kappa) for lc in locs))
     pressure = np.concatenate([lc.pressure for lc in locs])
     if not res.success:
@@ -540,7 +579,7 @@ def _package(case: PlaneShearCase, domain: Domain, res, prob: _Problem, tol: flo
     elif not _consistent(prob, res):
         status = "not_converged"
         msgs.append("the segmentation at phi = 0.49 did not settle")
-    if keff_ratio <= 1e-5 or np.max(phi) >= phi_crit:
+    if res.success and (keff_ratio <= 1e-5 or (prob.mu_blend >= 1.0 and np.max(phi) >= phi_crit)):
         status = "ill_posed"
         msgs.append(f"effective conductivity at uniform pressure kappa_eff = kappa - kappa_phi (dp/dT)/(dp/dphi) "
                     f"reaches {keff_ratio:.3g} kappa (max phi in profile {np.max(phi):.4f}; kappa_eff < 0 above "
@@ -563,6 +602,9 @@ def _package(case: PlaneShearCase, domain: Domain, res, prob: _Problem, tol: flo
                        f"energy balance error {eb:.1e}")
         if np.max(phi) > PHI_NEAR_PACKING:
             msgs.append(f"note: phi reaches {np.max(phi):.4f} > {PHI_NEAR_PACKING} (near packing)")
+    if not converged and not residual < 1e-3:
+        msgs.append("iterate diverged: profiles discarded")
+        return dataclasses.replace(_failure(case, status, "; ".join(msgs)), residual=residual, phi_crit=phi_crit)
     return PlaneShearSolution(case=case, y=y_full, u=u_full, T=T_full, phi=phi_full, P=float(np.mean(pressure)),
                               S=S, slip_velocity=float(u_full[0] + 0.5 * case.U), phi_core=phi_core,
                               T_core=T_core, converged=converged, residual=residual, message="; ".join(msgs),
@@ -599,7 +641,7 @@ def energy_balance_error(case, u, T, phi, Q, S, res, prob, domain) -> float:
     def J(i, k):
         if c.energy_bc == "total":
             return 0.0
-        loc = _local(np.atleast_1d(phi[i]), np.atleast_1d(T[i]), prob.seg_case[k])
+        loc = _local(np.atleast_1d(phi[i]), np.atleast_1d(T[i]), prob.seg_case[k], prob.mu_blend)
         return float(Q[i] - loc.kappa[0] * Q[i] / loc.kappa_eff[0])
 
     J0 = J(0, 0)
@@ -610,82 +652,119 @@ def energy_balance_error(case, u, T, phi, Q, S, res, prob, domain) -> float:
 
 def solve(case: PlaneShearCase, n_points: int = 201, tol: float = 1e-8, domain: Domain = "half",
           max_nodes: int = 50000, initial: PlaneShearSolution | None = None,
-          continuation: bool = True, max_steps: int = 60) -> PlaneShearSolution:
+          continuation: bool = True, max_steps: int = 80, time_limit: float = 120.0) -> PlaneShearSolution:
     """Steady plane shear for `case`. Returns a PlaneShearSolution; check .converged (or .raise_if_failed()).
 
-    Strategy: (1) from `initial` (a previous solution, re-scaled) or the uniform state (after a coarse
-    pre-solve); (2) if that fails, continuation from an easy case: KT (t_c = 0), phi_mean = min(phi_mean,
-    0.3) marched to the target in adaptive steps (halved on failure), then t_c marched up for MKT.
+    Strategy: (1) from `initial` (a previous solution, re-scaled), else (2) from the uniform state (after
+    a coarse pre-solve), skipped for mu_form "mfix"; (3) if that fails, continuation from an easy case:
+    KT (t_c = 0), mu_form "gd99", phi_mean = min(phi_mean, 0.3); phi_mean is marched to the target, then
+    kappa_phi blended from the gd99 to the mfix closure (mu_form "mfix" only), then t_c marched up (MKT),
+    each in adaptive steps (doubled on success, halved on failure).
     tol is solve_bvp's relative collocation tolerance (also used on the boundary conditions).
+    Continuation stages use at most 10000 nodes; the whole call stops after time_limit seconds.
+    A continuation that stalls with the core within 0.01 of phi_crit (kappa_eff -> 0) is reported "ill_posed".
     """
+    t_start = time.monotonic()
     if domain not in DOMAINS:
         raise ParameterError("domain", domain, "one of " + ", ".join(DOMAINS))
     if n_points < 11:
         raise ParameterError("n_points", n_points, ">= 11")
     phi_crit = critical_phi(float(case.mat.e), case.mat.g0_form, case.mat.mu_form)
+    stage_nodes = min(max_nodes, 5000)
 
-    def try_from(c, start):
+    def try_from(c, start, nodes=max_nodes, blend=1.0):
+        pc = critical_phi(float(c.mat.e), c.mat.g0_form, c.mat.mu_form)   # of the stage's own closure
         if start is None:
-            return _attempt(c, domain, _uniform_guess(c, domain, n_points), tol, max_nodes, n_points,
-                            phi_crit, coarse_first=True)
-        return _attempt(c, domain, _guess_from(start, c, domain), tol, max_nodes, n_points, phi_crit,
-                        coarse_first=False)
+            return _attempt(c, domain, _uniform_guess(c, domain, n_points), tol, nodes, n_points,
+                            pc, coarse_first=True, mu_blend=blend)
+        return _attempt(c, domain, _guess_from(start, c, domain), tol, nodes, n_points, pc,
+                        coarse_first=False, mu_blend=blend)
 
     tried = []
     if initial is not None and initial.y.size:
         tried.append(try_from(case, initial))
         if tried[-1] is not None and tried[-1].converged:
             return tried[-1]
-    tried.append(try_from(case, None))
-    if tried[-1] is not None and tried[-1].converged:
-        return tried[-1]
+    if case.mat.mu_form == "gd99" or not continuation:
+        tried.append(try_from(case, None, stage_nodes if continuation else max_nodes))
+        if tried[-1] is not None and tried[-1].converged:
+            return tried[-1]
     if not continuation:
         fails = [t for t in tried if t is not None]
         return fails[-1] if fails else _failure(case, "not_converged", "solve_bvp raised on every try")
 
     phi0 = min(case.phi_mean, 0.3)
-    model0 = "kt" if case.model == "mkt" else case.model
+    psi0 = max(case.specularity, 0.1)
+    mfix = case.mat.mu_form != "gd99"
+    gd_mat = dataclasses.replace(case.mat, mu_form="gd99")
 
-    def stage_case(s: float, r: float) -> PlaneShearCase:
-        phi = phi0 + s * (case.phi_mean - phi0)
-        if case.model != "mkt" or r <= 0.0:
-            return dataclasses.replace(case, phi_mean=phi, model=model0, t_c=0.0)
-        return dataclasses.replace(case, phi_mean=phi, t_c=case.t_c * r)
+    def stage(knob: str, s: float):
+        """(case, blend) of a stage: knob "psi" (gd99, KT, phi0, log-Psi marched from psi0), "phi" (gd99, KT),
+        "mu" (KT, blend s), "tc" (t_c = s t_c)."""
+        if knob == "psi":
+            c = dataclasses.replace(case, mat=gd_mat, model="kt" if case.model == "mkt" else case.model, t_c=0.0,
+                                    phi_mean=phi0, specularity=psi0 * (case.specularity / psi0) ** s)
+            return c, 1.0
+        if knob == "phi":
+            c = dataclasses.replace(case, mat=gd_mat, model="kt" if case.model == "mkt" else case.model, t_c=0.0,
+                                    phi_mean=phi0 + s * (case.phi_mean - phi0))
+            return c, 1.0
+        if knob == "mu":
+            c = dataclasses.replace(case, model="kt" if case.model == "mkt" else case.model, t_c=0.0)
+            return c, s
+        return dataclasses.replace(case, t_c=case.t_c * s), 1.0
 
-    current = try_from(stage_case(0.0, 0.0), None)
+    c0, b0 = stage("psi", 0.0)
+    current = try_from(c0, None, stage_nodes, b0)
     if current is None or not current.converged:
         return current if current is not None else _failure(case, "not_converged", "the continuation start failed")
-    steps = 0
-    trial = None
-    for which in ("phi", "tc"):
-        if which == "tc" and case.model != "mkt":
-            break
-        s = 1.0 if (which == "phi" and phi0 == case.phi_mean) else 0.0
+    knobs = (["psi"] if psi0 != case.specularity else []) + ["phi"] + (["mu"] if mfix else []) \
+        + (["tc"] if case.model == "mkt" else [])
+    steps, trial, blend = 0, None, b0
+    for knob in knobs:
+        s = 1.0 if (knob == "phi" and phi0 == case.phi_mean) else 0.0
         ds = 0.25
         while s < 1.0:
             steps += 1
-            if steps > max_steps or ds < 1e-3:
-                last = trial.message if trial is not None else "solve_bvp raised"
-                status = trial.status if trial is not None and trial.status != "converged" else "not_converged"
-                msg = (f"continuation in {which} stalled at fraction {s:.4f} (phi_mean {current.case.phi_mean:.4f}, "
-                       f"t_c {current.case.t_c:g}); last try: {last}")
-                if which == "tc" and status == "not_converged":
-                    status = "no_steady_state"
-                    msg += ("; with MKT this is the signature of thermal runaway (dissipation ~ T^1.5 "
-                            "exp(-b sqrt T) cannot balance the heating)")
-                return _with_message(current, case, status, msg)
+            out_of_time = time.monotonic() - t_start > time_limit
+            if steps > max_steps or ds < 1e-3 or out_of_time:
+                return _stalled(case, current, trial, knob, s, phi_crit, out_of_time, time_limit)
             s_try = min(1.0, s + ds)
-            c_try = stage_case(s_try, 0.0) if which == "phi" else stage_case(1.0, s_try)
-            trial = try_from(c_try, current)
+            c_try, b_try = stage(knob, s_try)
+            trial = try_from(c_try, current, stage_nodes, b_try)
             if trial is not None and trial.converged:
-                current, s = trial, s_try
+                current, s, blend = trial, s_try, b_try
                 ds = min(2.0 * ds, 0.5)
             else:
                 ds *= 0.5
-    if current.case == case:
+    if current.case == case and blend >= 1.0:
         return current
-    final = try_from(case, current)
-    return final if final is not None else _failure(case, "not_converged", "final solve raised")
+    final = try_from(case, current)   # the target, full node budget
+    if final is not None and final.converged:
+        return final
+    why = final.message if final is not None else "solve_bvp raised"
+    return _with_message(current, case, final.status if final is not None else "not_converged",
+                         f"the final solve from the last continuation stage failed: {why}")
+
+
+def _stalled(case, current, trial, knob, s, phi_crit, out_of_time, time_limit) -> PlaneShearSolution:
+    last = trial.message if trial is not None else "solve_bvp raised"
+    status = trial.status if trial is not None and trial.status != "converged" else "not_converged"
+    why = f"time limit {time_limit:g} s" if out_of_time else "step too small"
+    name = {"psi": "specularity", "phi": "phi_mean", "mu": "the gd99 -> mfix blend of kappa_phi", "tc": "t_c"}[knob]
+    msg = (f"continuation in {name} stalled ({why}) at fraction {s:.4f} (phi_mean {current.case.phi_mean:.4f}, "
+           f"t_c {current.case.t_c:g}, max phi {np.max(current.phi):.4f}); last try: {last}")
+    if status == "not_converged" and np.max(current.phi) > phi_crit - 0.01:
+        status = "ill_posed"
+        msg = (f"no steady solution: the core approaches phi_crit = {phi_crit:.4f} where the effective conductivity "
+               f"at uniform pressure kappa_eff = kappa - kappa_phi (dp/dT)/(dp/dphi) changes sign (e = {case.mat.e}, "
+               f"mu_form '{case.mat.mu_form}'; min kappa_eff/kappa {current.kappa_eff_min_ratio:.3g} at the last "
+               f"converged stage): the steady problem is ill-posed beyond it. " + msg)
+    elif knob == "tc" and status == "not_converged":
+        status = "no_steady_state"
+        msg += ("; with MKT this is the signature of thermal runaway (dissipation ~ T^1.5 exp(-b sqrt T) "
+                "cannot balance the heating)")
+    return _with_message(current, case, status, msg)
 
 
 def _failure(case: PlaneShearCase, status: str, message: str) -> PlaneShearSolution:
