@@ -50,8 +50,9 @@ def run_scene(scene: str, model: str, params: dict, case: str | Path | None = No
                                 show_progress=show_progress)
     except foam_run.FoamRunError as exc:
         if scene == "simple-shear" and "THERMAL RUNAWAY" in exc.tail:
+            detail = exc.tail.split("THERMAL RUNAWAY", 1)[1].split("From function", 1)[0]
             return {"scene": scene, "model": model, "steady": False,
-                    "reason": "thermal runaway: " + " ".join(exc.tail.split("THERMAL RUNAWAY", 1)[1].split()),
+                    "reason": "thermal runaway " + " ".join(detail.split()),
                     "T_star": None, "p_star": None, "tau_star": None, "mu": None, "K": None,
                     "wall_s": None, "case": str(case), "log": str(case / "log.granularFoam")}
         raise
