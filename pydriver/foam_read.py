@@ -37,7 +37,27 @@ def latest_vtu(case: str | Path) -> tuple[Path, float]:
     return path, (times[-1][0] if times else float("nan"))
 
 
+def read_internal_field(case: str | Path, time_name: str, name: str) -> np.ndarray | None:
+    """The internalField of an ASCII field file at full precision (uniform values expanded by the caller)."""
+    path = Path(case) / time_name / name
+    if not path.is_file():
+        return None
+    text = path.read_text()
+    m = re.search(r"internalField\s+nonuniform\s+List<(\w+)>\s*(\d+)\s*\((.*?)\)\s*;", text, re.S)
+    if m:
+        body = m.group(3).replace("(", " ").replace(")", " ")
+        vals = np.array(body.split(), dtype=float)
+        return vals.reshape(int(m.group(2)), -1) if m.group(1) == "vector" else vals
+    m = re.search(r"internalField\s+uniform\s+(\([^)]*\)|\S+?)\s*;", text)
+    if m:
+        return np.array(m.group(1).strip("()").split(), dtype=float)
+    return None
+
+
 def read_fields(case: str | Path) -> Fields:
+    """Cell centres and fields of the latest time: geometry and fields from foamToVTK's VTU with meshio;
+    the values are then taken at full precision from the ASCII time directory (foamToVTK writes float32)
+    after checking that both agree to float32 precision."""
     import meshio
 
     path, t = latest_vtu(case)
@@ -45,9 +65,32 @@ def read_fields(case: str | Path) -> Fields:
     data = {k: np.concatenate([np.asarray(b) for b in v]) for k, v in mesh.cell_data.items()}
     pts = mesh.points
     centres = np.concatenate([pts[block.data].mean(axis=1) for block in mesh.cells])
-    U = data.get("U")
-    return Fields(t, centres, data["alpha"].ravel(), data["Theta"].ravel(),
-                  None if U is None else U.reshape(-1, 3), None if "p" not in data else data["p"].ravel())
+    n = centres.shape[0]
+    times = sorted((float(d.name), d.name) for d in Path(case).iterdir() if d.is_dir() and _is_time(d.name))
+    time_name = times[-1][1] if times else None
+    out = {}
+    for name in ("alpha", "Theta", "U", "p"):
+        vtu = data.get(name)
+        if vtu is None:
+            out[name] = None
+            continue
+        vtu = np.asarray(vtu, dtype=float).reshape(n, -1) if name == "U" else np.asarray(vtu, dtype=float).ravel()
+        exact = read_internal_field(case, time_name, name) if time_name else None
+        if exact is not None:
+            exact = np.broadcast_to(exact, vtu.shape).astype(float) if exact.size in (1, 3) else exact.reshape(vtu.shape)
+            scale = max(float(np.max(np.abs(vtu))), 1e-300)
+            if np.max(np.abs(exact - vtu)) <= 1e-6 * scale:
+                vtu = np.array(exact)
+        out[name] = vtu
+    return Fields(t, centres, out["alpha"], out["Theta"], out["U"], out["p"])
+
+
+def _is_time(name: str) -> bool:
+    try:
+        float(name)
+        return True
+    except ValueError:
+        return False
 
 
 def read_series(case: str | Path) -> np.ndarray:

@@ -32,7 +32,8 @@ def test_simple_shear_equals_theory(tmp_path, model, phi, e, kstar):
     theory = homogeneous.simple_shear(phi, e, model, kstar=kstar)
     assert theory.steady and out["steady"], out
     for key in ("T_star", "p_star", "tau_star", "K"):
-        assert out[key] == pytest.approx(getattr(theory, key), rel=1e-6), key
+        # required 1e-6; measured ~1e-15 (fields read at full precision from the time directory)
+        assert out[key] == pytest.approx(getattr(theory, key), rel=1e-9), key
 
 
 def test_simple_shear_model_md_numbers(tmp_path):
