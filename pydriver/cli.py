@@ -88,6 +88,12 @@ def _build_parser() -> _Parser:
     sweep.add_argument("--retry-failed", action="store_true", help="rerun the cases recorded as failed")
     sweep.add_argument("--json", action="store_true")
 
+    stability = sub.add_parser("stability", help="the solver and the DEM over extreme and stiff cases")
+    stability.add_argument("--quick", action="store_true", help="the test suite's subset (default)")
+    stability.add_argument("--full", action="store_true", help="every corner, 640-cell meshes included")
+    stability.add_argument("--out", default="results/stability", help="output folder")
+    stability.add_argument("--json", action="store_true")
+
     reproduce = sub.add_parser("reproduce", help="reproduce the paper's comparisons: figures and report")
     size = reproduce.add_mutually_exclusive_group()
     size.add_argument("--quick", action="store_true", help="default: small sizes, minutes")
@@ -142,6 +148,24 @@ def _sweep(args: argparse.Namespace) -> int:
     return 0
 
 
+def _stability(args: argparse.Namespace) -> int:
+    from pathlib import Path
+
+    from pydriver.stability import run_matrix, summary_markdown
+
+    rows = run_matrix(args.out, quick=not args.full)
+    text = summary_markdown(rows)
+    (Path(args.out) / "stability.md").write_text("# Stability matrix\n\n" + text + "\n")
+    if args.json:
+        counts: dict[str, int] = {}
+        for r in rows:
+            counts[r["outcome"]] = counts.get(r["outcome"], 0) + 1
+        print(json.dumps({"cases": len(rows), "outcomes": counts, "table": str(Path(args.out) / "stability.csv")}))
+    else:
+        print(text)
+    return 1 if any(r["outcome"] == "error" for r in rows) else 0
+
+
 def _passthrough(module: str, argv: Sequence[str]) -> int:
     try:
         entry = importlib.import_module(module)
@@ -188,6 +212,8 @@ def main(argv: Sequence[str] | None = None) -> int:
             return _passthrough("dem.cli", args.args)
         if args.command == "sweep":
             return _sweep(args)
+        if args.command == "stability":
+            return _stability(args)
         if args.command == "reproduce":
             from pydriver.reproduce import reproduce
 
