@@ -140,15 +140,17 @@ SCENES: dict[str, type[Common]] = {"simple-shear": SimpleShear, "plane-shear": P
 
 
 def g0_torquato(phi: float) -> float:
-    if phi < 0.49:
-        return (2.0 - phi) / (2.0 * (1.0 - phi) ** 3)
-    return (2.0 - 0.49) / (2.0 * (1.0 - 0.49) ** 3) * (0.636 - 0.49) / (0.636 - phi)
+    """Torquato's g0, from the theory package (one source for every formula)."""
+    from pydriver.closures import g0
+
+    return float(g0(phi))
 
 
 def haff(t_over_tE: np.ndarray, e: float) -> np.ndarray:
-    """Haff's law T/T0 with t_E0 of eq. 9 as printed (model.md section 9)."""
-    cs = 32 * (1 - e) * (1 - 2 * e * e) / (81 - 17 * e + 30 * e * e * (1 - e))
-    return (1.0 + (1 - e * e) * (1 + 3 * cs / 32) * np.asarray(t_over_tE) / 3.0) ** -2
+    """Haff's law T/T0 with t_E0 of eq. 9 as printed (model.md section 9), from the theory package."""
+    from pydriver.homogeneous import haff_ratio
+
+    return haff_ratio(t_over_tE, e)
 
 
 @dataclass
@@ -246,7 +248,9 @@ def _build_cooling(p: Cooling, rng: np.random.Generator) -> Built:
     L = (vol / p.phi) ** (1.0 / 3.0)
     m = p.rho * math.pi * dia ** 3 / 6.0
     m0 = p.rho * math.pi * p.d ** 3 / 6.0
-    tE0 = 1.0 / ((12.0 / p.d) * p.phi * g0_torquato(p.phi) * math.sqrt(p.T0 / math.pi))
+    from pydriver.closures import collision_rate
+
+    tE0 = 1.0 / float(collision_rate(p.phi, p.T0, p.d))  # eq. 9 as printed
     if p.kn > 0:
         kn = p.kn
     else:

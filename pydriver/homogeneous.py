@@ -199,9 +199,14 @@ def cooling(phi: float, mat: Granular, T0: float, t_end: float, model: Model = "
     return CoolingHistory(sol.t, sol.y[0], t_e0)
 
 
+def haff_ratio(t_over_tE0: np.ndarray | float, e: float) -> np.ndarray:
+    """Haff's law, the exact KT solution: T/T0 = [1 + (1-e^2)(1+3c*/32) t/(3 t_E0)]^-2 (model.md section 9),
+    with t_E0 the collision time of eq. 9 at T0."""
+    rate = (1.0 - e**2) * (1.0 + 3.0 * float(closures.c_star(e)) / 32.0) / 3.0
+    return 1.0 / (1.0 + rate * np.asarray(t_over_tE0, dtype=float)) ** 2
+
+
 def haff_temperature(t: np.ndarray | float, phi: float, mat: Granular, T0: float) -> np.ndarray:
-    """Haff's law, the exact KT solution: T/T0 = [1 + (1-e^2)(1+3c*/32) t/(3 t_E0)]^-2 (model.md section 9)."""
-    e = mat.e
+    """Haff's law in SI units: T(t) for a gas of solid fraction phi starting at T0."""
     t_e0 = 1.0 / float(closures.collision_rate(phi, T0, mat.d, mat.g0_form))
-    rate = (1.0 - e**2) * (1.0 + 3.0 * float(closures.c_star(e)) / 32.0) / (3.0 * t_e0)
-    return T0 / (1.0 + rate * np.asarray(t, dtype=float)) ** 2
+    return T0 * haff_ratio(np.asarray(t, dtype=float) / t_e0, mat.e)

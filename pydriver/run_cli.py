@@ -27,10 +27,12 @@ def _default_case(scene: str, model: str) -> Path:
 
 
 def _parser() -> argparse.ArgumentParser:
-    ap = argparse.ArgumentParser(prog="pydriver run", description="Run a scene with the OpenFOAM solver granularFoam")
+    from pydriver.cli import _Parser  # one-line errors, exit code 2, like every pydriver command
+
+    ap = _Parser(prog="pydriver run", description="Run a scene with the OpenFOAM solver granularFoam")
     ap.add_argument("scene", choices=scenes.SCENES)
     ap.add_argument("--model", default="kt", choices=scenes.MODELS)
-    ap.add_argument("--set", dest="sets", action="append", default=[], metavar="KEY=VALUE",
+    ap.add_argument("--set", dest="sets", action="extend", nargs="+", default=[], metavar="KEY=VALUE",
                     help="a parameter (repeatable); keys per scene: " +
                          "; ".join(f"{s}: {', '.join(sorted(t))}" for s, t in scenes.PARAMETERS.items()))
     ap.add_argument("--case", default=None, help="case directory (default: runs/<scene>-<model>-<time>)")

@@ -185,7 +185,8 @@ def resolve(scene: str, model: str, given: dict[str, object]) -> dict[str, objec
                 if scene == "cooling":
                     raise ParameterError("kstar", p.get("kstar"), "not defined without a shear rate: give kn or tc")
                 p["kn"] = p["kstar"] * p["rho"] * p["d"] ** 3 * p["gammadot"] ** 2
-            p["t_c"] = math.sqrt((math.pi**2 + math.log(p["e"]) ** 2) * (mass / 2.0) / p["kn"])
+            mat = closures.Granular(d=p["d"], rho=p["rho"], e=p["e"])
+            p["t_c"] = float(closures.lsd_contact_time(p["kn"], p["e"], mat))  # t_DEM, one formula
     else:
         p["t_c"] = 0.0
     if "gammadot" in p and p["gammadot"] > 0:
@@ -200,8 +201,9 @@ def resolve(scene: str, model: str, given: dict[str, object]) -> dict[str, objec
     if scene == "plane-shear":
         T_guess = (p["gammadot"] * p["d"]) ** 2
         p.setdefault("T0", T_guess)
-        p.setdefault("deltaT", 20.0)
-        p.setdefault("end_time", 4e6)
+        # pseudo-time in shear times 1/gammadot, so that fast and slow walls take the same number of steps
+        p.setdefault("deltaT", 20.0 / p["gammadot"])
+        p.setdefault("end_time", 4e6 / p["gammadot"])
     if p["processes"] > 1 and scene != "plane-shear":
         raise ParameterError("processes", p["processes"], "1 for the one-cell scenes (parallel is for plane-shear)")
     return p
