@@ -451,7 +451,7 @@ def _branches_for(guess: _Guess, mat: Granular):
     for _ in range(len(kept) + 1):
         branches.append("high" if cur else "low")
         cur = not cur
-    if len(kept) != len(cuts):
+    if len(kept) != len(cuts) or not kept:
         return ("any",), []
     return tuple(branches), kept
 
@@ -525,9 +525,12 @@ def _attempt(case: PlaneShearCase, domain: Domain, guess: _Guess, tol: float, ma
     """Segment, solve, re-segment if the crossings moved; returns a packaged solution or None."""
     last = None
     if coarse_first:
-        branches, cuts = _branches_for(guess, case.mat)
+        # Collocation across the kink at phi = 0.49 stalls near 1e-3. The coarse pass solves a regularised
+        # problem instead: closures frozen at phi = 0.49 above it ("low" branch, Carnahan-Starling g0),
+        # which is smooth, converges from the uniform state and locates the crossings well enough.
+        branches = ("low",) if case.mat.g0_form == "torquato" else ("any",)
         prob = _Problem(case, domain, branches, mu_blend)
-        res = _run_bvp(prob, guess, cuts, n_points, max(tol, 1e-4), min(max_nodes, 20000))
+        res = _run_bvp(prob, guess, [], n_points, max(tol, 1e-4), min(max_nodes, 5000))
         if res is not None and np.all(np.isfinite(res.y)) and np.all(np.isfinite(res.p)):
             guess = _guess_from_result(prob, res)
     for _ in range(3):
@@ -662,7 +665,9 @@ def solve(case: PlaneShearCase, n_points: int = 201, tol: float = 1e-8, domain: 
     each in adaptive steps (doubled on success, halved on failure).
     tol is solve_bvp's relative collocation tolerance (also used on the boundary conditions).
     Continuation stages use at most 10000 nodes; the whole call stops after time_limit seconds.
-    A continuation that stalls with the core within 0.01 of phi_crit (kappa_eff -> 0) is reported "ill_posed".
+    A continuation that stalls with the core near the sign change of kappa_eff (min kappa_eff/kappa < 0.2 at the
+    last converged stage, or its core within 0.01 of phi_crit) is reported "ill_posed".
+    `initial` may also be the converged gd99-KT solution of the same case: the continuation then starts there.
     """
     t_start = time.monotonic()
     if domain not in DOMAINS:
@@ -680,6 +685,11 @@ def solve(case: PlaneShearCase, n_points: int = 201, tol: float = 1e-8, domain: 
         return _attempt(c, domain, _guess_from(start, c, domain), tol, nodes, n_points, pc,
                         coarse_first=False, mu_blend=blend)
 
+    if domain == "full" and (initial is None or not initial.y.size):
+        # the half-domain problem is the robust one: its mirrored solution starts the full-domain solve
+        half = solve(case, n_points, tol, "half", max_nodes, None, continuation, max_steps, time_limit)
+        if half.converged:
+            initial = half
     tried = []
     if initial is not None and initial.y.size:
         tried.append(try_from(case, initial))
@@ -714,12 +724,17 @@ def solve(case: PlaneShearCase, n_points: int = 201, tol: float = 1e-8, domain: 
             return c, s
         return dataclasses.replace(case, t_c=case.t_c * s), 1.0
 
-    c0, b0 = stage("psi", 0.0)
-    current = try_from(c0, None, stage_nodes, b0)
-    if current is None or not current.converged:
-        return current if current is not None else _failure(case, "not_converged", "the continuation start failed")
     knobs = (["psi"] if psi0 != case.specularity else []) + ["phi"] + (["mu"] if mfix else []) \
         + (["tc"] if case.model == "mkt" else [])
+    b0 = 1.0
+    if initial is not None and initial.converged and initial.case == stage("phi", 1.0)[0]:
+        current = initial   # e.g. the gd99 KT solution of the same case: march only mu and t_c from it
+        knobs = [k for k in knobs if k not in ("psi", "phi")]
+    else:
+        c0, b0 = stage("psi", 0.0)
+        current = try_from(c0, None, stage_nodes, b0)
+    if current is None or not current.converged:
+        return current if current is not None else _failure(case, "not_converged", "the continuation start failed")
     steps, trial, blend = 0, None, b0
     for knob in knobs:
         s = 1.0 if (knob == "phi" and phi0 == case.phi_mean) else 0.0
@@ -754,7 +769,9 @@ def _stalled(case, current, trial, knob, s, phi_crit, out_of_time, time_limit) -
     name = {"psi": "specularity", "phi": "phi_mean", "mu": "the gd99 -> mfix blend of kappa_phi", "tc": "t_c"}[knob]
     msg = (f"continuation in {name} stalled ({why}) at fraction {s:.4f} (phi_mean {current.case.phi_mean:.4f}, "
            f"t_c {current.case.t_c:g}, max phi {np.max(current.phi):.4f}); last try: {last}")
-    if status == "not_converged" and np.max(current.phi) > phi_crit - 0.01:
+    near = current.kappa_eff_min_ratio < 0.2 or (current.case.mat.mu_form == case.mat.mu_form
+                                                  and np.max(current.phi) > phi_crit - 0.01)
+    if status in ("not_converged", "ill_posed") and near:
         status = "ill_posed"
         msg = (f"no steady solution: the core approaches phi_crit = {phi_crit:.4f} where the effective conductivity "
                f"at uniform pressure kappa_eff = kappa - kappa_phi (dp/dT)/(dp/dphi) changes sign (e = {case.mat.e}, "
