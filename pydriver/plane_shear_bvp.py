@@ -800,3 +800,47 @@ def _with_message(last: PlaneShearSolution, case: PlaneShearCase, status: str, m
 
 __all__ = ["PlaneShearCase", "PlaneShearSolution", "PlaneShearError", "solve", "critical_phi", "uniform_guess",
            "energy_balance_error", "MODELS", "ENERGY_BCS", "DOMAINS"]
+
+
+def _table(argv: list[str] | None = None) -> int:
+    """Print phi_core, T_core and slip for KT and MKT, e = 0.9/0.95, Psi = 0.1/0.5, both wall forms."""
+    import argparse
+
+    from pydriver.closures import lsd_contact_time
+
+    ap = argparse.ArgumentParser(prog="python -m pydriver.plane_shear_bvp",
+                                 description="steady plane shear (paper Table II) by solve_bvp")
+    ap.add_argument("--phi-mean", type=float, default=0.456)
+    ap.add_argument("--kstar", type=float, default=1e5,
+                    help="k* = k_n/(rho d^3 (U/H)^2) fixing t_c = t_DEM of MKT (default 1e5)")
+    ap.add_argument("--energy-bc", default="conductive", choices=ENERGY_BCS)
+    ap.add_argument("--mu-form", default="gd99", choices=("gd99", "mfix"))
+    ap.add_argument("--time-limit", type=float, default=90.0)
+    a = ap.parse_args(argv)
+    print(f"# phi_mean {a.phi_mean}, H = 0.2 m, U = 0.2 m/s, d = 8 mm, rho = 2700, e_wall = e, "
+          f"energy bc '{a.energy_bc}', mu_form '{a.mu_form}', k* = {a.kstar:g}")
+    print(f"{'e':>5} {'Psi':>4} {'walls':>6} {'model':>5} {'t_c[s]':>9} {'status':>14} {'phi_core':>8} "
+          f"{'T_core[m2/s2]':>13} {'slip[m/s]':>9} {'S[Pa]':>9} {'P[Pa]':>9} {'time':>6}")
+    for e in (0.9, 0.95):
+        mat = Granular(e=e, mu_form=a.mu_form)  # type: ignore[arg-type]
+        k_n = a.kstar * mat.rho * mat.d**3 * (0.2 / 0.2) ** 2
+        t_dem = float(lsd_contact_time(k_n, e, mat))
+        for psi in (0.1, 0.5):
+            for form in walls.WALL_FORMS:
+                kt = None
+                for model, t_c in (("kt", 0.0), ("mkt", t_dem)):
+                    c = PlaneShearCase(mat=mat, model=model, t_c=t_c, phi_mean=a.phi_mean, specularity=psi,
+                                       wall_form=form, energy_bc=a.energy_bc)  # type: ignore[arg-type]
+                    t0 = time.monotonic()
+                    s = solve(c, initial=kt, time_limit=a.time_limit)
+                    kt = s if model == "kt" and s.converged else kt
+                    print(f"{e:5.2f} {psi:4.1f} {form:>6} {model:>5} {t_c:9.3e} {s.status:>14} {s.phi_core:8.4f} "
+                          f"{s.T_core:13.4e} {s.slip_velocity:9.5f} {s.S:9.4f} {s.P:9.4f} "
+                          f"{time.monotonic() - t0:5.1f}s", flush=True)
+    return 0
+
+
+if __name__ == "__main__":
+    import sys
+
+    sys.exit(_table())
