@@ -67,6 +67,19 @@ def wall_D(s, i):
     return float(walls.wall_dissipation(s.phi[i], s.T[i], c.mat, c.wall_restitution, c.wall_form))
 
 
+def test_elastic_interior_energy_balance():
+    # e = 1: no collisional dissipation; all the wall work S U leaves through the inelastic walls:
+    # S U = D_0 + D_H exactly ("total" wall condition). Reached by continuation in e (0.9 -> ... -> 1).
+    prev = None
+    for e in (0.9, 0.97, 0.99, 0.997, 0.999, 1.0):
+        case = PlaneShearCase(mat=Granular(e=e), phi_mean=0.35, specularity=0.2, e_wall=0.9, energy_bc="total")
+        prev = solve(case, initial=prev, continuation=False, max_nodes=5000).raise_if_failed()
+    s = prev
+    assert float(np.max(dissipation(s.phi, s.T, case.mat))) == 0.0
+    assert s.S * case.U == pytest.approx(wall_D(s, 0) + wall_D(s, -1), rel=1e-8)
+    assert np.argmax(s.T) == s.T.size // 2   # heated in the bulk, cooled at the walls: hottest at mid-height
+
+
 @pytest.mark.parametrize("wall_form", walls.WALL_FORMS)
 def test_global_energy_balance_dense(wall_form):
     # S U = int Gamma dy + D_0 + D_H for the "total" wall condition (exact; see plane_shear_bvp docs)
