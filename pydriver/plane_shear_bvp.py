@@ -692,7 +692,7 @@ def solve(case: PlaneShearCase, n_points: int = 201, tol: float = 1e-8, domain: 
             initial = half
     tried = []
     if initial is not None and initial.y.size:
-        tried.append(try_from(case, initial))
+        tried.append(try_from(case, initial, stage_nodes if continuation else max_nodes))
         if tried[-1] is not None and tried[-1].converged:
             return tried[-1]
     if case.mat.mu_form == "gd99" or not continuation:
