@@ -130,6 +130,10 @@ def run(p: Common, out: str | Path | None = None, progress: bool = False, restar
     chunk = b.total_steps // n_chunks
     plan = [el_chunk] * n_el_chunks + [chunk] * (n_chunks - 1) + [b.total_steps - chunk * (n_chunks - 1)]
     total_ps = s.n * int(sum(plan))
+    if total_ps > p.max_particle_steps:  # an expensive request is refused before it is paid for
+        raise ValueError(f"max_particle_steps={p.max_particle_steps:g} is below the run's cost: {s.n} particles x "
+                         f"{sum(plan)} steps = {total_ps:.3g} particle-steps (about "
+                         f"{total_ps / (ASSUMED_RATE * threads):.3g} s); raise max_particle_steps to run it")
     if progress or total_ps > 1e9:
         est = total_ps / (ASSUMED_RATE * threads)
         print(f"dem: {p.scene}: {s.n} particles x {sum(plan)} steps = {total_ps:.3g} particle-steps "

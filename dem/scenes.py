@@ -39,6 +39,8 @@ class Common:
     avg_from: float = _f(0.5, 0.0, 0.95, "fraction of the run after which averages start")
     checkpoint_every: int = _f(0, 0, INF, "checkpoint every this many steps (0: at the end only)", integer=True)
     sort_every: int = _f(20, 0, 10 ** 6, "spatial sort every this many list rebuilds (0: never)", integer=True)
+    max_particle_steps: float = _f(5e9, 0.0, INF, "budget: refuse a run costing more particle-steps (raise to allow)",
+                                   lo_open=True)
     mu: float = _f(0.0, 0.0, 10.0, "Coulomb friction (0: frictionless, no tangential force, no rotation)")
     kt_ratio: float = _f(2.0 / 7.0, 0.0, 10.0, "k_t / k_n of the tangential spring (with mu > 0)", lo_open=True)
 

@@ -8,6 +8,7 @@ from __future__ import annotations
 import re
 import subprocess
 import sys
+import threading
 import time
 from dataclasses import dataclass
 from pathlib import Path
@@ -46,13 +47,18 @@ def _tail(log: Path, n: int = 25) -> str:
 
 
 def _run(cmd: list[str], case: Path, log_name: str, env: dict[str, str], progress=None,
-         end_time: float | None = None) -> float:
+         end_time: float | None = None, time_limit: float | None = None) -> float:
     log = case / log_name
     start = time.perf_counter()
     with open(log, "w") as out:
         proc = subprocess.Popen(cmd, cwd=case, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
                                 text=True, bufsize=1)
         assert proc.stdout is not None
+        # every run has a wall-time budget: past it the program is stopped and the case reported as such
+        timer = threading.Timer(time_limit, proc.kill) if time_limit else None
+        if timer is not None:
+            timer.daemon = True
+            timer.start()
         time_re = re.compile(r"^Time = (\S+)\s+residual = (\S+)")
         for line in proc.stdout:
             out.write(line)
@@ -61,7 +67,12 @@ def _run(cmd: list[str], case: Path, log_name: str, env: dict[str, str], progres
                 if m:
                     progress(float(m.group(1)) / end_time, float(m.group(2)))
         rc = proc.wait()
+        if timer is not None:
+            timer.cancel()
     wall = time.perf_counter() - start
+    if rc != 0 and time_limit and wall >= time_limit:
+        raise FoamRunError(Path(cmd[0]).name, log, f"stopped at its wall-time budget of {time_limit:g} s "
+                                                   f"(raise max_wall_s to allow a longer run)\n{_tail(log, 5)}")
     if rc != 0:
         raise FoamRunError(Path(cmd[0]).name if cmd[0] != "mpirun" else "mpirun " + Path(cmd[5]).name,
                            log, _tail(log))
@@ -69,7 +80,8 @@ def _run(cmd: list[str], case: Path, log_name: str, env: dict[str, str], progres
 
 
 def run_case(case: str | Path, processes: int = 1, vtk: bool = True, sample: bool = False,
-             end_time: float | None = None, show_progress: bool | None = None) -> RunResult:
+             end_time: float | None = None, show_progress: bool | None = None,
+             time_limit: float | None = None) -> RunResult:
     """Mesh, solve and post-process `case` (written by pydriver.case_writer)."""
     case = Path(case).resolve()
     missing = foam_env.missing_build()
@@ -97,10 +109,10 @@ def run_case(case: str | Path, processes: int = 1, vtk: bool = True, sample: boo
         if processes > 1:
             _run([foam_env.program("decomposePar"), "-force"], case, "log.decomposePar", env)
             wall = _run(["mpirun", "-np", str(processes), "--allow-run-as-root", "--oversubscribe",
-                         solver, "-parallel"], case, "log.granularFoam", env, progress, end_time)
+                         solver, "-parallel"], case, "log.granularFoam", env, progress, end_time, time_limit)
             _run([foam_env.program("reconstructPar"), "-latestTime"], case, "log.reconstructPar", env)
         else:
-            wall = _run([solver], case, "log.granularFoam", env, progress, end_time)
+            wall = _run([solver], case, "log.granularFoam", env, progress, end_time, time_limit)
     finally:
         if bar is not None:
             bar.stop()

@@ -49,7 +49,7 @@ def run_scene(scene: str, model: str, params: dict, case: str | Path | None = No
     processes = int(p["processes"])
     try:
         res = foam_run.run_case(case, processes=processes, vtk=True, end_time=p["end_time"],
-                                show_progress=show_progress)
+                                show_progress=show_progress, time_limit=float(p.get("max_wall_s", 900.0)))
     except foam_run.FoamRunError as exc:
         if scene == "simple-shear" and "THERMAL RUNAWAY" in exc.tail:
             detail = exc.tail.split("THERMAL RUNAWAY", 1)[1].split("From function", 1)[0]

@@ -78,6 +78,7 @@ COMMON = {
     "ekt_form": _p("ekt_form", str, choices=("sedfoam", "f3-f2")),
     "end_time": _p("end_time", help="end time, s (pseudo-time for the steady scenes)"),
     "processes": _p("processes", int, low=1, low_open=False, high=64, high_open=False),
+    "max_wall_s": _p("max_wall_s", help="wall-time budget of the solver run, s (default 900)"),
 }
 
 PARAMETERS: dict[str, dict[str, Parameter]] = {

@@ -53,7 +53,7 @@ def corners(quick: bool = True) -> list[Corner]:
         out.append(Corner("plane shear, paper's case", "plane-shear", model, dict(plane)))
         for U in (0.002, 20.0):
             out.append(Corner(f"plane shear wall speed U = {U:g} m/s", "plane-shear", model, {**plane, "U": U}))
-        for cells in ((5, 160) if quick else (5, 160, 640)):
+        for cells in ((5, 80) if quick else (5, 160, 640)):
             out.append(Corner(f"plane shear {cells} cells", "plane-shear", model, {**plane, "cells": cells}))
         for dt in (1e-6, 10.0):
             out.append(Corner(f"plane shear pseudo-time step {dt:g} s", "plane-shear", model, {**plane, "deltaT": dt}))
