@@ -60,6 +60,13 @@ _PHI_CEIL = PHI_MAX - 1e-7
 _TORQUATO_SWITCH = 0.49
 
 
+_DEADLINE = [math.inf]   # monotonic time after which solve_bvp is interrupted (set by solve's time_limit)
+
+
+class _OutOfTime(RuntimeError):
+    pass
+
+
 class PlaneShearError(RuntimeError):
     """A plane-shear solve that did not produce a solution; .status is one of the PlaneShearSolution statuses."""
 
@@ -292,6 +299,8 @@ class _Problem:
         return dY
 
     def fun(self, x: np.ndarray, Y: np.ndarray, p: np.ndarray) -> np.ndarray:
+        if time.monotonic() > _DEADLINE[0]:
+            raise _OutOfTime("time limit of solve() reached")
         S = self.Ss * p[0]
         a, b = self.bounds(p)
         out = np.empty_like(Y)
@@ -451,7 +460,8 @@ def _branches_for(guess: _Guess, mat: Granular):
     for _ in range(len(kept) + 1):
         branches.append("high" if cur else "low")
         cur = not cur
-    if len(kept) != len(cuts) or not kept:
+    if len(kept) != len(cuts) or not kept or len(kept) > 4:
+        # no crossing, or a garbage (oscillating) guess: one segment (also bounds the memory of the solve)
         return ("any",), []
     return tuple(branches), kept
 
@@ -656,6 +666,18 @@ def energy_balance_error(case, u, T, phi, Q, S, res, prob, domain) -> float:
 def solve(case: PlaneShearCase, n_points: int = 201, tol: float = 1e-8, domain: Domain = "half",
           max_nodes: int = 50000, initial: PlaneShearSolution | None = None,
           continuation: bool = True, max_steps: int = 80, time_limit: float = 120.0) -> PlaneShearSolution:
+    """Steady plane shear for `case`; see _solve (this wrapper enforces time_limit inside solve_bvp too)."""
+    saved = _DEADLINE[0]
+    _DEADLINE[0] = min(saved, time.monotonic() + time_limit + 5.0)
+    try:
+        return _solve(case, n_points, tol, domain, max_nodes, initial, continuation, max_steps, time_limit)
+    finally:
+        _DEADLINE[0] = saved
+
+
+def _solve(case: PlaneShearCase, n_points: int = 201, tol: float = 1e-8, domain: Domain = "half",
+           max_nodes: int = 50000, initial: PlaneShearSolution | None = None,
+           continuation: bool = True, max_steps: int = 80, time_limit: float = 120.0) -> PlaneShearSolution:
     """Steady plane shear for `case`. Returns a PlaneShearSolution; check .converged (or .raise_if_failed()).
 
     Strategy: (1) from `initial` (a previous solution, re-scaled), else (2) from the uniform state (after
