@@ -32,7 +32,10 @@ def read_section(vtu: str | Path, thickness_in_d: float = 1.0) -> Section:
     vel = np.asarray(mesh.point_data.get("velocity", np.zeros_like(pos)), dtype=float)
     d = 2.0 * float(np.median(radius))
     z_mid = 0.5 * (pos[:, 2].min() + pos[:, 2].max())
-    keep = np.abs(pos[:, 2] - z_mid) < 0.5 * thickness_in_d * d
+    dz = np.abs(pos[:, 2] - z_mid)
+    keep = dz < 0.5 * thickness_in_d * d
+    if np.any(wall):  # the wall rows nearest the mid-plane, wherever their stagger puts them
+        keep |= wall & (dz <= dz[wall].min() + 1e-9 * d)
     lo, hi = pos[:, 1].min(), pos[:, 1].max()
     core = keep & ~wall & (pos[:, 1] > lo + (hi - lo) / 3) & (pos[:, 1] < hi - (hi - lo) / 3)
     slab_volume = (pos[:, 0].max() - pos[:, 0].min()) * (hi - lo) / 3 * thickness_in_d * d
@@ -57,9 +60,12 @@ def render_sections(frames: list[tuple[str, str | Path]], png: str | Path, windo
                 continue
             cloud = pv.PolyData(sec.centres[mask])
             cloud["radius"] = sec.radius[mask]
-            cloud["speed"] = sec.speed[mask]
+            if "scalars" in kwargs:  # walls carry no speed array, so their plain colour is not overridden
+                cloud["speed"] = sec.speed[mask]
             glyphs = cloud.glyph(geom=pv.Sphere(radius=1.0, theta_resolution=12, phi_resolution=12),
                                  scale="radius", orient=False)
+            if "scalars" not in kwargs:
+                glyphs.point_data.clear()
             plotter.add_mesh(glyphs, show_scalar_bar=False, **kwargs)
         plotter.add_text(f"{title}  (core phi in slab {sec.phi_slab:.2f})", font_size=10)
         plotter.view_xy()

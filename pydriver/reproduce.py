@@ -268,7 +268,7 @@ def _render_sections(out: Path, plane_dem: dict[float, dict[str, Any]]) -> plots
             continue
         frames = sorted((Path(rec["outputs"]["out"]) / "frames").glob("*.vtu"))
         if len(frames) >= 2:
-            panels += [(f"e = {e:g}, start", str(frames[0])), (f"e = {e:g}, end", str(frames[-1]))]
+            panels += [(f"e = {e:g}, t = 0 (lattice start)", str(frames[0])), (f"e = {e:g}, end of run", str(frames[-1]))]
     if not panels:
         return None
     png = out / "fig6_sections.png"
