@@ -55,6 +55,7 @@ class Sizes:
     plane_cells: int = 40
     mesh_cells: tuple[int, ...] = (10, 20, 40, 80)
     threads: int = 2
+    fit_time_limit: float = 60.0                         # s per BVP solve while fitting the specularity
 
     def describe(self) -> str:
         n_free = round(self.plane_phi_mean * self.plane_L * 0.2 * self.plane_W / (math.pi * 0.008**3 / 6))
@@ -72,7 +73,11 @@ FULL = Sizes("full", shear_phi=tuple(np.round(np.linspace(0.05, 0.62, 24), 4)),
              dem_shear_e=plots.PAPER_RESTITUTIONS, dem_shear_phi=(0.1, 0.2, 0.3, 0.4, 0.5, 0.55, 0.57, 0.6),
              dem_shear_particles=2000, dem_shear_strain=100.0, plane_L=0.2, plane_W=0.1, plane_time=60.0,
              mesh_cells=(10, 20, 40, 80, 160))
-SIZES = {"quick": QUICK, "full": FULL}
+# seconds-scale, for the end-to-end test: every part runs for real, on tiny systems
+TEST = Sizes("test", shear_e=(0.9,), shear_phi=(0.3, 0.5), dem_shear_e=(0.9,), dem_shear_phi=(0.3,),
+             dem_shear_particles=64, dem_shear_strain=2.0, plane_e=(0.9,), plane_L=0.05, plane_W=0.05,
+             plane_time=1.0, plane_cells=10, mesh_cells=(5, 10), threads=1, fit_time_limit=5.0)
+SIZES = {"quick": QUICK, "full": FULL, "test": TEST}
 
 
 def _say(message: str) -> None:
@@ -239,7 +244,7 @@ def _fit_specularity(e: float, dem_record: dict[str, Any], sizes: Sizes) -> dict
     case = PlaneShearCase(mat=mat, model="mkt", t_c=float(lsd_contact_time(kn, e, mat)),
                           phi_mean=sizes.plane_phi_mean)
     try:
-        value, solution = walls.fit_specularity(case, slip)
+        value, solution = walls.fit_specularity(case, slip, time_limit=sizes.fit_time_limit)
         return {"psi": value, "dem_slip": slip, "bvp_slip": solution.slip_velocity, "note": "fitted"}
     except (ValueError, RuntimeError) as exc:
         fallback = 0.1
