@@ -37,14 +37,24 @@ def _parser() -> argparse.ArgumentParser:
                          "; ".join(f"{s}: {', '.join(sorted(t))}" for s, t in scenes.PARAMETERS.items()))
     ap.add_argument("--case", default=None, help="case directory (default: runs/<scene>-<model>-<time>)")
     ap.add_argument("--json", action="store_true", help="print one JSON object")
+    ap.add_argument("--force", action="store_true", help="replace an existing case folder")
     return ap
 
 
 def run_scene(scene: str, model: str, params: dict, case: str | Path | None = None,
-              show_progress: bool | None = None) -> dict:
-    """Resolve, write, run and read one scene; returns the summary dictionary (what --json prints)."""
+              show_progress: bool | None = None, force: bool = False) -> dict:
+    """Resolve, write, run and read one scene; returns the summary dictionary (what --json prints).
+
+    An existing, non-empty case folder is never overwritten unless force=True (then it is replaced)."""
     p = scenes.resolve(scene, model, params)
     case = Path(case) if case is not None else _default_case(scene, model)
+    if case.exists() and (not case.is_dir() or any(case.iterdir())):
+        if not force:
+            raise ParameterError("case", str(case), "a new or empty folder (it exists and holds files; "
+                                                    "--force replaces it)")
+        import shutil
+
+        shutil.rmtree(case) if case.is_dir() else case.unlink()
     case_writer.write_case(p, case)
     processes = int(p["processes"])
     try:
@@ -128,7 +138,8 @@ def main(argv: list[str]) -> int:
         print(f"pydriver run: {exc}", file=sys.stderr)
         return 2
     try:
-        out = run_scene(args.scene, args.model, params, args.case, show_progress=None if not args.json else False)
+        out = run_scene(args.scene, args.model, params, args.case, show_progress=None if not args.json else False,
+                        force=args.force)
     except foam_env.FoamNotBuilt as exc:
         print(f"pydriver run: {exc}", file=sys.stderr)
         return 1

@@ -204,6 +204,11 @@ def resolve(scene: str, model: str, given: dict[str, object]) -> dict[str, objec
         p.setdefault("T0", T_guess)
         # pseudo-time in shear times 1/gammadot, so that fast and slow walls take the same number of steps
         p.setdefault("deltaT", 20.0 / p["gammadot"])
+        # a pseudo-time step far from the shear time either crawls (tiny) or stalls the Picard loop (huge):
+        # refused with the range, in seconds for this wall speed, rather than run until the budget
+        low, high = 0.01 / p["gammadot"], 1000.0 / p["gammadot"]
+        if not low <= p["deltaT"] <= high:
+            raise ParameterError("deltaT", p["deltaT"], f"[{low:g}, {high:g}] s (0.01 to 1000 shear times H/U)")
         p.setdefault("end_time", 4e6 / p["gammadot"])
     if p["processes"] > 1 and scene != "plane-shear":
         raise ParameterError("processes", p["processes"], "1 for the one-cell scenes (parallel is for plane-shear)")

@@ -55,7 +55,7 @@ def corners(quick: bool = True) -> list[Corner]:
             out.append(Corner(f"plane shear wall speed U = {U:g} m/s", "plane-shear", model, {**plane, "U": U}))
         for cells in ((5, 80) if quick else (5, 160, 640)):
             out.append(Corner(f"plane shear {cells} cells", "plane-shear", model, {**plane, "cells": cells}))
-        for dt in (1e-6, 10.0):
+        for dt in (1e-6, 10.0, 1e4):
             out.append(Corner(f"plane shear pseudo-time step {dt:g} s", "plane-shear", model, {**plane, "deltaT": dt}))
         out.append(Corner("plane shear phi_mean = 0.6 (core would pass packing)", "plane-shear", model,
                           {**plane, "phi_mean": 0.6}))

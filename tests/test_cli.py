@@ -96,3 +96,10 @@ def test_reproduce_writes_theory_figure_and_report(tmp_path: Path) -> None:
     e, phi, t_kt = rows[1].split(",")[:3]
     assert float(t_kt) == pytest.approx(simple_shear(float(phi), float(e)).T_star, rel=1e-12)
     assert {r.split(",")[0] for r in rows[1:]} == {"0.7", "0.8", "0.9", "0.95", "0.99"}
+
+
+def test_run_never_overwrites_a_folder_that_holds_something(tmp_path: Path) -> None:
+    (tmp_path / "thesis.txt").write_text("precious")
+    run = pydriver("run", "simple-shear", "--case", str(tmp_path), "--json")
+    assert run.returncode == 2 and "--force replaces it" in run.stderr and len(run.stderr.strip().splitlines()) == 1
+    assert (tmp_path / "thesis.txt").read_text() == "precious"
