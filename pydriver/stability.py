@@ -89,7 +89,8 @@ def classify(record: dict[str, Any]) -> tuple[str, str]:
     reason = record.get("reason") or ""
     outputs = record.get("outputs") or {}
     if record["status"] == "failed":
-        refused_words = ("out of range", "allowed", "not a known", "too large", "budget", "refuse", "is not")
+        refused_words = ("out of range", "allowed", "not a known", "too large", "budget", "refuse", "is not",
+                         "below the run's cost")
         if any(w in reason for w in refused_words) and "Traceback" not in reason:
             return "refused", reason.splitlines()[0][:300]
         if "RUNAWAY" in reason.upper() or "no steady state" in reason:
@@ -127,10 +128,14 @@ def run_matrix(out: str | Path, quick: bool = True) -> list[dict[str, Any]]:
             print(f"[stability] {corner.label} ({corner.model}): {record['status']} in "
                   f"{time.perf_counter() - start:.1f} s", flush=True)
         outcome, evidence = classify(record)
+        theory = _theory_note(corner)
+        if outcome == "error" and "DIVERGED" in evidence and "no steady state" in theory:
+            # the solver stopped a temperature growing without bound where the theory has no steady state
+            outcome, evidence = "no steady state", "temperature grew without bound: " + " ".join(evidence.split())
         rows.append({"label": corner.label, "scene": corner.scene, "model": corner.model,
                      "params": " ".join(f"{k}={v:g}" if isinstance(v, float) else f"{k}={v}"
                                         for k, v in corner.params.items()),
-                     "outcome": outcome, "evidence": evidence, "theory": _theory_note(corner),
+                     "outcome": outcome, "evidence": evidence, "theory": theory,
                      "wall_s": round(record["wall_s"], 3), "warnings": "; ".join(record.get("warnings", []))})
     write_csv_atomic(out / "stability.csv", list(rows[0]), [list(r.values()) for r in rows])
     return rows

@@ -54,4 +54,4 @@ def test_named_corners(matrix: list[dict]) -> None:
     assert "max_particle_steps" in _row(matrix, "DEM stiff k* = 1e9", "dem")["evidence"]
     for label in ("plane shear wall speed U = 0.002 m/s", "plane shear wall speed U = 20 m/s", "plane shear 5 cells"):
         assert _row(matrix, label, "kt")["outcome"] == "converged", label
-    assert "near random close packing" in _row(matrix, "solid fraction phi = 0.62", "kt")["warnings"]
+    assert "near random close packing" in _row(matrix, "solid fraction phi = 0.63", "kt")["warnings"]
