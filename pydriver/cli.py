@@ -221,6 +221,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     except ValueError as exc:  # ParameterError and the DEM's range errors: one line, no traceback
         print(f"pydriver: error: {exc}", file=sys.stderr)
         return EXIT_BAD_INPUT
+    except OSError as exc:  # an unwritable or full output folder: say which file, write nothing half-done
+        print(f"pydriver: error: cannot write {exc.filename or ''}: {exc.strerror or exc}", file=sys.stderr)
+        return 1
     parser.error(f"unknown command {args.command}")
 
 

@@ -166,3 +166,12 @@ def test_openfoam_sweep_equals_theory_sweep(tmp_path: Path) -> None:
             assert float(f[key]["T_star"]) == pytest.approx(float(row["T_star"]), rel=1e-6)
         else:
             assert "runaway" in f[key]["reason"]
+
+
+def test_unwritable_output_folder_is_one_clear_line(tmp_path: Path) -> None:
+    path = tmp_path / "s.toml"
+    path.write_text(SWEEP)
+    run = subprocess.run([sys.executable, "-m", "pydriver", "sweep", str(path), "--out", "/proc/no/such/folder"],
+                         capture_output=True, text=True, cwd=REPO, timeout=120)
+    assert run.returncode == 1 and "Traceback" not in run.stderr
+    assert run.stderr.strip().startswith("pydriver: error: cannot write /proc/no")
