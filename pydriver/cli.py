@@ -10,6 +10,7 @@ import argparse
 import importlib
 import json
 import math
+import os
 import sys
 import warnings
 from typing import Callable, NoReturn, Sequence
@@ -180,11 +181,14 @@ def _run_tests(pytest_args: list[str]) -> int:
 
     from pydriver.setup_env import REPO
 
-    return int(pytest.main([str(REPO / "tests"), *pytest_args]))
+    os.chdir(REPO)  # pyproject's testpaths and markers apply wherever the command is typed
+    return int(pytest.main(pytest_args))
 
 
 def main(argv: Sequence[str] | None = None) -> int:
     argv = list(sys.argv[1:] if argv is None else argv)
+    if argv[:1] == ["test"]:  # everything after `test` belongs to pytest, options included
+        return _run_tests(argv[1:])
     parser = _build_parser()
     args = parser.parse_args(argv)
     shown: set[str] = set()

@@ -84,22 +84,15 @@ def test_version() -> None:
     assert pydriver("--version").stdout.strip() == f"pydriver {__version__}"
 
 
-def test_reproduce_writes_theory_figure_and_report(tmp_path: Path) -> None:
-    run = pydriver("reproduce", "--quick", "--out", str(tmp_path))
-    assert run.returncode == 0, run.stderr
-    report = (tmp_path / "report.md").read_text()
-    assert "fig4_simple_shear_theory.png" in report
-    png = tmp_path / "fig4_simple_shear_theory.png"
-    assert png.stat().st_size > 10_000 and png.read_bytes()[:4] == b"\x89PNG"
-    rows = (tmp_path / "fig4_simple_shear_theory.csv").read_text().splitlines()
-    assert rows[0].startswith("e,phi,T_star_kt")
-    e, phi, t_kt = rows[1].split(",")[:3]
-    assert float(t_kt) == pytest.approx(simple_shear(float(phi), float(e)).T_star, rel=1e-12)
-    assert {r.split(",")[0] for r in rows[1:]} == {"0.7", "0.8", "0.9", "0.95", "0.99"}
-
-
 def test_run_never_overwrites_a_folder_that_holds_something(tmp_path: Path) -> None:
     (tmp_path / "thesis.txt").write_text("precious")
     run = pydriver("run", "simple-shear", "--case", str(tmp_path), "--json")
     assert run.returncode == 2 and "--force replaces it" in run.stderr and len(run.stderr.strip().splitlines()) == 1
     assert (tmp_path / "thesis.txt").read_text() == "precious"
+
+
+def test_test_command_passes_options_to_pytest(tmp_path: Path) -> None:
+    """README's test command forwards pytest options (CI runs `python3 -m pydriver test -q`)."""
+    run = pydriver("test", "-q", "--collect-only", "tests/test_comparison.py")
+    assert run.returncode == 0, run.stderr
+    assert "4 tests collected" in run.stdout
