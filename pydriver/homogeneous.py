@@ -112,10 +112,14 @@ def simple_shear(phi: float, e: float, model: Model = "kt", tau: float | None = 
     return SimpleShearState(model, phi, e, tau, True, T_star, p_star, tau_star, tau_star / p_star, K, t_kt)
 
 
+def _log_tau_peak(k_form: KForm) -> float:
+    """ln tau_c where s^2 K(s) peaks (d ln K / d ln tau_c = -2): the edge of the stable branch."""
+    return brentq(lambda lt: _dlnK_dlntau(math.exp(lt), k_form) + 2.0, -20.0, 10.0, xtol=1e-14)
+
+
 def _runaway_limit(k_form: KForm) -> float:
     """tau_c at the peak of s^2 K(s): a steady state needs tau_c(T_KT) below s^2 K at the peak."""
-    peak = brentq(lambda lt: _dlnK_dlntau(math.exp(lt), k_form) + 2.0, -20.0, 10.0, xtol=1e-14)
-    tau_peak = math.exp(peak)
+    tau_peak = math.exp(_log_tau_peak(k_form))
     return tau_peak * float(closures.k_of_tau(tau_peak, k_form)) ** 0.5
 
 
@@ -133,8 +137,7 @@ def _mkt_root(phi: float, tau: float, s_kt: float, mat: Granular, k_form: KForm)
 def _mkt_root_bracketed(phi: float, tau: float, s_kt: float, mat: Granular, k_form: KForm) -> float | None:
     """Any K form: bracket the lower root between s_KT and the peak of s^2 K(s) (unimodal)."""
     rate_per_s = tau * float(closures.collision_rate(phi, 1.0, 1.0, mat.g0_form))
-    log_tau_peak = brentq(lambda lt: _dlnK_dlntau(math.exp(lt), k_form) + 2.0, -20.0, 10.0, xtol=1e-14)
-    s_peak = math.exp(log_tau_peak) / rate_per_s
+    s_peak = math.exp(_log_tau_peak(k_form)) / rate_per_s
 
     def balance(s: float) -> float:  # ln(dissipation/heating), zero at a steady state
         return 2.0 * math.log(s) + math.log(float(closures.k_of_tau(rate_per_s * s, k_form))) - 2.0 * math.log(s_kt)
