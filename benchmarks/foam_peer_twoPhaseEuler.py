@@ -23,7 +23,7 @@ from pathlib import Path
 
 import numpy as np
 
-from pydriver import foam_env, run_cli, scenes
+from pydriver import case_writer, foam_env, run_cli, scenes
 
 HEADER = "FoamFile {{ version 2.0; format ascii; class {cls}; object {obj}; }}\n"
 
@@ -49,19 +49,9 @@ boundaryField
 
 
 def write_peer(case: Path, p: dict, end_time: float) -> None:
-    L, H, W, n, U = p["L"], p["H"], p["W"], int(p["cells"]), p["U"]
-    _w(case, "system/blockMeshDict", f"""scale 1;
-vertices ((0 0 0) ({L} 0 0) ({L} {H} 0) (0 {H} 0) (0 0 {W}) ({L} 0 {W}) ({L} {H} {W}) (0 {H} {W}));
-blocks (hex (0 1 2 3 4 5 6 7) (1 {n} 1) simpleGrading (1 1 1));
-boundary
-(
-    bottom {{ type wall; faces ((0 1 5 4)); }}
-    top    {{ type wall; faces ((3 7 6 2)); }}
-    left   {{ type cyclic; neighbourPatch right; faces ((0 4 7 3)); }}
-    right  {{ type cyclic; neighbourPatch left;  faces ((1 2 6 5)); }}
-    frontAndBack {{ type empty; faces ((0 3 2 1) (4 5 6 7)); }}
-);
-""")
+    U = p["U"]
+    # the same mesh as our solver's plane-shear case, so the peer solves the identical geometry
+    case_writer._write(case / "system" / "blockMeshDict", case_writer._plane_mesh(p))
     _w(case, "system/controlDict", f"""application twoPhaseEulerFoam; startFrom startTime; startTime 0;
 stopAt endTime; endTime {end_time}; deltaT 1e-4; writeControl runTime; writeInterval {end_time};
 purgeWrite 0; writeFormat ascii; writePrecision 10; writeCompression off; timeFormat general;
