@@ -126,10 +126,10 @@ def plane_particles(sizes: Sizes) -> int:
 
 def _dem_frames_every(sizes: Sizes, e: float) -> int:
     """Steps between particle frames so that about five frames span the run (start ... steady state)."""
-    from dem.contact import contact_time
+    from dem.contact import contact_time, kn_from_kstar
 
     m = 2700.0 * math.pi * 0.008**3 / 6
-    kn = sizes.plane_kstar * 2700.0 * 0.008**3 * (0.2 / 0.2) ** 2
+    kn = kn_from_kstar(sizes.plane_kstar, 2700.0, 0.008, 0.2 / 0.2)
     dt = contact_time(kn, e, m / 2) / 50
     return max(1, int((sizes.plane_time + 1.0) / dt / 4))
 
@@ -240,7 +240,9 @@ def _fit_specularity(e: float, dem_record: dict[str, Any], sizes: Sizes) -> dict
     dem = Profile.from_dem(Path(dem_record["outputs"]["out"]) / "profiles.csv")
     slip = dem_wall_slip(dem, U=0.2, H=0.2)
     mat = Granular(d=0.008, rho=2700.0, e=e)
-    kn = sizes.plane_kstar * mat.rho * mat.d**3 * (0.2 / 0.2) ** 2
+    from dem.contact import kn_from_kstar
+
+    kn = kn_from_kstar(sizes.plane_kstar, mat.rho, mat.d, 0.2 / 0.2)  # gammadot = U/H, as the DEM
     case = PlaneShearCase(mat=mat, model="mkt", t_c=float(lsd_contact_time(kn, e, mat)),
                           phi_mean=sizes.plane_phi_mean)
     try:
