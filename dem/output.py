@@ -30,8 +30,12 @@ def _clean(v: Any) -> Any:
 
 def write_json(path: Path, obj: dict) -> None:
     tmp = Path(str(path) + ".tmp")
-    tmp.write_text(json.dumps(_clean(obj), indent=2, sort_keys=False) + "\n")
-    os.replace(tmp, path)
+    try:
+        tmp.write_text(json.dumps(_clean(obj), indent=2, sort_keys=False) + "\n")
+        os.replace(tmp, path)
+    except BaseException:
+        tmp.unlink(missing_ok=True)  # a full disk leaves no half-written temporary behind
+        raise
 
 
 def dumps(obj: dict) -> str:
@@ -54,12 +58,13 @@ def read_csv(path: Path) -> dict[str, np.ndarray]:
 class FrameWriter:
     """Particle frames as VTU (points with velocity, radius, id, wall flag) and a ParaView .pvd collection."""
 
-    def __init__(self, out: Path, name: str = "particles") -> None:
+    def __init__(self, out: Path, name: str = "particles", entries: list[tuple[float, str]] | None = None) -> None:
         self.dir = Path(out) / "frames"
         self.dir.mkdir(parents=True, exist_ok=True)
         self.pvd = Path(out) / f"{name}.pvd"
         self.name = name
-        self.entries: list[tuple[float, str]] = []
+        # a restarted run continues the numbering and the .pvd of the frames written before its checkpoint
+        self.entries: list[tuple[float, str]] = [(float(t), str(f)) for t, f in (entries or [])]
 
     def write(self, t: float, pos: np.ndarray, vel: np.ndarray, radius: np.ndarray, ids: np.ndarray,
               free: np.ndarray) -> None:
@@ -84,15 +89,37 @@ class FrameWriter:
         self.pvd.write_text("\n".join(lines))
 
 
+class CheckpointError(ValueError):
+    """A checkpoint that cannot be continued from: unreadable, truncated, or written by another run."""
+
+
 def save_checkpoint(path: Path, arrays: dict[str, np.ndarray], meta: dict) -> None:
-    """One .npz with every state array plus the run metadata as JSON text (written atomically)."""
+    """One .npz with every state array plus the run metadata as JSON text.
+
+    Atomic and durable: written to a temporary file, fsync'd, then renamed over the old checkpoint, so a
+    kill or a full disk at any moment leaves the previous checkpoint intact and no temporary behind."""
     tmp = Path(str(path) + ".tmp.npz")
-    np.savez(tmp, __meta__=np.array(json.dumps(_clean(meta))), **arrays)
-    os.replace(tmp, path)
+    try:
+        with open(tmp, "wb") as handle:
+            np.savez(handle, __meta__=np.array(json.dumps(_clean(meta))), **arrays)
+            handle.flush()
+            os.fsync(handle.fileno())
+        os.replace(tmp, path)
+    except BaseException:
+        tmp.unlink(missing_ok=True)
+        raise
 
 
 def load_checkpoint(path: Path) -> tuple[dict[str, np.ndarray], dict]:
-    with np.load(path, allow_pickle=False) as z:
-        arrays = {k: z[k] for k in z.files if k != "__meta__"}
-        meta = json.loads(str(z["__meta__"]))
+    """Every array and the metadata of a checkpoint; CheckpointError if it cannot be read in full."""
+    try:
+        with np.load(path, allow_pickle=False) as z:
+            arrays = {k: z[k] for k in z.files if k != "__meta__"}
+            meta = json.loads(str(z["__meta__"]))
+    except FileNotFoundError:
+        raise
+    except Exception as exc:  # truncated zip, bad CRC, garbage, missing metadata: all mean "not usable"
+        raise CheckpointError(f"checkpoint {path} is unreadable ({type(exc).__name__}: {exc})") from exc
+    if not isinstance(meta, dict):
+        raise CheckpointError(f"checkpoint {path} has no run metadata")
     return arrays, meta

@@ -5,6 +5,7 @@ between chunks continues with exactly the same steps as the uninterrupted run.
 """
 from __future__ import annotations
 
+import json
 import math
 import sys as _sys
 import time
@@ -16,7 +17,7 @@ import numpy as np
 
 from . import __version__
 from .contact import dashpot_prefactor
-from .output import FrameWriter, load_checkpoint, save_checkpoint, write_csv, write_json
+from .output import CheckpointError, FrameWriter, dumps, load_checkpoint, save_checkpoint, write_csv, write_json
 from .probes import block_average, contact_stats, slice_profiles, snapshot, steady_state_test, wall_forces
 from .scenes import SCENES, Built, Common, Cooling, PlaneShear, SimpleShear, build, g0_torquato, haff
 
@@ -42,6 +43,8 @@ class Result:
     particle_steps_per_s: float
     wall_s: float
     out: str | None
+    resumed_from_chunk: int = 0   # the chunk a restart continued from (0: a fresh run); not physics
+    chunks: int = 0               # probe chunks in the run's plan
     params: dict = field(default_factory=dict)
     info: dict = field(default_factory=dict)
     series: dict = field(default_factory=dict, repr=False)
@@ -50,7 +53,7 @@ class Result:
     def summary(self) -> dict[str, Any]:
         keys = ("scene", "T_star", "T_star_err", "p_star", "p_star_err", "tau_star", "tau_star_err", "tc_ratio",
                 "t_dem", "t_dem_measured", "elastic_fraction", "collision_frequency", "steady", "particle_steps",
-                "particle_steps_per_s", "wall_s", "out")
+                "particle_steps_per_s", "wall_s", "out", "resumed_from_chunk", "chunks")
         d = {k: getattr(self, k) for k in keys}
         d.update({k: v for k, v in self.info.items() if k in ("phi", "phi_box", "kn", "dt", "n_free", "n_wall",
                                                               "haff_max_dev", "steady_detail")})
@@ -108,11 +111,16 @@ def estimate_cost(p: Common) -> tuple[int, int, int]:
 
 
 def run(p: Common, out: str | Path | None = None, progress: bool = False, restart: str | Path | None = None,
-        stop_after_chunks: int | None = None) -> Result:
+        stop_after_chunks: int | None = None, checkpoint_wall_s: float | None = None) -> Result:
     """Run scene parameters p; write files into out (if given) and return the averaged Result.
 
     restart: a checkpoint.npz written by an earlier run of the same parameters; it continues bit-identically.
+        CheckpointError (a ValueError) if the file is unreadable or was written by other parameters or
+        another version, before any step is taken.
     stop_after_chunks: end early (for checkpoint tests) after this many probe chunks.
+    checkpoint_wall_s: also checkpoint at the first chunk boundary after this many wall-clock seconds since
+        the last checkpoint (None: only `p.checkpoint_every` and the end). Checkpoints only read the state,
+        at chunk boundaries, so the results do not depend on when they were written.
     """
     wall0 = time.perf_counter()
     threads = _set_threads(p.threads)
@@ -145,22 +153,29 @@ def run(p: Common, out: str | Path | None = None, progress: bool = False, restar
     n_prof = 0
     start = 0
     t_avg0 = float("nan")
+    frame_entries: list = []
     if restart is not None:
         arrays, meta = load_checkpoint(Path(restart))
+        start = _check_restart(Path(restart), arrays, meta, p, len(plan), state)
         sysd = {k[4:]: v for k, v in arrays.items() if k.startswith("sys_")}
-        s.load_state(sysd)
-        start = int(meta["chunk"])
+        try:
+            s.load_state(sysd)
+        except (KeyError, ValueError, TypeError) as exc:
+            raise CheckpointError(f"checkpoint {restart} lacks the system state ({type(exc).__name__}: {exc})") from exc
         t_avg0 = float(meta["t_avg0"]) if meta.get("t_avg0") is not None else float("nan")
         for k in state:
             state[k] = list(arrays["ser_" + k])
         n_prof = int(meta["n_prof"])
         prof_acc = {k[5:]: v for k, v in arrays.items() if k.startswith("prof_")}
-    frames = FrameWriter(outp) if (outp is not None and p.frames > 0) else None
+        frame_entries = meta.get("frames") or []
+    frames = FrameWriter(outp, entries=frame_entries) if (outp is not None and p.frames > 0) else None
     bar = _Progress(float(sum(plan)) * s.dt, progress)
     ps_timed = 0
     t_timed = 0.0
     step_at = sum(plan[:start])
-    next_frame = step_at
+    next_frame = -(-step_at // p.frames) * p.frames if p.frames else step_at  # the uninterrupted run's next frame
+    last_ckpt_wall = time.perf_counter()
+    done_chunks = start
     next_ckpt = (step_at // p.checkpoint_every + 1) * p.checkpoint_every if p.checkpoint_every else None
     yc_plane = 0.5 * p.H if isinstance(p, PlaneShear) else 0.0
 
@@ -231,9 +246,13 @@ def run(p: Common, out: str | Path | None = None, progress: bool = False, restar
         bar.update(s.t)
         done_chunks = ci + 1
         want_ckpt = next_ckpt is not None and step_at >= next_ckpt
+        # the last chunk is followed by the final checkpoint anyway
+        wall_due = (checkpoint_wall_s is not None and done_chunks < len(plan)
+                    and time.perf_counter() - last_ckpt_wall >= checkpoint_wall_s)
         stop = stop_after_chunks is not None and done_chunks - start >= stop_after_chunks
-        if outp is not None and (want_ckpt or stop):
-            _checkpoint(outp / "checkpoint.npz", s, state, prof_acc, n_prof, done_chunks, t_avg0, p)
+        if outp is not None and (want_ckpt or wall_due or stop):
+            _checkpoint(outp / "checkpoint.npz", s, state, prof_acc, n_prof, done_chunks, t_avg0, p, frames)
+            last_ckpt_wall = time.perf_counter()
             while next_ckpt is not None and step_at >= next_ckpt:
                 next_ckpt += p.checkpoint_every
         if stop:
@@ -243,19 +262,40 @@ def run(p: Common, out: str | Path | None = None, progress: bool = False, restar
     wall_s = time.perf_counter() - wall0
     rate = ps_timed / t_timed if t_timed > 0 else float("nan")
     res = _summarise(p, b, s, state, prof_acc, n_prof, avg_chunk0, t_avg0, rate, wall_s, outp)
+    res.resumed_from_chunk = start
+    res.chunks = len(plan)
     if outp is not None and finished:
-        _checkpoint(outp / "checkpoint.npz", s, state, prof_acc, n_prof, len(plan), t_avg0, p)
+        _checkpoint(outp / "checkpoint.npz", s, state, prof_acc, n_prof, len(plan), t_avg0, p, frames)
         _write_outputs(outp, p, b, res, state, threads)
     return res
 
 
-def _checkpoint(path: Path, s, state, prof_acc, n_prof, chunk, t_avg0, p) -> None:
+def _checkpoint(path: Path, s, state, prof_acc, n_prof, chunk, t_avg0, p, frames: FrameWriter | None) -> None:
     arrays = {"sys_" + k: v for k, v in s.state_dict().items()}
     arrays.update({"ser_" + k: np.asarray(v, dtype=float) for k, v in state.items()})
     arrays.update({"prof_" + k: np.asarray(v) for k, v in prof_acc.items()})
     meta = {"scene": p.scene, "params": p.to_dict(), "chunk": chunk, "n_prof": n_prof,
-            "t_avg0": t_avg0 if math.isfinite(t_avg0) else None, "version": __version__}
+            "t_avg0": t_avg0 if math.isfinite(t_avg0) else None, "version": __version__,
+            "frames": [list(entry) for entry in frames.entries] if frames is not None else []}
     save_checkpoint(path, arrays, meta)
+
+
+def _check_restart(path: Path, arrays: dict, meta: dict, p: Common, n_plan: int, state: dict) -> int:
+    """The chunk a checkpoint continues from; CheckpointError unless it belongs to this very run."""
+    # parameters compared as the checkpoint stored them (JSON), so 0.1 and 0.1 from a file compare equal
+    if meta.get("scene") != p.scene or meta.get("params") != json.loads(dumps(p.to_dict())):
+        raise CheckpointError(f"checkpoint {path} was written by other parameters")
+    if meta.get("version") != __version__:
+        raise CheckpointError(f"checkpoint {path} was written by dem {meta.get('version')}, this is {__version__}")
+    chunk = meta.get("chunk")
+    if not isinstance(chunk, int) or not 0 <= chunk <= n_plan:
+        raise CheckpointError(f"checkpoint {path} has chunk {chunk!r}: allowed 0 <= chunk <= {n_plan}")
+    for k in state:  # one sample per chunk done, in every series
+        if ("ser_" + k) not in arrays or len(arrays["ser_" + k]) != chunk:
+            raise CheckpointError(f"checkpoint {path} has an incomplete series {k!r}")
+    if not isinstance(meta.get("n_prof"), int):
+        raise CheckpointError(f"checkpoint {path} lacks n_prof")
+    return chunk
 
 
 def _summarise(p, b: Built, s, state, prof_acc, n_prof, avg_chunk0, t_avg0, rate, wall_s, outp) -> Result:

@@ -3,12 +3,16 @@
 Resumable by construction: a case is complete when its `result.json` exists (written atomically, by a
 rename, as the very last act of the case), so a sweep killed at any point, SIGKILL included, restarts
 with nothing lost, duplicated or corrupt: complete cases are skipped, incomplete folders are cleared
-and rerun. A failing case records its reason and the others go on. The results table (CSV) is rebuilt
-from the result files, also atomically.
+and rerun, except a DEM case's, which continues from its last checkpoint (bit-identically). A failing
+case records its reason and the others go on. A full or read-only disk is not a case failure: the sweep
+stops with a StorageFault (an OSError), recording nothing for the case it interrupted. The results table
+(CSV) is rebuilt from the result files, also atomically.
 """
 
 from __future__ import annotations
 
+import csv
+import errno
 import hashlib
 import itertools
 import json
@@ -22,9 +26,10 @@ import tomllib
 import traceback
 import warnings
 from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
+from contextlib import contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Callable, Protocol
+from typing import IO, Any, Callable, Iterator, Protocol
 
 from pydriver.validation import ParameterError
 
@@ -32,16 +37,37 @@ SCENES: tuple[str, ...] = ("simple-shear", "plane-shear", "cooling")
 CONTINUUM_MODELS: tuple[str, ...] = ("kt", "mkt", "ekt")
 MODELS: tuple[str, ...] = (*CONTINUUM_MODELS, "dem")
 RESULT_FILE = "result.json"
+# errors of the disk, not of the case: rerunning on a disk with room gives the case's real answer
+STORAGE_ERRNOS: frozenset[int] = frozenset({errno.ENOSPC, errno.EDQUOT, errno.EFBIG, errno.EROFS})
+# a case that failed with less room than this left is taken to have failed for want of space (a solver's own
+# message for a failed write is no OSError)
+LOW_SPACE_BYTES = 1 << 20
+
+
+class StorageFault(OSError):
+    """The output disk is full or read-only: the sweep stops, the interrupted case is not recorded.
+
+    Its message is one line: the path, the errno's text, and that completed cases are kept and that
+    rerunning the same command resumes."""
 
 
 class Backend(Protocol):
-    """How one kind of case is run: its allowed parameter keys and the run itself."""
+    """How one kind of case is run: its allowed parameter keys and the run itself.
+
+    Optionally `resumable(scene, model, params, case_dir) -> bool`: whether the folder of an interrupted
+    attempt holds what `run` continues from (then it is kept, not cleared)."""
 
     name: str
 
     def keys(self, scene: str, model: str) -> dict[str, str]: ...
 
     def run(self, scene: str, model: str, params: dict[str, Any], case_dir: Path) -> dict[str, Any]: ...
+
+
+def _resumable(backend: Backend, case: Case, work: Path) -> bool:
+    """Whether an interrupted attempt's folder holds something the backend continues from (a checkpoint)."""
+    check = getattr(backend, "resumable", None)
+    return bool(check is not None and work.is_dir() and check(case.scene, case.model, dict(case.params), work))
 
 
 @dataclass(frozen=True)
@@ -153,17 +179,32 @@ def sweep_from_dict(data: dict[str, Any], source: str = "<python>") -> Sweep:
 
 
 # ------------------------------------------------------------------ running
-def _write_json_atomic(path: Path, payload: dict[str, Any]) -> None:
+def _write_atomic(path: Path, write: Callable[[IO[str]], None]) -> None:
+    """Write through a temporary file, fsync and rename: a reader sees the old file or the whole new one,
+    and a failure (a full disk) leaves no temporary behind."""
     fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
     try:
-        with os.fdopen(fd, "w") as handle:
-            json.dump(payload, handle, indent=1, default=_json_default)
+        with os.fdopen(fd, "w", newline="") as handle:
+            write(handle)
             handle.flush()
             os.fsync(handle.fileno())
         os.replace(tmp, path)
     except BaseException:
         Path(tmp).unlink(missing_ok=True)
         raise
+
+
+def _write_json_atomic(path: Path, payload: dict[str, Any]) -> None:
+    _write_atomic(path, lambda handle: json.dump(payload, handle, indent=1, default=_json_default))
+
+
+def _write_csv_atomic(path: Path, header: list[str], rows: list[list[Any]]) -> None:
+    def write(handle: IO[str]) -> None:
+        writer = csv.writer(handle)
+        writer.writerow(header)
+        writer.writerows(rows)
+
+    _write_atomic(path, write)
 
 
 def _json_default(value: Any) -> Any:
@@ -182,13 +223,69 @@ def read_result(case_dir: Path) -> dict[str, Any] | None:
         return None
 
 
+def _free_bytes(path: Path) -> int | None:
+    try:
+        return shutil.disk_usage(path).free
+    except OSError:
+        return None
+
+
+def storage_fault(exc: BaseException, where: Path, judge_free_space: bool = False) -> StorageFault | None:
+    """The sweep-stopping error if exc comes from a full or read-only disk, else None (the case's own failure).
+
+    An OSError with a storage errno counts, also wrapped in another exception; with judge_free_space, so does
+    any failure after which less than LOW_SPACE_BYTES are left where the case writes."""
+    code: int | None = None
+    path: object = None
+    seen: BaseException | None = exc
+    visited: set[int] = set()
+    while seen is not None and id(seen) not in visited and code is None:  # exc, then what it was raised from
+        visited.add(id(seen))
+        if isinstance(seen, OSError) and seen.errno in STORAGE_ERRNOS:
+            code, path = seen.errno, seen.filename
+        seen = seen.__cause__ or seen.__context__
+    if code is None and judge_free_space:
+        free = _free_bytes(where)
+        if free is not None and free < LOW_SPACE_BYTES:
+            code = errno.ENOSPC
+    if code is None:
+        return None
+    # the folder is named rather than a temporary file inside it; a file elsewhere is named itself
+    named = Path(os.fsdecode(path)) if isinstance(path, (str, bytes, os.PathLike)) else None
+    shown = str(named) if named and not named.resolve().is_relative_to(where.resolve()) else str(where)
+    text = os.strerror(code)
+    return StorageFault(code, f"{text[:1].lower()}{text[1:]} ({errno.errorcode[code]}); the cases completed so far "
+                              "are kept, and rerunning the same command resumes the rest", shown)
+
+
+@contextmanager
+def _storage_faults(where: Path) -> Iterator[None]:
+    """Turn a full or read-only disk under `where` into a StorageFault; other errors pass unchanged."""
+    try:
+        yield
+    except StorageFault:
+        raise
+    except OSError as exc:
+        fault = storage_fault(exc, where)
+        if fault is None:
+            raise
+        raise fault from exc
+
+
 def run_case(case: Case, case_dir: Path) -> dict[str, Any]:
-    """Run one case in a clean folder and store its result atomically; never raises for a case failure."""
-    if case_dir.exists():
-        shutil.rmtree(case_dir)  # an incomplete earlier attempt (killed mid-way): start it afresh
+    """Run one case and store its result atomically; never raises for a case failure.
+
+    The case runs in `<case_dir>.partial`, cleared first unless its backend continues from what an
+    interrupted attempt left there (a DEM checkpoint). A full or read-only disk raises StorageFault and
+    leaves the .partial folder, recording nothing: the case is not failed, it is unfinished."""
+    backend = BACKENDS[case.backend]
     work = case_dir.with_name(case_dir.name + ".partial")
-    shutil.rmtree(work, ignore_errors=True)
-    work.mkdir(parents=True)
+    with _storage_faults(work):
+        if case_dir.exists():
+            shutil.rmtree(case_dir)  # an unreadable result of an earlier attempt, or a failure being retried
+        if not _resumable(backend, case, work):
+            shutil.rmtree(work, ignore_errors=True)  # an attempt killed mid-way: start it afresh
+        work.mkdir(parents=True, exist_ok=True)
     start = time.perf_counter()
     record: dict[str, Any] = {"scene": case.scene, "model": case.model, "backend": case.backend,
                               "params": case.params, "case_id": case.case_id}
@@ -196,27 +293,32 @@ def run_case(case: Case, case_dir: Path) -> dict[str, Any]:
     try:
         with warnings.catch_warnings(record=True) as caught:
             warnings.simplefilter("always")
-            outputs = BACKENDS[case.backend].run(case.scene, case.model, dict(case.params), work)
+            outputs = backend.run(case.scene, case.model, dict(case.params), work)
         # paths inside the work folder are reported where they will be after the rename below
         outputs = {k: (v.replace(str(work), str(case_dir)) if isinstance(v, str) else v) for k, v in outputs.items()}
         record.update(status="done", outputs=outputs, reason=None)
     except (ParameterError, ValueError, RuntimeError, ArithmeticError, OSError) as exc:
+        fault = storage_fault(exc, work, judge_free_space=True)
+        if fault is not None:
+            raise fault from exc
         record.update(status="failed", outputs={}, reason=f"{type(exc).__name__}: {exc}")
     except Exception as exc:  # a bug in a backend: keep the trace in the record, go on with the others
+        fault = storage_fault(exc, work, judge_free_space=True)
+        if fault is not None:
+            raise fault from exc
         record.update(status="failed", outputs={}, reason=f"{type(exc).__name__}: {exc}",
                       trace=traceback.format_exc(limit=8))
     record["wall_s"] = time.perf_counter() - start
     # warnings (near packing, ...) belong to the case: stored with it, shown once by the sweep
     record["warnings"] = sorted({str(w.message) for w in caught if not issubclass(w.category, ResourceWarning)})
-    _write_json_atomic(work / RESULT_FILE, record)
-    os.replace(work, case_dir)  # the folder appears complete, with its result, or not at all
+    with _storage_faults(work):
+        _write_json_atomic(work / RESULT_FILE, record)
+        os.replace(work, case_dir)  # the folder appears complete, with its result, or not at all
     return record
 
 
 def write_table(out: Path, cases: list[Case]) -> Path:
     """One CSV row per case (parameters, outputs, wall time, status), from the stored result files."""
-    from pydriver.plots import write_csv_atomic
-
     records = [r for c in cases if (r := read_result(out / "cases" / c.case_id)) is not None]
     param_keys = sorted({k for r in records for k in r["params"]})
     meta = ["case_id", "scene", "model", "backend"]
@@ -229,7 +331,7 @@ def write_table(out: Path, cases: list[Case]) -> Path:
              *(_cell(r.get("outputs", {}).get(k)) for k in output_keys), f"{r['wall_s']:.4g}", r["status"],
              r.get("reason") or ""] for r in records]
     table = out / "results.csv"
-    write_csv_atomic(table, header, rows)
+    _write_csv_atomic(table, header, rows)
     return table
 
 
@@ -247,9 +349,10 @@ def run_sweep(sweep: Sweep, out: str | Path, workers: int = 1, retry_failed: boo
     if workers < 1:
         raise ParameterError("workers", workers, "an integer >= 1")
     out = Path(out).resolve()
-    (out / "cases").mkdir(parents=True, exist_ok=True)
-    _write_json_atomic(out / "sweep.json", {"scene": sweep.scene, "models": sweep.models,
-                                            "grid": sweep.grid, "backend": sweep.backend, "source": sweep.source})
+    with _storage_faults(out):
+        (out / "cases").mkdir(parents=True, exist_ok=True)
+        _write_json_atomic(out / "sweep.json", {"scene": sweep.scene, "models": sweep.models, "grid": sweep.grid,
+                                                "backend": sweep.backend, "source": sweep.source})
     cases = sweep.cases()
     summary = SweepSummary(cases_total=len(cases), out=str(out))
     todo: list[Case] = []
@@ -272,7 +375,8 @@ def run_sweep(sweep: Sweep, out: str | Path, workers: int = 1, retry_failed: boo
         else:
             summary.cases_failed += 1
             summary.failures.append({"case_id": result["case_id"], "reason": result.get("reason", "")})
-        write_table(out, cases)
+        with _storage_faults(out):
+            write_table(out, cases)
         bar(result)
         if on_case is not None:
             on_case(result)
@@ -281,13 +385,24 @@ def run_sweep(sweep: Sweep, out: str | Path, workers: int = 1, retry_failed: boo
         for case in todo:
             record(run_case(case, out / "cases" / case.case_id))
     else:
+        fault: StorageFault | None = None
         with ProcessPoolExecutor(max_workers=workers) as pool:
             pending: set[Future] = {pool.submit(run_case, c, out / "cases" / c.case_id) for c in todo}
             while pending:
                 finished, pending = wait(pending, return_when=FIRST_COMPLETED)
                 for fut in finished:
-                    record(fut.result())
-    summary.table = str(write_table(out, cases))
+                    if fut.cancelled():
+                        continue
+                    try:
+                        record(fut.result())
+                    except StorageFault as exc:  # start nothing new; the cases running finish and are kept
+                        fault = fault or exc
+                        for waiting in pending:
+                            waiting.cancel()
+        if fault is not None:
+            raise fault
+    with _storage_faults(out):
+        summary.table = str(write_table(out, cases))
     return summary
 
 
@@ -355,9 +470,14 @@ class TheoryBackend:
 
 
 class DemBackend:
-    """The bundled numba DEM (dem package): the particle-scale reference."""
+    """The bundled numba DEM (dem package): the particle-scale reference.
+
+    A case checkpoints every `checkpoint_wall_s` seconds of wall time; an interrupted case continues from
+    its last checkpoint, bit-identically, unless the checkpoint is unreadable or from other parameters."""
 
     name = "dem"
+    checkpoint_wall_s: float = 30.0  # a killed case loses at most about this much work; a write costs ~ms
+    CHECKPOINT = "checkpoint.npz"
 
     def _scene_class(self, scene: str) -> type:
         from dem import scenes
@@ -368,12 +488,25 @@ class DemBackend:
     def keys(self, scene: str, model: str) -> dict[str, str]:
         return self._scene_class(scene).keys()
 
+    def resumable(self, scene: str, model: str, params: dict[str, Any], case_dir: Path) -> bool:
+        return (case_dir / self.CHECKPOINT).is_file()  # whether it fits this case is judged when it is loaded
+
     def run(self, scene: str, model: str, params: dict[str, Any], case_dir: Path) -> dict[str, Any]:
+        from dem.output import CheckpointError
         from dem.runner import run
 
         scene_params = self._scene_class(scene)(**params)
         scene_params.validate()
-        return run(scene_params, out=case_dir).summary()
+        checkpoint = case_dir / self.CHECKPOINT
+        if checkpoint.is_file():
+            try:
+                return run(scene_params, out=case_dir, restart=checkpoint,
+                           checkpoint_wall_s=self.checkpoint_wall_s).summary()
+            except CheckpointError as exc:
+                warnings.warn(f"an interrupted DEM run's checkpoint was not used, the case started afresh: {exc}")
+                shutil.rmtree(case_dir)
+                case_dir.mkdir()
+        return run(scene_params, out=case_dir, checkpoint_wall_s=self.checkpoint_wall_s).summary()
 
 
 class OpenFoamBackend:

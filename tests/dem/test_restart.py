@@ -58,3 +58,61 @@ def test_deterministic_for_a_thread_count(threads):
     r2 = dem.run(p)
     assert r1.T_star == r2.T_star and r1.p_star == r2.p_star and r1.tau_star == r2.tau_star
     numba.set_num_threads(1)
+
+
+def test_result_does_not_depend_on_when_checkpoints_are_written(tmp_path):
+    """A checkpoint after every chunk (wall interval 0) only reads the state: same trajectory, same series."""
+    p = SimpleShear(phi=0.4, particles=200, kstar=1e4, strain=1.0, samples=20)
+    quiet = dem.run(p, out=tmp_path / "quiet")
+    busy = dem.run(p, out=tmp_path / "busy", checkpoint_wall_s=0.0)
+    pa, va, ta = _final(tmp_path / "quiet")
+    pb, vb, tb = _final(tmp_path / "busy")
+    assert ta == tb and np.array_equal(pa, pb) and np.array_equal(va, vb)
+    assert (tmp_path / "quiet" / "timeseries.csv").read_bytes() == (tmp_path / "busy" / "timeseries.csv").read_bytes()
+    assert (quiet.T_star, quiet.p_star, quiet.tau_star) == (busy.T_star, busy.p_star, busy.tau_star)
+    assert (quiet.resumed_from_chunk, quiet.chunks) == (0, 20)
+
+
+def test_restart_records_its_chunk_and_continues_frames(tmp_path):
+    """A restart says where it continued from; particle frames keep the uninterrupted run's steps and numbering."""
+    p = SimpleShear(phi=0.4, particles=100, kstar=1e4, strain=0.5, samples=10, frames=200)
+    dem.run(p, out=tmp_path / "full")
+    dem.run(p, out=tmp_path / "part", stop_after_chunks=4)
+    resumed = dem.run(p, out=tmp_path / "part", restart=tmp_path / "part" / "checkpoint.npz")
+    assert (resumed.resumed_from_chunk, resumed.chunks) == (4, 10)
+    assert (tmp_path / "full" / "particles.pvd").read_text() == (tmp_path / "part" / "particles.pvd").read_text()
+    assert sorted(f.name for f in (tmp_path / "full" / "frames").iterdir()) == \
+        sorted(f.name for f in (tmp_path / "part" / "frames").iterdir())
+
+
+def test_unusable_checkpoint_is_refused_before_any_step(tmp_path):
+    from dem.output import CheckpointError
+    p = SimpleShear(phi=0.4, particles=100, kstar=1e4, strain=0.3, samples=10)
+    dem.run(p, out=tmp_path / "a", stop_after_chunks=3)
+    ckpt = tmp_path / "a" / "checkpoint.npz"
+    with pytest.raises(CheckpointError, match="other parameters"):
+        dem.run(SimpleShear(phi=0.4, particles=100, kstar=1e4, strain=0.3, samples=10, seed=2), restart=ckpt)
+    ckpt.write_bytes(ckpt.read_bytes()[: ckpt.stat().st_size // 2])  # a torn file (not a rename: never ours)
+    with pytest.raises(CheckpointError, match="unreadable"):
+        dem.run(p, restart=ckpt)
+    ckpt.write_text("not a checkpoint")
+    with pytest.raises(CheckpointError, match="unreadable"):
+        dem.run(p, restart=ckpt)
+
+
+def test_failed_checkpoint_write_keeps_the_old_one_and_no_temporary(tmp_path, monkeypatch):
+    import errno
+
+    from dem import output
+    path = tmp_path / "checkpoint.npz"
+    output.save_checkpoint(path, {"x": np.arange(3.0)}, {"chunk": 1})
+    before = path.read_bytes()
+
+    def full_disk(*_args, **_kwargs):
+        raise OSError(errno.ENOSPC, "No space left on device")
+
+    monkeypatch.setattr(output.np, "savez", full_disk)
+    with pytest.raises(OSError):
+        output.save_checkpoint(path, {"x": np.arange(4.0)}, {"chunk": 2})
+    assert path.read_bytes() == before
+    assert sorted(f.name for f in tmp_path.iterdir()) == ["checkpoint.npz"]
