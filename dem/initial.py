@@ -116,8 +116,9 @@ def _lattice(n: int, radius: np.ndarray, lo: np.ndarray, hi: np.ndarray, periodi
     best = max((_lattice_sites(L, dmax, periodic, fcc) for fcc in (True, False)), key=lambda x: x[0].shape[0])
     sites, nn = best
     if sites.shape[0] < n:
-        raise ValueError(f"phi too high for an overlap-free start: {n} particles need more than "
-                         f"the {sites.shape[0]} lattice sites that fit the box")
+        raise ValueError(f"phi is out of range for {n} particles: allowed a phi whose box holds {n} "
+                         f"overlap-free lattice sites for the start (this box holds {sites.shape[0]}); "
+                         f"lower phi, or use more particles (a larger box fits the lattice better)")
     sites = sites + lo
     keep = rng.choice(sites.shape[0], size=n, replace=False)
     pts = sites[np.sort(keep)]

@@ -9,6 +9,8 @@ from typing import Any, Iterable
 
 import numpy as np
 
+from pydriver.atomic import write_atomic, write_text_atomic
+
 
 def _clean(v: Any) -> Any:
     # JSON has no NaN/inf; None says "not measured"
@@ -29,13 +31,7 @@ def _clean(v: Any) -> Any:
 
 
 def write_json(path: Path, obj: dict) -> None:
-    tmp = Path(str(path) + ".tmp")
-    try:
-        tmp.write_text(json.dumps(_clean(obj), indent=2, sort_keys=False) + "\n")
-        os.replace(tmp, path)
-    except BaseException:
-        tmp.unlink(missing_ok=True)  # a full disk leaves no half-written temporary behind
-        raise
+    write_text_atomic(path, json.dumps(_clean(obj), indent=2, sort_keys=False) + "\n")
 
 
 def dumps(obj: dict) -> str:
@@ -98,16 +94,8 @@ def save_checkpoint(path: Path, arrays: dict[str, np.ndarray], meta: dict) -> No
 
     Atomic and durable: written to a temporary file, fsync'd, then renamed over the old checkpoint, so a
     kill or a full disk at any moment leaves the previous checkpoint intact and no temporary behind."""
-    tmp = Path(str(path) + ".tmp.npz")
-    try:
-        with open(tmp, "wb") as handle:
-            np.savez(handle, __meta__=np.array(json.dumps(_clean(meta))), **arrays)
-            handle.flush()
-            os.fsync(handle.fileno())
-        os.replace(tmp, path)
-    except BaseException:
-        tmp.unlink(missing_ok=True)
-        raise
+    write_atomic(path, lambda handle: np.savez(handle, __meta__=np.array(json.dumps(_clean(meta))), **arrays),
+                 binary=True)
 
 
 def load_checkpoint(path: Path) -> tuple[dict[str, np.ndarray], dict]:

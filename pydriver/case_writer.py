@@ -183,29 +183,33 @@ snGradSchemes   { default corrected; }
 
 def _solution(p: dict) -> str:
     head = _header(p, "dictionary", "fvSolution", "system")
+    # the divergence guard scales with the scene's temperature: a fixed m^2/s^2 cap misfires at high shear rates
+    theta_max = 1e3 * p["T0"] if p["scene"] == "cooling" else 1e12 * (p["gammadot"] * p["d"]) ** 2
     if p["scene"] == "simple-shear":
-        return head + """solvers
-{
-    Theta { solver diagonal; }
-}
+        return head + f"""solvers
+{{
+    Theta {{ solver diagonal; }}
+}}
 
 granularFoam
-{
+{{
     nOuterCorrectors 1;
     steadyTolerance  1e-13;     // relative change of Theta per pseudo-time step
     runawaySteps     5;
-}
+    ThetaMax         {_num(theta_max)};   // divergence guard: 1e12 (gammadot d)^2
+}}
 """
     if p["scene"] == "cooling":
-        return head + """solvers
-{
-    Theta { solver diagonal; }
-}
+        return head + f"""solvers
+{{
+    Theta {{ solver diagonal; }}
+}}
 
 granularFoam
-{
+{{
     nOuterCorrectors 3;         // re-linearise the dissipation within each step
-}
+    ThetaMax         {_num(theta_max)};   // divergence guard: 1e3 T0 (cooling never heats)
+}}
 """
     return head + f"""solvers
 {{
@@ -218,7 +222,7 @@ granularFoam
 {{
     nOuterCorrectors 1;
     steadyTolerance  {_num(p['tolerance'])};    // relative change of alpha, U, Theta per pseudo-time step
-    runawaySteps     50;
+    ThetaMax         {_num(theta_max)};   // divergence guard: 1e12 (U d/H)^2
     pseudoTransient  true;      // inertial particle-pressure mobility (same steady state, see docs/solver.md)
     accelerate       true;      // Aitken jumps along the slowest mode (same steady state)
     accelerateWindow 10;

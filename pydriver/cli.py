@@ -156,7 +156,6 @@ def _stability(args: argparse.Namespace) -> int:
 
     rows = run_matrix(args.out, quick=not args.full)
     text = summary_markdown(rows)
-    (Path(args.out) / "stability.md").write_text("# Stability matrix\n\n" + text + "\n")
     if args.json:
         counts: dict[str, int] = {}
         for r in rows:
@@ -189,8 +188,6 @@ def main(argv: Sequence[str] | None = None) -> int:
     argv = list(sys.argv[1:] if argv is None else argv)
     if argv[:1] == ["test"]:  # everything after `test` belongs to pytest, options included
         return _run_tests(argv[1:])
-    parser = _build_parser()
-    args = parser.parse_args(argv)
     shown: set[str] = set()
 
     def show_once(message: Warning | str, *_args: object, **_kwargs: object) -> None:
@@ -201,7 +198,11 @@ def main(argv: Sequence[str] | None = None) -> int:
     warnings.simplefilter("always")
     warnings.simplefilter("ignore", ResourceWarning)  # interpreter housekeeping, not the user's business
     warnings.showwarning = show_once
+    parser = _build_parser()
     try:
+        if argv[:1] in (["run"], ["dem"]):  # their own parsers take every argument, options first included
+            return _passthrough("pydriver.run_cli" if argv[0] == "run" else "dem.cli", argv[1:])
+        args = parser.parse_args(argv)
         if args.command == "setup":
             from pydriver import setup_env
 

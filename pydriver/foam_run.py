@@ -17,11 +17,57 @@ from pydriver import foam_env
 
 
 class FoamRunError(RuntimeError):
-    """An OpenFOAM program failed; the message holds the program, the log path and the log's tail."""
+    """An OpenFOAM program failed. str(): one line, the program and why (its FatalError, or the signal that
+    killed it) with the log's path; .tail: the log's FATAL ERROR block or last lines, for the details."""
 
-    def __init__(self, program: str, log: Path, tail: str):
+    def __init__(self, program: str, log: Path, tail: str, summary: str | None = None):
         self.program, self.log, self.tail = program, log, tail
-        super().__init__(f"{program} failed (log: {log}):\n{tail}")
+        self.summary = summary if summary is not None else _summary(tail)
+        super().__init__(f"{program} failed: {self.summary} (log: {log})")
+
+
+# OpenFOAM's noise when PWD is inherited from another folder; never part of a message
+_NOISE = ("PWD is not the cwd()", "From function Foam::fileName Foam::cwd_L()", "in file POSIX.C at line")
+
+
+def _log_lines(log: Path) -> list[str]:
+    try:
+        lines = log.read_text(errors="replace").splitlines()
+    except OSError:
+        return []
+    return [ln for ln in lines if not any(n in ln for n in _NOISE) and ln.strip() != "--> FOAM Warning :"]
+
+
+def _summary(text: str, returncode: int | None = None) -> str:
+    """One line: the FatalError's message (without its 'From function' trailer), else the killing signal
+    and the last reported time step, else the last non-empty line."""
+    lines = text.splitlines()
+    for i, line in enumerate(lines):
+        if "FOAM FATAL" in line:
+            words: list[str] = []
+            for follow in lines[i + 1:i + 30]:
+                s = follow.strip()
+                if s.startswith(("From function", "From ", "FOAM exiting", "FOAM aborting")):
+                    break
+                if s.startswith("file:"):
+                    words.append(f"[{s}]")
+                    break
+                if s:
+                    words.append(s)
+            return " ".join(" ".join(words).split()) or "FatalError"
+    steps = [ln for ln in lines if ln.startswith("Time = ")]
+    where = f" after '{' '.join(steps[-1].split()[:3])}'" if steps else ""
+    if returncode is not None and returncode < 0:
+        import signal
+
+        name = signal.Signals(-returncode).name
+        what = {"SIGFPE": "floating-point exception", "SIGSEGV": "segmentation fault",
+                "SIGKILL": "killed", "SIGXFSZ": "file size limit exceeded"}.get(name, "signal")
+        return f"crashed with {name} ({what}){where}"
+    if any("sigFpe" in ln or "Floating point exception" in ln for ln in lines):
+        return f"crashed with a floating-point exception (sigFpe){where}"
+    rest = [ln.strip() for ln in lines if ln.strip()]
+    return rest[-1] if rest else "no output"
 
 
 @dataclass
@@ -35,9 +81,8 @@ class RunResult:
 
 
 def _tail(log: Path, n: int = 25) -> str:
-    try:
-        lines = log.read_text(errors="replace").splitlines()
-    except OSError:
+    lines = _log_lines(log)
+    if not lines:
         return "(no log)"
     # OpenFOAM's FATAL ERROR block is what a user needs: show it whole when present
     for i, line in enumerate(lines):
@@ -49,6 +94,7 @@ def _tail(log: Path, n: int = 25) -> str:
 def _run(cmd: list[str], case: Path, log_name: str, env: dict[str, str], progress=None,
          end_time: float | None = None, time_limit: float | None = None) -> float:
     log = case / log_name
+    env = {**env, "PWD": str(case)}  # OpenFOAM compares PWD with its cwd and warns at every path lookup
     start = time.perf_counter()
     with open(log, "w") as out:
         proc = subprocess.Popen(cmd, cwd=case, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
@@ -60,22 +106,29 @@ def _run(cmd: list[str], case: Path, log_name: str, env: dict[str, str], progres
             timer.daemon = True
             timer.start()
         time_re = re.compile(r"^Time = (\S+)\s+residual = (\S+)")
-        for line in proc.stdout:
-            out.write(line)
-            if progress is not None and end_time:
-                m = time_re.match(line)
-                if m:
-                    progress(float(m.group(1)) / end_time, float(m.group(2)))
+        try:
+            for line in proc.stdout:
+                out.write(line)
+                if progress is not None and end_time:
+                    m = time_re.match(line)
+                    if m:
+                        progress(float(m.group(1)) / end_time, float(m.group(2)))
+        except BaseException:  # the log cannot be written (a full disk) or the user interrupts: no orphan
+            proc.kill()
+            proc.wait()
+            proc.stdout.close()
+            raise
         rc = proc.wait()
+        proc.stdout.close()
         if timer is not None:
             timer.cancel()
     wall = time.perf_counter() - start
+    name = Path(cmd[0]).name if cmd[0] != "mpirun" else "mpirun " + Path(cmd[5]).name
     if rc != 0 and time_limit and wall >= time_limit:
-        raise FoamRunError(Path(cmd[0]).name, log, f"stopped at its wall-time budget of {time_limit:g} s "
-                                                   f"(raise max_wall_s to allow a longer run)\n{_tail(log, 5)}")
+        raise FoamRunError(name, log, _tail(log, 5), f"stopped at its wall-time budget of {time_limit:g} s "
+                                                     f"(raise max_wall_s to allow a longer run)")
     if rc != 0:
-        raise FoamRunError(Path(cmd[0]).name if cmd[0] != "mpirun" else "mpirun " + Path(cmd[5]).name,
-                           log, _tail(log))
+        raise FoamRunError(name, log, _tail(log), _summary("\n".join(_log_lines(log)), rc))
     return wall
 
 

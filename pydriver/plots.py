@@ -15,6 +15,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 from pydriver import closures  # noqa: E402
+from pydriver.atomic import write_csv_atomic  # noqa: E402,F401  (re-exported: plots.write_csv_atomic)
 from pydriver.homogeneous import simple_shear  # noqa: E402
 
 PAPER_RESTITUTIONS = (0.7, 0.8, 0.9, 0.95, 0.99)
@@ -26,17 +27,6 @@ class Figure:
     csv: Path
     caption: str
     findings: dict[str, object] | None = None  # numbers the report quotes, computed with the figure
-
-
-def write_csv_atomic(path: Path, header: list[str], rows: list[list[object]]) -> None:
-    """Write a CSV through a temporary file and a rename, so a reader never sees half a table."""
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    with os.fdopen(fd, "w", newline="") as handle:
-        writer = csv.writer(handle)
-        writer.writerow(header)
-        writer.writerows(rows)
-    os.replace(tmp, path)
 
 
 def _save(fig: plt.Figure, path: Path) -> None:

@@ -94,6 +94,18 @@ def _error_table(errors: list[dict], fmt: Callable) -> str:
     return "\n".join(lines)
 
 
+def _stability_section(rows: list[dict]) -> str:
+    from pydriver.stability import summary_markdown
+
+    errors = [r for r in rows if r["outcome"] == "error"]
+    verdict = ("No case ended in an error (NaN, crash or unexplained failure)." if not errors else
+               f"{len(errors)} case(s) ended in an error: " + "; ".join(f"{r['label']} ({r['model']})" for r in errors))
+    return (f"Every corner of parameter space below ran with a budget and got one outcome: converged (with its "
+            f"final residual and the independent answer beside it: the closures for the homogeneous scenes, "
+            f"scipy's solve_bvp for plane shear), no steady state (with the theory's verdict), or refused (with "
+            f"the reason). {verdict} Table: stability/stability.csv.\n\n" + summary_markdown(rows))
+
+
 def build_report(out: Path, sizes: Any, versions: str, figs: dict[str, Any], findings: dict[str, Any],
                  plane_dem: dict, plane_foam: dict, wall_s: float, fmt: Callable) -> str:
     thresholds = "\n".join(f"| {e:g} | {k:.3g} |" for e, k in findings["thresholds"])
@@ -152,7 +164,11 @@ Smallest stiffness with an MKT steady state at phi = 0.57 (below it: thermal run
 
 {_error_table(findings["errors"], fmt)}
 
-## 7. Opening the results in ParaView
+## 7. Numerical stability on stiff and extreme cases
+
+{_stability_section(findings["stability"])}
+
+## 8. Opening the results in ParaView
 Continuum: open `{foam_case or "sweeps/plane-shear-openfoam-e*/cases/<case>/case"}/case.foam` (OpenFOAM reader) or the
 VTK folder foamToVTK wrote beside it. DEM: open `{dem_pvd or "sweeps/plane-shear-dem-e*/cases/<case>/particles.pvd"}`
 (Point Gaussian representation, scale by `radius`) in the same session: both use metres with the lower wall at y = 0.

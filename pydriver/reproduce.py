@@ -56,6 +56,7 @@ class Sizes:
     mesh_cells: tuple[int, ...] = (10, 20, 40, 80)
     threads: int = 2
     fit_time_limit: float = 60.0                         # s per BVP solve while fitting the specularity
+    stability: str = "quick"                             # the stability matrix: full | quick | smoke
 
     def describe(self) -> str:
         n_free = round(self.plane_phi_mean * self.plane_L * 0.2 * self.plane_W / (math.pi * 0.008**3 / 6))
@@ -72,11 +73,12 @@ QUICK = Sizes("quick")
 FULL = Sizes("full", shear_phi=tuple(np.round(np.linspace(0.05, 0.62, 24), 4)),
              dem_shear_e=plots.PAPER_RESTITUTIONS, dem_shear_phi=(0.1, 0.2, 0.3, 0.4, 0.5, 0.55, 0.57, 0.6),
              dem_shear_particles=2000, dem_shear_strain=100.0, plane_L=0.2, plane_W=0.1, plane_time=60.0,
-             mesh_cells=(10, 20, 40, 80, 160))
+             mesh_cells=(10, 20, 40, 80, 160), stability="full")
 # seconds-scale, for the end-to-end test: every part runs for real, on tiny systems
 TEST = Sizes("test", shear_e=(0.9,), shear_phi=(0.3, 0.5), dem_shear_e=(0.9,), dem_shear_phi=(0.3,),
              dem_shear_particles=64, dem_shear_strain=2.0, plane_e=(0.9,), plane_L=0.05, plane_W=0.05,
-             plane_time=1.0, plane_cells=10, mesh_cells=(5, 10), threads=1, fit_time_limit=5.0)
+             plane_time=1.0, plane_cells=10, mesh_cells=(5, 10), threads=1, fit_time_limit=5.0,
+             stability="smoke")
 SIZES = {"quick": QUICK, "full": FULL, "test": TEST}
 
 
@@ -145,7 +147,7 @@ def reproduce(out: str | Path = "results", size: str = "quick") -> int:
 
     def part(name: str) -> float:
         timing[name] = time.perf_counter()
-        _say(f"part {len(timing)}/8: {name}")
+        _say(f"part {len(timing)}/9: {name}")
         return timing[name]
 
     # 1. theory ------------------------------------------------------------------------------------
@@ -209,7 +211,13 @@ def reproduce(out: str | Path = "results", size: str = "quick") -> int:
                       "parameters": {"e": e_mesh, "phi_mean": sizes.plane_phi_mean, "specularity": psi[e_mesh]["psi"],
                                      "kstar": sizes.plane_kstar, "cells": list(sizes.mesh_cells)}}, workers=2)
 
-    # 8. figures, errors, report ------------------------------------------------------------------------
+    # 8. stability matrix ----------------------------------------------------------------------------
+    part(f"stability matrix ({sizes.stability})")
+    from pydriver import stability
+
+    stability_rows = stability.run_matrix(out / "stability", corners=stability.corners(sizes.stability))
+
+    # 9. figures, errors, report ------------------------------------------------------------------------
     part("figures, error table, report")
     fig4 = plots.simple_shear_overlay(out, shear_foam, shear_dem, sizes.kstar)
     fig3 = plots.regime_probe(out, shear_dem)
@@ -221,7 +229,7 @@ def reproduce(out: str | Path = "results", size: str = "quick") -> int:
     fig_err = plots.error_against_time(out, errors)
     plots.write_csv_atomic(out / "error_vs_runtime.csv", list(errors[0].keys()) if errors else ["none"],
                            [list(r.values()) for r in errors])
-    findings.update(psi=psi, profiles=profiles, errors=errors, thresholds=thresholds)
+    findings.update(psi=psi, profiles=profiles, errors=errors, thresholds=thresholds, stability=stability_rows)
     report = _report(out, sizes, fig1, fig2, fig4_theory, fig4, fig3, fig789, fig10, fig6, fig_err,
                      findings, plane_dem, plane_foam, time.perf_counter() - wall0)
     _write_atomic(out / "report.md", report)

@@ -1,4 +1,5 @@
 """`pydriver run {simple-shear,plane-shear,cooling} --model {kt,mkt,ekt} [--set KEY=VALUE ...] [--case DIR] [--json]`
+`pydriver run --existing --case DIR`: run a case folder as it is (edited by hand), without rewriting it.
 
 Writes the scene's case (pydriver.case_writer), runs it (pydriver.foam_run), reads it back with meshio
 (pydriver.foam_read) and prints a summary (or, with --json, one JSON object). Bad input: one line naming
@@ -18,7 +19,7 @@ from pathlib import Path
 import numpy as np
 
 from pydriver import case_writer, foam_env, foam_read, foam_run, scenes
-from pydriver.validation import ParameterError
+from pydriver.validation import PHI_MAX, PHI_NEAR_PACKING, ParameterError
 
 
 def _default_case(scene: str, model: str) -> Path:
@@ -30,7 +31,7 @@ def _parser() -> argparse.ArgumentParser:
     from pydriver.cli import _Parser  # one-line errors, exit code 2, like every pydriver command
 
     ap = _Parser(prog="pydriver run", description="Run a scene with the OpenFOAM solver granularFoam")
-    ap.add_argument("scene", choices=scenes.SCENES)
+    ap.add_argument("scene", choices=scenes.SCENES, nargs="?", help="the scene (not with --existing)")
     ap.add_argument("--model", default="kt", choices=scenes.MODELS)
     ap.add_argument("--set", dest="sets", action="extend", nargs="+", default=[], metavar="KEY=VALUE",
                     help="a parameter (repeatable); keys per scene: " +
@@ -38,7 +39,26 @@ def _parser() -> argparse.ArgumentParser:
     ap.add_argument("--case", default=None, help="case directory (default: runs/<scene>-<model>-<time>)")
     ap.add_argument("--json", action="store_true", help="print one JSON object")
     ap.add_argument("--force", action="store_true", help="replace an existing case folder")
+    ap.add_argument("--existing", action="store_true",
+                    help="run the case folder given by --case as it is (dictionaries edited by hand are kept)")
     return ap
+
+
+def run_existing(case: str | Path, show_progress: bool | None = None) -> dict:
+    """Mesh, solve and read a case folder as it stands; the solver's own checks judge its dictionaries."""
+    case = Path(case)
+    if not (case / "system" / "controlDict").is_file():
+        raise ParameterError("case", str(case), "an OpenFOAM case folder (one with system/controlDict)")
+    res = foam_run.run_case(case, vtk=True, show_progress=show_progress)
+    fields = foam_read.read_fields(case)
+    out: dict = {"case": str(case), "steady": res.steady, "message": res.message, "wall_s": res.wall_s,
+                 "log": str(res.log), "alpha_min": float(np.min(fields.alpha)),
+                 "alpha_max": float(np.max(fields.alpha)), "Theta_min": float(np.min(fields.Theta)),
+                 "Theta_max": float(np.max(fields.Theta))}
+    out["phi_max"] = out["alpha_max"]
+    out.update(_log_facts(res.log))
+    _warn_about(out)
+    return out
 
 
 def run_scene(scene: str, model: str, params: dict, case: str | Path | None = None,
@@ -84,7 +104,7 @@ def run_scene(scene: str, model: str, params: dict, case: str | Path | None = No
         out.update(steady=bool(res.steady), T_star=T / (gd * d) ** 2, p_star=float(tr.pressure) / scale,
                    tau_star=float(tr.shear_viscosity) * gd / scale,
                    mu=float(tr.shear_viscosity) * gd / float(tr.pressure), K=K, Theta=T,
-                   reason=None if res.steady else res.message)
+                   reason=None if res.steady else res.message, message=res.message)
     elif scene == "cooling":
         series = foam_read.read_series(case)
         path = case / "cooling_series.csv"
@@ -102,8 +122,38 @@ def run_scene(scene: str, model: str, params: dict, case: str | Path | None = No
         out.update(steady=bool(res.steady), mass_error=mass_error,
                    phi_core=float(np.interp(H / 2, y, prof["phi"])), T_core=float(np.interp(H / 2, y, prof["T"])),
                    slip=_wall_slip(case, p), profiles=str(path), phi_mean=p["phi_mean"],
-                   message=res.message)
+                   phi_max=float(np.max(fields.alpha)), message=res.message)
+    out.update(_log_facts(res.log))
+    _warn_about(out)
     return out
+
+
+def _log_facts(log: Path) -> dict:
+    """What the solver's log says beyond the fields: bounds that acted, pseudo-time steps taken back."""
+    bounded = rejected = 0
+    pending = False  # a bound acted in the step now being solved; it counts if the step is accepted
+    for line in log.read_text(errors="replace").splitlines():
+        if line.startswith("BOUNDING"):
+            pending = True
+        elif line.startswith("REJECTED step"):
+            rejected += 1
+            pending = False
+        elif line.startswith("Time = "):
+            bounded += pending
+            pending = False
+    return {"bounded_steps": bounded, "rejected_steps": rejected}
+
+
+def _warn_about(out: dict) -> None:
+    """A result near the model's edge or one that needed its bounds is said so, never shown as plain."""
+    import warnings
+
+    if out.get("phi_max", 0.0) > PHI_NEAR_PACKING:
+        warnings.warn(f"the solution reaches phi = {out['phi_max']:.4f}, near random close packing "
+                      f"({PHI_MAX}); g0 is very large there and the kinetic theory is at its edge", stacklevel=3)
+    if out.get("bounded_steps"):
+        warnings.warn(f"the solver's bounds on alpha or Theta acted in {out['bounded_steps']} accepted steps "
+                      f"(see 'BOUNDING' in {out['log']}); the result is not an unbounded solution", stacklevel=3)
 
 
 def _wall_slip(case: Path, p: dict) -> float:
@@ -132,14 +182,27 @@ def main(argv: list[str]) -> int:
     except SystemExit as exc:
         return int(exc.code or 0)
     try:
-        params = scenes.parse_sets(args.scene, args.sets)
-        scenes.resolve(args.scene, args.model, params)
+        if args.existing:
+            if args.case is None or args.scene is not None or args.sets:
+                raise ParameterError("--existing", "given", "with --case DIR only (no scene, no --set: the "
+                                                            "case's own dictionaries are run)")
+        elif args.scene is None:
+            raise ParameterError("scene", "(none)", "one of " + ", ".join(scenes.SCENES) + ", or --existing --case DIR")
+        else:
+            params = scenes.parse_sets(args.scene, args.sets)
+            scenes.resolve(args.scene, args.model, params)
     except ParameterError as exc:
         print(f"pydriver run: {exc}", file=sys.stderr)
         return 2
     try:
-        out = run_scene(args.scene, args.model, params, args.case, show_progress=None if not args.json else False,
-                        force=args.force)
+        if args.existing:
+            out = run_existing(args.case, show_progress=None if not args.json else False)
+        else:
+            out = run_scene(args.scene, args.model, params, args.case,
+                            show_progress=None if not args.json else False, force=args.force)
+    except ParameterError as exc:
+        print(f"pydriver run: {exc}", file=sys.stderr)
+        return 2
     except foam_env.FoamNotBuilt as exc:
         print(f"pydriver run: {exc}", file=sys.stderr)
         return 1

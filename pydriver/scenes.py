@@ -199,6 +199,11 @@ def resolve(scene: str, model: str, given: dict[str, object]) -> dict[str, objec
         t_e0 = 1.0 / float(closures.collision_rate(p["phi"], p["T0"], p["d"], p["g0_form"]))
         p["t_E0"] = t_e0
         p.setdefault("end_time", 100.0 * t_e0)
+        # time-accurate: a step longer than the initial collision time overshoots T below zero (refused)
+        if p["end_time"] / int(p["steps"]) > t_e0:
+            raise ParameterError("steps", p["steps"], f">= end_time/t_E0 = {math.ceil(p['end_time'] / t_e0)} "
+                                                      f"(a time step of at most one initial collision time "
+                                                      f"t_E0 = {t_e0:.3g} s)")
     if scene == "plane-shear":
         T_guess = (p["gammadot"] * p["d"]) ** 2
         p.setdefault("T0", T_guess)
@@ -209,7 +214,8 @@ def resolve(scene: str, model: str, given: dict[str, object]) -> dict[str, objec
         low, high = 0.01 / p["gammadot"], 1000.0 / p["gammadot"]
         if not low <= p["deltaT"] <= high:
             raise ParameterError("deltaT", p["deltaT"], f"[{low:g}, {high:g}] s (0.01 to 1000 shear times H/U)")
-        p.setdefault("end_time", 4e6 / p["gammadot"])
+        # the pseudo-time budget: 4e6 shear times, or 2e5 steps where the step is larger than 20 shear times
+        p.setdefault("end_time", max(4e6 / p["gammadot"], 2e5 * p["deltaT"]))
     if p["processes"] > 1 and scene != "plane-shear":
         raise ParameterError("processes", p["processes"], "1 for the one-cell scenes (parallel is for plane-shear)")
     return p

@@ -31,6 +31,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import IO, Any, Callable, Iterator, Protocol
 
+from pydriver.atomic import write_csv_atomic, write_json_atomic
 from pydriver.validation import ParameterError
 
 SCENES: tuple[str, ...] = ("simple-shear", "plane-shear", "cooling")
@@ -179,32 +180,8 @@ def sweep_from_dict(data: dict[str, Any], source: str = "<python>") -> Sweep:
 
 
 # ------------------------------------------------------------------ running
-def _write_atomic(path: Path, write: Callable[[IO[str]], None]) -> None:
-    """Write through a temporary file, fsync and rename: a reader sees the old file or the whole new one,
-    and a failure (a full disk) leaves no temporary behind."""
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    try:
-        with os.fdopen(fd, "w", newline="") as handle:
-            write(handle)
-            handle.flush()
-            os.fsync(handle.fileno())
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
-
-
 def _write_json_atomic(path: Path, payload: dict[str, Any]) -> None:
-    _write_atomic(path, lambda handle: json.dump(payload, handle, indent=1, default=_json_default))
-
-
-def _write_csv_atomic(path: Path, header: list[str], rows: list[list[Any]]) -> None:
-    def write(handle: IO[str]) -> None:
-        writer = csv.writer(handle)
-        writer.writerow(header)
-        writer.writerows(rows)
-
-    _write_atomic(path, write)
+    write_json_atomic(path, payload, default=_json_default)
 
 
 def _json_default(value: Any) -> Any:
@@ -331,7 +308,7 @@ def write_table(out: Path, cases: list[Case]) -> Path:
              *(_cell(r.get("outputs", {}).get(k)) for k in output_keys), f"{r['wall_s']:.4g}", r["status"],
              r.get("reason") or ""] for r in records]
     table = out / "results.csv"
-    _write_csv_atomic(table, header, rows)
+    write_csv_atomic(table, header, rows)
     return table
 
 
@@ -461,8 +438,6 @@ class TheoryBackend:
                 t_c = float(closures.lsd_contact_time(params["kn"], mat.e, mat))
             hist = homogeneous.cooling(params["phi"], mat, params.get("T0", 1e-3), params.get("t_end", 1.0),
                                        model, t_c=t_c, k_form=params.get("k_form", "exponential"))
-            from pydriver.plots import write_csv_atomic
-
             series = case_dir / "cooling.csv"
             write_csv_atomic(series, ["t", "T"], [[t, T] for t, T in zip(hist.t, hist.T)])
             return {"T_end": float(hist.T[-1]), "t_E0": hist.t_E0, "series": str(series.name)}

@@ -44,6 +44,63 @@ def test_simple_shear_corners_match_theory(matrix: list[dict]) -> None:
         assert r["outcome"] == ("converged" if theory.steady else "no steady state"), (r["label"], r["model"], r["evidence"])
 
 
+def _number(text: str, name: str) -> float:
+    import re
+
+    return float(re.search(rf"{name} = ([0-9.eE+-]+)", text).group(1))
+
+
+def test_plane_shear_agrees_with_solve_bvp(matrix: list[dict]) -> None:
+    """Converged plane-shear corners against scipy's BVP: the 40-cell discretisation error (4.5 % KT,
+    2.8 % MKT in T_core, docs/solver.md) at every wall speed and pseudo-time step, 4x smaller at 80 cells."""
+    checked = 0
+    for r in matrix:
+        if r["scene"] != "plane-shear" or r["outcome"] != "converged" or "solve_bvp: T_core" not in r["theory"]:
+            continue
+        cells = int(dict(p.split("=") for p in r["params"].split()).get("cells", 40))
+        if cells < 40:
+            continue
+        diff = float(r["difference_to_theory"])
+        assert diff < (0.06 if cells == 40 else 0.015), (r["label"], r["model"], diff)
+        checked += 1
+    assert checked >= 10
+
+
+def test_adaptive_pseudo_time_step_keeps_the_steady_state(matrix: list[dict]) -> None:
+    """deltaT = 1000 shear times stalls the iteration; the solver cuts it and reaches the same state as 10."""
+    for model in ("kt", "mkt"):
+        big = _row(matrix, "plane shear pseudo-time step 1000 s", model)
+        small = _row(matrix, "plane shear pseudo-time step 10 s", model)
+        assert big["outcome"] == small["outcome"] == "converged"
+        assert abs(_number(big["evidence"], "T_core") / _number(small["evidence"], "T_core") - 1) < 1e-4
+
+
+def test_dense_plane_shear_converges_and_says_it_is_near_packing(matrix: list[dict]) -> None:
+    """phi_mean = 0.6: the core nears packing. MKT used to crash (sigFpe after alpha hit its bound) or stop
+    on a cellwise runaway test that does not hold with conduction; it converges, with rejected steps said."""
+    for model in ("kt", "mkt"):
+        r = _row(matrix, "plane shear phi_mean = 0.6 (core would pass packing)", model)
+        assert r["outcome"] == "converged", r["evidence"]
+        phi_core = _number(r["evidence"], "phi_core")
+        assert 0.6 < phi_core < 0.636
+        assert ("near random close packing" in r["warnings"]) == (phi_core > 0.62), (model, r["warnings"])
+    assert "taken back" in _row(matrix, "plane shear phi_mean = 0.6 (core would pass packing)", "mkt")["evidence"]
+
+
+def test_elastic_plane_shear_is_never_called_steady(matrix: list[dict]) -> None:
+    """No dissipation anywhere: a shrinking pseudo-time step once made the per-step change look converged."""
+    for model in ("kt", "mkt"):
+        r = _row(matrix, "plane shear elastic e = 1", model)
+        assert r["outcome"] == "no steady state", r["evidence"]
+
+
+def test_cooling_corners_match_the_ode(matrix: list[dict]) -> None:
+    for r in matrix:
+        if r["scene"] == "cooling" and r["outcome"] == "converged":
+            assert float(r["difference_to_theory"]) < 1e-4, (r["label"], r["difference_to_theory"])
+    assert _row(matrix, "cooling in 2 time steps (far too large)", "kt")["outcome"] == "refused"
+
+
 def test_named_corners(matrix: list[dict]) -> None:
     assert _row(matrix, "restitution e = 1", "kt")["outcome"] == "no steady state"
     assert _row(matrix, "stiffness k* = 1000", "mkt")["outcome"] == "no steady state"
@@ -55,3 +112,24 @@ def test_named_corners(matrix: list[dict]) -> None:
     for label in ("plane shear wall speed U = 0.002 m/s", "plane shear wall speed U = 20 m/s", "plane shear 5 cells"):
         assert _row(matrix, label, "kt")["outcome"] == "converged", label
     assert "near random close packing" in _row(matrix, "solid fraction phi = 0.63", "kt")["warnings"]
+    for model in ("kt", "mkt"):  # the divergence guard scales with (gammadot d)^2
+        assert _row(matrix, "shear rate 1e+06 1/s", model)["outcome"] == "converged"
+    assert "particles" in _row(matrix, "DEM dense phi = 0.6, 64 particles", "dem")["evidence"]
+    assert _row(matrix, "DEM dense phi = 0.6, 64 particles", "dem")["outcome"] == "refused"
+    assert "k* >= " in _row(matrix, "stiffness k* = 1000", "mkt")["theory"]  # the threshold beside the verdict
+
+
+def test_a_crash_is_an_error_not_a_refusal() -> None:
+    """The classification reads the exception, not words: a sigFpe crash whose log says 'is not' once passed
+    for a refusal."""
+    from pydriver.stability import classify
+
+    crash = {"status": "failed", "reason": "FoamRunError: granularFoam failed: crashed with SIGFPE (floating-point "
+                                           "exception) after 'Time = 1500' (log: x); PWD is not the cwd()"}
+    assert classify(crash)[0] == "error"
+    refusal = {"status": "failed", "reason": "ParameterError: phi = 0.7 is out of range: allowed (0, 0.636)"}
+    assert classify(refusal)[0] == "refused"
+    budget = {"status": "failed", "reason": "FoamRunError: granularFoam failed: stopped at its wall-time budget"}
+    assert classify(budget)[0] == "refused"
+    nan = {"status": "done", "outputs": {"T_star": float("nan"), "steady": True}}
+    assert classify(nan)[0] == "error"

@@ -95,3 +95,32 @@ def test_cli_refuses_by_name(argv, name, capsys):
 def test_parameter_error_type():
     with pytest.raises(ParameterError):
         scenes.resolve("plane-shear", "kt", {"U": -1.0})
+
+
+def test_hand_edited_case_shows_the_solvers_fatal_error(tmp_path):
+    """`pydriver run --existing --case DIR` runs a case as the user left it; nonsense in a dictionary comes
+    back as the solver's FatalError in one line, exit 1, no traceback."""
+    import sys
+
+    case = tmp_path / "case"
+    run_cli.run_scene("simple-shear", "kt", {}, case=case, show_progress=False)
+    props = case / "constant" / "granularProperties"
+    props.write_text(re.sub(r"^e .*$", "e           1.5;", props.read_text(), flags=re.M))
+    proc = subprocess.run([sys.executable, "-m", "pydriver", "run", "--existing", "--case", str(case)],
+                          capture_output=True, text=True, cwd=foam_env.REPO)
+    assert proc.returncode == 1
+    lines = proc.stderr.strip().splitlines()
+    assert len(lines) == 1 and "Traceback" not in proc.stderr
+    assert "entry 'e' = 1.5 is out of range: allowed (0, 1]" in lines[0] and "granularProperties" in lines[0]
+    props.write_text(re.sub(r"^e .*$", "e           0.9;", props.read_text(), flags=re.M))
+    out = run_cli.run_existing(case, show_progress=False)  # the repaired case runs, as the user left it
+    assert out["steady"] is True
+
+
+def test_crash_summary_names_the_signal():
+    from pydriver.foam_run import _summary
+
+    text = "Time = 1480  residual = 0.5\nBOUNDING alpha: 2 cells\n#0  Foam::error::printStack(Foam::Ostream&)"
+    assert _summary(text, -8).startswith("crashed with SIGFPE (floating-point exception) after 'Time = 1480'")
+    fatal = "--> FOAM FATAL ERROR: \nTHERMAL RUNAWAY at time 6: no steady state\n\n    From function int main()"
+    assert _summary(fatal, 1) == "THERMAL RUNAWAY at time 6: no steady state"

@@ -57,10 +57,15 @@
             Su[celli] = H0;
             Sp[celli] = -max(G0, 0.0)/T0;
         }
-        // Past the maximum of Gamma/production the heating always wins
+        // Past the maximum of Gamma/production the heating always wins: exact
+        // for the homogeneous balance only; with transport (plane shear)
+        // conduction and the walls can still carry the heat away (a cellwise
+        // test stopped MKT at phi_mean = 0.6, which converges), so there a
+        // runaway shows as Theta passing ThetaMax instead
         if
         (
-            H0 > G0
+            !solveU
+         && H0 > G0
          && closures.model() == granular::closures::MKT
          && 1.0/T0 + closures.dlnKdT(a, T0) <= 0
         )

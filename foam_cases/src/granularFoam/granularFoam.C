@@ -59,26 +59,35 @@ int main(int argc, char *argv[])
     bool steady = false;
     DynamicList<scalar> ratios;
     scalar lastNorm = -1;
+    #include "createStepControl.H"
 
     while (runTime.run())
     {
         #include "readControls.H"
         runTime++;
+        #include "saveStep.H"
 
-        for (label outer = 0; outer < nOuterCorrectors; ++outer)
+        // One pseudo-time step; in the adaptive (steady plane-shear) mode a
+        // step that fails is taken back and retried with a quarter of deltaT
+        while (true)
         {
-            if (solveU)
+            alphaBounded = 0;
+            for (label outer = 0; outer < nOuterCorrectors; ++outer)
             {
-                #include "UEqn.H"
-                #include "alphaEqn.H"
+                if (solveU)
+                {
+                    #include "UEqn.H"
+                    #include "alphaEqn.H"
+                }
+                #include "updateTransport.H"
+                #include "ThetaEqn.H"
+                if (solveU)
+                {
+                    #include "alphaWall.H"
+                }
+                #include "updateTransport.H"
             }
-            #include "updateTransport.H"
-            #include "ThetaEqn.H"
-            if (solveU)
-            {
-                #include "alphaWall.H"
-            }
-            #include "updateTransport.H"
+            #include "rejectStep.H"
         }
 
         #include "checks.H"
@@ -88,6 +97,7 @@ int main(int argc, char *argv[])
 
         #include "steadyCheck.H"
         #include "accelerate.H"
+        #include "growStep.H"
 
         if (steady)
         {
@@ -95,6 +105,11 @@ int main(int argc, char *argv[])
         }
     }
 
+    if (nRejected)
+    {
+        Info<< "REJECTED STEPS: " << nRejected
+            << " pseudo-time steps were taken back and retried smaller" << endl;
+    }
     if (steadyTolerance > 0 && !steady)
     {
         Info<< "NOT STEADY: the end time " << runTime.timeName()

@@ -1,5 +1,5 @@
 // Residual control: the largest relative change per time step of Theta,
-// alpha and U
+// alpha and U (per controlDict's deltaT in the adaptive mode)
 {
     const scalar dT =
         gMax(mag(Theta.primitiveField() - Theta.oldTime().primitiveField()))
@@ -17,6 +17,13 @@
         residual = max(residual, max(dU, dA));
         Info<< "  residuals: Theta " << dT << " U " << dU << " alpha " << dA
             << endl;
+    }
+    // A cut pseudo-time step must not pass for convergence: the change per
+    // step is scaled to the step of controlDict (linear in deltaT near the
+    // steady state), so a state still drifting is never called steady
+    if (adaptiveTimeStep)
+    {
+        residual *= deltaTMax/runTime.deltaTValue();
     }
     lastResidual = residual;
 

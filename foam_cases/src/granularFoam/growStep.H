@@ -1,0 +1,52 @@
+// After growSteps accepted steps a cut pseudo-time step doubles again, up to
+// the ceiling (controlDict's deltaT, lowered when the iteration stalls);
+// createStepControl.H
+if (adaptiveTimeStep && !steady)
+{
+    blockLogResidual += Foam::log(max(lastResidual, VSMALL));
+    if (++blockSteps >= max(stallSteps/2, 1))
+    {
+        const scalar blockMean = blockLogResidual/blockSteps;
+        if
+        (
+            blockMean > lastBlockMean + Foam::log(0.9)
+         && 0.25*runTime.deltaTValue() >= minDeltaTFraction*deltaTMax
+        )
+        {
+            if (nStallCuts++ >= stallCuts)
+            {
+                FatalErrorInFunction
+                    << "NOT CONVERGING at time " << runTime.timeName()
+                    << ": the residual stalls at " << lastResidual
+                    << " after " << stallCuts << " cuts of deltaT (now "
+                    << runTime.deltaTValue() << " s); mean Theta = "
+                    << gSum(Theta.primitiveField()*mesh.V())/totalVolume
+                    << " m^2/s^2: no steady state was reached (a state that"
+                    << " keeps heating, or one this iteration cannot settle)"
+                    << exit(FatalError);
+            }
+            deltaTCeiling = 0.25*runTime.deltaTValue();
+            Info<< "STALLED: the residual fell by less than 10 % over "
+                << blockSteps << " steps; deltaT " << runTime.deltaTValue()
+                << " -> " << deltaTCeiling << " for the rest of the run" << endl;
+            runTime.setDeltaT(deltaTCeiling, false);
+            acceptedSinceCut = 0;
+            ratios.clear();
+            lastNorm = -1;
+            lastBlockMean = GREAT;
+        }
+        else
+        {
+            lastBlockMean = blockMean;
+        }
+        blockLogResidual = 0;
+        blockSteps = 0;
+    }
+    if (runTime.deltaTValue() < deltaTCeiling && ++acceptedSinceCut >= growSteps)
+    {
+        runTime.setDeltaT(min(2*runTime.deltaTValue(), deltaTCeiling), false);
+        acceptedSinceCut = 0;
+        ratios.clear();
+        lastNorm = -1;
+    }
+}
