@@ -75,7 +75,8 @@ def run_scene(scene: str, model: str, params: dict, case: str | Path | None = No
         import shutil
 
         shutil.rmtree(case) if case.is_dir() else case.unlink()
-    case_writer.write_case(p, case)
+    initial, coarse = _coarse_start(p, model, params, case)
+    case_writer.write_case(p, case, initial=initial)
     processes = int(p["processes"])
     try:
         res = foam_run.run_case(case, processes=processes, vtk=True, end_time=p["end_time"],
@@ -124,8 +125,41 @@ def run_scene(scene: str, model: str, params: dict, case: str | Path | None = No
                    slip=_wall_slip(case, p), profiles=str(path), phi_mean=p["phi_mean"],
                    phi_max=float(np.max(fields.alpha)), message=res.message)
     out.update(_log_facts(res.log))
+    if coarse:
+        out.update(coarse_start_cells=coarse["cells"], coarse_wall_s=coarse["wall_s"])
+        out["total_s"] += coarse["total_s"]
     _warn_about(out)
     return out
+
+
+SEQUENCE_ABOVE = 80  # plane-shear meshes finer than this start from the solution on 4x fewer cells
+
+
+def _coarse_start(p: dict, model: str, params: dict, case: Path) -> tuple[dict | None, dict]:
+    """Mesh sequencing: the steady state on cells/4 (itself sequenced), interpolated, as the initial fields.
+
+    The fine iteration then starts within the coarse mesh's discretisation error of its answer; its slow
+    mode (solids drifting to the core) has little left to do. alpha is rescaled to phi_mean exactly. If
+    the coarse run fails, the fine one starts from the uniform state and gives its own verdict."""
+    cells = int(p.get("cells", 0))
+    if p["scene"] != "plane-shear" or cells <= SEQUENCE_ABOVE or p.get("coarse_start") == "off":
+        return None, {}
+    coarse_cells = cells // 4
+    try:
+        coarse = run_scene("plane-shear", model, {**params, "cells": coarse_cells},
+                           case=case / f"coarse_start_{coarse_cells}_cells", show_progress=False)
+    except foam_run.FoamRunError:
+        return None, {}
+    if not coarse.get("steady"):
+        return None, {}
+    prof = np.loadtxt(coarse["profiles"], delimiter=",", skiprows=1, ndmin=2)  # y, u, T, phi
+    y = (np.arange(cells) + 0.5) * p["H"] / cells
+    alpha = np.interp(y, prof[:, 0], prof[:, 3])
+    alpha *= p["phi_mean"] / alpha.mean()  # uniform cells: the mean over cells is the mean over y
+    initial = {"alpha": alpha.tolist(), "Theta": np.interp(y, prof[:, 0], prof[:, 2]).tolist(),
+               "Ux": np.interp(y, prof[:, 0], prof[:, 1]).tolist()}
+    return initial, {"cells": coarse_cells, "wall_s": coarse["wall_s"] + coarse.get("coarse_wall_s", 0.0),
+                     "total_s": coarse["total_s"]}
 
 
 def _log_facts(log: Path) -> dict:

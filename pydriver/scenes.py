@@ -110,6 +110,9 @@ PARAMETERS: dict[str, dict[str, Parameter]] = {
         "deltaT": _p("deltaT", help="pseudo-time step, s"),
         "tolerance": _p("tolerance", help="steady-state tolerance (relative change per step)"),
         "T0": _p("T0", help="initial granular temperature, m^2/s^2"),
+        "coarse_start": _p("coarse_start", str, choices=("auto", "off"),
+                           help="auto: a mesh finer than 80 cells starts from the steady state on 4x fewer "
+                                "cells (mesh sequencing); off: from the uniform state"),
     },
 }
 
@@ -123,7 +126,8 @@ DEFAULTS: dict[str, dict[str, object]] = {
     "plane-shear": {"e": 0.9, "d": 0.008, "rho": 2700.0, "U": 0.2, "H": 0.2, "L": 0.2, "W": 0.1,
                     "particles": 7500, "specularity": 0.1, "wall_form": "mfix", "flux_form": "conductive",
                     "cells": 40, "kstar": 1e5, "g0_form": "torquato", "mu_form": "gd99",
-                    "k_form": "exponential", "ekt_form": "sedfoam", "processes": 1, "tolerance": 1e-8},
+                    "k_form": "exponential", "ekt_form": "sedfoam", "processes": 1, "tolerance": 1e-8,
+                    "coarse_start": "auto"},
 }
 
 

@@ -97,6 +97,56 @@ def test_rerun_resumes_without_running_anything(reproduction: Path, capsys: pyte
     assert (reproduction / "error_vs_runtime.csv").read_text() == before
 
 
+def test_report_has_the_stability_section(reproduction: Path) -> None:
+    report = (reproduction / "report.md").read_text()
+    section = report.split("## 7. Numerical stability", 1)[1].split("## 8.", 1)[0]
+    rows = _rows(reproduction / "stability" / "stability.csv")
+    assert {r["outcome"] for r in rows} == {"converged", "no steady state", "refused"}
+    counts = {o: sum(r["outcome"] == o for r in rows) for o in ("converged", "no steady state", "refused")}
+    assert "Outcomes: " + ", ".join(f"{k} {v}" for k, v in sorted(counts.items())) in section
+    assert "No case ended in an error" in section
+
+
+def _physics(out: Path) -> dict[str, dict]:
+    """Every stored case's outputs, less what depends on the machine (wall times, paths, rates)."""
+    skip = ("wall_s", "total_s", "particle_steps_per_s", "case", "log", "out", "profiles", "series",
+            "resumed_from_chunk")
+    found = {}
+    for result in sorted(out.glob("**/cases/*/result.json")):
+        rec = json.loads(result.read_text())
+        found[str(result.parent.relative_to(out))] = {k: v for k, v in rec.get("outputs", {}).items() if k not in skip}
+    return found
+
+
+def test_killed_reproduction_resumes_to_the_same_numbers(reproduction: Path, tmp_path: Path) -> None:
+    """SIGKILL the reproduction while its DEM sweep runs, rerun it: every case ends with the numbers of the
+    uninterrupted run, nothing half-written is taken for a result."""
+    import os
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    out = tmp_path / "killed"
+    cmd = [sys.executable, "-c", f"from pydriver.reproduce import reproduce; reproduce({str(out)!r}, 'test')"]
+    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, start_new_session=True)
+    deadline = time.monotonic() + 300
+    try:
+        assert proc.stdout is not None
+        for line in proc.stdout:  # kill once the DEM plane-shear part has started
+            if "plane shear, DEM" in line or time.monotonic() > deadline:
+                time.sleep(1.0)
+                break
+    finally:
+        os.killpg(proc.pid, signal.SIGKILL)
+        proc.wait()
+    assert not (out / "report.md").exists()
+    from pydriver.reproduce import reproduce
+
+    assert reproduce(out, "test") == 0
+    assert _physics(out) == _physics(reproduction)
+
+
 def test_specularity_fit_recovers_known_psi_from_continuum_fake_dem(tmp_path: Path) -> None:
     """A plane-shear OpenFOAM run at Psi = 0.3, sampled on 20 slices like the DEM, must give Psi back."""
     from pydriver.comparison import Profile

@@ -88,3 +88,18 @@ def test_parallel_equals_serial(tmp_path, kt_mkt):
     assert par["steady"]
     assert np.allclose(a, b, rtol=1e-6, atol=1e-12)
     assert abs(par["mass_error"]) < 1e-10
+
+
+def test_mesh_sequencing_reaches_the_same_steady_state(tmp_path, monkeypatch):
+    """A fine mesh started from the interpolated coarse solution ends where the uniform start ends (the
+    start changes the path, not the answer), with phi_mean kept exactly."""
+    from pydriver import run_cli
+
+    monkeypatch.setattr(run_cli, "SEQUENCE_ABOVE", 20)
+    plain = run_cli.run_scene("plane-shear", "mkt", {"cells": 40, "coarse_start": "off"}, case=tmp_path / "plain",
+                              show_progress=False)
+    sequenced = run_cli.run_scene("plane-shear", "mkt", {"cells": 40}, case=tmp_path / "seq", show_progress=False)
+    assert "coarse_start_cells" not in plain and sequenced["coarse_start_cells"] == 10
+    assert sequenced["T_core"] == pytest.approx(plain["T_core"], rel=2e-5)
+    assert sequenced["phi_core"] == pytest.approx(plain["phi_core"], rel=2e-6)
+    assert abs(sequenced["mass_error"]) < 1e-10

@@ -9,11 +9,14 @@
 //     minDeltaTFraction 1e-6;   FatalError once deltaT would fall below this
 //                               fraction of controlDict's deltaT
 //     stallSteps        400;    when the mean log residual of the last
-//                               stallSteps/2 steps is less than 10 % below
-//                               that of the stallSteps/2 before (a too-large
-//                               step can leave the iteration circling at
-//                               ~1e-7; slow but steady convergence is not
-//                               cut), deltaT is cut by 4 for the rest of the run
+//                               stallSteps/2 steps is within 1000x the
+//                               tolerance, less than 10 % below that of the
+//                               stallSteps/2 before, and it rose in over 30 %
+//                               of them (a too-large step can leave the
+//                               iteration circling at ~10x the tolerance; the
+//                               slow decay of fine meshes, with its Aitken
+//                               jumps, is not cut), deltaT is cut by 4 for the
+//                               rest of the run
 //     stallCuts         3;      a stall after this many stall cuts is a
 //                               FatalError (NOT CONVERGING): a state that keeps
 //                               heating or that the iteration cannot settle
@@ -60,6 +63,8 @@ label nStallCuts = 0;
 scalar deltaTCeiling = deltaTMax;  // lowered for good when the iteration stalls
 scalar blockLogResidual = 0;      // sum of log(residual) over the current block
 label blockSteps = 0;
+label blockRises = 0;              // steps of the block whose residual rose
+scalar previousResidual = GREAT;
 scalar lastBlockMean = GREAT;
 label alphaBounded = 0;       // cells alpha's bounds acted on in this step
 label acceptedSinceCut = 0;

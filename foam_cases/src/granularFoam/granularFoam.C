@@ -59,6 +59,7 @@ int main(int argc, char *argv[])
     bool steady = false;
     DynamicList<scalar> ratios;
     scalar lastNorm = -1;
+    DynamicList<scalar> residualHistory;  // steadyCheck.H: the slow mode's ratio
     #include "createStepControl.H"
 
     while (runTime.run())

@@ -4,12 +4,16 @@
 if (adaptiveTimeStep && !steady)
 {
     blockLogResidual += Foam::log(max(lastResidual, VSMALL));
+    blockRises += (lastResidual > previousResidual);
+    previousResidual = lastResidual;
     if (++blockSteps >= max(stallSteps/2, 1))
     {
         const scalar blockMean = blockLogResidual/blockSteps;
         if
         (
             blockMean > lastBlockMean + Foam::log(0.9)
+         && blockRises > 0.3*blockSteps
+         && blockMean < Foam::log(1000*steadyTolerance)
          && 0.25*runTime.deltaTValue() >= minDeltaTFraction*deltaTMax
         )
         {
@@ -27,7 +31,8 @@ if (adaptiveTimeStep && !steady)
             }
             deltaTCeiling = 0.25*runTime.deltaTValue();
             Info<< "STALLED: the residual fell by less than 10 % over "
-                << blockSteps << " steps; deltaT " << runTime.deltaTValue()
+                << blockSteps << " steps and rose in " << blockRises
+                << " of them; deltaT " << runTime.deltaTValue()
                 << " -> " << deltaTCeiling << " for the rest of the run" << endl;
             runTime.setDeltaT(deltaTCeiling, false);
             acceptedSinceCut = 0;
@@ -41,6 +46,7 @@ if (adaptiveTimeStep && !steady)
         }
         blockLogResidual = 0;
         blockSteps = 0;
+        blockRises = 0;
     }
     if (runTime.deltaTValue() < deltaTCeiling && ++acceptedSinceCut >= growSteps)
     {
