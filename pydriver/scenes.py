@@ -181,6 +181,7 @@ def resolve(scene: str, model: str, given: dict[str, object]) -> dict[str, objec
         p["gammadot"] = p["U"] / p["H"]
         p.setdefault("e_wall", p["e"])
         p.setdefault("cells", 40)
+
     # the MKT cutoff time
     if model == "mkt":
         if "tc" in p:

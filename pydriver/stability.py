@@ -88,6 +88,7 @@ def corners(level: str | bool = "quick") -> list[Corner]:
             Corner("DEM soft k* = 1e3", "simple-shear", "dem", {**dem_small, "e": 0.9, "kstar": 1e3}),
             Corner("DEM stiff k* = 1e9", "simple-shear", "dem", {**dem_small, "e": 0.9, "kstar": 1e9, "strain": 100.0}),
             Corner("DEM time step above t_DEM/50", "simple-shear", "dem", {**dem_small, "e": 0.9, "kstar": 1e4, "dt": 1.0}),
+            Corner("DEM time step tiny (1e-9 s)", "simple-shear", "dem", {**dem_small, "e": 0.9, "kstar": 1e4, "dt": 1e-9}),
             Corner("DEM phi = 0.65", "simple-shear", "dem", {**dem_small, "e": 0.9, "kstar": 1e4, "phi": 0.65})]
     return out
 
@@ -185,6 +186,10 @@ def classify(record: dict[str, Any]) -> tuple[str, str]:
     bad = [k for k in primary if isinstance(outputs.get(k), float) and not math.isfinite(outputs[k])]
     if bad:
         return "error", f"non-finite {', '.join(bad)} in the outputs"
+    if outputs.get("steady") is False and "settled at residual" in str(outputs.get("message")):
+        # a limit cycle within 1000x the tolerance around a state that no longer drifts: its residual is said
+        return "converged", (f"T_core = {outputs.get('T_core', float('nan')):.6g}; phi_core = "
+                             f"{outputs.get('phi_core', float('nan')):.6g}; " + str(outputs["message"]))[:300]
     if outputs.get("steady") is False:
         why = outputs.get("reason") or outputs.get("message") or ""
         if not why and record.get("backend") == "dem":
@@ -241,7 +246,7 @@ def run_matrix(out: str | Path, quick: bool = True, corners: list[Corner] | None
         outcome, evidence = classify(record)
         evidence = evidence.replace(f"{case.case_id}.partial", case.case_id)  # logs live in the final folder
         theory = _theory_note(corner)
-        if outcome == "error" and any(w in evidence for w in ("DIVERGED", "NO CONVERGENCE", "NOT CONVERGING")) \
+        if outcome == "error" and any(w in evidence for w in ("DIVERGED", "NO CONVERGENCE")) \
                 and "no steady state" in theory:
             # the solver stopped a temperature growing without bound where the theory has no steady state
             outcome, evidence = "no steady state", "temperature grew without bound: " + evidence

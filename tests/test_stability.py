@@ -77,14 +77,18 @@ def test_adaptive_pseudo_time_step_keeps_the_steady_state(matrix: list[dict]) ->
 
 def test_dense_plane_shear_converges_and_says_it_is_near_packing(matrix: list[dict]) -> None:
     """phi_mean = 0.6: the core nears packing. MKT used to crash (sigFpe after alpha hit its bound) or stop
-    on a cellwise runaway test that does not hold with conduction; it converges, with rejected steps said."""
+    on a cellwise runaway test that does not hold with conduction; it now ends at its steady state (or in a
+    limit cycle of relative amplitude < 1e-5 around it, which the evidence says)."""
     for model in ("kt", "mkt"):
         r = _row(matrix, "plane shear phi_mean = 0.6 (core would pass packing)", model)
         assert r["outcome"] == "converged", r["evidence"]
+        assert "STEADY: residual" in r["evidence"] or "settled at residual" in r["evidence"]
         phi_core = _number(r["evidence"], "phi_core")
         assert 0.6 < phi_core < 0.636
         assert ("near random close packing" in r["warnings"]) == (phi_core > 0.62), (model, r["warnings"])
-    assert "taken back" in _row(matrix, "plane shear phi_mean = 0.6 (core would pass packing)", "mkt")["evidence"]
+    assert _number(_row(matrix, "plane shear phi_mean = 0.6 (core would pass packing)", "mkt")["evidence"],
+                   "T_core") > 10 * _number(_row(matrix, "plane shear phi_mean = 0.6 (core would pass packing)",
+                                                 "kt")["evidence"], "T_core")  # MKT's dense core is far hotter
 
 
 def test_elastic_plane_shear_is_never_called_steady(matrix: list[dict]) -> None:

@@ -17,9 +17,9 @@
 //                               slow decay of fine meshes, with its Aitken
 //                               jumps, is not cut), deltaT is cut by 4 for the
 //                               rest of the run
-//     stallCuts         3;      a stall after this many stall cuts is a
-//                               FatalError (NOT CONVERGING): a state that keeps
-//                               heating or that the iteration cannot settle
+//     stallCuts         3;      a stall after this many stall cuts ends the
+//                               run, written, as NOT STEADY: the iteration
+//                               settled in a limit cycle of that amplitude
 // Time-accurate scenes (cooling) and homogeneous shear keep the fixed step.
 const bool adaptiveTimeStep =
     solveU && steadyTolerance > 0
@@ -60,6 +60,7 @@ if (stallSteps < 1)
 const label stallCuts =
     granularControls.getOrDefault<label>("stallCuts", 3);
 label nStallCuts = 0;
+bool settled = false;              // ended in a limit cycle near the tolerance
 scalar deltaTCeiling = deltaTMax;  // lowered for good when the iteration stalls
 scalar blockLogResidual = 0;      // sum of log(residual) over the current block
 label blockSteps = 0;

@@ -59,7 +59,6 @@ int main(int argc, char *argv[])
     bool steady = false;
     DynamicList<scalar> ratios;
     scalar lastNorm = -1;
-    DynamicList<scalar> residualHistory;  // steadyCheck.H: the slow mode's ratio
     #include "createStepControl.H"
 
     while (runTime.run())
@@ -100,7 +99,7 @@ int main(int argc, char *argv[])
         #include "accelerate.H"
         #include "growStep.H"
 
-        if (steady)
+        if (steady || settled)
         {
             break;
         }
@@ -111,7 +110,7 @@ int main(int argc, char *argv[])
         Info<< "REJECTED STEPS: " << nRejected
             << " pseudo-time steps were taken back and retried smaller" << endl;
     }
-    if (steadyTolerance > 0 && !steady)
+    if (steadyTolerance > 0 && !steady && !settled)
     {
         Info<< "NOT STEADY: the end time " << runTime.timeName()
             << " was reached with residual " << lastResidual

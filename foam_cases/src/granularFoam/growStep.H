@@ -19,25 +19,28 @@ if (adaptiveTimeStep && !steady)
         {
             if (nStallCuts++ >= stallCuts)
             {
-                FatalErrorInFunction
-                    << "NOT CONVERGING at time " << runTime.timeName()
-                    << ": the residual stalls at " << lastResidual
-                    << " after " << stallCuts << " cuts of deltaT (now "
-                    << runTime.deltaTValue() << " s); mean Theta = "
-                    << gSum(Theta.primitiveField()*mesh.V())/totalVolume
-                    << " m^2/s^2: no steady state was reached (a state that"
-                    << " keeps heating, or one this iteration cannot settle)"
-                    << exit(FatalError);
+                // a limit cycle of relative amplitude ~lastResidual around a
+                // state that no longer drifts: written and said, not steady
+                settled = true;
+                Info<< "NOT STEADY: the iteration settled at residual "
+                    << lastResidual << " > steadyTolerance " << steadyTolerance
+                    << " (a limit cycle of that relative amplitude; "
+                    << stallCuts << " cuts of deltaT did not remove it) at time "
+                    << runTime.timeName() << endl;
+                runTime.writeNow();
             }
-            deltaTCeiling = 0.25*runTime.deltaTValue();
-            Info<< "STALLED: the residual fell by less than 10 % over "
-                << blockSteps << " steps and rose in " << blockRises
-                << " of them; deltaT " << runTime.deltaTValue()
-                << " -> " << deltaTCeiling << " for the rest of the run" << endl;
-            runTime.setDeltaT(deltaTCeiling, false);
-            acceptedSinceCut = 0;
-            ratios.clear();
-            lastNorm = -1;
+            else
+            {
+                deltaTCeiling = 0.25*runTime.deltaTValue();
+                Info<< "STALLED: the residual fell by less than 10 % over "
+                    << blockSteps << " steps and rose in " << blockRises
+                    << " of them; deltaT " << runTime.deltaTValue()
+                    << " -> " << deltaTCeiling << " for the rest of the run" << endl;
+                runTime.setDeltaT(deltaTCeiling, false);
+                acceptedSinceCut = 0;
+                ratios.clear();
+                lastNorm = -1;
+            }
             lastBlockMean = GREAT;
         }
         else

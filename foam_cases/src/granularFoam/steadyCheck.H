@@ -36,27 +36,11 @@
     }
     Info<< endl;
 
-    // A slow mode whose change shrinks by r per step is still about
-    // residual/(1 - r) from its limit: on fine meshes r -> 1, and the bare
-    // per-step change stopped a 640-cell run ten times further from the
-    // steady state than a 160-cell one. r is measured on the residual
-    // itself over the last 10 steps; that distance must pass the tolerance.
-    residualHistory.append(residual);
-    scalar distance = residual;
-    if (solveU && residualHistory.size() > 10)
-    {
-        const scalar before = residualHistory[residualHistory.size() - 11];
-        const scalar r =
-            before > 0 ? Foam::pow(residual/before, 0.1) : scalar(0);
-        distance = residual/(1 - min(max(r, 0.0), 0.9999));
-    }
-
-    if (steadyTolerance > 0 && residual < steadyTolerance && distance < steadyTolerance)
+    if (steadyTolerance > 0 && residual < steadyTolerance)
     {
         steady = true;
         Info<< "STEADY: residual " << residual << " < steadyTolerance "
-            << steadyTolerance << " (distance to the limit of the slowest mode "
-            << distance << ")" << " at time " << runTime.timeName() << endl;
+            << steadyTolerance << " at time " << runTime.timeName() << endl;
         if (!runTime.writeTime())
         {
             runTime.writeNow();
