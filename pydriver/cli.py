@@ -154,7 +154,7 @@ def _stability(args: argparse.Namespace) -> int:
 
     from pydriver.stability import run_matrix, summary_markdown
 
-    rows = run_matrix(args.out, quick=not args.full)
+    rows = run_matrix(args.out, "full" if args.full else "quick")
     text = summary_markdown(rows)
     if args.json:
         counts: dict[str, int] = {}

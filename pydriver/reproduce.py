@@ -15,10 +15,8 @@ up where it stopped. Parts, in order (data flows one way: runs -> tables -> figu
 from __future__ import annotations
 
 import math
-import os
 import platform
 import sys
-import tempfile
 import time
 from dataclasses import dataclass
 from importlib import metadata
@@ -28,6 +26,7 @@ from typing import Any
 import numpy as np
 
 from pydriver import __version__, plots
+from pydriver.atomic import write_text_atomic
 from pydriver.comparison import Profile, dem_wall_slip, profile_errors, read_csv_columns, relative_error
 from pydriver.sweeps import SweepSummary, run_sweep, sweep_from_dict
 
@@ -95,13 +94,6 @@ def _versions() -> str:
         except metadata.PackageNotFoundError:
             found.append(f"{name} (not installed)")
     return f"pydriver {__version__}, Python {platform.python_version()}, OpenFOAM v1912 (Debian), " + ", ".join(found)
-
-
-def _write_atomic(path: Path, text: str) -> None:
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    with os.fdopen(fd, "w") as handle:
-        handle.write(text)
-    os.replace(tmp, path)
 
 
 def _sweep(out: Path, name: str, spec: dict[str, Any], workers: int) -> tuple[SweepSummary, list[dict[str, Any]]]:
@@ -215,7 +207,7 @@ def reproduce(out: str | Path = "results", size: str = "quick") -> int:
     part(f"stability matrix ({sizes.stability})")
     from pydriver import stability
 
-    stability_rows = stability.run_matrix(out / "stability", corners=stability.corners(sizes.stability))
+    stability_rows = stability.run_matrix(out / "stability", sizes.stability)
 
     # 9. figures, errors, report ------------------------------------------------------------------------
     part("figures, error table, report")
@@ -232,7 +224,7 @@ def reproduce(out: str | Path = "results", size: str = "quick") -> int:
     findings.update(psi=psi, profiles=profiles, errors=errors, thresholds=thresholds, stability=stability_rows)
     report = _report(out, sizes, fig1, fig2, fig4_theory, fig4, fig3, fig789, fig10, fig6, fig_err,
                      findings, plane_dem, plane_foam, time.perf_counter() - wall0)
-    _write_atomic(out / "report.md", report)
+    write_text_atomic(out / "report.md", report)
     _say(f"report: {out / 'report.md'} ({time.perf_counter() - wall0:.0f} s)")
     return 0
 

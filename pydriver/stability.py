@@ -36,11 +36,9 @@ def _shear(label: str, model: str, **params: Any) -> Corner:
 LEVELS = ("smoke", "quick", "full")
 
 
-def corners(level: str | bool = "quick") -> list[Corner]:
+def corners(level: str = "quick") -> list[Corner]:
     """The stability matrix of issue 6: "full", "quick" (what the test suite runs in a few minutes) or
     "smoke" (a handful of one-cell corners, one per outcome, for the seconds-scale reproduction test)."""
-    if isinstance(level, bool):
-        level = "quick" if level else "full"
     if level not in LEVELS:
         raise ParameterError("stability level", level, "one of " + ", ".join(LEVELS))
     if level == "smoke":
@@ -225,15 +223,14 @@ def _agreement(row: dict[str, Any], record: dict[str, Any]) -> str:
     return ""
 
 
-def run_matrix(out: str | Path, quick: bool = True, corners: list[Corner] | None = None) -> list[dict[str, Any]]:
-    """Run (or find complete) every corner under out/cases and write out/stability.csv and out/stability.md."""
+def run_matrix(out: str | Path, level: str = "quick") -> list[dict[str, Any]]:
+    """Run (or find complete) every corner of `level` under out/cases; write out/stability.csv and .md."""
     from pydriver.atomic import write_csv_atomic, write_text_atomic
 
     out = Path(out).resolve()
     (out / "cases").mkdir(parents=True, exist_ok=True)
     rows: list[dict[str, Any]] = []
-    chosen = corners if corners is not None else globals()["corners"](quick)
-    for corner in chosen:
+    for corner in corners(level):
         backend = "dem" if corner.model == "dem" else "openfoam"
         case = Case(corner.scene, corner.model, backend, corner.params)
         folder = out / "cases" / case.case_id

@@ -16,7 +16,7 @@ pytestmark = [pytest.mark.openfoam, pytest.mark.slow,
 def matrix(tmp_path_factory: pytest.TempPathFactory) -> list[dict]:
     from pydriver.stability import run_matrix
 
-    return run_matrix(tmp_path_factory.mktemp("stability"), quick=True)
+    return run_matrix(tmp_path_factory.mktemp("stability"), "quick")
 
 
 def _row(rows: list[dict], label: str, model: str) -> dict:
