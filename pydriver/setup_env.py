@@ -26,6 +26,8 @@ CACHE = Path(os.environ.get("GRANULAR_CACHE", Path.home() / ".cache" / "granular
 OPENFOAM_VERSION = "1912.200626"
 OPENFOAM_SRC = CACHE / f"OpenFOAM-v1912"
 DEBIAN_FOAM_DIR = Path("/usr/share/openfoam")
+# The one tutorial the twoPhaseEulerFoam MKT test and foam_cases/fluidisedBedMKT start from.
+FLUIDISED_BED = "tutorials/multiphase/twoPhaseEulerFoam/RAS/fluidisedBed"
 APT_PACKAGES = ["openfoam", "g++", "make", "flex", "bzip2", "libopenmpi-dev"]
 DEB_SRC_FILE = Path("/etc/apt/sources.list.d/granular-mkt-src.sources")
 # Library folders under the OpenFOAM tree that have no Make/ and so are skipped by wmakeLnIncludeAll.
@@ -150,6 +152,29 @@ def fetch_openfoam_sources() -> None:
     _write_stamp(stamp, OPENFOAM_VERSION)
 
 
+def extract_fluidised_bed_tutorial() -> None:
+    """Debian's fluidisedBed tutorial (twoPhaseEulerFoam), alone, into the extracted tree."""
+    target = OPENFOAM_SRC / FLUIDISED_BED
+    stamp = target / ".granular-extracted"
+    if _stamp_ok(stamp, OPENFOAM_VERSION):
+        return
+    tarball = CACHE / f"openfoam_{OPENFOAM_VERSION}.orig.tar.bz2"
+    _say("extracting the twoPhaseEulerFoam fluidisedBed tutorial")
+    tmp = CACHE / "extract-tutorial.tmp"
+    shutil.rmtree(tmp, ignore_errors=True)
+    tmp.mkdir()
+    _run("tutorial", ["tar", "-xjf", str(tarball), "-C", str(tmp), "--wildcards", f"*/{FLUIDISED_BED}"],
+         f"the tarball may be corrupt: delete {tarball} and run the setup again")
+    found = list(tmp.glob(f"*/{FLUIDISED_BED}"))
+    if len(found) != 1:
+        raise SetupError(f"step 'tutorial' failed: no {FLUIDISED_BED} in {tarball}")
+    shutil.rmtree(target, ignore_errors=True)
+    target.parent.mkdir(parents=True, exist_ok=True)
+    found[0].rename(target)
+    shutil.rmtree(tmp)
+    _write_stamp(stamp, OPENFOAM_VERSION)
+
+
 def build_environment() -> dict[str, str]:
     """The environment of the extracted tree's etc/bashrc, with the project's own bin and lib folders."""
     script = (f"export USER=${{USER:-root}}; set +eu; "
@@ -229,7 +254,8 @@ def install_venv() -> None:
 def setup(verbose: bool = True) -> float:
     """Run every step; return the wall time in seconds."""
     start = time.perf_counter()
-    steps = [install_debian_packages, fetch_openfoam_sources, build_wmake_and_headers,
+    steps = [install_debian_packages, fetch_openfoam_sources, extract_fluidised_bed_tutorial,
+             build_wmake_and_headers,
              build_project_cpp, install_venv]
     for step in steps:
         step()
