@@ -23,7 +23,8 @@ from pathlib import Path
 
 import numpy as np
 
-from pydriver import case_writer, foam_env, run_cli, scenes
+from pydriver.foam import case_writer, env as foam_env
+from pydriver.foam import command as run_cli, scenes
 
 HEADER = "FoamFile {{ version 2.0; format ascii; class {cls}; object {obj}; }}\n"
 

@@ -1,5 +1,5 @@
 """Plane shear with granularFoam: time to steady state per mesh size, and the mesh convergence against the
-independent steady solution of pydriver.plane_shear_bvp (scipy solve_bvp). Not a test: prints a table.
+independent steady solution of pydriver.theory.plane_shear_bvp (scipy solve_bvp). Not a test: prints a table.
 
     .venv/bin/python benchmarks/foam_plane_shear.py [--model kt] [--cells 20 40 80 160] [--json out.json]
 
@@ -19,9 +19,9 @@ from pathlib import Path
 
 import numpy as np
 
-from pydriver import plane_shear_bvp as bvp
-from pydriver import run_cli, scenes
-from pydriver.closures import Granular
+from pydriver.theory import plane_shear_bvp as bvp
+from pydriver.foam import command as run_cli, scenes
+from pydriver.theory.closures import Granular
 
 
 def main() -> int:

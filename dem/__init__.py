@@ -1,5 +1,5 @@
 """dem: a numba discrete-element code for frictionless linear spring-dashpot spheres (the paper's reference)."""
-__version__ = "0.1.0"
+from dem.version import __version__  # noqa: F401
 
 
 def __getattr__(name):

@@ -15,18 +15,16 @@ from pathlib import Path
 ALIASES = {"N": "particles", "n": "particles", "k_n": "kn", "k*": "kstar", "restitution": "e"}
 
 
-class _Parser(argparse.ArgumentParser):
-    def error(self, message: str) -> None:  # one line, exit 2, no usage dump
-        raise _BadInput(message)
+from pydriver.arguments import OneLineParser, UsageError
 
 
-class _BadInput(Exception):
-    pass
+def _bad_input(message: str) -> UsageError:
+    return UsageError(message, "dem")
 
 
 def _parser() -> argparse.ArgumentParser:
     from .scenes import SCENES
-    p = _Parser(prog="dem", description="Bundled numba DEM: linear spring-dashpot spheres "
+    p = OneLineParser(prog="dem", description="Bundled numba DEM: linear spring-dashpot spheres "
                 "(frictionless), Lees-Edwards simple shear, plane shear between particle walls, cooling.")
     p.add_argument("scene", choices=sorted(SCENES), help="which scene to run")
     p.add_argument("--set", action="append", default=[], nargs="+", metavar="KEY=VALUE",
@@ -46,18 +44,18 @@ def _coerce(cls, key: str, text: str):
     try:
         v = float(text)
     except ValueError:
-        raise _BadInput(f"{key}={text!r} is not a number: allowed {rng}") from None
+        raise _bad_input(f"{key}={text!r} is not a number: allowed {rng}") from None
     if not math.isfinite(v):
-        raise _BadInput(f"{key}={text!r} is not a finite number: allowed {rng}")
+        raise _bad_input(f"{key}={text!r} is not a finite number: allowed {rng}")
     if md["int"]:
         if v != int(v):
-            raise _BadInput(f"{key}={text!r} is not an integer: allowed {rng}")
+            raise _bad_input(f"{key}={text!r} is not an integer: allowed {rng}")
         return int(v)
     return v
 
 
 def parse(argv: list[str]):
-    """(scene parameters, namespace) from argv; raises _BadInput with a one-line reason."""
+    """(scene parameters, namespace) from argv; raises UsageError with a one-line reason."""
     from .scenes import SCENES
     ns = _parser().parse_args(argv)
     cls = SCENES[ns.scene]
@@ -66,11 +64,11 @@ def parse(argv: list[str]):
     for group in ns.set:
         for item in group:
             if "=" not in item:
-                raise _BadInput(f"--set {item!r}: expected KEY=VALUE")
+                raise _bad_input(f"--set {item!r}: expected KEY=VALUE")
             k, v = item.split("=", 1)
             k = ALIASES.get(k.strip(), k.strip())
             if k not in names:
-                raise _BadInput(f"unknown key {k!r} for {ns.scene}: allowed keys {', '.join(sorted(names))}")
+                raise _bad_input(f"unknown key {k!r} for {ns.scene}: allowed keys {', '.join(sorted(names))}")
             kw[k] = _coerce(cls, k, v.strip())
     return cls(**kw), ns
 
@@ -88,8 +86,8 @@ def main(argv: list[str] | None = None) -> int:
         params.validate()
         from .scenes import build
         build(params)  # checks dt against t_DEM/50, phi against the start that fits, box size
-    except _BadInput as exc:
-        print(f"dem: error: {exc}", file=sys.stderr)
+    except UsageError as exc:
+        print(exc.line(), file=sys.stderr)
         return 2
     except ValueError as exc:
         print(f"dem: error: {exc}", file=sys.stderr)

@@ -15,7 +15,7 @@ from typing import Any
 
 import numpy as np
 
-from . import __version__
+from .version import __version__
 from .contact import dashpot_prefactor
 from .output import CheckpointError, FrameWriter, dumps, load_checkpoint, save_checkpoint, write_csv, write_json
 from .probes import block_average, contact_stats, slice_profiles, snapshot, steady_state_test, wall_forces

@@ -143,14 +143,14 @@ SCENES: dict[str, type[Common]] = {"simple-shear": SimpleShear, "plane-shear": P
 
 def g0_torquato(phi: float) -> float:
     """Torquato's g0, from the theory package (one source for every formula)."""
-    from pydriver.closures import g0
+    from pydriver.theory.closures import g0
 
     return float(g0(phi))
 
 
 def haff(t_over_tE: np.ndarray, e: float) -> np.ndarray:
     """Haff's law T/T0 with t_E0 of eq. 9 as printed (model.md section 9), from the theory package."""
-    from pydriver.homogeneous import haff_ratio
+    from pydriver.theory.homogeneous import haff_ratio
 
     return haff_ratio(t_over_tE, e)
 
@@ -250,7 +250,7 @@ def _build_cooling(p: Cooling, rng: np.random.Generator) -> Built:
     L = (vol / p.phi) ** (1.0 / 3.0)
     m = p.rho * math.pi * dia ** 3 / 6.0
     m0 = p.rho * math.pi * p.d ** 3 / 6.0
-    from pydriver.closures import collision_rate
+    from pydriver.theory.closures import collision_rate
 
     tE0 = 1.0 / float(collision_rate(p.phi, p.T0, p.d))  # eq. 9 as printed
     if p.kn > 0:

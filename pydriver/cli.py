@@ -8,61 +8,31 @@ from __future__ import annotations
 
 import argparse
 import importlib
-import json
 import math
 import os
 import sys
 import warnings
-from typing import Callable, NoReturn, Sequence
+from typing import Sequence
 
 from pydriver import __version__
-
-EXIT_BAD_INPUT = 2
-EXIT_NO_STEADY_STATE = 3
+from pydriver.arguments import EXIT_BAD_INPUT, EXIT_NO_STEADY_STATE, OneLineParser, UsageError, number
 
 
-class _Parser(argparse.ArgumentParser):
-    """argparse with a one-line error and exit code 2."""
+def _build_parser() -> OneLineParser:
+    from pydriver.theory.closures import G0_FORMS, K_FORMS, MU_FORMS
+    from pydriver.theory.homogeneous import MODELS
+    from pydriver.theory.validation import PHI_MAX
 
-    def error(self, message: str) -> NoReturn:
-        self.exit(EXIT_BAD_INPUT, f"{self.prog}: error: {message}\n")
-
-
-def number(name: str, low: float, high: float, low_open: bool = True, high_open: bool = True
-           ) -> Callable[[str], float]:
-    """An argparse type: a float inside an interval, with an error that names the range."""
-    lo, hi = ("(" if low_open else "["), (")" if high_open else "]")
-    hi_text = "inf" if math.isinf(high) else f"{high:g}"
-    allowed = f"{lo}{low:g}, {hi_text}{hi}"
-
-    def parse(text: str) -> float:
-        try:
-            value = float(text)
-        except ValueError:
-            raise argparse.ArgumentTypeError(f"{name} = {text!r} is not a number: allowed {allowed}") from None
-        inside = (value > low if low_open else value >= low) and (value < high if high_open else value <= high)
-        if not (math.isfinite(value) and inside):
-            raise argparse.ArgumentTypeError(f"{name} = {value:g} is out of range: allowed {allowed}")
-        return value
-
-    return parse
-
-
-def _build_parser() -> _Parser:
-    from pydriver.closures import G0_FORMS, K_FORMS, MU_FORMS
-    from pydriver.homogeneous import MODELS
-    from pydriver.validation import PHI_MAX
-
-    parser = _Parser(prog="pydriver", description=__doc__.splitlines()[0])
+    parser = OneLineParser(prog="pydriver", description=__doc__.splitlines()[0])
     parser.add_argument("--version", action="version", version=f"pydriver {__version__}")
-    sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
+    sub = parser.add_subparsers(dest="command", required=True, parser_class=OneLineParser)
 
     sub.add_parser("setup", help="install and build everything (idempotent; seconds when done)")
     test = sub.add_parser("test", help="run the test suite (pytest); extra arguments go to pytest")
     test.add_argument("pytest_args", nargs=argparse.REMAINDER)
 
     theory = sub.add_parser("theory", help="kinetic-theory answers without OpenFOAM")
-    theory_sub = theory.add_subparsers(dest="scene", required=True, parser_class=_Parser)
+    theory_sub = theory.add_subparsers(dest="scene", required=True, parser_class=OneLineParser)
     shear = theory_sub.add_parser("simple-shear", help="steady homogeneous simple shear (T*, p*, tau*, mu, K)")
     shear.add_argument("--phi", required=True, type=number("phi", 0.0, PHI_MAX))
     shear.add_argument("--e", required=True, type=number("e", 0.0, 1.0, high_open=False))
@@ -103,69 +73,6 @@ def _build_parser() -> _Parser:
     return parser
 
 
-def _theory_simple_shear(args: argparse.Namespace) -> int:
-    from pydriver.homogeneous import simple_shear
-
-    kstar = args.kstar
-    if args.model == "mkt" and kstar is None and args.tc_gammadot is None:
-        kstar = 1e5
-    state = simple_shear(args.phi, args.e, args.model, tau=args.tc_gammadot if args.model == "mkt" else None,
-                         kstar=kstar if args.model == "mkt" else None, g0_form=args.g0,
-                         mu_form=args.mu_form, k_form=args.k_form)
-    if args.json:
-        out = state.as_dict()
-        out["kstar"] = kstar if args.model == "mkt" else None
-        print(json.dumps({k: (None if isinstance(v, float) and not math.isfinite(v) else v)
-                          for k, v in out.items()}))
-    else:
-        stiffness = f", k* = {kstar:g}" if kstar else (f", gammadot t_c = {state.tau:g}" if args.model == "mkt" else "")
-        print(f"simple shear, {args.model.upper()}, phi = {state.phi:g}, e = {state.e:g}{stiffness}")
-        if state.steady:
-            print(f"  T*  = {state.T_star:.6g}   (T/(gammadot d)^2; KT: {state.T_star_kt:.6g})")
-            print(f"  p*  = {state.p_star:.6g}   tau* = {state.tau_star:.6g}   mu = {state.mu:.6g}   K = {state.K:.6g}")
-        else:
-            print(f"  {state.reason}")
-    return 0 if state.steady else EXIT_NO_STEADY_STATE
-
-
-def _sweep(args: argparse.Namespace) -> int:
-    from pathlib import Path
-
-    from pydriver.sweeps import load_sweep, run_sweep
-
-    sweep = load_sweep(args.file)
-    out = Path(args.out) if args.out else Path("runs") / Path(args.file).stem
-    summary = run_sweep(sweep, out, workers=args.workers, retry_failed=args.retry_failed,
-                        progress=not args.json)
-    if args.json:
-        print(json.dumps(summary.as_dict()))
-    else:
-        print(f"sweep {args.file}: {summary.cases_total} cases, {summary.cases_done} run, "
-              f"{summary.cases_skipped} found complete, {summary.cases_failed} failed; table {summary.table}")
-        for failure in summary.failures:
-            print(f"  failed: {failure['case_id']}: {failure['reason']}")
-        for text in summary.warnings:
-            print(f"  warning (some cases): {text}")
-    return 0
-
-
-def _stability(args: argparse.Namespace) -> int:
-    from pathlib import Path
-
-    from pydriver.stability import run_matrix, summary_markdown
-
-    rows = run_matrix(args.out, "full" if args.full else "quick")
-    text = summary_markdown(rows)
-    if args.json:
-        counts: dict[str, int] = {}
-        for r in rows:
-            counts[r["outcome"]] = counts.get(r["outcome"], 0) + 1
-        print(json.dumps({"cases": len(rows), "outcomes": counts, "table": str(Path(args.out) / "stability.csv")}))
-    else:
-        print(text)
-    return 1 if any(r["outcome"] == "error" for r in rows) else 0
-
-
 def _passthrough(module: str, argv: Sequence[str]) -> int:
     try:
         entry = importlib.import_module(module)
@@ -198,10 +105,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     warnings.simplefilter("always")
     warnings.simplefilter("ignore", ResourceWarning)  # interpreter housekeeping, not the user's business
     warnings.showwarning = show_once
-    parser = _build_parser()
     try:
+        parser = _build_parser()
         if argv[:1] in (["run"], ["dem"]):  # their own parsers take every argument, options first included
-            return _passthrough("pydriver.run_cli" if argv[0] == "run" else "dem.cli", argv[1:])
+            return _passthrough("pydriver.foam.command" if argv[0] == "run" else "dem.cli", argv[1:])
         args = parser.parse_args(argv)
         if args.command == "setup":
             from pydriver import setup_env
@@ -210,19 +117,30 @@ def main(argv: Sequence[str] | None = None) -> int:
         if args.command == "test":
             return _run_tests(args.pytest_args)
         if args.command == "theory":
-            return _theory_simple_shear(args)
+            from pydriver.theory.command import print_simple_shear
+
+            steady = print_simple_shear(args.phi, args.e, args.model, args.kstar, args.tc_gammadot, args.g0,
+                                        args.mu_form, args.k_form, args.json)
+            return 0 if steady else EXIT_NO_STEADY_STATE
         if args.command == "run":
-            return _passthrough("pydriver.run_cli", args.args)
+            return _passthrough("pydriver.foam.command", args.args)
         if args.command == "dem":
             return _passthrough("dem.cli", args.args)
         if args.command == "sweep":
-            return _sweep(args)
+            from pydriver.study import commands
+
+            return commands.sweep(args.file, args.out, args.workers, args.retry_failed, args.json)
         if args.command == "stability":
-            return _stability(args)
+            from pydriver.study import commands
+
+            return commands.stability(args.out, "full" if args.full else "quick", args.json)
         if args.command == "reproduce":
-            from pydriver.reproduce import reproduce
+            from pydriver.study.reproduce import reproduce
 
             return reproduce(out=args.out, size="full" if args.full else "quick")
+    except UsageError as exc:  # argparse's complaint, as one line
+        print(exc.line(), file=sys.stderr)
+        return EXIT_BAD_INPUT
     except ValueError as exc:  # ParameterError and the DEM's range errors: one line, no traceback
         print(f"pydriver: error: {exc}", file=sys.stderr)
         return EXIT_BAD_INPUT

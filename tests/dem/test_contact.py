@@ -31,9 +31,9 @@ def test_contact_time_formula_and_arrays():
 def test_contact_validation(kw, name):
     args = {"k_n": 1e4, "e": 0.9, "m_eff": 1.0}
     args.update(kw)
-    with pytest.raises(ValueError, match=rf"^{name}=.*allowed"):
+    with pytest.raises(ValueError, match=rf"^{name} = .*allowed"):
         contact_time(**args)
-    with pytest.raises(ValueError, match=rf"^{name}="):
+    with pytest.raises(ValueError, match=rf"^{name} = "):
         damping_coefficient(**args)
 
 

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import pytest
 
-from pydriver import foam_env
+from pydriver.foam import env as foam_env
 
 
 def pytest_collection_modifyitems(config, items):

@@ -7,8 +7,9 @@ import subprocess
 
 import pytest
 
-from pydriver import case_writer, foam_env, run_cli, scenes
-from pydriver.validation import ParameterError
+from pydriver.foam import case_writer, env as foam_env
+from pydriver.foam import command as run_cli, scenes
+from pydriver.theory.validation import ParameterError
 
 pytestmark = pytest.mark.openfoam
 
@@ -118,7 +119,7 @@ def test_hand_edited_case_shows_the_solvers_fatal_error(tmp_path):
 
 
 def test_crash_summary_names_the_signal():
-    from pydriver.foam_run import _summary
+    from pydriver.foam.run import _summary
 
     text = "Time = 1480  residual = 0.5\nBOUNDING alpha: 2 cells\n#0  Foam::error::printStack(Foam::Ostream&)"
     assert _summary(text, -8).startswith("crashed with SIGFPE (floating-point exception) after 'Time = 1480'")

@@ -1,4 +1,4 @@
-"""The committed scene case directories: written by pydriver.case_writer (kept in sync), and runnable by a
+"""The committed scene case directories: written by pydriver.foam.case_writer (kept in sync), and runnable by a
 user with their Allrun (OpenFOAM's programs only) and cleaned by Allclean."""
 
 from __future__ import annotations
@@ -11,7 +11,7 @@ import subprocess
 import numpy as np
 import pytest
 
-from pydriver import case_writer, foam_env, scenes
+from pydriver.foam import case_writer, env as foam_env, scenes
 
 pytestmark = pytest.mark.openfoam
 
@@ -60,9 +60,9 @@ def test_allrun_allclean(tmp_path, name):
 @pytest.mark.parametrize("sets", [{"flux_form": "total"}, {"wall_form": "paper"},
                                   {"e": 0.95, "e_wall": 0.8, "specularity": 0.3}])
 def test_wall_variants_against_bvp(tmp_path, sets):
-    bvp = pytest.importorskip("pydriver.plane_shear_bvp")
-    from pydriver import run_cli
-    from pydriver.closures import Granular
+    bvp = pytest.importorskip("pydriver.theory.plane_shear_bvp")
+    from pydriver.foam import command as run_cli
+    from pydriver.theory.closures import Granular
 
     given = {"cells": 20, **sets}
     out = run_cli.run_scene("plane-shear", "kt", given, tmp_path / "c", show_progress=False)

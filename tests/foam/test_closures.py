@@ -1,4 +1,4 @@
-"""The C++ closures library equals pydriver.closures to 1e-12 relative (through the granularClosures utility)."""
+"""The C++ closures library equals pydriver.theory.closures to 1e-12 relative (through the granularClosures utility)."""
 
 from __future__ import annotations
 
@@ -9,9 +9,9 @@ import warnings
 import numpy as np
 import pytest
 
-from pydriver import closures as cl
-from pydriver import foam_env
-from pydriver.validation import NearPackingWarning
+from pydriver.theory import closures as cl
+from pydriver.foam import env as foam_env
+from pydriver.theory.validation import NearPackingWarning
 
 pytestmark = pytest.mark.openfoam
 
@@ -63,7 +63,7 @@ def _close(name, got, want):
     got, want = np.asarray(got, float), np.broadcast_to(np.asarray(want, float), np.shape(got))
     scale = np.maximum(np.abs(got), np.abs(want))
     bad = np.abs(got - want) > RTOL * scale + 1e-300
-    assert not bad.any(), (f"{name}: C++ differs from pydriver.closures at {np.flatnonzero(bad)[:5]}: "
+    assert not bad.any(), (f"{name}: C++ differs from pydriver.theory.closures at {np.flatnonzero(bad)[:5]}: "
                            f"{got[bad][:3]} vs {want[bad][:3]}")
 
 

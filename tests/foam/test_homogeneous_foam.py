@@ -1,4 +1,4 @@
-"""granularFoam's homogeneous scenes against pydriver's independent theory (pydriver.homogeneous).
+"""granularFoam's homogeneous scenes against pydriver's independent theory (pydriver.theory.homogeneous).
 
 Simple shear: the one-cell OpenFOAM steady state equals the algebraic steady state to 1e-6 relative for
 KT, MKT and EKT, and the solver reports the thermal runaway where the theory has no steady state.
@@ -10,8 +10,10 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from pydriver import foam_read, homogeneous, run_cli
-from pydriver.closures import Granular
+from pydriver.foam import read as foam_read
+from pydriver.theory import homogeneous
+from pydriver.foam import command as run_cli
+from pydriver.theory.closures import Granular
 
 pytestmark = pytest.mark.openfoam
 
@@ -100,7 +102,7 @@ def test_cooling_equals_python_ode(tmp_path, model, sets):
             if "ekt_form" not in inspect.signature(homogeneous.cooling).parameters:
                 # the Python ODE with the f3-f2 length, integrated here
                 from scipy.integrate import solve_ivp
-                from pydriver.closures import ekt_dissipation
+                from pydriver.theory.closures import ekt_dissipation
 
                 def rate(_t, y):
                     return [-2.0 * float(ekt_dissipation(phi, max(y[0], 0.0), mat, 0.0, "f3-f2")) / (3 * 2700.0 * phi)]

@@ -1,7 +1,7 @@
 """granularFoam plane shear (alpha-U-Theta between Johnson-Jackson walls, the paper's Table II).
 
 Mass conservation to 1e-10, the dense core of MKT at e = 0.9, 7500 particles (hotter than KT), the steady
-profiles against the independent solve_bvp solution of pydriver.plane_shear_bvp within the discretisation
+profiles against the independent solve_bvp solution of pydriver.theory.plane_shear_bvp within the discretisation
 error, and parallel (mpirun, 2 processes) equal to serial. Coarse meshes keep the suite short; the mesh
 refinement 20-160 cells is benchmarks/foam_plane_shear.py.
 """
@@ -13,7 +13,7 @@ import shutil
 import numpy as np
 import pytest
 
-from pydriver import foam_read, run_cli, scenes
+from pydriver.foam import command as run_cli, read as foam_read, scenes
 
 pytestmark = pytest.mark.openfoam
 
@@ -58,8 +58,8 @@ def test_profiles_csv_and_symmetry(kt_mkt):
 
 
 def test_against_bvp(kt_mkt):
-    bvp = pytest.importorskip("pydriver.plane_shear_bvp")
-    from pydriver.closures import Granular
+    bvp = pytest.importorskip("pydriver.theory.plane_shear_bvp")
+    from pydriver.theory.closures import Granular
 
     kt = kt_mkt[0]
     p = scenes.resolve("plane-shear", "kt", {"cells": CELLS})
@@ -93,7 +93,7 @@ def test_parallel_equals_serial(tmp_path, kt_mkt):
 def test_mesh_sequencing_reaches_the_same_steady_state(tmp_path, monkeypatch):
     """A fine mesh started from the interpolated coarse solution ends where the uniform start ends (the
     start changes the path, not the answer), with phi_mean kept exactly."""
-    from pydriver import run_cli
+    from pydriver.foam import command as run_cli
 
     monkeypatch.setattr(run_cli, "SEQUENCE_ABOVE", 20)
     plain = run_cli.run_scene("plane-shear", "mkt", {"cells": 40, "coarse_start": "off"}, case=tmp_path / "plain",

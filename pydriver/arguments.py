@@ -1,0 +1,51 @@
+"""Command-line parsing shared by every pydriver command and the DEM's: one-line errors, exit code 2.
+
+Standard library only, imported by the CLI layers of both packages (pydriver.cli, pydriver.foam.command,
+dem.cli), so it sits at the bottom of the import graph beside pydriver.atomic.
+"""
+from __future__ import annotations
+
+import argparse
+import math
+from typing import Callable, NoReturn
+
+EXIT_BAD_INPUT = 2
+EXIT_NO_STEADY_STATE = 3
+
+
+class UsageError(ValueError):
+    """Bad command-line input; `prog: error: message` is the one line the user sees."""
+
+    def __init__(self, message: str, prog: str) -> None:
+        super().__init__(message)
+        self.prog = prog
+
+    def line(self) -> str:
+        return f"{self.prog}: error: {self}"
+
+
+class OneLineParser(argparse.ArgumentParser):
+    """argparse whose errors raise UsageError (one line, no usage dump) instead of exiting mid-parse."""
+
+    def error(self, message: str) -> NoReturn:
+        raise UsageError(message, self.prog)
+
+
+def number(name: str, low: float, high: float, low_open: bool = True, high_open: bool = True
+           ) -> Callable[[str], float]:
+    """An argparse type: a float inside an interval, with an error that names the range."""
+    lo, hi = ("(" if low_open else "["), (")" if high_open else "]")
+    hi_text = "inf" if math.isinf(high) else f"{high:g}"
+    allowed = f"{lo}{low:g}, {hi_text}{hi}"
+
+    def parse(text: str) -> float:
+        try:
+            value = float(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"{name} = {text!r} is not a number: allowed {allowed}") from None
+        inside = (value > low if low_open else value >= low) and (value < high if high_open else value <= high)
+        if not (math.isfinite(value) and inside):
+            raise argparse.ArgumentTypeError(f"{name} = {value:g} is out of range: allowed {allowed}")
+        return value
+
+    return parse

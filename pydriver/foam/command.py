@@ -1,0 +1,258 @@
+"""`pydriver run {simple-shear,plane-shear,cooling} --model {kt,mkt,ekt} [--set KEY=VALUE ...] [--case DIR] [--json]`
+`pydriver run --existing --case DIR`: run a case folder as it is (edited by hand), without rewriting it.
+
+Writes the scene's case (pydriver.foam.case_writer), runs it (pydriver.foam.run), reads it back with meshio
+(pydriver.foam.read) and prints a summary (or, with --json, one JSON object). Bad input: one line naming
+the parameter, its value and the allowed range, exit code 2. A failed OpenFOAM run: exit code 1 with the
+tail of its log.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+from pydriver.arguments import OneLineParser, UsageError
+from pydriver.foam import case_writer, env as foam_env
+from pydriver.foam import read as foam_read, run as foam_run, scenes
+from pydriver.theory.validation import PHI_MAX, PHI_NEAR_PACKING, ParameterError
+
+
+def _default_case(scene: str, model: str) -> Path:
+    stamp = time.strftime("%Y%m%d-%H%M%S")
+    return foam_env.REPO / "runs" / f"{scene}-{model}-{stamp}-{int(time.time() * 1e3) % 1000:03d}"
+
+
+def _parser() -> argparse.ArgumentParser:
+    ap = OneLineParser(prog="pydriver run", description="Run a scene with the OpenFOAM solver granularFoam")
+    ap.add_argument("scene", choices=scenes.SCENES, nargs="?", help="the scene (not with --existing)")
+    ap.add_argument("--model", default="kt", choices=scenes.MODELS)
+    ap.add_argument("--set", dest="sets", action="extend", nargs="+", default=[], metavar="KEY=VALUE",
+                    help="a parameter (repeatable); keys per scene: " +
+                         "; ".join(f"{s}: {', '.join(sorted(t))}" for s, t in scenes.PARAMETERS.items()))
+    ap.add_argument("--case", default=None, help="case directory (default: runs/<scene>-<model>-<time>)")
+    ap.add_argument("--json", action="store_true", help="print one JSON object")
+    ap.add_argument("--force", action="store_true", help="replace an existing case folder")
+    ap.add_argument("--existing", action="store_true",
+                    help="run the case folder given by --case as it is (dictionaries edited by hand are kept)")
+    return ap
+
+
+def run_existing(case: str | Path, show_progress: bool | None = None) -> dict:
+    """Mesh, solve and read a case folder as it stands; the solver's own checks judge its dictionaries."""
+    case = Path(case)
+    if not (case / "system" / "controlDict").is_file():
+        raise ParameterError("case", str(case), "an OpenFOAM case folder (one with system/controlDict)")
+    res = foam_run.run_case(case, vtk=True, show_progress=show_progress)
+    fields = foam_read.read_fields(case)
+    out: dict = {"case": str(case), "steady": res.steady, "message": res.message, "wall_s": res.wall_s,
+                 "log": str(res.log), "alpha_min": float(np.min(fields.alpha)),
+                 "alpha_max": float(np.max(fields.alpha)), "Theta_min": float(np.min(fields.Theta)),
+                 "Theta_max": float(np.max(fields.Theta))}
+    out["phi_max"] = out["alpha_max"]
+    out.update(_log_facts(res.log))
+    _warn_about(out)
+    return out
+
+
+def run_scene(scene: str, model: str, params: dict, case: str | Path | None = None,
+              show_progress: bool | None = None, force: bool = False) -> dict:
+    """Resolve, write, run and read one scene; returns the summary dictionary (what --json prints).
+
+    An existing, non-empty case folder is never overwritten unless force=True (then it is replaced)."""
+    p = scenes.resolve(scene, model, params)
+    case = Path(case) if case is not None else _default_case(scene, model)
+    if case.exists() and (not case.is_dir() or any(case.iterdir())):
+        if not force:
+            raise ParameterError("case", str(case), "a new or empty folder (it exists and holds files; "
+                                                    "--force replaces it)")
+        import shutil
+
+        shutil.rmtree(case) if case.is_dir() else case.unlink()
+    initial, coarse = _coarse_start(p, model, params, case)
+    case_writer.write_case(p, case, initial=initial)
+    processes = int(p["processes"])
+    try:
+        res = foam_run.run_case(case, processes=processes, vtk=True, end_time=p["end_time"],
+                                show_progress=show_progress, time_limit=float(p.get("max_wall_s", 900.0)))
+    except foam_run.FoamRunError as exc:
+        if scene == "simple-shear" and "THERMAL RUNAWAY" in exc.tail:
+            detail = exc.tail.split("THERMAL RUNAWAY", 1)[1].split("From function", 1)[0]
+            return {"scene": scene, "model": model, "steady": False,
+                    "reason": "thermal runaway " + " ".join(detail.split()),
+                    "T_star": None, "p_star": None, "tau_star": None, "mu": None, "K": None,
+                    "wall_s": None, "case": str(case), "log": str(case / "log.granularFoam")}
+        raise
+    out: dict = {"scene": scene, "model": model, "case": str(case), "wall_s": res.wall_s,
+                 "total_s": res.total_s, "log": str(res.log)}
+    fields = foam_read.read_fields(case)
+    from pydriver.theory.closures import Granular, contact_correction, transport
+
+    mat = Granular(d=p["d"], rho=p["rho"], e=p["e"], g0_form=p["g0_form"], mu_form=p["mu_form"])
+    if scene == "simple-shear":
+        T = float(fields.Theta[0])
+        phi = float(fields.alpha[0])
+        gd, d, rho = p["gammadot"], p["d"], p["rho"]
+        tr = transport(phi, T, mat)
+        K = float(contact_correction(phi, T, d, p["t_c"], p["g0_form"], p["k_form"])) if model == "mkt" else 1.0
+        scale = rho * (gd * d) ** 2
+        out.update(steady=bool(res.steady), T_star=T / (gd * d) ** 2, p_star=float(tr.pressure) / scale,
+                   tau_star=float(tr.shear_viscosity) * gd / scale,
+                   mu=float(tr.shear_viscosity) * gd / float(tr.pressure), K=K, Theta=T,
+                   reason=None if res.steady else res.message, message=res.message)
+    elif scene == "cooling":
+        series = foam_read.read_series(case)
+        path = case / "cooling_series.csv"
+        np.savetxt(path, np.column_stack([series[:, 0], series[:, 1]]), delimiter=",", header="t,T",
+                   comments="", fmt="%.17g")
+        out.update(series=str(path), T_end=float(series[-1, 1]), t_end=float(series[-1, 0]), t_E0=p["t_E0"],
+                   T0=p["T0"])
+    else:
+        prof = foam_read.profiles(fields)
+        path = foam_read.write_profiles_csv(prof, case / "profiles.csv")
+        series = foam_read.read_series(case)
+        vol0 = p["phi_mean"] * p["L"] * p["H"] * p["W"]
+        mass_error = float((series[-1, 5] - vol0) / vol0)
+        y, H = prof["y"], p["H"]
+        out.update(steady=bool(res.steady), mass_error=mass_error,
+                   phi_core=float(np.interp(H / 2, y, prof["phi"])), T_core=float(np.interp(H / 2, y, prof["T"])),
+                   slip=_wall_slip(case, p), profiles=str(path), phi_mean=p["phi_mean"],
+                   phi_max=float(np.max(fields.alpha)), message=res.message)
+    out.update(_log_facts(res.log))
+    if coarse:
+        out.update(coarse_start_cells=coarse["cells"], coarse_wall_s=coarse["wall_s"])
+        out["total_s"] += coarse["total_s"]
+    _warn_about(out)
+    return out
+
+
+SEQUENCE_ABOVE = 80  # plane-shear meshes finer than this start from the solution on 4x fewer cells
+
+
+def _coarse_start(p: dict, model: str, params: dict, case: Path) -> tuple[dict | None, dict]:
+    """Mesh sequencing: the steady state on cells/4 (itself sequenced), interpolated, as the initial fields.
+
+    The fine iteration then starts within the coarse mesh's discretisation error of its answer; its slow
+    mode (solids drifting to the core) has little left to do. alpha is rescaled to phi_mean exactly. If
+    the coarse run fails, the fine one starts from the uniform state and gives its own verdict."""
+    cells = int(p.get("cells", 0))
+    if p["scene"] != "plane-shear" or cells <= SEQUENCE_ABOVE or p.get("coarse_start") == "off":
+        return None, {}
+    coarse_cells = cells // 4
+    try:
+        coarse = run_scene("plane-shear", model, {**params, "cells": coarse_cells},
+                           case=case / f"coarse_start_{coarse_cells}_cells", show_progress=False)
+    except foam_run.FoamRunError:
+        return None, {}
+    if not coarse.get("steady"):
+        return None, {}
+    prof = np.loadtxt(coarse["profiles"], delimiter=",", skiprows=1, ndmin=2)  # y, u, T, phi
+    y = (np.arange(cells) + 0.5) * p["H"] / cells
+    alpha = np.interp(y, prof[:, 0], prof[:, 3])
+    alpha *= p["phi_mean"] / alpha.mean()  # uniform cells: the mean over cells is the mean over y
+    initial = {"alpha": alpha.tolist(), "Theta": np.interp(y, prof[:, 0], prof[:, 2]).tolist(),
+               "Ux": np.interp(y, prof[:, 0], prof[:, 1]).tolist()}
+    return initial, {"cells": coarse_cells, "wall_s": coarse["wall_s"] + coarse.get("coarse_wall_s", 0.0),
+                     "total_s": coarse["total_s"]}
+
+
+def _log_facts(log: Path) -> dict:
+    """What the solver's log says beyond the fields: bounds that acted, pseudo-time steps taken back."""
+    bounded = rejected = 0
+    pending = False  # a bound acted in the step now being solved; it counts if the step is accepted
+    for line in log.read_text(errors="replace").splitlines():
+        if line.startswith("BOUNDING"):
+            pending = True
+        elif line.startswith("REJECTED step"):
+            rejected += 1
+            pending = False
+        elif line.startswith("Time = "):
+            bounded += pending
+            pending = False
+    return {"bounded_steps": bounded, "rejected_steps": rejected}
+
+
+def _warn_about(out: dict) -> None:
+    """A result near the model's edge or one that needed its bounds is said so, never shown as plain."""
+    import warnings
+
+    if out.get("phi_max", 0.0) > PHI_NEAR_PACKING:
+        warnings.warn(f"the solution reaches phi = {out['phi_max']:.4f}, near random close packing "
+                      f"({PHI_MAX}); g0 is very large there and the kinetic theory is at its edge", stacklevel=3)
+    if out.get("bounded_steps"):
+        warnings.warn(f"the solver's bounds on alpha or Theta acted in {out['bounded_steps']} accepted steps "
+                      f"(see 'BOUNDING' in {out['log']}); the result is not an unbounded solution", stacklevel=3)
+
+
+def _wall_slip(case: Path, p: dict) -> float:
+    """|u_sl| at the bottom wall from the written boundary value of U (latest time)."""
+    times = sorted((float(t.name), t) for t in case.iterdir() if t.is_dir() and _is_number(t.name))
+    text = (times[-1][1] / "U").read_text()
+    block = text.split("bottom", 1)[1]
+    val = block.split("value", 1)[1].split(";", 1)[0]
+    nums = val.replace("uniform", "").replace("(", " ").replace(")", " ").split()
+    ux = float(nums[0]) if "nonuniform" not in val else float(nums[4])
+    return abs(ux + p["U"] / 2.0)
+
+
+def _is_number(s: str) -> bool:
+    try:
+        float(s)
+        return s not in ("nan", "inf")
+    except ValueError:
+        return False
+
+
+def main(argv: list[str]) -> int:
+    ap = _parser()
+    try:
+        args = ap.parse_args(argv)
+    except UsageError as exc:
+        print(exc.line(), file=sys.stderr)
+        return 2
+    except SystemExit as exc:  # --help
+        return int(exc.code or 0)
+    try:
+        if args.existing:
+            if args.case is None or args.scene is not None or args.sets:
+                raise ParameterError("--existing", "given", "with --case DIR only (no scene, no --set: the "
+                                                            "case's own dictionaries are run)")
+        elif args.scene is None:
+            raise ParameterError("scene", "(none)", "one of " + ", ".join(scenes.SCENES) + ", or --existing --case DIR")
+        else:
+            params = scenes.parse_sets(args.scene, args.sets)
+            scenes.resolve(args.scene, args.model, params)
+    except ParameterError as exc:
+        print(f"pydriver run: {exc}", file=sys.stderr)
+        return 2
+    try:
+        if args.existing:
+            out = run_existing(args.case, show_progress=None if not args.json else False)
+        else:
+            out = run_scene(args.scene, args.model, params, args.case,
+                            show_progress=None if not args.json else False, force=args.force)
+    except ParameterError as exc:
+        print(f"pydriver run: {exc}", file=sys.stderr)
+        return 2
+    except foam_env.FoamNotBuilt as exc:
+        print(f"pydriver run: {exc}", file=sys.stderr)
+        return 1
+    except foam_run.FoamRunError as exc:
+        print(f"pydriver run: {exc}", file=sys.stderr)
+        return 1
+    if args.json:
+        print(json.dumps(out, default=lambda o: None if isinstance(o, float) and not math.isfinite(o) else str(o)))
+    else:
+        for k, v in out.items():
+            print(f"{k:>10s}: {v}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))

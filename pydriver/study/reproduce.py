@@ -1,0 +1,364 @@
+"""`pydriver reproduce [--quick | --full] [--out DIR]`: the paper's comparisons, with figures, tables and a report.
+
+Every run goes through a resumable sweep under DIR/sweeps/, so a reproduction killed at any point picks
+up where it stopped. Parts, in order (data flows one way: runs -> tables -> figures -> report):
+  1. theory: Figs. 1, 2 and the runaway table (closures only);
+  2. simple shear, continuum: the OpenFOAM solver for KT, MKT, EKT over e and phi (Fig. 4 curves);
+  3. simple shear, DEM: the bundled DEM at selected (e, phi) (Fig. 4 points, Fig. 3 regime probe);
+  4. plane shear, DEM: e = 0.95 and 0.9 (Figs. 6-10 reference);
+  5. specularity: Psi fitted so that the steady MKT solution has the DEM's wall slip (the paper's choice);
+  6. plane shear, continuum: OpenFOAM KT, MKT, EKT at that Psi (Figs. 7-10);
+  7. mesh refinement of the OpenFOAM plane shear (error against run time);
+  8. figures, the error-against-run-time table and the report.
+"""
+
+from __future__ import annotations
+
+import math
+import platform
+import sys
+import time
+from dataclasses import dataclass
+from importlib import metadata
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from pydriver import __version__
+
+from pydriver.report import plots
+from pydriver.atomic import write_text_atomic
+from pydriver.study.comparison import Profile, dem_wall_slip, profile_errors, read_csv_columns, relative_error
+from pydriver.study.sweeps import SweepSummary, run_sweep, sweep_from_dict
+
+WALL_COUNT = 695  # the paper's glued particles (both walls); N_free = N - 695 gives its phi values
+
+
+@dataclass(frozen=True)
+class Sizes:
+    """What a reproduction runs. `quick` fits 15 minutes on 2 cores; `full` is the paper's size."""
+
+    name: str
+    shear_e: tuple[float, ...] = plots.PAPER_RESTITUTIONS
+    shear_phi: tuple[float, ...] = tuple(np.round(np.linspace(0.05, 0.62, 12), 4))
+    kstar: float = 1e5                                   # simple shear stiffness (Fig. 4)
+    dem_shear_e: tuple[float, ...] = (0.7, 0.9)
+    dem_shear_phi: tuple[float, ...] = (0.2, 0.4, 0.5, 0.57)
+    dem_shear_particles: int = 500
+    dem_shear_strain: float = 30.0
+    plane_e: tuple[float, ...] = (0.95, 0.9)
+    plane_phi_mean: float = 0.456                        # the paper's 7500 particles
+    plane_L: float = 0.1                                 # box length and width (the profiles are 1D in y)
+    plane_W: float = 0.05
+    plane_time: float = 20.0                             # s of shear after the elastic phase
+    plane_kstar: float = 2e5                             # with gammadot = U/H: k_n = 276 N/m
+    plane_cells: int = 40
+    mesh_cells: tuple[int, ...] = (10, 20, 40, 80)
+    threads: int = 2
+    fit_time_limit: float = 60.0                         # s per BVP solve while fitting the specularity
+    stability: str = "quick"                             # the stability matrix: full | quick | smoke
+
+    def describe(self) -> str:
+        n_free = round(self.plane_phi_mean * self.plane_L * 0.2 * self.plane_W / (math.pi * 0.008**3 / 6))
+        return (f"{self.name}: simple-shear continuum e = {list(self.shear_e)}, {len(self.shear_phi)} values of phi "
+                f"in [{min(self.shear_phi)}, {max(self.shear_phi)}], k* = {self.kstar:g}; DEM simple shear "
+                f"N = {self.dem_shear_particles}, strain {self.dem_shear_strain:g}, e = {list(self.dem_shear_e)}, "
+                f"phi = {list(self.dem_shear_phi)}; DEM plane shear box {self.plane_L} x 0.2 x {self.plane_W} m "
+                f"({n_free} free particles, phi_mean = {self.plane_phi_mean}), {self.plane_time:g} s of shear, "
+                f"k* = {self.plane_kstar:g}; OpenFOAM plane shear {self.plane_cells} cells; mesh study "
+                f"{list(self.mesh_cells)} cells")
+
+
+QUICK = Sizes("quick")
+FULL = Sizes("full", shear_phi=tuple(np.round(np.linspace(0.05, 0.62, 24), 4)),
+             dem_shear_e=plots.PAPER_RESTITUTIONS, dem_shear_phi=(0.1, 0.2, 0.3, 0.4, 0.5, 0.55, 0.57, 0.6),
+             dem_shear_particles=2000, dem_shear_strain=100.0, plane_L=0.2, plane_W=0.1, plane_time=60.0,
+             mesh_cells=(10, 20, 40, 80, 160), stability="full")
+# seconds-scale, for the end-to-end test: every part runs for real, on tiny systems
+TEST = Sizes("test", shear_e=(0.9,), shear_phi=(0.3, 0.5), dem_shear_e=(0.9,), dem_shear_phi=(0.3,),
+             dem_shear_particles=64, dem_shear_strain=2.0, plane_e=(0.9,), plane_L=0.05, plane_W=0.05,
+             plane_time=1.0, plane_cells=10, mesh_cells=(5, 10), threads=1, fit_time_limit=5.0,
+             stability="smoke")
+SIZES = {"quick": QUICK, "full": FULL, "test": TEST}
+
+
+def _say(message: str) -> None:
+    print(f"[reproduce] {message}", flush=True)
+
+
+def _versions() -> str:
+    names = ["numpy", "scipy", "matplotlib", "numba", "meshio", "pyvista", "PyFoam", "fluids"]
+    found = []
+    for name in names:
+        try:
+            found.append(f"{name} {metadata.version(name)}")
+        except metadata.PackageNotFoundError:
+            found.append(f"{name} (not installed)")
+    return f"pydriver {__version__}, Python {platform.python_version()}, OpenFOAM v1912 (Debian), " + ", ".join(found)
+
+
+def _sweep(out: Path, name: str, spec: dict[str, Any], workers: int) -> tuple[SweepSummary, list[dict[str, Any]]]:
+    from pydriver.study.sweeps import read_result
+
+    sweep = sweep_from_dict(spec, source=f"reproduce:{name}")
+    start = time.perf_counter()
+    summary = run_sweep(sweep, out / "sweeps" / name, workers=workers, progress=False)
+    records = [r for c in sweep.cases() if (r := read_result(out / "sweeps" / name / "cases" / c.case_id))]
+    _say(f"{name}: {summary.cases_total} cases ({summary.cases_skipped} found complete, {summary.cases_done} run, "
+         f"{summary.cases_failed} failed) in {time.perf_counter() - start:.0f} s")
+    for failure in summary.failures:
+        _say(f"  failed: {failure['case_id']}: {failure['reason'][:300]}")
+    for text in summary.warnings:
+        _say(f"  warning (some cases): {text}")
+    return summary, records
+
+
+def plane_particles(sizes: Sizes) -> int:
+    """DEM particle count (free + the paper's 695 counted as walls) giving phi_mean over the box."""
+    n_free = round(sizes.plane_phi_mean * sizes.plane_L * 0.2 * sizes.plane_W / (math.pi * 0.008**3 / 6))
+    return n_free + WALL_COUNT
+
+
+def _dem_frames_every(sizes: Sizes, e: float) -> int:
+    """Steps between particle frames so that about five frames span the run (start ... steady state)."""
+    from dem.contact import contact_time, kn_from_kstar
+
+    m = 2700.0 * math.pi * 0.008**3 / 6
+    kn = kn_from_kstar(sizes.plane_kstar, 2700.0, 0.008, 0.2 / 0.2)
+    dt = contact_time(kn, e, m / 2) / 50
+    return max(1, int((sizes.plane_time + 1.0) / dt / 4))
+
+
+def reproduce(out: str | Path = "results", size: str = "quick") -> int:
+    sizes = SIZES[size]
+    out = Path(out).resolve()
+    out.mkdir(parents=True, exist_ok=True)
+    wall0 = time.perf_counter()
+    _say(f"writing into {out}; sizes {sizes.describe()}")
+    findings: dict[str, Any] = {}
+    timing: dict[str, float] = {}
+
+    def part(name: str) -> float:
+        timing[name] = time.perf_counter()
+        _say(f"part {len(timing)}/9: {name}")
+        return timing[name]
+
+    # 1. theory ------------------------------------------------------------------------------------
+    part("theory")
+    fig1 = plots.collision_frequency(out)
+    fig2 = plots.k_forms(out)
+    fig4_theory = plots.simple_shear_theory(out, kstar=sizes.kstar)
+    thresholds = plots.minimum_kstar_table(0.57)
+
+    # 2. simple shear, OpenFOAM --------------------------------------------------------------------
+    part("simple shear, OpenFOAM (KT, MKT, EKT)")
+    _, shear_foam = _sweep(out, "simple-shear-openfoam",
+                           {"scene": "simple-shear", "model": ["kt", "mkt", "ekt"],
+                            "parameters": {"e": list(sizes.shear_e), "phi": list(sizes.shear_phi),
+                                           "kstar": sizes.kstar}}, workers=2)
+
+    # 3. simple shear, DEM -------------------------------------------------------------------------
+    part("simple shear, DEM")
+    _, shear_dem = _sweep(out, "simple-shear-dem",
+                          {"scene": "simple-shear", "model": "dem",
+                           "parameters": {"e": list(sizes.dem_shear_e), "phi": list(sizes.dem_shear_phi),
+                                          "kstar": sizes.kstar, "particles": sizes.dem_shear_particles,
+                                          "strain": sizes.dem_shear_strain, "threads": 1}}, workers=2)
+    # continuum at exactly the DEM's points, for the error table
+    _, shear_foam_at_dem = _sweep(out, "simple-shear-openfoam-at-dem",
+                                  {"scene": "simple-shear", "model": ["kt", "mkt", "ekt"],
+                                   "parameters": {"e": list(sizes.dem_shear_e), "phi": list(sizes.dem_shear_phi),
+                                                  "kstar": sizes.kstar}}, workers=2)
+
+    # 4. plane shear, DEM --------------------------------------------------------------------------
+    part("plane shear, DEM")
+    plane_dem: dict[float, dict[str, Any]] = {}
+    for e in sizes.plane_e:
+        _, recs = _sweep(out, f"plane-shear-dem-e{e:g}",
+                         {"scene": "plane-shear", "model": "dem",
+                          "parameters": {"e": e, "particles": plane_particles(sizes), "L": sizes.plane_L,
+                                         "W": sizes.plane_W, "time": sizes.plane_time,
+                                         "kstar": sizes.plane_kstar, "threads": sizes.threads,
+                                         "frames": _dem_frames_every(sizes, e)}}, workers=1)
+        plane_dem[e] = recs[0]
+
+    # 5. specularity from the DEM slip ---------------------------------------------------------------
+    part("specularity fitted to the DEM wall slip")
+    psi = {e: _fit_specularity(e, plane_dem[e], sizes) for e in sizes.plane_e}
+
+    # 6. plane shear, OpenFOAM ---------------------------------------------------------------------
+    part("plane shear, OpenFOAM (KT, MKT, EKT)")
+    plane_foam: dict[float, list[dict[str, Any]]] = {}
+    for e in sizes.plane_e:
+        _, plane_foam[e] = _sweep(out, f"plane-shear-openfoam-e{e:g}",
+                                  {"scene": "plane-shear", "model": ["kt", "mkt", "ekt"],
+                                   "parameters": {"e": e, "phi_mean": sizes.plane_phi_mean,
+                                                  "specularity": psi[e]["psi"], "kstar": sizes.plane_kstar,
+                                                  "cells": sizes.plane_cells}}, workers=2)
+
+    # 7. mesh refinement -----------------------------------------------------------------------------
+    part("mesh refinement (OpenFOAM plane shear, MKT)")
+    e_mesh = sizes.plane_e[-1]
+    _, mesh = _sweep(out, "plane-shear-mesh",
+                     {"scene": "plane-shear", "model": "mkt",
+                      "parameters": {"e": e_mesh, "phi_mean": sizes.plane_phi_mean, "specularity": psi[e_mesh]["psi"],
+                                     "kstar": sizes.plane_kstar, "cells": list(sizes.mesh_cells)}}, workers=2)
+
+    # 8. stability matrix ----------------------------------------------------------------------------
+    part(f"stability matrix ({sizes.stability})")
+    from pydriver.study import stability
+
+    stability_rows = stability.run_matrix(out / "stability", sizes.stability)
+
+    # 9. figures, errors, report ------------------------------------------------------------------------
+    part("figures, error table, report")
+    fig4 = plots.simple_shear_overlay(out, shear_foam, shear_dem, sizes.kstar)
+    fig3 = plots.regime_probe(out, shear_dem)
+    profiles = _plane_profiles(plane_dem, plane_foam)
+    fig789 = plots.plane_shear_profiles(out, profiles, U=0.2)
+    fig10 = plots.plane_shear_temperature_models(out, profiles)
+    fig6 = _render_sections(out, plane_dem)
+    errors = _error_table(shear_dem, shear_foam_at_dem, plane_dem, plane_foam, profiles, mesh)
+    fig_err = plots.error_against_time(out, errors)
+    plots.write_csv_atomic(out / "error_vs_runtime.csv", list(errors[0].keys()) if errors else ["none"],
+                           [list(r.values()) for r in errors])
+    slips = {e: {model: dem_wall_slip(prof, 0.2, 0.2) if model == "dem" else abs(float(prof.at([0.0]).u[0]) + 0.1)
+                 for model, prof in profs.items()} for e, profs in profiles.items()}
+    findings.update(psi=psi, profiles=profiles, slips=slips, errors=errors, thresholds=thresholds,
+                    stability=stability_rows)
+    report = _report(out, sizes, fig1, fig2, fig4_theory, fig4, fig3, fig789, fig10, fig6, fig_err,
+                     findings, plane_dem, plane_foam, time.perf_counter() - wall0)
+    write_text_atomic(out / "report.md", report)
+    _say(f"report: {out / 'report.md'} ({time.perf_counter() - wall0:.0f} s)")
+    return 0
+
+
+def _fit_specularity(e: float, dem_record: dict[str, Any], sizes: Sizes) -> dict[str, Any]:
+    """Psi of the steady MKT solution whose wall slip equals the DEM's (the paper's calibration)."""
+    from pydriver.theory.specularity import fit_specularity
+    from pydriver.theory.closures import Granular, lsd_contact_time
+    from pydriver.theory.plane_shear_bvp import PlaneShearCase
+
+    if dem_record["status"] != "done":
+        return {"psi": 0.1, "dem_slip": math.nan, "note": f"DEM failed ({dem_record.get('reason')}); Psi = 0.1"}
+    dem = Profile.from_dem(Path(dem_record["outputs"]["out"]) / "profiles.csv")
+    slip = dem_wall_slip(dem, U=0.2, H=0.2)
+    mat = Granular(d=0.008, rho=2700.0, e=e)
+    from dem.contact import kn_from_kstar
+
+    kn = kn_from_kstar(sizes.plane_kstar, mat.rho, mat.d, 0.2 / 0.2)  # gammadot = U/H, as the DEM
+    case = PlaneShearCase(mat=mat, model="mkt", t_c=float(lsd_contact_time(kn, e, mat)),
+                          phi_mean=sizes.plane_phi_mean)
+    try:
+        value, solution = fit_specularity(case, slip, time_limit=sizes.fit_time_limit)
+        return {"psi": value, "dem_slip": slip, "bvp_slip": solution.slip_velocity, "note": "fitted"}
+    except (ValueError, RuntimeError) as exc:
+        fallback = 0.1
+        return {"psi": fallback, "dem_slip": slip, "note": f"fit failed ({exc}); Psi = {fallback}"}
+
+
+def _plane_profiles(plane_dem: dict[float, dict[str, Any]], plane_foam: dict[float, list[dict[str, Any]]]
+                    ) -> dict[float, dict[str, Profile]]:
+    profiles: dict[float, dict[str, Profile]] = {}
+    for e, dem_record in plane_dem.items():
+        profiles[e] = {}
+        if dem_record["status"] == "done":
+            profiles[e]["dem"] = Profile.from_dem(Path(dem_record["outputs"]["out"]) / "profiles.csv")
+        for rec in plane_foam[e]:
+            if rec["status"] == "done":
+                profiles[e][rec["model"]] = Profile.from_continuum(rec["outputs"]["profiles"])
+    return profiles
+
+
+def _render_sections(out: Path, plane_dem: dict[float, dict[str, Any]]) -> plots.Figure | None:
+    from pydriver.report.render import render_sections
+
+    panels: list[tuple[str, str]] = []
+    for e, rec in plane_dem.items():
+        if rec["status"] != "done":
+            continue
+        frames = sorted((Path(rec["outputs"]["out"]) / "frames").glob("*.vtu"))
+        if len(frames) >= 2:
+            panels += [(f"e = {e:g}, t = 0 (lattice start)", str(frames[0])), (f"e = {e:g}, end of run", str(frames[-1]))]
+    if not panels:
+        return None
+    png = out / "fig6_sections.png"
+    try:
+        sections = render_sections(panels, png, window=(500 * len(panels), 520))
+    except Exception as exc:  # off-screen rendering unavailable: the report says so, the rest stands
+        _say(f"fig6 not rendered: {exc}")
+        return None
+    return plots.Figure(png, png, "Fig. 6: section through the centre (one diameter thick), start and end of the "
+                                  "DEM plane shear; walls grey, free particles coloured by speed.",
+                        {"phi_slab": [(title, s.phi_slab) for (title, _), s in zip(panels, sections)]})
+
+
+def _error_table(shear_dem, shear_foam, plane_dem, plane_foam, profiles, mesh) -> list[dict[str, Any]]:
+    """One row per (scene, case, model): error against the DEM (or the finest mesh) and wall times."""
+    rows: list[dict[str, Any]] = []
+    dem_by_point = {(r["params"]["e"], r["params"]["phi"]): r for r in shear_dem if r["status"] == "done"}
+    for rec in shear_foam:
+        key = (rec["params"]["e"], rec["params"]["phi"])
+        dem = dem_by_point.get(key)
+        if dem is None:
+            continue
+        t_model = rec["outputs"].get("T_star") if rec["status"] == "done" else None
+        rows.append({"scene": "simple-shear", "case": f"e={key[0]:g} phi={key[1]:g}", "model": rec["model"],
+                     "quantity": "T*", "error": relative_error(t_model, dem["outputs"]["T_star"]),
+                     "reference_stat_error": dem["outputs"]["T_star_err"] / dem["outputs"]["T_star"],
+                     "model_wall_s": rec["outputs"].get("wall_s") or rec["wall_s"],
+                     "reference_wall_s": dem["outputs"]["wall_s"], "reference": "DEM",
+                     "note": "" if t_model is not None else (rec["outputs"].get("reason") or rec.get("reason") or "")})
+    for e, profs in profiles.items():
+        if "dem" not in profs:
+            continue
+        for rec in plane_foam[e]:
+            if rec["status"] != "done" or rec["model"] not in profs:
+                continue
+            err = profile_errors(profs[rec["model"]], profs["dem"])
+            for q in ("T", "u", "phi"):
+                rows.append({"scene": "plane-shear", "case": f"e={e:g}", "model": rec["model"], "quantity": q,
+                             "error": err[f"L2_{q}"], "reference_stat_error": math.nan,
+                             "model_wall_s": rec["outputs"]["wall_s"],
+                             "reference_wall_s": plane_dem[e]["outputs"]["wall_s"], "reference": "DEM", "note": ""})
+    done = sorted((r for r in mesh if r["status"] == "done"), key=lambda r: r["params"]["cells"])
+    if len(done) >= 2:
+        finest = Profile.from_continuum(done[-1]["outputs"]["profiles"])
+        for rec in done[:-1]:
+            prof = Profile.from_continuum(rec["outputs"]["profiles"])
+            on_fine = prof.at(finest.y)
+            rows.append({"scene": "plane-shear mesh", "case": f"cells={rec['params']['cells']}", "model": "mkt",
+                         "quantity": "T", "error": float(np.sqrt(np.mean((on_fine.T - finest.T) ** 2)) /
+                                                         np.sqrt(np.mean(finest.T ** 2))),
+                         "reference_stat_error": math.nan, "model_wall_s": rec["outputs"]["wall_s"],
+                         "reference_wall_s": done[-1]["outputs"]["wall_s"],
+                         "reference": f"{done[-1]['params']['cells']} cells", "note": ""})
+    for rec in shear_dem:
+        if rec["status"] == "done":
+            o = rec["outputs"]
+            rows.append({"scene": "simple-shear DEM", "case": f"e={rec['params']['e']:g} phi={rec['params']['phi']:g}",
+                         "model": "dem", "quantity": "T* (statistical)", "error": o["T_star_err"] / o["T_star"],
+                         "reference_stat_error": math.nan, "model_wall_s": o["wall_s"], "reference_wall_s": math.nan,
+                         "reference": "block averages", "note": "" if o["steady"] else "steady-state test failed"})
+    return rows
+
+
+def _fmt(x: Any, spec: str = ".3g") -> str:
+    if x is None or (isinstance(x, float) and not math.isfinite(x)):
+        return "-"
+    return format(x, spec) if isinstance(x, (int, float)) else str(x)
+
+
+def _report(out: Path, sizes: Sizes, fig1, fig2, fig4_theory, fig4, fig3, fig789, fig10, fig6, fig_err,
+            findings: dict[str, Any], plane_dem, plane_foam, wall_s: float) -> str:
+    from pydriver.report.document import build_report
+
+    return build_report(out=out, sizes=sizes, versions=_versions(), figs={
+        "fig1": fig1, "fig2": fig2, "fig4_theory": fig4_theory, "fig4": fig4, "fig3": fig3, "fig789": fig789,
+        "fig10": fig10, "fig6": fig6, "fig_err": fig_err}, findings=findings, plane_dem=plane_dem,
+        plane_foam=plane_foam, wall_s=wall_s, fmt=_fmt)
+
+
+if __name__ == "__main__":
+    sys.exit(reproduce())

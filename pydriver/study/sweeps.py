@@ -1,0 +1,388 @@
+"""Parameter sweeps: a TOML file names a scene, models and a grid; every case runs in its own folder.
+
+Resumable by construction: a case is complete when its `result.json` exists (written atomically, by a
+rename, as the very last act of the case), so a sweep killed at any point, SIGKILL included, restarts
+with nothing lost, duplicated or corrupt: complete cases are skipped, incomplete folders are cleared
+and rerun, except a DEM case's, which continues from its last checkpoint (bit-identically). A failing
+case records its reason and the others go on. A full or read-only disk is not a case failure: the sweep
+stops with a StorageFault (an OSError), recording nothing for the case it interrupted. The results table
+(CSV) is rebuilt from the result files, also atomically.
+"""
+
+from __future__ import annotations
+
+import csv
+import errno
+import hashlib
+import itertools
+import json
+import math
+import os
+import shutil
+import sys
+import tempfile
+import time
+import tomllib
+import traceback
+import warnings
+from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
+from contextlib import contextmanager
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import IO, Any, Callable, Iterator, Protocol
+
+from pydriver.atomic import write_csv_atomic, write_json_atomic
+from pydriver.study.backends import BACKENDS, Backend
+from pydriver.theory.validation import ParameterError
+
+SCENES: tuple[str, ...] = ("simple-shear", "plane-shear", "cooling")
+CONTINUUM_MODELS: tuple[str, ...] = ("kt", "mkt", "ekt")
+MODELS: tuple[str, ...] = (*CONTINUUM_MODELS, "dem")
+RESULT_FILE = "result.json"
+# errors of the disk, not of the case: rerunning on a disk with room gives the case's real answer
+STORAGE_ERRNOS: frozenset[int] = frozenset({errno.ENOSPC, errno.EDQUOT, errno.EFBIG, errno.EROFS})
+# a case that failed with less room than this left is taken to have failed for want of space (a solver's own
+# message for a failed write is no OSError)
+LOW_SPACE_BYTES = 1 << 20
+
+
+class StorageFault(OSError):
+    """The output disk is full or read-only: the sweep stops, the interrupted case is not recorded.
+
+    Its message is one line: the path, the errno's text, and that completed cases are kept and that
+    rerunning the same command resumes."""
+
+
+def _resumable(backend: Backend, case: Case, work: Path) -> bool:
+    """Whether an interrupted attempt's folder holds something the backend continues from (a checkpoint)."""
+    check = getattr(backend, "resumable", None)
+    return bool(check is not None and work.is_dir() and check(case.scene, case.model, dict(case.params), work))
+
+
+@dataclass(frozen=True)
+class Case:
+    scene: str
+    model: str
+    backend: str
+    params: dict[str, Any]
+
+    @property
+    def case_id(self) -> str:
+        """A readable, stable folder name: the model and parameters, plus a short hash for uniqueness."""
+        text = "_".join(f"{k}{_fmt(v)}" for k, v in sorted(self.params.items()))
+        digest = hashlib.sha1(json.dumps([self.scene, self.model, self.backend, sorted(self.params.items())],
+                                         default=str).encode()).hexdigest()[:8]
+        return f"{self.model}_{text}"[:80].replace("/", "-") + f"_{digest}"
+
+
+@dataclass(frozen=True)
+class Sweep:
+    scene: str
+    models: tuple[str, ...]
+    grid: dict[str, tuple[Any, ...]]
+    backend: str = "auto"
+    source: str = "<python>"
+
+    def cases(self) -> list[Case]:
+        names = sorted(self.grid)
+        combos = itertools.product(*(self.grid[n] for n in names))
+        points = [dict(zip(names, combo)) for combo in combos] or [{}]
+        return [Case(self.scene, model, _backend_name(self.backend, model), point)
+                for model in self.models for point in points]
+
+
+@dataclass
+class SweepSummary:
+    cases_total: int
+    cases_done: int = 0
+    cases_skipped: int = 0
+    cases_failed: int = 0
+    table: str = ""
+    out: str = ""
+    failures: list[dict[str, str]] = field(default_factory=list)
+    warnings: list[str] = field(default_factory=list)
+
+    def as_dict(self) -> dict[str, Any]:
+        return {"cases_total": self.cases_total, "cases_done": self.cases_done,
+                "cases_skipped": self.cases_skipped, "cases_failed": self.cases_failed,
+                "table": self.table, "out": self.out, "failures": self.failures, "warnings": self.warnings}
+
+
+def _fmt(value: Any) -> str:
+    return f"{value:g}" if isinstance(value, float) else str(value)
+
+
+def _backend_name(backend: str, model: str) -> str:
+    if backend != "auto":
+        return backend
+    return "dem" if model == "dem" else "openfoam"
+
+
+# ------------------------------------------------------------------ reading a sweep file
+def load_sweep(path: str | Path) -> Sweep:
+    """Read and check a sweep file; every problem is a ParameterError naming the key."""
+    path = Path(path)
+    try:
+        data = tomllib.loads(path.read_text())
+    except FileNotFoundError:
+        raise ParameterError("sweep file", str(path), "an existing TOML file") from None
+    except tomllib.TOMLDecodeError as exc:
+        raise ParameterError("sweep file", str(path), f"valid TOML ({exc})") from None
+    return sweep_from_dict(data, source=str(path))
+
+
+def sweep_from_dict(data: dict[str, Any], source: str = "<python>") -> Sweep:
+    unknown = set(data) - {"scene", "model", "parameters", "backend"}
+    if unknown:
+        raise ParameterError(sorted(unknown)[0], data[sorted(unknown)[0]],
+                             "top-level keys scene, model, parameters, backend")
+    scene = data.get("scene")
+    if scene not in SCENES:
+        raise ParameterError("scene", scene, "one of " + ", ".join(SCENES))
+    models = data.get("model")
+    models = (models,) if isinstance(models, str) else tuple(models or ())
+    if not models or any(m not in MODELS for m in models):
+        bad = next((m for m in models if m not in MODELS), models)
+        raise ParameterError("model", bad, "one or a list of " + ", ".join(MODELS))
+    backend = data.get("backend", "auto")
+    if backend not in BACKENDS and backend != "auto":
+        raise ParameterError("backend", backend, "one of auto, " + ", ".join(BACKENDS))
+    raw = data.get("parameters", {})
+    if not isinstance(raw, dict):
+        raise ParameterError("parameters", raw, "a table of KEY = value or KEY = [values]")
+    grid: dict[str, tuple[Any, ...]] = {}
+    for key, value in raw.items():
+        values = tuple(value) if isinstance(value, list) else (value,)
+        if not values or any(not isinstance(v, (int, float, str)) or isinstance(v, bool) for v in values):
+            raise ParameterError(f"parameters.{key}", value, "a number, a string or a non-empty list of them")
+        grid[key] = values
+    sweep = Sweep(scene, models, grid, backend, source)
+    for model in models:  # refuse unknown keys before anything runs
+        chosen = BACKENDS[_backend_name(backend, model)]
+        allowed = chosen.keys(scene, model)
+        for key in grid:
+            if key not in allowed:
+                raise ParameterError(f"parameters.{key}", grid[key][0],
+                                     f"a parameter of {scene}/{model} ({chosen.name}): " + ", ".join(sorted(allowed)))
+    return sweep
+
+
+# ------------------------------------------------------------------ running
+def _write_json_atomic(path: Path, payload: dict[str, Any]) -> None:
+    write_json_atomic(path, payload, default=_json_default)
+
+
+def _json_default(value: Any) -> Any:
+    if hasattr(value, "item"):
+        return value.item()
+    if isinstance(value, Path):
+        return str(value)
+    raise TypeError(f"not JSON serialisable: {type(value).__name__}")
+
+
+def read_result(case_dir: Path) -> dict[str, Any] | None:
+    """The stored result of a case, or None if the case never completed (or its file is unreadable)."""
+    try:
+        return json.loads((case_dir / RESULT_FILE).read_text())
+    except (FileNotFoundError, json.JSONDecodeError):
+        return None
+
+
+def _free_bytes(path: Path) -> int | None:
+    try:
+        return shutil.disk_usage(path).free
+    except OSError:
+        return None
+
+
+def storage_fault(exc: BaseException, where: Path, judge_free_space: bool = False) -> StorageFault | None:
+    """The sweep-stopping error if exc comes from a full or read-only disk, else None (the case's own failure).
+
+    An OSError with a storage errno counts, also wrapped in another exception; with judge_free_space, so does
+    any failure after which less than LOW_SPACE_BYTES are left where the case writes."""
+    code: int | None = None
+    path: object = None
+    seen: BaseException | None = exc
+    visited: set[int] = set()
+    while seen is not None and id(seen) not in visited and code is None:  # exc, then what it was raised from
+        visited.add(id(seen))
+        if isinstance(seen, OSError) and seen.errno in STORAGE_ERRNOS:
+            code, path = seen.errno, seen.filename
+        seen = seen.__cause__ or seen.__context__
+    if code is None and judge_free_space:
+        free = _free_bytes(where)
+        if free is not None and free < LOW_SPACE_BYTES:
+            code = errno.ENOSPC
+    if code is None:
+        return None
+    # the folder is named rather than a temporary file inside it; a file elsewhere is named itself
+    named = Path(os.fsdecode(path)) if isinstance(path, (str, bytes, os.PathLike)) else None
+    shown = str(named) if named and not named.resolve().is_relative_to(where.resolve()) else str(where)
+    text = os.strerror(code)
+    return StorageFault(code, f"{text[:1].lower()}{text[1:]} ({errno.errorcode[code]}); the cases completed so far "
+                              "are kept, and rerunning the same command resumes the rest", shown)
+
+
+@contextmanager
+def _storage_faults(where: Path) -> Iterator[None]:
+    """Turn a full or read-only disk under `where` into a StorageFault; other errors pass unchanged."""
+    try:
+        yield
+    except StorageFault:
+        raise
+    except OSError as exc:
+        fault = storage_fault(exc, where)
+        if fault is None:
+            raise
+        raise fault from exc
+
+
+def run_case(case: Case, case_dir: Path) -> dict[str, Any]:
+    """Run one case and store its result atomically; never raises for a case failure.
+
+    The case runs in `<case_dir>.partial`, cleared first unless its backend continues from what an
+    interrupted attempt left there (a DEM checkpoint). A full or read-only disk raises StorageFault and
+    leaves the .partial folder, recording nothing: the case is not failed, it is unfinished."""
+    backend = BACKENDS[case.backend]
+    work = case_dir.with_name(case_dir.name + ".partial")
+    with _storage_faults(work):
+        if case_dir.exists():
+            shutil.rmtree(case_dir)  # an unreadable result of an earlier attempt, or a failure being retried
+        if not _resumable(backend, case, work):
+            shutil.rmtree(work, ignore_errors=True)  # an attempt killed mid-way: start it afresh
+        work.mkdir(parents=True, exist_ok=True)
+    start = time.perf_counter()
+    record: dict[str, Any] = {"scene": case.scene, "model": case.model, "backend": case.backend,
+                              "params": case.params, "case_id": case.case_id}
+    caught: list[warnings.WarningMessage] = []
+    try:
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always")
+            outputs = backend.run(case.scene, case.model, dict(case.params), work)
+        # paths inside the work folder are reported where they will be after the rename below
+        outputs = {k: (v.replace(str(work), str(case_dir)) if isinstance(v, str) else v) for k, v in outputs.items()}
+        record.update(status="done", outputs=outputs, reason=None)
+    except (ParameterError, ValueError, RuntimeError, ArithmeticError, OSError) as exc:
+        fault = storage_fault(exc, work, judge_free_space=True)
+        if fault is not None:
+            raise fault from exc
+        record.update(status="failed", outputs={}, reason=f"{type(exc).__name__}: {exc}")
+    except Exception as exc:  # a bug in a backend: keep the trace in the record, go on with the others
+        fault = storage_fault(exc, work, judge_free_space=True)
+        if fault is not None:
+            raise fault from exc
+        record.update(status="failed", outputs={}, reason=f"{type(exc).__name__}: {exc}",
+                      trace=traceback.format_exc(limit=8))
+    record["wall_s"] = time.perf_counter() - start
+    # warnings (near packing, ...) belong to the case: stored with it, shown once by the sweep
+    record["warnings"] = sorted({str(w.message) for w in caught if not issubclass(w.category, ResourceWarning)})
+    with _storage_faults(work):
+        _write_json_atomic(work / RESULT_FILE, record)
+        os.replace(work, case_dir)  # the folder appears complete, with its result, or not at all
+    return record
+
+
+def write_table(out: Path, cases: list[Case]) -> Path:
+    """One CSV row per case (parameters, outputs, wall time, status), from the stored result files."""
+    records = [r for c in cases if (r := read_result(out / "cases" / c.case_id)) is not None]
+    param_keys = sorted({k for r in records for k in r["params"]})
+    meta = ["case_id", "scene", "model", "backend"]
+    tail = ["wall_s", "status", "error"]  # error: why a failed case failed (outputs may have their own reason)
+    taken = set(meta) | set(param_keys) | set(tail)  # an output echoing an input is not repeated
+    output_keys = sorted({k for r in records for k, v in r.get("outputs", {}).items()
+                          if k not in taken and (isinstance(v, (int, float, str, bool)) or v is None)})
+    header = [*meta, *param_keys, *output_keys, *tail]
+    rows = [[r["case_id"], r["scene"], r["model"], r["backend"], *(r["params"].get(k, "") for k in param_keys),
+             *(_cell(r.get("outputs", {}).get(k)) for k in output_keys), f"{r['wall_s']:.4g}", r["status"],
+             r.get("reason") or ""] for r in records]
+    table = out / "results.csv"
+    write_csv_atomic(table, header, rows)
+    return table
+
+
+def _cell(value: Any) -> Any:
+    if value is None:
+        return ""
+    if isinstance(value, float) and not math.isfinite(value):
+        return ""
+    return value
+
+
+def run_sweep(sweep: Sweep, out: str | Path, workers: int = 1, retry_failed: bool = False,
+              progress: bool = True, on_case: Callable[[dict[str, Any]], None] | None = None) -> SweepSummary:
+    """Run every case not yet complete, `workers` at a time; return the counts and the table path."""
+    if workers < 1:
+        raise ParameterError("workers", workers, "an integer >= 1")
+    out = Path(out).resolve()
+    with _storage_faults(out):
+        (out / "cases").mkdir(parents=True, exist_ok=True)
+        _write_json_atomic(out / "sweep.json", {"scene": sweep.scene, "models": sweep.models, "grid": sweep.grid,
+                                                "backend": sweep.backend, "source": sweep.source})
+    cases = sweep.cases()
+    summary = SweepSummary(cases_total=len(cases), out=str(out))
+    todo: list[Case] = []
+    for case in cases:
+        done = read_result(out / "cases" / case.case_id)
+        if done is not None and (done["status"] == "done" or not retry_failed):
+            summary.cases_skipped += 1
+            if done["status"] == "failed":
+                summary.failures.append({"case_id": case.case_id, "reason": done.get("reason", "")})
+        else:
+            todo.append(case)
+    bar = _progress(len(todo), progress)
+
+    def record(result: dict[str, Any]) -> None:
+        for text in result.get("warnings", []):
+            if text not in summary.warnings:
+                summary.warnings.append(text)
+        if result["status"] == "done":
+            summary.cases_done += 1
+        else:
+            summary.cases_failed += 1
+            summary.failures.append({"case_id": result["case_id"], "reason": result.get("reason", "")})
+        with _storage_faults(out):
+            write_table(out, cases)
+        bar(result)
+        if on_case is not None:
+            on_case(result)
+
+    if workers == 1 or len(todo) <= 1:
+        for case in todo:
+            record(run_case(case, out / "cases" / case.case_id))
+    else:
+        fault: StorageFault | None = None
+        with ProcessPoolExecutor(max_workers=workers) as pool:
+            pending: set[Future] = {pool.submit(run_case, c, out / "cases" / c.case_id) for c in todo}
+            while pending:
+                finished, pending = wait(pending, return_when=FIRST_COMPLETED)
+                for fut in finished:
+                    if fut.cancelled():
+                        continue
+                    try:
+                        record(fut.result())
+                    except StorageFault as exc:  # start nothing new; the cases running finish and are kept
+                        fault = fault or exc
+                        for waiting in pending:
+                            waiting.cancel()
+        if fault is not None:
+            raise fault
+    with _storage_faults(out):
+        summary.table = str(write_table(out, cases))
+    return summary
+
+
+def _progress(total: int, enabled: bool) -> Callable[[dict[str, Any]], None]:
+    if not enabled or total == 0 or not sys.stderr.isatty():
+        return lambda _r: None
+    from rich.progress import Progress
+
+    prog = Progress(transient=False)
+    prog.start()
+    task = prog.add_task("sweep", total=total)
+
+    def advance(result: dict[str, Any]) -> None:
+        prog.update(task, advance=1, description=f"{result['case_id'][:40]} {result['status']}")
+        if prog.finished:
+            prog.stop()
+
+    return advance

@@ -1,0 +1,172 @@
+"""The reproduction end to end at seconds-scale sizes: every figure and table from real runs, numbers in
+the error table recomputed from the stored results, resumption, and the specularity calibration."""
+
+from __future__ import annotations
+
+import csv
+import json
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from pydriver.setup_env import APPBIN
+
+pytestmark = [pytest.mark.openfoam,
+              pytest.mark.skipif(not (APPBIN / "granularFoam").exists(), reason="granularFoam not built: run the setup")]
+
+FIGURES = ["fig1_collision_frequency", "fig2_K_forms", "fig3_contact_time_ratio", "fig4_simple_shear",
+           "fig4_simple_shear_theory", "fig7_9_plane_shear_profiles", "fig10_temperature_models", "error_vs_runtime"]
+
+
+def _rows(path: Path) -> list[dict[str, str]]:
+    with open(path) as handle:
+        return list(csv.DictReader(handle))
+
+
+@pytest.fixture(scope="module")
+def reproduction(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    from pydriver.study.reproduce import reproduce
+
+    out = tmp_path_factory.mktemp("reproduction")
+    assert reproduce(out, "test") == 0
+    return out
+
+
+def test_every_figure_and_table_is_written(reproduction: Path) -> None:
+    report = (reproduction / "report.md").read_text()
+    for name in FIGURES:
+        png, table = reproduction / f"{name}.png", reproduction / f"{name}.csv"
+        assert png.read_bytes()[:4] == b"\x89PNG" and png.stat().st_size > 5000, name
+        assert len(_rows(table)) > 0, name
+        assert f"{name}.png" in report, name
+    assert (reproduction / "fig6_sections.png").stat().st_size > 5000
+    assert "## 6. Error against run time" in report and "ParaView" in report
+
+
+def _results(reproduction: Path, sweep: str) -> list[dict]:
+    return [json.loads((case / "result.json").read_text())
+            for case in sorted((reproduction / "sweeps" / sweep / "cases").iterdir())]
+
+
+def test_fig4_curves_come_from_the_solver_runs(reproduction: Path) -> None:
+    from pydriver.theory.homogeneous import simple_shear
+
+    rows = [r for r in _rows(reproduction / "fig4_simple_shear.csv") if r["source"] == "openfoam"]
+    assert rows
+    for row in rows:
+        theory = simple_shear(float(row["phi"]), float(row["e"]), row["model"],
+                              kstar=1e5 if row["model"] == "mkt" else None)
+        assert float(row["T_star"]) == pytest.approx(theory.T_star, rel=1e-6)
+
+
+def test_error_table_equals_errors_recomputed_from_stored_results(reproduction: Path) -> None:
+    dem = {(r["params"]["e"], r["params"]["phi"]): r["outputs"] for r in _results(reproduction, "simple-shear-dem")}
+    foam = _results(reproduction, "simple-shear-openfoam-at-dem")
+    table = [r for r in _rows(reproduction / "error_vs_runtime.csv") if r["scene"] == "simple-shear"]
+    assert len(table) == len(foam)
+    for rec in foam:
+        key = (rec["params"]["e"], rec["params"]["phi"])
+        expected = abs(rec["outputs"]["T_star"] - dem[key]["T_star"]) / dem[key]["T_star"]
+        row = next(r for r in table if r["model"] == rec["model"] and r["case"] == f"e={key[0]:g} phi={key[1]:g}")
+        assert float(row["error"]) == pytest.approx(expected, rel=1e-12)
+        assert float(row["reference_wall_s"]) == pytest.approx(dem[key]["wall_s"], rel=1e-12)
+
+
+def test_plane_shear_profile_errors_recomputed(reproduction: Path) -> None:
+    from pydriver.study.comparison import Profile, profile_errors
+
+    dem_case = _results(reproduction, "plane-shear-dem-e0.9")[0]
+    dem = Profile.from_dem(Path(dem_case["outputs"]["out"]) / "profiles.csv")
+    table = {(r["model"], r["quantity"]): float(r["error"]) for r in _rows(reproduction / "error_vs_runtime.csv")
+             if r["scene"] == "plane-shear"}
+    for rec in _results(reproduction, "plane-shear-openfoam-e0.9"):
+        errs = profile_errors(Profile.from_continuum(rec["outputs"]["profiles"]), dem)
+        for q in ("T", "u", "phi"):
+            assert table[(rec["model"], q)] == pytest.approx(errs[f"L2_{q}"], rel=1e-12)
+
+
+def test_rerun_resumes_without_running_anything(reproduction: Path, capsys: pytest.CaptureFixture) -> None:
+    from pydriver.study.reproduce import reproduce
+
+    before = (reproduction / "error_vs_runtime.csv").read_text()
+    assert reproduce(reproduction, "test") == 0
+    log = capsys.readouterr().out
+    assert " 0 run," in log and not any(" 1 run," in line or " 2 run," in line for line in log.splitlines())
+    assert (reproduction / "error_vs_runtime.csv").read_text() == before
+
+
+def test_report_has_the_stability_section(reproduction: Path) -> None:
+    report = (reproduction / "report.md").read_text()
+    section = report.split("## 7. Numerical stability", 1)[1].split("## 8.", 1)[0]
+    rows = _rows(reproduction / "stability" / "stability.csv")
+    assert {r["outcome"] for r in rows} == {"converged", "no steady state", "refused"}
+    counts = {o: sum(r["outcome"] == o for r in rows) for o in ("converged", "no steady state", "refused")}
+    assert "Outcomes: " + ", ".join(f"{k} {v}" for k, v in sorted(counts.items())) in section
+    assert "No case ended in an error" in section
+
+
+def _physics(out: Path) -> dict[str, dict]:
+    """Every stored case's outputs, less what depends on the machine (wall times, paths, rates)."""
+    skip = ("wall_s", "total_s", "particle_steps_per_s", "case", "log", "out", "profiles", "series",
+            "resumed_from_chunk")
+    found = {}
+    for result in sorted(out.glob("**/cases/*/result.json")):
+        rec = json.loads(result.read_text())
+        found[str(result.parent.relative_to(out))] = {k: v for k, v in rec.get("outputs", {}).items() if k not in skip}
+    return found
+
+
+def test_killed_reproduction_resumes_to_the_same_numbers(reproduction: Path, tmp_path: Path) -> None:
+    """SIGKILL the reproduction while its DEM sweep runs, rerun it: every case ends with the numbers of the
+    uninterrupted run, nothing half-written is taken for a result."""
+    import os
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    out = tmp_path / "killed"
+    cmd = [sys.executable, "-c", f"from pydriver.study.reproduce import reproduce; reproduce({str(out)!r}, 'test')"]
+    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, start_new_session=True)
+    deadline = time.monotonic() + 300
+    try:
+        assert proc.stdout is not None
+        for line in proc.stdout:  # kill once the DEM plane-shear part has started
+            if "plane shear, DEM" in line or time.monotonic() > deadline:
+                time.sleep(1.0)
+                break
+    finally:
+        os.killpg(proc.pid, signal.SIGKILL)
+        proc.wait()
+    assert not (out / "report.md").exists()
+    from pydriver.study.reproduce import reproduce
+
+    assert reproduce(out, "test") == 0
+    assert _physics(out) == _physics(reproduction)
+
+
+def test_specularity_fit_recovers_known_psi_from_continuum_fake_dem(tmp_path: Path) -> None:
+    """A plane-shear OpenFOAM run at Psi = 0.3, sampled on 20 slices like the DEM, must give Psi back."""
+    from pydriver.study.comparison import Profile
+    from pydriver.study.reproduce import QUICK, _fit_specularity
+    from pydriver.foam.command import run_scene
+
+    out = run_scene("plane-shear", "mkt", {"e": 0.9, "phi_mean": 0.456, "specularity": 0.3, "kstar": 2e5,
+                                           "cells": 80}, case=tmp_path / "case", show_progress=False)
+    prof = Profile.from_continuum(out["profiles"])
+    y = (np.arange(20) + 0.5) * 0.01
+    fake = prof.at(y)
+    dem_dir = tmp_path / "fake_dem"
+    dem_dir.mkdir()
+    with open(dem_dir / "profiles.csv", "w", newline="") as handle:
+        writer = csv.writer(handle)
+        writer.writerow(["y", "ux", "T", "phi"])
+        writer.writerows(zip(fake.y, fake.u, fake.T, fake.phi))
+    fit = _fit_specularity(0.9, {"status": "done", "outputs": {"out": str(dem_dir)}}, QUICK)
+    assert fit["note"] == "fitted"
+    # the slip of 20 slice means extrapolated to the wall differs slightly from the true wall slip
+    assert fit["dem_slip"] == pytest.approx(out["slip"], rel=0.03)
+    assert fit["psi"] == pytest.approx(0.3, rel=0.06)
+    assert math.isfinite(fit["bvp_slip"])

@@ -1,0 +1,177 @@
+"""Sweeps: grid expansion, resumption after SIGKILL, failures recorded, bad files refused by name.
+
+The cases run on the theory backend (the closures), so every stored number can be checked against
+pydriver.theory.homogeneous directly."""
+
+from __future__ import annotations
+
+import csv
+import json
+import subprocess
+import sys
+import textwrap
+from pathlib import Path
+
+import pytest
+
+from pydriver.theory.homogeneous import simple_shear
+from pydriver.study.sweeps import load_sweep, read_result, run_sweep, sweep_from_dict
+from pydriver.theory.validation import ParameterError
+
+REPO = Path(__file__).resolve().parents[2]
+SWEEP = textwrap.dedent("""
+    scene = "simple-shear"
+    model = ["kt", "mkt"]
+    backend = "theory"
+    [parameters]
+    e = [0.8, 0.9]
+    phi = [0.1, 0.3, 0.5]
+    kstar = [1e5]
+""")
+
+
+def _table(path: Path) -> list[dict[str, str]]:
+    with open(path) as handle:
+        return list(csv.DictReader(handle))
+
+
+def test_sweep_runs_every_case_and_table_matches_theory(tmp_path: Path) -> None:
+    (tmp_path / "s.toml").write_text(SWEEP)
+    summary = run_sweep(load_sweep(tmp_path / "s.toml"), tmp_path / "out", progress=False)
+    assert (summary.cases_total, summary.cases_done, summary.cases_failed) == (12, 12, 0)
+    rows = _table(Path(summary.table))
+    assert len(rows) == 12
+    for row in rows:
+        expected = simple_shear(float(row["phi"]), float(row["e"]), row["model"],
+                                kstar=1e5 if row["model"] == "mkt" else None)
+        assert float(row["T_star"]) == pytest.approx(expected.T_star, rel=1e-14)
+        assert row["status"] == "done"
+
+
+def _kill_after(n_cases: int, sweep_file: Path, out: Path) -> subprocess.CompletedProcess:
+    """Run the sweep in a child that SIGKILLs itself right after its n-th case completes."""
+    code = textwrap.dedent(f"""
+        import os, signal
+        from pydriver.study.sweeps import load_sweep, run_sweep
+        done = []
+        def hook(result):
+            done.append(result)
+            if len(done) == {n_cases}:
+                os.kill(os.getpid(), signal.SIGKILL)
+        run_sweep(load_sweep({str(sweep_file)!r}), {str(out)!r}, progress=False, on_case=hook)
+    """)
+    return subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+
+
+def test_sweep_killed_resumes_without_rerunning(tmp_path: Path) -> None:
+    sweep_file = tmp_path / "s.toml"
+    sweep_file.write_text(SWEEP)
+    out = tmp_path / "out"
+    child = _kill_after(5, sweep_file, out)
+    assert child.returncode == -9
+    finished = {p.name: p.joinpath("result.json").read_text() for p in (out / "cases").iterdir()
+                if (p / "result.json").exists()}
+    assert len(finished) == 5
+    # a case caught mid-way leaves only a .partial folder: simulate one, it must be cleared and rerun
+    (out / "cases" / "kt_stale.partial").mkdir()
+    summary = run_sweep(load_sweep(sweep_file), out, progress=False)
+    assert (summary.cases_skipped, summary.cases_done, summary.cases_failed) == (5, 7, 0)
+    for name, text in finished.items():  # untouched: not rerun, not rewritten
+        assert (out / "cases" / name / "result.json").read_text() == text
+    assert len(_table(Path(summary.table))) == 12
+    again = run_sweep(load_sweep(sweep_file), out, progress=False)
+    assert (again.cases_skipped, again.cases_done) == (12, 0)
+
+
+def test_failed_case_is_recorded_and_others_finish(tmp_path: Path) -> None:
+    sweep = sweep_from_dict({"scene": "simple-shear", "model": "kt", "backend": "theory",
+                             "parameters": {"e": [0.9, 1.5], "phi": 0.3}})
+    summary = run_sweep(sweep, tmp_path, progress=False)
+    assert (summary.cases_done, summary.cases_failed) == (1, 1)
+    rows = {row["e"]: row for row in _table(Path(summary.table))}
+    assert rows["1.5"]["status"] == "failed" and "e = 1.5" in rows["1.5"]["error"]
+    assert float(rows["0.9"]["T_star"]) == pytest.approx(1.236, abs=6e-4)
+
+
+def test_parallel_workers_give_the_same_table(tmp_path: Path) -> None:
+    sweep = sweep_from_dict({"scene": "simple-shear", "model": ["kt", "ekt"], "backend": "theory",
+                             "parameters": {"e": [0.7, 0.95], "phi": [0.2, 0.4]}})
+    serial = run_sweep(sweep, tmp_path / "a", progress=False)
+    parallel = run_sweep(sweep, tmp_path / "b", workers=2, progress=False)
+    strip = lambda rows: sorted((r["case_id"], r["T_star"]) for r in rows)  # noqa: E731
+    assert strip(_table(Path(serial.table))) == strip(_table(Path(parallel.table)))
+
+
+def test_cooling_sweep_writes_series(tmp_path: Path) -> None:
+    sweep = sweep_from_dict({"scene": "cooling", "model": "kt", "backend": "theory",
+                             "parameters": {"e": 0.9, "phi": 0.1, "T0": 1e-3, "t_end": 2.0}})
+    summary = run_sweep(sweep, tmp_path, progress=False)
+    case = next((tmp_path / "cases").iterdir())
+    assert read_result(case)["status"] == "done"
+    assert (case / "cooling.csv").read_text().startswith("t,T")
+    assert summary.cases_done == 1
+
+
+@pytest.mark.parametrize("text, fragment", [
+    ('scene = "simple-shear"\nmodel = "kt"\nbackend = "theory"\n[parameters]\nfoo = 1', "parameters.foo = 1"),
+    ('scene = "simple-shear"\nmodel = "kt"\n[parameters\n', "valid TOML"),
+    ('scene = "nope"\nmodel = "kt"', "scene = 'nope'"),
+    ('scene = "cooling"\nmodel = ["kt", "xx"]', "model = 'xx'"),
+    ('scene = "cooling"\nmodel = "kt"\nextra = 1', "extra = 1"),
+])
+def test_bad_sweep_files_are_refused_by_name(tmp_path: Path, text: str, fragment: str) -> None:
+    path = tmp_path / "bad.toml"
+    path.write_text(text)
+    with pytest.raises(ParameterError) as info:
+        load_sweep(path)
+    assert fragment in str(info.value)
+    run = subprocess.run([sys.executable, "-m", "pydriver", "sweep", str(path), "--out", str(tmp_path / "o")],
+                         capture_output=True, text=True, cwd=REPO, timeout=120)
+    assert run.returncode == 2 and len(run.stderr.strip().splitlines()) == 1 and fragment in run.stderr
+
+
+def test_sweep_command_json(tmp_path: Path) -> None:
+    path = tmp_path / "s.toml"
+    path.write_text(SWEEP)
+    run = subprocess.run([sys.executable, "-m", "pydriver", "sweep", str(path), "--out", str(tmp_path / "o"),
+                          "--json"], capture_output=True, text=True, cwd=REPO, timeout=120)
+    assert run.returncode == 0, run.stderr
+    out = json.loads(run.stdout)
+    assert (out["cases_total"], out["cases_done"], out["cases_skipped"], out["cases_failed"]) == (12, 12, 0, 0)
+    assert Path(out["table"]).is_file()
+
+
+def _solver_built() -> bool:
+    from pydriver.setup_env import APPBIN
+
+    return (APPBIN / "granularFoam").exists()
+
+
+@pytest.mark.openfoam
+@pytest.mark.skipif(not _solver_built(), reason="granularFoam not built: run `python3 -m pydriver setup`")
+def test_openfoam_sweep_equals_theory_sweep(tmp_path: Path) -> None:
+    """The same grid on both backends: OpenFOAM's one-cell simple shear against the closures' root."""
+    grid = {"e": [0.9], "phi": [0.3, 0.6]}
+    foam = run_sweep(sweep_from_dict({"scene": "simple-shear", "model": ["kt", "mkt"], "parameters": grid}),
+                     tmp_path / "foam", progress=False)
+    theory = run_sweep(sweep_from_dict({"scene": "simple-shear", "model": ["kt", "mkt"], "backend": "theory",
+                                        "parameters": {**grid, "kstar": [1e5]}}), tmp_path / "theory",
+                       progress=False)
+    assert foam.cases_done == theory.cases_done == 4
+    by_key = lambda rows: {(r["model"], r["phi"]): r for r in rows}  # noqa: E731
+    f, t = by_key(_table(Path(foam.table))), by_key(_table(Path(theory.table)))
+    for key, row in t.items():
+        assert f[key]["steady"] == row["steady"]
+        if row["steady"] == "True":
+            assert float(f[key]["T_star"]) == pytest.approx(float(row["T_star"]), rel=1e-6)
+        else:
+            assert "runaway" in f[key]["reason"]
+
+
+def test_unwritable_output_folder_is_one_clear_line(tmp_path: Path) -> None:
+    path = tmp_path / "s.toml"
+    path.write_text(SWEEP)
+    run = subprocess.run([sys.executable, "-m", "pydriver", "sweep", str(path), "--out", "/proc/no/such/folder"],
+                         capture_output=True, text=True, cwd=REPO, timeout=120)
+    assert run.returncode == 1 and "Traceback" not in run.stderr
+    assert run.stderr.strip().startswith("pydriver: error: cannot write /proc/no")
