@@ -185,3 +185,27 @@ def test_unknown_model_name_is_refused(tmp_path):
     assert "FOAM FATAL IO ERROR" in out and "MKTkinetikTheory" in out
     assert "MKTkineticTheory" in out.replace("MKTkinetikTheory", "")  # the valid list offers ours
     assert "turbulenceProperties.particles" in out
+
+
+def test_fluidised_bed_mkt_case_allrun_allclean(tmp_path):
+    """foam_cases/fluidisedBedMKT differs from the tutorial only by the switch, and its Allrun runs it (two
+    steps here) with the project's library; Allclean leaves the committed files."""
+    committed = foam_env.CASES / "fluidisedBedMKT"
+    changed = {str(p.relative_to(committed)) for p in committed.rglob("*") if p.is_file()
+               and (not (TUTORIAL / p.relative_to(committed)).is_file()
+                    or (TUTORIAL / p.relative_to(committed)).read_bytes() != p.read_bytes())}
+    assert changed == {"Allrun", "Allclean", "system/controlDict", TURB}
+    case = tmp_path / "fluidisedBedMKT"
+    shutil.copytree(committed, case)
+    ctrl = case / "system/controlDict"
+    ctrl.write_text(re.sub(r"^endTime\s+.*;", "endTime 0.0004;", ctrl.read_text(), flags=re.M))
+    env = foam_env.run_environment()
+    env["GRANULAR_ROOT"] = str(foam_env.REPO)
+    env.pop("WM_PROJECT_DIR", None)
+    env["LD_LIBRARY_PATH"] = ""  # the Allrun must find the library itself
+    proc = subprocess.run(["./Allrun"], cwd=case, env=env, capture_output=True, text=True, timeout=120)
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+    log = (case / "log.twoPhaseEulerFoam").read_text()
+    assert "Selecting RAS turbulence model MKTkineticTheory" in log and "\nEnd" in log
+    subprocess.run(["./Allclean"], cwd=case, check=True)
+    assert sorted(p.name for p in case.iterdir()) == sorted(p.name for p in committed.iterdir())
