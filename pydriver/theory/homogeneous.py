@@ -9,6 +9,7 @@ T*_KT = A/B with no formula typed twice. MKT multiplies Gamma by K(T) and may ha
 from __future__ import annotations
 
 import math
+import sys
 from dataclasses import asdict, dataclass
 from typing import Literal
 
@@ -19,7 +20,7 @@ from scipy.special import lambertw
 
 from pydriver.theory import closures
 from pydriver.theory.closures import G0Form, Granular, KForm, MuForm
-from pydriver.theory.validation import ParameterError, check_phi, check_range, check_restitution
+from pydriver.theory.validation import PHI_MAX, ParameterError, check_phi, check_range, check_restitution
 
 Model = Literal["kt", "mkt", "ekt"]
 MODELS: tuple[str, ...] = ("kt", "mkt", "ekt")
@@ -89,7 +90,10 @@ def simple_shear(phi: float, e: float, model: Model = "kt", tau: float | None = 
         return SimpleShearState(model, phi, e, tau, False, None, None, None, None, None, math.inf,
                                 "no steady state: elastic particles (e = 1) do not dissipate, "
                                 "so simple shear heats without bound")
-    t_kt = heating / float(unit.dissipation_kt)
+    dissipation = float(unit.dissipation_kt)
+    t_kt = heating / dissipation if dissipation > 0.0 else math.inf
+    if not math.isfinite(t_kt):
+        _refuse_overflow(phi, e, mat)
     K = 1.0
     if model == "ekt":
         T_star = heating / float(closures.ekt_dissipation(phi, 1.0, mat))
@@ -109,7 +113,19 @@ def simple_shear(phi: float, e: float, model: Model = "kt", tau: float | None = 
     c = mat.coefficients(phi)
     p_star = phi * float(c.p_star) * T_star
     tau_star = heating * math.sqrt(T_star)
+    if not all(math.isfinite(v) for v in (T_star, p_star, tau_star)):
+        _refuse_overflow(phi, e, mat)
     return SimpleShearState(model, phi, e, tau, True, T_star, p_star, tau_star, tau_star / p_star, K, t_kt)
+
+
+def _refuse_overflow(phi: float, e: float, mat: Granular) -> None:
+    """Dilute enough that T* ~ 1/phi^2 is beyond the largest double: refuse, naming the smallest phi that works."""
+    ref = 1e-6  # dilute: T* phi^2 is constant here to many digits
+    unit = closures.transport(ref, 1.0, mat)
+    c = float(unit.shear_viscosity) / float(unit.dissipation_kt) * ref**2
+    phi_min = math.sqrt(c / sys.float_info.max) * 1.01
+    raise ParameterError("phi", phi, f"[{phi_min:.2g}, {PHI_MAX}) for e = {e:g}: more dilute, "
+                                     f"T* ~ {c:.3g}/phi^2 overflows a double")
 
 
 def _log_tau_peak(k_form: KForm) -> float:
