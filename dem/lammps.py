@@ -1,0 +1,469 @@
+"""The LAMMPS engine for the DEM scenes: one deck and data-file writer, a runner (`mpirun -np N lmp`), and
+a converter of LAMMPS's particle dumps into the bundled DEM's Result and output files.
+
+The scene is built by dem.scenes.build (same particles, start, k_n, e, dt, run length) and written as:
+- simple shear: a triclinic periodic box sheared by `fix deform xy erate gammadot remap v flip yes`
+  (LAMMPS's Lees-Edwards), `pair_style gran/hooke` with gamma_n = -2 ln(e)/t_DEM(m/2), exact for the
+  monodisperse pair (LAMMPS's stream u = gammadot (y - ylo), dem's gammadot (y - Ly/2): velocities shift).
+- plane shear: y non-periodic; the wall particles (type 2) in `fix freeze` (their force is zeroed and
+  LAMMPS then takes m_eff = m of the free partner, as dem does), moved by nve/sphere at their set
+  velocity (0 in the elastic phase, -+U/2 in the shear); `pair_style granular` so that free-free
+  (m_eff = m/2) and free-wall (m_eff = m) pairs each get the damping that gives exactly e.
+LAMMPS 2022 has no per-pair restitution damping (`coeff_restitution` came later), so a polydisperse
+scene is refused rather than run with a restitution that differs from e pair by pair.
+
+Measurement: every probe sample is a particle dump (id, x, v) read back into a dem System, and the
+bundled DEM's own probes (snapshot, slice_profiles, wall_forces, block_average, steady_state_test via
+runner._summarise) measure it, so both engines are measured by the same code. With friction the
+tangential history is not in a dump, so the stress then comes from LAMMPS (compute pressure about the
+shear profile; wall forces from compute group/group). Contact durations are not measured (NaN).
+"""
+from __future__ import annotations
+
+import math
+import os
+import re
+import shutil
+import subprocess
+import sys as _sys
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from .boundaries import Geometry
+from .contact import damping_coefficient, dashpot_prefactor
+from .scenes import Built, Common, Cooling, PlaneShear, SimpleShear, build
+from .system import System
+
+ENGINES = ("dem", "lammps")
+MAX_PROCESSES = 4096
+
+
+def lammps_binary() -> str | None:
+    """The LAMMPS executable (Debian's package `lammps` installs `lmp`), or None."""
+    return shutil.which("lmp") or shutil.which("lmp_serial")
+
+
+def launch_command(lmp: str, procs: int, deck: str = "in.scene", log: str = "log.lammps") -> list[str]:
+    """`lmp -in deck`, under `mpirun -np procs` when procs > 1 (OpenMPI, Debian's mpi-default-bin)."""
+    cmd = [lmp, "-in", deck, "-log", log, "-screen", "none"]
+    if procs <= 1:
+        return cmd
+    mpirun = shutil.which("mpirun")
+    if mpirun is None:
+        raise FileNotFoundError("mpirun not found for processes > 1 (Debian: apt-get install -y mpi-default-bin)")
+    root = ["--allow-run-as-root"] if hasattr(os, "geteuid") and os.geteuid() == 0 else []
+    # oversubscribe: a request for more ranks than cores still runs (slower) instead of failing
+    return [mpirun, *root, "--oversubscribe", "-np", str(int(procs))] + cmd
+
+
+def _f(v: float) -> str:
+    return repr(float(v))  # plain decimal text, full precision (not numpy's repr)
+
+
+def write_data(path: Path, s: System, rho: float, types: np.ndarray | None = None) -> None:
+    """LAMMPS atom_style sphere data file of a dem System (ids = dem ids + 1; type 2 = wall particles).
+
+    Lees-Edwards: the current offset becomes the tilt xy (|xy| <= Lx/2), positions are wrapped into the
+    triclinic cell with the image velocity, and vx gains gammadot Ly/2 (LAMMPS's deforming box streams at
+    h_rate (y - ylo), zero at the bottom, not at mid-height as dem's profile).
+    """
+    g = s.geo
+    shift = g.le_shift(s.t)
+    xy = shift - g.Lx if shift > 0.5 * g.Lx else shift
+    pos = s.pos.copy()
+    vel = s.vel.copy()
+    if g.periodic_y:
+        ky = np.floor(pos[:, 1] / g.Ly)
+        pos[:, 1] -= ky * g.Ly
+        pos[:, 0] -= ky * xy
+        vel[:, 0] -= ky * g.shear_velocity
+        ylo, yhi = 0.0, g.Ly
+    else:
+        ylo, yhi = g.ylo, g.ylo + g.ylen
+    if g.lees_edwards:
+        vel[:, 0] += g.gammadot * 0.5 * g.Ly
+    types = np.ones(s.n, np.int64) if types is None else np.asarray(types, np.int64)
+    ntypes = int(types.max())
+    lines = ["dem export (dem/lammps.py)", "", f"{s.n} atoms", f"{ntypes} atom types", "",
+             f"0 {_f(g.Lx)} xlo xhi", f"{_f(ylo)} {_f(yhi)} ylo yhi", f"0 {_f(g.Lz)} zlo zhi"]
+    if g.lees_edwards:
+        lines.append(f"{_f(xy)} 0 0 xy xz yz")
+    lines += ["", "Atoms # sphere", ""]
+    ids = s.ids + 1
+    for i in range(s.n):
+        x = pos[i, 0] - math.floor((pos[i, 0] - (pos[i, 1] - ylo) / g.Ly * xy) / g.Lx) * g.Lx
+        lines.append(f"{ids[i]} {types[i]} {_f(2 * s.radius[i])} {_f(rho)} {_f(x)} {_f(pos[i, 1])} "
+                     f"{_f(pos[i, 2] % g.Lz)}")
+    lines += ["", "Velocities", ""]
+    for i in range(s.n):
+        lines.append(f"{ids[i]} {_f(vel[i, 0])} {_f(vel[i, 1])} {_f(vel[i, 2])} 0 0 0")
+    path.write_text("\n".join(lines) + "\n")
+
+
+def _gran_hooke(kn: float, gamma_n: float, mu: float, kt_ratio: float) -> str:
+    # frictionless: gran/hooke (no history); friction: the tangential spring with gamma_t = 0, as dem
+    if mu > 0.0:
+        return (f"pair_style gran/hooke/history {_f(kn)} {_f(kt_ratio * kn)} {_f(gamma_n)} 0.0 {_f(mu)} 0\n"
+                "pair_coeff * *\n")
+    return f"pair_style gran/hooke {_f(kn)} 0.0 {_f(gamma_n)} 0.0 0.0 0\npair_coeff * *\n"
+
+
+def _granular_pair(kn: float, eta_ff: float, eta_fw: float, mu: float, kt_ratio: float) -> str:
+    """pair granular for plane shear: a damping per pair type, so free-free and free-wall both restitute e."""
+    tang = (f"tangential linear_history {_f(kt_ratio * kn)} 0.0 {_f(mu)}" if mu > 0.0
+            else "tangential linear_nohistory 0.0 0.0")
+    return ("pair_style granular\n"
+            f"pair_coeff 1 1 hooke {_f(kn)} {_f(eta_ff)} damping mass_velocity {tang}\n"
+            f"pair_coeff 1 2 hooke {_f(kn)} {_f(eta_fw)} damping mass_velocity {tang}\n"
+            f"pair_coeff 2 2 hooke {_f(kn)} 0.0 damping mass_velocity {tang}\n")
+
+
+def shear_setup(s: System, e: float, gammadot: float, skin: float, mu: float = 0.0, kt_ratio: float = 2.0 / 7.0,
+                data: str = "start.data") -> str:
+    """Deck lines of Lees-Edwards simple shear up to the integrator and the box deformation (no output, no run).
+
+    The benchmark (benchmarks/dem_lammps.py) and the scene runner both start from these lines.
+    """
+    m0 = float(s.mass[0])
+    gn = damping_coefficient(s.k_n, e, m0 / 2)
+    return ("units lj\natom_style sphere\ndimension 3\nboundary p p p\ncomm_modify vel yes\nnewton off\n"
+            f"read_data {data}\n" + _gran_hooke(s.k_n, gn, mu, kt_ratio) +
+            f"neighbor {_f(skin)} bin\nneigh_modify delay 0 every 1 check yes\natom_modify sort 1000 2.0\n"
+            f"timestep {_f(s.dt)}\nfix 1 all nve/sphere\n"
+            f"fix 2 all deform 1 xy erate {_f(gammadot)} remap v flip yes\n")
+
+
+# --- scene decks -------------------------------------------------------------------------------------------
+@dataclass
+class Plan:
+    """Where the samples of a LAMMPS run are: one phase (simple shear) or elastic + shear (plane shear)."""
+    phases: list[tuple[str, int, int]]    # (name, steps, sample every) in order
+    folder: Path
+    dt: float
+    frames_every: int = 0
+    info: dict = field(default_factory=dict)
+
+    def sample_steps(self, k: int) -> list[int]:
+        """Phase-local steps of phase k's samples: every `every`, the last one at the phase's end (as dem's plan)."""
+        _, steps, every = self.phases[k]
+        n = max(1, steps // every) if every else 0
+        out = [every * j for j in range(1, n)]
+        return out + [steps] if n else []
+
+
+DUMP_COLS = "id x y z vx vy vz"
+
+
+def _check_supported(p: Common) -> None:
+    if isinstance(p, Cooling):
+        raise ValueError("scene=cooling is not available with --engine lammps: allowed simple-shear, plane-shear")
+    if p.polydispersity != 0.0:
+        raise ValueError(f"polydispersity={p.polydispersity!r} is not available with --engine lammps: allowed 0 "
+                         f"(LAMMPS 2022's damping cannot give every pair of a size distribution the restitution e)")
+
+
+def _plan_counts(p: Common, b: Built) -> tuple[int, int, int, int]:
+    """(elastic chunks, elastic chunk, shear chunks, shear chunk) exactly as dem.runner.run plans them."""
+    nsamp = int(p.samples)
+    n_el = max(1, min(nsamp // 10, b.elastic_steps)) if b.elastic_steps > 0 else 0
+    el_chunk = b.elastic_steps // n_el if n_el else 0
+    n_chunks = min(nsamp, b.total_steps)
+    return n_el, el_chunk, n_chunks, b.total_steps // n_chunks
+
+
+def write_scene(p: Common, b: Built, folder: Path) -> Plan:
+    """Write in.scene and start.data for scene p (built as b) into folder; the Plan says where the samples are."""
+    _check_supported(p)
+    folder.mkdir(parents=True, exist_ok=True)
+    s = b.system
+    n_el, el_chunk, n_chunks, chunk = _plan_counts(p, b)
+    fmt = "dump_modify {name} format float %.17g\n"
+    frames = int(p.frames)
+    if isinstance(p, SimpleShear):
+        write_data(folder / "start.data", s, p.rho)
+        deck = shear_setup(s, p.e, p.gammadot, p.skin * p.d, p.mu, p.kt_ratio)
+        (folder / "shear").mkdir(exist_ok=True)
+        deck += f"dump smp all custom {chunk} shear/*.dump {DUMP_COLS}\n" + fmt.format(name="smp")
+        if frames:
+            (folder / "frames_shear").mkdir(exist_ok=True)
+            deck += f"dump frm all custom {frames} frames_shear/*.dump {DUMP_COLS}\n" + fmt.format(name="frm")
+        if p.mu > 0.0:  # stress with the tangential forces, about the imposed profile
+            deck += (f"compute tdef all temp/deform\ncompute pr all pressure tdef\n"
+                     f"fix prs all ave/time {chunk} 1 {chunk} c_pr[*] file shear/pressure.txt\n")
+        deck += "thermo 1000\n"
+        deck += f"run {b.total_steps}\nwrite_dump all custom shear/{b.total_steps}.dump {DUMP_COLS} " \
+                f"modify format float %.17g\n"
+        phases = [("shear", b.total_steps, chunk)]
+    elif isinstance(p, PlaneShear):
+        types = np.where(s.free == 0, 2, 1)
+        write_data(folder / "start.data", s, p.rho, types)
+        m0 = p.rho * math.pi * p.d ** 3 / 6.0
+        eta_ff = damping_coefficient(s.k_n, p.e, m0 / 2)
+        eta_fw = damping_coefficient(s.k_n, p.e, m0)
+        el_steps = n_el * el_chunk
+        deck = ("units lj\natom_style sphere\ndimension 3\nboundary p f p\ncomm_modify vel yes\nnewton off\n"
+                "read_data start.data\ngroup free type 1\ngroup walls type 2\n"
+                f"region upper block INF INF {_f(0.5 * p.H)} INF INF INF units box\n"
+                "group upreg region upper\ngroup upper intersect upreg walls\ngroup lower subtract walls upper\n"
+                f"neighbor {_f(p.skin * p.d)} bin\nneigh_modify delay 0 every 1 check yes exclude type 2 2\n"
+                f"atom_modify sort 1000 {_f(2.0 * p.d)}\ntimestep {_f(s.dt)}\n"
+                "fix 1 all nve/sphere\nfix 2 walls freeze\n")
+        if p.mu > 0.0:  # wall forces with the tangential part, which a dump cannot give
+            deck += ("compute fl free group/group lower pair yes kspace no\n"
+                     "compute fu free group/group upper pair yes kspace no\n")
+        phases = []
+
+        def phase(name: str, steps: int, every: int, eta1: float, eta2: float, vwall: float) -> str:
+            (folder / name).mkdir(exist_ok=True)
+            txt = _granular_pair(s.k_n, eta1, eta2, p.mu, p.kt_ratio)
+            txt += (f"velocity upper set {_f(vwall)} 0.0 0.0 units box\nvelocity lower set {_f(-vwall)} 0.0 0.0 units box\n"
+                    "reset_timestep 0\n"
+                    f"dump smp all custom {every} {name}/*.dump {DUMP_COLS}\n" + fmt.format(name="smp"))
+            if frames:
+                (folder / f"frames_{name}").mkdir(exist_ok=True)
+                txt += f"dump frm all custom {frames} frames_{name}/*.dump {DUMP_COLS}\n" + fmt.format(name="frm")
+            if p.mu > 0.0:
+                txt += f"fix wf all ave/time {every} 1 {every} c_fl[*] c_fu[*] file {name}/wallforce.txt\n"
+            txt += f"thermo 1000\nrun {steps}\nundump smp\n"
+            if frames:
+                txt += "undump frm\n"
+            if p.mu > 0.0:
+                txt += "unfix wf\n"
+            txt += f"write_dump all custom {name}/{steps}.dump {DUMP_COLS} modify format float %.17g\n"
+            phases.append((name, steps, every))
+            return txt
+
+        if el_steps > 0:  # elastic randomisation: e = 1 (no damping), walls at rest
+            deck += phase("elastic", el_steps, el_chunk, 0.0, 0.0, 0.0)
+        deck += phase("shear", b.total_steps, chunk, eta_ff, eta_fw, b.wall_velocity)
+    else:  # pragma: no cover  (refused in _check_supported)
+        raise TypeError(type(p).__name__)
+    (folder / "in.scene").write_text(deck)
+    return Plan(phases, folder, float(s.dt), frames, {"n_chunks": n_chunks, "n_el_chunks": n_el})
+
+
+# --- reading LAMMPS output ---------------------------------------------------------------------------------
+def read_dump(path: Path) -> tuple[int, np.ndarray, np.ndarray, np.ndarray, float]:
+    """(timestep, ids (0-based, sorted), positions, velocities, tilt xy) of a one-snapshot text dump."""
+    with open(path) as fh:
+        head = [fh.readline() for _ in range(9)]
+        data = np.loadtxt(fh, ndmin=2)
+    step = int(head[1])
+    xy = 0.0
+    if "xy" in head[4]:
+        xy = float(head[5].split()[2])
+    order = np.argsort(data[:, 0])
+    data = data[order]
+    return step, data[:, 0].astype(np.int64) - 1, data[:, 1:4], data[:, 4:7], xy
+
+
+def loop_times(log: str) -> list[tuple[float, int, int, int]]:
+    """(seconds, processes, steps, atoms) of every `run` in a LAMMPS log."""
+    return [(float(a), int(pr), int(b), int(c)) for a, pr, b, c in
+            re.findall(r"Loop time of ([0-9.eE+-]+) on (\d+) procs for (\d+) steps with (\d+) atoms", log)]
+
+
+class Prober:
+    """One dem System that takes each dumped state in turn (in dem's frame), for dem's own probes.
+
+    Built once (its buffers and list are reused); load() sets positions, velocities and the
+    Lees-Edwards offset, rebuilds the neighbour list and, where wall forces are wanted, evaluates forces.
+    """
+
+    def __init__(self, p: Common, b: Built) -> None:
+        s0 = b.system
+        g0 = s0.geo
+        order = np.argsort(s0.ids)  # the dump is in id order; radius/mass/free follow the ids
+        self.p, self.b = p, b
+        if isinstance(p, SimpleShear):
+            geo = Geometry(g0.Lx, g0.Ly, g0.Lz, periodic_y=True, lees_edwards=True, gammadot=g0.gammadot)
+        else:
+            geo = Geometry(g0.Lx, g0.Ly, g0.Lz, periodic_y=False, lees_edwards=False, gammadot=0.0,
+                           ylo=g0.ylo, ylen=g0.ylen)
+        self.sys = System(geo, s0.pos[order], s0.vel[order], s0.radius[order], s0.mass[order], s0.free[order],
+                          s0.k_n, p.e, s0.dt, s0.skin, track_contacts=False, sort_every=0)
+
+    def load(self, pos: np.ndarray, vel: np.ndarray, xy: float, phase: str) -> System:
+        s = self.sys
+        g = s.geo
+        s.pos[:] = pos
+        s.vel[:] = vel
+        s.pos[:, 0] %= g.Lx
+        s.pos[:, 2] %= g.Lz
+        if isinstance(self.p, SimpleShear):
+            s.vel[:, 0] -= g.gammadot * 0.5 * g.Ly  # LAMMPS's stream starts at ylo = 0, dem's at Ly/2
+            s.t = (xy % g.Lx) / g.shear_velocity   # the time whose dem offset is LAMMPS's tilt (mod Lx)
+            s.rebuild(sort=False)
+        else:
+            shearing = phase == "shear"
+            g.gammadot = self.b.gammadot if shearing else 0.0
+            s.c_pref = dashpot_prefactor(self.p.e if shearing else 1.0)
+            s.t = 0.0
+            s.rebuild(sort=False)
+            s._initial_forces()  # wall_forces reads the force of this state (normal force only)
+        return s
+
+
+# --- the run ------------------------------------------------------------------------------------------------
+def run(p: Common, out: str | Path | None = None, processes: int = 1, progress: bool = False,
+        keep_dumps: bool = False) -> "Result":  # noqa: F821  (dem.runner.Result)
+    """Run scene p in LAMMPS on `processes` MPI ranks; returns dem.runner.Result measured by dem's probes.
+
+    out: the results folder (metadata.json, timeseries.csv, profiles.csv, particles.pvd as dem writes
+    them), with the deck, data file and LAMMPS log under out/lammps/. FileNotFoundError without `lmp`.
+    """
+    from .output import FrameWriter
+    from .probes import slice_profiles, snapshot, wall_forces
+    from .runner import _set_threads, _summarise, _write_outputs
+
+    if isinstance(processes, bool) or not isinstance(processes, int) or not 1 <= processes <= MAX_PROCESSES:
+        raise ValueError(f"processes={processes!r} is out of range: allowed integer 1 <= processes <= {MAX_PROCESSES}")
+    _check_supported(p)
+    lmp = lammps_binary()
+    if lmp is None:
+        raise FileNotFoundError("LAMMPS `lmp` not found: install Debian's lammps (python3 -m pydriver setup)")
+    wall0 = time.perf_counter()
+    _set_threads(p.threads)  # the probes' numba threads, as dem's runner
+    b = build(p)
+    s = b.system
+    total_ps = s.n * (b.total_steps + b.elastic_steps)
+    if total_ps > p.max_particle_steps:
+        raise ValueError(f"max_particle_steps={p.max_particle_steps:g} is below the run's cost: {total_ps:.3g} "
+                         f"particle-steps; to run it anyway raise the budget (--set max_particle_steps=...)")
+    import tempfile
+    outp = Path(out) if out is not None else None
+    folder = (outp / "lammps") if outp is not None else Path(tempfile.mkdtemp(prefix="dem_lammps_"))
+    if folder.exists():
+        shutil.rmtree(folder)  # a rerun into the same folder must not read the last run's dumps
+    plan = write_scene(p, b, folder)
+    cmd = launch_command(lmp, processes)
+    if progress:
+        print(f"dem: {p.scene} on LAMMPS ({processes} process{'es' if processes > 1 else ''}): {s.n} particles x "
+              f"{b.total_steps + b.elastic_steps} steps = {total_ps:.3g} particle-steps", file=_sys.stderr)
+    proc = subprocess.run(cmd, cwd=folder, capture_output=True, text=True)
+    log = (folder / "log.lammps").read_text() if (folder / "log.lammps").exists() else ""
+    if proc.returncode != 0:
+        err = [ln for ln in (log + proc.stdout + proc.stderr).splitlines() if "ERROR" in ln]
+        raise RuntimeError(f"LAMMPS failed (exit {proc.returncode}) in {folder}: "
+                           f"{err[0] if err else (proc.stderr.strip().splitlines() or ['no message'])[-1]}")
+    loops = [lt for lt in loop_times(log) if lt[2] > 0]
+    loop_s = sum(lt[0] for lt in loops)
+    rate = s.n * sum(lt[2] for lt in loops) / loop_s if loop_s > 0 else float("nan")
+
+    state: dict[str, list] = {k: [] for k in ("t", "T", "p", "tau", "Eel", "Ekin", "contacts", "Tcore")}
+    prof_acc: dict[str, np.ndarray] = {}
+    n_prof = 0
+    n_el = plan.info["n_el_chunks"]
+    avg_chunk0 = n_el + int(math.floor(p.avg_from * plan.info["n_chunks"]))
+    t_off = 0.0
+    ci = 0
+    t_avg0 = float("nan")
+    last: System | None = None
+    frames = FrameWriter(outp, entries=[]) if (outp is not None and p.frames > 0) else None
+    yc_plane = 0.5 * p.H if isinstance(p, PlaneShear) else 0.0
+    prober = Prober(p, b)
+    for k, (name, steps, every) in enumerate(plan.phases):
+        shear_p = (np.loadtxt(folder / name / "pressure.txt", comments="#", ndmin=2)
+                   if (p.mu > 0 and isinstance(p, SimpleShear)) else None)
+        wallf = (np.loadtxt(folder / name / "wallforce.txt", comments="#", ndmin=2)
+                 if (p.mu > 0 and isinstance(p, PlaneShear)) else None)
+        for js, st in enumerate(plan.sample_steps(k)):
+            if ci == avg_chunk0:
+                t_avg0 = t_off + (st - every) * plan.dt if js else t_off
+            step, ids, pos, vel, xy = read_dump(folder / name / f"{st}.dump")
+            ps = prober.load(pos, vel, xy, name)
+            t = t_off + st * plan.dt
+            if isinstance(p, PlaneShear):
+                prof = slice_profiles(ps, 0.0, p.H, p.slices)
+                snap = snapshot(ps, gammadot=0.0)
+                fl, fu = wall_forces(ps, yc_plane)
+                if wallf is not None:  # LAMMPS: force on the free particles from each wall; the wall gets minus
+                    row = wallf[wallf[:, 0] == st]
+                    if row.size:
+                        fl, fu = -row[0, 1:4], -row[0, 4:7]
+                    else:
+                        fl = fu = np.full(3, np.nan)
+                A = p.L * p.W
+                mid = p.slices // 2
+                core = slice(max(0, mid - 2), min(p.slices, mid + 2))
+                state["T"].append(float(np.nanmean(prof["T"])))
+                state["Tcore"].append(float(np.nanmean(prof["T"][core])))
+                state["p"].append(0.5 * (fu[1] - fl[1]) / A)
+                state["tau"].append(0.5 * (-fu[0] + fl[0]) / A)
+                state["Ekin"].append(1.5 * float(np.nansum(prof["mass"] * prof["T"])))
+                if ci >= avg_chunk0:
+                    for key in ("ux", "T", "phi"):
+                        prof_acc[key] = prof_acc.get(key, 0.0) + np.nan_to_num(prof[key])
+                    prof_acc["y"] = prof["y"]
+                    n_prof += 1
+            else:
+                snap = snapshot(ps)
+                pr, tau = snap.p, snap.tau
+                if shear_p is not None:  # LAMMPS pxx pyy pzz pxy pxz pyz, positive in compression
+                    row = shear_p[shear_p[:, 0] == st]
+                    pr, tau = ((float(row[0, 1:4].mean()), float(-row[0, 4])) if row.size else (np.nan, np.nan))
+                state["T"].append(snap.T)
+                state["Tcore"].append(snap.T)
+                state["p"].append(pr)
+                state["tau"].append(tau)
+                state["Ekin"].append(snap.E_kin)
+            state["t"].append(t)
+            state["Eel"].append(snap.E_el)
+            state["contacts"].append(snap.contacts)
+            last = ps
+            ci += 1
+        if frames is not None:
+            fdir = folder / f"frames_{name}"
+            for f in sorted(fdir.glob("*.dump"), key=lambda q: int(q.stem)):
+                st = int(f.stem)
+                if k > 0 and st == 0:
+                    continue  # the same state as the last frame of the phase before
+                _, ids, pos, vel, _ = read_dump(f)
+                order = np.argsort(s.ids)
+                frames.write(t_off + st * plan.dt, pos, vel, s.radius[order], ids, s.free[order])
+        t_off += steps * plan.dt
+    assert last is not None
+    last.t = t_off
+    last.steps = b.total_steps + b.elastic_steps
+    wall_s = time.perf_counter() - wall0
+    res = _summarise(p, b, last, state, prof_acc, n_prof, avg_chunk0, t_avg0, rate, wall_s, outp)
+    res.chunks = ci
+    res.collision_frequency = float("nan")  # contact durations and counts are not measured on LAMMPS
+    for key in ("contacts_ended", "wall_contacts_ended"):
+        if key in res.info:
+            res.info[key] = None
+    res.info.update({"engine": "lammps", "processes": processes, "lammps_loop_s": loop_s,
+                     "lammps_version": _version(log)})
+    if outp is not None:
+        _write_outputs(outp, p, b, res, state, processes)
+        _mark_engine(outp / "metadata.json", res, processes)
+        if not keep_dumps:  # the samples are in timeseries/profiles; dumps of a large run are gigabytes
+            for name, _, _ in plan.phases:
+                for f in (folder / name).glob("*.dump"):
+                    f.unlink()
+            for f in folder.glob("frames_*/*.dump"):
+                f.unlink()
+    elif not keep_dumps:
+        shutil.rmtree(folder, ignore_errors=True)
+    return res
+
+
+def _version(log: str) -> str:
+    m = re.search(r"LAMMPS \(([^)]+)\)", log)
+    return m.group(1) if m else "unknown"
+
+
+def _mark_engine(meta_path: Path, res, processes: int) -> None:
+    import json
+
+    from .output import write_json
+    meta = json.loads(meta_path.read_text())
+    meta["engine"] = "lammps"
+    meta["processes"] = processes
+    meta["lammps_version"] = res.info.get("lammps_version")
+    meta["files"]["checkpoint"] = None  # LAMMPS runs are not checkpointed by dem
+    meta["files"]["lammps"] = {"deck": "lammps/in.scene", "data": "lammps/start.data", "log": "lammps/log.lammps"}
+    write_json(meta_path, meta)
