@@ -57,6 +57,9 @@ def _build_parser() -> OneLineParser:
     sweep.add_argument("--out", default=None, help="output folder (default: runs/<file stem>)")
     sweep.add_argument("--workers", type=int, default=1, help="cases run at once (default 1)")
     sweep.add_argument("--retry-failed", action="store_true", help="rerun the cases recorded as failed")
+    sweep.add_argument("--scheduler", default=None, metavar="ADDRESS",
+                       help="run the cases on a dask.distributed scheduler: tcp://HOST:PORT or a scheduler file "
+                            "(the output folder must be shared with the workers; docs/sweeps.md)")
     sweep.add_argument("--json", action="store_true")
 
     stability = sub.add_parser("stability", help="the solver and the DEM over extreme and stiff cases")
@@ -129,7 +132,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         if args.command == "sweep":
             from pydriver.study import commands
 
-            return commands.sweep(args.file, args.out, args.workers, args.retry_failed, args.json)
+            return commands.sweep(args.file, args.out, args.workers, args.retry_failed, args.json, args.scheduler)
         if args.command == "stability":
             from pydriver.study import commands
 

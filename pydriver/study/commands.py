@@ -10,10 +10,12 @@ from pydriver.study.stability import run_matrix
 from pydriver.study.sweeps import load_sweep, run_sweep
 
 
-def sweep(file: str, out: str | None, workers: int, retry_failed: bool, as_json: bool) -> int:
+def sweep(file: str, out: str | None, workers: int, retry_failed: bool, as_json: bool,
+          scheduler: str | None = None) -> int:
     spec = load_sweep(file)
     folder = Path(out) if out else Path("runs") / Path(file).stem
-    summary = run_sweep(spec, folder, workers=workers, retry_failed=retry_failed, progress=not as_json)
+    summary = run_sweep(spec, folder, workers=workers, retry_failed=retry_failed, progress=not as_json,
+                        scheduler=scheduler)
     if as_json:
         print(json.dumps(summary.as_dict()))
         return 0

@@ -309,10 +309,15 @@ def _cell(value: Any) -> Any:
 
 
 def run_sweep(sweep: Sweep, out: str | Path, workers: int = 1, retry_failed: bool = False,
-              progress: bool = True, on_case: Callable[[dict[str, Any]], None] | None = None) -> SweepSummary:
-    """Run every case not yet complete, `workers` at a time; return the counts and the table path."""
+              progress: bool = True, on_case: Callable[[dict[str, Any]], None] | None = None,
+              scheduler: str | None = None) -> SweepSummary:
+    """Run every case not yet complete, `workers` at a time (or on the dask scheduler at `scheduler`, an
+    address or a scheduler file); return the counts and the table path."""
     if workers < 1:
         raise ParameterError("workers", workers, "an integer >= 1")
+    if scheduler is not None and workers != 1:
+        raise ParameterError("workers", workers, "1 (the default) with --scheduler: the cluster's workers "
+                             "decide how many cases run at once")
     out = Path(out).resolve()
     with _storage_faults(out):
         (out / "cases").mkdir(parents=True, exist_ok=True)
@@ -346,7 +351,16 @@ def run_sweep(sweep: Sweep, out: str | Path, workers: int = 1, retry_failed: boo
         if on_case is not None:
             on_case(result)
 
-    if workers == 1 or len(todo) <= 1:
+    if scheduler is not None and todo:
+        from pydriver.study import dask_runner
+
+        def lost(case: Case, reason: str) -> None:  # unrecorded on disk: counted here, retried by a rerun
+            summary.cases_failed += 1
+            summary.failures.append({"case_id": case.case_id, "reason": reason})
+            bar({"case_id": case.case_id, "status": "lost"})
+
+        dask_runner.run_cases(todo, out, scheduler, record, lost)
+    elif workers == 1 or len(todo) <= 1:
         for case in todo:
             record(run_case(case, out / "cases" / case.case_id))
     else:
@@ -379,9 +393,11 @@ def _progress(total: int, enabled: bool) -> Callable[[dict[str, Any]], None]:
     prog = Progress(transient=False)
     prog.start()
     task = prog.add_task("sweep", total=total)
+    failed = [0]
 
     def advance(result: dict[str, Any]) -> None:
-        prog.update(task, advance=1, description=f"{result['case_id'][:40]} {result['status']}")
+        failed[0] += result["status"] != "done"
+        prog.update(task, advance=1, description=f"failed {failed[0]} | {result['case_id'][:40]} {result['status']}")
         if prog.finished:
             prog.stop()
 
