@@ -28,7 +28,7 @@ OPENFOAM_SRC = CACHE / f"OpenFOAM-v1912"
 DEBIAN_FOAM_DIR = Path("/usr/share/openfoam")
 # The one tutorial the twoPhaseEulerFoam MKT test and foam_cases/fluidisedBedMKT start from.
 FLUIDISED_BED = "tutorials/multiphase/twoPhaseEulerFoam/RAS/fluidisedBed"
-APT_PACKAGES = ["openfoam", "g++", "make", "flex", "bzip2", "libopenmpi-dev"]
+APT_PACKAGES = ["openfoam", "g++", "make", "flex", "bzip2", "libopenmpi-dev", "lammps"]
 DEB_SRC_FILE = Path("/etc/apt/sources.list.d/granular-mkt-src.sources")
 # Library folders under the OpenFOAM tree that have no Make/ and so are skipped by wmakeLnIncludeAll.
 EXTRA_LNINCLUDE = [

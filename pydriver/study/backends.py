@@ -79,6 +79,7 @@ class DemBackend:
     name = "dem"
     checkpoint_wall_s: float = 30.0  # a killed case loses at most about this much work; a write costs ~ms
     CHECKPOINT = "checkpoint.npz"
+    ENGINE_KEYS = {"engine": "dem (bundled numba) or lammps", "processes": "MPI ranks of LAMMPS (engine lammps)"}
 
     def _scene_class(self, scene: str) -> type:
         from dem import scenes
@@ -87,7 +88,7 @@ class DemBackend:
                 "cooling": scenes.Cooling}[scene]
 
     def keys(self, scene: str, model: str) -> dict[str, str]:
-        return self._scene_class(scene).keys()
+        return {**self._scene_class(scene).keys(), **self.ENGINE_KEYS}
 
     def resumable(self, scene: str, model: str, params: dict[str, Any], case_dir: Path) -> bool:
         return (case_dir / self.CHECKPOINT).is_file()  # whether it fits this case is judged when it is loaded
@@ -96,8 +97,19 @@ class DemBackend:
         from dem.output import CheckpointError
         from dem.runner import run
 
-        scene_params = self._scene_class(scene)(**params)
+        engine = params.get("engine", "dem")
+        processes = params.get("processes", 1)
+        scene_params = self._scene_class(scene)(**{k: v for k, v in params.items() if k not in self.ENGINE_KEYS})
         scene_params.validate()
+        if engine == "lammps":  # not checkpointed: an interrupted LAMMPS case reruns from its start
+            from dem import lammps
+
+            return {**lammps.run(scene_params, out=case_dir, processes=processes).summary(), "engine": "lammps",
+                    "processes": processes}
+        if engine != "dem":
+            raise ParameterError("engine", engine, "dem or lammps")
+        if processes != 1:
+            raise ParameterError("processes", processes, "1 with engine dem (MPI ranks are for engine lammps)")
         checkpoint = case_dir / self.CHECKPOINT
         if checkpoint.is_file():
             try:
