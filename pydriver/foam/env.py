@@ -33,6 +33,8 @@ def run_environment(base: dict[str, str] | None = None) -> dict[str, str]:
     env.setdefault("OMPI_ALLOW_RUN_AS_ROOT", "1")
     env.setdefault("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1")
     env.setdefault("OMPI_MCA_rmaps_base_oversubscribe", "1")
+    # ranks that spin while waiting starve each other on a busy machine (20-cell plane shear, 2 ranks: 64 s -> 16 s)
+    env.setdefault("OMPI_MCA_mpi_yield_when_idle", "1")
     return env
 
 
