@@ -140,7 +140,7 @@ def shear_setup(s: System, e: float, gammadot: float, skin: float, mu: float = 0
 @dataclass
 class Plan:
     """Where the samples of a LAMMPS run are: one phase (simple shear) or elastic + shear (plane shear)."""
-    phases: list[tuple[str, int, int]]    # (name, steps, sample every) in order
+    phases: list[tuple[str, int, int, int]]    # (name, steps, sample every, samples) in order
     folder: Path
     dt: float
     frames_every: int = 0
@@ -148,10 +148,8 @@ class Plan:
 
     def sample_steps(self, k: int) -> list[int]:
         """Phase-local steps of phase k's samples: every `every`, the last one at the phase's end (as dem's plan)."""
-        _, steps, every = self.phases[k]
-        n = max(1, steps // every) if every else 0
-        out = [every * j for j in range(1, n)]
-        return out + [steps] if n else []
+        _, steps, every, n = self.phases[k]
+        return [every * j for j in range(1, n)] + [steps] if n else []
 
 
 DUMP_COLS = "id x y z vx vy vz"
@@ -191,12 +189,13 @@ def write_scene(p: Common, b: Built, folder: Path) -> Plan:
             (folder / "frames_shear").mkdir(exist_ok=True)
             deck += f"dump frm all custom {frames} frames_shear/*.dump {DUMP_COLS}\n" + fmt.format(name="frm")
         if p.mu > 0.0:  # stress with the tangential forces, about the imposed profile
-            deck += (f"compute tdef all temp/deform\ncompute pr all pressure tdef\n"
-                     f"fix prs all ave/time {chunk} 1 {chunk} c_pr[*] file shear/pressure.txt\n")
-        deck += "thermo 1000\n"
+            deck += ("compute tdef all temp/deform\ncompute pr all pressure tdef\n"
+                     f"thermo_style custom step c_pr[*]\nthermo_modify format float %.12g\nthermo {chunk}\n")
+        else:
+            deck += "thermo 1000\n"
         deck += f"run {b.total_steps}\nwrite_dump all custom shear/{b.total_steps}.dump {DUMP_COLS} " \
                 f"modify format float %.17g\n"
-        phases = [("shear", b.total_steps, chunk)]
+        phases = [("shear", b.total_steps, chunk, n_chunks)]
     elif isinstance(p, PlaneShear):
         types = np.where(s.free == 0, 2, 1)
         write_data(folder / "start.data", s, p.rho, types)
@@ -210,13 +209,13 @@ def write_scene(p: Common, b: Built, folder: Path) -> Plan:
                 "group upreg region upper\ngroup upper intersect upreg walls\ngroup lower subtract walls upper\n"
                 f"neighbor {_f(p.skin * p.d)} bin\nneigh_modify delay 0 every 1 check yes exclude type 2 2\n"
                 f"atom_modify sort 1000 {_f(2.0 * p.d)}\ntimestep {_f(s.dt)}\n"
-                "fix 1 all nve/sphere\nfix 2 walls freeze\n")
-        if p.mu > 0.0:  # wall forces with the tangential part, which a dump cannot give
-            deck += ("compute fl free group/group lower pair yes kspace no\n"
-                     "compute fu free group/group upper pair yes kspace no\n")
+                "fix 1 all nve/sphere\n")
+        if p.mu > 0.0:  # wall forces with the tangential part, which a dump cannot give: summed before freeze
+            deck += "fix fl lower setforce NULL NULL NULL\nfix fu upper setforce NULL NULL NULL\n"
+        deck += "fix 2 walls freeze\n"
         phases = []
 
-        def phase(name: str, steps: int, every: int, eta1: float, eta2: float, vwall: float) -> str:
+        def phase(name: str, steps: int, every: int, count: int, eta1: float, eta2: float, vwall: float) -> str:
             (folder / name).mkdir(exist_ok=True)
             txt = _granular_pair(s.k_n, eta1, eta2, p.mu, p.kt_ratio)
             txt += (f"velocity upper set {_f(vwall)} 0.0 0.0 units box\nvelocity lower set {_f(-vwall)} 0.0 0.0 units box\n"
@@ -226,19 +225,20 @@ def write_scene(p: Common, b: Built, folder: Path) -> Plan:
                 (folder / f"frames_{name}").mkdir(exist_ok=True)
                 txt += f"dump frm all custom {frames} frames_{name}/*.dump {DUMP_COLS}\n" + fmt.format(name="frm")
             if p.mu > 0.0:
-                txt += f"fix wf all ave/time {every} 1 {every} c_fl[*] c_fu[*] file {name}/wallforce.txt\n"
-            txt += f"thermo 1000\nrun {steps}\nundump smp\n"
+                txt += (f"thermo_style custom step f_fl[*] f_fu[*]\nthermo_modify format float %.12g norm no\n"
+                        f"thermo {every}\n")
+            else:
+                txt += "thermo 1000\n"
+            txt += f"run {steps}\nundump smp\n"
             if frames:
                 txt += "undump frm\n"
-            if p.mu > 0.0:
-                txt += "unfix wf\n"
             txt += f"write_dump all custom {name}/{steps}.dump {DUMP_COLS} modify format float %.17g\n"
-            phases.append((name, steps, every))
+            phases.append((name, steps, every, count))
             return txt
 
         if el_steps > 0:  # elastic randomisation: e = 1 (no damping), walls at rest
-            deck += phase("elastic", el_steps, el_chunk, 0.0, 0.0, 0.0)
-        deck += phase("shear", b.total_steps, chunk, eta_ff, eta_fw, b.wall_velocity)
+            deck += phase("elastic", el_steps, el_chunk, n_el, 0.0, 0.0, 0.0)
+        deck += phase("shear", b.total_steps, chunk, n_chunks, eta_ff, eta_fw, b.wall_velocity)
     else:  # pragma: no cover  (refused in _check_supported)
         raise TypeError(type(p).__name__)
     (folder / "in.scene").write_text(deck)
@@ -258,6 +258,15 @@ def read_dump(path: Path) -> tuple[int, np.ndarray, np.ndarray, np.ndarray, floa
     order = np.argsort(data[:, 0])
     data = data[order]
     return step, data[:, 0].astype(np.int64) - 1, data[:, 1:4], data[:, 4:7], xy
+
+
+def thermo_blocks(log: str) -> list[np.ndarray]:
+    """The thermo table of every `run` in a LAMMPS log (rows: step, then the thermo_style values)."""
+    out = []
+    for block in re.findall(r"^\s*Step .*?\n(.*?)^Loop time", log, flags=re.S | re.M):
+        rows = [ln.split() for ln in block.splitlines() if ln.strip() and ln.split()[0].isdigit()]
+        out.append(np.array(rows, dtype=float) if rows else np.zeros((0, 1)))
+    return out
 
 
 def loop_times(log: str) -> list[tuple[float, int, int, int]]:
@@ -365,11 +374,11 @@ def run(p: Common, out: str | Path | None = None, processes: int = 1, progress: 
     frames = FrameWriter(outp, entries=[]) if (outp is not None and p.frames > 0) else None
     yc_plane = 0.5 * p.H if isinstance(p, PlaneShear) else 0.0
     prober = Prober(p, b)
-    for k, (name, steps, every) in enumerate(plan.phases):
-        shear_p = (np.loadtxt(folder / name / "pressure.txt", comments="#", ndmin=2)
-                   if (p.mu > 0 and isinstance(p, SimpleShear)) else None)
-        wallf = (np.loadtxt(folder / name / "wallforce.txt", comments="#", ndmin=2)
-                 if (p.mu > 0 and isinstance(p, PlaneShear)) else None)
+    for k, (name, steps, every, _) in enumerate(plan.phases):
+        # with friction: LAMMPS's thermo lines of this phase's run (pressure, or the walls' forces)
+        thermo = thermo_blocks(log)[k] if p.mu > 0 else None
+        shear_p = thermo if isinstance(p, SimpleShear) else None
+        wallf = thermo if isinstance(p, PlaneShear) else None
         for js, st in enumerate(plan.sample_steps(k)):
             if ci == avg_chunk0:
                 t_avg0 = t_off + (st - every) * plan.dt if js else t_off
@@ -380,10 +389,10 @@ def run(p: Common, out: str | Path | None = None, processes: int = 1, progress: 
                 prof = slice_profiles(ps, 0.0, p.H, p.slices)
                 snap = snapshot(ps, gammadot=0.0)
                 fl, fu = wall_forces(ps, yc_plane)
-                if wallf is not None:  # LAMMPS: force on the free particles from each wall; the wall gets minus
+                if wallf is not None:  # LAMMPS: the force on each wall before fix freeze zeroes it
                     row = wallf[wallf[:, 0] == st]
                     if row.size:
-                        fl, fu = -row[0, 1:4], -row[0, 4:7]
+                        fl, fu = row[0, 1:4], row[0, 4:7]
                     else:
                         fl = fu = np.full(3, np.nan)
                 A = p.L * p.W
@@ -441,7 +450,7 @@ def run(p: Common, out: str | Path | None = None, processes: int = 1, progress: 
         _write_outputs(outp, p, b, res, state, processes)
         _mark_engine(outp / "metadata.json", res, processes)
         if not keep_dumps:  # the samples are in timeseries/profiles; dumps of a large run are gigabytes
-            for name, _, _ in plan.phases:
+            for name, *_ in plan.phases:
                 for f in (folder / name).glob("*.dump"):
                     f.unlink()
             for f in folder.glob("frames_*/*.dump"):
