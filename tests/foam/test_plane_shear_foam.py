@@ -1,31 +1,95 @@
 """granularFoam plane shear (alpha-U-Theta between Johnson-Jackson walls, the paper's Table II).
 
-Mass conservation to 1e-10, the dense core of MKT at e = 0.9, 7500 particles (hotter than KT), the steady
-profiles against the independent solve_bvp solution of pydriver.theory.plane_shear_bvp within the discretisation
-error, and parallel (mpirun, 2 processes) equal to serial. Coarse meshes keep the suite short; the mesh
-refinement 20-160 cells is benchmarks/foam_plane_shear.py.
+Mass conservation to 1e-10, the dense core of MKT at e = 0.9, 7500 particles (hotter than KT), the whole steady
+profiles of phi, u and T of KT, MKT and EKT at 20, 40 and 80 cells against the independent solve_bvp solution
+of pydriver.theory.plane_shear_bvp, each within at most twice the error measured at that mesh, with the
+second-order convergence that the measured errors show, and parallel (mpirun, 2 processes) equal to serial for
+every model. The refinement to 640 cells is benchmarks/foam_plane_shear.py.
 """
 
 from __future__ import annotations
 
+import functools
 import shutil
 
 import numpy as np
 import pytest
 
-from pydriver.foam import command as run_cli, read as foam_read, scenes
+from pydriver.foam import command as run_cli, scenes
 
 pytestmark = pytest.mark.openfoam
 
 CELLS = 20
+MESHES = (20, 40, 80)
+MODELS = ("kt", "mkt", "ekt")
+
+# Tolerances of the comparison with solve_bvp: 1.5 x the error measured at each mesh (in the comment, the
+# measured value, default scene: e = 0.9, 7500 particles, Psi = 0.1, conductive wall flux). Columns:
+# max |phi - phi_bvp|, max |u - u_bvp|/(U/2), max |T/T_bvp - 1|, |slip/slip_bvp - 1|.
+TOLERANCE = {
+    ("kt", 20): (9.4e-3, 1.3e-2, 0.25, 2.1e-2),      # measured 6.27e-3, 8.67e-3, 0.164, 1.42e-2
+    ("kt", 40): (2.3e-3, 3.1e-3, 6.0e-2, 4.9e-3),    # measured 1.55e-3, 2.07e-3, 4.00e-2, 3.26e-3
+    ("kt", 80): (6.0e-4, 8.0e-4, 1.5e-2, 1.2e-3),    # measured 4.00e-4, 5.35e-4, 1.03e-2, 8.13e-4
+    ("mkt", 20): (8.0e-3, 1.2e-2, 0.15, 2.3e-2),     # measured 5.35e-3, 7.97e-3, 0.103, 1.53e-2
+    ("mkt", 40): (2.0e-3, 2.9e-3, 3.8e-2, 5.5e-3),   # measured 1.34e-3, 1.95e-3, 2.53e-2, 3.66e-3
+    ("mkt", 80): (5.1e-4, 7.4e-4, 9.7e-3, 1.4e-3),   # measured 3.41e-4, 4.93e-4, 6.44e-3, 9.07e-4
+    ("ekt", 20): (6.5e-3, 1.0e-2, 0.12, 1.9e-2),     # measured 4.34e-3, 6.68e-3, 8.17e-2, 1.27e-2
+    ("ekt", 40): (1.6e-3, 2.5e-3, 3.1e-2, 4.5e-3),   # measured 1.07e-3, 1.65e-3, 2.06e-2, 3.02e-3
+    ("ekt", 80): (3.8e-4, 5.8e-4, 7.3e-3, 1.1e-3),   # measured 2.51e-4, 3.90e-4, 4.87e-3, 7.20e-4
+}
+# observed orders 20->40->80 lie in 1.95-2.12 for every quantity and model (second-order FV, smooth solution)
+ORDER_RANGE = (1.85, 2.25)
 
 
 @pytest.fixture(scope="module")
-def kt_mkt(tmp_path_factory):
+def run(tmp_path_factory):
+    """run(model, cells, processes=1): one plane-shear run per argument set for the whole module (the 80-cell
+    runs take ~20 s and serve both the BVP comparison and the order)."""
     base = tmp_path_factory.mktemp("plane")
-    kt = run_cli.run_scene("plane-shear", "kt", {"cells": CELLS}, base / "kt", show_progress=False)
-    mkt = run_cli.run_scene("plane-shear", "mkt", {"cells": CELLS}, base / "mkt", show_progress=False)
-    return kt, mkt
+    done: dict[tuple, dict] = {}
+
+    def get(model: str, cells: int, processes: int = 1) -> dict:
+        key = (model, cells, processes)
+        if key not in done:
+            params = {"cells": cells} if processes == 1 else {"cells": cells, "processes": processes}
+            done[key] = run_cli.run_scene("plane-shear", model, params, base / f"{model}-{cells}-{processes}",
+                                          show_progress=False)
+        return done[key]
+
+    return get
+
+
+@functools.lru_cache(maxsize=None)
+def _bvp(model: str):
+    """The solve_bvp reference of the same scene: same material, t_c, phi_mean, walls and flux form."""
+    from pydriver.theory import plane_shear_bvp as bvp
+    from pydriver.theory.closures import Granular
+
+    p = scenes.resolve("plane-shear", model, {})
+    mat = Granular(d=p["d"], rho=p["rho"], e=p["e"], g0_form=p["g0_form"], mu_form=p["mu_form"])
+    case = bvp.PlaneShearCase(mat=mat, model=model, t_c=p["t_c"], phi_mean=p["phi_mean"],
+                              specularity=p["specularity"], e_wall=p["e_wall"], wall_form=p["wall_form"],
+                              energy_bc=p["flux_form"], k_form=p["k_form"])
+    sol = bvp.solve(case, tol=1e-8)
+    assert sol.converged, sol.message
+    return sol, p
+
+
+def _errors(run, model: str, cells: int) -> tuple[float, float, float, float]:
+    out = run(model, cells)
+    assert out["steady"], out["message"]
+    sol, p = _bvp(model)
+    y, u, T, phi = np.loadtxt(out["profiles"], delimiter=",", skiprows=1).T
+    # solve_bvp's adaptive mesh has >1000 nodes: its linear interpolation error is < 1e-6, far below these
+    return (float(np.max(np.abs(phi - np.interp(y, sol.y, sol.phi)))),
+            float(np.max(np.abs(u - np.interp(y, sol.y, sol.u)))) / (p["U"] / 2),
+            float(np.max(np.abs(T / np.interp(y, sol.y, sol.T) - 1.0))),
+            abs(out["slip"] / sol.slip_velocity - 1.0))
+
+
+@pytest.fixture(scope="module")
+def kt_mkt(run):
+    return run("kt", CELLS), run("mkt", CELLS)
 
 
 def test_steady_and_mass_conserved(kt_mkt):
@@ -57,36 +121,40 @@ def test_profiles_csv_and_symmetry(kt_mkt):
         assert np.allclose(phi, phi[::-1], rtol=1e-5)
 
 
-def test_against_bvp(kt_mkt):
-    bvp = pytest.importorskip("pydriver.theory.plane_shear_bvp")
-    from pydriver.theory.closures import Granular
-
-    kt = kt_mkt[0]
-    p = scenes.resolve("plane-shear", "kt", {"cells": CELLS})
-    case = bvp.PlaneShearCase(mat=Granular(d=p["d"], rho=p["rho"], e=p["e"]), model="kt", phi_mean=p["phi_mean"],
-                              specularity=p["specularity"])
-    sol = bvp.solve(case, tol=1e-6)
-    assert sol.converged
-    data = np.loadtxt(kt["profiles"], delimiter=",", skiprows=1)
-    y, u, T, phi = data.T
-    # within the discretisation error of 20 cells (measured: 4 % on phi, 10 % on u, 70 % on the core T,
-    # decreasing with order ~1.4 under refinement: see docs/solver.md)
-    assert np.max(np.abs(phi - np.interp(y, sol.y, sol.phi))) < 0.04
-    assert np.max(np.abs(u - np.interp(y, sol.y, sol.u))) < 0.1 * p["U"] / 2
-    assert kt["phi_core"] == pytest.approx(sol.phi_core, abs=0.03)
-    assert kt["slip"] == pytest.approx(sol.slip_velocity, rel=0.2)
+MESH_CASES = [pytest.param(m, n, marks=[pytest.mark.slow] if n == 80 else [], id=f"{m}-{n}")
+              for m in MODELS for n in MESHES]
 
 
-def test_parallel_equals_serial(tmp_path, kt_mkt):
+@pytest.mark.parametrize("model,cells", MESH_CASES)
+def test_against_bvp(run, model, cells):
+    """Whole profiles of phi, u, T and the wall slip against solve_bvp, within 1.5x the error measured at
+    this mesh (TOLERANCE): a change of the discretisation, the closures or the wall conditions shows."""
+    errors = _errors(run, model, cells)
+    for name, err, tol in zip(("phi", "u/(U/2)", "T (relative)", "slip (relative)"), errors,
+                              TOLERANCE[(model, cells)]):
+        assert err < tol, f"{model}, {cells} cells: {name} differs from solve_bvp by {err:.3e} (allowed {tol:.3e})"
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("model", MODELS)
+def test_second_order_convergence(run, model):
+    """The error against solve_bvp falls as h^2: the observed order of each quantity on 20 -> 40 -> 80 cells."""
+    errs = np.array([_errors(run, model, n) for n in MESHES])
+    orders = np.log(errs[:-1] / errs[1:]) / np.log(np.array(MESHES[1:]) / np.array(MESHES[:-1]))[:, None]
+    lo, hi = ORDER_RANGE
+    assert np.all((orders > lo) & (orders < hi)), f"{model}: observed orders (phi, u, T, slip) {orders.round(2)}"
+
+
+@pytest.mark.parametrize("model", MODELS)
+def test_parallel_equals_serial(run, model):
     if shutil.which("mpirun") is None:
         pytest.skip("no mpirun")
-    par = run_cli.run_scene("plane-shear", "kt", {"cells": CELLS, "processes": 2}, tmp_path / "par",
-                            show_progress=False)
-    ser = kt_mkt[0]
+    par = run(model, CELLS, 2)
+    ser = run(model, CELLS)
     a = np.loadtxt(par["profiles"], delimiter=",", skiprows=1)
     b = np.loadtxt(ser["profiles"], delimiter=",", skiprows=1)
-    assert par["steady"]
-    assert np.allclose(a, b, rtol=1e-6, atol=1e-12)
+    assert par["steady"], par["message"]
+    assert np.allclose(a, b, rtol=1e-6, atol=1e-12), f"{model}: max difference {np.max(np.abs(a - b)):.3e}"
     assert abs(par["mass_error"]) < 1e-10
 
 

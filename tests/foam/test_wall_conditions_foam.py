@@ -1,0 +1,103 @@
+"""The C++ Johnson-Jackson wall conditions against pydriver.theory.walls, face by face.
+
+A plane-shear case of two cells (one cell between each wall and mid-height) is run to its steady state; at each
+wall face the written values then satisfy the discrete wall conditions, which are checked with the Python wall
+functions and closures evaluated at the written face values (alpha_b from alpha's fixedGradient, Theta_b, U_b):
+
+    momentum:  eta_b (U_b - U_c) delta = -F(alpha_b, Theta_b) (U_b - U_wall)         (traction -F u_sl)
+    energy:    k_b (Theta_b - Theta_c) delta = G - D,  G = F |U_b - U_wall|^2, D = D(alpha_b, Theta_b)
+               with k_b = kappa           for fluxForm conductive (the conductive flux kappa dT/dn alone),
+                    k_b = kappa_eff       for fluxForm total (the whole flux kappa dT/dn + kappa_phi dphi/dn at
+                    = kappa - kappa_phi (dp/dT)/(dp/dphi)   uniform pressure, as pydriver.theory.plane_shear_bvp)
+
+delta = 1/(distance from the cell centre to the face). Both wall forms (mfix: chi_w = g0, paper: eqs. 22-25),
+a wall restitution different from e and a specularity other than the default, so that a swapped entry shows.
+"""
+
+from __future__ import annotations
+
+import re
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from pydriver.foam import command as run_cli
+from pydriver.foam.read import read_internal_field
+from pydriver.theory import closures as cl, walls
+
+pytestmark = pytest.mark.openfoam
+
+CELLS = 2
+E_WALL = 0.8
+SPECULARITY = 0.3
+# the written state is steady to the solver's tolerance 1e-8 per step; the conditions hold to ~1e-9 there
+RTOL = 1e-7
+
+
+def _latest(case: Path) -> Path:
+    times = [(float(d.name), d) for d in case.iterdir() if d.is_dir() and re.fullmatch(r"[0-9.eE+-]+", d.name)]
+    return max(times)[1]
+
+
+def _entry(time_dir: Path, field: str, patch: str, key: str) -> np.ndarray:
+    """A patch entry (one face) of a written field file: 'uniform x', 'uniform (x y z)' or a 1-element list."""
+    text = (time_dir / field).read_text()
+    block = re.search(rf"\n\s*{patch}\s*\{{(.*?)\}}", text.split("boundaryField", 1)[1], re.S).group(1)
+    value = re.search(rf"\b{key}\s+(.*?);", block, re.S).group(1)
+    value = re.sub(r"nonuniform\s+List<\w+>\s*1|uniform", " ", value).replace("(", " ").replace(")", " ")
+    return np.array(value.split(), dtype=float)
+
+
+def _kappa_eff(tr: cl.Transport, phi: float, T: float, mat: cl.Granular) -> float:
+    """kappa - kappa_phi (dp/dT)/(dp/dphi): dp/dT = p/T exactly, dp/dphi by a central difference of p."""
+    h = 1e-6 * phi
+    assert not phi - h < cl.PHI_TORQUATO_SWITCH < phi + h
+    dp_dphi = (cl.transport(phi + h, T, mat).pressure - cl.transport(phi - h, T, mat).pressure) / (2.0 * h)
+    return float(tr.conductivity - tr.phi_conductivity * (tr.pressure / T) / dp_dphi)
+
+
+# granularWallBCs divides the total flux by kappa, not kappa_eff (issue 13): the xfail flips when that is fixed
+_TOTAL_BUG = pytest.mark.xfail(strict=True, reason="issue 13: JohnsonJacksonGranularTheta with fluxForm total "
+                                                   "sets dTheta/dn = (G - D)/kappa instead of (G - D)/kappa_eff")
+
+
+@pytest.mark.parametrize("flux_form", ["conductive", pytest.param("total", marks=_TOTAL_BUG)])
+@pytest.mark.parametrize("wall_form", ["mfix", "paper"])
+def test_wall_conditions_against_python(tmp_path, wall_form, flux_form):
+    params = {"cells": CELLS, "wall_form": wall_form, "flux_form": flux_form, "e_wall": E_WALL,
+              "specularity": SPECULARITY}
+    out = run_cli.run_scene("plane-shear", "kt", params, tmp_path / "case", show_progress=False)
+    assert out["steady"], out["message"]
+    case = Path(out["case"])
+    t = _latest(case)
+    mat = cl.Granular(e=0.9)  # the scene's default material (d = 8 mm, rho = 2700, Torquato, gd99)
+    H = 0.2
+    delta = 2.0 * CELLS / H
+    alpha_c = read_internal_field(case, t.name, "alpha")
+    theta_c = read_internal_field(case, t.name, "Theta")
+    u_c = read_internal_field(case, t.name, "U")[:, 0]
+    for patch, cell in (("bottom", 0), ("top", CELLS - 1)):
+        # what the files say the condition was given
+        assert _entry(t, "Theta", patch, "restitution")[0] == pytest.approx(E_WALL, rel=1e-15)
+        assert _entry(t, "Theta", patch, "specularity")[0] == pytest.approx(SPECULARITY, rel=1e-15)
+        T_b = float(_entry(t, "Theta", patch, "value")[0])
+        U_b = float(_entry(t, "U", patch, "value")[0])
+        U_w = float(_entry(t, "U", patch, "wallVelocity")[0])
+        phi_b = float(alpha_c[cell] + _entry(t, "alpha", patch, "gradient")[0] / delta)
+        T_c, U_c = float(theta_c[cell]), float(u_c[cell])
+        tr = cl.transport(phi_b, T_b, mat)
+        # the written wall pressure is the closures' p at (alpha_b, Theta_b): alpha_b is read right
+        assert float(_entry(t, "p", patch, "value")[0]) == pytest.approx(float(tr.pressure), rel=1e-12)
+        slip = U_b - U_w
+        F = float(walls.friction_coefficient(phi_b, T_b, mat, SPECULARITY, wall_form))
+        G = float(walls.slip_generation(phi_b, T_b, slip, mat, SPECULARITY, wall_form))
+        D = float(walls.wall_dissipation(phi_b, T_b, mat, E_WALL, wall_form))
+        assert abs(slip) > 1e-3 and min(G, D) > 0.1 * max(G, D)  # both terms of the condition matter here
+        traction = float(tr.shear_viscosity) * (U_b - U_c) * delta
+        assert traction == pytest.approx(-F * slip, rel=RTOL), f"{patch}: eta dU/dn vs -F u_sl"
+        k_b = float(tr.conductivity) if flux_form == "conductive" else _kappa_eff(tr, phi_b, T_b, mat)
+        flux_in = k_b * (T_b - T_c) * delta
+        assert abs(flux_in - (G - D)) < RTOL * max(G, D), \
+            (f"{patch}, fluxForm {flux_form}: k dTheta/dn = {flux_in:.10e} but G - D = {G - D:.10e} "
+             f"(G {G:.6e}, D {D:.6e}, k = {'kappa' if flux_form == 'conductive' else 'kappa_eff'})")
