@@ -1,0 +1,163 @@
+"""The LAMMPS engine (dem/lammps.py) against the bundled DEM: the same scene written as a deck must give
+the same trajectory at first (same start, law, step) and the same T* in the statistics; plane-shear
+profiles and particle frames come back in dem's files. LAMMPS is the independent method here.
+"""
+from __future__ import annotations
+
+import json
+import math
+
+import numpy as np
+import pytest
+
+import dem
+from dem import lammps
+from dem.cli import main
+from dem.output import read_csv
+from dem.scenes import PlaneShear, SimpleShear
+
+needs_lmp = pytest.mark.skipif(lammps.lammps_binary() is None,
+                               reason="LAMMPS `lmp` not found: `python3 -m pydriver setup` installs Debian's lammps")
+D = 0.008
+
+
+def _small_plane(**kw) -> PlaneShear:
+    # 10 d x 10 d x 6 d between staggered walls (120 wall spheres), 300 free; k* = 1e4: 3000 steps are a
+    # strain of 0.9, short enough for both engines to stay on one trajectory
+    base = dict(L=10 * D, H=10 * D, W=6 * D, particles=310, wall_count=10, kstar=1e4, elastic_time=0.02,
+                steps=3000, samples=30, slices=5, e=0.8)
+    base.update(kw)
+    return PlaneShear(**base)
+
+
+@needs_lmp
+@pytest.mark.parametrize("mu", [0.0, 0.3])
+def test_simple_shear_same_start_same_trajectory(mu):
+    """Before chaos separates them, both engines follow one trajectory: the writer's start (positions,
+    velocities, Lees-Edwards offset and stream), contact law (k_n, e; k_t, mu) and step are the same.
+    Two MPI ranks, so mpirun and the domain decomposition are in the test."""
+    p = SimpleShear(phi=0.3, e=0.8, kstar=1e4, particles=500, strain=0.6, samples=12, mu=mu)
+    rl = lammps.run(p, processes=2)
+    rd = dem.run(p)
+    assert rl.series["t"] == pytest.approx(rd.series["t"], rel=1e-12)
+    # first sample (strain 0.05): T to 1e-5 (1e-3 with friction: LAMMPS's lever arm is r, dem's r - delta/2),
+    # the instantaneous stresses, set by a few contacts, to 2 %
+    assert rl.series["T"][0] == pytest.approx(rd.series["T"][0], rel=1e-3 if mu else 1e-5)
+    assert rl.series["p"][0] == pytest.approx(rd.series["p"][0], rel=0.02)
+    if mu == 0.0:  # with friction LAMMPS's stress has the tangential virial, dem's probe does not
+        assert rl.series["tau"][0] == pytest.approx(rd.series["tau"][0], rel=0.1, abs=0.02)
+
+
+@needs_lmp
+def test_simple_shear_T_star_agrees_between_engines():
+    """N = 2000, phi = 0.3, e = 0.7: the steady T* of the two engines within three combined block errors.
+    (k* = 2e3 keeps it to ~8000 steps; the engines agree for any k*, the comparison does not need 2e5.)"""
+    p = SimpleShear(phi=0.3, e=0.7, kstar=2e3, particles=2000, strain=8, samples=160)
+    rl = lammps.run(p)
+    rd = dem.run(p)
+    sig = math.hypot(rl.T_star_err, rd.T_star_err)
+    assert 0.0 < sig < 0.05 * rd.T_star
+    assert abs(rl.T_star - rd.T_star) < 3.0 * sig, (rl.T_star, rl.T_star_err, rd.T_star, rd.T_star_err)
+    assert rl.info["engine"] == "lammps" and math.isnan(rl.tc_ratio) and math.isnan(rl.collision_frequency)
+
+
+@needs_lmp
+def test_plane_shear_profiles_read_back_and_agree(tmp_path):
+    """A plane-shear deck (bumpy walls moving at -+U/2, elastic phase first) runs 3000 shear steps; its
+    profiles come back into profiles.csv and match the bundled DEM run of the same scene, and so do the
+    wall stresses, which test the frozen-wall m_eff and the free-wall damping."""
+    p = _small_plane(frames=1000)
+    out = tmp_path / "ps"
+    rl = lammps.run(p, out=out)
+    rd = dem.run(p)
+    prof = read_csv(out / "profiles.csv")
+    assert len(prof["y"]) == p.slices
+    for key in ("ux_over_U", "T_star", "phi"):
+        assert np.allclose(prof[key], rl.profiles[key], rtol=1e-8, atol=1e-12)
+    # the walls drag the fluid: negative velocity at the bottom, positive at the top
+    assert rl.profiles["ux_over_U"][0] < 0.0 < rl.profiles["ux_over_U"][-1]
+    assert np.allclose(rl.profiles["ux_over_U"], rd.profiles["ux_over_U"], atol=2e-3)
+    assert np.allclose(rl.profiles["T_star"], rd.profiles["T_star"], rtol=0.02)
+    assert np.allclose(rl.profiles["phi"], rd.profiles["phi"], rtol=2e-3)
+    # the first shear sample: wall stresses (instantaneous, a few contacts) from the same trajectory
+    k = int(np.argmax(np.abs(rd.series["p"]) > 0))
+    assert rl.series["p"][k] == pytest.approx(rd.series["p"][k], rel=0.02)
+    assert rl.series["tau"][k] == pytest.approx(rd.series["tau"][k], rel=0.02)
+    meta = json.loads((out / "metadata.json").read_text())
+    assert meta["engine"] == "lammps" and meta["files"]["checkpoint"] is None
+    assert (out / "lammps" / "in.scene").is_file() and not list((out / "lammps" / "shear").glob("*.dump"))
+    # ParaView frames: elastic phase and shear, every 1000 steps, with every particle
+    import meshio
+    vtus = sorted((out / "frames").glob("*.vtu"))
+    assert len(vtus) >= 4 and 'file="frames/' in (out / "particles.pvd").read_text()
+    m = meshio.read(vtus[-1])
+    assert m.points.shape == (rl.info["n_free"] + rl.info["n_wall"], 3)
+    assert int(m.point_data["wall"].sum()) == rl.info["n_wall"]
+
+
+@needs_lmp
+def test_plane_shear_with_friction_wall_forces_from_lammps():
+    """With friction the wall forces come from LAMMPS (a dump has no tangential history); on the common
+    trajectory they equal the bundled DEM's."""
+    p = _small_plane(mu=0.3, steps=1200, samples=12)
+    rl = lammps.run(p)
+    rd = dem.run(p)
+    k = int(np.argmax(np.abs(rd.series["p"]) > 0))
+    assert rl.series["p"][k] == pytest.approx(rd.series["p"][k], rel=0.02)
+    assert rl.series["tau"][k] == pytest.approx(rd.series["tau"][k], rel=0.02)
+
+
+@needs_lmp
+def test_cli_engine_lammps(tmp_path, capsys):
+    out = tmp_path / "cli"
+    rc = main(["simple-shear", "--engine", "lammps", "--set", "particles=300", "strain=0.5", "kstar=1e4",
+               "samples=10", "processes=1", "--out", str(out), "--json", "--quiet"])
+    assert rc == 0
+    obj = json.loads(capsys.readouterr().out)
+    assert obj["T_star"] > 0 and obj["chunks"] == 10 and obj["out"] == str(out)
+    assert len(read_csv(out / "timeseries.csv")["T_star"]) == 10
+
+
+@pytest.mark.parametrize("args, words", [
+    (["cooling", "--engine", "lammps"], ["scene=cooling", "allowed simple-shear, plane-shear"]),
+    (["simple-shear", "--engine", "lammps", "--set", "polydispersity=0.1"], ["polydispersity=0.1", "allowed 0"]),
+    (["simple-shear", "--engine", "lammps", "--set", "processes=0"], ["processes='0'", "1 <= processes"]),
+    (["simple-shear", "--engine", "lammps", "--set", "processes=1.5"], ["processes='1.5'", "integer"]),
+    (["simple-shear", "--set", "processes=2"], ["processes='2'", "--engine lammps"]),
+    (["simple-shear", "--engine", "lammps", "--restart", "x.npz"], ["--restart", "--engine dem"]),
+])
+def test_cli_engine_bad_input_one_line(args, words, capsys):
+    rc = main(args + ["--quiet"])
+    err = capsys.readouterr().err.strip()
+    assert rc == 2 and len(err.splitlines()) == 1 and "Traceback" not in err
+    for w in words:
+        assert w in err
+
+
+def test_missing_lmp_is_one_line(monkeypatch, tmp_path, capsys):
+    monkeypatch.setattr(lammps, "lammps_binary", lambda: None)
+    with pytest.raises(FileNotFoundError, match="lmp"):
+        lammps.run(SimpleShear(particles=100, strain=0.1))
+    rc = main(["simple-shear", "--engine", "lammps", "--set", "particles=100", "strain=0.1", "--out",
+               str(tmp_path / "x"), "--quiet"])
+    err = capsys.readouterr().err.strip()
+    assert rc == 2 and len(err.splitlines()) == 1 and "lmp" in err
+
+
+def test_deck_damping_gives_e_for_each_pair(tmp_path):
+    """The plane-shear deck's two dampings are -2 ln(e)/t_DEM for m_eff = m/2 (free-free) and m (free-wall),
+    so both restitute e; the simple-shear deck's gran/hooke gamma_n is the free-free one."""
+    from pydriver.theory.contact import contact_time
+    p = _small_plane(steps=10, samples=8)
+    b = dem.scenes.build(p)
+    lammps.write_scene(p, b, tmp_path / "ps")
+    deck = (tmp_path / "ps" / "in.scene").read_text()
+    m = p.rho * math.pi * p.d ** 3 / 6
+    kn = b.system.k_n
+    coeff = {ln.split()[1] + ln.split()[2]: float(ln.split()[5]) for ln in deck.splitlines()
+             if ln.startswith("pair_coeff") and "hooke" in ln}
+    assert coeff["11"] == pytest.approx(-2 * math.log(p.e) / contact_time(kn, p.e, m / 2), rel=1e-12)
+    assert coeff["12"] == pytest.approx(-2 * math.log(p.e) / contact_time(kn, p.e, m), rel=1e-12)
+    assert "fix 2 walls freeze" in deck and "units box" in deck
+    data = (tmp_path / "ps" / "start.data").read_text()
+    assert f"{b.system.n} atoms" in data and "2 atom types" in data
