@@ -34,6 +34,8 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("--restart", default=None, help="continue from a checkpoint.npz of the same parameters")
     p.add_argument("--keys", action="store_true", help="list the scene's keys with defaults and ranges, then exit")
     p.add_argument("--quiet", action="store_true", help="no progress output on stderr")
+    p.add_argument("--engine", choices=("dem", "lammps"), default="dem",
+                   help="dem (bundled numba) or lammps (mpirun -np processes lmp; --set processes=N)")
     return p
 
 
@@ -61,16 +63,33 @@ def parse(argv: list[str]):
     cls = SCENES[ns.scene]
     names = {f.name for f in fields(cls)}
     kw = {}
+    ns.processes = 1
     for group in ns.set:
         for item in group:
             if "=" not in item:
                 raise _bad_input(f"--set {item!r}: expected KEY=VALUE")
             k, v = item.split("=", 1)
             k = ALIASES.get(k.strip(), k.strip())
+            if k == "processes":  # an engine setting (MPI ranks of LAMMPS), not a scene parameter
+                ns.processes = _processes(v.strip(), ns.engine)
+                continue
             if k not in names:
                 raise _bad_input(f"unknown key {k!r} for {ns.scene}: allowed keys {', '.join(sorted(names))}")
             kw[k] = _coerce(cls, k, v.strip())
     return cls(**kw), ns
+
+
+def _processes(text: str, engine: str) -> int:
+    from .lammps import MAX_PROCESSES
+    if engine != "lammps":
+        raise _bad_input(f"processes={text!r} is only for --engine lammps: allowed with --engine lammps")
+    try:
+        v = float(text)
+    except ValueError:
+        v = math.nan
+    if not (math.isfinite(v) and v == int(v) and 1 <= v <= MAX_PROCESSES):
+        raise _bad_input(f"processes={text!r} is out of range: allowed integer 1 <= processes <= {MAX_PROCESSES}")
+    return int(v)
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -86,6 +105,11 @@ def main(argv: list[str] | None = None) -> int:
         params.validate()
         from .scenes import build
         build(params)  # checks dt against t_DEM/50, phi against the start that fits, box size
+        if ns.engine == "lammps":
+            from .lammps import _check_supported
+            _check_supported(params)  # cooling and size distributions are refused before anything runs
+            if ns.restart:
+                raise ValueError(f"--restart={ns.restart!r} is only for --engine dem: allowed without --restart")
     except UsageError as exc:
         print(exc.line(), file=sys.stderr)
         return 2
@@ -95,7 +119,14 @@ def main(argv: list[str] | None = None) -> int:
     from .runner import run
     out = ns.out or str(Path("runs") / "dem" / f"{params.scene}-{time.strftime('%Y%m%d-%H%M%S')}")
     try:
-        res = run(params, out=out, progress=not ns.quiet, restart=ns.restart)
+        if ns.engine == "lammps":
+            from .lammps import run as run_lammps
+            res = run_lammps(params, out=out, processes=ns.processes, progress=not ns.quiet)
+        else:
+            res = run(params, out=out, progress=not ns.quiet, restart=ns.restart)
+    except RuntimeError as exc:  # LAMMPS itself failed: its first ERROR line
+        print(f"dem: error: {exc}", file=sys.stderr)
+        return 1
     except KeyboardInterrupt:
         print("dem: interrupted", file=sys.stderr)
         return 130
