@@ -1,8 +1,8 @@
 """Cost per time step of MKTkineticTheory (libtwoPhaseMKT.so) against the stock kineticTheory, in Debian's
 twoPhaseEulerFoam on Debian's own fluidisedBed tutorial (6000 cells, dt 2e-4 s, from its initial bed).
 
-Per step = (ExecutionTime at the last step - at the first step) / (steps - 1), from the solver's log, so mesh
-reading and start-up are left out. The variants run alternately, best of --repeats each: the machine may be
+Per step = (ExecutionTime at the last step - at the first step) / (steps - 1), from the solver's log: CPU
+seconds of the solver process (OpenFOAM's ExecutionTime), mesh reading and start-up left out. The variants run alternately, best of --repeats each: the machine may be
 shared, and the best run is the one least disturbed. Not a test.
 
     .venv/bin/python benchmarks/twophase_mkt_cost.py [--steps 50] [--repeats 3]
@@ -83,7 +83,7 @@ def main() -> int:
     print(f"fluidisedBed tutorial, 6000 cells, {args.steps} steps, best of {args.repeats} alternating runs "
           f"(shared machine: the best run is the least disturbed)")
     for name, sec in best.items():
-        print(f"  {name:32s} {1e3 * sec:8.2f} ms/step   ratio to stock {sec / base:6.3f}")
+        print(f"  {name:32s} {1e3 * sec:8.2f} ms CPU/step   ratio to stock {sec / base:6.3f}")
     return 0
 
 
