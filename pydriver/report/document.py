@@ -10,8 +10,10 @@ import math
 from pathlib import Path
 from typing import Any, Callable
 
+from pydriver.report import readings
 from pydriver.report.stability_table import summary_markdown
 
+PAPER_CORE_PHI = {0.95: 0.53, 0.9: 0.57}  # the paper's DEM core solid fractions (Fig. 9)
 
 
 def _img(fig: Any, alt: str) -> str:
@@ -20,29 +22,37 @@ def _img(fig: Any, alt: str) -> str:
     return f"![{alt}]({fig.png.name})\n\n{fig.caption} Data: `{fig.csv.name}`."
 
 
-def _shear_reading(errors: list[dict], fmt: Callable) -> str:
-    rows = [r for r in errors if r["scene"] == "simple-shear"]
-    if not rows:
-        return "No DEM point completed: no comparison."
-    by_case: dict[str, dict[str, float]] = {}
-    for r in rows:
-        by_case.setdefault(r["case"], {})[r["model"]] = r["error"]
-    better = [c for c, m in by_case.items() if math.isfinite(m.get("mkt", math.nan)) and
-              math.isfinite(m.get("kt", math.nan)) and m["mkt"] < m["kt"]]
-    comparable = [c for c, m in by_case.items() if math.isfinite(m.get("mkt", math.nan)) and
-                  math.isfinite(m.get("kt", math.nan))]
-    runaway = [c for c, m in by_case.items() if not math.isfinite(m.get("mkt", math.nan))]
-    lines = ["| DEM point | KT error | MKT error | EKT error |", "|---|---|---|---|"]
-    for case, m in by_case.items():
-        lines.append(f"| {case} | {fmt(m.get('kt'))} | {fmt(m.get('mkt'))} | {fmt(m.get('ekt'))} |")
-    text = "\n".join(lines)
-    verdict = (f"MKT is closer to the DEM than KT at {len(better)} of {len(comparable)} points where both have a "
-               f"steady state")
-    if runaway:
-        verdict += f"; MKT has no steady state (thermal runaway) at {', '.join(runaway)}, where the DEM does"
-    return (f"{text}\n\nRelative error of T* against the DEM. {verdict}. The paper claims MKT is close to the DEM "
-            f"up to phi = 0.57 in the inertial regime; the table above is our evidence for or against it at "
-            f"this stiffness.")
+def _shear_reading(errors: list[dict]) -> str:
+    by_case: dict[str, dict[str, Any]] = {}
+    for r in errors:
+        if r["scene"] == "simple-shear":
+            entry = by_case.setdefault(r["case"], {"e": r["e"], "phi": r["phi"], "stat": r["reference_stat_error"]})
+            entry[r["model"]] = r["error"]
+    return readings.shear_verdicts([readings.ShearPoint(v["e"], v["phi"], v.get("kt"), v.get("mkt"), v.get("ekt"),
+                                                        v["stat"]) for v in by_case.values()])
+
+
+def _dilute_reading(shear_dem: list[dict]) -> str:
+    from pydriver.theory.dilute_usf import grad_over_navier_stokes
+    from pydriver.theory.homogeneous import simple_shear
+
+    lowest: dict[float, tuple[float, float, float]] = {}
+    for r in shear_dem:
+        if r["status"] == "done":
+            e, phi = r["params"]["e"], r["params"]["phi"]
+            if e not in lowest or phi < lowest[e][0]:
+                kt = simple_shear(phi, e, "kt").T_star
+                lowest[e] = (phi, r["outputs"]["T_star"] / kt, r["outputs"]["T_star_err"] / kt)
+    return readings.dilute_reading(lowest, {e: float(grad_over_navier_stokes(e)) for e in lowest})
+
+
+def _regime_reading(shear_dem: list[dict]) -> str:
+    points: dict[float, list[tuple[float, float, float | None]]] = {}
+    for r in shear_dem:
+        if r["status"] == "done":
+            o = r["outputs"]
+            points.setdefault(r["params"]["e"], []).append((r["params"]["phi"], o["tc_ratio"], o.get("elastic_fraction")))
+    return readings.regime_reading(points)
 
 
 def _plane_reading(findings: dict[str, Any], plane_dem: dict, fmt: Callable) -> str:
@@ -50,33 +60,24 @@ def _plane_reading(findings: dict[str, Any], plane_dem: dict, fmt: Callable) -> 
              "|---|---|---|---|---|---|---|---|"]
     errors = {(r["case"], r["model"], r["quantity"]): r["error"] for r in findings["errors"]
               if r["scene"] == "plane-shear"}
-    cores: dict[tuple[float, str], dict[str, float]] = {}
     for e, profs in findings["profiles"].items():
         for model in ("dem", "kt", "mkt", "ekt"):
-            prof = profs.get(model)
-            if prof is None:
+            if model not in profs:
                 continue
-            core = prof.core(0.2)
-            cores[(e, model)] = core
+            core = findings["cores"][(e, model)]
             slip = findings["slips"][e][model]
             c = f"e={e:g}"
-            lines.append(f"| {e:g} | {model.upper()} | {fmt(core['phi_core'])} | {fmt(core['T_core'])} | "
+            lines.append(f"| {e:g} | {model.upper()} | {fmt(core.phi)} | {fmt(core.T)} | "
                          f"{fmt(slip)} | {fmt(errors.get((c, model, 'T')))} | {fmt(errors.get((c, model, 'u')))} | "
                          f"{fmt(errors.get((c, model, 'phi')))} |")
     claims = []
-    for e, paper_phi in ((0.95, 0.53), (0.9, 0.57)):
-        dem = cores.get((e, "dem"))
-        kt, mkt = cores.get((e, "kt")), cores.get((e, "mkt"))
-        if dem:
-            claims.append(f"- e = {e:g}: the paper's DEM core reaches phi ~ {paper_phi}; ours "
-                          f"{dem['phi_core']:.3f}.")
-        if dem and kt and mkt:
-            kt_low = kt["T_core"] < dem["T_core"]
-            closer = abs(mkt["T_core"] - dem["T_core"]) < abs(kt["T_core"] - dem["T_core"])
-            claims.append(f"  KT {'underpredicts' if kt_low else 'does not underpredict'} the DEM core temperature "
-                          f"(KT {kt['T_core']:.3g}, DEM {dem['T_core']:.3g}); MKT ({mkt['T_core']:.3g}) is "
-                          f"{'closer to' if closer else 'not closer to'} the DEM than KT. The paper claims KT "
-                          f"underpredicts and MKT matches.")
+    for e, paper_phi in PAPER_CORE_PHI.items():
+        if e not in findings["profiles"]:
+            continue
+        dem = findings["cores"].get((e, "dem"))
+        models = {m: c for (ee, m), c in findings["cores"].items() if ee == e and m != "dem"}
+        claims.append("- " + readings.core_phi_reading(e, paper_phi, dem))
+        claims.append("  " + readings.core_temperature_reading(e, dem, models))
     psi = "; ".join(f"e = {e:g}: Psi = {fmt(v['psi'])} (DEM slip {fmt(v.get('dem_slip'))} m/s; {v['note']})"
                     for e, v in findings["psi"].items())
     steady = "; ".join(f"e = {e:g}: {'steady' if r['status'] == 'done' and r['outputs'].get('steady') else 'NOT steady by its test'}"
@@ -95,6 +96,32 @@ def _error_table(errors: list[dict], fmt: Callable) -> str:
     return "\n".join(lines)
 
 
+def _validity_table(rows: list[dict], fmt: Callable) -> str:
+    lines = ["| e | phi | DEM T* | KT T* | t_c/t_DEM matching the DEM | range from the DEM's error | note |",
+             "|---|---|---|---|---|---|---|"]
+    for r in sorted(rows, key=lambda r: (r["e"], r["phi"])):
+        lines.append(f"| {r['e']:g} | {r['phi']:g} | {fmt(r['T_star'])} +- {fmt(r['T_star_err'])} | "
+                     f"{fmt(r['T_star_kt'])} | {fmt(r['ratio'])} | {fmt(r['ratio_low'])} - {fmt(r['ratio_high'])} | "
+                     f"{r['note']} |")
+    return "\n".join(lines)
+
+
+def _tradeoff_table(rows: list[dict], fmt: Callable) -> str:
+    lines = ["| scene | case | model | error against the DEM | model wall s | DEM wall s for the same error |",
+             "|---|---|---|---|---|---|"]
+    for r in rows:
+        dem = fmt(r["dem_wall_s_same_error"]) + (" (extrapolated)" if r["extrapolated"] else "")
+        lines.append(f"| {r['scene']} | {r['case']} | {r['model'].upper()} | {fmt(r['error'])} | "
+                     f"{fmt(r['wall_s'])} | {dem} |")
+    return "\n".join(lines)
+
+
+def _failures(failed: list[str]) -> str:
+    if not failed:
+        return "None: every run completed."
+    return f"{len(failed)} run(s) failed; the figures above leave them out:\n\n" + "\n".join(f"- {f}" for f in failed)
+
+
 def _stability_section(rows: list[dict]) -> str:
     errors = [r for r in rows if r["outcome"] == "error"]
     verdict = ("No case ended in an error (NaN, crash or unexplained failure)." if not errors else
@@ -106,7 +133,7 @@ def _stability_section(rows: list[dict]) -> str:
 
 
 def build_report(out: Path, sizes: Any, versions: str, figs: dict[str, Any], findings: dict[str, Any],
-                 plane_dem: dict, plane_foam: dict, wall_s: float, fmt: Callable) -> str:
+                 shear_dem: list[dict], plane_dem: dict, plane_foam: dict, wall_s: float, fmt: Callable) -> str:
     thresholds = "\n".join(f"| {e:g} | {k:.3g} |" for e, k in findings["thresholds"])
     fig1 = figs["fig1"]
     foam_case = next((r["outputs"]["case"] for recs in plane_foam.values() for r in recs
@@ -123,22 +150,38 @@ Wall time of this reproduction: {wall_s:.0f} s (parts found complete from an ear
 ## 1. Collision frequency (Fig. 1)
 {_img(fig1, "fig1")}
 
-The paper says eq. 9 and Kumaran's expression agree to 7 % up to phi = 0.62. With Torquato's g0 we find
-Kumaran's value {fig1.findings["ratio_at_0.62"]:.2f} times eq. 9 at phi = 0.62 and
-{fig1.findings["ratio_at_0.5"]:.2f} times at 0.5 (Enskog's rate, twice eq. 9: {fig1.findings["ratio_at_0.62"] / 2:.2f}
-times at 0.62). We do not reproduce the 7 % agreement; the paper does not state the scaling of its nu*.
+{readings.collision_frequency_reading(fig1.findings["ratio_at_0.62"], fig1.findings["ratio_at_0.5"])}
 
 ## 2. The K correction (Fig. 2)
 {_img(figs["fig2"], "fig2")}
 
+{readings.k_forms_reading(figs["fig2"].findings["max_gap_sqrt_pi"], figs["fig2"].findings["max_gap_printed"])}
+
 ## 3. Homogeneous simple shear (Fig. 4)
 {_img(figs["fig4"], "fig4")}
 
-{_shear_reading(findings["errors"], fmt)}
+{_shear_reading(findings["errors"])}
 
 Theory alone (closures, every e, up to phi = 0.62):
 
 {_img(figs["fig4_theory"], "fig4 theory")}
+
+### The dilute end: KT against the Grad-order limit of uniform shear
+{_img(figs.get("fig_dilute"), "dilute reference")}
+
+{_dilute_reading(shear_dem)}
+
+### Where t_c = t_DEM holds: the validity map
+{_img(figs["fig_validity"], "validity map")}
+
+{readings.validity_reading(findings["validity"])}
+
+{_validity_table(findings["validity"], fmt)}
+
+### MKT's sensitivity to stiffness against the DEM's
+{_img(figs["fig_stiffness"], "stiffness scan")}
+
+{readings.size_effect_reading(findings["sizes"])}
 
 Smallest stiffness with an MKT steady state at phi = 0.57 (below it: thermal runaway):
 
@@ -148,6 +191,8 @@ Smallest stiffness with an MKT steady state at phi = 0.57 (below it: thermal run
 
 ## 4. Regime probe (Fig. 3)
 {_img(figs["fig3"], "fig3")}
+
+{_regime_reading(shear_dem)}
 
 ## 5. Plane shear between bumpy walls (Figs. 6-10)
 {_img(figs["fig6"], "fig6")}
@@ -159,6 +204,17 @@ Smallest stiffness with an MKT steady state at phi = 0.57 (below it: thermal run
 {_plane_reading(findings, plane_dem, fmt)}
 
 ## 6. Error against run time
+What each method costs for a given accuracy: the DEM's statistical error falls with the length of its
+average; a continuum model's error against the converged DEM does not fall with its run time.
+
+{_img(figs["fig_tradeoff"], "error trade-off")}
+
+{_tradeoff_table(findings["tradeoff"], fmt)}
+
+{readings.tradeoff_reading(findings["tradeoff"])}
+
+Every run of this reproduction, with its error against its reference:
+
 {_img(figs["fig_err"], "error vs run time")}
 
 {_error_table(findings["errors"], fmt)}
@@ -167,7 +223,10 @@ Smallest stiffness with an MKT steady state at phi = 0.57 (below it: thermal run
 
 {_stability_section(findings["stability"])}
 
-## 8. Opening the results in ParaView
+## 8. Runs that failed
+{_failures(findings["failed"])}
+
+## 9. Opening the results in ParaView
 Continuum: open `{foam_case or "sweeps/plane-shear-openfoam-e*/cases/<case>/case"}/case.foam` (OpenFOAM reader) or the
 VTK folder foamToVTK wrote beside it. DEM: open `{dem_pvd or "sweeps/plane-shear-dem-e*/cases/<case>/particles.pvd"}`
 (Point Gaussian representation, scale by `radius`) in the same session: both use metres with the lower wall at y = 0.

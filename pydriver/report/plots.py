@@ -93,8 +93,9 @@ def k_forms(out: Path) -> Figure:
     out.mkdir(parents=True, exist_ok=True)
     _save(fig, png)
     write_csv_atomic(table, ["tau_c", *forms], [[t, *(values[f][i] for f in forms)] for i, t in enumerate(tau_c)])
-    return Figure(png, table, "Fig. 2: K against tau_c. Eq. 12 and the Luding fit agree when x = sqrt(pi) tau_c; "
-                              "with x = sqrt(pi tau_c) as eq. 15 is printed they do not.")
+    gaps = {f: float(np.max(np.abs(values[f] - values["exponential"]))) for f in ("luding", "luding-printed")}
+    return Figure(png, table, "Fig. 2: K against tau_c, eq. 12 and the Luding fit in both readings of eq. 15.",
+                  {"max_gap_sqrt_pi": gaps["luding"], "max_gap_printed": gaps["luding-printed"]})
 
 
 def collision_frequency(out: Path) -> Figure:
@@ -266,3 +267,130 @@ def error_against_time(out: Path, rows: list[dict]) -> Figure:
     png = out / "error_vs_runtime.png"
     _save(fig, png)
     return Figure(png, out / "error_vs_runtime.csv", "Error against run time for every run of the reproduction.")
+
+
+def validity_map(out: Path, rows: list[dict]) -> Figure:
+    """t_c/t_DEM that would make MKT's T* equal each DEM point's, with the DEM's error carried through.
+
+    rows: e, phi, ratio, ratio_low, ratio_high (nan where no t_c >= 0 exists: DEM colder than KT)."""
+    fig, ax = plt.subplots(figsize=(6.0, 4.2))
+    table = []
+    es = sorted({r["e"] for r in rows})
+    colours = dict(zip(es, plt.cm.viridis(np.linspace(0.0, 0.9, max(1, len(es))))))
+    for e in es:
+        pts = sorted((r["phi"], r["ratio"], r["ratio_low"], r["ratio_high"]) for r in rows if r["e"] == e)
+        ok = [p for p in pts if np.isfinite(p[1])]
+        if ok:
+            phi, ratio, low, high = (np.array(v) for v in zip(*ok))
+            low = np.where(np.isfinite(low), low, 0.0)
+            high = np.where(np.isfinite(high), high, ratio)
+            ax.errorbar(phi, ratio, yerr=[ratio - low, high - ratio], fmt="o-", color=colours[e], capsize=3,
+                        label=f"e = {e:g}")
+        cold = [p[0] for p in pts if not np.isfinite(p[1])]
+        if cold:
+            ax.plot(cold, [0.0] * len(cold), "v", color=colours[e], ms=7, mfc="none")
+        table += [[e, *p] for p in pts]
+    ax.axhline(1.0, color="grey", ls="--", lw=1, label="t_c = t_DEM (the paper's MKT)")
+    ax.set_xlabel(r"$\phi$")
+    ax.set_ylabel(r"$t_c/t_{DEM}$ matching the DEM's $T^*$")
+    ax.set_title("MKT validity map (open triangles at 0: DEM colder than KT, no t_c)", fontsize=9)
+    ax.legend(fontsize=7)
+    ax.grid(True, alpha=0.3)
+    png, csv_path = out / "fig_validity_map.png", out / "fig_validity_map.csv"
+    _save(fig, png)
+    write_csv_atomic(csv_path, ["e", "phi", "ratio", "ratio_low", "ratio_high"], table)
+    return Figure(png, csv_path, "MKT validity map: for every DEM point, the contact time t_c (over t_DEM) that "
+                                 "makes MKT's steady T* equal the DEM's, with the range from the DEM's error bar. "
+                                 "A diagnostic beside the paper's model, not a substitute for it.")
+
+
+def stiffness_scan(out: Path, dem: list[dict], phi: float, e: float) -> Figure:
+    """T* against k* at one (phi, e): DEM points, KT (independent of k*) and MKT with t_c = t_DEM."""
+    kstars = np.geomspace(1e3, 1e7, 121)
+    kt = simple_shear(phi, e, "kt").T_star
+    mkt = [simple_shear(phi, e, "mkt", kstar=k) for k in kstars]
+    fig, ax = plt.subplots(figsize=(6.0, 4.2))
+    ax.axhline(kt, color="tab:blue", ls="--", label="KT")
+    steady = [(k, s.T_star) for k, s in zip(kstars, mkt) if s.steady]
+    if steady:
+        ax.loglog(*zip(*steady), "-", color="tab:red", label=r"MKT, $t_c = t_{DEM}$")
+    pts = sorted((r["params"]["kstar"], r["outputs"]["T_star"], r["outputs"]["T_star_err"]) for r in _ok(dem))
+    if pts:
+        k, t, err = zip(*pts)
+        ax.errorbar(k, t, yerr=err, fmt="ko", capsize=3, label="DEM")
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xlabel(r"$k^* = k_n/(\rho d^3 \dot\gamma^2)$")
+    ax.set_ylabel(r"$T^*$")
+    ax.set_title(f"Stiffness scan, phi = {phi:g}, e = {e:g}", fontsize=9)
+    ax.legend(fontsize=8)
+    ax.grid(True, which="both", alpha=0.3)
+    png, csv_path = out / "fig_stiffness_scan.png", out / "fig_stiffness_scan.csv"
+    _save(fig, png)
+    write_csv_atomic(csv_path, ["source", "kstar", "T_star", "T_star_err"],
+                     [["dem", *p] for p in pts] + [["mkt", k, s, ""] for k, s in steady] + [["kt", "", kt, ""]])
+    return Figure(png, csv_path, f"Stiffness scan at phi = {phi:g}, e = {e:g}: DEM T* against k*, with KT "
+                                 "(no k*) and MKT with t_c = t_DEM.")
+
+
+def error_tradeoff(out: Path, dem_lengths: dict[str, list[dict]], models: list[dict]) -> Figure:
+    """The DEM's statistical error against its wall time (one curve per scene), each model as a point."""
+    fig, ax = plt.subplots(figsize=(6.2, 4.4))
+    colour = {"kt": "tab:blue", "mkt": "tab:red", "ekt": "tab:green"}
+    rows = []
+    for (scene, series), style in zip(dem_lengths.items(), ("k-", "k--", "k:")):
+        pts = [(r["wall_s"], r["rel_error"]) for r in series if np.isfinite(r["rel_error"]) and r["rel_error"] > 0]
+        if pts:
+            ax.loglog(*zip(*pts), style, marker=".", label=f"DEM {scene}: statistical error")
+        rows += [[scene, "dem", r["length_s"], r["wall_s"], r["rel_error"]] for r in series]
+    for m in models:
+        if np.isfinite(m["error"]) and m["error"] > 0 and np.isfinite(m["wall_s"]):
+            ax.loglog(m["wall_s"], m["error"], "s" if m["scene"] == "plane-shear" else "o",
+                      color=colour.get(m["model"], "grey"), label=f"{m['model'].upper()} {m['scene']}")
+        rows.append([m["scene"], m["model"], "", m["wall_s"], m["error"]])
+    ax.set_xlabel("wall time, s")
+    ax.set_ylabel("relative error of T (model: against the DEM)")
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize=7)
+    png, csv_path = out / "fig_error_tradeoff.png", out / "fig_error_tradeoff.csv"
+    _save(fig, png)
+    write_csv_atomic(csv_path, ["scene", "method", "dem_length_s", "wall_s", "rel_error"], rows)
+    return Figure(png, csv_path, "Cost for a given accuracy: the DEM's statistical error of T against its wall "
+                                 "time (averages over the first part of one long run), and each continuum model's "
+                                 "error against the DEM at its own wall time.")
+
+
+def dilute_reference(out: Path, dem: list[dict]) -> Figure:
+    """DEM T* over KT's against phi, beside the dilute uniform-shear limit T_Grad/T_NS (dashed, phi -> 0).
+
+    KT's dilute end is the Navier-Stokes temperature; steady uniform shear is not a Navier-Stokes state,
+    and the Grad-order solution shows by how much the DEM may lie below KT even where the gas is dilute."""
+    from pydriver.theory.dilute_usf import grad_over_navier_stokes
+
+    fig, ax = plt.subplots(figsize=(6.0, 4.2))
+    rows = []
+    es = sorted({r["params"]["e"] for r in _ok(dem)})
+    colours = dict(zip(es, plt.cm.viridis(np.linspace(0.0, 0.9, max(1, len(es))))))
+    for e in es:
+        pts = []
+        for r in _ok(dem):
+            if r["params"]["e"] == e:
+                kt = simple_shear(r["params"]["phi"], e, "kt").T_star
+                pts.append((r["params"]["phi"], r["outputs"]["T_star"] / kt, r["outputs"]["T_star_err"] / kt))
+        pts.sort()
+        phi, ratio, err = zip(*pts)
+        ax.errorbar(phi, ratio, yerr=err, fmt="o-", color=colours[e], capsize=3, label=f"DEM/KT e = {e:g}")
+        grad = float(grad_over_navier_stokes(e))
+        ax.plot([0.0, 0.15], [grad, grad], "--", color=colours[e], label=f"dilute Grad/NS e = {e:g}")
+        rows += [[e, p, q, s, grad] for p, q, s in pts]
+    ax.axhline(1.0, color="grey", lw=1)
+    ax.set_xlabel(r"$\phi$")
+    ax.set_ylabel(r"$T^*_{DEM} / T^*_{KT}$")
+    ax.legend(fontsize=7, ncol=2)
+    ax.grid(True, alpha=0.3)
+    png, csv_path = out / "fig_dilute_reference.png", out / "fig_dilute_reference.csv"
+    _save(fig, png)
+    write_csv_atomic(csv_path, ["e", "phi", "dem_over_kt", "err", "grad_over_ns_dilute"], rows)
+    return Figure(png, csv_path, "DEM T* over KT's against phi; dashed: the dilute limit of uniform shear at Grad "
+                                 "order over Navier-Stokes order (Santos, Garzo and Dufty 2004), where KT's dilute "
+                                 "end is Navier-Stokes.")

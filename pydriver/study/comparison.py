@@ -84,3 +84,40 @@ def relative_error(model: float | None, reference: float | None) -> float:
     if model is None or reference is None or not math.isfinite(model) or not math.isfinite(reference) or reference == 0:
         return math.nan
     return abs(model - reference) / abs(reference)
+
+
+def error_against_run_length(t: np.ndarray, x: np.ndarray, t_start: float, n_lengths: int = 6
+                             ) -> list[dict[str, float]]:
+    """The DEM's statistical error of the mean of x over the first L seconds of its averaging window.
+
+    One long run, averages over growing prefixes [t_start, t_start + L] (L from 1/16 of the window to all
+    of it, geometrically), each with its block-averaged standard error (dem.probes.block_average, the
+    DEM's own estimator). Relative errors; NaN where a prefix has too few samples for blocks."""
+    from dem.probes import block_average
+
+    t, x = np.asarray(t, float), np.asarray(x, float)
+    inside = t >= t_start
+    t, x = t[inside], x[inside]
+    if t.size < 8:
+        return []
+    window = float(t[-1] - t_start)
+    rows = []
+    for length in window * np.geomspace(1.0 / 16.0, 1.0, n_lengths):
+        part = x[t <= t_start + length + 1e-12]
+        mean, err = block_average(part)
+        rows.append({"length_s": float(length), "samples": int(part.size),
+                     "rel_error": float(err / abs(mean)) if mean else math.nan})
+    return rows
+
+
+def run_length_for_error(rows: list[dict[str, float]], target: float) -> tuple[float, bool]:
+    """Averaging length (s) at which the DEM's relative statistical error falls to `target`.
+
+    Fits err = c / sqrt(L) (independent blocks) to the measured rows; returns (L, extrapolated), where
+    extrapolated is True when L lies outside the measured lengths."""
+    ok = [(r["length_s"], r["rel_error"]) for r in rows if math.isfinite(r["rel_error"]) and r["rel_error"] > 0]
+    if not ok or not math.isfinite(target) or target <= 0:
+        return math.nan, True
+    c = float(np.exp(np.mean([math.log(e) + 0.5 * math.log(L) for L, e in ok])))
+    length = (c / target) ** 2
+    return length, not (ok[0][0] <= length <= ok[-1][0])

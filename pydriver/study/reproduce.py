@@ -56,6 +56,10 @@ class Sizes:
     plane_cells: int = 40
     mesh_cells: tuple[int, ...] = (10, 20, 40, 80)
     threads: int = 2
+    probe_e: float = 0.9                                 # the representative simple-shear point: stiffness
+    probe_phi: float = 0.5                               # scan, system size, DEM error against run length
+    stiffness_kstars: tuple[float, ...] = (2e4, 1e5, 1e6)
+    size_particles: tuple[int, ...] = (250,)             # besides dem_shear_particles, for the size effect
     fit_time_limit: float = 60.0                         # s per BVP solve while fitting the specularity
     stability: str = "quick"                             # the stability matrix: full | quick | smoke
 
@@ -74,12 +78,13 @@ QUICK = Sizes("quick")
 FULL = Sizes("full", shear_phi=tuple(np.round(np.linspace(0.05, 0.62, 24), 4)),
              dem_shear_e=plots.PAPER_RESTITUTIONS, dem_shear_phi=(0.1, 0.2, 0.3, 0.4, 0.5, 0.55, 0.57, 0.6),
              dem_shear_particles=2000, dem_shear_strain=100.0, plane_L=0.2, plane_W=0.1, plane_time=60.0,
-             mesh_cells=(10, 20, 40, 80, 160), stability="full")
+             mesh_cells=(10, 20, 40, 80, 160), stability="full",
+             stiffness_kstars=(2e4, 5e4, 1e5, 2e5, 5e5, 1e6), size_particles=(1000,))
 # seconds-scale, for the end-to-end test: every part runs for real, on tiny systems
 TEST = Sizes("test", shear_e=(0.9,), shear_phi=(0.3, 0.5), dem_shear_e=(0.9,), dem_shear_phi=(0.3,),
              dem_shear_particles=64, dem_shear_strain=2.0, plane_e=(0.9,), plane_L=0.05, plane_W=0.05,
              plane_time=1.0, plane_cells=10, mesh_cells=(5, 10), threads=1, fit_time_limit=5.0,
-             stability="smoke")
+             stability="smoke", probe_e=0.9, probe_phi=0.3, stiffness_kstars=(2e4,), size_particles=(32,))
 SIZES = {"quick": QUICK, "full": FULL, "test": TEST}
 
 
@@ -139,10 +144,17 @@ def reproduce(out: str | Path = "results", size: str = "quick") -> int:
     findings: dict[str, Any] = {}
     timing: dict[str, float] = {}
 
+    failed: list[str] = []
+
     def part(name: str) -> float:
         timing[name] = time.perf_counter()
-        _say(f"part {len(timing)}/9: {name}")
+        _say(f"part {len(timing)}/10: {name}")
         return timing[name]
+
+    def sweep(name: str, spec: dict[str, Any], workers: int) -> list[dict[str, Any]]:
+        summary, records = _sweep(out, name, spec, workers)
+        failed.extend(f"{name}/{f['case_id']}: {f['reason'][:200]}" for f in summary.failures)
+        return records
 
     # 1. theory ------------------------------------------------------------------------------------
     part("theory")
@@ -153,29 +165,41 @@ def reproduce(out: str | Path = "results", size: str = "quick") -> int:
 
     # 2. simple shear, OpenFOAM --------------------------------------------------------------------
     part("simple shear, OpenFOAM (KT, MKT, EKT)")
-    _, shear_foam = _sweep(out, "simple-shear-openfoam",
+    shear_foam = sweep("simple-shear-openfoam",
                            {"scene": "simple-shear", "model": ["kt", "mkt", "ekt"],
                             "parameters": {"e": list(sizes.shear_e), "phi": list(sizes.shear_phi),
                                            "kstar": sizes.kstar}}, workers=2)
 
     # 3. simple shear, DEM -------------------------------------------------------------------------
     part("simple shear, DEM")
-    _, shear_dem = _sweep(out, "simple-shear-dem",
+    shear_dem = sweep("simple-shear-dem",
                           {"scene": "simple-shear", "model": "dem",
                            "parameters": {"e": list(sizes.dem_shear_e), "phi": list(sizes.dem_shear_phi),
                                           "kstar": sizes.kstar, "particles": sizes.dem_shear_particles,
                                           "strain": sizes.dem_shear_strain, "threads": 1}}, workers=2)
     # continuum at exactly the DEM's points, for the error table
-    _, shear_foam_at_dem = _sweep(out, "simple-shear-openfoam-at-dem",
+    shear_foam_at_dem = sweep("simple-shear-openfoam-at-dem",
                                   {"scene": "simple-shear", "model": ["kt", "mkt", "ekt"],
                                    "parameters": {"e": list(sizes.dem_shear_e), "phi": list(sizes.dem_shear_phi),
                                                   "kstar": sizes.kstar}}, workers=2)
+
+    # 3b. the representative point: stiffness scan and system size ------------------------------------
+    part("simple shear, DEM: stiffness scan and system size")
+    probe = {"e": sizes.probe_e, "phi": sizes.probe_phi, "strain": sizes.dem_shear_strain, "threads": 1}
+    stiffness_dem = sweep("simple-shear-dem-stiffness",
+                          {"scene": "simple-shear", "model": "dem",
+                           "parameters": {**probe, "kstar": list(sizes.stiffness_kstars),
+                                          "particles": sizes.dem_shear_particles}}, workers=2)
+    size_dem = sweep("simple-shear-dem-size",
+                     {"scene": "simple-shear", "model": "dem",
+                      "parameters": {**probe, "kstar": sizes.kstar, "particles": list(sizes.size_particles)}},
+                     workers=2)
 
     # 4. plane shear, DEM --------------------------------------------------------------------------
     part("plane shear, DEM")
     plane_dem: dict[float, dict[str, Any]] = {}
     for e in sizes.plane_e:
-        _, recs = _sweep(out, f"plane-shear-dem-e{e:g}",
+        recs = sweep(f"plane-shear-dem-e{e:g}",
                          {"scene": "plane-shear", "model": "dem",
                           "parameters": {"e": e, "particles": plane_particles(sizes), "L": sizes.plane_L,
                                          "W": sizes.plane_W, "time": sizes.plane_time,
@@ -191,7 +215,7 @@ def reproduce(out: str | Path = "results", size: str = "quick") -> int:
     part("plane shear, OpenFOAM (KT, MKT, EKT)")
     plane_foam: dict[float, list[dict[str, Any]]] = {}
     for e in sizes.plane_e:
-        _, plane_foam[e] = _sweep(out, f"plane-shear-openfoam-e{e:g}",
+        plane_foam[e] = sweep(f"plane-shear-openfoam-e{e:g}",
                                   {"scene": "plane-shear", "model": ["kt", "mkt", "ekt"],
                                    "parameters": {"e": e, "phi_mean": sizes.plane_phi_mean,
                                                   "specularity": psi[e]["psi"], "kstar": sizes.plane_kstar,
@@ -200,7 +224,7 @@ def reproduce(out: str | Path = "results", size: str = "quick") -> int:
     # 7. mesh refinement -----------------------------------------------------------------------------
     part("mesh refinement (OpenFOAM plane shear, MKT)")
     e_mesh = sizes.plane_e[-1]
-    _, mesh = _sweep(out, "plane-shear-mesh",
+    mesh = sweep("plane-shear-mesh",
                      {"scene": "plane-shear", "model": "mkt",
                       "parameters": {"e": e_mesh, "phi_mean": sizes.plane_phi_mean, "specularity": psi[e_mesh]["psi"],
                                      "kstar": sizes.plane_kstar, "cells": list(sizes.mesh_cells)}}, workers=2)
@@ -212,7 +236,7 @@ def reproduce(out: str | Path = "results", size: str = "quick") -> int:
     stability_rows = stability.run_matrix(out / "stability", sizes.stability)
 
     # 9. figures, errors, report ------------------------------------------------------------------------
-    part("figures, error table, report")
+    part("figures, error table, validity map, trade-off, report")
     fig4 = plots.simple_shear_overlay(out, shear_foam, shear_dem, sizes.kstar)
     fig3 = plots.regime_probe(out, shear_dem)
     profiles = _plane_profiles(plane_dem, plane_foam)
@@ -225,12 +249,30 @@ def reproduce(out: str | Path = "results", size: str = "quick") -> int:
                            [list(r.values()) for r in errors])
     slips = {e: {model: dem_wall_slip(prof, 0.2, 0.2) if model == "dem" else abs(float(prof.at([0.0]).u[0]) + 0.1)
                  for model, prof in profs.items()} for e, profs in profiles.items()}
-    findings.update(psi=psi, profiles=profiles, slips=slips, errors=errors, thresholds=thresholds,
-                    stability=stability_rows)
-    report = _report(out, sizes, fig1, fig2, fig4_theory, fig4, fig3, fig789, fig10, fig6, fig_err,
-                     findings, plane_dem, plane_foam, time.perf_counter() - wall0)
+    validity = _validity_rows(shear_dem, sizes.kstar)
+    fig_validity = plots.validity_map(out, validity)
+    fig_dilute = plots.dilute_reference(out, shear_dem) if any(r["status"] == "done" for r in shear_dem) else None
+    fig_stiffness = plots.stiffness_scan(out, stiffness_dem, sizes.probe_phi, sizes.probe_e)
+    dem_lengths, tradeoff = _tradeoff(shear_dem, errors, plane_dem, profiles, sizes)
+    fig_tradeoff = plots.error_tradeoff(out, dem_lengths, tradeoff)
+    sizes_found = [(r["params"]["particles"], r["outputs"]["T_star"], r["outputs"]["T_star_err"])
+                   for r in size_dem + [_probe_record(shear_dem, sizes)] if r and r["status"] == "done"]
+    findings.update(psi=psi, profiles=profiles, slips=slips, cores=_cores(plane_dem, profiles), errors=errors,
+                    thresholds=thresholds, stability=stability_rows, validity=validity, tradeoff=tradeoff,
+                    sizes=sizes_found, failed=failed)
+    figs = {"fig1": fig1, "fig2": fig2, "fig4_theory": fig4_theory, "fig4": fig4, "fig3": fig3, "fig789": fig789,
+            "fig10": fig10, "fig6": fig6, "fig_err": fig_err, "fig_validity": fig_validity,
+            "fig_stiffness": fig_stiffness, "fig_tradeoff": fig_tradeoff, "fig_dilute": fig_dilute}
+    from pydriver.report.document import build_report
+
+    report = build_report(out=out, sizes=sizes, versions=_versions(), figs=figs, findings=findings,
+                          shear_dem=shear_dem, plane_dem=plane_dem, plane_foam=plane_foam,
+                          wall_s=time.perf_counter() - wall0, fmt=_fmt)
     write_text_atomic(out / "report.md", report)
     _say(f"report: {out / 'report.md'} ({time.perf_counter() - wall0:.0f} s)")
+    if failed:
+        _say(f"{len(failed)} run(s) failed (listed in the report): exit 1")
+        return 1
     return 0
 
 
@@ -304,7 +346,8 @@ def _error_table(shear_dem, shear_foam, plane_dem, plane_foam, profiles, mesh) -
         if dem is None:
             continue
         t_model = rec["outputs"].get("T_star") if rec["status"] == "done" else None
-        rows.append({"scene": "simple-shear", "case": f"e={key[0]:g} phi={key[1]:g}", "model": rec["model"],
+        rows.append({"scene": "simple-shear", "case": f"e={key[0]:g} phi={key[1]:g}", "e": key[0], "phi": key[1],
+                     "model": rec["model"],
                      "quantity": "T*", "error": relative_error(t_model, dem["outputs"]["T_star"]),
                      "reference_stat_error": dem["outputs"]["T_star_err"] / dem["outputs"]["T_star"],
                      "model_wall_s": rec["outputs"].get("wall_s") or rec["wall_s"],
@@ -344,20 +387,104 @@ def _error_table(shear_dem, shear_foam, plane_dem, plane_foam, profiles, mesh) -
     return rows
 
 
+def _validity_rows(shear_dem: list[dict[str, Any]], kstar: float) -> list[dict[str, Any]]:
+    """For every DEM point, the t_c/t_DEM that makes MKT's T* equal the DEM's, and its range from T* -+ error."""
+    from pydriver.theory.validity import contact_time_for
+
+    rows = []
+    for r in shear_dem:
+        if r["status"] != "done":
+            continue
+        e, phi = r["params"]["e"], r["params"]["phi"]
+        t, err = r["outputs"]["T_star"], r["outputs"]["T_star_err"]
+        fit = contact_time_for(t, phi, e, kstar=kstar)
+        low = contact_time_for(t - err, phi, e, kstar=kstar).ratio if math.isfinite(err) else math.nan
+        high = contact_time_for(t + err, phi, e, kstar=kstar).ratio if math.isfinite(err) else math.nan
+        rows.append({"e": e, "phi": phi, "T_star": t, "T_star_err": err, "T_star_kt": fit.T_star_kt,
+                     "ratio": fit.ratio, "ratio_low": low, "ratio_high": high, "stable": fit.stable,
+                     "note": fit.reason})
+    return rows
+
+
+def _probe_record(shear_dem: list[dict[str, Any]], sizes: Sizes) -> dict[str, Any] | None:
+    """The DEM run at the representative point (probe_e, nearest phi to probe_phi), if it completed."""
+    done = [r for r in shear_dem if r["status"] == "done" and r["params"]["e"] == sizes.probe_e]
+    return min(done, key=lambda r: abs(r["params"]["phi"] - sizes.probe_phi)) if done else None
+
+
+def _dem_lengths(record: dict[str, Any] | None, column: str) -> list[dict[str, float]]:
+    """The DEM's statistical error against averaging length, with the wall time each length costs."""
+    from pydriver.study.comparison import error_against_run_length
+
+    if record is None or record["status"] != "done" or record["outputs"].get("t_avg0") is None:
+        return []
+    series = read_csv_columns(Path(record["outputs"]["out"]) / "timeseries.csv")
+    t0 = float(record["outputs"]["t_avg0"])
+    rows = error_against_run_length(series["t"], series[column], t0)
+    per_sim_s = record["outputs"]["wall_s"] / float(series["t"][-1])  # wall s per simulated s, start included
+    for r in rows:
+        r["wall_s"] = (t0 + r["length_s"]) * per_sim_s
+    return rows
+
+
+def _tradeoff(shear_dem, errors, plane_dem, profiles, sizes: Sizes) -> tuple[dict[str, list[dict]], list[dict]]:
+    """Per scene: the DEM's error against wall time, and each model's error, wall time and the DEM wall time
+    that reaches the same error (from err ~ 1/sqrt(length) fitted to the measured lengths)."""
+    from pydriver.study.comparison import run_length_for_error
+
+    probe = _probe_record(shear_dem, sizes)
+    plane = plane_dem.get(sizes.plane_e[-1])
+    lengths = {"simple shear": _dem_lengths(probe, "T_star"), "plane shear": _dem_lengths(plane, "T_core_star")}
+    models = []
+    if probe is not None:
+        case = f"e={probe['params']['e']:g} phi={probe['params']['phi']:g}"
+        for r in errors:
+            if r["scene"] == "simple-shear" and r["case"] == case:
+                models.append({"scene": "simple-shear", "case": case, "model": r["model"], "error": r["error"],
+                               "wall_s": r["model_wall_s"], "lengths": "simple shear"})
+    e = sizes.plane_e[-1]
+    dem_prof = profiles.get(e, {}).get("dem")
+    if dem_prof is not None:
+        dem_core = dem_prof.core(0.2)["T_core"]
+        for r in errors:
+            if r["scene"] == "plane-shear" and r["case"] == f"e={e:g}" and r["quantity"] == "T":
+                core = profiles[e][r["model"]].core(0.2)["T_core"]
+                models.append({"scene": "plane-shear", "case": f"e={e:g} core", "model": r["model"],
+                               "error": relative_error(core, dem_core), "wall_s": r["model_wall_s"],
+                               "lengths": "plane shear"})
+    for m in models:
+        rows = lengths[m.pop("lengths")]
+        length, extrapolated = run_length_for_error(rows, m["error"])
+        if len(rows) >= 2 and math.isfinite(length):  # wall time is linear in length: start + length x cost
+            slope = (rows[-1]["wall_s"] - rows[0]["wall_s"]) / (rows[-1]["length_s"] - rows[0]["length_s"])
+            m["dem_wall_s_same_error"] = rows[0]["wall_s"] + slope * (length - rows[0]["length_s"])
+        else:
+            m["dem_wall_s_same_error"] = math.nan
+        m["extrapolated"] = extrapolated
+    return lengths, models
+
+
+def _cores(plane_dem, profiles) -> dict[tuple[float, str], Any]:
+    """The core of every plane-shear profile, the DEM's with its error bar when its profile has one."""
+    from pydriver.report.readings import Core
+
+    cores = {}
+    for e, profs in profiles.items():
+        for model, prof in profs.items():
+            c = prof.core(0.2)
+            err = None
+            if model == "dem":
+                cols = read_csv_columns(Path(plane_dem[e]["outputs"]["out"]) / "profiles.csv")
+                if "T_err" in cols:
+                    err = float(np.interp(0.1, cols["y"], cols["T_err"]))
+            cores[(e, model)] = Core(T=c["T_core"], phi=c["phi_core"], T_err=err)
+    return cores
+
+
 def _fmt(x: Any, spec: str = ".3g") -> str:
     if x is None or (isinstance(x, float) and not math.isfinite(x)):
         return "-"
     return format(x, spec) if isinstance(x, (int, float)) else str(x)
-
-
-def _report(out: Path, sizes: Sizes, fig1, fig2, fig4_theory, fig4, fig3, fig789, fig10, fig6, fig_err,
-            findings: dict[str, Any], plane_dem, plane_foam, wall_s: float) -> str:
-    from pydriver.report.document import build_report
-
-    return build_report(out=out, sizes=sizes, versions=_versions(), figs={
-        "fig1": fig1, "fig2": fig2, "fig4_theory": fig4_theory, "fig4": fig4, "fig3": fig3, "fig789": fig789,
-        "fig10": fig10, "fig6": fig6, "fig_err": fig_err}, findings=findings, plane_dem=plane_dem,
-        plane_foam=plane_foam, wall_s=wall_s, fmt=_fmt)
 
 
 if __name__ == "__main__":

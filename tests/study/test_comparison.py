@@ -37,3 +37,21 @@ def test_profile_errors_interpolate_and_skip_wall_slices() -> None:
 def test_relative_error_handles_missing() -> None:
     assert relative_error(1.1, 1.0) == pytest.approx(0.1)
     assert math.isnan(relative_error(None, 1.0)) and math.isnan(relative_error(1.0, float("nan")))
+
+
+def test_dem_error_against_run_length_falls_as_one_over_root_length() -> None:
+    """Independent samples of known spread: the error of the mean over L samples is sigma/sqrt(L)."""
+    from pydriver.study.comparison import error_against_run_length, run_length_for_error
+
+    rng = np.random.default_rng(7)
+    t = np.arange(20000) * 0.01
+    x = 2.0 + 0.2 * rng.standard_normal(t.size)
+    rows = error_against_run_length(t, x, t_start=0.0)
+    for r in rows:
+        expected = 0.2 / math.sqrt(r["samples"]) / 2.0
+        # the DEM's estimator is the largest of three block estimates: conservative, never far below the truth
+        assert 0.7 < r["rel_error"] / expected < 2.0
+    errors = [r["rel_error"] for r in rows]
+    assert errors[0] > 3 * errors[-1]  # 16x the length: about 4x smaller
+    length, extrapolated = run_length_for_error(rows, errors[-1] / 2)  # half the error: four times as long
+    assert 0.5 < length / (4 * rows[-1]["length_s"]) < 2.0 and extrapolated  # error^2 of the estimator

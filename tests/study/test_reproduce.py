@@ -17,7 +17,8 @@ pytestmark = [pytest.mark.openfoam,
               pytest.mark.skipif(not (APPBIN / "granularFoam").exists(), reason="granularFoam not built: run the setup")]
 
 FIGURES = ["fig1_collision_frequency", "fig2_K_forms", "fig3_contact_time_ratio", "fig4_simple_shear",
-           "fig4_simple_shear_theory", "fig7_9_plane_shear_profiles", "fig10_temperature_models", "error_vs_runtime"]
+           "fig4_simple_shear_theory", "fig7_9_plane_shear_profiles", "fig10_temperature_models", "error_vs_runtime",
+           "fig_validity_map", "fig_stiffness_scan", "fig_error_tradeoff", "fig_dilute_reference"]
 
 
 def _rows(path: Path) -> list[dict[str, str]]:

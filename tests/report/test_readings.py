@@ -1,0 +1,111 @@
+"""Every verdict of the report flips when its numbers cross the line it is drawn at.
+
+The numbers are made up on purpose, one set on each side of each verdict; the sentence must follow them."""
+
+from __future__ import annotations
+
+import math
+
+import pytest
+
+from pydriver.report import readings as rd
+
+
+def test_rank_needs_twice_the_dem_error() -> None:
+    assert rd.rank(0.10, 0.20, 0.01) == "a"
+    assert rd.rank(0.20, 0.10, 0.01) == "b"
+    assert rd.rank(0.10, 0.20, 0.06) == "indistinguishable"   # 0.10 apart, 2 sigma = 0.12
+    assert rd.rank(0.10, 0.20, 0.049) == "a"                  # 2 sigma = 0.098 < 0.10
+    assert rd.rank(None, 0.2, 0.01) == "undecided"
+    assert rd.rank(0.1, 0.2, math.nan) == "undecided"
+
+
+def test_fig1_reading_follows_the_ratio() -> None:
+    assert "We reproduce that agreement" in rd.collision_frequency_reading(1.05, 1.02)
+    assert "We do not reproduce" in rd.collision_frequency_reading(2.5, 1.6)
+    assert "We do not reproduce" in rd.collision_frequency_reading(0.90, 1.0)
+
+
+def test_fig2_reading_follows_the_gaps() -> None:
+    text = rd.k_forms_reading(0.005, 0.3)
+    assert "eq. 12 and the Luding fit agree" in text and "they differ by up to 0.300" in text
+    text = rd.k_forms_reading(0.3, 0.005)
+    assert "fit differ by up to 0.300" in text and "they agree" in text
+
+
+def _point(kt: float, mkt: float | None, err: float, phi: float = 0.5) -> rd.ShearPoint:
+    return rd.ShearPoint(e=0.9, phi=phi, kt=kt, mkt=mkt, ekt=0.3, dem_rel_err=err)
+
+
+def test_shear_verdict_ranks_only_beyond_the_dem_error() -> None:
+    assert "MKT is closer at 1 point(s), KT at 0" in rd.shear_verdicts([_point(0.3, 0.05, 0.01)])
+    assert "MKT is closer at 0 point(s), KT at 1" in rd.shear_verdicts([_point(0.05, 0.3, 0.01)])
+    text = rd.shear_verdicts([_point(0.10, 0.08, 0.02)])
+    assert "not told apart at 1" in text and "| not told apart |" in text
+    assert "MKT has no steady state" in rd.shear_verdicts([_point(0.1, None, 0.01)])
+    assert "claim is supported" in rd.shear_verdicts([_point(0.3, 0.05, 0.01), _point(0.2, 0.02, 0.01, 0.57)])
+    assert "claim is not supported" in rd.shear_verdicts([_point(0.05, 0.3, 0.01)])
+    assert "partly supported (1/2)" in rd.shear_verdicts([_point(0.3, 0.05, 0.01), _point(0.05, 0.3, 0.01, 0.4)])
+    # a point above 0.57 does not count for or against the paper's claim up to 0.57
+    assert "claim is undecided (no point)" in rd.shear_verdicts([_point(0.3, 0.05, 0.01, 0.6)])
+
+
+def test_regime_reading_finds_the_crossings_and_the_elastic_share() -> None:
+    pts = {0.9: [(0.3, 1.1, 0.1), (0.5, 1.3, 0.3), (0.57, 1.58, 0.5), (0.6, 2.0, 0.7)]}
+    text = rd.regime_reading(pts)
+    assert "passes 1.5 at phi ~ 0.550" in text and "2 at phi ~ 0.600" in text
+    assert "50.0 %, above the paper's 45 %" in text
+    low = rd.regime_reading({0.9: [(0.3, 1.05, 0.1), (0.57, 1.3, 0.2)]})
+    assert "stays below 1.5" in low and "never reaches 2" in low and "not above" in low
+
+
+def test_core_phi_reading_flips_at_the_tolerance() -> None:
+    assert "within 0.01" in rd.core_phi_reading(0.9, 0.57, rd.Core(T=1e-5, phi=0.575))
+    assert "outside 0.01" in rd.core_phi_reading(0.9, 0.57, rd.Core(T=1e-5, phi=0.59))
+
+
+def test_core_temperature_reading_uses_the_dem_error_when_there_is_one() -> None:
+    dem = rd.Core(T=1.0e-5, phi=0.57, T_err=0.1e-5)
+    under = rd.core_temperature_reading(0.9, dem, {"kt": rd.Core(0.5e-5, 0.58), "mkt": rd.Core(0.95e-5, 0.57)})
+    assert "KT underpredicts it and MKT is closer to it than KT" in under and "Nearest in the core: MKT" in under
+    over = rd.core_temperature_reading(0.9, dem, {"kt": rd.Core(1.5e-5, 0.58), "mkt": rd.Core(2.5e-5, 0.57)})
+    assert "KT overpredicts it and MKT is further from it than KT" in over and "Nearest in the core: KT" in over
+    close = rd.core_temperature_reading(0.9, dem, {"kt": rd.Core(0.9e-5, 0.58), "mkt": rd.Core(1.05e-5, 0.57)})
+    assert "KT is not told apart from it and MKT is not told apart from KT" in close
+    no_bar = rd.core_temperature_reading(0.9, rd.Core(T=1e-5, phi=0.57),
+                                         {"kt": rd.Core(0.5e-5, 0.58), "mkt": rd.Core(0.95e-5, 0.57)})
+    assert "indicative only" in no_bar
+
+
+def test_validity_reading_sorts_points_by_where_one_lies() -> None:
+    rows = [{"e": 0.9, "phi": 0.3, "ratio": 1.1, "ratio_low": 0.8, "ratio_high": 1.4},
+            {"e": 0.9, "phi": 0.5, "ratio": 3.0, "ratio_low": 2.5, "ratio_high": 3.5},
+            {"e": 0.9, "phi": 0.57, "ratio": 0.3, "ratio_low": 0.2, "ratio_high": 0.4},
+            {"e": 0.7, "phi": 0.2, "ratio": math.nan, "ratio_low": math.nan, "ratio_high": math.nan}]
+    text = rd.validity_reading(rows)
+    assert "within the DEM's error at 1 of 4 point(s): (e = 0.9, phi = 0.3)" in text
+    assert "longer t_c is needed at (e = 0.9, phi = 0.5) 3" in text
+    assert "shorter t_c is needed at (e = 0.9, phi = 0.57) 0.3" in text
+    assert "colder than KT, so no t_c >= 0 fits, at (e = 0.7, phi = 0.2)" in text
+
+
+def test_size_effect_reading() -> None:
+    assert "no size effect resolved" in rd.size_effect_reading([(500, 1.00, 0.02), (1000, 1.02, 0.02)])
+    assert "a size effect" in rd.size_effect_reading([(500, 0.90, 0.01), (1000, 1.00, 0.01)])
+    assert "Fewer than two" in rd.size_effect_reading([(1000, 1.0, 0.01)])
+
+
+@pytest.mark.parametrize("dem_s, says", [(1.0, "Not worth it"), (100.0, "Worth using"), (math.nan, "longest DEM run")])
+def test_tradeoff_reading_compares_wall_times(dem_s: float, says: str) -> None:
+    row = {"model": "kt", "case": "e=0.9 phi=0.5", "error": 0.2, "wall_s": 10.0, "dem_wall_s_same_error": dem_s}
+    assert says in rd.tradeoff_reading([row])
+
+
+def test_dilute_reading_says_which_reference_the_dem_matches() -> None:
+    grad = {0.7: 0.70}
+    text = rd.dilute_reading({0.7: (0.2, 0.76, 0.02)}, grad)
+    assert "not consistent with KT" in text and "0.700 is outside" in text
+    text = rd.dilute_reading({0.7: (0.2, 0.71, 0.02)}, grad)
+    assert "not consistent with KT" in text and "0.700 is within" in text
+    text = rd.dilute_reading({0.7: (0.2, 0.99, 0.02)}, grad)
+    assert "(consistent with KT" in text and "outside" in text
