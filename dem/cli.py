@@ -42,6 +42,10 @@ def _parser() -> argparse.ArgumentParser:
 def _coerce(cls, key: str, text: str):
     f = {f.name: f for f in fields(cls)}[key]
     md = f.metadata
+    if "choices" in md:  # a word key (wall_lattice)
+        if text not in md["choices"]:
+            raise _bad_input(f"{key}={text!r} is not allowed: allowed one of {', '.join(md['choices'])}")
+        return text
     rng = f"{'integer ' if md['int'] else ''}{md['lo']:g} {'<' if md['lo_open'] else '<='} {key} <= {md['hi']:g}"
     try:
         v = float(text)
@@ -100,7 +104,8 @@ def main(argv: list[str] | None = None) -> int:
         if ns.keys:
             for f in fields(params):
                 md = f.metadata
-                print(f"{f.name:18s} default {getattr(params, f.name)!r:12}  [{md['lo']:g}, {md['hi']:g}]  {md['doc']}")
+                allowed = "|".join(md["choices"]) if "choices" in md else f"[{md['lo']:g}, {md['hi']:g}]"
+                print(f"{f.name:18s} default {getattr(params, f.name)!r:12}  {allowed}  {md['doc']}")
             return 0
         params.validate()
         from .scenes import build

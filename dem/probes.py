@@ -2,8 +2,9 @@
 durations and collision frequency, slice profiles, block-averaged error bars and a steady-state test.
 
 T is the fluctuation about the local mean velocity: the imposed profile gammadot (y - yc) in simple
-shear (positions are unwrapped between rebuilds, so y and vx stay consistent), the slice mean in plane
-shear, zero in cooling (total momentum is removed at the start).
+shear (positions are unwrapped between rebuilds, so y and vx stay consistent), in plane shear a linear
+fit of u_x(y) inside each slice (the slice mean for u_y, u_z), zero in cooling (total momentum is
+removed at the start).
 """
 from __future__ import annotations
 
@@ -119,17 +120,49 @@ def snapshot(sys: System, volume: float | None = None, yc: float | None = None,
                     E_el=float(s[12]), contacts=int(s[13]))
 
 
-def contact_stats(sys: System, elapsed: float) -> tuple[float, float, int]:
-    """(mean contact duration t'_DEM, collisions per particle per unit time, number of ended contacts)."""
-    cnt = int(sys.dur_cnt.sum())
-    nfree = int((sys.free != 0).sum())
-    mean = float(sys.dur_sum.sum() / cnt) if cnt else float("nan")
-    freq = 2.0 * cnt / (nfree * elapsed) if elapsed > 0 and nfree else float("nan")
-    return mean, freq, cnt
+@dataclass
+class ContactStats:
+    """Ended contacts since the last reset: between free particles, and with wall particles (apart)."""
+    t_mean: float        # mean duration of free-free contacts (t'_DEM)
+    frequency: float     # free-free collisions per free particle per unit time
+    count: int           # ended free-free contacts
+    wall_t_mean: float   # mean duration of free-wall contacts (m_eff = m: longer than t'_DEM)
+    wall_count: int      # ended free-wall contacts
+
+
+def contact_stats(sys: System, elapsed: float) -> ContactStats:
+    """Contact durations and collision frequency, wall contacts kept apart.
+
+    The kernels credit an ended contact to the row that lists the pair, i.e. to its lower index; the
+    scenes and the spatial sort keep wall particles below every free one (`walls_first`), so a wall
+    row holds exactly the free-wall contacts and a free row exactly the free-free ones.
+    """
+    if not walls_first(sys.free):
+        raise RuntimeError("wall particles must precede free ones for contact_stats to tell wall contacts apart")
+    f = sys.free != 0
+    cnt = int(sys.dur_cnt[f].sum())
+    wcnt = int(sys.dur_cnt[~f].sum())
+    nfree = int(f.sum())
+    nan = float("nan")
+    mean = float(sys.dur_sum[f].sum() / cnt) if cnt else nan
+    wmean = float(sys.dur_sum[~f].sum() / wcnt) if wcnt else nan
+    freq = 2.0 * cnt / (nfree * elapsed) if elapsed > 0 and nfree else nan
+    return ContactStats(mean, freq, cnt, wmean, wcnt)
+
+
+def walls_first(free: np.ndarray) -> bool:
+    """True when every wall particle (free == 0) has a lower index than every free particle."""
+    w = np.flatnonzero(free == 0)
+    return w.size == 0 or int(w[-1]) == w.size - 1
 
 
 def slice_profiles(sys: System, y0: float, y1: float, nslices: int) -> dict[str, np.ndarray]:
-    """Per-slice mean u (x, y, z), T about the slice mean, solid fraction (exact sphere-slab volumes)."""
+    """Per-slice mean u (x, y, z), in-slice shear rate dudy, T and solid fraction (exact sphere-slab volumes).
+
+    T is about a mass-weighted linear fit u_x = ux + dudy (y - ybar) inside each slice (the slice mean
+    for u_y and u_z): about the slice mean alone, the shear across a slice of width h would add
+    (dudy h)^2/36 to T.
+    """
     f = sys.free != 0
     y = sys.pos[f, 1]
     v = sys.vel[f]
@@ -141,7 +174,14 @@ def slice_profiles(sys: System, y0: float, y1: float, nslices: int) -> dict[str,
     u = np.stack([np.bincount(k, weights=m * v[:, c], minlength=nslices) for c in range(3)], axis=1)
     with np.errstate(invalid="ignore", divide="ignore"):
         u = u / M[:, None]
-    C2 = ((v - u[k]) ** 2).sum(axis=1)
+        ybar = np.bincount(k, weights=m * y, minlength=nslices) / M
+    dy = y - ybar[k]
+    syy = np.bincount(k, weights=m * dy * dy, minlength=nslices)
+    syu = np.bincount(k, weights=m * dy * (v[:, 0] - u[k, 0]), minlength=nslices)
+    dudy = np.divide(syu, syy, out=np.zeros(nslices), where=syy > 0)  # one particle: no slope
+    C = v - u[k]
+    C[:, 0] -= dudy[k] * dy
+    C2 = (C ** 2).sum(axis=1)
     with np.errstate(invalid="ignore", divide="ignore"):
         T = np.bincount(k, weights=m * C2, minlength=nslices) / (3.0 * M)
     # volume of each sphere inside each slab: integral of pi (r^2 - s^2) over the overlap
@@ -153,7 +193,7 @@ def slice_profiles(sys: System, y0: float, y1: float, nslices: int) -> dict[str,
     area = sys.geo.Lx * sys.geo.Lz
     phi = vol / (area * np.diff(edges))
     yc = 0.5 * (edges[1:] + edges[:-1])
-    return {"y": yc, "ux": u[:, 0], "uy": u[:, 1], "uz": u[:, 2], "T": T, "phi": phi, "mass": M}
+    return {"y": yc, "ux": u[:, 0], "uy": u[:, 1], "uz": u[:, 2], "dudy": dudy, "T": T, "phi": phi, "mass": M}
 
 
 def wall_forces(sys: System, y_mid: float) -> tuple[np.ndarray, np.ndarray]:
@@ -187,16 +227,62 @@ def block_average(x: np.ndarray, nblocks: int = 10) -> tuple[float, float]:
     return float(x.mean()), max(errs)
 
 
+def trend_test(x: np.ndarray, nblocks: int = 20, alpha: float = 0.05) -> dict[str, float | bool]:
+    """Linear trend of the block means over the window: slope, its standard error, a two-sided t test.
+
+    The slope is fitted to nblocks block means (blocks long enough that their means are nearly
+    independent); the residuals' lag-1 correlation r1 shrinks the sample to n_eff = K (1 - r1)/(1 + r1)
+    blocks (Santer et al. 2000, J. Geophys. Res. 105, 7337), which sets the error and the t test's
+    degrees of freedom, so a slowly wandering but stationary series is not called drifting.
+    `trend` is the fitted change across the whole window (slope x window length), `trend_err` its error.
+    """
+    from scipy.stats import t as student_t
+
+    x = np.asarray(x, dtype=float)
+    x = x[np.isfinite(x)]
+    K = min(int(nblocks), x.size // 4)
+    nan = float("nan")
+    if K < 4:
+        return {"no_trend": False, "trend": nan, "trend_err": nan, "trend_t": nan, "trend_dof": nan}
+    m = x.size // K
+    b = x[: m * K].reshape(K, m).mean(axis=1)
+    tc = (np.arange(K) + 0.5) / K - 0.5
+    stt = float(np.sum(tc * tc))
+    slope = float(np.sum(tc * (b - b.mean())) / stt)
+    res = b - b.mean() - slope * tc
+    ss = float(np.sum(res * res))
+    r1 = float(np.sum(res[1:] * res[:-1]) / ss) if ss > 0 else 0.0
+    r1 = min(max(r1, 0.0), 0.9)
+    dof = max(K * (1.0 - r1) / (1.0 + r1) - 2.0, 1.0)
+    err = math.sqrt(ss / dof / stt)
+    tval = abs(slope) / err if err > 0 else (0.0 if slope == 0 else math.inf)
+    return {"no_trend": bool(tval <= float(student_t.ppf(1.0 - 0.5 * alpha, dof))), "trend": slope,
+            "trend_err": err, "trend_t": tval, "trend_dof": dof}
+
+
 def steady_state_test(x: np.ndarray, nblocks: int = 10, nsigma: float = 3.0) -> dict[str, float | bool]:
-    """Steady if the two halves of the averaging window agree within nsigma combined block errors."""
+    """Steady if the window shows no significant linear trend (trend_test, 5 % two-sided) and its two
+    halves agree within nsigma combined block errors; the numbers of both tests are returned.
+
+    A trend test over the whole window sees a slow drift that two halves miss (tests/dem/test_probes.py
+    measures both on drifting and stationary AR(1) series); `trend_rel` is the trend over the window
+    relative to the window's mean.
+    """
     x = np.asarray(x, dtype=float)
     h = x.size // 2
+    tr = trend_test(x)
+    mean = float(np.mean(x)) if x.size else float("nan")
+    out: dict[str, float | bool] = {k: v for k, v in tr.items() if k != "no_trend"}
+    out["trend_rel"] = float(tr["trend"] / mean) if mean else float("nan")
     if h < 4:
-        return {"steady": False, "drift": float("nan"), "drift_sigma": float("nan")}
+        out.update({"steady": False, "drift": float("nan"), "drift_sigma": float("nan")})
+        return out
     nb = max(2, nblocks // 2)
     m1, e1 = float(x[:h].mean()), _block_error(x[:h], nb)
     m2, e2 = float(x[h:].mean()), _block_error(x[h:], nb)
     sig = math.hypot(e1, e2)
     drift = m2 - m1
-    return {"steady": bool(abs(drift) <= nsigma * sig) if sig > 0 else bool(drift == 0),
-            "drift": float(drift), "drift_sigma": float(sig)}
+    halves = bool(abs(drift) <= nsigma * sig) if sig > 0 else bool(drift == 0)
+    out.update({"steady": bool(halves and tr["no_trend"]), "halves_agree": halves, "no_trend": bool(tr["no_trend"]),
+                "drift": float(drift), "drift_sigma": float(sig)})
+    return out

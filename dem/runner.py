@@ -21,7 +21,7 @@ from .output import CheckpointError, FrameWriter, dumps, load_checkpoint, save_c
 from .probes import block_average, contact_stats, slice_profiles, snapshot, steady_state_test, wall_forces
 from .scenes import SCENES, Built, Common, Cooling, PlaneShear, SimpleShear, build, g0_torquato, haff
 
-ASSUMED_RATE = 1.0e7  # particle-steps/s per thread, for the up-front cost estimate only
+ASSUMED_RATE = 1.0e7  # particle-steps/s per thread measured here (one thread), for the cost estimate only
 
 
 @dataclass
@@ -56,7 +56,9 @@ class Result:
                 "particle_steps_per_s", "wall_s", "out", "resumed_from_chunk", "chunks")
         d = {k: getattr(self, k) for k in keys}
         d.update({k: v for k, v in self.info.items() if k in ("phi", "phi_box", "kn", "dt", "n_free", "n_wall",
-                                                              "haff_max_dev", "steady_detail")})
+                                                              "haff_max_dev", "steady_detail", "wall_lattice",
+                                                              "t_dem_min", "contacts_ended", "wall_contacts_ended",
+                                                              "t_dem_measured_wall", "tc_ratio_wall")})
         return d
 
 
@@ -102,6 +104,18 @@ class _Progress:
             self.bar.stop()
 
 
+def check_budget(p: Common, particles: int, steps: int, threads: int = 1) -> None:
+    """ValueError, before any step, when particles x steps exceeds p.max_particle_steps (saying how to raise it)."""
+    total_ps = particles * steps
+    if total_ps <= p.max_particle_steps:
+        return
+    hours = total_ps / (ASSUMED_RATE * max(1, threads)) / 3600.0
+    raise ValueError(f"max_particle_steps={p.max_particle_steps:g} is below the run's cost: {particles} particles x "
+                     f"{steps} steps = {total_ps:.3g} particle-steps (about {hours:.3g} h at {ASSUMED_RATE:.0e} "
+                     f"particle-steps/s per thread); to run it anyway raise the budget: --set "
+                     f"max_particle_steps={10.0 ** math.ceil(math.log10(total_ps)):.0e} (Python: max_particle_steps=...)")
+
+
 def estimate_cost(p: Common) -> tuple[int, int, int]:
     """(particles, steps, particle-steps) of a run, without building it."""
     b = build(p)
@@ -138,10 +152,7 @@ def run(p: Common, out: str | Path | None = None, progress: bool = False, restar
     chunk = b.total_steps // n_chunks
     plan = [el_chunk] * n_el_chunks + [chunk] * (n_chunks - 1) + [b.total_steps - chunk * (n_chunks - 1)]
     total_ps = s.n * int(sum(plan))
-    if total_ps > p.max_particle_steps:  # an expensive request is refused before it is paid for
-        raise ValueError(f"max_particle_steps={p.max_particle_steps:g} is below the run's cost: {s.n} particles x "
-                         f"{sum(plan)} steps = {total_ps:.3g} particle-steps (about "
-                         f"{total_ps / (ASSUMED_RATE * threads):.3g} s); raise max_particle_steps to run it")
+    check_budget(p, s.n, int(sum(plan)), threads)
     if progress or total_ps > 1e9:
         est = total_ps / (ASSUMED_RATE * threads)
         print(f"dem: {p.scene}: {s.n} particles x {sum(plan)} steps = {total_ps:.3g} particle-steps "
@@ -306,7 +317,13 @@ def _summarise(p, b: Built, s, state, prof_acc, n_prof, avg_chunk0, t_avg0, rate
     info = dict(b.info)
     info["n_free"] = b.n_free
     info["n_wall"] = b.n_wall
-    tdm, freq, ncoll = contact_stats(s, s.t - t_avg0 if math.isfinite(t_avg0) else float("nan"))
+    cs = contact_stats(s, s.t - t_avg0 if math.isfinite(t_avg0) else float("nan"))
+    tdm, freq = cs.t_mean, cs.frequency
+    info["contacts_ended"] = cs.count
+    if b.n_wall:  # wall contacts (m_eff = m, so longer) are kept out of t'_DEM and the frequency
+        info["wall_contacts_ended"] = cs.wall_count
+        info["t_dem_measured_wall"] = cs.wall_t_mean
+        info["tc_ratio_wall"] = cs.wall_t_mean / b.t_dem if math.isfinite(cs.wall_t_mean) else float("nan")
     Eel = np.asarray(state["Eel"])[win]
     Ekin = np.asarray(state["Ekin"])[win]
     with np.errstate(invalid="ignore", divide="ignore"):

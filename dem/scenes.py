@@ -12,7 +12,9 @@ from typing import Any
 
 import numpy as np
 
-from .boundaries import Geometry, wall_layer
+from pydriver.theory.material import PSD_FORMS, SizeDistribution
+
+from .boundaries import WALL_LATTICES, Geometry, wall_layer
 from .contact import contact_time, kn_from_kstar
 from .initial import maxwellian, place
 from .system import System
@@ -22,6 +24,20 @@ INF = math.inf
 
 def _f(default: Any, lo: float, hi: float, doc: str, integer: bool = False, lo_open: bool = False) -> Any:
     return field(default=default, metadata={"lo": lo, "hi": hi, "doc": doc, "int": integer, "lo_open": lo_open})
+
+
+def _choice(default: str, choices: tuple[str, ...], doc: str) -> Any:
+    return field(default=default, metadata={"choices": choices, "doc": doc})
+
+
+def _text(default: str, doc: str) -> Any:
+    return field(default=default, metadata={"text": True, "doc": doc})  # a free string (a file name)
+
+
+# The default budget stops only what is absurd here: 1e11 particle-steps is about 3 hours at the
+# ~1e7 particle-steps/s one thread of this 2-core machine gives; the paper's 7500-particle plane shear
+# costs 1.3e10 for 120 s of shear (about 20 min), 3.1e10 for 300 s.
+MAX_PARTICLE_STEPS = 1e11
 
 
 @dataclass
@@ -39,12 +55,35 @@ class Common:
     avg_from: float = _f(0.5, 0.0, 0.95, "fraction of the run after which averages start")
     checkpoint_every: int = _f(0, 0, INF, "checkpoint every this many steps (0: at the end only)", integer=True)
     sort_every: int = _f(20, 0, 10 ** 6, "spatial sort every this many list rebuilds (0: never)", integer=True)
-    max_particle_steps: float = _f(5e9, 0.0, INF, "budget: refuse a run costing more particle-steps (raise to allow)",
-                                   lo_open=True)
+    max_particle_steps: float = _f(MAX_PARTICLE_STEPS, 0.0, INF,
+                                   "budget: refuse a run costing more particle-steps (raise to allow)", lo_open=True)
     mu: float = _f(0.0, 0.0, 10.0, "Coulomb friction (0: frictionless, no tangential force, no rotation)")
     kt_ratio: float = _f(2.0 / 7.0, 0.0, 10.0, "k_t / k_n of the tangential spring (with mu > 0)", lo_open=True)
+    psd: str = _choice("none", PSD_FORMS, "size distribution (fluids): lognormal|ggs (psd_d50, psd_spread) or table "
+                       "(psd_table); d becomes its Sauter mean (pydriver.theory.material)")
+    psd_d50: float = _f(0.0, 0.0, INF, "mass median diameter of a lognormal|ggs psd (m)")
+    psd_spread: float = _f(0.0, 0.0, INF, "psd spread: lognormal s (std of ln d), ggs exponent m (> 3)")
+    psd_table: str = _text("", "psd = table: CSV with columns d (m), passing (cumulative mass fraction, 0 to 1)")
 
     scene = "common"
+
+    def __post_init__(self) -> None:
+        if self.psd == "none":
+            return
+        # the reference diameter (k*, walls, the stars) is the Sauter mean, the continuum's d
+        from pydriver.theory.material import sauter_mean
+
+        d32 = sauter_mean(self.size_distribution())
+        default = next(f.default for f in fields(self) if f.name == "d")
+        if not (math.isclose(self.d, default) or math.isclose(self.d, d32, rel_tol=1e-9)):
+            raise ValueError(f"d={self.d!r} is not allowed with psd={self.psd}: d is then the distribution's Sauter "
+                             f"mean ({d32:.6g} m); leave d out")
+        if self.polydispersity != 0.0:
+            raise ValueError(f"polydispersity={self.polydispersity!r} is not allowed with psd={self.psd}: allowed 0")
+        self.d = d32
+
+    def size_distribution(self) -> SizeDistribution:
+        return SizeDistribution(self.psd, self.psd_d50, self.psd_spread, self.psd_table)
 
     def validate(self) -> None:
         for f in fields(self):
@@ -52,6 +91,12 @@ class Common:
             if not md:
                 continue
             v = getattr(self, f.name)
+            if "choices" in md:
+                if v not in md["choices"]:
+                    raise ValueError(f"{f.name}={v!r} is not allowed: allowed one of {', '.join(md['choices'])}")
+                continue
+            if "text" in md:
+                continue  # checked where it is read (psd_table: pydriver.theory.material)
             lo, hi = md["lo"], md["hi"]
             rng = f"{'integer ' if md['int'] else ''}{lo:g} {'<' if md['lo_open'] else '<='} {f.name} <= {hi:g}"
             if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(float(v)):
@@ -69,16 +114,30 @@ class Common:
         return {f.name: f.metadata.get("doc", "") for f in fields(cls)}
 
 
-def _check_dt(dt: float, t_dem: float) -> float:
+def _check_dt(dt: float, t_min: float) -> float:
+    """The step: t_min/50 by default, refused above it; t_min is the contact time of the lightest pair."""
     if dt == 0.0:
-        return t_dem / 50.0
-    if dt > t_dem / 50.0 * (1 + 1e-12):
-        raise ValueError(f"dt={dt!r} is too large: allowed 0 < dt <= t_DEM/50 = {t_dem / 50.0:.6g} "
-                         f"(t_DEM = {t_dem:.6g} s from k_n and e)")
+        return t_min / 50.0
+    if dt > t_min / 50.0 * (1 + 1e-12):
+        raise ValueError(f"dt={dt!r} is too large: allowed 0 < dt <= t_DEM/50 = {t_min / 50.0:.6g} "
+                         f"(t_DEM = {t_min:.6g} s of the lightest pair, from k_n and e)")
     return dt
 
 
-def _diameters(n: int, d: float, pd: float, rng: np.random.Generator) -> np.ndarray:
+def _lightest_pair(m_free: np.ndarray, walls: bool) -> float:
+    """Smallest m_eff of any pair that can touch: the two lightest free particles (or a free one and a wall)."""
+    ms = np.sort(m_free)
+    best = float(ms[0]) if walls else math.inf  # a wall counts as infinitely heavy: m_eff = m
+    if ms.size >= 2:
+        best = min(best, float(ms[0] * ms[1] / (ms[0] + ms[1])))
+    return best
+
+
+def _diameters(n: int, d: float, pd: float, rng: np.random.Generator, p: Common | None = None) -> np.ndarray:
+    if p is not None and p.psd != "none":  # drawn by number from the fluids distribution, with the scene's seed
+        from pydriver.theory.material import sample_diameters
+
+        return sample_diameters(p.size_distribution(), n, rng)
     if pd == 0.0:
         return np.full(n, d)
     return d * (1.0 + pd * (2.0 * rng.random(n) - 1.0))
@@ -118,8 +177,11 @@ class PlaneShear(Common):
     elastic_time: float = _f(1.0, 0.0, INF, "elastic (e = 1, walls at rest) randomisation phase (s)")
     T0: float = _f(1e-4, 0.0, INF, "initial temperature (m^2/s^2) of the elastic phase", lo_open=True)
     slices: int = _f(20, 1, 10 ** 4, "slices in y for the profiles", integer=True)
+    wall_lattice: str = _choice("staggered", WALL_LATTICES, "wall spheres: staggered rows, square lattice, or "
+                                "random (wall_count spheres in all)")
 
     scene = "plane-shear"
+
 
 
 @dataclass
@@ -173,12 +235,21 @@ def build(p: Common) -> Built:
     p.validate()
     rng = np.random.default_rng(int(p.seed))
     if isinstance(p, SimpleShear):
-        return _build_shear(p, rng)
+        return _record_sizes(p, _build_shear(p, rng))
     if isinstance(p, PlaneShear):
-        return _build_plane(p, rng)
+        return _record_sizes(p, _build_plane(p, rng))
     if isinstance(p, Cooling):
-        return _build_cooling(p, rng)
+        return _record_sizes(p, _build_cooling(p, rng))
     raise TypeError(f"unknown scene {type(p).__name__}")
+
+
+def _record_sizes(p: Common, b: Built) -> Built:
+    """With a psd, the sample drawn and the distribution's diameters go into the run's derived record."""
+    if p.psd != "none":
+        from pydriver.theory.material import describe
+
+        b.info["psd"] = describe(p.size_distribution(), 2.0 * b.system.radius[b.system.free != 0]).as_dict()
+    return b
 
 
 def _steps(p, dt: float, t_total: float) -> int:
@@ -189,14 +260,15 @@ def _steps(p, dt: float, t_total: float) -> int:
 
 def _build_shear(p: SimpleShear, rng: np.random.Generator) -> Built:
     n = int(p.particles)
-    dia = _diameters(n, p.d, p.polydispersity, rng)
+    dia = _diameters(n, p.d, p.polydispersity, rng, p)
     vol = float(np.sum(math.pi * dia ** 3 / 6.0))
     L = (vol / p.phi) ** (1.0 / 3.0)
     m = p.rho * math.pi * dia ** 3 / 6.0
     m0 = p.rho * math.pi * p.d ** 3 / 6.0
     kn = p.kn if p.kn > 0 else kn_from_kstar(p.kstar, p.rho, p.d, p.gammadot)
     t_dem = contact_time(kn, p.e, m0 / 2.0)
-    dt = _check_dt(p.dt, t_dem)
+    t_min = contact_time(kn, p.e, _lightest_pair(m, walls=False))
+    dt = _check_dt(p.dt, t_min)
     geo = Geometry(L, L, L, periodic_y=True, lees_edwards=True, gammadot=p.gammadot)
     pos = place(n, 0.5 * dia, [0, 0, 0], [L, L, L], (True, True, True), rng)
     vel = maxwellian(m, p.T0 * (p.gammadot * p.d) ** 2, rng)
@@ -205,7 +277,7 @@ def _build_shear(p: SimpleShear, rng: np.random.Generator) -> Built:
                   track_contacts=True, sort_every=p.sort_every, mu=p.mu, kt_ratio=p.kt_ratio)
     t_total = p.time if p.time > 0 else p.strain / p.gammadot
     return Built(sysm, t_dem, p.gammadot, _steps(p, dt, t_total), n_free=n,
-                 info={"L": L, "kn": kn, "dt": dt, "t_dem": t_dem, "phi": vol / L ** 3})
+                 info={"L": L, "kn": kn, "dt": dt, "t_dem": t_dem, "t_dem_min": t_min, "phi": vol / L ** 3})
 
 
 def _build_plane(p: PlaneShear, rng: np.random.Generator) -> Built:
@@ -213,24 +285,40 @@ def _build_plane(p: PlaneShear, rng: np.random.Generator) -> Built:
     nfree = int(p.particles) - int(p.wall_count)
     if nfree < 1:
         raise ValueError(f"particles={p.particles!r} is out of range: allowed particles > wall_count = {p.wall_count}")
-    low = wall_layer(p.L, p.W, d, 0.0)
-    up = wall_layer(p.L, p.W, d, p.H)
+    if p.wall_lattice == "random":
+        # the paper's count, split between the walls; each wall from its own stream of the seed
+        if p.wall_count < 2:
+            raise ValueError(f"wall_count={p.wall_count!r} is out of range: allowed wall_count >= 2 with "
+                             f"wall_lattice=random (the wall particles placed, split between the walls)")
+        n_low = int(p.wall_count) // 2
+        wrng = np.random.default_rng([int(p.seed), 1])
+        try:
+            low = wall_layer(p.L, p.W, d, 0.0, "random", n_low, wrng)
+            up = wall_layer(p.L, p.W, d, p.H, "random", int(p.wall_count) - n_low, wrng)
+        except ValueError as exc:
+            raise ValueError(f"wall_count={p.wall_count!r} with wall_lattice=random: {exc}") from None
+    else:
+        low = wall_layer(p.L, p.W, d, 0.0, p.wall_lattice)
+        up = wall_layer(p.L, p.W, d, p.H, p.wall_lattice)
     walls = np.vstack([low, up])
     nw = walls.shape[0]
-    dia = _diameters(nfree, d, p.polydispersity, rng)
+    dia = _diameters(nfree, d, p.polydispersity, rng, p)
     pos_f = place(nfree, 0.5 * dia, [0.0, 0.5 * d, 0.0], [p.L, p.H - 0.5 * d, p.W], (True, False, True), rng)
     m_f = p.rho * math.pi * dia ** 3 / 6.0
     m0 = p.rho * math.pi * d ** 3 / 6.0
     gd = p.U / p.H
     kn = p.kn if p.kn > 0 else kn_from_kstar(p.kstar, p.rho, d, gd)
     t_dem = contact_time(kn, p.e, m0 / 2.0)
-    dt = _check_dt(p.dt, t_dem)
+    t_min = contact_time(kn, p.e, _lightest_pair(m_f, walls=nw > 0))
+    dt = _check_dt(p.dt, t_min)
     vel_f = maxwellian(m_f, p.T0, rng)
-    pos = np.vstack([pos_f, walls])
-    vel = np.vstack([vel_f, np.zeros((nw, 3))])
-    radius = np.concatenate([0.5 * dia, np.full(nw, 0.5 * d)])
-    mass = np.concatenate([m_f, np.full(nw, m0)])
-    free = np.concatenate([np.ones(nfree, np.int8), np.zeros(nw, np.int8)])
+    # wall particles first: the half list then puts every free-wall pair in a wall row, which is how
+    # probes.contact_stats keeps wall contacts apart (the spatial sort keeps this order)
+    pos = np.vstack([walls, pos_f])
+    vel = np.vstack([np.zeros((nw, 3)), vel_f])
+    radius = np.concatenate([np.full(nw, 0.5 * d), 0.5 * dia])
+    mass = np.concatenate([np.full(nw, m0), m_f])
+    free = np.concatenate([np.zeros(nw, np.int8), np.ones(nfree, np.int8)])
     # cells span the wall particles' full extent; the affine reference is switched on with the shear
     geo = Geometry(p.L, p.H, p.W, periodic_y=False, lees_edwards=False, gammadot=0.0, ylo=-d, ylen=p.H + 2 * d)
     sysm = System(geo, pos, vel, radius, mass, free, kn, 1.0, dt, p.skin * d, track_contacts=True,
@@ -239,13 +327,14 @@ def _build_plane(p: PlaneShear, rng: np.random.Generator) -> Built:
     phi_box = float(np.sum(math.pi * dia ** 3 / 6.0)) / (p.L * p.H * p.W)
     return Built(sysm, t_dem, gd, _steps(p, dt, p.time), elastic_steps=el_steps, wall_velocity=0.5 * p.U,
                  n_free=nfree, n_wall=nw,
-                 info={"kn": kn, "dt": dt, "t_dem": t_dem, "phi_box": phi_box, "wall_particles": nw,
-                       "wall_particles_per_wall": nw // 2})
+                 info={"kn": kn, "dt": dt, "t_dem": t_dem, "t_dem_min": t_min, "phi_box": phi_box,
+                       "wall_particles": nw, "wall_particles_per_wall": [int(low.shape[0]), int(up.shape[0])],
+                       "wall_lattice": p.wall_lattice})
 
 
 def _build_cooling(p: Cooling, rng: np.random.Generator) -> Built:
     n = int(p.particles)
-    dia = _diameters(n, p.d, p.polydispersity, rng)
+    dia = _diameters(n, p.d, p.polydispersity, rng, p)
     vol = float(np.sum(math.pi * dia ** 3 / 6.0))
     L = (vol / p.phi) ** (1.0 / 3.0)
     m = p.rho * math.pi * dia ** 3 / 6.0
@@ -259,7 +348,8 @@ def _build_cooling(p: Cooling, rng: np.random.Generator) -> Built:
         # invert t_DEM = tc * t_E0 for k_n
         kn = (math.pi ** 2 + math.log(p.e) ** 2) * (m0 / 2.0) / (p.tc * tE0) ** 2
     t_dem = contact_time(kn, p.e, m0 / 2.0)
-    dt = _check_dt(p.dt, t_dem)
+    t_min = contact_time(kn, p.e, _lightest_pair(m, walls=False))
+    dt = _check_dt(p.dt, t_min)
     geo = Geometry(L, L, L, periodic_y=True, lees_edwards=False, gammadot=0.0)
     pos = place(n, 0.5 * dia, [0, 0, 0], [L, L, L], (True, True, True), rng)
     vel = maxwellian(m, p.T0, rng)
@@ -267,4 +357,5 @@ def _build_cooling(p: Cooling, rng: np.random.Generator) -> Built:
                   track_contacts=True, sort_every=p.sort_every, mu=p.mu, kt_ratio=p.kt_ratio)
     t_total = p.time if p.time > 0 else p.time_tE * tE0
     return Built(sysm, t_dem, 0.0, _steps(p, dt, t_total), n_free=n,
-                 info={"L": L, "kn": kn, "dt": dt, "t_dem": t_dem, "t_E0": tE0, "phi": vol / L ** 3})
+                 info={"L": L, "kn": kn, "dt": dt, "t_dem": t_dem, "t_dem_min": t_min, "t_E0": tE0,
+                       "phi": vol / L ** 3})

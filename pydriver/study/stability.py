@@ -76,7 +76,8 @@ def corners(level: str = "quick") -> list[Corner]:
         out.append(Corner("plane shear phi_mean = 0.64", "plane-shear", model, {**plane, "phi_mean": 0.64}))
         out.append(Corner("plane shear elastic e = 1", "plane-shear", model, {**plane, "e": 1.0}))
     out.append(Corner("plane shear soft k* = 1e3", "plane-shear", "mkt", {**plane, "kstar": 1e3}))
-    dem_small = {"particles": 64, "strain": 0.5, "phi": 0.3}
+    # the DEM's default budget (1e11) admits the paper's runs; these corners keep the old 5e9 to test the refusal
+    dem_small = {"particles": 64, "strain": 0.5, "phi": 0.3, "max_particle_steps": 5e9}
     out += [Corner("DEM e = 1 (elastic shear)", "simple-shear", "dem", {**dem_small, "e": 1.0, "kstar": 1e4}),
             Corner("DEM e = 0.5", "simple-shear", "dem", {**dem_small, "e": 0.5, "kstar": 1e4, "strain": 5.0}),
             Corner("DEM near vacuum phi = 1e-3", "simple-shear", "dem", {**dem_small, "e": 0.9, "kstar": 1e4, "phi": 1e-3}),

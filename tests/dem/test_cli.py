@@ -65,3 +65,15 @@ def test_python_m_dem_runs(tmp_path):
     r = subprocess.run([sys.executable, "-m", "dem", "plane-shear", "--set", "U=-1"], capture_output=True,
                        text=True, timeout=300)
     assert r.returncode == 2 and "U=-1.0" in r.stderr and "Traceback" not in r.stderr
+
+
+def test_cli_refuses_an_absurd_run_and_an_unknown_wall(capsys):
+    # 7500 particles for 1e4 s of shear: ~1e12 particle-steps, refused before any step, in one line
+    rc = main(["plane-shear", "--set", "time=1e4", "--quiet"])
+    err = capsys.readouterr().err
+    assert rc == 2 and len(err.strip().splitlines()) == 1 and "--set max_particle_steps=" in err
+    rc = main(["plane-shear", "--set", "wall_lattice=hex", "--quiet"])
+    err = capsys.readouterr().err
+    assert rc == 2 and "wall_lattice='hex' is not allowed: allowed one of staggered, square, random" in err
+    assert main(["plane-shear", "--keys"]) == 0
+    assert "staggered|square|random" in capsys.readouterr().out

@@ -52,3 +52,37 @@ def test_block_average_and_steady_state():
     assert e == pytest.approx(0.1 / math.sqrt(4000), rel=0.5)
     assert steady_state_test(x)["steady"]
     assert not steady_state_test(x + np.linspace(0, 0.5, x.size))["steady"]
+
+
+def _cloud(n_per_slice: int, nslices: int, H: float, G: float, T0: float, seed: int):
+    """Free particles spread evenly in y over [0, H] with u_x = G (y - H/2) plus Maxwellian noise of T0."""
+    from types import SimpleNamespace
+
+    rng = np.random.default_rng(seed)
+    n = n_per_slice * nslices
+    y = rng.random(n) * H
+    pos = np.column_stack([rng.random(n), y, rng.random(n)])
+    vel = rng.normal(scale=math.sqrt(T0), size=(n, 3))
+    vel[:, 0] += G * (y - 0.5 * H)
+    return SimpleNamespace(pos=pos, vel=vel, mass=np.full(n, 2.0), radius=np.full(n, 1e-3),
+                           free=np.ones(n, np.int8), geo=Geometry(1.0, H, 1.0, periodic_y=False))
+
+
+def test_slice_temperature_is_about_the_in_slice_linear_profile():
+    # a strong linear shear across each slice plus known thermal noise: T comes back as the noise alone,
+    # where T about the slice mean would add (G h)^2/36 (h the slice width), here 9x the noise
+    H, ns, T0 = 1.0, 5, 1e-2
+    G = 6.0 * math.sqrt(9 * T0) / (H / ns)
+    prof = slice_profiles(_cloud(4000, ns, H, G, T0, seed=3), 0.0, H, ns)
+    err = T0 * math.sqrt(2.0 / (3 * 4000))  # standard error of a chi^2 mean, 3 components x n
+    assert np.all(np.abs(prof["T"] - T0) < 5 * err), prof["T"]
+    assert np.allclose(prof["dudy"], G, rtol=0.02)
+    assert np.allclose(prof["ux"], G * (prof["y"] - 0.5 * H), atol=0.02 * G * H / ns)
+    # the slice-mean temperature the probe used before differs by the in-slice shear, far outside the error
+    excess = (G * H / ns) ** 2 / 36.0
+    assert excess > 50 * err
+
+
+def test_slice_temperature_without_shear_is_unchanged():
+    prof = slice_profiles(_cloud(3000, 4, 1.0, 0.0, 4e-3, seed=4), 0.0, 1.0, 4)
+    assert np.all(np.abs(prof["T"] / 4e-3 - 1.0) < 5 * math.sqrt(2.0 / 9000))
