@@ -352,88 +352,102 @@ def run(p: Common, out: str | Path | None = None, processes: int = 1, progress: 
     if progress:
         print(f"dem: {p.scene} on LAMMPS ({processes} process{'es' if processes > 1 else ''}): {s.n} particles x "
               f"{b.total_steps + b.elastic_steps} steps = {total_ps:.3g} particle-steps", file=_sys.stderr)
-    proc = subprocess.run(cmd, cwd=folder, capture_output=True, text=True)
-    log = (folder / "log.lammps").read_text() if (folder / "log.lammps").exists() else ""
-    if proc.returncode != 0:
-        err = [ln for ln in (log + proc.stdout + proc.stderr).splitlines() if "ERROR" in ln]
-        raise RuntimeError(f"LAMMPS failed (exit {proc.returncode}) in {folder}: "
-                           f"{err[0] if err else (proc.stderr.strip().splitlines() or ['no message'])[-1]}")
-    loops = [lt for lt in loop_times(log) if lt[2] > 0]
-    loop_s = sum(lt[0] for lt in loops)
-    rate = s.n * sum(lt[2] for lt in loops) / loop_s if loop_s > 0 else float("nan")
-
+    # samples are measured while LAMMPS runs, each dump deleted once read, so a large run never holds
+    # more than a few dumps on disk; a dump is complete once the next one exists (LAMMPS writes in order)
+    samples = [(k, name, st, every, t_base) for k, (name, steps, every, _), t_base in
+               zip(range(len(plan.phases)), plan.phases, np.cumsum([0] + [ph[1] for ph in plan.phases]) * plan.dt)
+               for st in plan.sample_steps(k)]
     state: dict[str, list] = {k: [] for k in ("t", "T", "p", "tau", "Eel", "Ekin", "contacts", "Tcore")}
     prof_acc: dict[str, np.ndarray] = {}
     n_prof = 0
     n_el = plan.info["n_el_chunks"]
     avg_chunk0 = n_el + int(math.floor(p.avg_from * plan.info["n_chunks"]))
-    t_off = 0.0
-    ci = 0
     t_avg0 = float("nan")
     last: System | None = None
-    frames = FrameWriter(outp, entries=[]) if (outp is not None and p.frames > 0) else None
     yc_plane = 0.5 * p.H if isinstance(p, PlaneShear) else 0.0
     prober = Prober(p, b)
-    for k, (name, steps, every, _) in enumerate(plan.phases):
-        # with friction: LAMMPS's thermo lines of this phase's run (pressure, or the walls' forces)
-        thermo = thermo_blocks(log)[k] if p.mu > 0 else None
-        shear_p = thermo if isinstance(p, SimpleShear) else None
-        wallf = thermo if isinstance(p, PlaneShear) else None
-        for js, st in enumerate(plan.sample_steps(k)):
-            if ci == avg_chunk0:
-                t_avg0 = t_off + (st - every) * plan.dt if js else t_off
-            step, ids, pos, vel, xy = read_dump(folder / name / f"{st}.dump")
-            ps = prober.load(pos, vel, xy, name)
-            t = t_off + st * plan.dt
-            if isinstance(p, PlaneShear):
-                prof = slice_profiles(ps, 0.0, p.H, p.slices)
-                snap = snapshot(ps, gammadot=0.0)
-                fl, fu = wall_forces(ps, yc_plane)
-                if wallf is not None:  # LAMMPS: the force on each wall before fix freeze zeroes it
-                    row = wallf[wallf[:, 0] == st]
-                    if row.size:
-                        fl, fu = row[0, 1:4], row[0, 4:7]
-                    else:
-                        fl = fu = np.full(3, np.nan)
+    with open(folder / "lammps.out", "w") as screen:
+        proc = subprocess.Popen(cmd, cwd=folder, stdout=screen, stderr=subprocess.STDOUT)
+        try:
+            for ci, (k, name, st, every, t_base) in enumerate(samples):
+                path = folder / name / f"{st}.dump"
+                nxt = (folder / samples[ci + 1][1] / f"{samples[ci + 1][2]}.dump") if ci + 1 < len(samples) else None
+                while proc.poll() is None and not (nxt is not None and nxt.exists()):
+                    time.sleep(0.02)
+                if proc.returncode not in (None, 0):
+                    break
+                if ci == avg_chunk0:
+                    t_avg0 = float(state["t"][-1]) if state["t"] else 0.0
+                _, _, pos, vel, xy = read_dump(path)
+                if not keep_dumps:
+                    path.unlink()
+                ps = prober.load(pos, vel, xy, name)
+                if isinstance(p, PlaneShear):
+                    prof = slice_profiles(ps, 0.0, p.H, p.slices)
+                    snap = snapshot(ps, gammadot=0.0)
+                    fl, fu = wall_forces(ps, yc_plane)
+                    A = p.L * p.W
+                    mid = p.slices // 2
+                    core = slice(max(0, mid - 2), min(p.slices, mid + 2))
+                    state["T"].append(float(np.nanmean(prof["T"])))
+                    state["Tcore"].append(float(np.nanmean(prof["T"][core])))
+                    state["p"].append(0.5 * (fu[1] - fl[1]) / A)
+                    state["tau"].append(0.5 * (-fu[0] + fl[0]) / A)
+                    state["Ekin"].append(1.5 * float(np.nansum(prof["mass"] * prof["T"])))
+                    if ci >= avg_chunk0:
+                        for key in ("ux", "T", "phi"):
+                            prof_acc[key] = prof_acc.get(key, 0.0) + np.nan_to_num(prof[key])
+                        prof_acc["y"] = prof["y"]
+                        n_prof += 1
+                else:
+                    snap = snapshot(ps)
+                    state["T"].append(snap.T)
+                    state["Tcore"].append(snap.T)
+                    state["p"].append(snap.p)
+                    state["tau"].append(snap.tau)
+                    state["Ekin"].append(snap.E_kin)
+                state["t"].append(float(t_base + st * plan.dt))
+                state["Eel"].append(snap.E_el)
+                state["contacts"].append(snap.contacts)
+                last = ps
+            proc.wait()
+        finally:
+            if proc.poll() is None:  # interrupted while LAMMPS runs: stop it, do not leave it behind
+                proc.kill()
+                proc.wait()
+    log = (folder / "log.lammps").read_text() if (folder / "log.lammps").exists() else ""
+    if proc.returncode != 0:
+        err = [ln for ln in (log + (folder / "lammps.out").read_text()).splitlines() if "ERROR" in ln]
+        raise RuntimeError(f"LAMMPS failed (exit {proc.returncode}) in {folder}: {err[0] if err else 'no message'}")
+    loops = [lt for lt in loop_times(log) if lt[2] > 0]
+    loop_s = sum(lt[0] for lt in loops)
+    rate = s.n * sum(lt[2] for lt in loops) / loop_s if loop_s > 0 else float("nan")
+    if p.mu > 0:  # with friction the stress is LAMMPS's (thermo lines of each phase's run)
+        blocks = thermo_blocks(log)
+        for ci, (k, name, st, every, t_base) in enumerate(samples):
+            row = blocks[k][blocks[k][:, 0] == st]
+            if not row.size:
+                state["p"][ci] = state["tau"][ci] = float("nan")
+            elif isinstance(p, SimpleShear):  # pxx pyy pzz pxy pxz pyz about the profile, + in compression
+                state["p"][ci], state["tau"][ci] = float(row[0, 1:4].mean()), float(-row[0, 4])
+            else:  # the force on each wall, summed before fix freeze zeroes it
+                fl, fu = row[0, 1:4], row[0, 4:7]
                 A = p.L * p.W
-                mid = p.slices // 2
-                core = slice(max(0, mid - 2), min(p.slices, mid + 2))
-                state["T"].append(float(np.nanmean(prof["T"])))
-                state["Tcore"].append(float(np.nanmean(prof["T"][core])))
-                state["p"].append(0.5 * (fu[1] - fl[1]) / A)
-                state["tau"].append(0.5 * (-fu[0] + fl[0]) / A)
-                state["Ekin"].append(1.5 * float(np.nansum(prof["mass"] * prof["T"])))
-                if ci >= avg_chunk0:
-                    for key in ("ux", "T", "phi"):
-                        prof_acc[key] = prof_acc.get(key, 0.0) + np.nan_to_num(prof[key])
-                    prof_acc["y"] = prof["y"]
-                    n_prof += 1
-            else:
-                snap = snapshot(ps)
-                pr, tau = snap.p, snap.tau
-                if shear_p is not None:  # LAMMPS pxx pyy pzz pxy pxz pyz, positive in compression
-                    row = shear_p[shear_p[:, 0] == st]
-                    pr, tau = ((float(row[0, 1:4].mean()), float(-row[0, 4])) if row.size else (np.nan, np.nan))
-                state["T"].append(snap.T)
-                state["Tcore"].append(snap.T)
-                state["p"].append(pr)
-                state["tau"].append(tau)
-                state["Ekin"].append(snap.E_kin)
-            state["t"].append(t)
-            state["Eel"].append(snap.E_el)
-            state["contacts"].append(snap.contacts)
-            last = ps
-            ci += 1
-        if frames is not None:
-            fdir = folder / f"frames_{name}"
-            for f in sorted(fdir.glob("*.dump"), key=lambda q: int(q.stem)):
+                state["p"][ci], state["tau"][ci] = 0.5 * (fu[1] - fl[1]) / A, 0.5 * (-fu[0] + fl[0]) / A
+    ci = len(samples)
+    frames = FrameWriter(outp, entries=[]) if (outp is not None and p.frames > 0) else None
+    if frames is not None:
+        t_off = 0.0
+        order = np.argsort(s.ids)
+        for k, (name, steps, _, _) in enumerate(plan.phases):
+            for f in sorted((folder / f"frames_{name}").glob("*.dump"), key=lambda q: int(q.stem)):
                 st = int(f.stem)
                 if k > 0 and st == 0:
                     continue  # the same state as the last frame of the phase before
                 _, ids, pos, vel, _ = read_dump(f)
-                order = np.argsort(s.ids)
                 frames.write(t_off + st * plan.dt, pos, vel, s.radius[order], ids, s.free[order])
-        t_off += steps * plan.dt
+            t_off += steps * plan.dt
+    t_off = sum(ph[1] for ph in plan.phases) * plan.dt
     assert last is not None
     last.t = t_off
     last.steps = b.total_steps + b.elastic_steps
