@@ -11,6 +11,8 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+import numpy as np
+
 from pydriver.theory import closures
 from pydriver.theory.validation import PHI_MAX, ParameterError
 
@@ -40,7 +42,7 @@ class Parameter:
             value = self.kind(float(text)) if self.kind is int else float(text)
             if self.kind is int and float(text) != int(float(text)):
                 raise ValueError
-        except ValueError:
+        except (ValueError, OverflowError):  # int(inf) overflows
             raise ParameterError(self.name, text, f"a {'whole ' if self.kind is int else ''}number") from None
         return self.check(value)
 
@@ -147,7 +149,28 @@ def parse_sets(scene: str, sets: list[str]) -> dict[str, object]:
 
 
 def resolve(scene: str, model: str, given: dict[str, object]) -> dict[str, object]:
-    """Defaults + given values, checked, with the derived quantities (tc, phi_mean, ...) filled in."""
+    """Defaults + given values, checked, with the derived quantities (tc, phi_mean, ...) filled in.
+
+    Values inside their ranges whose derived quantities leave the doubles (d = 1e102 m, T0 = 5e-324) are
+    refused by name, like any out-of-range value."""
+    named = ", ".join(sorted(given)) or "defaults"
+    try:
+        with np.errstate(all="ignore"):  # the derived values are checked below; no warning line before the refusal
+            p = _resolve(scene, model, given)
+    except ArithmeticError as exc:  # a derivation divided by zero or overflowed
+        raise ParameterError(named, _shown(given), f"values whose derived quantities are finite numbers ({exc})") from None
+    derived = sorted(k for k, v in p.items() if isinstance(v, float) and not math.isfinite(v))
+    if derived:
+        raise ParameterError(named, _shown(given), f"values whose derived quantities are finite numbers "
+                                                   f"({', '.join(f'{k} = {p[k]}' for k in derived)})")
+    return p
+
+
+def _shown(given: dict[str, object]) -> object:
+    return next(iter(given.values())) if len(given) == 1 else tuple(given[k] for k in sorted(given))
+
+
+def _resolve(scene: str, model: str, given: dict[str, object]) -> dict[str, object]:
     if scene not in SCENES:
         raise ParameterError("scene", scene, "one of " + ", ".join(SCENES))
     if model not in MODELS:

@@ -79,12 +79,16 @@ def simple_shear(phi: float, e: float, model: Model = "kt", tau: float | None = 
         if tau is None:
             if kstar is None:
                 raise ParameterError("kstar", None, "a positive number (or give tc_gammadot) for model mkt")
-            tau = float(closures.tau_from_kstar(kstar, e))
+            with np.errstate(over="ignore", divide="ignore"):
+                tau = float(closures.tau_from_kstar(kstar, e))
+            if not math.isfinite(tau):  # a vanishing k*: t_c beyond a double, named by what was given
+                raise ParameterError("kstar", kstar, f"(0, inf) with a finite gammadot t_c (got {tau}): a stiffer kstar")
         tau = float(check_range("tc_gammadot", tau, 0.0, math.inf))
     else:
         tau = 0.0
     mat = _unit_material(e, g0_form, mu_form)
-    unit = closures.transport(phi, 1.0, mat)
+    with np.errstate(over="ignore", divide="ignore"):  # extreme dilution: refused below, not warned about
+        unit = closures.transport(phi, 1.0, mat)
     heating = float(unit.shear_viscosity)  # eta gammadot^2 = heating * sqrt(T*)
     if e == 1.0:
         return SimpleShearState(model, phi, e, tau, False, None, None, None, None, None, math.inf,
