@@ -175,8 +175,13 @@ def _plan_counts(p: Common, b: Built) -> tuple[int, int, int, int]:
 def write_scene(p: Common, b: Built, folder: Path) -> Plan:
     """Write in.scene and start.data for scene p (built as b) into folder; the Plan says where the samples are."""
     _check_supported(p)
-    folder.mkdir(parents=True, exist_ok=True)
     s = b.system
+    dia = 2.0 * s.radius[s.free != 0]
+    if float(dia.max() - dia.min()) > 1e-12 * float(dia.max()):  # a size distribution by any key (psd too)
+        raise ValueError(f"d={p.d!r}: the scene's free particles have diameters {dia.min():.4g} to {dia.max():.4g}; "
+                         f"allowed one diameter with --engine lammps (LAMMPS 2022's damping cannot give every "
+                         f"pair of a size distribution the restitution e)")
+    folder.mkdir(parents=True, exist_ok=True)
     n_el, el_chunk, n_chunks, chunk = _plan_counts(p, b)
     fmt = "dump_modify {name} format float %.17g\n"
     frames = int(p.frames)

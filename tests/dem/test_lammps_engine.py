@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import json
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -161,3 +162,18 @@ def test_deck_damping_gives_e_for_each_pair(tmp_path):
     assert "fix 2 walls freeze" in deck and "units box" in deck
     data = (tmp_path / "ps" / "start.data").read_text()
     assert f"{b.system.n} atoms" in data and "2 atom types" in data
+
+
+@needs_lmp
+def test_sweep_case_on_lammps(tmp_path):
+    """A sweep's DEM case takes engine = "lammps" (and processes) and records the engine with its result."""
+    from pydriver.study.sweeps import read_result, run_sweep, sweep_from_dict
+    sweep = sweep_from_dict({"scene": "simple-shear", "model": "dem", "parameters": {
+        "engine": "lammps", "processes": 1, "particles": 200, "strain": 0.5, "kstar": 1e4, "samples": 10}})
+    res = run_sweep(sweep, tmp_path / "sw", progress=False)
+    assert res.cases_done == 1
+    (case,) = [c for c in (tmp_path / "sw" / "cases").iterdir() if not c.name.endswith(".partial")]
+    rec = read_result(case)
+    assert rec["status"] == "done" and rec["outputs"]["engine"] == "lammps" and rec["outputs"]["T_star"] > 0
+    meta = json.loads((Path(rec["outputs"]["out"]) / "metadata.json").read_text())
+    assert meta["engine"] == "lammps"
