@@ -21,6 +21,8 @@ BUILD = REPO / "build"
 APPBIN = BUILD / "bin"
 LIBBIN = BUILD / "lib"
 FOAM_SOURCES = REPO / "foam_cases" / "src"
+# A user's dissipation model in a library of its own, loaded by controlDict's libs (tests/foam/test_user_model.py)
+USER_MODEL_TEST = REPO / "tests" / "foam" / "userModel"
 # Downloaded and extracted OpenFOAM sources are shared by every checkout on the machine.
 CACHE = Path(os.environ.get("GRANULAR_CACHE", Path.home() / ".cache" / "granular-mkt"))
 OPENFOAM_VERSION = "1912.200626"
@@ -210,14 +212,15 @@ def build_wmake_and_headers() -> None:
 
 # ---------------------------------------------------------------- step 3: the project's C++
 def _wmake_targets() -> list[Path]:
-    """Libraries first (solvers link them), each folder with a Make/files."""
-    targets = sorted(p.parent.parent for p in FOAM_SOURCES.rglob("Make/files"))
+    """Libraries first (solvers link them), each folder with a Make/files; then the user-model test library."""
+    targets = sorted(p.parent.parent for p in FOAM_SOURCES.rglob("Make/files")) + [USER_MODEL_TEST]
     return sorted(targets, key=lambda p: 0 if "LIB" in (p / "Make/files").read_text() else 1)
 
 
 def build_project_cpp() -> None:
     targets = _wmake_targets()
-    key = OPENFOAM_VERSION + _tree_hash(FOAM_SOURCES, ("*.C", "*.H", "files", "options"))
+    key = OPENFOAM_VERSION + "".join(_tree_hash(root, ("*.C", "*.H", "files", "options"))
+                                     for root in (FOAM_SOURCES, USER_MODEL_TEST))
     stamp = BUILD / ".cpp-built"
     if _stamp_ok(stamp, key):
         return
@@ -225,7 +228,7 @@ def build_project_cpp() -> None:
     APPBIN.mkdir(parents=True, exist_ok=True)
     LIBBIN.mkdir(parents=True, exist_ok=True)
     for target in targets:
-        name = target.relative_to(FOAM_SOURCES)
+        name = target.relative_to(FOAM_SOURCES if FOAM_SOURCES in target.parents else REPO)
         _say(f"building {name}")
         kind = ["libso"] if "LIB" in (target / "Make/files").read_text() else []
         _run(f"build {name}", ["wmake", *kind], "fix the compile error shown (log kept)", env=env,

@@ -4,10 +4,11 @@ Application
 
 Description
     Prints every closure coefficient of the granularKineticTheory library at
-    given points, for checking against pydriver/closures.py.
+    given points, for checking against pydriver/theory/closures.py.
 
     Reads the material and model options from <case>/constant/granularProperties
-    (model, d, rho, e, g0Form, muForm, KForm, kn | tc) and the points from the
+    (model, d, rho, e, g0Form, muForm, KForm, kn | tc; libs (...) of
+    system/controlDict loads a user's models) and the points from the
     file given with -points: one point a line, "phi e T divU" (e overrides the
     dictionary's restitution; tc stays as the dictionary gives it).
 
@@ -19,8 +20,10 @@ Description
 #include "Time.H"
 #include "IOdictionary.H"
 #include "IFstream.H"
+#include "primitiveEntry.H"
 #include "granularClosures.H"
 #include <cstdio>
+#include <limits>
 #include <fstream>
 #include <sstream>
 
@@ -44,7 +47,7 @@ int main(int argc, char *argv[])
             IOobject::NO_WRITE
         )
     );
-    const granular::closures base(props);
+    const granular::closures& base = granular::closures::New(runTime);
 
     const fileName pointsFile(args.get<fileName>("points"));
     std::ifstream in(pointsFile.c_str());
@@ -72,11 +75,32 @@ int main(int argc, char *argv[])
         {
             continue;
         }
+        // the dictionary's models and material at this point's e; the
+        // cutoff time stays the dictionary's (computed once from kn)
+        dictionary pointDict(props);
+        // (as tokens: a value set through a stream keeps 6 digits)
+        pointDict.set(new primitiveEntry("e", token(scalar(e))));
+        if (pointDict.found("kn"))
+        {
+            pointDict.remove("kn");
+            pointDict.set(new primitiveEntry("tc", token(base.tc())));
+        }
         const granular::closures c
         (
-            base.model(), base.d(), base.rho(), e, base.tc(),
-            base.g0Form(), base.muForm(), base.KForm(), base.ektForm()
+            IOobject
+            (
+                "pointClosures",
+                runTime.constant(),
+                runTime,
+                IOobject::NO_READ,
+                IOobject::NO_WRITE,
+                false
+            ),
+            pointDict
         );
+        const auto* cEkt =
+            isA<granular::dissipationModels::EKT>(c.dissipation());
+        const scalar nan = std::numeric_limits<scalar>::quiet_NaN();
         const granular::coefficients s = c.dimensionless(phi);
         std::printf
         (
@@ -89,8 +113,8 @@ int main(int argc, char *argv[])
             c.shearViscosity(phi, T), c.bulkViscosity(phi, T),
             c.conductivity(phi, T), c.phiConductivity(phi, T),
             c.dissipationKT(phi, T), c.collisionRate(phi, T), c.K(phi, T),
-            c.dlnKdT(phi, T), c.ektLength(phi),
-            c.ektDissipation(phi, T, divU), c.dissipation(phi, T, divU),
+            c.dlnKdT(phi, T), cEkt ? cEkt->length(phi) : nan,
+            cEkt ? cEkt->Gamma(phi, T, divU) : nan, c.dissipation(phi, T, divU),
             c.dDissipationdT(phi, T, divU)
         );
     }

@@ -66,7 +66,6 @@
         (
             !solveU
          && H0 > G0
-         && closures.model() == granular::closures::MKT
          && 1.0/T0 + closures.dlnKdT(a, T0) <= 0
         )
         {
@@ -106,28 +105,8 @@
             {
                 continue;
             }
-            scalarField& qb = qAlpha.boundaryFieldRef()[patchi];
-            qb = 0;
-            const JohnsonJacksonGranularThetaFvPatchScalarField* jj =
-                dynamic_cast<const JohnsonJacksonGranularThetaFvPatchScalarField*>
-                (
-                    &Theta.boundaryField()[patchi]
-                );
-            if (jj && jj->fluxForm() == "conductive")
-            {
-                const scalarField& Tb = Theta.boundaryField()[patchi];
-                const scalarField dTdn(Theta.boundaryField()[patchi].snGrad());
-                const scalarField& pb = p.boundaryField()[patchi];
-                const scalarField& db = dpdalpha.boundaryField()[patchi];
-                const scalarField& kpb = kappaPhi.boundaryField()[patchi];
-                const scalarField& magSf = mesh.magSf().boundaryField()[patchi];
-                forAll(qb, facei)
-                {
-                    const scalar dpdT = pb[facei]/max(Tb[facei], VSMALL);
-                    qb[facei] =
-                        -kpb[facei]*dpdT/db[facei]*dTdn[facei]*magSf[facei];
-                }
-            }
+            qAlpha.boundaryFieldRef()[patchi] =
+                granular::wallAlphaHeatFlux(Theta.boundaryField()[patchi]);
         }
 
         // At uniform pressure grad alpha = -(p_T/p_alpha) grad Theta: the

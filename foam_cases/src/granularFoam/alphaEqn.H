@@ -5,9 +5,9 @@
 // No flux through non-coupled patches (walls).
 {
     const surfaceScalarField alphaf("alphaf", fvc::interpolate(alpha));
-    // the particle-pressure mobility (see pseudoTransient in readControls.H)
+    // the particle-pressure mobility (pseudoTransient: pseudoTimeControl.H)
     surfaceScalarField rAUp("rAUp", rAUf);
-    if (pseudoTransient)
+    if (control.pseudoTransient())
     {
         rAUp = max
         (
@@ -64,7 +64,7 @@
         alpha.oldTime().primitiveField()
       - runTime.deltaTValue()*fvc::div(alphaPhi)().primitiveField();
     alpha.correctBoundaryConditions();
-    #include "alphaWall.H"
+    alphaWall();
 
     // Bounds: said in the log, never silent
     {

@@ -9,7 +9,7 @@
             << ": non-finite values in Theta or alpha; reduce deltaT"
             << exit(FatalError);
     }
-    if (runawayCount >= runawaySteps)
+    if (runawayCount >= control.runawaySteps())
     {
         FatalErrorInFunction
             << "THERMAL RUNAWAY at time " << runTime.timeName()
@@ -19,11 +19,11 @@
             << " exists at these parameters; stiffen the particles"
             << " (raise kn or lower tc)" << exit(FatalError);
     }
-    if (maxT > ThetaMax)
+    if (maxT > control.ThetaMax())
     {
         FatalErrorInFunction
             << "DIVERGED at time " << runTime.timeName() << ": max Theta = "
-            << maxT << " > ThetaMax = " << ThetaMax << " m^2/s^2"
+            << maxT << " > ThetaMax = " << control.ThetaMax() << " m^2/s^2"
             << exit(FatalError);
     }
 }

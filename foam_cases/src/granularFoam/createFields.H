@@ -1,26 +1,13 @@
 Info<< "Reading granularProperties\n" << endl;
 
-IOdictionary granularProperties
-(
-    IOobject
-    (
-        "granularProperties",
-        runTime.constant(),
-        mesh,
-        IOobject::MUST_READ_IF_MODIFIED,
-        IOobject::NO_WRITE
-    )
-);
-
-const granular::closures closures(granularProperties);
+// The closures of this mesh (registered: the wall conditions share them)
+const granular::closures& closures = granular::closures::New(mesh);
+const dictionary& granularProperties = closures.dict();
 
 Info<< "    model " << closures.modelName()
     << ", d = " << closures.d() << " m, rho = " << closures.rho()
     << " kg/m^3, e = " << closures.e();
-if (closures.model() == granular::closures::MKT)
-{
-    Info<< ", tc = " << closures.tc() << " s";
-}
+closures.dissipation().writeInfo(Info);
 Info<< nl << endl;
 
 // Which equations the case solves
@@ -237,7 +224,3 @@ if (Pstream::master())
 }
 
 const scalar totalVolume = gSum(mesh.V());
-const scalar solidVolume0 = gSum(alpha.primitiveField()*mesh.V());
-scalar lastResidual = GREAT;
-
-#include "updateTransport.H"

@@ -27,8 +27,9 @@ Description
     conservatively from the final face fluxes (Euler ddt), so the total
     solid volume is conserved to round-off. The dissipation is linearised
     in Theta (Newton where the net source decreases with Theta, else
-    Picard) and is implicit. Steady state by residual control
-    (system/fvSolution granularFoam.steadyTolerance).
+    Picard) and is implicit. The pseudo-time stepping, its adaptive step and
+    the steady test are one control (pseudoTimeControl.H, system/fvSolution
+    granularFoam); the models are run-time selected (granularClosures.H).
 \*---------------------------------------------------------------------------*/
 
 #include "fvCFD.H"
@@ -36,6 +37,7 @@ Description
 #include "JohnsonJacksonGranularThetaFvPatchScalarField.H"
 #include "OFstream.H"
 #include "fixedGradientFvPatchFields.H"
+#include "pseudoTimeControl.H"
 
 // * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * //
 
@@ -50,72 +52,67 @@ int main(int argc, char *argv[])
     #include "setRootCaseLists.H"
     #include "createTime.H"
     #include "createMesh.H"
-    #include "readControls.H"
     #include "createFields.H"
+
+    // The transport coefficients from the closures at the current alpha, Theta
+    const auto updateTransport = [&]()
+    {
+        closures.correct
+        (
+            alpha, Theta, p, dpdalpha, eta, lambda, kappa, kappaPhi
+        );
+    };
+    // The wall gradient of alpha where it is fixedGradient (alphaWall.H)
+    const auto alphaWall = [&]()
+    {
+        #include "alphaWall.H"
+    };
+    updateTransport();
+
+    pseudoTimeControl control
+    (
+        runTime, mesh, {alpha, Theta, UPtr, phiPtr, alphaPhiPtr}, solveU,
+        updateTransport, alphaWall
+    );
 
     Info<< "\nStarting time loop\n" << endl;
 
-    label runawayCount = 0;
-    bool steady = false;
-    DynamicList<scalar> ratios;
-    scalar lastNorm = -1;
-    #include "createStepControl.H"
+    label runawayCount = 0;   // steps in a row with a cellwise runaway
+    label alphaBounded = 0;   // cells alpha's bounds acted on in this step
 
-    while (runTime.run())
+    while (control.loop())
     {
-        #include "readControls.H"
-        runTime++;
-        #include "saveStep.H"
-
-        // One pseudo-time step; in the adaptive (steady plane-shear) mode a
-        // step that fails is taken back and retried with a quarter of deltaT
-        while (true)
+        // One pseudo-time step; a step the control does not accept is taken
+        // back and solved again with a smaller deltaT
+        do
         {
             alphaBounded = 0;
-            for (label outer = 0; outer < nOuterCorrectors; ++outer)
+            for (label outer = 0; outer < control.nOuterCorrectors(); ++outer)
             {
                 if (solveU)
                 {
                     #include "UEqn.H"
                     #include "alphaEqn.H"
                 }
-                #include "updateTransport.H"
+                updateTransport();
                 #include "ThetaEqn.H"
                 if (solveU)
                 {
-                    #include "alphaWall.H"
+                    alphaWall();
                 }
-                #include "updateTransport.H"
+                updateTransport();
             }
-            #include "rejectStep.H"
-        }
+        } while (!control.accept(alphaBounded));
 
         #include "checks.H"
         #include "writeSeries.H"
 
         runTime.write();
 
-        #include "steadyCheck.H"
-        #include "accelerate.H"
-        #include "growStep.H"
-
-        if (steady || settled)
-        {
-            break;
-        }
+        control.converge();
     }
 
-    if (nRejected)
-    {
-        Info<< "REJECTED STEPS: " << nRejected
-            << " pseudo-time steps were taken back and retried smaller" << endl;
-    }
-    if (steadyTolerance > 0 && !steady && !settled)
-    {
-        Info<< "NOT STEADY: the end time " << runTime.timeName()
-            << " was reached with residual " << lastResidual
-            << " > steadyTolerance " << steadyTolerance << endl;
-    }
+    control.report();
 
     runTime.printExecutionTime(Info);
     Info<< "End\n" << endl;

@@ -9,6 +9,6 @@
         seriesPtr()
             << runTime.value() << ' ' << meanT << ' ' << minT << ' ' << maxT
             << ' ' << solidVolume/totalVolume << ' ' << solidVolume << ' '
-            << lastResidual << nl;
+            << control.residual() << nl;
     }
 }

@@ -1,10 +1,24 @@
 /*---------------------------------------------------------------------------*\
-    granularKineticTheory: the closures of dry granular kinetic theory
-    (KT, MKT, EKT) of ../shared/reference/model.md sections 1-3 and 7, as a
-    library a user can load elsewhere.
+Class
+    Foam::granular::closures
 
-    The formulas mirror pydriver/closures.py term by term (same operation
-    order), and are tested against it to 1e-12 relative
+Description
+    The closures of dry granular kinetic theory (KT, MKT, EKT) of
+    ../shared/reference/model.md sections 1-3 and 7: the material (d, rho, e)
+    and three run-time-selected models,
+        radialModel       g0Form   torquato | carnahanStarling
+        muStarModel       muForm   gd99 | mfix
+        dissipationModel  model    KT | MKT (KForm, kn | tc) | EKT (ektForm)
+    A user library adds a model to any of their selection tables and is
+    loaded by libs (...) in system/controlDict.
+
+    One closures object per mesh, registered in the mesh's object registry:
+    closures::New(mesh) reads constant/granularProperties the first time and
+    returns the same object afterwards (the solver and the Johnson-Jackson
+    wall conditions share it: one read, one set of warnings).
+
+    The formulas mirror pydriver/theory/closures.py term by term (same
+    operation order), tested against it to 1e-12 relative
     (tests/foam/test_closures.py through the granularClosures utility).
 
     Units: SI; T is the granular temperature per unit mass (m^2/s^2);
@@ -29,21 +43,18 @@
 #ifndef granularClosures_H
 #define granularClosures_H
 
+#include "regIOobject.H"
 #include "dictionary.H"
 #include "dimensionedScalar.H"
 #include "volFields.H"
+#include "radialModel.H"
+#include "muStarModel.H"
+#include "dissipationModel.H"
 
 namespace Foam
 {
 namespace granular
 {
-
-//- Random close packing: g0 (Torquato) diverges here
-static const scalar phiMax = 0.636;
-//- Above this g0 is finite but steep: said in the log
-static const scalar phiNearPacking = 0.62;
-//- Torquato's switch from Carnahan-Starling to the pole form
-static const scalar phiSwitch = 0.49;
 
 //- Dimensionless Garzo-Dufty coefficients at one (phi, e)
 struct coefficients
@@ -53,68 +64,48 @@ struct coefficients
 };
 
 class closures
+:
+    public regIOobject
 {
-public:
-
-    enum modelType { KT, MKT, EKT };
-    enum g0Type { torquato, carnahanStarling };
-    enum muType { gd99, mfix };
-    enum KType { exponential, luding, ludingPrinted };
-    enum ektType { sedfoam, f3f2 };
-
-private:
-
-    modelType model_;
-    g0Type g0Form_;
-    muType muForm_;
-    KType KForm_;
-    ektType ektForm_;
+    //- The dictionary read (granularProperties); must outlive the closures
+    const dictionary& dict_;
     scalar d_;
     scalar rho_;
     scalar e_;
-    scalar tc_;
-
-    static void checkRange
-    (
-        const dictionary& dict, const word& key, scalar value,
-        scalar low, scalar high, bool lowOpen, bool highOpen
-    );
+    autoPtr<radialModel> radial_;
+    autoPtr<muStarModel> muStar_;
+    //- Constructed last: it may ask the closures for the material and g0
+    autoPtr<dissipationModel> dissipation_;
 
 public:
 
-    //- Read and validate from a dictionary (FatalIOError naming the entry)
-    explicit closures(const dictionary& dict);
+    TypeName("granularClosures");
 
-    //- Construct from values (tc = 0: classical KT dissipation)
-    closures
-    (
-        modelType model, scalar d, scalar rho, scalar e, scalar tc = 0,
-        g0Type g0Form = torquato, muType muForm = gd99,
-        KType KForm = exponential, ektType ektForm = sedfoam
-    );
+    //- Read and validate from a dictionary (FatalIOError naming the entry);
+    //  registered where io says so
+    closures(const IOobject& io, const dictionary& dict);
+
+    //- The closures of this mesh: read from constant/granularProperties
+    //  and registered the first time, looked up afterwards
+    static const closures& New(const objectRegistry& db);
 
     // Access
-    modelType model() const { return model_; }
-    word modelName() const;
-    g0Type g0Form() const { return g0Form_; }
-    muType muForm() const { return muForm_; }
-    KType KForm() const { return KForm_; }
-    ektType ektForm() const { return ektForm_; }
+    const dictionary& dict() const { return dict_; }
+    const radialModel& radial() const { return *radial_; }
+    const muStarModel& muStar() const { return *muStar_; }
+    const dissipationModel& dissipation() const { return *dissipation_; }
+    //- The name of the dissipation model (KT, MKT, EKT or a user's)
+    const word& modelName() const { return dissipation_->type(); }
     scalar d() const { return d_; }
     scalar rho() const { return rho_; }
     scalar e() const { return e_; }
-    scalar tc() const { return tc_; }
+    //- The MKT cutoff time (0 for models without one)
+    scalar tc() const { return dissipation_->tc(); }
     scalar mass() const;
 
-    //- Binary contact time of the linear spring-dashpot, equal spheres
-    //  (m_eff = m/2): t_DEM = sqrt((pi^2 + ln^2 e) m_eff/kn)
-    static scalar contactTime(scalar kn, scalar e, scalar mEff);
-
     // Section 1
-    scalar g0(scalar phi) const;
-    scalar dg0(scalar phi) const;
-    static scalar g0(scalar phi, g0Type form);
-    static scalar dg0(scalar phi, g0Type form);
+    scalar g0(scalar phi) const { return radial_->g0(phi); }
+    scalar dg0(scalar phi) const { return radial_->g0prime(phi); }
 
     // Section 2
     static scalar cStar(scalar e);
@@ -141,25 +132,43 @@ public:
         scalar& kappa, scalar& kappaPhi
     ) const;
 
+    //- The transport fields from alpha and Theta, in the cells and on the
+    //  non-coupled patches; coupled patches evaluated
+    void correct
+    (
+        const volScalarField& alpha,
+        const volScalarField& Theta,
+        volScalarField& p,
+        volScalarField& dpdalpha,
+        volScalarField& eta,
+        volScalarField& lambda,
+        volScalarField& kappa,
+        volScalarField& kappaPhi
+    ) const;
+
     // Section 3
     scalar collisionRate(scalar phi, scalar T) const;
-    static scalar KofTau(scalar tauC, KType form);
-    //- d ln K / d ln tau_c
-    static scalar dlnKdlnTau(scalar tauC, KType form);
-    //- K(phi, T) with the cutoff tc (1 for KT and EKT)
-    scalar K(scalar phi, scalar T) const;
+    //- K(phi, T) of the dissipation model (1 for KT and EKT)
+    scalar K(scalar phi, scalar T) const { return dissipation_->K(phi, T); }
     //- d ln K / dT at fixed phi
-    scalar dlnKdT(scalar phi, scalar T) const;
-
-    // Section 7
-    //- L/d of EKT
-    scalar ektLength(scalar phi) const;
-    scalar ektDissipation(scalar phi, scalar T, scalar divU) const;
+    scalar dlnKdT(scalar phi, scalar T) const
+    {
+        return dissipation_->dlnKdT(phi, T);
+    }
 
     //- The dissipation of the selected model (W/m^3)
-    scalar dissipation(scalar phi, scalar T, scalar divU = 0) const;
+    scalar dissipation(scalar phi, scalar T, scalar divU = 0) const
+    {
+        return dissipation_->Gamma(phi, T, divU);
+    }
     //- Its derivative with respect to T at fixed phi, divU
-    scalar dDissipationdT(scalar phi, scalar T, scalar divU = 0) const;
+    scalar dDissipationdT(scalar phi, scalar T, scalar divU = 0) const
+    {
+        return dissipation_->dGammadT(phi, T, divU);
+    }
+
+    //- Nothing to write: the closures are read, never written
+    bool writeData(Ostream&) const override { return true; }
 };
 
 } // End namespace granular

@@ -3,6 +3,13 @@
 #include "addToRunTimeSelectionTable.H"
 #include "volFields.H"
 
+const Foam::Enum<Foam::granular::wallChiForm>
+Foam::granular::wallChiFormNames
+({
+    { wallChiForm::mfix, "mfix" },
+    { wallChiForm::paper, "paper" },
+});
+
 namespace Foam
 {
     makePatchTypeField
@@ -23,7 +30,7 @@ JohnsonJacksonGranularSlipFvPatchVectorField
     partialSlipFvPatchVectorField(p, iF),
     specularity_(0),
     wallVelocity_(Zero),
-    form_("mfix")
+    form_(granular::wallChiForm::mfix)
 {}
 
 
@@ -44,7 +51,7 @@ JohnsonJacksonGranularSlipFvPatchVectorField
         )
     ),
     wallVelocity_(dict.getOrDefault<vector>("wallVelocity", Zero)),
-    form_(granular::checkWallForm(dict))
+    form_(granular::readWallForm(dict))
 {
     const vectorField nHat(patch().nf());
     refValue() = transform(I - sqr(nHat), vectorField(p.size(), wallVelocity_));
@@ -110,7 +117,7 @@ void Foam::JohnsonJacksonGranularSlipFvPatchVectorField::updateCoeffs()
         return;
     }
 
-    const granular::closures c(granular::granularDict(db()));
+    const granular::closures& c = granular::closures::New(db());
     const scalarField& alpha =
         patch().lookupPatchField<volScalarField, scalar>("alpha");
     const scalarField& Theta =
@@ -146,6 +153,6 @@ void Foam::JohnsonJacksonGranularSlipFvPatchVectorField::write
     fvPatchVectorField::write(os);
     os.writeEntry("specularity", specularity_);
     os.writeEntry("wallVelocity", wallVelocity_);
-    os.writeEntry("form", form_);
+    os.writeEntry("form", granular::wallChiFormNames[form_]);
     writeEntry("value", os);
 }

@@ -26,6 +26,7 @@ Usage
 #define JohnsonJacksonGranularSlipFvPatchVectorField_H
 
 #include "partialSlipFvPatchFields.H"
+#include "JohnsonJacksonGranularWall.H"
 
 namespace Foam
 {
@@ -36,7 +37,7 @@ class JohnsonJacksonGranularSlipFvPatchVectorField
 {
     scalar specularity_;
     vector wallVelocity_;
-    word form_;
+    granular::wallChiForm form_;
 
 public:
 
@@ -95,7 +96,7 @@ public:
 
     const vector& wallVelocity() const { return wallVelocity_; }
     scalar specularity() const { return specularity_; }
-    const word& form() const { return form_; }
+    granular::wallChiForm form() const { return form_; }
 
     virtual void updateCoeffs();
     virtual void write(Ostream&) const;

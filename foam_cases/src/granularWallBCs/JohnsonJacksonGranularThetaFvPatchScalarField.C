@@ -4,6 +4,16 @@
 #include "addToRunTimeSelectionTable.H"
 #include "volFields.H"
 
+const Foam::Enum
+<
+    Foam::JohnsonJacksonGranularThetaFvPatchScalarField::fluxFormType
+>
+Foam::JohnsonJacksonGranularThetaFvPatchScalarField::fluxFormNames
+({
+    { fluxFormType::conductive, "conductive" },
+    { fluxFormType::total, "total" },
+});
+
 namespace Foam
 {
     makePatchTypeField
@@ -24,8 +34,8 @@ JohnsonJacksonGranularThetaFvPatchScalarField
     mixedFvPatchScalarField(p, iF),
     specularity_(0),
     restitution_(-1),
-    form_("mfix"),
-    fluxForm_("conductive")
+    form_(granular::wallChiForm::mfix),
+    fluxForm_(fluxFormType::conductive)
 {}
 
 
@@ -46,8 +56,14 @@ JohnsonJacksonGranularThetaFvPatchScalarField
         )
     ),
     restitution_(-1),
-    form_(granular::checkWallForm(dict)),
-    fluxForm_(dict.getOrDefault<word>("fluxForm", "conductive"))
+    form_(granular::readWallForm(dict)),
+    fluxForm_
+    (
+        granular::readEnum
+        (
+            fluxFormNames, dict, "fluxForm", fluxFormType::conductive
+        )
+    )
 {
     if (dict.found("restitution"))
     {
@@ -55,12 +71,6 @@ JohnsonJacksonGranularThetaFvPatchScalarField
         (
             dict, "restitution", dict.get<scalar>("restitution")
         );
-    }
-    if (fluxForm_ != "conductive" && fluxForm_ != "total")
-    {
-        FatalIOErrorInFunction(dict)
-            << "entry 'fluxForm' = " << fluxForm_
-            << " is not one of conductive, total" << exit(FatalIOError);
     }
     fvPatchScalarField::operator=(scalarField("value", dict, p.size()));
     refValue() = *this;
@@ -122,7 +132,7 @@ Foam::JohnsonJacksonGranularThetaFvPatchScalarField::restitution() const
     {
         return restitution_;
     }
-    return granular::closures(granular::granularDict(db())).e();
+    return granular::closures::New(db()).e();
 }
 
 
@@ -132,7 +142,7 @@ void Foam::JohnsonJacksonGranularThetaFvPatchScalarField::wallHeat
     scalarField& D
 ) const
 {
-    const granular::closures c(granular::granularDict(db()));
+    const granular::closures& c = granular::closures::New(db());
     const scalar ew = restitution();
     const scalarField& alpha =
         patch().lookupPatchField<volScalarField, scalar>("alpha");
@@ -217,7 +227,50 @@ void Foam::JohnsonJacksonGranularThetaFvPatchScalarField::write
     {
         os.writeEntry("restitution", restitution_);
     }
-    os.writeEntry("form", form_);
-    os.writeEntry("fluxForm", fluxForm_);
+    os.writeEntry("form", granular::wallChiFormNames[form_]);
+    os.writeEntry("fluxForm", fluxFormNames[fluxForm_]);
     writeEntry("value", os);
 }
+
+
+Foam::tmp<Foam::scalarField>
+Foam::JohnsonJacksonGranularThetaFvPatchScalarField::alphaHeatFlux() const
+{
+    tmp<scalarField> tq(new scalarField(patch().size(), Zero));
+    if (fluxForm_ != fluxFormType::conductive)
+    {
+        return tq;
+    }
+    scalarField& q = tq.ref();
+    const scalarField& Tb = *this;
+    const scalarField dTdn(snGrad());
+    const scalarField& pb =
+        patch().lookupPatchField<volScalarField, scalar>("p");
+    const scalarField& db =
+        patch().lookupPatchField<volScalarField, scalar>("dpdalpha");
+    const scalarField& kpb =
+        patch().lookupPatchField<volScalarField, scalar>("kappaPhi");
+    const scalarField& magSf = patch().magSf();
+    forAll(q, facei)
+    {
+        const scalar dpdT = pb[facei]/max(Tb[facei], VSMALL);
+        q[facei] = -kpb[facei]*dpdT/db[facei]*dTdn[facei]*magSf[facei];
+    }
+    return tq;
+}
+
+
+Foam::tmp<Foam::scalarField> Foam::granular::wallAlphaHeatFlux
+(
+    const fvPatchScalarField& Theta
+)
+{
+    const auto* jj =
+        isA<JohnsonJacksonGranularThetaFvPatchScalarField>(Theta);
+    if (jj)
+    {
+        return jj->alphaHeatFlux();
+    }
+    return tmp<scalarField>(new scalarField(Theta.size(), Zero));
+}
+

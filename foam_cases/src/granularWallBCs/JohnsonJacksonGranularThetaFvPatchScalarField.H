@@ -8,8 +8,9 @@ Description
         G = F |u_sl|^2,  D = (sqrt(3) pi/(4 alpha_c)) (1-e_w^2) rho alpha chi_w Theta^1.5
     fluxForm conductive (default, as MFIX): kappa dTheta/dn = G - D
     fluxForm total: kappa dTheta/dn + kappa_phi dalpha/dn = G - D
-        (granularFoam adds the grad-alpha heat flux through the wall face
-        only for the conductive form; with total it is zero there)
+        (the grad-alpha heat flux through the wall face, alphaHeatFlux(),
+        is kappa_phi dalpha/dn at uniform pressure for the conductive form
+        and zero for total)
     Written as a mixed (Robin) condition with D linearised in Theta:
         refValue = G/a, valueFraction = a/(a + kappa deltaCoeffs), a = D/Theta.
     u_sl is taken from the U condition (JohnsonJacksonGranularSlip) of the
@@ -31,6 +32,7 @@ Usage
 #define JohnsonJacksonGranularThetaFvPatchScalarField_H
 
 #include "mixedFvPatchFields.H"
+#include "JohnsonJacksonGranularWall.H"
 
 namespace Foam
 {
@@ -39,10 +41,18 @@ class JohnsonJacksonGranularThetaFvPatchScalarField
 :
     public mixedFvPatchScalarField
 {
+public:
+
+    //- What G - D balances: the conductive flux or the total heat flux
+    enum class fluxFormType { conductive, total };
+    static const Enum<fluxFormType> fluxFormNames;
+
+private:
+
     scalar specularity_;
     scalar restitution_;   // negative: e of granularProperties
-    word form_;
-    word fluxForm_;
+    granular::wallChiForm form_;
+    fluxFormType fluxForm_;
 
 public:
 
@@ -99,8 +109,14 @@ public:
         );
     }
 
-    const word& fluxForm() const { return fluxForm_; }
-    const word& form() const { return form_; }
+    fluxFormType fluxForm() const { return fluxForm_; }
+    granular::wallChiForm form() const { return form_; }
+
+    //- The grad-alpha heat flux through the faces (W, into the medium
+    //  positive as kappa_phi snGrad(alpha) |Sf|): with the conductive form
+    //  kappa_phi dalpha/dn at uniform pressure, dalpha/dn =
+    //  -(p_T/p_alpha) dTheta/dn; zero with total (G - D is the whole flux)
+    tmp<scalarField> alphaHeatFlux() const;
 
     //- Wall restitution (e of granularProperties unless given)
     scalar restitution() const;
@@ -111,6 +127,14 @@ public:
     virtual void updateCoeffs();
     virtual void write(Ostream&) const;
 };
+
+namespace granular
+{
+    //- The grad-alpha heat flux through a wall patch of Theta: the
+    //  Johnson-Jackson condition's alphaHeatFlux(), zero for any other
+    //  condition (no solid crosses a wall)
+    tmp<scalarField> wallAlphaHeatFlux(const fvPatchScalarField& Theta);
+}
 
 } // End namespace Foam
 

@@ -1,5 +1,6 @@
 /*---------------------------------------------------------------------------*\
-    Shared helpers of the Johnson-Jackson wall conditions (model.md sec. 6).
+    Shared helpers of the Johnson-Jackson wall conditions (model.md sec. 6);
+    the closures are the mesh's registered granular::closures::New(db).
 
     chi_w = g0(alpha)                       form mfix  (MFIX, OpenFOAM; default)
     chi_w = 1/[1 - (alpha/alpha_c)^(1/3)]   form paper (paper eqs. 22-25)
@@ -14,7 +15,8 @@
 #define JohnsonJacksonGranularWall_H
 
 #include "granularClosures.H"
-#include "IOdictionary.H"
+#include "granularSelection.H"
+#include "Enum.H"
 #include "objectRegistry.H"
 #include "mathematicalConstants.H"
 
@@ -25,16 +27,13 @@ namespace granular
 
 static const scalar alphaC = 0.636;
 
-inline word checkWallForm(const dictionary& dict)
+//- chi_w: g0 of the closures (mfix) or the paper's 1/[1 - (alpha/alpha_c)^(1/3)]
+enum class wallChiForm { mfix, paper };
+extern const Enum<wallChiForm> wallChiFormNames;
+
+inline wallChiForm readWallForm(const dictionary& dict)
 {
-    const word form(dict.getOrDefault<word>("form", "mfix"));
-    if (form != "mfix" && form != "paper")
-    {
-        FatalIOErrorInFunction(dict)
-            << "entry 'form' = " << form << " is not one of mfix, paper"
-            << exit(FatalIOError);
-    }
-    return form;
+    return readEnum(wallChiFormNames, dict, "form", wallChiForm::mfix);
 }
 
 inline scalar checkUnitEntry(const dictionary& dict, const word& key, scalar value)
@@ -48,21 +47,9 @@ inline scalar checkUnitEntry(const dictionary& dict, const word& key, scalar val
     return value;
 }
 
-inline const IOdictionary& granularDict(const objectRegistry& db)
+inline scalar wallChi(const closures& c, wallChiForm form, scalar alpha)
 {
-    if (!db.foundObject<IOdictionary>("granularProperties"))
-    {
-        FatalErrorInFunction
-            << "the Johnson-Jackson granular wall conditions need the solver's"
-            << " constant/granularProperties (granularFoam)"
-            << exit(FatalError);
-    }
-    return db.lookupObject<IOdictionary>("granularProperties");
-}
-
-inline scalar wallChi(const closures& c, const word& form, scalar alpha)
-{
-    if (form == "mfix")
+    if (form == wallChiForm::mfix)
     {
         return c.g0(alpha);
     }
@@ -71,7 +58,7 @@ inline scalar wallChi(const closures& c, const word& form, scalar alpha)
 
 inline scalar wallFriction
 (
-    const closures& c, const word& form, scalar psi, scalar alpha, scalar Theta
+    const closures& c, wallChiForm form, scalar psi, scalar alpha, scalar Theta
 )
 {
     using constant::mathematical::pi;
@@ -82,7 +69,7 @@ inline scalar wallFriction
 //- D/Theta^1.5
 inline scalar wallDissipationCoeff
 (
-    const closures& c, const word& form, scalar ew, scalar alpha
+    const closures& c, wallChiForm form, scalar ew, scalar alpha
 )
 {
     using constant::mathematical::pi;

@@ -1,0 +1,493 @@
+#include "pseudoTimeControl.H"
+#include "granularClosures.H"
+
+// * * * * * * * * * * * * * * * * Constructors  * * * * * * * * * * * * * * //
+
+Foam::pseudoTimeControl::pseudoTimeControl
+(
+    Time& runTime,
+    const fvMesh& mesh,
+    const state& fields,
+    bool solveU,
+    std::function<void()> updateTransport,
+    std::function<void()> alphaWall
+)
+:
+    runTime_(runTime),
+    mesh_(mesh),
+    fields_(fields),
+    solveU_(solveU),
+    updateTransport_(updateTransport),
+    alphaWall_(alphaWall),
+    totalVolume_(gSum(mesh.V())),
+    solidVolume0_(gSum(fields.alpha.primitiveField()*mesh.V())),
+    steady_(false),
+    settled_(false),
+    lastResidual_(GREAT),
+    nStallCuts_(0),
+    deltaTCeiling_(runTime.deltaTValue()),
+    blockLogResidual_(0),
+    blockSteps_(0),
+    blockRises_(0),
+    previousResidual_(GREAT),
+    lastBlockMean_(GREAT),
+    acceptedSinceCut_(0),
+    nRejected_(0),
+    lastNorm_(-1)
+{
+    read();
+
+    const dictionary controls
+    (
+        mesh_.solutionDict().subOrEmptyDict("granularFoam")
+    );
+    adaptiveTimeStep_ =
+        solveU_ && steadyTolerance_ > 0
+     && controls.getOrDefault<bool>("adaptiveTimeStep", true);
+    deltaTMax_ = runTime_.deltaTValue();
+    maxThetaChange_ = controls.getOrDefault<scalar>("maxThetaChange", 100);
+    growSteps_ = controls.getOrDefault<label>("growSteps", 10);
+    minDeltaTFraction_ =
+        controls.getOrDefault<scalar>("minDeltaTFraction", 1e-6);
+    if (maxThetaChange_ <= 1)
+    {
+        FatalIOErrorInFunction(controls)
+            << "entry 'maxThetaChange' = " << maxThetaChange_
+            << " is out of range: allowed > 1" << exit(FatalIOError);
+    }
+    if (growSteps_ < 1)
+    {
+        FatalIOErrorInFunction(controls)
+            << "entry 'growSteps' = " << growSteps_
+            << " is out of range: allowed >= 1" << exit(FatalIOError);
+    }
+    if (minDeltaTFraction_ <= 0 || minDeltaTFraction_ >= 1)
+    {
+        FatalIOErrorInFunction(controls)
+            << "entry 'minDeltaTFraction' = " << minDeltaTFraction_
+            << " is out of range: allowed (0, 1)" << exit(FatalIOError);
+    }
+    stallSteps_ = controls.getOrDefault<label>("stallSteps", 400);
+    if (stallSteps_ < 1)
+    {
+        FatalIOErrorInFunction(controls)
+            << "entry 'stallSteps' = " << stallSteps_
+            << " is out of range: allowed >= 1" << exit(FatalIOError);
+    }
+    stallCuts_ = controls.getOrDefault<label>("stallCuts", 3);
+}
+
+
+// * * * * * * * * * * * * * * Private Member Functions  * * * * * * * * * * //
+
+void Foam::pseudoTimeControl::read()
+{
+    const dictionary controls
+    (
+        mesh_.solutionDict().subOrEmptyDict("granularFoam")
+    );
+    nOuterCorrectors_ = controls.getOrDefault<label>("nOuterCorrectors", 1);
+    steadyTolerance_ = controls.getOrDefault<scalar>("steadyTolerance", 0);
+    ThetaMax_ = controls.getOrDefault<scalar>("ThetaMax", 1e6);
+    pseudoTransient_ = controls.getOrDefault<bool>("pseudoTransient", false);
+    accelerate_ = controls.getOrDefault<bool>("accelerate", false);
+    accelerateWindow_ = controls.getOrDefault<label>("accelerateWindow", 20);
+    accelerateTolerance_ =
+        controls.getOrDefault<scalar>("accelerateTolerance", 2e-3);
+    debugAccelerate_ = controls.getOrDefault<bool>("debugAccelerate", false);
+    runawaySteps_ = controls.getOrDefault<label>("runawaySteps", 20);
+    if (nOuterCorrectors_ < 1)
+    {
+        FatalIOErrorInFunction(controls)
+            << "entry 'nOuterCorrectors' = " << nOuterCorrectors_
+            << " is out of range: allowed >= 1" << exit(FatalIOError);
+    }
+    if (steadyTolerance_ < 0)
+    {
+        FatalIOErrorInFunction(controls)
+            << "entry 'steadyTolerance' = " << steadyTolerance_
+            << " is out of range: allowed >= 0" << exit(FatalIOError);
+    }
+}
+
+
+void Foam::pseudoTimeControl::resetRatios()
+{
+    ratios_.clear();
+    lastNorm_ = -1;
+}
+
+
+void Foam::pseudoTimeControl::reject(const std::string& failure)
+{
+    ++nRejected_;
+    const scalar dtFailed = runTime_.deltaTValue();
+    const scalar dtNew = 0.25*dtFailed;
+    if (dtNew < minDeltaTFraction_*deltaTMax_)
+    {
+        FatalErrorInFunction
+            << "NO CONVERGENCE at time " << runTime_.timeName()
+            << ": the step fails (" << failure.c_str()
+            << ") even with the pseudo-time step cut to " << dtFailed
+            << " s, below minDeltaTFraction*deltaT = "
+            << minDeltaTFraction_*deltaTMax_
+            << " s: no steady state was reached from this start"
+            << exit(FatalError);
+    }
+    Info<< "REJECTED step at time " << runTime_.timeName() << ": "
+        << failure.c_str() << "; deltaT " << dtFailed << " -> " << dtNew
+        << endl;
+
+    volScalarField& alpha = fields_.alpha;
+    volScalarField& Theta = fields_.Theta;
+    volVectorField& U = fields_.U();
+    Theta.primitiveFieldRef() = Theta.oldTime().primitiveField();
+    alpha.primitiveFieldRef() = alpha.oldTime().primitiveField();
+    U.primitiveFieldRef() = U.oldTime().primitiveField();
+    fields_.phi() = phiStart_();
+    fields_.alphaPhi() = alphaPhiStart_();
+    alpha.correctBoundaryConditions();
+    updateTransport_();
+    U.correctBoundaryConditions();
+    Theta.correctBoundaryConditions();
+    alphaWall_();
+    updateTransport_();
+
+    runTime_.setDeltaT(dtNew, false);
+    runTime_.setTime
+    (
+        runTime_.value() - dtFailed + dtNew, runTime_.timeIndex()
+    );
+    acceptedSinceCut_ = 0;
+    resetRatios();
+}
+
+
+void Foam::pseudoTimeControl::checkSteady()
+{
+    // The largest relative change per time step of Theta, alpha and U (per
+    // controlDict's deltaT in the adaptive mode)
+    const volScalarField& alpha = fields_.alpha;
+    const volScalarField& Theta = fields_.Theta;
+    const scalar dT =
+        gMax(mag(Theta.primitiveField() - Theta.oldTime().primitiveField()))
+       /max(gMax(mag(Theta.primitiveField())), VSMALL);
+    scalar residual = dT;
+    if (solveU_)
+    {
+        const volVectorField& U = fields_.U();
+        const scalar dU =
+            gMax(mag(U.primitiveField() - U.oldTime().primitiveField()))
+           /max(gMax(mag(U.primitiveField())), VSMALL);
+        const scalar dA =
+            gMax(mag(alpha.primitiveField() - alpha.oldTime().primitiveField()))
+           /max(gMax(alpha.primitiveField()), VSMALL);
+        residual = max(residual, max(dU, dA));
+        Info<< "  residuals: Theta " << dT << " U " << dU << " alpha " << dA
+            << endl;
+    }
+    // A cut pseudo-time step must not pass for convergence: the change per
+    // step is scaled to the step of controlDict (linear in deltaT near the
+    // steady state), so a state still drifting is never called steady
+    if (adaptiveTimeStep_)
+    {
+        residual *= deltaTMax_/runTime_.deltaTValue();
+    }
+    lastResidual_ = residual;
+
+    Info<< "Time = " << runTime_.timeName() << "  residual = " << residual
+        << "  mean(Theta) = "
+        << gSum(Theta.primitiveField()*mesh_.V())/totalVolume_;
+    if (solveU_)
+    {
+        Info<< "  solid volume change = "
+            << (gSum(alpha.primitiveField()*mesh_.V()) - solidVolume0_)
+              /solidVolume0_;
+    }
+    Info<< endl;
+
+    if (steadyTolerance_ > 0 && residual < steadyTolerance_)
+    {
+        steady_ = true;
+        Info<< "STEADY: residual " << residual << " < steadyTolerance "
+            << steadyTolerance_ << " at time " << runTime_.timeName() << endl;
+        if (!runTime_.writeTime())
+        {
+            runTime_.writeNow();
+        }
+    }
+}
+
+
+void Foam::pseudoTimeControl::extrapolate()
+{
+    // The segregated pseudo-time iteration of plane shear ends in one smooth,
+    // slowly decaying mode (solids drifting to the core while Theta follows):
+    // the increments shrink by a nearly constant ratio r per step. When r
+    // has been constant to accelerateTolerance over accelerateWindow steps,
+    // the state jumps to the limit of that geometric sequence,
+    // X + r/(1-r) dX, with dX the last increment; the jump is limited so
+    // that Theta and alpha stay within half their distance to the bounds.
+    // dX of alpha sums to zero (conservative update), so the jump conserves
+    // the solid volume. The steady state is the one of the plain iteration:
+    // the jump only shortens the way there.
+    volScalarField& alpha = fields_.alpha;
+    volScalarField& Theta = fields_.Theta;
+    volVectorField& U = fields_.U();
+    const scalar nT =
+        gSumSqr(Theta.primitiveField() - Theta.oldTime().primitiveField())
+       /sqr(max(gMax(Theta.primitiveField()), VSMALL));
+    const scalar nA =
+        gSumSqr(alpha.primitiveField() - alpha.oldTime().primitiveField())
+       /sqr(max(gMax(alpha.primitiveField()), VSMALL));
+    const scalar nU =
+        gSum(magSqr(U.primitiveField() - U.oldTime().primitiveField()))
+       /sqr(max(gMax(mag(U.primitiveField())), VSMALL));
+    const scalar norm = Foam::sqrt(nT + nA + nU);
+
+    if (lastNorm_ > 0 && norm > 0)
+    {
+        ratios_.append(norm/lastNorm_);
+    }
+    lastNorm_ = norm;
+
+    if (ratios_.size() < accelerateWindow_)
+    {
+        return;
+    }
+    const label n = ratios_.size();
+    scalar mean = 0;
+    for (label i = n - accelerateWindow_; i < n; ++i) mean += ratios_[i];
+    mean /= accelerateWindow_;
+    scalar dev = 0;
+    for (label i = n - accelerateWindow_; i < n; ++i)
+    {
+        dev = max(dev, mag(ratios_[i] - mean));
+    }
+    if (debugAccelerate_)
+    {
+        Info<< "accelerate: ratio mean " << mean << " max deviation " << dev
+            << endl;
+    }
+    if (!(mean > 0.5 && mean < 1 && dev < accelerateTolerance_*mean))
+    {
+        return;
+    }
+
+    scalar factor = min(mean/(1 - mean), 5000.0);
+    // keep Theta and alpha within half their distance to the bounds
+    forAll(Theta, celli)
+    {
+        const scalar dT = Theta[celli] - Theta.oldTime()[celli];
+        if (dT < 0)
+        {
+            factor = min(factor, 0.5*Theta[celli]/(-dT));
+        }
+        const scalar dA = alpha[celli] - alpha.oldTime()[celli];
+        if (dA < 0)
+        {
+            factor = min(factor, 0.5*alpha[celli]/(-dA));
+        }
+        else if (dA > 0)
+        {
+            factor = min(factor, 0.5*(granular::phiMax - alpha[celli])/dA);
+        }
+    }
+    reduce(factor, minOp<scalar>());
+
+    Info<< "ACCELERATE: increment ratio " << mean
+        << ", jump by " << factor << " increments" << endl;
+
+    const scalarField dTheta
+    (
+        Theta.primitiveField() - Theta.oldTime().primitiveField()
+    );
+    const scalarField dAlpha
+    (
+        alpha.primitiveField() - alpha.oldTime().primitiveField()
+    );
+    const vectorField dU(U.primitiveField() - U.oldTime().primitiveField());
+    Theta.primitiveFieldRef() += factor*dTheta;
+    alpha.primitiveFieldRef() += factor*dAlpha;
+    U.primitiveFieldRef() += factor*dU;
+    Theta.correctBoundaryConditions();
+    alpha.correctBoundaryConditions();
+    U.correctBoundaryConditions();
+    updateTransport_();
+
+    resetRatios();
+}
+
+
+void Foam::pseudoTimeControl::adaptStep()
+{
+    blockLogResidual_ += Foam::log(max(lastResidual_, VSMALL));
+    blockRises_ += (lastResidual_ > previousResidual_);
+    previousResidual_ = lastResidual_;
+    if (++blockSteps_ >= max(stallSteps_/2, 1))
+    {
+        const scalar blockMean = blockLogResidual_/blockSteps_;
+        if
+        (
+            blockMean > lastBlockMean_ + Foam::log(0.9)
+         && blockRises_ > 0.3*blockSteps_
+         && blockMean < Foam::log(1000*steadyTolerance_)
+         && 0.25*runTime_.deltaTValue() >= minDeltaTFraction_*deltaTMax_
+        )
+        {
+            if (nStallCuts_++ >= stallCuts_)
+            {
+                // a limit cycle of relative amplitude ~lastResidual around a
+                // state that no longer drifts: written and said, not steady
+                settled_ = true;
+                Info<< "NOT STEADY: the iteration settled at residual "
+                    << lastResidual_ << " > steadyTolerance "
+                    << steadyTolerance_
+                    << " (a limit cycle of that relative amplitude; "
+                    << stallCuts_
+                    << " cuts of deltaT did not remove it) at time "
+                    << runTime_.timeName() << endl;
+                runTime_.writeNow();
+            }
+            else
+            {
+                deltaTCeiling_ = 0.25*runTime_.deltaTValue();
+                Info<< "STALLED: the residual fell by less than 10 % over "
+                    << blockSteps_ << " steps and rose in " << blockRises_
+                    << " of them; deltaT " << runTime_.deltaTValue()
+                    << " -> " << deltaTCeiling_ << " for the rest of the run"
+                    << endl;
+                runTime_.setDeltaT(deltaTCeiling_, false);
+                acceptedSinceCut_ = 0;
+                resetRatios();
+            }
+            lastBlockMean_ = GREAT;
+        }
+        else
+        {
+            lastBlockMean_ = blockMean;
+        }
+        blockLogResidual_ = 0;
+        blockSteps_ = 0;
+        blockRises_ = 0;
+    }
+    if
+    (
+        runTime_.deltaTValue() < deltaTCeiling_
+     && ++acceptedSinceCut_ >= growSteps_
+    )
+    {
+        runTime_.setDeltaT
+        (
+            min(2*runTime_.deltaTValue(), deltaTCeiling_), false
+        );
+        acceptedSinceCut_ = 0;
+        resetRatios();
+    }
+}
+
+
+// * * * * * * * * * * * * * * * Member Functions  * * * * * * * * * * * * * //
+
+bool Foam::pseudoTimeControl::loop()
+{
+    if (steady_ || settled_ || !runTime_.run())
+    {
+        return false;
+    }
+    read();
+    runTime_++;
+    if (adaptiveTimeStep_)
+    {
+        phiStart_.reset
+        (
+            new surfaceScalarField("phiStart", fields_.phi())
+        );
+        alphaPhiStart_.reset
+        (
+            new surfaceScalarField("alphaPhiStart", fields_.alphaPhi())
+        );
+    }
+    return true;
+}
+
+
+bool Foam::pseudoTimeControl::accept(const label alphaBounded)
+{
+    if (!adaptiveTimeStep_)
+    {
+        return true;
+    }
+    const volScalarField& alpha = fields_.alpha;
+    const volScalarField& Theta = fields_.Theta;
+    OStringStream failure;
+    const scalarField& T = Theta.primitiveField();
+    const scalarField& T0 = Theta.oldTime().primitiveField();
+    const bool finite =
+        std::isfinite(gSum(T))
+     && std::isfinite(gSum(alpha.primitiveField()))
+     && std::isfinite(gSum(magSqr(fields_.U().primitiveField())));
+    if (!finite)
+    {
+        failure << "non-finite alpha, U or Theta";
+    }
+    else if (alphaBounded > 0)
+    {
+        failure << "alpha left (0, " << granular::phiMax << ") in "
+            << alphaBounded << " cells";
+    }
+    else if (gMax(T) > ThetaMax_)
+    {
+        failure << "max Theta " << gMax(T) << " > ThetaMax " << ThetaMax_;
+    }
+    else
+    {
+        scalar change = 1;
+        forAll(T, celli)
+        {
+            const scalar a = max(T[celli], VSMALL);
+            const scalar b = max(T0[celli], VSMALL);
+            change = max(change, max(a/b, b/a));
+        }
+        reduce(change, maxOp<scalar>());
+        if (change <= maxThetaChange_)
+        {
+            return true;
+        }
+        failure << "Theta changed by a factor " << change
+            << " > maxThetaChange " << maxThetaChange_ << " in one step";
+    }
+    reject(failure.str());
+    return false;
+}
+
+
+void Foam::pseudoTimeControl::converge()
+{
+    checkSteady();
+    if (accelerate_ && solveU_ && !steady_)
+    {
+        extrapolate();
+    }
+    if (adaptiveTimeStep_ && !steady_)
+    {
+        adaptStep();
+    }
+}
+
+
+void Foam::pseudoTimeControl::report() const
+{
+    if (nRejected_)
+    {
+        Info<< "REJECTED STEPS: " << nRejected_
+            << " pseudo-time steps were taken back and retried smaller"
+            << endl;
+    }
+    if (steadyTolerance_ > 0 && !steady_ && !settled_)
+    {
+        Info<< "NOT STEADY: the end time " << runTime_.timeName()
+            << " was reached with residual " << lastResidual_
+            << " > steadyTolerance " << steadyTolerance_ << endl;
+    }
+}

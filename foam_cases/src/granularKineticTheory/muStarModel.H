@@ -1,0 +1,88 @@
+/*---------------------------------------------------------------------------*\
+Class
+    Foam::granular::muStarModel
+
+Description
+    The form of mu_k* (the grad-phi heat flux coefficient, model.md sec. 2),
+    selected by the entry 'muForm' (default gd99). The forms differ in the
+    density derivative of the cooling rate that enters mu_k:
+        gd99   d ln chi/d phi  (Garzo-Dufty 1999)
+        mfix   d chi/d phi     (as MFIX codes it; the open point of model.md)
+\*---------------------------------------------------------------------------*/
+
+#ifndef granularMuStarModel_H
+#define granularMuStarModel_H
+
+#include "dictionary.H"
+#include "runTimeSelectionTables.H"
+
+namespace Foam
+{
+namespace granular
+{
+
+class muStarModel
+{
+public:
+
+    TypeName("muStarModel");
+
+    declareRunTimeSelectionTable
+    (
+        autoPtr,
+        muStarModel,
+        dictionary,
+        (const dictionary& dict),
+        (dict)
+    );
+
+    explicit muStarModel(const dictionary&) {}
+
+    //- The form named by 'muForm' (default gd99)
+    static autoPtr<muStarModel> New(const dictionary& dict);
+
+    virtual ~muStarModel() = default;
+
+    //- The density derivative in mu_k from chi = g0 and dchi = dg0/dphi
+    virtual scalar densityDerivative(scalar chi, scalar dchi) const = 0;
+};
+
+
+namespace muStarModels
+{
+
+class gd99
+:
+    public muStarModel
+{
+public:
+
+    TypeName("gd99");
+    explicit gd99(const dictionary& dict) : muStarModel(dict) {}
+    scalar densityDerivative(scalar chi, scalar dchi) const override
+    {
+        return dchi/chi;
+    }
+};
+
+
+class mfix
+:
+    public muStarModel
+{
+public:
+
+    TypeName("mfix");
+    explicit mfix(const dictionary& dict) : muStarModel(dict) {}
+    scalar densityDerivative(scalar, scalar dchi) const override
+    {
+        return dchi;
+    }
+};
+
+} // End namespace muStarModels
+
+} // End namespace granular
+} // End namespace Foam
+
+#endif

@@ -1,0 +1,1 @@
+../constantKDissipation.C
