@@ -54,6 +54,23 @@ def read_internal_field(case: str | Path, time_name: str, name: str) -> np.ndarr
     return None
 
 
+def read_patch_entry(case: str | Path, time_name: str, name: str, patch: str, key: str = "value") -> np.ndarray:
+    """One entry of a patch of an ASCII field file ('uniform x', 'uniform (x y z)' or a list), as a flat array."""
+    text = (Path(case) / time_name / name).read_text().split("boundaryField", 1)[1]
+    block = re.search(rf"\n\s*{re.escape(patch)}\s*\{{(.*?)\}}", text, re.S)
+    entry = re.search(rf"\b{re.escape(key)}\s+(.*?);", block.group(1), re.S) if block else None
+    if entry is None:
+        raise KeyError(f"{name}: no entry '{key}' in patch '{patch}' at time {time_name}")
+    body = re.sub(r"nonuniform\s+List<\w+>\s*\d+|uniform", " ", entry.group(1))
+    return np.array(body.replace("(", " ").replace(")", " ").split(), dtype=float)
+
+
+def latest_time(case: str | Path) -> str:
+    """The name of the latest time directory of a case."""
+    times = [(float(d.name), d.name) for d in Path(case).iterdir() if d.is_dir() and _is_time(d.name)]
+    return max(times)[1]
+
+
 def read_fields(case: str | Path) -> Fields:
     """Cell centres and fields of the latest time: geometry and fields from foamToVTK's VTU with meshio;
     the values are then taken at full precision from the ASCII time directory (foamToVTK writes float32)

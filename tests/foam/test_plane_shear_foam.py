@@ -15,7 +15,7 @@ import shutil
 import numpy as np
 import pytest
 
-from pydriver.foam import command as run_cli, scenes
+from pydriver.foam import command as run_cli, read as foam_read, scenes
 
 pytestmark = pytest.mark.openfoam
 
@@ -25,17 +25,19 @@ MODELS = ("kt", "mkt", "ekt")
 
 # Tolerances of the comparison with solve_bvp: 1.5 x the error measured at each mesh (in the comment, the
 # measured value, default scene: e = 0.9, 7500 particles, Psi = 0.1, conductive wall flux). Columns:
-# max |phi - phi_bvp|, max |u - u_bvp|/(U/2), max |T/T_bvp - 1|, |slip/slip_bvp - 1|.
+# max |phi - phi_bvp|, max |u - u_bvp|/(U/2), max |T/T_bvp - 1| over the cells, |slip/slip_bvp - 1| and
+# |T_wall/T_bvp(0) - 1| (the wall face values).
+QUANTITIES = ("phi", "u/(U/2)", "T (relative)", "slip (relative)", "T at the wall (relative)")
 TOLERANCE = {
-    ("kt", 20): (9.4e-3, 1.3e-2, 0.25, 2.1e-2),      # measured 6.27e-3, 8.67e-3, 0.164, 1.42e-2
-    ("kt", 40): (2.3e-3, 3.1e-3, 6.0e-2, 4.9e-3),    # measured 1.55e-3, 2.07e-3, 4.00e-2, 3.26e-3
-    ("kt", 80): (6.0e-4, 8.0e-4, 1.5e-2, 1.2e-3),    # measured 4.00e-4, 5.35e-4, 1.03e-2, 8.13e-4
-    ("mkt", 20): (8.0e-3, 1.2e-2, 0.15, 2.3e-2),     # measured 5.35e-3, 7.97e-3, 0.103, 1.53e-2
-    ("mkt", 40): (2.0e-3, 2.9e-3, 3.8e-2, 5.5e-3),   # measured 1.34e-3, 1.95e-3, 2.53e-2, 3.66e-3
-    ("mkt", 80): (5.1e-4, 7.4e-4, 9.7e-3, 1.4e-3),   # measured 3.41e-4, 4.93e-4, 6.44e-3, 9.07e-4
-    ("ekt", 20): (6.5e-3, 1.0e-2, 0.12, 1.9e-2),     # measured 4.34e-3, 6.68e-3, 8.17e-2, 1.27e-2
-    ("ekt", 40): (1.6e-3, 2.5e-3, 3.1e-2, 4.5e-3),   # measured 1.07e-3, 1.65e-3, 2.06e-2, 3.02e-3
-    ("ekt", 80): (3.8e-4, 5.8e-4, 7.3e-3, 1.1e-3),   # measured 2.51e-4, 3.90e-4, 4.87e-3, 7.20e-4
+    ("kt", 20): (9.4e-3, 1.3e-2, 0.25, 2.1e-2, 4.0e-2),      # measured 6.27e-3, 8.67e-3, 0.164, 1.42e-2, 2.66e-2
+    ("kt", 40): (2.3e-3, 3.1e-3, 6.0e-2, 4.9e-3, 9.3e-3),    # measured 1.55e-3, 2.07e-3, 4.00e-2, 3.26e-3, 6.17e-3
+    ("kt", 80): (6.0e-4, 8.0e-4, 1.5e-2, 1.2e-3, 2.3e-3),    # measured 4.00e-4, 5.35e-4, 1.03e-2, 8.13e-4, 1.56e-3
+    ("mkt", 20): (8.0e-3, 1.2e-2, 0.15, 2.3e-2, 3.8e-2),     # measured 5.35e-3, 7.97e-3, 0.103, 1.53e-2, 2.53e-2
+    ("mkt", 40): (2.0e-3, 2.9e-3, 3.8e-2, 5.5e-3, 9.1e-3),   # measured 1.34e-3, 1.95e-3, 2.53e-2, 3.66e-3, 6.09e-3
+    ("mkt", 80): (5.1e-4, 7.4e-4, 9.7e-3, 1.4e-3, 2.3e-3),   # measured 3.41e-4, 4.93e-4, 6.44e-3, 9.07e-4, 1.53e-3
+    ("ekt", 20): (6.5e-3, 1.0e-2, 0.12, 1.9e-2, 3.2e-2),     # measured 4.34e-3, 6.68e-3, 8.17e-2, 1.27e-2, 2.14e-2
+    ("ekt", 40): (1.6e-3, 2.5e-3, 3.1e-2, 4.5e-3, 7.7e-3),   # measured 1.07e-3, 1.65e-3, 2.06e-2, 3.02e-3, 5.14e-3
+    ("ekt", 80): (3.8e-4, 5.8e-4, 7.3e-3, 1.1e-3, 1.8e-3),   # measured 2.51e-4, 3.90e-4, 4.87e-3, 7.20e-4, 1.20e-3
 }
 # observed orders 20->40->80 lie in 1.95-2.12 for every quantity and model (second-order FV, smooth solution)
 ORDER_RANGE = (1.85, 2.25)
@@ -48,11 +50,11 @@ def run(tmp_path_factory):
     base = tmp_path_factory.mktemp("plane")
     done: dict[tuple, dict] = {}
 
-    def get(model: str, cells: int, processes: int = 1) -> dict:
-        key = (model, cells, processes)
+    def get(model: str, cells: int, processes: int = 1, flux_form: str = "conductive") -> dict:
+        key = (model, cells, processes, flux_form)
         if key not in done:
-            params = {"cells": cells} if processes == 1 else {"cells": cells, "processes": processes}
-            done[key] = run_cli.run_scene("plane-shear", model, params, base / f"{model}-{cells}-{processes}",
+            params = {"cells": cells, "flux_form": flux_form, **({"processes": processes} if processes > 1 else {})}
+            done[key] = run_cli.run_scene("plane-shear", model, params, base / "-".join(map(str, key)),
                                           show_progress=False)
         return done[key]
 
@@ -60,12 +62,12 @@ def run(tmp_path_factory):
 
 
 @functools.lru_cache(maxsize=None)
-def _bvp(model: str):
+def _bvp(model: str, flux_form: str = "conductive"):
     """The solve_bvp reference of the same scene: same material, t_c, phi_mean, walls and flux form."""
     from pydriver.theory import plane_shear_bvp as bvp
     from pydriver.theory.closures import Granular
 
-    p = scenes.resolve("plane-shear", model, {})
+    p = scenes.resolve("plane-shear", model, {"flux_form": flux_form})
     mat = Granular(d=p["d"], rho=p["rho"], e=p["e"], g0_form=p["g0_form"], mu_form=p["mu_form"])
     case = bvp.PlaneShearCase(mat=mat, model=model, t_c=p["t_c"], phi_mean=p["phi_mean"],
                               specularity=p["specularity"], e_wall=p["e_wall"], wall_form=p["wall_form"],
@@ -75,16 +77,18 @@ def _bvp(model: str):
     return sol, p
 
 
-def _errors(run, model: str, cells: int) -> tuple[float, float, float, float]:
-    out = run(model, cells)
+def _errors(run, model: str, cells: int, flux_form: str = "conductive") -> tuple[float, ...]:
+    out = run(model, cells, flux_form=flux_form)
     assert out["steady"], out["message"]
-    sol, p = _bvp(model)
+    sol, p = _bvp(model, flux_form)
     y, u, T, phi = np.loadtxt(out["profiles"], delimiter=",", skiprows=1).T
+    T_wall = float(foam_read.read_patch_entry(out["case"], foam_read.latest_time(out["case"]), "Theta", "bottom")[0])
     # solve_bvp's adaptive mesh has >1000 nodes: its linear interpolation error is < 1e-6, far below these
     return (float(np.max(np.abs(phi - np.interp(y, sol.y, sol.phi)))),
             float(np.max(np.abs(u - np.interp(y, sol.y, sol.u)))) / (p["U"] / 2),
             float(np.max(np.abs(T / np.interp(y, sol.y, sol.T) - 1.0))),
-            abs(out["slip"] / sol.slip_velocity - 1.0))
+            abs(out["slip"] / sol.slip_velocity - 1.0),
+            abs(T_wall / sol.T[0] - 1.0))
 
 
 @pytest.fixture(scope="module")
@@ -130,8 +134,7 @@ def test_against_bvp(run, model, cells):
     """Whole profiles of phi, u, T and the wall slip against solve_bvp, within 1.5x the error measured at
     this mesh (TOLERANCE): a change of the discretisation, the closures or the wall conditions shows."""
     errors = _errors(run, model, cells)
-    for name, err, tol in zip(("phi", "u/(U/2)", "T (relative)", "slip (relative)"), errors,
-                              TOLERANCE[(model, cells)]):
+    for name, err, tol in zip(QUANTITIES, errors, TOLERANCE[(model, cells)]):
         assert err < tol, f"{model}, {cells} cells: {name} differs from solve_bvp by {err:.3e} (allowed {tol:.3e})"
 
 
@@ -142,7 +145,19 @@ def test_second_order_convergence(run, model):
     errs = np.array([_errors(run, model, n) for n in MESHES])
     orders = np.log(errs[:-1] / errs[1:]) / np.log(np.array(MESHES[1:]) / np.array(MESHES[:-1]))[:, None]
     lo, hi = ORDER_RANGE
-    assert np.all((orders > lo) & (orders < hi)), f"{model}: observed orders (phi, u, T, slip) {orders.round(2)}"
+    assert np.all((orders > lo) & (orders < hi)), f"{model}: observed orders of {QUANTITIES}: {orders.round(2)}"
+
+
+@pytest.mark.slow
+@pytest.mark.xfail(strict=True, reason="issue 13: with fluxForm total the Theta wall condition divides by kappa, not "
+                                       "kappa_eff: measured wall orders 40->80 cells 1.66 (T_wall), 1.78 (slip)")
+def test_total_flux_form_second_order_at_the_wall(run):
+    """fluxForm total (the whole heat flux at the wall is G - D) against solve_bvp with energy_bc "total": second
+    order everywhere, the wall values included (KT, 20 -> 40 -> 80 cells)."""
+    errs = np.array([_errors(run, "kt", n, "total") for n in MESHES])
+    orders = np.log(errs[:-1] / errs[1:]) / np.log(np.array(MESHES[1:]) / np.array(MESHES[:-1]))[:, None]
+    lo, hi = ORDER_RANGE
+    assert np.all((orders > lo) & (orders < hi)), f"fluxForm total: observed orders of {QUANTITIES}: {orders.round(2)}"
 
 
 @pytest.mark.parametrize("model", MODELS)

@@ -16,14 +16,13 @@ a wall restitution different from e and a specularity other than the default, so
 
 from __future__ import annotations
 
-import re
 from pathlib import Path
 
 import numpy as np
 import pytest
 
 from pydriver.foam import command as run_cli
-from pydriver.foam.read import read_internal_field
+from pydriver.foam.read import latest_time, read_internal_field, read_patch_entry
 from pydriver.theory import closures as cl, walls
 
 pytestmark = pytest.mark.openfoam
@@ -33,20 +32,6 @@ E_WALL = 0.8
 SPECULARITY = 0.3
 # the written state is steady to the solver's tolerance 1e-8 per step; the conditions hold to ~1e-9 there
 RTOL = 1e-7
-
-
-def _latest(case: Path) -> Path:
-    times = [(float(d.name), d) for d in case.iterdir() if d.is_dir() and re.fullmatch(r"[0-9.eE+-]+", d.name)]
-    return max(times)[1]
-
-
-def _entry(time_dir: Path, field: str, patch: str, key: str) -> np.ndarray:
-    """A patch entry (one face) of a written field file: 'uniform x', 'uniform (x y z)' or a 1-element list."""
-    text = (time_dir / field).read_text()
-    block = re.search(rf"\n\s*{patch}\s*\{{(.*?)\}}", text.split("boundaryField", 1)[1], re.S).group(1)
-    value = re.search(rf"\b{key}\s+(.*?);", block, re.S).group(1)
-    value = re.sub(r"nonuniform\s+List<\w+>\s*1|uniform", " ", value).replace("(", " ").replace(")", " ")
-    return np.array(value.split(), dtype=float)
 
 
 def _kappa_eff(tr: cl.Transport, phi: float, T: float, mat: cl.Granular) -> float:
@@ -70,25 +55,25 @@ def test_wall_conditions_against_python(tmp_path, wall_form, flux_form):
     out = run_cli.run_scene("plane-shear", "kt", params, tmp_path / "case", show_progress=False)
     assert out["steady"], out["message"]
     case = Path(out["case"])
-    t = _latest(case)
+    t = latest_time(case)
     mat = cl.Granular(e=0.9)  # the scene's default material (d = 8 mm, rho = 2700, Torquato, gd99)
     H = 0.2
     delta = 2.0 * CELLS / H
-    alpha_c = read_internal_field(case, t.name, "alpha")
-    theta_c = read_internal_field(case, t.name, "Theta")
-    u_c = read_internal_field(case, t.name, "U")[:, 0]
+    alpha_c = read_internal_field(case, t, "alpha")
+    theta_c = read_internal_field(case, t, "Theta")
+    u_c = read_internal_field(case, t, "U")[:, 0]
     for patch, cell in (("bottom", 0), ("top", CELLS - 1)):
         # what the files say the condition was given
-        assert _entry(t, "Theta", patch, "restitution")[0] == pytest.approx(E_WALL, rel=1e-15)
-        assert _entry(t, "Theta", patch, "specularity")[0] == pytest.approx(SPECULARITY, rel=1e-15)
-        T_b = float(_entry(t, "Theta", patch, "value")[0])
-        U_b = float(_entry(t, "U", patch, "value")[0])
-        U_w = float(_entry(t, "U", patch, "wallVelocity")[0])
-        phi_b = float(alpha_c[cell] + _entry(t, "alpha", patch, "gradient")[0] / delta)
+        assert read_patch_entry(case, t, "Theta", patch, "restitution")[0] == pytest.approx(E_WALL, rel=1e-15)
+        assert read_patch_entry(case, t, "Theta", patch, "specularity")[0] == pytest.approx(SPECULARITY, rel=1e-15)
+        T_b = float(read_patch_entry(case, t, "Theta", patch, "value")[0])
+        U_b = float(read_patch_entry(case, t, "U", patch, "value")[0])
+        U_w = float(read_patch_entry(case, t, "U", patch, "wallVelocity")[0])
+        phi_b = float(alpha_c[cell] + read_patch_entry(case, t, "alpha", patch, "gradient")[0] / delta)
         T_c, U_c = float(theta_c[cell]), float(u_c[cell])
         tr = cl.transport(phi_b, T_b, mat)
         # the written wall pressure is the closures' p at (alpha_b, Theta_b): alpha_b is read right
-        assert float(_entry(t, "p", patch, "value")[0]) == pytest.approx(float(tr.pressure), rel=1e-12)
+        assert float(read_patch_entry(case, t, "p", patch, "value")[0]) == pytest.approx(float(tr.pressure), rel=1e-12)
         slip = U_b - U_w
         F = float(walls.friction_coefficient(phi_b, T_b, mat, SPECULARITY, wall_form))
         G = float(walls.slip_generation(phi_b, T_b, slip, mat, SPECULARITY, wall_form))
