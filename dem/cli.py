@@ -42,6 +42,8 @@ def _parser() -> argparse.ArgumentParser:
 def _coerce(cls, key: str, text: str):
     f = {f.name: f for f in fields(cls)}[key]
     md = f.metadata
+    if "text" in md:  # a file name (psd_table)
+        return text
     if "choices" in md:  # a word key (wall_lattice)
         if text not in md["choices"]:
             raise _bad_input(f"{key}={text!r} is not allowed: allowed one of {', '.join(md['choices'])}")
@@ -104,7 +106,8 @@ def main(argv: list[str] | None = None) -> int:
         if ns.keys:
             for f in fields(params):
                 md = f.metadata
-                allowed = "|".join(md["choices"]) if "choices" in md else f"[{md['lo']:g}, {md['hi']:g}]"
+                allowed = ("|".join(md["choices"]) if "choices" in md else "text" if "text" in md
+                           else f"[{md['lo']:g}, {md['hi']:g}]")
                 print(f"{f.name:18s} default {getattr(params, f.name)!r:12}  {allowed}  {md['doc']}")
             return 0
         params.validate()

@@ -2,6 +2,11 @@
 
 A backend names its allowed parameter keys and runs one case into a result dictionary; the sweep
 machinery (pydriver.study.sweeps) owns resumption, atomic results and the table.
+
+Every backend takes the material keys (pydriver.theory.material): a size distribution (psd, psd_d50,
+psd_spread, psd_table), which the DEM samples and the continuum replaces by its Sauter mean d32, and the
+air around the particles (gas_T, gas_p). Every case's outputs carry the distribution's diameters
+(psd_*) when one is given, and the dry-granular check (gas_*) at the temperature the case reached.
 """
 from __future__ import annotations
 
@@ -11,7 +16,55 @@ from pathlib import Path
 from typing import Any, Protocol
 
 from pydriver.atomic import write_csv_atomic
+from pydriver.theory import material
 from pydriver.theory.validation import ParameterError
+
+PSD_KEYS = {"psd": "size distribution: lognormal | ggs | table (pydriver.theory.material)",
+            "psd_d50": "mass median diameter of the psd, m", "psd_spread": "lognormal s | ggs exponent m",
+            "psd_table": "CSV of d (m), passing (cumulative mass fraction)"}
+GAS_KEYS = {"gas": "air (default) | none: the gas between the particles, none for vacuum or reduced units",
+            "gas_T": "air temperature, K (dry-granular check; default 293.15)",
+            "gas_p": "air pressure, Pa (dry-granular check; default 101325)"}
+GAS_WARNING = ("the interstitial air matters in some cases (gas_matters = True: collision Stokes number or "
+               "drag/granular pressure past its threshold): the dry-granular model does not hold there")
+
+
+def _pop_gas(params: dict[str, Any]) -> tuple[float, float] | None:
+    """The air's (T, p) for the dry-granular check, or None with gas = none."""
+    gas = params.pop("gas", "air")
+    state = (float(params.pop("gas_T", 293.15)), float(params.pop("gas_p", 101325.0)))
+    if gas not in ("air", "none"):
+        raise ParameterError("gas", gas, "air or none")
+    return state if gas == "air" else None
+
+
+def _continuum_sizes(params: dict[str, Any]) -> dict[str, Any]:
+    """Replace a psd by its Sauter mean d32 (the continuum's one d); return the psd record for the outputs."""
+    psd = str(params.pop("psd", "none"))
+    keys = (params.pop("psd_d50", 0.0), params.pop("psd_spread", 0.0), params.pop("psd_table", ""))
+    if psd == "none":
+        return {}
+    if "d" in params:
+        raise ParameterError("d", params["d"], "left out with a psd: the continuum's d is the distribution's "
+                             "Sauter mean")
+    summary = material.describe(material.SizeDistribution(psd, float(keys[0]), float(keys[1]), str(keys[2])))
+    if not summary.single_d:
+        warnings.warn(summary.note)
+    params["d"] = summary.d32
+    return summary.as_dict()
+
+
+def _gas(d: float, rho: float, phi: float | None, e: float, T: float | None, gas: tuple[float, float] | None
+         ) -> dict[str, Any]:
+    """The dry-granular check at the case's temperature; none (with the reason) when the case has no T."""
+    if gas is None:
+        return {"gas": "none", "gas_matters": None, "gas_message": "gas = none: no gas judged (vacuum, reduced units)"}
+    if T is None or phi is None or not (T > 0 and phi > 0):
+        return {"gas_matters": None, "gas_message": "no temperature to judge the gas at"}
+    check = material.gas_check(d, rho, phi, e, T, *gas)
+    if check.gas_matters:
+        warnings.warn(GAS_WARNING)
+    return check.as_dict()
 
 
 class Backend(Protocol):
@@ -33,19 +86,34 @@ class TheoryBackend:
     name = "theory"
     _SHEAR = {"phi": "solid fraction", "e": "restitution", "kstar": "k_n/(rho d^3 gammadot^2)",
               "tc_gammadot": "gammadot t_c", "g0_form": "torquato|carnahan-starling",
-              "mu_form": "gd99|mfix", "k_form": "exponential|luding|luding-printed"}
+              "mu_form": "gd99|mfix", "k_form": "exponential|luding|luding-printed",
+              "d": "diameter, m (only for the gas check: T* does not depend on it)",
+              "rho": "density, kg/m^3 (gas check)", "gammadot": "shear rate, 1/s (gas check)"}
     _COOLING = {"phi": "solid fraction", "e": "restitution", "d": "diameter, m", "rho": "density, kg/m^3",
                 "T0": "initial temperature, m^2/s^2", "t_end": "end time, s", "kn": "normal stiffness N/m",
                 "tc": "contact time, s", "k_form": "K form"}
 
     def keys(self, scene: str, model: str) -> dict[str, str]:
         if scene == "simple-shear":
-            return self._SHEAR
+            return {**self._SHEAR, **PSD_KEYS, **GAS_KEYS}
         if scene == "cooling":
-            return self._COOLING
+            return {**self._COOLING, **PSD_KEYS, **GAS_KEYS}
         return {}
 
     def run(self, scene: str, model: str, params: dict[str, Any], case_dir: Path) -> dict[str, Any]:
+        params = dict(params)
+        gas = _pop_gas(params)
+        sizes = _continuum_sizes(params)
+        out = self._run(scene, model, params, case_dir)
+        d, rho = float(params.get("d", 0.008)), float(params.get("rho", 2700.0))
+        if scene == "simple-shear":
+            T_star = out.get("T_star")
+            T = None if T_star is None else T_star * (float(params.get("gammadot", 1.0)) * d) ** 2
+        else:
+            T = out["T_end"]  # the coldest state of the run: where the gas weighs most
+        return {**out, **sizes, **_gas(d, rho, params["phi"], params["e"], T, gas)}
+
+    def _run(self, scene: str, model: str, params: dict[str, Any], case_dir: Path) -> dict[str, Any]:
         from pydriver.theory import closures, homogeneous
 
         if model == "dem":
@@ -88,7 +156,7 @@ class DemBackend:
                 "cooling": scenes.Cooling}[scene]
 
     def keys(self, scene: str, model: str) -> dict[str, str]:
-        return {**self._scene_class(scene).keys(), **self.ENGINE_KEYS}
+        return {**self._scene_class(scene).keys(), **self.ENGINE_KEYS, **GAS_KEYS}
 
     def resumable(self, scene: str, model: str, params: dict[str, Any], case_dir: Path) -> bool:
         return (case_dir / self.CHECKPOINT).is_file()  # whether it fits this case is judged when it is loaded
@@ -97,6 +165,8 @@ class DemBackend:
         from dem.output import CheckpointError
         from dem.runner import run
 
+        params = dict(params)
+        gas = _pop_gas(params)
         engine = params.get("engine", "dem")
         processes = params.get("processes", 1)
         scene_params = self._scene_class(scene)(**{k: v for k, v in params.items() if k not in self.ENGINE_KEYS})
@@ -104,8 +174,8 @@ class DemBackend:
         if engine == "lammps":  # not checkpointed: an interrupted LAMMPS case reruns from its start
             from dem import lammps
 
-            return {**lammps.run(scene_params, out=case_dir, processes=processes).summary(), "engine": "lammps",
-                    "processes": processes}
+            return {**self._finish(lammps.run(scene_params, out=case_dir, processes=processes), scene_params, gas),
+                    "engine": "lammps", "processes": processes}
         if engine != "dem":
             raise ParameterError("engine", engine, "dem or lammps")
         if processes != 1:
@@ -113,13 +183,29 @@ class DemBackend:
         checkpoint = case_dir / self.CHECKPOINT
         if checkpoint.is_file():
             try:
-                return run(scene_params, out=case_dir, restart=checkpoint,
-                           checkpoint_wall_s=self.checkpoint_wall_s).summary()
+                return self._finish(run(scene_params, out=case_dir, restart=checkpoint,
+                                        checkpoint_wall_s=self.checkpoint_wall_s), scene_params, gas)
             except CheckpointError as exc:
                 warnings.warn(f"an interrupted DEM run's checkpoint was not used, the case started afresh: {exc}")
                 shutil.rmtree(case_dir)
                 case_dir.mkdir()
-        return run(scene_params, out=case_dir, checkpoint_wall_s=self.checkpoint_wall_s).summary()
+        return self._finish(run(scene_params, out=case_dir, checkpoint_wall_s=self.checkpoint_wall_s), scene_params, gas)
+
+    @staticmethod
+    def _finish(result: Any, p: Any, gas: tuple[float, float] | None) -> dict[str, Any]:
+        """The run's summary with the sizes it drew (psd_*) and the dry-granular check at the T it reached."""
+        out = result.summary()
+        sizes = dict(getattr(result, "info", {}).get("psd", {}))
+        if sizes and not sizes.get("psd_single_d", True):
+            warnings.warn(sizes["psd_note"])
+        T_star = out.get("T_star")
+        finite = T_star is not None and T_star == T_star
+        if p.scene == "cooling":
+            T = p.T0 * T_star if finite else None  # the cooling's T_star is T/T0 at the end
+        else:
+            gd = p.gammadot if p.scene == "simple-shear" else p.U / p.H
+            T = T_star * (gd * p.d) ** 2 if finite else None
+        return {**out, **sizes, **_gas(p.d, p.rho, out.get("phi", out.get("phi_box")), p.e, T, gas)}
 
 
 class OpenFoamBackend:
@@ -130,12 +216,24 @@ class OpenFoamBackend:
     def keys(self, scene: str, model: str) -> dict[str, str]:
         from pydriver.foam import scenes
 
-        return {name: par.help for name, par in scenes.PARAMETERS[scene].items()}
+        return {**{name: par.help for name, par in scenes.PARAMETERS[scene].items()}, **PSD_KEYS, **GAS_KEYS}
 
     def run(self, scene: str, model: str, params: dict[str, Any], case_dir: Path) -> dict[str, Any]:
         from pydriver.foam import command as run_cli
+        from pydriver.foam import scenes
 
-        return run_cli.run_scene(scene, model, params, case=case_dir / "case", show_progress=False)
+        params = dict(params)
+        gas = _pop_gas(params)
+        sizes = _continuum_sizes(params)
+        out = run_cli.run_scene(scene, model, params, case=case_dir / "case", show_progress=False)
+        p = scenes.resolve(scene, model, params)
+        if scene == "simple-shear":
+            phi, T = p["phi"], out.get("Theta")
+        elif scene == "cooling":
+            phi, T = p["phi"], out.get("T_end")
+        else:
+            phi, T = out.get("phi_core"), out.get("T_core")
+        return {**out, **sizes, **_gas(p["d"], p["rho"], phi, p["e"], T, gas)}
 
 
 BACKENDS: dict[str, Backend] = {b.name: b for b in (TheoryBackend(), DemBackend(), OpenFoamBackend())}

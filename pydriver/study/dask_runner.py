@@ -25,8 +25,10 @@ from contextlib import contextmanager
 from pathlib import Path
 from typing import Any, Callable, Iterator
 
-from pydriver.study.sweeps import RESULT_FILE, Case, StorageFault, run_case
 from pydriver.theory.validation import ParameterError
+
+# sweeps imports this module (lazily, for --scheduler) and hands it run_case: no import back, no cycle
+RunCase = Callable[[Any, Path], dict[str, Any]]
 
 CONNECT_TIMEOUT_S = 20.0  # a scheduler that does not answer in this long is refused (one line)
 LOCKS = ".locks"
@@ -69,21 +71,22 @@ def _case_lock(out: Path, case_id: str) -> Iterator[None]:
         os.close(fd)  # closing releases the lock
 
 
-def _result_text(case_dir: Path) -> str | None:
+def _result_text(result_file: Path) -> str | None:
     try:
-        return (case_dir / RESULT_FILE).read_text()
+        return result_file.read_text()
     except FileNotFoundError:
         return None
 
 
-def run_case_once(case: Case, case_dir: str, stale: str | None) -> dict[str, Any]:
+def run_case_once(run_case: RunCase, case: Any, case_dir: str, result_name: str, stale: str | None
+                  ) -> dict[str, Any]:
     """The task a worker runs: the case, unless another attempt recorded it since the client looked.
 
     `stale` is the result file's text when the client submitted the case (a failed case being retried),
     None if there was none; any other text found under the lock was written by a concurrent attempt."""
     folder = Path(case_dir)
     with _case_lock(folder.parent.parent, case.case_id):
-        found = _result_text(folder)
+        found = _result_text(folder / result_name)
         if found is not None and found != stale:
             try:
                 return json.loads(found)
@@ -92,36 +95,39 @@ def run_case_once(case: Case, case_dir: str, stale: str | None) -> dict[str, Any
         return run_case(case, folder)
 
 
-def task_key(out: Path, case: Case) -> str:
+def task_key(out: Path, case: Any) -> str:
     """A key per (results folder, case): a resubmitted case joins a task still known to the scheduler."""
     return f"pydriver-case-{case.case_id}-{hashlib.sha1(str(out).encode()).hexdigest()[:8]}"
 
 
-def run_cases(cases: list[Case], out: Path, scheduler: str, record: Callable[[dict[str, Any]], None],
-              lost: Callable[[Case, str], None]) -> None:
-    """Run `cases` on the scheduler's workers, calling record(result) as each completes (in completion order).
+def run_cases(cases: list[Any], out: Path, scheduler: str, record: Callable[[dict[str, Any]], None],
+              lost: Callable[[Any, str], None], run_case: RunCase, result_name: str,
+              fault_type: type[Exception]) -> None:
+    """Run `cases` on the scheduler's workers with run_case(case, folder) (sweeps.run_case), calling
+    record(result) as each completes, in completion order.
 
     A case whose workers kept dying (dask's KilledWorker, after its allowed failures) is not recorded: it is
     passed to lost(case, reason) and a rerun tries it again. A StorageFault from a worker stops the sweep:
-    the cases not started are cancelled, those running finish and are kept, and the fault is raised."""
+    (fault_type) the cases not started are cancelled, those running finish and are kept, and it is raised."""
     from distributed import as_completed
     from distributed.scheduler import KilledWorker
 
     client = connect(scheduler)
-    fault: StorageFault | None = None
+    fault: Exception | None = None
     try:
         futures = {}
         for case in cases:
             case_dir = out / "cases" / case.case_id
-            fut = client.submit(run_case_once, case, str(case_dir), _result_text(case_dir),
-                                key=task_key(out, case), pure=False, retries=0)
+            fut = client.submit(run_case_once, run_case, case, str(case_dir), result_name,
+                                _result_text(case_dir / result_name), key=task_key(out, case), pure=False,
+                                retries=0)
             futures[fut] = case
         done = as_completed(list(futures), loop=client.loop)
         for fut in done:
             case = futures[fut]
             try:
                 result = fut.result()
-            except StorageFault as exc:  # start nothing new; what runs finishes and is kept
+            except fault_type as exc:  # a full disk: start nothing new; what runs finishes and is kept
                 fault = fault or exc
                 for other in futures:
                     if not other.done():

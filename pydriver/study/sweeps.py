@@ -164,7 +164,30 @@ def sweep_from_dict(data: dict[str, Any], source: str = "<python>") -> Sweep:
             if key not in allowed:
                 raise ParameterError(f"parameters.{key}", grid[key][0],
                                      f"a parameter of {scene}/{model} ({chosen.name}): " + ", ".join(sorted(allowed)))
+    _check_sizes(sweep)
     return sweep
+
+
+def _check_sizes(sweep: Sweep) -> None:
+    """Refuse a bad size distribution (one line naming its key) before any case runs."""
+    from pydriver.theory.material import SizeDistribution, describe
+
+    keys = ("psd", "psd_d50", "psd_spread", "psd_table")
+    seen: set[tuple[Any, ...]] = set()
+    for case in sweep.cases():
+        spec = tuple(case.params.get(k, d) for k, d in zip(keys, ("none", 0.0, 0.0, "")))
+        if spec[0] == "none" or spec in seen:
+            continue
+        if "d" in case.params:
+            raise ParameterError("parameters.d", case.params["d"], "left out with a psd: d is then the "
+                                 "distribution's Sauter mean")
+        seen.add(spec)
+        try:
+            describe(SizeDistribution(str(spec[0]), float(spec[1]), float(spec[2]), str(spec[3])))
+        except ParameterError as exc:
+            raise ParameterError(f"parameters.{exc.name}", exc.value, exc.allowed) from None
+        except (TypeError, ValueError):
+            raise ParameterError("parameters.psd_d50", spec[1], "numbers for psd_d50 and psd_spread") from None
 
 
 # ------------------------------------------------------------------ running
@@ -359,7 +382,7 @@ def run_sweep(sweep: Sweep, out: str | Path, workers: int = 1, retry_failed: boo
             summary.failures.append({"case_id": case.case_id, "reason": reason})
             bar({"case_id": case.case_id, "status": "lost"})
 
-        dask_runner.run_cases(todo, out, scheduler, record, lost)
+        dask_runner.run_cases(todo, out, scheduler, record, lost, run_case, RESULT_FILE, StorageFault)
     elif workers == 1 or len(todo) <= 1:
         for case in todo:
             record(run_case(case, out / "cases" / case.case_id))

@@ -206,13 +206,13 @@ class GasCheck:
     """Whether the dry-granular assumption holds: air at T_gas, p_gas around particles of d, rho at T."""
 
     gas: str
-    T_gas: float              # K
-    p_gas: float              # Pa
-    rho_gas: float            # kg/m^3 (fluids)
-    mu_gas: float             # Pa s (fluids)
+    T_air: float              # K
+    p_air: float              # Pa
+    rho_air: float            # kg/m^3 (fluids)
+    mu_air: float             # Pa s (fluids)
     d: float                  # m
     rho_p: float              # kg/m^3
-    T: float                  # granular temperature used, m^2/s^2
+    T_granular: float         # granular temperature judged at, m^2/s^2
     stokes: float             # collision Stokes number rho_p d v / (9 mu), v = 4 sqrt(T/pi)
     restitution_kept: float   # e_wet / e_dry = exp(-35/St) (Legendre et al. 2006)
     reynolds: float           # rho_g v_f d / mu, v_f = sqrt(3T)
@@ -221,7 +221,7 @@ class GasCheck:
     message: str
 
     def as_dict(self, prefix: str = "gas_") -> dict[str, Any]:
-        return {prefix + k: v for k, v in asdict(self).items()}
+        return {(k if k.startswith(prefix) or k == "gas" else prefix + k): v for k, v in asdict(self).items()}
 
 
 def air(T_gas: float, p_gas: float) -> tuple[float, float]:

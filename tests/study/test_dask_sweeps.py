@@ -123,10 +123,11 @@ def test_an_attempt_finding_the_case_recorded_returns_it_without_rerunning(tmp_p
     first = run_case(case, folder)
     stamp = (folder / "result.json").stat().st_mtime_ns
     # submitted before the first attempt wrote its result (stale=None): a second run would rewrite the file
-    assert dask_runner.run_case_once(case, str(folder), None) == json.loads(json.dumps(first))
+    assert dask_runner.run_case_once(run_case, case, str(folder), "result.json", None) == json.loads(json.dumps(first))
     assert (folder / "result.json").stat().st_mtime_ns == stamp
     # a failed result seen at submission (stale = its text) is retried, as --retry-failed asks
-    retried = dask_runner.run_case_once(case, str(folder), (folder / "result.json").read_text())
+    retried = dask_runner.run_case_once(run_case, case, str(folder), "result.json",
+                                        (folder / "result.json").read_text())
     assert retried["status"] == "done" and (folder / "result.json").stat().st_mtime_ns != stamp
 
 
