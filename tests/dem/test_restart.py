@@ -1,5 +1,9 @@
-"""Checkpoint and restart continue bit-identically; runs are deterministic (also across thread counts)."""
+"""Checkpoint and restart continue bit-identically; runs are deterministic: bit-identical for a given thread
+count (also between processes), and 1 and 2 threads agree to round-off (they then diverge chaotically).
+"""
 from __future__ import annotations
+
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -48,16 +52,54 @@ def test_run_restart_bit_identical(tmp_path, scene):
     assert r_full.T_star == r_rest.T_star
 
 
-@pytest.mark.parametrize("threads", [1, 2])
-def test_deterministic_for_a_thread_count(threads):
-    import numba
-    if numba.config.NUMBA_NUM_THREADS < threads:
-        pytest.skip("not enough threads")
-    p = SimpleShear(phi=0.5, particles=400, kstar=1e4, strain=0.5, samples=10, threads=threads)
-    r1 = dem.run(p)
-    r2 = dem.run(p)
-    assert r1.T_star == r2.T_star and r1.p_star == r2.p_star and r1.tau_star == r2.tau_star
-    numba.set_num_threads(1)
+# a child process per thread count: numba's thread pool is sized once per process (NUMBA_NUM_THREADS)
+_THREAD_CHILD = """
+import sys
+import numba
+import numpy as np
+from dem.scenes import SimpleShear, build
+n = numba.config.NUMBA_NUM_THREADS
+numba.set_num_threads(n)
+s = build(SimpleShear(phi=0.5, particles=200, kstar=1e4, strain=1.0, threads=n)).system
+out = {"threads": numba.get_num_threads()}
+for k, steps in enumerate((200, 1000)):
+    s.run(steps)
+    order = np.argsort(s.ids)
+    out[f"pos{k}"], out[f"vel{k}"] = s.pos[order], s.vel[order]
+out["builds"] = s.n_builds
+np.savez(sys.argv[1], **out)
+"""
+
+
+def _run_with_threads(threads: int, out: Path) -> dict:
+    import os
+    import subprocess
+    import sys
+    env = {**os.environ, "NUMBA_NUM_THREADS": str(threads)}
+    done = subprocess.run([sys.executable, "-c", _THREAD_CHILD, str(out)], env=env, capture_output=True, text=True,
+                          cwd=Path(__file__).resolve().parents[2], timeout=900)
+    assert done.returncode == 0, done.stderr[-2000:]
+    with np.load(out) as f:
+        return {k: f[k] for k in f.files}
+
+
+def test_deterministic_across_processes_and_thread_counts(tmp_path):
+    """Two processes with 2 threads: bit-identical; 1 thread against 2: equal to round-off after 1200 steps.
+
+    Measured here: 1 and 2 threads differ by 1.0e-13 d in position and 3.5e-12 in velocity (|v| up to 5.2)
+    after these 1200 steps (400 particles: 6e-11 d after 2000 steps, O(d) after 20000: chaos amplifies the
+    different summation order). The bounds leave 1000x for that growth; a race or a pair lost between
+    thread blocks gives differences of order the overlap (1e-3 d) at once."""
+    one = _run_with_threads(1, tmp_path / "t1.npz")
+    two = _run_with_threads(2, tmp_path / "t2.npz")
+    again = _run_with_threads(2, tmp_path / "t2b.npz")
+    assert int(one["threads"]) == 1 and int(two["threads"]) == 2
+    assert int(two["builds"]) > 2  # the neighbour list was rebuilt (and re-sorted) in the compared stretch
+    for k in ("pos0", "vel0", "pos1", "vel1"):
+        assert np.array_equal(two[k], again[k]), k
+    d = 1.0
+    assert np.max(np.abs(one["pos1"] - two["pos1"])) < 1e-10 * d
+    assert np.max(np.abs(one["vel1"] - two["vel1"])) < 1e-10 * np.max(np.abs(two["vel1"]))
 
 
 def test_result_does_not_depend_on_when_checkpoints_are_written(tmp_path):
