@@ -115,3 +115,22 @@ def test_gas_none_skips_the_check_for_reduced_units(tmp_path: Path) -> None:
         "e": 0.9, "phi": 0.5, "d": 50e-6, "gas": "none"}}), tmp_path, progress=False)
     outputs = _only(tmp_path)["outputs"]
     assert outputs["gas"] == "none" and outputs["gas_matters"] is None
+
+
+def _solver_built() -> bool:
+    from pydriver.setup_env import APPBIN
+
+    return (APPBIN / "granularFoam").exists()
+
+
+@pytest.mark.openfoam
+@pytest.mark.skipif(not _solver_built(), reason="granularFoam not built: run `python3 -m pydriver setup`")
+def test_openfoam_runs_a_psd_scene_at_its_sauter_mean(tmp_path: Path) -> None:
+    run_sweep(sweep_from_dict({"scene": "simple-shear", "model": "kt", "parameters": {"e": 0.9, "phi": 0.3, **PSD}}),
+              tmp_path, progress=False)
+    record = _only(tmp_path)
+    props = (Path(record["outputs"]["case"]) / "constant" / "granularProperties").read_text()
+    line = next(text for text in props.splitlines() if text.strip().startswith("d "))
+    assert float(line.split()[-1].rstrip(";")) == pytest.approx(D32, rel=2e-5)  # the case's d is d32
+    assert record["outputs"]["T_star"] == pytest.approx(simple_shear(0.3, 0.9, "kt").T_star, rel=1e-6)
+    assert record["outputs"]["gas_matters"] is False
