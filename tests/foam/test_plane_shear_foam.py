@@ -169,7 +169,8 @@ def test_parallel_equals_serial(run, model):
     a = np.loadtxt(par["profiles"], delimiter=",", skiprows=1)
     b = np.loadtxt(ser["profiles"], delimiter=",", skiprows=1)
     assert par["steady"], par["message"]
-    assert np.allclose(a, b, rtol=1e-6, atol=1e-12), f"{model}: max difference {np.max(np.abs(a - b)):.3e}"
+    # measured: at most 5e-10 relative (KT, MKT, EKT); both runs stop at the same steady tolerance 1e-8 per step
+    assert np.allclose(a, b, rtol=1e-7, atol=1e-12), f"{model}: max difference {np.max(np.abs(a - b)):.3e}"
     assert abs(par["mass_error"]) < 1e-10
 
 
