@@ -2,9 +2,9 @@
 
 Mass conservation to 1e-10, the dense core of MKT at e = 0.9, 7500 particles (hotter than KT), the whole steady
 profiles of phi, u and T of KT, MKT and EKT at 20, 40 and 80 cells against the independent solve_bvp solution
-of pydriver.theory.plane_shear_bvp, each within at most twice the error measured at that mesh, with the
-second-order convergence that the measured errors show, and parallel (mpirun, 2 processes) equal to serial for
-every model. The refinement to 640 cells is benchmarks/foam_plane_shear.py.
+of pydriver.theory.plane_shear_bvp (and the wall slip and wall Theta), each within 1.5x the error measured at
+that mesh, with the second-order convergence that the measured errors show (also for fluxForm total against the
+BVP's total energy condition), and parallel (mpirun, 2 processes) equal to serial for every model. The refinement to 640 cells is benchmarks/foam_plane_shear.py.
 """
 
 from __future__ import annotations
