@@ -25,7 +25,7 @@ def bootstrap(argv: list[str]) -> int:
 
             print(f"pydriver {__version__}")
             return 0
-        rc = setup_env.main()
+        rc = setup_env.main(argv[1:] if argv[:1] == ["setup"] else [])
         if rc != 0 or argv[:1] == ["setup"]:
             return rc
         python = VENV / "bin" / "python"

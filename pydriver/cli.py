@@ -27,7 +27,8 @@ def _build_parser() -> OneLineParser:
     parser.add_argument("--version", action="version", version=f"pydriver {__version__}")
     sub = parser.add_subparsers(dest="command", required=True, parser_class=OneLineParser)
 
-    sub.add_parser("setup", help="install and build everything (idempotent; seconds when done)")
+    setup = sub.add_parser("setup", help="install and build everything (idempotent; seconds when done)")
+    setup.add_argument("--with-paraview", action="store_true", help="also Debian's paraview and xvfb (overlay test)")
     test = sub.add_parser("test", help="run the test suite (pytest); extra arguments go to pytest")
     test.add_argument("pytest_args", nargs=argparse.REMAINDER)
 
@@ -116,7 +117,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         if args.command == "setup":
             from pydriver import setup_env
 
-            return setup_env.main()
+            return setup_env.main(["--with-paraview"] if args.with_paraview else [])
         if args.command == "test":
             return _run_tests(args.pytest_args)
         if args.command == "theory":

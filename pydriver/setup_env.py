@@ -30,6 +30,7 @@ OPENFOAM_SRC = CACHE / f"OpenFOAM-v1912"
 DEBIAN_FOAM_DIR = Path("/usr/share/openfoam")
 # The one tutorial the twoPhaseEulerFoam MKT test and foam_cases/fluidisedBedMKT start from.
 FLUIDISED_BED = "tutorials/multiphase/twoPhaseEulerFoam/RAS/fluidisedBed"
+PARAVIEW_PACKAGES = ("paraview", "xvfb")  # only with `setup --with-paraview`
 APT_PACKAGES = ["openfoam", "g++", "make", "flex", "bzip2", "libopenmpi-dev", "lammps"]
 DEB_SRC_FILE = Path("/etc/apt/sources.list.d/granular-mkt-src.sources")
 # Library folders under the OpenFOAM tree that have no Make/ and so are skipped by wmakeLnIncludeAll.
@@ -88,8 +89,8 @@ def _tree_hash(root: Path, patterns: tuple[str, ...]) -> str:
 
 
 # ---------------------------------------------------------------- step 1: Debian packages
-def install_debian_packages() -> None:
-    missing = [p for p in APT_PACKAGES if subprocess.run(
+def install_debian_packages(extra: tuple[str, ...] = ()) -> None:
+    missing = [p for p in (*APT_PACKAGES, *extra) if subprocess.run(
         ["dpkg-query", "-W", "-f=${Status}", p], capture_output=True, text=True).stdout != "install ok installed"]
     if not missing:
         return
@@ -254,10 +255,12 @@ def install_venv() -> None:
     _write_stamp(stamp, key)
 
 
-def setup(verbose: bool = True) -> float:
-    """Run every step; return the wall time in seconds."""
+def setup(verbose: bool = True, with_paraview: bool = False) -> float:
+    """Run every step; return the wall time in seconds. with_paraview: also Debian's paraview and xvfb (the
+    overlay test renders with pvbatch headless; about a minute to install)."""
     start = time.perf_counter()
-    steps = [install_debian_packages, fetch_openfoam_sources, extract_fluidised_bed_tutorial,
+    steps = [lambda: install_debian_packages(PARAVIEW_PACKAGES if with_paraview else ()),
+             fetch_openfoam_sources, extract_fluidised_bed_tutorial,
              build_wmake_and_headers,
              build_project_cpp, install_venv]
     for step in steps:
@@ -268,9 +271,14 @@ def setup(verbose: bool = True) -> float:
     return wall
 
 
-def main() -> int:
+def main(argv: list[str] | None = None) -> int:
+    args = list(argv or [])
+    unknown = [a for a in args if a != "--with-paraview"]
+    if unknown:
+        print(f"setup: error: unknown option {unknown[0]!r}: allowed --with-paraview", file=sys.stderr)
+        return 2
     try:
-        setup()
+        setup(with_paraview="--with-paraview" in args)
     except SetupError as exc:
         print(f"setup: {exc}", file=sys.stderr)
         return 1

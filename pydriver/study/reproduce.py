@@ -260,7 +260,8 @@ def reproduce(out: str | Path = "results", size: str = "quick") -> int:
     findings.update(psi=psi, profiles=profiles, slips=slips, cores=_cores(plane_dem, profiles), errors=errors,
                     thresholds=thresholds, stability=stability_rows, validity=validity, tradeoff=tradeoff,
                     sizes=sizes_found, failed=failed)
-    figs = {"fig1": fig1, "fig2": fig2, "fig4_theory": fig4_theory, "fig4": fig4, "fig3": fig3, "fig789": fig789,
+    overlay = _overlay(out, plane_dem, plane_foam)
+    figs = {"overlay": overlay, "fig1": fig1, "fig2": fig2, "fig4_theory": fig4_theory, "fig4": fig4, "fig3": fig3, "fig789": fig789,
             "fig10": fig10, "fig6": fig6, "fig_err": fig_err, "fig_validity": fig_validity,
             "fig_stiffness": fig_stiffness, "fig_tradeoff": fig_tradeoff, "fig_dilute": fig_dilute}
     from pydriver.report.document import build_report
@@ -385,6 +386,33 @@ def _error_table(shear_dem, shear_foam, plane_dem, plane_foam, profiles, mesh) -
                          "reference_stat_error": math.nan, "model_wall_s": o["wall_s"], "reference_wall_s": math.nan,
                          "reference": "block averages", "note": "" if o["steady"] else "steady-state test failed"})
     return rows
+
+
+def _overlay(out: Path, plane_dem: dict[float, dict[str, Any]],
+             plane_foam: dict[float, list[dict[str, Any]]]) -> plots.Figure | None:
+    """overlay.py (ParaView: the MKT case and the DEM particles of the same e in one view), run by pvbatch
+    under xvfb when ParaView is installed (`setup --with-paraview`); the script is written either way."""
+    from pydriver.report.overlay import render, write_overlay_script
+
+    for e, rec in plane_dem.items():
+        pvd = Path(rec["outputs"]["out"]) / "particles.pvd" if rec["status"] == "done" else None
+        case = next((r["outputs"]["case"] for r in plane_foam.get(e, []) if r["status"] == "done" and
+                     r["model"] == "mkt"), None)
+        if pvd is None or not pvd.is_file() or case is None:
+            continue
+        png = out / "overlay.png"
+        script = write_overlay_script(out / "overlay.py", case, pvd, png)
+        try:
+            run = render(script)
+        except FileNotFoundError:
+            _say("overlay.py written; ParaView is not installed (setup --with-paraview), so no overlay.png")
+            return None
+        if run.returncode != 0 or not png.is_file():
+            _say(f"overlay.png not rendered: {(run.stderr or run.stdout).strip().splitlines()[-1:]}")
+            return None
+        return plots.Figure(png, script, f"ParaView overlay (pvbatch, overlay.py): the MKT case's Theta at e = {e:g} "
+                                         "and the DEM's last particle frame, walls grey, in one view.")
+    return None
 
 
 def _validity_rows(shear_dem: list[dict[str, Any]], kstar: float) -> list[dict[str, Any]]:

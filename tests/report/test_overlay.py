@@ -1,0 +1,60 @@
+"""The ParaView overlay with the real client: pvbatch (headless under xvfb) loads a plane-shear OpenFOAM case
+and DEM particle frames written by the DEM's own writer, and saves a screenshot that is not blank.
+
+Needs Debian's paraview and xvfb: `python3 -m pydriver setup --with-paraview` (CI asks for them)."""
+
+from __future__ import annotations
+
+import shutil
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from pydriver.report.overlay import render, write_overlay_script
+
+PVBATCH, XVFB = shutil.which("pvbatch"), shutil.which("xvfb-run")
+pytestmark = [pytest.mark.openfoam,
+              pytest.mark.skipif(PVBATCH is None or XVFB is None,
+                                 reason="ParaView's pvbatch or xvfb-run is missing: run "
+                                        "`python3 -m pydriver setup --with-paraview`")]
+
+
+def _particles(out: Path, L: float, H: float, W: float, d: float) -> Path:
+    """Two wall rows and a loose bed between them, in the DEM's frame (lower wall at y = 0), via its writer."""
+    from dem.output import FrameWriter
+
+    rng = np.random.default_rng(3)
+    xs, zs = np.meshgrid(np.arange(d / 2, L, d), np.arange(d / 2, W, d))
+    walls = [np.column_stack([xs.ravel(), np.full(xs.size, y), zs.ravel()]) for y in (0.0, H)]
+    bed = np.column_stack([rng.uniform(0, L, 300), rng.uniform(d, H - d, 300), rng.uniform(0, W, 300)])
+    pos = np.vstack([*walls, bed])
+    free = np.r_[np.zeros(2 * xs.size, np.int8), np.ones(len(bed), np.int8)]
+    vel = np.zeros_like(pos)
+    vel[:, 0] = (pos[:, 1] / H - 0.5) * 0.2
+    frames = FrameWriter(out)
+    frames.write(0.0, pos, vel, np.full(len(pos), d / 2), np.arange(len(pos)), free)
+    pvd = out / "particles.pvd"
+    assert pvd.is_file(), list(out.iterdir())
+    return pvd
+
+
+def test_pvbatch_renders_case_and_particles_in_one_view(tmp_path: Path) -> None:
+    from pydriver.foam.command import run_scene
+
+    result = run_scene("plane-shear", "kt", {"cells": 10}, case=tmp_path / "case", show_progress=False)
+    pvd = _particles(tmp_path / "dem", L=0.2, H=0.2, W=0.1, d=0.008)
+    png = tmp_path / "overlay.png"
+    script = write_overlay_script(tmp_path / "overlay.py", result["case"], pvd, png, size=(600, 450))
+    run = render(script, timeout=240)
+    assert run.returncode == 0, run.stdout[-2000:] + run.stderr[-2000:]
+    import matplotlib.image as mpimg
+
+    image = mpimg.imread(png)[..., :3]
+    assert image.shape[:2] == (450, 600)
+    coloured = np.any(np.abs(image - 1.0) > 0.1, axis=-1)  # not the white background
+    assert coloured.mean() > 0.05, f"only {coloured.mean():.1%} of the screenshot is not background"
+    # the channel and the particles are both drawn: the screenshot is far from one flat colour
+    distinct = np.unique(np.round(image[coloured] * 8).astype(int), axis=0)
+    assert len(distinct) > 20, f"only {len(distinct)} colours drawn"
+    assert image[coloured].std(axis=0).max() > 0.1
