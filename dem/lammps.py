@@ -331,7 +331,7 @@ def run(p: Common, out: str | Path | None = None, processes: int = 1, progress: 
     """
     from .output import FrameWriter
     from .probes import slice_profiles, snapshot, wall_forces
-    from .runner import _set_threads, _summarise, _write_outputs
+    from .runner import _Progress, _set_threads, _summarise, _write_outputs
 
     if isinstance(processes, bool) or not isinstance(processes, int) or not 1 <= processes <= MAX_PROCESSES:
         raise ValueError(f"processes={processes!r} is out of range: allowed integer 1 <= processes <= {MAX_PROCESSES}")
@@ -371,6 +371,7 @@ def run(p: Common, out: str | Path | None = None, processes: int = 1, progress: 
     last: System | None = None
     yc_plane = 0.5 * p.H if isinstance(p, PlaneShear) else 0.0
     prober = Prober(p, b)
+    bar = _Progress(float(samples[-1][4] + samples[-1][2] * plan.dt), progress)
     with open(folder / "lammps.out", "w") as screen:
         proc = subprocess.Popen(cmd, cwd=folder, stdout=screen, stderr=subprocess.STDOUT)
         try:
@@ -414,9 +415,11 @@ def run(p: Common, out: str | Path | None = None, processes: int = 1, progress: 
                 state["t"].append(float(t_base + st * plan.dt))
                 state["Eel"].append(snap.E_el)
                 state["contacts"].append(snap.contacts)
+                bar.update(state["t"][-1])
                 last = ps
             proc.wait()
         finally:
+            bar.close()
             if proc.poll() is None:  # interrupted while LAMMPS runs: stop it, do not leave it behind
                 proc.kill()
                 proc.wait()
@@ -443,14 +446,14 @@ def run(p: Common, out: str | Path | None = None, processes: int = 1, progress: 
     frames = FrameWriter(outp, entries=[]) if (outp is not None and p.frames > 0) else None
     if frames is not None:
         t_off = 0.0
-        order = np.argsort(s.ids)
         for k, (name, steps, _, _) in enumerate(plan.phases):
             for f in sorted((folder / f"frames_{name}").glob("*.dump"), key=lambda q: int(q.stem)):
                 st = int(f.stem)
                 if k > 0 and st == 0:
                     continue  # the same state as the last frame of the phase before
-                _, ids, pos, vel, _ = read_dump(f)
-                frames.write(t_off + st * plan.dt, pos, vel, s.radius[order], ids, s.free[order])
+                _, ids, pos, vel, xy = read_dump(f)
+                ps = prober.load(pos, vel, xy, name)  # into dem's frame (x wrapped, dem's stream)
+                frames.write(t_off + st * plan.dt, ps.pos, ps.vel, ps.radius, ids, ps.free)
             t_off += steps * plan.dt
     t_off = sum(ph[1] for ph in plan.phases) * plan.dt
     assert last is not None
