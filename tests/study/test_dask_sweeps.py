@@ -114,6 +114,46 @@ def test_worker_killed_mid_case_finishes_elsewhere_once(cluster, tmp_path: Path)
     assert read_result(out / "cases" / victim_case)["status"] == "done"
 
 
+def test_client_killed_mid_sweep_resumes_with_each_case_once(cluster, tmp_path: Path) -> None:
+    """The client dies while its cases run; the rerun submits them again while the orphaned attempts still
+    run on the workers: the case lock makes each rerun wait and return the orphan's result."""
+    gate = tmp_path / "gate"
+    gate.mkdir()
+    dask_gate.install(gate)
+    with distributed.Client(cluster.scheduler_address, set_as_default=False) as client:
+        client.register_plugin(dask_gate.GatePlugin(str(gate)))
+    out = tmp_path / "out"
+    code = (f"import sys; sys.path.insert(0, {str(Path(__file__).parent)!r}); import dask_gate, pathlib\n"
+            f"dask_gate.install(pathlib.Path({str(gate)!r}))\n"
+            "from pydriver.study.sweeps import Sweep, run_sweep\n"
+            f"run_sweep(Sweep('simple-shear', ('kt', 'mkt'), {GRID!r}, backend=dask_gate.NAME), {str(out)!r}, "
+            f"scheduler={cluster.scheduler_address!r}, progress=False)\n")
+    child = subprocess.Popen([sys.executable, "-c", code])
+    try:
+        deadline = time.monotonic() + 60
+        while len(list(gate.glob("*.running"))) < 2 and time.monotonic() < deadline:
+            time.sleep(0.02)
+        orphans = {p.stem.split("@")[0] for p in gate.glob("*.running")}
+        assert len(orphans) == 2  # one case running on each worker
+        child.send_signal(signal.SIGKILL)
+        child.wait(timeout=30)
+    finally:
+        if child.poll() is None:
+            child.kill()
+    sweep = Sweep("simple-shear", ("kt", "mkt"), GRID, backend=dask_gate.NAME)
+    opener = threading.Timer(2.0, (gate / "release").touch)  # the orphans finish after the rerun resubmits
+    opener.start()
+    summary = run_sweep(sweep, out, scheduler=cluster.scheduler_address, progress=False)
+    opener.join()
+    assert (summary.cases_total, summary.cases_failed) == (12, 0)
+    assert summary.cases_done + summary.cases_skipped == 12
+    rows = _rows(summary.table)
+    assert sorted(r["case_id"] for r in rows) == sorted(c.case_id for c in sweep.cases())  # each case once
+    _check_against_theory(rows)
+    for case_id in orphans:  # run once each: the rerun's attempt found the orphan's result under the lock
+        assert len(list(gate.glob(f"{case_id}@*.running"))) == 1
+
+
 def test_an_attempt_finding_the_case_recorded_returns_it_without_rerunning(tmp_path: Path) -> None:
     sweep = sweep_from_dict({"scene": "simple-shear", "model": "kt", "backend": "theory",
                              "parameters": {"e": 0.9, "phi": 0.3}})
