@@ -29,6 +29,7 @@ import sys as _sys
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -36,6 +37,9 @@ from .boundaries import Geometry
 from .contact import damping_coefficient, dashpot_prefactor
 from .scenes import Built, Common, Cooling, PlaneShear, SimpleShear, build
 from .system import System
+
+if TYPE_CHECKING:
+    from .runner import Result
 
 ENGINES = ("dem", "lammps")
 MAX_PROCESSES = 4096
@@ -323,7 +327,7 @@ class Prober:
 
 # --- the run ------------------------------------------------------------------------------------------------
 def run(p: Common, out: str | Path | None = None, processes: int = 1, progress: bool = False,
-        keep_dumps: bool = False) -> "Result":  # noqa: F821  (dem.runner.Result)
+        keep_dumps: bool = False) -> Result:
     """Run scene p in LAMMPS on `processes` MPI ranks; returns dem.runner.Result measured by dem's probes.
 
     out: the results folder (metadata.json, timeseries.csv, profiles.csv, particles.pvd as dem writes
