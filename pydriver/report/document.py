@@ -87,6 +87,24 @@ def _plane_reading(findings: dict[str, Any], plane_dem: dict, fmt: Callable) -> 
             f"DEM steady-state test at the end of the run: {steady}.")
 
 
+def _density_reading(density: dict[float, dict[str, Any]], fmt: Callable) -> str:
+    if not density:
+        return "Other mean solid fractions: not run at these sizes (the full reproduction runs phi_mean 0.19 and 0.35)."
+    lines = ["Plane shear at other mean solid fractions (e = 0.9; Psi fitted to each DEM slip):", "",
+             "| phi_mean | source | phi_core | T_core (m^2/s^2) |", "|---|---|---|---|"]
+    claims = []
+    for phi_mean, d in sorted(density.items()):
+        for model in ("dem", "kt", "mkt", "ekt"):
+            c = d["cores"].get(model)
+            if c is not None:
+                lines.append(f"| {phi_mean:g} | {model.upper()} | {fmt(c.phi)} | {fmt(c.T)} |")
+        models = {m: c for m, c in d["cores"].items() if m != "dem"}
+        steady = "steady" if d["steady"] else "NOT steady by its test"
+        claims.append(f"- phi_mean = {phi_mean:g} (DEM {steady}; Psi = {fmt(d['psi']['psi'])}, {d['psi']['note']}): "
+                      + readings.core_temperature_reading(0.9, d["cores"].get("dem"), models))
+    return "\n".join(lines) + "\n\n" + "\n".join(claims)
+
+
 def _error_table(errors: list[dict], fmt: Callable) -> str:
     lines = ["| scene | case | model | quantity | error | model wall s | reference | reference wall s | note |",
              "|---|---|---|---|---|---|---|---|---|"]
@@ -183,6 +201,8 @@ Theory alone (closures, every e, up to phi = 0.62):
 
 {readings.size_effect_reading(findings["sizes"])}
 
+{readings.stiffness_response_reading(findings.get("stiffness_alt", []))}
+
 Smallest stiffness with an MKT steady state at phi = 0.57 (below it: thermal runaway):
 
 | e | smallest k* |
@@ -202,6 +222,8 @@ Smallest stiffness with an MKT steady state at phi = 0.57 (below it: thermal run
 {_img(figs["fig10"], "fig10")}
 
 {_plane_reading(findings, plane_dem, fmt)}
+
+{_density_reading(findings.get("density", {}), fmt)}
 
 ## 6. Error against run time
 What each method costs for a given accuracy: the DEM's statistical error falls with the length of its

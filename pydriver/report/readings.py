@@ -292,3 +292,23 @@ def dilute_reading(points: dict[float, tuple[float, float, float]], grad_over_ns
     return ("The paper says KT matches the DEM at low solid fraction. " + "; ".join(parts) + ". Where the DEM "
             "lies below KT by about the Grad correction, the gap is the non-Newtonian nature of uniform shear "
             "(a Burnett-and-beyond effect that no Navier-Stokes-order theory has), not a failure of the DEM.")
+
+
+def stiffness_response_reading(rows: Sequence[dict]) -> str:
+    """rows: phi, kstar_a, kstar_b, dem_ratio (+- dem_ratio_err), mkt_ratio: T*(k*_b)/T*(k*_a) at e = 0.9.
+    KT has no stiffness; MKT heats as particles soften. Does the DEM's T* respond to k* as MKT's does?"""
+    if not rows:
+        return "The second stiffness was not run: no stiffness response."
+    agree, differ = [], []
+    for r in rows:
+        tag = f"phi = {r['phi']:g}: DEM {r['dem_ratio']:.3f} +- {r['dem_ratio_err']:.2g}, MKT {r['mkt_ratio']:.3f}"
+        ok = math.isfinite(r["mkt_ratio"]) and abs(r["dem_ratio"] - r["mkt_ratio"]) <= SEPARATION_SIGMAS * r["dem_ratio_err"]
+        (agree if ok else differ).append(tag)
+    head = (f"T* at k* = {rows[0]['kstar_b']:g} over T* at k* = {rows[0]['kstar_a']:g} (e = 0.9; KT: exactly 1). ")
+    text = head + (f"MKT's response matches the DEM's within twice its error at {len(agree)} of {len(rows)} "
+                   f"solid fraction(s)")
+    if agree:
+        text += f" ({'; '.join(agree)})"
+    if differ:
+        text += f"; it does not at {'; '.join(differ)}"
+    return text + "."

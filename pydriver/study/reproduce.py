@@ -49,6 +49,8 @@ class Sizes:
     dem_shear_strain: float = 30.0
     plane_e: tuple[float, ...] = (0.95, 0.9)
     plane_phi_mean: float = 0.456                        # the paper's 7500 particles
+    plane_density_phi: tuple[float, ...] = ()            # more phi_mean at e = 0.9 (the paper's 0.19, 0.35)
+    dem_shear_kstar_alt: float | None = None             # DEM simple shear again at e = 0.9, this k*
     plane_L: float = 0.1                                 # box length and width (the profiles are 1D in y)
     plane_W: float = 0.05
     plane_time: float = 20.0                             # s of shear after the elastic phase
@@ -77,14 +79,16 @@ class Sizes:
 QUICK = Sizes("quick")
 FULL = Sizes("full", shear_phi=tuple(np.round(np.linspace(0.05, 0.62, 24), 4)),
              dem_shear_e=plots.PAPER_RESTITUTIONS, dem_shear_phi=(0.1, 0.2, 0.3, 0.4, 0.5, 0.55, 0.57, 0.6),
-             dem_shear_particles=2000, dem_shear_strain=100.0, plane_L=0.2, plane_W=0.1, plane_time=60.0,
-             mesh_cells=(10, 20, 40, 80, 160), stability="full",
+             dem_shear_particles=2000, dem_shear_strain=100.0, plane_L=0.2, plane_W=0.1,
+             plane_time=120.0, plane_density_phi=(0.19, 0.35), dem_shear_kstar_alt=2e5,
+             mesh_cells=(10, 20, 40, 80, 160), stability="quick",
              stiffness_kstars=(2e4, 5e4, 1e5, 2e5, 5e5, 1e6), size_particles=(1000,))
 # seconds-scale, for the end-to-end test: every part runs for real, on tiny systems
 TEST = Sizes("test", shear_e=(0.9,), shear_phi=(0.3, 0.5), dem_shear_e=(0.9,), dem_shear_phi=(0.3,),
              dem_shear_particles=64, dem_shear_strain=2.0, plane_e=(0.9,), plane_L=0.05, plane_W=0.05,
              plane_time=1.0, plane_cells=10, mesh_cells=(5, 10), threads=1, fit_time_limit=5.0,
-             stability="smoke", probe_e=0.9, probe_phi=0.3, stiffness_kstars=(2e4,), size_particles=(32,))
+             stability="smoke", probe_e=0.9, probe_phi=0.3, stiffness_kstars=(2e4,), size_particles=(32,),
+             plane_density_phi=(0.3,), dem_shear_kstar_alt=2e5)
 SIZES = {"quick": QUICK, "full": FULL, "test": TEST}
 
 
@@ -119,9 +123,10 @@ def _sweep(out: Path, name: str, spec: dict[str, Any], workers: int) -> tuple[Sw
     return summary, records
 
 
-def plane_particles(sizes: Sizes) -> int:
+def plane_particles(sizes: Sizes, phi_mean: float | None = None) -> int:
     """DEM particle count (free + the paper's 695 counted as walls) giving phi_mean over the box."""
-    n_free = round(sizes.plane_phi_mean * sizes.plane_L * 0.2 * sizes.plane_W / (math.pi * 0.008**3 / 6))
+    phi_mean = sizes.plane_phi_mean if phi_mean is None else phi_mean
+    n_free = round(phi_mean * sizes.plane_L * 0.2 * sizes.plane_W / (math.pi * 0.008**3 / 6))
     return n_free + WALL_COUNT
 
 
@@ -148,7 +153,7 @@ def reproduce(out: str | Path = "results", size: str = "quick") -> int:
 
     def part(name: str) -> float:
         timing[name] = time.perf_counter()
-        _say(f"part {len(timing)}/10: {name}")
+        _say(f"part {len(timing)}: {name}")
         return timing[name]
 
     def sweep(name: str, spec: dict[str, Any], workers: int) -> list[dict[str, Any]]:
@@ -195,6 +200,17 @@ def reproduce(out: str | Path = "results", size: str = "quick") -> int:
                       "parameters": {**probe, "kstar": sizes.kstar, "particles": list(sizes.size_particles)}},
                      workers=2)
 
+    shear_dem_alt: list[dict[str, Any]] = []
+    shear_foam_alt: list[dict[str, Any]] = []
+    if sizes.dem_shear_kstar_alt is not None:
+        alt = {"e": 0.9, "phi": list(sizes.dem_shear_phi), "kstar": sizes.dem_shear_kstar_alt}
+        shear_dem_alt = sweep(f"simple-shear-dem-kstar{sizes.dem_shear_kstar_alt:g}",
+                              {"scene": "simple-shear", "model": "dem",
+                               "parameters": {**alt, "particles": sizes.dem_shear_particles,
+                                              "strain": sizes.dem_shear_strain, "threads": 1}}, workers=2)
+        shear_foam_alt = sweep(f"simple-shear-openfoam-kstar{sizes.dem_shear_kstar_alt:g}",
+                               {"scene": "simple-shear", "model": ["kt", "mkt", "ekt"], "parameters": alt}, workers=2)
+
     # 4. plane shear, DEM --------------------------------------------------------------------------
     part("plane shear, DEM")
     plane_dem: dict[float, dict[str, Any]] = {}
@@ -220,6 +236,23 @@ def reproduce(out: str | Path = "results", size: str = "quick") -> int:
                                    "parameters": {"e": e, "phi_mean": sizes.plane_phi_mean,
                                                   "specularity": psi[e]["psi"], "kstar": sizes.plane_kstar,
                                                   "cells": sizes.plane_cells}}, workers=2)
+
+    # 6b. plane shear at other mean solid fractions (e = 0.9): DEM, Psi fitted to it, KT/MKT/EKT -------
+    density: dict[float, dict[str, Any]] = {}
+    if sizes.plane_density_phi:
+        part("plane shear, other phi_mean (DEM and OpenFOAM)")
+    for phi_mean in sizes.plane_density_phi:
+        dem_rec = sweep(f"plane-shear-dem-e0.9-phi{phi_mean:g}",
+                        {"scene": "plane-shear", "model": "dem",
+                         "parameters": {"e": 0.9, "particles": plane_particles(sizes, phi_mean), "L": sizes.plane_L,
+                                        "W": sizes.plane_W, "time": sizes.plane_time, "kstar": sizes.plane_kstar,
+                                        "threads": sizes.threads}}, workers=1)[0]
+        fit = _fit_specularity(0.9, dem_rec, sizes, phi_mean)
+        foam = sweep(f"plane-shear-openfoam-e0.9-phi{phi_mean:g}",
+                     {"scene": "plane-shear", "model": ["kt", "mkt", "ekt"],
+                      "parameters": {"e": 0.9, "phi_mean": phi_mean, "specularity": fit["psi"],
+                                     "kstar": sizes.plane_kstar, "cells": sizes.plane_cells}}, workers=2)
+        density[phi_mean] = {"dem": dem_rec, "psi": fit, "foam": foam}
 
     # 7. mesh refinement -----------------------------------------------------------------------------
     part("mesh refinement (OpenFOAM plane shear, MKT)")
@@ -259,7 +292,9 @@ def reproduce(out: str | Path = "results", size: str = "quick") -> int:
                    for r in size_dem + [_probe_record(shear_dem, sizes)] if r and r["status"] == "done"]
     findings.update(psi=psi, profiles=profiles, slips=slips, cores=_cores(plane_dem, profiles), errors=errors,
                     thresholds=thresholds, stability=stability_rows, validity=validity, tradeoff=tradeoff,
-                    sizes=sizes_found, failed=failed)
+                    sizes=sizes_found, failed=failed, density=_density_cores(density),
+                    stiffness_alt=_stiffness_alt(shear_dem, shear_dem_alt, shear_foam_at_dem, shear_foam_alt,
+                                                 sizes))
     overlay = _overlay(out, plane_dem, plane_foam)
     figs = {"overlay": overlay, "fig1": fig1, "fig2": fig2, "fig4_theory": fig4_theory, "fig4": fig4, "fig3": fig3, "fig789": fig789,
             "fig10": fig10, "fig6": fig6, "fig_err": fig_err, "fig_validity": fig_validity,
@@ -277,7 +312,8 @@ def reproduce(out: str | Path = "results", size: str = "quick") -> int:
     return 0
 
 
-def _fit_specularity(e: float, dem_record: dict[str, Any], sizes: Sizes) -> dict[str, Any]:
+def _fit_specularity(e: float, dem_record: dict[str, Any], sizes: Sizes, phi_mean: float | None = None
+                     ) -> dict[str, Any]:
     """Psi of the steady MKT solution whose wall slip equals the DEM's (the paper's calibration)."""
     from pydriver.theory.specularity import fit_specularity
     from pydriver.theory.closures import Granular, lsd_contact_time
@@ -292,7 +328,7 @@ def _fit_specularity(e: float, dem_record: dict[str, Any], sizes: Sizes) -> dict
 
     kn = kn_from_kstar(sizes.plane_kstar, mat.rho, mat.d, 0.2 / 0.2)  # gammadot = U/H, as the DEM
     case = PlaneShearCase(mat=mat, model="mkt", t_c=float(lsd_contact_time(kn, e, mat)),
-                          phi_mean=sizes.plane_phi_mean)
+                          phi_mean=sizes.plane_phi_mean if phi_mean is None else phi_mean)
     try:
         value, solution = fit_specularity(case, slip, time_limit=sizes.fit_time_limit)
         return {"psi": value, "dem_slip": slip, "bvp_slip": solution.slip_velocity, "note": "fitted"}
@@ -490,6 +526,48 @@ def _tradeoff(shear_dem, errors, plane_dem, profiles, sizes: Sizes) -> tuple[dic
             m["dem_wall_s_same_error"] = math.nan
         m["extrapolated"] = extrapolated
     return lengths, models
+
+
+def _density_cores(density: dict[float, dict[str, Any]]) -> dict[float, dict[str, Any]]:
+    """For each extra phi_mean: the cores of the DEM and of each model, and the fitted specularity."""
+    from pydriver.report.readings import Core
+
+    found: dict[float, dict[str, Any]] = {}
+    for phi_mean, parts in density.items():
+        cores: dict[str, Any] = {}
+        if parts["dem"]["status"] == "done":
+            c = Profile.from_dem(Path(parts["dem"]["outputs"]["out"]) / "profiles.csv").core(0.2)
+            cores["dem"] = Core(T=c["T_core"], phi=c["phi_core"])
+        for rec in parts["foam"]:
+            if rec["status"] == "done":
+                c = Profile.from_continuum(rec["outputs"]["profiles"]).core(0.2)
+                cores[rec["model"]] = Core(T=c["T_core"], phi=c["phi_core"])
+        found[phi_mean] = {"cores": cores, "psi": parts["psi"],
+                           "steady": parts["dem"]["status"] == "done" and bool(parts["dem"]["outputs"].get("steady"))}
+    return found
+
+
+def _stiffness_alt(dem_a, dem_b, foam_a, foam_b, sizes: Sizes) -> list[dict[str, Any]]:
+    """At e = 0.9 and each phi: T* at the second stiffness over T* at the first, for the DEM (with its error)
+    and for MKT (KT does not depend on k*)."""
+    if sizes.dem_shear_kstar_alt is None:
+        return []
+
+    def by_phi(records, model=None):
+        return {r["params"]["phi"]: r["outputs"] for r in records
+                if r["status"] == "done" and r["params"]["e"] == 0.9 and (model is None or r["model"] == model)}
+
+    da, db = by_phi(dem_a), by_phi(dem_b)
+    ma, mb = by_phi(foam_a, "mkt"), by_phi(foam_b, "mkt")
+    rows = []
+    for phi in sorted(set(da) & set(db)):
+        ratio = db[phi]["T_star"] / da[phi]["T_star"]
+        err = ratio * math.hypot(da[phi]["T_star_err"] / da[phi]["T_star"], db[phi]["T_star_err"] / db[phi]["T_star"])
+        mkt = (mb[phi]["T_star"] / ma[phi]["T_star"] if phi in ma and phi in mb and ma[phi].get("T_star")
+               and mb[phi].get("T_star") else math.nan)
+        rows.append({"phi": phi, "kstar_a": sizes.kstar, "kstar_b": sizes.dem_shear_kstar_alt, "dem_ratio": ratio,
+                     "dem_ratio_err": err, "mkt_ratio": mkt})
+    return rows
 
 
 def _cores(plane_dem, profiles) -> dict[tuple[float, str], Any]:

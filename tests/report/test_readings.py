@@ -109,3 +109,11 @@ def test_dilute_reading_says_which_reference_the_dem_matches() -> None:
     assert "not consistent with KT" in text and "0.700 is within" in text
     text = rd.dilute_reading({0.7: (0.2, 0.99, 0.02)}, grad)
     assert "(consistent with KT" in text and "outside" in text
+
+
+def test_stiffness_response_reading() -> None:
+    row = {"phi": 0.5, "kstar_a": 1e5, "kstar_b": 2e5, "dem_ratio": 0.90, "dem_ratio_err": 0.01, "mkt_ratio": 0.91}
+    assert "matches the DEM's within twice its error at 1 of 1" in rd.stiffness_response_reading([row])
+    far = dict(row, mkt_ratio=0.80)
+    assert "at 0 of 1" in rd.stiffness_response_reading([far]) and "it does not at phi = 0.5" in \
+        rd.stiffness_response_reading([far])
