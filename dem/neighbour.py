@@ -1,8 +1,11 @@
-"""Neighbour search: cell list + Verlet list with a skin, Lees-Edwards aware.
+"""Neighbour search: cell list + Verlet list with a skin, Lees-Edwards aware, built entirely inside numba.
 
-The list is a half CSR list (each pair once, in the row of its lower index) with integer image codes (sx, sy, sz):
-the partner of i in entry k sits at r_j + (sx Lx + sy shift_x(t), sy Ly, sz Lz), with shift_x(t) the
-current Lees-Edwards offset. Positions are not wrapped between rebuilds, so the codes stay valid.
+The list is a half CSR list (each pair once, in the row of its lower index); an entry is the partner's
+index (int32) and one image code (uint8): code = 25 (sx + 2) + 5 (sy + 2) + (sz + 2), the partner of i
+sitting at r_j + (sx Lx + sy shift_x(t), sy Ly, sz Lz), shift_x(t) the current Lees-Edwards offset.
+Positions are not wrapped between rebuilds, so the codes stay valid. Wall-wall pairs are left out (both
+rigid: no force). Each rebuild wraps, sorts by cell (a counting sort: walls first, then cell order) and
+fills the list in one pass into buffers reused across rebuilds.
 Rebuild test (sheared frame, see `needs_rebuild`): a pair unlisted at the last build (r0 >= r_list)
 can only reach contact (r < rc) after 2D + gammadot*tau*(rc + 2D) >= skin, D the largest displacement
 relative to the affine flow u = gammadot (y - yc) x. Measuring in the sheared frame, not the lab frame,
@@ -14,6 +17,32 @@ import math
 
 import numpy as np
 from numba import njit, prange
+
+N_CODES = 125  # image codes: sx in -2..2 (a one-cell x dimension under Lees-Edwards), sy, sz in -1..1
+
+
+def encode(sx, sy, sz):
+    """Image code of (sx, sy, sz); numpy arrays or ints."""
+    return 25 * (np.asarray(sx) + 2) + 5 * (np.asarray(sy) + 2) + (np.asarray(sz) + 2)
+
+
+def decode(code: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(sx, sy, sz) of image codes (int32 arrays)."""
+    c = np.asarray(code, dtype=np.int32)
+    return c // 25 - 2, (c // 5) % 5 - 2, c % 5 - 2
+
+
+@njit(cache=True)
+def image_tables(box, shift_x, shear_vel, ox, oy, oz, ov):
+    """Per image code: the partner's position offset (ox, oy, oz) and velocity offset in x (ov) now."""
+    for c in range(N_CODES):
+        sx = c // 25 - 2
+        sy = (c // 5) % 5 - 2
+        sz = c % 5 - 2
+        ox[c] = sx * box[0] + sy * shift_x
+        oy[c] = sy * box[1]
+        oz[c] = sz * box[2]
+        ov[c] = sy * shear_vel
 
 
 @njit(cache=True)
@@ -93,22 +122,24 @@ def bin_particles(cid, ncells):
 
 
 @njit(cache=True)
-def _scan_row(i, pos, radius, box, ylo, ylen, ncell, periodic_y, le_shift, cstart, members, r_skin,
-              write, out_idx, out_sx, out_sy, out_sz, base):
-    """Visit the candidate cells of particle i; count (write=False) or store its partners within rc + skin.
+def _scan_row(i, pos, radius, free, box, ylo, ylen, ncell, periodic_y, le_shift, cstart, members, r_skin,
+              out_idx, out_img, base):
+    """Store the partners j > i of particle i within r_i + r_j + skin (writes only below the buffer's end).
 
     The image of a visited cell follows from how its index wrapped, so the inner loop has no floor();
-    a dimension with a single cell falls back to the nearest image per candidate.
+    a dimension with a single cell falls back to the nearest image per candidate. Returns the count.
     """
     Lx = box[0]
     Ly = box[1]
     Lz = box[2]
+    cap = out_idx.shape[0]
     nx, ny, nz = ncell[0], ncell[1], ncell[2]
     cwx = Lx / nx
     xi = pos[i, 0]
     yi = pos[i, 1]
     zi = pos[i, 2]
     ri = radius[i] + r_skin
+    wall_i = free[i] == 0
     cx = min(max(int(xi / Lx * nx), 0), nx - 1)
     cy = min(max(int((yi - ylo) / ylen * ny), 0), ny - 1)
     cz = min(max(int(zi / Lz * nz), 0), nz - 1)
@@ -117,6 +148,7 @@ def _scan_row(i, pos, radius, box, ylo, ylen, ncell, periodic_y, le_shift, cstar
     yhi_s = 1 if ny >= 3 else 0
     zlo_s = -1 if nz >= 3 else 0
     zhi_s = 1 if nz >= 3 else 0
+    tiny = ny == 1 or nx == 1 or nz == 1
     for ddy in range(ylo_s, yhi_s + 1):
         cyy = cy + ddy
         sy = 0
@@ -149,10 +181,12 @@ def _scan_row(i, pos, radius, box, ylo, ylen, ncell, periodic_y, le_shift, cstar
                 sz = czr // nz
                 czz = czr - sz * nz
                 c = (cxx * ny + cyy) * nz + czz
-                if ny == 1 or nx == 1 or nz == 1:
+                if tiny:
                     # tiny box: nearest image per candidate
                     for m in range(cstart[c], cstart[c + 1]):
                         j = members[m]
+                        if j <= i or (wall_i and free[j] == 0):
+                            continue
                         dy = pos[j, 1] - yi
                         jy = 0
                         if periodic_y:
@@ -165,52 +199,99 @@ def _scan_row(i, pos, radius, box, ylo, ylen, ncell, periodic_y, le_shift, cstar
                         jz = -int(math.floor(dz / Lz + 0.5))
                         dz += jz * Lz
                         rl = ri + radius[j]
-                        if j > i and dx * dx + dy * dy + dz * dz < rl * rl:
-                            if write:
+                        if dx * dx + dy * dy + dz * dz < rl * rl:
+                            if base + cnt < cap:
                                 out_idx[base + cnt] = j
-                                out_sx[base + cnt] = jx
-                                out_sy[base + cnt] = jy
-                                out_sz[base + cnt] = jz
+                                out_img[base + cnt] = 25 * (jx + 2) + 5 * (jy + 2) + (jz + 2)
                             cnt += 1
                     continue
                 ox = sx * Lx + sy * le_shift - xi
                 oy = sy * Ly - yi
                 oz = sz * Lz - zi
+                code = 25 * (sx + 2) + 5 * (sy + 2) + (sz + 2)
                 for m in range(cstart[c], cstart[c + 1]):
                     j = members[m]
+                    if j <= i:
+                        continue
                     dx = pos[j, 0] + ox
                     dy = pos[j, 1] + oy
                     dz = pos[j, 2] + oz
                     rl = ri + radius[j]
-                    if j > i and dx * dx + dy * dy + dz * dz < rl * rl:
-                        if write:
+                    if dx * dx + dy * dy + dz * dz < rl * rl and not (wall_i and free[j] == 0):
+                        if base + cnt < cap:
                             out_idx[base + cnt] = j
-                            out_sx[base + cnt] = sx
-                            out_sy[base + cnt] = sy
-                            out_sz[base + cnt] = sz
+                            out_img[base + cnt] = code
                         cnt += 1
     return cnt
 
 
-@njit(cache=True, parallel=True)
-def count_neighbours(pos, radius, box, ylo, ylen, ncell, periodic_y, le_shift, cstart, members, skin):
-    n = pos.shape[0]
-    counts = np.zeros(n, dtype=np.int64)
-    d_i = np.zeros(1, dtype=np.int32)
-    d_b = np.zeros(1, dtype=np.int8)
-    for i in prange(n):
-        counts[i] = _scan_row(i, pos, radius, box, ylo, ylen, ncell, periodic_y, le_shift, cstart, members,
-                              skin, False, d_i, d_i, d_b, d_b, 0)
-    return counts
+@njit(cache=True)
+def _permute_rows(a, perm, tmp):
+    n = perm.shape[0]
+    for q in range(n):
+        for c in range(a.shape[1]):
+            tmp[q, c] = a[perm[q], c]
+    for q in range(n):
+        for c in range(a.shape[1]):
+            a[q, c] = tmp[q, c]
 
 
-@njit(cache=True, parallel=True)
-def fill_neighbours(pos, radius, box, ylo, ylen, ncell, periodic_y, le_shift, cstart, members, skin,
-                    nb_off, nb_idx, nb_sx, nb_sy, nb_sz):
+@njit(cache=True)
+def _permute(a, perm):
+    b = a.copy()
+    for q in range(perm.shape[0]):
+        a[q] = b[perm[q]]
+
+
+@njit(cache=True)
+def build_list(pos, vel, force, radius, mass, inv_mass, free, ids, dur_sum, dur_cnt, omega, torque, inv_inertia,
+               box, ylo, ylen, ncell, periodic_y, wrap_shift, shear_vel, le_shift, skin, sort, rot, tmp, perm,
+               nb_off, nb_idx, nb_img):
+    """Wrap, sort by cell (if sort; walls first), fill the half list; return the number of entries.
+
+    perm[new] = old index (identity without sort). rot: permute omega and torque too (zero without
+    friction). The list is written only up to the buffers' length: a return value above it means the
+    caller must grow the buffers and call again with sort=False (the arrays are sorted already).
+    """
     n = pos.shape[0]
-    for i in prange(n):
-        _scan_row(i, pos, radius, box, ylo, ylen, ncell, periodic_y, le_shift, cstart, members, skin,
-                  True, nb_idx, nb_sx, nb_sy, nb_sz, nb_off[i])
+    wrap_positions(pos, vel, box, ylo, periodic_y, wrap_shift, shear_vel)
+    cid = cell_index(pos, box, ylo, ylen, ncell)
+    ncells = ncell[0] * ncell[1] * ncell[2]
+    if sort:
+        # key: walls before free particles (probes credit wall contacts by row), then the cell
+        key = cid.copy()
+        for i in range(n):
+            if free[i] != 0:
+                key[i] += ncells
+        _, order = bin_particles(key, 2 * ncells)
+        for q in range(n):
+            perm[q] = order[q]
+            cid[q] = key[order[q]] % ncells
+        _permute_rows(pos, perm, tmp)
+        _permute_rows(vel, perm, tmp)
+        _permute_rows(force, perm, tmp)
+        if rot:
+            _permute_rows(omega, perm, tmp)
+            _permute_rows(torque, perm, tmp)
+        _permute(radius, perm)
+        _permute(mass, perm)
+        _permute(inv_mass, perm)
+        _permute(free, perm)
+        _permute(ids, perm)
+        _permute(dur_sum, perm)
+        _permute(dur_cnt, perm)
+        _permute(inv_inertia, perm)
+    else:
+        for q in range(n):
+            perm[q] = q
+    cstart, members = bin_particles(cid, ncells)
+    m = 0
+    for i in range(n):
+        nb_off[i] = m
+        m += _scan_row(i, pos, radius, free, box, ylo, ylen, ncell, periodic_y, le_shift, cstart, members, skin,
+                       nb_idx, nb_img, m)
+    nb_off[n] = m
+    return m
 
 
 @njit(cache=True, parallel=True)
@@ -233,15 +314,6 @@ def history_map(old_off, old_idx, new_off, new_idx, perm):
                     out[k] = ko
                     break
     return out
-
-
-@njit(cache=True)
-def max_norm(disp2, free):
-    m = 0.0
-    for i in range(disp2.shape[0]):
-        if free[i] != 0 and disp2[i] > m:
-            m = disp2[i]
-    return math.sqrt(m)
 
 
 def brute_force_pairs(pos: np.ndarray, radius: np.ndarray, box: np.ndarray, cutoff_extra: float,
