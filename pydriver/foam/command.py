@@ -1,5 +1,6 @@
 """`pydriver run {simple-shear,plane-shear,cooling} --model {kt,mkt,ekt} [--set KEY=VALUE ...] [--case DIR] [--json]`
-`pydriver run --existing --case DIR`: run a case folder as it is (edited by hand), without rewriting it.
+`pydriver run --existing --case DIR [--set FILE:ENTRY/SUB=VALUE ...]`: run a case folder as it is (edited by
+hand), after changing the named entries of its dictionaries with PyFoam (pydriver.foam.dictionaries).
 
 Writes the scene's case (pydriver.foam.case_writer), runs it (pydriver.foam.run), reads it back with meshio
 (pydriver.foam.read) and prints a summary (or, with --json, one JSON object). Bad input: one line naming
@@ -19,7 +20,7 @@ from pathlib import Path
 import numpy as np
 
 from pydriver.arguments import OneLineParser, UsageError
-from pydriver.foam import case_writer, env as foam_env
+from pydriver.foam import case_writer, dictionaries, env as foam_env
 from pydriver.foam import read as foam_read, run as foam_run, scenes
 from pydriver.theory.validation import PHI_MAX, PHI_NEAR_PACKING, ParameterError
 
@@ -35,7 +36,8 @@ def _parser() -> argparse.ArgumentParser:
     ap.add_argument("--model", default="kt", choices=scenes.MODELS)
     ap.add_argument("--set", dest="sets", action="extend", nargs="+", default=[], metavar="KEY=VALUE",
                     help="a parameter (repeatable); keys per scene: " +
-                         "; ".join(f"{s}: {', '.join(sorted(t))}" for s, t in scenes.PARAMETERS.items()))
+                         "; ".join(f"{s}: {', '.join(sorted(t))}" for s, t in scenes.PARAMETERS.items()) +
+                         "; with --existing: FILE:ENTRY/SUB=VALUE, an entry of the case's dictionaries")
     ap.add_argument("--case", default=None, help="case directory (default: runs/<scene>-<model>-<time>)")
     ap.add_argument("--json", action="store_true", help="print one JSON object")
     ap.add_argument("--force", action="store_true", help="replace an existing case folder")
@@ -44,21 +46,43 @@ def _parser() -> argparse.ArgumentParser:
     return ap
 
 
-def run_existing(case: str | Path, show_progress: bool | None = None) -> dict:
-    """Mesh, solve and read a case folder as it stands; the solver's own checks judge its dictionaries."""
+def run_existing(case: str | Path, show_progress: bool | None = None, sets: list[str] | tuple = ()) -> dict:
+    """Change the entries `sets` (FILE:ENTRY/SUB=VALUE, pydriver.foam.dictionaries) of a case folder, then mesh,
+    solve with the solver its controlDict names, and read it; the solver's own checks judge the rest.
+
+    Every setting is checked before any file is written or any program runs."""
     case = Path(case)
-    if not (case / "system" / "controlDict").is_file():
-        raise ParameterError("case", str(case), "an OpenFOAM case folder (one with system/controlDict)")
-    res = foam_run.run_case(case, vtk=True, show_progress=show_progress)
-    fields = foam_read.read_fields(case)
-    out: dict = {"case": str(case), "steady": res.steady, "message": res.message, "wall_s": res.wall_s,
-                 "log": str(res.log), "alpha_min": float(np.min(fields.alpha)),
-                 "alpha_max": float(np.max(fields.alpha)), "Theta_min": float(np.min(fields.Theta)),
-                 "Theta_max": float(np.max(fields.Theta))}
-    out["phi_max"] = out["alpha_max"]
+    settings = [s if isinstance(s, dictionaries.Setting) else dictionaries.parse_assignment(s) for s in sets]
+    dictionaries.check(case, settings)
+    solver = existing_solver(case, settings)
+    dictionaries.apply(case, settings)
+    res = foam_run.run_case(case, vtk=True, show_progress=show_progress, solver=solver)
+    t, _, fields = foam_read.read_cell_fields(case)
+    out: dict = {"case": str(case), "application": solver, "time": t, "steady": res.steady,
+                 "message": res.message, "wall_s": res.wall_s, "log": str(res.log)}
+    out.update({s.address: s.text for s in settings})
+    for name, values in sorted(fields.items()):  # one min/mean/max per scalar field, |v| for the others
+        v = values if values.ndim == 1 else np.linalg.norm(values, axis=1)
+        tag = name if values.ndim == 1 else f"{name}_mag"
+        out.update({f"{tag}_min": float(np.min(v)), f"{tag}_mean": float(np.mean(v)), f"{tag}_max": float(np.max(v))})
+    if "alpha_max" in out:
+        out["phi_max"] = out["alpha_max"]
     out.update(_log_facts(res.log))
     _warn_about(out)
     return out
+
+
+def existing_solver(case: str | Path, settings: list[dictionaries.Setting] | tuple = ()) -> str:
+    """The solver a case folder names (controlDict's application, after `settings`), refused in one line when
+    no such program exists."""
+    name = next((s.text.strip('"') for s in settings if s.address == "system/controlDict:application"), None) \
+        or dictionaries.application(case)
+    try:
+        foam_env.program(name)
+    except foam_env.FoamNotBuilt:
+        raise dictionaries.DictionaryError("system/controlDict:application", name,
+                                           f"no solver '{name}' in {foam_env.APPBIN} or /usr/bin") from None
+    return name
 
 
 def run_scene(scene: str, model: str, params: dict, case: str | Path | None = None,
@@ -220,9 +244,12 @@ def main(argv: list[str]) -> int:
         return int(exc.code or 0)
     try:
         if args.existing:
-            if args.case is None or args.scene is not None or args.sets:
-                raise ParameterError("--existing", "given", "with --case DIR only (no scene, no --set: the "
-                                                            "case's own dictionaries are run)")
+            if args.case is None or args.scene is not None:
+                raise ParameterError("--existing", "given", "with --case DIR only (no scene: the case's own "
+                                                            "dictionaries are run; --set FILE:ENTRY=VALUE changes them)")
+            sets = [dictionaries.parse_assignment(text) for text in args.sets]
+            dictionaries.check(args.case, sets)
+            existing_solver(args.case, sets)
         elif args.scene is None:
             raise ParameterError("scene", "(none)", "one of " + ", ".join(scenes.SCENES) + ", or --existing --case DIR")
         else:
@@ -233,7 +260,7 @@ def main(argv: list[str]) -> int:
         return 2
     try:
         if args.existing:
-            out = run_existing(args.case, show_progress=None if not args.json else False)
+            out = run_existing(args.case, show_progress=None if not args.json else False, sets=sets)
         else:
             out = run_scene(args.scene, args.model, params, args.case,
                             show_progress=None if not args.json else False, force=args.force)

@@ -71,10 +71,12 @@ def latest_time(case: str | Path) -> str:
     return max(times)[1]
 
 
-def read_fields(case: str | Path) -> Fields:
-    """Cell centres and fields of the latest time: geometry and fields from foamToVTK's VTU with meshio;
-    the values are then taken at full precision from the ASCII time directory (foamToVTK writes float32)
-    after checking that both agree to float32 precision."""
+def read_cell_fields(case: str | Path, names: tuple[str, ...] | None = None
+                     ) -> tuple[float, np.ndarray, dict[str, np.ndarray]]:
+    """The latest time, the cell centres and every cell field (or those in `names` that exist): geometry and
+    fields from foamToVTK's VTU with meshio; a field's values are then taken at full precision from the
+    ASCII time directory (foamToVTK writes float32) when both agree to float32 precision. Vector fields
+    are (n, 3), tensors (n, k); any solver's fields (alpha.particles, U.air, ...) are read the same way."""
     import meshio
 
     path, t = latest_vtu(case)
@@ -85,21 +87,28 @@ def read_fields(case: str | Path) -> Fields:
     n = centres.shape[0]
     times = sorted((float(d.name), d.name) for d in Path(case).iterdir() if d.is_dir() and _is_time(d.name))
     time_name = times[-1][1] if times else None
-    out = {}
-    for name in ("alpha", "Theta", "U", "p"):
+    out: dict[str, np.ndarray] = {}
+    for name in (names if names is not None else tuple(data)):
         vtu = data.get(name)
-        if vtu is None:
-            out[name] = None
+        if vtu is None or name == "cellID":
             continue
-        vtu = np.asarray(vtu, dtype=float).reshape(n, -1) if name == "U" else np.asarray(vtu, dtype=float).ravel()
+        vtu = np.asarray(vtu, dtype=float)
+        vtu = vtu.ravel() if vtu.size == n else vtu.reshape(n, -1)  # scalars flat, vectors and tensors (n, k)
         exact = read_internal_field(case, time_name, name) if time_name else None
-        if exact is not None:
-            exact = np.broadcast_to(exact, vtu.shape).astype(float) if exact.size in (1, 3) else exact.reshape(vtu.shape)
+        if exact is not None and exact.size in (1, 3, vtu.size):
+            exact = np.broadcast_to(exact, vtu.shape).astype(float) if exact.size in (1, 3) and exact.size != vtu.size \
+                else exact.reshape(vtu.shape)
             scale = max(float(np.max(np.abs(vtu))), 1e-300)
             if np.max(np.abs(exact - vtu)) <= 1e-6 * scale:
                 vtu = np.array(exact)
         out[name] = vtu
-    return Fields(t, centres, out["alpha"], out["Theta"], out["U"], out["p"])
+    return t, centres, out
+
+
+def read_fields(case: str | Path) -> Fields:
+    """The granularFoam fields (alpha, Theta, U, p) of the latest time (read_cell_fields)."""
+    t, centres, out = read_cell_fields(case, ("alpha", "Theta", "U", "p"))
+    return Fields(t, centres, out["alpha"], out["Theta"], out.get("U"), out.get("p"))
 
 
 def _is_time(name: str) -> bool:

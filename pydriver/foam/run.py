@@ -134,8 +134,9 @@ def _run(cmd: list[str], case: Path, log_name: str, env: dict[str, str], progres
 
 def run_case(case: str | Path, processes: int = 1, vtk: bool = True, sample: bool = False,
              end_time: float | None = None, show_progress: bool | None = None,
-             time_limit: float | None = None) -> RunResult:
-    """Mesh, solve and post-process `case` (written by pydriver.foam.case_writer)."""
+             time_limit: float | None = None, solver: str | None = None) -> RunResult:
+    """Mesh (when the case has a blockMeshDict), solve and post-process `case`; `solver` defaults to granularFoam
+    (a case folder's own controlDict `application`, e.g. Debian's twoPhaseEulerFoam, for `run --existing`)."""
     case = Path(case).resolve()
     missing = foam_env.missing_build()
     if missing:
@@ -143,8 +144,10 @@ def run_case(case: str | Path, processes: int = 1, vtk: bool = True, sample: boo
                                     f"run `python3 -m pydriver setup`")
     env = foam_env.run_environment()
     t0 = time.perf_counter()
-    _run([foam_env.program("blockMesh")], case, "log.blockMesh", env)
-    solver = foam_env.program(foam_env.SOLVER)
+    if (case / "system" / "blockMeshDict").is_file() or (case / "constant" / "polyMesh" / "blockMeshDict").is_file():
+        _run([foam_env.program("blockMesh")], case, "log.blockMesh", env)
+    name = solver or foam_env.SOLVER
+    solver = foam_env.program(name)
     if show_progress is None:
         show_progress = sys.stderr.isatty()
     bar = None
@@ -154,18 +157,18 @@ def run_case(case: str | Path, processes: int = 1, vtk: bool = True, sample: boo
 
         bar = Progress(transient=True)
         bar.start()
-        task = bar.add_task(f"granularFoam {case.name}", total=1.0)
+        task = bar.add_task(f"{name} {case.name}", total=1.0)
 
         def progress(fraction: float, residual: float) -> None:
-            bar.update(task, completed=min(fraction, 1.0), description=f"granularFoam residual {residual:.2e}")
+            bar.update(task, completed=min(fraction, 1.0), description=f"{name} residual {residual:.2e}")
     try:
         if processes > 1:
             _run([foam_env.program("decomposePar"), "-force"], case, "log.decomposePar", env)
             wall = _run(["mpirun", "-np", str(processes), "--allow-run-as-root", "--oversubscribe",
-                         solver, "-parallel"], case, "log.granularFoam", env, progress, end_time, time_limit)
+                         solver, "-parallel"], case, f"log.{name}", env, progress, end_time, time_limit)
             _run([foam_env.program("reconstructPar"), "-latestTime"], case, "log.reconstructPar", env)
         else:
-            wall = _run([solver], case, "log.granularFoam", env, progress, end_time, time_limit)
+            wall = _run([solver], case, f"log.{name}", env, progress, end_time, time_limit)
     finally:
         if bar is not None:
             bar.stop()
@@ -174,7 +177,7 @@ def run_case(case: str | Path, processes: int = 1, vtk: bool = True, sample: boo
     if sample:
         _run([foam_env.program("postProcess"), "-dict", "system/sample", "-fields", "(alpha U Theta)", "-latestTime"], case, "log.sample", env)
     (case / f"{case.name}.foam").touch()
-    log = case / "log.granularFoam"
+    log = case / f"log.{name}"
     text = log.read_text(errors="replace")
     steady: bool | None = None
     message = ""
