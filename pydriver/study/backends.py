@@ -29,9 +29,9 @@ GAS_WARNING = ("the interstitial air matters in some cases (gas_matters = True: 
                "drag/granular pressure past its threshold): the dry-granular model does not hold there")
 
 
-def _pop_gas(params: dict[str, Any]) -> tuple[float, float] | None:
+def _pop_gas(params: dict[str, Any], default: str = "air") -> tuple[float, float] | None:
     """The air's (T, p) for the dry-granular check, or None with gas = none."""
-    gas = params.pop("gas", "air")
+    gas = params.pop("gas", default)
     state = (float(params.pop("gas_T", 293.15)), float(params.pop("gas_p", 101325.0)))
     if gas not in ("air", "none"):
         raise ParameterError("gas", gas, "air or none")
@@ -58,7 +58,8 @@ def _gas(d: float, rho: float, phi: float | None, e: float, T: float | None, gas
          ) -> dict[str, Any]:
     """The dry-granular check at the case's temperature; none (with the reason) when the case has no T."""
     if gas is None:
-        return {"gas": "none", "gas_matters": None, "gas_message": "gas = none: no gas judged (vacuum, reduced units)"}
+        return {"gas": "none", "gas_matters": None, "gas_message": "gas = none: no gas judged (vacuum, or reduced "
+                "units: the DEM's simple shear and cooling unless d, rho or a psd is given)"}
     if T is None or phi is None or not (T > 0 and phi > 0):
         return {"gas_matters": None, "gas_message": "no temperature to judge the gas at"}
     check = material.gas_check(d, rho, phi, e, T, *gas)
@@ -166,7 +167,10 @@ class DemBackend:
         from dem.runner import run
 
         params = dict(params)
-        gas = _pop_gas(params)
+        # the DEM's simple shear and cooling default to reduced units (d = 1, rho = 1): air is judged only
+        # around a material someone gave
+        reduced = scene != "plane-shear" and not {"d", "rho", "psd"} & set(params)
+        gas = _pop_gas(params, "none" if reduced else "air")
         engine = params.get("engine", "dem")
         processes = params.get("processes", 1)
         scene_params = self._scene_class(scene)(**{k: v for k, v in params.items() if k not in self.ENGINE_KEYS})
@@ -236,4 +240,65 @@ class OpenFoamBackend:
         return {**out, **sizes, **_gas(p["d"], p["rho"], phi, p["e"], T, gas)}
 
 
-BACKENDS: dict[str, Backend] = {b.name: b for b in (TheoryBackend(), DemBackend(), OpenFoamBackend())}
+class CaseBackend:
+    """A user's own OpenFOAM case folder as the template (`case = "path"` in a sweep file): every grid point
+    runs in a fresh clone (pydriver.foam.dictionaries.clone_case: no results, logs or processor folders) whose
+    entries FILE:ENTRY/SUB are changed with PyFoam, then meshed and solved with its controlDict's application
+    (granularFoam, or a stock solver such as twoPhaseEulerFoam) by `pydriver run --existing`. The sweep's
+    scene is the template's absolute path; the template is only read."""
+
+    name = "case"
+    CLONE = "case"
+
+    def keys(self, scene: str, model: str) -> dict[str, str]:
+        return {}  # no fixed keys: every parameter is an address, checked against the template by `load`
+
+    @staticmethod
+    def load(data: dict[str, Any], source: str) -> tuple[str, dict[str, tuple[Any, ...]]]:
+        """The template's absolute path and the grid of a sweep file naming `case`; refuses (one line naming
+        the key, or the file and entry) anything that cannot be applied to the template, before any run."""
+        from pydriver.foam import command as run_cli
+        from pydriver.foam import dictionaries
+
+        unknown = sorted(set(data) - {"case", "parameters", "backend"})
+        if unknown:
+            raise ParameterError(unknown[0], data[unknown[0]], "with case = ...: the keys case, parameters (no "
+                                 "scene or model: the template's controlDict names its solver)")
+        if data.get("backend", "case") != "case":
+            raise ParameterError("backend", data["backend"], "case (or left out) with case = ...")
+        given = data["case"]
+        if not isinstance(given, str) or not given:
+            raise ParameterError("case", given, "the path of an OpenFOAM case folder")
+        template = Path(given).expanduser()
+        if not template.is_absolute() and source != "<python>":  # relative to the sweep file, as written
+            template = Path(source).resolve().parent / template
+        template = template.resolve()
+        if not (template / "system" / "controlDict").is_file():
+            raise ParameterError("case", given, f"an OpenFOAM case folder (no system/controlDict in {template})")
+        raw = data.get("parameters", {})
+        if not isinstance(raw, dict):
+            raise ParameterError("parameters", raw, "a table of \"FILE:ENTRY\" = value or [values]")
+        grid: dict[str, tuple[Any, ...]] = {}
+        settings = []
+        for key, value in raw.items():
+            values = tuple(value) if isinstance(value, list) else (value,)
+            if not values or any(not isinstance(v, (int, float, str)) for v in values):
+                raise ParameterError(f"parameters.{key}", value, "a number, a string or a non-empty list of them")
+            grid[key] = values
+            settings += [dictionaries.setting(key, v) for v in values]
+        dictionaries.check(template, settings)
+        apps = [s for s in settings if s.address == "system/controlDict:application"]
+        for chosen in [[s] for s in apps] or [[]]:  # the solver of every grid point exists
+            run_cli.existing_solver(template, chosen)
+        return str(template), grid
+
+    def run(self, scene: str, model: str, params: dict[str, Any], case_dir: Path) -> dict[str, Any]:
+        from pydriver.foam import command as run_cli
+        from pydriver.foam import dictionaries
+
+        clone = dictionaries.clone_case(scene, case_dir / self.CLONE)
+        return run_cli.run_existing(clone, show_progress=False,
+                                    sets=[dictionaries.setting(k, v) for k, v in params.items()])
+
+
+BACKENDS: dict[str, Backend] = {b.name: b for b in (TheoryBackend(), DemBackend(), OpenFoamBackend(), CaseBackend())}
