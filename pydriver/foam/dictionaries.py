@@ -15,10 +15,12 @@ from __future__ import annotations
 
 import hashlib
 import math
+import re
 import shutil
+from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, Iterable
+from typing import Any, Iterable, Iterator
 
 from pydriver.atomic import write_text_atomic
 from pydriver.theory.validation import ParameterError
@@ -237,6 +239,7 @@ class _Plan:
     parsed: Any
     original: str
     changes: list[tuple[Setting, Any]]
+    text: str = ""
 
 
 def _plan(case: Path, settings: Iterable[Setting]) -> dict[str, _Plan]:
@@ -271,12 +274,61 @@ def apply(case: str | Path, settings: Iterable[Setting]) -> list[Path]:
         for s, value in plan.changes:
             _parent(plan.parsed.content, s)[s.entry[-1]] = value
         _freeze_switches(plan.parsed.content)
-        text = str(plan.parsed)
+        with _exact_vectors():
+            text = str(plan.parsed)
+        _check_written(text, plan.parsed.content, plan.changes[0][0].file)
         if text.startswith(_PYFOAM_BANNER):  # the user's own banner (everything before FoamFile) instead
             banner = plan.original.split("FoamFile", 1)[0] if "FoamFile" in plan.original else ""
             text = banner + text[len(_PYFOAM_BANNER):].lstrip("\n")
-        write_text_atomic(plan.path, text)
+        plan.text = text
+    for plan in plans.values():  # every file checked and rendered before the first is written
+        write_text_atomic(plan.path, plan.text)
     return [p.path for p in plans.values()]
+
+
+@contextmanager
+def _exact_vectors() -> Iterator[None]:
+    """PyFoam writes vectors and tensors with '%g' (six digits): while writing, with every digit instead."""
+    from PyFoam.Basics.DataStructures import FixedLength
+
+    original = FixedLength.__str__
+    FixedLength.__str__ = lambda self: "(" + " ".join(repr(v) if isinstance(v, float) else str(v)  # type: ignore
+                                                      for v in self.vals) + ")"
+    try:
+        yield
+    finally:
+        FixedLength.__str__ = original  # type: ignore[method-assign]
+
+
+def _tokens(value: Any) -> list[Any]:
+    """A parsed value as a flat list of words and numbers (what must survive a write exactly)."""
+    from PyFoam.Basics.DataStructures import BoolProxy, DictProxy, Field, FixedLength
+
+    if isinstance(value, (dict, DictProxy)):
+        return ["{", *[t for k in value.keys() for t in (str(k), *_tokens(value[k]))], "}"]
+    if isinstance(value, FixedLength):
+        return ["(", *value.vals, ")"]
+    if isinstance(value, Field):
+        return [value.uniform, str(value.name), *_tokens(value.val)]
+    if isinstance(value, (list, tuple)):
+        return ["(", *[t for v in value for t in _tokens(v)], ")"]
+    if isinstance(value, BoolProxy):
+        return [str(value)]  # the word as written (on, true, yes)
+    return [value if isinstance(value, (int, float)) else str(value)]
+
+
+def _check_written(text: str, content: Any, shown: str) -> None:
+    """Refuse to write a file PyFoam would not read back as the values meant (a rounded number, a lost entry)."""
+    from PyFoam.RunDictionary.ParsedParameterFile import FoamStringParser
+
+    try:
+        back = FoamStringParser(re.sub(r"FoamFile\s*\{[^}]*\}", "", text, count=1)).data
+    except Exception as exc:
+        raise DictionaryError(shown, "", f"PyFoam cannot read back what it would write ({exc})") from None
+    for key in content.keys():
+        if key != "FoamFile" and (key not in back or _tokens(back[key]) != _tokens(content[key])):
+            raise DictionaryError(f"{shown}:{key}", "", "PyFoam would not write this entry back exactly; the "
+                                                        "file is left as it was")
 
 
 def _freeze_switches(node: Any) -> None:
