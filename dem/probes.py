@@ -137,7 +137,7 @@ def contact_stats(sys: System, elapsed: float) -> ContactStats:
     scenes and the spatial sort keep wall particles below every free one (`walls_first`), so a wall
     row holds exactly the free-wall contacts and a free row exactly the free-free ones.
     """
-    if not walls_first(sys.free):
+    if not walls_first(sys.free) and int(sys.dur_cnt.sum()) > 0:
         raise RuntimeError("wall particles must precede free ones for contact_stats to tell wall contacts apart")
     f = sys.free != 0
     cnt = int(sys.dur_cnt[f].sum())
@@ -228,61 +228,79 @@ def block_average(x: np.ndarray, nblocks: int = 10) -> tuple[float, float]:
 
 
 def trend_test(x: np.ndarray, nblocks: int = 20, alpha: float = 0.05) -> dict[str, float | bool]:
-    """Linear trend of the block means over the window: slope, its standard error, a two-sided t test.
+    """Is the window's mean stable? Two t tests on nblocks block means, both against the noise of the
+    window's second half (which a steady series shares with the whole window, and which a transient at
+    the start cannot inflate):
 
-    The slope is fitted to nblocks block means (blocks long enough that their means are nearly
-    independent); the residuals' lag-1 correlation r1 shrinks the sample to n_eff = K (1 - r1)/(1 + r1)
-    blocks (Santer et al. 2000, J. Geophys. Res. 105, 7337), which sets the error and the t test's
-    degrees of freedom, so a slowly wandering but stationary series is not called drifting.
-    `trend` is the fitted change across the whole window (slope x window length), `trend_err` its error.
+    - trend: the least-squares slope of all block means (`trend` = the fitted change across the window);
+    - start: the mean of the first fifth of the blocks against the mean of the second half (catches a
+      relaxation that is over before the window's end, which a straight line fits badly).
+
+    The noise is the scatter of the second half's block means about their own line; their lag-1
+    correlation r1 inflates it and shrinks the sample to n_eff = K/2 (1 - r1)/(1 + r1) blocks
+    (Santer et al. 2000, J. Geophys. Res. 105, 7337), which sets the t tests' degrees of freedom.
+    Calibrated on AR(1) series in tests/dem/test_steady.py (false alarms, power on drifts and ramps).
     """
     from scipy.stats import t as student_t
 
     x = np.asarray(x, dtype=float)
     x = x[np.isfinite(x)]
     K = min(int(nblocks), x.size // 4)
+    K -= K % 2
     nan = float("nan")
-    if K < 4:
-        return {"no_trend": False, "trend": nan, "trend_err": nan, "trend_t": nan, "trend_dof": nan}
+    if K < 8:
+        return {"no_trend": False, "trend": nan, "trend_err": nan, "trend_t": nan, "start_offset": nan,
+                "start_offset_err": nan, "start_t": nan, "dof": nan}
     m = x.size // K
-    b = x[: m * K].reshape(K, m).mean(axis=1)
+    b = x[x.size - m * K:].reshape(K, m).mean(axis=1)  # the window's end is kept whole
+    h = K // 2
+    bh = b[h:]
+    th = np.arange(h) - 0.5 * (h - 1)
+    res = bh - bh.mean() - float(np.sum(th * (bh - bh.mean())) / np.sum(th * th)) * th
+    ss = float(np.sum(res * res))
+    r1 = min(max(float(np.sum(res[1:] * res[:-1]) / ss), 0.0), 0.9) if ss > 0 else 0.0
+    dof = max(h * (1.0 - r1) / (1.0 + r1) - 2.0, 1.0)
+    var_b = ss / dof * (1.0 + r1) / (1.0 - r1)  # variance of one block mean
     tc = (np.arange(K) + 0.5) / K - 0.5
     stt = float(np.sum(tc * tc))
     slope = float(np.sum(tc * (b - b.mean())) / stt)
-    res = b - b.mean() - slope * tc
-    ss = float(np.sum(res * res))
-    r1 = float(np.sum(res[1:] * res[:-1]) / ss) if ss > 0 else 0.0
-    r1 = min(max(r1, 0.0), 0.9)
-    dof = max(K * (1.0 - r1) / (1.0 + r1) - 2.0, 1.0)
-    err = math.sqrt(ss / dof / stt)
-    tval = abs(slope) / err if err > 0 else (0.0 if slope == 0 else math.inf)
-    return {"no_trend": bool(tval <= float(student_t.ppf(1.0 - 0.5 * alpha, dof))), "trend": slope,
-            "trend_err": err, "trend_t": tval, "trend_dof": dof}
+    err = math.sqrt(var_b / stt)
+    na = max(1, K // 5)
+    off = float(b[:na].mean() - bh.mean())
+    off_err = math.sqrt(var_b * (1.0 / na + 1.0 / h))
+    crit = float(student_t.ppf(1.0 - 0.5 * alpha, dof))
+
+    def tv(v: float, e: float) -> float:
+        return abs(v) / e if e > 0 else (0.0 if v == 0 else math.inf)
+
+    t_tr, t_st = tv(slope, err), tv(off, off_err)
+    return {"no_trend": bool(t_tr <= crit and t_st <= crit), "trend": slope, "trend_err": err, "trend_t": t_tr,
+            "start_offset": off, "start_offset_err": off_err, "start_t": t_st, "dof": dof}
 
 
-def steady_state_test(x: np.ndarray, nblocks: int = 10, nsigma: float = 3.0) -> dict[str, float | bool]:
-    """Steady if the window shows no significant linear trend (trend_test, 5 % two-sided) and its two
-    halves agree within nsigma combined block errors; the numbers of both tests are returned.
-
-    A trend test over the whole window sees a slow drift that two halves miss (tests/dem/test_probes.py
-    measures both on drifting and stationary AR(1) series); `trend_rel` is the trend over the window
-    relative to the window's mean.
-    """
+def steady_state_test(x: np.ndarray) -> dict[str, float | bool]:
+    """Steady if trend_test finds neither a trend nor a start that differs from the end (5 %, two-sided);
+    `trend_rel` is the trend across the window relative to the window's mean."""
     x = np.asarray(x, dtype=float)
-    h = x.size // 2
-    tr = trend_test(x)
-    mean = float(np.mean(x)) if x.size else float("nan")
-    out: dict[str, float | bool] = {k: v for k, v in tr.items() if k != "no_trend"}
-    out["trend_rel"] = float(tr["trend"] / mean) if mean else float("nan")
-    if h < 4:
-        out.update({"steady": False, "drift": float("nan"), "drift_sigma": float("nan")})
-        return out
-    nb = max(2, nblocks // 2)
-    m1, e1 = float(x[:h].mean()), _block_error(x[:h], nb)
-    m2, e2 = float(x[h:].mean()), _block_error(x[h:], nb)
-    sig = math.hypot(e1, e2)
-    drift = m2 - m1
-    halves = bool(abs(drift) <= nsigma * sig) if sig > 0 else bool(drift == 0)
-    out.update({"steady": bool(halves and tr["no_trend"]), "halves_agree": halves, "no_trend": bool(tr["no_trend"]),
-                "drift": float(drift), "drift_sigma": float(sig)})
+    out: dict[str, float | bool] = dict(trend_test(x))
+    mean = float(np.nanmean(x)) if x.size else float("nan")
+    out["trend_rel"] = float(out["trend"] / mean) if mean else float("nan")
+    out["steady"] = bool(out.pop("no_trend"))
     return out
+
+
+def steady_since(t: np.ndarray, x: np.ndarray, step_frac: float = 0.05, last_start: float = 2.0 / 3.0) -> float:
+    """How long a run has to relax before averaging: the earliest start t0 (on a grid of step_frac of the
+    run, up to last_start of it, so at least a third is judged) from which the series to the end passes
+    steady_state_test, and from every later start on the grid as well (one chance pass among the
+    starts does not count). NaN when no such start exists: the run never settled, or is too short."""
+    t = np.asarray(t, dtype=float)
+    x = np.asarray(x, dtype=float)
+    if t.size < 16:
+        return float("nan")
+    starts = t[0] + np.arange(0.0, last_start + 1e-9, step_frac) * (t[-1] - t[0])
+    ok = [bool(steady_state_test(x[t >= t0])["steady"]) for t0 in starts]
+    for k in range(len(ok)):
+        if all(ok[k:]):
+            return float(t[t >= starts[k]][0])
+    return float("nan")

@@ -18,7 +18,8 @@ import numpy as np
 from .version import __version__
 from .contact import dashpot_prefactor
 from .output import CheckpointError, FrameWriter, dumps, load_checkpoint, save_checkpoint, write_csv, write_json
-from .probes import block_average, contact_stats, slice_profiles, snapshot, steady_state_test, wall_forces
+from .probes import (block_average, contact_stats, slice_profiles, snapshot, steady_since, steady_state_test,
+                     wall_forces)
 from .scenes import SCENES, Built, Common, Cooling, PlaneShear, SimpleShear, build, g0_torquato, haff
 
 ASSUMED_RATE = 1.0e7  # particle-steps/s per thread measured here (one thread), for the cost estimate only
@@ -58,7 +59,7 @@ class Result:
         d.update({k: v for k, v in self.info.items() if k in ("phi", "phi_box", "kn", "dt", "n_free", "n_wall",
                                                               "haff_max_dev", "steady_detail", "wall_lattice",
                                                               "t_dem_min", "contacts_ended", "wall_contacts_ended",
-                                                              "t_dem_measured_wall", "tc_ratio_wall")})
+                                                              "t_dem_measured_wall", "tc_ratio_wall", "steady_since")})
         return d
 
 
@@ -351,6 +352,9 @@ def _summarise(p, b: Built, s, state, prof_acc, n_prof, avg_chunk0, t_avg0, rate
         st = steady_state_test(Tw)
         steady = bool(st["steady"])
         info["steady_detail"] = st
+        # how long the run had to relax: from this time on (run clock, s) every later window is steady
+        sheared = t > b.elastic_steps * s.dt
+        info["steady_since"] = steady_since(t[sheared], np.asarray(state[key])[sheared])
         freq_s = freq / gd
         if isinstance(p, PlaneShear) and n_prof:
             profiles = {k: (v / n_prof if k != "y" else v) for k, v in prof_acc.items()}

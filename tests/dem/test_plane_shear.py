@@ -97,6 +97,8 @@ def test_wall_contact_time_is_that_of_an_infinitely_heavy_partner():
     assert r.info["wall_contacts_ended"] > 50 and r.info["contacts_ended"] > 50
     assert 0.95 < r.tc_ratio < 1.15
     assert abs(r.info["tc_ratio_wall"] / math.sqrt(2.0) - 1.0) < 0.1
+    since = r.summary()["steady_since"]  # NaN (not shown steady) or a time inside the shear phase
+    assert math.isnan(since) or p.elastic_time <= since <= p.elastic_time + p.time
 
 
 @pytest.mark.parametrize("lattice", ["staggered", "square", "random"])
