@@ -121,7 +121,7 @@ def bin_particles(cid, ncells):
     return counts, members
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _scan_row(i, pos, radius, free, box, ylo, ylen, ncell, periodic_y, le_shift, cstart, members, r_skin,
               out_idx, out_img, base):
     """Store the partners j > i of particle i within r_i + r_j + skin (writes only below the buffer's end).
@@ -243,15 +243,17 @@ def _permute(a, perm):
         a[q] = b[perm[q]]
 
 
-@njit(cache=True)
+@njit(cache=True, parallel=True)
 def build_list(pos, vel, force, radius, mass, inv_mass, free, ids, dur_sum, dur_cnt, omega, torque, inv_inertia,
                box, ylo, ylen, ncell, periodic_y, wrap_shift, shear_vel, le_shift, skin, sort, rot, tmp, perm,
-               nb_off, nb_idx, nb_img):
+               nb_off, nb_idx, nb_img, nblk, sc_idx, sc_img):
     """Wrap, sort by cell (if sort; walls first), fill the half list; return the number of entries.
 
     perm[new] = old index (identity without sort). rot: permute omega and torque too (zero without
     friction). The list is written only up to the buffers' length: a return value above it means the
     caller must grow the buffers and call again with sort=False (the arrays are sorted already).
+    nblk > 1: the rows are scanned in nblk parallel blocks, each into its share of the scratch sc_idx,
+    sc_img (as long as nb_idx), then copied into place; the list is the same as the serial one.
     """
     n = pos.shape[0]
     wrap_positions(pos, vel, box, ylo, periodic_y, wrap_shift, shear_vel)
@@ -285,13 +287,50 @@ def build_list(pos, vel, force, radius, mass, inv_mass, free, ids, dur_sum, dur_
         for q in range(n):
             perm[q] = q
     cstart, members = bin_particles(cid, ncells)
-    m = 0
-    for i in range(n):
-        nb_off[i] = m
-        m += _scan_row(i, pos, radius, free, box, ylo, ylen, ncell, periodic_y, le_shift, cstart, members, skin,
-                       nb_idx, nb_img, m)
-    nb_off[n] = m
-    return m
+    if nblk <= 1:
+        m = 0
+        for i in range(n):
+            nb_off[i] = m
+            m += _scan_row(i, pos, radius, free, box, ylo, ylen, ncell, periodic_y, le_shift, cstart, members, skin,
+                           nb_idx, nb_img, m)
+        nb_off[n] = m
+        return m if m <= nb_idx.shape[0] else -m
+    per = (n + nblk - 1) // nblk
+    capb = sc_idx.shape[0] // nblk
+    used = np.zeros(nblk, dtype=np.int64)
+    for b in prange(nblk):
+        lo = b * per
+        hi = min(n, lo + per)
+        seg_i = sc_idx[b * capb:(b + 1) * capb]
+        seg_c = sc_img[b * capb:(b + 1) * capb]
+        m = 0
+        for i in range(lo, hi):
+            nb_off[i] = m  # block-local for now
+            m += _scan_row(i, pos, radius, free, box, ylo, ylen, ncell, periodic_y, le_shift, cstart, members, skin,
+                           seg_i, seg_c, m)
+        used[b] = m
+    total = 0
+    fits = True
+    for b in range(nblk):
+        if used[b] > capb:
+            fits = False
+        total += used[b]
+    if not fits or total > nb_idx.shape[0]:
+        return -max(total, nblk * used.max() + nblk)  # the caller grows the buffers (each block needs its share)
+    start = np.zeros(nblk + 1, dtype=np.int64)
+    for b in range(nblk):
+        start[b + 1] = start[b] + used[b]
+    for b in prange(nblk):
+        lo = b * per
+        hi = min(n, lo + per)
+        for i in range(lo, hi):
+            nb_off[i] += start[b]
+        s0 = start[b]
+        for q in range(used[b]):
+            nb_idx[s0 + q] = sc_idx[b * capb + q]
+            nb_img[s0 + q] = sc_img[b * capb + q]
+    nb_off[n] = total
+    return total
 
 
 @njit(cache=True, parallel=True)

@@ -126,6 +126,16 @@ class System:
             self._scratch[name] = a
         return a
 
+    def _scan_scratch(self, nblk: int, cap: int) -> tuple[np.ndarray, np.ndarray]:
+        """Per-block scratch of the parallel list fill (at least the list's capacity; empty with one thread)."""
+        if nblk <= 1:
+            return np.zeros(0, np.int32), np.zeros(0, np.uint8)
+        a = self._scratch.get("sc_idx")
+        if a is None or a.shape[0] < cap:
+            self._scratch["sc_idx"] = np.zeros(cap, np.int32)
+            self._scratch["sc_img"] = np.zeros(cap, np.uint8)
+        return self._scratch["sc_idx"], self._scratch["sc_img"]
+
     def rebuild(self, sort: bool = False) -> None:
         """Wrap into the box, optionally sort spatially, rebuild the Verlet list, carry contact history."""
         g = self.geo
@@ -140,18 +150,22 @@ class System:
         tmp = self._tmp("rows", (n, 3))
         need = max(int(self.nb_off[-1]) + int(self.nb_off[-1]) // 8, 8 * n)
         fric = self.mu > 0.0
+        import numba
+        nblk = numba.get_num_threads()
         off, idx, img = self._list_buffers(need)
+        sc_idx, sc_img = self._scan_scratch(nblk, idx.shape[0])
         m = nbm.build_list(self.pos, self.vel, self.force, self.radius, self.mass, self.inv_mass, self.free,
                            self.ids, self.dur_sum, self.dur_cnt, self.omega, self.torque, self.inv_inertia, box,
                            g.ylo, g.ylen, ncell, g.periodic_y, shift, g.shear_velocity, le, self.skin, bool(sort),
-                           fric, tmp, perm, off, idx, img)
-        if m > idx.shape[0]:  # rare: the list outgrew its buffers; the arrays are sorted already
-            off, idx, img = self._list_buffers(m)
-            perm2 = np.empty(n, dtype=np.int64)
-            nbm.build_list(self.pos, self.vel, self.force, self.radius, self.mass, self.inv_mass, self.free,
-                           self.ids, self.dur_sum, self.dur_cnt, self.omega, self.torque, self.inv_inertia, box,
-                           g.ylo, g.ylen, ncell, g.periodic_y, shift, g.shear_velocity, le, self.skin, False,
-                           fric, tmp, perm2, off, idx, img)
+                           fric, tmp, perm, off, idx, img, nblk, sc_idx, sc_img)
+        if m < 0:  # rare: the list outgrew its buffers
+            off, idx, img = self._list_buffers(-m)
+            sc_idx, sc_img = self._scan_scratch(nblk, idx.shape[0])
+            perm2 = np.empty(n, dtype=np.int64)  # the arrays are sorted already
+            m = nbm.build_list(self.pos, self.vel, self.force, self.radius, self.mass, self.inv_mass, self.free,
+                               self.ids, self.dur_sum, self.dur_cnt, self.omega, self.torque, self.inv_inertia, box,
+                               g.ylo, g.ylen, ncell, g.periodic_y, shift, g.shear_velocity, le, self.skin, False,
+                               fric, tmp, perm2, off, idx, img, nblk, sc_idx, sc_img)
         idx = idx[:m]
         img = img[:m]
         start = np.full(m, -1.0) if self.track_contacts else np.zeros(0)

@@ -118,3 +118,44 @@ def test_wrap_keeps_sheared_velocity_consistent():
     assert s.vel[0, 0] == pytest.approx(gd * 3.9 - gd * L)
     # the peculiar velocity (about gammadot (y - L/2)) is unchanged by the wrap
     assert s.vel[0, 0] - gd * (s.pos[0, 1] - L / 2) == pytest.approx(gd * 3.9 - gd * (8.2 - L / 2))
+
+
+@pytest.mark.parametrize("threads", [1, 2])
+def test_forces_equal_brute_force_pair_sum(rng, threads):
+    # the fused one-thread sweep and the two-region parallel path against a direct O(N^2) sum of eq. 17
+    import numba
+    from dem.contact import dashpot_prefactor
+    if numba.config.NUMBA_NUM_THREADS < threads:
+        pytest.skip("not enough threads")
+    numba.set_num_threads(threads)
+    try:
+        n, L, gd, t = 400, (7.0, 6.5, 7.5), 0.8, 2.3
+        geo = Geometry(*L, periodic_y=True, lees_edwards=True, gammadot=gd)
+        pos = rng.random((n, 3)) * np.array(L)
+        vel = rng.normal(size=(n, 3))
+        kn, e = 1e4, 0.8
+        s = make_system(pos, vel, geo, k_n=kn, e=e, skin=0.2)
+        s.t = t
+        s.rebuild(sort=True)
+        s._initial_forces()
+        shift = geo.le_shift(t)
+        want = np.zeros((n, 3))
+        c = dashpot_prefactor(e) * math.sqrt(kn * 0.5)
+        for i in range(n):
+            d = s.pos - s.pos[i]
+            dv = s.vel - s.vel[i]
+            sy = -np.floor(d[:, 1] / L[1] + 0.5)
+            d[:, 1] += sy * L[1]
+            d[:, 0] += sy * shift
+            dv[:, 0] += sy * geo.shear_velocity
+            d[:, 0] -= np.floor(d[:, 0] / L[0] + 0.5) * L[0]
+            d[:, 2] -= np.floor(d[:, 2] / L[2] + 0.5) * L[2]
+            r = np.linalg.norm(d, axis=1)
+            hit = (r < 1.0) & (np.arange(n) != i)
+            nv = d[hit] / r[hit, None]
+            fn = kn * (1.0 - r[hit]) - c * np.sum(dv[hit] * nv, axis=1)
+            want[i] = -(fn[:, None] * nv).sum(axis=0)
+        assert np.count_nonzero(np.abs(want).sum(axis=1)) > n // 2  # a dense, overlapping configuration
+        np.testing.assert_allclose(s.force, want, rtol=1e-9, atol=1e-9 * np.abs(want).max())
+    finally:
+        numba.set_num_threads(1)
