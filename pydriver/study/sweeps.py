@@ -32,7 +32,7 @@ from pathlib import Path
 from typing import IO, Any, Callable, Iterator, Protocol
 
 from pydriver.atomic import write_csv_atomic, write_json_atomic
-from pydriver.study.backends import BACKENDS, Backend
+from pydriver.study.backends import BACKENDS, Backend, CaseBackend
 from pydriver.theory.validation import ParameterError
 
 SCENES: tuple[str, ...] = ("simple-shear", "plane-shear", "cooling")
@@ -132,10 +132,13 @@ def load_sweep(path: str | Path) -> Sweep:
 
 
 def sweep_from_dict(data: dict[str, Any], source: str = "<python>") -> Sweep:
+    if "case" in data:  # a template case folder instead of a scene: pydriver.study.backends.CaseBackend
+        template, grid = CaseBackend.load(data, source)
+        return Sweep(template, ("case",), grid, "case", source)
     unknown = set(data) - {"scene", "model", "parameters", "backend"}
     if unknown:
         raise ParameterError(sorted(unknown)[0], data[sorted(unknown)[0]],
-                             "top-level keys scene, model, parameters, backend")
+                             "top-level keys scene, model, parameters, backend (or case = a template case folder)")
     scene = data.get("scene")
     if scene not in SCENES:
         raise ParameterError("scene", scene, "one of " + ", ".join(SCENES))
