@@ -227,3 +227,15 @@ def test_case_writer_files_read_the_same_in_pyfoam_and_openfoam(tmp_path, scene,
     for (rel, entry, value), foam in zip(leaves, read):
         assert _same(_tokens(value), foam), (rel, entry, _tokens(value)[:20], foam[:20])
     assert len(leaves) > 20
+
+
+@needs_foam_dictionary
+def test_include_directive_survives(tmp_path):
+    """An `#include` of the user's stays where it was: OpenFOAM still reads the included entry."""
+    case = case_writer.write_case(scenes.resolve("simple-shear", "kt", {}), tmp_path / "case")
+    (case / "constant" / "extra").write_text("eWall 0.7;\n")
+    props = case / "constant" / "granularProperties"
+    props.write_text(re.sub(r"^e .*$", '#include "extra"\ne 0.9;', props.read_text(), flags=re.M))
+    dictionaries.apply(case, [parse_assignment("constant/granularProperties:e=0.8")])
+    assert _foam_values(case, [("constant/granularProperties", ("eWall",)), ("constant/granularProperties", ("e",))]) \
+        == [["0.69999999999999996"], ["0.80000000000000004"]]
