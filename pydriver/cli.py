@@ -74,6 +74,8 @@ def _build_parser() -> OneLineParser:
     size.add_argument("--quick", action="store_true", help="default: small sizes, minutes")
     size.add_argument("--full", action="store_true", help="the paper's sizes, hours")
     reproduce.add_argument("--out", default="results", help="output folder (default: results)")
+    reproduce.add_argument("--set", dest="sets", action="extend", nargs="+", default=[], metavar="KEY=VALUE",
+                           help="change one size of the chosen level, e.g. dem_shear_strain=50 (the report says so)")
     return parser
 
 
@@ -141,7 +143,11 @@ def main(argv: Sequence[str] | None = None) -> int:
         if args.command == "reproduce":
             from pydriver.study.reproduce import reproduce
 
-            return reproduce(out=args.out, size="full" if args.full else "quick")
+            bad = [item for item in args.sets if "=" not in item]
+            if bad:
+                raise UsageError(f"--set {bad[0]!r}: expected KEY=VALUE", "pydriver reproduce")
+            return reproduce(out=args.out, size="full" if args.full else "quick",
+                             overrides=dict(item.split("=", 1) for item in args.sets))
     except UsageError as exc:  # argparse's complaint, as one line
         print(exc.line(), file=sys.stderr)
         return EXIT_BAD_INPUT

@@ -140,8 +140,42 @@ def _dem_frames_every(sizes: Sizes, e: float) -> int:
     return max(1, int((sizes.plane_time + 1.0) / dt / 4))
 
 
-def reproduce(out: str | Path = "results", size: str = "quick") -> int:
+def sizes_with(size: str, overrides: dict[str, str] | None = None) -> Sizes:
+    """A named size with some fields replaced (`reproduce --set dem_shear_strain=50`); the report shows them."""
+    import dataclasses
+
+    from pydriver.theory.validation import ParameterError
+
     sizes = SIZES[size]
+    if not overrides:
+        return sizes
+    fields = {f.name: f for f in dataclasses.fields(Sizes) if f.name != "name"}
+    changed: dict[str, Any] = {}
+    for key, text in overrides.items():
+        if key not in fields:
+            raise ParameterError("--set", key, "one of " + ", ".join(sorted(fields)))
+        default = getattr(sizes, key)
+        try:
+            if isinstance(default, tuple):
+                kind = type(default[0]) if default else float
+                value: Any = tuple(kind(v) for v in text.split(",") if v.strip())
+            elif isinstance(default, bool) or isinstance(default, str):
+                value = text
+            elif isinstance(default, int):
+                value = int(text)
+            else:
+                value = float(text)
+        except ValueError:
+            raise ParameterError(key, text, f"a value like {default!r} (tuples comma-separated)") from None
+        if isinstance(value, float) and not (math.isfinite(value) and value > 0):
+            raise ParameterError(key, text, "a positive finite number")
+        changed[key] = value
+    label = sizes.name + " with " + ", ".join(f"{k} = {v}" for k, v in changed.items())
+    return dataclasses.replace(sizes, name=label, **changed)
+
+
+def reproduce(out: str | Path = "results", size: str = "quick", overrides: dict[str, str] | None = None) -> int:
+    sizes = sizes_with(size, overrides)
     out = Path(out).resolve()
     out.mkdir(parents=True, exist_ok=True)
     wall0 = time.perf_counter()
