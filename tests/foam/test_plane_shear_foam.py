@@ -149,11 +149,10 @@ def test_second_order_convergence(run, model):
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(strict=True, reason="issue 13: with fluxForm total the Theta wall condition divides by kappa, not "
-                                       "kappa_eff: measured wall orders 40->80 cells 1.66 (T_wall), 1.78 (slip)")
 def test_total_flux_form_second_order_at_the_wall(run):
     """fluxForm total (the whole heat flux at the wall is G - D) against solve_bvp with energy_bc "total": second
-    order everywhere, the wall values included (KT, 20 -> 40 -> 80 cells)."""
+    order everywhere, the wall values included (KT, 20 -> 40 -> 80 cells). Measured 40 -> 80: 2.00-2.03; with kappa in
+    place of kappa_eff at the wall (issue 13, before the fix) 1.66 for T_wall and 1.78 for the slip."""
     errs = np.array([_errors(run, "kt", n, "total") for n in MESHES])
     orders = np.log(errs[:-1] / errs[1:]) / np.log(np.array(MESHES[1:]) / np.array(MESHES[:-1]))[:, None]
     lo, hi = ORDER_RANGE

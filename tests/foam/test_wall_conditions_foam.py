@@ -42,12 +42,8 @@ def _kappa_eff(tr: cl.Transport, phi: float, T: float, mat: cl.Granular) -> floa
     return float(tr.conductivity - tr.phi_conductivity * (tr.pressure / T) / dp_dphi)
 
 
-# granularWallBCs divides the total flux by kappa, not kappa_eff (issue 13): the xfail flips when that is fixed
-_TOTAL_BUG = pytest.mark.xfail(strict=True, reason="issue 13: JohnsonJacksonGranularTheta with fluxForm total "
-                                                   "sets dTheta/dn = (G - D)/kappa instead of (G - D)/kappa_eff")
-
-
-@pytest.mark.parametrize("flux_form", ["conductive", pytest.param("total", marks=_TOTAL_BUG)])
+# fluxForm total with kappa in place of kappa_eff (the bug of issue 13) misses the condition by 1.8e-4 of max(G, D)
+@pytest.mark.parametrize("flux_form", ["conductive", "total"])
 @pytest.mark.parametrize("wall_form", ["mfix", "paper"])
 def test_wall_conditions_against_python(tmp_path, wall_form, flux_form):
     params = {"cells": CELLS, "wall_form": wall_form, "flux_form": flux_form, "e_wall": E_WALL,
