@@ -269,6 +269,17 @@ def error_against_time(out: Path, rows: list[dict]) -> Figure:
     return Figure(png, out / "error_vs_runtime.csv", "Error against run time for every run of the reproduction.")
 
 
+def _finish(fig: plt.Figure, ax: plt.Axes, out: Path, stem: str, header: list[str], rows: list[list[object]],
+            caption: str, legend_columns: int = 1) -> Figure:
+    """Legend and grid, then the PNG and the CSV it is drawn from (both atomically): one figure's last steps."""
+    ax.legend(fontsize=7, ncol=legend_columns)
+    ax.grid(True, which="both", alpha=0.3)
+    png, csv_path = out / f"{stem}.png", out / f"{stem}.csv"
+    _save(fig, png)
+    write_csv_atomic(csv_path, header, rows)
+    return Figure(png, csv_path, caption)
+
+
 def validity_map(out: Path, rows: list[dict]) -> Figure:
     """t_c/t_DEM that would make MKT's T* equal each DEM point's, with the DEM's error carried through.
 
@@ -294,14 +305,10 @@ def validity_map(out: Path, rows: list[dict]) -> Figure:
     ax.set_xlabel(r"$\phi$")
     ax.set_ylabel(r"$t_c/t_{DEM}$ matching the DEM's $T^*$")
     ax.set_title("MKT validity map (open triangles at 0: DEM colder than KT, no t_c)", fontsize=9)
-    ax.legend(fontsize=7)
-    ax.grid(True, alpha=0.3)
-    png, csv_path = out / "fig_validity_map.png", out / "fig_validity_map.csv"
-    _save(fig, png)
-    write_csv_atomic(csv_path, ["e", "phi", "ratio", "ratio_low", "ratio_high"], table)
-    return Figure(png, csv_path, "MKT validity map: for every DEM point, the contact time t_c (over t_DEM) that "
+    return _finish(fig, ax, out, "fig_validity_map", ["e", "phi", "ratio", "ratio_low", "ratio_high"], table,
+                   "MKT validity map: for every DEM point, the contact time t_c (over t_DEM) that "
                                  "makes MKT's steady T* equal the DEM's, with the range from the DEM's error bar. "
-                                 "A diagnostic beside the paper's model, not a substitute for it.")
+                   "A diagnostic beside the paper's model, not a substitute for it.")
 
 
 def stiffness_scan(out: Path, dem: list[dict], phi: float, e: float) -> Figure:
@@ -323,14 +330,10 @@ def stiffness_scan(out: Path, dem: list[dict], phi: float, e: float) -> Figure:
     ax.set_xlabel(r"$k^* = k_n/(\rho d^3 \dot\gamma^2)$")
     ax.set_ylabel(r"$T^*$")
     ax.set_title(f"Stiffness scan, phi = {phi:g}, e = {e:g}", fontsize=9)
-    ax.legend(fontsize=8)
-    ax.grid(True, which="both", alpha=0.3)
-    png, csv_path = out / "fig_stiffness_scan.png", out / "fig_stiffness_scan.csv"
-    _save(fig, png)
-    write_csv_atomic(csv_path, ["source", "kstar", "T_star", "T_star_err"],
-                     [["dem", *p] for p in pts] + [["mkt", k, s, ""] for k, s in steady] + [["kt", "", kt, ""]])
-    return Figure(png, csv_path, f"Stiffness scan at phi = {phi:g}, e = {e:g}: DEM T* against k*, with KT "
-                                 "(no k*) and MKT with t_c = t_DEM.")
+    return _finish(fig, ax, out, "fig_stiffness_scan", ["source", "kstar", "T_star", "T_star_err"],
+                   [["dem", *p] for p in pts] + [["mkt", k, s, ""] for k, s in steady] + [["kt", "", kt, ""]],
+                   f"Stiffness scan at phi = {phi:g}, e = {e:g}: DEM T* against k*, with KT (no k*) and MKT with "
+                   "t_c = t_DEM.")
 
 
 def error_tradeoff(out: Path, dem_lengths: dict[str, list[dict]], models: list[dict]) -> Figure:
@@ -350,14 +353,10 @@ def error_tradeoff(out: Path, dem_lengths: dict[str, list[dict]], models: list[d
         rows.append([m["scene"], m["model"], "", m["wall_s"], m["error"]])
     ax.set_xlabel("wall time, s")
     ax.set_ylabel("relative error of T (model: against the DEM)")
-    ax.grid(True, which="both", alpha=0.3)
-    ax.legend(fontsize=7)
-    png, csv_path = out / "fig_error_tradeoff.png", out / "fig_error_tradeoff.csv"
-    _save(fig, png)
-    write_csv_atomic(csv_path, ["scene", "method", "dem_length_s", "wall_s", "rel_error"], rows)
-    return Figure(png, csv_path, "Cost for a given accuracy: the DEM's statistical error of T against its wall "
-                                 "time (averages over the first part of one long run), and each continuum model's "
-                                 "error against the DEM at its own wall time.")
+    return _finish(fig, ax, out, "fig_error_tradeoff", ["scene", "method", "dem_length_s", "wall_s", "rel_error"], rows,
+                   "Cost for a given accuracy: the DEM's statistical error of T against its wall time (averages over "
+                   "the first part of one long run), and each continuum model's error against the DEM at its own "
+                   "wall time.")
 
 
 def dilute_reference(out: Path, dem: list[dict]) -> Figure:
@@ -386,11 +385,7 @@ def dilute_reference(out: Path, dem: list[dict]) -> Figure:
     ax.axhline(1.0, color="grey", lw=1)
     ax.set_xlabel(r"$\phi$")
     ax.set_ylabel(r"$T^*_{DEM} / T^*_{KT}$")
-    ax.legend(fontsize=7, ncol=2)
-    ax.grid(True, alpha=0.3)
-    png, csv_path = out / "fig_dilute_reference.png", out / "fig_dilute_reference.csv"
-    _save(fig, png)
-    write_csv_atomic(csv_path, ["e", "phi", "dem_over_kt", "err", "grad_over_ns_dilute"], rows)
-    return Figure(png, csv_path, "DEM T* over KT's against phi; dashed: the dilute limit of uniform shear at Grad "
-                                 "order over Navier-Stokes order (Santos, Garzo and Dufty 2004), where KT's dilute "
-                                 "end is Navier-Stokes.")
+    return _finish(fig, ax, out, "fig_dilute_reference", ["e", "phi", "dem_over_kt", "err", "grad_over_ns_dilute"],
+                   rows, "DEM T* over KT's against phi; dashed: the dilute limit of uniform shear at Grad order over "
+                   "Navier-Stokes order (Santos, Garzo and Dufty 2004), where KT's dilute end is Navier-Stokes.",
+                   legend_columns=2)
