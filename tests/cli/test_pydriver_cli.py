@@ -93,6 +93,8 @@ def test_run_never_overwrites_a_folder_that_holds_something(tmp_path: Path) -> N
 
 def test_test_command_passes_options_to_pytest(tmp_path: Path) -> None:
     """README's test command forwards pytest options (CI runs `python3 -m pydriver test -q`)."""
-    run = pydriver("test", "-q", "--collect-only", "tests/study/test_comparison.py")
+    target = REPO / "tests" / "study" / "test_comparison.py"
+    expected = target.read_text().count("\ndef test_")  # no parametrised tests in that file
+    run = pydriver("test", "-q", "--collect-only", str(target.relative_to(REPO)))
     assert run.returncode == 0, run.stderr
-    assert "4 tests collected" in run.stdout
+    assert f"{expected} tests collected" in run.stdout
