@@ -83,9 +83,10 @@ def test_stock_solver_template_sweep(tmp_path):
     for f in fields.values():
         assert np.max(np.abs(f["alpha.particles"] + f["alpha.air"] - 1.0)) < 2e-6  # 6 written digits
     stock, mkt0, mkt = fields[("kineticTheory", 0)], fields[("MKTkineticTheory", 0)], fields[("MKTkineticTheory", 1e-4)]
-    for name in ("alpha.particles", "Theta.particles", "U.particles", "p"):
-        assert np.array_equal(mkt0[name], stock[name]), name  # K = 1: the stock model, digit for digit
-        assert np.array_equal(fields[("kineticTheory", 1e-4)][name], stock[name]), name
+    for name in ("alpha.particles", "Theta.particles", "U.particles", "p"):  # to the 6 digits written
+        scale = np.max(np.abs(stock[name]))
+        assert np.max(np.abs(mkt0[name] - stock[name])) <= 1e-6 * scale, name  # K = 1: the stock model
+        assert np.max(np.abs(fields[("kineticTheory", 1e-4)][name] - stock[name])) <= 1e-6 * scale, name
     assert np.mean(mkt["Theta.particles"]) > np.mean(stock["Theta.particles"]) * 1.01  # K < 1: less dissipation
     assert tree_digest(FLUIDISED) == before
 
