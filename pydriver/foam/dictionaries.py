@@ -227,8 +227,8 @@ def _converted(old: Any, new: Any, s: Setting) -> Any:
         raise refuse()
     if was == "words" and given in ("word", "words"):
         return new
-    if was == "word" and given == "words":
-        raise refuse()
+    if was == "word" and given == "switch":  # on/off/yes/no are words too (PyFoam reads them as switches)
+        return str(new)
     if was != given:
         raise refuse()
     return new
