@@ -71,9 +71,10 @@ def _opening(i, pos, vel, omega, force, torque, inv_mass, inv_inertia, free, ref
     drift = True
     fr = free[i] != 0
     nk = (1 if kick else 0) + (1 if drift else 0)
-    force[i, 0] = f0
-    force[i, 1] = f1
-    force[i, 2] = f2
+    if not drift:  # F is read only after the run's last step (the opening kick used it already)
+        force[i, 0] = f0
+        force[i, 1] = f1
+        force[i, 2] = f2
     vx, vy, vz, x, y, z, a, d2 = _advance_particle(fr, nk, drift, 0.5 * dt * inv_mass[i], f0, f1, f2, vel[i, 0],
                                                    vel[i, 1], vel[i, 2], pos[i, 0], pos[i, 1], pos[i, 2], ref[i, 0],
                                                    ref[i, 1], ref[i, 2], aff[i], yc, gammadot, dt)
@@ -85,9 +86,10 @@ def _opening(i, pos, vel, omega, force, torque, inv_mass, inv_inertia, free, ref
     pos[i, 2] = z
     aff[i] = a
     if fric:
-        torque[i, 0] = t0
-        torque[i, 1] = t1
-        torque[i, 2] = t2
+        if not drift:
+            torque[i, 0] = t0
+            torque[i, 1] = t1
+            torque[i, 2] = t2
         if fr:
             g = 0.5 * dt * inv_inertia[i]
             for _ in range(nk):
@@ -119,9 +121,10 @@ def _sweep_serial(pos, vel, omega, force, torque, acc, tacc, inv_mass, inv_inert
         acc[i, 2] = 0.0
         fr = free[i] != 0
         nk = (1 if kick else 0) + (1 if drift else 0)
-        force[i, 0] = f0
-        force[i, 1] = f1
-        force[i, 2] = f2
+        if not drift:  # F is read only after the run's last step (the opening kick used it already)
+            force[i, 0] = f0
+            force[i, 1] = f1
+            force[i, 2] = f2
         vx, vy, vz, x, y, z, a, d2 = _advance_particle(fr, nk, drift, 0.5 * dt * inv_mass[i], f0, f1, f2, vel[i, 0],
                                                        vel[i, 1], vel[i, 2], pos[i, 0], pos[i, 1], pos[i, 2], ref[i, 0],
                                                        ref[i, 1], ref[i, 2], aff[i], yc, gammadot, dt)
@@ -133,9 +136,10 @@ def _sweep_serial(pos, vel, omega, force, torque, acc, tacc, inv_mass, inv_inert
         pos[i, 2] = z
         aff[i] = a
         if fric:
-            torque[i, 0] = t0
-            torque[i, 1] = t1
-            torque[i, 2] = t2
+            if not drift:
+                torque[i, 0] = t0
+                torque[i, 1] = t1
+                torque[i, 2] = t2
             if fr:
                 g = 0.5 * dt * inv_inertia[i]
                 for _ in range(nk):
@@ -175,9 +179,10 @@ def _sweep_serial_friction(pos, vel, omega, force, torque, acc, tacc, inv_mass, 
         acc[i, 2] = 0.0
         fr = free[i] != 0
         nk = (1 if kick else 0) + (1 if drift else 0)
-        force[i, 0] = f0
-        force[i, 1] = f1
-        force[i, 2] = f2
+        if not drift:  # F is read only after the run's last step (the opening kick used it already)
+            force[i, 0] = f0
+            force[i, 1] = f1
+            force[i, 2] = f2
         vx, vy, vz, x, y, z, a, d2 = _advance_particle(fr, nk, drift, 0.5 * dt * inv_mass[i], f0, f1, f2, vel[i, 0],
                                                        vel[i, 1], vel[i, 2], pos[i, 0], pos[i, 1], pos[i, 2], ref[i, 0],
                                                        ref[i, 1], ref[i, 2], aff[i], yc, gammadot, dt)
@@ -189,9 +194,10 @@ def _sweep_serial_friction(pos, vel, omega, force, torque, acc, tacc, inv_mass, 
         pos[i, 2] = z
         aff[i] = a
         if fric:
-            torque[i, 0] = t0
-            torque[i, 1] = t1
-            torque[i, 2] = t2
+            if not drift:
+                torque[i, 0] = t0
+                torque[i, 1] = t1
+                torque[i, 2] = t2
             if fr:
                 g = 0.5 * dt * inv_inertia[i]
                 for _ in range(nk):
@@ -282,9 +288,10 @@ def _reduce_finish(pos, vel, omega, force, torque, buf, tbuf, inv_mass, inv_iner
                     tbuf[q, i, 2] = 0.0
             fr = free[i] != 0
             nk = (1 if kick else 0) + (1 if drift else 0)
-            force[i, 0] = f0
-            force[i, 1] = f1
-            force[i, 2] = f2
+            if not drift:  # F is read only after the run's last step (the opening kick used it already)
+                force[i, 0] = f0
+                force[i, 1] = f1
+                force[i, 2] = f2
             vx, vy, vz, x, y, z, a, d2 = _advance_particle(fr, nk, drift, 0.5 * dt * inv_mass[i], f0, f1, f2, vel[i, 0],
                                                            vel[i, 1], vel[i, 2], pos[i, 0], pos[i, 1], pos[i, 2], ref[i, 0],
                                                            ref[i, 1], ref[i, 2], aff[i], yc, gammadot, dt)
@@ -296,9 +303,10 @@ def _reduce_finish(pos, vel, omega, force, torque, buf, tbuf, inv_mass, inv_iner
             pos[i, 2] = z
             aff[i] = a
             if fric:
-                torque[i, 0] = t0
-                torque[i, 1] = t1
-                torque[i, 2] = t2
+                if not drift:
+                    torque[i, 0] = t0
+                    torque[i, 1] = t1
+                    torque[i, 2] = t2
                 if fr:
                     g = 0.5 * dt * inv_inertia[i]
                     for _ in range(nk):
