@@ -127,7 +127,7 @@ def _parent(content: Any, s: Setting) -> Any:
         if not isinstance(node, (dict, DictProxy)):
             where = "/".join(s.entry[:depth])
             raise DictionaryError(s.address, s.text, f"'{where}' is not a dictionary, it has no entry '{key}'")
-        keys = [k for k in node.keys() if isinstance(k, str) and k != "FoamFile"]
+        keys = [k for k in node.keys() if isinstance(k, str) and k != "FoamFile" and not k.startswith(("$", "#"))]
         if key not in keys:
             where = "/".join(s.entry[:depth]) or "the top level"
             shown = ", ".join(keys[:12]) + (", ..." if len(keys) > 12 else "")
