@@ -187,8 +187,11 @@ def _coarse_start(p: dict, model: str, params: dict, case: Path) -> tuple[dict |
 
 
 def _log_facts(log: Path) -> dict:
-    """What the solver's log says beyond the fields: bounds that acted, pseudo-time steps taken back."""
-    bounded = rejected = 0
+    """What the solver's log says beyond the fields: bounds that acted, pseudo-time steps taken back, and the
+    accepted steps in which a limit changed the answer ("LIMITS at time ...": alpha's wall-gradient clamp, the
+    kappa_eff floor, a dropped negative EKT dissipation; the solver writes that line for accepted steps only)."""
+    bounded = rejected = limited = 0
+    last_limits = None
     pending = False  # a bound acted in the step now being solved; it counts if the step is accepted
     for line in log.read_text(errors="replace").splitlines():
         if line.startswith("BOUNDING"):
@@ -196,10 +199,14 @@ def _log_facts(log: Path) -> dict:
         elif line.startswith("REJECTED step"):
             rejected += 1
             pending = False
+        elif line.startswith("LIMITS at time"):
+            limited += 1
+            last_limits = line.split(":", 1)[1].strip().rstrip(";")
         elif line.startswith("Time = "):
             bounded += pending
             pending = False
-    return {"bounded_steps": bounded, "rejected_steps": rejected}
+    return {"bounded_steps": bounded, "rejected_steps": rejected, "limited_steps": limited,
+            "last_limits": last_limits}
 
 
 def _warn_about(out: dict) -> None:
@@ -209,6 +216,9 @@ def _warn_about(out: dict) -> None:
     if out.get("phi_max", 0.0) > PHI_NEAR_PACKING:
         warnings.warn(f"the solution reaches phi = {out['phi_max']:.4f}, near random close packing "
                       f"({PHI_MAX}); g0 is very large there and the kinetic theory is at its edge", stacklevel=3)
+    if out.get("limited_steps"):
+        warnings.warn(f"limits of the solver changed the answer in {out['limited_steps']} accepted steps (last: "
+                      f"{out['last_limits']}; see 'LIMITS' in {out['log']})", stacklevel=3)
     if out.get("bounded_steps"):
         warnings.warn(f"the solver's bounds on alpha or Theta acted in {out['bounded_steps']} accepted steps "
                       f"(see 'BOUNDING' in {out['log']}); the result is not an unbounded solution", stacklevel=3)

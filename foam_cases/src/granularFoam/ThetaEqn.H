@@ -38,6 +38,8 @@
         dimensionedScalar(dimPower/dimVolume/sqr(dimVelocity), Zero)
     );
     label nRunaway = 0;
+    label nDropped = 0;
+    runawayCell = -1;
     forAll(Su, celli)
     {
         const scalar a = alpha[celli];
@@ -56,6 +58,8 @@
         {
             Su[celli] = H0;
             Sp[celli] = -max(G0, 0.0)/T0;
+            // a negative (EKT, div U > 4/L sqrt(T/pi)) dissipation is left out
+            nDropped += (G0 < 0);
         }
         // Past the maximum of Gamma/production the heating always wins: exact
         // for the homogeneous balance only; with transport (plane shear)
@@ -70,9 +74,12 @@
         )
         {
             ++nRunaway;
+            runawayCell = (runawayCell < 0) ? celli : runawayCell;
         }
     }
     reduce(nRunaway, sumOp<label>());
+    reduce(nDropped, sumOp<label>());
+    limits.ektDropped = max(limits.ektDropped, nDropped);
     if (nRunaway)
     {
         ++runawayCount;
@@ -125,6 +132,23 @@
                 0.1*kappa
             )
         );
+        {
+            // the floor of kappaI, counted (stepLimits.H)
+            label nFloor = 0, nNegative = 0;
+            forAll(kappaI, celli)
+            {
+                const scalar kEff =
+                    kappa[celli]
+                  - kappaPhi[celli]*p[celli]/max(Theta[celli], VSMALL)
+                   /dpdalpha[celli];
+                nFloor += (kEff < 0.1*kappa[celli]);
+                nNegative += (kEff < 0);
+            }
+            reduce(nFloor, sumOp<label>());
+            reduce(nNegative, sumOp<label>());
+            limits.kappaFloor = max(limits.kappaFloor, nFloor);
+            limits.kappaNegative = max(limits.kappaNegative, nNegative);
+        }
         const surfaceScalarField qExplicit
         (
             "qExplicit",
@@ -143,6 +167,17 @@
     ThetaEqn -= Su + fvm::Sp(Sp, Theta);
     ThetaEqn.relax();
     ThetaEqn.solve();
+
+    {
+        // wall faces where the total-form condition floored kappa_eff
+        label nWall = 0;
+        forAll(Theta.boundaryField(), patchi)
+        {
+            nWall += granular::wallKappaFloored(Theta.boundaryField()[patchi]);
+        }
+        reduce(nWall, sumOp<label>());
+        limits.wallKappaFloor = max(limits.wallKappaFloor, nWall);
+    }
 
     // Bounds: said in the log, never silent
     {

@@ -1,5 +1,5 @@
-// Momentum without the particle-pressure gradient, which enters the alpha
-// equation implicitly (alphaEqn.H)
+// Momentum without the particle-pressure gradient and the body force, which
+// enter the alpha equation as face fluxes (alphaEqn.H)
 volVectorField& U = UPtr();
 surfaceScalarField& phi = phiPtr();
 surfaceScalarField& alphaPhi = alphaPhiPtr();
@@ -21,10 +21,7 @@ fvVectorMatrix UEqn
   - fvc::div(eta*dev2(T(fvc::grad(U))))
   - fvc::grad(lambda*fvc::div(phi))
 );
-if (hasGravity)
-{
-    UEqn -= alphaRho*g;
-}
+// (gravity enters as a face flux with the pressure, alphaEqn.H)
 UEqn.relax();
 
 const volScalarField rAU("rAU", 1.0/UEqn.A());

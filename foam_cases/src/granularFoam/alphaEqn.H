@@ -1,9 +1,22 @@
 // Continuity with the particle pressure implicit: the solid volume flux is
-//   alphaPhi = alpha_f [phiHbyA - rAU_f snGrad(p)|Sf|]
+//   alphaPhi = alpha_f [phiHbyA + rAU_f (rho alpha)_f g.Sf - rAU_f snGrad(p)|Sf|]
 // with snGrad(p) linearised about the current alpha* through dp/dalpha:
 //   snGrad(p) = snGrad(p*) + (dp/dalpha)_f snGrad(alpha - alpha*).
 // No flux through non-coupled patches (walls).
 {
+    if (hasGravity && control.pseudoTransient())
+    {
+        // with the inertial mobility the weight of the whole bed drives the
+        // start at deltaT/(rho alpha): the velocities and their viscous
+        // heating grow without bound (measured: Theta 6.4e-5 -> 3e4 m^2/s^2
+        // in a bed at rest), and with the former cell-centred gravity the
+        // steady state was not hydrostatic (grad p 99 % short of rho alpha g)
+        FatalErrorInFunction
+            << "entry 'pseudoTransient' = true (system/fvSolution,"
+            << " granularFoam) is not supported with gravity (entry 'g' of"
+            << " constant/granularProperties): set pseudoTransient false"
+            << exit(FatalError);
+    }
     const surfaceScalarField alphaf("alphaf", fvc::interpolate(alpha));
     // the particle-pressure mobility (pseudoTransient: pseudoTimeControl.H)
     surfaceScalarField rAUp("rAUp", rAUf);
@@ -15,6 +28,16 @@
             fvc::interpolate(runTime.deltaT()/alphaRho)
         );
     }
+    // The body force as a face flux with the pressure's mobility (as the
+    // buoyant solvers do): at rest the faces balance snGrad(p) against
+    // (rho alpha)_f g.n exactly, pseudoTransient or not (a cell-centred
+    // force in HbyA is balanced with rAU_f, and its reconstruction next to
+    // a wall, where no pressure flux acts, leaves a spurious velocity)
+    surfaceScalarField phiG
+    (
+        "phiG",
+        rAUp*fvc::interpolate(alphaRho)*(g & mesh.Sf())
+    );
     surfaceScalarField phiP("phiP", rAUp*fvc::snGrad(p)*mesh.magSf());
     surfaceScalarField Dp
     (
@@ -28,6 +51,7 @@
             phiP.boundaryFieldRef()[patchi] = 0;
             Dp.boundaryFieldRef()[patchi] = 0;
             phiHbyA.boundaryFieldRef()[patchi] = 0;
+            phiG.boundaryFieldRef()[patchi] = 0;
         }
     }
 
@@ -35,7 +59,9 @@
     const surfaceScalarField alphaPhiStar
     (
         "alphaPhiStar",
-        alphaf*(phiHbyA - phiP)
+        hasGravity
+      ? alphaf*(phiHbyA + phiG - phiP)
+      : alphaf*(phiHbyA - phiP)
     );
 
     fvScalarMatrix alphaEqn

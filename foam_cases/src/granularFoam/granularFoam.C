@@ -38,6 +38,7 @@ Description
 #include "OFstream.H"
 #include "fixedGradientFvPatchFields.H"
 #include "pseudoTimeControl.H"
+#include "stepLimits.H"
 
 // * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * //
 
@@ -53,6 +54,8 @@ int main(int argc, char *argv[])
     #include "createTime.H"
     #include "createMesh.H"
     #include "createFields.H"
+
+    stepLimits limits;        // the limits that acted in this step
 
     // The transport coefficients from the closures at the current alpha, Theta
     const auto updateTransport = [&]()
@@ -78,6 +81,7 @@ int main(int argc, char *argv[])
     Info<< "\nStarting time loop\n" << endl;
 
     label runawayCount = 0;   // steps in a row with a cellwise runaway
+    label runawayCell = -1;   // a cell of the last runaway step (local)
     label alphaBounded = 0;   // cells alpha's bounds acted on in this step
 
     while (control.loop())
@@ -87,6 +91,7 @@ int main(int argc, char *argv[])
         do
         {
             alphaBounded = 0;
+            limits.reset();
             for (label outer = 0; outer < control.nOuterCorrectors(); ++outer)
             {
                 if (solveU)
@@ -103,6 +108,7 @@ int main(int argc, char *argv[])
                 updateTransport();
             }
         } while (!control.accept(alphaBounded));
+        limits.report(Info, runTime.timeName());
 
         #include "checks.H"
         #include "writeSeries.H"
@@ -113,6 +119,7 @@ int main(int argc, char *argv[])
     }
 
     control.report();
+    limits.summary(Info);
 
     runTime.printExecutionTime(Info);
     Info<< "End\n" << endl;

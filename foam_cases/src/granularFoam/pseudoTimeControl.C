@@ -118,6 +118,27 @@ void Foam::pseudoTimeControl::resetRatios()
 }
 
 
+void Foam::pseudoTimeControl::correctAlpha()
+{
+    volScalarField& alpha = fields_.alpha;
+    alpha.correctBoundaryConditions();
+    bool outside = false;
+    forAll(alpha.boundaryField(), patchi)
+    {
+        const fvPatchScalarField& ab = alpha.boundaryField()[patchi];
+        if (!ab.coupled() && ab.size())
+        {
+            outside = outside || min(ab) <= 0 || max(ab) >= granular::phiMax;
+        }
+    }
+    reduce(outside, orOp<bool>());
+    if (outside)
+    {
+        alphaWall_();
+    }
+}
+
+
 void Foam::pseudoTimeControl::reject(const std::string& failure)
 {
     ++nRejected_;
@@ -146,7 +167,7 @@ void Foam::pseudoTimeControl::reject(const std::string& failure)
     U.primitiveFieldRef() = U.oldTime().primitiveField();
     fields_.phi() = phiStart_();
     fields_.alphaPhi() = alphaPhiStart_();
-    alpha.correctBoundaryConditions();
+    correctAlpha();
     updateTransport_();
     U.correctBoundaryConditions();
     Theta.correctBoundaryConditions();
@@ -311,7 +332,7 @@ void Foam::pseudoTimeControl::extrapolate()
     alpha.primitiveFieldRef() += factor*dAlpha;
     U.primitiveFieldRef() += factor*dU;
     Theta.correctBoundaryConditions();
-    alpha.correctBoundaryConditions();
+    correctAlpha();
     U.correctBoundaryConditions();
     updateTransport_();
 

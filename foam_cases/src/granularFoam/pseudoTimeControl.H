@@ -29,7 +29,8 @@ Description
                                   of the viscous-limited rAU of the momentum
                                   matrix; the extra flux vanishes with grad p,
                                   so the steady state is unchanged while it is
-                                  reached in far fewer steps (steady scenes)
+                                  reached in far fewer steps (steady scenes;
+                                  refused with gravity, alphaEqn.H)
         accelerate         false; Aitken extrapolation of the slowest mode
         accelerateWindow   20;
         accelerateTolerance 2e-3;
@@ -148,6 +149,11 @@ private:
     //- Stall cuts and the growth of a cut step
     void adaptStep();
     void resetRatios();
+    //- alpha's boundary values after alpha changed under its wall gradient
+    //  (restored or extrapolated): where a wall value left (0, phi_max) the
+    //  gradient is set again from the new cell values (alphaWall), so that
+    //  the closures never see alpha beyond random close packing
+    void correctAlpha();
 
 public:
 

@@ -112,8 +112,19 @@ Foam::granular::radialModel::g0prime(const volScalarField& alpha) const
 }
 
 
+void Foam::granular::radialModel::badPhi(scalar phi)
+{
+    FatalErrorInFunction
+        << "g0: phi = " << phi << " is out of range: allowed (0, " << phiMax
+        << ") (the radial distribution diverges at random close packing)"
+        << exit(FatalError);
+    ::abort();  // not reached: exit() above ends the run
+}
+
+
 Foam::scalar Foam::granular::radialModels::torquato::g0(scalar p) const
 {
+    checkPhi(p);
     if (p < phiSwitch)
     {
         return csG0(p);
@@ -124,6 +135,7 @@ Foam::scalar Foam::granular::radialModels::torquato::g0(scalar p) const
 
 Foam::scalar Foam::granular::radialModels::torquato::g0prime(scalar p) const
 {
+    checkPhi(p);
     if (p < phiSwitch)
     {
         return csG0prime(p);
@@ -134,6 +146,7 @@ Foam::scalar Foam::granular::radialModels::torquato::g0prime(scalar p) const
 
 Foam::scalar Foam::granular::radialModels::carnahanStarling::g0(scalar p) const
 {
+    checkPhi(p);
     return csG0(p);
 }
 
@@ -141,5 +154,6 @@ Foam::scalar Foam::granular::radialModels::carnahanStarling::g0(scalar p) const
 Foam::scalar
 Foam::granular::radialModels::carnahanStarling::g0prime(scalar p) const
 {
+    checkPhi(p);
     return csG0prime(p);
 }

@@ -60,6 +60,18 @@ public:
     //- dg0/dphi at phi
     virtual scalar g0prime(scalar phi) const = 0;
 
+    //- FatalError unless 0 < phi < phiMax (g0 diverges at random close
+    //  packing; beyond it every form returns garbage), naming the value
+    static void checkPhi(scalar phi)
+    {
+        if (!(phi > 0 && phi < phiMax))
+        {
+            badPhi(phi);
+        }
+    }
+
+    [[noreturn]] static void badPhi(scalar phi);
+
     //- g0 of a field, in the cells and on every patch
     tmp<volScalarField> g0(const volScalarField& alpha) const;
 

@@ -35,7 +35,8 @@ JohnsonJacksonGranularThetaFvPatchScalarField
     specularity_(0),
     restitution_(-1),
     form_(granular::wallChiForm::mfix),
-    fluxForm_(fluxFormType::conductive)
+    fluxForm_(fluxFormType::conductive),
+    kappaFloored_(0)
 {}
 
 
@@ -63,7 +64,8 @@ JohnsonJacksonGranularThetaFvPatchScalarField
         (
             fluxFormNames, dict, "fluxForm", fluxFormType::conductive
         )
-    )
+    ),
+    kappaFloored_(0)
 {
     if (dict.found("restitution"))
     {
@@ -92,7 +94,8 @@ JohnsonJacksonGranularThetaFvPatchScalarField
     specularity_(ptf.specularity_),
     restitution_(ptf.restitution_),
     form_(ptf.form_),
-    fluxForm_(ptf.fluxForm_)
+    fluxForm_(ptf.fluxForm_),
+    kappaFloored_(0)
 {}
 
 
@@ -106,7 +109,8 @@ JohnsonJacksonGranularThetaFvPatchScalarField
     specularity_(ptf.specularity_),
     restitution_(ptf.restitution_),
     form_(ptf.form_),
-    fluxForm_(ptf.fluxForm_)
+    fluxForm_(ptf.fluxForm_),
+    kappaFloored_(0)
 {}
 
 
@@ -121,7 +125,8 @@ JohnsonJacksonGranularThetaFvPatchScalarField
     specularity_(ptf.specularity_),
     restitution_(ptf.restitution_),
     form_(ptf.form_),
-    fluxForm_(ptf.fluxForm_)
+    fluxForm_(ptf.fluxForm_),
+    kappaFloored_(0)
 {}
 
 
@@ -194,10 +199,34 @@ void Foam::JohnsonJacksonGranularThetaFvPatchScalarField::updateCoeffs()
     wallHeat(G, D);
     const scalarField& Theta = *this;
 
+    // The conductivity G - D is divided by: kappa, or kappa_eff for total
+    scalarField k(kappa);
+    kappaFloored_ = 0;
+    if (fluxForm_ == fluxFormType::total)
+    {
+        const scalarField& pb =
+            patch().lookupPatchField<volScalarField, scalar>("p");
+        const scalarField& db =
+            patch().lookupPatchField<volScalarField, scalar>("dpdalpha");
+        const scalarField& kpb =
+            patch().lookupPatchField<volScalarField, scalar>("kappaPhi");
+        forAll(k, facei)
+        {
+            const scalar kEff =
+                kappa[facei]
+              - kpb[facei]*pb[facei]/max(Theta[facei], VSMALL)/db[facei];
+            if (kEff < 0.1*kappa[facei])
+            {
+                ++kappaFloored_;
+            }
+            k[facei] = max(kEff, 0.1*kappa[facei]);
+        }
+    }
+
     forAll(G, facei)
     {
         const scalar a = D[facei]/max(Theta[facei], VSMALL);
-        const scalar kd = max(kappa[facei], VSMALL)*delta[facei];
+        const scalar kd = max(k[facei], VSMALL)*delta[facei];
         if (a > SMALL*kd)
         {
             refValue()[facei] = G[facei]/a;
@@ -207,7 +236,7 @@ void Foam::JohnsonJacksonGranularThetaFvPatchScalarField::updateCoeffs()
         else
         {
             refValue()[facei] = 0;
-            refGrad()[facei] = G[facei]/max(kappa[facei], VSMALL);
+            refGrad()[facei] = G[facei]/max(k[facei], VSMALL);
             valueFraction()[facei] = 0;
         }
     }
@@ -237,10 +266,6 @@ Foam::tmp<Foam::scalarField>
 Foam::JohnsonJacksonGranularThetaFvPatchScalarField::alphaHeatFlux() const
 {
     tmp<scalarField> tq(new scalarField(patch().size(), Zero));
-    if (fluxForm_ != fluxFormType::conductive)
-    {
-        return tq;
-    }
     scalarField& q = tq.ref();
     const scalarField& Tb = *this;
     const scalarField dTdn(snGrad());
@@ -274,3 +299,10 @@ Foam::tmp<Foam::scalarField> Foam::granular::wallAlphaHeatFlux
     return tmp<scalarField>(new scalarField(Theta.size(), Zero));
 }
 
+
+Foam::label Foam::granular::wallKappaFloored(const fvPatchScalarField& Theta)
+{
+    const auto* jj =
+        isA<JohnsonJacksonGranularThetaFvPatchScalarField>(Theta);
+    return jj ? jj->kappaFloored() : 0;
+}

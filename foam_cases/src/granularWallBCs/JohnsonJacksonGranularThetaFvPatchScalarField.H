@@ -7,12 +7,16 @@ Description
     (model.md sec. 6): the heat flux into the medium equals G - D,
         G = F |u_sl|^2,  D = (sqrt(3) pi/(4 alpha_c)) (1-e_w^2) rho alpha chi_w Theta^1.5
     fluxForm conductive (default, as MFIX): kappa dTheta/dn = G - D
-    fluxForm total: kappa dTheta/dn + kappa_phi dalpha/dn = G - D
-        (the grad-alpha heat flux through the wall face, alphaHeatFlux(),
-        is kappa_phi dalpha/dn at uniform pressure for the conductive form
-        and zero for total)
+    fluxForm total: kappa dTheta/dn + kappa_phi dalpha/dn = G - D, i.e.
+        kappa_eff dTheta/dn = G - D with dalpha/dn = -(p_T/p_alpha) dTheta/dn
+        at uniform pressure, kappa_eff = kappa - kappa_phi p_T/p_alpha
+        (floored at kappa/10 as the solver's implicit part is; the faces
+        where the floor acts are counted, kappaFloored())
+    The grad-alpha heat flux through the wall face, alphaHeatFlux(), is
+    kappa_phi dalpha/dn at uniform pressure for both forms.
     Written as a mixed (Robin) condition with D linearised in Theta:
-        refValue = G/a, valueFraction = a/(a + kappa deltaCoeffs), a = D/Theta.
+        refValue = G/a, valueFraction = a/(a + k deltaCoeffs), a = D/Theta,
+        k = kappa (conductive) or kappa_eff (total).
     u_sl is taken from the U condition (JohnsonJacksonGranularSlip) of the
     same patch.
 
@@ -53,6 +57,8 @@ private:
     scalar restitution_;   // negative: e of granularProperties
     granular::wallChiForm form_;
     fluxFormType fluxForm_;
+    //- Faces where kappa_eff was floored at the last update (total form)
+    label kappaFloored_;
 
 public:
 
@@ -113,10 +119,12 @@ public:
     granular::wallChiForm form() const { return form_; }
 
     //- The grad-alpha heat flux through the faces (W, into the medium
-    //  positive as kappa_phi snGrad(alpha) |Sf|): with the conductive form
-    //  kappa_phi dalpha/dn at uniform pressure, dalpha/dn =
-    //  -(p_T/p_alpha) dTheta/dn; zero with total (G - D is the whole flux)
+    //  positive as kappa_phi snGrad(alpha) |Sf|): kappa_phi dalpha/dn at
+    //  uniform pressure, dalpha/dn = -(p_T/p_alpha) dTheta/dn
     tmp<scalarField> alphaHeatFlux() const;
+
+    //- Faces where kappa_eff fell below kappa/10 at the last update
+    label kappaFloored() const { return kappaFloored_; }
 
     //- Wall restitution (e of granularProperties unless given)
     scalar restitution() const;
@@ -134,6 +142,10 @@ namespace granular
     //  Johnson-Jackson condition's alphaHeatFlux(), zero for any other
     //  condition (no solid crosses a wall)
     tmp<scalarField> wallAlphaHeatFlux(const fvPatchScalarField& Theta);
+
+    //- The faces of a wall patch of Theta where the Johnson-Jackson
+    //  condition floored kappa_eff (0 for any other condition)
+    label wallKappaFloored(const fvPatchScalarField& Theta);
 }
 
 } // End namespace Foam
