@@ -228,6 +228,89 @@ def test_full_disk_with_parallel_workers(tmp_path: Path, monkeypatch: pytest.Mon
     assert again.cases_skipped + again.cases_done == 12 and again.cases_failed == 0
 
 
+# ------------------------------------------------------------------ a real write failure without root: RLIMIT_FSIZE
+# A file-size limit set in the child makes the kernel refuse a write past it: SIGXFSZ, which Python ignores,
+# so the write fails with EFBIG (errno 27, "File too large"). No privilege, no mount: runs in any container.
+def _file_size_limit(limit: int):
+    import resource
+
+    def apply() -> None:
+        resource.setrlimit(resource.RLIMIT_FSIZE, (limit, limit))
+
+    return apply
+
+
+def _limited_sweep(args: list[str], limit: int, code: str | None = None) -> subprocess.CompletedProcess:
+    command = [sys.executable, "-c", code, *args] if code else [sys.executable, "-m", "pydriver", *args]
+    return subprocess.run(command, capture_output=True, text=True, cwd=REPO, timeout=600,
+                          preexec_fn=_file_size_limit(limit))
+
+
+def test_file_size_limit_stops_the_sweep_then_rerun_completes(tmp_path: Path) -> None:
+    """The table outgrows a 4 KiB limit after a few cases: one line (EFBIG), what is kept is complete, no
+    temporary; without the limit the same command finishes the rest and leaves the kept cases untouched."""
+    sweep_file = tmp_path / "s.toml"
+    sweep_file.write_text(THEORY_SWEEP)
+    out = tmp_path / "out"
+    limited = _limited_sweep(["sweep", str(sweep_file), "--out", str(out)], 4096)
+    assert limited.returncode == 1, limited.stdout + limited.stderr
+    lines = limited.stderr.strip().splitlines()
+    assert len(lines) == 1 and "Traceback" not in limited.stderr, limited.stderr
+    assert lines[0].startswith(f"pydriver: error: cannot write {out}")
+    assert "file too large (EFBIG)" in lines[0] and "rerunning the same command resumes" in lines[0]
+    kept = _results(out)
+    assert 0 < len(kept) < 12, sorted(kept)  # it stopped part-way (lower the limit if the table got smaller)
+    for text in kept.values():
+        assert json.loads(text)["status"] == "done"
+    if (out / "results.csv").exists():
+        assert {r["case_id"] for r in _table(out / "results.csv")} <= set(kept)
+    assert not list(out.rglob("*.tmp*"))
+    again = _sweep_command(sweep_file, out)
+    assert again.returncode == 0, again.stderr
+    assert "12 cases" in again.stdout and "0 failed" in again.stdout
+    assert {k: v for k, v in _results(out).items() if k in kept} == kept
+    assert len(_table(out / "results.csv")) == 12
+
+
+def test_dem_checkpoint_past_a_file_size_limit_keeps_the_last_whole_one(tmp_path: Path) -> None:
+    """The checkpoint grows with the series it carries; a limit between its first and last size fails a
+    later write: the previous checkpoint stays whole, no temporary, and the rerun resumes from it and ends
+    as the uninterrupted run did."""
+    from dem.output import load_checkpoint
+    params = {"phi": 0.4, "particles": 200, "kstar": 1e4, "strain": 2.0, "samples": 50}
+    sweep_file = tmp_path / "dem.toml"
+    sweep_file.write_text('scene = "simple-shear"\nmodel = "dem"\n[parameters]\n' +
+                          "".join(f"{k} = {v}\n" for k, v in params.items()))
+    (case,) = load_sweep(sweep_file).cases()
+    run_sweep(load_sweep(sweep_file), tmp_path / "ref", progress=False)
+    reference = read_result(tmp_path / "ref" / "cases" / case.case_id)
+    last = (tmp_path / "ref" / "cases" / case.case_id / "checkpoint.npz").stat().st_size
+    dem_run(SimpleShear(**params), out=tmp_path / "one", stop_after_chunks=1)
+    first = (tmp_path / "one" / "checkpoint.npz").stat().st_size
+    assert last > first + 1024, (first, last)  # else the limit cannot fall between them
+    code = textwrap.dedent("""
+        import sys
+        from pydriver import cli
+        from pydriver.study.backends import BACKENDS
+        BACKENDS["dem"].checkpoint_wall_s = 0.0  # a checkpoint after every chunk
+        sys.exit(cli.main(["sweep", *sys.argv[1:]]))
+    """)
+    out = tmp_path / "out"
+    limited = _limited_sweep([str(sweep_file), "--out", str(out)], (first + last) // 2, code)
+    assert limited.returncode == 1, limited.stdout + limited.stderr[-2000:]
+    assert len(limited.stderr.strip().splitlines()) == 1 and "Traceback" not in limited.stderr, limited.stderr
+    assert "(EFBIG)" in limited.stderr
+    partial = out / "cases" / f"{case.case_id}.partial"
+    _, meta = load_checkpoint(partial / "checkpoint.npz")  # whole and readable
+    assert 0 < meta["chunk"] < 50 and not list(partial.glob("*.tmp*")) and _results(out) == {}
+    again = _sweep_command(sweep_file, out)
+    assert again.returncode == 0, again.stderr
+    resumed = read_result(out / "cases" / case.case_id)
+    assert resumed is not None and reference is not None
+    assert resumed["outputs"]["resumed_from_chunk"] == meta["chunk"]
+    assert {k: resumed["outputs"][k] for k in PHYSICS} == {k: reference["outputs"][k] for k in PHYSICS}
+
+
 # ------------------------------------------------------------------ a real full disk (tmpfs)
 def _mount_tmpfs(where: Path, size: str) -> None:
     if os.geteuid() != 0:
@@ -302,13 +385,13 @@ def test_dem_case_on_a_full_disk_resumes_from_its_last_whole_checkpoint(tmp_path
     sweep = sweep_from_dict({"scene": "simple-shear", "model": "dem", "parameters": {
         "phi": 0.4, "particles": 200, "kstar": 1e4, "strain": 2.0, "samples": 50}})
     (case,) = sweep.cases()
-    run_sweep(sweep, tmp_path / "ref", progress=False)
-    reference = read_result(tmp_path / "ref" / "cases" / case.case_id)
-    size = (tmp_path / "ref" / "cases" / case.case_id / "checkpoint.npz").stat().st_size
-    monkeypatch.setattr(backends.DemBackend, "checkpoint_wall_s", 0.0)  # a checkpoint after every chunk
     disk = tmp_path / "disk"
-    _mount_tmpfs(disk, "2m")
+    _mount_tmpfs(disk, "2m")  # skipped (without root) before the reference sweep is spent
     try:
+        run_sweep(sweep, tmp_path / "ref", progress=False)
+        reference = read_result(tmp_path / "ref" / "cases" / case.case_id)
+        size = (tmp_path / "ref" / "cases" / case.case_id / "checkpoint.npz").stat().st_size
+        monkeypatch.setattr(backends.DemBackend, "checkpoint_wall_s", 0.0)  # a checkpoint after every chunk
         out = disk / "out"
         filler = _fill(disk, leave=size + size // 2)
         with pytest.raises(StorageFault, match="no space left on device"):
