@@ -103,7 +103,7 @@ def simple_shear(phi: float, e: float, model: Model = "kt", tau: float | None = 
         T_star = heating / float(closures.ekt_dissipation(phi, 1.0, mat))
     elif model == "kt" or tau == 0.0:
         T_star = t_kt
-    elif float(closures.contact_correction(phi, t_kt, 1.0, tau, g0_form, k_form)) == 1.0:
+    elif tau < 1.0 and float(closures.contact_correction(phi, t_kt, 1.0, tau, g0_form, k_form)) == 1.0:
         T_star = t_kt  # a contact so short that K = 1 in double precision (tau = 1e-323): KT's answer exactly
     else:
         root = _mkt_root(phi, tau, math.sqrt(t_kt), mat, k_form)

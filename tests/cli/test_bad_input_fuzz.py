@@ -79,8 +79,10 @@ def assert_no_crash(argv: list[str]) -> int | None:
     rc, _, err = call(argv)  # an unexpected exception propagates out of cli.main and fails the test
     assert rc in (None, 0, 2, 3), (argv, rc, err)
     assert "Traceback" not in err
-    if rc == 2:
-        assert len(err.strip().splitlines()) == 1, (argv, err)
+    if rc == 2:  # the refusal is one line; the project's own warnings (near packing) may precede it
+        lines = err.strip().splitlines()
+        assert all(line.startswith("warning: ") for line in lines[:-1]), (argv, err)
+        assert not any("encountered in" in line for line in lines), (argv, err)  # numpy noise, not a message
     return rc
 
 
@@ -191,7 +193,9 @@ def test_theory_valid_values_answer_or_refuse(phi: float, e: float, model: str, 
     assert rc in (0, 2, 3), (argv, rc, err)
     assert "Traceback" not in err
     if rc == 2:
-        assert len(err.strip().splitlines()) == 1, err
+        lines = err.strip().splitlines()
+        assert all(line.startswith("warning: ") for line in lines[:-1]), (argv, err)
+        assert not any("encountered in" in line for line in lines), (argv, err)
         return
     import json
 
