@@ -38,6 +38,7 @@ def _text(default: str, doc: str) -> Any:
 # ~1e7 particle-steps/s one thread of this 2-core machine gives; the paper's 7500-particle plane shear
 # costs 1.3e10 for 120 s of shear (about 20 min), 3.1e10 for 300 s.
 MAX_PARTICLE_STEPS = 1e11
+MIN_FREE_PER_SLICE = 5  # plane shear: with fewer, slices (the core ones too) are often empty and T_core is NaN
 
 
 @dataclass
@@ -182,6 +183,14 @@ class PlaneShear(Common):
 
     scene = "plane-shear"
 
+    def validate(self) -> None:
+        super().validate()
+        # fewer free particles leave slices (the four core ones among them) empty: T_core and the steady test are NaN
+        need = int(self.wall_count) + MIN_FREE_PER_SLICE * int(self.slices)
+        if int(self.particles) < need:
+            raise ValueError(f"particles={self.particles!r} is out of range: allowed particles >= wall_count + "
+                             f"{MIN_FREE_PER_SLICE} x slices = {need} (at least {MIN_FREE_PER_SLICE} free "
+                             f"particles per slice; wall_count = {self.wall_count}, slices = {self.slices})")
 
 
 @dataclass
