@@ -19,6 +19,7 @@ def pydriver(*args: str) -> subprocess.CompletedProcess:
                           cwd=REPO, timeout=120)
 
 
+@pytest.mark.plumbing
 def test_theory_json_matches_library() -> None:
     run = pydriver("theory", "simple-shear", "--phi", "0.49", "--e", "0.95", "--model", "mkt",
                    "--kstar", "1e5", "--json")
@@ -42,6 +43,7 @@ def test_theory_text_output() -> None:
     assert run.returncode == 0 and "T*  = 1.23636" in run.stdout
 
 
+@pytest.mark.plumbing
 def test_tc_gammadot_equals_kstar_route() -> None:
     from pydriver.theory.closures import tau_from_kstar
 

@@ -62,6 +62,7 @@ def test_fig4_curves_come_from_the_solver_runs(reproduction: Path) -> None:
         assert float(row["T_star"]) == pytest.approx(theory.T_star, rel=1e-6)
 
 
+@pytest.mark.plumbing
 def test_error_table_equals_errors_recomputed_from_stored_results(reproduction: Path) -> None:
     dem = {(r["params"]["e"], r["params"]["phi"]): r["outputs"] for r in _results(reproduction, "simple-shear-dem")}
     foam = _results(reproduction, "simple-shear-openfoam-at-dem")

@@ -35,6 +35,7 @@ def _table(path: Path) -> list[dict[str, str]]:
         return list(csv.DictReader(handle))
 
 
+@pytest.mark.plumbing
 def test_sweep_runs_every_case_and_table_matches_theory(tmp_path: Path) -> None:
     (tmp_path / "s.toml").write_text(SWEEP)
     summary = run_sweep(load_sweep(tmp_path / "s.toml"), tmp_path / "out", progress=False)
@@ -93,6 +94,7 @@ def test_failed_case_is_recorded_and_others_finish(tmp_path: Path) -> None:
     assert float(rows["0.9"]["T_star"]) == pytest.approx(1.236, abs=6e-4)
 
 
+@pytest.mark.plumbing
 def test_parallel_workers_give_the_same_table(tmp_path: Path) -> None:
     sweep = sweep_from_dict({"scene": "simple-shear", "model": ["kt", "ekt"], "backend": "theory",
                              "parameters": {"e": [0.7, 0.95], "phi": [0.2, 0.4]}})
@@ -130,6 +132,7 @@ def test_bad_sweep_files_are_refused_by_name(tmp_path: Path, text: str, fragment
     assert run.returncode == 2 and len(run.stderr.strip().splitlines()) == 1 and fragment in run.stderr
 
 
+@pytest.mark.plumbing
 def test_sweep_command_json(tmp_path: Path) -> None:
     path = tmp_path / "s.toml"
     path.write_text(SWEEP)

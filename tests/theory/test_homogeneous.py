@@ -114,6 +114,7 @@ def test_elastic_limit_has_no_steady_state() -> None:
     assert near[1] / near[0] == pytest.approx(10, rel=0.05)  # T* ~ 1/(1-e^2) as e -> 1
 
 
+@pytest.mark.plumbing
 def test_stress_ratio_and_scaled_stresses() -> None:
     s = simple_shear(0.4, 0.8)
     assert s.mu == pytest.approx(s.tau_star / s.p_star, rel=1e-15)

@@ -120,6 +120,7 @@ def test_dissipation_units_and_form() -> None:
     assert float(tr.pressure) == pytest.approx(2700 * phi * T * (1 + 2 * 1.9 * phi * float(g0(phi))), rel=1e-13)
 
 
+@pytest.mark.plumbing
 def test_vectorised_equals_scalar() -> None:
     mat = Granular(e=0.85)
     phis = np.array([0.05, 0.3, 0.52])
