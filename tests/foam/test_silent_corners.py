@@ -181,3 +181,30 @@ def test_kappa_floor_is_counted_and_reported(tmp_path):
     assert (int(m.group(1)), int(m.group(2))) == (int(np.sum(ratio < 0.1)), int(np.sum(ratio < 0)))
     assert int(m.group(2)) > 0
     assert "LIMITS ACTED in" in (case / "log.granularFoam").read_text()
+
+
+def test_wall_gradient_clamp_is_counted_and_reported(tmp_path):
+    """Two cells between the walls (paper wall form): the wall gradient of alpha that dp/dn = 0 asks for,
+    -(p_T/p_alpha) dTheta/dn from pydriver's closures at the written wall values, exceeds the clamp
+    (the wall value at most (alpha_c + 0.636)/2), so the steady state rests on the clamp: the solver says so on
+    both faces, and the written gradient is the clamp's."""
+    p = scenes.resolve("plane-shear", "kt", {"cells": 2, "wall_form": "paper", "e_wall": 0.8, "specularity": 0.3})
+    case = case_writer.write_case(p, tmp_path / "case")
+    with pytest.warns(UserWarning, match="limits of the solver changed the answer"):
+        out = run_cli.run_existing(case, show_progress=False)
+    assert out["steady"] is True
+    assert out["last_limits"] == "alpha wall gradient clamped on 2 faces"
+    t = foam_read.latest_time(case)
+    mat = cl.Granular(d=p["d"], rho=p["rho"], e=p["e"])
+    alpha_c = foam_read.read_internal_field(case, t, "alpha")
+    theta_c = foam_read.read_internal_field(case, t, "Theta")
+    delta = 2.0 * p["cells"] / p["H"]
+    for patch, i in (("bottom", 0), ("top", -1)):
+        grad = float(foam_read.read_patch_entry(case, t, "alpha", patch, "gradient")[0])
+        theta_b = float(foam_read.read_patch_entry(case, t, "Theta", patch, "value")[0])
+        hi = 0.5 * (0.636 - alpha_c[i]) * delta
+        assert grad == pytest.approx(hi, rel=1e-12)
+        a_b = alpha_c[i] + grad / delta
+        dp_dphi = p["rho"] * theta_b * (1.0 + 2.0 * (1.0 + p["e"]) * (2.0 * a_b * cl.g0(a_b) + a_b**2 * cl.dg0_dphi(a_b)))
+        free = -float(cl.transport(a_b, theta_b, mat).pressure) / theta_b / dp_dphi * (theta_b - theta_c[i]) * delta
+        assert free > 1.5 * hi  # measured 3.09 against the clamp 1.80
