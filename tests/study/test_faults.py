@@ -434,3 +434,22 @@ def test_openfoam_case_on_a_full_disk(tmp_path: Path) -> None:
         assert summary.cases_done == 1 and summary.cases_failed == 0
     finally:
         _umount(disk)
+
+
+@pytest.mark.openfoam
+@pytest.mark.skipif(not _solver_built(), reason="granularFoam not built: run `python3 -m pydriver setup`")
+def test_openfoam_case_past_a_file_size_limit(tmp_path: Path) -> None:
+    """No root needed: a limit at half the case's largest file fails a write of the mesher, the solver or its
+    log part-way: one line (EFBIG), nothing recorded; without the limit the rerun completes the case."""
+    sweep_file = tmp_path / "s.toml"
+    sweep_file.write_text('scene = "simple-shear"\nmodel = "kt"\n[parameters]\ne = 0.9\nphi = 0.3\n')
+    reference = _sweep_command(sweep_file, tmp_path / "ref")
+    assert reference.returncode == 0, reference.stderr
+    largest = max(f.stat().st_size for f in (tmp_path / "ref" / "cases").rglob("*") if f.is_file())
+    out = tmp_path / "out"
+    limited = _limited_sweep(["sweep", str(sweep_file), "--out", str(out)], largest // 2)
+    assert limited.returncode == 1, limited.stdout + limited.stderr[-2000:]
+    assert len(limited.stderr.strip().splitlines()) == 1 and "(EFBIG)" in limited.stderr, limited.stderr
+    assert _results(out) == {} and not list(out.rglob("*.tmp*"))
+    again = _sweep_command(sweep_file, out)
+    assert again.returncode == 0 and "1 run" in again.stdout and "0 failed" in again.stdout, again.stdout + again.stderr
