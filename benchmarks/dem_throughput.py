@@ -79,10 +79,11 @@ def stream_bandwidth(nbytes: float = 1.0e9) -> float:
 def bytes_per_particle_step(entries: float) -> float:
     """Bytes the fused one-thread step streams per particle, each array once (partner reads are cache hits).
 
-    r, v: read + write 48 each; F: write 24; accumulator: read + write 48; reference position 24; affine
-    integral read + write 16; 1/m, r_i, m_i 24; wall flag 1; row offset 8; entries 5 bytes each (index + code).
+    r, v: read + write 48 each; accumulator: read + write 48; reference position 24; affine integral read +
+    write 16; 1/m, r_i, m_i 24; wall flag 1; row offset 8; entries 5 bytes each (index + code). F itself is
+    written only at a run's last step.
     """
-    return 48 + 48 + 24 + 48 + 24 + 16 + 24 + 1 + 8 + 5.0 * entries
+    return 48 + 48 + 48 + 24 + 16 + 24 + 1 + 8 + 5.0 * entries
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -205,14 +205,20 @@ def _scan_row(i, pos, radius, free, box, ylo, ylen, ncell, periodic_y, le_shift,
                                 out_img[base + cnt] = 25 * (jx + 2) + 5 * (jy + 2) + (jz + 2)
                             cnt += 1
                     continue
+                m1 = cstart[c + 1]
+                # members of a cell are in index order: skip a cell with no partner above i (about half of
+                # them once sorted by cell), start at its first member above i
+                if m1 == cstart[c] or members[m1 - 1] <= i:
+                    continue
+                m0 = cstart[c]
+                while members[m0] <= i:
+                    m0 += 1
                 ox = sx * Lx + sy * le_shift - xi
                 oy = sy * Ly - yi
                 oz = sz * Lz - zi
                 code = 25 * (sx + 2) + 5 * (sy + 2) + (sz + 2)
-                for m in range(cstart[c], cstart[c + 1]):
+                for m in range(m0, m1):
                     j = members[m]
-                    if j <= i:
-                        continue
                     dx = pos[j, 0] + ox
                     dy = pos[j, 1] + oy
                     dz = pos[j, 2] + oz
