@@ -16,6 +16,7 @@ absolute numbers are unreliable, the ratios less so.
     .venv/bin/python benchmarks/dem_throughput.py            # N = 2e3, 2e4, 2e5; 1 and 2 threads; best of 3
     .venv/bin/python benchmarks/dem_throughput.py --quick    # N = 2e3, 2e4; about 3 minutes idle
     options: --sizes N.. --threads T.. --repeat R --particle-steps P --skin S --lammps-skin S --no-lammps
+             --spin (idle threads and ranks busy-wait, for an idle machine; default: they sleep / yield)
 LAMMPS (Debian: apt-get install -y lammps) is skipped with a message when `lmp` is absent.
 """
 from __future__ import annotations
@@ -29,6 +30,15 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 sys.path.insert(0, str(Path(__file__).resolve().parent))
+
+# waiting policy of both codes' idle threads/ranks, fixed before numba starts its threads: by default they
+# sleep or yield (fair on a shared machine); --spin: both busy-wait (an idle machine, small N)
+if "--spin" in sys.argv:
+    os.environ["OMP_WAIT_POLICY"] = "ACTIVE"
+    os.environ["OMPI_MCA_mpi_yield_when_idle"] = "0"
+else:
+    os.environ.setdefault("OMP_WAIT_POLICY", "PASSIVE")
+    os.environ.setdefault("OMPI_MCA_mpi_yield_when_idle", "1")
 
 import numba  # noqa: E402
 import numpy as np  # noqa: E402
@@ -96,6 +106,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--lammps-skin", type=float, default=0.1, help="LAMMPS's neighbor skin in diameters")
     ap.add_argument("--quick", action="store_true", help="N = 2000 and 20000, 3e7 particle-steps each")
     ap.add_argument("--no-lammps", action="store_true")
+    ap.add_argument("--spin", action="store_true", help="idle threads and MPI ranks busy-wait (default: sleep/yield)")
     a = ap.parse_args(argv)
     skin = SimpleShear().skin if a.skin is None else a.skin
     sizes = a.sizes or ([2000, 20000] if a.quick else [2000, 20000, 200000])
@@ -111,7 +122,9 @@ def main(argv: list[str] | None = None) -> int:
                                             "`lmp` not found (Debian: apt-get install -y lammps)"))
     bw = stream_bandwidth()
     print(f"# {time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())}, {os.cpu_count()} CPUs, numba "
-          f"{numba.__version__} ({numba.config.THREADING_LAYER} layer), one-thread copy bandwidth {bw / 1e9:.1f} GB/s")
+          f"{numba.__version__} ({numba.config.THREADING_LAYER} layer), one-thread copy bandwidth {bw / 1e9:.1f} GB/s; "
+          f"OMP_WAIT_POLICY={os.environ.get('OMP_WAIT_POLICY')}, "
+          f"OMPI_MCA_mpi_yield_when_idle={os.environ.get('OMPI_MCA_mpi_yield_when_idle')}")
     print(f"# phi 0.5, e 0.9, k* 2e5, skin {skin} d (LAMMPS {a.lammps_skin} d); {psteps:.2g} particle-steps per measurement; "
           f"best of {a.repeat} alternating (median in brackets)")
     hdr = (f"{'N':>7} {'thr':>3} {'dem best':>9} {'(median)':>9} {'LAMMPS best':>11} {'(median)':>9} "

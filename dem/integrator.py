@@ -15,8 +15,16 @@ the kicks are the same expressions whether fused or not, so a restart between ch
 """
 from __future__ import annotations
 
+import os
+
 import numpy as np
 from numba import njit, prange
+
+# Idle OpenMP threads sleep instead of spinning (read when numba first starts its threads; a user's setting
+# wins): on a shared or oversubscribed machine a spinning thread steals the core its partner needs, and
+# two threads ran 240x slower than with this (N = 2000, load 9 on 2 cores). On an idle machine
+# OMP_WAIT_POLICY=ACTIVE can be faster for small N: measure with benchmarks/dem_throughput.py --spin.
+os.environ.setdefault("OMP_WAIT_POLICY", "PASSIVE")
 
 from .contact import row_forces, row_forces_friction
 from .neighbour import N_CODES, image_tables
