@@ -112,6 +112,22 @@
                 << " (random close packing " << granular::phiMax
                 << "); mass is no longer conserved exactly" << endl;
             alpha.correctBoundaryConditions();
+            // the wall gradient was set from the unbounded cells: where it
+            // now puts a wall value outside (0, phi_max), set it again
+            bool outside = false;
+            forAll(alpha.boundaryField(), patchi)
+            {
+                const fvPatchScalarField& ab = alpha.boundaryField()[patchi];
+                if (!ab.coupled() && ab.size())
+                {
+                    outside =
+                        outside || min(ab) <= 0 || max(ab) >= granular::phiMax;
+                }
+            }
+            if (returnReduce(outside, orOp<bool>()))
+            {
+                alphaWall();
+            }
         }
     }
 
