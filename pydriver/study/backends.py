@@ -162,6 +162,15 @@ class DemBackend:
     def resumable(self, scene: str, model: str, params: dict[str, Any], case_dir: Path) -> bool:
         return (case_dir / self.CHECKPOINT).is_file()  # whether it fits this case is judged when it is loaded
 
+    def validate(self, scene: str, model: str, params: dict[str, Any]) -> None:
+        """The scene's own range checks, before any case of the sweep runs (a ValueError naming the key)."""
+        kept = {k: v for k, v in params.items() if k not in self.ENGINE_KEYS and k not in GAS_KEYS}
+        try:
+            scene_params = self._scene_class(scene)(**kept)
+        except TypeError as exc:
+            raise ParameterError("parameters", kept, f"values of the right kind ({exc})") from None
+        scene_params.validate()
+
     def run(self, scene: str, model: str, params: dict[str, Any], case_dir: Path) -> dict[str, Any]:
         from dem.output import CheckpointError
         from dem.runner import run
@@ -221,6 +230,15 @@ class OpenFoamBackend:
         from pydriver.foam import scenes
 
         return {**{name: par.help for name, par in scenes.PARAMETERS[scene].items()}, **PSD_KEYS, **GAS_KEYS}
+
+    def validate(self, scene: str, model: str, params: dict[str, Any]) -> None:
+        """The scene's range checks (pydriver.foam.scenes.resolve), before any case of the sweep runs."""
+        from pydriver.foam import scenes
+
+        params = dict(params)
+        _pop_gas(params)
+        _continuum_sizes(params)
+        scenes.resolve(scene, model, params)
 
     def run(self, scene: str, model: str, params: dict[str, Any], case_dir: Path) -> dict[str, Any]:
         from pydriver.foam import command as run_cli

@@ -168,6 +168,10 @@ def sweep_from_dict(data: dict[str, Any], source: str = "<python>") -> Sweep:
                 raise ParameterError(f"parameters.{key}", grid[key][0],
                                      f"a parameter of {scene}/{model} ({chosen.name}): " + ", ".join(sorted(allowed)))
     _check_sizes(sweep)
+    for case in sweep.cases():  # refuse out-of-range values too, with the backend's own checks
+        check = getattr(BACKENDS[case.backend], "validate", None)
+        if check is not None:
+            check(case.scene, case.model, case.params)
     return sweep
 
 

@@ -322,8 +322,6 @@ def test_sweep_values_that_are_not_numbers_or_words_refused(tmp_path_factory: py
     assert not (tmp / "out").exists()
 
 
-@pytest.mark.xfail(strict=True, reason="sweep checks keys before running but not values: an out-of-range value "
-                                       "is recorded as a failed case and the command exits 0 (pydriver/study/sweeps.py)")
 @FUZZ
 @given(data=st.data())
 def test_sweep_bad_values_refused_before_running(tmp_path_factory: pytest.TempPathFactory,
