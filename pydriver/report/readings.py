@@ -83,7 +83,7 @@ def shear_verdicts(points: Sequence[ShearPoint]) -> str:
         return "No DEM point completed: no comparison."
     counts = {"a": 0, "b": 0, "indistinguishable": 0, "undecided": 0}
     lines = ["| DEM point | KT error | MKT error | EKT error | DEM stat. error | verdict |", "|---|---|---|---|---|---|"]
-    for p in points:
+    for p in sorted(points, key=lambda p: (p.e, p.phi)):
         r = rank(p.mkt, p.kt, p.dem_rel_err)
         counts[r] += 1
         verdict = {"a": "MKT closer", "b": "KT closer", "indistinguishable": "not told apart",
