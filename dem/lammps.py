@@ -335,7 +335,7 @@ def run(p: Common, out: str | Path | None = None, processes: int = 1, progress: 
     """
     from .output import FrameWriter
     from .probes import slice_profiles, snapshot, wall_forces
-    from .runner import _Progress, _set_threads, _summarise, _write_outputs
+    from .runner import _Progress, _set_threads, _summarise, _write_outputs, check_budget
 
     if isinstance(processes, bool) or not isinstance(processes, int) or not 1 <= processes <= MAX_PROCESSES:
         raise ValueError(f"processes={processes!r} is out of range: allowed integer 1 <= processes <= {MAX_PROCESSES}")
@@ -348,9 +348,7 @@ def run(p: Common, out: str | Path | None = None, processes: int = 1, progress: 
     b = build(p)
     s = b.system
     total_ps = s.n * (b.total_steps + b.elastic_steps)
-    if total_ps > p.max_particle_steps:
-        raise ValueError(f"max_particle_steps={p.max_particle_steps:g} is below the run's cost: {total_ps:.3g} "
-                         f"particle-steps; to run it anyway raise the budget (--set max_particle_steps=...)")
+    check_budget(p, s.n, b.total_steps + b.elastic_steps, processes)  # the DEM's own refusal and message
     import tempfile
     outp = Path(out) if out is not None else None
     folder = (outp / "lammps") if outp is not None else Path(tempfile.mkdtemp(prefix="dem_lammps_"))

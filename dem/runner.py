@@ -59,7 +59,7 @@ class Result:
         d.update({k: v for k, v in self.info.items() if k in ("phi", "phi_box", "kn", "dt", "n_free", "n_wall",
                                                               "haff_max_dev", "steady_detail", "wall_lattice",
                                                               "t_dem_min", "contacts_ended", "wall_contacts_ended",
-                                                              "t_dem_measured_wall", "tc_ratio_wall", "steady_since")})
+                                                              "t_dem_measured_wall", "tc_ratio_wall", "steady_since", "t_avg0")})
         return d
 
 
@@ -318,6 +318,7 @@ def _summarise(p, b: Built, s, state, prof_acc, n_prof, avg_chunk0, t_avg0, rate
     info = dict(b.info)
     info["n_free"] = b.n_free
     info["n_wall"] = b.n_wall
+    info["t_avg0"] = t_avg0 if math.isfinite(t_avg0) else None  # where the averaging window starts (s)
     cs = contact_stats(s, s.t - t_avg0 if math.isfinite(t_avg0) else float("nan"))
     tdm, freq = cs.t_mean, cs.frequency
     info["contacts_ended"] = cs.count

@@ -53,7 +53,9 @@ class Sizes:
     dem_shear_kstar_alt: float | None = None             # DEM simple shear again at e = 0.9, this k*
     plane_L: float = 0.1                                 # box length and width (the profiles are 1D in y)
     plane_W: float = 0.05
-    plane_time: float = 20.0                             # s of shear after the elastic phase
+    plane_time: float = 20.0                             # s of shear after the elastic phase; the paper's box
+                                                         # relaxes for ~105 s (docs/dem.md): full runs 240 s,
+                                                         # averaged over the second half
     plane_kstar: float = 2e5                             # with gammadot = U/H: k_n = 276 N/m
     plane_cells: int = 40
     mesh_cells: tuple[int, ...] = (10, 20, 40, 80)
@@ -80,7 +82,7 @@ QUICK = Sizes("quick")
 FULL = Sizes("full", shear_phi=tuple(np.round(np.linspace(0.05, 0.62, 24), 4)),
              dem_shear_e=plots.PAPER_RESTITUTIONS, dem_shear_phi=(0.1, 0.2, 0.3, 0.4, 0.5, 0.55, 0.57, 0.6),
              dem_shear_particles=2000, dem_shear_strain=100.0, plane_L=0.2, plane_W=0.1,
-             plane_time=120.0, plane_density_phi=(0.19, 0.35), dem_shear_kstar_alt=2e5,
+             plane_time=240.0, plane_density_phi=(0.19, 0.35), dem_shear_kstar_alt=2e5,
              mesh_cells=(10, 20, 40, 80, 160), stability="quick",
              stiffness_kstars=(2e4, 5e4, 1e5, 2e5, 5e5, 1e6), size_particles=(1000,))
 # seconds-scale, for the end-to-end test: every part runs for real, on tiny systems
