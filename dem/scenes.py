@@ -55,7 +55,7 @@ class Common:
     samples: int = _f(400, 8, 10 ** 7, "number of probe samples over the run", integer=True)
     avg_from: float = _f(0.5, 0.0, 0.95, "fraction of the run after which averages start")
     checkpoint_every: int = _f(0, 0, INF, "checkpoint every this many steps (0: at the end only)", integer=True)
-    sort_every: int = _f(20, 0, 10 ** 6, "spatial sort every this many list rebuilds (0: never)", integer=True)
+    sort_every: int = _f(1, 0, 10 ** 6, "spatial sort every this many list rebuilds (0: never)", integer=True)
     max_particle_steps: float = _f(MAX_PARTICLE_STEPS, 0.0, INF,
                                    "budget: refuse a run costing more particle-steps (raise to allow)", lo_open=True)
     mu: float = _f(0.0, 0.0, 10.0, "Coulomb friction (0: frictionless, no tangential force, no rotation)")
