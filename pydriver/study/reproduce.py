@@ -314,8 +314,8 @@ def reproduce(out: str | Path = "results", size: str = "quick", overrides: dict[
     fig6 = _render_sections(out, plane_dem)
     errors = _error_table(shear_dem, shear_foam_at_dem, plane_dem, plane_foam, profiles, mesh)
     fig_err = plots.error_against_time(out, errors)
-    plots.write_csv_atomic(out / "error_vs_runtime.csv", list(errors[0].keys()) if errors else ["none"],
-                           [list(r.values()) for r in errors])
+    header = list(dict.fromkeys(k for r in errors for k in r)) or ["none"]  # rows differ in keys (e, phi)
+    plots.write_csv_atomic(out / "error_vs_runtime.csv", header, [[r.get(k, "") for k in header] for r in errors])
     slips = {e: {model: dem_wall_slip(prof, 0.2, 0.2) if model == "dem" else abs(float(prof.at([0.0]).u[0]) + 0.1)
                  for model, prof in profs.items()} for e, profs in profiles.items()}
     validity = _validity_rows(shear_dem, sizes.kstar)
