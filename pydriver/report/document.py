@@ -82,6 +82,9 @@ def _plane_reading(findings: dict[str, Any], plane_dem: dict, fmt: Callable) -> 
                     for e, v in findings["psi"].items())
     steady = "; ".join(f"e = {e:g}: {'steady' if r['status'] == 'done' and r['outputs'].get('steady') else 'NOT steady by its test'}"
                        for e, r in plane_dem.items())
+    air = "; ".join(f"e = {e:g}: {r['outputs'].get('gas_message', 'not judged')}" for e, r in plane_dem.items()
+                    if r["status"] == "done")
+    claims.append(f"\nIs the scene dry granular flow? {air or 'no DEM run to judge it at'}.")
     return ("\n".join(lines) + "\n\n" + "\n".join(claims) + f"\n\nSpecularity fitted to the DEM slip with the "
             f"steady MKT solution (pydriver.theory.specularity.fit_specularity), then used for every model: {psi}. "
             f"DEM steady-state test at the end of the run: {steady}.")
