@@ -137,6 +137,13 @@ def _tradeoff_table(rows: list[dict], fmt: Callable) -> str:
     return "\n".join(lines)
 
 
+def _size_note(name: str) -> str:
+    if name.startswith("full"):
+        return "These are the paper's sizes; docs/results.md keeps the dated verdicts of such a run."
+    return ("These sizes are smaller than the paper's (fewer particles, shorter runs): every verdict below is "
+            "indicative. The verdicts at the paper's sizes are in docs/results.md.")
+
+
 def _failures(failed: list[str]) -> str:
     if not failed:
         return "None: every run completed."
@@ -167,6 +174,7 @@ Paper: Physics of Fluids 29, 043302 (2017). Model as implemented: docs/model.md.
 Software: {versions}.
 Sizes ({sizes.name}): {sizes.describe()}.
 Wall time of this reproduction: {wall_s:.0f} s (parts found complete from an earlier run are not rerun).
+{_size_note(sizes.name)}
 
 ## 1. Collision frequency (Fig. 1)
 {_img(fig1, "fig1")}
