@@ -210,7 +210,10 @@ def tradeoff_reading(rows: Sequence[dict]) -> str:
     worth, dem_only = [], []
     for r in rows:
         dem_s = r.get("dem_wall_s_same_error")
-        if dem_s is not None and math.isfinite(dem_s) and dem_s <= r["wall_s"]:
+        if not r.get("dem_lengths", True):  # the DEM run kept no averaging start (t_avg0): nothing to compare
+            worth.append(f"{r['model'].upper()} ({r['case']}: error {r['error']:.2g} in {r['wall_s']:.3g} s; the DEM's "
+                         f"error against run length was not recorded)")
+        elif dem_s is not None and math.isfinite(dem_s) and dem_s <= r["wall_s"]:
             dem_only.append(f"{r['model'].upper()} ({r['case']}: its error {r['error']:.2g} costs the DEM "
                             f"{dem_s:.3g} s, the model {r['wall_s']:.3g} s)")
         else:

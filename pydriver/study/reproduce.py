@@ -554,6 +554,7 @@ def _tradeoff(shear_dem, errors, plane_dem, profiles, sizes: Sizes) -> tuple[dic
                                "lengths": "plane shear"})
     for m in models:
         rows = lengths[m.pop("lengths")]
+        m["dem_lengths"] = bool(rows)
         length, extrapolated = run_length_for_error(rows, m["error"])
         if len(rows) >= 2 and math.isfinite(length):  # wall time is linear in length: start + length x cost
             slope = (rows[-1]["wall_s"] - rows[0]["wall_s"]) / (rows[-1]["length_s"] - rows[0]["length_s"])

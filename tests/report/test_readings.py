@@ -117,3 +117,9 @@ def test_stiffness_response_reading() -> None:
     far = dict(row, mkt_ratio=0.80)
     assert "at 0 of 1" in rd.stiffness_response_reading([far]) and "it does not at phi = 0.5" in \
         rd.stiffness_response_reading([far])
+
+
+def test_tradeoff_reading_says_when_the_dem_lengths_are_missing() -> None:
+    row = {"model": "kt", "case": "c", "error": 0.2, "wall_s": 1.0, "dem_wall_s_same_error": math.nan,
+           "dem_lengths": False}
+    assert "was not recorded" in rd.tradeoff_reading([row]) and "longest DEM run" not in rd.tradeoff_reading([row])
