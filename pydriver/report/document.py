@@ -33,16 +33,10 @@ def _shear_reading(errors: list[dict]) -> str:
 
 
 def _dilute_reading(shear_dem: list[dict]) -> str:
+    from pydriver.report.plots import dem_over_kt
     from pydriver.theory.dilute_usf import grad_over_navier_stokes
-    from pydriver.theory.homogeneous import simple_shear
 
-    lowest: dict[float, tuple[float, float, float]] = {}
-    for r in shear_dem:
-        if r["status"] == "done":
-            e, phi = r["params"]["e"], r["params"]["phi"]
-            if e not in lowest or phi < lowest[e][0]:
-                kt = simple_shear(phi, e, "kt").T_star
-                lowest[e] = (phi, r["outputs"]["T_star"] / kt, r["outputs"]["T_star_err"] / kt)
+    lowest = {e: pts[0] for e, pts in dem_over_kt(shear_dem).items()}  # the most dilute point of each e
     return readings.dilute_reading(lowest, {e: float(grad_over_navier_stokes(e)) for e in lowest})
 
 

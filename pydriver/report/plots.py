@@ -359,6 +359,16 @@ def error_tradeoff(out: Path, dem_lengths: dict[str, list[dict]], models: list[d
                    "wall time.")
 
 
+def dem_over_kt(dem: list[dict]) -> dict[float, list[tuple[float, float, float]]]:
+    """Per e, sorted by phi: (phi, T*_DEM / T*_KT, its error) for every completed DEM point."""
+    by_e: dict[float, list[tuple[float, float, float]]] = {}
+    for r in _ok(dem):
+        e, phi = r["params"]["e"], r["params"]["phi"]
+        kt = simple_shear(phi, e, "kt").T_star
+        by_e.setdefault(e, []).append((phi, r["outputs"]["T_star"] / kt, r["outputs"]["T_star_err"] / kt))
+    return {e: sorted(pts) for e, pts in sorted(by_e.items())}
+
+
 def dilute_reference(out: Path, dem: list[dict]) -> Figure:
     """DEM T* over KT's against phi, beside the dilute uniform-shear limit T_Grad/T_NS (dashed, phi -> 0).
 
@@ -368,15 +378,9 @@ def dilute_reference(out: Path, dem: list[dict]) -> Figure:
 
     fig, ax = plt.subplots(figsize=(6.0, 4.2))
     rows = []
-    es = sorted({r["params"]["e"] for r in _ok(dem)})
-    colours = dict(zip(es, plt.cm.viridis(np.linspace(0.0, 0.9, max(1, len(es))))))
-    for e in es:
-        pts = []
-        for r in _ok(dem):
-            if r["params"]["e"] == e:
-                kt = simple_shear(r["params"]["phi"], e, "kt").T_star
-                pts.append((r["params"]["phi"], r["outputs"]["T_star"] / kt, r["outputs"]["T_star_err"] / kt))
-        pts.sort()
+    ratios = dem_over_kt(dem)
+    colours = dict(zip(ratios, plt.cm.viridis(np.linspace(0.0, 0.9, max(1, len(ratios))))))
+    for e, pts in ratios.items():
         phi, ratio, err = zip(*pts)
         ax.errorbar(phi, ratio, yerr=err, fmt="o-", color=colours[e], capsize=3, label=f"DEM/KT e = {e:g}")
         grad = float(grad_over_navier_stokes(e))
