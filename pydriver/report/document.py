@@ -84,21 +84,23 @@ def _plane_reading(findings: dict[str, Any], plane_dem: dict, fmt: Callable) -> 
             f"DEM steady-state test at the end of the run: {steady}.")
 
 
-def _density_reading(density: dict[float, dict[str, Any]], fmt: Callable) -> str:
+def _density_reading(density: dict[tuple[float, str], dict[str, Any]], fmt: Callable) -> str:
     if not density:
-        return "Other mean solid fractions: not run at these sizes (the full reproduction runs phi_mean 0.19 and 0.35)."
-    lines = ["Plane shear at other mean solid fractions (e = 0.9; Psi fitted to each DEM slip):", "",
-             "| phi_mean | source | phi_core | T_core (m^2/s^2) |", "|---|---|---|---|"]
+        return ("Other mean solid fractions and walls: not run at these sizes (the full reproduction runs phi_mean "
+                "0.19 and 0.35, and the square wall).")
+    lines = ["Plane shear at other mean solid fractions and on other wall lattices (e = 0.9; Psi fitted to each "
+             "DEM slip, so per wall):", "",
+             "| phi_mean | wall | source | phi_core | T_core (m^2/s^2) |", "|---|---|---|---|---|"]
     claims = []
-    for phi_mean, d in sorted(density.items()):
+    for (phi_mean, wall), d in sorted(density.items()):
         for model in ("dem", "kt", "mkt", "ekt"):
             c = d["cores"].get(model)
             if c is not None:
-                lines.append(f"| {phi_mean:g} | {model.upper()} | {fmt(c.phi)} | {fmt(c.T)} |")
+                lines.append(f"| {phi_mean:g} | {wall} | {model.upper()} | {fmt(c.phi)} | {fmt(c.T)} |")
         models = {m: c for m, c in d["cores"].items() if m != "dem"}
         steady = "steady" if d["steady"] else "NOT steady by its test"
-        claims.append(f"- phi_mean = {phi_mean:g} (DEM {steady}; Psi = {fmt(d['psi']['psi'])}, {d['psi']['note']}): "
-                      + readings.core_temperature_reading(0.9, d["cores"].get("dem"), models))
+        claims.append(f"- phi_mean = {phi_mean:g}, {wall} wall (DEM {steady}; Psi = {fmt(d['psi']['psi'])}, "
+                      f"{d['psi']['note']}): " + readings.core_temperature_reading(0.9, d["cores"].get("dem"), models))
     return "\n".join(lines) + "\n\n" + "\n".join(claims)
 
 

@@ -50,6 +50,8 @@ class Sizes:
     plane_e: tuple[float, ...] = (0.95, 0.9)
     plane_phi_mean: float = 0.456                        # the paper's 7500 particles
     plane_density_phi: tuple[float, ...] = ()            # more phi_mean at e = 0.9 (the paper's 0.19, 0.35)
+    plane_walls: tuple[str, ...] = ()                    # more wall lattices at e = 0.9, plane_phi_mean (the
+                                                         # paper gives none; docs/dem.md "Plane shear walls")
     dem_shear_kstar_alt: float | None = None             # DEM simple shear again at e = 0.9, this k*
     plane_L: float = 0.1                                 # box length and width (the profiles are 1D in y)
     plane_W: float = 0.05
@@ -82,7 +84,7 @@ QUICK = Sizes("quick")
 FULL = Sizes("full", shear_phi=tuple(np.round(np.linspace(0.05, 0.62, 24), 4)),
              dem_shear_e=plots.PAPER_RESTITUTIONS, dem_shear_phi=(0.1, 0.2, 0.3, 0.4, 0.5, 0.55, 0.57, 0.6),
              dem_shear_particles=2000, dem_shear_strain=100.0, plane_L=0.2, plane_W=0.1,
-             plane_time=240.0, plane_density_phi=(0.19, 0.35), dem_shear_kstar_alt=2e5,
+             plane_time=240.0, plane_density_phi=(0.19, 0.35), plane_walls=("square",), dem_shear_kstar_alt=2e5,
              mesh_cells=(10, 20, 40, 80, 160), stability="quick",
              stiffness_kstars=(2e4, 5e4, 1e5, 2e5, 5e5, 1e6), size_particles=(1000,))
 # seconds-scale, for the end-to-end test: every part runs for real, on tiny systems
@@ -90,7 +92,7 @@ TEST = Sizes("test", shear_e=(0.9,), shear_phi=(0.3, 0.5), dem_shear_e=(0.9,), d
              dem_shear_particles=64, dem_shear_strain=2.0, plane_e=(0.9,), plane_L=0.05, plane_W=0.05,
              plane_time=1.0, plane_cells=10, mesh_cells=(5, 10), threads=1, fit_time_limit=5.0,
              stability="smoke", probe_e=0.9, probe_phi=0.3, stiffness_kstars=(2e4,), size_particles=(32,),
-             plane_density_phi=(0.3,), dem_shear_kstar_alt=2e5)
+             plane_density_phi=(0.3,), plane_walls=("square",), dem_shear_kstar_alt=2e5)
 SIZES = {"quick": QUICK, "full": FULL, "test": TEST}
 
 
@@ -159,7 +161,7 @@ def sizes_with(size: str, overrides: dict[str, str] | None = None) -> Sizes:
         default = getattr(sizes, key)
         try:
             if isinstance(default, tuple):
-                kind = type(default[0]) if default else float
+                kind = str if "str" in str(fields[key].type) else type(default[0]) if default else float
                 value: Any = tuple(kind(v) for v in text.split(",") if v.strip())
             elif isinstance(default, bool) or isinstance(default, str):
                 value = text
@@ -273,22 +275,28 @@ def reproduce(out: str | Path = "results", size: str = "quick", overrides: dict[
                                                   "specularity": psi[e]["psi"], "kstar": sizes.plane_kstar,
                                                   "cells": sizes.plane_cells}}, workers=2)
 
-    # 6b. plane shear at other mean solid fractions (e = 0.9): DEM, Psi fitted to it, KT/MKT/EKT -------
-    density: dict[float, dict[str, Any]] = {}
-    if sizes.plane_density_phi:
-        part("plane shear, other phi_mean (DEM and OpenFOAM)")
-    for phi_mean in sizes.plane_density_phi:
-        dem_rec = sweep(f"plane-shear-dem-e0.9-phi{phi_mean:g}",
-                        {"scene": "plane-shear", "model": "dem",
-                         "parameters": {"e": 0.9, "particles": plane_particles(sizes, phi_mean), "L": sizes.plane_L,
-                                        "W": sizes.plane_W, "time": sizes.plane_time, "kstar": sizes.plane_kstar,
-                                        "threads": sizes.threads}}, workers=1)[0]
+    # 6b. plane shear at other mean solid fractions and on other walls (e = 0.9): DEM, Psi fitted to it,
+    # KT/MKT/EKT; the default wall keeps its case names, another wall is named in its own
+    density: dict[tuple[float, str], dict[str, Any]] = {}
+    extra = [(phi_mean, "staggered") for phi_mean in sizes.plane_density_phi]
+    extra += [(sizes.plane_phi_mean, wall) for wall in sizes.plane_walls if wall != "staggered"]
+    if extra:
+        part("plane shear, other phi_mean and walls (DEM and OpenFOAM)")
+    for phi_mean, wall in extra:
+        suffix = f"-phi{phi_mean:g}" + ("" if wall == "staggered" else f"-{wall}")
+        dem_parameters = {"e": 0.9, "particles": plane_particles(sizes, phi_mean), "L": sizes.plane_L,
+                          "W": sizes.plane_W, "time": sizes.plane_time, "kstar": sizes.plane_kstar,
+                          "threads": sizes.threads}
+        if wall != "staggered":
+            dem_parameters["wall_lattice"] = wall
+        dem_rec = sweep(f"plane-shear-dem-e0.9{suffix}",
+                        {"scene": "plane-shear", "model": "dem", "parameters": dem_parameters}, workers=1)[0]
         fit = _fit_specularity(0.9, dem_rec, sizes, phi_mean)
-        foam = sweep(f"plane-shear-openfoam-e0.9-phi{phi_mean:g}",
+        foam = sweep(f"plane-shear-openfoam-e0.9{suffix}",
                      {"scene": "plane-shear", "model": ["kt", "mkt", "ekt"],
                       "parameters": {"e": 0.9, "phi_mean": phi_mean, "specularity": fit["psi"],
                                      "kstar": sizes.plane_kstar, "cells": sizes.plane_cells}}, workers=2)
-        density[phi_mean] = {"dem": dem_rec, "psi": fit, "foam": foam}
+        density[(phi_mean, wall)] = {"dem": dem_rec, "psi": fit, "foam": foam}
 
     # 7. mesh refinement -----------------------------------------------------------------------------
     part("mesh refinement (OpenFOAM plane shear, MKT)")
@@ -565,12 +573,13 @@ def _tradeoff(shear_dem, errors, plane_dem, profiles, sizes: Sizes) -> tuple[dic
     return lengths, models
 
 
-def _density_cores(density: dict[float, dict[str, Any]]) -> dict[float, dict[str, Any]]:
-    """For each extra phi_mean: the cores of the DEM and of each model, and the fitted specularity."""
+def _density_cores(density: dict[tuple[float, str], dict[str, Any]]) -> dict[tuple[float, str], dict[str, Any]]:
+    """For each extra (phi_mean, wall lattice): the cores of the DEM and of each model, the fitted specularity
+    and the DEM's wall slip."""
     from pydriver.report.readings import Core
 
     found: dict[float, dict[str, Any]] = {}
-    for phi_mean, parts in density.items():
+    for key, parts in density.items():
         cores: dict[str, Any] = {}
         if parts["dem"]["status"] == "done":
             c = Profile.from_dem(Path(parts["dem"]["outputs"]["out"]) / "profiles.csv").core(0.2)
@@ -579,7 +588,7 @@ def _density_cores(density: dict[float, dict[str, Any]]) -> dict[float, dict[str
             if rec["status"] == "done":
                 c = Profile.from_continuum(rec["outputs"]["profiles"]).core(0.2)
                 cores[rec["model"]] = Core(T=c["T_core"], phi=c["phi_core"])
-        found[phi_mean] = {"cores": cores, "psi": parts["psi"],
+        found[key] = {"cores": cores, "psi": parts["psi"],
                            "steady": parts["dem"]["status"] == "done" and bool(parts["dem"]["outputs"].get("steady"))}
     return found
 
