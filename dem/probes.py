@@ -19,8 +19,11 @@ from .system import System
 
 @njit(cache=True, parallel=True)
 def _pair_sums(pos, vel, radius, mass, free, nb_off, nb_idx, nb_sx, nb_sy, nb_sz, box, shift_x, shear_vel,
-               k_n, c_pref, yc, gammadot, out):
-    """Per-particle partial sums, out[i] = (m C C: xx yy zz xy xz yz, virial r f: same 6, E_el, contacts)."""
+               k_n, c_pref, yc, gammadot, fric, nb_xi, k_t, out):
+    """Per-particle partial sums, out[i] = (m C C: xx yy zz xy xz yz, virial r f: same 6, E_el, contacts).
+
+    fric: the tangential force on i, k_t xi with xi the history the last force evaluation stored (already
+    capped at Coulomb's limit), enters the virial (its symmetric part) and its spring energy E_el."""
     n = pos.shape[0]
     Lx, Ly, Lz = box[0], box[1], box[2]
     for i in prange(n):
@@ -70,6 +73,18 @@ def _pair_sums(pos, vel, radius, mass, free, nb_off, nb_idx, nb_sx, nb_sy, nb_sz
             out[i, 11] += fn * r * ny * nz
             out[i, 12] += 0.5 * k_n * delta * delta
             out[i, 13] += 1.0
+            if fric:
+                # r_ij (x) F_t with r_ij = -r n: symmetric part (a rotating pair's virial is not symmetric)
+                tx = k_t * nb_xi[k, 0]
+                ty = k_t * nb_xi[k, 1]
+                tz = k_t * nb_xi[k, 2]
+                out[i, 6] -= r * nx * tx
+                out[i, 7] -= r * ny * ty
+                out[i, 8] -= r * nz * tz
+                out[i, 9] -= 0.5 * r * (nx * ty + ny * tx)
+                out[i, 10] -= 0.5 * r * (nx * tz + nz * tx)
+                out[i, 11] -= 0.5 * r * (ny * tz + nz * ty)
+                out[i, 12] += 0.5 * (tx * tx + ty * ty + tz * tz) / k_t
 
 
 @dataclass
@@ -106,10 +121,12 @@ def snapshot(sys: System, volume: float | None = None, yc: float | None = None,
     """Homogeneous probes about the affine profile of the system's geometry (or the one given)."""
     g = sys.geo
     out = np.empty((sys.n, 14))
+    fric = sys.mu > 0.0 and sys.nb_xi.shape[0] == sys.nb_idx.shape[0]
     shift = sys.shift0 + g.shear_velocity * (sys.t - sys.t_build)
     _pair_sums(sys.pos, sys.vel, sys.radius, sys.mass, sys.free, sys.nb_off, sys.nb_idx, sys.nb_sx, sys.nb_sy,
                sys.nb_sz, g.box, shift, g.shear_velocity, sys.k_n, sys.c_pref,
-               g.yc if yc is None else yc, g.gammadot if gammadot is None else gammadot, out)
+               g.yc if yc is None else yc, g.gammadot if gammadot is None else gammadot, fric,
+               sys.nb_xi if fric else np.zeros((0, 3)), sys.kt_ratio * sys.k_n, out)
     s = out.sum(axis=0)
     V = g.volume if volume is None else volume
     kin = _tensor(s[0:6])
@@ -215,7 +232,8 @@ def block_average(x: np.ndarray, nblocks: int = 10) -> tuple[float, float]:
     """Mean and its standard error from contiguous block means.
 
     Conservative: the largest of the estimates with nblocks, 2 nblocks and nblocks/2 blocks, since
-    blocks shorter than the correlation time underestimate the error.
+    blocks shorter than the correlation time underestimate the error. Fewer samples than nblocks/2: the
+    plain standard error of the samples (which underestimates it for correlated samples).
     """
     x = np.asarray(x, dtype=float)
     x = x[np.isfinite(x)]
@@ -223,7 +241,9 @@ def block_average(x: np.ndarray, nblocks: int = 10) -> tuple[float, float]:
         return float("nan"), float("nan")
     if min(nblocks, x.size) < 2:
         return float(x.mean()), float("nan")
-    errs = [_block_error(x, nb) for nb in (max(2, nblocks // 2), nblocks, 2 * nblocks) if nb <= x.size]
+    counts = [nb for nb in (max(2, nblocks // 2), nblocks, 2 * nblocks) if nb <= x.size]
+    # fewer samples than the smallest block count: each sample its own block (the plain standard error)
+    errs = [_block_error(x, nb) for nb in counts or [x.size]]
     return float(x.mean()), max(errs)
 
 

@@ -214,6 +214,20 @@ def classify(record: dict[str, Any]) -> tuple[str, str]:
     return "converged", "; ".join(parts)[:300]
 
 
+def reconcile(outcome: str, evidence: str, theory: str) -> tuple[str, str]:
+    """The solver's outcome read beside the theory's. A run stopped for a temperature growing without bound
+    is "no steady state" only where the theory has none too; where the theory has a steady state, the
+    runaway is the solver's fault: an error, with both answers named."""
+    theory_steady = theory.startswith(("theory: T* =", "theory (scipy ODE)", "solve_bvp: T_core"))
+    if outcome == "error" and any(w in evidence for w in ("DIVERGED", "NO CONVERGENCE")) \
+            and "no steady state" in theory:
+        return "no steady state", "temperature grew without bound: " + evidence
+    if outcome == "no steady state" and "THERMAL RUNAWAY" in evidence and theory_steady:
+        return "error", (f"the solver reported a thermal runaway where the theory has a steady state ({theory}): "
+                         + evidence)[:300]
+    return outcome, evidence
+
+
 def _agreement(row: dict[str, Any], record: dict[str, Any]) -> str:
     """The solver's number against the theory's, as a relative difference (empty where there is none)."""
     import re
@@ -247,10 +261,7 @@ def run_matrix(out: str | Path, level: str = "quick") -> list[dict[str, Any]]:
         outcome, evidence = classify(record)
         evidence = evidence.replace(f"{case.case_id}.partial", case.case_id)  # logs live in the final folder
         theory = _theory_note(corner)
-        if outcome == "error" and any(w in evidence for w in ("DIVERGED", "NO CONVERGENCE")) \
-                and "no steady state" in theory:
-            # the solver stopped a temperature growing without bound where the theory has no steady state
-            outcome, evidence = "no steady state", "temperature grew without bound: " + evidence
+        outcome, evidence = reconcile(outcome, evidence, theory)
         row = {"label": corner.label, "scene": corner.scene, "model": corner.model,
                "params": " ".join(f"{k}={v:g}" if isinstance(v, float) else f"{k}={v}"
                                   for k, v in corner.params.items()),

@@ -8,8 +8,8 @@
 - The linear mean velocity profile that Lees-Edwards boundaries alone impose on a gas started at rest,
   and the stress tensor's symmetry: sigma_xz = sigma_yz = 0 on average (the z -> -z mirror symmetry of
   simple shear). sigma_xy = sigma_yx holds pair by pair for these central forces, so it is not asserted
-  (it could not fail); with friction (mu > 0) the antisymmetric part would be the test, but dem.probes'
-  virial sums the normal force only.
+  (it could not fail); the frictional stress is checked against LAMMPS's in steady shear
+  (tests/dem/test_lammps_engine.py).
 - The contact-time probe in a dilute gas against the binary contact time t_DEM.
 - LAMMPS (gran/hooke, the same start) for dense T*, where no theory is exact (skipped, saying so,
   without `lmp`).

@@ -45,7 +45,7 @@ def test_simple_shear_same_start_same_trajectory(mu):
     # the instantaneous stresses, set by a few contacts, to 2 %
     assert rl.series["T"][0] == pytest.approx(rd.series["T"][0], rel=1e-3 if mu else 1e-5)
     assert rl.series["p"][0] == pytest.approx(rd.series["p"][0], rel=0.02)
-    if mu == 0.0:  # with friction LAMMPS's stress has the tangential virial, dem's probe does not
+    if mu == 0.0:  # with friction the instantaneous stress is not symmetric: see the steady test below
         assert rl.series["tau"][0] == pytest.approx(rd.series["tau"][0], rel=0.1, abs=0.02)
 
 
@@ -60,6 +60,23 @@ def test_simple_shear_T_star_agrees_between_engines():
     assert 0.0 < sig < 0.05 * rd.T_star
     assert abs(rl.T_star - rd.T_star) < 3.0 * sig, (rl.T_star, rl.T_star_err, rd.T_star, rd.T_star_err)
     assert rl.info["engine"] == "lammps" and math.isnan(rl.tc_ratio) and math.isnan(rl.collision_frequency)
+
+
+@needs_lmp
+def test_frictional_steady_stress_agrees_between_engines():
+    """With friction (mu = 0.5) the tangential forces carry a large part of the shear stress. dem's probe
+    sums the symmetric part of r (x) F_t, LAMMPS's pressure the r_x F_y component: they differ while the
+    particles spin up, and agree on average once the couple balances (steady shear). Steady T*, p* and
+    tau* within three combined block errors; the normal-force part alone is far outside (the test failed
+    before the probe summed tangential forces)."""
+    p = SimpleShear(phi=0.4, e=0.7, kstar=2e3, particles=2000, strain=8, samples=160, mu=0.5)
+    rl = lammps.run(p)
+    rd = dem.run(p)
+    for name in ("T_star", "p_star", "tau_star"):
+        a, b = getattr(rl, name), getattr(rd, name)
+        sig = math.hypot(getattr(rl, name + "_err"), getattr(rd, name + "_err"))
+        assert 0.0 < sig < 0.05 * abs(b), name
+        assert abs(a - b) < 3.0 * sig, (name, a, b, sig)
 
 
 @needs_lmp

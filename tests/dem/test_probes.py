@@ -54,6 +54,21 @@ def test_block_average_and_steady_state():
     assert not steady_state_test(x + np.linspace(0, 0.5, x.size))["steady"]
 
 
+@pytest.mark.parametrize("n", [2, 3, 4, 5, 9])
+def test_block_average_of_a_few_samples_is_their_standard_error(n: int):
+    """Short runs give 2-9 samples: below the smallest block count each sample is its own block, and the
+    error is scipy's standard error of the mean (it used to raise for 2-4 samples)."""
+    from scipy.stats import sem
+
+    x = np.random.default_rng(n).normal(size=n)
+    m, e = block_average(x)
+    assert m == pytest.approx(float(np.mean(x)))
+    if n < 5:
+        assert e == pytest.approx(float(sem(x)))
+    else:  # at least one block count fits: the block estimate
+        assert math.isfinite(e) and e > 0.0
+
+
 def _cloud(n_per_slice: int, nslices: int, H: float, G: float, T0: float, seed: int):
     """Free particles spread evenly in y over [0, H] with u_x = G (y - H/2) plus Maxwellian noise of T0."""
     from types import SimpleNamespace

@@ -137,3 +137,23 @@ def test_a_crash_is_an_error_not_a_refusal() -> None:
     assert classify(budget)[0] == "refused"
     nan = {"status": "done", "outputs": {"T_star": float("nan"), "steady": True}}
     assert classify(nan)[0] == "error"
+
+
+def test_a_runaway_is_no_steady_state_only_where_the_theory_has_none() -> None:
+    """A solver's THERMAL RUNAWAY stop is physics where MKT has no root, and a solver fault where it has one;
+    the theory notes come from the closures, run here for both sides of MKT's threshold."""
+    from pydriver.study.stability import Corner, _theory_note, classify, reconcile
+    from pydriver.theory.homogeneous import minimum_kstar
+
+    threshold = minimum_kstar(0.5, 0.9)
+    stopped = {"status": "failed", "reason": "FoamRunError: granularFoam failed: THERMAL RUNAWAY at Time = 12: "
+                                             "T grows without bound (roots: none)"}
+    outcome, evidence = classify(stopped)
+    assert outcome == "no steady state"
+    for kstar, expected in ((0.5 * threshold, "no steady state"), (2.0 * threshold, "error")):
+        theory = _theory_note(Corner("k*", "simple-shear", "mkt", {"phi": 0.5, "e": 0.9, "kstar": kstar}))
+        assert reconcile(outcome, evidence, theory)[0] == expected, (kstar, theory)
+    diverged = "FoamRunError: granularFoam failed: DIVERGED at Time = 3"
+    assert reconcile("error", diverged, "theory: no steady state: elastic")[0] == "no steady state"
+    assert reconcile("error", diverged, "theory: T* = 0.9")[0] == "error"
+    assert reconcile("converged", "T* = 0.9", "theory: T* = 0.9") == ("converged", "T* = 0.9")
