@@ -334,8 +334,7 @@ def run(p: Common, out: str | Path | None = None, processes: int = 1, progress: 
     them), with the deck, data file and LAMMPS log under out/lammps/. FileNotFoundError without `lmp`.
     """
     from .output import FrameWriter
-    from .probes import slice_profiles, snapshot, wall_forces
-    from .runner import _Progress, _set_threads, _summarise, _write_outputs, check_budget
+    from .runner import _Progress, _set_threads, _summarise, _write_outputs, check_budget, record_sample
 
     if isinstance(processes, bool) or not isinstance(processes, int) or not 1 <= processes <= MAX_PROCESSES:
         raise ValueError(f"processes={processes!r} is out of range: allowed integer 1 <= processes <= {MAX_PROCESSES}")
@@ -390,33 +389,8 @@ def run(p: Common, out: str | Path | None = None, processes: int = 1, progress: 
                 if not keep_dumps:
                     path.unlink()
                 ps = prober.load(pos, vel, xy, name)
-                if isinstance(p, PlaneShear):
-                    prof = slice_profiles(ps, 0.0, p.H, p.slices)
-                    snap = snapshot(ps, gammadot=0.0)
-                    fl, fu = wall_forces(ps, yc_plane)
-                    A = p.L * p.W
-                    mid = p.slices // 2
-                    core = slice(max(0, mid - 2), min(p.slices, mid + 2))
-                    state["T"].append(float(np.nanmean(prof["T"])))
-                    state["Tcore"].append(float(np.nanmean(prof["T"][core])))
-                    state["p"].append(0.5 * (fu[1] - fl[1]) / A)
-                    state["tau"].append(0.5 * (-fu[0] + fl[0]) / A)
-                    state["Ekin"].append(1.5 * float(np.nansum(prof["mass"] * prof["T"])))
-                    if ci >= avg_chunk0:
-                        for key in ("ux", "T", "phi"):
-                            prof_acc[key] = prof_acc.get(key, 0.0) + np.nan_to_num(prof[key])
-                        prof_acc["y"] = prof["y"]
-                        n_prof += 1
-                else:
-                    snap = snapshot(ps)
-                    state["T"].append(snap.T)
-                    state["Tcore"].append(snap.T)
-                    state["p"].append(snap.p)
-                    state["tau"].append(snap.tau)
-                    state["Ekin"].append(snap.E_kin)
-                state["t"].append(float(t_base + st * plan.dt))
-                state["Eel"].append(snap.E_el)
-                state["contacts"].append(snap.contacts)
+                n_prof += record_sample(ps, p, yc_plane, float(t_base + st * plan.dt), state, prof_acc,
+                                        averaging=ci >= avg_chunk0)
                 bar.update(state["t"][-1])
                 last = ps
             proc.wait()

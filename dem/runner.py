@@ -226,35 +226,7 @@ def run(p: Common, out: str | Path | None = None, progress: bool = False, restar
                 t_timed += dtw
             step_at += todo
             nst -= todo
-        # probes
-        if isinstance(p, PlaneShear):
-            prof = slice_profiles(s, 0.0, p.H, p.slices)
-            snap = snapshot(s, gammadot=0.0)
-            fl, fu = wall_forces(s, yc_plane)
-            A = p.L * p.W
-            Ekin = 1.5 * float(np.nansum(prof["mass"] * prof["T"]))
-            mid = p.slices // 2
-            core = slice(max(0, mid - 2), min(p.slices, mid + 2))
-            state["T"].append(float(np.nanmean(prof["T"])))
-            state["Tcore"].append(float(np.nanmean(prof["T"][core])))
-            state["p"].append(0.5 * (fu[1] - fl[1]) / A)
-            state["tau"].append(0.5 * (-fu[0] + fl[0]) / A)
-            state["Ekin"].append(Ekin)
-            if ci >= avg_chunk0:
-                for k in ("ux", "T", "phi"):
-                    prof_acc[k] = prof_acc.get(k, 0.0) + np.nan_to_num(prof[k])
-                prof_acc["y"] = prof["y"]
-                n_prof += 1
-        else:
-            snap = snapshot(s)
-            state["T"].append(snap.T)
-            state["Tcore"].append(snap.T)
-            state["p"].append(snap.p)
-            state["tau"].append(snap.tau)
-            state["Ekin"].append(snap.E_kin)
-        state["t"].append(s.t)
-        state["Eel"].append(snap.E_el)
-        state["contacts"].append(snap.contacts)
+        n_prof += record_sample(s, p, yc_plane, s.t, state, prof_acc, averaging=ci >= avg_chunk0)
         bar.update(s.t)
         done_chunks = ci + 1
         want_ckpt = next_ckpt is not None and step_at >= next_ckpt
@@ -280,6 +252,41 @@ def run(p: Common, out: str | Path | None = None, progress: bool = False, restar
         _checkpoint(outp / "checkpoint.npz", s, state, prof_acc, n_prof, len(plan), t_avg0, p, frames)
         _write_outputs(outp, p, b, res, state, threads)
     return res
+
+
+def record_sample(s, p, yc_plane: float, t: float, state: dict, prof_acc: dict, averaging: bool) -> int:
+    """Probe one state of either engine into the series of `state` (T, the core T, p, tau, energies,
+    contacts at time t); plane shear inside the averaging window also adds its slice profiles to
+    prof_acc. Returns how many profiles it added (0 or 1)."""
+    added = 0
+    if isinstance(p, PlaneShear):
+        prof = slice_profiles(s, 0.0, p.H, p.slices)
+        snap = snapshot(s, gammadot=0.0)
+        fl, fu = wall_forces(s, yc_plane)
+        A = p.L * p.W
+        mid = p.slices // 2
+        core = slice(max(0, mid - 2), min(p.slices, mid + 2))
+        state["T"].append(float(np.nanmean(prof["T"])))
+        state["Tcore"].append(float(np.nanmean(prof["T"][core])))
+        state["p"].append(0.5 * (fu[1] - fl[1]) / A)
+        state["tau"].append(0.5 * (-fu[0] + fl[0]) / A)
+        state["Ekin"].append(1.5 * float(np.nansum(prof["mass"] * prof["T"])))
+        if averaging:
+            for k in ("ux", "T", "phi"):
+                prof_acc[k] = prof_acc.get(k, 0.0) + np.nan_to_num(prof[k])
+            prof_acc["y"] = prof["y"]
+            added = 1
+    else:
+        snap = snapshot(s)
+        state["T"].append(snap.T)
+        state["Tcore"].append(snap.T)
+        state["p"].append(snap.p)
+        state["tau"].append(snap.tau)
+        state["Ekin"].append(snap.E_kin)
+    state["t"].append(t)
+    state["Eel"].append(snap.E_el)
+    state["contacts"].append(snap.contacts)
+    return added
 
 
 def _checkpoint(path: Path, s, state, prof_acc, n_prof, chunk, t_avg0, p, frames: FrameWriter | None) -> None:
