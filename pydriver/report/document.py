@@ -104,6 +104,22 @@ def _density_reading(density: dict[tuple[float, str], dict[str, Any]], fmt: Call
     return "\n".join(lines) + "\n\n" + "\n".join(claims)
 
 
+def shear_point_table(rows: list[dict], fmt: Callable) -> str:
+    """The DEM's simple-shear points beside KT, MKT and EKT (T* = T/(gammadot d)^2)."""
+    if not rows:
+        return "No DEM simple-shear point finished."
+    lines = ["| e | phi | DEM T* | +- | steady | KT | MKT | EKT | t'/t_DEM | elastic share |",
+             "|---|---|---|---|---|---|---|---|---|---|"]
+    for r in rows:
+        kt, mkt, ekt = (fmt(r[m], ".4g") for m in ("kt", "mkt", "ekt"))
+        lines.append(f"| {r['e']:g} | {r['phi']:g} | {fmt(r['T_star'], '.4g')} | {fmt(r['T_star_err'], '.2g')} | "
+                     f"{'yes' if r['steady'] else 'no'} | {kt} | {mkt} | {ekt} | "
+                     f"{fmt(r['tc_ratio'], '.3f')} | {fmt(r['elastic_fraction'], '.3f')} |")
+    steady = sum(r["steady"] for r in rows)
+    return (f"{steady} of the {len(rows)} DEM points pass their steady test; \"no\" means not shown steady "
+            f"at this run length.\n\n" + "\n".join(lines))
+
+
 def _error_table(errors: list[dict], fmt: Callable) -> str:
     lines = ["| scene | case | model | quantity | error | model wall s | reference | reference wall s | note |",
              "|---|---|---|---|---|---|---|---|---|"]
@@ -186,6 +202,8 @@ Wall time of this reproduction: {wall_s:.0f} s (parts found complete from an ear
 {_img(figs["fig4"], "fig4")}
 
 {_shear_reading(findings["errors"])}
+
+{shear_point_table(findings.get("shear_points", []), fmt)}
 
 Theory alone (closures, every e, up to phi = 0.62):
 

@@ -80,7 +80,10 @@ class Sizes:
                 f"{list(self.mesh_cells)} cells")
 
 
-QUICK = Sizes("quick")
+# quick: DEM runs long enough to pass their own steady test (N = 1000, strain 60; a small plane-shear box
+# sheared 240 s, since its core relaxes for ~105 s whatever L and W), within 15 minutes on 2 cores
+QUICK = Sizes("quick", dem_shear_particles=1000, dem_shear_strain=60.0, dem_shear_phi=(0.2, 0.5, 0.57),
+              size_particles=(500,), plane_L=0.05, plane_W=0.05, plane_time=240.0)
 FULL = Sizes("full", shear_phi=tuple(np.round(np.linspace(0.05, 0.62, 24), 4)),
              dem_shear_e=plots.PAPER_RESTITUTIONS, dem_shear_phi=(0.1, 0.2, 0.3, 0.4, 0.5, 0.55, 0.57, 0.6),
              dem_shear_particles=2000, dem_shear_strain=100.0, plane_L=0.2, plane_W=0.1,
@@ -337,6 +340,7 @@ def reproduce(out: str | Path = "results", size: str = "quick", overrides: dict[
     findings.update(psi=psi, profiles=profiles, slips=slips, cores=_cores(plane_dem, profiles), errors=errors,
                     thresholds=thresholds, stability=stability_rows, validity=validity, tradeoff=tradeoff,
                     sizes=sizes_found, failed=failed, density=_density_cores(density),
+                    shear_points=shear_point_rows(shear_dem, shear_foam_at_dem),
                     stiffness_alt=_stiffness_alt(shear_dem, shear_dem_alt, shear_foam_at_dem, shear_foam_alt,
                                                  sizes))
     overlay = _overlay(out, plane_dem, plane_foam)
@@ -571,6 +575,30 @@ def _tradeoff(shear_dem, errors, plane_dem, profiles, sizes: Sizes) -> tuple[dic
             m["dem_wall_s_same_error"] = math.nan
         m["extrapolated"] = extrapolated
     return lengths, models
+
+
+def shear_point_rows(shear_dem: list[dict[str, Any]], shear_foam: list[dict[str, Any]]) -> list[dict[str, Any]]:
+    """One row per DEM simple-shear point: its T* with block error and steady verdict, the contact-time
+    ratio and elastic share, and KT/MKT/EKT's T* at the same (e, phi): "runaway" where the solver found
+    no steady state, "failed" for another failure, None where the model did not run."""
+    models: dict[tuple[float, float], dict[str, Any]] = {}
+    for rec in shear_foam:
+        key = (rec["params"]["e"], rec["params"]["phi"])
+        if rec["status"] == "done" and rec["outputs"].get("steady", True) is not False:
+            value: Any = rec["outputs"].get("T_star")
+        else:
+            value = "runaway" if "THERMAL RUNAWAY" in str(rec.get("reason")) else "failed"
+        models.setdefault(key, {})[rec["model"]] = value
+    rows = []
+    for rec in shear_dem:
+        if rec["status"] != "done":
+            continue
+        o, key = rec["outputs"], (rec["params"]["e"], rec["params"]["phi"])
+        rows.append({"e": key[0], "phi": key[1], "T_star": o["T_star"], "T_star_err": o["T_star_err"],
+                     "steady": bool(o.get("steady")), "tc_ratio": o.get("tc_ratio"),
+                     "elastic_fraction": o.get("elastic_fraction"),
+                     **{m: models.get(key, {}).get(m) for m in ("kt", "mkt", "ekt")}})
+    return sorted(rows, key=lambda r: (r["e"], r["phi"]))
 
 
 def _density_cores(density: dict[tuple[float, str], dict[str, Any]]) -> dict[tuple[float, str], dict[str, Any]]:

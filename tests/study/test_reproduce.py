@@ -172,3 +172,25 @@ def test_specularity_fit_recovers_known_psi_from_continuum_fake_dem(tmp_path: Pa
     assert fit["dem_slip"] == pytest.approx(out["slip"], rel=0.03)
     assert fit["psi"] == pytest.approx(0.3, rel=0.06)
     assert math.isfinite(fit["bvp_slip"])
+
+
+def test_report_tables_the_dem_points_beside_the_theory(reproduction: Path) -> None:
+    """Each stored DEM point is a row of the report: its T* and error as stored, KT's T* as the closures
+    give it at that (e, phi), the steady count; and the plane shear ran on the second wall lattice."""
+    from pydriver.theory.homogeneous import simple_shear
+
+    report = (reproduction / "report.md").read_text()
+    dem = [r for r in _results(reproduction, "simple-shear-dem") if r["status"] == "done"]
+    assert dem
+    for r in dem:
+        e, phi = r["params"]["e"], r["params"]["phi"]
+        kt = simple_shear(phi, e, "kt").T_star
+        row = next(line for line in report.splitlines() if line.startswith(f"| {e:g} | {phi:g} | "))
+        cells = [c.strip() for c in row.strip("|").split("|")]
+        assert float(cells[2]) == pytest.approx(r["outputs"]["T_star"], rel=1e-3)
+        assert float(cells[5]) == pytest.approx(kt, rel=1e-3)
+    steady = sum(bool(r["outputs"]["steady"]) for r in dem)
+    assert f"{steady} of the {len(dem)} DEM points pass their steady test" in report
+    assert "| square | DEM |" in report and "square wall (DEM" in report
+    square = _results(reproduction, "plane-shear-dem-e0.9-phi0.456-square")
+    assert square[0]["params"]["wall_lattice"] == "square"
