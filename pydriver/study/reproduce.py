@@ -611,7 +611,7 @@ def _density_cores(density: dict[tuple[float, str], dict[str, Any]]) -> dict[tup
         cores: dict[str, Any] = {}
         if parts["dem"]["status"] == "done":
             c = Profile.from_dem(Path(parts["dem"]["outputs"]["out"]) / "profiles.csv").core(0.2)
-            cores["dem"] = Core(T=c["T_core"], phi=c["phi_core"])
+            cores["dem"] = Core(T=c["T_core"], phi=c["phi_core"], T_err=_dem_core_error(parts["dem"]))
         for rec in parts["foam"]:
             if rec["status"] == "done":
                 c = Profile.from_continuum(rec["outputs"]["profiles"]).core(0.2)
@@ -654,11 +654,19 @@ def _cores(plane_dem, profiles) -> dict[tuple[float, str], Any]:
             c = prof.core(0.2)
             err = None
             if model == "dem":
-                cols = read_csv_columns(Path(plane_dem[e]["outputs"]["out"]) / "profiles.csv")
-                if "T_err" in cols:
-                    err = float(np.interp(0.1, cols["y"], cols["T_err"]))
+                err = _dem_core_error(plane_dem[e])
             cores[(e, model)] = Core(T=c["T_core"], phi=c["phi_core"], T_err=err)
     return cores
+
+
+def _dem_core_error(record: dict[str, Any]) -> float | None:
+    """The statistical error of a plane-shear DEM core T (m^2/s^2), from the block error of its core-T
+    series (the four middle slices' T, T_star_err, scaled back by (gammadot d)^2, gammadot = U/H = 1/s).
+    The core at H/2 interpolates the two middle slices, half the particles of the four: sqrt(2) times."""
+    err = record.get("outputs", {}).get("T_star_err")
+    if not isinstance(err, float) or not math.isfinite(err):
+        return None
+    return math.sqrt(2.0) * err * (0.2 / 0.2 * 0.008) ** 2
 
 
 def _fmt(x: Any, spec: str = ".3g") -> str:

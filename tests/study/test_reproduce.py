@@ -194,3 +194,5 @@ def test_report_tables_the_dem_points_beside_the_theory(reproduction: Path) -> N
     assert "| square | DEM |" in report and "square wall (DEM" in report
     square = _results(reproduction, "plane-shear-dem-e0.9-phi0.456-square")
     assert square[0]["params"]["wall_lattice"] == "square"
+    # every plane-shear core verdict is judged against the DEM's block error, none left without one
+    assert "carries no error bar" not in report and report.count("(DEM error ") >= 3
