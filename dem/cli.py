@@ -82,6 +82,7 @@ def parse(argv: list[str]):
             if k not in names:
                 raise _bad_input(f"unknown key {k!r} for {ns.scene}: allowed keys {', '.join(sorted(names))}")
             kw[k] = _coerce(cls, k, v.strip())
+    ns.given = set(kw)
     return cls(**kw), ns
 
 
@@ -124,7 +125,7 @@ def main(argv: list[str] | None = None) -> int:
     except ValueError as exc:
         print(f"dem: error: {exc}", file=sys.stderr)
         return 2
-    from .runner import run
+    from .runner import air_check, run
     out = ns.out or str(Path("runs") / "dem" / f"{params.scene}-{time.strftime('%Y%m%d-%H%M%S')}")
     try:
         if ns.engine == "lammps":
@@ -142,11 +143,17 @@ def main(argv: list[str] | None = None) -> int:
         print(f"dem: error: {exc}", file=sys.stderr)
         return 2
     summ = res.summary()
+    # the air around the particles, judged in physical units (plane shear, or d, rho or a psd given)
+    from pydriver.theory.material import AIR
+
+    reduced = params.scene != "plane-shear" and not {"d", "rho", "psd"} & ns.given
+    gas = air_check(res, params, None if reduced else AIR)
     if ns.json:
-        print(dumps(summ))
+        print(dumps({**summ, **gas}))
     else:
         for k, v in summ.items():
             print(f"{k:22s} {v}")
+        print(f"{'air':22s} {gas['gas_message']}")
     return 0
 
 

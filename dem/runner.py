@@ -254,6 +254,22 @@ def run(p: Common, out: str | Path | None = None, progress: bool = False, restar
     return res
 
 
+def air_check(result: Result, p: Any, gas: tuple[float, float] | None) -> dict[str, Any]:
+    """The dry-granular check (pydriver.theory.material.gas_check) at the T and phi a run reached: the
+    simple shear's T, the plane shear's core T (gammadot = U/H), the cooling's final T."""
+    from pydriver.theory.material import gas_outputs
+
+    out = result.summary()
+    T_star = out.get("T_star")
+    finite = T_star is not None and T_star == T_star
+    if p.scene == "cooling":
+        T = p.T0 * T_star if finite else None  # the cooling's T_star is T/T0 at the end
+    else:
+        gd = p.gammadot if p.scene == "simple-shear" else p.U / p.H
+        T = T_star * (gd * p.d) ** 2 if finite else None
+    return gas_outputs(p.d, p.rho, out.get("phi", out.get("phi_box")), p.e, T, gas)
+
+
 def record_sample(s, p, yc_plane: float, t: float, state: dict, prof_acc: dict, averaging: bool) -> int:
     """Probe one state of either engine into the series of `state` (T, the core T, p, tau, energies,
     contacts at time t); plane shear inside the averaging window also adds its slice profiles to

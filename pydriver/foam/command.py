@@ -22,6 +22,7 @@ import numpy as np
 from pydriver.arguments import OneLineParser, UsageError
 from pydriver.foam import case_writer, dictionaries, env as foam_env
 from pydriver.foam import read as foam_read, run as foam_run, scenes
+from pydriver.theory import material
 from pydriver.theory.validation import PHI_MAX, PHI_NEAR_PACKING, ParameterError
 
 
@@ -235,6 +236,18 @@ def _wall_slip(case: Path, p: dict) -> float:
     return abs(ux + p["U"] / 2.0)
 
 
+def air_check(scene: str, p: dict, out: dict, gas: tuple[float, float] | None = material.AIR) -> dict:
+    """The dry-granular check (pydriver.theory.material.gas_check) at the state a scene run reached: the
+    simple shear's Theta, the cooling's final T, the plane shear's core, each at its phi."""
+    if scene == "simple-shear":
+        phi, T = p["phi"], out.get("Theta")
+    elif scene == "cooling":
+        phi, T = p["phi"], out.get("T_end")
+    else:
+        phi, T = out.get("phi_core"), out.get("T_core")
+    return material.gas_outputs(p["d"], p["rho"], phi, p["e"], T, gas)
+
+
 def _is_number(s: str) -> bool:
     try:
         float(s)
@@ -274,6 +287,11 @@ def main(argv: list[str]) -> int:
         else:
             out = run_scene(args.scene, args.model, params, args.case,
                             show_progress=None if not args.json else False, force=args.force)
+            gas = air_check(args.scene, scenes.resolve(args.scene, args.model, params), out)
+            if args.json:
+                out.update(gas)
+            else:
+                out["air"] = gas["gas_message"]
     except ParameterError as exc:
         print(f"pydriver run: {exc}", file=sys.stderr)
         return 2

@@ -25,17 +25,6 @@ PSD_KEYS = {"psd": "size distribution: lognormal | ggs | table (pydriver.theory.
 GAS_KEYS = {"gas": "air (default) | none: the gas between the particles, none for vacuum or reduced units",
             "gas_T": "air temperature, K (dry-granular check; default 293.15)",
             "gas_p": "air pressure, Pa (dry-granular check; default 101325)"}
-GAS_WARNING = ("the interstitial air matters in some cases (gas_matters = True: collision Stokes number or "
-               "drag/granular pressure past its threshold): the dry-granular model does not hold there")
-
-
-def _pop_gas(params: dict[str, Any], default: str = "air") -> tuple[float, float] | None:
-    """The air's (T, p) for the dry-granular check, or None with gas = none."""
-    gas = params.pop("gas", default)
-    state = (float(params.pop("gas_T", 293.15)), float(params.pop("gas_p", 101325.0)))
-    if gas not in ("air", "none"):
-        raise ParameterError("gas", gas, "air or none")
-    return state if gas == "air" else None
 
 
 def _continuum_sizes(params: dict[str, Any]) -> dict[str, Any]:
@@ -54,18 +43,11 @@ def _continuum_sizes(params: dict[str, Any]) -> dict[str, Any]:
     return summary.as_dict()
 
 
-def _gas(d: float, rho: float, phi: float | None, e: float, T: float | None, gas: tuple[float, float] | None
-         ) -> dict[str, Any]:
-    """The dry-granular check at the case's temperature; none (with the reason) when the case has no T."""
-    if gas is None:
-        return {"gas": "none", "gas_matters": None, "gas_message": "gas = none: no gas judged (vacuum, or reduced "
-                "units: the DEM's simple shear and cooling unless d, rho or a psd is given)"}
-    if T is None or phi is None or not (T > 0 and phi > 0):
-        return {"gas_matters": None, "gas_message": "no temperature to judge the gas at"}
-    check = material.gas_check(d, rho, phi, e, T, *gas)
-    if check.gas_matters:
-        warnings.warn(GAS_WARNING)
-    return check.as_dict()
+def _warned(check: dict[str, Any]) -> dict[str, Any]:
+    """A dry-granular check's outputs, warned about (once per sweep's summary) when the gas matters."""
+    if check.get("gas_matters"):
+        warnings.warn(material.GAS_WARNING)
+    return check
 
 
 class Backend(Protocol):
@@ -103,7 +85,7 @@ class TheoryBackend:
 
     def run(self, scene: str, model: str, params: dict[str, Any], case_dir: Path) -> dict[str, Any]:
         params = dict(params)
-        gas = _pop_gas(params)
+        gas = material.parse_gas(params)
         sizes = _continuum_sizes(params)
         out = self._run(scene, model, params, case_dir)
         d, rho = float(params.get("d", 0.008)), float(params.get("rho", 2700.0))
@@ -112,7 +94,7 @@ class TheoryBackend:
             T = None if T_star is None else T_star * (float(params.get("gammadot", 1.0)) * d) ** 2
         else:
             T = out["T_end"]  # the coldest state of the run: where the gas weighs most
-        return {**out, **sizes, **_gas(d, rho, params["phi"], params["e"], T, gas)}
+        return {**out, **sizes, **_warned(material.gas_outputs(d, rho, params["phi"], params["e"], T, gas))}
 
     def _run(self, scene: str, model: str, params: dict[str, Any], case_dir: Path) -> dict[str, Any]:
         from pydriver.theory import closures, homogeneous
@@ -179,7 +161,7 @@ class DemBackend:
         # the DEM's simple shear and cooling default to reduced units (d = 1, rho = 1): air is judged only
         # around a material someone gave
         reduced = scene != "plane-shear" and not {"d", "rho", "psd"} & set(params)
-        gas = _pop_gas(params, "none" if reduced else "air")
+        gas = material.parse_gas(params, "none" if reduced else "air")
         engine = params.get("engine", "dem")
         processes = params.get("processes", 1)
         scene_params = self._scene_class(scene)(**{k: v for k, v in params.items() if k not in self.ENGINE_KEYS})
@@ -207,18 +189,13 @@ class DemBackend:
     @staticmethod
     def _finish(result: Any, p: Any, gas: tuple[float, float] | None) -> dict[str, Any]:
         """The run's summary with the sizes it drew (psd_*) and the dry-granular check at the T it reached."""
+        from dem.runner import air_check
+
         out = result.summary()
         sizes = dict(getattr(result, "info", {}).get("psd", {}))
         if sizes and not sizes.get("psd_single_d", True):
             warnings.warn(sizes["psd_note"])
-        T_star = out.get("T_star")
-        finite = T_star is not None and T_star == T_star
-        if p.scene == "cooling":
-            T = p.T0 * T_star if finite else None  # the cooling's T_star is T/T0 at the end
-        else:
-            gd = p.gammadot if p.scene == "simple-shear" else p.U / p.H
-            T = T_star * (gd * p.d) ** 2 if finite else None
-        return {**out, **sizes, **_gas(p.d, p.rho, out.get("phi", out.get("phi_box")), p.e, T, gas)}
+        return {**out, **sizes, **_warned(air_check(result, p, gas))}
 
 
 class OpenFoamBackend:
@@ -236,7 +213,7 @@ class OpenFoamBackend:
         from pydriver.foam import scenes
 
         params = dict(params)
-        _pop_gas(params)
+        material.parse_gas(params)
         _continuum_sizes(params)
         scenes.resolve(scene, model, params)
 
@@ -245,17 +222,10 @@ class OpenFoamBackend:
         from pydriver.foam import scenes
 
         params = dict(params)
-        gas = _pop_gas(params)
+        gas = material.parse_gas(params)
         sizes = _continuum_sizes(params)
         out = run_cli.run_scene(scene, model, params, case=case_dir / "case", show_progress=False)
-        p = scenes.resolve(scene, model, params)
-        if scene == "simple-shear":
-            phi, T = p["phi"], out.get("Theta")
-        elif scene == "cooling":
-            phi, T = p["phi"], out.get("T_end")
-        else:
-            phi, T = out.get("phi_core"), out.get("T_core")
-        return {**out, **sizes, **_gas(p["d"], p["rho"], phi, p["e"], T, gas)}
+        return {**out, **sizes, **_warned(run_cli.air_check(scene, scenes.resolve(scene, model, params), out, gas))}
 
 
 class CaseBackend:

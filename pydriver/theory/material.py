@@ -259,3 +259,29 @@ def gas_check(d: float, rho_p: float, phi: float, e: float, T: float, T_gas: flo
                f"collision Stokes number {stokes:.3g} (restitution kept {kept:.3f}), drag/granular pressure "
                f"{ratio:.3g}: {verdict}")
     return GasCheck("air", T_gas, p_gas, rho_g, mu_g, d, rho_p, T, stokes, kept, re, ratio, matters, message)
+
+
+GAS_WARNING = ("the interstitial air matters in some cases (gas_matters = True: collision Stokes number or "
+               "drag/granular pressure past its threshold): the dry-granular model does not hold there")
+AIR = (293.15, 101325.0)  # the default gas state around a run in physical units: air at 20 C and 1 atm
+
+
+def parse_gas(params: dict[str, Any], default: str = "air") -> tuple[float, float] | None:
+    """Take the gas keys (gas, gas_T, gas_p) out of params: the air's (T, p), or None with gas = none."""
+    gas = params.pop("gas", default)
+    state = (float(params.pop("gas_T", AIR[0])), float(params.pop("gas_p", AIR[1])))
+    if gas not in ("air", "none"):
+        raise ParameterError("gas", gas, "air or none")
+    return state if gas == "air" else None
+
+
+def gas_outputs(d: float, rho: float, phi: float | None, e: float, T: float | None,
+                gas: tuple[float, float] | None) -> dict[str, Any]:
+    """The dry-granular check as output entries (gas_matters, gas_message, ...) at a run's phi and T; no
+    verdict, with the reason, for gas = none or a run without a temperature."""
+    if gas is None:
+        return {"gas": "none", "gas_matters": None, "gas_message": "gas = none: no gas judged (vacuum, or reduced "
+                "units: the DEM's simple shear and cooling unless d, rho or a psd is given)"}
+    if T is None or phi is None or not (T > 0 and phi > 0):
+        return {"gas_matters": None, "gas_message": "no temperature to judge the gas at"}
+    return gas_check(d, rho, phi, e, T, *gas).as_dict()

@@ -100,3 +100,35 @@ def test_test_command_passes_options_to_pytest(tmp_path: Path) -> None:
     run = pydriver("test", "-q", "--collect-only", str(target.relative_to(REPO)))
     assert run.returncode == 0, run.stderr
     assert f"{expected} tests collected" in run.stdout
+
+
+def test_dem_and_run_print_the_air_check(tmp_path: Path) -> None:
+    """`pydriver dem` and `pydriver run` judge the air at the state they reached, as sweeps do: a 50 um powder
+    sheared at 1/s in air is not dry granular (collision Stokes number rho_p d v / 9 mu_air, v = 4 sqrt(T/pi),
+    by hand here at the run's T); reduced units (no d, rho) are not judged; the continuum's default 8 mm glass
+    is dry."""
+    import math
+
+    from pydriver.theory.material import air
+
+    d, rho = 5e-5, 2500.0
+    run = pydriver("dem", "simple-shear", "--set", "particles=64", "phi=0.3", "strain=1", "kstar=1e3", f"d={d}",
+                   f"rho={rho}", "threads=1", "--quiet", "--json", "--out", str(tmp_path / "powder"))
+    assert run.returncode == 0, run.stderr
+    out = json.loads(run.stdout.strip().splitlines()[-1])
+    T = out["T_star"] * (1.0 * d) ** 2
+    _, mu = air(293.15, 101325.0)
+    assert out["gas_stokes"] == pytest.approx(rho * d * 4.0 * math.sqrt(T / math.pi) / (9.0 * mu), rel=1e-9)
+    assert out["gas_matters"] is True and "gas matters" in out["gas_message"]
+    reduced = pydriver("dem", "simple-shear", "--set", "particles=64", "phi=0.3", "strain=1", "kstar=1e3",
+                       "threads=1", "--quiet", "--out", str(tmp_path / "reduced"))
+    assert reduced.returncode == 0, reduced.stderr
+    assert any(line.startswith("air") and "no gas judged" in line for line in reduced.stdout.splitlines())
+    from pydriver.setup_env import APPBIN
+
+    if not (APPBIN / "granularFoam").exists():
+        return  # the continuum half needs the solver (the setup builds it)
+    glass = pydriver("run", "simple-shear", "--model", "kt", "--case", str(tmp_path / "glass"), "--json")
+    assert glass.returncode == 0, glass.stderr
+    out = json.loads(glass.stdout.strip().splitlines()[-1])
+    assert out["gas_matters"] is False and out["gas_T_granular"] == pytest.approx(out["Theta"], rel=1e-12)
