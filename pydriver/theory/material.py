@@ -282,6 +282,9 @@ def gas_outputs(d: float, rho: float, phi: float | None, e: float, T: float | No
     if gas is None:
         return {"gas": "none", "gas_matters": None, "gas_message": "gas = none: no gas judged (vacuum, or reduced "
                 "units: the DEM's simple shear and cooling unless d, rho or a psd is given)"}
-    if T is None or phi is None or not (T > 0 and phi > 0):
+    if T is None or phi is None or not (math.isfinite(T) and T > 0 and phi > 0):
         return {"gas_matters": None, "gas_message": "no temperature to judge the gas at"}
-    return gas_check(d, rho, phi, e, T, *gas).as_dict()
+    try:
+        return gas_check(d, rho, phi, e, T, *gas).as_dict()
+    except ParameterError as exc:  # a state outside the closures' range (phi >= 0.636): not judged, said why
+        return {"gas_matters": None, "gas_message": f"not judged: {exc}"}
