@@ -579,15 +579,19 @@ def _tradeoff(shear_dem, errors, plane_dem, profiles, sizes: Sizes) -> tuple[dic
 
 def shear_point_rows(shear_dem: list[dict[str, Any]], shear_foam: list[dict[str, Any]]) -> list[dict[str, Any]]:
     """One row per DEM simple-shear point: its T* with block error and steady verdict, the contact-time
-    ratio and elastic share, and KT/MKT/EKT's T* at the same (e, phi): "runaway" where the solver found
-    no steady state, "failed" for another failure, None where the model did not run."""
+    ratio and elastic share, and KT/MKT/EKT's T* at the same (e, phi): "runaway" where the solver stopped
+    a thermal runaway, "not steady" or "failed" otherwise, None where the model did not run."""
     models: dict[tuple[float, float], dict[str, Any]] = {}
     for rec in shear_foam:
         key = (rec["params"]["e"], rec["params"]["phi"])
-        if rec["status"] == "done" and rec["outputs"].get("steady", True) is not False:
-            value: Any = rec["outputs"].get("T_star")
+        outputs = rec.get("outputs") or {}
+        why = f"{rec.get('reason')} {outputs.get('reason')}".lower()
+        if rec["status"] == "done" and outputs.get("steady", True) is not False:
+            value: Any = outputs.get("T_star")
+        elif "runaway" in why:  # the solver stopped it (done, not steady) or the case failed on it
+            value = "runaway"
         else:
-            value = "runaway" if "THERMAL RUNAWAY" in str(rec.get("reason")) else "failed"
+            value = "not steady" if rec["status"] == "done" else "failed"
         models.setdefault(key, {})[rec["model"]] = value
     rows = []
     for rec in shear_dem:

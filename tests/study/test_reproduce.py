@@ -189,6 +189,8 @@ def test_report_tables_the_dem_points_beside_the_theory(reproduction: Path) -> N
         cells = [c.strip() for c in row.strip("|").split("|")]
         assert float(cells[2]) == pytest.approx(r["outputs"]["T_star"], rel=1e-3)
         assert float(cells[5]) == pytest.approx(kt, rel=1e-3)
+        mkt = simple_shear(phi, e, "mkt", kstar=r["params"]["kstar"])
+        assert cells[6] == "runaway" if not mkt.steady else float(cells[6]) == pytest.approx(mkt.T_star, rel=1e-3)
     steady = sum(bool(r["outputs"]["steady"]) for r in dem)
     assert f"{steady} of the {len(dem)} DEM points pass their steady test" in report
     assert "| square | DEM |" in report and "square wall (DEM" in report
