@@ -26,10 +26,11 @@ def _shear_reading(errors: list[dict]) -> str:
     by_case: dict[str, dict[str, Any]] = {}
     for r in errors:
         if r["scene"] == "simple-shear":
-            entry = by_case.setdefault(r["case"], {"e": r["e"], "phi": r["phi"], "stat": r["reference_stat_error"]})
+            entry = by_case.setdefault(r["case"], {"e": r["e"], "phi": r["phi"], "stat": r["reference_stat_error"],
+                                                   "steady": r.get("reference_steady", True)})
             entry[r["model"]] = r["error"]
     return readings.shear_verdicts([readings.ShearPoint(v["e"], v["phi"], v.get("kt"), v.get("mkt"), v.get("ekt"),
-                                                        v["stat"]) for v in by_case.values()])
+                                                        v["stat"], v["steady"]) for v in by_case.values()])
 
 
 def _dilute_reading(shear_dem: list[dict]) -> str:

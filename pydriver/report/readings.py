@@ -75,6 +75,7 @@ class ShearPoint:
     mkt: float | None
     ekt: float | None
     dem_rel_err: float | None   # the DEM's statistical error of T*, relative
+    dem_steady: bool = True     # the DEM run passed its steady test (else its error bar means little)
 
 
 def shear_verdicts(points: Sequence[ShearPoint]) -> str:
@@ -84,15 +85,15 @@ def shear_verdicts(points: Sequence[ShearPoint]) -> str:
     counts = {"a": 0, "b": 0, "indistinguishable": 0, "undecided": 0}
     lines = ["| DEM point | KT error | MKT error | EKT error | DEM stat. error | verdict |", "|---|---|---|---|---|---|"]
     for p in sorted(points, key=lambda p: (p.e, p.phi)):
-        r = rank(p.mkt, p.kt, p.dem_rel_err)
+        r = _shear_rank(p)
         counts[r] += 1
         verdict = {"a": "MKT closer", "b": "KT closer", "indistinguishable": "not told apart",
                    "undecided": "MKT has no steady state" if p.mkt is None or not math.isfinite(p.mkt)
-                   else "no DEM error bar"}[r]
+                   else "DEM not shown steady" if not p.dem_steady else "no DEM error bar"}[r]
         lines.append(f"| e={p.e:g} phi={p.phi:g} | {_num(p.kt)} | {_num(p.mkt)} | {_num(p.ekt)} | "
                      f"{_num(p.dem_rel_err)} | {verdict} |")
     below = [p for p in points if p.phi <= PAPER_MKT_LIMIT_PHI + 1e-9]
-    closer_below = sum(rank(p.mkt, p.kt, p.dem_rel_err) == "a" for p in below)
+    closer_below = sum(_shear_rank(p) == "a" for p in below)
     text = (f"Relative error of T* against the DEM; a model is called closer only where the two errors differ by "
             f"more than {SEPARATION_SIGMAS:g} times the DEM's statistical error. MKT is closer at {counts['a']} "
             f"point(s), KT at {counts['b']}, the two are not told apart at {counts['indistinguishable']}, and "
@@ -101,6 +102,11 @@ def shear_verdicts(points: Sequence[ShearPoint]) -> str:
             f"{len(below)} point(s), so the claim is "
             f"{_claim(closer_below, len(below))} by these runs.")
     return "\n".join(lines) + "\n\n" + text
+
+
+def _shear_rank(p: ShearPoint) -> Ranking:
+    """rank() of MKT against KT at one point; undecided where the DEM run is not shown steady."""
+    return rank(p.mkt, p.kt, p.dem_rel_err) if p.dem_steady else "undecided"
 
 
 def _claim(support: int, total: int) -> str:

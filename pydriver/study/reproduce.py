@@ -435,6 +435,7 @@ def _error_table(shear_dem, shear_foam, plane_dem, plane_foam, profiles, mesh) -
                      "model": rec["model"],
                      "quantity": "T*", "error": relative_error(t_model, dem["outputs"]["T_star"]),
                      "reference_stat_error": dem["outputs"]["T_star_err"] / dem["outputs"]["T_star"],
+                     "reference_steady": bool(dem["outputs"].get("steady")),
                      "model_wall_s": rec["outputs"].get("wall_s") or rec["wall_s"],
                      "reference_wall_s": dem["outputs"]["wall_s"], "reference": "DEM",
                      "note": "" if t_model is not None else (rec["outputs"].get("reason") or rec.get("reason") or "")})

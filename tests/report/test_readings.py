@@ -46,6 +46,10 @@ def test_shear_verdict_ranks_only_beyond_the_dem_error() -> None:
     assert "claim is supported" in rd.shear_verdicts([_point(0.3, 0.05, 0.01), _point(0.2, 0.02, 0.01, 0.57)])
     assert "claim is not supported" in rd.shear_verdicts([_point(0.05, 0.3, 0.01)])
     assert "partly supported (1/2)" in rd.shear_verdicts([_point(0.3, 0.05, 0.01), _point(0.05, 0.3, 0.01, 0.4)])
+    # a DEM run not shown steady decides nothing, however small its block error
+    unsteady = rd.ShearPoint(e=0.99, phi=0.1, kt=0.3, mkt=0.05, ekt=0.3, dem_rel_err=0.01, dem_steady=False)
+    text = rd.shear_verdicts([unsteady])
+    assert "MKT is closer at 0 point(s)" in text and "| DEM not shown steady |" in text
     # a point above 0.57 does not count for or against the paper's claim up to 0.57
     assert "claim is undecided (no point)" in rd.shear_verdicts([_point(0.3, 0.05, 0.01, 0.6)])
 
