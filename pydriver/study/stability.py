@@ -18,7 +18,7 @@ from pathlib import Path
 from typing import Any
 
 from pydriver.report.stability_table import summary_markdown
-from pydriver.study.sweeps import Case, read_result, run_case
+from pydriver.study.sweeps import Case, read_result, run_case_here
 from pydriver.theory.validation import ParameterError
 
 
@@ -255,7 +255,7 @@ def run_matrix(out: str | Path, level: str = "quick") -> list[dict[str, Any]]:
         record = read_result(folder)
         if record is None:
             start = time.perf_counter()
-            record = run_case(case, folder)
+            record = run_case_here(case, folder)
             print(f"[stability] {corner.label} ({corner.model}): {record['status']} in "
                   f"{time.perf_counter() - start:.1f} s", flush=True)
         outcome, evidence = classify(record)

@@ -267,6 +267,35 @@ def _storage_faults(where: Path) -> Iterator[None]:
         raise fault from exc
 
 
+def _numba_threads_started() -> bool:
+    """Whether numba has started its thread pool in this process (a parallel kernel ran, or the thread
+    count was read or set). With the GNU OpenMP layer such a process forks children that abort in their
+    first parallel kernel ("fork() called from a process already using GNU OpenMP, this is unsafe")."""
+    parallel = sys.modules.get("numba.np.ufunc.parallel")
+    return bool(getattr(parallel, "_is_initialized", False))
+
+
+def _pool(workers: int, cases: list[Case]) -> ProcessPoolExecutor:
+    """Forked workers (they see what this process set up), or, for DEM cases once this process has started
+    numba's threads, workers from a fresh forkserver process."""
+    import multiprocessing
+
+    if _numba_threads_started() and any(c.backend == "dem" for c in cases):
+        return ProcessPoolExecutor(max_workers=workers, mp_context=multiprocessing.get_context("forkserver"))
+    return ProcessPoolExecutor(max_workers=workers, mp_context=multiprocessing.get_context("fork"))
+
+
+def run_case_here(case: Case, case_dir: Path) -> dict[str, Any]:
+    """run_case for a caller that may fork workers later (a sweep, the stability matrix): a DEM case runs
+    in a forked child, so that numba never starts its threads in this process (see _numba_threads_started;
+    the full reproduction's next sweep broke that way). Where they started already, forking would not
+    help: the case runs here. The outcome, or a StorageFault, comes back as from run_case."""
+    if case.backend != "dem" or _numba_threads_started():
+        return run_case(case, case_dir)
+    with _pool(1, [case]) as child:
+        return child.submit(run_case, case, case_dir).result()
+
+
 def run_case(case: Case, case_dir: Path) -> dict[str, Any]:
     """Run one case and store its result atomically; never raises for a case failure.
 
@@ -392,10 +421,10 @@ def run_sweep(sweep: Sweep, out: str | Path, workers: int = 1, retry_failed: boo
         dask_runner.run_cases(todo, out, scheduler, record, lost, run_case, RESULT_FILE, StorageFault)
     elif workers == 1 or len(todo) <= 1:
         for case in todo:
-            record(run_case(case, out / "cases" / case.case_id))
+            record(run_case_here(case, out / "cases" / case.case_id))
     else:
         fault: StorageFault | None = None
-        with ProcessPoolExecutor(max_workers=workers) as pool:
+        with _pool(workers, todo) as pool:
             pending: set[Future] = {pool.submit(run_case, c, out / "cases" / c.case_id) for c in todo}
             while pending:
                 finished, pending = wait(pending, return_when=FIRST_COMPLETED)

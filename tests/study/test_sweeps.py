@@ -178,3 +178,30 @@ def test_unwritable_output_folder_is_one_clear_line(tmp_path: Path) -> None:
                          capture_output=True, text=True, cwd=REPO, timeout=120)
     assert run.returncode == 1 and "Traceback" not in run.stderr
     assert run.stderr.strip().startswith("pydriver: error: cannot write /proc/no")
+
+
+def test_a_dem_sweep_after_a_dem_case_in_this_process_keeps_its_workers() -> None:
+    """A sweep of one DEM case runs it without workers; a later two-worker DEM sweep forks this process.
+    Once numba's GNU OpenMP layer has run a kernel here, a forked worker aborts in its first kernel and the
+    pool breaks (BrokenProcessPool: the full reproduction died this way between the system-size and the
+    second-stiffness sweeps). Run in a fresh interpreter, so that the parent's state is this test's own."""
+    script = textwrap.dedent("""
+        import sys, tempfile
+        from pathlib import Path
+        from pydriver.study.sweeps import run_sweep, sweep_from_dict
+        out = Path(tempfile.mkdtemp())
+        base = {"scene": "simple-shear", "model": "dem",
+                "parameters": {"phi": 0.3, "e": 0.9, "kstar": 1e3, "particles": 64, "strain": 0.5, "threads": 2}}
+        one = run_sweep(sweep_from_dict(base), out / "one", workers=1, progress=False)
+        two = sweep_from_dict({**base, "parameters": {**base["parameters"], "phi": [0.2, 0.25]}})
+        summary = run_sweep(two, out / "two", workers=2, progress=False)
+        import numba
+        numba.set_num_threads(2)  # now the threads have started here: the workers come from a forkserver
+        three = sweep_from_dict({**base, "parameters": {**base["parameters"], "phi": [0.15, 0.35]}})
+        late = run_sweep(three, out / "three", workers=2, progress=False)
+        print(one.cases_done, summary.cases_done, summary.cases_failed, late.cases_done, late.cases_failed)
+    """)
+    run = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=300,
+                         cwd=Path(__file__).resolve().parents[2])
+    assert run.returncode == 0, run.stderr[-2000:]
+    assert run.stdout.split()[-5:] == ["1", "2", "0", "2", "0"], run.stdout
