@@ -225,6 +225,8 @@ Theory alone (closures, every e, up to phi = 0.62):
 ### MKT's sensitivity to stiffness against the DEM's
 {_img(figs["fig_stiffness"], "stiffness scan")}
 
+{readings.stiffness_scan_reading(*findings["stiffness_scan"]) if findings.get("stiffness_scan") else ""}
+
 {readings.size_effect_reading(findings["sizes"])}
 
 {readings.stiffness_response_reading(findings.get("stiffness_alt", []))}

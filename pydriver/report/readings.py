@@ -303,6 +303,33 @@ def dilute_reading(points: dict[float, tuple[float, float, float]], grad_over_ns
             "(a Burnett-and-beyond effect that no Navier-Stokes-order theory has), not a failure of the DEM.")
 
 
+def stiffness_scan_reading(points: Sequence[tuple[float, float, float]], mkt: dict[float, float | None],
+                           kt: float) -> str:
+    """points: (k*, DEM T*, error) at one (phi, e); mkt: MKT's T* (t_c = t_DEM) at those k* (None: runaway);
+    kt: KT's T* (no k*). MKT rests on T* rising as the particles soften: does the DEM's?"""
+    if len(points) < 2:
+        return "Fewer than two stiffnesses ran: no stiffness scan reading."
+    pts = sorted(points)
+    (k_soft, t_soft, e_soft), (k_stiff, t_stiff, e_stiff) = pts[0], pts[-1]
+    change = t_soft / t_stiff - 1.0
+    err = (t_soft / t_stiff) * math.hypot(e_soft / t_soft, e_stiff / t_stiff)
+    m_soft, m_stiff = mkt.get(k_soft), mkt.get(k_stiff)
+    m_change = (m_soft / m_stiff - 1.0) if m_soft and m_stiff else None
+    if abs(change) <= SEPARATION_SIGMAS * err:
+        dem = f"does not change beyond twice its error ({_pct(change)} +- {_pct(err)})"
+    else:
+        dem = f"{'rises' if change > 0 else 'falls'} by {_pct(abs(change))} +- {_pct(err)} as the particles soften"
+    if m_change is None:
+        model = "MKT has no steady state at the softest k*"
+        same = "cannot be compared"
+    else:
+        model = f"MKT with t_c = t_DEM rises by {_pct(m_change)}"
+        same = ("matches the DEM's change within twice its error" if abs(m_change - change) <= SEPARATION_SIGMAS * err
+                else "is outside twice the error of the DEM's change")
+    return (f"From k* = {k_stiff:g} down to {k_soft:g}, the DEM's T* {dem}; {model}, which {same}; KT stays at "
+            f"{kt:.4g}.")
+
+
 def stiffness_response_reading(rows: Sequence[dict]) -> str:
     """rows: phi, kstar_a, kstar_b, dem_ratio (+- dem_ratio_err), mkt_ratio: T*(k*_b)/T*(k*_a) at e = 0.9.
     KT has no stiffness; MKT heats as particles soften. Does the DEM's T* respond to k* as MKT's does?"""

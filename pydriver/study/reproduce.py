@@ -341,6 +341,7 @@ def reproduce(out: str | Path = "results", size: str = "quick", overrides: dict[
                     thresholds=thresholds, stability=stability_rows, validity=validity, tradeoff=tradeoff,
                     sizes=sizes_found, failed=failed, density=_density_cores(density),
                     shear_points=shear_point_rows(shear_dem, shear_foam_at_dem),
+                    stiffness_scan=_stiffness_scan(stiffness_dem, sizes),
                     stiffness_alt=_stiffness_alt(shear_dem, shear_dem_alt, shear_foam_at_dem, shear_foam_alt,
                                                  sizes))
     overlay = _overlay(out, plane_dem, plane_foam)
@@ -604,6 +605,20 @@ def shear_point_rows(shear_dem: list[dict[str, Any]], shear_foam: list[dict[str,
                      "elastic_fraction": o.get("elastic_fraction"),
                      **{m: models.get(key, {}).get(m) for m in ("kt", "mkt", "ekt")}})
     return sorted(rows, key=lambda r: (r["e"], r["phi"]))
+
+
+def _stiffness_scan(records: list[dict[str, Any]], sizes: Sizes) -> tuple[list, dict, float]:
+    """The DEM points (k*, T*, error) of the stiffness scan, MKT's T* (t_c = t_DEM) at each k* (None where
+    it runs away) and KT's T*, at the representative point."""
+    from pydriver.theory.homogeneous import simple_shear
+
+    points = [(r["params"]["kstar"], r["outputs"]["T_star"], r["outputs"]["T_star_err"]) for r in records
+              if r["status"] == "done"]
+    mkt = {}
+    for k, _, _ in points:
+        state = simple_shear(sizes.probe_phi, sizes.probe_e, "mkt", kstar=k)
+        mkt[k] = state.T_star if state.steady else None
+    return points, mkt, simple_shear(sizes.probe_phi, sizes.probe_e, "kt").T_star
 
 
 def _density_cores(density: dict[tuple[float, str], dict[str, Any]]) -> dict[tuple[float, str], dict[str, Any]]:

@@ -127,3 +127,19 @@ def test_tradeoff_reading_says_when_the_dem_lengths_are_missing() -> None:
     row = {"model": "kt", "case": "c", "error": 0.2, "wall_s": 1.0, "dem_wall_s_same_error": math.nan,
            "dem_lengths": False}
     assert "was not recorded" in rd.tradeoff_reading([row]) and "longest DEM run" not in rd.tradeoff_reading([row])
+
+
+def test_stiffness_scan_reading_flips_with_the_dem_response() -> None:
+    """MKT's premise is that T* rises as particles soften: the reading says whether the DEM's does, and
+    whether MKT's rise matches it, both against twice the DEM's error."""
+    mkt = {2e4: 1.63, 1e6: 0.95}
+    flat = rd.stiffness_scan_reading([(2e4, 0.941, 0.008), (1e6, 0.929, 0.008)], mkt, 0.894)
+    assert "does not change beyond twice its error" in flat and "MKT with t_c = t_DEM rises by 71.6 %" in flat
+    assert "outside twice the error of the DEM's change" in flat
+    rising = rd.stiffness_scan_reading([(2e4, 1.60, 0.01), (1e6, 0.94, 0.01)], mkt, 0.894)
+    assert "rises by 70.2 %" in rising and "matches the DEM's change within twice its error" in rising
+    falling = rd.stiffness_scan_reading([(2e4, 0.80, 0.004), (1e6, 0.94, 0.004)], mkt, 0.894)
+    assert "falls by" in falling
+    runaway = rd.stiffness_scan_reading([(2e4, 0.94, 0.004), (1e6, 0.93, 0.004)], {2e4: None, 1e6: 0.95}, 0.9)
+    assert "no steady state at the softest" in runaway
+    assert "no stiffness scan reading" in rd.stiffness_scan_reading([(1e5, 0.94, 0.004)], {}, 0.9)
