@@ -19,8 +19,14 @@ K_FORMS = ("exponential", "luding", "luding-printed")
 TAUS = np.logspace(-4, 1.2, 27)
 
 
-def _fd_dlnK_dlntau(tau: float, form: str, h: float = 1e-5) -> float:
-    """Central difference of ln K in ln tau_c (truncation ~h^2, rounding ~1e-16/h: both below 1e-9)."""
+FD_STEP = 1e-5
+# the difference's rounding floor: ln K near K = 1 is known to ~eps absolutely, so the quotient to ~eps/h
+# (1.1e-11), which is most of a small derivative at tau_c ~ 1e-4 (there d ln K/d ln tau_c ~ 3.6e-4)
+FD_ROUNDING = 2.0 * np.finfo(float).eps / FD_STEP
+
+
+def _fd_dlnK_dlntau(tau: float, form: str, h: float = FD_STEP) -> float:
+    """Central difference of ln K in ln tau_c (truncation ~h^2 relative, rounding ~eps/h absolute)."""
     up = math.log(float(closures.k_of_tau(tau * math.exp(h), form)))
     down = math.log(float(closures.k_of_tau(tau * math.exp(-h), form)))
     return (up - down) / (2.0 * h)
@@ -30,7 +36,7 @@ def _fd_dlnK_dlntau(tau: float, form: str, h: float = 1e-5) -> float:
 def test_dlnK_dlntau_against_finite_difference(form: str) -> None:
     for tau in TAUS:
         want = _fd_dlnK_dlntau(float(tau), form)
-        assert _dlnK_dlntau(float(tau), form) == pytest.approx(want, rel=1e-8, abs=1e-12), (form, tau)
+        assert _dlnK_dlntau(float(tau), form) == pytest.approx(want, rel=1e-8, abs=FD_ROUNDING), (form, tau)
 
 
 @pytest.mark.parametrize("form", K_FORMS)
