@@ -125,7 +125,7 @@ def main(argv: list[str] | None = None) -> int:
     except ValueError as exc:
         print(f"dem: error: {exc}", file=sys.stderr)
         return 2
-    from .runner import air_check, run
+    from .runner import air_check, default_gas, run
     out = ns.out or str(Path("runs") / "dem" / f"{params.scene}-{time.strftime('%Y%m%d-%H%M%S')}")
     try:
         if ns.engine == "lammps":
@@ -143,11 +143,9 @@ def main(argv: list[str] | None = None) -> int:
         print(f"dem: error: {exc}", file=sys.stderr)
         return 2
     summ = res.summary()
-    # the air around the particles, judged in physical units (plane shear, or d, rho or a psd given)
-    from pydriver.theory.material import AIR
+    from pydriver.theory.material import parse_gas
 
-    reduced = params.scene != "plane-shear" and not {"d", "rho", "psd"} & ns.given
-    gas = air_check(res, params, None if reduced else AIR)
+    gas = air_check(res, params, parse_gas({}, default_gas(params.scene, ns.given)))
     if ns.json:
         print(dumps({**summ, **gas}))
     else:

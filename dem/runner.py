@@ -254,6 +254,12 @@ def run(p: Common, out: str | Path | None = None, progress: bool = False, restar
     return res
 
 
+def default_gas(scene: str, given: set[str]) -> str:
+    """The gas judged around a run unless one is named: the DEM's simple shear and cooling default to
+    reduced units (d = 1, rho = 1), so air is judged only around a material someone gave."""
+    return "none" if scene != "plane-shear" and not {"d", "rho", "psd"} & given else "air"
+
+
 def air_check(result: Result, p: Any, gas: tuple[float, float] | None) -> dict[str, Any]:
     """The dry-granular check (pydriver.theory.material.gas_check) at the T and phi a run reached: the
     simple shear's T, the plane shear's core T (gammadot = U/H), the cooling's final T."""

@@ -158,10 +158,9 @@ class DemBackend:
         from dem.runner import run
 
         params = dict(params)
-        # the DEM's simple shear and cooling default to reduced units (d = 1, rho = 1): air is judged only
-        # around a material someone gave
-        reduced = scene != "plane-shear" and not {"d", "rho", "psd"} & set(params)
-        gas = material.parse_gas(params, "none" if reduced else "air")
+        from dem.runner import default_gas
+
+        gas = material.parse_gas(params, default_gas(scene, set(params)))
         engine = params.get("engine", "dem")
         processes = params.get("processes", 1)
         scene_params = self._scene_class(scene)(**{k: v for k, v in params.items() if k not in self.ENGINE_KEYS})
