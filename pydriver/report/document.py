@@ -278,7 +278,7 @@ Every run of this reproduction, with its error against its reference:
 
 ## 9. Opening the results in ParaView
 Continuum: open `{foam_case or "sweeps/plane-shear-openfoam-e*/cases/<case>/case"}/case.foam` (OpenFOAM reader) or the
-VTK folder foamToVTK wrote beside it. DEM: open `{dem_pvd or "sweeps/plane-shear-dem-e*/cases/<case>/particles.pvd"}`
+VTK folder foamToVTK wrote beside it. DEM: open `{dem_pvd or "sweeps/plane-shear-dem/cases/<case>/particles.pvd"}`
 (Point Gaussian representation, scale by `radius`) in the same session: both use metres with the lower wall at y = 0.
 `overlay.py` beside this report does exactly that in one step (`xvfb-run -a pvbatch overlay.py`, or pvpython, or
 ParaView's Python shell) and saves `overlay.png`:

@@ -21,7 +21,7 @@ import time
 from dataclasses import dataclass
 from importlib import metadata
 from pathlib import Path
-from typing import Any
+from typing import Any, Callable
 
 import numpy as np
 
@@ -56,8 +56,8 @@ class Sizes:
     plane_L: float = 0.1                                 # box length and width (the profiles are 1D in y)
     plane_W: float = 0.05
     plane_time: float = 20.0                             # s of shear after the elastic phase; the paper's box
-                                                         # relaxes for ~105 s (docs/dem.md): full runs 240 s,
-                                                         # averaged over the second half
+                                                         # relaxes for ~150 s at e = 0.9 (docs/dem.md): full
+                                                         # runs 360 s, averaged over the second half
     plane_kstar: float = 2e5                             # with gammadot = U/H: k_n = 276 N/m
     plane_cells: int = 40
     mesh_cells: tuple[int, ...] = (10, 20, 40, 80)
@@ -81,15 +81,15 @@ class Sizes:
 
 
 # quick: DEM runs long enough to pass their own steady test (N = 2000, strain 60: 1000 particles cannot
-# start at phi = 0.57; a small plane-shear box sheared 240 s, since its core relaxes for ~105 s whatever
-# L and W), within 15 minutes on 2 cores (one DEM thread: at ~1000 particles the two-thread step is
-# slower than one, docs/dem.md)
+# start at phi = 0.57; a plane-shear box 10 x 20 x 5 cm sheared 300 s, since its core relaxes for ~90 s:
+# at 5 cm in x the core T wanders for minutes and the test fails at 240 and 480 s alike, docs/dem.md),
+# within 15 minutes on 2 cores (one DEM thread: at ~1000 particles the two-thread step is slower than one)
 QUICK = Sizes("quick", dem_shear_particles=2000, dem_shear_strain=60.0, dem_shear_phi=(0.2, 0.5, 0.57),
-              size_particles=(1000,), plane_L=0.05, plane_W=0.05, plane_time=240.0, threads=1)
+              size_particles=(1000,), plane_L=0.1, plane_W=0.05, plane_time=300.0, threads=1)
 FULL = Sizes("full", shear_phi=tuple(np.round(np.linspace(0.05, 0.62, 24), 4)),
              dem_shear_e=plots.PAPER_RESTITUTIONS, dem_shear_phi=(0.1, 0.2, 0.3, 0.4, 0.5, 0.55, 0.57, 0.6),
              dem_shear_particles=2000, dem_shear_strain=100.0, plane_L=0.2, plane_W=0.1,
-             plane_time=240.0, plane_density_phi=(0.19, 0.35), plane_walls=("square",), dem_shear_kstar_alt=2e5,
+             plane_time=360.0, plane_density_phi=(0.19, 0.35), plane_walls=("square",), dem_shear_kstar_alt=2e5,
              mesh_cells=(10, 20, 40, 80, 160), stability="quick",
              stiffness_kstars=(2e4, 5e4, 1e5, 2e5, 5e5, 1e6), size_particles=(1000,))
 # seconds-scale, for the end-to-end test: every part runs for real, on tiny systems
@@ -254,17 +254,16 @@ def reproduce(out: str | Path = "results", size: str = "quick", overrides: dict[
         shear_foam_alt = sweep(f"simple-shear-openfoam-kstar{sizes.dem_shear_kstar_alt:g}",
                                {"scene": "simple-shear", "model": ["kt", "mkt", "ekt"], "parameters": alt}, workers=2)
 
-    # 4. plane shear, DEM --------------------------------------------------------------------------
+    # 4. plane shear, DEM: every box (the e list; at e = 0.9 the other phi_mean and walls) in one sweep,
+    # two side by side on one thread each (at 7500 particles two one-thread runs do 1.3x the work of one
+    # two-thread run, docs/dem.md; at ~1000 particles the second thread buys nothing)
     part("plane shear, DEM")
-    plane_dem: dict[float, dict[str, Any]] = {}
-    for e in sizes.plane_e:
-        recs = sweep(f"plane-shear-dem-e{e:g}",
-                         {"scene": "plane-shear", "model": "dem",
-                          "parameters": {"e": e, "particles": plane_particles(sizes), "L": sizes.plane_L,
-                                         "W": sizes.plane_W, "time": sizes.plane_time,
-                                         "kstar": sizes.plane_kstar, "threads": sizes.threads,
-                                         "frames": _dem_frames_every(sizes, e)}}, workers=1)
-        plane_dem[e] = recs[0]
+    extra = [(phi_mean, "staggered") for phi_mean in sizes.plane_density_phi]
+    extra += [(sizes.plane_phi_mean, wall) for wall in sizes.plane_walls if wall != "staggered"]
+    boxes = [(e, sizes.plane_phi_mean, "staggered") for e in sizes.plane_e] + [(0.9, pm, w) for pm, w in extra]
+    plane_records = _plane_dem(sweep, sizes, boxes)
+    plane_dem: dict[float, dict[str, Any]] = {e: plane_records[(e, sizes.plane_phi_mean, "staggered")]
+                                              for e in sizes.plane_e}
 
     # 5. specularity from the DEM slip ---------------------------------------------------------------
     part("specularity fitted to the DEM wall slip")
@@ -280,22 +279,14 @@ def reproduce(out: str | Path = "results", size: str = "quick", overrides: dict[
                                                   "specularity": psi[e]["psi"], "kstar": sizes.plane_kstar,
                                                   "cells": sizes.plane_cells}}, workers=2)
 
-    # 6b. plane shear at other mean solid fractions and on other walls (e = 0.9): DEM, Psi fitted to it,
+    # 6b. plane shear at other mean solid fractions and on other walls (e = 0.9): Psi fitted to the DEM,
     # KT/MKT/EKT; the default wall keeps its case names, another wall is named in its own
     density: dict[tuple[float, str], dict[str, Any]] = {}
-    extra = [(phi_mean, "staggered") for phi_mean in sizes.plane_density_phi]
-    extra += [(sizes.plane_phi_mean, wall) for wall in sizes.plane_walls if wall != "staggered"]
     if extra:
-        part("plane shear, other phi_mean and walls (DEM and OpenFOAM)")
+        part("plane shear, other phi_mean and walls (OpenFOAM)")
     for phi_mean, wall in extra:
         suffix = f"-phi{phi_mean:g}" + ("" if wall == "staggered" else f"-{wall}")
-        dem_parameters = {"e": 0.9, "particles": plane_particles(sizes, phi_mean), "L": sizes.plane_L,
-                          "W": sizes.plane_W, "time": sizes.plane_time, "kstar": sizes.plane_kstar,
-                          "threads": sizes.threads}
-        if wall != "staggered":
-            dem_parameters["wall_lattice"] = wall
-        dem_rec = sweep(f"plane-shear-dem-e0.9{suffix}",
-                        {"scene": "plane-shear", "model": "dem", "parameters": dem_parameters}, workers=1)[0]
+        dem_rec = plane_records[(0.9, phi_mean, wall)]
         fit = _fit_specularity(0.9, dem_rec, sizes, phi_mean)
         foam = sweep(f"plane-shear-openfoam-e0.9{suffix}",
                      {"scene": "plane-shear", "model": ["kt", "mkt", "ekt"],
@@ -361,6 +352,34 @@ def reproduce(out: str | Path = "results", size: str = "quick", overrides: dict[
         _say(f"{len(failed)} run(s) failed (listed in the report): exit 1")
         return 1
     return 0
+
+
+def _plane_dem(sweep: Callable[[str, dict[str, Any], int], list[dict[str, Any]]], sizes: Sizes,
+               boxes: list[tuple[float, float, str]]) -> dict[tuple[float, float, str], dict[str, Any]]:
+    """Run the plane-shear DEM boxes (e, phi_mean, wall lattice) as one sweep of points, two at a time on
+    one thread each, the largest first so that the last one to start is the shortest; the records by box.
+    The boxes of the e list (staggered wall, plane_phi_mean) write particle frames for Fig. 6."""
+    points = []
+    for e, phi_mean, wall in boxes:
+        point: dict[str, Any] = {"e": e, "particles": plane_particles(sizes, phi_mean)}
+        if wall != "staggered":
+            point["wall_lattice"] = wall
+        elif phi_mean == sizes.plane_phi_mean:
+            point["frames"] = _dem_frames_every(sizes, e)
+        points.append(point)
+    order = sorted(range(len(boxes)), key=lambda i: -points[i]["particles"])
+    workers = min(2, len(boxes))
+    common = {"L": sizes.plane_L, "W": sizes.plane_W, "time": sizes.plane_time, "kstar": sizes.plane_kstar,
+              "threads": 1 if workers > 1 else sizes.threads}
+    records = sweep("plane-shear-dem", {"scene": "plane-shear", "model": "dem", "parameters": common,
+                                        "points": [points[i] for i in order]}, workers)
+    by_box: dict[tuple[float, float, str], dict[str, Any]] = {}
+    for box, point in zip(boxes, points):
+        wanted = {**common, **point}
+        found = [r for r in records if r["params"] == wanted]
+        by_box[box] = found[0] if found else {"status": "failed", "params": wanted, "outputs": {},
+                                              "reason": "no result recorded"}
+    return by_box
 
 
 def _fit_specularity(e: float, dem_record: dict[str, Any], sizes: Sizes, phi_mean: float | None = None

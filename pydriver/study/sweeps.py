@@ -1,4 +1,5 @@
-"""Parameter sweeps: a TOML file names a scene, models and a grid; every case runs in its own folder.
+"""Parameter sweeps: a TOML file names a scene, models and a grid (and optionally a list of points, cases
+that are no grid); every case runs in its own folder.
 
 Resumable by construction: a case is complete when its `result.json` exists (written atomically, by a
 rename, as the very last act of the case), so a sweep killed at any point, SIGKILL included, restarts
@@ -82,11 +83,13 @@ class Sweep:
     grid: dict[str, tuple[Any, ...]]
     backend: str = "auto"
     source: str = "<python>"
+    points: tuple[dict[str, Any], ...] = ()  # each grid combination runs once per point, with its values added
 
     def cases(self) -> list[Case]:
         names = sorted(self.grid)
         combos = itertools.product(*(self.grid[n] for n in names))
-        points = [dict(zip(names, combo)) for combo in combos] or [{}]
+        grid_points = [dict(zip(names, combo)) for combo in combos] or [{}]
+        points = [{**g, **extra} for g in grid_points for extra in (self.points or ({},))]
         return [Case(self.scene, model, _backend_name(self.backend, model), point)
                 for model in self.models for point in points]
 
@@ -135,10 +138,11 @@ def sweep_from_dict(data: dict[str, Any], source: str = "<python>") -> Sweep:
     if "case" in data:  # a template case folder instead of a scene: pydriver.study.backends.CaseBackend
         template, grid = CaseBackend.load(data, source)
         return Sweep(template, ("case",), grid, "case", source)
-    unknown = set(data) - {"scene", "model", "parameters", "backend"}
+    unknown = set(data) - {"scene", "model", "parameters", "points", "backend"}
     if unknown:
         raise ParameterError(sorted(unknown)[0], data[sorted(unknown)[0]],
-                             "top-level keys scene, model, parameters, backend (or case = a template case folder)")
+                             "top-level keys scene, model, parameters, points, backend (or case = a template "
+                             "case folder)")
     scene = data.get("scene")
     if scene not in SCENES:
         raise ParameterError("scene", scene, "one of " + ", ".join(SCENES))
@@ -159,13 +163,16 @@ def sweep_from_dict(data: dict[str, Any], source: str = "<python>") -> Sweep:
         if not values or any(not isinstance(v, (int, float, str)) or isinstance(v, bool) for v in values):
             raise ParameterError(f"parameters.{key}", value, "a number, a string or a non-empty list of them")
         grid[key] = values
-    sweep = Sweep(scene, models, grid, backend, source)
+    points = _points(data.get("points", []), grid)
+    sweep = Sweep(scene, models, grid, backend, source, points)
+    named = {f"parameters.{k}": v[0] for k, v in grid.items()}
+    named.update({f"points[{i}].{k}": v for i, point in enumerate(points) for k, v in point.items()})
     for model in models:  # refuse unknown keys before anything runs
         chosen = BACKENDS[_backend_name(backend, model)]
         allowed = chosen.keys(scene, model)
-        for key in grid:
-            if key not in allowed:
-                raise ParameterError(f"parameters.{key}", grid[key][0],
+        for where, value in named.items():
+            if where.rsplit(".", 1)[1] not in allowed:
+                raise ParameterError(where, value,
                                      f"a parameter of {scene}/{model} ({chosen.name}): " + ", ".join(sorted(allowed)))
     _check_sizes(sweep)
     for case in sweep.cases():  # refuse out-of-range values too, with the backend's own checks
@@ -173,6 +180,20 @@ def sweep_from_dict(data: dict[str, Any], source: str = "<python>") -> Sweep:
         if check is not None:
             check(case.scene, case.model, case.params)
     return sweep
+
+
+def _points(raw: Any, grid: dict[str, tuple[Any, ...]]) -> tuple[dict[str, Any], ...]:
+    """The `points` list: tables of scalar values, each one case per grid combination, none of whose keys
+    is also a grid key (which value would win is then unclear)."""
+    if not isinstance(raw, list) or any(not isinstance(point, dict) or not point for point in raw):
+        raise ParameterError("points", raw, "a list of non-empty tables of KEY = value ([[points]] in TOML)")
+    for i, point in enumerate(raw):
+        for key, value in point.items():
+            if key in grid:
+                raise ParameterError(f"points[{i}].{key}", value, f"a key not in [parameters] ({key} is there)")
+            if not isinstance(value, (int, float, str)) or isinstance(value, bool):
+                raise ParameterError(f"points[{i}].{key}", value, "a number or a string (one case per point)")
+    return tuple(dict(point) for point in raw)
 
 
 def _check_sizes(sweep: Sweep) -> None:
@@ -381,7 +402,8 @@ def run_sweep(sweep: Sweep, out: str | Path, workers: int = 1, retry_failed: boo
     with _storage_faults(out):
         (out / "cases").mkdir(parents=True, exist_ok=True)
         _write_json_atomic(out / "sweep.json", {"scene": sweep.scene, "models": sweep.models, "grid": sweep.grid,
-                                                "backend": sweep.backend, "source": sweep.source})
+                                                "points": sweep.points, "backend": sweep.backend,
+                                                "source": sweep.source})
     cases = sweep.cases()
     summary = SweepSummary(cases_total=len(cases), out=str(out))
     todo: list[Case] = []

@@ -51,6 +51,12 @@ def _results(reproduction: Path, sweep: str) -> list[dict]:
             for case in sorted((reproduction / "sweeps" / sweep / "cases").iterdir())]
 
 
+def _plane_dem(reproduction: Path, wall: str = "staggered", main: bool = True) -> list[dict]:
+    """The plane-shear DEM boxes at e = 0.9 on `wall`; main: the box of the e list (it writes frames)."""
+    return [r for r in _results(reproduction, "plane-shear-dem") if r["params"]["e"] == 0.9
+            and r["params"].get("wall_lattice", "staggered") == wall and ("frames" in r["params"]) == main]
+
+
 def test_fig4_curves_come_from_the_solver_runs(reproduction: Path) -> None:
     from pydriver.theory.homogeneous import simple_shear
 
@@ -79,7 +85,7 @@ def test_error_table_equals_errors_recomputed_from_stored_results(reproduction: 
 def test_plane_shear_profile_errors_recomputed(reproduction: Path) -> None:
     from pydriver.study.comparison import Profile, profile_errors
 
-    dem_case = _results(reproduction, "plane-shear-dem-e0.9")[0]
+    [dem_case] = _plane_dem(reproduction)
     dem = Profile.from_dem(Path(dem_case["outputs"]["out"]) / "profiles.csv")
     table = {(r["model"], r["quantity"]): float(r["error"]) for r in _rows(reproduction / "error_vs_runtime.csv")
              if r["scene"] == "plane-shear"}
@@ -194,7 +200,7 @@ def test_report_tables_the_dem_points_beside_the_theory(reproduction: Path) -> N
     steady = sum(bool(r["outputs"]["steady"]) for r in dem)
     assert f"{steady} of the {len(dem)} DEM points pass their steady test" in report
     assert "| square | DEM |" in report and "square wall (DEM" in report
-    square = _results(reproduction, "plane-shear-dem-e0.9-phi0.456-square")
+    square = _plane_dem(reproduction, "square", main=False)
     assert square[0]["params"]["wall_lattice"] == "square"
     # every plane-shear core verdict is judged against the DEM's block error, none left without one
     assert "carries no error bar" not in report and report.count("(DEM error ") >= 3

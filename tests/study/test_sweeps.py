@@ -104,6 +104,22 @@ def test_parallel_workers_give_the_same_table(tmp_path: Path) -> None:
     assert strip(_table(Path(serial.table))) == strip(_table(Path(parallel.table)))
 
 
+def test_points_run_once_per_grid_combination_each_with_its_values(tmp_path: Path) -> None:
+    """`points` are cases that are no grid: (e, phi) pairs here, each crossed with the grid's models and kstar."""
+    sweep = sweep_from_dict({"scene": "simple-shear", "model": ["kt", "mkt"], "backend": "theory",
+                             "parameters": {"kstar": [1e5, 1e6]},
+                             "points": [{"e": 0.7, "phi": 0.2}, {"e": 0.95, "phi": 0.5}]})
+    summary = run_sweep(sweep, tmp_path, progress=False)
+    rows = _table(Path(summary.table))
+    assert (summary.cases_done, len(rows)) == (8, 8)
+    assert {(r["e"], r["phi"]) for r in rows} == {("0.7", "0.2"), ("0.95", "0.5")}
+    for row in rows:
+        expected = simple_shear(float(row["phi"]), float(row["e"]), row["model"],
+                                kstar=float(row["kstar"]) if row["model"] == "mkt" else None)
+        assert float(row["T_star"]) == pytest.approx(expected.T_star, rel=1e-14)
+    assert json.loads((tmp_path / "sweep.json").read_text())["points"][1] == {"e": 0.95, "phi": 0.5}
+
+
 def test_cooling_sweep_writes_series(tmp_path: Path) -> None:
     sweep = sweep_from_dict({"scene": "cooling", "model": "kt", "backend": "theory",
                              "parameters": {"e": 0.9, "phi": 0.1, "T0": 1e-3, "t_end": 2.0}})
@@ -120,6 +136,11 @@ def test_cooling_sweep_writes_series(tmp_path: Path) -> None:
     ('scene = "nope"\nmodel = "kt"', "scene = 'nope'"),
     ('scene = "cooling"\nmodel = ["kt", "xx"]', "model = 'xx'"),
     ('scene = "cooling"\nmodel = "kt"\nextra = 1', "extra = 1"),
+    ('scene = "simple-shear"\nmodel = "kt"\nbackend = "theory"\n[parameters]\ne = 0.9\n[[points]]\ne = 0.8',
+     "points[0].e = 0.8"),
+    ('scene = "simple-shear"\nmodel = "kt"\nbackend = "theory"\n[[points]]\nphi = 0.3\n[[points]]\nfoo = 2',
+     "points[1].foo = 2"),
+    ('scene = "simple-shear"\nmodel = "kt"\nbackend = "theory"\n[[points]]\nphi = [0.3, 0.4]', "points[0].phi"),
 ])
 def test_bad_sweep_files_are_refused_by_name(tmp_path: Path, text: str, fragment: str) -> None:
     path = tmp_path / "bad.toml"
