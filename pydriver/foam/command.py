@@ -56,11 +56,12 @@ def run_existing(case: str | Path, show_progress: bool | None = None, sets: list
     settings = [s if isinstance(s, dictionaries.Setting) else dictionaries.parse_assignment(s) for s in sets]
     dictionaries.check(case, settings)
     solver = existing_solver(case, settings)
+    processes = existing_processes(case, settings)
     dictionaries.apply(case, settings)
-    res = foam_run.run_case(case, vtk=True, show_progress=show_progress, solver=solver)
+    res = foam_run.run_case(case, processes=processes, vtk=True, show_progress=show_progress, solver=solver)
     t, _, fields = foam_read.read_cell_fields(case)
-    out: dict = {"case": str(case), "application": solver, "time": t, "steady": res.steady,
-                 "message": res.message, "wall_s": res.wall_s, "log": str(res.log)}
+    out: dict = {"case": str(case), "application": solver, "processes": processes, "time": t,
+                 "steady": res.steady, "message": res.message, "wall_s": res.wall_s, "log": str(res.log)}
     out.update({s.address: s.text for s in settings})
     for name, values in sorted(fields.items()):  # one min/mean/max per scalar field, |v| for the others
         v = values if values.ndim == 1 else np.linalg.norm(values, axis=1)
@@ -84,6 +85,26 @@ def existing_solver(case: str | Path, settings: list[dictionaries.Setting] | tup
         raise dictionaries.DictionaryError("system/controlDict:application", name,
                                            f"no solver '{name}' in {foam_env.APPBIN} or /usr/bin") from None
     return name
+
+
+DECOMPOSE = "system/decomposeParDict:numberOfSubdomains"
+
+
+def existing_processes(case: str | Path, settings: list[dictionaries.Setting] | tuple = ()) -> int:
+    """How many processes a case folder asks for: its system/decomposeParDict's numberOfSubdomains (after
+    `settings`; decomposePar, mpirun and reconstructPar then run it), 1 (serial) when it has none."""
+    given = next((s.text for s in settings if s.address == DECOMPOSE), None)
+    if given is None:
+        if not (Path(case) / "system" / "decomposeParDict").is_file():
+            return 1
+        given = dictionaries.get(case, "system/decomposeParDict", "numberOfSubdomains")
+    try:
+        n = int(str(given).strip())
+    except ValueError:
+        n = 0
+    if n < 1:
+        raise dictionaries.DictionaryError(DECOMPOSE, given, "a whole number >= 1 (1: serial)")
+    return n
 
 
 def run_scene(scene: str, model: str, params: dict, case: str | Path | None = None,
@@ -273,6 +294,7 @@ def main(argv: list[str]) -> int:
             sets = [dictionaries.parse_assignment(text) for text in args.sets]
             dictionaries.check(args.case, sets)
             existing_solver(args.case, sets)
+            existing_processes(args.case, sets)
         elif args.scene is None:
             raise ParameterError("scene", "(none)", "one of " + ", ".join(scenes.SCENES) + ", or --existing --case DIR")
         else:

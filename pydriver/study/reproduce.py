@@ -702,12 +702,16 @@ def _cores(plane_dem, profiles) -> dict[tuple[float, str], Any]:
 
 def _dem_core_error(record: dict[str, Any]) -> float | None:
     """The statistical error of a plane-shear DEM core T (m^2/s^2), from the block error of its core-T
-    series (the four middle slices' T, T_star_err, scaled back by (gammadot d)^2, gammadot = U/H = 1/s).
-    The core at H/2 interpolates the two middle slices, half the particles of the four: sqrt(2) times."""
+    series (the four middle slices' T, T_star_err, scaled back by (gammadot d)^2 with the run's own
+    gammadot = U/H and d, the scene's defaults where the run left them out). The core at H/2 interpolates
+    the two middle slices, half the particles of the four: sqrt(2) times."""
+    from dem.scenes import PlaneShear
+
     err = record.get("outputs", {}).get("T_star_err")
     if not isinstance(err, float) or not math.isfinite(err):
         return None
-    return math.sqrt(2.0) * err * (0.2 / 0.2 * 0.008) ** 2
+    run = {**PlaneShear().to_dict(), **record.get("params", {})}
+    return math.sqrt(2.0) * err * (float(run["U"]) / float(run["H"]) * float(run["d"])) ** 2
 
 
 def _fmt(x: Any, spec: str = ".3g") -> str:

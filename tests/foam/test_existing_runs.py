@@ -15,6 +15,7 @@ import numpy as np
 import pytest
 
 from pydriver.foam import case_writer, command as run_cli, env as foam_env, read as foam_read, scenes
+from pydriver.foam import dictionaries
 from pydriver.foam.dictionaries import tree_digest
 from pydriver.theory import homogeneous
 
@@ -71,4 +72,38 @@ def test_bad_setting_is_one_line_and_runs_nothing(tmp_path, sets, named):
     assert proc.returncode == 2 and len(lines) == 1 and "Traceback" not in proc.stderr, proc.stderr
     for part in named:
         assert part in lines[0], lines[0]
+    assert tree_digest(case) == before and not list(case.glob("log.*"))
+
+
+def test_a_case_with_a_decomposeParDict_runs_in_parallel_and_equals_serial(tmp_path):
+    """The case writer's plane shear for 2 processes carries system/decomposeParDict; run --existing runs it
+    on 2 processes (decomposePar, mpirun, reconstructPar), and its fields equal the serial run's; a setting
+    of numberOfSubdomains = 1 makes it serial."""
+    import shutil
+
+    if shutil.which("mpirun") is None:
+        pytest.skip("no mpirun")
+    params = {"cells": 10, "specularity": 0.2}
+    case = case_writer.write_case(scenes.resolve("plane-shear", "kt", {**params, "processes": 2}), tmp_path / "par")
+    par = run_cli.run_existing(case, show_progress=False)
+    assert par["processes"] == 2 and par["steady"] and (case / "processor1").is_dir()
+    assert "granularFoam -parallel" in (case / "log.granularFoam").read_text()
+    ser = run_cli.run_scene("plane-shear", "kt", params, tmp_path / "ser", show_progress=False)
+    a, b = foam_read.read_fields(case), foam_read.read_fields(tmp_path / "ser")
+    for name in ("alpha", "Theta", "U"):
+        x, y = getattr(a, name), getattr(b, name)
+        assert np.max(np.abs(x - y)) <= 1e-6 * np.max(np.abs(y)), name  # parallel = serial to 1e-6 (docs/solver.md)
+    serial = dictionaries.parse_assignment("system/decomposeParDict:numberOfSubdomains=1")
+    assert run_cli.existing_processes(case, [serial]) == 1 and run_cli.existing_processes(tmp_path / "ser") == 1
+
+
+def test_a_bad_subdomain_count_is_one_line_and_runs_nothing(tmp_path):
+    case = case_writer.write_case(scenes.resolve("plane-shear", "kt", {"cells": 20, "processes": 2}), tmp_path / "c")
+    before = tree_digest(case)
+    proc = subprocess.run([sys.executable, "-m", "pydriver", "run", "--existing", "--case", str(case), "--set",
+                           "system/decomposeParDict:numberOfSubdomains=0"],
+                          capture_output=True, text=True, cwd=foam_env.REPO, timeout=120)
+    lines = proc.stderr.strip().splitlines()
+    assert proc.returncode == 2 and len(lines) == 1 and "Traceback" not in proc.stderr, proc.stderr
+    assert "system/decomposeParDict:numberOfSubdomains" in lines[0] and ">= 1" in lines[0]
     assert tree_digest(case) == before and not list(case.glob("log.*"))
