@@ -93,10 +93,19 @@ def corners(level: str = "quick") -> list[Corner]:
     return out
 
 
-_BVP_CACHE: dict[tuple, str] = {}
+@dataclass(frozen=True)
+class TheoryNote:
+    """The independent answer beside the solver's: its text (the matrix's `theory` column), and whether the
+    theory has a steady state there (None: it gives no verdict, as when it refuses or solve_bvp fails)."""
+
+    text: str
+    steady: bool | None = None
 
 
-def _theory_note(corner: Corner) -> str:
+_BVP_CACHE: dict[tuple, TheoryNote] = {}
+
+
+def _theory_note(corner: Corner) -> TheoryNote:
     """The independent answer beside the solver's: the closures (homogeneous scenes) or solve_bvp (plane shear)."""
 
     try:
@@ -108,34 +117,34 @@ def _theory_note(corner: Corner) -> str:
             return _cooling_note(corner)
         return _bvp_note(corner)
     except ParameterError as exc:
-        return f"theory refuses: {exc}"
+        return TheoryNote(f"theory refuses: {exc}")
 
 
-def _shear_note(corner: Corner) -> str:
+def _shear_note(corner: Corner) -> TheoryNote:
     from pydriver.theory.homogeneous import minimum_kstar, simple_shear
 
     p = corner.params
     kstar = p.get("kstar", 1e5) if corner.model == "mkt" else None
     state = simple_shear(p["phi"], p["e"], corner.model, kstar=kstar)
     if state.steady:
-        return f"theory: T* = {state.T_star:.6g}"
+        return TheoryNote(f"theory: T* = {state.T_star:.6g}", True)
     note = f"theory: {state.reason}"
     if corner.model == "mkt" and p["e"] < 1.0:
         note += f"; threshold: steady only for k* >= {minimum_kstar(p['phi'], p['e']):.4g} (here {kstar:g})"
-    return note
+    return TheoryNote(note, False)
 
 
-def _cooling_note(corner: Corner) -> str:
+def _cooling_note(corner: Corner) -> TheoryNote:
     from pydriver.theory import closures, homogeneous
     from pydriver.foam import scenes
 
     q = scenes.resolve("cooling", corner.model, dict(corner.params))
     mat = closures.Granular(d=q["d"], rho=q["rho"], e=q["e"])
     hist = homogeneous.cooling(q["phi"], mat, q["T0"], q["end_time"], corner.model, t_c=q.get("t_c", 0.0))
-    return f"theory (scipy ODE): T_end = {hist.T[-1]:.6g}"
+    return TheoryNote(f"theory (scipy ODE): T_end = {hist.T[-1]:.6g}", True)  # a cooling has no runaway
 
 
-def _bvp_note(corner: Corner) -> str:
+def _bvp_note(corner: Corner) -> TheoryNote:
     """solve_bvp's steady profile for the same physics (mesh and pseudo-time step do not enter), cached."""
     from pydriver.theory import closures
     from pydriver.foam import scenes
@@ -143,26 +152,28 @@ def _bvp_note(corner: Corner) -> str:
 
     q = scenes.resolve("plane-shear", corner.model, dict(corner.params))
     if q["e"] >= 1.0 and q["e_wall"] >= 1.0:
-        return "theory: no dissipation anywhere (e = e_wall = 1): the shear heats without bound, no steady state"
+        return TheoryNote("theory: no dissipation anywhere (e = e_wall = 1): the shear heats without bound, "
+                          "no steady state", False)
     key = (corner.model, q["e"], q["e_wall"], q["phi_mean"], q["specularity"], q["U"], q["H"], q["t_c"])
     if key not in _BVP_CACHE:
         mat = closures.Granular(d=q["d"], rho=q["rho"], e=q["e"])
         sol = solve(PlaneShearCase(mat=mat, model=corner.model, t_c=q["t_c"], H=q["H"], U=q["U"],
                                    phi_mean=q["phi_mean"], specularity=q["specularity"], e_wall=q["e_wall"]),
                     time_limit=20.0)
-        _BVP_CACHE[key] = (f"solve_bvp: T_core = {sol.T_core:.6g}, phi_core = {sol.phi_core:.4f}" if sol.converged
-                           else f"solve_bvp: {sol.status} within 20 s ({sol.message[:120]})")
+        _BVP_CACHE[key] = (TheoryNote(f"solve_bvp: T_core = {sol.T_core:.6g}, phi_core = {sol.phi_core:.4f}", True)
+                           if sol.converged else TheoryNote(f"solve_bvp: {sol.status} within 20 s ({sol.message[:120]})"))
     return _BVP_CACHE[key]
 
 
-def _dem_note(corner: Corner) -> str:
+def _dem_note(corner: Corner) -> TheoryNote:
+    """KT beside a DEM corner, for reference only: the DEM is judged by its own steady test."""
     p = corner.params
     if p["e"] >= 1.0:
-        return "theory: elastic particles (e = 1) do not dissipate: no steady state"
+        return TheoryNote("theory: elastic particles (e = 1) do not dissipate: no steady state", False)
     from pydriver.theory.homogeneous import simple_shear
 
     state = simple_shear(p["phi"], p["e"], "kt")
-    return f"KT for reference: T* = {state.T_star:.4g}" if state.steady else ""
+    return TheoryNote(f"KT for reference: T* = {state.T_star:.4g}" if state.steady else "")
 
 
 _REFUSALS = ("is out of range", "is too large", "is below the run's cost")
@@ -214,17 +225,15 @@ def classify(record: dict[str, Any]) -> tuple[str, str]:
     return "converged", "; ".join(parts)[:300]
 
 
-def reconcile(outcome: str, evidence: str, theory: str) -> tuple[str, str]:
+def reconcile(outcome: str, evidence: str, theory: TheoryNote) -> tuple[str, str]:
     """The solver's outcome read beside the theory's. A run stopped for a temperature growing without bound
     is "no steady state" only where the theory has none too; where the theory has a steady state, the
     runaway is the solver's fault: an error, with both answers named."""
-    theory_steady = theory.startswith(("theory: T* =", "theory (scipy ODE)", "solve_bvp: T_core"))
-    if outcome == "error" and any(w in evidence for w in ("DIVERGED", "NO CONVERGENCE")) \
-            and "no steady state" in theory:
+    if outcome == "error" and any(w in evidence for w in ("DIVERGED", "NO CONVERGENCE")) and theory.steady is False:
         return "no steady state", "temperature grew without bound: " + evidence
-    if outcome == "no steady state" and "THERMAL RUNAWAY" in evidence and theory_steady:
-        return "error", (f"the solver reported a thermal runaway where the theory has a steady state ({theory}): "
-                         + evidence)[:300]
+    if outcome == "no steady state" and "THERMAL RUNAWAY" in evidence and theory.steady is True:
+        return "error", (f"the solver reported a thermal runaway where the theory has a steady state "
+                         f"({theory.text}): " + evidence)[:300]
     return outcome, evidence
 
 
@@ -265,7 +274,7 @@ def run_matrix(out: str | Path, level: str = "quick") -> list[dict[str, Any]]:
         row = {"label": corner.label, "scene": corner.scene, "model": corner.model,
                "params": " ".join(f"{k}={v:g}" if isinstance(v, float) else f"{k}={v}"
                                   for k, v in corner.params.items()),
-               "outcome": outcome, "evidence": evidence, "theory": theory}
+               "outcome": outcome, "evidence": evidence, "theory": theory.text}
         row["difference_to_theory"] = _agreement(row, record) if outcome == "converged" else ""
         row.update(wall_s=round(record["wall_s"], 3), warnings="; ".join(record.get("warnings", [])))
         rows.append(row)

@@ -142,7 +142,7 @@ def test_a_crash_is_an_error_not_a_refusal() -> None:
 def test_a_runaway_is_no_steady_state_only_where_the_theory_has_none() -> None:
     """A solver's THERMAL RUNAWAY stop is physics where MKT has no root, and a solver fault where it has one;
     the theory notes come from the closures, run here for both sides of MKT's threshold."""
-    from pydriver.study.stability import Corner, _theory_note, classify, reconcile
+    from pydriver.study.stability import Corner, TheoryNote, _theory_note, classify, reconcile
     from pydriver.theory.homogeneous import minimum_kstar
 
     threshold = minimum_kstar(0.5, 0.9)
@@ -154,6 +154,9 @@ def test_a_runaway_is_no_steady_state_only_where_the_theory_has_none() -> None:
         theory = _theory_note(Corner("k*", "simple-shear", "mkt", {"phi": 0.5, "e": 0.9, "kstar": kstar}))
         assert reconcile(outcome, evidence, theory)[0] == expected, (kstar, theory)
     diverged = "FoamRunError: granularFoam failed: DIVERGED at Time = 3"
-    assert reconcile("error", diverged, "theory: no steady state: elastic")[0] == "no steady state"
-    assert reconcile("error", diverged, "theory: T* = 0.9")[0] == "error"
-    assert reconcile("converged", "T* = 0.9", "theory: T* = 0.9") == ("converged", "T* = 0.9")
+    elastic = _theory_note(Corner("e = 1", "plane-shear", "kt", {"e": 1.0, "e_wall": 1.0}))
+    assert elastic.steady is False and reconcile("error", diverged, elastic)[0] == "no steady state"
+    assert reconcile("error", diverged, TheoryNote("theory: T* = 0.9", True))[0] == "error"
+    assert reconcile("converged", "T* = 0.9", TheoryNote("theory: T* = 0.9", True)) == ("converged", "T* = 0.9")
+    # a theory that gives no verdict (it refused, or solve_bvp failed) leaves the solver's outcome as it is
+    assert reconcile(outcome, evidence, TheoryNote("theory refuses: e = 2"))[0] == "no steady state"
