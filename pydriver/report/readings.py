@@ -169,6 +169,7 @@ class Core:
     T: float
     phi: float
     T_err: float | None = None  # statistical error of the DEM's core T, when the DEM gives one
+    steady: bool = True         # the DEM box passed its steady test (else its error bar means little)
 
 
 def core_phi_reading(e: float, paper_phi: float, dem: Core | None) -> str:
@@ -201,6 +202,9 @@ def core_temperature_reading(e: float, dem: Core | None, models: dict[str, Core]
         closer = {"a": "closer to it than KT", "b": "further from it than KT",
                   "indistinguishable": "not told apart from KT", "undecided": "not judged"}[r]
         judged = f"KT {low} it and MKT is {closer} (DEM error {sigma:.2g})"
+        if not dem.steady:  # as for a simple-shear point: a drifting run's block error understates its error
+            judged = (f"no verdict, since the DEM box is not shown steady by its test (were it steady: KT {low} "
+                      f"it and MKT is {closer}, DEM error {sigma:.2g})")
     best = min(models.items(), key=lambda kv: abs(kv[1].T - dem.T))[0].upper()
     return (f"e = {e:g}: DEM core T {dem.T:.3g} m^2/s^2; KT {kt.T:.3g}, MKT {mkt.T:.3g}"
             + "".join(f", {m.upper()} {c.T:.3g}" for m, c in models.items() if m not in ("kt", "mkt"))

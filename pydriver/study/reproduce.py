@@ -652,7 +652,8 @@ def _density_cores(density: dict[tuple[float, str], dict[str, Any]]) -> dict[tup
         cores: dict[str, Any] = {}
         if parts["dem"]["status"] == "done":
             c = Profile.from_dem(Path(parts["dem"]["outputs"]["out"]) / "profiles.csv").core(0.2)
-            cores["dem"] = Core(T=c["T_core"], phi=c["phi_core"], T_err=_dem_core_error(parts["dem"]))
+            cores["dem"] = Core(T=c["T_core"], phi=c["phi_core"], T_err=_dem_core_error(parts["dem"]),
+                                steady=bool(parts["dem"]["outputs"].get("steady")))
         for rec in parts["foam"]:
             if rec["status"] == "done":
                 c = Profile.from_continuum(rec["outputs"]["profiles"]).core(0.2)
@@ -693,10 +694,11 @@ def _cores(plane_dem, profiles) -> dict[tuple[float, str], Any]:
     for e, profs in profiles.items():
         for model, prof in profs.items():
             c = prof.core(0.2)
-            err = None
             if model == "dem":
-                err = _dem_core_error(plane_dem[e])
-            cores[(e, model)] = Core(T=c["T_core"], phi=c["phi_core"], T_err=err)
+                cores[(e, model)] = Core(T=c["T_core"], phi=c["phi_core"], T_err=_dem_core_error(plane_dem[e]),
+                                         steady=bool(plane_dem[e]["outputs"].get("steady")))
+            else:
+                cores[(e, model)] = Core(T=c["T_core"], phi=c["phi_core"])
     return cores
 
 

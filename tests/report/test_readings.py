@@ -79,6 +79,10 @@ def test_core_temperature_reading_uses_the_dem_error_when_there_is_one() -> None
     no_bar = rd.core_temperature_reading(0.9, rd.Core(T=1e-5, phi=0.57),
                                          {"kt": rd.Core(0.5e-5, 0.58), "mkt": rd.Core(0.95e-5, 0.57)})
     assert "indicative only" in no_bar
+    drifting = rd.core_temperature_reading(0.9, rd.Core(T=1.0e-5, phi=0.57, T_err=0.1e-5, steady=False),
+                                           {"kt": rd.Core(0.5e-5, 0.58), "mkt": rd.Core(0.95e-5, 0.57)})
+    assert ": no verdict, since the DEM box is not shown steady by its test (were it steady: KT underpredicts" \
+        in drifting
 
 
 def test_validity_reading_sorts_points_by_where_one_lies() -> None:
