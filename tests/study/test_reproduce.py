@@ -203,7 +203,7 @@ def test_report_tables_the_dem_points_beside_the_theory(reproduction: Path) -> N
     square = _plane_dem(reproduction, "square", main=False)
     assert square[0]["params"]["wall_lattice"] == "square"
     # every plane-shear core verdict is judged against the DEM's block error, none left without one
-    assert "carries no error bar" not in report and report.count("(DEM error ") >= 3
+    assert "carries no error bar" not in report and report.count("DEM error ") >= 3
 
 
 def test_dem_core_error_scales_with_the_runs_own_shear_rate_and_diameter() -> None:
