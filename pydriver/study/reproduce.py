@@ -81,11 +81,11 @@ class Sizes:
 
 
 # quick: DEM runs long enough to pass their own steady test (N = 2000, strain 60: 1000 particles cannot
-# start at phi = 0.57; a plane-shear box 10 x 20 x 5 cm sheared 300 s, since its core relaxes for ~90 s:
-# at 5 cm in x the core T wanders for minutes and the test fails at 240 and 480 s alike, docs/dem.md),
+# start at phi = 0.57; a plane-shear box 10 x 20 x 5 cm sheared 240 s, whose core settles by ~90 s: at
+# 5 cm in x the core T wanders for minutes and the test fails at 240 and 480 s alike, docs/dem.md),
 # within 15 minutes on 2 cores (one DEM thread: at ~1000 particles the two-thread step is slower than one)
 QUICK = Sizes("quick", dem_shear_particles=2000, dem_shear_strain=60.0, dem_shear_phi=(0.2, 0.5, 0.57),
-              size_particles=(1000,), plane_L=0.1, plane_W=0.05, plane_time=300.0, threads=1)
+              size_particles=(1000,), plane_L=0.1, plane_W=0.05, plane_time=240.0, threads=1)
 FULL = Sizes("full", shear_phi=tuple(np.round(np.linspace(0.05, 0.62, 24), 4)),
              dem_shear_e=plots.PAPER_RESTITUTIONS, dem_shear_phi=(0.1, 0.2, 0.3, 0.4, 0.5, 0.55, 0.57, 0.6),
              dem_shear_particles=2000, dem_shear_strain=100.0, plane_L=0.2, plane_W=0.1,
