@@ -27,10 +27,12 @@ def _shear_reading(errors: list[dict]) -> str:
     for r in errors:
         if r["scene"] == "simple-shear":
             entry = by_case.setdefault(r["case"], {"e": r["e"], "phi": r["phi"], "stat": r["reference_stat_error"],
-                                                   "steady": r.get("reference_steady", True)})
+                                                   "steady": r.get("reference_steady", True),
+                                                   "drift": r.get("reference_drift")})
             entry[r["model"]] = r["error"]
     return readings.shear_verdicts([readings.ShearPoint(v["e"], v["phi"], v.get("kt"), v.get("mkt"), v.get("ekt"),
-                                                        v["stat"], v["steady"]) for v in by_case.values()])
+                                                        v["stat"], v["steady"], v["drift"])
+                                    for v in by_case.values()])
 
 
 def _dilute_reading(shear_dem: list[dict]) -> str:

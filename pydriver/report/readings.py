@@ -42,6 +42,17 @@ def rank(error_a: float | None, error_b: float | None, sigma: float | None) -> R
     return "a" if error_a < error_b else "b"
 
 
+def judged_error(stat_err: float | None, steady: bool, drift: float | None) -> float | None:
+    """The DEM error a verdict is judged against: a run that passed its steady test, its block error; one
+    that did not, the larger of that and its drift across the averaging window (the fitted change, which
+    a block error of a drifting series does not contain); None where such a run has no drift measured."""
+    if steady:
+        return stat_err
+    if drift is None or not math.isfinite(drift):
+        return None
+    return max(abs(drift), stat_err if stat_err is not None and math.isfinite(stat_err) else 0.0)
+
+
 # ------------------------------------------------------------------ Fig. 1 and Fig. 2 (theory only)
 def collision_frequency_reading(ratio_at_062: float, ratio_at_05: float) -> str:
     """Eq. 9 against Kumaran's expression: the paper claims 7 % at phi = 0.62."""
@@ -76,6 +87,7 @@ class ShearPoint:
     ekt: float | None
     dem_rel_err: float | None   # the DEM's statistical error of T*, relative
     dem_steady: bool = True     # the DEM run passed its steady test (else its error bar means little)
+    dem_drift_rel: float | None = None  # its fitted change across the averaging window, relative
 
 
 def shear_verdicts(points: Sequence[ShearPoint]) -> str:
@@ -90,12 +102,16 @@ def shear_verdicts(points: Sequence[ShearPoint]) -> str:
         verdict = {"a": "MKT closer", "b": "KT closer", "indistinguishable": "not told apart",
                    "undecided": "MKT has no steady state" if p.mkt is None or not math.isfinite(p.mkt)
                    else "DEM not shown steady" if not p.dem_steady else "no DEM error bar"}[r]
+        err = _num(judged_error(p.dem_rel_err, p.dem_steady, p.dem_drift_rel))
+        if not p.dem_steady and r != "undecided":
+            verdict += " (DEM not shown steady: judged against its drift)"
         lines.append(f"| e={p.e:g} phi={p.phi:g} | {_num(p.kt)} | {_num(p.mkt)} | {_num(p.ekt)} | "
-                     f"{_num(p.dem_rel_err)} | {verdict} |")
+                     f"{err} | {verdict} |")
     below = [p for p in points if p.phi <= PAPER_MKT_LIMIT_PHI + 1e-9]
     closer_below = sum(_shear_rank(p) == "a" for p in below)
     text = (f"Relative error of T* against the DEM; a model is called closer only where the two errors differ by "
-            f"more than {SEPARATION_SIGMAS:g} times the DEM's statistical error. MKT is closer at {counts['a']} "
+            f"more than {SEPARATION_SIGMAS:g} times the DEM's error (its block error; for a run not shown steady, "
+            f"its drift across the averaging window where that is larger). MKT is closer at {counts['a']} "
             f"point(s), KT at {counts['b']}, the two are not told apart at {counts['indistinguishable']}, and "
             f"{counts['undecided']} cannot be judged. The paper claims MKT is close to the DEM up to phi = "
             f"{PAPER_MKT_LIMIT_PHI}: at phi <= {PAPER_MKT_LIMIT_PHI} MKT is closer than KT at {closer_below} of "
@@ -105,8 +121,8 @@ def shear_verdicts(points: Sequence[ShearPoint]) -> str:
 
 
 def _shear_rank(p: ShearPoint) -> Ranking:
-    """rank() of MKT against KT at one point; undecided where the DEM run is not shown steady."""
-    return rank(p.mkt, p.kt, p.dem_rel_err) if p.dem_steady else "undecided"
+    """rank() of MKT against KT at one point, against the DEM's judged_error."""
+    return rank(p.mkt, p.kt, judged_error(p.dem_rel_err, p.dem_steady, p.dem_drift_rel))
 
 
 def _claim(support: int, total: int) -> str:
@@ -170,6 +186,7 @@ class Core:
     phi: float
     T_err: float | None = None  # statistical error of the DEM's core T, when the DEM gives one
     steady: bool = True         # the DEM box passed its steady test (else its error bar means little)
+    T_drift: float | None = None  # the DEM's core-T change across its averaging window (m^2/s^2)
 
 
 def core_phi_reading(e: float, paper_phi: float, dem: Core | None) -> str:
@@ -185,12 +202,15 @@ def core_temperature_reading(e: float, dem: Core | None, models: dict[str, Core]
     if dem is None or "kt" not in models or "mkt" not in models:
         return f"e = {e:g}: not every run needed for the core-temperature claim completed."
     kt, mkt = models["kt"], models["mkt"]
-    sigma = dem.T_err if dem.T_err is not None and math.isfinite(dem.T_err) else None
-    if sigma is None:
+    has_err = dem.T_err is not None and math.isfinite(dem.T_err)
+    sigma = judged_error(dem.T_err if has_err else None, dem.steady, dem.T_drift)
+    if sigma is None and (dem.steady or not has_err):
         low = "underpredicts" if kt.T < dem.T else "does not underpredict"
         closer = abs(mkt.T - dem.T) < abs(kt.T - dem.T)
         judged = (f"KT {low} it and MKT is {'closer to' if closer else 'not closer to'} it than KT, indicative only: "
                   f"the DEM profile carries no error bar")
+    elif sigma is None:
+        judged = "no verdict, since the DEM box is not shown steady by its test and its drift is not measured"
     else:
         if dem.T - kt.T > SEPARATION_SIGMAS * sigma:
             low = "underpredicts"
@@ -201,10 +221,9 @@ def core_temperature_reading(e: float, dem: Core | None, models: dict[str, Core]
         r = rank(abs(mkt.T - dem.T), abs(kt.T - dem.T), sigma)
         closer = {"a": "closer to it than KT", "b": "further from it than KT",
                   "indistinguishable": "not told apart from KT", "undecided": "not judged"}[r]
-        judged = f"KT {low} it and MKT is {closer} (DEM error {sigma:.2g})"
-        if not dem.steady:  # as for a simple-shear point: a drifting run's block error understates its error
-            judged = (f"no verdict, since the DEM box is not shown steady by its test (were it steady: KT {low} "
-                      f"it and MKT is {closer}, DEM error {sigma:.2g})")
+        judged = f"KT {low} it and MKT is {closer} (DEM error {sigma:.2g}"
+        judged += (")" if dem.steady else
+                   ": the box is not shown steady by its test, so its drift across the averaging window)")
     best = min(models.items(), key=lambda kv: abs(kv[1].T - dem.T))[0].upper()
     return (f"e = {e:g}: DEM core T {dem.T:.3g} m^2/s^2; KT {kt.T:.3g}, MKT {mkt.T:.3g}"
             + "".join(f", {m.upper()} {c.T:.3g}" for m, c in models.items() if m not in ("kt", "mkt"))

@@ -458,6 +458,7 @@ def _error_table(shear_dem, shear_foam, plane_dem, plane_foam, profiles, mesh) -
                      "quantity": "T*", "error": relative_error(t_model, dem["outputs"]["T_star"]),
                      "reference_stat_error": dem["outputs"]["T_star_err"] / dem["outputs"]["T_star"],
                      "reference_steady": bool(dem["outputs"].get("steady")),
+                     "reference_drift": (dem["outputs"].get("steady_detail") or {}).get("trend_rel"),
                      "model_wall_s": rec["outputs"].get("wall_s") or rec["wall_s"],
                      "reference_wall_s": dem["outputs"]["wall_s"], "reference": "DEM",
                      "note": "" if t_model is not None else (rec["outputs"].get("reason") or rec.get("reason") or "")})
@@ -653,7 +654,8 @@ def _density_cores(density: dict[tuple[float, str], dict[str, Any]]) -> dict[tup
         if parts["dem"]["status"] == "done":
             c = Profile.from_dem(Path(parts["dem"]["outputs"]["out"]) / "profiles.csv").core(0.2)
             cores["dem"] = Core(T=c["T_core"], phi=c["phi_core"], T_err=_dem_core_error(parts["dem"]),
-                                steady=bool(parts["dem"]["outputs"].get("steady")))
+                                steady=bool(parts["dem"]["outputs"].get("steady")),
+                                T_drift=_dem_core_drift(parts["dem"]))
         for rec in parts["foam"]:
             if rec["status"] == "done":
                 c = Profile.from_continuum(rec["outputs"]["profiles"]).core(0.2)
@@ -696,24 +698,39 @@ def _cores(plane_dem, profiles) -> dict[tuple[float, str], Any]:
             c = prof.core(0.2)
             if model == "dem":
                 cores[(e, model)] = Core(T=c["T_core"], phi=c["phi_core"], T_err=_dem_core_error(plane_dem[e]),
-                                         steady=bool(plane_dem[e]["outputs"].get("steady")))
+                                         steady=bool(plane_dem[e]["outputs"].get("steady")),
+                                         T_drift=_dem_core_drift(plane_dem[e]))
             else:
                 cores[(e, model)] = Core(T=c["T_core"], phi=c["phi_core"])
     return cores
 
 
-def _dem_core_error(record: dict[str, Any]) -> float | None:
-    """The statistical error of a plane-shear DEM core T (m^2/s^2), from the block error of its core-T
-    series (the four middle slices' T, T_star_err, scaled back by (gammadot d)^2 with the run's own
-    gammadot = U/H and d, the scene's defaults where the run left them out). The core at H/2 interpolates
-    the two middle slices, half the particles of the four: sqrt(2) times."""
+def _core_scale(record: dict[str, Any]) -> float:
+    """(gammadot d)^2 of a plane-shear DEM run (m^2/s^2 per unit T*): its own U/H and d, the scene's defaults
+    where the run left them out."""
     from dem.scenes import PlaneShear
 
+    run = {**PlaneShear().to_dict(), **record.get("params", {})}
+    return (float(run["U"]) / float(run["H"]) * float(run["d"])) ** 2
+
+
+def _dem_core_error(record: dict[str, Any]) -> float | None:
+    """The statistical error of a plane-shear DEM core T (m^2/s^2), from the block error of its core-T
+    series (the four middle slices' T, T_star_err, scaled back by (gammadot d)^2). The core at H/2
+    interpolates the two middle slices, half the particles of the four: sqrt(2) times."""
     err = record.get("outputs", {}).get("T_star_err")
     if not isinstance(err, float) or not math.isfinite(err):
         return None
-    run = {**PlaneShear().to_dict(), **record.get("params", {})}
-    return math.sqrt(2.0) * err * (float(run["U"]) / float(run["H"]) * float(run["d"])) ** 2
+    return math.sqrt(2.0) * err * _core_scale(record)
+
+
+def _dem_core_drift(record: dict[str, Any]) -> float | None:
+    """The fitted change of a plane-shear DEM core T across its averaging window (m^2/s^2), from its steady
+    test (the core-T series' trend, in T*)."""
+    trend = (record.get("outputs", {}).get("steady_detail") or {}).get("trend")
+    if not isinstance(trend, float) or not math.isfinite(trend):
+        return None
+    return abs(trend) * _core_scale(record)
 
 
 def _fmt(x: Any, spec: str = ".3g") -> str:

@@ -46,10 +46,17 @@ def test_shear_verdict_ranks_only_beyond_the_dem_error() -> None:
     assert "claim is supported" in rd.shear_verdicts([_point(0.3, 0.05, 0.01), _point(0.2, 0.02, 0.01, 0.57)])
     assert "claim is not supported" in rd.shear_verdicts([_point(0.05, 0.3, 0.01)])
     assert "partly supported (1/2)" in rd.shear_verdicts([_point(0.3, 0.05, 0.01), _point(0.05, 0.3, 0.01, 0.4)])
-    # a DEM run not shown steady decides nothing, however small its block error
-    unsteady = rd.ShearPoint(e=0.99, phi=0.1, kt=0.3, mkt=0.05, ekt=0.3, dem_rel_err=0.01, dem_steady=False)
-    text = rd.shear_verdicts([unsteady])
+    # a DEM run not shown steady is judged against its drift across the window (where larger than its block
+    # error), and decides nothing without one, however small its block error
+    def unsteady(drift):
+        return rd.ShearPoint(e=0.99, phi=0.1, kt=0.3, mkt=0.05, ekt=0.3, dem_rel_err=0.01, dem_steady=False,
+                             dem_drift_rel=drift)
+    text = rd.shear_verdicts([unsteady(None)])
     assert "MKT is closer at 0 point(s)" in text and "| DEM not shown steady |" in text
+    text = rd.shear_verdicts([unsteady(-0.05)])
+    assert "MKT is closer at 1 point(s)" in text and "| 0.05 | MKT closer (DEM not shown steady: judged against" in text
+    assert "not told apart at 1" in rd.shear_verdicts([unsteady(0.2)])
+    assert rd.judged_error(0.03, False, 0.01) == 0.03 and rd.judged_error(0.03, True, 0.5) == 0.03
     # a point above 0.57 does not count for or against the paper's claim up to 0.57
     assert "claim is undecided (no point)" in rd.shear_verdicts([_point(0.3, 0.05, 0.01, 0.6)])
 
@@ -79,10 +86,16 @@ def test_core_temperature_reading_uses_the_dem_error_when_there_is_one() -> None
     no_bar = rd.core_temperature_reading(0.9, rd.Core(T=1e-5, phi=0.57),
                                          {"kt": rd.Core(0.5e-5, 0.58), "mkt": rd.Core(0.95e-5, 0.57)})
     assert "indicative only" in no_bar
-    drifting = rd.core_temperature_reading(0.9, rd.Core(T=1.0e-5, phi=0.57, T_err=0.1e-5, steady=False),
-                                           {"kt": rd.Core(0.5e-5, 0.58), "mkt": rd.Core(0.95e-5, 0.57)})
-    assert ": no verdict, since the DEM box is not shown steady by its test (were it steady: KT underpredicts" \
-        in drifting
+    # a box not shown steady is judged against its drift across the window where that exceeds its block error
+    drifting = {"kt": rd.Core(0.5e-5, 0.58), "mkt": rd.Core(0.95e-5, 0.57)}
+    small = rd.core_temperature_reading(0.9, rd.Core(1.0e-5, 0.57, T_err=0.01e-5, steady=False, T_drift=0.05e-5),
+                                        drifting)
+    assert "KT underpredicts it and MKT is closer to it than KT (DEM error 5e-07: the box is not shown steady" in small
+    large = rd.core_temperature_reading(0.9, rd.Core(1.0e-5, 0.57, T_err=0.01e-5, steady=False, T_drift=0.3e-5),
+                                        drifting)
+    assert "KT is not told apart from it and MKT is not told apart from KT (DEM error 3e-06" in large
+    unknown = rd.core_temperature_reading(0.9, rd.Core(1.0e-5, 0.57, T_err=0.01e-5, steady=False), drifting)
+    assert "no verdict, since the DEM box is not shown steady" in unknown
 
 
 def test_validity_reading_sorts_points_by_where_one_lies() -> None:
