@@ -50,6 +50,8 @@ class Sizes:
     plane_e: tuple[float, ...] = (0.95, 0.9)
     plane_phi_mean: float = 0.456                        # the paper's 7500 particles
     plane_density_phi: tuple[float, ...] = ()            # more phi_mean at e = 0.9 (the paper's 0.19, 0.35)
+    plane_density_time: float = 0.0                      # their s of shear (0: plane_time); looser boxes
+                                                         # relax for longer (docs/dem.md)
     plane_walls: tuple[str, ...] = ()                    # more wall lattices at e = 0.9, plane_phi_mean (the
                                                          # paper gives none; docs/dem.md "Plane shear walls")
     dem_shear_kstar_alt: float | None = None             # DEM simple shear again at e = 0.9, this k*
@@ -76,7 +78,10 @@ class Sizes:
                 f"N = {self.dem_shear_particles}, strain {self.dem_shear_strain:g}, e = {list(self.dem_shear_e)}, "
                 f"phi = {list(self.dem_shear_phi)}; DEM plane shear box {self.plane_L} x 0.2 x {self.plane_W} m "
                 f"({n_free} free particles, phi_mean = {self.plane_phi_mean}), {self.plane_time:g} s of shear, "
-                f"k* = {self.plane_kstar:g}; OpenFOAM plane shear {self.plane_cells} cells; mesh study "
+                f"k* = {self.plane_kstar:g}"
+                + (f"; also phi_mean = {list(self.plane_density_phi)} at e = 0.9, "
+                   f"{self.plane_density_time or self.plane_time:g} s" if self.plane_density_phi else "")
+                + f"; OpenFOAM plane shear {self.plane_cells} cells; mesh study "
                 f"{list(self.mesh_cells)} cells")
 
 
@@ -97,7 +102,7 @@ TEST = Sizes("test", shear_e=(0.9,), shear_phi=(0.3, 0.5), dem_shear_e=(0.9,), d
              dem_shear_particles=64, dem_shear_strain=2.0, plane_e=(0.9,), plane_L=0.05, plane_W=0.05,
              plane_time=1.0, plane_cells=10, mesh_cells=(5, 10), threads=1, fit_time_limit=5.0,
              stability="smoke", probe_e=0.9, probe_phi=0.3, stiffness_kstars=(2e4,), size_particles=(32,),
-             plane_density_phi=(0.3,), plane_walls=("square",), dem_shear_kstar_alt=2e5)
+             plane_density_phi=(0.3,), plane_density_time=1.5, plane_walls=("square",), dem_shear_kstar_alt=2e5)
 SIZES = {"quick": QUICK, "full": FULL, "test": TEST}
 
 
@@ -361,15 +366,18 @@ def _plane_dem(sweep: Callable[[str, dict[str, Any], int], list[dict[str, Any]]]
     The boxes of the e list (staggered wall, plane_phi_mean) write particle frames for Fig. 6."""
     points = []
     for e, phi_mean, wall in boxes:
-        point: dict[str, Any] = {"e": e, "particles": plane_particles(sizes, phi_mean)}
+        looser = phi_mean != sizes.plane_phi_mean and sizes.plane_density_time > 0
+        point: dict[str, Any] = {"e": e, "particles": plane_particles(sizes, phi_mean),
+                                 "time": sizes.plane_density_time if looser else sizes.plane_time}
         if wall != "staggered":
             point["wall_lattice"] = wall
         elif phi_mean == sizes.plane_phi_mean:
             point["frames"] = _dem_frames_every(sizes, e)
         points.append(point)
-    order = sorted(range(len(boxes)), key=lambda i: -points[i]["particles"])
+    # the costliest first (particles x shear time), so that the last to start is the shortest
+    order = sorted(range(len(boxes)), key=lambda i: -points[i]["particles"] * points[i]["time"])
     workers = min(2, len(boxes))
-    common = {"L": sizes.plane_L, "W": sizes.plane_W, "time": sizes.plane_time, "kstar": sizes.plane_kstar,
+    common = {"L": sizes.plane_L, "W": sizes.plane_W, "kstar": sizes.plane_kstar,
               "threads": 1 if workers > 1 else sizes.threads}
     records = sweep("plane-shear-dem", {"scene": "plane-shear", "model": "dem", "parameters": common,
                                         "points": [points[i] for i in order]}, workers)

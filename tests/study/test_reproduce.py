@@ -12,6 +12,7 @@ import numpy as np
 import pytest
 
 from pydriver.setup_env import APPBIN
+from pydriver.study.reproduce import TEST
 
 pytestmark = [pytest.mark.openfoam,
               pytest.mark.skipif(not (APPBIN / "granularFoam").exists(), reason="granularFoam not built: run the setup")]
@@ -202,6 +203,9 @@ def test_report_tables_the_dem_points_beside_the_theory(reproduction: Path) -> N
     assert "| square | DEM |" in report and "square wall (DEM" in report
     square = _plane_dem(reproduction, "square", main=False)
     assert square[0]["params"]["wall_lattice"] == "square"
+    # the looser box runs its own shear time (plane_density_time), the others plane_time
+    [looser] = [r for r in _plane_dem(reproduction, main=False)]
+    assert looser["params"]["time"] == TEST.plane_density_time != TEST.plane_time == square[0]["params"]["time"]
     # every plane-shear core verdict is judged against the DEM's block error, none left without one
     assert "carries no error bar" not in report and report.count("DEM error ") >= 3
 
