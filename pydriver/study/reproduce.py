@@ -94,7 +94,8 @@ QUICK = Sizes("quick", dem_shear_particles=2000, dem_shear_strain=60.0, dem_shea
 FULL = Sizes("full", shear_phi=tuple(np.round(np.linspace(0.05, 0.62, 24), 4)),
              dem_shear_e=plots.PAPER_RESTITUTIONS, dem_shear_phi=(0.1, 0.2, 0.3, 0.4, 0.5, 0.55, 0.57, 0.6),
              dem_shear_particles=2000, dem_shear_strain=100.0, plane_L=0.2, plane_W=0.1,
-             plane_time=360.0, plane_density_phi=(0.19, 0.35), plane_walls=("square",), dem_shear_kstar_alt=2e5,
+             plane_time=360.0, plane_density_phi=(0.19, 0.35), plane_density_time=600.0, plane_walls=("square",),
+             dem_shear_kstar_alt=2e5,
              mesh_cells=(10, 20, 40, 80, 160), stability="quick",
              stiffness_kstars=(2e4, 5e4, 1e5, 2e5, 5e5, 1e6), size_particles=(1000,))
 # seconds-scale, for the end-to-end test: every part runs for real, on tiny systems
