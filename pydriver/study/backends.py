@@ -155,11 +155,9 @@ class DemBackend:
 
     def run(self, scene: str, model: str, params: dict[str, Any], case_dir: Path) -> dict[str, Any]:
         from dem.output import CheckpointError
-        from dem.runner import run
+        from dem.runner import default_gas, run
 
         params = dict(params)
-        from dem.runner import default_gas
-
         gas = material.parse_gas(params, default_gas(scene, set(params)))
         engine = params.get("engine", "dem")
         processes = params.get("processes", 1)

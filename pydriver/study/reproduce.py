@@ -661,10 +661,8 @@ def _density_cores(density: dict[tuple[float, str], dict[str, Any]]) -> dict[tup
     for key, parts in density.items():
         cores: dict[str, Any] = {}
         if parts["dem"]["status"] == "done":
-            c = Profile.from_dem(Path(parts["dem"]["outputs"]["out"]) / "profiles.csv").core(0.2)
-            cores["dem"] = Core(T=c["T_core"], phi=c["phi_core"], T_err=_dem_core_error(parts["dem"]),
-                                steady=bool(parts["dem"]["outputs"].get("steady")),
-                                T_drift=_dem_core_drift(parts["dem"]))
+            profile = Profile.from_dem(Path(parts["dem"]["outputs"]["out"]) / "profiles.csv")
+            cores["dem"] = _dem_core(parts["dem"], profile)
         for rec in parts["foam"]:
             if rec["status"] == "done":
                 c = Profile.from_continuum(rec["outputs"]["profiles"]).core(0.2)
@@ -704,14 +702,21 @@ def _cores(plane_dem, profiles) -> dict[tuple[float, str], Any]:
     cores = {}
     for e, profs in profiles.items():
         for model, prof in profs.items():
-            c = prof.core(0.2)
             if model == "dem":
-                cores[(e, model)] = Core(T=c["T_core"], phi=c["phi_core"], T_err=_dem_core_error(plane_dem[e]),
-                                         steady=bool(plane_dem[e]["outputs"].get("steady")),
-                                         T_drift=_dem_core_drift(plane_dem[e]))
+                cores[(e, model)] = _dem_core(plane_dem[e], prof)
             else:
+                c = prof.core(0.2)
                 cores[(e, model)] = Core(T=c["T_core"], phi=c["phi_core"])
     return cores
+
+
+def _dem_core(record: dict[str, Any], profile: Profile) -> Any:
+    """A plane-shear DEM run's core (y = H/2) with its error bar, its steady verdict and its drift."""
+    from pydriver.report.readings import Core
+
+    c = profile.core(0.2)
+    return Core(T=c["T_core"], phi=c["phi_core"], T_err=_dem_core_error(record),
+                steady=bool(record["outputs"].get("steady")), T_drift=_dem_core_drift(record))
 
 
 def _core_scale(record: dict[str, Any]) -> float:
