@@ -4,6 +4,7 @@ differences, the published numbers of model.md (the paper's Table I errors and K
 from __future__ import annotations
 
 import math
+import warnings
 
 import numpy as np
 import pytest
@@ -163,3 +164,45 @@ def test_lsd_contact_time_single_source() -> None:
 def test_granular_refuses_bad_parameters(kwargs: dict, name: str) -> None:
     with pytest.raises(ParameterError, match=rf"^{name} = "):
         Granular(**kwargs)
+
+
+def _by_hand(phi: float, e: float) -> dict[str, float]:
+    """g0 (Torquato), c*, gamma* and eta* typed from docs/model.md sections 1-2 with plain floats."""
+    if phi < 0.49:
+        chi = (2 - phi) / (2 * (1 - phi) ** 3)
+    else:
+        chi = (2 - 0.49) / (2 * (1 - 0.49) ** 3) * (0.636 - 0.49) / (0.636 - phi)
+    cs = 32 * (1 - e) * (1 - 2 * e * e) / (81 - 17 * e + 30 * e * e * (1 - e))
+    zeta0 = 5 / 12 * chi * (1 - e * e) * (1 + 3 * cs / 32)
+    nu_eta = chi * (1 - (1 - e) ** 2 / 4) * (1 - cs / 64)
+    gamma = 128 / (5 * math.pi) * phi * phi * chi * (1 + e) * (1 - cs / 32)
+    eta_k = (1 - 2 / 5 * (1 + e) * (1 - 3 * e) * phi * chi) / (nu_eta - zeta0 / 2)
+    eta = eta_k * (1 + 4 / 5 * phi * chi * (1 + e)) + 3 / 5 * gamma
+    return {"chi": chi, "c_star": cs, "gamma_star": gamma, "eta_star": eta}
+
+
+def test_gamma_star_interior_value() -> None:
+    """An interior (e, phi), where gamma* = (128/(5 pi)) phi^2 chi (1+e)(1 - c*/32) does not vanish and c* != 0:
+    at e = 0.8, c* = -1.792/71.24 = -0.02515..., so a sign slip in (1 - c*/32) moves gamma* by 1.6e-3."""
+    hand = _by_hand(0.4, 0.8)
+    assert hand["c_star"] == pytest.approx(32 * 0.2 * (1 - 1.28) / (81 - 13.6 + 30 * 0.64 * 0.2), rel=1e-15)
+    c = dimensionless(0.4, 0.8)
+    assert float(c.gamma_star) == pytest.approx(hand["gamma_star"], rel=1e-12)
+    assert float(c.eta_star) == pytest.approx(hand["eta_star"], rel=1e-12)
+
+
+@pytest.mark.parametrize("phi, e", [(0.62, 0.7), (0.6, 0.5)])
+def test_ekt_f3_f2_length_worked_by_hand(phi: float, e: float) -> None:
+    """docs/model.md (EKT length, form f3-f2): L/d = max(1, (f3/f2)^(1/3) (L*/d)^(2/3)), L*/d = (1/4)(phi g0)^(1/3),
+    f3 = (12/sqrt(pi))(1-e^2) phi^2 g0, f2 = (5 sqrt(pi)/96) eta*; at points where L > d (the max does not act)."""
+    hand = _by_hand(phi, e)
+    chi = hand["chi"]
+    f3 = 12 / math.sqrt(math.pi) * (1 - e * e) * phi * phi * chi
+    f2 = 5 * math.sqrt(math.pi) / 96 * hand["eta_star"]
+    l_star = (phi * chi) ** (1 / 3) / 4
+    expected = (f3 / f2) ** (1 / 3) * l_star ** (2 / 3)
+    assert expected > 1.05  # the max(1, ...) does not hide the formula here
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", NearPackingWarning)
+        got = float(closures.ekt_length(phi, e, form="f3-f2"))
+    assert got == pytest.approx(expected, rel=1e-12)
