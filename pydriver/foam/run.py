@@ -70,6 +70,13 @@ def _summary(text: str, returncode: int | None = None) -> str:
     return rest[-1] if rest else "no output"
 
 
+def _float(text: str) -> float:
+    try:
+        return float(text)
+    except ValueError:
+        return float("nan")
+
+
 @dataclass
 class RunResult:
     case: Path
@@ -105,14 +112,19 @@ def _run(cmd: list[str], case: Path, log_name: str, env: dict[str, str], progres
         if timer is not None:
             timer.daemon = True
             timer.start()
-        time_re = re.compile(r"^Time = (\S+)\s+residual = (\S+)")
+        # granularFoam's step: "Time = t" first (as the stock solvers), "residual = r ..." once accepted
+        time_re, residual_re = re.compile(r"^Time = (\S+)"), re.compile(r"^residual = (\S+)")
+        now = 0.0
         try:
             for line in proc.stdout:
                 out.write(line)
                 if progress is not None and end_time:
                     m = time_re.match(line)
                     if m:
-                        progress(float(m.group(1)) / end_time, float(m.group(2)))
+                        now = _float(m.group(1))
+                    m = residual_re.match(line)
+                    if m:
+                        progress(now / end_time, _float(m.group(1)))
         except BaseException:  # the log cannot be written (a full disk) or the user interrupts: no orphan
             proc.kill()
             proc.wait()

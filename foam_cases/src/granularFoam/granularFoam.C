@@ -111,6 +111,7 @@ int main(int argc, char *argv[])
         limits.report(Info, runTime.timeName());
 
         #include "checks.H"
+        control.checkSteady();
         #include "writeSeries.H"
 
         runTime.write();

@@ -87,7 +87,8 @@ void Foam::pseudoTimeControl::read()
         mesh_.solutionDict().subOrEmptyDict("granularFoam")
     );
     nOuterCorrectors_ = controls.getOrDefault<label>("nOuterCorrectors", 1);
-    steadyTolerance_ = controls.getOrDefault<scalar>("steadyTolerance", 0);
+    const scalar steadyTolerance =
+        controls.getOrDefault<scalar>("steadyTolerance", 0);
     ThetaMax_ = controls.getOrDefault<scalar>("ThetaMax", 1e6);
     pseudoTransient_ = controls.getOrDefault<bool>("pseudoTransient", false);
     accelerate_ = controls.getOrDefault<bool>("accelerate", false);
@@ -102,12 +103,55 @@ void Foam::pseudoTimeControl::read()
             << "entry 'nOuterCorrectors' = " << nOuterCorrectors_
             << " is out of range: allowed >= 1" << exit(FatalIOError);
     }
-    if (steadyTolerance_ < 0)
+    if (steadyTolerance < 0)
     {
         FatalIOErrorInFunction(controls)
-            << "entry 'steadyTolerance' = " << steadyTolerance_
+            << "entry 'steadyTolerance' = " << steadyTolerance
             << " is out of range: allowed >= 0" << exit(FatalIOError);
     }
+    tolTheta_ = tolU_ = tolAlpha_ = steadyTolerance;
+
+    // residualControl as the stock solvers spell it, on this solver's
+    // residual (the relative change of a field per step)
+    const dictionary* rcPtr = controls.findDict("residualControl");
+    if (rcPtr)
+    {
+        const dictionary& rc = *rcPtr;
+        for (const entry& e : rc)
+        {
+            const word& name = e.keyword();
+            scalar* tol =
+                name == "Theta" ? &tolTheta_
+              : name == "U" ? &tolU_
+              : name == "alpha" ? &tolAlpha_
+              : nullptr;
+            if (!tol)
+            {
+                FatalIOErrorInFunction(rc)
+                    << "residualControl entry '" << name
+                    << "' names no field granularFoam tests: allowed "
+                    << "Theta, U, alpha" << exit(FatalIOError);
+            }
+            *tol = rc.get<scalar>(name);
+            if (*tol < 0)
+            {
+                FatalIOErrorInFunction(rc)
+                    << "residualControl entry '" << name << "' = " << *tol
+                    << " is out of range: allowed >= 0" << exit(FatalIOError);
+            }
+        }
+    }
+    steadyTolerance_ = tolTheta_;
+    if (solveU_)
+    {
+        steadyTolerance_ = max(steadyTolerance_, max(tolU_, tolAlpha_));
+    }
+}
+
+
+void Foam::pseudoTimeControl::printTime() const
+{
+    Info<< "Time = " << runTime_.timeName() << nl << endl;
 }
 
 
@@ -181,6 +225,7 @@ void Foam::pseudoTimeControl::reject(const std::string& failure)
     );
     acceptedSinceCut_ = 0;
     resetRatios();
+    printTime();
 }
 
 
@@ -190,10 +235,17 @@ void Foam::pseudoTimeControl::checkSteady()
     // controlDict's deltaT in the adaptive mode)
     const volScalarField& alpha = fields_.alpha;
     const volScalarField& Theta = fields_.Theta;
+    // A cut pseudo-time step must not pass for convergence: the change per
+    // step is scaled to the step of controlDict (linear in deltaT near the
+    // steady state), so a state still drifting is never called steady
+    const scalar scale =
+        adaptiveTimeStep_ ? deltaTMax_/runTime_.deltaTValue() : 1;
     const scalar dT =
         gMax(mag(Theta.primitiveField() - Theta.oldTime().primitiveField()))
        /max(gMax(mag(Theta.primitiveField())), VSMALL);
     scalar residual = dT;
+    // every tested field below its tolerance (a tolerance 0: not tested)
+    bool below = tolTheta_ <= 0 || scale*dT < tolTheta_;
     if (solveU_)
     {
         const volVectorField& U = fields_.U();
@@ -204,20 +256,17 @@ void Foam::pseudoTimeControl::checkSteady()
             gMax(mag(alpha.primitiveField() - alpha.oldTime().primitiveField()))
            /max(gMax(alpha.primitiveField()), VSMALL);
         residual = max(residual, max(dU, dA));
+        below =
+            below
+         && (tolU_ <= 0 || scale*dU < tolU_)
+         && (tolAlpha_ <= 0 || scale*dA < tolAlpha_);
         Info<< "  residuals: Theta " << dT << " U " << dU << " alpha " << dA
             << endl;
     }
-    // A cut pseudo-time step must not pass for convergence: the change per
-    // step is scaled to the step of controlDict (linear in deltaT near the
-    // steady state), so a state still drifting is never called steady
-    if (adaptiveTimeStep_)
-    {
-        residual *= deltaTMax_/runTime_.deltaTValue();
-    }
+    residual *= scale;
     lastResidual_ = residual;
 
-    Info<< "Time = " << runTime_.timeName() << "  residual = " << residual
-        << "  mean(Theta) = "
+    Info<< "residual = " << residual << "  mean(Theta) = "
         << gSum(Theta.primitiveField()*mesh_.V())/totalVolume_;
     if (solveU_)
     {
@@ -225,17 +274,13 @@ void Foam::pseudoTimeControl::checkSteady()
             << (gSum(alpha.primitiveField()*mesh_.V()) - solidVolume0_)
               /solidVolume0_;
     }
-    Info<< endl;
+    Info<< nl << endl;
 
-    if (steadyTolerance_ > 0 && residual < steadyTolerance_)
+    if (steadyTolerance_ > 0 && below)
     {
         steady_ = true;
         Info<< "STEADY: residual " << residual << " < steadyTolerance "
             << steadyTolerance_ << " at time " << runTime_.timeName() << endl;
-        if (!runTime_.writeTime())
-        {
-            runTime_.writeNow();
-        }
     }
 }
 
@@ -418,6 +463,7 @@ bool Foam::pseudoTimeControl::loop()
     }
     read();
     runTime_++;
+    printTime();
     if (adaptiveTimeStep_)
     {
         phiStart_.reset
@@ -485,7 +531,10 @@ bool Foam::pseudoTimeControl::accept(const label alphaBounded)
 
 void Foam::pseudoTimeControl::converge()
 {
-    checkSteady();
+    if (steady_ && !runTime_.writeTime())
+    {
+        runTime_.writeNow();
+    }
     if (accelerate_ && solveU_ && !steady_)
     {
         extrapolate();

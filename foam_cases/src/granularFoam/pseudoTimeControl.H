@@ -13,8 +13,9 @@ Description
             {
                 ... the equations ...
             } while (!control.accept(alphaBounded));  // or taken back
+            control.checkSteady();          // residuals, the steady test
             ... write ...
-            control.converge();             // residual, steady, jump, grow
+            control.converge();             // jump, grow
         }
         control.report();
 
@@ -22,6 +23,12 @@ Description
         nOuterCorrectors   1;     outer (re-linearisation) passes per step
         steadyTolerance    0;     stop when the relative change of every
                                   field per time step is below it
+        residualControl           as the stock solvers' SIMPLE/PIMPLE
+        {                         residualControl, beside or instead of
+            Theta   1e-9;         steadyTolerance: a tolerance per field
+            U       1e-9;         (Theta, U, alpha) on the same relative
+            alpha   1e-9;         change per step; a field it does not name
+        }                         keeps steadyTolerance (0: not tested)
         ThetaMax           1e6;   divergence guard (m^2/s^2)
         runawaySteps       20;    steps a thermal runaway must persist
         pseudoTransient    false; the particle pressure moves alpha with the
@@ -100,7 +107,13 @@ private:
 
     // Entries, re-read every step
     label nOuterCorrectors_;
+    //- The largest tolerance of a tested field (0: no steady test)
     scalar steadyTolerance_;
+    //- The tolerance of Theta, U and alpha (steadyTolerance, or the
+    //  field's residualControl entry; 0: the field is not tested)
+    scalar tolTheta_;
+    scalar tolU_;
+    scalar tolAlpha_;
     scalar ThetaMax_;
     label runawaySteps_;
     bool pseudoTransient_;
@@ -142,8 +155,8 @@ private:
     void read();
     //- Take the failed step back and set the smaller deltaT
     void reject(const std::string& failure);
-    //- Residual control and the steady test
-    void checkSteady();
+    //- The stock solvers' first line of a step: "Time = t"
+    void printTime() const;
     //- The Aitken jump along the slowest mode
     void extrapolate();
     //- Stall cuts and the growth of a cut step
@@ -186,7 +199,13 @@ public:
     //  (fields and fluxes restored, deltaT cut) and is to be solved again
     bool accept(label alphaBounded);
 
-    //- After the step is written: residual and steady test, the Aitken
+    //- After the step is accepted, before it is written: the residual of
+    //  each solved field (relative change per step) and the steady test
+    //  (steadyTolerance, residualControl), so that the series and the log
+    //  carry the residual of the step they show
+    void checkSteady();
+
+    //- After the step is written: the steady state written, the Aitken
     //  jump, the stall test and the growth of a cut step
     void converge();
 
