@@ -28,6 +28,8 @@ CACHE = Path(os.environ.get("GRANULAR_CACHE", Path.home() / ".cache" / "granular
 OPENFOAM_VERSION = "1912.200626"
 OPENFOAM_SRC = CACHE / f"OpenFOAM-v1912"
 DEBIAN_FOAM_DIR = Path("/usr/share/openfoam")
+# Where the setup records this checkout, so that a case folder copied anywhere finds the build (its Allrun)
+BUILD_RECORD = Path(os.environ.get("XDG_CONFIG_HOME") or Path.home() / ".config") / "granular-mkt" / "root"
 # The one tutorial the twoPhaseEulerFoam MKT test and foam_cases/fluidisedBedMKT start from.
 FLUIDISED_BED = "tutorials/multiphase/twoPhaseEulerFoam/RAS/fluidisedBed"
 PARAVIEW_PACKAGES = ("paraview", "xvfb")  # only with `setup --with-paraview`
@@ -237,6 +239,16 @@ def build_project_cpp() -> None:
     _write_stamp(stamp, key)
 
 
+def record_build(record: Path = BUILD_RECORD) -> None:
+    """Write this checkout's path into `record` (foam_cases/*/Allrun read it when the case is not in the tree)."""
+    if record.is_file() and record.read_text().strip() == str(REPO):
+        return
+    record.parent.mkdir(parents=True, exist_ok=True)
+    tmp = record.with_suffix(".tmp")
+    tmp.write_text(f"{REPO}\n")
+    tmp.replace(record)
+
+
 # ---------------------------------------------------------------- step 4: the virtual environment
 def install_venv() -> None:
     pyproject = REPO / "pyproject.toml"
@@ -262,7 +274,7 @@ def setup(verbose: bool = True, with_paraview: bool = False) -> float:
     steps = [lambda: install_debian_packages(PARAVIEW_PACKAGES if with_paraview else ()),
              fetch_openfoam_sources, extract_fluidised_bed_tutorial,
              build_wmake_and_headers,
-             build_project_cpp, install_venv]
+             build_project_cpp, record_build, install_venv]
     for step in steps:
         step()
     wall = time.perf_counter() - start

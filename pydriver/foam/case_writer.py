@@ -252,29 +252,75 @@ def _nonuniform(values, vector: bool = False) -> str:
     return f"nonuniform List<scalar>\n{len(values)}\n(\n{items}\n)"
 
 
-def _allrun(p: dict) -> str:
-    parallel = int(p.get("processes", 1)) > 1
-    n = int(p.get("processes", 1))
-    env = """# Debian's OpenFOAM: no bashrc to source; the project's programs and libraries from its build/
-: "${GRANULAR_ROOT:=$(cd ../.. && pwd)}"
+# The start of every Allrun: the project's build found from anywhere (a copied case too), and `run`, which
+# runs one program into its log and, when it fails, ends the script with the reason in one line
+ALLRUN_FIND_BUILD = r"""cd "$(dirname "$0")" || exit 1
+fail() { echo "Allrun: $*" >&2; exit 1; }
+# The project's build (build/bin, build/lib): $GRANULAR_ROOT, else the checkout two folders above this case,
+# else the checkout `python3 -m pydriver setup` recorded in ~/.config/granular-mkt/root
+record="${XDG_CONFIG_HOME:-$HOME/.config}/granular-mkt/root"
+if [ -n "$GRANULAR_ROOT" ]; then
+    [ -e "$GRANULAR_ROOT/build/@NEED@" ] || fail "no build/@NEED@ in GRANULAR_ROOT=$GRANULAR_ROOT: run 'python3 -m pydriver setup' there"
+else
+    for root in "$(cd ../.. && pwd)" "$(cat "$record" 2>/dev/null)"; do
+        if [ -n "$root" ] && [ -e "$root/build/@NEED@" ]; then GRANULAR_ROOT=$root; break; fi
+    done
+    [ -n "$GRANULAR_ROOT" ] || fail "the project's build/@NEED@ is neither two folders above this case nor in the checkout recorded in $record: run 'python3 -m pydriver setup' in the project's checkout (it records where it is), or set GRANULAR_ROOT to that checkout"
+fi
+command -v blockMesh > /dev/null || fail "Debian's OpenFOAM (blockMesh) is not installed: run 'python3 -m pydriver setup'"
+# Debian's OpenFOAM: no bashrc to source
 export WM_PROJECT_DIR=${WM_PROJECT_DIR:-/usr/share/openfoam}
 export LD_LIBRARY_PATH="$GRANULAR_ROOT/build/lib${LD_LIBRARY_PATH:+:$LD_LIBRARY_PATH}"
 export PATH="$GRANULAR_ROOT/build/bin:$PATH"
+
+run() {  # run LOG PROGRAM [ARGS...]: the output into LOG; a failure ends Allrun with its reason in one line
+    local log=$1 rc why
+    shift
+    "$@" > "$log" 2>&1 && return 0
+    rc=$?
+    why=$(awk '/FOAM FATAL/ {f = 1; next} f && NF && !/^ *(From |in file )/ {print; exit}' "$log")
+    [ -n "$why" ] || why=$(grep -v '^[[:space:]]*$' "$log" | tail -n 1)
+    fail "$1 failed (exit $rc): ${why:-no output} (log: $log)"
+}
 """
-    lines = ["#!/bin/bash", "# Run this case with OpenFOAM's own programs (Debian ships no RunFunctions).",
-             "# GRANULAR_ROOT: the project checkout that built granularFoam (default: two folders above this case).",
-             "cd \"$(dirname \"$0\")\" || exit 1", "set -e", env,
-             "blockMesh > log.blockMesh 2>&1"]
-    if parallel:
-        lines += ["decomposePar -force > log.decomposePar 2>&1",
-                  f"mpirun -np {n} --allow-run-as-root --oversubscribe -x WM_PROJECT_DIR -x LD_LIBRARY_PATH "
-                  "granularFoam -parallel > log.granularFoam 2>&1",
-                  "reconstructPar -latestTime > log.reconstructPar 2>&1"]
+
+
+def _allrun(p: dict) -> str:
+    n = int(p.get("processes", 1))
+    plane = p["scene"] == "plane-shear"
+    lines = ["#!/bin/bash", "# Run this case with OpenFOAM's own programs (Debian ships no RunFunctions)."]
+    if plane:
+        lines += ["# ./Allrun -parallel: on system/decomposeParDict's numberOfSubdomains processes (decomposePar,",
+                  "# mpirun, reconstructPar); ./Allrun -serial: one process" +
+                  (f" (by default: {n} processes)" if n > 1 else " (the default)")]
+    lines.append(ALLRUN_FIND_BUILD.replace("@NEED@", "bin/granularFoam").rstrip("\n"))
+    if plane:
+        lines += ["parallel=" + ("yes" if n > 1 else "no"),
+                  'case "$1" in',
+                  "    -parallel) parallel=yes ;;",
+                  "    -serial) parallel=no ;;",
+                  '    "") ;;',
+                  '    *) fail "unknown option \'$1\': allowed -parallel, -serial" ;;',
+                  "esac",
+                  ""]
+    lines.append("run log.blockMesh blockMesh")
+    solve = "run log.granularFoam granularFoam"
+    if plane:
+        lines += ['if [ "$parallel" = yes ]; then',
+                  '    [ -f system/decomposeParDict ] || fail "-parallel needs system/decomposeParDict"',
+                  "    n=$(foamDictionary -entry numberOfSubdomains -value system/decomposeParDict)",
+                  "    run log.decomposePar decomposePar -force",
+                  '    run log.granularFoam mpirun -np "$n" --allow-run-as-root --oversubscribe -x WM_PROJECT_DIR '
+                  "-x LD_LIBRARY_PATH granularFoam -parallel",
+                  "    run log.reconstructPar reconstructPar -latestTime",
+                  "else",
+                  f"    {solve}",
+                  "fi"]
     else:
-        lines.append("granularFoam > log.granularFoam 2>&1")
-    lines.append("foamToVTK -latestTime > log.foamToVTK 2>&1")
-    if p["scene"] == "plane-shear":
-        lines.append("postProcess -dict system/sample -fields '(alpha U Theta)' -latestTime > log.sample 2>&1")
+        lines.append(solve)
+    lines.append("run log.foamToVTK foamToVTK -latestTime")
+    if plane:
+        lines.append("run log.sample postProcess -dict system/sample -fields '(alpha U Theta)' -latestTime")
     lines.append('touch "$(basename "$PWD").foam"')
     lines.append('grep -E "^(STEADY|NOT STEADY)" log.granularFoam || true')
     return "\n".join(lines) + "\n"

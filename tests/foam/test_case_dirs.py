@@ -75,3 +75,91 @@ def test_wall_variants_against_bvp(tmp_path, sets):
     assert out["phi_core"] == pytest.approx(sol.phi_core, abs=0.01)
     assert out["T_core"] == pytest.approx(sol.T_core, rel=0.25)
     assert out["slip"] == pytest.approx(sol.slip_velocity, rel=0.05)
+
+
+def _bare_env(config_home) -> dict:
+    """A user's shell: no GRANULAR_ROOT, no WM_PROJECT_DIR, the project's build not on PATH, the setup's record
+    (if any) under `config_home`."""
+    env = {k: v for k, v in os.environ.items() if k not in ("GRANULAR_ROOT", "WM_PROJECT_DIR", "LD_LIBRARY_PATH")}
+    env["PATH"] = ":".join(p for p in env.get("PATH", "/usr/bin:/bin").split(":") if "build/bin" not in p)
+    env["XDG_CONFIG_HOME"] = str(config_home)
+    return env
+
+
+def _copy(name, where):
+    """`cp -r foam_cases/NAME where` (outside the checkout: nothing of the project two folders above it)."""
+    target = where / "cases" / name
+    shutil.copytree(foam_env.CASES / name, target)
+    return target
+
+
+@pytest.mark.parametrize("name", ["simpleShear", "fluidisedBedMKT"])
+def test_a_copied_case_without_the_build_says_why_in_one_line(tmp_path, name):
+    """Before: `./Allrun` exited 127 (granularFoam) or 1 (libtwoPhaseMKT.so) and printed nothing; the reason
+    was only in a log. Now: exit 1 and one line that says what is missing and what to run."""
+    case = _copy(name, tmp_path)
+    proc = subprocess.run(["./Allrun"], cwd=case, env=_bare_env(tmp_path / "no-record"), capture_output=True,
+                          text=True, timeout=120)
+    lines = proc.stderr.strip().splitlines()
+    assert proc.returncode == 1 and len(lines) == 1 and not proc.stdout.strip(), (proc.stdout, proc.stderr)
+    need = "libtwoPhaseMKT.so" if name == "fluidisedBedMKT" else "granularFoam"
+    assert lines[0].startswith("Allrun: ") and need in lines[0] and "python3 -m pydriver setup" in lines[0]
+    assert not list(case.glob("log.*"))
+
+
+def test_a_copied_case_finds_the_build_the_setup_recorded(tmp_path):
+    """A case copied out of the tree runs with the build the setup recorded (setup_env.record_build)."""
+    from pydriver import setup_env
+
+    config = tmp_path / "config"
+    setup_env.record_build(config / "granular-mkt" / "root")
+    case = _copy("simpleShear", tmp_path)
+    proc = subprocess.run(["./Allrun"], cwd=case, env=_bare_env(config), capture_output=True, text=True,
+                          timeout=300)
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+    assert proc.stdout.startswith("STEADY:") and any((case / "VTK").iterdir())
+
+
+def test_a_failing_program_is_one_line_with_its_reason(tmp_path):
+    """The stock solver of the fluidised bed refusing an entry: Allrun exits 1 with the FatalError's line."""
+    from pydriver import setup_env
+
+    config = tmp_path / "config"
+    setup_env.record_build(config / "granular-mkt" / "root")
+    case = _copy("fluidisedBedMKT", tmp_path)
+    path = case / "constant" / "turbulenceProperties.particles"
+    text = path.read_text()
+    assert "tc              1e-5;" in text
+    path.write_text(text.replace("tc              1e-5;", "tc              -1;"))
+    proc = subprocess.run(["./Allrun"], cwd=case, env=_bare_env(config), capture_output=True, text=True,
+                          timeout=300)
+    lines = proc.stderr.strip().splitlines()
+    assert proc.returncode == 1 and len(lines) == 1, proc.stdout + proc.stderr
+    assert lines[0].startswith("Allrun: twoPhaseEulerFoam failed") and "tc" in lines[0], lines[0]
+    assert "log.twoPhaseEulerFoam" in lines[0]
+
+
+def test_plane_shear_ships_a_decomposeParDict_and_runs_in_parallel(tmp_path):
+    """foam_cases/planeShear has system/decomposeParDict (the writer's, 2 subdomains along y), and
+    `./Allrun -parallel` runs it on 2 processes to the same steady state as the serial run (1e-6)."""
+    from pydriver.foam import read as foam_read
+
+    if shutil.which("mpirun") is None:
+        pytest.skip("no mpirun")
+    scene, model, sets = CASES["planeShear"]
+    p = scenes.resolve(scene, model, sets)
+    committed = foam_env.CASES / "planeShear" / "system" / "decomposeParDict"
+    assert committed.read_text() == case_writer._decompose({**p, "processes": 2})
+    env = dict(os.environ, GRANULAR_ROOT=str(foam_env.REPO))
+    runs = {}
+    for mode in ("-serial", "-parallel"):
+        case = tmp_path / mode / "planeShear"
+        shutil.copytree(foam_env.CASES / "planeShear", case)
+        proc = subprocess.run(["./Allrun", mode], cwd=case, env=env, capture_output=True, text=True, timeout=600)
+        assert proc.returncode == 0 and proc.stdout.startswith("STEADY:"), proc.stdout + proc.stderr
+        runs[mode] = foam_read.read_fields(case)
+    assert (tmp_path / "-parallel" / "planeShear" / "processor1").is_dir()
+    assert not (tmp_path / "-serial" / "planeShear" / "processor1").exists()
+    for name in ("alpha", "Theta", "U"):
+        x, y = getattr(runs["-parallel"], name), getattr(runs["-serial"], name)
+        assert np.max(np.abs(x - y)) <= 1e-6 * np.max(np.abs(y)), name
