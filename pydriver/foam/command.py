@@ -13,15 +13,17 @@ from __future__ import annotations
 import argparse
 import json
 import math
+import re
 import sys
 import time
 from pathlib import Path
 
 import numpy as np
 
-from pydriver.arguments import OneLineParser, UsageError
+from pydriver.arguments import EXIT_NO_STEADY_STATE, OneLineParser, UsageError
 from pydriver.foam import case_writer, dictionaries, env as foam_env
 from pydriver.foam import read as foam_read, run as foam_run, scenes
+from pydriver.foam.dictionaries import DictionaryError
 from pydriver.theory import material
 from pydriver.theory.validation import PHI_MAX, PHI_NEAR_PACKING, ParameterError
 
@@ -51,19 +53,38 @@ def run_existing(case: str | Path, show_progress: bool | None = None, sets: list
     """Change the entries `sets` (FILE:ENTRY/SUB=VALUE, pydriver.foam.dictionaries) of a case folder, then mesh,
     solve with the solver its controlDict names, and read it; the solver's own checks judge the rest.
 
-    Every setting is checked before any file is written or any program runs."""
+    Every setting is checked before any file is written or any program runs. A run that fails (a value the
+    solver refuses, a crash, a run that wrote no time after its start) puts the changed files back as they
+    were, says so, and raises FoamRunError; so does a run that advanced no time (a program that is no solver,
+    an endTime before the first write time)."""
     case = Path(case)
+    check_case_path(case)
     settings = [s if isinstance(s, dictionaries.Setting) else dictionaries.parse_assignment(s) for s in sets]
     dictionaries.check(case, settings)
     solver = existing_solver(case, settings)
     processes = existing_processes(case, settings)
+    start = _start_time(case, settings)
+    before = dictionaries.snapshot(case, settings)
     dictionaries.apply(case, settings)
-    res = foam_run.run_case(case, processes=processes, vtk=True, show_progress=show_progress, solver=solver)
+    try:
+        res = foam_run.run_case(case, processes=processes, vtk=True, show_progress=show_progress, solver=solver)
+        written = _written_times(case, start)
+        if not written:
+            raise foam_run.FoamRunError(solver, case / f"log.{solver}", "", _no_time_written(case, solver, start))
+    except BaseException as exc:
+        restored = dictionaries.restore(before)
+        if restored and isinstance(exc, foam_run.FoamRunError):
+            raise foam_run.FoamRunError(exc.program, exc.log, exc.tail, f"{exc.summary}; the changed "
+                                        f"{'file was' if len(restored) == 1 else 'files were'} put back as "
+                                        f"they were ({', '.join(restored)})") from None
+        raise
     t, _, fields = foam_read.read_cell_fields(case)
     out: dict = {"case": str(case), "application": solver, "processes": processes, "time": t,
                  "steady": res.steady, "message": res.message, "wall_s": res.wall_s, "log": str(res.log)}
     out.update({s.address: s.text for s in settings})
     for name, values in sorted(fields.items()):  # one min/mean/max per scalar field, |v| for the others
+        if name.endswith(".orig"):  # a tutorial's pristine copy of a field (setFields starts from it): no result
+            continue
         v = values if values.ndim == 1 else np.linalg.norm(values, axis=1)
         tag = name if values.ndim == 1 else f"{name}_mag"
         out.update({f"{tag}_min": float(np.min(v)), f"{tag}_mean": float(np.mean(v)), f"{tag}_max": float(np.max(v))})
@@ -74,25 +95,84 @@ def run_existing(case: str | Path, show_progress: bool | None = None, sets: list
     return out
 
 
+# Characters OpenFOAM's fileName drops from a path (fileName::stripInvalid): blockMesh would mesh another folder
+_INVALID_IN_FOAM_PATH = re.compile(r"[\s\"']")
+
+
+def check_case_path(case: str | Path) -> None:
+    """Refuse (one line) a case path OpenFOAM cannot use: a space, a tab or a quote anywhere in its absolute
+    path (OpenFOAM's fileName strips them, so `/tmp/my case` would be read as `/tmp/mycase`)."""
+    full = str(Path(case).absolute())
+    bad = _INVALID_IN_FOAM_PATH.search(full)
+    if bad:
+        what = {" ": "a space", "\t": "a tab", '"': "a double quote", "'": "a quote"}.get(bad.group(0), "white space")
+        raise ParameterError("--case", str(case), f"a path without spaces or quotes: its absolute path {full!r} "
+                                                  f"holds {what}, which OpenFOAM's file names drop (blockMesh "
+                                                  f"would look for another folder); move or link the case")
+
+
+def _start_time(case: Path, settings) -> float:
+    given = next((s.text for s in settings if s.address == "system/controlDict:startTime"), None)
+    try:
+        value = given if given is not None else dictionaries.get(case, "system/controlDict", "startTime")
+        return float(value)
+    except (DictionaryError, TypeError, ValueError):
+        return 0.0
+
+
+def _written_times(case: Path, start: float) -> list[str]:
+    """The time folders after `start` (serial or reconstructed)."""
+    return [d.name for d in case.iterdir() if d.is_dir() and _is_number(d.name) and float(d.name) > start]
+
+
+def _no_time_written(case: Path, solver: str, start: float) -> str:
+    """Why a run that exited 0 left nothing but its start: the controlDict's endTime before its first write
+    time, or a program that solved nothing."""
+    def entry(name):
+        try:
+            return dictionaries.get(case, "system/controlDict", name)
+        except DictionaryError:
+            return None
+
+    end, interval, control, dt = entry("endTime"), entry("writeInterval"), entry("writeControl"), entry("deltaT")
+    try:
+        first = float(interval) * (float(dt) if str(control) == "timeStep" else 1.0)
+        if str(control) in ("timeStep", "runTime", "adjustableRunTime", "adjusted", "adjustable") \
+                and float(end) < start + first:
+            return (f"wrote no time after the start {start:g}: endTime {float(end):g} is before the first write "
+                    f"time {start + first:g} (writeControl {control}, writeInterval {interval}): only the initial "
+                    f"fields are there; raise endTime or lower writeInterval")
+    except (TypeError, ValueError):
+        pass
+    return (f"advanced no time: no time folder after the start {start:g} was written (is '{solver}' an OpenFOAM "
+            f"solver of this case?)")
+
+
 def existing_solver(case: str | Path, settings: list[dictionaries.Setting] | tuple = ()) -> str:
     """The solver a case folder names (controlDict's application, after `settings`), refused in one line when
-    no such program exists."""
+    it is no OpenFOAM application: the project's (build/bin) or Debian's (/usr/bin, linked to libOpenFOAM)."""
     name = next((s.text.strip('"') for s in settings if s.address == "system/controlDict:application"), None) \
         or dictionaries.application(case)
     try:
-        foam_env.program(name)
+        path = foam_env.program(name)
     except foam_env.FoamNotBuilt:
         raise dictionaries.DictionaryError("system/controlDict:application", name,
                                            f"no solver '{name}' in {foam_env.APPBIN} or /usr/bin") from None
+    if not foam_env.is_openfoam_application(path):
+        raise dictionaries.DictionaryError("system/controlDict:application", name,
+                                           f"{path} is no OpenFOAM application (not the project's, in "
+                                           f"{foam_env.APPBIN}, nor one of Debian's OpenFOAM programs)")
     return name
 
 
 DECOMPOSE = "system/decomposeParDict:numberOfSubdomains"
+MAX_SUBDOMAINS = 1024  # more processes than this are refused (decomposePar writes a folder for each)
 
 
 def existing_processes(case: str | Path, settings: list[dictionaries.Setting] | tuple = ()) -> int:
     """How many processes a case folder asks for: its system/decomposeParDict's numberOfSubdomains (after
-    `settings`; decomposePar, mpirun and reconstructPar then run it), 1 (serial) when it has none."""
+    `settings`; decomposePar, mpirun and reconstructPar then run it), 1 (serial) when it has none. Refused:
+    a count below 1 or not whole, above MAX_SUBDOMAINS, or above the mesh's cells (each subdomain needs one)."""
     given = next((s.text for s in settings if s.address == DECOMPOSE), None)
     if given is None:
         if not (Path(case) / "system" / "decomposeParDict").is_file():
@@ -104,6 +184,14 @@ def existing_processes(case: str | Path, settings: list[dictionaries.Setting] | 
         n = 0
     if n < 1:
         raise dictionaries.DictionaryError(DECOMPOSE, given, "a whole number >= 1 (1: serial)")
+    if n > MAX_SUBDOMAINS:
+        raise dictionaries.DictionaryError(DECOMPOSE, given, f"at most {MAX_SUBDOMAINS} subdomains (decomposePar "
+                                                             f"writes a processor folder for each)")
+    cells = foam_read.mesh_cells(case)
+    if cells is not None and n > cells:
+        raise dictionaries.DictionaryError(DECOMPOSE, given, f"at most the mesh's {cells} "
+                                                             f"{'cell' if cells == 1 else 'cells'} (each subdomain "
+                                                             f"needs one)")
     return n
 
 
@@ -114,6 +202,7 @@ def run_scene(scene: str, model: str, params: dict, case: str | Path | None = No
     An existing, non-empty case folder is never overwritten unless force=True (then it is replaced)."""
     p = scenes.resolve(scene, model, params)
     case = Path(case) if case is not None else _default_case(scene, model)
+    check_case_path(case)
     if case.exists() and (not case.is_dir() or any(case.iterdir())):
         if not force:
             raise ParameterError("case", str(case), "a new or empty folder (it exists and holds files; "
@@ -211,10 +300,13 @@ def _coarse_start(p: dict, model: str, params: dict, case: Path) -> tuple[dict |
 def _log_facts(log: Path) -> dict:
     """What the solver's log says beyond the fields: bounds that acted, pseudo-time steps taken back, and the
     accepted steps in which a limit changed the answer ("LIMITS at time ...": alpha's wall-gradient clamp, the
-    kappa_eff floor, a dropped negative EKT dissipation; the solver writes that line for accepted steps only)."""
+    kappa_eff floor, a dropped negative EKT dissipation; the solver writes that line for accepted steps only).
+
+    A step (each try of it) starts with its "Time = t" line, as in the stock solvers; a try taken back ends
+    with "REJECTED step", and the next try starts with its own "Time =" line."""
     bounded = rejected = limited = 0
     last_limits = None
-    pending = False  # a bound acted in the step now being solved; it counts if the step is accepted
+    pending = False  # a bound acted in the try now being solved; it counts if the try is accepted
     for line in log.read_text(errors="replace").splitlines():
         if line.startswith("BOUNDING"):
             pending = True
@@ -227,6 +319,7 @@ def _log_facts(log: Path) -> dict:
         elif line.startswith("Time = "):
             bounded += pending
             pending = False
+    bounded += pending
     return {"bounded_steps": bounded, "rejected_steps": rejected, "limited_steps": limited,
             "last_limits": last_limits}
 
@@ -277,6 +370,24 @@ def _is_number(s: str) -> bool:
         return False
 
 
+def _failed_exit(scene: str, model: str, params: dict, exc: Exception) -> int:
+    """3 (as `pydriver theory`) where the solver stopped for a temperature without bound and the theory has
+    no steady state either (elastic heating, MKT's runaway; the stability matrix's rule), else 1."""
+    if not any(word in str(exc) for word in ("THERMAL RUNAWAY", "DIVERGED")):
+        return 1
+    p = scenes.resolve(scene, model, params)
+    if scene == "plane-shear":
+        return EXIT_NO_STEADY_STATE if p["e"] >= 1.0 and p["e_wall"] >= 1.0 else 1
+    if scene != "simple-shear":
+        return 1
+    from pydriver.theory.homogeneous import simple_shear
+
+    state = simple_shear(p["phi"], p["e"], model, tau=p.get("tau") if model == "mkt" else None,
+                         g0_form=p.get("g0_form", "torquato"), mu_form=p.get("mu_form", "gd99"),
+                         k_form=p.get("k_form", "exponential"))
+    return 1 if state.steady else EXIT_NO_STEADY_STATE
+
+
 def main(argv: list[str]) -> int:
     ap = _parser()
     try:
@@ -291,6 +402,7 @@ def main(argv: list[str]) -> int:
             if args.case is None or args.scene is not None:
                 raise ParameterError("--existing", "given", "with --case DIR only (no scene: the case's own "
                                                             "dictionaries are run; --set FILE:ENTRY=VALUE changes them)")
+            check_case_path(args.case)
             sets = [dictionaries.parse_assignment(text) for text in args.sets]
             dictionaries.check(args.case, sets)
             existing_solver(args.case, sets)
@@ -300,6 +412,8 @@ def main(argv: list[str]) -> int:
         else:
             params = scenes.parse_sets(args.scene, args.sets)
             scenes.resolve(args.scene, args.model, params)
+            if args.case is not None:
+                check_case_path(args.case)
     except ParameterError as exc:
         print(f"pydriver run: {exc}", file=sys.stderr)
         return 2
@@ -322,7 +436,7 @@ def main(argv: list[str]) -> int:
         return 1
     except foam_run.FoamRunError as exc:
         print(f"pydriver run: {exc}", file=sys.stderr)
-        return 1
+        return 1 if args.existing else _failed_exit(args.scene, args.model, params, exc)
     if args.json:
         print(json.dumps(out, default=lambda o: None if isinstance(o, float) and not math.isfinite(o) else str(o)))
     else:

@@ -23,7 +23,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Iterable, Iterator
 
-from pydriver.atomic import write_text_atomic
+from pydriver.atomic import write_atomic, write_text_atomic
 from pydriver.theory.validation import ParameterError
 
 # what a user's case may hold besides its dictionaries that a fresh run neither needs nor may inherit
@@ -115,6 +115,9 @@ def _value_text(text: str, address: str) -> Any:
         data = None
     if data is None or list(data.keys()) != ["x"]:
         raise DictionaryError(address, text, "not one OpenFOAM value (a number, a word, a vector, a list, ...)")
+    if any(isinstance(t, float) and not math.isfinite(t) for t in _tokens(data["x"])):
+        raise DictionaryError(address, text, "not a finite number: beyond the largest double (1.8e308), it "
+                                             "would be read as inf")
     return data["x"]
 
 
@@ -244,12 +247,22 @@ class _Plan:
     text: str = ""
 
 
+def _real_path(case: Path, s: Setting) -> Path:
+    """The file a setting names, its symbolic links resolved; refused when that lies outside the case."""
+    path = case / s.file
+    real, top = path.resolve(), case.resolve()
+    if real != top and top not in real.parents:
+        raise DictionaryError(s.address, s.text, f"{s.file} is {real} through a symbolic link, outside the case "
+                                                 f"{top}: only the case's own files are changed")
+    return real
+
+
 def _plan(case: Path, settings: Iterable[Setting]) -> dict[str, _Plan]:
     """Parse each named file once and check every setting against it; nothing is written."""
     plans: dict[str, _Plan] = {}
     for s in settings:
         if s.file not in plans:
-            path = case / s.file
+            path = _real_path(case, s)
             parsed = _parse(path, s.file)
             plans[s.file] = _Plan(path, parsed, path.read_text(errors="replace"), [])
         plan = plans[s.file]
@@ -268,7 +281,13 @@ def check(case: str | Path, settings: Iterable[Setting]) -> None:
 
 
 def apply(case: str | Path, settings: Iterable[Setting]) -> list[Path]:
-    """Check every setting, then write each changed file once; returns the files written."""
+    """Check every setting, then write each changed file once; returns the files written.
+
+    Each entry's value is replaced in the file's own text (foamlib's parser finds where the entry stands), so
+    that the file's layout, comments and every other entry stay byte for byte: `git diff` shows one entry's
+    value changed. Where foamlib cannot place an entry (a file it cannot parse), the file is rewritten by
+    PyFoam instead, with a warning. Either way PyFoam reads the new text back and it must hold exactly the
+    values meant, or nothing is written."""
     case = Path(case)
     check(case, [])
     plans = _plan(case, list(settings))
@@ -276,16 +295,97 @@ def apply(case: str | Path, settings: Iterable[Setting]) -> list[Path]:
         for s, value in plan.changes:
             _parent(plan.parsed.content, s)[s.entry[-1]] = value
         _freeze_switches(plan.parsed.content)
-        with _WRITER, _exact_vectors():
-            text = str(plan.parsed)
-        _check_written(text, plan.parsed.content, plan.changes[0][0].file)
-        if text.startswith(_PYFOAM_BANNER):  # the user's own banner (everything before FoamFile) instead
-            banner = plan.original.split("FoamFile", 1)[0] if "FoamFile" in plan.original else ""
-            text = banner + text[len(_PYFOAM_BANNER):].lstrip("\n")
+        shown = plan.changes[0][0].file
+        text = _in_place(plan)
+        if text is None:
+            import warnings
+
+            warnings.warn(f"{shown}: foamlib cannot place the entry in the file's text; PyFoam rewrites the whole "
+                          f"file (its layout and some comments change)", stacklevel=2)
+            with _WRITER, _exact_vectors():
+                text = str(plan.parsed)
+            if text.startswith(_PYFOAM_BANNER):  # the user's own banner (everything before FoamFile) instead
+                banner = plan.original.split("FoamFile", 1)[0] if "FoamFile" in plan.original else ""
+                text = banner + text[len(_PYFOAM_BANNER):].lstrip("\n")
+        _check_written(text, plan.parsed.content, plan)
         plan.text = text
     for plan in plans.values():  # every file checked and rendered before the first is written
         write_text_atomic(plan.path, plan.text)
     return [p.path for p in plans.values()]
+
+
+def _in_place(plan: _Plan) -> str | None:
+    """The file's text with each setting's value replaced where it stands (None: foamlib cannot place one)."""
+    import warnings
+
+    from foamlib._files._parsing import ParsedFile
+
+    text = plan.original
+    for s, value in plan.changes:
+        try:
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore")  # foamlib warns of duplicate keywords it reads past
+                start, end = ParsedFile(text.encode()).entry_location(s.entry)
+        except Exception:  # foamlib's parser raises its own types; PyFoam's rewrite is the fallback
+            return None
+        raw = text.encode()
+        entry = raw[start:end].decode()
+        new = _entry_with_value(entry, s, value)
+        if new is None:
+            return None
+        text = (raw[:start] + new.encode() + raw[end:]).decode()
+    return text
+
+
+def _entry_with_value(entry: str, s: Setting, value: Any) -> str | None:
+    """`keyword   old;` as `keyword   new;`: the keyword, the spacing after it and anything after the value
+    kept; a dimensioned entry keeps its name and dimensions (only the number changes), a field becomes
+    `uniform X` when a bare number or vector is given."""
+    from PyFoam.Basics.DataStructures import Field
+
+    m = re.match(r"(\s*" + re.escape(s.entry[-1]) + r"|\s*\"" + re.escape(s.entry[-1]) + r"\")(\s+)", entry)
+    semi = entry.rstrip().rfind(";")
+    if m is None or semi < m.end():
+        return None
+    head, old, tail = entry[:m.end()], entry[m.end():semi], entry[semi:]
+    given = s.text.strip()
+    lead = old[:len(old) - len(old.lstrip())]
+    trail = old[len(old.rstrip()):]
+    body = old.strip()
+    if isinstance(value, Field) and not re.match(r"(non)?uniform\b", given):
+        body = f"uniform {given}"
+    elif _kind(value) == "dimensioned" and "[" in body and "[" not in given:
+        body = re.sub(r"\S+$", given, body)  # the number after the dimensions
+    elif _kind(value) == "dimensioned" and "[" in body:
+        body = body[:body.index("[")] + given  # a name before the dimensions kept
+    else:
+        body = given
+    return head + lead + body + trail + tail
+
+
+def snapshot(case: str | Path, settings: Iterable[Setting]) -> dict[str, tuple[Path, bytes]]:
+    """The bytes of every file `settings` name (before apply), to put back with `restore`."""
+    case = Path(case)
+    out: dict[str, tuple[Path, bytes]] = {}
+    for s in settings:
+        path = _real_path(case, s)
+        if s.file not in out and path.is_file():
+            out[s.file] = (path, path.read_bytes())
+    return out
+
+
+def restore(saved: dict[str, tuple[Path, bytes]]) -> list[str]:
+    """Write back the files of a snapshot that changed since; returns their names (relative to the case)."""
+    back = []
+    for name, (path, data) in saved.items():
+        try:
+            if path.read_bytes() == data:
+                continue
+        except OSError:
+            pass
+        write_atomic(path, lambda handle, data=data: handle.write(data), binary=True)
+        back.append(name)
+    return back
 
 
 @contextmanager
@@ -319,18 +419,31 @@ def _tokens(value: Any) -> list[Any]:
     return [value if isinstance(value, (int, float)) else str(value)]
 
 
-def _check_written(text: str, content: Any, shown: str) -> None:
-    """Refuse to write a file PyFoam would not read back as the values meant (a rounded number, a lost entry)."""
+def _check_written(text: str, content: Any, plan: "_Plan") -> None:
+    """Refuse to write a file PyFoam would not read back as the values meant (a rounded number, a lost entry);
+    the refusal names the file, the entry and what would have been read instead."""
     from PyFoam.RunDictionary.ParsedParameterFile import FoamStringParser
 
+    shown = plan.changes[0][0].file
     try:
         back = FoamStringParser(re.sub(r"FoamFile\s*\{[^}]*\}", "", text, count=1)).data
     except Exception as exc:
-        raise DictionaryError(shown, "", f"PyFoam cannot read back what it would write ({exc})") from None
+        raise DictionaryError(shown, "", f"PyFoam cannot read back what would be written ({exc}); the file is "
+                                         f"left as it was") from None
     for key in content.keys():
-        if key != "FoamFile" and (key not in back or _tokens(back[key]) != _tokens(content[key])):
-            raise DictionaryError(f"{shown}:{key}", "", "PyFoam would not write this entry back exactly; the "
-                                                        "file is left as it was")
+        if key == "FoamFile":
+            continue
+        if key not in back:
+            raise DictionaryError(f"{shown}:{key}", "", "the entry would be lost in writing; the file is left "
+                                                        "as it was")
+        want, got = _tokens(content[key]), _tokens(back[key])
+        if got != want:
+            named = [s for s, _ in plan.changes if s.entry[0] == key]
+            where = named[0].address if named else f"{shown}:{key}"
+            diff = next(((w, g) for w, g in zip(want, got) if w != g), (want[-1:], got[-1:]))
+            raise DictionaryError(where, named[0].text if named else "",
+                                  f"would not read back exactly from {shown} (meant {diff[0]!r}, read back "
+                                  f"{diff[1]!r}); the file is left as it was")
 
 
 def _freeze_switches(node: Any) -> None:

@@ -50,6 +50,24 @@ def program(name: str) -> str:
     return found
 
 
+def is_openfoam_application(path: str | os.PathLike) -> bool:
+    """Whether a program is an OpenFOAM application: the project's (build/bin) or one linked to OpenFOAM's
+    core library (every Debian OpenFOAM program is; /usr/bin/true, a script or another tool is not)."""
+    from pathlib import Path
+
+    path = Path(path).resolve()
+    if path.parent == APPBIN.resolve():
+        return True
+    try:
+        with open(path, "rb") as f:
+            head = f.read(4)
+            if head != b"\x7fELF":
+                return False
+            return b"libOpenFOAM.so" in f.read()
+    except OSError:
+        return False
+
+
 def missing_build(closures_only: bool = False) -> str | None:
     """None when the solver, the closures utility and both libraries are built; else what is missing."""
     need = [APPBIN / "granularClosures", LIBBIN / "libgranularKineticTheory.so"]

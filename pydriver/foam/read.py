@@ -119,6 +119,26 @@ def _is_time(name: str) -> bool:
         return False
 
 
+def mesh_cells(case: str | Path) -> int | None:
+    """The number of cells of a case's mesh: from constant/polyMesh/owner's note (nCells) when the mesh exists,
+    else from system/blockMeshDict's hex blocks; None when neither tells."""
+    case = Path(case)
+    owner = case / "constant" / "polyMesh" / "owner"
+    if owner.is_file():
+        with open(owner, errors="replace") as f:
+            m = re.search(r"nCells:\s*(\d+)", f.read(4096))
+        if m:
+            return int(m.group(1))
+    for mesh_dict in (case / "system" / "blockMeshDict", case / "constant" / "polyMesh" / "blockMeshDict"):
+        if mesh_dict.is_file():
+            text = re.sub(r"//[^\n]*|/\*.*?\*/", " ", mesh_dict.read_text(errors="replace"), flags=re.S)
+            blocks = re.findall(r"\bhex\s*\([^()]*\)\s*(?:\w+\s*)?\(\s*(\d+)\s+(\d+)\s+(\d+)\s*\)", text)
+            if blocks:
+                return sum(int(a) * int(b) * int(c) for a, b, c in blocks)
+            return None
+    return None
+
+
 def read_series(case: str | Path) -> np.ndarray:
     """Columns: time, mean Theta, min Theta, max Theta, mean alpha, solid volume, residual."""
     path = Path(case) / "postProcessing" / "granularFoam" / "0" / "series.dat"

@@ -175,7 +175,56 @@ def test_apply_keeps_every_other_entry(plane_case):
         assert "PyFoam" not in text
     solution = (plane_case / "system" / "fvSolution").read_text()
     assert re.search(r"\baccelerate\s+true;", solution), "switch words stay as written (PyFoam writes yes/no)"
-    assert re.search(r"\bd\s+\[ 0 1 0 0 0 0 0 \]\s+0\.01 ;", (plane_case / "constant/granularProperties").read_text())
+    # in place: the dimensions and the column alignment of the file kept (PyFoam wrote "d [ 0 1 0 0 0 0 0 ] 0.01 ;")
+    assert re.search(r"^d           \[0 1 0 0 0 0 0\] 0\.01;", (plane_case / "constant/granularProperties").read_text(),
+                     re.M)
+
+
+def _number_entries(path):
+    """(keyword path, number) of every plain-number entry of a dictionary file, as PyFoam reads it."""
+    return [(entry, value) for entry, value in _leaves(_parsed(path))
+            if isinstance(value, (int, float)) and not isinstance(value, bool)]
+
+
+def _shipped_dictionaries():
+    """Every dictionary of the committed cases and of the stock tutorial the fluidised bed comes from."""
+    from pydriver import setup_env
+
+    roots = [foam_env.CASES / name for name in ("simpleShear", "homogeneousCooling", "planeShear", "fluidisedBedMKT")]
+    stock = setup_env.OPENFOAM_SRC / setup_env.FLUIDISED_BED
+    if stock.is_dir():
+        roots.append(stock)
+    return [(root, p) for root in roots for p in sorted(root.rglob("*"))
+            if p.is_file() and p.parent.name in ("system", "constant", "0") and not p.name.startswith(".")]
+
+
+def test_a_one_entry_setting_changes_that_entry_alone(tmp_path):
+    """`--set FILE:ENTRY=VALUE` on each dictionary of the shipped cases and of the stock fluidisedBed tutorial:
+    the new file is the old one with that one value's text replaced, every other byte as it was (before,
+    PyFoam rewrote the whole file: alignment, blank lines, separators and number formats changed)."""
+    tried = 0
+    for root, path in _shipped_dictionaries():
+        numbers = _number_entries(path)
+        if not numbers:
+            continue
+        case = tmp_path / f"case{tried}"
+        shutil.copytree(root, case, ignore=shutil.ignore_patterns("polyMesh", "[1-9]*", "log.*"))
+        rel = path.relative_to(root).as_posix()
+        entry, old = numbers[-1]
+        new = "1234.5" if old != 1234.5 else "12.5"
+        before = (case / rel).read_text()
+        dictionaries.apply(case, [dictionaries.Setting(rel, entry, new)])
+        after = (case / rel).read_text()
+        a, b = before.splitlines(), after.splitlines()
+        changed = [i for i, (x, y) in enumerate(zip(a, b)) if x != y]
+        assert len(a) == len(b) and len(changed) == 1, (rel, entry, changed)
+        line_a, line_b = a[changed[0]], b[changed[0]]
+        head = line_a[:len(line_a) - len(line_a.lstrip())]
+        assert line_b.startswith(head) and new in line_b, (rel, line_a, line_b)
+        assert re.sub(re.escape(new), "X", line_b, count=1) == re.sub(r"(?<=\s)\S+(?=\s*;)", "X", line_a, count=1), \
+            (rel, line_a, line_b)
+        tried += 1
+    assert tried >= 15
 
 
 @needs_foam_dictionary

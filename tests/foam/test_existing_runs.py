@@ -8,6 +8,8 @@ they were and runs nothing."""
 from __future__ import annotations
 
 import json
+import re
+import shutil
 import subprocess
 import sys
 
@@ -33,7 +35,7 @@ def test_changed_restitution_gives_the_closures_T_star(tmp_path, capsys):
     old = homogeneous.simple_shear(p["phi"], p["e"], "mkt", kstar=p["kstar"]).T_star
     assert abs(want - old) > 0.5  # the change matters: e = 0.9 would fail below
     assert T_star == pytest.approx(want, rel=1e-9)  # steady tolerance 1e-13 per step; measured ~1e-15
-    assert "e 0.95;" in (case / "constant" / "granularProperties").read_text()
+    assert re.search(r"^e +0.95;", (case / "constant" / "granularProperties").read_text(), re.M)  # in place
 
 
 def test_changed_specularity_equals_the_writers_case(tmp_path):
@@ -107,3 +109,137 @@ def test_a_bad_subdomain_count_is_one_line_and_runs_nothing(tmp_path):
     assert proc.returncode == 2 and len(lines) == 1 and "Traceback" not in proc.stderr, proc.stderr
     assert "system/decomposeParDict:numberOfSubdomains" in lines[0] and ">= 1" in lines[0]
     assert tree_digest(case) == before and not list(case.glob("log.*"))
+
+
+# ------------------------------------------------------------------ issue 23: what an OpenFOAM user met
+FLUIDISED = foam_env.CASES / "fluidisedBedMKT"
+TC = "constant/turbulenceProperties.particles:RAS/MKTkineticTheoryCoeffs/tc"
+
+
+def _cli(case, *sets, cwd=None):
+    argv = [sys.executable, "-m", "pydriver", "run", "--existing", "--case", str(case), "--json"]
+    for s in sets:
+        argv += ["--set", s]
+    return subprocess.run(argv, capture_output=True, text=True, cwd=cwd or foam_env.REPO, timeout=300)
+
+
+def _one_line(proc, rc):
+    lines = proc.stderr.strip().splitlines()
+    assert proc.returncode == rc and len(lines) == 1 and "Traceback" not in proc.stderr, proc.stderr
+    return lines[0]
+
+
+def _bed(tmp_path):
+    return dictionaries.clone_case(FLUIDISED, tmp_path / "bed")
+
+
+def test_a_run_that_reaches_no_write_time_fails_and_says_why(tmp_path):
+    """endTime 0.004 below the first write time 0.01: before, rc 0 with the initial fields as the result (and
+    alpha.particles.orig among them); now rc 1 naming endTime and the first write time, the case as it was."""
+    case = _bed(tmp_path)
+    control = (case / "system" / "controlDict").read_bytes()
+    line = _one_line(_cli(case, "system/controlDict:endTime=0.004"), 1)
+    assert "twoPhaseEulerFoam" in line and "endTime 0.004 is before the first write time 0.01" in line, line
+    assert (case / "system" / "controlDict").read_bytes() == control  # the setting was put back
+
+
+def test_a_run_that_writes_lists_no_orig_fields(tmp_path):
+    """Two steps written: the result is the written time, and the tutorial's *.orig copies are no result."""
+    case = _bed(tmp_path)
+    out = run_cli.run_existing(case, show_progress=False, sets=["system/controlDict:endTime=0.0004",
+                                                                "system/controlDict:writeInterval=0.0002"])
+    assert out["time"] == pytest.approx(0.0004) and "alpha.particles_mean" in out
+    assert not [k for k in out if ".orig" in k]
+
+
+def test_a_sweep_case_that_writes_no_time_counts_as_failed(tmp_path):
+    from pydriver.study.sweeps import load_sweep, run_sweep
+
+    template = _bed(tmp_path)
+    spec = tmp_path / "sweep.toml"
+    spec.write_text('case = "bed"\n[parameters]\n"system/controlDict:endTime" = [0.004]\n')
+    summary = run_sweep(load_sweep(spec), tmp_path / "out", progress=False)
+    assert summary.cases_done == 0 and summary.cases_failed == 1, summary
+    assert "before the first write time" in str(summary.failures)
+
+
+def test_a_value_the_solver_refuses_is_put_back(tmp_path):
+    """tc = -1 passes the up-front kind check (a number) and MKTkineticTheory refuses it: the dictionary is put
+    back byte for byte, and the line says so (before, -1 stayed in the user's file)."""
+    case = _bed(tmp_path)
+    path = case / "constant" / "turbulenceProperties.particles"
+    before = path.read_bytes()
+    line = _one_line(_cli(case, f"{TC}=-1"), 1)
+    assert "tc" in line and "put back" in line and "turbulenceProperties.particles" in line, line
+    assert path.read_bytes() == before
+
+
+def test_only_openfoam_applications_run(tmp_path):
+    """application = true (coreutils' /usr/bin/true): before, exit 0 with the untouched initial fields; now
+    refused in one line, nothing run or written."""
+    case = case_writer.write_case(scenes.resolve("simple-shear", "kt", {}), tmp_path / "case")
+    before = tree_digest(case)
+    for app in ("true", "bash"):
+        line = _one_line(_cli(case, f"system/controlDict:application={app}"), 2)
+        assert "system/controlDict:application" in line and "no OpenFOAM application" in line, line
+    assert tree_digest(case) == before and not list(case.glob("log.*"))
+
+
+def test_an_application_that_advances_no_time_fails(tmp_path):
+    """An OpenFOAM program that solves nothing (foamListTimes) exits 0 and writes no time: refused after it."""
+    case = case_writer.write_case(scenes.resolve("simple-shear", "kt", {}), tmp_path / "case")
+    line = _one_line(_cli(case, "system/controlDict:application=foamListTimes"), 1)
+    assert "advanced no time" in line or "wrote no time" in line, line
+    assert "application" in (case / "system" / "controlDict").read_text()
+    assert "foamListTimes" not in (case / "system" / "controlDict").read_text()  # put back
+
+
+def test_a_setting_through_a_symbolic_link_out_of_the_case_is_refused(tmp_path):
+    case = case_writer.write_case(scenes.resolve("simple-shear", "kt", {}), tmp_path / "case")
+    outside = tmp_path / "elsewhere"
+    outside.mkdir()
+    shutil.copy(case / "constant" / "granularProperties", outside / "granularProperties")
+    (case / "constlink").symlink_to(outside, target_is_directory=True)
+    before = (outside / "granularProperties").read_bytes()
+    line = _one_line(_cli(case, "constlink/granularProperties:e=0.5"), 2)
+    assert "constlink/granularProperties:e" in line and "outside the case" in line, line
+    assert (outside / "granularProperties").read_bytes() == before
+    # a link that stays inside the case is followed, and the file it points at is changed
+    (case / "inner").symlink_to(case / "constant", target_is_directory=True)
+    dictionaries.apply(case, [dictionaries.parse_assignment("inner/granularProperties:e=0.5")])
+    assert (case / "inner").is_symlink() and "e           0.5;" in (case / "constant/granularProperties").read_text()
+
+
+def test_more_subdomains_than_cells_or_the_limit_are_refused(tmp_path):
+    case = case_writer.write_case(scenes.resolve("simple-shear", "kt", {}), tmp_path / "case")
+    (case / "system" / "decomposeParDict").write_text(case_writer._decompose(
+        {**scenes.resolve("plane-shear", "kt", {}), "processes": 2}))
+    before = tree_digest(case)
+    line = _one_line(_cli(case, f"{run_cli.DECOMPOSE}=1000000"), 2)
+    assert run_cli.DECOMPOSE in line and f"at most {run_cli.MAX_SUBDOMAINS}" in line, line
+    line = _one_line(_cli(case), 2)  # 2 subdomains, one cell (from the blockMeshDict: no mesh yet)
+    assert run_cli.DECOMPOSE in line and "the mesh's 1 cell" in line, line
+    assert tree_digest(case) == before and not list(case.glob("processor*"))
+
+
+def test_a_number_beyond_a_double_names_the_entry_and_why(tmp_path):
+    case = case_writer.write_case(scenes.resolve("simple-shear", "kt", {}), tmp_path / "case")
+    before = tree_digest(case)
+    line = _one_line(_cli(case, "constant/granularProperties:e=1e999"), 2)
+    assert "constant/granularProperties:e" in line and "1e999" in line and "not a finite number" in line, line
+    assert "PyFoam would not write" not in line and tree_digest(case) == before
+
+
+@pytest.mark.parametrize("scene", [None, "simple-shear"])
+def test_a_case_path_with_a_space_is_refused_up_front(tmp_path, scene):
+    """OpenFOAM's fileName drops the space (blockMesh then looks for another folder): refused in one line."""
+    folder = tmp_path / "my cases" / "case"
+    if scene is None:
+        case_writer.write_case(scenes.resolve("simple-shear", "kt", {}), folder)
+        proc = _cli(folder)
+    else:
+        proc = subprocess.run([sys.executable, "-m", "pydriver", "run", scene, "--case", str(folder)],
+                              capture_output=True, text=True, cwd=foam_env.REPO, timeout=120)
+    line = _one_line(proc, 2)
+    assert "--case" in line and "space" in line, line
+    assert not list(folder.glob("log.*"))
