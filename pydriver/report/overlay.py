@@ -4,7 +4,8 @@ in one view, and saves a screenshot: `pvbatch overlay.py` (headless: `xvfb-run -
 
 Both are in metres with the lower wall at y = 0 (the case writer's blockMeshDict and the DEM's box share
 that frame), so no transform is applied: the continuum's Theta colours the channel, the particles are
-Point Gaussians scaled by their radius, the walls' particles grey.
+Point Gaussians scaled by their radius, the walls' particles grey. The colour bar is titled with the field and
+its unit (BAR_TITLE, BAR_UNIT) and labelled with numbers, dark on the white background.
 """
 
 from __future__ import annotations
@@ -58,6 +59,21 @@ ColorBy(continuum, ("CELLS", "Theta"))
 continuum.RescaleTransferFunctionToDataRange(True, False)
 continuum.SetScalarBarVisibility(view, True)
 continuum.Opacity = 0.5
+# the colour bar: the field and its unit as the title, numbers at the ends and between, dark on the white
+# background (ParaView's default text is white: on this background neither title nor numbers showed)
+bar = GetScalarBar(GetColorTransferFunction("Theta"), view)
+bar.Title = {bar_title!r}
+bar.ComponentTitle = {bar_unit!r}
+bar.TitleColor = [0.0, 0.0, 0.0]
+bar.LabelColor = [0.0, 0.0, 0.0]
+bar.TitleFontSize = 16
+bar.LabelFontSize = 14
+bar.DrawTickLabels = 1
+bar.AddRangeLabels = 1
+bar.AutomaticLabelFormat = 0
+bar.LabelFormat = "%-#6.2e"
+bar.RangeLabelFormat = "%-#6.2e"
+bar.Visibility = 1
 
 # the DEM: the particle frames (PVD of VTU point clouds), last frame, Point Gaussians of the true radius
 dem = PVDReader(FileName=PARTICLES)
@@ -83,6 +99,10 @@ print("overlay written to", SCREENSHOT)
 '''
 
 
+BAR_TITLE = "Theta, granular temperature"
+BAR_UNIT = "(m^2/s^2)"
+
+
 def write_overlay_script(script: str | Path, foam_case: str | Path, particles_pvd: str | Path,
                          screenshot: str | Path, size: tuple[int, int] = (1000, 700)) -> Path:
     """Write the ParaView script for a case folder (its case.foam is created if missing) and a DEM PVD."""
@@ -92,7 +112,7 @@ def write_overlay_script(script: str | Path, foam_case: str | Path, particles_pv
         foam_file.touch()  # ParaView's OpenFOAM reader opens the case through an empty .foam file
     text = _TEMPLATE.format(script_name=script.name, foam=str(foam_file.resolve()),
                             pvd=str(Path(particles_pvd).resolve()), png=str(Path(screenshot).resolve()),
-                            width=size[0], height=size[1])
+                            width=size[0], height=size[1], bar_title=BAR_TITLE, bar_unit=BAR_UNIT)
     write_text_atomic(script, text)
     return script
 

@@ -14,10 +14,9 @@ import pytest
 from pydriver.report.overlay import render, write_overlay_script
 
 PVBATCH, XVFB = shutil.which("pvbatch"), shutil.which("xvfb-run")
-pytestmark = [pytest.mark.openfoam,
-              pytest.mark.skipif(PVBATCH is None or XVFB is None,
-                                 reason="ParaView's pvbatch or xvfb-run is missing: run "
-                                        "`python3 -m pydriver setup --with-paraview`")]
+needs_paraview = pytest.mark.skipif(PVBATCH is None or XVFB is None,
+                                    reason="ParaView's pvbatch or xvfb-run is missing: run "
+                                           "`python3 -m pydriver setup --with-paraview`")
 
 
 def _particles(out: Path, L: float, H: float, W: float, d: float) -> Path:
@@ -39,6 +38,8 @@ def _particles(out: Path, L: float, H: float, W: float, d: float) -> Path:
     return pvd
 
 
+@pytest.mark.openfoam
+@needs_paraview
 def test_pvbatch_renders_case_and_particles_in_one_view(tmp_path: Path) -> None:
     from pydriver.foam.command import run_scene
 
@@ -58,3 +59,64 @@ def test_pvbatch_renders_case_and_particles_in_one_view(tmp_path: Path) -> None:
     distinct = np.unique(np.round(image[coloured] * 8).astype(int), axis=0)
     assert len(distinct) > 20, f"only {len(distinct)} colours drawn"
     assert image[coloured].std(axis=0).max() > 0.1
+
+
+_STUB = '''"""A stand-in for paraview.simple that records what a script sets (no ParaView needed)."""
+SET = []
+__all__ = ["GetActiveViewOrCreate", "OpenFOAMReader", "ForceTime", "Show", "ColorBy", "PVDReader",
+           "GetColorTransferFunction", "GetScalarBar", "Render", "SaveScreenshot"]
+
+
+class _Proxy:
+    def __init__(self, name):
+        object.__setattr__(self, "_name", name)
+
+    def __getattr__(self, key):
+        return _Proxy(f"{self._name}.{key}")
+
+    def __setattr__(self, key, value):
+        SET.append((self._name, key, value))
+
+    def __call__(self, *args, **kwargs):
+        return _Proxy(f"{self._name}()")
+
+    def __iter__(self):
+        return iter([0.0])
+
+
+def __getattr__(name):
+    return _Proxy(name)
+
+
+def GetScalarBar(lut, view):
+    return _Proxy("ScalarBar")
+'''
+
+
+def test_the_colour_bar_has_a_title_with_the_unit_and_numbers(tmp_path: Path, monkeypatch) -> None:
+    """Without ParaView: the script run against a stand-in paraview.simple sets the colour bar's title (field
+    and unit), its tick and range labels, and dark text on the white background (results/overlay.png had
+    neither title nor numbers: ParaView's default white text on the white view)."""
+    import runpy
+    import sys
+
+    from pydriver.report import overlay
+
+    pkg = tmp_path / "stub" / "paraview"
+    pkg.mkdir(parents=True)
+    (pkg / "__init__.py").write_text("")
+    (pkg / "simple.py").write_text(_STUB)
+    monkeypatch.syspath_prepend(str(tmp_path / "stub"))
+    for name in [m for m in sys.modules if m == "paraview" or m.startswith("paraview.")]:
+        monkeypatch.delitem(sys.modules, name)
+    case = tmp_path / "case"
+    case.mkdir()
+    script = write_overlay_script(tmp_path / "overlay.py", case, tmp_path / "particles.pvd", tmp_path / "o.png")
+    runpy.run_path(str(script), run_name="__main__")
+    import paraview.simple as stub
+
+    bar = {key: value for name, key, value in stub.SET if name == "ScalarBar"}
+    assert "Theta" in bar["Title"] and bar["ComponentTitle"] == "(m^2/s^2)" == overlay.BAR_UNIT
+    assert bar["DrawTickLabels"] == 1 and bar["AddRangeLabels"] == 1 and bar["Visibility"] == 1
+    assert "e" in bar["LabelFormat"] and "e" in bar["RangeLabelFormat"]
+    assert bar["TitleColor"] == bar["LabelColor"] == [0.0, 0.0, 0.0]  # dark on the white background
