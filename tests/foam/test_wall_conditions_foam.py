@@ -9,6 +9,8 @@ functions and closures evaluated at the written face values (alpha_b from alpha'
                with k_b = kappa           for fluxForm conductive (the conductive flux kappa dT/dn alone),
                     k_b = kappa_eff       for fluxForm total (the whole flux kappa dT/dn + kappa_phi dphi/dn at
                     = kappa - kappa_phi (dp/dT)/(dp/dphi)   uniform pressure, as pydriver.theory.plane_shear_bvp)
+    grad-alpha heat flux (both forms, the part of the wall flux the solver adds explicitly), as the condition
+    writes it (alphaHeatFluxDensity): q_alpha = kappa_phi dphi/dn = -kappa_phi (p/T)/(dp/dphi) (Theta_b - Theta_c) delta
 
 delta = 1/(distance from the cell centre to the face). Both wall forms (mfix: chi_w = g0, paper: eqs. 22-25),
 a wall restitution different from e and a specularity other than the default, so that a swapped entry shows.
@@ -34,12 +36,16 @@ SPECULARITY = 0.3
 RTOL = 1e-7
 
 
-def _kappa_eff(tr: cl.Transport, phi: float, T: float, mat: cl.Granular) -> float:
-    """kappa - kappa_phi (dp/dT)/(dp/dphi): dp/dT = p/T exactly, dp/dphi by a central difference of p."""
+def _dp_dphi(phi: float, T: float, mat: cl.Granular) -> float:
+    """dp/dphi at fixed T by a central difference of the Python pressure."""
     h = 1e-6 * phi
     assert not phi - h < cl.PHI_TORQUATO_SWITCH < phi + h
-    dp_dphi = (cl.transport(phi + h, T, mat).pressure - cl.transport(phi - h, T, mat).pressure) / (2.0 * h)
-    return float(tr.conductivity - tr.phi_conductivity * (tr.pressure / T) / dp_dphi)
+    return float(cl.transport(phi + h, T, mat).pressure - cl.transport(phi - h, T, mat).pressure) / (2.0 * h)
+
+
+def _kappa_eff(tr: cl.Transport, phi: float, T: float, mat: cl.Granular) -> float:
+    """kappa - kappa_phi (dp/dT)/(dp/dphi): dp/dT = p/T exactly."""
+    return float(tr.conductivity - tr.phi_conductivity * (tr.pressure / T) / _dp_dphi(phi, T, mat))
 
 
 # fluxForm total with kappa in place of kappa_eff (the bug of issue 13) misses the condition by 1.8e-4 of max(G, D)
@@ -82,3 +88,9 @@ def test_wall_conditions_against_python(tmp_path, wall_form, flux_form):
         assert abs(flux_in - (G - D)) < RTOL * max(G, D), \
             (f"{patch}, fluxForm {flux_form}: k dTheta/dn = {flux_in:.10e} but G - D = {G - D:.10e} "
              f"(G {G:.6e}, D {D:.6e}, k = {'kappa' if flux_form == 'conductive' else 'kappa_eff'})")
+        # the grad-alpha heat flux through the face, against its closed form at (phi_b, T_b)
+        q_alpha = float(read_patch_entry(case, t, "Theta", patch, "alphaHeatFluxDensity")[0])
+        dT_dn = (T_b - T_c) * delta
+        want = -float(tr.phi_conductivity) * (float(tr.pressure) / T_b) / _dp_dphi(phi_b, T_b, mat) * dT_dn
+        assert abs(want) > 1e-3 * abs(flux_in) > 0  # not a vanishing term (1-2 % of the conductive flux here)
+        assert q_alpha == pytest.approx(want, rel=RTOL, abs=0), f"{patch}, fluxForm {flux_form}: grad-alpha heat flux"

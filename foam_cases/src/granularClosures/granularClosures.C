@@ -13,7 +13,9 @@ Description
     dictionary's restitution; tc stays as the dictionary gives it).
 
     Output: one header line, then one line a point, columns separated by
-    blanks, each value with 17 significant digits.
+    blanks, each value with 17 significant digits. pressure, dpdphi, eta,
+    lambda, kappa and kappaPhi are closures::transport()'s, what the solver
+    uses (closures::correct).
 \*---------------------------------------------------------------------------*/
 
 #include "argList.H"
@@ -102,6 +104,9 @@ int main(int argc, char *argv[])
             isA<granular::dissipationModels::EKT>(c.dissipation());
         const scalar nan = std::numeric_limits<scalar>::quiet_NaN();
         const granular::coefficients s = c.dimensionless(phi);
+        // the transport coefficients as the solver gets them (closures::correct)
+        scalar p, dpdphi, eta, lambda, kappa, kappaPhi;
+        c.transport(phi, T, p, dpdphi, eta, lambda, kappa, kappaPhi);
         std::printf
         (
             "%.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g"
@@ -109,9 +114,7 @@ int main(int argc, char *argv[])
             " %.17g %.17g %.17g %.17g %.17g %.17g %.17g\n",
             phi, e, T, divU, s.g0, s.dg0, s.cStar, s.pStar, s.etaStar,
             s.gammaStar, s.kappaStar, s.muStar, s.zetaStar,
-            c.pressure(phi, T), c.dPressuredPhi(phi, T),
-            c.shearViscosity(phi, T), c.bulkViscosity(phi, T),
-            c.conductivity(phi, T), c.phiConductivity(phi, T),
+            p, dpdphi, eta, lambda, kappa, kappaPhi,
             c.dissipationKT(phi, T), c.collisionRate(phi, T), c.K(phi, T),
             c.dlnKdT(phi, T), cEkt ? cEkt->length(phi) : nan,
             cEkt ? cEkt->Gamma(phi, T, divU) : nan, c.dissipation(phi, T, divU),

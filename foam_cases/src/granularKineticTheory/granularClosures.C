@@ -192,9 +192,13 @@ Foam::scalar Foam::granular::closures::eta0(scalar T) const
 }
 
 
+// The single-value accessors are transport() itself: one formula each, the
+// same numbers the solver uses (the granularClosures utility prints them)
 Foam::scalar Foam::granular::closures::pressure(scalar phi, scalar T) const
 {
-    return rho_*phi*T*dimensionless(phi).pStar;
+    scalar p, dpdphi, eta, lambda, kappa, kappaPhi;
+    transport(phi, T, p, dpdphi, eta, lambda, kappa, kappaPhi);
+    return p;
 }
 
 
@@ -203,8 +207,9 @@ Foam::scalar Foam::granular::closures::dPressuredPhi
     scalar phi, scalar T
 ) const
 {
-    const scalar chi = g0(phi);
-    return rho_*T*(1.0 + 2.0*(1.0 + e_)*(2.0*phi*chi + sq(phi)*dg0(phi)));
+    scalar p, dpdphi, eta, lambda, kappa, kappaPhi;
+    transport(phi, T, p, dpdphi, eta, lambda, kappa, kappaPhi);
+    return dpdphi;
 }
 
 
@@ -213,7 +218,9 @@ Foam::scalar Foam::granular::closures::shearViscosity
     scalar phi, scalar T
 ) const
 {
-    return eta0(T)*dimensionless(phi).etaStar;
+    scalar p, dpdphi, eta, lambda, kappa, kappaPhi;
+    transport(phi, T, p, dpdphi, eta, lambda, kappa, kappaPhi);
+    return eta;
 }
 
 
@@ -222,7 +229,9 @@ Foam::scalar Foam::granular::closures::bulkViscosity
     scalar phi, scalar T
 ) const
 {
-    return eta0(T)*dimensionless(phi).gammaStar;
+    scalar p, dpdphi, eta, lambda, kappa, kappaPhi;
+    transport(phi, T, p, dpdphi, eta, lambda, kappa, kappaPhi);
+    return lambda;
 }
 
 
@@ -231,7 +240,9 @@ Foam::scalar Foam::granular::closures::conductivity
     scalar phi, scalar T
 ) const
 {
-    return 3.75*eta0(T)*dimensionless(phi).kappaStar;
+    scalar p, dpdphi, eta, lambda, kappa, kappaPhi;
+    transport(phi, T, p, dpdphi, eta, lambda, kappa, kappaPhi);
+    return kappa;
 }
 
 
@@ -240,7 +251,9 @@ Foam::scalar Foam::granular::closures::phiConductivity
     scalar phi, scalar T
 ) const
 {
-    return T*(3.75*eta0(T))*dimensionless(phi).muStar/phi;
+    scalar p, dpdphi, eta, lambda, kappa, kappaPhi;
+    transport(phi, T, p, dpdphi, eta, lambda, kappa, kappaPhi);
+    return kappaPhi;
 }
 
 
@@ -264,6 +277,7 @@ void Foam::granular::closures::transport
     const scalar visc0 = eta0(T);
     const scalar kappa0 = 3.75*visc0;
     p = rho_*phi*T*c.pStar;
+    // d(phi p*)/dphi at fixed T: the only copy of dp/dphi
     dpdphi =
         rho_*T*(1.0 + 2.0*(1.0 + e_)*(2.0*phi*c.g0 + sq(phi)*c.dg0));
     eta = visc0*c.etaStar;

@@ -113,6 +113,8 @@ public:
     coefficients dimensionless(scalar phi, scalar e) const;
 
     scalar eta0(scalar T) const;
+    //- The six transport coefficients one at a time: each is transport()'s
+    //  output (one formula, the one the solver uses through correct())
     scalar pressure(scalar phi, scalar T) const;
     //- dp/dphi at fixed T
     scalar dPressuredPhi(scalar phi, scalar T) const;

@@ -258,12 +258,23 @@ void Foam::JohnsonJacksonGranularThetaFvPatchScalarField::write
     }
     os.writeEntry("form", granular::wallChiFormNames[form_]);
     os.writeEntry("fluxForm", fluxFormNames[fluxForm_]);
+    const objectRegistry& obr = db();
+    if
+    (
+        obr.foundObject<volScalarField>("p")
+     && obr.foundObject<volScalarField>("dpdalpha")
+     && obr.foundObject<volScalarField>("kappaPhi")
+    )
+    {
+        alphaHeatFluxDensity()().writeEntry("alphaHeatFluxDensity", os);
+    }
     writeEntry("value", os);
 }
 
 
 Foam::tmp<Foam::scalarField>
-Foam::JohnsonJacksonGranularThetaFvPatchScalarField::alphaHeatFlux() const
+Foam::JohnsonJacksonGranularThetaFvPatchScalarField::alphaHeatFluxDensity()
+const
 {
     tmp<scalarField> tq(new scalarField(patch().size(), Zero));
     scalarField& q = tq.ref();
@@ -275,13 +286,19 @@ Foam::JohnsonJacksonGranularThetaFvPatchScalarField::alphaHeatFlux() const
         patch().lookupPatchField<volScalarField, scalar>("dpdalpha");
     const scalarField& kpb =
         patch().lookupPatchField<volScalarField, scalar>("kappaPhi");
-    const scalarField& magSf = patch().magSf();
     forAll(q, facei)
     {
         const scalar dpdT = pb[facei]/max(Tb[facei], VSMALL);
-        q[facei] = -kpb[facei]*dpdT/db[facei]*dTdn[facei]*magSf[facei];
+        q[facei] = -kpb[facei]*dpdT/db[facei]*dTdn[facei];
     }
     return tq;
+}
+
+
+Foam::tmp<Foam::scalarField>
+Foam::JohnsonJacksonGranularThetaFvPatchScalarField::alphaHeatFlux() const
+{
+    return alphaHeatFluxDensity()*patch().magSf();
 }
 
 

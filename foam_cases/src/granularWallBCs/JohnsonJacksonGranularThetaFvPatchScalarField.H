@@ -13,7 +13,8 @@ Description
         (floored at kappa/10 as the solver's implicit part is; the faces
         where the floor acts are counted, kappaFloored())
     The grad-alpha heat flux through the wall face, alphaHeatFlux(), is
-    kappa_phi dalpha/dn at uniform pressure for both forms.
+    kappa_phi dalpha/dn at uniform pressure for both forms; its density
+    (W/m^2) is written as the entry alphaHeatFluxDensity (for checking).
     Written as a mixed (Robin) condition with D linearised in Theta:
         refValue = G/a, valueFraction = a/(a + k deltaCoeffs), a = D/Theta,
         k = kappa (conductive) or kappa_eff (total).
@@ -118,9 +119,14 @@ public:
     fluxFormType fluxForm() const { return fluxForm_; }
     granular::wallChiForm form() const { return form_; }
 
-    //- The grad-alpha heat flux through the faces (W, into the medium
-    //  positive as kappa_phi snGrad(alpha) |Sf|): kappa_phi dalpha/dn at
-    //  uniform pressure, dalpha/dn = -(p_T/p_alpha) dTheta/dn
+    //- The grad-alpha heat flux density at the faces (W/m^2, into the
+    //  medium positive as kappa_phi snGrad(alpha)): kappa_phi dalpha/dn at
+    //  uniform pressure, dalpha/dn = -(p_T/p_alpha) dTheta/dn, i.e.
+    //  -kappa_phi (p/Theta)/(dp/dalpha) snGrad(Theta). Written with the
+    //  field as alphaHeatFluxDensity (where p, dpdalpha, kappaPhi exist)
+    tmp<scalarField> alphaHeatFluxDensity() const;
+
+    //- The grad-alpha heat flux through the faces (W): the density |Sf|
     tmp<scalarField> alphaHeatFlux() const;
 
     //- Faces where kappa_eff fell below kappa/10 at the last update
