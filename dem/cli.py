@@ -1,7 +1,9 @@
 """Command line: `python -m dem {simple-shear,plane-shear,cooling} [--set KEY=VALUE ...] [--out DIR] [--json]`.
 
 Also reached as `pydriver dem ...` (the driver calls dem.cli.main(sys.argv[2:])). Bad input gives one
-line on stderr naming the parameter, its value and the allowed range, and exit code 2.
+line on stderr naming the parameter, its value and the allowed range, and exit code 2; a failed run or a
+full disk 1; Ctrl-C 130. The run checkpoints every CHECKPOINT_WALL_S s of wall time into --out, and the
+same command rerun into an --out holding a checkpoint continues from it (as --restart would).
 """
 from __future__ import annotations
 
@@ -13,6 +15,7 @@ from dataclasses import fields
 from pathlib import Path
 
 ALIASES = {"N": "particles", "n": "particles", "k_n": "kn", "k*": "kstar", "restitution": "e"}
+CHECKPOINT_WALL_S = 30.0  # a killed run loses at most about this much work; a checkpoint costs milliseconds
 
 
 from pydriver.arguments import OneLineParser, UsageError
@@ -113,7 +116,11 @@ def main(argv: list[str] | None = None) -> int:
             return 0
         params.validate()
         from .scenes import build
-        build(params)  # checks dt against t_DEM/50, phi against the start that fits, box size
+        try:
+            build(params)  # checks dt against t_DEM/50, phi against the start that fits, box size
+        except ArithmeticError as exc:  # in range one by one, but a derived value (kn from gammadot^2) overflows
+            keys = ", ".join(sorted(ns.given)) or "the defaults"
+            raise ValueError(f"{keys}: allowed values whose derived quantities are finite numbers ({exc})") from None
         if ns.engine == "lammps":
             from .lammps import _check_supported
             _check_supported(params)  # cooling and size distributions are refused before anything runs
@@ -126,22 +133,39 @@ def main(argv: list[str] | None = None) -> int:
         print(f"dem: error: {exc}", file=sys.stderr)
         return 2
     from .runner import air_check, default_gas, run
+    from .output import CheckpointError
     out = ns.out or str(Path("runs") / "dem" / f"{params.scene}-{time.strftime('%Y%m%d-%H%M%S')}")
+    found = Path(out) / "checkpoint.npz"
+    resume = ns.engine == "dem" and ns.restart is None and found.is_file()  # a killed run: continue, not overwrite
     try:
         if ns.engine == "lammps":
             from .lammps import run as run_lammps
             res = run_lammps(params, out=out, processes=ns.processes, progress=not ns.quiet)
         else:
-            res = run(params, out=out, progress=not ns.quiet, restart=ns.restart)
+            if resume and not ns.quiet:
+                print(f"dem: continuing from {found} (the checkpoint of an earlier run into this --out)",
+                      file=sys.stderr)
+            res = run(params, out=out, progress=not ns.quiet, restart=found if resume else ns.restart,
+                      checkpoint_wall_s=CHECKPOINT_WALL_S)
     except RuntimeError as exc:  # LAMMPS itself failed: its first ERROR line
         print(f"dem: error: {exc}", file=sys.stderr)
         return 1
     except KeyboardInterrupt:
-        print("dem: interrupted", file=sys.stderr)
+        print("dem: interrupted: rerunning the same command with the same --out continues from the last "
+              "checkpoint", file=sys.stderr)
         return 130
+    except CheckpointError as exc:
+        if resume:  # not this run's: refused rather than overwritten
+            exc = CheckpointError(f"--out {out} holds the checkpoint of another run ({exc}); give another --out, "
+                                  f"or remove {found} to start afresh")
+        print(f"dem: error: {exc}", file=sys.stderr)
+        return 2
     except (ValueError, FileNotFoundError, KeyError) as exc:
         print(f"dem: error: {exc}", file=sys.stderr)
         return 2
+    except OSError as exc:  # a full or unwritable disk: a write() names no file, the output folder then
+        print(f"dem: error: cannot write {exc.filename or out}: {exc.strerror or exc}", file=sys.stderr)
+        return 1
     summ = res.summary()
     from pydriver.theory.material import parse_gas
 

@@ -104,7 +104,8 @@ def write_data(path: Path, s: System, rho: float, types: np.ndarray | None = Non
     lines += ["", "Velocities", ""]
     for i in range(s.n):
         lines.append(f"{ids[i]} {_f(vel[i, 0])} {_f(vel[i, 1])} {_f(vel[i, 2])} 0 0 0")
-    path.write_text("\n".join(lines) + "\n")
+    from pydriver.atomic import write_text_atomic
+    write_text_atomic(path, "\n".join(lines) + "\n")  # a full disk leaves no truncated start.data behind
 
 
 def _gran_hooke(kn: float, gamma_n: float, mu: float, kt_ratio: float) -> str:

@@ -41,7 +41,9 @@ def dumps(obj: dict) -> str:
 def write_csv(path: Path, columns: dict[str, Iterable[float]]) -> None:
     names = list(columns)
     data = np.column_stack([np.asarray(list(columns[k]), dtype=float) for k in names]) if names else np.zeros((0, 0))
-    np.savetxt(path, data, delimiter=",", header=",".join(names), comments="", fmt="%.10g")
+    # atomic: a full disk leaves the old file or none, and the error names the file
+    write_atomic(path, lambda handle: np.savetxt(handle, data, delimiter=",", header=",".join(names), comments="",
+                                                 fmt="%.10g"))
 
 
 def read_csv(path: Path) -> dict[str, np.ndarray]:

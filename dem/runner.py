@@ -64,8 +64,14 @@ class Result:
 
 
 def _set_threads(n: int) -> int:
+    import warnings
+
     import numba
-    n = max(1, min(int(n), numba.config.NUMBA_NUM_THREADS))
+    most = numba.config.NUMBA_NUM_THREADS
+    if int(n) > most:  # said, not silent: the run's cost estimate and its metadata use the count that runs
+        warnings.warn(f"threads={int(n)} is more than numba's {most} (NUMBA_NUM_THREADS, the cores here): "
+                      f"running {most} threads")
+    n = max(1, min(int(n), most))
     numba.set_num_threads(n)
     return n
 

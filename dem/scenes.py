@@ -38,6 +38,7 @@ def _text(default: str, doc: str) -> Any:
 # ~1e7 particle-steps/s one thread of this 2-core machine gives; the paper's 7500-particle plane shear
 # costs 1.3e10 for 120 s of shear (about 20 min), 3.1e10 for 300 s.
 MAX_PARTICLE_STEPS = 1e11
+MAX_STEPS = 10 ** 15  # steps of one run: years at any size; beyond it the step counters' doubles lose steps
 MIN_FREE_PER_SLICE = 5  # plane shear: with fewer, slices (the core ones too) are often empty and T_core is NaN
 
 
@@ -105,7 +106,8 @@ class Common:
             if md["int"] and float(v) != int(v):
                 raise ValueError(f"{f.name}={v!r} is not an integer: allowed {rng}")
             if (v <= lo if md["lo_open"] else v < lo) or v > hi:
-                raise ValueError(f"{f.name}={v!r} is out of range: allowed {rng}")
+                shown = f"{v:.6g}" if isinstance(v, int) and abs(v) >= 10 ** 16 else repr(v)  # not 300 digits
+                raise ValueError(f"{f.name}={shown} is out of range: allowed {rng}")
 
     def to_dict(self) -> dict:
         return {f.name: getattr(self, f.name) for f in fields(self)}
@@ -153,7 +155,7 @@ class SimpleShear(Common):
     gammadot: float = _f(1.0, 0.0, INF, "shear rate (1/s)", lo_open=True)
     particles: int = _f(2000, 2, 10 ** 8, "number of particles", integer=True)
     strain: float = _f(100.0, 0.0, INF, "total shear strain", lo_open=True)
-    steps: int = _f(0, 0, INF, "number of steps (0: from strain or time)", integer=True)
+    steps: int = _f(0, 0, MAX_STEPS, "number of steps (0: from strain or time)", integer=True)
     time: float = _f(0.0, 0.0, INF, "simulated time (0: from strain)")
     T0: float = _f(1.0, 0.0, INF, "initial temperature in (gammadot d)^2", lo_open=True)
 
@@ -174,7 +176,7 @@ class PlaneShear(Common):
     wall_count: int = _f(695, 0, 10 ** 8, "wall particles counted in `particles` (free = particles - this)",
                          integer=True)
     time: float = _f(60.0, 0.0, INF, "shear time after the elastic phase (s)", lo_open=True)
-    steps: int = _f(0, 0, INF, "shear steps (0: from time)", integer=True)
+    steps: int = _f(0, 0, MAX_STEPS, "shear steps (0: from time)", integer=True)
     elastic_time: float = _f(1.0, 0.0, INF, "elastic (e = 1, walls at rest) randomisation phase (s)")
     T0: float = _f(1e-4, 0.0, INF, "initial temperature (m^2/s^2) of the elastic phase", lo_open=True)
     slices: int = _f(20, 1, 10 ** 4, "slices in y for the profiles", integer=True)
@@ -204,7 +206,7 @@ class Cooling(Common):
     tc: float = _f(0.01, 0.0, 1.0, "t_DEM / t_E0 when kn = 0 (sets the stiffness)", lo_open=True)
     time_tE: float = _f(20.0, 0.0, INF, "run length in units of t_E0", lo_open=True)
     time: float = _f(0.0, 0.0, INF, "run length in s (0: from time_tE)")
-    steps: int = _f(0, 0, INF, "number of steps (0: from time)", integer=True)
+    steps: int = _f(0, 0, MAX_STEPS, "number of steps (0: from time)", integer=True)
 
     scene = "cooling"
 
@@ -261,10 +263,18 @@ def _record_sizes(p: Common, b: Built) -> Built:
     return b
 
 
-def _steps(p, dt: float, t_total: float) -> int:
-    if p.steps:
+def _steps(p, dt: float, t_total: float, length: str, given: bool = True) -> int:
+    """`steps` (if given), or t_total/dt steps; above MAX_STEPS a ValueError naming the key `length` that set
+    t_total and dt (a strain of 1e308 would overflow int(), a dt of 1e-300 print a 300-digit count)."""
+    if given and p.steps:
         return int(p.steps)
-    return max(1, int(round(t_total / dt)))
+    if t_total == 0.0:
+        return 0
+    n = t_total / dt if dt > 0 else math.inf
+    if not n <= MAX_STEPS:  # nan too
+        raise ValueError(f"{length}={getattr(p, length)!r} is too large for dt={dt:.6g} s: it gives {n:.3g} steps, "
+                         f"allowed at most {MAX_STEPS:.0e} (a shorter {length}, or a larger dt: dt, kn or kstar)")
+    return max(1, int(round(n)))
 
 
 def _build_shear(p: SimpleShear, rng: np.random.Generator) -> Built:
@@ -285,7 +295,7 @@ def _build_shear(p: SimpleShear, rng: np.random.Generator) -> Built:
     sysm = System(geo, pos, vel, 0.5 * dia, m, np.ones(n, np.int8), kn, p.e, dt, p.skin * p.d,
                   track_contacts=True, sort_every=p.sort_every, mu=p.mu, kt_ratio=p.kt_ratio)
     t_total = p.time if p.time > 0 else p.strain / p.gammadot
-    return Built(sysm, t_dem, p.gammadot, _steps(p, dt, t_total), n_free=n,
+    return Built(sysm, t_dem, p.gammadot, _steps(p, dt, t_total, "time" if p.time > 0 else "strain"), n_free=n,
                  info={"L": L, "kn": kn, "dt": dt, "t_dem": t_dem, "t_dem_min": t_min, "phi": vol / L ** 3})
 
 
@@ -332,9 +342,9 @@ def _build_plane(p: PlaneShear, rng: np.random.Generator) -> Built:
     geo = Geometry(p.L, p.H, p.W, periodic_y=False, lees_edwards=False, gammadot=0.0, ylo=-d, ylen=p.H + 2 * d)
     sysm = System(geo, pos, vel, radius, mass, free, kn, 1.0, dt, p.skin * d, track_contacts=True,
                   sort_every=p.sort_every, mu=p.mu, kt_ratio=p.kt_ratio)
-    el_steps = int(round(p.elastic_time / dt))
+    el_steps = _steps(p, dt, p.elastic_time, "elastic_time", given=False)
     phi_box = float(np.sum(math.pi * dia ** 3 / 6.0)) / (p.L * p.H * p.W)
-    return Built(sysm, t_dem, gd, _steps(p, dt, p.time), elastic_steps=el_steps, wall_velocity=0.5 * p.U,
+    return Built(sysm, t_dem, gd, _steps(p, dt, p.time, "time"), elastic_steps=el_steps, wall_velocity=0.5 * p.U,
                  n_free=nfree, n_wall=nw,
                  info={"kn": kn, "dt": dt, "t_dem": t_dem, "t_dem_min": t_min, "phi_box": phi_box,
                        "wall_particles": nw, "wall_particles_per_wall": [int(low.shape[0]), int(up.shape[0])],
@@ -365,6 +375,6 @@ def _build_cooling(p: Cooling, rng: np.random.Generator) -> Built:
     sysm = System(geo, pos, vel, 0.5 * dia, m, np.ones(n, np.int8), kn, p.e, dt, p.skin * p.d,
                   track_contacts=True, sort_every=p.sort_every, mu=p.mu, kt_ratio=p.kt_ratio)
     t_total = p.time if p.time > 0 else p.time_tE * tE0
-    return Built(sysm, t_dem, 0.0, _steps(p, dt, t_total), n_free=n,
+    return Built(sysm, t_dem, 0.0, _steps(p, dt, t_total, "time" if p.time > 0 else "time_tE"), n_free=n,
                  info={"L": L, "kn": kn, "dt": dt, "t_dem": t_dem, "t_dem_min": t_min, "t_E0": tE0,
                        "phi": vol / L ** 3})

@@ -9,8 +9,11 @@ import argparse
 import math
 from typing import Callable, NoReturn
 
-EXIT_BAD_INPUT = 2
-EXIT_NO_STEADY_STATE = 3
+# The exit codes of every command (pydriver and dem alike; the README's table):
+EXIT_FAILED = 1           # a run, or a case of a sweep, failed; the disk is full or read-only
+EXIT_BAD_INPUT = 2        # refused before anything ran: bad input, or an output folder another sweep holds
+EXIT_NO_STEADY_STATE = 3  # the physics has no steady state (MKT's thermal runaway, elastic heating)
+EXIT_INTERRUPTED = 130    # Ctrl-C (SIGINT), as a shell reports it: what was complete is kept and resumes
 
 
 class UsageError(ValueError):
@@ -51,7 +54,8 @@ def number(name: str, low: float, high: float, low_open: bool = True, high_open:
             raise argparse.ArgumentTypeError(f"{name} = {text!r} is not a number: allowed {allowed}") from None
         inside = (value > low if low_open else value >= low) and (value < high if high_open else value <= high)
         if not (math.isfinite(value) and inside):
-            raise argparse.ArgumentTypeError(f"{name} = {value:g} is out of range: allowed {allowed}")
+            # the value as typed: `:g` would show 1.0000001 as 1, inside the range it breaks
+            raise argparse.ArgumentTypeError(f"{name} = {text.strip()} is out of range: allowed {allowed}")
         return value
 
     return parse

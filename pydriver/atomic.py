@@ -2,7 +2,7 @@
 
 A file is written to a temporary beside it, flushed, fsync'd and renamed over the target: a reader (or a
 resumed sweep) sees the old file or the whole new one, never half of it, and a failure (a full disk, a kill)
-leaves no temporary behind.
+leaves no temporary behind. An error names the file: the OSError of a failed write() carries no file name.
 """
 
 from __future__ import annotations
@@ -25,6 +25,11 @@ def write_atomic(path: str | os.PathLike, write: Callable[[IO], None], binary: b
             handle.flush()
             os.fsync(handle.fileno())
         os.replace(tmp, path)
+    except OSError as exc:
+        Path(tmp).unlink(missing_ok=True)
+        if exc.filename is None and exc.errno is not None:  # a failed write() or fsync() names no file: the target, for the message
+            raise OSError(exc.errno, exc.strerror, str(path)) from exc
+        raise
     except BaseException:
         Path(tmp).unlink(missing_ok=True)
         raise

@@ -1,7 +1,8 @@
 """`pydriver` command line: setup, tests, theory, OpenFOAM runs, DEM runs and the paper's reproduction.
 
-Bad input exits 2 with one line naming the parameter, its value and the allowed range (no traceback);
-"no steady state" exits 3.
+Exit codes (pydriver.arguments; the README's table): 0 done; 1 a run or a sweep's case failed, or the disk is
+full; 2 bad input, refused before anything ran, in one line naming the parameter, its value and the allowed
+range (no traceback); 3 no steady state; 130 interrupted (Ctrl-C), with what was complete kept and resumable.
 """
 
 from __future__ import annotations
@@ -15,7 +16,8 @@ import warnings
 from typing import Sequence
 
 from pydriver import __version__
-from pydriver.arguments import EXIT_BAD_INPUT, EXIT_NO_STEADY_STATE, OneLineParser, UsageError, number
+from pydriver.arguments import (EXIT_BAD_INPUT, EXIT_FAILED, EXIT_INTERRUPTED, EXIT_NO_STEADY_STATE, OneLineParser,
+                                UsageError, number)
 
 
 def _build_parser() -> OneLineParser:
@@ -25,6 +27,8 @@ def _build_parser() -> OneLineParser:
 
     parser = OneLineParser(prog="pydriver", description=__doc__.splitlines()[0])
     parser.add_argument("--version", action="version", version=f"pydriver {__version__}")
+    parser.epilog = ("exit codes: 0 done, 1 a run or a case failed (or a full disk), 2 bad input (nothing ran), "
+                     "3 no steady state, 130 interrupted")
     sub = parser.add_subparsers(dest="command", required=True, parser_class=OneLineParser)
 
     setup = sub.add_parser("setup", help="install and build everything (idempotent; seconds when done)")
@@ -64,8 +68,9 @@ def _build_parser() -> OneLineParser:
     sweep.add_argument("--json", action="store_true")
 
     stability = sub.add_parser("stability", help="the solver and the DEM over extreme and stiff cases")
-    stability.add_argument("--quick", action="store_true", help="the test suite's subset (default)")
-    stability.add_argument("--full", action="store_true", help="every corner, 640-cell meshes included")
+    level = stability.add_mutually_exclusive_group()  # both at once would silently run the full matrix
+    level.add_argument("--quick", action="store_true", help="the test suite's subset (default)")
+    level.add_argument("--full", action="store_true", help="every corner, 640-cell meshes included")
     stability.add_argument("--out", default="results/stability", help="output folder")
     stability.add_argument("--json", action="store_true")
 
@@ -155,9 +160,32 @@ def main(argv: Sequence[str] | None = None) -> int:
         print(f"pydriver: error: {exc}", file=sys.stderr)
         return EXIT_BAD_INPUT
     except OSError as exc:  # an unwritable or full output folder: say which file, write nothing half-done
-        print(f"pydriver: error: cannot write {exc.filename or ''}: {exc.strerror or exc}", file=sys.stderr)
-        return 1
+        where = exc.filename or _output_folder(argv)  # a failed write() names no file: the folder, then
+        print(f"pydriver: error: cannot write {where}: {exc.strerror or exc}", file=sys.stderr)
+        return EXIT_FAILED
+    except KeyboardInterrupt:  # Ctrl-C: one line, not a traceback; complete cases and checkpoints are kept
+        print(f"pydriver: interrupted{_resumes(argv)}", file=sys.stderr)
+        return EXIT_INTERRUPTED
     parser.error(f"unknown command {args.command}")
+
+
+def _output_folder(argv: list[str]) -> str:
+    """The output folder named on the command line (--case, --out), else what the command writes by default."""
+    for flag in ("--case", "--out"):
+        for i, item in enumerate(argv):
+            if item == flag and i + 1 < len(argv):
+                return argv[i + 1]
+            if item.startswith(flag + "="):
+                return item.split("=", 1)[1]
+    return "the output folder (runs/ by default)"
+
+
+def _resumes(argv: list[str]) -> str:
+    if argv[:1] in (["sweep"], ["reproduce"], ["stability"]):
+        return ": the cases completed are kept, and rerunning the same command resumes the rest"
+    if argv[:1] == ["dem"]:
+        return ": rerunning the same command with the same --out continues from the last checkpoint"
+    return ""
 
 
 if __name__ == "__main__":

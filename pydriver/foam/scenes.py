@@ -9,6 +9,7 @@ and out-of-range values raise ParameterError naming the key.
 from __future__ import annotations
 
 import math
+import sys
 from dataclasses import dataclass
 
 import numpy as np
@@ -54,6 +55,9 @@ class Parameter:
             ok &= value > self.low if self.low_open else value >= self.low
         if self.high is not None:
             ok &= value < self.high if self.high_open else value <= self.high
+        if ok and value != 0 and abs(value) < sys.float_info.min:  # subnormal: the solver's reader may take it for 0
+            raise ParameterError(self.name, value, f"a normal double, |{self.name}| >= {sys.float_info.min:.4g} "
+                                                   "(or 0 where allowed)")
         if not ok:
             lo = "(" if self.low_open else "["
             hi = ")" if self.high_open else "]"

@@ -46,7 +46,7 @@ def _dilute_reading(shear_dem: list[dict]) -> str:
 def _regime_reading(shear_dem: list[dict]) -> str:
     points: dict[float, list[tuple[float, float, float | None]]] = {}
     for r in shear_dem:
-        if r["status"] == "done":
+        if r["status"] == "done" and r["outputs"].get("tc_ratio") is not None:  # null: no contact ended
             o = r["outputs"]
             points.setdefault(r["params"]["e"], []).append((r["params"]["phi"], o["tc_ratio"], o.get("elastic_fraction")))
     return readings.regime_reading(points)

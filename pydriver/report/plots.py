@@ -176,7 +176,7 @@ def regime_probe(out: Path, dem: list[dict]) -> Figure:
     rows = []
     for e in sorted({r["params"]["e"] for r in _ok(dem)}):
         pts = sorted((r["params"]["phi"], r["outputs"]["tc_ratio"], r["outputs"].get("elastic_fraction"))
-                     for r in _ok(dem) if r["params"]["e"] == e)
+                     for r in _ok(dem) if r["params"]["e"] == e and r["outputs"].get("tc_ratio") is not None)
         ax.plot([p[0] for p in pts], [p[1] for p in pts], "o-", label=f"e = {e:g}")
         rows += [[e, *p] for p in pts]
     ax.axhline(1.5, color="grey", ls=":", lw=1)

@@ -10,6 +10,7 @@ air around the particles (gas_T, gas_p). Every case's outputs carry the distribu
 """
 from __future__ import annotations
 
+import math
 import shutil
 import warnings
 from pathlib import Path
@@ -17,7 +18,7 @@ from typing import Any, Protocol
 
 from pydriver.atomic import write_csv_atomic
 from pydriver.theory import material
-from pydriver.theory.validation import ParameterError
+from pydriver.theory.validation import PHI_MAX, ParameterError, check_range
 
 PSD_KEYS = {"psd": "size distribution: lognormal | ggs | table (pydriver.theory.material)",
             "psd_d50": "mass median diameter of the psd, m", "psd_spread": "lognormal s | ggs exponent m",
@@ -48,6 +49,29 @@ def _warned(check: dict[str, Any]) -> dict[str, Any]:
     if check.get("gas_matters"):
         warnings.warn(material.GAS_WARNING)
     return check
+
+
+def check_text(where: str, values: tuple[Any, ...]) -> None:
+    """Refuse a string value with a control character (a NUL byte, a newline): no file name, dictionary entry
+    or command argument can carry it, and the error would come from deep inside a run, naming nothing."""
+    for value in values:
+        if isinstance(value, str) and any(ord(c) < 32 or ord(c) == 127 for c in value):
+            raise ParameterError(where, value, "a number, or a string without control characters (NUL, newline, tab)")
+
+
+def _number(key: str, value: Any, low: float = 0.0, low_open: bool = True, high: float = math.inf,
+            high_open: bool = True) -> None:
+    """A sweep value that must be a finite number in an interval (a string "0.9" is not one): else a
+    ParameterError naming the key, before any case runs."""
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        raise ParameterError(key, value, "a number (not a string)")
+    check_range(key, value, low, high, low_open, high_open)
+
+
+def _check_gas(params: dict[str, Any]) -> None:
+    for key in ("gas_T", "gas_p"):
+        if key in params:
+            _number(key, params[key])
 
 
 class Backend(Protocol):
@@ -82,6 +106,32 @@ class TheoryBackend:
         if scene == "cooling":
             return {**self._COOLING, **PSD_KEYS, **GAS_KEYS}
         return {}
+
+    def validate(self, scene: str, model: str, params: dict[str, Any]) -> None:
+        """Every value's kind and range before any case of the sweep runs, as the other backends check theirs
+        (a nan in a list, or e = "0.9", would otherwise reach the closures)."""
+        from pydriver.theory.closures import G0_FORMS, K_FORMS, MU_FORMS
+
+        if model == "dem":
+            raise ParameterError("model", model, "kt, mkt or ekt with the theory backend")
+        choices = {"g0_form": G0_FORMS, "mu_form": MU_FORMS, "k_form": K_FORMS, "gas": ("air", "none"),
+                   "psd": material.PSD_FORMS, "psd_table": None}
+        for key, value in params.items():
+            if key in choices:
+                allowed = choices[key]
+                if allowed is not None and value not in allowed:
+                    raise ParameterError(key, value, "one of " + ", ".join(allowed))
+            elif key == "phi":
+                _number(key, value, high=PHI_MAX)
+            elif key == "e":
+                _number(key, value, high=1.0, high_open=False)
+            elif key in ("tc", "psd_d50", "psd_spread"):
+                _number(key, value, low_open=False)
+            else:
+                _number(key, value)
+        params = dict(params)
+        material.parse_gas(params)
+        _continuum_sizes(params)
 
     def run(self, scene: str, model: str, params: dict[str, Any], case_dir: Path) -> dict[str, Any]:
         params = dict(params)
@@ -146,6 +196,7 @@ class DemBackend:
 
     def validate(self, scene: str, model: str, params: dict[str, Any]) -> None:
         """The scene's own range checks, before any case of the sweep runs (a ValueError naming the key)."""
+        _check_gas(params)
         kept = {k: v for k, v in params.items() if k not in self.ENGINE_KEYS and k not in GAS_KEYS}
         try:
             scene_params = self._scene_class(scene)(**kept)
@@ -209,6 +260,12 @@ class OpenFoamBackend:
         """The scene's range checks (pydriver.foam.scenes.resolve), before any case of the sweep runs."""
         from pydriver.foam import scenes
 
+        table = scenes.PARAMETERS[scene]
+        for key, value in params.items():  # a string where a number belongs would fail inside the range check
+            if key in table and table[key].kind is not str and (isinstance(value, bool)
+                                                               or not isinstance(value, (int, float))):
+                raise ParameterError(key, value, "a number (not a string)")
+        _check_gas(params)
         params = dict(params)
         material.parse_gas(params)
         _continuum_sizes(params)
@@ -269,6 +326,7 @@ class CaseBackend:
             values = tuple(value) if isinstance(value, list) else (value,)
             if not values or any(not isinstance(v, (int, float, str)) for v in values):
                 raise ParameterError(f"parameters.{key}", value, "a number, a string or a non-empty list of them")
+            check_text(f"parameters.{key}", values)
             grid[key] = values
             settings += [dictionaries.setting(key, v) for v in values]
         dictionaries.check(template, settings)

@@ -5,6 +5,7 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
+from pydriver.arguments import EXIT_FAILED
 from pydriver.report.stability_table import summary_markdown
 from pydriver.study.stability import run_matrix
 from pydriver.study.sweeps import load_sweep, run_sweep
@@ -16,16 +17,17 @@ def sweep(file: str, out: str | None, workers: int, retry_failed: bool, as_json:
     folder = Path(out) if out else Path("runs") / Path(file).stem
     summary = run_sweep(spec, folder, workers=workers, retry_failed=retry_failed, progress=not as_json,
                         scheduler=scheduler)
+    failed = EXIT_FAILED if summary.failures else 0  # a failed case (this run's or a kept one) fails the sweep
     if as_json:
         print(json.dumps(summary.as_dict()))
-        return 0
+        return failed
     print(f"sweep {file}: {summary.cases_total} cases, {summary.cases_done} run, "
           f"{summary.cases_skipped} found complete, {summary.cases_failed} failed; table {summary.table}")
     for failure in summary.failures:
         print(f"  failed: {failure['case_id']}: {failure['reason']}")
     for text in summary.warnings:
         print(f"  warning (some cases): {text}")
-    return 0
+    return failed
 
 
 def stability(out: str, level: str, as_json: bool) -> int:
@@ -37,4 +39,4 @@ def stability(out: str, level: str, as_json: bool) -> int:
         print(json.dumps({"cases": len(rows), "outcomes": counts, "table": str(Path(out) / "stability.csv")}))
     else:
         print(summary_markdown(rows))
-    return 1 if any(r["outcome"] == "error" for r in rows) else 0
+    return EXIT_FAILED if any(r["outcome"] == "error" for r in rows) else 0

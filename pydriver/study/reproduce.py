@@ -155,6 +155,30 @@ def _dem_frames_every(sizes: Sizes, e: float) -> int:
     return max(1, int((sizes.plane_time + 1.0) / dt / 4))
 
 
+# tuple sizes that may be empty (no extra boxes); every other list needs a value (min() of none fails later)
+_MAY_BE_EMPTY = ("plane_density_phi", "plane_walls")
+
+
+def _check_size(key: str, text: str, value: Any) -> None:
+    """One --set size, refused by name before the reproduction starts: a non-empty list unless it may be empty,
+    numbers finite and positive (counts at least 1), words from their list."""
+    from dem.boundaries import WALL_LATTICES
+    from pydriver.study.stability import LEVELS
+    from pydriver.theory.validation import ParameterError
+
+    items = value if isinstance(value, tuple) else (value,)
+    if isinstance(value, tuple) and not value and key not in _MAY_BE_EMPTY:
+        raise ParameterError(key, text, "a non-empty comma-separated list")
+    allowed = {"stability": LEVELS, "plane_walls": WALL_LATTICES}.get(key)
+    for item in items:
+        if allowed is not None and item not in allowed:
+            raise ParameterError(key, text, "one of " + ", ".join(allowed) + (" (comma-separated)" if
+                                                                               isinstance(value, tuple) else ""))
+        if isinstance(item, (int, float)) and not (math.isfinite(item) and item > 0):
+            raise ParameterError(key, text, "positive finite numbers" if isinstance(value, tuple)
+                                 else f"a positive finite {'whole ' if isinstance(item, int) else ''}number")
+
+
 def sizes_with(size: str, overrides: dict[str, str] | None = None) -> Sizes:
     """A named size with some fields replaced (`reproduce --set dem_shear_strain=50`); the report shows them."""
     import dataclasses
@@ -182,8 +206,7 @@ def sizes_with(size: str, overrides: dict[str, str] | None = None) -> Sizes:
                 value = float(text)
         except ValueError:
             raise ParameterError(key, text, f"a value like {default!r} (tuples comma-separated)") from None
-        if isinstance(value, float) and not (math.isfinite(value) and value > 0):
-            raise ParameterError(key, text, "a positive finite number")
+        _check_size(key, text, value)
         changed[key] = value
     label = sizes.name + " with " + ", ".join(f"{k} = {v}" for k, v in changed.items())
     return dataclasses.replace(sizes, name=label, **changed)

@@ -12,6 +12,7 @@ Cases run through the resumable sweep machinery (one folder each under DIR/cases
 from __future__ import annotations
 
 import math
+import sys
 import time
 from dataclasses import dataclass
 from pathlib import Path
@@ -196,7 +197,10 @@ def classify(record: dict[str, Any]) -> tuple[str, str]:
                 return "no steady state", reason[:300]
         return "error", reason[:300]
     primary = ("T_star", "p_star", "tau_star", "T_core", "phi_core", "T_end", "Theta")
-    bad = [k for k in primary if isinstance(outputs.get(k), float) and not math.isfinite(outputs[k])]
+    # a DEM result holds a non-finite number as null (strict JSON; the solver's null means "none": a runaway)
+    dem = record.get("backend") == "dem"
+    bad = [k for k in primary if k in outputs and ((dem and outputs[k] is None) or (
+        isinstance(outputs[k], float) and not math.isfinite(outputs[k])))]
     if bad:
         return "error", f"non-finite {', '.join(bad)} in the outputs"
     if outputs.get("steady") is False and "settled at residual" in str(outputs.get("message")):
@@ -220,7 +224,8 @@ def classify(record: dict[str, Any]) -> tuple[str, str]:
         parts.append(f"BOUNDS ACTED in {outputs['bounded_steps']} accepted steps")
     if outputs.get("message"):
         parts.append(str(outputs["message"]))
-    if isinstance(outputs.get("t_dem_measured"), float) and not math.isfinite(outputs["t_dem_measured"]):
+    if "t_dem_measured" in outputs and not (isinstance(outputs["t_dem_measured"], float)
+                                            and math.isfinite(outputs["t_dem_measured"])):
         parts.append("no contact ended in the averaging window: contact time not measured")
     return "converged", "; ".join(parts)[:300]
 
@@ -266,7 +271,7 @@ def run_matrix(out: str | Path, level: str = "quick") -> list[dict[str, Any]]:
             start = time.perf_counter()
             record = run_case_here(case, folder)
             print(f"[stability] {corner.label} ({corner.model}): {record['status']} in "
-                  f"{time.perf_counter() - start:.1f} s", flush=True)
+                  f"{time.perf_counter() - start:.1f} s", file=sys.stderr, flush=True)  # stdout: the table or JSON
         outcome, evidence = classify(record)
         evidence = evidence.replace(f"{case.case_id}.partial", case.case_id)  # logs live in the final folder
         theory = _theory_note(corner)

@@ -7,19 +7,27 @@ with nothing lost, duplicated or corrupt: complete cases are skipped, incomplete
 and rerun, except a DEM case's, which continues from its last checkpoint (bit-identically). A failing
 case records its reason and the others go on. A full or read-only disk is not a case failure: the sweep
 stops with a StorageFault (an OSError), recording nothing for the case it interrupted. The results table
-(CSV) is rebuilt from the result files, also atomically.
+(CSV) is written atomically from the result files when the sweep starts and ends, and in between gets one
+appended row per finished case (a rewrite only when a new column appears): its cost grows with the count,
+not with its square. One sweep at a time writes into an output folder (a lock, `.sweep.lock`); a grid of
+more than MAX_CASES cases is refused, and one of more than WARN_CASES is warned about. Result files are
+strict JSON: a number that is not finite (a contact time never measured) is null.
 """
 
 from __future__ import annotations
 
 import csv
 import errno
+import fcntl
 import hashlib
+import io
 import itertools
 import json
 import math
 import os
+import re
 import shutil
+import signal
 import sys
 import tempfile
 import time
@@ -27,13 +35,13 @@ import tomllib
 import traceback
 import warnings
 from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
-from contextlib import contextmanager
+from contextlib import ExitStack, contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import IO, Any, Callable, Iterator, Protocol
 
 from pydriver.atomic import write_csv_atomic, write_json_atomic
-from pydriver.study.backends import BACKENDS, Backend, CaseBackend
+from pydriver.study.backends import BACKENDS, Backend, CaseBackend, check_text
 from pydriver.theory.validation import ParameterError
 
 SCENES: tuple[str, ...] = ("simple-shear", "plane-shear", "cooling")
@@ -45,6 +53,13 @@ STORAGE_ERRNOS: frozenset[int] = frozenset({errno.ENOSPC, errno.EDQUOT, errno.EF
 # a case that failed with less room than this left is taken to have failed for want of space (a solver's own
 # message for a failed write is no OSError)
 LOW_SPACE_BYTES = 1 << 20
+# one folder and one result file per case: more than this is refused (split the grid over several sweep
+# files), more than WARN_CASES warned about (a file system holds them, but hours of theory cases are likely)
+MAX_CASES = 100_000
+WARN_CASES = 10_000
+LOCK_FILE = ".sweep.lock"
+# characters that survive every file system and shell unquoted; others in a case's name become "-"
+_UNPORTABLE = re.compile(r"[^A-Za-z0-9._+-]")
 
 
 class StorageFault(OSError):
@@ -69,11 +84,13 @@ class Case:
 
     @property
     def case_id(self) -> str:
-        """A readable, stable folder name: the model and parameters, plus a short hash for uniqueness."""
+        """A readable, stable, portable folder name: the model and parameters (cut at 80 characters, those
+        outside A-Z a-z 0-9 . _ + - replaced by "-"), plus a short hash of them all for uniqueness. The full
+        parameters are in the case's result.json."""
         text = "_".join(f"{k}{_fmt(v)}" for k, v in sorted(self.params.items()))
         digest = hashlib.sha1(json.dumps([self.scene, self.model, self.backend, sorted(self.params.items())],
                                          default=str).encode()).hexdigest()[:8]
-        return f"{self.model}_{text}"[:80].replace("/", "-") + f"_{digest}"
+        return _UNPORTABLE.sub("-", f"{self.model}_{text}"[:80]) + f"_{digest}"
 
 
 @dataclass(frozen=True)
@@ -84,6 +101,10 @@ class Sweep:
     backend: str = "auto"
     source: str = "<python>"
     points: tuple[dict[str, Any], ...] = ()  # each grid combination runs once per point, with its values added
+
+    def count(self) -> int:
+        """How many cases cases() gives, without making them (a huge grid is refused before it is built)."""
+        return len(self.models) * math.prod(len(v) for v in self.grid.values()) * max(1, len(self.points))
 
     def cases(self) -> list[Case]:
         names = sorted(self.grid)
@@ -126,9 +147,16 @@ def load_sweep(path: str | Path) -> Sweep:
     """Read and check a sweep file; every problem is a ParameterError naming the key."""
     path = Path(path)
     try:
-        data = tomllib.loads(path.read_text())
+        data = tomllib.loads(path.read_text(encoding="utf-8"))
     except FileNotFoundError:
         raise ParameterError("sweep file", str(path), "an existing TOML file") from None
+    except IsADirectoryError:
+        raise ParameterError("sweep file", str(path), "a TOML file (this is a folder)") from None
+    except UnicodeDecodeError as exc:
+        raise ParameterError("sweep file", str(path), f"a UTF-8 TOML text file (byte {exc.start} is not UTF-8: "
+                                                      "a binary file?)") from None
+    except OSError as exc:  # unreadable: named here, not taken for a write failure
+        raise ParameterError("sweep file", str(path), f"a readable TOML file ({exc.strerror or exc})") from None
     except tomllib.TOMLDecodeError as exc:
         raise ParameterError("sweep file", str(path), f"valid TOML ({exc})") from None
     return sweep_from_dict(data, source=str(path))
@@ -137,7 +165,9 @@ def load_sweep(path: str | Path) -> Sweep:
 def sweep_from_dict(data: dict[str, Any], source: str = "<python>") -> Sweep:
     if "case" in data:  # a template case folder instead of a scene: pydriver.study.backends.CaseBackend
         template, grid = CaseBackend.load(data, source)
-        return Sweep(template, ("case",), grid, "case", source)
+        sweep = Sweep(template, ("case",), grid, "case", source)
+        check_count(sweep)
+        return sweep
     unknown = set(data) - {"scene", "model", "parameters", "points", "backend"}
     if unknown:
         raise ParameterError(sorted(unknown)[0], data[sorted(unknown)[0]],
@@ -162,9 +192,11 @@ def sweep_from_dict(data: dict[str, Any], source: str = "<python>") -> Sweep:
         values = tuple(value) if isinstance(value, list) else (value,)
         if not values or any(not isinstance(v, (int, float, str)) or isinstance(v, bool) for v in values):
             raise ParameterError(f"parameters.{key}", value, "a number, a string or a non-empty list of them")
+        check_text(f"parameters.{key}", values)
         grid[key] = values
     points = _points(data.get("points", []), grid)
     sweep = Sweep(scene, models, grid, backend, source, points)
+    check_count(sweep)
     named = {f"parameters.{k}": v[0] for k, v in grid.items()}
     named.update({f"points[{i}].{k}": v for i, point in enumerate(points) for k, v in point.items()})
     for model in models:  # refuse unknown keys before anything runs
@@ -193,7 +225,19 @@ def _points(raw: Any, grid: dict[str, tuple[Any, ...]]) -> tuple[dict[str, Any],
                 raise ParameterError(f"points[{i}].{key}", value, f"a key not in [parameters] ({key} is there)")
             if not isinstance(value, (int, float, str)) or isinstance(value, bool):
                 raise ParameterError(f"points[{i}].{key}", value, "a number or a string (one case per point)")
+            check_text(f"points[{i}].{key}", (value,))
     return tuple(dict(point) for point in raw)
+
+
+def check_count(sweep: Sweep) -> None:
+    """Refuse a grid of more than MAX_CASES cases (before one is made), warn above WARN_CASES."""
+    count = sweep.count()
+    if count > MAX_CASES:
+        raise ParameterError("parameters", f"a grid of {count} cases",
+                             f"at most {MAX_CASES} cases per sweep (one folder each): split it over several sweep files")
+    if count > WARN_CASES:
+        warnings.warn(f"{sweep.source}: {count} cases, one folder and one result file each (more than "
+                      f"{WARN_CASES}); at most {MAX_CASES} are allowed")
 
 
 def _check_sizes(sweep: Sweep) -> None:
@@ -221,6 +265,19 @@ def _check_sizes(sweep: Sweep) -> None:
 # ------------------------------------------------------------------ running
 def _write_json_atomic(path: Path, payload: dict[str, Any]) -> None:
     write_json_atomic(path, payload, default=_json_default)
+
+
+def _strict(value: Any) -> Any:
+    """value with every non-finite float (numpy's too) as None: strict JSON has no NaN (JSON.parse fails)."""
+    if hasattr(value, "tolist") and not isinstance(value, (str, bytes)):  # a numpy scalar or array
+        value = value.tolist()
+    if isinstance(value, dict):
+        return {k: _strict(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [_strict(v) for v in value]
+    if isinstance(value, float) and not math.isfinite(value):
+        return None
+    return value
 
 
 def _json_default(value: Any) -> Any:
@@ -296,14 +353,39 @@ def _numba_threads_started() -> bool:
     return bool(getattr(parallel, "_is_initialized", False))
 
 
+def _quiet_exit(_signum: int, _frame: object) -> None:
+    os._exit(130)  # the case unfinished and unrecorded (resumable); the sweep's own process says it, once
+
+
+def _worker_start() -> None:
+    """A worker dies quietly on Ctrl-C: a KeyboardInterrupt there would print a traceback per worker, or be
+    recorded as the case's failure. A handler, not SIG_IGN: the solvers it starts still get Ctrl-C."""
+    signal.signal(signal.SIGINT, _quiet_exit)
+
+
 def _pool(workers: int, cases: list[Case]) -> ProcessPoolExecutor:
     """Forked workers (they see what this process set up), or, for DEM cases once this process has started
     numba's threads, workers from a fresh forkserver process."""
     import multiprocessing
 
     if _numba_threads_started() and any(c.backend == "dem" for c in cases):
-        return ProcessPoolExecutor(max_workers=workers, mp_context=multiprocessing.get_context("forkserver"))
-    return ProcessPoolExecutor(max_workers=workers, mp_context=multiprocessing.get_context("fork"))
+        return ProcessPoolExecutor(max_workers=workers, mp_context=multiprocessing.get_context("forkserver"),
+                                   initializer=_worker_start)
+    return ProcessPoolExecutor(max_workers=workers, mp_context=multiprocessing.get_context("fork"),
+                               initializer=_worker_start)
+
+
+def _stop_workers(pool: ProcessPoolExecutor) -> None:
+    """After Ctrl-C in this process: drop the waiting cases and end the workers (a Ctrl-C typed at a terminal
+    reached them too; a SIGINT sent to this process alone did not), so that exiting waits for none of them."""
+    import multiprocessing
+
+    pool.shutdown(wait=False, cancel_futures=True)
+    for child in multiprocessing.active_children():
+        try:
+            os.kill(child.pid, signal.SIGINT)
+        except (ProcessLookupError, TypeError):
+            pass
 
 
 def run_case_here(case: Case, case_dir: Path) -> dict[str, Any]:
@@ -314,7 +396,11 @@ def run_case_here(case: Case, case_dir: Path) -> dict[str, Any]:
     if case.backend != "dem" or _numba_threads_started():
         return run_case(case, case_dir)
     with _pool(1, [case]) as child:
-        return child.submit(run_case, case, case_dir).result()
+        try:
+            return child.submit(run_case, case, case_dir).result()
+        except KeyboardInterrupt:
+            _stop_workers(child)
+            raise
 
 
 def run_case(case: Case, case_dir: Path) -> dict[str, Any]:
@@ -346,38 +432,129 @@ def run_case(case: Case, case_dir: Path) -> dict[str, Any]:
         fault = storage_fault(exc, work, judge_free_space=True)
         if fault is not None:
             raise fault from exc
-        record.update(status="failed", outputs={}, reason=f"{type(exc).__name__}: {exc}")
+        # a log named in the reason is read after the rename below: the final folder, not .partial
+        record.update(status="failed", outputs={}, reason=f"{type(exc).__name__}: {exc}".replace(str(work), str(case_dir)))
     except Exception as exc:  # a bug in a backend: keep the trace in the record, go on with the others
         fault = storage_fault(exc, work, judge_free_space=True)
         if fault is not None:
             raise fault from exc
-        record.update(status="failed", outputs={}, reason=f"{type(exc).__name__}: {exc}",
-                      trace=traceback.format_exc(limit=8))
+        record.update(status="failed", outputs={}, reason=f"{type(exc).__name__}: {exc}".replace(str(work), str(case_dir)),
+                      trace=traceback.format_exc(limit=8).replace(str(work), str(case_dir)))
     record["wall_s"] = time.perf_counter() - start
     # warnings (near packing, ...) belong to the case: stored with it, shown once by the sweep
     record["warnings"] = sorted({str(w.message) for w in caught if not issubclass(w.category, ResourceWarning)})
+    record = _strict(record)  # stored and returned alike: a resumed sweep sees what a fresh one saw
     with _storage_faults(work):
         _write_json_atomic(work / RESULT_FILE, record)
         os.replace(work, case_dir)  # the folder appears complete, with its result, or not at all
     return record
 
 
+_META = ["case_id", "scene", "model", "backend"]
+_TAIL = ["wall_s", "status", "error"]  # error: why a failed case failed (outputs may have their own reason)
+
+
+def _scalar_outputs(record: dict[str, Any]) -> set[str]:
+    return {k for k, v in record.get("outputs", {}).items() if isinstance(v, (int, float, str, bool)) or v is None}
+
+
+def _columns(param_keys: set[str], output_keys: set[str]) -> tuple[list[str], list[str]]:
+    taken = set(_META) | param_keys | set(_TAIL)  # an output echoing an input is not repeated
+    return sorted(param_keys), sorted(output_keys - taken)
+
+
+def _row(r: dict[str, Any], param_keys: list[str], output_keys: list[str]) -> list[Any]:
+    return [r["case_id"], r["scene"], r["model"], r["backend"], *(r["params"].get(k, "") for k in param_keys),
+            *(_cell(r.get("outputs", {}).get(k)) for k in output_keys), f"{r['wall_s']:.4g}", r["status"],
+            r.get("reason") or ""]
+
+
+def _write_records(table: Path, records: list[dict[str, Any]]) -> tuple[list[str], list[str]]:
+    params: set[str] = set()
+    outputs: set[str] = set()
+    for r in records:
+        params |= set(r["params"])
+        outputs |= _scalar_outputs(r)
+    columns = _columns(params, outputs)
+    write_csv_atomic(table, [*_META, *columns[0], *columns[1], *_TAIL], [_row(r, *columns) for r in records])
+    return columns
+
+
 def write_table(out: Path, cases: list[Case]) -> Path:
     """One CSV row per case (parameters, outputs, wall time, status), from the stored result files."""
     records = [r for c in cases if (r := read_result(out / "cases" / c.case_id)) is not None]
-    param_keys = sorted({k for r in records for k in r["params"]})
-    meta = ["case_id", "scene", "model", "backend"]
-    tail = ["wall_s", "status", "error"]  # error: why a failed case failed (outputs may have their own reason)
-    taken = set(meta) | set(param_keys) | set(tail)  # an output echoing an input is not repeated
-    output_keys = sorted({k for r in records for k, v in r.get("outputs", {}).items()
-                          if k not in taken and (isinstance(v, (int, float, str, bool)) or v is None)})
-    header = [*meta, *param_keys, *output_keys, *tail]
-    rows = [[r["case_id"], r["scene"], r["model"], r["backend"], *(r["params"].get(k, "") for k in param_keys),
-             *(_cell(r.get("outputs", {}).get(k)) for k in output_keys), f"{r['wall_s']:.4g}", r["status"],
-             r.get("reason") or ""] for r in records]
     table = out / "results.csv"
-    write_csv_atomic(table, header, rows)
+    _write_records(table, records)
     return table
+
+
+def _append_row(table: Path, row: list[Any]) -> None:
+    """One CSV row appended in one write; a failed write (a full disk) is cut back off: no torn row stays."""
+    text = io.StringIO()
+    csv.writer(text).writerow(row)
+    data = memoryview(text.getvalue().encode())
+    fd = os.open(table, os.O_WRONLY | os.O_APPEND)
+    try:
+        size = os.fstat(fd).st_size
+        try:
+            while data:
+                data = data[os.write(fd, data):]
+        except OSError as exc:
+            os.ftruncate(fd, size)
+            raise OSError(exc.errno, exc.strerror, str(table)) from exc
+    finally:
+        os.close(fd)
+
+
+class _Table:
+    """results.csv during a sweep: written whole at the start, then one appended row per finished case,
+    rewritten only when a case brings a new column, so its cost grows with the count, not with its square."""
+
+    def __init__(self, table: Path, records: list[dict[str, Any]]) -> None:
+        self.path = table
+        self.records = {r["case_id"]: r for r in records}
+        self.params: set[str] = set()
+        self.outputs: set[str] = set()
+        for r in records:
+            self.params |= set(r["params"])
+            self.outputs |= _scalar_outputs(r)
+        self.columns = _write_records(table, records)
+
+    def add(self, record: dict[str, Any]) -> None:
+        known = record["case_id"] in self.records
+        self.records[record["case_id"]] = record
+        self.params |= set(record["params"])
+        self.outputs |= _scalar_outputs(record)
+        if known or _columns(self.params, self.outputs) != self.columns:
+            self.columns = _write_records(self.path, list(self.records.values()))
+        else:
+            _append_row(self.path, _row(record, *self.columns))
+
+
+class SweepBusy(ValueError):
+    """Another sweep holds the output folder's lock; one line, refused before anything runs."""
+
+
+@contextmanager
+def _locked(out: Path) -> Iterator[None]:
+    """Hold out/.sweep.lock (flock) for the whole sweep: a second sweep into the same folder is refused in one
+    line, rather than running the same cases and colliding on their folders. The kernel drops the lock when
+    the holder dies, SIGKILL included: no stale lock to remove."""
+    path = out / LOCK_FILE
+    fd = os.open(path, os.O_RDWR | os.O_CREAT, 0o644)
+    try:
+        fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+    except BlockingIOError:
+        holder = os.pread(fd, 32, 0).decode(errors="replace").strip() or "?"
+        os.close(fd)
+        raise SweepBusy(f"{out} is in use by another sweep (process {holder}, lock {path}): wait for it to end, "
+                        "or give another --out") from None
+    try:
+        os.ftruncate(fd, 0)
+        os.pwrite(fd, f"{os.getpid()}\n".encode(), 0)
+        yield
+    finally:
+        os.close(fd)
 
 
 def _cell(value: Any) -> Any:
@@ -399,22 +576,34 @@ def run_sweep(sweep: Sweep, out: str | Path, workers: int = 1, retry_failed: boo
         raise ParameterError("workers", workers, "1 (the default) with --scheduler: the cluster's workers "
                              "decide how many cases run at once")
     out = Path(out).resolve()
-    with _storage_faults(out):
-        (out / "cases").mkdir(parents=True, exist_ok=True)
-        _write_json_atomic(out / "sweep.json", {"scene": sweep.scene, "models": sweep.models, "grid": sweep.grid,
-                                                "points": sweep.points, "backend": sweep.backend,
-                                                "source": sweep.source})
+    with ExitStack() as held:
+        with _storage_faults(out):
+            (out / "cases").mkdir(parents=True, exist_ok=True)
+            held.enter_context(_locked(out))
+            _write_json_atomic(out / "sweep.json", {"scene": sweep.scene, "models": sweep.models,
+                                                    "grid": sweep.grid, "points": sweep.points,
+                                                    "backend": sweep.backend, "source": sweep.source})
+        return _run_locked(sweep, out, workers, retry_failed, progress, on_case, scheduler)
+
+
+def _run_locked(sweep: Sweep, out: Path, workers: int, retry_failed: bool, progress: bool,
+                on_case: Callable[[dict[str, Any]], None] | None, scheduler: str | None) -> SweepSummary:
+    """run_sweep's work, with the output folder made and locked."""
     cases = sweep.cases()
     summary = SweepSummary(cases_total=len(cases), out=str(out))
     todo: list[Case] = []
+    kept: list[dict[str, Any]] = []
     for case in cases:
         done = read_result(out / "cases" / case.case_id)
         if done is not None and (done["status"] == "done" or not retry_failed):
             summary.cases_skipped += 1
+            kept.append(done)
             if done["status"] == "failed":
                 summary.failures.append({"case_id": case.case_id, "reason": done.get("reason", "")})
         else:
             todo.append(case)
+    with _storage_faults(out):
+        table = _Table(out / "results.csv", kept)  # the cases to rerun get their rows when they finish
     bar = _progress(len(todo), progress)
 
     def record(result: dict[str, Any]) -> None:
@@ -427,7 +616,7 @@ def run_sweep(sweep: Sweep, out: str | Path, workers: int = 1, retry_failed: boo
             summary.cases_failed += 1
             summary.failures.append({"case_id": result["case_id"], "reason": result.get("reason", "")})
         with _storage_faults(out):
-            write_table(out, cases)
+            table.add(result)
         bar(result)
         if on_case is not None:
             on_case(result)
@@ -448,17 +637,21 @@ def run_sweep(sweep: Sweep, out: str | Path, workers: int = 1, retry_failed: boo
         fault: StorageFault | None = None
         with _pool(workers, todo) as pool:
             pending: set[Future] = {pool.submit(run_case, c, out / "cases" / c.case_id) for c in todo}
-            while pending:
-                finished, pending = wait(pending, return_when=FIRST_COMPLETED)
-                for fut in finished:
-                    if fut.cancelled():
-                        continue
-                    try:
-                        record(fut.result())
-                    except StorageFault as exc:  # start nothing new; the cases running finish and are kept
-                        fault = fault or exc
-                        for waiting in pending:
-                            waiting.cancel()
+            try:
+                while pending:
+                    finished, pending = wait(pending, return_when=FIRST_COMPLETED)
+                    for fut in finished:
+                        if fut.cancelled():
+                            continue
+                        try:
+                            record(fut.result())
+                        except StorageFault as exc:  # start nothing new; the cases running finish and are kept
+                            fault = fault or exc
+                            for waiting in pending:
+                                waiting.cancel()
+            except KeyboardInterrupt:  # what finished is recorded; the running cases stay unfinished (resumable)
+                _stop_workers(pool)
+                raise
         if fault is not None:
             raise fault
     with _storage_faults(out):

@@ -47,17 +47,22 @@ def _would_run(*_args: Any, **_kwargs: Any) -> Any:
 
 
 @contextlib.contextmanager
-def _no_runs() -> Iterator[None]:
-    with mock.patch("pydriver.foam.command.run_scene", _would_run), \
-            mock.patch("pydriver.foam.command.run_existing", _would_run), \
-            mock.patch("dem.scenes.build", _would_run), mock.patch("dem.runner.run", _would_run):
+def _no_runs(build: bool = False, reproduce: bool = False) -> Iterator[None]:
+    """Every solver, DEM and reproduction start replaced by the sentinel; with build, the DEM's scene is still
+    built (its step count and derived values are checked there), only the run is replaced."""
+    with contextlib.ExitStack() as patches:
+        for target in ("pydriver.foam.command.run_scene", "pydriver.foam.command.run_existing", "dem.runner.run",
+                       "dem.lammps.run", *(() if build else ("dem.scenes.build",)),
+                       *(("pydriver.study.reproduce._say",) if reproduce else ())):
+            patches.enter_context(mock.patch(target, _would_run))
         yield
 
 
-def call(argv: list[str]) -> tuple[int | None, str, str]:
+def call(argv: list[str], build: bool = False, reproduce: bool = False) -> tuple[int | None, str, str]:
     """(exit code or None when it would run, stdout, stderr) of `pydriver ARGV`, in-process."""
     out, err = io.StringIO(), io.StringIO()
-    with warnings.catch_warnings(), _no_runs(), contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
+    with warnings.catch_warnings(), _no_runs(build, reproduce), contextlib.redirect_stdout(out), \
+            contextlib.redirect_stderr(err):
         try:
             rc: int | None = cli.main(argv)
         except WouldRun:
@@ -304,9 +309,10 @@ def _sweep_file(tmp: Path, model: str, backend: str, scene: str, key: str, value
     elif isinstance(value, float):
         literal = "nan" if math.isnan(value) else ("inf" if value == math.inf else
                                                    ("-inf" if value == -math.inf else repr(value)))
-    else:
-        literal = json.dumps(value)
-    path.write_text(f'scene = "{scene}"\nmodel = "{model}"\nbackend = "{backend}"\n[parameters]\n{key} = {literal}\n')
+    else:  # the characters themselves: TOML has no surrogate-pair escapes (json's for U+10000 and up)
+        literal = json.dumps(value, ensure_ascii=False)
+    path.write_text(f'scene = "{scene}"\nmodel = "{model}"\nbackend = "{backend}"\n[parameters]\n{key} = {literal}\n',
+                    encoding="utf-8")
     return path
 
 

@@ -84,13 +84,23 @@ def test_sweep_killed_resumes_without_rerunning(tmp_path: Path) -> None:
     assert (again.cases_skipped, again.cases_done) == (12, 0)
 
 
-def test_failed_case_is_recorded_and_others_finish(tmp_path: Path) -> None:
+def test_failed_case_is_recorded_and_others_finish(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    from pydriver.study.backends import TheoryBackend
+
+    real = TheoryBackend._run
+
+    def fails_at_095(self: TheoryBackend, scene: str, model: str, params: dict, case_dir: Path) -> dict:
+        if params["e"] == 0.95:  # valid at load, failing in the run (as a solver may)
+            raise RuntimeError("the closures failed at e = 0.95")
+        return real(self, scene, model, params, case_dir)
+
+    monkeypatch.setattr(TheoryBackend, "_run", fails_at_095)
     sweep = sweep_from_dict({"scene": "simple-shear", "model": "kt", "backend": "theory",
-                             "parameters": {"e": [0.9, 1.5], "phi": 0.3}})
+                             "parameters": {"e": [0.9, 0.95], "phi": 0.3}})
     summary = run_sweep(sweep, tmp_path, progress=False)
     assert (summary.cases_done, summary.cases_failed) == (1, 1)
     rows = {row["e"]: row for row in _table(Path(summary.table))}
-    assert rows["1.5"]["status"] == "failed" and "e = 1.5" in rows["1.5"]["error"]
+    assert rows["0.95"]["status"] == "failed" and "e = 0.95" in rows["0.95"]["error"]
     assert float(rows["0.9"]["T_star"]) == pytest.approx(1.236, abs=6e-4)
 
 

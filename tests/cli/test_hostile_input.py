@@ -1,0 +1,433 @@
+"""Hostile input and faults (issue 23, section 3): each defect a hostile pass found, as the user met it.
+
+Bad input is one line naming the key (or the file) and the allowed range, exit 2, no traceback; a failed
+run exits 1, no steady state 3, Ctrl-C 130 with what was complete kept; the README's table says so.
+In-process where nothing would run (the fuzz's sentinel), a subprocess where a signal, a file-size limit
+or a second process is the point.
+"""
+
+from __future__ import annotations
+
+import csv
+import fcntl
+import json
+import math
+import os
+import re
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+from typing import Any
+
+import pytest
+
+from pydriver import arguments
+from pydriver.study import sweeps
+from pydriver.study.backends import TheoryBackend
+from pydriver.study.sweeps import Case, load_sweep, read_result, run_case, run_sweep, sweep_from_dict
+
+from tests.cli.test_bad_input_fuzz import assert_refused, call
+
+REPO = Path(__file__).resolve().parents[2]
+
+
+def pydriver(*args: str, timeout: float = 300, **kwargs: Any) -> subprocess.CompletedProcess:
+    return subprocess.run([sys.executable, "-m", "pydriver", *args], capture_output=True, text=True, cwd=REPO,
+                          timeout=timeout, **kwargs)
+
+
+def one_line(err: str) -> str:
+    lines = err.strip().splitlines()
+    assert len(lines) == 1 and "Traceback" not in err, err[-3000:]
+    return lines[0]
+
+
+def _solver_built() -> bool:
+    from pydriver.setup_env import APPBIN
+
+    return (APPBIN / "granularFoam").exists()
+
+
+needs_solver = pytest.mark.skipif(not _solver_built(), reason="granularFoam not built: run `python3 -m pydriver setup`")
+
+
+# ------------------------------------------------------------------ tracebacks
+@pytest.mark.parametrize("argv, key", [
+    (["dem", "simple-shear", "--set", "particles=200", "strain=1e308"], "strain"),
+    (["dem", "simple-shear", "--set", "particles=200", "steps=1e308"], "steps"),
+    (["dem", "cooling", "--set", "particles=200", "time_tE=1e308"], "time_tE"),
+    (["dem", "simple-shear", "--engine", "lammps", "--set", "particles=200", "steps=1e308"], "steps"),
+    (["dem", "plane-shear", "--set", "particles=800", "elastic_time=1e308"], "elastic_time"),
+    (["dem", "simple-shear", "--set", "particles=200", "gammadot=1e308"], "gammadot"),
+])
+def test_dem_run_lengths_that_overflow_are_refused(argv: list[str], key: str) -> None:
+    """Was OverflowError with a traceback (rc 1): int() of an infinite step count, or kn from gammadot^2."""
+    rc, _, err = call(argv, build=True)
+    line = one_line(err)
+    assert rc == 2 and key in line, err
+    assert len(line) < 400  # no 300-digit step count
+
+
+def test_dem_tiny_dt_names_the_keys_not_a_300_digit_count() -> None:
+    rc, _, err = call(["dem", "simple-shear", "--set", "particles=200", "dt=1e-300"], build=True)
+    line = one_line(err)
+    assert rc == 2 and "dt=1e-300" in line and "strain" in line and "1e+302 steps" in line
+    assert not re.search(r"\d{20}", line)
+
+
+def test_sweep_string_value_refused_on_every_backend(tmp_path: Path) -> None:
+    """e = "0.9" raised TypeError on the openfoam backend (the theory backend ran it)."""
+    for backend, model in (("openfoam", "kt"), ("theory", "kt"), ("dem", "dem")):
+        path = tmp_path / f"{backend}.toml"
+        path.write_text(f'scene = "simple-shear"\nmodel = "{model}"\nbackend = "{backend}"\n'
+                        '[parameters]\ne = "0.9"\nphi = 0.3\n')
+        assert_refused(["sweep", str(path), "--out", str(tmp_path / backend)], "e")
+        assert not (tmp_path / backend).exists()
+
+
+def test_theory_backend_checks_every_case_at_load(tmp_path: Path) -> None:
+    """A list with nan in the middle ran on the theory backend; openfoam and dem refused it at load."""
+    path = tmp_path / "s.toml"
+    path.write_text('scene = "simple-shear"\nmodel = "kt"\nbackend = "theory"\n[parameters]\ne = 0.9\n'
+                    'phi = [0.2, nan, 0.4]\n')
+    assert_refused(["sweep", str(path), "--out", str(tmp_path / "out")], "phi")
+    assert not (tmp_path / "out").exists()
+
+
+# ------------------------------------------------------------------ Ctrl-C
+def _interrupt_when(proc: subprocess.Popen, ready: Any, limit: float = 120.0) -> tuple[int, str, str]:
+    """SIGINT to the process group (as a terminal's Ctrl-C) once ready() holds; (rc, stdout, stderr)."""
+    start = time.monotonic()
+    while not ready():
+        assert proc.poll() is None, proc.communicate()
+        assert time.monotonic() - start < limit, "never got ready"
+        time.sleep(0.05)
+    os.killpg(proc.pid, signal.SIGINT)
+    out, err = proc.communicate(timeout=120)
+    return proc.returncode, out, err
+
+
+def _theory_grid(path: Path, n: int = 400) -> None:
+    phis = ", ".join(f"{0.05 + 0.5 * i / n:.6f}" for i in range(n))
+    path.write_text(f'scene = "simple-shear"\nmodel = "kt"\nbackend = "theory"\n[parameters]\ne = 0.9\n'
+                    f'phi = [{phis}]\n')
+
+
+@pytest.mark.parametrize("workers", ["1", "2"])
+def test_ctrl_c_during_a_sweep_is_one_line_exit_130_and_resumes(tmp_path: Path, workers: str) -> None:
+    sweep_file = tmp_path / "s.toml"
+    _theory_grid(sweep_file)
+    out = tmp_path / "out"
+    proc = subprocess.Popen([sys.executable, "-m", "pydriver", "sweep", str(sweep_file), "--out", str(out),
+                             "--workers", workers], cwd=REPO, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                            text=True, start_new_session=True)
+    rc, _, err = _interrupt_when(proc, lambda: len(list((out / "cases").glob("*/result.json"))) >= 5)
+    line = one_line(err)
+    assert rc == 130 and "interrupted" in line and "resumes" in line, err
+    kept = {p.parent.name for p in (out / "cases").glob("*/result.json") if ".partial" not in p.parent.name}
+    assert kept and all(read_result(out / "cases" / k)["status"] == "done" for k in kept)
+    again = pydriver("sweep", str(sweep_file), "--out", str(out), "--json")
+    assert again.returncode == 0, again.stderr
+    summary = json.loads(again.stdout)
+    assert summary["cases_skipped"] >= len(kept) and summary["cases_failed"] == 0
+    assert summary["cases_skipped"] + summary["cases_done"] == 400
+
+
+def test_ctrl_c_during_stability_is_one_line_exit_130(tmp_path: Path) -> None:
+    """The real matrix, interrupted in its first cases (OpenFOAM's, or their failures where it is not built)."""
+    proc = subprocess.Popen([sys.executable, "-m", "pydriver", "stability", "--out", str(tmp_path / "st")], cwd=REPO,
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, start_new_session=True)
+    rc, _, err = _interrupt_when(proc, lambda: (tmp_path / "st" / "cases").is_dir(), limit=60)
+    assert rc == 130 and "interrupted" in one_line(err), err
+
+
+@needs_solver
+def test_ctrl_c_during_run_is_one_line_exit_130(tmp_path: Path) -> None:
+    case = tmp_path / "case"
+    proc = subprocess.Popen([sys.executable, "-m", "pydriver", "run", "plane-shear", "--model", "kt", "--case",
+                             str(case)], cwd=REPO, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                            start_new_session=True)
+    rc, _, err = _interrupt_when(proc, lambda: (case / "log.granularFoam").is_file())
+    assert rc == 130 and "interrupted" in one_line(err), err
+
+
+# ------------------------------------------------------------------ results and scale
+def _strict_json(text: str) -> Any:
+    def refuse(name: str) -> None:
+        raise ValueError(f"not JSON: {name}")
+
+    return json.loads(text, parse_constant=refuse)
+
+
+def test_result_files_are_strict_json(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    """DEM results held bare NaN (steady_since, tc_ratio, t_dem_measured): JSON.parse fails on that."""
+    import numpy as np
+
+    monkeypatch.setattr(TheoryBackend, "run", lambda self, *a: {"tc_ratio": float("nan"), "t": np.float64("inf"),
+                                                               "series": [1.0, float("nan")], "ok": 1.5})
+    (case,) = sweep_from_dict({"scene": "simple-shear", "model": "kt", "backend": "theory",
+                               "parameters": {"e": 0.9, "phi": 0.3}}).cases()
+    record = run_case(case, tmp_path / case.case_id)
+    stored = _strict_json((tmp_path / case.case_id / "result.json").read_text())
+    assert stored["outputs"] == {"tc_ratio": None, "t": None, "series": [1.0, None], "ok": 1.5}
+    assert record["outputs"] == stored["outputs"]  # what the sweep saw is what a resumed one reads
+
+
+def test_table_grows_by_appending_not_by_rereading_every_case(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    """The table was rebuilt from every result file after each case: n^2/2 reads. Now each result file is read
+    once at the start and once for the final table, and the table is current after every case."""
+    n = 40
+    sweep = sweep_from_dict({"scene": "simple-shear", "model": "kt", "backend": "theory",
+                             "parameters": {"e": 0.9, "phi": [0.05 + 0.01 * i for i in range(n)]}})
+    reads = [0]
+    real = sweeps.read_result
+
+    def counted(case_dir: Path) -> Any:
+        reads[0] += 1
+        return real(case_dir)
+
+    rows_seen: list[int] = []
+
+    def table_rows(_record: dict) -> None:
+        with open(tmp_path / "results.csv") as handle:
+            rows_seen.append(len(list(csv.DictReader(handle))))
+
+    monkeypatch.setattr(sweeps, "read_result", counted)
+    summary = run_sweep(sweep, tmp_path, progress=False, on_case=table_rows)
+    assert summary.cases_done == n and reads[0] <= 2 * n
+    assert rows_seen == list(range(1, n + 1))
+    with open(summary.table) as handle:
+        final = list(csv.DictReader(handle))
+    assert [r["case_id"] for r in final] == [c.case_id for c in sweep.cases()]  # in the grid's order at the end
+
+
+def test_huge_grid_refused_before_cases_are_made(monkeypatch: pytest.MonkeyPatch) -> None:
+    values = [0.1 + 1e-6 * i for i in range(1000)]
+    spec = {"scene": "simple-shear", "model": "kt", "backend": "theory",
+            "parameters": {"phi": values, "e": [0.5 + 1e-4 * i for i in range(1000)]}}
+    made = []
+    monkeypatch.setattr(sweeps.Sweep, "cases", lambda self: made.append(1) or [])
+    with pytest.raises(sweeps.ParameterError, match=f"at most {sweeps.MAX_CASES} cases"):
+        sweep_from_dict(spec)
+    assert not made
+    monkeypatch.undo()
+    monkeypatch.setattr(sweeps, "WARN_CASES", 3)
+    with pytest.warns(UserWarning, match="4 cases"):
+        sweep_from_dict({"scene": "simple-shear", "model": "kt", "backend": "theory",
+                         "parameters": {"phi": [0.1, 0.2], "e": [0.8, 0.9]}})
+
+
+# ------------------------------------------------------------------ lost work, locks and exit codes
+def test_dem_rerun_into_its_out_continues_from_the_checkpoint(tmp_path: Path) -> None:
+    """Was: a rerun after SIGKILL started from zero and overwrote the checkpoint."""
+    from dem.runner import run
+    from dem.scenes import SimpleShear
+
+    sets = ["particles=64", "phi=0.3", "kstar=1e3", "strain=2", "samples=20", "threads=1"]
+    out = tmp_path / "run"
+    run(SimpleShear(particles=64, phi=0.3, kstar=1e3, strain=2.0, samples=20), out=out, stop_after_chunks=7)
+    again = pydriver("dem", "simple-shear", "--set", *sets, "--out", str(out), "--json")
+    assert again.returncode == 0, again.stderr
+    assert json.loads(again.stdout.strip().splitlines()[-1])["resumed_from_chunk"] == 7
+    assert "continuing from" in again.stderr
+    before = (out / "checkpoint.npz").read_bytes()
+    other = pydriver("dem", "simple-shear", "--set", *sets[:-2], "samples=30", "--out", str(out), "--quiet")
+    line = one_line(other.stderr)
+    assert other.returncode == 2 and "--out" in line and "checkpoint" in line
+    assert (out / "checkpoint.npz").read_bytes() == before  # not overwritten
+
+
+def test_second_sweep_into_a_held_folder_is_refused_in_one_line(tmp_path: Path) -> None:
+    sweep_file = tmp_path / "s.toml"
+    _theory_grid(sweep_file, 3)
+    out = tmp_path / "out"
+    out.mkdir()
+    with open(out / sweeps.LOCK_FILE, "w") as held:  # as a running sweep holds it
+        fcntl.flock(held, fcntl.LOCK_EX)
+        held.write("4242\n")
+        held.flush()
+        busy = pydriver("sweep", str(sweep_file), "--out", str(out))
+        line = one_line(busy.stderr)
+        assert busy.returncode == 2 and "in use by another sweep" in line and "4242" in line
+        assert not (out / "cases").exists() or not any((out / "cases").iterdir())
+    free = pydriver("sweep", str(sweep_file), "--out", str(out))
+    assert free.returncode == 0, free.stderr
+
+
+def test_two_sweeps_at_once_one_runs_one_is_refused(tmp_path: Path) -> None:
+    sweep_file = tmp_path / "s.toml"
+    _theory_grid(sweep_file, 40)
+    out = tmp_path / "out"
+    slow = ("import sys, time\nfrom pydriver import cli\nfrom pydriver.study.backends import TheoryBackend\n"
+            "real = TheoryBackend.run\n"
+            "TheoryBackend.run = lambda self, *a: (time.sleep(0.25), real(self, *a))[1]  # 10 s in all\n"
+            "sys.exit(cli.main(sys.argv[1:]))\n")
+    first = subprocess.Popen([sys.executable, "-c", slow, "sweep", str(sweep_file), "--out", str(out)],
+                             cwd=REPO, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    start = time.monotonic()
+    while not list((out / "cases").glob("*/result.json")):
+        assert first.poll() is None and time.monotonic() - start < 120, first.communicate()
+        time.sleep(0.05)
+    second = pydriver("sweep", str(sweep_file), "--out", str(out))
+    first.communicate(timeout=300)
+    assert first.returncode == 0
+    assert second.returncode == 2 and "in use by another sweep" in one_line(second.stderr)
+
+
+def test_sweep_with_a_failed_case_exits_1(tmp_path: Path, monkeypatch: pytest.MonkeyPatch,
+                                          capsys: pytest.CaptureFixture[str]) -> None:
+    from pydriver import cli
+
+    real = TheoryBackend._run
+    monkeypatch.setattr(TheoryBackend, "_run", lambda self, scene, model, params, case_dir: (
+        real(self, scene, model, params, case_dir) if params["phi"] != 0.2 else (_ for _ in ()).throw(
+            RuntimeError("no answer at phi = 0.2"))))
+    sweep_file = tmp_path / "s.toml"
+    sweep_file.write_text('scene = "simple-shear"\nmodel = "kt"\nbackend = "theory"\n[parameters]\ne = 0.9\n'
+                          'phi = [0.1, 0.2]\n')
+    assert cli.main(["sweep", str(sweep_file), "--out", str(tmp_path / "out")]) == arguments.EXIT_FAILED
+    assert "1 failed" in capsys.readouterr().out
+    # rerun: the failed case is kept (not retried) and still fails the sweep, in --json too
+    assert cli.main(["sweep", str(sweep_file), "--out", str(tmp_path / "out"), "--json"]) == arguments.EXIT_FAILED
+
+
+@needs_solver
+@pytest.mark.openfoam
+def test_run_without_steady_state_exits_3_as_theory_does(tmp_path: Path) -> None:
+    run = pydriver("run", "simple-shear", "--model", "kt", "--set", "e=1", "--case", str(tmp_path / "c"))
+    theory = pydriver("theory", "simple-shear", "--phi", "0.3", "--e", "1")
+    assert theory.returncode == arguments.EXIT_NO_STEADY_STATE
+    assert run.returncode == arguments.EXIT_NO_STEADY_STATE, run.stderr[-2000:]
+
+
+def test_readme_exit_code_table_matches_the_code() -> None:
+    text = (REPO / "README.md").read_text()
+    table = dict(re.findall(r"^\| `(\d+)` \| (.+?) \|$", text, flags=re.M))
+    codes = {getattr(arguments, name): name for name in dir(arguments) if name.startswith("EXIT_")}
+    assert set(map(int, table)) == {0, *codes}, table
+
+
+# ------------------------------------------------------------------ messages that name nothing
+def _limited(args: list[str], limit: int) -> subprocess.CompletedProcess:
+    import resource
+
+    def apply() -> None:
+        resource.setrlimit(resource.RLIMIT_FSIZE, (limit, limit))
+
+    return subprocess.run([sys.executable, "-m", "pydriver", *args], capture_output=True, text=True, cwd=REPO,
+                          timeout=300, preexec_fn=apply)
+
+
+def test_dem_past_a_file_size_limit_names_the_file(tmp_path: Path) -> None:
+    """Was: `cannot write : File too large`."""
+    out = tmp_path / "d"
+    run = _limited(["dem", "simple-shear", "--set", "particles=64", "phi=0.3", "kstar=1e3", "strain=1", "samples=20",
+                    "threads=1", "--quiet", "--out", str(out)], 2048)
+    line = one_line(run.stderr)
+    assert run.returncode == 1 and f"cannot write {out}" in line and "File too large" in line, line
+    assert not list(out.glob(".*.tmp"))
+
+
+def test_lammps_past_a_file_size_limit_leaves_no_truncated_start_data(tmp_path: Path) -> None:
+    from dem.lammps import lammps_binary
+
+    if lammps_binary() is None:
+        pytest.skip("LAMMPS not installed")
+    out = tmp_path / "l"
+    run = _limited(["dem", "simple-shear", "--engine", "lammps", "--set", "particles=200", "strain=1",
+                    "--quiet", "--out", str(out)], 8192)
+    line = one_line(run.stderr)
+    assert run.returncode == 1 and "start.data" in line and "File too large" in line, line
+    assert not list(out.rglob("start.data")) and not list(out.rglob("*.tmp"))
+
+
+@needs_solver
+@pytest.mark.openfoam
+def test_run_past_a_file_size_limit_names_the_case(tmp_path: Path) -> None:
+    case = tmp_path / "c"
+    run = _limited(["run", "simple-shear", "--model", "kt", "--case", str(case)], 1024)  # a dictionary is larger
+    line = one_line(run.stderr)
+    assert run.returncode == 1 and str(case) in line, line
+
+
+def test_theory_prints_the_value_as_given() -> None:
+    rc, _, err = call(["theory", "simple-shear", "--phi", "0.5", "--e", "1.0000001"])
+    assert rc == 2 and "e = 1.0000001 is out of range" in one_line(err)
+
+
+@pytest.mark.parametrize("key, text", [("shear_phi", ""), ("dem_shear_particles", "-5"), ("stability", "bogus"),
+                                       ("plane_walls", "hexagonal"), ("dem_shear_e", "0.9,nan")])
+def test_reproduce_bad_sizes_refused_before_it_starts(tmp_path: Path, key: str, text: str) -> None:
+    rc, _, err = call(["reproduce", "--out", str(tmp_path / "r"), "--set", f"{key}={text}"], reproduce=True)
+    assert rc == 2 and key in one_line(err), err
+    assert "min() arg" not in err
+
+
+def test_sweep_file_faults_name_the_file_or_key(tmp_path: Path) -> None:
+    binary = tmp_path / "b.toml"
+    binary.write_bytes(b"scene = \xff\xfe\x00\x01")
+    assert_refused(["sweep", str(binary), "--out", str(tmp_path / "o1")], str(binary))
+    folder = tmp_path / "sw"
+    folder.mkdir()
+    assert_refused(["sweep", str(folder), "--out", str(tmp_path / "o2")], str(folder))
+    nul = tmp_path / "n.toml"
+    nul.write_text('scene = "simple-shear"\nmodel = "kt"\nbackend = "theory"\n[parameters]\ne = 0.9\nphi = 0.3\n'
+                   'psd = "table"\npsd_table = "a\\u0000b.csv"\n')
+    assert_refused(["sweep", str(nul), "--out", str(tmp_path / "o3")], "psd_table")
+
+
+def test_run_subnormal_T0_refused(tmp_path: Path) -> None:
+    assert_refused(["run", "simple-shear", "--set", "T0=1e-320"], "T0")
+
+
+def test_stability_json_is_alone_on_stdout_and_quick_full_refused(tmp_path: Path,
+                                                                  monkeypatch: pytest.MonkeyPatch) -> None:
+    from pydriver import cli
+    from pydriver.study import stability
+
+    real = stability.corners
+    monkeypatch.setattr(stability, "corners", lambda level: real("smoke")[:2])
+    monkeypatch.setattr(stability, "run_case_here", lambda case, folder: {
+        "status": "done", "outputs": {"T_star": 1.0, "steady": True}, "wall_s": 0.0, "warnings": []})
+    import contextlib
+    import io
+
+    out, err = io.StringIO(), io.StringIO()
+    with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
+        rc = cli.main(["stability", "--json", "--out", str(tmp_path / "st")])
+    assert rc == 0 and json.loads(out.getvalue())["cases"] == 2 and len(out.getvalue().splitlines()) == 1
+    assert err.getvalue().count("[stability]") == 2  # the progress, on stderr
+    rc, _, err_text = call(["stability", "--quick", "--full"])
+    assert rc == 2 and "--full" in one_line(err_text)
+
+
+def test_failed_case_reason_names_the_final_folder(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    """A failed template-case row pointed at .partial/case/log.granularFoam, gone after the rename."""
+    def fails(self: TheoryBackend, scene: str, model: str, params: dict, case_dir: Path) -> dict:
+        (case_dir / "case").mkdir()
+        (case_dir / "case" / "log.granularFoam").write_text("FOAM FATAL ERROR\n")
+        raise RuntimeError(f"granularFoam failed (log: {case_dir / 'case' / 'log.granularFoam'})")
+
+    monkeypatch.setattr(TheoryBackend, "run", fails)
+    (case,) = sweep_from_dict({"scene": "simple-shear", "model": "kt", "backend": "theory",
+                               "parameters": {"e": 0.9, "phi": 0.3}}).cases()
+    record = run_case(case, tmp_path / case.case_id)
+    log = Path(re.search(r"log: (\S+)\)", record["reason"]).group(1))
+    assert ".partial" not in record["reason"] and log.is_file()
+
+
+def test_sweep_case_folder_names_are_portable() -> None:
+    """`case_constant-turbulenceProperties.particles:RAS-...`: a ':' is no portable file name character."""
+    case = Case("/x/tmpl", "case", "case", {"constant/turbulenceProperties.particles:RAS/kineticTheoryCoeffs/e": 0.9,
+                                            "system/controlDict:endTime": 2})
+    assert re.fullmatch(r"[A-Za-z0-9._+-]+", case.case_id), case.case_id
+    assert case.case_id != Case("/x/tmpl", "case", "case", {"system/controlDict:endTime": 2}).case_id
+
+
+def test_dem_threads_above_the_cores_are_said(tmp_path: Path) -> None:
+    run = pydriver("dem", "simple-shear", "--set", "particles=64", "phi=0.3", "kstar=1e3", "strain=0.2",
+                   "samples=10", "threads=1024", "--quiet", "--out", str(tmp_path / "t"))
+    assert run.returncode == 0, run.stderr
+    assert "threads=1024 is more than numba's" in run.stderr and "running" in run.stderr
