@@ -1,4 +1,4 @@
-"""Linear spring-dashpot (LSD) normal contact: the paper's eq. 17, model.md sections 3 and 8.
+"""Linear spring-dashpot (LSD) normal contact: the paper's eq. 17, docs/model.md sections 3.3 and 8.
 
 F_n = k_n delta + gamma_n m_eff v_app, with v_app = -(v_j - v_i).n the normal approach velocity
 (positive while the pair closes), so the dashpot always opposes the normal relative motion.

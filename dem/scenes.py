@@ -222,7 +222,7 @@ def g0_torquato(phi: float) -> float:
 
 
 def haff(t_over_tE: np.ndarray, e: float) -> np.ndarray:
-    """Haff's law T/T0 with t_E0 of eq. 9 as printed (model.md section 9), from the theory package."""
+    """Haff's law T/T0 with t_E0 of eq. 9 as printed (docs/model.md section 9), from the theory package."""
     from pydriver.theory.homogeneous import haff_ratio
 
     return haff_ratio(t_over_tE, e)

@@ -1,7 +1,7 @@
 """Kinetic-theory closures of the granular phase: g0, Garzo-Dufty (1999) transport, the MKT K-correction, EKT.
 
-The single source of truth for every formula of docs/model.md (restated from ../shared/reference/model.md,
-sections 1-3 and 7). The OpenFOAM closures library (foam_cases/src/granularKineticTheory) is tested
+The single source of truth for every formula of docs/model.md sections 1-3 and 7. The OpenFOAM closures
+library (foam_cases/src/granularKineticTheory) is tested
 against these functions to 1e-12 relative. SI units; T is the granular temperature per unit mass (m^2/s^2).
 All functions are vectorised over numpy arrays and validate their inputs.
 """
@@ -83,7 +83,7 @@ def dimensionless(phi: float | np.ndarray, e: float | np.ndarray, g0_form: G0For
                   mu_form: MuForm = "gd99") -> Dimensionless:
     """Garzo-Dufty (1999) coefficients as MFIX's GD_99 codes them, with the paper's Table I corrected.
 
-    Corrections to the printed Table I (each checked against MFIX's GD_99 code, model.md section 2):
+    Corrections to the printed Table I (each checked against MFIX's GD_99 code, docs/model.md section 2.3):
     nu_eta* is defined here (the table uses it undefined); kappa_k* has chi in its (3/5) phi (1+e)^2 term;
     kappa* has its collisional part; mu_k* has the factor 2; the cooling rate has (1 + 3c*/32).
     mu_form selects the density derivative in mu_k*: "gd99" uses d ln chi/d phi = chi'/chi, as the
@@ -250,7 +250,7 @@ def ekt_length(phi: float | np.ndarray, e: float | np.ndarray, g0_form: G0Form =
 
     "sedfoam" (default): L/d = max(1, (1/2) [30 (1-e) phi^2 g0 / (1 + pi/12)]^(1/3)), as SedFoam's
     kineticTheoryModel.C codes it (the form the paper's EKT comparison most likely used).
-    "f3-f2": model.md section 7, L/d = max(1, (f3/f2)^(1/3) (L*/d)^(2/3)), L*/d = (1/4)(phi g0)^(1/3),
+    "f3-f2": docs/model.md section 7, L/d = max(1, (f3/f2)^(1/3) (L*/d)^(2/3)), L*/d = (1/4)(phi g0)^(1/3),
     f3 = (12/sqrt(pi))(1-e^2) phi^2 g0 and f2 = eta/(rho d sqrt(T)) = (5 sqrt(pi)/96) eta* (Garzo-Dufty).
     """
     _check_form("ekt_form", form, EKT_FORMS)

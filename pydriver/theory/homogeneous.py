@@ -3,7 +3,7 @@
 Simple shear balances viscous heating eta gammadot^2 against dissipation. Both come from pydriver.theory.closures
 evaluated in units d = rho = gammadot = 1, where eta = A sqrt(T) and Gamma_KT = B T^1.5, so that
 T*_KT = A/B with no formula typed twice. MKT multiplies Gamma by K(T) and may have no steady state
-(thermal runaway, model.md section 5); that is reported, never returned as NaN or a wrong root.
+(thermal runaway, docs/model.md section 5.1); that is reported, never returned as NaN or a wrong root.
 """
 
 from __future__ import annotations
@@ -148,7 +148,7 @@ def _runaway_limit(k_form: KForm) -> float:
 def _mkt_root(phi: float, tau: float, s_kt: float, mat: Granular, k_form: KForm) -> float | None:
     """Lower (stable) root s = sqrt(T*) of s^2 K(s) = s_KT^2, or None if the peak lies below s_KT^2."""
     rate_per_s = tau * float(closures.collision_rate(phi, 1.0, 1.0, mat.g0_form))  # tau_c = rate_per_s * s
-    if k_form == "exponential":  # closed form, model.md section 5: s = -(2/b) W0(-(b/2) s_KT)
+    if k_form == "exponential":  # closed form, docs/model.md section 5.1: s = -(2/b) W0(-(b/2) s_KT)
         z = rate_per_s * s_kt  # = (b/2) s_KT
         if z > math.exp(-1.0):
             return None
@@ -173,7 +173,7 @@ def _mkt_root_bracketed(phi: float, tau: float, s_kt: float, mat: Granular, k_fo
 
 def minimum_kstar(phi: float, e: float, g0_form: G0Form = "torquato", mu_form: MuForm = "gd99",
                   k_form: KForm = "exponential") -> float:
-    """Smallest k* with an MKT steady state (model.md section 5), by bisection on log k*."""
+    """Smallest k* with an MKT steady state (docs/model.md section 5.1), by bisection on log k*."""
     def steady(log_k: float) -> float:
         return 1.0 if simple_shear(phi, e, "mkt", kstar=math.exp(log_k), g0_form=g0_form,
                                    mu_form=mu_form, k_form=k_form).steady else -1.0
@@ -225,7 +225,7 @@ def cooling(phi: float, mat: Granular, T0: float, t_end: float, model: Model = "
 
 
 def haff_ratio(t_over_tE0: np.ndarray | float, e: float) -> np.ndarray:
-    """Haff's law, the exact KT solution: T/T0 = [1 + (1-e^2)(1+3c*/32) t/(3 t_E0)]^-2 (model.md section 9),
+    """Haff's law, the exact KT solution: T/T0 = [1 + (1-e^2)(1+3c*/32) t/(3 t_E0)]^-2 (docs/model.md section 5.2),
     with t_E0 the collision time of eq. 9 at T0."""
     rate = (1.0 - e**2) * (1.0 + 3.0 * float(closures.c_star(e)) / 32.0) / 3.0
     return 1.0 / (1.0 + rate * np.asarray(t_over_tE0, dtype=float)) ** 2

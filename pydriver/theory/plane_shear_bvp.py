@@ -1,4 +1,4 @@
-"""Steady 1D plane shear between Johnson-Jackson bumpy walls, by scipy's solve_bvp (model.md sections 2, 4, 6).
+"""Steady 1D plane shear between Johnson-Jackson bumpy walls, by scipy's solve_bvp (docs/model.md sections 2, 4, 6).
 
 The independent reference the OpenFOAM solver is tested against, and the continuum side of the paper's
 Sec. IV.B (Figs. 7-10). See docs/plane-shear.md.

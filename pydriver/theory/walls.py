@@ -1,4 +1,4 @@
-"""Johnson-Jackson (1987) bumpy-wall conditions for the granular phase (model.md section 6, paper eqs. 22-25).
+"""Johnson-Jackson (1987) bumpy-wall conditions for the granular phase (docs/model.md section 6.2, paper eqs. 22-25).
 
 All functions are vectorised over numpy arrays (phi, T, u_slip broadcast) and validate their inputs.
 SI units; T is the granular temperature per unit mass (m^2/s^2).
@@ -110,7 +110,7 @@ def wall_dissipation(phi: float | np.ndarray, T: float | np.ndarray, mat: Granul
 def net_wall_heat_flux(phi: float | np.ndarray, T: float | np.ndarray, u_slip: float | np.ndarray, mat: Granular,
                        specularity: float = 0.1, e_wall: float | None = None,
                        form: WallForm = "mfix") -> np.ndarray:
-    """G - D (W/m^2): the heat flux INTO the medium at the wall (paper eq. 23, -n.q = D - G with n outward)."""
+    """G - D (W/m^2): the heat flux INTO the medium at the wall (paper eq. 23: -n.q = D - G, n into the medium)."""
     return (slip_generation(phi, T, u_slip, mat, specularity, form)
             - wall_dissipation(phi, T, mat, e_wall, form))
 

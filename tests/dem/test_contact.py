@@ -1,4 +1,4 @@
-"""Binary collisions of the LSD model against its analytic solution (model.md sections 3 and 9)."""
+"""Binary collisions of the LSD model against its analytic solution (docs/model.md sections 3.3 and 9)."""
 from __future__ import annotations
 
 import math

@@ -1,4 +1,4 @@
-"""Homogeneous cooling follows Haff's law in the dilute limit (model.md section 9)."""
+"""Homogeneous cooling follows Haff's law in the dilute limit (docs/model.md section 9)."""
 from __future__ import annotations
 
 import math
@@ -11,7 +11,7 @@ from dem.scenes import Cooling, g0_torquato, haff
 
 
 def test_haff_reference_values():
-    # model.md section 9: T/T0 at t/t_E0 = 100
+    # docs/model.md section 9: T/T0 at t/t_E0 = 100
     assert haff(100.0, 0.7) == pytest.approx(3.085e-3, rel=2e-3)
     assert haff(100.0, 0.9) == pytest.approx(1.868e-2, rel=2e-3)
     assert haff(100.0, 0.99) == pytest.approx(0.3616, rel=2e-3)

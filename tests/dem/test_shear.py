@@ -1,8 +1,8 @@
-"""Dilute simple shear against the Boltzmann-limit values of model.md section 9.
+"""Dilute simple shear against the Boltzmann-limit values of docs/model.md section 9.
 
 The exact (Grad/DSMC) and Navier-Stokes values differ by ~12 % at e = 0.9; a correct DEM lies between
 them (close to Grad). At phi = 0.02 both are corrected by the same Enskog factor, from the KT formula
-of model.md section 5 (NS order), which tends to the section-9 NS values as phi -> 0.
+of docs/model.md section 5 (NS order), which tends to the section-9 NS values as phi -> 0.
 """
 from __future__ import annotations
 
@@ -15,7 +15,7 @@ from dem.scenes import SimpleShear, g0_torquato
 
 
 def tstar_kt(phi: float, e: float) -> float:
-    """Garzo-Dufty NS-order T* of homogeneous shear (model.md sections 2 and 5)."""
+    """Garzo-Dufty NS-order T* of homogeneous shear (docs/model.md sections 2 and 5.1)."""
     chi = g0_torquato(phi)
     cs = 32 * (1 - e) * (1 - 2 * e * e) / (81 - 17 * e + 30 * e * e * (1 - e))
     zeta0 = (5 / 12) * chi * (1 - e * e) * (1 + 3 * cs / 32)
@@ -27,7 +27,7 @@ def tstar_kt(phi: float, e: float) -> float:
 
 
 def dilute_values(e: float) -> tuple[float, float]:
-    """phi^2 T* in the Boltzmann limit: (Navier-Stokes, Grad) with a* = gammadot/nu0 (model.md section 9)."""
+    """phi^2 T* in the Boltzmann limit: (Navier-Stokes, Grad) with a* = gammadot/nu0 (docs/model.md section 9)."""
     zeta = (5 / 12) * (1 - e * e)
     beta = (1 + e) * (3 - e) / 4
     a2_ns = 1.5 * zeta * (beta - zeta / 2)

@@ -39,7 +39,7 @@ def test_simple_shear_equals_theory(tmp_path, model, phi, e, kstar):
 
 
 def test_simple_shear_model_md_numbers(tmp_path):
-    """model.md section 9: KT T* = 1.236 (0.30, 0.9), MKT at k* = 1e5: 1.311."""
+    """docs/model.md section 9: KT T* = 1.236 (0.30, 0.9), MKT at k* = 1e5: 1.311."""
     kt = run_cli.run_scene("simple-shear", "kt", {"phi": 0.30, "e": 0.9}, tmp_path / "kt", show_progress=False)
     mkt = run_cli.run_scene("simple-shear", "mkt", {"phi": 0.30, "e": 0.9, "kstar": 1e5}, tmp_path / "mkt",
                             show_progress=False)
@@ -79,7 +79,7 @@ def test_cooling_kt_is_haff(tmp_path, e):
     assert np.max(np.abs(T / haff - 1.0)) < 1e-4
     ref = homogeneous.cooling(0.3, mat, 1e-4, t[-1], "kt", n_out=len(t) + 1)
     assert T[-1] == pytest.approx(ref.T[-1], rel=1e-4)
-    # model.md section 9: T/T0 at t = 100 t_E0
+    # docs/model.md section 9: T/T0 at t = 100 t_E0
     want = {0.7: 3.085e-3, 0.9: 1.868e-2, 0.99: 0.3616}[e]
     assert T[-1] / 1e-4 == pytest.approx(want, rel=2e-3)
 

@@ -110,7 +110,7 @@ def test_mkt_dense_hot_core(kt_mkt):
     assert 0.53 < mkt["phi_core"] < 0.60
     assert kt["phi_core"] > phi_mean + 0.05
     assert mkt["T_core"] > 1.2 * kt["T_core"]
-    # large wall slip at small specularity, of order 0.03 m/s (model.md sec. 6)
+    # large wall slip at small specularity, of order 0.03 m/s (docs/model.md section 6.3)
     assert 0.015 < mkt["slip"] < 0.05
 
 

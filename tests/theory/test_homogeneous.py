@@ -1,4 +1,4 @@
-"""Homogeneous simple shear and cooling against independent answers: model.md section 9's numbers,
+"""Homogeneous simple shear and cooling against independent answers: docs/model.md section 9's numbers,
 a direct scan of the energy balance, a dimensional root solve, Haff's law and MKT cooling's exact integral."""
 
 from __future__ import annotations
@@ -20,7 +20,7 @@ from pydriver.theory.validation import ParameterError
 @pytest.mark.parametrize("phi, e, kt, mkt", [(0.30, 0.9, 1.236, 1.311), (0.49, 0.9, 0.902, 1.104),
                                              (0.49, 0.95, 1.831, 2.477)])
 def test_simple_shear_reference_values(phi: float, e: float, kt: float, mkt: float) -> None:
-    """model.md section 9, from an independent prototype (KT, and MKT at k* = 1e5)."""
+    """docs/model.md section 9, from an independent prototype (KT, and MKT at k* = 1e5)."""
     assert simple_shear(phi, e, "kt").T_star == pytest.approx(kt, abs=6e-4)
     assert simple_shear(phi, e, "mkt", kstar=1e5).T_star == pytest.approx(mkt, abs=6e-4)
 
@@ -101,7 +101,7 @@ def test_dimensional_balance_gives_the_scaled_answer(model: str) -> None:
 
 @pytest.mark.parametrize("e, phi2T", [(0.7, 3.069e-2), (0.8, 4.140e-2), (0.9, 7.492e-2), (0.95, 0.1428)])
 def test_dilute_shear_navier_stokes_limit(e: float, phi2T: float) -> None:
-    """model.md section 9: phi^2 T* -> 8.522e-3/a*^2 with a*^2 = (3/2) zeta* (beta - zeta*/2) at NS order.
+    """docs/model.md section 9: phi^2 T* -> 8.522e-3/a*^2 with a*^2 = (3/2) zeta* (beta - zeta*/2) at NS order.
     Garzo-Dufty carry small c* corrections on top, below 1 % for these e."""
     phi = 1e-6
     assert phi**2 * simple_shear(phi, e).T_star == pytest.approx(phi2T, rel=0.01)

@@ -25,7 +25,7 @@ def uniform_exact(phi, psi, mat, H=0.2, U=0.2):
     """The exact uniform steady state (KT) and the wall restitution that makes it exact.
 
     Uniform phi and T with linear u solve the BVP iff eta gammadot^2 = Gamma (homogeneous shear,
-    T = (5 sqrt(pi)/96) eta* (gammadot d)^2 / zeta*, i.e. model.md's T* = (5 pi/1152) eta*/(phi^2 g0 ...)),
+    T = (5 sqrt(pi)/96) eta* (gammadot d)^2 / zeta*, i.e. docs/model.md 5.1's T* = (5 pi/1152) eta*/(phi^2 g0 ...)),
     eta gammadot = F u_sl at the walls (u_sl = lambda gammadot, lambda = eta/F is T-independent), and
     zero wall heat flux G = D: Psi u_sl^2/6 = (1 - e_w^2) T/4.
     """
@@ -41,7 +41,7 @@ def uniform_exact(phi, psi, mat, H=0.2, U=0.2):
 
 
 def test_homogeneous_temperature_matches_model_md():
-    # model.md section 9: KT simple shear T* = 1.236 at (phi, e) = (0.30, 0.9)
+    # docs/model.md section 9: KT simple shear T* = 1.236 at (phi, e) = (0.30, 0.9)
     _, T, _, _ = uniform_exact(0.30, 0.3, MAT)
     gd, _, _, _ = uniform_exact(0.30, 0.3, MAT)
     assert T / (gd * MAT.d) ** 2 == pytest.approx(1.236, abs=1e-3)
@@ -143,7 +143,7 @@ def test_kt_vs_mkt_dense_core(dense_kt, capsys):
 
 
 def test_mfix_mu_form_ill_posed_near_packing():
-    # model.md section 2: kappa_eff < 0 above phi ~ 0.613 (e = 0.9), ~ 0.622 (e = 0.95); gd99 stays positive
+    # docs/model.md section 2.4: kappa_eff < 0 above phi ~ 0.613 (e = 0.9), ~ 0.622 (e = 0.95); gd99 stays positive
     assert critical_phi(0.9, "torquato", "mfix") == pytest.approx(0.613, abs=1e-3)
     assert critical_phi(0.95, "torquato", "mfix") == pytest.approx(0.622, abs=1e-3)
     assert critical_phi(0.9, "torquato", "gd99") == math.inf

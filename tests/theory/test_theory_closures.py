@@ -1,5 +1,5 @@
 """The closures against independent answers: Enskog's elastic limit, Boltzmann's dilute limit, finite
-differences, the published numbers of model.md (the paper's Table I errors and K forms)."""
+differences, the published numbers of docs/model.md (the paper's Table I errors, section 2.3, and K forms, 3.2)."""
 
 from __future__ import annotations
 
@@ -65,12 +65,12 @@ def test_dilute_limit_is_boltzmann(e: float) -> None:
 
 
 def test_table_one_correction_of_mu_star() -> None:
-    """model.md: at e = 0.8, phi = 0.5 the corrected (MFIX) form gives mu* = 20.3."""
+    """docs/model.md section 2.3: at e = 0.8, phi = 0.5 the corrected (MFIX) form gives mu* = 20.3."""
     assert float(dimensionless(0.5, 0.8, mu_form="mfix").mu_star) == pytest.approx(20.3, abs=0.05)
 
 
 def _kappa_eff(phi: np.ndarray, e: float, mu_form: str) -> np.ndarray:
-    """Effective conductivity of plane shear at uniform pressure, in units of kappa0 (model.md section 2)."""
+    """Effective conductivity of plane shear at uniform pressure, in units of kappa0 (docs/model.md section 2.4)."""
     c = dimensionless(phi, e, mu_form=mu_form)
     h = 1e-7
     dp = (phi + h) * dimensionless(phi + h, e).p_star - (phi - h) * dimensionless(phi - h, e).p_star
@@ -90,7 +90,7 @@ def test_mfix_mu_form_makes_plane_shear_ill_posed_near_packing(e: float, phi_neg
 
 
 def test_k_forms_agree_with_x_sqrt_pi_tau() -> None:
-    """model.md section 3 (the paper's Fig. 2): 0.978/0.980 at tau_c = 0.01, 0.639/0.670 at 0.2."""
+    """docs/model.md section 3.2 (the paper's Fig. 2): 0.978/0.980 at tau_c = 0.01, 0.639/0.670 at 0.2."""
     assert float(k_of_tau(0.01, "luding")) == pytest.approx(0.978, abs=6e-4)
     assert float(k_of_tau(0.01)) == pytest.approx(0.980, abs=6e-4)
     assert float(k_of_tau(0.2, "luding")) == pytest.approx(0.639, abs=6e-4)
@@ -108,7 +108,7 @@ def test_contact_correction_uses_eq9_rate() -> None:
 
 
 def test_dissipation_units_and_form() -> None:
-    """Gamma in W/m^3 for the paper's glass beads, typed from model.md section 2 independently."""
+    """Gamma in W/m^3 for the paper's glass beads, typed from docs/model.md section 2.2 independently."""
     mat = Granular(d=0.008, rho=2700.0, e=0.9)
     phi, T = 0.3, 0.01
     cs = float(c_star(0.9))

@@ -1,4 +1,4 @@
-// The granular energy balance (model.md sec. 4):
+// The granular energy balance (docs/model.md section 4):
 //   (3/2) rho alpha DTheta/Dt = div(kappa grad Theta + kappaPhi grad alpha)
 //                               + production - p div U - Gamma K
 // Net local source S = production - Gamma, linearised in Theta:

@@ -5,7 +5,7 @@ Application
 Description
     Dry granular flow by kinetic theory: classical KT (Garzo-Dufty 1999 as
     MFIX codes it), MKT (the contact-duration correction K of the
-    dissipation) and EKT (Jenkins 2007), model.md sections 1-4 and 7.
+    dissipation) and EKT (Jenkins 2007), docs/model.md sections 1-4 and 7.
 
     Fields: alpha (solid volume fraction), U (solid velocity, m/s), Theta
     (granular temperature per unit mass, m^2/s^2). No interstitial fluid.
@@ -17,7 +17,7 @@ Description
                                      nothing does (homogeneous cooling)
         equations (alpha U Theta);   the full system (plane shear, any mesh)
 
-    Balance equations (model.md sec. 4):
+    Balance equations (docs/model.md section 4):
         d(alpha)/dt + div(alpha U) = 0
         rho alpha DU/Dt = -grad p + div(2 eta S + lambda div(U) I) [+ rho alpha g]
         (3/2) rho alpha DTheta/Dt = div(kappa grad Theta + kappa_phi grad alpha)

@@ -4,7 +4,7 @@ Class
 
 Description
     The MKT correction K(tau_c) of the collisional dissipation, tau_c = t_c
-    times the collision frequency (model.md sec. 3), selected by the entry
+    times the collision frequency (docs/model.md section 3.2), selected by the entry
     'KForm' (default exponential) of model MKT:
         exponential     K = exp(-2 tau_c)
         luding          K = exp(psi(x)), x = sqrt(pi) tau_c

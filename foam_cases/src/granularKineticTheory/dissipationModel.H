@@ -4,7 +4,7 @@ Class
 
 Description
     The collisional dissipation Gamma (W/m^3) of the granular energy balance,
-    selected by the entry 'model' of granularProperties (model.md secs. 3, 7):
+    selected by the entry 'model' of granularProperties (docs/model.md 3, 7):
         KT    Gamma_KT = rho zeta* T^1.5/d                       (Garzo-Dufty)
         MKT   Gamma_KT K(tau_c), K from 'KForm' (contactCorrectionModel) and
               the cutoff t_c: 'kn' (t_c = t_DEM(kn, e)) or 'tc' (seconds)

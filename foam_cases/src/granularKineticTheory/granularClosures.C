@@ -163,7 +163,7 @@ Foam::granular::closures::dimensionless(scalar phi, scalar e) const
       + (256.0/25.0)*(sq(phi)/pi)*chi*(1.0 + e)*(1.0 + 7.0*cs/32.0);
 
     // The density derivative of the cooling rate: GD99 gives d ln chi/d phi,
-    // MFIX codes d chi/d phi (model.md section 2, the open point)
+    // MFIX codes d chi/d phi (docs/model.md section 2.4)
     const scalar dln = muStar_->densityDerivative(chi, dchi);
     const scalar muK =
         2.0*(

@@ -4,7 +4,7 @@ Class
 
 Description
     The closures of dry granular kinetic theory (KT, MKT, EKT) of
-    ../shared/reference/model.md sections 1-3 and 7: the material (d, rho, e)
+    docs/model.md sections 1-3 and 7: the material (d, rho, e)
     and three run-time-selected models,
         radialModel       g0Form   torquato | carnahanStarling
         muStarModel       muForm   gd99 | mfix
@@ -33,7 +33,7 @@ Description
         muForm   gd99 | mfix;                     (default gd99)
         // EKT only:
         ektForm  sedfoam | f3f2;   (default sedfoam: L/d = max(1, (1/2)[30(1-e)phi^2 g0/(1+pi/12)]^(1/3)),
-                                    f3f2: model.md sec. 7, max(1, (f3/f2)^(1/3) (Lstar/d)^(2/3)))
+                                    f3f2: docs/model.md section 7, max(1, (f3/f2)^(1/3) (Lstar/d)^(2/3)))
         // MKT only:
         KForm    exponential | luding | ludingPrinted;  (default exponential)
         kn       [1 0 -2 0 0 0 0] 1e5;  // spring stiffness: tc = t_DEM(kn, e)

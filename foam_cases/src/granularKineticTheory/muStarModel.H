@@ -3,11 +3,11 @@ Class
     Foam::granular::muStarModel
 
 Description
-    The form of mu_k* (the grad-phi heat flux coefficient, model.md sec. 2),
+    The form of mu_k* (the grad-phi heat flux coefficient, docs/model.md section 2.4),
     selected by the entry 'muForm' (default gd99). The forms differ in the
     density derivative of the cooling rate that enters mu_k:
         gd99   d ln chi/d phi  (Garzo-Dufty 1999)
-        mfix   d chi/d phi     (as MFIX codes it; the open point of model.md)
+        mfix   d chi/d phi     (as MFIX codes it; docs/model.md section 2.4)
 \*---------------------------------------------------------------------------*/
 
 #ifndef granularMuStarModel_H

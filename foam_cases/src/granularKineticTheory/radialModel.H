@@ -4,7 +4,7 @@ Class
 
 Description
     The radial distribution function at contact g0(phi) and its derivative
-    (model.md sec. 1), selected by the entry 'g0Form' of granularProperties
+    (docs/model.md section 1), selected by the entry 'g0Form' of granularProperties
     (default torquato), as the stock kineticTheoryModels::radialModel:
         torquato          Carnahan-Starling below phi = 0.49, Torquato's pole
                           form g0(0.49)(phi_max - 0.49)/(phi_max - phi) above

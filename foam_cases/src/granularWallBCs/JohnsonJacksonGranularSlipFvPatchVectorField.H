@@ -4,7 +4,7 @@ Class
 
 Description
     Johnson-Jackson partial slip of the granular phase on a moving wall
-    (model.md sec. 6): eta dU_t/dn = -F (U - U_wall)_t, no normal velocity.
+    (docs/model.md section 6.2): eta dU_t/dn = -F (U - U_wall)_t, no normal velocity.
     A partialSlip condition whose refValue is the wall velocity and whose
     valueFraction is c/(c + deltaCoeffs), c = F/eta.
 

@@ -4,7 +4,7 @@ Class
 
 Description
     Johnson-Jackson energy condition of the granular temperature at a wall
-    (model.md sec. 6): the heat flux into the medium equals G - D,
+    (docs/model.md section 6.2): the heat flux into the medium equals G - D,
         G = F |u_sl|^2,  D = (sqrt(3) pi/(4 alpha_c)) (1-e_w^2) rho alpha chi_w Theta^1.5
     fluxForm conductive (default, as MFIX): kappa dTheta/dn = G - D
     fluxForm total: kappa dTheta/dn + kappa_phi dalpha/dn = G - D, i.e.

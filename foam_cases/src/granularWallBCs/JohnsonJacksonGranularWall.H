@@ -1,5 +1,5 @@
 /*---------------------------------------------------------------------------*\
-    Shared helpers of the Johnson-Jackson wall conditions (model.md sec. 6);
+    Shared helpers of the Johnson-Jackson wall conditions (docs/model.md section 6.2);
     the closures are the mesh's registered granular::closures::New(db).
 
     chi_w = g0(alpha)                       form mfix  (MFIX, OpenFOAM; default)
