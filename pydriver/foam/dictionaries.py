@@ -80,6 +80,8 @@ def setting(key: str, value: Any) -> Setting:
         text = repr(value)
     else:
         text = str(value).strip()
+    if re.fullmatch(r"\+(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?", text):
+        text = text[1:]  # +1e0: OpenFOAM reads a leading plus, PyFoam does not; the number is the same
     if not text:
         raise DictionaryError(key, value, "an empty value")
     return Setting(rel.as_posix(), parts, text)
