@@ -66,9 +66,10 @@ def run_existing(case: str | Path, show_progress: bool | None = None, sets: list
     start = _start_time(case, settings)
     before = dictionaries.snapshot(case, settings)
     dictionaries.apply(case, settings)
+    began = time.time()
     try:
         res = foam_run.run_case(case, processes=processes, vtk=True, show_progress=show_progress, solver=solver)
-        written = _written_times(case, start)
+        written = _written_times(case, start, began)
         if not written:
             raise foam_run.FoamRunError(solver, case / f"log.{solver}", "", _no_time_written(case, solver, start))
     except BaseException as exc:
@@ -112,17 +113,35 @@ def check_case_path(case: str | Path) -> None:
 
 
 def _start_time(case: Path, settings) -> float:
-    given = next((s.text for s in settings if s.address == "system/controlDict:startTime"), None)
+    """The time the run starts from: controlDict's startFrom (latestTime, firstTime or startTime)."""
+    def entry(name):
+        given = next((s.text for s in settings if s.address == f"system/controlDict:{name}"), None)
+        try:
+            return given if given is not None else dictionaries.get(case, "system/controlDict", name)
+        except DictionaryError:
+            return None
+
+    times = sorted(float(d.name) for d in case.iterdir() if d.is_dir() and _is_number(d.name))
+    start_from = str(entry("startFrom") or "startTime").strip()
+    if start_from == "latestTime" and times:
+        return times[-1]
+    if start_from == "firstTime" and times:
+        return times[0]
     try:
-        value = given if given is not None else dictionaries.get(case, "system/controlDict", "startTime")
-        return float(value)
-    except (DictionaryError, TypeError, ValueError):
+        return float(entry("startTime"))
+    except (TypeError, ValueError):
         return 0.0
 
 
-def _written_times(case: Path, start: float) -> list[str]:
-    """The time folders after `start` (serial or reconstructed)."""
-    return [d.name for d in case.iterdir() if d.is_dir() and _is_number(d.name) and float(d.name) > start]
+def _written_times(case: Path, start: float, since: float) -> list[str]:
+    """The time folders after `start` (serial or reconstructed) that this run wrote: a file in them is newer
+    than `since` (an earlier run's folders do not count)."""
+    out = []
+    for d in case.iterdir():
+        if d.is_dir() and _is_number(d.name) and float(d.name) > start:
+            if any(f.is_file() and f.stat().st_mtime >= since - 1.0 for f in d.rglob("*")):
+                out.append(d.name)
+    return out
 
 
 def _no_time_written(case: Path, solver: str, start: float) -> str:

@@ -243,3 +243,17 @@ def test_a_case_path_with_a_space_is_refused_up_front(tmp_path, scene):
     line = _one_line(proc, 2)
     assert "--case" in line and "space" in line, line
     assert not list(folder.glob("log.*"))
+
+
+def test_an_earlier_runs_time_folders_do_not_pass_for_this_run(tmp_path):
+    """A case holding an earlier run's results: a rerun that writes nothing is still refused (the folders it
+    finds are older than the run)."""
+    case = _bed(tmp_path)
+    old = case / "0.01"
+    shutil.copytree(case / "0", old)
+    import os
+
+    for f in old.rglob("*"):
+        os.utime(f, (1e9, 1e9))
+    line = _one_line(_cli(case, "system/controlDict:endTime=0.004"), 1)
+    assert "endTime 0.004 is before the first write time 0.01" in line, line
