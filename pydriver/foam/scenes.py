@@ -250,4 +250,7 @@ def _resolve(scene: str, model: str, given: dict[str, object]) -> dict[str, obje
         p.setdefault("end_time", max(4e6 / p["gammadot"], 2e5 * p["deltaT"]))
     if p["processes"] > 1 and scene != "plane-shear":
         raise ParameterError("processes", p["processes"], "1 for the one-cell scenes (parallel is for plane-shear)")
+    if scene == "plane-shear" and p["processes"] > int(p["cells"]):
+        raise ParameterError("processes", p["processes"], f"at most cells = {int(p['cells'])} (each subdomain "
+                                                          f"needs a cell)")
     return p

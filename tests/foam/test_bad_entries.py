@@ -85,6 +85,7 @@ def test_bad_wall_entries(tmp_path):
     (["plane-shear", "--set", "cells=1"], "cells"),
     (["cooling", "--model", "mkt", "--set", "kstar=1e5"], "kstar"),
     (["simple-shear", "--set", "kstar=1e5", "--set", "kn=3"], "kn"),
+    (["plane-shear", "--set", "cells=4", "--set", "processes=8"], "processes"),  # more subdomains than cells
 ])
 def test_cli_refuses_by_name(argv, name, capsys):
     rc = run_cli.main(argv)
