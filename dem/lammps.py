@@ -70,13 +70,17 @@ def _f(v: float) -> str:
 def write_data(path: Path, s: System, rho: float, types: np.ndarray | None = None) -> None:
     """LAMMPS atom_style sphere data file of a dem System (ids = dem ids + 1; type 2 = wall particles).
 
-    Lees-Edwards: the current offset becomes the tilt xy (|xy| <= Lx/2), positions are wrapped into the
-    triclinic cell with the image velocity, and vx gains gammadot Ly/2 (LAMMPS's deforming box streams at
+    Lees-Edwards: the offset one step ahead becomes the tilt xy (|xy| <= Lx/2; see below), positions are
+    wrapped into the triclinic cell of the current offset with the image velocity, and vx gains gammadot Ly/2 (LAMMPS's deforming box streams at
     h_rate (y - ylo), zero at the bottom, not at mid-height as dem's profile).
     """
     g = s.geo
     shift = g.le_shift(s.t)
     xy = shift - g.Lx if shift > 0.5 * g.Lx else shift
+    # fix deform tilts the box at the end of each step, so a step's forces and wraps use the tilt of the step
+    # before: a box written one step ahead makes them use dem's current offset (one frame, one trajectory)
+    ahead = g.le_shift(s.t + s.dt)
+    xy_box = ahead - g.Lx if ahead > 0.5 * g.Lx else ahead
     pos = s.pos.copy()
     vel = s.vel.copy()
     if g.periodic_y:
@@ -94,7 +98,7 @@ def write_data(path: Path, s: System, rho: float, types: np.ndarray | None = Non
     lines = ["dem export (dem/lammps.py)", "", f"{s.n} atoms", f"{ntypes} atom types", "",
              f"0 {_f(g.Lx)} xlo xhi", f"{_f(ylo)} {_f(yhi)} ylo yhi", f"0 {_f(g.Lz)} zlo zhi"]
     if g.lees_edwards:
-        lines.append(f"{_f(xy)} 0 0 xy xz yz")
+        lines.append(f"{_f(xy_box)} 0 0 xy xz yz")
     lines += ["", "Atoms # sphere", ""]
     ids = s.ids + 1
     for i in range(s.n):
@@ -314,7 +318,9 @@ class Prober:
         s.pos[:, 2] %= g.Lz
         if isinstance(self.p, SimpleShear):
             s.vel[:, 0] -= g.gammadot * 0.5 * g.Ly  # LAMMPS's stream starts at ylo = 0, dem's at Ly/2
-            s.t = (xy % g.Lx) / g.shear_velocity   # the time whose dem offset is LAMMPS's tilt (mod Lx)
+            # a dump's tilt is already the next step's (fix deform tilts at the end of the step): the state's own
+            # offset is one step less (the stress of cross-boundary contacts read 3-4 % high with the dumped one)
+            s.t = ((xy - g.shear_velocity * s.dt) % g.Lx) / g.shear_velocity
             s.rebuild(sort=False)
         else:
             shearing = phase == "shear"

@@ -237,13 +237,20 @@ LMP = shutil.which("lmp") or shutil.which("lmp_serial")
 @pytest.mark.skipif(LMP is None, reason="LAMMPS not installed (`lmp` not on PATH; Debian: apt-get install lammps): "
                                         "the dense T* against LAMMPS is NOT checked")
 def test_dense_shear_temperature_against_lammps(tmp_path):
-    """phi = 0.5, e = 0.9: dem's T* and LAMMPS gran/hooke's from the same start, same k_n, gamma_n, dt, steps."""
-    p = SimpleShear(phi=0.5, e=0.9, kstar=1e4, particles=250, strain=20.0, samples=200)
-    r = dem.run(p)
-    s = build(p).system
-    steps = r.particle_steps // s.n
-    lr = _lammps().run_lammps(s, rho=p.rho, e=p.e, gammadot=p.gammadot, steps=steps, avg_from=steps // 2,
-                              skin=p.skin * p.d, workdir=str(tmp_path))
-    sigma = math.hypot(r.T_star_err, lr["T_star_err"])
-    print(f"T*: dem {r.T_star:.4f} +- {r.T_star_err:.4f}, LAMMPS {lr['T_star']:.4f} +- {lr['T_star_err']:.4f}")
-    assert abs(r.T_star - lr["T_star"]) < 3 * sigma and sigma < 0.05 * r.T_star
+    """phi = 0.5, e = 0.9: dem's T* and LAMMPS gran/hooke's (its own temp/deform) from the same start, same
+    k_n, gamma_n, dt, steps; four independent seeds each, the means within 5 errors of their difference
+    from the seeds' spread (one run's block error, the old footing, understates it)."""
+    dems, lmps = [], []
+    for seed in (1, 2, 3, 4):
+        p = SimpleShear(phi=0.5, e=0.9, kstar=1e4, particles=250, strain=20.0, samples=200, seed=seed)
+        r = dem.run(p)
+        s = build(p).system
+        steps = r.particle_steps // s.n
+        lr = _lammps().run_lammps(s, rho=p.rho, e=p.e, gammadot=p.gammadot, steps=steps, avg_from=steps // 2,
+                                  skin=p.skin * p.d, workdir=str(tmp_path))
+        dems.append(r.T_star)
+        lmps.append(lr["T_star"])
+    a, b = np.array(dems), np.array(lmps)
+    sigma = math.sqrt(a.var(ddof=1) / a.size + b.var(ddof=1) / b.size)
+    print(f"T*: dem {a.mean():.4f}, LAMMPS {b.mean():.4f} +- {sigma:.4f} (4 seeds each)")
+    assert abs(a.mean() - b.mean()) < 5.0 * sigma and 0.0 < sigma < 0.05 * a.mean()
