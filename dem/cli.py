@@ -116,11 +116,15 @@ def main(argv: list[str] | None = None) -> int:
             return 0
         params.validate()
         from .scenes import build
+        import numpy as np
         try:
-            build(params)  # checks dt against t_DEM/50, phi against the start that fits, box size
+            with np.errstate(over="raise", invalid="raise", divide="raise"):  # an error, not a warning line
+                build(params)  # checks dt against t_DEM/50, phi against the start that fits, box size
         except ArithmeticError as exc:  # in range one by one, but a derived value (kn from gammadot^2) overflows
             keys = ", ".join(sorted(ns.given)) or "the defaults"
-            raise ValueError(f"{keys}: allowed values whose derived quantities are finite numbers ({exc})") from None
+            what = "divides by zero" if isinstance(exc, ZeroDivisionError) or "divide" in str(exc) else "overflows"
+            raise ValueError(f"{keys}: allowed values whose derived quantities are finite numbers (one {what} "
+                             "the doubles)") from None
         if ns.engine == "lammps":
             from .lammps import _check_supported
             _check_supported(params)  # cooling and size distributions are refused before anything runs

@@ -38,6 +38,7 @@ def _text(default: str, doc: str) -> Any:
 # ~1e7 particle-steps/s one thread of this 2-core machine gives; the paper's 7500-particle plane shear
 # costs 1.3e10 for 120 s of shear (about 20 min), 3.1e10 for 300 s.
 MAX_PARTICLE_STEPS = 1e11
+MAX_PARTICLES = 10 ** 8  # the particle keys' upper bound, also for the walls a box's size implies
 MAX_STEPS = 10 ** 15  # steps of one run: years at any size; beyond it the step counters' doubles lose steps
 MIN_FREE_PER_SLICE = 5  # plane shear: with fewer, slices (the core ones too) are often empty and T_core is NaN
 
@@ -317,6 +318,11 @@ def _build_plane(p: PlaneShear, rng: np.random.Generator) -> Built:
         except ValueError as exc:
             raise ValueError(f"wall_count={p.wall_count!r} with wall_lattice=random: {exc}") from None
     else:
+        # a lattice wall has about L W / (0.87 d^2) spheres: refused, not built, past the particle limit
+        per_wall = (p.L / d) * (p.W / (math.sqrt(3.0) / 2.0 * d))
+        if not 2.0 * per_wall <= MAX_PARTICLES:
+            raise ValueError(f"L={p.L!r}, W={p.W!r} and d={p.d!r} give about {2.0 * per_wall:.3g} wall particles "
+                             f"(wall_lattice={p.wall_lattice}): allowed at most {MAX_PARTICLES:.0e}")
         low = wall_layer(p.L, p.W, d, 0.0, p.wall_lattice)
         up = wall_layer(p.L, p.W, d, p.H, p.wall_lattice)
     walls = np.vstack([low, up])

@@ -79,9 +79,9 @@ def assert_refused(argv: list[str], key: str) -> None:
     assert "Traceback" not in err
 
 
-def assert_no_crash(argv: list[str]) -> int | None:
+def assert_no_crash(argv: list[str], build: bool = False) -> int | None:
     """Valid input: it would run, answers (0; 3 = no steady state) or refuses in one line (2)."""
-    rc, _, err = call(argv)  # an unexpected exception propagates out of cli.main and fails the test
+    rc, _, err = call(argv, build)  # an unexpected exception propagates out of cli.main and fails the test
     assert rc in (None, 0, 2, 3), (argv, rc, err)
     assert "Traceback" not in err
     if rc == 2:  # the refusal is one line; the project's own warnings (near packing) may precede it
@@ -183,6 +183,18 @@ def test_theory_bad_values_refused(data: st.DataObject) -> None:
 
 
 @FUZZ
+@given(data=st.data())
+def test_theory_out_of_range_value_shown_as_typed(data: st.DataObject) -> None:
+    """`--e 1.0000001` said "e = 1": the refusal shows the text typed, whatever its digits."""
+    key = data.draw(st.sampled_from(sorted(THEORY_NUMBERS)))
+    value = data.draw(outside(*THEORY_NUMBERS[key]))
+    text = data.draw(st.sampled_from([repr(value), f"{value:.17g}", f"{value:.3e}"]))
+    if float(text) == value:  # the spelling still lies outside (a short one may round inside)
+        rc, _, err = call(_theory_argv(key, text, "mkt"))
+        assert rc == 2 and f"{key} = {text} is out of range" in err, (text, err)
+
+
+@FUZZ
 @given(phi=inside(*THEORY_NUMBERS["phi"]), e=inside(*THEORY_NUMBERS["e"]),
        model=st.sampled_from(["kt", "mkt", "ekt"]), stiffness=st.sampled_from(["", "kstar", "tc-gammadot"]),
        value=inside(0.0, None, True, True), forms=st.tuples(st.sampled_from(["torquato", "carnahan-starling"]),
@@ -222,10 +234,15 @@ def _run_argv(scene: str, key: str, text: str, model: str = "kt") -> list[str]:
     return ["run", scene, "--model", model, "--set", f"{key}={text}"]
 
 
+SUBNORMAL = ("1e-320", "5e-324", "2e-310", "-1e-315")  # below the smallest normal double: the solver reads 0
+
+
 def _run_bad(p: foam_scenes.Parameter) -> st.SearchStrategy[str]:
     if p.kind is str:
         return st.one_of(non_numeric(), st.just(""), st.sampled_from(["KT", "1.0"])).filter(
             lambda t: t.strip() not in p.choices)
+    if p.kind is float:
+        return st.one_of(bad_text(p.low, p.high, p.low_open, p.high_open), st.sampled_from(SUBNORMAL))
     return bad_text(p.low, p.high, p.low_open, p.high_open, p.kind is int)
 
 
@@ -291,6 +308,39 @@ def test_dem_valid_values_never_crash(data: st.DataObject) -> None:
     assert_no_crash(["dem", scene, "--set", *sets])
 
 
+# values inside a key's range at the doubles' edge: the step count and the derived values (kn from gammadot^2,
+# the walls a box implies) are computed when the scene is built, so these run with the build (small scenes)
+EXTREME = ("1e308", "1.7976931348623157e308", "1e300", "1e16", "1e15", "1e-300", "5e-324", "1e-320")
+SIZE_KEYS = ("particles", "wall_count", "slices", "samples", "threads")  # what makes a build itself big
+SMALL = {"simple-shear": ["particles=64"], "cooling": ["particles=64"], "plane-shear": ["particles=800"]}
+
+
+def _inside_text(md: dict, text: str) -> bool:
+    x = float(text)
+    return not ((x <= md["lo"] if md["lo_open"] else x < md["lo"]) or x > md["hi"]
+                or (md["int"] and x != int(x)))
+
+
+@FUZZ
+@given(data=st.data())
+def test_dem_extreme_values_inside_the_ranges_never_crash(data: st.DataObject) -> None:
+    """strain=1e308, steps=1e308, time_tE=1e308, dt=1e-300 and their siblings: built, or refused in one line
+    naming a key (never an OverflowError traceback, nor a 300-digit step count)."""
+    scene = data.draw(st.sampled_from(sorted(SMALL)))
+    flds = {f.name: f for s, f in DEM_KEYS if s == scene and "choices" not in f.metadata and f.name not in SIZE_KEYS}
+    keys = data.draw(st.lists(st.sampled_from(sorted(flds)), min_size=1, max_size=2, unique=True))
+    sets = []
+    for k in keys:
+        texts = [t for t in EXTREME if _inside_text(flds[k].metadata, t)]
+        if texts:
+            sets.append(f"{k}={data.draw(st.sampled_from(texts))}")
+    rc = assert_no_crash(["dem", scene, "--set", *SMALL[scene], *sets], build=True)
+    if rc == 2:
+        _, _, err = call(["dem", scene, "--set", *SMALL[scene], *sets], build=True)
+        line = err.strip().splitlines()[-1]
+        assert any(k in line for k in keys + ["d", "dt", "kn", "kstar"]) and len(line) < 500, (sets, line)
+
+
 def test_known_cases() -> None:
     """The two that a user found by hand (issue 13): both now refused in one line naming the key."""
     assert_refused(["theory", "simple-shear", "--phi", "1e-300", "--e", "0.9", "--model", "kt"], "phi")
@@ -342,3 +392,87 @@ def test_sweep_bad_values_refused_before_running(tmp_path_factory: pytest.TempPa
     tmp = tmp_path_factory.mktemp("sweep")
     path = _sweep_file(tmp, "dem", "dem", scene, f.name, value)
     assert_refused(["sweep", str(path), "--out", str(tmp / "out")], f.name)
+
+
+# every backend checks its cases at load, alike: a number written as a string, a non-finite number in a list
+SWEEP_KEYS = ([("theory", "kt", "simple-shear", k) for k in ("phi", "e", "kstar", "gammadot", "d", "rho")]
+              + [("theory", "kt", "cooling", k) for k in ("phi", "e", "T0", "t_end", "kn")]
+              + [("openfoam", m, scene, k) for scene, k in RUN_KEYS for m in ("kt",)
+                 if foam_scenes.PARAMETERS[scene][k].kind is not str]
+              + [("dem", "dem", scene, f.name) for scene, f in DEM_KEYS if "choices" not in f.metadata])
+
+
+@FUZZ
+@given(data=st.data())
+def test_sweep_numbers_of_the_wrong_kind_refused_on_every_backend(tmp_path_factory: pytest.TempPathFactory,
+                                                                  data: st.DataObject) -> None:
+    backend, model, scene, key = data.draw(st.sampled_from(SWEEP_KEYS))
+    good = "0.3" if key in ("phi", "phi_mean") else "0.9" if key == "e" else "2"
+    value = data.draw(st.sampled_from([f'"{good}"', f'[{good}, nan]', f'[{good}, "{good}"]', f"[inf, {good}]",
+                                       f"[{good}, -inf, {good}]"]))
+    tmp = tmp_path_factory.mktemp("kind")
+    path = tmp / "s.toml"
+    path.write_text(f'scene = "{scene}"\nmodel = "{model}"\nbackend = "{backend}"\n[parameters]\n{key} = {value}\n')
+    assert_refused(["sweep", str(path), "--out", str(tmp / "out")], key)
+    assert not (tmp / "out").exists()
+
+
+@FUZZ
+@given(content=st.one_of(st.binary(min_size=1, max_size=64),
+                         st.binary(min_size=1, max_size=16).map(lambda b: b'scene = "simple-shear"\n' + b)))
+def test_sweep_file_of_any_bytes_refused_in_one_line(tmp_path_factory: pytest.TempPathFactory, content: bytes) -> None:
+    """A binary file gave a utf-8 codec error naming nothing: any bytes give one line naming the file or a key."""
+    tmp = tmp_path_factory.mktemp("bytes")
+    path = tmp / "s.toml"
+    path.write_bytes(content)
+    rc, _, err = call(["sweep", str(path), "--out", str(tmp / "out")])
+    lines = err.strip().splitlines()
+    assert rc == 2 and len(lines) == 1 and "Traceback" not in err, (content, err)
+    assert "sweep file" in lines[0] or " = " in lines[0], (content, err)
+
+
+@FUZZ
+@given(text=st.text(min_size=1, max_size=8).filter(lambda t: any(ord(c) < 32 or ord(c) == 127 for c in t)),
+       where=st.sampled_from(["parameters.psd_table", "points"]))
+def test_sweep_control_characters_in_strings_refused(tmp_path_factory: pytest.TempPathFactory, text: str,
+                                                     where: str) -> None:
+    """A NUL byte in a value gave "embedded null byte": every control character is refused naming the key."""
+    tmp = tmp_path_factory.mktemp("nul")
+    path = tmp / "s.toml"
+    # a TOML basic string: control characters (DEL too) and quotes escaped, the rest as written
+    literal = '"' + "".join(f"\\u{ord(c):04x}" if ord(c) < 32 or ord(c) == 127 or c in '"\\' else c
+                            for c in text) + '"'
+    body = (f'[parameters]\ne = 0.9\nphi = 0.3\npsd = "table"\npsd_table = {literal}\n'
+            if where != "points" else f'[parameters]\ne = 0.9\n[[points]]\nphi = 0.3\nk_form = {literal}\n')
+    path.write_text('scene = "simple-shear"\nmodel = "kt"\nbackend = "theory"\n' + body, encoding="utf-8")
+    assert_refused(["sweep", str(path), "--out", str(tmp / "out")], "psd_table" if where != "points" else "k_form")
+
+
+# ------------------------------------------------------------------ pydriver reproduce --set SIZE=VALUE
+def _size_fields() -> list[tuple[str, Any]]:
+    import dataclasses
+
+    from pydriver.study.reproduce import QUICK, Sizes
+
+    return [(f.name, getattr(QUICK, f.name)) for f in dataclasses.fields(Sizes) if f.name != "name"]
+
+
+@FUZZ
+@given(data=st.data())
+def test_reproduce_bad_sizes_refused_before_it_starts(tmp_path_factory: pytest.TempPathFactory,
+                                                      data: st.DataObject) -> None:
+    """shear_phi= said "min() arg is an empty sequence"; dem_shear_particles=-5 and stability=bogus started
+    the reproduction: every size refuses an empty list, a number <= 0 or not finite, an unknown word."""
+    key, default = data.draw(st.sampled_from(_size_fields()))
+    if isinstance(default, str) or key == "plane_walls":
+        text = data.draw(st.sampled_from(["bogus", "Quick", "1", "staggered,bogus"]).filter(lambda t: t != "staggered"))
+    elif isinstance(default, tuple) and key not in ("plane_density_phi",):
+        text = data.draw(st.sampled_from(["", ",", "nan", "0.5,-1", "0", "inf,0.3", "abc"]))
+    else:
+        text = data.draw(st.sampled_from(["-5", "0", "nan", "inf", "-1e-3", "abc", ""]))
+        if key == "plane_density_phi" and text == "":
+            return  # an empty list is allowed there (no extra boxes)
+    tmp = tmp_path_factory.mktemp("repro")
+    rc, _, err = call(["reproduce", "--out", str(tmp / "r"), "--set", f"{key}={text}"], reproduce=True)
+    lines = err.strip().splitlines()
+    assert rc == 2 and len(lines) == 1 and key in lines[0] and "Traceback" not in err, (key, text, rc, err)
