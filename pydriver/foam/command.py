@@ -83,16 +83,24 @@ def run_existing(case: str | Path, show_progress: bool | None = None, sets: list
     out: dict = {"case": str(case), "application": solver, "processes": processes, "time": t,
                  "steady": res.steady, "message": res.message, "wall_s": res.wall_s, "log": str(res.log)}
     out.update({s.address: s.text for s in settings})
-    for name, values in sorted(fields.items()):  # one min/mean/max per scalar field, |v| for the others
-        if name.endswith(".orig"):  # a tutorial's pristine copy of a field (setFields starts from it): no result
-            continue
-        v = values if values.ndim == 1 else np.linalg.norm(values, axis=1)
-        tag = name if values.ndim == 1 else f"{name}_mag"
-        out.update({f"{tag}_min": float(np.min(v)), f"{tag}_mean": float(np.mean(v)), f"{tag}_max": float(np.max(v))})
+    out.update(field_summary(fields))
     if "alpha_max" in out:
         out["phi_max"] = out["alpha_max"]
     out.update(_log_facts(res.log))
     _warn_about(out)
+    return out
+
+
+def field_summary(fields: dict[str, np.ndarray]) -> dict[str, float]:
+    """One min/mean/max per scalar field (|v| for vectors and tensors: `<name>_mag_*`). A field named `*.orig`
+    (a tutorial's pristine copy, which setFields starts from) is no result and is left out."""
+    out: dict[str, float] = {}
+    for name, values in sorted(fields.items()):
+        if name.endswith(".orig"):
+            continue
+        v = values if values.ndim == 1 else np.linalg.norm(values, axis=1)
+        tag = name if values.ndim == 1 else f"{name}_mag"
+        out.update({f"{tag}_min": float(np.min(v)), f"{tag}_mean": float(np.mean(v)), f"{tag}_max": float(np.max(v))})
     return out
 
 

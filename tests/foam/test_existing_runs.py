@@ -150,6 +150,10 @@ def test_a_run_that_writes_lists_no_orig_fields(tmp_path):
                                                                 "system/controlDict:writeInterval=0.0002"])
     assert out["time"] == pytest.approx(0.0004) and "alpha.particles_mean" in out
     assert not [k for k in out if ".orig" in k]
+    # fields as the reader gives them at a time folder that holds the copies (the tutorial's 0): no .orig result
+    at_zero = {"alpha.particles": np.full(3, 0.55), "alpha.particles.orig": np.zeros(3), "U.air": np.ones((3, 3))}
+    summary = run_cli.field_summary(at_zero)
+    assert set(summary) == {f"{n}_{s}" for n in ("alpha.particles", "U.air_mag") for s in ("min", "mean", "max")}
 
 
 def test_a_sweep_case_that_writes_no_time_counts_as_failed(tmp_path):
