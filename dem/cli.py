@@ -11,6 +11,7 @@ import argparse
 import math
 import sys
 import time
+import warnings
 from dataclasses import fields
 from pathlib import Path
 
@@ -34,7 +35,8 @@ def _parser() -> argparse.ArgumentParser:
                    help="scene parameter (repeatable); see --keys")
     p.add_argument("--out", default=None, help="output folder (default runs/dem/<scene>-<time>)")
     p.add_argument("--json", action="store_true", help="print one JSON object with the results on stdout")
-    p.add_argument("--restart", default=None, help="continue from a checkpoint.npz of the same parameters")
+    p.add_argument("--restart", default=None, help="continue from a checkpoint.npz of the same parameters (an "
+                   "--out holding one continues from it without --restart)")
     p.add_argument("--keys", action="store_true", help="list the scene's keys with defaults and ranges, then exit")
     p.add_argument("--quiet", action="store_true", help="no progress output on stderr")
     p.add_argument("--engine", choices=("dem", "lammps"), default="dem",
@@ -105,6 +107,8 @@ def _processes(text: str, engine: str) -> int:
 def main(argv: list[str] | None = None) -> int:
     from .output import dumps
     argv = list(sys.argv[1:] if argv is None else argv)
+    if warnings.showwarning is getattr(warnings, "_showwarning_orig", None):  # `python -m dem`: one line each
+        warnings.showwarning = lambda message, *_a, **_k: print(f"dem: warning: {message}", file=sys.stderr)
     try:
         params, ns = parse(argv)
         if ns.keys:
