@@ -192,6 +192,7 @@
             }
         }
         reduce(nLow, sumOp<label>());
+        limits.bounded += nLow;
         if (nLow)
         {
             Info<< "BOUNDING Theta: " << nLow << " cells raised to " << TLow

@@ -105,6 +105,7 @@
         reduce(nLow, sumOp<label>());
         reduce(nHigh, sumOp<label>());
         alphaBounded += nLow + nHigh;
+        limits.bounded += nLow + nHigh;
         if (nLow || nHigh)
         {
             Info<< "BOUNDING alpha: " << nLow << " cells raised to " << aLow

@@ -4,6 +4,7 @@
     const scalar maxT = gMax(Theta.primitiveField());
     if (!std::isfinite(sumT) || (solveU && !std::isfinite(gSum(alpha.primitiveField()))))
     {
+        runStatus::failing("diverged");
         FatalErrorInFunction
             << "DIVERGED at time " << runTime.timeName()
             << ": non-finite values in Theta or alpha; reduce deltaT"
@@ -83,6 +84,7 @@
                 << " steady state exists at these parameters; stiffen the"
                 << " particles (raise kn or lower tc)";
         }
+        runStatus::failing("runaway");
         FatalErrorInFunction
             << "THERMAL RUNAWAY at time " << runTime.timeName()
             << ": MKT dissipation ~ Theta^1.5 K(Theta) can no longer balance"
@@ -92,6 +94,7 @@
     }
     if (maxT > control.ThetaMax())
     {
+        runStatus::failing("diverged");
         FatalErrorInFunction
             << "DIVERGED at time " << runTime.timeName() << ": max Theta = "
             << maxT << " > ThetaMax = " << control.ThetaMax() << " m^2/s^2"

@@ -39,6 +39,7 @@ Description
 #include "fixedGradientFvPatchFields.H"
 #include "pseudoTimeControl.H"
 #include "stepLimits.H"
+#include "runStatus.H"
 
 // * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * //
 
@@ -48,10 +49,21 @@ int main(int argc, char *argv[])
     (
         "Dry granular flow by kinetic theory (KT, MKT, EKT)"
     );
+    argList::addOption
+    (
+        "wallBudget",
+        "seconds",
+        "stop (fields written, status endReason wallBudget) after the first"
+        " step past this much wall time"
+    );
 
     #include "postProcess.H"
     #include "setRootCaseLists.H"
     #include "createTime.H"
+
+    // postProcessing/granularFoam/status.json: what happened, for programs
+    runStatus status(runTime);
+    const scalar wallBudget = args.getOrDefault<scalar>("wallBudget", 0);
     #include "createMesh.H"
     #include "createFields.H"
 
@@ -77,6 +89,7 @@ int main(int argc, char *argv[])
         runTime, mesh, {alpha, Theta, UPtr, phiPtr, alphaPhiPtr}, solveU,
         updateTransport, alphaWall
     );
+    status.track(control, limits);
 
     Info<< "\nStarting time loop\n" << endl;
 
@@ -108,6 +121,7 @@ int main(int argc, char *argv[])
                 updateTransport();
             }
         } while (!control.accept(alphaBounded));
+        status.accepted();
         limits.report(Info, runTime.timeName());
 
         #include "checks.H"
@@ -117,10 +131,16 @@ int main(int argc, char *argv[])
         runTime.write();
 
         control.converge();
+        control.checkWallBudget(wallBudget);
+        if (runTime.writeTime())
+        {
+            status.write();
+        }
     }
 
     control.report();
     limits.summary(Info);
+    status.end(control.endReason(), control.message());
 
     runTime.printExecutionTime(Info);
     Info<< "End\n" << endl;

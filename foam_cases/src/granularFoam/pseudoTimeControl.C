@@ -1,5 +1,6 @@
 #include "pseudoTimeControl.H"
 #include "granularClosures.H"
+#include "runStatus.H"
 
 // * * * * * * * * * * * * * * * * Constructors  * * * * * * * * * * * * * * //
 
@@ -23,6 +24,8 @@ Foam::pseudoTimeControl::pseudoTimeControl
     solidVolume0_(gSum(fields.alpha.primitiveField()*mesh.V())),
     steady_(false),
     settled_(false),
+    stopped_(false),
+    message_(),
     lastResidual_(GREAT),
     nStallCuts_(0),
     deltaTCeiling_(runTime.deltaTValue()),
@@ -155,6 +158,13 @@ void Foam::pseudoTimeControl::printTime() const
 }
 
 
+void Foam::pseudoTimeControl::say(const OStringStream& line)
+{
+    message_ = line.str();
+    Info<< message_.c_str() << endl;
+}
+
+
 void Foam::pseudoTimeControl::resetRatios()
 {
     ratios_.clear();
@@ -185,11 +195,11 @@ void Foam::pseudoTimeControl::correctAlpha()
 
 void Foam::pseudoTimeControl::reject(const std::string& failure)
 {
-    ++nRejected_;
     const scalar dtFailed = runTime_.deltaTValue();
     const scalar dtNew = 0.25*dtFailed;
     if (dtNew < minDeltaTFraction_*deltaTMax_)
     {
+        runStatus::failing("noConvergence");
         FatalErrorInFunction
             << "NO CONVERGENCE at time " << runTime_.timeName()
             << ": the step fails (" << failure.c_str()
@@ -199,6 +209,7 @@ void Foam::pseudoTimeControl::reject(const std::string& failure)
             << " s: no steady state was reached from this start"
             << exit(FatalError);
     }
+    ++nRejected_;
     Info<< "REJECTED step at time " << runTime_.timeName() << ": "
         << failure.c_str() << "; deltaT " << dtFailed << " -> " << dtNew
         << endl;
@@ -279,8 +290,11 @@ void Foam::pseudoTimeControl::checkSteady()
     if (steadyTolerance_ > 0 && below)
     {
         steady_ = true;
-        Info<< "STEADY: residual " << residual << " < steadyTolerance "
-            << steadyTolerance_ << " at time " << runTime_.timeName() << endl;
+        OStringStream line;
+        line.precision(Sout.precision());  // numbers as Info writes them
+        line<< "STEADY: residual " << residual << " < steadyTolerance "
+            << steadyTolerance_ << " at time " << runTime_.timeName();
+        say(line);
     }
 }
 
@@ -406,13 +420,16 @@ void Foam::pseudoTimeControl::adaptStep()
                 // a limit cycle of relative amplitude ~lastResidual around a
                 // state that no longer drifts: written and said, not steady
                 settled_ = true;
-                Info<< "NOT STEADY: the iteration settled at residual "
+                OStringStream line;
+                line.precision(Sout.precision());  // numbers as Info writes them
+                line<< "NOT STEADY: the iteration settled at residual "
                     << lastResidual_ << " > steadyTolerance "
                     << steadyTolerance_
                     << " (a limit cycle of that relative amplitude; "
                     << stallCuts_
                     << " cuts of deltaT did not remove it) at time "
-                    << runTime_.timeName() << endl;
+                    << runTime_.timeName();
+                say(line);
                 runTime_.writeNow();
             }
             else
@@ -457,7 +474,7 @@ void Foam::pseudoTimeControl::adaptStep()
 
 bool Foam::pseudoTimeControl::loop()
 {
-    if (steady_ || settled_ || !runTime_.run())
+    if (steady_ || settled_ || stopped_ || !runTime_.run())
     {
         return false;
     }
@@ -546,7 +563,45 @@ void Foam::pseudoTimeControl::converge()
 }
 
 
-void Foam::pseudoTimeControl::report() const
+Foam::word Foam::pseudoTimeControl::endReason() const
+{
+    return
+        steady_ ? "steady"
+      : settled_ ? "settled"
+      : stopped_ ? "wallBudget"
+      : "endTime";
+}
+
+
+void Foam::pseudoTimeControl::checkWallBudget(const scalar wallBudget)
+{
+    if
+    (
+        wallBudget <= 0 || steady_ || settled_
+     || runTime_.value() >= runTime_.endTime().value() - 0.5*runTime_.deltaTValue()
+    )
+    {
+        return;
+    }
+    const scalar elapsed =
+        returnReduce(runTime_.elapsedClockTime(), maxOp<scalar>());
+    if (elapsed <= wallBudget)
+    {
+        return;
+    }
+    stopped_ = true;
+    OStringStream line;
+    line.precision(Sout.precision());  // numbers as Info writes them
+    line<< "WALL BUDGET: stopped at time " << runTime_.timeName() << " after "
+        << elapsed << " s of wall time (-wallBudget " << wallBudget
+        << " s), residual " << lastResidual_ << "; the fields of this time"
+        << " are written";
+    say(line);
+    runTime_.writeNow();
+}
+
+
+void Foam::pseudoTimeControl::report()
 {
     if (nRejected_)
     {
@@ -554,10 +609,13 @@ void Foam::pseudoTimeControl::report() const
             << " pseudo-time steps were taken back and retried smaller"
             << endl;
     }
-    if (steadyTolerance_ > 0 && !steady_ && !settled_)
+    if (steadyTolerance_ > 0 && !steady_ && !settled_ && !stopped_)
     {
-        Info<< "NOT STEADY: the end time " << runTime_.timeName()
+        OStringStream line;
+        line.precision(Sout.precision());  // numbers as Info writes them
+        line<< "NOT STEADY: the end time " << runTime_.timeName()
             << " was reached with residual " << lastResidual_
-            << " > steadyTolerance " << steadyTolerance_ << endl;
+            << " > steadyTolerance " << steadyTolerance_;
+        say(line);
     }
 }

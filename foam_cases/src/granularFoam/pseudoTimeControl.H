@@ -136,6 +136,9 @@ private:
     const scalar solidVolume0_;
     bool steady_;
     bool settled_;           // ended in a limit cycle near the tolerance
+    bool stopped_;           // stopped at the wall-time budget
+    //- The log's STEADY / NOT STEADY / WALL BUDGET line of the run, or ""
+    std::string message_;
     scalar lastResidual_;
     label nStallCuts_;
     scalar deltaTCeiling_;   // lowered for good when the iteration stalls
@@ -157,6 +160,8 @@ private:
     void reject(const std::string& failure);
     //- The stock solvers' first line of a step: "Time = t"
     void printTime() const;
+    //- Say a closing line in the log and keep it as the run's message
+    void say(const OStringStream& line);
     //- The Aitken jump along the slowest mode
     void extrapolate();
     //- Stall cuts and the growth of a cut step
@@ -190,6 +195,18 @@ public:
     //- The residual of the last step (GREAT before the first)
     scalar residual() const { return lastResidual_; }
     bool steady() const { return steady_; }
+    //- Pseudo-time steps taken back
+    label rejectedSteps() const { return nRejected_; }
+    //- Why the loop ended: steady, settled (a limit cycle), wallBudget or
+    //  endTime (runStatus.H)
+    word endReason() const;
+    //- The log's STEADY / NOT STEADY / WALL BUDGET line, or ""
+    const std::string& message() const { return message_; }
+
+    //- After the step: past wallBudget seconds of wall time (the largest of
+    //  the processes'; 0: no budget) a run that would go on stops, its
+    //  fields written, "WALL BUDGET: ..." said; the loop then ends
+    void checkWallBudget(scalar wallBudget);
 
     //- Re-read the entries and start the next step; false once steady,
     //  settled in a limit cycle, or at the end time
@@ -210,7 +227,7 @@ public:
     void converge();
 
     //- The closing lines of the log (rejected steps, not steady)
-    void report() const;
+    void report();
 };
 
 } // End namespace Foam

@@ -12,6 +12,8 @@
                     total flux form (faces)
       ektDropped    a negative EKT dissipation (div U above 4/L sqrt(T/pi))
                     left out of the Picard linearisation (cells)
+    and the bounds that acted in the step (bounded: cells; boundedSteps).
+    The counts and the last line's text go to the status file (runStatus.H).
 \*---------------------------------------------------------------------------*/
 
 #ifndef stepLimits_H
@@ -19,6 +21,8 @@
 
 #include "label.H"
 #include "Ostream.H"
+#include "OStringStream.H"
+#include <string>
 
 namespace Foam
 {
@@ -30,6 +34,8 @@ struct stepLimits
     label kappaNegative = 0;
     label wallKappaFloor = 0;
     label ektDropped = 0;
+    //- Cells a bound (BOUNDING alpha, BOUNDING Theta) acted on in this try
+    label bounded = 0;
 
     // Totals over the accepted steps
     label steps = 0;
@@ -38,6 +44,10 @@ struct stepLimits
     label kappaNegativeSteps = 0;
     label wallKappaFloorSteps = 0;
     label ektDroppedSteps = 0;
+    //- Accepted steps in which a bound acted
+    label boundedSteps = 0;
+    //- The last LIMITS line's text after "LIMITS at time t:"
+    std::string lastText;
 
     bool any() const
     {
@@ -48,11 +58,14 @@ struct stepLimits
     void reset()
     {
         wallClamp = kappaFloor = kappaNegative = wallKappaFloor = ektDropped = 0;
+        bounded = 0;
     }
 
-    //- The accepted step's line of the log, and the totals
+    //- The accepted step's line of the log, and the totals (the bounds
+    //  that acted in it are counted too: boundedSteps)
     void report(Ostream& os, const word& timeName)
     {
+        boundedSteps += (bounded > 0);
         if (!any())
         {
             return;
@@ -63,27 +76,32 @@ struct stepLimits
         kappaNegativeSteps += (kappaNegative > 0);
         wallKappaFloorSteps += (wallKappaFloor > 0);
         ektDroppedSteps += (ektDropped > 0);
-        os  << "LIMITS at time " << timeName << ":";
+        OStringStream items;
         if (wallClamp)
         {
-            os  << " alpha wall gradient clamped on " << wallClamp << " faces;";
+            items << " alpha wall gradient clamped on " << wallClamp
+                << " faces;";
         }
         if (kappaFloor)
         {
-            os  << " kappa_eff raised to kappa/10 in " << kappaFloor
+            items << " kappa_eff raised to kappa/10 in " << kappaFloor
                 << " cells (kappa_eff < 0 in " << kappaNegative << ");";
         }
         if (wallKappaFloor)
         {
-            os  << " wall kappa_eff raised to kappa/10 on " << wallKappaFloor
-                << " faces;";
+            items << " wall kappa_eff raised to kappa/10 on "
+                << wallKappaFloor << " faces;";
         }
         if (ektDropped)
         {
-            os  << " negative EKT dissipation dropped in " << ektDropped
+            items << " negative EKT dissipation dropped in " << ektDropped
                 << " cells;";
         }
-        os  << endl;
+        const std::string text = items.str();
+        os  << "LIMITS at time " << timeName << ":" << text.c_str() << endl;
+        // the status file's lastLimits: the items without the leading
+        // blank and the last ';'
+        lastText = text.substr(1, text.size() - 2);
     }
 
     //- The closing line: what acted over the run
