@@ -77,7 +77,7 @@ def run_existing(case: str | Path, show_progress: bool | None = None, sets: list
         if restored and isinstance(exc, foam_run.FoamRunError):
             raise foam_run.FoamRunError(exc.program, exc.log, exc.tail, f"{exc.summary}; the changed "
                                         f"{'file was' if len(restored) == 1 else 'files were'} put back as "
-                                        f"they were ({', '.join(restored)})") from None
+                                        f"they were ({', '.join(restored)})", exc.status) from None
         raise
     t, _, fields = foam_read.read_cell_fields(case)
     out: dict = {"case": str(case), "application": solver, "processes": processes, "time": t,
@@ -86,7 +86,8 @@ def run_existing(case: str | Path, show_progress: bool | None = None, sets: list
     out.update(field_summary(fields))
     if "alpha_max" in out:
         out["phi_max"] = out["alpha_max"]
-    out.update(_log_facts(res.log))
+    if res.status is not None:  # granularFoam's facts (a stock solver's log is not read for them)
+        out.update(status_facts(res.status))
     _warn_about(out)
     return out
 
@@ -244,8 +245,9 @@ def run_scene(scene: str, model: str, params: dict, case: str | Path | None = No
         res = foam_run.run_case(case, processes=processes, vtk=True, end_time=p["end_time"],
                                 show_progress=show_progress, time_limit=float(p.get("max_wall_s", 900.0)))
     except foam_run.FoamRunError as exc:
-        if scene == "simple-shear" and "THERMAL RUNAWAY" in exc.tail:
-            detail = exc.tail.split("THERMAL RUNAWAY", 1)[1].split("From function", 1)[0]
+        if scene == "simple-shear" and exc.end_reason == "runaway":
+            # the solver's FatalError message, "THERMAL RUNAWAY at time t: ...", from its status file
+            detail = exc.status["message"].split("THERMAL RUNAWAY", 1)[-1]
             return {"scene": scene, "model": model, "steady": False,
                     "reason": "thermal runaway " + " ".join(detail.split()),
                     "T_star": None, "p_star": None, "tau_star": None, "mu": None, "K": None,
@@ -286,7 +288,7 @@ def run_scene(scene: str, model: str, params: dict, case: str | Path | None = No
                    phi_core=float(np.interp(H / 2, y, prof["phi"])), T_core=float(np.interp(H / 2, y, prof["T"])),
                    slip=_wall_slip(case, p), profiles=str(path), phi_mean=p["phi_mean"],
                    phi_max=float(np.max(fields.alpha)), message=res.message)
-    out.update(_log_facts(res.log))
+    out.update(status_facts(res.status))
     if coarse:
         out.update(coarse_start_cells=coarse["cells"], coarse_wall_s=coarse["wall_s"])
         out["total_s"] += coarse["total_s"]
@@ -324,31 +326,14 @@ def _coarse_start(p: dict, model: str, params: dict, case: Path) -> tuple[dict |
                      "total_s": coarse["total_s"]}
 
 
-def _log_facts(log: Path) -> dict:
-    """What the solver's log says beyond the fields: bounds that acted, pseudo-time steps taken back, and the
-    accepted steps in which a limit changed the answer ("LIMITS at time ...": alpha's wall-gradient clamp, the
-    kappa_eff floor, a dropped negative EKT dissipation; the solver writes that line for accepted steps only).
-
-    A step (each try of it) starts with its "Time = t" line, as in the stock solvers; a try taken back ends
-    with "REJECTED step", and the next try starts with its own "Time =" line."""
-    bounded = rejected = limited = 0
-    last_limits = None
-    pending = False  # a bound acted in the try now being solved; it counts if the try is accepted
-    for line in log.read_text(errors="replace").splitlines():
-        if line.startswith("BOUNDING"):
-            pending = True
-        elif line.startswith("REJECTED step"):
-            rejected += 1
-            pending = False
-        elif line.startswith("LIMITS at time"):
-            limited += 1
-            last_limits = line.split(":", 1)[1].strip().rstrip(";")
-        elif line.startswith("Time = "):
-            bounded += pending
-            pending = False
-    bounded += pending
-    return {"bounded_steps": bounded, "rejected_steps": rejected, "limited_steps": limited,
-            "last_limits": last_limits}
+def status_facts(status: dict) -> dict:
+    """What granularFoam's status file says beyond the fields (docs/solver.md, "The status file"): why the run
+    ended, the accepted steps in which a bound acted (a "BOUNDING" line), the pseudo-time steps taken back
+    ("REJECTED step"), the accepted steps in which a limit changed the answer ("LIMITS at time ...": alpha's
+    wall-gradient clamp, the kappa_eff floor, a dropped negative EKT dissipation) and the last such line's text."""
+    return {"bounded_steps": status["boundedSteps"], "rejected_steps": status["rejectedSteps"],
+            "limited_steps": status["limitedSteps"], "last_limits": status["lastLimits"],
+            "end_reason": status["endReason"]}
 
 
 def _warn_about(out: dict) -> None:
@@ -367,14 +352,11 @@ def _warn_about(out: dict) -> None:
 
 
 def _wall_slip(case: Path, p: dict) -> float:
-    """|u_sl| at the bottom wall from the written boundary value of U (latest time)."""
-    times = sorted((float(t.name), t) for t in case.iterdir() if t.is_dir() and _is_number(t.name))
-    text = (times[-1][1] / "U").read_text()
-    block = text.split("bottom", 1)[1]
-    val = block.split("value", 1)[1].split(";", 1)[0]
-    nums = val.replace("uniform", "").replace("(", " ").replace(")", " ").split()
-    ux = float(nums[0]) if "nonuniform" not in val else float(nums[4])
-    return abs(ux + p["U"] / 2.0)
+    """|u_sl| at the bottom wall: the x component of the written boundary value of U (latest time) less the wall's
+    -U/2. A nonuniform value (a patch of several faces: the 1D plane shear has one, written uniform) gives the
+    mean over its faces, which are equal in a plane-shear mesh."""
+    value = foam_read.read_patch_entry(case, foam_read.latest_time(case), "U", "bottom").reshape(-1, 3)
+    return abs(float(np.mean(value[:, 0])) + p["U"] / 2.0)
 
 
 def air_check(scene: str, p: dict, out: dict, gas: tuple[float, float] | None = material.AIR) -> dict:
@@ -400,7 +382,7 @@ def _is_number(s: str) -> bool:
 def _failed_exit(scene: str, model: str, params: dict, exc: Exception) -> int:
     """3 (as `pydriver theory`) where the solver stopped for a temperature without bound and the theory has
     no steady state either (elastic heating, MKT's runaway; the stability matrix's rule), else 1."""
-    if not any(word in str(exc) for word in ("THERMAL RUNAWAY", "DIVERGED")):
+    if getattr(exc, "end_reason", None) not in ("runaway", "diverged"):  # granularFoam's status file says why it stopped
         return 1
     p = scenes.resolve(scene, model, params)
     if scene == "plane-shear":

@@ -1,5 +1,6 @@
 """Reads granularFoam results back: the cell fields from foamToVTK's VTU with meshio, the solver's time series
-(postProcessing/granularFoam/0/series.dat), y-profiles as CSV.
+(postProcessing/granularFoam/0/series.dat) and status file (postProcessing/granularFoam/status.json), a patch's
+entries, y-profiles as CSV.
 """
 
 from __future__ import annotations
@@ -137,6 +138,27 @@ def mesh_cells(case: str | Path) -> int | None:
                 return sum(int(a) * int(b) * int(c) for a, b, c in blocks)
             return None
     return None
+
+
+STATUS = Path("postProcessing") / "granularFoam" / "status.json"
+STATUS_FORMAT = 1  # the "format" of status.json this driver reads
+
+
+def read_status(case: str | Path) -> dict | None:
+    """granularFoam's status file (postProcessing/granularFoam/status.json, docs/solver.md "The status file"):
+    why the run ended, whether it is steady, its residual, and the steps taken back, bounded or limited; None
+    when the case has none (not run by granularFoam, or by a build older than the file). A file of another
+    format raises ValueError naming the format."""
+    path = Path(case) / STATUS
+    if not path.is_file():
+        return None
+    import json
+
+    status = json.loads(path.read_text())
+    if status.get("solver") != "granularFoam" or status.get("format") != STATUS_FORMAT:
+        raise ValueError(f"{path}: format {status.get('format')!r} of {status.get('solver')!r}, this driver reads "
+                         f"granularFoam's format {STATUS_FORMAT}: rerun `python3 -m pydriver setup`")
+    return status
 
 
 def read_series(case: str | Path) -> np.ndarray:

@@ -1,6 +1,8 @@
 """Runs a written granularFoam case: blockMesh, the solver (serial, or decomposePar + mpirun + reconstructPar),
 foamToVTK and the y-profile sampling; keeps every log in the case; on failure raises FoamRunError with the
-tail of the failing log. Progress of long runs is shown with rich (the solver's pseudo-time and residual).
+tail of the failing log. What happened in a granularFoam run (why it ended, steady or not, the steps taken back,
+bounded or limited) is read from its status file (pydriver.foam.read.read_status), never from its log; the log
+is read for people only: the failure's line and the rich progress display (pseudo-time and residual).
 """
 
 from __future__ import annotations
@@ -18,12 +20,22 @@ from pydriver.foam import env as foam_env
 
 class FoamRunError(RuntimeError):
     """An OpenFOAM program failed. str(): one line, the program and why (its FatalError, or the signal that
-    killed it) with the log's path; .tail: the log's FATAL ERROR block or last lines, for the details."""
+    killed it) with the log's path; .tail: the log's FATAL ERROR block or last lines, for the details;
+    .status: granularFoam's status file (pydriver.foam.read.read_status) where it wrote one, else None, and
+    .end_reason its endReason (runaway, diverged, noConvergence, wallBudget, fatal, ...) or None."""
 
-    def __init__(self, program: str, log: Path, tail: str, summary: str | None = None):
-        self.program, self.log, self.tail = program, log, tail
+    def __init__(self, program: str, log: Path, tail: str, summary: str | None = None, status: dict | None = None):
+        self.program, self.log, self.tail, self.status = program, log, tail, status
         self.summary = summary if summary is not None else _summary(tail)
         super().__init__(f"{program} failed: {self.summary} (log: {log})")
+
+    @property
+    def end_reason(self) -> str | None:
+        return self.status.get("endReason") if self.status else None
+
+
+class StaleBuild(foam_env.FoamNotBuilt):
+    """granularFoam ran but wrote no status file of this driver's format: the build predates it."""
 
 
 # OpenFOAM's noise when PWD is inherited from another folder; never part of a message
@@ -80,11 +92,12 @@ def _float(text: str) -> float:
 @dataclass
 class RunResult:
     case: Path
-    steady: bool | None        # None: the case has no steady-state control (cooling)
+    steady: bool | None        # None: the case has no steady-state control (cooling), or a stock solver ran
     wall_s: float              # wall time of the solver alone
     total_s: float             # wall time of every program together
     message: str               # the solver's STEADY / NOT STEADY line, or ""
     log: Path
+    status: dict | None = None  # granularFoam's status file (read.read_status); None for other solvers
 
 
 def _tail(log: Path, n: int = 25) -> str:
@@ -99,7 +112,10 @@ def _tail(log: Path, n: int = 25) -> str:
 
 
 def _run(cmd: list[str], case: Path, log_name: str, env: dict[str, str], progress=None,
-         end_time: float | None = None, time_limit: float | None = None) -> float:
+         end_time: float | None = None, time_limit: float | None = None, kill_after: float | None = None) -> float:
+    """Run one program into its log; `time_limit`: its wall-time budget (a program killed past it is reported as
+    stopped at it), `kill_after`: when it is killed (default: at the budget; granularFoam stops by itself at
+    its -wallBudget, so it is killed only later, if a step hangs)."""
     log = case / log_name
     env = {**env, "PWD": str(case)}  # OpenFOAM compares PWD with its cwd and warns at every path lookup
     start = time.perf_counter()
@@ -108,7 +124,7 @@ def _run(cmd: list[str], case: Path, log_name: str, env: dict[str, str], progres
                                 text=True, bufsize=1)
         assert proc.stdout is not None
         # every run has a wall-time budget: past it the program is stopped and the case reported as such
-        timer = threading.Timer(time_limit, proc.kill) if time_limit else None
+        timer = threading.Timer(kill_after or time_limit, proc.kill) if time_limit else None
         if timer is not None:
             timer.daemon = True
             timer.start()
@@ -137,11 +153,30 @@ def _run(cmd: list[str], case: Path, log_name: str, env: dict[str, str], progres
     wall = time.perf_counter() - start
     name = Path(cmd[0]).name if cmd[0] != "mpirun" else "mpirun " + Path(cmd[5]).name
     if rc != 0 and time_limit and wall >= time_limit:
-        raise FoamRunError(name, log, _tail(log, 5), f"stopped at its wall-time budget of {time_limit:g} s "
-                                                     f"(raise max_wall_s to allow a longer run)")
+        raise FoamRunError(name, log, _tail(log, 5), _budget_summary(time_limit))
     if rc != 0:
         raise FoamRunError(name, log, _tail(log), _summary("\n".join(_log_lines(log)), rc))
     return wall
+
+
+def _budget_summary(time_limit: float) -> str:
+    return f"stopped at its wall-time budget of {time_limit:g} s (raise max_wall_s to allow a longer run)"
+
+
+def _status_after(case: Path, program: str, log: Path, rc_ok: bool) -> dict | None:
+    """granularFoam's status file after its run. None where a failed run wrote none (it stopped before it began:
+    the FoamRunError of the log stands). A run that succeeded without one, or with another format, is a solver
+    built before the file: StaleBuild, one line."""
+    from pydriver.foam import read as foam_read
+
+    try:
+        status = foam_read.read_status(case)
+    except ValueError as exc:
+        raise StaleBuild(f"{program}: {exc}") from None
+    if status is None and rc_ok:
+        raise StaleBuild(f"{program} wrote no {foam_read.STATUS} in {case} (log: {log}): the solver was built "
+                         f"before its status file; rerun `python3 -m pydriver setup`")
+    return status
 
 
 def run_case(case: str | Path, processes: int = 1, vtk: bool = True, sample: bool = False,
@@ -160,6 +195,16 @@ def run_case(case: str | Path, processes: int = 1, vtk: bool = True, sample: boo
         _run([foam_env.program("blockMesh")], case, "log.blockMesh", env)
     name = solver or foam_env.SOLVER
     solver = foam_env.program(name)
+    ours = name == foam_env.SOLVER  # granularFoam: its status file says what happened
+    extra: list[str] = []
+    kill_after = None
+    if ours:
+        from pydriver.foam import read as foam_read
+
+        (case / foam_read.STATUS).unlink(missing_ok=True)  # an earlier run's
+        if time_limit:
+            extra = ["-wallBudget", f"{time_limit:.17g}"]
+            kill_after = time_limit + max(5.0, 0.05 * time_limit)
     if show_progress is None:
         show_progress = sys.stderr.isatty()
     bar = None
@@ -173,14 +218,33 @@ def run_case(case: str | Path, processes: int = 1, vtk: bool = True, sample: boo
 
         def progress(fraction: float, residual: float) -> None:
             bar.update(task, completed=min(fraction, 1.0), description=f"{name} residual {residual:.2e}")
+    log = case / f"log.{name}"
+    status = None
+    program = name if processes <= 1 else f"mpirun {name}"
     try:
         if processes > 1:
             _run([foam_env.program("decomposePar"), "-force"], case, "log.decomposePar", env)
-            wall = _run(["mpirun", "-np", str(processes), "--allow-run-as-root", "--oversubscribe",
-                         solver, "-parallel"], case, f"log.{name}", env, progress, end_time, time_limit)
+        try:
+            if processes > 1:
+                wall = _run(["mpirun", "-np", str(processes), "--allow-run-as-root", "--oversubscribe",
+                             solver, "-parallel", *extra], case, log.name, env, progress, end_time, time_limit,
+                            kill_after)
+            else:
+                wall = _run([solver, *extra], case, log.name, env, progress, end_time, time_limit, kill_after)
+        except FoamRunError as exc:
+            if ours:
+                exc.status = _status_after(case, program, log, rc_ok=False)
+                if exc.status is None:
+                    raise FoamRunError(exc.program, exc.log, exc.tail, f"{exc.summary}; it wrote no "
+                                       f"postProcessing/granularFoam/status.json (it stopped before its start, "
+                                       f"or was built before that file: then rerun `python3 -m pydriver setup`)") from None
+            raise
+        if ours:
+            status = _status_after(case, program, log, rc_ok=True)
+            if status["endReason"] == "wallBudget":
+                raise FoamRunError(program, log, _tail(log, 5), _budget_summary(time_limit), status)
+        if processes > 1:
             _run([foam_env.program("reconstructPar"), "-latestTime"], case, "log.reconstructPar", env)
-        else:
-            wall = _run([solver], case, f"log.{name}", env, progress, end_time, time_limit)
     finally:
         if bar is not None:
             bar.stop()
@@ -189,13 +253,6 @@ def run_case(case: str | Path, processes: int = 1, vtk: bool = True, sample: boo
     if sample:
         _run([foam_env.program("postProcess"), "-dict", "system/sample", "-fields", "(alpha U Theta)", "-latestTime"], case, "log.sample", env)
     (case / f"{case.name}.foam").touch()
-    log = case / f"log.{name}"
-    text = log.read_text(errors="replace")
-    steady: bool | None = None
-    message = ""
-    for line in text.splitlines():
-        if line.startswith("STEADY"):
-            steady, message = True, line
-        elif line.startswith("NOT STEADY"):
-            steady, message = False, line
-    return RunResult(case, steady, wall, time.perf_counter() - t0, message, log)
+    steady = status["steady"] if status else None
+    message = status["message"] if status else ""
+    return RunResult(case, steady, wall, time.perf_counter() - t0, message, log, status)

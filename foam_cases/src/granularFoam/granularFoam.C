@@ -41,6 +41,8 @@ Description
 #include "stepLimits.H"
 #include "runStatus.H"
 
+#include <chrono>
+
 // * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * //
 
 int main(int argc, char *argv[])
@@ -56,6 +58,8 @@ int main(int argc, char *argv[])
         "stop (fields written, status endReason wallBudget) after the first"
         " step past this much wall time"
     );
+
+    const auto wallStart = std::chrono::steady_clock::now();
 
     #include "postProcess.H"
     #include "setRootCaseLists.H"
@@ -121,17 +125,24 @@ int main(int argc, char *argv[])
                 updateTransport();
             }
         } while (!control.accept(alphaBounded));
-        status.accepted();
         limits.report(Info, runTime.timeName());
 
         #include "checks.H"
         control.checkSteady();
+        status.accepted();  // as many as the log's "residual = " lines
         #include "writeSeries.H"
 
         runTime.write();
 
         control.converge();
-        control.checkWallBudget(wallBudget);
+        control.checkWallBudget
+        (
+            wallBudget,
+            std::chrono::duration<double>
+            (
+                std::chrono::steady_clock::now() - wallStart
+            ).count()
+        );
         if (runTime.writeTime())
         {
             status.write();

@@ -2,6 +2,9 @@
 #include "granularClosures.H"
 #include "runStatus.H"
 
+#include <iomanip>
+#include <sstream>
+
 // * * * * * * * * * * * * * * * * Constructors  * * * * * * * * * * * * * * //
 
 Foam::pseudoTimeControl::pseudoTimeControl
@@ -573,7 +576,11 @@ Foam::word Foam::pseudoTimeControl::endReason() const
 }
 
 
-void Foam::pseudoTimeControl::checkWallBudget(const scalar wallBudget)
+void Foam::pseudoTimeControl::checkWallBudget
+(
+    const scalar wallBudget,
+    scalar elapsed
+)
 {
     if
     (
@@ -583,8 +590,7 @@ void Foam::pseudoTimeControl::checkWallBudget(const scalar wallBudget)
     {
         return;
     }
-    const scalar elapsed =
-        returnReduce(runTime_.elapsedClockTime(), maxOp<scalar>());
+    reduce(elapsed, maxOp<scalar>());
     if (elapsed <= wallBudget)
     {
         return;
@@ -592,8 +598,10 @@ void Foam::pseudoTimeControl::checkWallBudget(const scalar wallBudget)
     stopped_ = true;
     OStringStream line;
     line.precision(Sout.precision());  // numbers as Info writes them
+    std::ostringstream seconds;
+    seconds << std::fixed << std::setprecision(2) << elapsed;
     line<< "WALL BUDGET: stopped at time " << runTime_.timeName() << " after "
-        << elapsed << " s of wall time (-wallBudget " << wallBudget
+        << seconds.str().c_str() << " s of wall time (-wallBudget " << wallBudget
         << " s), residual " << lastResidual_ << "; the fields of this time"
         << " are written";
     say(line);

@@ -203,10 +203,11 @@ public:
     //- The log's STEADY / NOT STEADY / WALL BUDGET line, or ""
     const std::string& message() const { return message_; }
 
-    //- After the step: past wallBudget seconds of wall time (the largest of
-    //  the processes'; 0: no budget) a run that would go on stops, its
-    //  fields written, "WALL BUDGET: ..." said; the loop then ends
-    void checkWallBudget(scalar wallBudget);
+    //- After the step: past wallBudget seconds of wall time (elapsed: this
+    //  process's, the largest of all counts; 0: no budget) a run that would
+    //  go on stops, its fields written, "WALL BUDGET: ..." said; the loop
+    //  then ends
+    void checkWallBudget(scalar wallBudget, scalar elapsed);
 
     //- Re-read the entries and start the next step; false once steady,
     //  settled in a limit cycle, or at the end time
