@@ -296,6 +296,14 @@ def run_scene(scene: str, model: str, params: dict, case: str | Path | None = No
     return out
 
 
+def run_scene_object(scene, model, numerics, case: str | Path | None = None, show_progress: bool | None = None,
+                     force: bool = False) -> dict:
+    """run_scene for a pydriver.theory.scene scene with its ContinuumModel and FoamNumerics (the case parameters
+    of pydriver.foam.scenes.case_parameters); the same summary dictionary."""
+    name, model_name, params = scenes.scene_inputs(scene, model, numerics)
+    return run_scene(name, model_name, params, case, show_progress=show_progress, force=force)
+
+
 SEQUENCE_ABOVE = 80  # plane-shear meshes finer than this start from the solution on 4x fewer cells
 
 

@@ -254,3 +254,57 @@ def _resolve(scene: str, model: str, given: dict[str, object]) -> dict[str, obje
         raise ParameterError("processes", p["processes"], f"at most cells = {int(p['cells'])} (each subdomain "
                                                           f"needs a cell)")
     return p
+
+
+# ------------------------------------------------------------------ from the one scene model
+#: FoamNumerics' fields each scene's case takes (the others do not apply to it)
+NUMERICS_KEYS = {"simple-shear": ("end_time", "processes", "max_wall_s"),
+                 "cooling": ("end_time", "processes", "max_wall_s", "steps"),
+                 "plane-shear": ("cells", "deltaT", "tolerance", "processes", "end_time", "max_wall_s",
+                                 "coarse_start")}
+#: ContinuumModel's fields each scene's case takes (the wall model only between walls)
+MODEL_KEYS = {"simple-shear": ("g0_form", "mu_form", "k_form", "ekt_form"),
+              "cooling": ("g0_form", "mu_form", "k_form", "ekt_form"),
+              "plane-shear": ("g0_form", "mu_form", "k_form", "ekt_form", "specularity", "e_wall", "wall_form",
+                              "flux_form")}
+
+
+def scene_inputs(scene, model, numerics) -> tuple[str, str, dict[str, object]]:
+    """(scene name, model name, given dict) of a pydriver.theory.scene scene with its ContinuumModel and
+    FoamNumerics: what `resolve` takes. The contact time goes as the scene gives it (kstar, kn or tc; the
+    cooling scene's tc_tE0 as tc = scene.t_dem in s); plane shear by its particle count where the scene gives
+    one with the 695 wall particles foam counts, else by its mean solid fraction."""
+    name = scene.NAME
+    if scene.mu != 0.0:
+        raise ParameterError("mu", scene.mu, "0 for granularFoam (frictionless kinetic theory; the DEM takes mu)")
+    given: dict[str, object] = {"e": scene.e, "d": scene.d, "rho": scene.rho, "T0": scene.T0}
+    if scene.kstar is not None:
+        given["kstar"] = scene.kstar
+    elif scene.kn is not None:
+        given["kn"] = scene.kn
+    else:
+        given["tc"] = scene.t_dem
+    if name == "simple-shear":
+        given.update(phi=scene.phi, gammadot=scene.gammadot)
+    elif name == "cooling":
+        given.update(phi=scene.phi)
+    else:
+        given.update(U=scene.U, H=scene.H, L=scene.L, W=scene.W)
+        if scene.phi_mean is None and scene.wall_count == WALL_PARTICLES:
+            given["particles"] = scene.particles
+        else:
+            given["phi_mean"] = scene.mean_phi
+    for key in MODEL_KEYS[name]:
+        if getattr(model, key) is not None:
+            given[key] = getattr(model, key)
+    for key in NUMERICS_KEYS[name]:
+        if getattr(numerics, key) is not None:
+            given[key] = getattr(numerics, key)
+    return name, model.model, given
+
+
+def case_parameters(scene, model, numerics) -> dict[str, object]:
+    """The case parameters (what `resolve` returns, what case_writer.write_case takes) of a
+    pydriver.theory.scene scene (SimpleShearScene, PlaneShearScene, CoolingScene), a ContinuumModel and a
+    FoamNumerics; ParameterError by name for what granularFoam cannot run (mu > 0)."""
+    return resolve(*scene_inputs(scene, model, numerics))
