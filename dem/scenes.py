@@ -384,3 +384,63 @@ def _build_cooling(p: Cooling, rng: np.random.Generator) -> Built:
     return Built(sysm, t_dem, 0.0, _steps(p, dt, t_total, "time" if p.time > 0 else "time_tE"), n_free=n,
                  info={"L": L, "kn": kn, "dt": dt, "t_dem": t_dem, "t_dem_min": t_min, "t_E0": tE0,
                        "phi": vol / L ** 3})
+
+
+# ------------------------------------------------------------------ from the one scene model
+#: pydriver.theory.scene's contact and material keys that the DEM dataclasses hold under the same name
+_SCENE_COMMON = ("e", "d", "rho", "mu", "kt_ratio", "polydispersity", "psd", "psd_d50", "psd_spread", "psd_table")
+
+
+def _scene_kwargs(scene: Any) -> dict[str, Any]:
+    """The DEM dataclass's physical keyword arguments for a pydriver.theory.scene scene: the same names,
+    except the stiffness (kstar where the scene gives k*; cooling's t_DEM/t_E0 where it gives that; else
+    k_n in N/m, which a scene's t_c in s becomes), simple shear's T0 (the DEM's is T0/(gammadot d)^2) and
+    plane shear's particles (the count, also where the scene gives phi_mean)."""
+    from pydriver.theory import scene as sc
+
+    out: dict[str, Any] = {k: getattr(scene, k) for k in _SCENE_COMMON}
+    if scene.kstar is not None:
+        out["kstar"] = scene.kstar
+    elif isinstance(scene, sc.CoolingScene) and scene.tc_tE0 is not None:
+        out[_COOLING_RATIO] = scene.tc_tE0
+    else:
+        out["kn"] = scene.kn_value
+    if isinstance(scene, sc.SimpleShearScene):
+        out.update(phi=scene.phi, particles=scene.particles, gammadot=scene.gammadot, T0=scene.T0_star)
+    elif isinstance(scene, sc.PlaneShearScene):
+        out.update(U=scene.U, H=scene.H, L=scene.L, W=scene.W, particles=scene.n_particles,
+                   wall_count=scene.wall_count, wall_lattice=scene.wall_lattice, T0=scene.T0)
+    elif isinstance(scene, sc.CoolingScene):
+        out.update(phi=scene.phi, particles=scene.particles, T0=scene.T0)
+    else:
+        raise TypeError(f"not a scene of pydriver.theory.scene: {type(scene).__name__}")
+    return out
+
+
+def _numerics_kwargs(cls: type, numerics: Any) -> dict[str, Any]:
+    """The DEM dataclass's numerics keyword arguments from a DemNumerics: the keys the scene's dataclass has
+    (strain only in simple shear, time_tE only in cooling, ...); `processes` (LAMMPS's ranks) is not one of
+    them but dem.lammps.run's argument. Plane shear's time = 0 keeps the DEM's 60 s of shear."""
+    names = {f.name for f in fields(cls)}
+    out = {k: v for k, v in numerics.to_dict().items() if k in names and k != "processes"}
+    if cls is PlaneShear and out.get("time") == 0.0:
+        del out["time"]
+    return out
+
+
+_COOLING_RATIO = "tc"  # the DEM's cooling key for t_DEM/t_E0
+
+
+def from_scene(scene: Any, numerics: Any = None) -> Common:
+    """The DEM dataclass (SimpleShear, PlaneShear or Cooling) for a pydriver.theory.scene scene and the DEM's
+    numerics (a pydriver.theory.scene.DemNumerics; None: DemNumerics.for_scene(scene.NAME), the DEM's
+    defaults). Nothing physical comes from the DEM's own defaults: every physical field is the scene's.
+    The result is validated (ValueError naming the key); dem.runner.run and dem.lammps.run take it."""
+    if numerics is None:
+        from pydriver.theory.scene import DemNumerics
+
+        numerics = DemNumerics.for_scene(scene.NAME)
+    cls = SCENES[scene.NAME]
+    p = cls(**_scene_kwargs(scene), **_numerics_kwargs(cls, numerics))
+    p.validate()
+    return p
