@@ -57,6 +57,26 @@ def _build_parser() -> OneLineParser:
         passthrough = sub.add_parser(name, help=helptext, add_help=False)
         passthrough.add_argument("args", nargs=argparse.REMAINDER)
 
+    scene = sub.add_parser("scene", help="the one scene model: fields, units, derived quantities")
+    scene_sub = scene.add_subparsers(dest="action", required=True, parser_class=OneLineParser)
+    show = scene_sub.add_parser("show", help="print a scene with its derived quantities and units")
+    show.add_argument("name", help="simple-shear, plane-shear or cooling")
+    show.add_argument("--set", dest="sets", action="extend", nargs="+", default=[], metavar="KEY=VALUE",
+                      help="change a field of the scene (pydriver/theory/scene.py)")
+    show.add_argument("--json", action="store_true")
+
+    compare = sub.add_parser("compare", help="one scene on several engines, side by side, with the 2-sigma verdict")
+    compare.add_argument("name", help="simple-shear, plane-shear or cooling")
+    compare.add_argument("--engines", default="theory,openfoam,dem",
+                         help="comma-separated: theory, openfoam, dem, lammps (default theory,openfoam,dem)")
+    compare.add_argument("--model-set", default="kt,mkt,ekt",
+                         help="the continuum models run on theory and openfoam (default kt,mkt,ekt)")
+    compare.add_argument("--set", dest="sets", action="extend", nargs="+", default=[], metavar="KEY=VALUE",
+                         help="a field of the scene, the continuum model, granularFoam's or the DEM's numerics "
+                              "(a key two declare takes a prefix: foam.processes, dem.processes)")
+    compare.add_argument("--out", default=None, help="keep the runs' files here (default: a temporary folder)")
+    compare.add_argument("--json", action="store_true")
+
     sweep = sub.add_parser("sweep", help="run a parameter sweep from a TOML file (resumable)")
     sweep.add_argument("file", help="sweep file: scene, model, [parameters] (see docs/sweeps.md)")
     sweep.add_argument("--out", default=None, help="output folder (default: runs/<file stem>)")
@@ -137,6 +157,15 @@ def main(argv: Sequence[str] | None = None) -> int:
             return _passthrough("pydriver.foam.command", args.args)
         if args.command == "dem":
             return _passthrough("dem.cli", args.args)
+        if args.command == "scene":
+            from pydriver.study import compare_engines
+
+            return compare_engines.show_command(args.name, args.sets, args.json)
+        if args.command == "compare":
+            from pydriver.study import compare_engines
+
+            return compare_engines.compare_command(args.name, args.engines, args.model_set, args.sets, args.out,
+                                                   args.json)
         if args.command == "sweep":
             from pydriver.study import commands
 
