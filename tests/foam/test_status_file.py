@@ -15,7 +15,6 @@ import json
 import re
 import subprocess
 
-import numpy as np
 import pytest
 
 from pydriver.foam import case_writer, scenes

@@ -30,6 +30,11 @@ Description
     Picard) and is implicit. The pseudo-time stepping, its adaptive step and
     the steady test are one control (pseudoTimeControl.H, system/fvSolution
     granularFoam); the models are run-time selected (granularClosures.H).
+
+    What happened (end reason, steady, residual, steps taken back, bounded
+    or limited) is written for programs to postProcessing/granularFoam/
+    status.json (runStatus.H); -wallBudget <s> stops after the first step
+    past that much wall time, its fields written.
 \*---------------------------------------------------------------------------*/
 
 #include "fvCFD.H"

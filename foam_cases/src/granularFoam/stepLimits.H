@@ -1,7 +1,8 @@
 /*---------------------------------------------------------------------------*\
     The limits of granularFoam that change an answer (each counted per step,
     said in the log as "LIMITS at time ...", totalled at the end as
-    "LIMITS ACTED ...", which pydriver reads as limited_steps):
+    "LIMITS ACTED ...", and counted in the status file, which pydriver
+    reads as limited_steps):
       wallClamp     alpha's wall gradient clamped to keep the wall value in
                     (alpha_c/2, (alpha_c + phi_max)/2) (faces, alphaWall.H)
       kappaFloor    the implicit conductivity kappa_eff = kappa - kappa_phi
