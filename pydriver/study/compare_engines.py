@@ -372,8 +372,10 @@ def dem_parameters(scene: sc._Scene, numerics: Numerics) -> Any:
     return dem_scenes.from_scene(scene, numerics.dem_for(scene))
 
 
-def run_particles(scene: sc._Scene, engine: str, numerics: Numerics, out: Path | None) -> Column:
-    """The bundled DEM (dem.run) or LAMMPS (dem.lammps.run) on the scene."""
+def run_particles(scene: sc._Scene, engine: str, numerics: Numerics, out: Path | None,
+                  progress: bool = False) -> Column:
+    """The bundled DEM (dem.run) or LAMMPS (dem.lammps.run) on the scene; progress: the engine's own lines on
+    stderr."""
     import dem
 
     p = dem_parameters(scene, numerics)
@@ -382,9 +384,9 @@ def run_particles(scene: sc._Scene, engine: str, numerics: Numerics, out: Path |
     if engine == "lammps":
         from dem import lammps
 
-        res = lammps.run(p, out=out, processes=numerics.dem_for(scene).processes)
+        res = lammps.run(p, out=out, processes=numerics.dem_for(scene).processes, progress=progress)
     else:
-        res = dem.run(p, out=out)
+        res = dem.run(p, out=out, progress=progress)
     wall = time.perf_counter() - start
     return particle_column(scene, engine, res, wall)
 
@@ -500,7 +502,8 @@ def compare(scene: sc._Scene, engines: Sequence[str] = DEFAULT_ENGINES, models: 
                     elif eng == "openfoam":
                         col = run_openfoam(scene, model, numerics, root / f"openfoam-{model}")  # type: ignore[arg-type]
                     else:
-                        col = run_particles(scene, eng, numerics, None if out is None else root / eng)
+                        col = run_particles(scene, eng, numerics, None if out is None else root / eng,
+                                            progress=progress is not None)
                 except ParameterError:
                     raise  # bad input: refused, as the command's exit 2
                 except (RuntimeError, OSError, ValueError) as exc:  # the solver's, LAMMPS's, a full disk

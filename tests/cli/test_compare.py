@@ -353,3 +353,31 @@ def test_run_and_dem_defaults_are_one_physical_state(name: str) -> None:
     else:
         assert foam["phi"] == p.phi and foam["T0"] == p.T0
         assert foam["t_E0"] == pytest.approx(b.info["t_E0"], rel=1e-12)
+
+
+@pytest.mark.slow
+@pytest.mark.openfoam
+@needs_foam
+def test_plane_shear_on_every_engine_small(tmp_path: Path) -> None:
+    """A small box (770 particles, 170 of them on random walls, 1 s of shear) on theory, openfoam and dem: every
+    quantity of the scene in every column where the engine gives it, the DEM's core from its own profile."""
+    import dem
+    from dem.scenes import from_scene
+    from pydriver.study.comparison import Profile, dem_wall_slip
+
+    scene = sc.PlaneShearScene(particles=770, wall_count=170, H=0.1, L=0.1, W=0.05, wall_lattice="random")
+    _, numerics = ce.split_sets("plane-shear", ["time=1", "elastic_time=0.2", "samples=40", "cells=10"])
+    c = ce.compare(scene, engines=("theory", "openfoam", "dem"), models=("kt",), numerics=numerics,
+                   out=tmp_path / "c")
+    assert not c.failed, [col.note for col in c.columns]
+    theory, foam, particles = c.column("theory", "kt"), c.column("openfoam", "kt"), c.column("dem")
+    assert all(theory.values[q] is not None for q, _ in ce.QUANTITIES["plane-shear"])
+    assert all(foam.values[q] is not None for q in ("T_star", "phi_core", "T_core", "slip"))
+    res = dem.run(from_scene(scene, numerics.dem))  # the same run again: bit for bit
+    prof = Profile(res.profiles["y"], res.profiles["ux"], res.profiles["T"], res.profiles["phi"])
+    core = prof.core(0.1)
+    assert particles.values["T_core"] == core["T_core"] and particles.values["phi_core"] == core["phi_core"]
+    assert particles.values["slip"] == dem_wall_slip(prof, 0.2, 0.1)
+    assert particles.errors["T_core"] == pytest.approx(math.sqrt(2.0) * res.T_star_err * (2.0 * 0.008) ** 2)
+    assert {v.quantity for v in c.verdicts} == set()  # one model: no pair to rank
+    assert {d.quantity for d in c.deviations} == {q for q, _ in ce.QUANTITIES["plane-shear"]}
