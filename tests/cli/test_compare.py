@@ -17,6 +17,8 @@ from unittest import mock
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from pydriver.study import compare_engines as ce
 from pydriver.theory import scene as sc
@@ -381,3 +383,45 @@ def test_plane_shear_on_every_engine_small(tmp_path: Path) -> None:
     assert particles.errors["T_core"] == pytest.approx(math.sqrt(2.0) * res.T_star_err * (2.0 * 0.008) ** 2)
     assert {v.quantity for v in c.verdicts} == set()  # one model: no pair to rank
     assert {d.quantity for d in c.deviations} == {q for q, _ in ce.QUANTITIES["plane-shear"]}
+
+
+@pytest.mark.openfoam
+@needs_foam
+def test_cooling_on_theory_openfoam_and_dem(tmp_path: Path) -> None:
+    """Cooling to 5 t_E0 (300 particles): the DEM column is dem.run of the DEM's dataclass for the scene (the
+    same trajectory), granularFoam's time-accurate T/T0 is the cooling ODE's to 1e-3, and all end at one time."""
+    import dem
+    from dem.scenes import from_scene
+
+    scene, numerics = ce.split_sets("cooling", ["particles=300", "time_tE=5", "samples=40"])
+    c = ce.compare(scene, engines=("theory", "openfoam", "dem"), models=("kt", "mkt"), numerics=numerics,
+                   out=tmp_path / "c")
+    assert not c.failed, [col.note for col in c.columns]
+    res = dem.run(from_scene(scene, numerics.dem))
+    assert c.column("dem").values["T_ratio"] == res.T_star and c.column("dem").errors["T_ratio"] == res.T_star_err
+    t_end = 5.0 * scene.t_E0
+    assert float(res.series["t"][-1]) == pytest.approx(t_end, rel=1e-3)
+    for model in ("kt", "mkt"):
+        foam, theory = c.column("openfoam", model), c.column("theory", model)
+        assert foam.raw["t_end"] == pytest.approx(t_end, rel=1e-9)
+        assert foam.values["T_ratio"] == pytest.approx(theory.values["T_ratio"], rel=1e-3), model
+    assert len(c.verdicts) == 2  # one pair on each continuum engine
+
+
+KEYS = sorted({k for cls in (sc.SimpleShearScene, sc.ContinuumModel, sc.FoamNumerics, sc.DemNumerics)
+               for k in sc.specs(cls)} | {"nope", "foam.cells", "dem.steps", "scene.phi", "model.k_form", "x.y"})
+
+
+@settings(max_examples=200, deadline=None, derandomize=True, database=None)
+@given(st.lists(st.tuples(st.sampled_from(KEYS), st.text(max_size=12)), max_size=4))
+def test_fuzz_sets_build_or_are_refused_by_name(items) -> None:
+    """Any keys with any text: a scene and its numerics, or one ValueError line naming a key given."""
+    texts = [f"{k}={v}" for k, v in items]
+    try:
+        ce.split_sets("simple-shear", texts)
+    except ValueError as exc:
+        line = str(exc)
+        assert "\n" not in line
+        named = line.split(" = ", 1)[0].split(", ")
+        assert any(n in {k for k, _ in items} | {k.rpartition(".")[2] for k, _ in items} | {"--set"}
+                   for n in named) or "derived" in line, line
