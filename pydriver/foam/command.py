@@ -39,7 +39,7 @@ def _parser() -> argparse.ArgumentParser:
     ap.add_argument("--model", default="kt", choices=scenes.MODELS)
     ap.add_argument("--set", dest="sets", action="extend", nargs="+", default=[], metavar="KEY=VALUE",
                     help="a parameter (repeatable); keys per scene: " +
-                         "; ".join(f"{s}: {', '.join(sorted(t))}" for s, t in scenes.PARAMETERS.items()) +
+                         "; ".join(f"{s}: {', '.join(sorted(scenes.keys(s)))}" for s in scenes.SCENES) +
                          "; with --existing: FILE:ENTRY/SUB=VALUE, an entry of the case's dictionaries")
     ap.add_argument("--case", default=None, help="case directory (default: runs/<scene>-<model>-<time>)")
     ap.add_argument("--json", action="store_true", help="print one JSON object")
@@ -228,7 +228,14 @@ def run_scene(scene: str, model: str, params: dict, case: str | Path | None = No
     """Resolve, write, run and read one scene; returns the summary dictionary (what --json prints).
 
     An existing, non-empty case folder is never overwritten unless force=True (then it is replaced)."""
-    p = scenes.resolve(scene, model, params)
+    return run_parameters(scenes.resolve(scene, model, params), case, show_progress=show_progress, force=force)
+
+
+def run_parameters(p: dict, case: str | Path | None = None, show_progress: bool | None = None,
+                   force: bool = False) -> dict:
+    """Write, run and read the case of case parameters `p` (pydriver.foam.scenes.resolve or case_parameters),
+    as run_scene."""
+    scene, model = str(p["scene"]), str(p["model"])
     case = Path(case) if case is not None else _default_case(scene, model)
     check_case_path(case)
     if case.exists() and (not case.is_dir() or any(case.iterdir())):
@@ -238,7 +245,7 @@ def run_scene(scene: str, model: str, params: dict, case: str | Path | None = No
         import shutil
 
         shutil.rmtree(case) if case.is_dir() else case.unlink()
-    initial, coarse = _coarse_start(p, model, params, case)
+    initial, coarse = _coarse_start(p, case)
     case_writer.write_case(p, case, initial=initial)
     processes = int(p["processes"])
     try:
@@ -300,14 +307,14 @@ def run_scene_object(scene, model, numerics, case: str | Path | None = None, sho
                      force: bool = False) -> dict:
     """run_scene for a pydriver.theory.scene scene with its ContinuumModel and FoamNumerics (the case parameters
     of pydriver.foam.scenes.case_parameters); the same summary dictionary."""
-    name, model_name, params = scenes.scene_inputs(scene, model, numerics)
-    return run_scene(name, model_name, params, case, show_progress=show_progress, force=force)
+    return run_parameters(scenes.case_parameters(scene, model, numerics), case, show_progress=show_progress,
+                          force=force)
 
 
 SEQUENCE_ABOVE = 80  # plane-shear meshes finer than this start from the solution on 4x fewer cells
 
 
-def _coarse_start(p: dict, model: str, params: dict, case: Path) -> tuple[dict | None, dict]:
+def _coarse_start(p: dict, case: Path) -> tuple[dict | None, dict]:
     """Mesh sequencing: the steady state on cells/4 (itself sequenced), interpolated, as the initial fields.
 
     The fine iteration then starts within the coarse mesh's discretisation error of its answer; its slow
@@ -318,8 +325,8 @@ def _coarse_start(p: dict, model: str, params: dict, case: Path) -> tuple[dict |
         return None, {}
     coarse_cells = cells // 4
     try:
-        coarse = run_scene("plane-shear", model, {**params, "cells": coarse_cells},
-                           case=case / f"coarse_start_{coarse_cells}_cells", show_progress=False)
+        coarse = run_parameters({**p, "cells": coarse_cells},
+                                case=case / f"coarse_start_{coarse_cells}_cells", show_progress=False)
     except foam_run.FoamRunError:
         return None, {}
     if not coarse.get("steady"):
@@ -387,12 +394,12 @@ def _is_number(s: str) -> bool:
         return False
 
 
-def _failed_exit(scene: str, model: str, params: dict, exc: Exception) -> int:
+def _failed_exit(p: dict, exc: Exception) -> int:
     """3 (as `pydriver theory`) where the solver stopped for a temperature without bound and the theory has
     no steady state either (elastic heating, MKT's runaway; the stability matrix's rule), else 1."""
     if getattr(exc, "end_reason", None) not in ("runaway", "diverged"):  # granularFoam's status file says why it stopped
         return 1
-    p = scenes.resolve(scene, model, params)
+    scene, model = p["scene"], p["model"]
     if scene == "plane-shear":
         return EXIT_NO_STEADY_STATE if p["e"] >= 1.0 and p["e_wall"] >= 1.0 else 1
     if scene != "simple-shear":
@@ -427,8 +434,7 @@ def main(argv: list[str]) -> int:
         elif args.scene is None:
             raise ParameterError("scene", "(none)", "one of " + ", ".join(scenes.SCENES) + ", or --existing --case DIR")
         else:
-            params = scenes.parse_sets(args.scene, args.sets)
-            scenes.resolve(args.scene, args.model, params)
+            p = scenes.resolve(args.scene, args.model, scenes.parse_sets(args.scene, args.sets))
             if args.case is not None:
                 check_case_path(args.case)
     except ParameterError as exc:
@@ -438,9 +444,8 @@ def main(argv: list[str]) -> int:
         if args.existing:
             out = run_existing(args.case, show_progress=None if not args.json else False, sets=sets)
         else:
-            out = run_scene(args.scene, args.model, params, args.case,
-                            show_progress=None if not args.json else False, force=args.force)
-            gas = air_check(args.scene, scenes.resolve(args.scene, args.model, params), out)
+            out = run_parameters(p, args.case, show_progress=None if not args.json else False, force=args.force)
+            gas = air_check(args.scene, p, out)
             if args.json:
                 out.update(gas)
             else:
@@ -453,7 +458,7 @@ def main(argv: list[str]) -> int:
         return 1
     except foam_run.FoamRunError as exc:
         print(f"pydriver run: {exc}", file=sys.stderr)
-        return 1 if args.existing else _failed_exit(args.scene, args.model, params, exc)
+        return 1 if args.existing else _failed_exit(p, exc)
     if args.json:
         print(json.dumps(out, default=lambda o: None if isinstance(o, float) and not math.isfinite(o) else str(o)))
     else:

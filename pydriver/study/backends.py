@@ -254,13 +254,13 @@ class OpenFoamBackend:
     def keys(self, scene: str, model: str) -> dict[str, str]:
         from pydriver.foam import scenes
 
-        return {**{name: par.help for name, par in scenes.PARAMETERS[scene].items()}, **PSD_KEYS, **GAS_KEYS}
+        return {**{name: spec.doc for name, spec in scenes.keys(scene).items()}, **PSD_KEYS, **GAS_KEYS}
 
     def validate(self, scene: str, model: str, params: dict[str, Any]) -> None:
         """The scene's range checks (pydriver.foam.scenes.resolve), before any case of the sweep runs."""
         from pydriver.foam import scenes
 
-        table = scenes.PARAMETERS[scene]
+        table = scenes.keys(scene)
         for key, value in params.items():  # a string where a number belongs would fail inside the range check
             if key in table and table[key].kind is not str and (isinstance(value, bool)
                                                                or not isinstance(value, (int, float))):
@@ -268,8 +268,7 @@ class OpenFoamBackend:
         _check_gas(params)
         params = dict(params)
         material.parse_gas(params)
-        _continuum_sizes(params)
-        scenes.resolve(scene, model, params)
+        scenes.resolve(scene, model, params)  # the scene checks every key, a psd's too (d: its Sauter mean)
 
     def run(self, scene: str, model: str, params: dict[str, Any], case_dir: Path) -> dict[str, Any]:
         from pydriver.foam import command as run_cli

@@ -25,6 +25,7 @@ from hypothesis import strategies as st
 
 from pydriver import cli
 from pydriver.foam import scenes as foam_scenes
+from pydriver.theory.scene import Spec
 from pydriver.theory.validation import PHI_MAX
 
 from dem import scenes as dem_scenes
@@ -51,7 +52,8 @@ def _no_runs(build: bool = False, reproduce: bool = False) -> Iterator[None]:
     """Every solver, DEM and reproduction start replaced by the sentinel; with build, the DEM's scene is still
     built (its step count and derived values are checked there), only the run is replaced."""
     with contextlib.ExitStack() as patches:
-        for target in ("pydriver.foam.command.run_scene", "pydriver.foam.command.run_existing", "dem.runner.run",
+        for target in ("pydriver.foam.command.run_scene", "pydriver.foam.command.run_parameters",
+                       "pydriver.foam.command.run_existing", "dem.runner.run",
                        "dem.lammps.run", *(() if build else ("dem.scenes.build",)),
                        *(("pydriver.study.reproduce._say",) if reproduce else ())):
             patches.enter_context(mock.patch(target, _would_run))
@@ -227,7 +229,11 @@ def test_theory_valid_values_answer_or_refuse(phi: float, e: float, model: str, 
 
 
 # ------------------------------------------------------------------ pydriver run (OpenFOAM), every scene and key
-RUN_KEYS = [(scene, key) for scene, table in foam_scenes.PARAMETERS.items() for key in table]
+# every key of the scene, the continuum model and granularFoam's numerics (pydriver.theory.scene's Specs), but
+# free text (a psd table's file name), which is judged where the file is read
+RUN_TABLES = {scene: foam_scenes.keys(scene) for scene in foam_scenes.SCENES}
+RUN_KEYS = [(scene, key) for scene, table in RUN_TABLES.items() for key, spec in table.items()
+            if spec.kind is not str or spec.choices]
 
 
 def _run_argv(scene: str, key: str, text: str, model: str = "kt") -> list[str]:
@@ -237,7 +243,7 @@ def _run_argv(scene: str, key: str, text: str, model: str = "kt") -> list[str]:
 SUBNORMAL = ("1e-320", "5e-324", "2e-310", "-1e-315")  # below the smallest normal double: the solver reads 0
 
 
-def _run_bad(p: foam_scenes.Parameter) -> st.SearchStrategy[str]:
+def _run_bad(p: Spec) -> st.SearchStrategy[str]:
     if p.kind is str:
         return st.one_of(non_numeric(), st.just(""), st.sampled_from(["KT", "1.0"])).filter(
             lambda t: t.strip() not in p.choices)
@@ -250,12 +256,12 @@ def _run_bad(p: foam_scenes.Parameter) -> st.SearchStrategy[str]:
 @given(data=st.data())
 def test_run_bad_values_refused_before_running(data: st.DataObject) -> None:
     scene, key = data.draw(st.sampled_from(RUN_KEYS))
-    p = foam_scenes.PARAMETERS[scene][key]
+    p = RUN_TABLES[scene][key]
     text = data.draw(_run_bad(p))
     assert_refused(_run_argv(scene, key, text, data.draw(st.sampled_from(["kt", "mkt", "ekt"]))), key)
 
 
-def _run_good(p: foam_scenes.Parameter) -> st.SearchStrategy[str]:
+def _run_good(p: Spec) -> st.SearchStrategy[str]:
     if p.kind is str:
         return st.sampled_from(p.choices)
     return inside(p.low, p.high, p.low_open, p.high_open, p.kind is int).map(lambda v: text_of(v, p.kind is int))
@@ -265,8 +271,9 @@ def _run_good(p: foam_scenes.Parameter) -> st.SearchStrategy[str]:
 @given(data=st.data())
 def test_run_valid_values_never_crash(data: st.DataObject) -> None:
     scene = data.draw(st.sampled_from(foam_scenes.SCENES))
-    table = foam_scenes.PARAMETERS[scene]
-    keys = data.draw(st.lists(st.sampled_from(sorted(table)), min_size=1, max_size=4, unique=True))
+    table = RUN_TABLES[scene]
+    keys = data.draw(st.lists(st.sampled_from(sorted(k for s, k in RUN_KEYS if s == scene)), min_size=1, max_size=4,
+                              unique=True))
     sets = [f"{k}={data.draw(_run_good(table[k]))}" for k in keys]
     assert_no_crash(["run", scene, "--model", data.draw(st.sampled_from(["kt", "mkt", "ekt"])), "--set", *sets])
 
@@ -398,7 +405,7 @@ def test_sweep_bad_values_refused_before_running(tmp_path_factory: pytest.TempPa
 SWEEP_KEYS = ([("theory", "kt", "simple-shear", k) for k in ("phi", "e", "kstar", "gammadot", "d", "rho")]
               + [("theory", "kt", "cooling", k) for k in ("phi", "e", "T0", "t_end", "kn")]
               + [("openfoam", m, scene, k) for scene, k in RUN_KEYS for m in ("kt",)
-                 if foam_scenes.PARAMETERS[scene][k].kind is not str]
+                 if RUN_TABLES[scene][k].kind is not str]
               + [("dem", "dem", scene, f.name) for scene, f in DEM_KEYS if "choices" not in f.metadata])
 
 

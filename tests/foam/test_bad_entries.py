@@ -15,7 +15,7 @@ pytestmark = pytest.mark.openfoam
 
 
 def _case(tmp_path, scene="simple-shear", model="mkt"):
-    p = scenes.resolve(scene, model, {})
+    p = scenes.resolve(scene, model, {"phi": 0.49} if scene == "simple-shear" else {})  # alpha uniform 0.49
     case = case_writer.write_case(p, tmp_path / "case")
     env = foam_env.run_environment()
     subprocess.run([foam_env.program("blockMesh")], cwd=case, env=env, capture_output=True, check=True)

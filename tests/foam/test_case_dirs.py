@@ -15,10 +15,11 @@ from pydriver.foam import case_writer, env as foam_env, scenes
 
 pytestmark = pytest.mark.openfoam
 
+# the committed cases' parameters (pydriver run's defaults before they became the scene model's)
 CASES = {
-    "simpleShear": ("simple-shear", "mkt", {}),
-    "homogeneousCooling": ("cooling", "kt", {}),
-    "planeShear": ("plane-shear", "mkt", {"deltaT": 20.0, "end_time": 400000.0}),
+    "simpleShear": ("simple-shear", "mkt", {"phi": 0.49, "kstar": 1e5}),
+    "homogeneousCooling": ("cooling", "kt", {"phi": 0.3, "kn": 1e3}),
+    "planeShear": ("plane-shear", "mkt", {"kstar": 1e5, "deltaT": 20.0, "end_time": 400000.0}),
 }
 
 

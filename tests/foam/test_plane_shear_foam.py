@@ -20,6 +20,7 @@ from pydriver.foam import command as run_cli, read as foam_read, scenes
 pytestmark = pytest.mark.openfoam
 
 CELLS = 20
+KSTAR = 1e5  # the stiffness the tolerances below were measured at (pydriver run's default before the scene model)
 MESHES = (20, 40, 80)
 MODELS = ("kt", "mkt", "ekt")
 
@@ -53,7 +54,8 @@ def run(tmp_path_factory):
     def get(model: str, cells: int, processes: int = 1, flux_form: str = "conductive") -> dict:
         key = (model, cells, processes, flux_form)
         if key not in done:
-            params = {"cells": cells, "flux_form": flux_form, **({"processes": processes} if processes > 1 else {})}
+            params = {"cells": cells, "flux_form": flux_form, "kstar": KSTAR,
+                      **({"processes": processes} if processes > 1 else {})}
             done[key] = run_cli.run_scene("plane-shear", model, params, base / "-".join(map(str, key)),
                                           show_progress=False)
         return done[key]
@@ -67,7 +69,7 @@ def _bvp(model: str, flux_form: str = "conductive"):
     from pydriver.theory import plane_shear_bvp as bvp
     from pydriver.theory.closures import Granular
 
-    p = scenes.resolve("plane-shear", model, {"flux_form": flux_form})
+    p = scenes.resolve("plane-shear", model, {"flux_form": flux_form, "kstar": KSTAR})
     mat = Granular(d=p["d"], rho=p["rho"], e=p["e"], g0_form=p["g0_form"], mu_form=p["mu_form"])
     case = bvp.PlaneShearCase(mat=mat, model=model, t_c=p["t_c"], phi_mean=p["phi_mean"],
                               specularity=p["specularity"], e_wall=p["e_wall"], wall_form=p["wall_form"],

@@ -521,16 +521,20 @@ def test_numerics_and_model_defaults_are_todays() -> None:
     import dem.scenes as dem_scenes
 
     m = sc.ContinuumModel()
-    defaults = foam_scenes.DEFAULTS["plane-shear"]
+    # pydriver.foam.scenes' defaults before the scene model became their source (git 1a77068)
+    defaults = {"g0_form": "torquato", "mu_form": "gd99", "k_form": "exponential", "ekt_form": "sedfoam",
+                "specularity": 0.1, "wall_form": "mfix", "flux_form": "conductive", "cells": 40, "tolerance": 1e-8,
+                "processes": 1, "coarse_start": "auto"}
     for key in ("g0_form", "mu_form", "k_form", "ekt_form", "specularity", "wall_form", "flux_form"):
         assert getattr(m, key) == defaults[key], key
     assert m.e_wall is None  # the particles' e, as resolve sets it
+    assert foam_scenes.resolve("plane-shear", "kt", {"e": 0.8})["e_wall"] == 0.8
     f = sc.FoamNumerics()
     assert (f.cells, f.tolerance, f.processes, f.coarse_start) == (defaults["cells"], defaults["tolerance"],
                                                                    defaults["processes"], defaults["coarse_start"])
-    assert f.steps == foam_scenes.DEFAULTS["cooling"]["steps"]
+    assert f.steps == 4000  # foam's cooling steps
     for key in ("cells", "deltaT", "tolerance", "processes", "end_time", "max_wall_s", "coarse_start", "steps"):
-        assert key in foam_scenes.PARAMETERS["plane-shear"] or key in foam_scenes.PARAMETERS["cooling"], key
+        assert key in foam_scenes.keys("plane-shear") or key in foam_scenes.keys("cooling"), key
     dem_fields = {}
     for cls in (dem_scenes.SimpleShear, dem_scenes.PlaneShear, dem_scenes.Cooling):
         dem_fields.update({(cls.scene, k): v for k, v in cls().to_dict().items()})
@@ -629,16 +633,20 @@ def test_defaults_are_one_state_both_engines_accept(name: str) -> None:
 
 
 def test_the_physical_state_the_engines_disagreed_on() -> None:
-    """Today's defaults differ (the open issue): the scene's are one choice; here is what changes for each."""
+    """The engines' defaults differed (the open issue): the scene's are one choice; here is what changed for each
+    (foam's: its defaults before the scene model became their source, git 1a77068; foam's now are the scene's)."""
     import dem.scenes as dem_scenes
     from pydriver.foam import scenes as foam_scenes
 
     s = sc.SimpleShearScene()
-    foam = foam_scenes.DEFAULTS["simple-shear"]
+    foam = {"phi": 0.49, "d": 0.008, "kstar": 1e5}
     dem = dem_scenes.SimpleShear()
     assert (foam["phi"], dem.phi, s.phi) == (0.49, 0.3, 0.5)
     assert (foam["d"], dem.d, s.d) == (0.008, 1.0, 0.008)
     assert (foam["kstar"], dem.kstar, s.kstar) == (1e5, 2e5, 1e5)
     c = sc.CoolingScene()
-    assert (foam_scenes.DEFAULTS["cooling"]["phi"], dem_scenes.Cooling().phi, c.phi) == (0.3, 0.05, 0.05)
+    assert (0.3, dem_scenes.Cooling().phi, c.phi) == (0.3, 0.05, 0.05)
+    now = foam_scenes.resolve("simple-shear", "kt", {})
+    assert (now["phi"], now["d"], now["kstar"]) == (s.phi, s.d, s.kstar)
+    assert foam_scenes.resolve("cooling", "kt", {})["phi"] == c.phi
     assert c.phi < PHI_MAX
