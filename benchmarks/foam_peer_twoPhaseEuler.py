@@ -11,7 +11,7 @@ measured on the same machine for the ratio.
 
     .venv/bin/python benchmarks/foam_peer_twoPhaseEuler.py plane-shear [--cells 20] [--budget 120]
 
-Homogeneous cooling (the default scene) is a state both solvers reach: one 8 mm cell, closed (the peer's
+Homogeneous cooling (phi 0.3, the cooling default before the one scene model) is a state both solvers reach: one 8 mm cell, closed (the peer's
 faces are walls, granularFoam's empty), uniform alpha 0.3 at rest, T0 = 1e-4, e = 0.9, the same 4000 time
 steps over 100 initial collision times, the same three outer passes per step and the Theta equation solved
 to round-off by both; the air's viscosity is 1e-12 so that drag takes no energy (Haff's law holds for both).
@@ -254,7 +254,7 @@ def _haff(T0: float, rate: float, t: float) -> float:
 
 
 def cooling(repeats: int) -> int:
-    p = scenes.resolve("cooling", "kt", {"g0_form": "carnahan-starling"})
+    p = scenes.resolve("cooling", "kt", {"phi": 0.3, "g0_form": "carnahan-starling"})  # pydriver run's old default phi
     env = foam_env.run_environment()
     mat = closures.Granular(d=p["d"], rho=p["rho"], e=p["e"], g0_form="carnahan-starling")
     # (3/2) rho phi dT/dt = -Gamma: ours with GD's Gamma, the stock one with 12 (1-e^2) phi^2 rho g0 T^1.5/(d sqrt(pi))
