@@ -31,12 +31,13 @@ THEORY = ["--phi", "0.5", "--e", "0.9", "--kstar", "1e5"]
 FOAM_SIMPLE = ["phi=0.49", "e=0.9", "kstar=1e5", "d=0.008", "rho=2700", "gammadot=1"]
 FOAM_PLANE = ["e=0.9", "kstar=2e5", "d=0.008", "rho=2700", "U=0.2", "H=0.2", "cells=40", "phi_mean=0.456",
               "specularity=0.1"]
-DEM_SIMPLE = ["phi=0.5", "e=0.9", "kstar=1e5", "d=1", "rho=1", "gammadot=1", "particles=500", "strain=3",
+DEM_SIMPLE = ["phi=0.5", "e=0.9", "kstar=1e5", "d=1", "rho=1", "gammadot=1", "T0=1", "particles=500", "strain=3",
               "samples=10", "seed=7"]
 DEM_PLANE = ["e=0.9", "kstar=1e4", "d=0.008", "rho=2700", "U=0.2", "L=0.08", "H=0.08", "W=0.048",
              "particles=500", "wall_count=120", "elastic_time=0.02", "steps=2000", "samples=10", "slices=5",
              "seed=3"]
-DEM_COOL = ["phi=0.1", "e=0.8", "particles=300", "T0=1", "tc=0.01", "time_tE=5", "samples=10", "seed=2"]
+DEM_COOL = ["phi=0.1", "e=0.8", "d=1", "rho=1.909859317102744", "particles=300", "T0=1", "tc_tE0=0.01", "time_tE=5",
+            "samples=10", "seed=2", "gas=none"]  # reduced units (d = 1, rho = 6/pi): recorded without an air check
 
 RUNS: dict[str, list[str]] = {
     **{f"theory-simple-shear-{m}": ["theory", "simple-shear", *THEORY, "--model", m, "--json"]

@@ -32,12 +32,13 @@ def _parser() -> argparse.ArgumentParser:
                 "(frictionless), Lees-Edwards simple shear, plane shear between particle walls, cooling.")
     p.add_argument("scene", choices=sorted(SCENES), help="which scene to run")
     p.add_argument("--set", action="append", default=[], nargs="+", metavar="KEY=VALUE",
-                   help="scene parameter (repeatable); see --keys")
+                   help="a scene key (pydriver.theory.scene, SI units) or a DEM numerics key (repeatable); see "
+                   "--keys")
     p.add_argument("--out", default=None, help="output folder (default runs/dem/<scene>-<time>)")
     p.add_argument("--json", action="store_true", help="print one JSON object with the results on stdout")
     p.add_argument("--restart", default=None, help="continue from a checkpoint.npz of the same parameters (an "
                    "--out holding one continues from it without --restart)")
-    p.add_argument("--keys", action="store_true", help="list the scene's keys with defaults and ranges, then exit")
+    p.add_argument("--keys", action="store_true", help="list the --set keys with units, defaults and ranges, then exit")
     p.add_argument("--quiet", action="store_true", help="no progress output on stderr")
     p.add_argument("--engine", choices=("dem", "lammps"), default="dem",
                    help="dem (bundled numba) or lammps (mpirun -np processes lmp; --set processes=N)")
@@ -45,14 +46,8 @@ def _parser() -> argparse.ArgumentParser:
 
 
 def _coerce(cls, key: str, text: str):
-    f = {f.name: f for f in fields(cls)}[key]
-    md = f.metadata
-    if "text" in md:  # a file name (psd_table)
-        return text
-    if "choices" in md:  # a word key (wall_lattice)
-        if text not in md["choices"]:
-            raise _bad_input(f"{key}={text!r} is not allowed: allowed one of {', '.join(md['choices'])}")
-        return text
+    """A numerics key's value (the DEM's own fields: numbers, checked against their range by validate())."""
+    md = {f.name: f for f in fields(cls)}[key].metadata
     rng = f"{'integer ' if md['int'] else ''}{md['lo']:g} {'<' if md['lo_open'] else '<='} {key} <= {md['hi']:g}"
     try:
         v = float(text)
@@ -67,13 +62,41 @@ def _coerce(cls, key: str, text: str):
     return v
 
 
-def parse(argv: list[str]):
-    """(scene parameters, namespace) from argv; raises UsageError with a one-line reason."""
+GAS_KEYS = {"gas": "air (default) or none: the gas the dry-granular check judges (none: vacuum, or a scene "
+                   "meant in reduced units)",
+            "gas_T": "gas temperature, K (default 293.15)", "gas_p": "gas pressure, Pa (default 101325)"}
+
+
+def allowed_keys(scene: str) -> dict[str, str]:
+    """Every --set key of a scene with its doc: the scene's (pydriver.theory.scene), the DEM's numerics,
+    `processes` (LAMMPS's ranks) and the gas keys."""
     from .scenes import SCENES
+    from pydriver.theory.scene import specs
+
+    cls = SCENES[scene]
+    keys = {k: f"{s.doc} ({s.unit}; default {s.default!r}; allowed {s.allowed})"
+            for k, s in specs(cls.SCENE_CLASS).items()}
+    numerics = {f.name: f for f in fields(cls) if f.name in cls.numerics_keys()}
+    keys.update({k: f"{f.metadata['doc']} (default {f.default!r}; allowed [{f.metadata['lo']:g}, "
+                    f"{f.metadata['hi']:g}])" for k, f in numerics.items()})
+    keys["processes"] = "MPI ranks of LAMMPS (--engine lammps; default 1)"
+    keys.update(GAS_KEYS)
+    return keys
+
+
+def parse(argv: list[str]):
+    """(scene parameters, namespace) from argv; raises UsageError with a one-line reason, or ParameterError
+    (a ValueError) naming a scene key. The scene's keys (pydriver.theory.scene: SI units, t_c in s, simple
+    shear's T0 in m^2/s^2) make the scene, validated once; the DEM's numerics keys go to its dataclass."""
+    from .scenes import SCENES, _scene_kwargs
     ns = _parser().parse_args(argv)
     cls = SCENES[ns.scene]
-    names = {f.name for f in fields(cls)}
-    kw = {}
+    scene_cls = cls.SCENE_CLASS
+    allowed = allowed_keys(ns.scene)
+    numerics = set(cls.numerics_keys())
+    physical: dict = {}
+    kw: dict = {}
+    gas: dict = {}
     ns.processes = 1
     for group in ns.set:
         for item in group:
@@ -83,12 +106,37 @@ def parse(argv: list[str]):
             k = ALIASES.get(k.strip(), k.strip())
             if k == "processes":  # an engine setting (MPI ranks of LAMMPS), not a scene parameter
                 ns.processes = _processes(v.strip(), ns.engine)
-                continue
-            if k not in names:
-                raise _bad_input(f"unknown key {k!r} for {ns.scene}: allowed keys {', '.join(sorted(names))}")
-            kw[k] = _coerce(cls, k, v.strip())
-    ns.given = set(kw)
-    return cls(**kw), ns
+            elif k in GAS_KEYS:
+                gas[k] = v.strip()
+            elif k in numerics:
+                kw[k] = _coerce(cls, k, v.strip())
+            elif k in allowed:
+                physical[k] = scene_cls.parse(k, v.strip())
+            else:
+                raise _bad_input(f"unknown key {k!r} for {ns.scene}: allowed keys {', '.join(allowed)}")
+    ns.given = set(physical) | set(kw)
+    ns.gas = _gas(gas)
+    scene = scene_cls.from_dict(physical)
+    return cls(**_scene_kwargs(scene), **kw), ns
+
+
+def _gas(keys: dict[str, str]):
+    """The gas state (T, p) judged around the run, or None with gas = none (default air: dem.runner.default_gas)."""
+    from pydriver.theory.material import parse_gas
+    from .runner import default_gas
+    values: dict = {}
+    for k, text in keys.items():
+        if k == "gas":
+            values[k] = text
+            continue
+        try:
+            x = float(text)
+        except ValueError:
+            x = math.nan
+        if not (math.isfinite(x) and x > 0):
+            raise _bad_input(f"{k}={text!r} is out of range: allowed 0 < {k} < inf")
+        values[k] = x
+    return parse_gas(values, default_gas())
 
 
 def _processes(text: str, engine: str) -> int:
@@ -112,11 +160,8 @@ def main(argv: list[str] | None = None) -> int:
     try:
         params, ns = parse(argv)
         if ns.keys:
-            for f in fields(params):
-                md = f.metadata
-                allowed = ("|".join(md["choices"]) if "choices" in md else "text" if "text" in md
-                           else f"[{md['lo']:g}, {md['hi']:g}]")
-                print(f"{f.name:18s} default {getattr(params, f.name)!r:12}  {allowed}  {md['doc']}")
+            for k, doc in allowed_keys(ns.scene).items():
+                print(f"{k:18s} {doc}")
             return 0
         params.validate()
         from .scenes import build
@@ -140,7 +185,7 @@ def main(argv: list[str] | None = None) -> int:
     except ValueError as exc:
         print(f"dem: error: {exc}", file=sys.stderr)
         return 2
-    from .runner import air_check, default_gas, run
+    from .runner import air_check, run
     from .output import CheckpointError
     out = ns.out or str(Path("runs") / "dem" / f"{params.scene}-{time.strftime('%Y%m%d-%H%M%S')}")
     found = Path(out) / "checkpoint.npz"
@@ -175,9 +220,7 @@ def main(argv: list[str] | None = None) -> int:
         print(f"dem: error: cannot write {exc.filename or out}: {exc.strerror or exc}", file=sys.stderr)
         return 1
     summ = res.summary()
-    from pydriver.theory.material import parse_gas
-
-    gas = air_check(res, params, parse_gas({}, default_gas(params.scene, ns.given)))
+    gas = air_check(res, params, ns.gas)
     if ns.json:
         print(dumps({**summ, **gas}))
     else:

@@ -260,10 +260,17 @@ def run(p: Common, out: str | Path | None = None, progress: bool = False, restar
     return res
 
 
-def default_gas(scene: str, given: set[str]) -> str:
-    """The gas judged around a run unless one is named: the DEM's simple shear and cooling default to
-    reduced units (d = 1, rho = 1), so air is judged only around a material someone gave."""
-    return "none" if scene != "plane-shear" and not {"d", "rho", "psd"} & given else "air"
+def default_gas(scene: str | None = None, given: Any = None) -> str:
+    """The gas judged around a run unless `gas` is given: air (20 C, 1 atm), in every scene.
+
+    Every scene is in SI units (pydriver.theory.scene: d = 8 mm, rho = 2700 kg/m^3 by default, and any d or
+    rho given is metres and kg/m^3), so the particles the scene describes are real ones and the air around
+    them is judged at the state the run reached. The DEM itself is dry: the check says whether that is a fair
+    model of those particles in air. A run meant in reduced units (d = 1 m, rho = 1 kg/m^3 standing for
+    numbers without units) says so with gas = none, and gets no verdict instead of a physical one. Until the
+    one-scene model, simple shear and cooling defaulted to such reduced units and the air was judged only
+    where d, rho or a psd was given; the arguments (scene, given keys) are kept for callers and not used."""
+    return "air"
 
 
 def air_check(result: Result, p: Any, gas: tuple[float, float] | None) -> dict[str, Any]:

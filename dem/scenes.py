@@ -1,20 +1,31 @@
-"""Scene parameters (dataclasses, validated) and builders: Lees-Edwards simple shear, plane shear
-between glued-particle walls (paper Sec. IV.B), homogeneous cooling.
+"""Scene parameters (dataclasses) and builders: Lees-Edwards simple shear, plane shear between
+glued-particle walls (paper Sec. IV.B), homogeneous cooling.
 
-Every field has an allowed range; `validate()` raises ValueError naming the parameter, its value and
-the range (the CLI turns that into one line on stderr and exit code 2).
+The physical fields (material, contact, geometry, driving, initial state) are pydriver.theory.scene's: a
+DEM dataclass takes each one's default, unit, range and doc from that scene class (`_phys`), and builds
+and validates its scene at construction and in `validate()` (`to_scene()`; a bad value raises
+pydriver.theory.validation.ParameterError naming the key). Their names are the scene's, with three
+differences the DEM keeps: simple shear's `T0` is the initial temperature over (gammadot d)^2 (the scene's
+T0 / (gammadot d)^2; 1 at the defaults); `kn` = 0 means "from kstar" (cooling: from `tc_tE0`) and a
+`kn` > 0 overrides them; a scene's contact time `tc` in s reaches the DEM as its `kn` (from_scene).
+The numerics (dt, skin, seed, threads, samples, run length, budget) are the DEM's own fields with their
+ranges (`_f`); `validate()` checks them and the DEM-only rules: phi <= 0.62 for the random placement,
+at least 5 free particles per profile slice, and (when built) dt <= t_DEM/50 and the particle-step budget.
+`from_scene(scene, numerics)` gives the dataclass for a scene and a DemNumerics.
 """
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field, fields
-from typing import Any
+from typing import Any, ClassVar
 
 import numpy as np
 
-from pydriver.theory.material import PSD_FORMS, SizeDistribution
+from pydriver.theory import scene as sc
+from pydriver.theory.material import SizeDistribution
+from pydriver.theory.validation import ParameterError
 
-from .boundaries import WALL_LATTICES, Geometry, wall_layer
+from .boundaries import Geometry, wall_layer
 from .contact import contact_time, kn_from_kstar
 from .initial import maxwellian, place
 from .system import System
@@ -23,83 +34,109 @@ INF = math.inf
 
 
 def _f(default: Any, lo: float, hi: float, doc: str, integer: bool = False, lo_open: bool = False) -> Any:
+    """A numerics field of the DEM, with its range (checked by validate())."""
     return field(default=default, metadata={"lo": lo, "hi": hi, "doc": doc, "int": integer, "lo_open": lo_open})
 
 
-def _choice(default: str, choices: tuple[str, ...], doc: str) -> Any:
-    return field(default=default, metadata={"choices": choices, "doc": doc})
+_SAME = object()
 
 
-def _text(default: str, doc: str) -> Any:
-    return field(default=default, metadata={"text": True, "doc": doc})  # a free string (a file name)
+def _phys(scene_cls: type, name: str, default: Any = _SAME, doc: str = "", lo_open: bool | None = None) -> Any:
+    """A physical field: default, unit, range and doc from pydriver.theory.scene's `scene_cls` (the scene
+    validates it); `default`/`doc`/`lo_open` only where the DEM's field means something more (kn = 0: from
+    kstar). The metadata gives the range as validate()'s numerics do (lo, hi, lo_open, int), for --keys
+    and callers that list the keys; `hi_open` says whether hi itself is allowed."""
+    spec = sc.specs(scene_cls)[name]
+    md: dict[str, Any] = {"doc": f"{spec.doc} ({spec.unit}){doc}", "unit": spec.unit, "scene": name}
+    if spec.kind is str:
+        md.update({"choices": spec.choices} if spec.choices else {"text": True})
+    else:
+        md.update(lo=-INF if spec.low is None else spec.low, hi=INF if spec.high is None else spec.high,
+                  lo_open=spec.low_open if lo_open is None else lo_open, hi_open=spec.high_open,
+                  int=spec.kind is int)
+    return field(default=spec.default if default is _SAME else default, metadata=md)
 
 
 # The default budget stops only what is absurd here: 1e11 particle-steps is about 3 hours at the
 # ~1e7 particle-steps/s one thread of this 2-core machine gives; the paper's 7500-particle plane shear
 # costs 1.3e10 for 120 s of shear (about 20 min), 3.1e10 for 300 s.
 MAX_PARTICLE_STEPS = 1e11
-MAX_PARTICLES = 10 ** 8  # the particle keys' upper bound, also for the walls a box's size implies
-MAX_STEPS = 10 ** 15  # steps of one run: years at any size; beyond it the step counters' doubles lose steps
-MIN_FREE_PER_SLICE = 5  # plane shear: with fewer, slices (the core ones too) are often empty and T_core is NaN
+MAX_PARTICLES = sc.MAX_PARTICLES  # the particle keys' upper bound, also for the walls a box's size implies
+MAX_STEPS = sc.MAX_STEPS  # steps of one run: years at any size; beyond it the step counters' doubles lose steps
+MIN_FREE_PER_SLICE = sc.MIN_FREE_PER_SLICE  # plane shear: with fewer, slices are often empty and T_core is NaN
+PHI_PLACE = 0.62  # the DEM's random overlap-free start fits up to about this solid fraction
 
 
 @dataclass
 class Common:
-    e: float = _f(0.9, 0.0, 1.0, "normal restitution coefficient", lo_open=True)
-    kstar: float = _f(2e5, 0.0, INF, "stiffness k* = k_n/(rho d^3 gammadot^2)", lo_open=True)
-    kn: float = _f(0.0, 0.0, INF, "normal stiffness k_n in N/m (0: from kstar)")
+    """The DEM's numerics (shared by the scenes) and what a scene's dataclass does with its physical fields."""
+
     dt: float = _f(0.0, 0.0, INF, "time step (0: t_DEM/50; at most t_DEM/50)")
     skin: float = _f(0.1, 0.0, 2.0, "Verlet skin in diameters", lo_open=True)
     seed: int = _f(1, 0, 2 ** 63 - 1, "random seed", integer=True)
     threads: int = _f(1, 1, 1024, "numba threads", integer=True)
     frames: int = _f(0, 0, INF, "write a VTU frame every this many steps (0: none)", integer=True)
-    polydispersity: float = _f(0.0, 0.0, 0.5, "diameters uniform in d*(1 +- this) (0: monodisperse)")
     samples: int = _f(400, 8, 10 ** 7, "number of probe samples over the run", integer=True)
     avg_from: float = _f(0.5, 0.0, 0.95, "fraction of the run after which averages start")
     checkpoint_every: int = _f(0, 0, INF, "checkpoint every this many steps (0: at the end only)", integer=True)
     sort_every: int = _f(1, 0, 10 ** 6, "spatial sort every this many list rebuilds (0: never)", integer=True)
     max_particle_steps: float = _f(MAX_PARTICLE_STEPS, 0.0, INF,
                                    "budget: refuse a run costing more particle-steps (raise to allow)", lo_open=True)
-    mu: float = _f(0.0, 0.0, 10.0, "Coulomb friction (0: frictionless, no tangential force, no rotation)")
-    kt_ratio: float = _f(2.0 / 7.0, 0.0, 10.0, "k_t / k_n of the tangential spring (with mu > 0)", lo_open=True)
-    psd: str = _choice("none", PSD_FORMS, "size distribution (fluids): lognormal|ggs (psd_d50, psd_spread) or table "
-                       "(psd_table); d becomes its Sauter mean (pydriver.theory.material)")
-    psd_d50: float = _f(0.0, 0.0, INF, "mass median diameter of a lognormal|ggs psd (m)")
-    psd_spread: float = _f(0.0, 0.0, INF, "psd spread: lognormal s (std of ln d), ggs exponent m (> 3)")
-    psd_table: str = _text("", "psd = table: CSV with columns d (m), passing (cumulative mass fraction, 0 to 1)")
 
     scene = "common"
+    SCENE_CLASS: ClassVar[type] = sc._Scene
+    #: the DEM's stiffness keys: kn > 0 overrides; else kstar (sheared scenes) or tc_tE0 (cooling)
+    STIFFNESS: ClassVar[tuple[str, ...]] = ("kn",)
 
     def __post_init__(self) -> None:
-        if self.psd == "none":
-            return
-        # the reference diameter (k*, walls, the stars) is the Sauter mean, the continuum's d
-        from pydriver.theory.material import sauter_mean
+        self.to_scene()
 
-        d32 = sauter_mean(self.size_distribution())
-        default = next(f.default for f in fields(self) if f.name == "d")
-        if not (math.isclose(self.d, default) or math.isclose(self.d, d32, rel_tol=1e-9)):
-            raise ValueError(f"d={self.d!r} is not allowed with psd={self.psd}: d is then the distribution's Sauter "
-                             f"mean ({d32:.6g} m); leave d out")
-        if self.polydispersity != 0.0:
-            raise ValueError(f"polydispersity={self.polydispersity!r} is not allowed with psd={self.psd}: allowed 0")
-        self.d = d32
+    # ---- the physical fields: the scene's
+    @classmethod
+    def physical_keys(cls) -> tuple[str, ...]:
+        return tuple(f.name for f in fields(cls) if "scene" in f.metadata)
+
+    @classmethod
+    def numerics_keys(cls) -> tuple[str, ...]:
+        return tuple(f.name for f in fields(cls) if "scene" not in f.metadata)
+
+    def _scene_values(self) -> dict[str, Any]:
+        """The scene's keyword arguments for this dataclass's physical fields."""
+        v = {k: getattr(self, k) for k in self.physical_keys()}
+        kn = v.pop("kn")
+        alternatives = {k: v.pop(k) for k in self.STIFFNESS[1:]}
+        if not (isinstance(kn, (int, float, np.integer, np.floating)) and not isinstance(kn, bool) and kn == 0):
+            v["kn"] = kn  # the scene refuses a bad kn by name
+        else:
+            v.update(alternatives)
+        if v["psd"] != "none" and v["d"] == sc.specs(self.SCENE_CLASS)["d"].default:
+            v["d"] = None  # d left out: the psd's Sauter mean
+        return v
+
+    def to_scene(self) -> Any:
+        """The validated pydriver.theory.scene scene of these physical fields (ParameterError naming a bad key).
+        The dataclass takes the scene's typed values back (d is a psd's Sauter mean)."""
+        scene = self.SCENE_CLASS(**self._scene_values())
+        for k in self.physical_keys():
+            if k in ("kn", "T0") or k in self.STIFFNESS:
+                continue
+            setattr(self, k, getattr(scene, k))
+        for k in self.STIFFNESS:
+            if getattr(scene, k, None) is not None:
+                setattr(self, k, getattr(scene, k))
+        return scene
 
     def size_distribution(self) -> SizeDistribution:
         return SizeDistribution(self.psd, self.psd_d50, self.psd_spread, self.psd_table)
 
+    # ---- validation: the scene, then the numerics and the DEM's own rules
     def validate(self) -> None:
+        self.to_scene()
         for f in fields(self):
             md = f.metadata
-            if not md:
+            if not md or "scene" in md:
                 continue
             v = getattr(self, f.name)
-            if "choices" in md:
-                if v not in md["choices"]:
-                    raise ValueError(f"{f.name}={v!r} is not allowed: allowed one of {', '.join(md['choices'])}")
-                continue
-            if "text" in md:
-                continue  # checked where it is read (psd_table: pydriver.theory.material)
             lo, hi = md["lo"], md["hi"]
             rng = f"{'integer ' if md['int'] else ''}{lo:g} {'<' if md['lo_open'] else '<='} {f.name} <= {hi:g}"
             if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(float(v)):
@@ -109,6 +146,15 @@ class Common:
             if (v <= lo if md["lo_open"] else v < lo) or v > hi:
                 shown = f"{v:.6g}" if isinstance(v, int) and abs(v) >= 10 ** 16 else repr(v)  # not 300 digits
                 raise ValueError(f"{f.name}={shown} is out of range: allowed {rng}")
+        self._dem_rules()
+
+    def _dem_rules(self) -> None:
+        """The DEM's own rules beyond the scene's (none here)."""
+
+    def _placement_rule(self) -> None:
+        if self.phi > PHI_PLACE:
+            raise ParameterError("phi", self.phi, f"(0, {PHI_PLACE:g}] in the DEM (its random overlap-free start; "
+                                 f"the scene allows phi < {sc.PHI_MAX:g})")
 
     def to_dict(self) -> dict:
         return {f.name: getattr(self, f.name) for f in fields(self)}
@@ -147,47 +193,96 @@ def _diameters(n: int, d: float, pd: float, rng: np.random.Generator, p: Common 
     return d * (1.0 + pd * (2.0 * rng.random(n) - 1.0))
 
 
+_KN_DOC = "; 0: from kstar, > 0 overrides it"
+
+
 @dataclass
 class SimpleShear(Common):
     """Homogeneous simple shear in a periodic cubic box with Lees-Edwards boundaries (paper Sec. IV.A)."""
-    phi: float = _f(0.3, 0.0, 0.62, "solid volume fraction", lo_open=True)
-    d: float = _f(1.0, 0.0, INF, "particle diameter (m)", lo_open=True)
-    rho: float = _f(1.0, 0.0, INF, "particle density (kg/m^3)", lo_open=True)
-    gammadot: float = _f(1.0, 0.0, INF, "shear rate (1/s)", lo_open=True)
-    particles: int = _f(2000, 2, 10 ** 8, "number of particles", integer=True)
+    S = sc.SimpleShearScene
+    e: float = _phys(S, "e")
+    kstar: float = _phys(S, "kstar")
+    kn: float = _phys(S, "kn", 0.0, _KN_DOC, lo_open=False)
+    mu: float = _phys(S, "mu")
+    kt_ratio: float = _phys(S, "kt_ratio")
+    polydispersity: float = _phys(S, "polydispersity")
+    psd: str = _phys(S, "psd")
+    psd_d50: float = _phys(S, "psd_d50")
+    psd_spread: float = _phys(S, "psd_spread")
+    psd_table: str = _phys(S, "psd_table")
+    phi: float = _phys(S, "phi")
+    d: float = _phys(S, "d")
+    rho: float = _phys(S, "rho")
+    gammadot: float = _phys(S, "gammadot")
+    particles: int = _phys(S, "particles")
+    # the DEM's T0 is T0/(gammadot d)^2: the scene's default at its gammadot and d (1)
+    T0: float = field(default=sc.SimpleShearScene().T0_star, metadata={
+        "doc": "initial temperature over (gammadot d)^2 (the scene's T0 / (gammadot d)^2)", "unit": "-",
+        "scene": "T0", "lo": 0.0, "hi": INF, "lo_open": True, "hi_open": True, "int": False})
     strain: float = _f(100.0, 0.0, INF, "total shear strain", lo_open=True)
     steps: int = _f(0, 0, MAX_STEPS, "number of steps (0: from strain or time)", integer=True)
     time: float = _f(0.0, 0.0, INF, "simulated time (0: from strain)")
-    T0: float = _f(1.0, 0.0, INF, "initial temperature in (gammadot d)^2", lo_open=True)
+    del S
 
     scene = "simple-shear"
+    SCENE_CLASS = sc.SimpleShearScene
+    STIFFNESS = ("kn", "kstar")
+
+    def _scene_values(self) -> dict[str, Any]:
+        v = super()._scene_values()
+        try:
+            v["T0"] = self.T0 * (self.gammadot * self.d) ** 2
+        except (TypeError, ArithmeticError):
+            pass  # a non-number: the scene names the key
+        return v
+
+    def to_scene(self) -> Any:
+        try:
+            return super().to_scene()
+        except ParameterError as exc:
+            if exc.name != "T0":
+                raise
+            raise ParameterError("T0", self.T0, f"a T0 whose T0 (gammadot d)^2 in m^2/s^2 is in range ({exc})") from None
+
+    def _dem_rules(self) -> None:
+        self._placement_rule()
 
 
 @dataclass
 class PlaneShear(Common):
     """Plane shear between two walls of glued particles moving at -U/2 and +U/2 (paper Table II)."""
-    e: float = _f(0.9, 0.0, 1.0, "normal restitution coefficient", lo_open=True)
-    d: float = _f(0.008, 0.0, INF, "particle diameter (m)", lo_open=True)
-    rho: float = _f(2700.0, 0.0, INF, "particle density (kg/m^3)", lo_open=True)
-    U: float = _f(0.2, 0.0, INF, "wall velocity difference (m/s)", lo_open=True)
-    L: float = _f(0.2, 0.0, INF, "box length in x (flow, m)", lo_open=True)
-    H: float = _f(0.2, 0.0, INF, "wall separation in y (m)", lo_open=True)
-    W: float = _f(0.1, 0.0, INF, "box width in z (m)", lo_open=True)
-    particles: int = _f(7500, 1, 10 ** 8, "particles including the paper's ~695 wall particles", integer=True)
-    wall_count: int = _f(695, 0, 10 ** 8, "wall particles counted in `particles` (free = particles - this)",
-                         integer=True)
+    S = sc.PlaneShearScene
+    e: float = _phys(S, "e")
+    kstar: float = _phys(S, "kstar")
+    kn: float = _phys(S, "kn", 0.0, _KN_DOC, lo_open=False)
+    mu: float = _phys(S, "mu")
+    kt_ratio: float = _phys(S, "kt_ratio")
+    polydispersity: float = _phys(S, "polydispersity")
+    psd: str = _phys(S, "psd")
+    psd_d50: float = _phys(S, "psd_d50")
+    psd_spread: float = _phys(S, "psd_spread")
+    psd_table: str = _phys(S, "psd_table")
+    d: float = _phys(S, "d")
+    rho: float = _phys(S, "rho")
+    U: float = _phys(S, "U")
+    L: float = _phys(S, "L")
+    H: float = _phys(S, "H")
+    W: float = _phys(S, "W")
+    particles: int = _phys(S, "particles")
+    wall_count: int = _phys(S, "wall_count")
+    wall_lattice: str = _phys(S, "wall_lattice")
+    T0: float = _phys(S, "T0", doc=" of the elastic phase")
     time: float = _f(60.0, 0.0, INF, "shear time after the elastic phase (s)", lo_open=True)
     steps: int = _f(0, 0, MAX_STEPS, "shear steps (0: from time)", integer=True)
     elastic_time: float = _f(1.0, 0.0, INF, "elastic (e = 1, walls at rest) randomisation phase (s)")
-    T0: float = _f(1e-4, 0.0, INF, "initial temperature (m^2/s^2) of the elastic phase", lo_open=True)
     slices: int = _f(20, 1, 10 ** 4, "slices in y for the profiles", integer=True)
-    wall_lattice: str = _choice("staggered", WALL_LATTICES, "wall spheres: staggered rows, square lattice, or "
-                                "random (wall_count spheres in all)")
+    del S
 
     scene = "plane-shear"
+    SCENE_CLASS = sc.PlaneShearScene
+    STIFFNESS = ("kn", "kstar")
 
-    def validate(self) -> None:
-        super().validate()
+    def _dem_rules(self) -> None:
         # fewer free particles leave slices (the four core ones among them) empty: T_core and the steady test are NaN
         need = int(self.wall_count) + MIN_FREE_PER_SLICE * int(self.slices)
         if int(self.particles) < need:
@@ -199,17 +294,33 @@ class PlaneShear(Common):
 @dataclass
 class Cooling(Common):
     """Homogeneous cooling in a periodic box (Haff's law check)."""
-    phi: float = _f(0.05, 0.0, 0.62, "solid volume fraction", lo_open=True)
-    d: float = _f(1.0, 0.0, INF, "particle diameter (m)", lo_open=True)
-    rho: float = _f(6.0 / math.pi, 0.0, INF, "particle density (kg/m^3)", lo_open=True)
-    particles: int = _f(1000, 2, 10 ** 8, "number of particles", integer=True)
-    T0: float = _f(1.0, 0.0, INF, "initial temperature (m^2/s^2)", lo_open=True)
-    tc: float = _f(0.01, 0.0, 1.0, "t_DEM / t_E0 when kn = 0 (sets the stiffness)", lo_open=True)
+    S = sc.CoolingScene
+    e: float = _phys(S, "e")
+    kn: float = _phys(S, "kn", 0.0, "; 0: from tc_tE0, > 0 overrides it", lo_open=False)
+    tc_tE0: float = _phys(S, "tc_tE0", doc="; used when kn = 0")
+    mu: float = _phys(S, "mu")
+    kt_ratio: float = _phys(S, "kt_ratio")
+    polydispersity: float = _phys(S, "polydispersity")
+    psd: str = _phys(S, "psd")
+    psd_d50: float = _phys(S, "psd_d50")
+    psd_spread: float = _phys(S, "psd_spread")
+    psd_table: str = _phys(S, "psd_table")
+    phi: float = _phys(S, "phi")
+    d: float = _phys(S, "d")
+    rho: float = _phys(S, "rho")
+    particles: int = _phys(S, "particles")
+    T0: float = _phys(S, "T0")
     time_tE: float = _f(20.0, 0.0, INF, "run length in units of t_E0", lo_open=True)
     time: float = _f(0.0, 0.0, INF, "run length in s (0: from time_tE)")
     steps: int = _f(0, 0, MAX_STEPS, "number of steps (0: from time)", integer=True)
+    del S
 
     scene = "cooling"
+    SCENE_CLASS = sc.CoolingScene
+    STIFFNESS = ("kn", "tc_tE0")
+
+    def _dem_rules(self) -> None:
+        self._placement_rule()
 
 
 SCENES: dict[str, type[Common]] = {"simple-shear": SimpleShear, "plane-shear": PlaneShear, "cooling": Cooling}
@@ -302,14 +413,9 @@ def _build_shear(p: SimpleShear, rng: np.random.Generator) -> Built:
 
 def _build_plane(p: PlaneShear, rng: np.random.Generator) -> Built:
     d = p.d
-    nfree = int(p.particles) - int(p.wall_count)
-    if nfree < 1:
-        raise ValueError(f"particles={p.particles!r} is out of range: allowed particles > wall_count = {p.wall_count}")
+    nfree = int(p.particles) - int(p.wall_count)  # the scene's rules: enough free particles, the walls' sizes
     if p.wall_lattice == "random":
         # the paper's count, split between the walls; each wall from its own stream of the seed
-        if p.wall_count < 2:
-            raise ValueError(f"wall_count={p.wall_count!r} is out of range: allowed wall_count >= 2 with "
-                             f"wall_lattice=random (the wall particles placed, split between the walls)")
         n_low = int(p.wall_count) // 2
         wrng = np.random.default_rng([int(p.seed), 1])
         try:
@@ -318,11 +424,6 @@ def _build_plane(p: PlaneShear, rng: np.random.Generator) -> Built:
         except ValueError as exc:
             raise ValueError(f"wall_count={p.wall_count!r} with wall_lattice=random: {exc}") from None
     else:
-        # a lattice wall has about L W / (0.87 d^2) spheres: refused, not built, past the particle limit
-        per_wall = (p.L / d) * (p.W / (math.sqrt(3.0) / 2.0 * d))
-        if not 2.0 * per_wall <= MAX_PARTICLES:
-            raise ValueError(f"L={p.L!r}, W={p.W!r} and d={p.d!r} give about {2.0 * per_wall:.3g} wall particles "
-                             f"(wall_lattice={p.wall_lattice}): allowed at most {MAX_PARTICLES:.0e}")
         low = wall_layer(p.L, p.W, d, 0.0, p.wall_lattice)
         up = wall_layer(p.L, p.W, d, p.H, p.wall_lattice)
     walls = np.vstack([low, up])
@@ -370,8 +471,8 @@ def _build_cooling(p: Cooling, rng: np.random.Generator) -> Built:
     if p.kn > 0:
         kn = p.kn
     else:
-        # invert t_DEM = tc * t_E0 for k_n
-        kn = (math.pi ** 2 + math.log(p.e) ** 2) * (m0 / 2.0) / (p.tc * tE0) ** 2
+        # invert t_DEM = tc_tE0 * t_E0 for k_n
+        kn = (math.pi ** 2 + math.log(p.e) ** 2) * (m0 / 2.0) / (p.tc_tE0 * tE0) ** 2
     t_dem = contact_time(kn, p.e, m0 / 2.0)
     t_min = contact_time(kn, p.e, _lightest_pair(m, walls=False))
     dt = _check_dt(p.dt, t_min)
@@ -396,13 +497,11 @@ def _scene_kwargs(scene: Any) -> dict[str, Any]:
     except the stiffness (kstar where the scene gives k*; cooling's t_DEM/t_E0 where it gives that; else
     k_n in N/m, which a scene's t_c in s becomes), simple shear's T0 (the DEM's is T0/(gammadot d)^2) and
     plane shear's particles (the count, also where the scene gives phi_mean)."""
-    from pydriver.theory import scene as sc
-
     out: dict[str, Any] = {k: getattr(scene, k) for k in _SCENE_COMMON}
     if scene.kstar is not None:
         out["kstar"] = scene.kstar
     elif isinstance(scene, sc.CoolingScene) and scene.tc_tE0 is not None:
-        out[_COOLING_RATIO] = scene.tc_tE0
+        out["tc_tE0"] = scene.tc_tE0
     else:
         out["kn"] = scene.kn_value
     if isinstance(scene, sc.SimpleShearScene):
@@ -428,18 +527,13 @@ def _numerics_kwargs(cls: type, numerics: Any) -> dict[str, Any]:
     return out
 
 
-_COOLING_RATIO = "tc"  # the DEM's cooling key for t_DEM/t_E0
-
-
 def from_scene(scene: Any, numerics: Any = None) -> Common:
     """The DEM dataclass (SimpleShear, PlaneShear or Cooling) for a pydriver.theory.scene scene and the DEM's
     numerics (a pydriver.theory.scene.DemNumerics; None: DemNumerics.for_scene(scene.NAME), the DEM's
     defaults). Nothing physical comes from the DEM's own defaults: every physical field is the scene's.
     The result is validated (ValueError naming the key); dem.runner.run and dem.lammps.run take it."""
     if numerics is None:
-        from pydriver.theory.scene import DemNumerics
-
-        numerics = DemNumerics.for_scene(scene.NAME)
+        numerics = sc.DemNumerics.for_scene(scene.NAME)
     cls = SCENES[scene.NAME]
     p = cls(**_scene_kwargs(scene), **_numerics_kwargs(cls, numerics))
     p.validate()

@@ -280,8 +280,8 @@ def gas_outputs(d: float, rho: float, phi: float | None, e: float, T: float | No
     """The dry-granular check as output entries (gas_matters, gas_message, ...) at a run's phi and T; no
     verdict, with the reason, for gas = none or a run without a temperature."""
     if gas is None:
-        return {"gas": "none", "gas_matters": None, "gas_message": "gas = none: no gas judged (vacuum, or reduced "
-                "units: the DEM's simple shear and cooling unless d, rho or a psd is given)"}
+        return {"gas": "none", "gas_matters": None, "gas_message": "gas = none: no gas judged (as asked: vacuum, "
+                "or a scene meant in reduced units)"}
     if T is None or phi is None or not (math.isfinite(T) and T > 0 and phi > 0):
         return {"gas_matters": None, "gas_message": "no temperature to judge the gas at"}
     try:

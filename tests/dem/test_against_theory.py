@@ -74,7 +74,7 @@ def brute_force(s) -> dict:
 
 
 def _balance(e: float, steps: int, every: int) -> dict:
-    p = SimpleShear(phi=0.5, e=e, particles=200, kstar=1e4, T0=1.0, strain=1.0)
+    p = SimpleShear(d=1.0, rho=1.0, phi=0.5, e=e, particles=200, kstar=1e4, T0=1.0, strain=1.0)
     s = build(p).system
     s.run(200)  # off the lattice start
     rows = [brute_force(s)]
@@ -110,7 +110,7 @@ def test_inelastic_shear_energy_balance():
 
 def test_brute_force_stress_equals_the_probe():
     """The probe's virial (neighbour list, image codes) and the all-pairs one agree to round-off."""
-    s = build(SimpleShear(phi=0.5, e=0.9, particles=200, kstar=1e4, strain=1.0)).system
+    s = build(SimpleShear(d=1.0, rho=1.0, phi=0.5, e=0.9, particles=200, kstar=1e4, strain=1.0)).system
     s.run(1500)
     ref = brute_force(s)["stress"]
     got = snapshot(s).stress
@@ -127,7 +127,7 @@ def _wrapped(s) -> tuple[np.ndarray, np.ndarray]:
 def test_lees_edwards_boundaries_alone_impose_the_linear_profile():
     """A dense gas started with no mean flow: only the moving images can shear it; the mean u_x(y) becomes
     gammadot (y - Ly/2) with the imposed slope, and sigma_xz, sigma_yz vanish on average (z -> -z mirror)."""
-    p = SimpleShear(phi=0.5, e=0.9, particles=200, kstar=1e4, T0=1.0, strain=1.0)
+    p = SimpleShear(d=1.0, rho=1.0, phi=0.5, e=0.9, particles=200, kstar=1e4, T0=1.0, strain=1.0)
     s = build(p).system
     g = s.geo
     s.vel[:, 0] -= p.gammadot * (s.pos[:, 1] - g.yc)  # remove the profile the scene starts on
@@ -208,9 +208,10 @@ def test_contact_time_probe_against_binary_collisions_in_a_dilute_gas():
     average over the gas's collisions, 5.6 % below the head-on t_DEM at t_DEM = 0.03 t_E0.
 
     Measured: DEM 0.9452 t_DEM (554 contacts, dt = t_DEM/200), two-body 0.9436 +- 0.0013 (4000 collisions)."""
-    p0 = Cooling(phi=0.05, e=1.0, particles=300, tc=0.03, time_tE=4.0, samples=20)
+    p0 = Cooling(d=1.0, rho=6.0 / math.pi, T0=1.0, phi=0.05, e=1.0, particles=300, tc_tE0=0.03, time_tE=4.0, samples=20)
     b = build(p0)
-    r = dem.run(Cooling(phi=0.05, e=1.0, particles=300, tc=0.03, time_tE=4.0, samples=20, dt=b.t_dem / 200))
+    r = dem.run(Cooling(d=1.0, rho=6.0 / math.pi, T0=1.0, phi=0.05, e=1.0, particles=300, tc_tE0=0.03, time_tE=4.0,
+                        samples=20, dt=b.t_dem / 200))
     durations = binary_contact_times(b.info["kn"], float(b.system.mass[0]) / 2.0, p0.d, p0.T0) / b.t_dem
     expected = float(durations.mean())
     count = int(r.info["contacts_ended"])
@@ -242,7 +243,7 @@ def test_dense_shear_temperature_against_lammps(tmp_path):
     from the seeds' spread (one run's block error, the old footing, understates it)."""
     dems, lmps = [], []
     for seed in (1, 2, 3, 4):
-        p = SimpleShear(phi=0.5, e=0.9, kstar=1e4, particles=250, strain=20.0, samples=200, seed=seed)
+        p = SimpleShear(d=1.0, rho=1.0, phi=0.5, e=0.9, kstar=1e4, particles=250, strain=20.0, samples=200, seed=seed)
         r = dem.run(p)
         s = build(p).system
         steps = r.particle_steps // s.n

@@ -38,13 +38,23 @@ def test_cli_simple_shear_json_and_files(tmp_path, capsys):
 
 
 @pytest.mark.parametrize("args, words", [
-    (["simple-shear", "--set", "phi=0.7"], ["phi=0.7", "0 < phi <= 0.62"]),
-    (["simple-shear", "--set", "phi=abc"], ["phi='abc'", "not a number"]),
-    (["simple-shear", "--set", "bogus=1"], ["unknown key 'bogus'"]),
-    (["simple-shear", "--set", "particles=2.5"], ["particles='2.5'", "integer"]),
-    (["simple-shear", "--set", "e=0"], ["e=0.0", "0 < e <= 1"]),
+    # scene keys: refused by the scene model (pydriver.theory.scene), once, naming the key and its range
+    (["simple-shear", "--set", "phi=0.7"], ["phi = 0.7", "allowed (0, 0.636)"]),
+    (["simple-shear", "--set", "phi=abc"], ["phi = 'abc'", "a number"]),
+    (["simple-shear", "--set", "particles=2.5"], ["particles = '2.5'", "whole number"]),
+    (["simple-shear", "--set", "e=0"], ["e = 0.0", "allowed (0, 1]"]),
+    (["simple-shear", "--set", "kstar=1e5", "kn=3"], ["kn = 3.0", "not together with kstar"]),
+    (["cooling", "--set", "phi=-1"], ["phi = -1.0"]),
+    (["cooling", "--set", "kstar=1e5"], ["kstar", "not defined without a shear rate"]),
+    (["cooling", "--set", "tc_tE0=2"], ["tc_tE0 = 2.0", "(0, 1]"]),
+    # the DEM's own rules and numerics
+    (["simple-shear", "--set", "phi=0.63"], ["phi = 0.63", "(0, 0.62] in the DEM"]),
     (["simple-shear", "--set", "dt=1e-3"], ["dt=0.001", "t_DEM/50"]),
-    (["cooling", "--set", "phi=-1"], ["phi=-1.0"]),
+    (["simple-shear", "--set", "skin=0"], ["skin=0.0", "0 < skin <= 2"]),
+    (["simple-shear", "--set", "gas=helium"], ["gas = 'helium'", "air or none"]),
+    # unknown keys: one line with every allowed key, the scene's and the numerics'
+    (["simple-shear", "--set", "bogus=1"], ["unknown key 'bogus'", "allowed keys d, rho", "tc,", "strain", "gas"]),
+    (["cooling", "--set", "strain=1"], ["unknown key 'strain'", "tc_tE0", "time_tE"]),
     (["nonsense"], ["invalid choice"]),
 ])
 def test_cli_bad_input_one_line_exit_2(args, words, capsys):
@@ -64,7 +74,7 @@ def test_python_m_dem_runs(tmp_path):
     assert "T_star" in json.loads(r.stdout)
     r = subprocess.run([sys.executable, "-m", "dem", "plane-shear", "--set", "U=-1"], capture_output=True,
                        text=True, timeout=300)
-    assert r.returncode == 2 and "U=-1.0" in r.stderr and "Traceback" not in r.stderr
+    assert r.returncode == 2 and "U = -1.0" in r.stderr and "Traceback" not in r.stderr
 
 
 def test_cli_refuses_an_absurd_run_and_an_unknown_wall(capsys):
@@ -74,6 +84,7 @@ def test_cli_refuses_an_absurd_run_and_an_unknown_wall(capsys):
     assert rc == 2 and len(err.strip().splitlines()) == 1 and "--set max_particle_steps=" in err
     rc = main(["plane-shear", "--set", "wall_lattice=hex", "--quiet"])
     err = capsys.readouterr().err
-    assert rc == 2 and "wall_lattice='hex' is not allowed: allowed one of staggered, square, random" in err
+    assert rc == 2 and "wall_lattice = 'hex' is out of range: allowed one of staggered, square, random" in err
     assert main(["plane-shear", "--keys"]) == 0
-    assert "staggered|square|random" in capsys.readouterr().out
+    keys = capsys.readouterr().out
+    assert "one of staggered, square, random" in keys and "phi_mean" in keys and "elastic_time" in keys

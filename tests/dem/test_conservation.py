@@ -1,6 +1,8 @@
 """Elastic gas conserves energy (kinetic + spring) to the integrator's order; momentum is conserved."""
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from dem.probes import snapshot
@@ -12,7 +14,7 @@ def _energy(s) -> float:
 
 
 def test_elastic_gas_conserves_energy():
-    b = build(Cooling(phi=0.3, e=1.0, particles=400, tc=0.05, T0=1.0))
+    b = build(Cooling(d=1.0, rho=6.0 / math.pi, phi=0.3, e=1.0, particles=400, tc_tE0=0.05, T0=1.0))
     s = b.system
     E0 = _energy(s)
     es, ncoll0 = [], 0
@@ -27,7 +29,8 @@ def test_elastic_gas_conserves_energy():
 
 
 def test_momentum_conserved_dissipative():
-    for scene in (Cooling(phi=0.4, e=0.7, particles=400, tc=0.05), SimpleShear(phi=0.4, e=0.7, particles=400, kstar=1e4)):
+    for scene in (Cooling(d=1.0, rho=6.0 / math.pi, T0=1.0, phi=0.4, e=0.7, particles=400, tc_tE0=0.05),
+                  SimpleShear(d=1.0, rho=1.0, phi=0.4, e=0.7, particles=400, kstar=1e4)):
         s = build(scene).system
         g = s.geo
         P0 = (s.mass[:, None] * s.vel).sum(axis=0)

@@ -58,7 +58,7 @@ def test_coulomb_limit_and_frictionless_equivalence():
 
 def test_frictional_shear_runs_and_restarts_bit_identically():
     from dem.scenes import SimpleShear, build
-    p = SimpleShear(phi=0.45, particles=300, kstar=1e4, strain=1.0, mu=0.5)
+    p = SimpleShear(d=1.0, rho=1.0, phi=0.45, particles=300, kstar=1e4, strain=1.0, mu=0.5)
     a = build(p).system
     a.run(800)
     assert np.abs(a.omega).max() > 0 and a.nb_xi.shape == (a.nb_idx.shape[0], 3)

@@ -1,6 +1,7 @@
 """dem.scenes.from_scene: the DEM dataclass for a pydriver.theory.scene scene, its derived values the scene's."""
 from __future__ import annotations
 
+import dataclasses
 from unittest import mock
 
 import numpy as np
@@ -8,6 +9,7 @@ import pytest
 
 import dem.scenes as ds
 from pydriver.theory import scene as sc
+from pydriver.theory.validation import ParameterError
 
 
 class _FakeSystem:
@@ -58,3 +60,69 @@ def test_the_numerics_are_the_dems() -> None:
     assert (plane.slices, plane.time) == (8, 60.0)  # time = 0: the DEM's 60 s of shear
     assert ds.from_scene(sc.PlaneShearScene(), n.with_(time=5.0)).time == 5.0
     assert ds.from_scene(sc.PlaneShearScene()).time == sc.DemNumerics.for_scene("plane-shear").time
+
+
+# ------------------------------------------------------------------ the DEM's physical fields are the scene's
+@pytest.mark.parametrize("name", list(ds.SCENES))
+def test_the_dems_defaults_are_the_scenes(name) -> None:
+    cls = ds.SCENES[name]
+    scene_cls = sc.SCENES[name]
+    assert cls.SCENE_CLASS is scene_cls
+    assert cls().to_scene() == scene_cls()  # one physical state
+    assert ds.from_scene(scene_cls()).to_dict() == cls().to_dict()
+    table = sc.specs(scene_cls)
+    for f in dataclasses.fields(cls):
+        if "scene" not in f.metadata:
+            continue  # numerics: the DEM's own
+        spec = table[f.metadata["scene"]]
+        if f.name == "kn":
+            assert f.default == 0.0  # 0: from kstar (cooling: tc_tE0), the scene's default stiffness
+        elif (name, f.name) == ("simple-shear", "T0"):  # the DEM's T0 is T0/(gammadot d)^2
+            assert f.default == scene_cls().T0_star == 1.0
+        else:
+            assert f.default == spec.default, f.name
+            assert spec.unit in f.metadata["doc"] and spec.doc in f.metadata["doc"]
+    assert "tc" not in {f.name for f in dataclasses.fields(cls)}  # tc is a time in s: a scene key, kn here
+
+
+def test_the_scenes_defaults_in_numbers() -> None:
+    """The deliberate change of the one-scene model: the DEM's defaults were reduced units (d = 1, rho = 1)."""
+    s, c, p = ds.SimpleShear(), ds.Cooling(), ds.PlaneShear()
+    assert (s.phi, s.d, s.rho, s.kstar, s.gammadot, s.T0, s.particles) == (0.5, 0.008, 2700.0, 1e5, 1.0, 1.0, 2000)
+    assert (c.phi, c.d, c.rho, c.T0, c.tc_tE0, c.particles) == (0.05, 0.008, 2700.0, 1e-4, 0.01, 1000)
+    assert (p.kstar, p.d, p.rho, p.U, p.H, p.particles, p.wall_count, p.T0) == (2e5, 0.008, 2700.0, 0.2, 0.2,
+                                                                                 7500, 695, 1e-4)
+
+
+def test_a_physical_value_is_validated_by_the_scene() -> None:
+    with pytest.raises(ParameterError, match=r"^e = 1.5 is out of range: allowed \(0, 1\]$"):
+        ds.SimpleShear(e=1.5)
+    with pytest.raises(ParameterError, match=r"phi = 0.63 is out of range: allowed \(0, 0.62\] in the DEM"):
+        ds.SimpleShear(phi=0.63).validate()  # the scene allows it, the DEM's random start does not
+    with pytest.raises(ParameterError, match="particles"):
+        ds.PlaneShear(particles=790)  # the scene's rule: wall_count + 100 free
+    with pytest.raises(ParameterError, match=r"^T0 = -1.0 is out of range"):
+        ds.SimpleShear(T0=-1.0)  # named as the DEM's key, in its units
+    p = ds.Cooling()
+    p.e = 0.0  # a mutated field: validate() builds the scene again
+    with pytest.raises(ParameterError, match="e = 0.0"):
+        p.validate()
+    assert ds.Cooling(kn=5.0).to_scene().kn == 5.0 and ds.Cooling(kn=5.0).to_scene().tc_tE0 is None
+    assert ds.SimpleShear(kn=5.0).to_scene().kstar is None  # kn > 0 overrides kstar, as before
+
+
+def test_the_command_line_takes_scene_and_numerics_keys() -> None:
+    from dem.cli import parse
+
+    p, ns = parse(["simple-shear", "--set", "d=0.016", "T0=2.56e-4", "tc=1e-3", "threads=2", "strain=5"])
+    scene = sc.SimpleShearScene(d=0.016, T0=2.56e-4, tc=1e-3)
+    assert p.T0 == pytest.approx(1.0, rel=1e-15)  # m^2/s^2 on the command line, (gammadot d)^2 in the dataclass
+    assert p.kn == scene.kn_value and (p.threads, p.strain) == (2, 5.0)
+    assert _build(p).t_dem == pytest.approx(1e-3, rel=1e-12)  # t_c in s
+    p, _ = parse(["cooling", "--set", "tc_tE0=0.02", "time_tE=3"])
+    assert (p.tc_tE0, p.kn, p.time_tE) == (0.02, 0.0, 3.0)
+    p, _ = parse(["plane-shear", "--set", "phi_mean=0.3", "slices=8"])
+    assert p.particles == sc.PlaneShearScene(phi_mean=0.3).n_particles and p.slices == 8
+    assert ns.gas is not None  # air judged by default: every scene is SI
+    _, ns = parse(["simple-shear", "--set", "gas=none"])
+    assert ns.gas is None

@@ -48,7 +48,7 @@ def test_simple_shear_same_start_same_trajectory(mu):
     part at the first contact across the Lees-Edwards boundary (~20 steps in) and the stress differs at once.
     With friction the lever arms differ (LAMMPS r, dem r - delta/2: docs/dem.md), so T to 1e-3 at the first
     sample only, the instantaneous p to 2 %."""
-    p = SimpleShear(phi=0.3, e=0.8, kstar=1e4, particles=500, strain=0.6, samples=12, mu=mu)
+    p = SimpleShear(d=1.0, rho=1.0, phi=0.3, e=0.8, kstar=1e4, particles=500, strain=0.6, samples=12, mu=mu)
     rl = lammps.run(p, processes=2)
     rd = dem.run(p)
     assert rl.series["t"] == pytest.approx(rd.series["t"], rel=1e-12)
@@ -83,7 +83,7 @@ def test_simple_shear_steady_stress_agrees_between_engines():
     (benchmarks/engine_seed_spread.py --mu 0 --phi 0.3): LAMMPS - dem = +0.5 % (t = 0.5), -0.4 % (t = -0.5),
     -0.0 % (t = 0.0). Before the reader took the state's own Lees-Edwards offset, p* read +1.0 % and tau*
     +4.0 % (t = 5.1) on LAMMPS. (k* = 2e3 keeps it to ~8000 steps; the engines agree for any k*.)"""
-    stats = _seed_statistics(phi=0.3, e=0.7, kstar=2e3, particles=2000, strain=8, samples=160)
+    stats = _seed_statistics(d=1.0, rho=1.0, phi=0.3, e=0.7, kstar=2e3, particles=2000, strain=8, samples=160)
     for name, (d, lmp, sig) in stats.items():
         assert 0.0 < sig < 0.05 * abs(d), name
         assert abs(lmp - d) < T_CRIT * sig, (name, d, lmp, sig)
@@ -99,7 +99,7 @@ def test_frictional_steady_stress_agrees_between_engines():
     (t = 3.1), tau* +4.1 % (t = 3.3) above dem. dem with LAMMPS's lever arm r explains 0.4 % of T*; the rest
     is measured, not explained (docs/dem.md, "The DEM against LAMMPS"). One trajectory's block errors had
     called the same gap 3.2 sigma on one CPU and within 3 on another."""
-    stats = _seed_statistics(phi=0.4, e=0.7, kstar=2e3, particles=2000, strain=8, samples=160, mu=0.5)
+    stats = _seed_statistics(d=1.0, rho=1.0, phi=0.4, e=0.7, kstar=2e3, particles=2000, strain=8, samples=160, mu=0.5)
     for name, (d, lmp, sig) in stats.items():
         assert 0.0 < sig < 0.05 * abs(d), name
         assert abs(lmp - d) < T_CRIT * sig + 0.05 * abs(d), (name, d, lmp, sig)
@@ -154,8 +154,8 @@ def test_plane_shear_with_friction_wall_forces_from_lammps():
 @needs_lmp
 def test_cli_engine_lammps(tmp_path, capsys):
     out = tmp_path / "cli"
-    rc = main(["simple-shear", "--engine", "lammps", "--set", "particles=300", "strain=0.5", "kstar=1e4",
-               "samples=10", "processes=1", "--out", str(out), "--json", "--quiet"])
+    rc = main(["simple-shear", "--engine", "lammps", "--set", "phi=0.3", "d=1", "rho=1", "T0=1", "particles=300",
+               "strain=0.5", "kstar=1e4", "samples=10", "processes=1", "--out", str(out), "--json", "--quiet"])
     assert rc == 0
     obj = json.loads(capsys.readouterr().out)
     assert obj["T_star"] > 0 and obj["chunks"] == 10 and obj["out"] == str(out)
@@ -181,8 +181,8 @@ def test_cli_engine_bad_input_one_line(args, words, capsys):
 def test_missing_lmp_is_one_line(monkeypatch, tmp_path, capsys):
     monkeypatch.setattr(lammps, "lammps_binary", lambda: None)
     with pytest.raises(FileNotFoundError, match="lmp"):
-        lammps.run(SimpleShear(particles=100, strain=0.1))
-    rc = main(["simple-shear", "--engine", "lammps", "--set", "particles=100", "strain=0.1", "--out",
+        lammps.run(SimpleShear(phi=0.3, d=1.0, rho=1.0, kstar=2e5, particles=100, strain=0.1))
+    rc = main(["simple-shear", "--engine", "lammps", "--set", "phi=0.3", "particles=100", "strain=0.1", "--out",
                str(tmp_path / "x"), "--quiet"])
     err = capsys.readouterr().err.strip()
     assert rc == 2 and len(err.splitlines()) == 1 and "lmp" in err
@@ -212,7 +212,7 @@ def test_sweep_case_on_lammps(tmp_path):
     """A sweep's DEM case takes engine = "lammps" (and processes) and records the engine with its result."""
     from pydriver.study.sweeps import read_result, run_sweep, sweep_from_dict
     sweep = sweep_from_dict({"scene": "simple-shear", "model": "dem", "parameters": {
-        "engine": "lammps", "processes": 1, "particles": 200, "strain": 0.5, "kstar": 1e4, "samples": 10}})
+        "engine": "lammps", "processes": 1, "phi": 0.3, "particles": 200, "strain": 0.5, "kstar": 1e4, "samples": 10}})
     res = run_sweep(sweep, tmp_path / "sw", progress=False)
     assert res.cases_done == 1
     (case,) = [c for c in (tmp_path / "sw" / "cases").iterdir() if not c.name.endswith(".partial")]

@@ -58,7 +58,7 @@ def test_list_equals_brute_force(rng, gammadot, t, L):
 def test_list_stays_valid_while_shearing(rng):
     # dense sheared system: every contact found by brute force is in the list with the right image, always
     from dem.scenes import SimpleShear, build
-    b = build(SimpleShear(phi=0.5, particles=400, kstar=2e3, strain=1.0, T0=4.0, skin=0.05))
+    b = build(SimpleShear(d=1.0, rho=1.0, phi=0.5, particles=400, kstar=2e3, strain=1.0, T0=4.0, skin=0.05))
     s = b.system
     g = s.geo
     builds0 = s.n_builds

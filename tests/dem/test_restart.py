@@ -20,7 +20,7 @@ def _final(out):
 
 
 def test_system_checkpoint_bit_identical():
-    p = SimpleShear(phi=0.45, particles=300, kstar=1e4, strain=1.0)
+    p = SimpleShear(d=1.0, rho=1.0, phi=0.45, particles=300, kstar=1e4, strain=1.0)
     a = build(p).system
     a.run(700)
     state = {k: np.copy(v) for k, v in a.state_dict().items()}
@@ -35,7 +35,7 @@ def test_system_checkpoint_bit_identical():
 @pytest.mark.parametrize("scene", ["shear", "plane"])
 def test_run_restart_bit_identical(tmp_path, scene):
     if scene == "shear":
-        p = SimpleShear(phi=0.4, particles=300, kstar=1e4, strain=2.0, samples=20)
+        p = SimpleShear(d=1.0, rho=1.0, phi=0.4, particles=300, kstar=1e4, strain=2.0, samples=20)
     else:
         # a small plane-shear box (the elastic phase, then shear across the phase switch)
         p = PlaneShear(particles=260, wall_count=0, L=0.08, H=0.08, W=0.05, kstar=2e3, time=0.5,
@@ -60,7 +60,7 @@ import numpy as np
 from dem.scenes import SimpleShear, build
 n = numba.config.NUMBA_NUM_THREADS
 numba.set_num_threads(n)
-s = build(SimpleShear(phi=0.5, particles=200, kstar=1e4, strain=1.0, threads=n)).system
+s = build(SimpleShear(d=1.0, rho=1.0, phi=0.5, particles=200, kstar=1e4, strain=1.0, threads=n)).system
 out = {"threads": numba.get_num_threads()}
 for k, steps in enumerate((200, 1000)):
     s.run(steps)
@@ -104,7 +104,7 @@ def test_deterministic_across_processes_and_thread_counts(tmp_path):
 
 def test_result_does_not_depend_on_when_checkpoints_are_written(tmp_path):
     """A checkpoint after every chunk (wall interval 0) only reads the state: same trajectory, same series."""
-    p = SimpleShear(phi=0.4, particles=200, kstar=1e4, strain=1.0, samples=20)
+    p = SimpleShear(d=1.0, rho=1.0, phi=0.4, particles=200, kstar=1e4, strain=1.0, samples=20)
     quiet = dem.run(p, out=tmp_path / "quiet")
     busy = dem.run(p, out=tmp_path / "busy", checkpoint_wall_s=0.0)
     pa, va, ta = _final(tmp_path / "quiet")
@@ -117,7 +117,7 @@ def test_result_does_not_depend_on_when_checkpoints_are_written(tmp_path):
 
 def test_restart_records_its_chunk_and_continues_frames(tmp_path):
     """A restart says where it continued from; particle frames keep the uninterrupted run's steps and numbering."""
-    p = SimpleShear(phi=0.4, particles=100, kstar=1e4, strain=0.5, samples=10, frames=200)
+    p = SimpleShear(d=1.0, rho=1.0, phi=0.4, particles=100, kstar=1e4, strain=0.5, samples=10, frames=200)
     dem.run(p, out=tmp_path / "full")
     dem.run(p, out=tmp_path / "part", stop_after_chunks=4)
     resumed = dem.run(p, out=tmp_path / "part", restart=tmp_path / "part" / "checkpoint.npz")
@@ -129,11 +129,11 @@ def test_restart_records_its_chunk_and_continues_frames(tmp_path):
 
 def test_unusable_checkpoint_is_refused_before_any_step(tmp_path):
     from dem.output import CheckpointError
-    p = SimpleShear(phi=0.4, particles=100, kstar=1e4, strain=0.3, samples=10)
+    p = SimpleShear(d=1.0, rho=1.0, phi=0.4, particles=100, kstar=1e4, strain=0.3, samples=10)
     dem.run(p, out=tmp_path / "a", stop_after_chunks=3)
     ckpt = tmp_path / "a" / "checkpoint.npz"
     with pytest.raises(CheckpointError, match="other parameters"):
-        dem.run(SimpleShear(phi=0.4, particles=100, kstar=1e4, strain=0.3, samples=10, seed=2), restart=ckpt)
+        dem.run(SimpleShear(d=1.0, rho=1.0, phi=0.4, particles=100, kstar=1e4, strain=0.3, samples=10, seed=2), restart=ckpt)
     ckpt.write_bytes(ckpt.read_bytes()[: ckpt.stat().st_size // 2])  # a torn file (not a rename: never ours)
     with pytest.raises(CheckpointError, match="unreadable"):
         dem.run(p, restart=ckpt)

@@ -23,8 +23,8 @@ def _lightest_pair_brute(mass: np.ndarray, free: np.ndarray) -> float:
 
 
 @pytest.mark.parametrize("params", [
-    SimpleShear(particles=300, phi=0.2, polydispersity=0.3, strain=1.0, kstar=2e4),
-    Cooling(particles=300, polydispersity=0.4, time_tE=0.1),
+    SimpleShear(d=1.0, rho=1.0, particles=300, phi=0.2, polydispersity=0.3, strain=1.0, kstar=2e4),
+    Cooling(d=1.0, rho=6.0 / math.pi, T0=1.0, particles=300, polydispersity=0.4, time_tE=0.1),
     PlaneShear(particles=120, wall_count=0, L=0.08, H=0.08, W=0.064, polydispersity=0.3, time=0.1),
 ])
 def test_time_step_from_the_lightest_pair(params):
@@ -40,7 +40,7 @@ def test_time_step_from_the_lightest_pair(params):
 
 
 def test_monodisperse_step_is_unchanged():
-    b = build(SimpleShear(particles=100, phi=0.3, strain=1.0))
+    b = build(SimpleShear(d=1.0, rho=1.0, kstar=2e5, particles=100, phi=0.3, strain=1.0))
     assert b.info["dt"] == pytest.approx(b.t_dem / 50.0, rel=1e-12)
 
 

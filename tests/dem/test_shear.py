@@ -57,7 +57,7 @@ def test_dilute_shear_between_grad_and_navier_stokes(e):
     enskog = phi ** 2 * tstar_kt(phi, e) / (1e-14 * tstar_kt(1e-7, e))  # finite-density factor
     ns, grad = ns0 * enskog, grad0 * enskog
     # start between the two; k* = 1e5 makes t_DEM ~1 % of the time between collisions (K ~ 0.98: T* +2 %)
-    r = dem.run(SimpleShear(phi=phi, e=e, particles=400, kstar=1e5, strain=40.0, T0=0.5 * (ns + grad) / phi ** 2,
+    r = dem.run(SimpleShear(d=1.0, rho=1.0, phi=phi, e=e, particles=400, kstar=1e5, strain=40.0, T0=0.5 * (ns + grad) / phi ** 2,
                             samples=160, skin=0.5, avg_from=0.25, seed=1))
     val, err = phi ** 2 * r.T_star, phi ** 2 * r.T_star_err
     # block errors underestimate a little here (T relaxes over ~5 strain units), hence the 3 % margins
