@@ -555,8 +555,9 @@ def comparison_table(c: Comparison) -> str:
         if col.note:
             lines.append(f"  {col.label}: {col.note}")
     if c.deviations:
-        lines += ["", "error against the particle run (model - reference)/reference; sigma: the reference's "
-                      "statistical error, relative"]
+        lines += ["", "error against the particle run, (model - reference)/reference; sigma: the error the verdict "
+                      "is judged against, relative (the block error; for a run not shown steady its drift where "
+                      "larger, else -)"]
         for ref in dict.fromkeys(d.reference for d in c.deviations):
             for q, _ in qs:
                 devs = [d for d in c.deviations if d.reference == ref and d.quantity == q]

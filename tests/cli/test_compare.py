@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import json
 import math
+import shutil
 import subprocess
 import sys
 from pathlib import Path
@@ -425,3 +426,20 @@ def test_fuzz_sets_build_or_are_refused_by_name(items) -> None:
         named = line.split(" = ", 1)[0].split(", ")
         assert any(n in {k for k, _ in items} | {k.rpartition(".")[2] for k, _ in items} | {"--set"}
                    for n in named) or "derived" in line, line
+
+
+@pytest.mark.skipif(shutil.which("lmp") is None, reason="Debian's lammps is not installed (apt-get install lammps)")
+def test_lammps_column_is_lammps_run_of_the_same_scene() -> None:
+    """The lammps column against dem.lammps.run of the DEM's dataclass for the scene (one rank: the same run)."""
+    from dem import lammps
+    from dem.scenes import from_scene
+
+    scene, numerics = ce.split_sets("simple-shear", ["particles=300", "phi=0.3", "strain=2", "samples=40"])
+    c = ce.compare(scene, engines=("theory", "lammps"), models=("kt", "mkt"), numerics=numerics)
+    col = c.column("lammps")
+    assert not col.failed, col.note
+    res = lammps.run(from_scene(scene, numerics.dem), processes=1)
+    for key in ("T_star", "p_star"):
+        assert col.values[key] == pytest.approx(getattr(res, key), rel=1e-12)
+        assert col.errors[key] == pytest.approx(getattr(res, f"{key}_err"), rel=1e-9)
+    assert {d.reference for d in c.deviations} == {"lammps"}
