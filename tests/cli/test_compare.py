@@ -323,18 +323,6 @@ def _dem_built(p):
         return dem_scenes.build(p)
 
 
-def _commands_build_the_scene() -> bool:
-    """Whether both commands build their input from pydriver.theory.scene (the one-scene wiring of `pydriver
-    run`, pydriver.foam.scenes.scene_objects, and of `pydriver dem`, dem.cli.allowed_keys)."""
-    import dem.cli
-    from pydriver.foam import scenes as foam_scenes
-
-    return hasattr(foam_scenes, "scene_objects") and hasattr(dem.cli, "allowed_keys")
-
-
-@pytest.mark.xfail(not _commands_build_the_scene(), strict=True,
-                   reason="`pydriver run` and `pydriver dem` still take their own defaults (foam phi 0.49, the DEM "
-                          "phi 0.3 at d = 1): the one-scene wiring of both commands is not in this checkout")
 @pytest.mark.parametrize("name", list(sc.SCENES))
 def test_run_and_dem_defaults_are_one_physical_state(name: str) -> None:
     """The scene each command builds from its defaults, in SI units: material, stiffness as t_DEM and k_n,
