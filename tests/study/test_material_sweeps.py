@@ -100,7 +100,7 @@ def test_bad_distribution_in_a_sweep_is_one_line(tmp_path: Path, extra: str, fra
 
 @pytest.mark.parametrize("sets, fragment", [
     (["psd=lognormal", "psd_d50=-1", "psd_spread=0.2"], "psd_d50"),
-    (["psd=weibull"], "psd="),
+    (["psd=weibull"], "psd = 'weibull'"),
     (["psd=lognormal", "psd_d50=1", "psd_spread=1.5", "phi=0.05"], "psd_spread = 1.5"),  # diameters of zero
 ])
 def test_bad_distribution_in_the_dem_command_is_one_line(sets: list[str], fragment: str) -> None:
