@@ -105,7 +105,7 @@ def test_test_command_passes_options_to_pytest(tmp_path: Path) -> None:
 def test_dem_and_run_print_the_air_check(tmp_path: Path) -> None:
     """`pydriver dem` and `pydriver run` judge the air at the state they reached, as sweeps do: a 50 um powder
     sheared at 1/s in air is not dry granular (collision Stokes number rho_p d v / 9 mu_air, v = 4 sqrt(T/pi),
-    by hand here at the run's T); reduced units (no d, rho) are not judged; the continuum's default 8 mm glass
+    by hand here at the run's T); a run meant in reduced units (gas=none) is not judged; the continuum's default 8 mm glass
     is dry."""
     import math
 
@@ -121,7 +121,7 @@ def test_dem_and_run_print_the_air_check(tmp_path: Path) -> None:
     assert out["gas_stokes"] == pytest.approx(rho * d * 4.0 * math.sqrt(T / math.pi) / (9.0 * mu), rel=1e-9)
     assert out["gas_matters"] is True and "gas matters" in out["gas_message"]
     reduced = pydriver("dem", "simple-shear", "--set", "particles=64", "phi=0.3", "strain=1", "kstar=1e3",
-                       "threads=1", "--quiet", "--out", str(tmp_path / "reduced"))
+                       "d=1", "rho=1", "gas=none", "threads=1", "--quiet", "--out", str(tmp_path / "reduced"))
     assert reduced.returncode == 0, reduced.stderr
     assert any(line.startswith("air") and "no gas judged" in line for line in reduced.stdout.splitlines())
     from pydriver.setup_env import APPBIN

@@ -570,7 +570,7 @@ def dem_inputs(s: sc._Scene) -> dict:
     if s.kstar is not None:
         out["kstar"] = s.kstar
     elif isinstance(s, sc.CoolingScene) and s.tc_tE0 is not None:
-        out["tc"] = s.tc_tE0  # the DEM's cooling `tc` is t_DEM/t_E0
+        out["tc_tE0"] = s.tc_tE0  # the DEM's cooling takes t_DEM/t_E0 by the same name
     else:
         out["kn"] = s.kn_value
     if isinstance(s, sc.SimpleShearScene):
@@ -639,11 +639,12 @@ def test_the_physical_state_the_engines_disagreed_on() -> None:
     from pydriver.foam import scenes as foam_scenes
 
     s = sc.SimpleShearScene()
-    foam = {"phi": 0.49, "d": 0.008, "kstar": 1e5}
+    foam = {"phi": 0.49, "d": 0.008, "kstar": 1e5}   # before the scene model (git 1a77068)
+    dem_then = {"phi": 0.3, "d": 1.0, "kstar": 2e5}  # before the scene model (git 4bb8e05)
     dem = dem_scenes.SimpleShear()
-    assert (foam["phi"], dem.phi, s.phi) == (0.49, 0.3, 0.5)
-    assert (foam["d"], dem.d, s.d) == (0.008, 1.0, 0.008)
-    assert (foam["kstar"], dem.kstar, s.kstar) == (1e5, 2e5, 1e5)
+    assert (foam["phi"], dem_then["phi"], dem.phi, s.phi) == (0.49, 0.3, 0.5, 0.5)
+    assert (foam["d"], dem_then["d"], dem.d, s.d) == (0.008, 1.0, 0.008, 0.008)
+    assert (foam["kstar"], dem_then["kstar"], dem.kstar, s.kstar) == (1e5, 2e5, 1e5, 1e5)
     c = sc.CoolingScene()
     assert (0.3, dem_scenes.Cooling().phi, c.phi) == (0.3, 0.05, 0.05)
     now = foam_scenes.resolve("simple-shear", "kt", {})
