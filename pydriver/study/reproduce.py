@@ -31,8 +31,13 @@ from pydriver.report import plots
 from pydriver.atomic import write_text_atomic
 from pydriver.study.comparison import Profile, dem_wall_slip, profile_errors, read_csv_columns, relative_error
 from pydriver.study.sweeps import SweepSummary, run_sweep, sweep_from_dict
+from pydriver.theory.scene import PlaneShearScene, SimpleShearScene
 
-WALL_COUNT = 695  # the paper's glued particles (both walls); N_free = N - 695 gives its phi values
+#: the paper's material and boxes: the scene model's defaults (d, rho, e; the plane shear's U, H, L, W and its
+#: 695 wall particles, Table II; the k* of each scene). A size below replaces a scene key where it names one.
+SHEAR_SCENE = SimpleShearScene()
+PLANE_SCENE = PlaneShearScene()
+WALL_COUNT = PLANE_SCENE.wall_count  # the paper's glued particles (both walls); N_free = N - 695 gives its phi
 
 
 @dataclass(frozen=True)
@@ -42,7 +47,7 @@ class Sizes:
     name: str
     shear_e: tuple[float, ...] = plots.PAPER_RESTITUTIONS
     shear_phi: tuple[float, ...] = tuple(np.round(np.linspace(0.05, 0.62, 12), 4))
-    kstar: float = 1e5                                   # simple shear stiffness (Fig. 4)
+    kstar: float = SHEAR_SCENE.kstar                     # simple shear stiffness (Fig. 4): 1e5
     dem_shear_e: tuple[float, ...] = (0.7, 0.9)
     dem_shear_phi: tuple[float, ...] = (0.2, 0.4, 0.5, 0.57)
     dem_shear_particles: int = 500
@@ -60,7 +65,7 @@ class Sizes:
     plane_time: float = 20.0                             # s of shear after the elastic phase; the paper's box
                                                          # relaxes for ~150 s at e = 0.9 (docs/dem.md): full
                                                          # runs 360 s, averaged over the second half
-    plane_kstar: float = 2e5                             # with gammadot = U/H: k_n = 276 N/m
+    plane_kstar: float = PLANE_SCENE.kstar               # 2e5; with gammadot = U/H: k_n = 276 N/m
     plane_cells: int = 40
     mesh_cells: tuple[int, ...] = (10, 20, 40, 80)
     threads: int = 2
@@ -71,12 +76,19 @@ class Sizes:
     fit_time_limit: float = 60.0                         # s per BVP solve while fitting the specularity
     stability: str = "quick"                             # the stability matrix: full | quick | smoke
 
+    def plane_scene(self, **changes: Any) -> PlaneShearScene:
+        """The plane-shear box of these sizes: the scene's defaults with plane_L, plane_W, plane_kstar and
+        plane_phi_mean (and CHANGES, scene keys)."""
+        return PLANE_SCENE.with_(**{"L": self.plane_L, "W": self.plane_W, "kstar": self.plane_kstar,
+                                    "phi_mean": self.plane_phi_mean, **changes})
+
     def describe(self) -> str:
-        n_free = round(self.plane_phi_mean * self.plane_L * 0.2 * self.plane_W / (math.pi * 0.008**3 / 6))
+        box = self.plane_scene()
+        n_free = round(self.plane_phi_mean * box.L * box.H * box.W / (math.pi * box.d**3 / 6))
         return (f"{self.name}: simple-shear continuum e = {list(self.shear_e)}, {len(self.shear_phi)} values of phi "
                 f"in [{min(self.shear_phi)}, {max(self.shear_phi)}], k* = {self.kstar:g}; DEM simple shear "
                 f"N = {self.dem_shear_particles}, strain {self.dem_shear_strain:g}, e = {list(self.dem_shear_e)}, "
-                f"phi = {list(self.dem_shear_phi)}; DEM plane shear box {self.plane_L} x 0.2 x {self.plane_W} m "
+                f"phi = {list(self.dem_shear_phi)}; DEM plane shear box {self.plane_L} x {box.H:g} x {self.plane_W} m "
                 f"({n_free} free particles, phi_mean = {self.plane_phi_mean}), {self.plane_time:g} s of shear, "
                 f"k* = {self.plane_kstar:g}"
                 + (f"; also phi_mean = {list(self.plane_density_phi)} at e = 0.9, "
@@ -93,7 +105,7 @@ QUICK = Sizes("quick", dem_shear_particles=2000, dem_shear_strain=60.0, dem_shea
               size_particles=(1000,), plane_L=0.1, plane_W=0.05, plane_time=240.0, threads=1)
 FULL = Sizes("full", shear_phi=tuple(np.round(np.linspace(0.05, 0.62, 24), 4)),
              dem_shear_e=plots.PAPER_RESTITUTIONS, dem_shear_phi=(0.1, 0.2, 0.3, 0.4, 0.5, 0.55, 0.57, 0.6),
-             dem_shear_particles=2000, dem_shear_strain=100.0, plane_L=0.2, plane_W=0.1,
+             dem_shear_particles=2000, dem_shear_strain=100.0, plane_L=PLANE_SCENE.L, plane_W=PLANE_SCENE.W,
              plane_time=360.0, plane_density_phi=(0.19, 0.35), plane_density_time=600.0, plane_walls=("square",),
              dem_shear_kstar_alt=2e5,
              mesh_cells=(10, 20, 40, 80, 160), stability="quick",
@@ -139,18 +151,20 @@ def _sweep(out: Path, name: str, spec: dict[str, Any], workers: int) -> tuple[Sw
 
 
 def plane_particles(sizes: Sizes, phi_mean: float | None = None) -> int:
-    """DEM particle count (free + the paper's 695 counted as walls) giving phi_mean over the box."""
+    """DEM particle count (free + the scene's wall_count, the paper's 695) giving phi_mean over the box."""
     phi_mean = sizes.plane_phi_mean if phi_mean is None else phi_mean
-    n_free = round(phi_mean * sizes.plane_L * 0.2 * sizes.plane_W / (math.pi * 0.008**3 / 6))
-    return n_free + WALL_COUNT
+    box = sizes.plane_scene()
+    n_free = round(phi_mean * box.L * box.H * box.W / (math.pi * box.d**3 / 6))
+    return n_free + box.wall_count
 
 
 def _dem_frames_every(sizes: Sizes, e: float) -> int:
     """Steps between particle frames so that about five frames span the run (start ... steady state)."""
     from dem.contact import contact_time, kn_from_kstar
 
-    m = 2700.0 * math.pi * 0.008**3 / 6
-    kn = kn_from_kstar(sizes.plane_kstar, 2700.0, 0.008, 0.2 / 0.2)
+    box = sizes.plane_scene()
+    m = box.rho * math.pi * box.d**3 / 6
+    kn = kn_from_kstar(sizes.plane_kstar, box.rho, box.d, box.U / box.H)
     dt = contact_time(kn, e, m / 2) / 50
     return max(1, int((sizes.plane_time + 1.0) / dt / 4))
 
@@ -342,14 +356,16 @@ def reproduce(out: str | Path = "results", size: str = "quick", overrides: dict[
     fig4 = plots.simple_shear_overlay(out, shear_foam, shear_dem, sizes.kstar)
     fig3 = plots.regime_probe(out, shear_dem)
     profiles = _plane_profiles(plane_dem, plane_foam)
-    fig789 = plots.plane_shear_profiles(out, profiles, U=0.2)
-    fig10 = plots.plane_shear_temperature_models(out, profiles)
+    box = sizes.plane_scene()
+    fig789 = plots.plane_shear_profiles(out, profiles, U=box.U, H=box.H)
+    fig10 = plots.plane_shear_temperature_models(out, profiles, H=box.H)
     fig6 = _render_sections(out, plane_dem)
     errors = _error_table(shear_dem, shear_foam_at_dem, plane_dem, plane_foam, profiles, mesh)
     fig_err = plots.error_against_time(out, errors)
     header = list(dict.fromkeys(k for r in errors for k in r)) or ["none"]  # rows differ in keys (e, phi)
     plots.write_csv_atomic(out / "error_vs_runtime.csv", header, [[r.get(k, "") for k in header] for r in errors])
-    slips = {e: {model: dem_wall_slip(prof, 0.2, 0.2) if model == "dem" else abs(float(prof.at([0.0]).u[0]) + 0.1)
+    slips = {e: {model: dem_wall_slip(prof, box.U, box.H) if model == "dem"
+                 else abs(float(prof.at([0.0]).u[0]) + box.U / 2)
                  for model, prof in profs.items()} for e, profs in profiles.items()}
     validity = _validity_rows(shear_dem, sizes.kstar)
     fig_validity = plots.validity_map(out, validity)
@@ -424,11 +440,12 @@ def _fit_specularity(e: float, dem_record: dict[str, Any], sizes: Sizes, phi_mea
     if dem_record["status"] != "done":
         return {"psi": 0.1, "dem_slip": math.nan, "note": f"DEM failed ({dem_record.get('reason')}); Psi = 0.1"}
     dem = Profile.from_dem(Path(dem_record["outputs"]["out"]) / "profiles.csv")
-    slip = dem_wall_slip(dem, U=0.2, H=0.2)
-    mat = Granular(d=0.008, rho=2700.0, e=e)
+    box = sizes.plane_scene()
+    slip = dem_wall_slip(dem, U=box.U, H=box.H)
+    mat = Granular(d=box.d, rho=box.rho, e=e)
     from dem.contact import kn_from_kstar
 
-    kn = kn_from_kstar(sizes.plane_kstar, mat.rho, mat.d, 0.2 / 0.2)  # gammadot = U/H, as the DEM
+    kn = kn_from_kstar(sizes.plane_kstar, mat.rho, mat.d, box.U / box.H)  # gammadot = U/H, as the DEM
     case = PlaneShearCase(mat=mat, model="mkt", t_c=float(lsd_contact_time(kn, e, mat)),
                           phi_mean=sizes.plane_phi_mean if phi_mean is None else phi_mean)
     try:
@@ -613,10 +630,10 @@ def _tradeoff(shear_dem, errors, plane_dem, profiles, sizes: Sizes) -> tuple[dic
     e = sizes.plane_e[-1]
     dem_prof = profiles.get(e, {}).get("dem")
     if dem_prof is not None:
-        dem_core = dem_prof.core(0.2)["T_core"]
+        dem_core = dem_prof.core(PLANE_SCENE.H)["T_core"]
         for r in errors:
             if r["scene"] == "plane-shear" and r["case"] == f"e={e:g}" and r["quantity"] == "T":
-                core = profiles[e][r["model"]].core(0.2)["T_core"]
+                core = profiles[e][r["model"]].core(PLANE_SCENE.H)["T_core"]
                 models.append({"scene": "plane-shear", "case": f"e={e:g} core", "model": r["model"],
                                "error": relative_error(core, dem_core), "wall_s": r["model_wall_s"],
                                "lengths": "plane shear"})
@@ -688,7 +705,7 @@ def _density_cores(density: dict[tuple[float, str], dict[str, Any]]) -> dict[tup
             cores["dem"] = _dem_core(parts["dem"], profile)
         for rec in parts["foam"]:
             if rec["status"] == "done":
-                c = Profile.from_continuum(rec["outputs"]["profiles"]).core(0.2)
+                c = Profile.from_continuum(rec["outputs"]["profiles"]).core(PLANE_SCENE.H)
                 cores[rec["model"]] = Core(T=c["T_core"], phi=c["phi_core"])
         found[key] = {"cores": cores, "psi": parts["psi"],
                            "steady": parts["dem"]["status"] == "done" and bool(parts["dem"]["outputs"].get("steady"))}
@@ -728,7 +745,7 @@ def _cores(plane_dem, profiles) -> dict[tuple[float, str], Any]:
             if model == "dem":
                 cores[(e, model)] = _dem_core(plane_dem[e], prof)
             else:
-                c = prof.core(0.2)
+                c = prof.core(PLANE_SCENE.H)
                 cores[(e, model)] = Core(T=c["T_core"], phi=c["phi_core"])
     return cores
 
@@ -737,7 +754,7 @@ def _dem_core(record: dict[str, Any], profile: Profile) -> Any:
     """A plane-shear DEM run's core (y = H/2) with its error bar, its steady verdict and its drift."""
     from pydriver.report.readings import Core
 
-    c = profile.core(0.2)
+    c = profile.core(PLANE_SCENE.H)
     return Core(T=c["T_core"], phi=c["phi_core"], T_err=_dem_core_error(record),
                 steady=bool(record["outputs"].get("steady")), T_drift=_dem_core_drift(record))
 
