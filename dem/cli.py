@@ -87,8 +87,10 @@ def allowed_keys(scene: str) -> dict[str, str]:
 def parse(argv: list[str]):
     """(scene parameters, namespace) from argv; raises UsageError with a one-line reason, or ParameterError
     (a ValueError) naming a scene key. The scene's keys (pydriver.theory.scene: SI units, t_c in s, simple
-    shear's T0 in m^2/s^2) make the scene, validated once; the DEM's numerics keys go to its dataclass."""
+    shear's T0 in m^2/s^2) make the scene, validated once (a value is only typed here); the DEM's numerics
+    keys go to its dataclass, which takes the scene as it is and checks the numerics and its own rules."""
     from .scenes import SCENES, _scene_kwargs
+    from pydriver.theory.scene import specs
     ns = _parser().parse_args(argv)
     cls = SCENES[ns.scene]
     scene_cls = cls.SCENE_CLASS
@@ -111,13 +113,27 @@ def parse(argv: list[str]):
             elif k in numerics:
                 kw[k] = _coerce(cls, k, v.strip())
             elif k in allowed:
-                physical[k] = scene_cls.parse(k, v.strip())
+                physical[k] = _typed(specs(scene_cls)[k].kind, v.strip())
             else:
                 raise _bad_input(f"unknown key {k!r} for {ns.scene}: allowed keys {', '.join(allowed)}")
     ns.given = set(physical) | set(kw)
     ns.gas = _gas(gas)
     scene = scene_cls.from_dict(physical)
-    return cls(**_scene_kwargs(scene), **kw), ns
+    return cls(**_scene_kwargs(scene), **kw, validated_scene=scene), ns
+
+
+def _typed(kind: type, text: str):
+    """A scene key's text as its field's kind (3e2 particles: 300), not range-checked: the scene's construction
+    checks it, once, and refuses by name the text that is no number of that kind (2.5 particles), kept as text."""
+    for convert in (int, float) if kind is int else (float,) if kind is float else ():
+        try:
+            value = convert(text)
+        except ValueError:
+            continue
+        if kind is float or convert is int:
+            return value
+        return int(value) if value.is_integer() else text
+    return text
 
 
 def _gas(keys: dict[str, str]):
@@ -163,12 +179,13 @@ def main(argv: list[str] | None = None) -> int:
             for k, doc in allowed_keys(ns.scene).items():
                 print(f"{k:18s} {doc}")
             return 0
-        params.validate()
+        from .runner import _set_threads
         from .scenes import build
         import numpy as np
+        _set_threads(params.threads)  # the system's first forces are summed at the run's thread count
         try:
             with np.errstate(over="raise", invalid="raise", divide="raise"):  # an error, not a warning line
-                build(params)  # checks dt against t_DEM/50, phi against the start that fits, box size
+                built = build(params)  # checks dt against t_DEM/50, the box size; the run takes this system
         except ArithmeticError as exc:  # in range one by one, but a derived value (kn from gammadot^2) overflows
             keys = ", ".join(sorted(ns.given)) or "the defaults"
             what = "divides by zero" if isinstance(exc, ZeroDivisionError) or "divide" in str(exc) else "overflows"
@@ -193,13 +210,13 @@ def main(argv: list[str] | None = None) -> int:
     try:
         if ns.engine == "lammps":
             from .lammps import run as run_lammps
-            res = run_lammps(params, out=out, processes=ns.processes, progress=not ns.quiet)
+            res = run_lammps(params, out=out, processes=ns.processes, progress=not ns.quiet, built=built)
         else:
             if resume and not ns.quiet:
                 print(f"dem: continuing from {found} (the checkpoint of an earlier run into this --out)",
                       file=sys.stderr)
             res = run(params, out=out, progress=not ns.quiet, restart=found if resume else ns.restart,
-                      checkpoint_wall_s=CHECKPOINT_WALL_S)
+                      checkpoint_wall_s=CHECKPOINT_WALL_S, built=built)
     except RuntimeError as exc:  # LAMMPS itself failed: its first ERROR line
         print(f"dem: error: {exc}", file=sys.stderr)
         return 1

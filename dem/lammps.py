@@ -334,7 +334,7 @@ class Prober:
 
 # --- the run ------------------------------------------------------------------------------------------------
 def run(p: Common, out: str | Path | None = None, processes: int = 1, progress: bool = False,
-        keep_dumps: bool = False) -> Result:
+        keep_dumps: bool = False, built: Built | None = None) -> Result:
     """Run scene p in LAMMPS on `processes` MPI ranks; returns dem.runner.Result measured by dem's probes.
 
     out: the results folder (metadata.json, timeseries.csv, profiles.csv, particles.pvd as dem writes
@@ -351,7 +351,7 @@ def run(p: Common, out: str | Path | None = None, processes: int = 1, progress: 
         raise FileNotFoundError("LAMMPS `lmp` not found: install Debian's lammps (python3 -m pydriver setup)")
     wall0 = time.perf_counter()
     _set_threads(p.threads)  # the probes' numba threads, as dem's runner
-    b = build(p)
+    b = build(p) if built is None else built  # built: as dem.runner.run's
     s = b.system
     total_ps = s.n * (b.total_steps + b.elastic_steps)
     check_budget(p, s.n, b.total_steps + b.elastic_steps, processes)  # the DEM's own refusal and message

@@ -132,7 +132,8 @@ def estimate_cost(p: Common) -> tuple[int, int, int]:
 
 
 def run(p: Common, out: str | Path | None = None, progress: bool = False, restart: str | Path | None = None,
-        stop_after_chunks: int | None = None, checkpoint_wall_s: float | None = None) -> Result:
+        stop_after_chunks: int | None = None, checkpoint_wall_s: float | None = None,
+        built: Built | None = None) -> Result:
     """Run scene parameters p; write files into out (if given) and return the averaged Result.
 
     restart: a checkpoint.npz written by an earlier run of the same parameters; it continues bit-identically.
@@ -142,10 +143,12 @@ def run(p: Common, out: str | Path | None = None, progress: bool = False, restar
     checkpoint_wall_s: also checkpoint at the first chunk boundary after this many wall-clock seconds since
         the last checkpoint (None: only `p.checkpoint_every` and the end). Checkpoints only read the state,
         at chunk boundaries, so the results do not depend on when they were written.
+    built: build(p), not yet stepped, where the caller made it already (the command line does, to refuse a
+        bad dt before anything runs); None: built here.
     """
     wall0 = time.perf_counter()
     threads = _set_threads(p.threads)
-    b = build(p)
+    b = build(p) if built is None else built
     s = b.system
     outp = Path(out) if out is not None else None
     if outp is not None:

@@ -2,21 +2,26 @@
 glued-particle walls (paper Sec. IV.B), homogeneous cooling.
 
 The physical fields (material, contact, geometry, driving, initial state) are pydriver.theory.scene's: a
-DEM dataclass takes each one's default, unit, range and doc from that scene class (`_phys`), and builds
-and validates its scene at construction and in `validate()` (`to_scene()`; a bad value raises
-pydriver.theory.validation.ParameterError naming the key). Their names are the scene's, with three
-differences the DEM keeps: simple shear's `T0` is the initial temperature over (gammadot d)^2 (the scene's
-T0 / (gammadot d)^2; 1 at the defaults); `kn` = 0 means "from kstar" (cooling: from `tc_tE0`) and a
-`kn` > 0 overrides them; a scene's contact time `tc` in s reaches the DEM as its `kn` (from_scene).
+DEM dataclass takes each one's default, unit, range and doc from that scene class (`_phys`; the material
+and contact fields every scene has are declared once, in Common). The dataclasses are frozen and
+validated once, at construction: the scene of the physical fields is built (a bad value raises
+pydriver.theory.validation.ParameterError naming the key) and kept (`to_scene()`), then the numerics and
+the DEM-only rules are checked. A changed copy is `dataclasses.replace(p, ...)`, validated afresh. Their
+names are the scene's, with three differences the DEM keeps: simple shear's `T0` is the initial
+temperature over (gammadot d)^2 (the scene's T0 / (gammadot d)^2; 1 at the defaults); `kn` = 0 means
+"from kstar" (cooling: from `tc_tE0`) and a `kn` > 0 overrides them; a scene's contact time `tc` in s
+reaches the DEM as its `kn` (from_scene).
 The numerics (dt, skin, seed, threads, samples, run length, budget) are the DEM's own fields with their
-ranges (`_f`); `validate()` checks them and the DEM-only rules: phi <= 0.62 for the random placement,
-at least 5 free particles per profile slice, and (when built) dt <= t_DEM/50 and the particle-step budget.
-`from_scene(scene, numerics)` gives the dataclass for a scene and a DemNumerics.
+ranges (`_f`), checked at construction with the DEM-only rules: phi <= 0.62 for the random placement and
+at least 5 free particles per profile slice; build() checks dt <= t_DEM/50 and the runners the
+particle-step budget.
+`from_scene(scene, numerics)` gives the dataclass for a scene and a DemNumerics (the scene is not
+validated again).
 """
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field, fields
+from dataclasses import InitVar, dataclass, field, fields
 from typing import Any, ClassVar
 
 import numpy as np
@@ -67,9 +72,13 @@ MIN_FREE_PER_SLICE = sc.MIN_FREE_PER_SLICE  # plane shear: with fewer, slices ar
 PHI_PLACE = 0.62  # the DEM's random overlap-free start fits up to about this solid fraction
 
 
-@dataclass
+_KN_DOC = "; 0: from kstar, > 0 overrides it"
+
+
+@dataclass(frozen=True)
 class Common:
-    """The DEM's numerics (shared by the scenes) and what a scene's dataclass does with its physical fields."""
+    """The DEM's numerics and the physical fields every scene has (shared by the scenes), and what a scene's
+    dataclass does with its physical fields. Frozen: validated once, at construction."""
 
     dt: float = _f(0.0, 0.0, INF, "time step (0: t_DEM/50; at most t_DEM/50)")
     skin: float = _f(0.1, 0.0, 2.0, "Verlet skin in diameters", lo_open=True)
@@ -82,14 +91,31 @@ class Common:
     sort_every: int = _f(1, 0, 10 ** 6, "spatial sort every this many list rebuilds (0: never)", integer=True)
     max_particle_steps: float = _f(MAX_PARTICLE_STEPS, 0.0, INF,
                                    "budget: refuse a run costing more particle-steps (raise to allow)", lo_open=True)
+    # the material and contact fields of every scene (pydriver.theory.scene._Scene's; cooling's kn says tc_tE0)
+    e: float = _phys(sc._Scene, "e")
+    kn: float = _phys(sc._Scene, "kn", 0.0, _KN_DOC, lo_open=False)
+    mu: float = _phys(sc._Scene, "mu")
+    kt_ratio: float = _phys(sc._Scene, "kt_ratio")
+    polydispersity: float = _phys(sc._Scene, "polydispersity")
+    psd: str = _phys(sc._Scene, "psd")
+    psd_d50: float = _phys(sc._Scene, "psd_d50")
+    psd_spread: float = _phys(sc._Scene, "psd_spread")
+    psd_table: str = _phys(sc._Scene, "psd_table")
+    d: float = _phys(sc._Scene, "d")
+    rho: float = _phys(sc._Scene, "rho")
+    #: from_scene's scene of these fields, already validated (None: built from the fields and validated)
+    validated_scene: InitVar[Any] = None
 
     scene = "common"
     SCENE_CLASS: ClassVar[type] = sc._Scene
     #: the DEM's stiffness keys: kn > 0 overrides; else kstar (sheared scenes) or tc_tE0 (cooling)
     STIFFNESS: ClassVar[tuple[str, ...]] = ("kn",)
 
-    def __post_init__(self) -> None:
-        self.to_scene()
+    def __post_init__(self, validated_scene: Any) -> None:
+        """The one validation: the scene (unless given), then the numerics, then the DEM's own rules."""
+        object.__setattr__(self, "_scene", self._build_scene() if validated_scene is None else validated_scene)
+        self._check_numerics()
+        self._dem_rules()
 
     # ---- the physical fields: the scene's
     @classmethod
@@ -113,25 +139,32 @@ class Common:
             v["d"] = None  # d left out: the psd's Sauter mean
         return v
 
-    def to_scene(self) -> Any:
+    def _build_scene(self) -> Any:
         """The validated pydriver.theory.scene scene of these physical fields (ParameterError naming a bad key).
         The dataclass takes the scene's typed values back (d is a psd's Sauter mean)."""
         scene = self.SCENE_CLASS(**self._scene_values())
         for k in self.physical_keys():
             if k in ("kn", "T0") or k in self.STIFFNESS:
                 continue
-            setattr(self, k, getattr(scene, k))
+            object.__setattr__(self, k, getattr(scene, k))
         for k in self.STIFFNESS:
             if getattr(scene, k, None) is not None:
-                setattr(self, k, getattr(scene, k))
+                object.__setattr__(self, k, getattr(scene, k))
         return scene
+
+    def to_scene(self) -> Any:
+        """The pydriver.theory.scene scene of these physical fields, validated at construction (from_scene's
+        scene where it made this dataclass)."""
+        return self._scene  # type: ignore[attr-defined]
 
     def size_distribution(self) -> SizeDistribution:
         return SizeDistribution(self.psd, self.psd_d50, self.psd_spread, self.psd_table)
 
-    # ---- validation: the scene, then the numerics and the DEM's own rules
+    # ---- validation: the scene, then the numerics and the DEM's own rules, all at construction
     def validate(self) -> None:
-        self.to_scene()
+        """Nothing left to check: a frozen dataclass was validated at construction (kept for callers)."""
+
+    def _check_numerics(self) -> None:
         for f in fields(self):
             md = f.metadata
             if not md or "scene" in md:
@@ -146,7 +179,6 @@ class Common:
             if (v <= lo if md["lo_open"] else v < lo) or v > hi:
                 shown = f"{v:.6g}" if isinstance(v, int) and abs(v) >= 10 ** 16 else repr(v)  # not 300 digits
                 raise ValueError(f"{f.name}={shown} is out of range: allowed {rng}")
-        self._dem_rules()
 
     def _dem_rules(self) -> None:
         """The DEM's own rules beyond the scene's (none here)."""
@@ -193,26 +225,12 @@ def _diameters(n: int, d: float, pd: float, rng: np.random.Generator, p: Common 
     return d * (1.0 + pd * (2.0 * rng.random(n) - 1.0))
 
 
-_KN_DOC = "; 0: from kstar, > 0 overrides it"
-
-
-@dataclass
+@dataclass(frozen=True)
 class SimpleShear(Common):
     """Homogeneous simple shear in a periodic cubic box with Lees-Edwards boundaries (paper Sec. IV.A)."""
     S = sc.SimpleShearScene
-    e: float = _phys(S, "e")
     kstar: float = _phys(S, "kstar")
-    kn: float = _phys(S, "kn", 0.0, _KN_DOC, lo_open=False)
-    mu: float = _phys(S, "mu")
-    kt_ratio: float = _phys(S, "kt_ratio")
-    polydispersity: float = _phys(S, "polydispersity")
-    psd: str = _phys(S, "psd")
-    psd_d50: float = _phys(S, "psd_d50")
-    psd_spread: float = _phys(S, "psd_spread")
-    psd_table: str = _phys(S, "psd_table")
     phi: float = _phys(S, "phi")
-    d: float = _phys(S, "d")
-    rho: float = _phys(S, "rho")
     gammadot: float = _phys(S, "gammadot")
     particles: int = _phys(S, "particles")
     # the DEM's T0 is T0/(gammadot d)^2: the scene's default at its gammadot and d (1)
@@ -236,9 +254,9 @@ class SimpleShear(Common):
             pass  # a non-number: the scene names the key
         return v
 
-    def to_scene(self) -> Any:
+    def _build_scene(self) -> Any:
         try:
-            return super().to_scene()
+            return super()._build_scene()
         except ParameterError as exc:
             if exc.name != "T0":
                 raise
@@ -248,22 +266,11 @@ class SimpleShear(Common):
         self._placement_rule()
 
 
-@dataclass
+@dataclass(frozen=True)
 class PlaneShear(Common):
     """Plane shear between two walls of glued particles moving at -U/2 and +U/2 (paper Table II)."""
     S = sc.PlaneShearScene
-    e: float = _phys(S, "e")
     kstar: float = _phys(S, "kstar")
-    kn: float = _phys(S, "kn", 0.0, _KN_DOC, lo_open=False)
-    mu: float = _phys(S, "mu")
-    kt_ratio: float = _phys(S, "kt_ratio")
-    polydispersity: float = _phys(S, "polydispersity")
-    psd: str = _phys(S, "psd")
-    psd_d50: float = _phys(S, "psd_d50")
-    psd_spread: float = _phys(S, "psd_spread")
-    psd_table: str = _phys(S, "psd_table")
-    d: float = _phys(S, "d")
-    rho: float = _phys(S, "rho")
     U: float = _phys(S, "U")
     L: float = _phys(S, "L")
     H: float = _phys(S, "H")
@@ -291,23 +298,13 @@ class PlaneShear(Common):
                              f"particles per slice; wall_count = {self.wall_count}, slices = {self.slices})")
 
 
-@dataclass
+@dataclass(frozen=True)
 class Cooling(Common):
     """Homogeneous cooling in a periodic box (Haff's law check)."""
     S = sc.CoolingScene
-    e: float = _phys(S, "e")
     kn: float = _phys(S, "kn", 0.0, "; 0: from tc_tE0, > 0 overrides it", lo_open=False)
     tc_tE0: float = _phys(S, "tc_tE0", doc="; used when kn = 0")
-    mu: float = _phys(S, "mu")
-    kt_ratio: float = _phys(S, "kt_ratio")
-    polydispersity: float = _phys(S, "polydispersity")
-    psd: str = _phys(S, "psd")
-    psd_d50: float = _phys(S, "psd_d50")
-    psd_spread: float = _phys(S, "psd_spread")
-    psd_table: str = _phys(S, "psd_table")
     phi: float = _phys(S, "phi")
-    d: float = _phys(S, "d")
-    rho: float = _phys(S, "rho")
     particles: int = _phys(S, "particles")
     T0: float = _phys(S, "T0")
     time_tE: float = _f(20.0, 0.0, INF, "run length in units of t_E0", lo_open=True)
@@ -355,7 +352,7 @@ class Built:
 
 
 def build(p: Common) -> Built:
-    p.validate()
+    """The system of a scene's dataclass (validated at its construction); dt is checked here."""
     rng = np.random.default_rng(int(p.seed))
     if isinstance(p, SimpleShear):
         return _record_sizes(p, _build_shear(p, rng))
@@ -531,10 +528,9 @@ def from_scene(scene: Any, numerics: Any = None) -> Common:
     """The DEM dataclass (SimpleShear, PlaneShear or Cooling) for a pydriver.theory.scene scene and the DEM's
     numerics (a pydriver.theory.scene.DemNumerics; None: DemNumerics.for_scene(scene.NAME), the DEM's
     defaults). Nothing physical comes from the DEM's own defaults: every physical field is the scene's.
-    The result is validated (ValueError naming the key); dem.runner.run and dem.lammps.run take it."""
+    The scene is not validated again, the numerics and the DEM's rules are (ValueError naming the key);
+    dem.runner.run and dem.lammps.run take the result."""
     if numerics is None:
         numerics = sc.DemNumerics.for_scene(scene.NAME)
     cls = SCENES[scene.NAME]
-    p = cls(**_scene_kwargs(scene), **_numerics_kwargs(cls, numerics))
-    p.validate()
-    return p
+    return cls(**_scene_kwargs(scene), **_numerics_kwargs(cls, numerics), validated_scene=scene)

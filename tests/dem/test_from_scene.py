@@ -104,9 +104,10 @@ def test_a_physical_value_is_validated_by_the_scene() -> None:
     with pytest.raises(ParameterError, match=r"^T0 = -1.0 is out of range"):
         ds.SimpleShear(T0=-1.0)  # named as the DEM's key, in its units
     p = ds.Cooling()
-    p.e = 0.0  # a mutated field: validate() builds the scene again
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        p.e = 0.0  # frozen: validated once, at construction
     with pytest.raises(ParameterError, match="e = 0.0"):
-        p.validate()
+        dataclasses.replace(p, e=0.0)  # a changed copy is validated afresh
     assert ds.Cooling(kn=5.0).to_scene().kn == 5.0 and ds.Cooling(kn=5.0).to_scene().tc_tE0 is None
     assert ds.SimpleShear(kn=5.0).to_scene().kstar is None  # kn > 0 overrides kstar, as before
 
@@ -126,3 +127,79 @@ def test_the_command_line_takes_scene_and_numerics_keys() -> None:
     assert ns.gas is not None  # air judged by default: every scene is SI
     _, ns = parse(["simple-shear", "--set", "gas=none"])
     assert ns.gas is None
+
+
+def _e_checks(monkeypatch):
+    """A function giving the values the scene's range check of `e` saw (pydriver.theory.scene.Spec.check)."""
+    spy = mock.create_autospec(sc.Spec.check, side_effect=sc.Spec.check)
+    monkeypatch.setattr(sc.Spec, "check", spy)
+    return lambda: [c.args[1] for c in spy.call_args_list if c.args[0].name == "e"]
+
+
+class _CountedSystem(_FakeSystem):
+    made: list = []
+
+    def __init__(self, geo, pos, vel, radius, mass, free, kn, e, dt, skin, **kw):
+        super().__init__(geo, pos, vel, radius, mass, free, kn, e, dt, skin, **kw)
+        self.e = e
+        _CountedSystem.made.append(self)
+
+
+def _counted_build(monkeypatch) -> tuple[list, list]:
+    """(scene constructions of the DEM dataclasses, systems built), without numba."""
+    scenes: list = []
+    build_scene = ds.Common._build_scene
+    monkeypatch.setattr(ds.Common, "_build_scene", lambda self: scenes.append(self) or build_scene(self))
+    monkeypatch.setattr(ds, "System", _CountedSystem)
+    monkeypatch.setattr(ds, "place", lambda n, r, lo, hi, per, rng: np.zeros((int(n), 3)))
+    _CountedSystem.made = []
+    return scenes, _CountedSystem.made
+
+
+def test_e_is_validated_once_from_the_command_line_to_the_built_system(monkeypatch) -> None:
+    """`pydriver dem simple-shear --set e=0.95`: one range check of e (the scene's, at its construction), no
+    second scene from the DEM's dataclass, and one system built, which the run takes."""
+    import dem.runner
+    from pydriver.cli import main
+
+    e_checks = _e_checks(monkeypatch)
+    scenes, systems = _counted_build(monkeypatch)
+    ran: list = []
+
+    class _Result:
+        def summary(self) -> dict:
+            return {}
+
+    monkeypatch.setattr(dem.runner, "run", lambda p, **kw: ran.append((p, kw["built"])) or _Result())
+    monkeypatch.setattr(dem.runner, "air_check", lambda res, p, gas: {"gas_message": ""})
+    assert main(["dem", "simple-shear", "--set", "e=0.95", "--quiet", "--out", "unused"]) == 0
+    assert e_checks() == [0.95] and scenes == []
+    assert len(systems) == 1 and systems[0].e == 0.95
+    assert len(ran) == 1 and ran[0][1].system is systems[0] and ran[0][0].e == 0.95
+
+
+def test_e_is_validated_once_from_the_dataclass_to_the_built_system(monkeypatch) -> None:
+    """dem.run(SimpleShear(e=0.95, ...)) and from_scene: one range check of e, one scene, one build."""
+    import dem
+    import dem.runner
+
+    e_checks = _e_checks(monkeypatch)
+    scenes, systems = _counted_build(monkeypatch)
+    built: list = []
+
+    class Built(Exception):
+        """The run stops at its built system (the fake one cannot step)."""
+
+    def build(p):
+        built.append(ds.build(p))
+        raise Built
+
+    monkeypatch.setattr(dem.runner, "build", build)
+    monkeypatch.setattr(dem.runner, "_set_threads", lambda n: 1)
+    with pytest.raises(Built):
+        dem.run(ds.SimpleShear(e=0.95, particles=64, phi=0.3, strain=0.2, samples=10))
+    assert e_checks() == [0.95] and len(scenes) == 1 and len(built) == 1 and systems[0].e == 0.95
+    scenes.clear()
+    p = ds.from_scene(sc.SimpleShearScene(e=0.95))
+    _build(p)
+    assert e_checks() == [0.95, 0.95] and scenes == [] and p.to_scene().e == 0.95  # the scene's, not again
