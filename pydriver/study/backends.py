@@ -10,9 +10,11 @@ air around the particles (gas_T, gas_p). Every case's outputs carry the distribu
 """
 from __future__ import annotations
 
+import copy
 import math
 import shutil
 import warnings
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Protocol
 
@@ -74,9 +76,31 @@ def _check_gas(params: dict[str, Any]) -> None:
             _number(key, params[key])
 
 
+@dataclass(frozen=True)
+class Built:
+    """What a backend builds from one case's parameters, once, at the sweep's check step: the scene model's
+    objects (pydriver.theory.scene: the scene and its numerics, each validated at construction), the case's
+    identity (`scene.identity(numerics)`, the key by which the report finds the run) and what the run takes
+    (the DEM's dataclass, granularFoam's case parameters). `notes`: warnings of the build (a broad psd), issued
+    again by the run so that the case's record carries them."""
+
+    identity: str | None
+    scene: Any = None
+    numerics: Any = None
+    run_input: Any = None
+    engine: str = ""
+    processes: int = 1
+    gas: tuple[float, float] | None = None
+    sizes: tuple[tuple[str, Any], ...] = ()
+    notes: tuple[str, ...] = ()
+
+
 class Backend(Protocol):
     """How one kind of case is run: its allowed parameter keys and the run itself.
 
+    Optionally `build(scene, model, params) -> Built`: the case's objects, validated once, refusing a bad value
+    by name (the sweep's check step calls it for every case before any runs; `run(..., built=...)` then uses
+    them); without it, `validate(scene, model, params)`.
     Optionally `resumable(scene, model, params, case_dir) -> bool`: whether the folder of an interrupted
     attempt holds what `run` continues from (then it is kept, not cleared)."""
 
@@ -133,7 +157,16 @@ class TheoryBackend:
         material.parse_gas(params)
         _continuum_sizes(params)
 
-    def run(self, scene: str, model: str, params: dict[str, Any], case_dir: Path) -> dict[str, Any]:
+    def build(self, scene: str, model: str, params: dict[str, Any]) -> Built:
+        """The checks of `validate`, and the identity of the scene the closures answer (None where the keys
+        are not a scene's: the theory takes a few of its own, tc_gammadot)."""
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")  # a broad psd: warned about by the run, recorded with the case
+            self.validate(scene, model, params)
+        return Built(theory_identity(scene, model, params))
+
+    def run(self, scene: str, model: str, params: dict[str, Any], case_dir: Path,
+            built: Built | None = None) -> dict[str, Any]:
         params = dict(params)
         gas = material.parse_gas(params)
         sizes = _continuum_sizes(params)
@@ -189,40 +222,68 @@ class DemBackend:
                 "cooling": scenes.Cooling}[scene]
 
     def keys(self, scene: str, model: str) -> dict[str, str]:
-        return {**self._scene_class(scene).keys(), **self.ENGINE_KEYS, **GAS_KEYS}
+        """The scene's keys (pydriver.theory.scene, the same as `pydriver dem --set`: SI units, simple shear's
+        T0 in m^2/s^2, tc in s), the DEM's numerics that the scene's run takes (DemNumerics), the engine's and
+        the gas's."""
+        from pydriver.theory import scene as sc
+
+        cls = self._scene_class(scene)
+        numerics = sc.specs(sc.DemNumerics)
+        return {**{k: f"{v.doc} ({v.unit})" for k, v in sc.specs(sc.SCENES[scene]).items()},
+                **{k: f"{numerics[k].doc} ({numerics[k].unit})" for k in cls.numerics_keys() if k in numerics},
+                **self.ENGINE_KEYS, **GAS_KEYS}
 
     def resumable(self, scene: str, model: str, params: dict[str, Any], case_dir: Path) -> bool:
         return (case_dir / self.CHECKPOINT).is_file()  # whether it fits this case is judged when it is loaded
 
-    def validate(self, scene: str, model: str, params: dict[str, Any]) -> None:
-        """The scene's own range checks, before any case of the sweep runs (a ValueError naming the key)."""
+    def build(self, scene: str, model: str, params: dict[str, Any]) -> Built:
+        """The case's scene and DemNumerics (each validated once, at construction: ParameterError naming the key)
+        and the DEM's dataclass of them (dem.scenes.from_scene, with the DEM's own rules), before any case of
+        the sweep runs."""
+        from dem.runner import default_gas
+        from dem.scenes import from_scene
+        from pydriver.theory import scene as sc
+
         _check_gas(params)
-        kept = {k: v for k, v in params.items() if k not in self.ENGINE_KEYS and k not in GAS_KEYS}
-        try:
-            scene_params = self._scene_class(scene)(**kept)
-        except TypeError as exc:
-            raise ParameterError("parameters", kept, f"values of the right kind ({exc})") from None
-        scene_params.validate()
-
-    def run(self, scene: str, model: str, params: dict[str, Any], case_dir: Path) -> dict[str, Any]:
-        from dem.output import CheckpointError
-        from dem.runner import default_gas, run
-
         params = dict(params)
         gas = material.parse_gas(params, default_gas(scene, set(params)))
-        engine = params.get("engine", "dem")
-        processes = params.get("processes", 1)
-        scene_params = self._scene_class(scene)(**{k: v for k, v in params.items() if k not in self.ENGINE_KEYS})
-        scene_params.validate()
+        engine = params.pop("engine", "dem")
+        processes = params.pop("processes", 1)
+        if engine not in ("dem", "lammps"):
+            raise ParameterError("engine", engine, "dem or lammps")
+        if engine == "dem" and processes != 1:
+            raise ParameterError("processes", processes, "1 with engine dem (MPI ranks are for engine lammps)")
+        physical_keys = sc.specs(sc.SCENES[scene])
+        numerics_keys = set(self._scene_class(scene).numerics_keys()) & set(sc.specs(sc.DemNumerics))
+        physical = {k: v for k, v in params.items() if k in physical_keys}
+        numerics = {k: v for k, v in params.items() if k in numerics_keys}
+        unknown = sorted(set(params) - set(physical) - set(numerics))
+        if unknown:
+            raise ParameterError(unknown[0], params[unknown[0]], f"a key of the DEM's {scene}: "
+                                 + ", ".join(self.keys(scene, "dem")))
+        the_scene = sc.SCENES[scene].from_dict(physical)
+        the_numerics = sc.DemNumerics.for_scene(scene, **numerics, processes=processes)
+        return Built(the_scene.identity(the_numerics), the_scene, the_numerics,
+                     from_scene(the_scene, the_numerics), engine, processes, gas)
+
+    def validate(self, scene: str, model: str, params: dict[str, Any]) -> None:
+        """`build`'s checks, for a caller that does not keep what it builds."""
+        self.build(scene, model, params)
+
+    def run(self, scene: str, model: str, params: dict[str, Any], case_dir: Path,
+            built: Built | None = None) -> dict[str, Any]:
+        from dem.output import CheckpointError
+        from dem.runner import run
+
+        if built is None:
+            built = self.build(scene, model, params)
+        gas, engine, processes = built.gas, built.engine, built.processes
+        scene_params = copy.deepcopy(built.run_input)  # the run's own copy: the built one stays as built
         if engine == "lammps":  # not checkpointed: an interrupted LAMMPS case reruns from its start
             from dem import lammps
 
             return {**self._finish(lammps.run(scene_params, out=case_dir, processes=processes), scene_params, gas),
                     "engine": "lammps", "processes": processes}
-        if engine != "dem":
-            raise ParameterError("engine", engine, "dem or lammps")
-        if processes != 1:
-            raise ParameterError("processes", processes, "1 with engine dem (MPI ranks are for engine lammps)")
         checkpoint = case_dir / self.CHECKPOINT
         if checkpoint.is_file():
             try:
@@ -256,8 +317,10 @@ class OpenFoamBackend:
 
         return {**{name: spec.doc for name, spec in scenes.keys(scene).items()}, **PSD_KEYS, **GAS_KEYS}
 
-    def validate(self, scene: str, model: str, params: dict[str, Any]) -> None:
-        """The scene's range checks (pydriver.foam.scenes.resolve), before any case of the sweep runs."""
+    def build(self, scene: str, model: str, params: dict[str, Any]) -> Built:
+        """The case's scene, ContinuumModel and FoamNumerics (pydriver.foam.scenes.scene_objects, each validated
+        once) and granularFoam's case parameters of them, as `pydriver run --set` resolves them, before any
+        case of the sweep runs (a psd: the scene's d is its Sauter mean, the continuum's one diameter)."""
         from pydriver.foam import scenes
 
         table = scenes.keys(scene)
@@ -267,18 +330,37 @@ class OpenFoamBackend:
                 raise ParameterError(key, value, "a number (not a string)")
         _check_gas(params)
         params = dict(params)
-        material.parse_gas(params)
-        scenes.resolve(scene, model, params)  # the scene checks every key, a psd's too (d: its Sauter mean)
-
-    def run(self, scene: str, model: str, params: dict[str, Any], case_dir: Path) -> dict[str, Any]:
-        from pydriver.foam import command as run_cli
-        from pydriver.foam import scenes
-
-        params = dict(params)
         gas = material.parse_gas(params)
-        sizes = _continuum_sizes(params)
-        out = run_cli.run_scene(scene, model, params, case=case_dir / "case", show_progress=False)
-        return {**out, **sizes, **_warned(run_cli.air_check(scene, scenes.resolve(scene, model, params), out, gas))}
+        s, m, f = scenes.scene_objects(scene, model, params)  # the scene checks a psd's keys too (d: its d32)
+        sizes: dict[str, Any] = {}
+        notes: tuple[str, ...] = ()
+        if s.psd != "none":  # the distribution's diameters for the outputs, as _continuum_sizes gives them
+            summary = material.describe(s.size_distribution())
+            sizes, notes = summary.as_dict(), (() if summary.single_d else (summary.note,))
+        # scenes.resolve without building the objects again: a given T0 is the start, else granularFoam's T_START
+        p = scenes._build(s, m, f, t_start=None if "T0" in params or scene not in scenes.T_START
+                          else scenes.T_START[scene], named=(", ".join(sorted(params)) or "defaults",
+                                                             scenes._shown(params)))
+        return Built(s.identity((m, f)), s, (m, f), p, gas=gas, sizes=tuple(sizes.items()),
+                     notes=notes)
+
+    def validate(self, scene: str, model: str, params: dict[str, Any]) -> None:
+        """`build`'s checks, for a caller that does not keep what it builds."""
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            self.build(scene, model, params)
+
+    def run(self, scene: str, model: str, params: dict[str, Any], case_dir: Path,
+            built: Built | None = None) -> dict[str, Any]:
+        from pydriver.foam import command as run_cli
+
+        if built is None:
+            built = self.build(scene, model, params)
+        for note in built.notes:
+            warnings.warn(note)
+        p = dict(built.run_input)
+        out = run_cli.run_parameters(p, case=case_dir / "case", show_progress=False)
+        return {**out, **dict(built.sizes), **_warned(run_cli.air_check(scene, p, out, built.gas))}
 
 
 class CaseBackend:
@@ -341,6 +423,49 @@ class CaseBackend:
         clone = dictionaries.clone_case(scene, case_dir / self.CLONE)
         return run_cli.run_existing(clone, show_progress=False,
                                     sets=[dictionaries.setting(k, v) for k, v in params.items()])
+
+
+def theory_identity(scene: str, model: str, params: dict[str, Any]) -> str | None:
+    """The identity of the scene and ContinuumModel a theory case answers (its tc_gammadot as the scene's tc in
+    s, its cooling t_end as the end time of the numerics), or None where its keys are no scene."""
+    from pydriver.theory import scene as sc
+
+    if scene not in ("simple-shear", "cooling"):
+        return None
+    p = dict(params)
+    material.parse_gas(p)
+    fields = sc.specs(sc.SCENES[scene])
+    model_fields = sc.specs(sc.ContinuumModel)
+    physical = {k: v for k, v in p.items() if k in fields}
+    continuum = {k: v for k, v in p.items() if k in model_fields}
+    if "tc_gammadot" in p:
+        physical["tc"] = p["tc_gammadot"] / float(p.get("gammadot", 1.0))
+    if scene == "cooling":
+        physical.setdefault("T0", 1e-3)  # the theory backend's start
+        if "tc" in physical or "kn" in physical:
+            physical.setdefault("tc_tE0", None)
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            the_scene = sc.SCENES[scene].from_dict(physical)
+            numerics = sc.FoamNumerics(end_time=float(p.get("t_end", 1.0))) if scene == "cooling" else None
+            return the_scene.identity([sc.ContinuumModel(model=model, **continuum)] + ([numerics] if numerics else []))
+    except (ParameterError, ValueError, TypeError):
+        return None
+
+
+def case_identity(scene: str, model: str, backend: str, params: dict[str, Any]) -> str | None:
+    """The identity of a case's scene and numerics as its backend builds them (None: no scene, or refused):
+    for a result.json written before the identity was recorded."""
+    build = getattr(BACKENDS.get(backend), "build", None)
+    if build is None:
+        return None
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            return build(scene, model, dict(params)).identity
+    except (ParameterError, ValueError, TypeError, KeyError, ArithmeticError):
+        return None
 
 
 BACKENDS: dict[str, Backend] = {b.name: b for b in (TheoryBackend(), DemBackend(), OpenFoamBackend(), CaseBackend())}

@@ -421,10 +421,15 @@ def _plane_dem(sweep: Callable[[str, dict[str, Any], int], list[dict[str, Any]]]
               "threads": 1 if workers > 1 else sizes.threads}
     records = sweep("plane-shear-dem", {"scene": "plane-shear", "model": "dem", "parameters": common,
                                         "points": [points[i] for i in order]}, workers)
+    from pydriver.study.backends import case_identity
+
     by_box: dict[tuple[float, float, str], dict[str, Any]] = {}
     for box, point in zip(boxes, points):
         wanted = {**common, **point}
-        found = [r for r in records if r["params"] == wanted]
+        # the run of this box is the record of its scene's identity (scene.identity(numerics), as the backend
+        # built it; computed from the parameters for a result.json written before it was recorded)
+        identity = case_identity("plane-shear", "dem", "dem", wanted)
+        found = [r for r in records if identity is not None and r.get("identity") == identity]
         by_box[box] = found[0] if found else {"status": "failed", "params": wanted, "outputs": {},
                                               "reason": "no result recorded"}
     return by_box

@@ -20,6 +20,7 @@ import csv
 import errno
 import fcntl
 import hashlib
+import inspect
 import io
 import itertools
 import json
@@ -41,7 +42,7 @@ from pathlib import Path
 from typing import IO, Any, Callable, Iterator, Protocol
 
 from pydriver.atomic import write_csv_atomic, write_json_atomic
-from pydriver.study.backends import BACKENDS, Backend, CaseBackend, check_text
+from pydriver.study.backends import BACKENDS, Backend, CaseBackend, case_identity, check_text
 from pydriver.theory.validation import ParameterError
 
 SCENES: tuple[str, ...] = ("simple-shear", "plane-shear", "cooling")
@@ -81,15 +82,22 @@ class Case:
     model: str
     backend: str
     params: dict[str, Any]
+    #: the backend's objects of this case (backends.Built), built and validated once when the sweep was
+    #: loaded; None: the run builds them (a case made outside a sweep)
+    built: Any = field(default=None, compare=False, repr=False)
 
     @property
     def case_id(self) -> str:
         """A readable, stable, portable folder name: the model and parameters (cut at 80 characters, those
         outside A-Z a-z 0-9 . _ + - replaced by "-"), plus a short hash of them all for uniqueness. The full
-        parameters are in the case's result.json."""
+        parameters are in the case's result.json. A DEM simple shear giving T0 hashes a mark of its meaning
+        too (the scene's m^2/s^2, since sweep files take the scene's keys; before, T0/(gammadot d)^2), so that
+        a folder of the old meaning is not taken for this case."""
         text = "_".join(f"{k}{_fmt(v)}" for k, v in sorted(self.params.items()))
-        digest = hashlib.sha1(json.dumps([self.scene, self.model, self.backend, sorted(self.params.items())],
-                                         default=str).encode()).hexdigest()[:8]
+        keyed: list[Any] = [self.scene, self.model, self.backend, sorted(self.params.items())]
+        if self.backend == "dem" and self.scene == "simple-shear" and "T0" in self.params:
+            keyed.append("T0 m^2/s^2")
+        digest = hashlib.sha1(json.dumps(keyed, default=str).encode()).hexdigest()[:8]
         return _UNPORTABLE.sub("-", f"{self.model}_{text}"[:80]) + f"_{digest}"
 
 
@@ -101,6 +109,8 @@ class Sweep:
     backend: str = "auto"
     source: str = "<python>"
     points: tuple[dict[str, Any], ...] = ()  # each grid combination runs once per point, with its values added
+    #: backends.Built of each case by case_id, made by the check step of sweep_from_dict
+    built: dict[str, Any] = field(default_factory=dict, compare=False, repr=False)
 
     def count(self) -> int:
         """How many cases cases() gives, without making them (a huge grid is refused before it is built)."""
@@ -111,8 +121,11 @@ class Sweep:
         combos = itertools.product(*(self.grid[n] for n in names))
         grid_points = [dict(zip(names, combo)) for combo in combos] or [{}]
         points = [{**g, **extra} for g in grid_points for extra in (self.points or ({},))]
-        return [Case(self.scene, model, _backend_name(self.backend, model), point)
-                for model in self.models for point in points]
+        cases = [Case(self.scene, model, _backend_name(self.backend, model), point)
+                 for model in self.models for point in points]
+        if self.built:
+            cases = [Case(c.scene, c.model, c.backend, c.params, self.built.get(c.case_id)) for c in cases]
+        return cases
 
 
 @dataclass
@@ -207,11 +220,15 @@ def sweep_from_dict(data: dict[str, Any], source: str = "<python>") -> Sweep:
                 raise ParameterError(where, value,
                                      f"a parameter of {scene}/{model} ({chosen.name}): " + ", ".join(sorted(allowed)))
     _check_sizes(sweep)
-    for case in sweep.cases():  # refuse out-of-range values too, with the backend's own checks
-        check = getattr(BACKENDS[case.backend], "validate", None)
-        if check is not None:
+    built: dict[str, Any] = {}
+    for case in sweep.cases():  # refuse out-of-range values too: the backend builds each case's objects once
+        backend = BACKENDS[case.backend]
+        build = getattr(backend, "build", None)
+        if build is not None:
+            built[case.case_id] = build(case.scene, case.model, dict(case.params))
+        elif (check := getattr(backend, "validate", None)) is not None:
             check(case.scene, case.model, case.params)
-    return sweep
+    return Sweep(sweep.scene, sweep.models, sweep.grid, sweep.backend, sweep.source, sweep.points, built)
 
 
 def _points(raw: Any, grid: dict[str, tuple[Any, ...]]) -> tuple[dict[str, Any], ...]:
@@ -289,11 +306,16 @@ def _json_default(value: Any) -> Any:
 
 
 def read_result(case_dir: Path) -> dict[str, Any] | None:
-    """The stored result of a case, or None if the case never completed (or its file is unreadable)."""
+    """The stored result of a case, or None if the case never completed (or its file is unreadable). A result
+    written before cases recorded their identity gets it computed from its parameters (backends.case_identity)."""
     try:
-        return json.loads((case_dir / RESULT_FILE).read_text())
+        record = json.loads((case_dir / RESULT_FILE).read_text())
     except (FileNotFoundError, json.JSONDecodeError):
         return None
+    if isinstance(record, dict) and "identity" not in record and "params" in record:
+        record["identity"] = case_identity(record.get("scene", ""), record.get("model", ""),
+                                           record.get("backend", ""), record["params"])
+    return record
 
 
 def _free_bytes(path: Path) -> int | None:
@@ -419,12 +441,20 @@ def run_case(case: Case, case_dir: Path) -> dict[str, Any]:
         work.mkdir(parents=True, exist_ok=True)
     start = time.perf_counter()
     record: dict[str, Any] = {"scene": case.scene, "model": case.model, "backend": case.backend,
-                              "params": case.params, "case_id": case.case_id}
+                              "params": case.params, "case_id": case.case_id, "identity": None}
     caught: list[warnings.WarningMessage] = []
     try:
         with warnings.catch_warnings(record=True) as caught:
             warnings.simplefilter("always")
-            outputs = backend.run(case.scene, case.model, dict(case.params), work)
+            built, build = case.built, getattr(backend, "build", None)
+            if built is None and build is not None:  # a case made outside a sweep: built here, once
+                built = build(case.scene, case.model, dict(case.params))
+            if built is not None:
+                record["identity"] = built.identity  # scene.identity(numerics) of the scene the backend built
+            if built is not None and "built" in inspect.signature(backend.run).parameters:
+                outputs = backend.run(case.scene, case.model, dict(case.params), work, built=built)
+            else:  # a backend (a test's, a user's subclass) whose run builds for itself
+                outputs = backend.run(case.scene, case.model, dict(case.params), work)
         # paths inside the work folder are reported where they will be after the rename below
         outputs = {k: (v.replace(str(work), str(case_dir)) if isinstance(v, str) else v) for k, v in outputs.items()}
         record.update(status="done", outputs=outputs, reason=None)
@@ -450,7 +480,7 @@ def run_case(case: Case, case_dir: Path) -> dict[str, Any]:
     return record
 
 
-_META = ["case_id", "scene", "model", "backend"]
+_META = ["case_id", "scene", "model", "backend", "identity"]
 _TAIL = ["wall_s", "status", "error"]  # error: why a failed case failed (outputs may have their own reason)
 
 
@@ -464,7 +494,8 @@ def _columns(param_keys: set[str], output_keys: set[str]) -> tuple[list[str], li
 
 
 def _row(r: dict[str, Any], param_keys: list[str], output_keys: list[str]) -> list[Any]:
-    return [r["case_id"], r["scene"], r["model"], r["backend"], *(r["params"].get(k, "") for k in param_keys),
+    return [r["case_id"], r["scene"], r["model"], r["backend"], r.get("identity") or "",
+            *(r["params"].get(k, "") for k in param_keys),
             *(_cell(r.get("outputs", {}).get(k)) for k in output_keys), f"{r['wall_s']:.4g}", r["status"],
             r.get("reason") or ""]
 
