@@ -1,6 +1,7 @@
 """dem: a numba discrete-element code for frictionless linear spring-dashpot spheres (the paper's reference)."""
 import hashlib
 import os
+import shutil
 from pathlib import Path
 
 from dem.version import __version__  # noqa: F401
@@ -30,8 +31,6 @@ def _kernel_cache_dir() -> Path | None:
         os.utime(folder)
         old = sorted((d for d in base.iterdir() if d.is_dir()), key=lambda d: d.stat().st_mtime, reverse=True)
         for d in old[KEEP_CACHES:]:
-            import shutil
-
             shutil.rmtree(d, ignore_errors=True)
     except OSError:  # a read-only home: numba's default (__pycache__ beside the sources) still works
         return None

@@ -67,6 +67,12 @@ def _f(v: float) -> str:
     return repr(float(v))  # plain decimal text, full precision (not numpy's repr)
 
 
+def _tilt(g, t: float) -> float:
+    """LAMMPS's tilt xy (|xy| <= Lx/2) for dem's Lees-Edwards offset at time t."""
+    shift = g.le_shift(t)
+    return shift - g.Lx if shift > 0.5 * g.Lx else shift
+
+
 def write_data(path: Path, s: System, rho: float, types: np.ndarray | None = None) -> None:
     """LAMMPS atom_style sphere data file of a dem System (ids = dem ids + 1; type 2 = wall particles).
 
@@ -75,12 +81,10 @@ def write_data(path: Path, s: System, rho: float, types: np.ndarray | None = Non
     h_rate (y - ylo), zero at the bottom, not at mid-height as dem's profile).
     """
     g = s.geo
-    shift = g.le_shift(s.t)
-    xy = shift - g.Lx if shift > 0.5 * g.Lx else shift
+    xy = _tilt(g, s.t)
     # fix deform tilts the box at the end of each step, so a step's forces and wraps use the tilt of the step
     # before: a box written one step ahead makes them use dem's current offset (one frame, one trajectory)
-    ahead = g.le_shift(s.t + s.dt)
-    xy_box = ahead - g.Lx if ahead > 0.5 * g.Lx else ahead
+    xy_box = _tilt(g, s.t + s.dt)
     pos = s.pos.copy()
     vel = s.vel.copy()
     if g.periodic_y:

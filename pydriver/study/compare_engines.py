@@ -119,20 +119,20 @@ def split_sets(scene_name: str, items: Iterable[str]) -> tuple[sc._Scene, Numeri
     return scene, numerics
 
 
-def parse_engines(text: str) -> tuple[str, ...]:
+def _parse_names(option: str, text: str, allowed: tuple[str, ...]) -> tuple[str, ...]:
+    """A comma-separated list of names from `allowed`, duplicates dropped in order; else one line naming it."""
     names = tuple(part.strip() for part in text.split(",") if part.strip())
-    bad = [n for n in names if n not in ENGINES]
-    if bad or not names:
-        raise ParameterError("engines", text, "a comma-separated list of " + ", ".join(ENGINES))
+    if not names or any(n not in allowed for n in names):
+        raise ParameterError(option, text, "a comma-separated list of " + ", ".join(allowed))
     return tuple(dict.fromkeys(names))
+
+
+def parse_engines(text: str) -> tuple[str, ...]:
+    return _parse_names("engines", text, ENGINES)
 
 
 def parse_models(text: str) -> tuple[str, ...]:
-    names = tuple(part.strip() for part in text.split(",") if part.strip())
-    bad = [n for n in names if n not in MODELS]
-    if bad or not names:
-        raise ParameterError("model-set", text, "a comma-separated list of " + ", ".join(MODELS))
-    return tuple(dict.fromkeys(names))
+    return _parse_names("model-set", text, MODELS)
 
 
 # ------------------------------------------------------------------ what comes back
