@@ -234,8 +234,17 @@ def build_project_cpp() -> None:
         name = target.relative_to(FOAM_SOURCES if FOAM_SOURCES in target.parents else REPO)
         _say(f"building {name}")
         kind = ["libso"] if "LIB" in (target / "Make/files").read_text() else []
-        _run(f"build {name}", ["wmake", *kind], "fix the compile error shown (log kept)", env=env,
-             cwd=target, log=BUILD / "logs" / f"wmake-{str(name).replace('/', '-')}.log")
+        log = BUILD / "logs" / f"wmake-{str(name).replace('/', '-')}.log"
+        try:
+            _run(f"build {name}", ["wmake", *kind], "fix the compile error shown (log kept)", env=env,
+                 cwd=target, log=log)
+        except SetupError:
+            # wmake's Make/<platform> files can come out empty on a first build (seen once on a fresh
+            # machine: 'sed: can't read Make/.../files', then a link without objects): clear them, try once more
+            shutil.rmtree(target / "Make" / env.get("WM_OPTIONS", "linux64GccDPInt32Opt"), ignore_errors=True)
+            _say(f"building {name} again, its Make/{env.get('WM_OPTIONS', '')} files cleared")
+            _run(f"build {name}", ["wmake", *kind], "fix the compile error shown (log kept)", env=env,
+                 cwd=target, log=log)
     _write_stamp(stamp, key)
 
 
