@@ -46,7 +46,7 @@ def _parser() -> argparse.ArgumentParser:
 
 
 def _coerce(cls, key: str, text: str):
-    """A numerics key's value (the DEM's own fields: numbers, checked against their range by validate())."""
+    """A numerics key's value (the DEM's own fields: numbers, checked against their range at the dataclass's construction)."""
     md = {f.name: f for f in fields(cls)}[key].metadata
     rng = f"{'integer ' if md['int'] else ''}{md['lo']:g} {'<' if md['lo_open'] else '<='} {key} <= {md['hi']:g}"
     try:

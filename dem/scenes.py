@@ -39,7 +39,7 @@ INF = math.inf
 
 
 def _f(default: Any, lo: float, hi: float, doc: str, integer: bool = False, lo_open: bool = False) -> Any:
-    """A numerics field of the DEM, with its range (checked by validate())."""
+    """A numerics field of the DEM, with its range (checked at construction, _check_numerics)."""
     return field(default=default, metadata={"lo": lo, "hi": hi, "doc": doc, "int": integer, "lo_open": lo_open})
 
 
@@ -49,7 +49,7 @@ _SAME = object()
 def _phys(scene_cls: type, name: str, default: Any = _SAME, doc: str = "", lo_open: bool | None = None) -> Any:
     """A physical field: default, unit, range and doc from pydriver.theory.scene's `scene_cls` (the scene
     validates it); `default`/`doc`/`lo_open` only where the DEM's field means something more (kn = 0: from
-    kstar). The metadata gives the range as validate()'s numerics do (lo, hi, lo_open, int), for --keys
+    kstar). The metadata gives the range as the numerics' check does (lo, hi, lo_open, int), for --keys
     and callers that list the keys; `hi_open` says whether hi itself is allowed."""
     spec = sc.specs(scene_cls)[name]
     md: dict[str, Any] = {"doc": f"{spec.doc} ({spec.unit}){doc}", "unit": spec.unit, "scene": name}
@@ -161,9 +161,6 @@ class Common:
         return SizeDistribution(self.psd, self.psd_d50, self.psd_spread, self.psd_table)
 
     # ---- validation: the scene, then the numerics and the DEM's own rules, all at construction
-    def validate(self) -> None:
-        """Nothing left to check: a frozen dataclass was validated at construction (kept for callers)."""
-
     def _check_numerics(self) -> None:
         for f in fields(self):
             md = f.metadata

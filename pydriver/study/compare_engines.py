@@ -379,7 +379,6 @@ def run_particles(scene: sc._Scene, engine: str, numerics: Numerics, out: Path |
     import dem
 
     p = dem_parameters(scene, numerics)
-    p.validate()
     start = time.perf_counter()
     if engine == "lammps":
         from dem import lammps
@@ -464,7 +463,7 @@ def prepare(scene: sc._Scene, engines: Sequence[str], models: Sequence[str], num
             for model in models:
                 foam_parameters(scene, model, numerics)
         elif engine in PARTICLE_ENGINES:
-            dem_parameters(scene, numerics).validate()
+            dem_parameters(scene, numerics)  # built: the numerics and the DEM's rules checked
         elif engine == "theory" and "ekt" in models:
             default = sc.specs(sc.ContinuumModel)["ekt_form"].default
             if numerics.model.ekt_form != default:

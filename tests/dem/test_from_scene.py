@@ -98,7 +98,7 @@ def test_a_physical_value_is_validated_by_the_scene() -> None:
     with pytest.raises(ParameterError, match=r"^e = 1.5 is out of range: allowed \(0, 1\]$"):
         ds.SimpleShear(e=1.5)
     with pytest.raises(ParameterError, match=r"phi = 0.63 is out of range: allowed \(0, 0.62\] in the DEM"):
-        ds.SimpleShear(phi=0.63).validate()  # the scene allows it, the DEM's random start does not
+        ds.SimpleShear(phi=0.63)  # the scene allows it, the DEM's random start does not
     with pytest.raises(ParameterError, match="particles"):
         ds.PlaneShear(particles=790)  # the scene's rule: wall_count + 100 free
     with pytest.raises(ParameterError, match=r"^T0 = -1.0 is out of range"):

@@ -149,4 +149,4 @@ def test_a_random_wall_with_holes_is_refused():
     with pytest.raises(ValueError, match="wall_count=300 with wall_lattice=random: random addition"):
         build(PlaneShear(particles=700, wall_count=300, wall_lattice="random", L=0.08, W=0.048, time=0.01))
     with pytest.raises(ValueError, match="wall_lattice = 'hex' is out of range: allowed one of staggered, square, random"):
-        PlaneShear(wall_lattice="hex").validate()
+        PlaneShear(wall_lattice="hex")

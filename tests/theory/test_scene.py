@@ -603,7 +603,6 @@ def test_defaults_are_one_state_both_engines_accept(name: str) -> None:
 
     s = sc.SCENES[name]()
     p = dem_scenes.SCENES[name](**dem_inputs(s))
-    p.validate()
     b = _dem_build(p)
     assert b.t_dem == pytest.approx(s.t_dem, rel=1e-12)
     assert b.info["kn"] == pytest.approx(s.kn_value, rel=1e-12)
