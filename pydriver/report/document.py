@@ -29,9 +29,11 @@ def _shear_reading(errors: list[dict]) -> str:
             entry = by_case.setdefault(r["case"], {"e": r["e"], "phi": r["phi"], "stat": r["reference_stat_error"],
                                                    "steady": r.get("reference_steady", True),
                                                    "drift": r.get("reference_drift")})
-            entry[r["model"]] = r["error"]
+            entry[r["model"]] = r.get("deviation")  # signed (readings.closer); None: no steady state
+            if r.get("deviation") is None and not r.get("runaway", True):
+                entry.setdefault("failed", []).append(r["model"])
     return readings.shear_verdicts([readings.ShearPoint(v["e"], v["phi"], v.get("kt"), v.get("mkt"), v.get("ekt"),
-                                                        v["stat"], v["steady"], v["drift"])
+                                                        v["stat"], v["steady"], v["drift"], tuple(v.get("failed", ())))
                                     for v in by_case.values()])
 
 

@@ -2,9 +2,19 @@
 
 Each function takes the numbers a verdict rests on and returns the sentence; nothing here is fixed text
 about the outcome, so a change of the numbers changes the words (tests/report/test_readings.py feeds
-numbers on both sides of every verdict). Two models are only ranked where the difference of their errors
-exceeds twice the DEM's statistical error (`SEPARATION_SIGMAS`); otherwise the sentence says the run
-length cannot tell them apart.
+numbers on both sides of every verdict).
+
+Which of two models is closer to the DEM (`closer`): model A is closer than model B exactly when the true
+DEM value lies on A's side of their midpoint m = (A + B)/2. The sentence says so only where the measured
+DEM value D is more than `SEPARATION_SIGMAS` = 2 of its own sigma from m, sigma_m^2 = sigma_D^2 +
+(sigma_A^2 + sigma_B^2)/4 (sigma_D the DEM's judged error, sigma_A and sigma_B the models' own errors: 0
+for the algebraic theory, the mesh error for granularFoam's plane shear); otherwise "not told apart". This
+is the test of the difference of the two errors, |A - D| - |B - D|, against 2 of its own sigma: where the
+models straddle the DEM that difference is 2 (D - m) and its sigma 2 sigma_m, where both lie on one side
+it is +-(A - B) and says nothing about D, while the side of m does. (Until 2026-12-24 the report compared
+the difference of the errors with 2 sigma_DEM: a 1-sigma test where the models straddle the DEM.) A model
+without a steady state (thermal runaway) where the DEM has one is the further of the two; both running
+away, or no DEM error bar: "undecided".
 """
 
 from __future__ import annotations
@@ -13,7 +23,7 @@ import math
 from dataclasses import dataclass
 from typing import Literal, Sequence
 
-SEPARATION_SIGMAS = 2.0       # a ranking needs |err_a - err_b| > 2 sigma_DEM
+SEPARATION_SIGMAS = 2.0       # a ranking needs the DEM beyond 2 sigma_m of the models' midpoint (closer)
 PAPER_FIG1_AGREEMENT = 0.07   # "very similar results up to phi = 0.62, where their difference is 7%"
 PAPER_ELASTIC_FRACTION = 0.45  # "larger than 45% at a solid fraction of 0.57"
 PAPER_INERTIAL_RATIO = 1.5    # t'_DEM/t_DEM "increases from 1 to 1.5 while flow remains in the inertial regime"
@@ -29,17 +39,39 @@ def _pct(x: float) -> str:
     return f"{100 * x:.1f} %"
 
 
-def rank(error_a: float | None, error_b: float | None, sigma: float | None) -> Ranking:
-    """Which of two errors against the same DEM value is smaller, beyond SEPARATION_SIGMAS * sigma.
+def _finite(x: float | None) -> bool:
+    return x is not None and math.isfinite(x)
 
-    Errors and sigma in the same units (both relative to the DEM value, or both absolute). "undecided"
-    when a number is missing (a model without a steady state, a DEM point without an error bar)."""
-    values = (error_a, error_b, sigma)
-    if any(v is None or not math.isfinite(v) for v in values):
+
+def closer(dem: float | None, dem_sigma: float | None, a: float | None, b: float | None,
+           a_sigma: float | None = 0.0, b_sigma: float | None = 0.0) -> Ranking:
+    """Which of two models' values a and b is closer to the DEM's value dem: "a", "b", "indistinguishable"
+    or "undecided" (the module docstring gives the rule and why).
+
+    dem_sigma: the DEM's error (judged_error), a_sigma and b_sigma the models' own (None: 0), all in the
+    units of the values (absolute, or all relative to the DEM value with dem = 0). a or b None or not
+    finite: that model has no steady state (thermal runaway), so the other is closer, where the DEM has a
+    value and an error bar. "undecided" when the DEM has no value or no error bar, when both models run
+    away, or when a model's own error is not finite."""
+    if not _finite(dem) or not _finite(dem_sigma) or dem_sigma < 0:
         return "undecided"
-    if abs(error_a - error_b) <= SEPARATION_SIGMAS * sigma:
+    steady_a, steady_b = _finite(a), _finite(b)
+    if not steady_a and not steady_b:
+        return "undecided"
+    if not steady_a:
+        return "b"
+    if not steady_b:
+        return "a"
+    sa = 0.0 if a_sigma is None else a_sigma
+    sb = 0.0 if b_sigma is None else b_sigma
+    if not math.isfinite(sa) or not math.isfinite(sb):
+        return "undecided"
+    mid = 0.5 * (a + b)
+    sigma_mid = math.sqrt(dem_sigma ** 2 + 0.25 * (sa ** 2 + sb ** 2))
+    off = dem - mid
+    if a == b or abs(off) <= SEPARATION_SIGMAS * sigma_mid:
         return "indistinguishable"
-    return "a" if error_a < error_b else "b"
+    return "a" if (off > 0) == (a > mid) else "b"
 
 
 def judged_error(stat_err: float | None, steady: bool, drift: float | None) -> float | None:
@@ -78,7 +110,9 @@ def k_forms_reading(max_gap_sqrt_pi: float, max_gap_printed: float, tolerance: f
 # ------------------------------------------------------------------ simple shear (Fig. 4) and regime (Fig. 3)
 @dataclass(frozen=True)
 class ShearPoint:
-    """One DEM point with the models' relative errors of T* against it."""
+    """One DEM point with the models' signed relative deviations of T* from it, (model - DEM)/DEM; None
+    where the model has no steady state (thermal runaway). A model whose run failed for another reason is
+    named in `failed`: a verdict that needs it is "undecided"."""
 
     e: float
     phi: float
@@ -88,6 +122,7 @@ class ShearPoint:
     dem_rel_err: float | None   # the DEM's statistical error of T*, relative
     dem_steady: bool = True     # the DEM run passed its steady test (else its error bar means little)
     dem_drift_rel: float | None = None  # its fitted change across the averaging window, relative
+    failed: tuple[str, ...] = ()  # models ("kt", "mkt", "ekt") whose run failed other than by running away
 
 
 def shear_verdicts(points: Sequence[ShearPoint]) -> str:
@@ -99,19 +134,28 @@ def shear_verdicts(points: Sequence[ShearPoint]) -> str:
     for p in sorted(points, key=lambda p: (p.e, p.phi)):
         r = _shear_rank(p)
         counts[r] += 1
-        verdict = {"a": "MKT closer", "b": "KT closer", "indistinguishable": "not told apart",
-                   "undecided": "MKT has no steady state" if p.mkt is None or not math.isfinite(p.mkt)
-                   else "DEM not shown steady" if not p.dem_steady else "no DEM error bar"}[r]
+        runaway = [m.upper() for m in ("mkt", "kt") if m not in p.failed and not _finite(getattr(p, m))]
+        if r == "undecided":
+            verdict = (f"{' and '.join(m.upper() for m in p.failed if m in ('kt', 'mkt'))} run failed"
+                       if {"kt", "mkt"} & set(p.failed) else
+                       "both have no steady state" if len(runaway) == 2
+                       else "DEM not shown steady" if not p.dem_steady else "no DEM error bar")
+        else:
+            verdict = {"a": "MKT closer", "b": "KT closer", "indistinguishable": "not told apart"}[r]
+            if runaway:
+                verdict += f" ({runaway[0]} has no steady state)"
         err = _num(judged_error(p.dem_rel_err, p.dem_steady, p.dem_drift_rel))
         if not p.dem_steady and r != "undecided":
             verdict += " (DEM not shown steady: judged against its drift)"
-        lines.append(f"| e={p.e:g} phi={p.phi:g} | {_num(p.kt)} | {_num(p.mkt)} | {_num(p.ekt)} | "
+        lines.append(f"| e={p.e:g} phi={p.phi:g} | {_signed(p.kt)} | {_signed(p.mkt)} | {_signed(p.ekt)} | "
                      f"{err} | {verdict} |")
     below = [p for p in points if p.phi <= PAPER_MKT_LIMIT_PHI + 1e-9]
     closer_below = sum(_shear_rank(p) == "a" for p in below)
-    text = (f"Relative error of T* against the DEM; a model is called closer only where the two errors differ by "
-            f"more than {SEPARATION_SIGMAS:g} times the DEM's error (its block error; for a run not shown steady, "
-            f"its drift across the averaging window where that is larger). MKT is closer at {counts['a']} "
+    text = (f"Signed relative deviation of T* from the DEM, (model - DEM)/DEM (\"-\": no steady state); a model is "
+            f"called closer only where the DEM lies more than {SEPARATION_SIGMAS:g} sigma from the two models' "
+            f"midpoint, on that model's side (sigma: the DEM's error, its block error, or for a run not shown "
+            f"steady its drift across the averaging window where that is larger), and a model without a steady "
+            f"state is the further one. MKT is closer at {counts['a']} "
             f"point(s), KT at {counts['b']}, the two are not told apart at {counts['indistinguishable']}, and "
             f"{counts['undecided']} cannot be judged. The paper claims MKT is close to the DEM up to phi = "
             f"{PAPER_MKT_LIMIT_PHI}: at phi <= {PAPER_MKT_LIMIT_PHI} MKT is closer than KT at {closer_below} of "
@@ -121,8 +165,14 @@ def shear_verdicts(points: Sequence[ShearPoint]) -> str:
 
 
 def _shear_rank(p: ShearPoint) -> Ranking:
-    """rank() of MKT against KT at one point, against the DEM's judged_error."""
-    return rank(p.mkt, p.kt, judged_error(p.dem_rel_err, p.dem_steady, p.dem_drift_rel))
+    """closer() of MKT against KT at one point (relative deviations: the DEM at 0), against its judged_error."""
+    if {"kt", "mkt"} & set(p.failed):
+        return "undecided"
+    return closer(0.0, judged_error(p.dem_rel_err, p.dem_steady, p.dem_drift_rel), p.mkt, p.kt)
+
+
+def _signed(x: float | None) -> str:
+    return "-" if x is None or not math.isfinite(x) else f"{x:+.3g}"
 
 
 def _claim(support: int, total: int) -> str:
@@ -184,7 +234,7 @@ class Core:
 
     T: float
     phi: float
-    T_err: float | None = None  # statistical error of the DEM's core T, when the DEM gives one
+    T_err: float | None = None  # the DEM's: statistical error of its core T; a continuum's: its mesh error
     steady: bool = True         # the DEM box passed its steady test (else its error bar means little)
     T_drift: float | None = None  # the DEM's core-T change across its averaging window (m^2/s^2)
 
@@ -206,22 +256,24 @@ def core_temperature_reading(e: float, dem: Core | None, models: dict[str, Core]
     sigma = judged_error(dem.T_err if has_err else None, dem.steady, dem.T_drift)
     if sigma is None and (dem.steady or not has_err):
         low = "underpredicts" if kt.T < dem.T else "does not underpredict"
-        closer = abs(mkt.T - dem.T) < abs(kt.T - dem.T)
-        judged = (f"KT {low} it and MKT is {'closer to' if closer else 'not closer to'} it than KT, indicative only: "
+        nearer = abs(mkt.T - dem.T) < abs(kt.T - dem.T)
+        judged = (f"KT {low} it and MKT is {'closer to' if nearer else 'not closer to'} it than KT, indicative only: "
                   f"the DEM profile carries no error bar")
     elif sigma is None:
         judged = "no verdict, since the DEM box is not shown steady by its test and its drift is not measured"
     else:
-        if dem.T - kt.T > SEPARATION_SIGMAS * sigma:
+        kt_err = kt.T_err if kt.T_err is not None and math.isfinite(kt.T_err) else 0.0
+        sigma_kt = math.hypot(sigma, kt_err)
+        if dem.T - kt.T > SEPARATION_SIGMAS * sigma_kt:
             low = "underpredicts"
-        elif kt.T - dem.T > SEPARATION_SIGMAS * sigma:
+        elif kt.T - dem.T > SEPARATION_SIGMAS * sigma_kt:
             low = "overpredicts"
         else:
             low = "is not told apart from"
-        r = rank(abs(mkt.T - dem.T), abs(kt.T - dem.T), sigma)
-        closer = {"a": "closer to it than KT", "b": "further from it than KT",
-                  "indistinguishable": "not told apart from KT", "undecided": "not judged"}[r]
-        judged = f"KT {low} it and MKT is {closer} (DEM error {sigma:.2g}"
+        r = closer(dem.T, sigma, mkt.T, kt.T, mkt.T_err, kt.T_err)
+        said = {"a": "closer to it than KT", "b": "further from it than KT",
+                "indistinguishable": "not told apart from KT", "undecided": "not judged"}[r]
+        judged = f"KT {low} it and MKT is {said} (DEM error {sigma:.2g}"
         judged += (")" if dem.steady else
                    ": the box is not shown steady by its test, so its drift across the averaging window)")
     best = min(models.items(), key=lambda kv: abs(kv[1].T - dem.T))[0].upper()

@@ -36,7 +36,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Iterable, Sequence
 
-from pydriver.report.readings import Ranking, judged_error, rank
+from pydriver.report.readings import Ranking, closer, judged_error
 from pydriver.theory import scene as sc
 from pydriver.theory.validation import ParameterError
 
@@ -204,7 +204,8 @@ class Verdict:
 
 
 def verdicts(deviations: Sequence[Deviation]) -> list[Verdict]:
-    """Every pair of models of one engine against one reference in one quantity, ranked by the report's rule."""
+    """Every pair of models of one engine against one reference in one quantity, ranked by the report's rule
+    (readings.closer on the values, the continuum's own error taken as 0)."""
     groups: dict[tuple[str, str, str], list[Deviation]] = {}
     for d in deviations:
         groups.setdefault((d.engine, d.reference, d.quantity), []).append(d)
@@ -212,8 +213,10 @@ def verdicts(deviations: Sequence[Deviation]) -> list[Verdict]:
     for (engine, reference, quantity), devs in groups.items():
         for i, da in enumerate(devs):
             for db in devs[i + 1:]:
+                # readings.closer: the DEM's side of the two models' midpoint; a model value None (no steady
+                # state) counts against that model
                 out.append(Verdict(engine, reference, quantity, da.model, db.model, da.error, db.error, da.sigma,
-                                   rank(da.error, db.error, da.sigma)))
+                                   closer(da.reference_value, da.sigma, da.value, db.value)))
     return out
 
 

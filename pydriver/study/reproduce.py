@@ -375,9 +375,10 @@ def reproduce(out: str | Path = "results", size: str = "quick", overrides: dict[
     fig_tradeoff = plots.error_tradeoff(out, dem_lengths, tradeoff)
     sizes_found = [(r["params"]["particles"], r["outputs"]["T_star"], r["outputs"]["T_star_err"])
                    for r in size_dem + [_probe_record(shear_dem, sizes)] if r and r["status"] == "done"]
-    findings.update(psi=psi, profiles=profiles, slips=slips, cores=_cores(plane_dem, profiles), errors=errors,
+    mesh_rel = _mesh_core_error(mesh, sizes.plane_cells)  # the continuum cores' own error, for readings.closer
+    findings.update(psi=psi, profiles=profiles, slips=slips, cores=_cores(plane_dem, profiles, mesh_rel), errors=errors,
                     thresholds=thresholds, stability=stability_rows, validity=validity, tradeoff=tradeoff,
-                    sizes=sizes_found, failed=failed, density=_density_cores(density),
+                    sizes=sizes_found, failed=failed, density=_density_cores(density, mesh_rel), mesh_core_error=mesh_rel,
                     shear_points=shear_point_rows(shear_dem, shear_foam_at_dem),
                     stiffness_scan=_stiffness_scan(stiffness_dem, sizes),
                     stiffness_alt=_stiffness_alt(shear_dem, shear_dem_alt, shear_foam_at_dem, shear_foam_alt,
@@ -507,9 +508,14 @@ def _error_table(shear_dem, shear_foam, plane_dem, plane_foam, profiles, mesh) -
         if dem is None:
             continue
         t_model = rec["outputs"].get("T_star") if rec["status"] == "done" else None
+        why = f"{rec.get('reason')} {(rec.get('outputs') or {}).get('reason')}".lower()
+        t_dem = dem["outputs"]["T_star"]
         rows.append({"scene": "simple-shear", "case": f"e={key[0]:g} phi={key[1]:g}", "e": key[0], "phi": key[1],
                      "model": rec["model"],
-                     "quantity": "T*", "error": relative_error(t_model, dem["outputs"]["T_star"]),
+                     "quantity": "T*", "error": relative_error(t_model, t_dem),
+                     # signed, for readings.closer (the side of the DEM); a runaway has no steady state
+                     "deviation": None if t_model is None or not t_dem else (t_model - t_dem) / abs(t_dem),
+                     "runaway": t_model is None and "runaway" in why,
                      "reference_stat_error": dem["outputs"]["T_star_err"] / dem["outputs"]["T_star"],
                      "reference_steady": bool(dem["outputs"].get("steady")),
                      "reference_drift": (dem["outputs"].get("steady_detail") or {}).get("trend_rel"),
@@ -697,9 +703,10 @@ def _stiffness_scan(records: list[dict[str, Any]], sizes: Sizes) -> tuple[list, 
     return points, mkt, simple_shear(sizes.probe_phi, sizes.probe_e, "kt").T_star
 
 
-def _density_cores(density: dict[tuple[float, str], dict[str, Any]]) -> dict[tuple[float, str], dict[str, Any]]:
-    """For each extra (phi_mean, wall lattice): the cores of the DEM and of each model, the fitted specularity
-    and the DEM's wall slip."""
+def _density_cores(density: dict[tuple[float, str], dict[str, Any]], mesh_rel: float | None = None
+                   ) -> dict[tuple[float, str], dict[str, Any]]:
+    """For each extra (phi_mean, wall lattice): the cores of the DEM and of each model (with the mesh error
+    mesh_rel, as _cores), the fitted specularity and the DEM's wall slip."""
     from pydriver.report.readings import Core
 
     found: dict[float, dict[str, Any]] = {}
@@ -711,7 +718,8 @@ def _density_cores(density: dict[tuple[float, str], dict[str, Any]]) -> dict[tup
         for rec in parts["foam"]:
             if rec["status"] == "done":
                 c = Profile.from_continuum(rec["outputs"]["profiles"]).core(PLANE_SCENE.H)
-                cores[rec["model"]] = Core(T=c["T_core"], phi=c["phi_core"])
+                cores[rec["model"]] = Core(T=c["T_core"], phi=c["phi_core"],
+                                           T_err=None if mesh_rel is None else mesh_rel * abs(c["T_core"]))
         found[key] = {"cores": cores, "psi": parts["psi"],
                            "steady": parts["dem"]["status"] == "done" and bool(parts["dem"]["outputs"].get("steady"))}
     return found
@@ -740,8 +748,9 @@ def _stiffness_alt(dem_a, dem_b, foam_a, foam_b, sizes: Sizes) -> list[dict[str,
     return rows
 
 
-def _cores(plane_dem, profiles) -> dict[tuple[float, str], Any]:
-    """The core of every plane-shear profile, the DEM's with its error bar when its profile has one."""
+def _cores(plane_dem, profiles, mesh_rel: float | None = None) -> dict[tuple[float, str], Any]:
+    """The core of every plane-shear profile, the DEM's with its error bar when its profile has one, a
+    continuum's with its mesh error (mesh_rel, relative, times its core T; None: not measured, taken as 0)."""
     from pydriver.report.readings import Core
 
     cores = {}
@@ -751,8 +760,24 @@ def _cores(plane_dem, profiles) -> dict[tuple[float, str], Any]:
                 cores[(e, model)] = _dem_core(plane_dem[e], prof)
             else:
                 c = prof.core(PLANE_SCENE.H)
-                cores[(e, model)] = Core(T=c["T_core"], phi=c["phi_core"])
+                cores[(e, model)] = Core(T=c["T_core"], phi=c["phi_core"],
+                                         T_err=None if mesh_rel is None else mesh_rel * abs(c["T_core"]))
     return cores
+
+
+def _mesh_core_error(mesh: list[dict[str, Any]], cells: int) -> float | None:
+    """The relative mesh error of granularFoam's plane-shear core T at `cells` cells, from the mesh study
+    (MKT at one e): |T_core(cells) - T_core(finest)| / T_core(finest), the finest the study's largest (160
+    cells at the full sizes against the report's 40). Where `cells` is the finest or was not run, the step
+    from the next coarser to the finest (an upper bound); None with fewer than two meshes."""
+    done = sorted((r for r in mesh if r["status"] == "done"), key=lambda r: r["params"]["cells"])
+    if len(done) < 2:
+        return None
+    core = {r["params"]["cells"]: Profile.from_continuum(r["outputs"]["profiles"]).core(PLANE_SCENE.H)["T_core"]
+            for r in done}
+    finest = done[-1]["params"]["cells"]
+    at = cells if cells in core and cells != finest else done[-2]["params"]["cells"]
+    return abs(core[at] - core[finest]) / abs(core[finest]) if core[finest] else None
 
 
 def _dem_core(record: dict[str, Any], profile: Profile) -> Any:

@@ -214,7 +214,9 @@ def test_dem_column_is_dem_run_of_the_same_scene() -> None:
     (1.375, 1.125, 0.125, "indistinguishable"),  # a difference of exactly 2 sigma is not enough
     (1.375, 1.125, 0.124, "mkt"),             # just above 2 sigma
     (1.5, 1.125, 0.25, "indistinguishable"),  # the same errors with a wider DEM error bar
-    (1.5, None, 0.0625, "undecided"),         # MKT without a steady state
+    (0.6875, 1.125, 0.0625, "indistinguishable"),  # straddling: errors 0.1875 apart, the midpoint 1.5 sigma off
+    (1.5, None, 0.0625, "kt"),                # MKT without a steady state: against MKT (readings.closer)
+    (None, None, 0.0625, "undecided"),        # neither has one
     (1.5, 1.125, None, "undecided"),          # no DEM error bar
 ])
 def test_verdict_flips_at_two_sigma(kt, mkt, sigma, want) -> None:
@@ -245,10 +247,10 @@ def test_verdict_of_a_dem_run_not_shown_steady_uses_its_drift() -> None:
 
 
 def test_verdict_is_the_reports_rule() -> None:
-    """One rule: compare_engines takes readings.rank, the function the report's verdicts use."""
+    """One rule: compare_engines takes readings.closer, the function the report's verdicts use."""
     from pydriver.report import readings
 
-    assert ce.rank is readings.rank and ce.judged_error is readings.judged_error
+    assert ce.closer is readings.closer and ce.judged_error is readings.judged_error
 
 
 @pytest.mark.openfoam

@@ -11,13 +11,55 @@ import pytest
 from pydriver.report import readings as rd
 
 
-def test_rank_needs_twice_the_dem_error() -> None:
-    assert rd.rank(0.10, 0.20, 0.01) == "a"
-    assert rd.rank(0.20, 0.10, 0.01) == "b"
-    assert rd.rank(0.10, 0.20, 0.06) == "indistinguishable"   # 0.10 apart, 2 sigma = 0.12
-    assert rd.rank(0.10, 0.20, 0.049) == "a"                  # 2 sigma = 0.098 < 0.10
-    assert rd.rank(None, 0.2, 0.01) == "undecided"
-    assert rd.rank(0.1, 0.2, math.nan) == "undecided"
+def test_closer_needs_the_dem_beyond_twice_sigma_of_the_midpoint() -> None:
+    # DEM at 1.0 +- 0.01; both models above it (same side): A at 1.1, B at 1.2, midpoint 1.15, 15 sigma away
+    assert rd.closer(1.0, 0.01, 1.1, 1.2) == "a"
+    assert rd.closer(1.0, 0.01, 1.2, 1.1) == "b"
+    # both below the DEM: the side of the midpoint, not the sign of the deviations
+    assert rd.closer(1.0, 0.01, 0.9, 0.8) == "a" and rd.closer(1.0, 0.01, 0.8, 0.9) == "b"
+    # same side, the DEM just beyond / just within 2 sigma of the midpoint (1.15 - 1.0 = 0.15)
+    assert rd.closer(1.0, 0.074, 1.1, 1.2) == "a"
+    assert rd.closer(1.0, 0.076, 1.1, 1.2) == "indistinguishable"
+    # the same errors with the pair swapped in sign: 0.15 from the midpoint, where the old rule saw 0.1 apart
+    assert rd.closer(1.0, 0.06, 1.1, 1.2) == "a"
+
+
+def test_closer_where_the_models_straddle_the_dem() -> None:
+    # A 0.10 below, B 0.14 above the DEM: the errors differ by 0.04, the midpoint is 0.02 from the DEM
+    # old rule (|0.10 - 0.14| > 2 sigma_DEM, sigma 0.015): "A closer"; the new rule: 0.02 <= 2 x 0.015
+    assert rd.closer(1.0, 0.015, 0.90, 1.14) == "indistinguishable"
+    assert abs(0.10 - 0.14) > rd.SEPARATION_SIGMAS * 0.015  # what the old rule decided on
+    # with a DEM error below half of that the straddling pair is told apart, both ways round
+    assert rd.closer(1.0, 0.009, 0.90, 1.14) == "a"
+    assert rd.closer(1.0, 0.009, 1.14, 0.90) == "b"
+    assert rd.closer(1.0, 0.011, 0.90, 1.14) == "indistinguishable"
+
+
+def test_closer_counts_the_models_own_errors() -> None:
+    # sigma_m^2 = sigma_D^2 + (sigma_A^2 + sigma_B^2)/4: midpoint 0.15 from the DEM, sigma_D 0.01
+    assert rd.closer(1.0, 0.01, 1.1, 1.2, a_sigma=0.1, b_sigma=0.1) == "a"       # sigma_m 0.073
+    assert rd.closer(1.0, 0.01, 1.1, 1.2, a_sigma=0.15, b_sigma=0.1) == "indistinguishable"  # 0.091
+    assert rd.closer(1.0, 0.01, 1.1, 1.2, a_sigma=None, b_sigma=None) == "a"     # None: an algebraic model
+    assert rd.closer(1.0, 0.01, 1.1, 1.2, a_sigma=math.nan) == "undecided"      # an unknown model error
+
+
+def test_closer_runaway_counts_against_the_model() -> None:
+    # a model without a steady state, where the DEM has one (value and error bar): the other is closer
+    assert rd.closer(1.0, 0.01, None, 1.5) == "b" and rd.closer(1.0, 0.01, 1.5, None) == "a"
+    assert rd.closer(1.0, 0.01, math.inf, 1.5) == "b" and rd.closer(1.0, 0.01, 1.5, math.nan) == "a"
+    # both running away, no DEM error bar, no DEM value: undecided
+    assert rd.closer(1.0, 0.01, None, math.nan) == "undecided"
+    assert rd.closer(1.0, None, None, 1.5) == "undecided"
+    assert rd.closer(1.0, math.nan, 1.1, 1.5) == "undecided"
+    assert rd.closer(None, 0.01, 1.1, 1.5) == "undecided"
+    # equal models are never told apart
+    assert rd.closer(1.0, 0.01, 1.2, 1.2) == "indistinguishable"
+
+
+def test_judged_error_uses_the_drift_of_a_run_not_shown_steady() -> None:
+    assert rd.judged_error(0.03, True, 0.5) == 0.03
+    assert rd.judged_error(0.03, False, 0.01) == 0.03 and rd.judged_error(0.03, False, -0.05) == 0.05
+    assert rd.judged_error(0.03, False, None) is None
 
 
 def test_fig1_reading_follows_the_ratio() -> None:
@@ -40,9 +82,19 @@ def _point(kt: float, mkt: float | None, err: float, phi: float = 0.5) -> rd.She
 def test_shear_verdict_ranks_only_beyond_the_dem_error() -> None:
     assert "MKT is closer at 1 point(s), KT at 0" in rd.shear_verdicts([_point(0.3, 0.05, 0.01)])
     assert "MKT is closer at 0 point(s), KT at 1" in rd.shear_verdicts([_point(0.05, 0.3, 0.01)])
-    text = rd.shear_verdicts([_point(0.10, 0.08, 0.02)])
+    # the signed deviations count: KT 5 % cold, MKT 4 % hot straddle the DEM (midpoint -0.5 %, within 2 x 2 %)
+    text = rd.shear_verdicts([_point(-0.05, 0.04, 0.02)])
     assert "not told apart at 1" in text and "| not told apart |" in text
-    assert "MKT has no steady state" in rd.shear_verdicts([_point(0.1, None, 0.01)])
+    # the same sizes on one side: the DEM is 4.5 % from the midpoint, beyond 2 x 2 %: MKT closer
+    assert "MKT is closer at 1 point(s)" in rd.shear_verdicts([_point(0.05, 0.04, 0.02)])
+    # MKT without a steady state where the DEM has one counts against MKT
+    text = rd.shear_verdicts([_point(0.1, None, 0.01)])
+    assert "KT at 1" in text and "| KT closer (MKT has no steady state) |" in text
+    both = rd.ShearPoint(e=0.9, phi=0.5, kt=None, mkt=None, ekt=None, dem_rel_err=0.01)
+    assert "| both have no steady state |" in rd.shear_verdicts([both])
+    failed = rd.ShearPoint(e=0.9, phi=0.5, kt=0.1, mkt=None, ekt=0.1, dem_rel_err=0.01, failed=("mkt",))
+    text = rd.shear_verdicts([failed])
+    assert "| MKT run failed |" in text and "1 cannot be judged" in text
     assert "claim is supported" in rd.shear_verdicts([_point(0.3, 0.05, 0.01), _point(0.2, 0.02, 0.01, 0.57)])
     assert "claim is not supported" in rd.shear_verdicts([_point(0.05, 0.3, 0.01)])
     assert "partly supported (1/2)" in rd.shear_verdicts([_point(0.3, 0.05, 0.01), _point(0.05, 0.3, 0.01, 0.4)])
@@ -56,7 +108,6 @@ def test_shear_verdict_ranks_only_beyond_the_dem_error() -> None:
     text = rd.shear_verdicts([unsteady(-0.05)])
     assert "MKT is closer at 1 point(s)" in text and "| 0.05 | MKT closer (DEM not shown steady: judged against" in text
     assert "not told apart at 1" in rd.shear_verdicts([unsteady(0.2)])
-    assert rd.judged_error(0.03, False, 0.01) == 0.03 and rd.judged_error(0.03, True, 0.5) == 0.03
     # a point above 0.57 does not count for or against the paper's claim up to 0.57
     assert "claim is undecided (no point)" in rd.shear_verdicts([_point(0.3, 0.05, 0.01, 0.6)])
 
@@ -96,6 +147,18 @@ def test_core_temperature_reading_uses_the_dem_error_when_there_is_one() -> None
     assert "KT is not told apart from it and MKT is not told apart from KT (DEM error 3e-06" in large
     unknown = rd.core_temperature_reading(0.9, rd.Core(1.0e-5, 0.57, T_err=0.01e-5, steady=False), drifting)
     assert "no verdict, since the DEM box is not shown steady" in unknown
+    # the continuum's own (mesh) error widens sigma_m: KT 0.8, MKT 1.15, the DEM 1.0 +- 0.01 (x 1e-5);
+    # midpoint 0.975, 0.025 from the DEM: decided with exact cores, not with a 5 % mesh error on each
+    pair = {"kt": rd.Core(0.8e-5, 0.58), "mkt": rd.Core(1.15e-5, 0.57)}
+    sharp = rd.core_temperature_reading(0.9, rd.Core(1.0e-5, 0.57, T_err=0.01e-5), pair)
+    assert "MKT is closer to it than KT" in sharp
+    meshed = {"kt": rd.Core(0.8e-5, 0.58, T_err=0.04e-5), "mkt": rd.Core(1.15e-5, 0.57, T_err=0.0575e-5)}
+    blurred = rd.core_temperature_reading(0.9, rd.Core(1.0e-5, 0.57, T_err=0.01e-5), meshed)
+    assert "KT underpredicts it and MKT is not told apart from KT" in blurred
+    # KT's own error also enters "underpredicts": 0.2 below the DEM, sigma sqrt(0.01^2 + 0.12^2) x 1e-5
+    wide = {"kt": rd.Core(0.8e-5, 0.58, T_err=0.12e-5), "mkt": rd.Core(1.15e-5, 0.57)}
+    assert "KT is not told apart from it" in rd.core_temperature_reading(0.9, rd.Core(1.0e-5, 0.57, T_err=0.01e-5),
+                                                                        wide)
 
 
 def test_validity_reading_sorts_points_by_where_one_lies() -> None:
