@@ -8,7 +8,7 @@ the wall model are its ContinuumModel, granularFoam's mesh, steps and budget its
 validated once, when it is constructed. This module turns the three into the case parameters that
 pydriver.foam.case_writer writes (`case_parameters`) and derives what granularFoam's numerics need from
 them (the MKT cutoff t_c, the end time, the pseudo-time step and their checks). `resolve` does the same from
-a dictionary of `pydriver run --set` keys (the scene's, the ContinuumModel's and the FoamNumerics' alike);
+a dictionary of `pydriver run --set` keys (`resolve_objects` from the objects scene_objects built of them) (the scene's, the ContinuumModel's and the FoamNumerics' alike);
 unknown keys and out-of-range values raise ParameterError naming the key.
 """
 
@@ -26,8 +26,6 @@ from pydriver.theory.validation import ParameterError
 
 SCENES = ("simple-shear", "plane-shear", "cooling")
 MODELS = ("kt", "mkt", "ekt")
-#: particles glued to the walls in the paper's DEM (Table II counts include them; the scene's wall_count default)
-WALL_PARTICLES = 695
 
 #: FoamNumerics' fields each scene's case takes (the others do not apply to it)
 NUMERICS_KEYS = {"simple-shear": ("end_time", "processes", "max_wall_s"),
@@ -116,19 +114,27 @@ def resolve(scene: str, model: str, given: dict[str, object]) -> dict[str, objec
     """The case parameters of a dictionary of `pydriver run --set` keys: the scene's, ContinuumModel's and
     FoamNumerics' defaults for what is not given (T0 of the steady scenes: granularFoam's start T_START), each
     value validated once (by the scene, the model, the numerics), with the derived quantities filled in."""
-    s, m, f = scene_objects(scene, model, given)
-    names = sorted(given) or ["defaults"]
+    return resolve_objects(*scene_objects(scene, model, given), given)
+
+
+def resolve_objects(s, m: ContinuumModel, f: FoamNumerics, given: dict[str, object]) -> dict[str, object]:
+    """`resolve` for objects already built from `given` by scene_objects (a sweep's backend keeps them): the
+    case parameters without constructing, so without validating, the scene, the model and the numerics again.
+    T0 in `given`: the scene's T0 is the start; else granularFoam's start T_START of a steady scene. A
+    refusal of what granularFoam cannot run names the keys of `given` (ParameterError)."""
+    scene = s.NAME
     return _build(s, m, f, t_start=None if "T0" in given or scene not in T_START else T_START[scene],
-                  named=(", ".join(names), _shown(given)))
+                  named=(", ".join(sorted(given)) or "defaults", _shown(given)))
 
 
 def case_parameters(scene, model: ContinuumModel, numerics: FoamNumerics) -> dict[str, object]:
     """The case parameters (what case_writer.write_case takes) of a pydriver.theory.scene scene
     (SimpleShearScene, PlaneShearScene, CoolingScene), a ContinuumModel and a FoamNumerics, already validated:
     the scene's T0 is the start; the stiffness goes as the scene gives it (kstar, kn, or tc = scene.t_dem in
-    s, the cooling's tc_tE0 too); plane shear by its particle count where the scene gives one with the 695
-    wall particles, else by phi_mean = scene.mean_phi. ParameterError by name for what granularFoam cannot
-    run (mu > 0) and for numerics that do not fit the scene (deltaT, processes, steps)."""
+    s, the cooling's tc_tE0 too); plane shear by its particle count where the scene gives one with the paper's
+    wall particles (PlaneShearScene's wall_count default), else by phi_mean = scene.mean_phi. ParameterError
+    by name for what granularFoam cannot run (mu > 0) and for numerics that do not fit the scene (deltaT,
+    processes, steps)."""
     changed = [k for k, v in {**scene.to_dict(), **numerics.to_dict()}.items()
                if v is not None and (k in scene_model.specs(scene) and v != scene_model.specs(scene)[k].default
                                      or k in scene_model.specs(numerics) and v != scene_model.specs(numerics)[k].default)]
@@ -165,7 +171,7 @@ def _parameters(s, m: ContinuumModel, f: FoamNumerics, t_start: float | None) ->
         p.update(phi=s.phi)
     else:
         p.update(U=s.U, H=s.H, L=s.L, W=s.W)
-        if s.phi_mean is None and s.wall_count == WALL_PARTICLES:
+        if s.phi_mean is None and s.wall_count == scene_model.specs(s)["wall_count"].default:  # the paper's walls
             p["particles"] = s.particles
     if s.kstar is not None:
         p["kstar"] = s.kstar

@@ -337,10 +337,7 @@ class OpenFoamBackend:
         if s.psd != "none":  # the distribution's diameters for the outputs, as _continuum_sizes gives them
             summary = material.describe(s.size_distribution())
             sizes, notes = summary.as_dict(), (() if summary.single_d else (summary.note,))
-        # scenes.resolve without building the objects again: a given T0 is the start, else granularFoam's T_START
-        p = scenes._build(s, m, f, t_start=None if "T0" in params or scene not in scenes.T_START
-                          else scenes.T_START[scene], named=(", ".join(sorted(params)) or "defaults",
-                                                             scenes._shown(params)))
+        p = scenes.resolve_objects(s, m, f, params)  # scenes.resolve without building the objects again
         return Built(s.identity((m, f)), s, (m, f), p, gas=gas, sizes=tuple(sizes.items()),
                      notes=notes)
 

@@ -11,6 +11,7 @@ from __future__ import annotations
 import json
 import math
 import os
+import re
 import subprocess
 import sys
 from pathlib import Path
@@ -650,3 +651,32 @@ def test_the_physical_state_the_engines_disagreed_on() -> None:
     assert (now["phi"], now["d"], now["kstar"]) == (s.phi, s.d, s.kstar)
     assert foam_scenes.resolve("cooling", "kt", {})["phi"] == c.phi
     assert c.phi < PHI_MAX
+
+
+def test_foams_builder_of_built_objects_is_resolves() -> None:
+    """pydriver.foam.scenes.resolve_objects (what a sweep's backend calls on the objects it keeps) gives resolve's
+    case parameters, T0's start included; the backend calls it, not the module's private builder."""
+    from pydriver.foam import scenes as foam_scenes
+    from pydriver.study.backends import OpenFoamBackend
+
+    for name, given in [("simple-shear", {"e": 0.8}), ("simple-shear", {"T0": 1e-4}), ("cooling", {}),
+                        ("plane-shear", {"e": 0.7, "cells": 40}), ("plane-shear", {"T0": 2e-4})]:
+        objects = foam_scenes.scene_objects(name, "mkt", given)
+        assert foam_scenes.resolve_objects(*objects, given) == foam_scenes.resolve(name, "mkt", given)
+        assert OpenFoamBackend().build(name, "mkt", dict(given)).run_input == foam_scenes.resolve(name, "mkt", given)
+    with pytest.raises(ParameterError, match=r"^mu = 0.5 is out of range"):
+        foam_scenes.resolve_objects(*foam_scenes.scene_objects("simple-shear", "kt", {"mu": 0.5}), {"mu": 0.5})
+    source = (REPO / "pydriver" / "study" / "backends.py").read_text()
+    assert "scenes._" not in source
+
+
+def test_foams_wall_particles_are_the_scenes_wall_count() -> None:
+    """granularFoam records a plane shear's particle count only with the paper's walls: PlaneShearScene's
+    wall_count default, the one source (no second 695 in pydriver/foam/scenes.py)."""
+    from pydriver.foam import scenes as foam_scenes
+
+    default = sc.specs(sc.PlaneShearScene)["wall_count"].default
+    assert foam_scenes.resolve("plane-shear", "kt", {"particles": 7000})["particles"] == 7000
+    assert "particles" not in foam_scenes.resolve("plane-shear", "kt", {"particles": 7000, "wall_count": default - 1})
+    source = (REPO / "pydriver" / "foam" / "scenes.py").read_text()
+    assert "WALL_PARTICLES" not in source and not re.search(r"[=(,]\s*695\b", source)
