@@ -269,9 +269,10 @@ def install_venv() -> None:
         _say(f"creating the virtual environment {VENV}")
         _run("venv", [sys.executable, "-m", "venv", str(VENV)],
              "install Python's venv module (Debian: apt-get install python3-venv)")
-    _say("installing the project and its dependencies into the virtual environment")
+    _say("installing the project, its dependencies and the test tools into the virtual environment")
     pip = [str(VENV / "bin" / "python"), "-m", "pip", "install", "-q", "--disable-pip-version-check"]
-    _run("pip", [*pip, "-e", str(REPO)], "check the network access to PyPI",
+    # the `test` extra (pyproject.toml): pytest, hypothesis, import-linter, ruff, mypy, clang-format, pre-commit
+    _run("pip", [*pip, "-e", f"{REPO}[test]"], "check the network access to PyPI",
          log=BUILD / "logs" / "pip.log")
     _write_stamp(stamp, key)
 
