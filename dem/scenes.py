@@ -27,11 +27,12 @@ from typing import Any, ClassVar
 import numpy as np
 
 from pydriver.theory import scene as sc
+from pydriver.theory.contact import lsd_time  # t_DEM's formula: e was checked once, by the scene
 from pydriver.theory.material import SizeDistribution
 from pydriver.theory.validation import ParameterError
 
 from .boundaries import Geometry, wall_layer
-from .contact import contact_time, kn_from_kstar
+from .contact import kn_from_kstar
 from .initial import maxwellian, place
 from .system import System
 
@@ -391,8 +392,8 @@ def _build_shear(p: SimpleShear, rng: np.random.Generator) -> Built:
     m = p.rho * math.pi * dia ** 3 / 6.0
     m0 = p.rho * math.pi * p.d ** 3 / 6.0
     kn = p.kn if p.kn > 0 else kn_from_kstar(p.kstar, p.rho, p.d, p.gammadot)
-    t_dem = contact_time(kn, p.e, m0 / 2.0)
-    t_min = contact_time(kn, p.e, _lightest_pair(m, walls=False))
+    t_dem = lsd_time(kn, p.e, m0 / 2.0)
+    t_min = lsd_time(kn, p.e, _lightest_pair(m, walls=False))
     dt = _check_dt(p.dt, t_min)
     geo = Geometry(L, L, L, periodic_y=True, lees_edwards=True, gammadot=p.gammadot)
     pos = place(n, 0.5 * dia, [0, 0, 0], [L, L, L], (True, True, True), rng)
@@ -428,8 +429,8 @@ def _build_plane(p: PlaneShear, rng: np.random.Generator) -> Built:
     m0 = p.rho * math.pi * d ** 3 / 6.0
     gd = p.U / p.H
     kn = p.kn if p.kn > 0 else kn_from_kstar(p.kstar, p.rho, d, gd)
-    t_dem = contact_time(kn, p.e, m0 / 2.0)
-    t_min = contact_time(kn, p.e, _lightest_pair(m_f, walls=nw > 0))
+    t_dem = lsd_time(kn, p.e, m0 / 2.0)
+    t_min = lsd_time(kn, p.e, _lightest_pair(m_f, walls=nw > 0))
     dt = _check_dt(p.dt, t_min)
     vel_f = maxwellian(m_f, p.T0, rng)
     # wall particles first: the half list then puts every free-wall pair in a wall row, which is how
@@ -467,8 +468,8 @@ def _build_cooling(p: Cooling, rng: np.random.Generator) -> Built:
     else:
         # invert t_DEM = tc_tE0 * t_E0 for k_n
         kn = (math.pi ** 2 + math.log(p.e) ** 2) * (m0 / 2.0) / (p.tc_tE0 * tE0) ** 2
-    t_dem = contact_time(kn, p.e, m0 / 2.0)
-    t_min = contact_time(kn, p.e, _lightest_pair(m, walls=False))
+    t_dem = lsd_time(kn, p.e, m0 / 2.0)
+    t_min = lsd_time(kn, p.e, _lightest_pair(m, walls=False))
     dt = _check_dt(p.dt, t_min)
     geo = Geometry(L, L, L, periodic_y=True, lees_edwards=False, gammadot=0.0)
     pos = place(n, 0.5 * dia, [0, 0, 0], [L, L, L], (True, True, True), rng)

@@ -20,6 +20,7 @@ from typing import Any
 import numpy as np
 
 from pydriver.theory import closures
+from pydriver.theory.contact import lsd_time, sphere_mass
 from pydriver.theory import scene as scene_model
 from pydriver.theory.scene import ContinuumModel, FoamNumerics, Spec
 from pydriver.theory.validation import ParameterError
@@ -194,8 +195,8 @@ def _parameters(s, m: ContinuumModel, f: FoamNumerics, t_start: float | None) ->
         else:
             if "kn" not in p:
                 p["kn"] = p["kstar"] * p["rho"] * p["d"] ** 3 * p["gammadot"] ** 2
-            mat = closures.Granular(d=p["d"], rho=p["rho"], e=p["e"])
-            p["t_c"] = float(closures.lsd_contact_time(p["kn"], p["e"], mat))  # t_DEM, one formula
+            # t_DEM of the validated scene (contact.lsd_time: its formula, e not checked a second time)
+            p["t_c"] = float(lsd_time(p["kn"], p["e"], sphere_mass(p["d"], p["rho"]) / 2.0))
     else:
         p["t_c"] = 0.0
     if "gammadot" in p and p["gammadot"] > 0:

@@ -14,7 +14,7 @@ from typing import Literal
 
 import numpy as np
 
-from pydriver.theory.contact import contact_time
+from pydriver.theory.contact import contact_time, sphere_mass
 from pydriver.theory.validation import PHI_MAX, check_phi, check_positive, check_range, check_restitution
 
 G0Form = Literal["torquato", "carnahan-starling"]
@@ -142,7 +142,7 @@ class Granular:
 
     @property
     def mass(self) -> float:
-        return self.rho * math.pi * self.d**3 / 6.0
+        return sphere_mass(self.d, self.rho)
 
     def coefficients(self, phi: float | np.ndarray) -> Dimensionless:
         return dimensionless(phi, self.e, self.g0_form, self.mu_form)

@@ -8,7 +8,11 @@ allowed range, default and a one-line doc; a scene is validated once, at constru
 raises pydriver.theory.validation.ParameterError naming the key, its value as given and the allowed range
 (`e = 1.5 is out of range: allowed (0, 1]`). Derived quantities (mass, k_n, k*, t_DEM, tau, the box side,
 phi_mean or the particle count, t_E0) are properties, each from the project's one formula
-(pydriver.theory.contact, pydriver.theory.closures, pydriver.theory.material).
+(pydriver.theory.contact, pydriver.theory.closures, pydriver.theory.material). The construction is the one
+validation of a field: the derived quantities take the formulas without their range checks (contact.lsd_time,
+lsd_damping, sphere_mass), and the engines built from a scene (pydriver.foam.scenes, dem.scenes) do the same,
+so that e, say, is checked once on its way from the command line to the DEM's system and the solver's
+dictionary.
 
 What is not physics lives beside it, declared the same way: `ContinuumModel` (the closure choices and the
 continuum's wall model), `FoamNumerics` (granularFoam's mesh, steps and budget) and `DemNumerics` (the
@@ -34,7 +38,7 @@ from typing import Any, ClassVar, Iterable
 import numpy as np
 
 from pydriver.theory import closures
-from pydriver.theory.contact import contact_time, damping_coefficient, kn_from_kstar
+from pydriver.theory.contact import kn_from_kstar, lsd_damping, lsd_time, sphere_mass
 from pydriver.theory.material import PSD_FORMS, SizeDistribution, sauter_mean
 from pydriver.theory.plane_shear_bvp import ENERGY_BCS
 from pydriver.theory.validation import PHI_MAX, NearPackingWarning, ParameterError, check_range
@@ -343,7 +347,7 @@ class _Scene(_Validated):
 
     @property
     def mass(self) -> float:
-        return closures.Granular(d=self.d, rho=self.rho, e=self.e).mass
+        return float(sphere_mass(self.d, self.rho))
 
     @property
     def m_eff(self) -> float:
@@ -369,19 +373,19 @@ class _Scene(_Validated):
         return float(self.tc)  # type: ignore[arg-type]
 
     def _kn_from_time(self, t: float) -> float:
-        # t_DEM goes as k_n^-1/2 (contact_time, the one formula): k_n = (t_DEM at k_n = 1 / t)^2
-        return (contact_time(1.0, self.e, self.m_eff) / t) ** 2
+        # t_DEM goes as k_n^-1/2 (contact_time's formula): k_n = (t_DEM at k_n = 1 / t)^2
+        return (lsd_time(1.0, self.e, self.m_eff) / t) ** 2
 
     @property
     def t_dem(self) -> float:
         """t_DEM in s of a pair of equal spheres at d (m_eff = m/2); the given tc where tc is given."""
         if self.kn is None and self.kstar is None:
             return self._contact_time_given()
-        return contact_time(self.kn_value, self.e, self.m_eff)
+        return lsd_time(self.kn_value, self.e, self.m_eff)
 
     @property
     def damping(self) -> float:
-        return damping_coefficient(self.kn_value, self.e, self.m_eff) + 0.0  # e = 1: 0, not -0
+        return lsd_damping(self.kn_value, self.e, self.m_eff) + 0.0  # e = 1: 0, not -0
 
     @property
     def kt_value(self) -> float:

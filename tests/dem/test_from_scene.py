@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import dataclasses
+from pathlib import Path
 from unittest import mock
 
 import numpy as np
@@ -203,3 +204,78 @@ def test_e_is_validated_once_from_the_dataclass_to_the_built_system(monkeypatch)
     p = ds.from_scene(sc.SimpleShearScene(e=0.95))
     _build(p)
     assert e_checks() == [0.95, 0.95] and scenes == [] and p.to_scene().e == 0.95  # the scene's, not again
+
+
+def _every_e_check(monkeypatch) -> list[str]:
+    """The places (file:function, the first caller outside validation.py) of every range check of e from now
+    on: pydriver.theory.validation.check_range named e, however it is reached (the scene's Spec.check, a
+    formula's guard, check_restitution)."""
+    import sys
+
+    from pydriver.theory import validation
+
+    original = validation.check_range
+    places: list[str] = []
+
+    def counted(name, value, *args, **kwargs):
+        if name == "e":
+            frame = sys._getframe(1)
+            while frame.f_code.co_filename.endswith("validation.py"):
+                frame = frame.f_back
+            places.append(f"{Path(frame.f_code.co_filename).parent.name}/{Path(frame.f_code.co_filename).name}:"
+                          f"{frame.f_code.co_name}")
+        return original(name, value, *args, **kwargs)
+
+    for module in list(sys.modules.values()):
+        if getattr(module, "__name__", "").startswith(("pydriver", "dem")) and \
+                getattr(module, "check_range", None) is original:
+            monkeypatch.setattr(module, "check_range", counted)
+    return places
+
+
+SCENE_CHECK = "theory/scene.py:check"  # the one validation: the scene's construction (Spec.check of e)
+
+
+@pytest.mark.parametrize("name", list(sc.SCENES))
+def test_one_check_of_e_from_the_command_line_to_the_solvers_dictionary(monkeypatch, tmp_path, name) -> None:
+    """`pydriver run NAME --set e=0.8`: parse_sets types it, the scene's construction checks it, the case
+    parameters and the written dictionary take it unchecked: one range check of e in all (KT and MKT)."""
+    from pydriver.foam import case_writer
+    from pydriver.foam import scenes as foam_scenes
+
+    places = _every_e_check(monkeypatch)
+    for model in ("kt", "mkt"):
+        p = foam_scenes.resolve(name, model, foam_scenes.parse_sets(name, ["e=0.8"]))
+        case_writer.write_case(p, tmp_path / model)
+        assert p["e"] == 0.8
+    assert places == [SCENE_CHECK, SCENE_CHECK]  # one per walk
+
+
+@pytest.mark.parametrize("name", list(sc.SCENES))
+def test_one_check_of_e_from_the_command_line_to_the_dems_system(monkeypatch, name) -> None:
+    """`pydriver dem NAME --set e=0.8`: dem.cli types it, the scene checks it, the DEM's dataclass and build()
+    take it unchecked, up to the System (whose dashpot_prefactor guards a direct caller of dem.system.System:
+    dem/contact.py, outside this walk's files, is the one further check, counted here by name)."""
+    from dem.cli import parse
+
+    places = _every_e_check(monkeypatch)
+    extra = ["particles=1000"] if name == "plane-shear" else ["particles=50"]
+    p, _ = parse([name, "--set", "e=0.8", *extra])
+    _build(p)
+    assert places == [SCENE_CHECK] and p.e == 0.8
+    places.clear()
+    ds.from_scene(sc.SCENES[name](e=0.8))
+    assert places == [SCENE_CHECK]  # the scene's construction; from_scene takes it as it is
+
+
+def test_a_formula_called_directly_still_refuses_a_bad_e() -> None:
+    """Outside a scene the formulas keep their guard, check_restitution (the scene's interval, one call each)."""
+    from pydriver.theory import contact
+
+    for f in (contact.contact_time, contact.damping_coefficient):
+        with pytest.raises(ParameterError, match=r"^e = 1.5 is out of range: allowed \(0, 1\]$"):
+            f(1e3, 1.5, 1e-3)
+    assert contact.lsd_time(1e3, 0.9, 1e-3) == contact.contact_time(1e3, 0.9, 1e-3)  # the same formula
+    assert contact.lsd_damping(1e3, 0.9, 1e-3) == contact.damping_coefficient(1e3, 0.9, 1e-3)
+    spec = sc.specs(sc.SimpleShearScene)["e"]
+    assert (spec.low, spec.high, spec.low_open, spec.high_open) == (0.0, 1.0, True, False)  # check_restitution's
