@@ -101,6 +101,17 @@ def _build_parser() -> OneLineParser:
     reproduce.add_argument("--out", default="results", help="output folder (default: results)")
     reproduce.add_argument("--set", dest="sets", action="extend", nargs="+", default=[], metavar="KEY=VALUE",
                            help="change one size of the chosen level, e.g. dem_shear_strain=50 (the report says so)")
+    report = sub.add_parser("report", help="the k* map: collect DEM simple-shear runs into the store, render the map")
+    report_sub = report.add_subparsers(dest="action", required=True, parser_class=OneLineParser)
+    collect = report_sub.add_parser("collect", help="merge the finished DEM simple-shear cases of sweep output "
+                                                    "folders into the store (atomic, idempotent)")
+    collect.add_argument("folders", nargs="+", metavar="SWEEP_DIR")
+    collect.add_argument("--to", default="docs/data/dem-simple-shear.csv", help="the store (CSV)")
+    collect.add_argument("--commit", default=None, help="the commit the runs ran at (a case folder does not say)")
+    kmap = report_sub.add_parser("kmap", help="render the k* map page and its regime figure from the store")
+    kmap.add_argument("--data", default="docs/data/dem-simple-shear.csv", help="the store (CSV)")
+    kmap.add_argument("--to", default="docs/kstar-map.md", help="the page (Markdown)")
+    kmap.add_argument("--figure", default=None, help="the figure (default: figures/kstar-regime-map.png beside it)")
     return parser
 
 
@@ -174,6 +185,16 @@ def main(argv: Sequence[str] | None = None) -> int:
             from pydriver.study import commands
 
             return commands.stability(args.out, "full" if args.full else "quick", args.json)
+        if args.command == "report":
+            from pydriver.report import kstar_map
+
+            if args.action == "collect":
+                counts = kstar_map.collect(args.folders, args.to, args.commit)
+                print(f"{args.to}: " + ", ".join(f"{n} {what}" for what, n in counts.items()))
+                return 0
+            points = kstar_map.render(args.data, args.to, args.figure)
+            print(f"{args.to}: {len(points)} point(s) judged")
+            return 0
         if args.command == "reproduce":
             from pydriver.study.reproduce import reproduce
 

@@ -1,0 +1,547 @@
+"""The k* map: the DEM simple shear over stiffness, kept in a versioned store, and the verdict map rendered
+from it (docs/report.md, "The k* map").
+
+The store (`docs/data/dem-simple-shear.csv`) holds one row per DEM run: its point (k*, e, phi, N, strain),
+T* with its block error, the DEM's own steady test and T*'s fitted change across the averaging window
+(relative), t'/t_DEM, p* and tau*, the run's scene identity where it has one, and the commit, date and
+units it ran at. `collect` fills it from sweep output folders; `render` computes KT, MKT (t_c = t_DEM) and
+EKT at every stored point with pydriver.theory, judges them by readings.closer, and writes the page, the
+regime-map figure and the per-e threshold. Every sentence of the page is computed here from numbers
+(tests/report/test_kstar_map.py flips each one); nothing about the outcome is typed in.
+"""
+
+from __future__ import annotations
+
+import csv
+import datetime as dt
+import json
+import math
+import os
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any, Iterable, Sequence
+
+from pydriver.atomic import write_atomic, write_text_atomic
+from pydriver.report.readings import PAPER_MKT_LIMIT_PHI, SEPARATION_SIGMAS, closer, judged_error
+
+#: the store's columns, in order
+COLUMNS = ["kstar", "e", "phi", "particles", "strain", "T_star", "T_star_err", "steady", "trend_rel", "tc_ratio",
+           "p_star", "p_star_err", "tau_star", "tau_star_err", "elastic_fraction", "identity", "case_id", "units",
+           "commit", "date", "source"]
+#: a run's point: what two runs of the same physics share (the merge key of a run without a scene identity)
+KEY = ("kstar", "e", "phi", "particles", "strain")
+_FLOATS = {"kstar", "e", "phi", "strain", "T_star", "T_star_err", "trend_rel", "tc_ratio", "p_star", "p_star_err",
+           "tau_star", "tau_star_err", "elastic_fraction"}
+
+#: the map's grid (the "When MKT helps" issue): k* -> (e values, phi values); N = 2000, strain >= 100
+_PHIS = (0.4, 0.5, 0.55, 0.57, 0.6)
+GRID: dict[float, tuple[tuple[float, ...], tuple[float, ...]]] = {
+    2e4: ((0.7, 0.9, 0.95, 0.99), _PHIS),
+    1e5: ((0.7, 0.9, 0.95, 0.99), _PHIS),
+    1e6: ((0.7, 0.9, 0.95, 0.99), _PHIS),
+    1e7: ((0.9, 0.99), (0.5, 0.57)),
+}
+GRID_PARTICLES = 2000
+GRID_MIN_STRAIN = 100.0
+
+#: the verdict of one point, in the figure's colours
+VERDICTS = {"MKT closer": "tab:green", "KT closer": "tab:blue", "EKT closest": "tab:purple",
+            "not told apart": "0.6", "MKT runs away": "tab:red", "undecided": "white"}
+
+
+# ------------------------------------------------------------------ the store
+def _cell(value: Any) -> str:
+    if value is None:
+        return ""
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, float):
+        return "" if not math.isfinite(value) else format(value, ".8g")
+    return str(value)
+
+
+def _parse(name: str, text: str) -> Any:
+    if text == "":
+        return None
+    if name in _FLOATS:
+        return float(text)
+    if name == "particles":
+        return int(text)
+    if name == "steady":
+        return text == "true"
+    return text
+
+
+def read_store(path: str | os.PathLike) -> list[dict[str, Any]]:
+    """The stored runs (an absent file: none)."""
+    path = Path(path)
+    if not path.exists():
+        return []
+    with path.open(newline="") as handle:
+        return [{k: _parse(k, row.get(k, "")) for k in COLUMNS} for row in csv.DictReader(handle)]
+
+
+def _order(row: dict[str, Any]) -> tuple:
+    return tuple(row[k] for k in KEY) + (row.get("date") or "", row.get("identity") or "")
+
+
+def write_store(path: str | os.PathLike, rows: Iterable[dict[str, Any]]) -> None:
+    """Write the store atomically, sorted by point (the same runs give the same file)."""
+    ordered = sorted(rows, key=_order)
+
+    def write(handle: Any) -> None:
+        writer = csv.writer(handle, lineterminator="\n")
+        writer.writerow(COLUMNS)
+        writer.writerows([_cell(r.get(k)) for k in COLUMNS] for r in ordered)
+
+    Path(path).parent.mkdir(parents=True, exist_ok=True)
+    write_atomic(path, write)
+
+
+def _point(row: dict[str, Any]) -> tuple:
+    return tuple(float(row[k]) for k in KEY)
+
+
+def merge(stored: Sequence[dict[str, Any]], new: Sequence[dict[str, Any]]) -> tuple[list[dict[str, Any]], dict[str, int]]:
+    """The store with the new rows merged in: a new row replaces the stored row of the same scene identity,
+    else the stored row of the same point (KEY) that has no identity or the same; otherwise it is added. A
+    row equal to the stored one changes nothing, so collecting the same folders twice is a no-op."""
+    rows = [dict(r) for r in stored]
+    counts = {"added": 0, "replaced": 0, "unchanged": 0}
+    for n in new:
+        at = next((i for i, r in enumerate(rows) if n.get("identity") and r.get("identity") == n["identity"]), None)
+        if at is None:
+            at = next((i for i, r in enumerate(rows) if _point(r) == _point(n)
+                       and (not r.get("identity") or r.get("identity") == n.get("identity"))), None)
+        if at is None:
+            rows.append(dict(n))
+            counts["added"] += 1
+        elif all(_cell(rows[at].get(k)) == _cell(n.get(k)) for k in COLUMNS):
+            counts["unchanged"] += 1
+        else:
+            rows[at] = dict(n)
+            counts["replaced"] += 1
+    return rows, counts
+
+
+def _case_dirs(folder: Path) -> list[Path]:
+    """The finished case folders under a sweep output folder (or the folder itself, if it is one)."""
+    if (folder / "result.json").is_file():
+        return [folder]
+    return sorted(p.parent for p in folder.glob("cases/*/result.json"))
+
+
+def _units(case: Path) -> str:
+    meta = case / "metadata.json"
+    params = json.loads(meta.read_text()).get("params", {}) if meta.is_file() else {}
+    if not params:
+        return ""
+    d, rho, rate = params.get("d"), params.get("rho"), params.get("gammadot")
+    if (d, rho, rate) == (1.0, 1.0, 1.0):
+        return "reduced (d = 1, rho = 1, gammadot = 1)"
+    return f"SI (d = {d:g} m, rho = {rho:g} kg/m^3, gammadot = {rate:g} 1/s)"
+
+
+def run_row(case: Path, commit: str | None = None) -> dict[str, Any] | None:
+    """The store's row of one finished DEM simple-shear case folder (None: not one). The date is the UTC day
+    its result.json was written; the commit is the one given (the case folder does not record it)."""
+    record = json.loads((case / "result.json").read_text())
+    if record.get("status") != "done" or record.get("scene") != "simple-shear" or record.get("model") != "dem":
+        return None
+    p, o = record.get("params", {}), record.get("outputs", {})
+    detail = o.get("steady_detail") or {}
+    when = dt.datetime.fromtimestamp((case / "result.json").stat().st_mtime, dt.timezone.utc)
+    return {"kstar": float(p["kstar"]), "e": float(p["e"]), "phi": float(p["phi"]),
+            "particles": int(p.get("particles", o.get("n_free", 0))), "strain": float(p["strain"]),
+            "T_star": o.get("T_star"), "T_star_err": o.get("T_star_err"), "steady": bool(o.get("steady")),
+            "trend_rel": detail.get("trend_rel"), "tc_ratio": o.get("tc_ratio"), "p_star": o.get("p_star"),
+            "p_star_err": o.get("p_star_err"), "tau_star": o.get("tau_star"), "tau_star_err": o.get("tau_star_err"),
+            "elastic_fraction": o.get("elastic_fraction"), "identity": record.get("identity") or None,
+            "case_id": record.get("case_id"), "units": _units(case), "commit": commit or "unknown",
+            "date": when.date().isoformat(), "source": case.parent.parent.name + "/" + case.name}
+
+
+def collect(folders: Sequence[str | os.PathLike], to: str | os.PathLike, commit: str | None = None
+            ) -> dict[str, int]:
+    """Merge the finished DEM simple-shear cases of the sweep output folders into the store `to`
+    (written atomically; idempotent). Returns the counts: added, replaced, unchanged, skipped (unfinished
+    or not a DEM simple-shear case)."""
+    new, skipped = [], 0
+    for folder in folders:
+        folder = Path(folder)
+        if not folder.is_dir():
+            raise FileNotFoundError(2, "no such sweep output folder", str(folder))
+        for case in _case_dirs(folder):
+            row = run_row(case, commit)
+            if row is None:
+                skipped += 1
+            else:
+                new.append(row)
+    rows, counts = merge(read_store(to), new)
+    if counts["added"] or counts["replaced"] or not Path(to).exists():
+        write_store(to, rows)
+    return {**counts, "skipped": skipped}
+
+
+# ------------------------------------------------------------------ one point judged
+def theory_at(kstar: float, e: float, phi: float) -> tuple[float, float | None, float]:
+    """KT, MKT (t_c = t_DEM: the contact time of the DEM's own law at this k*; None where it has no steady
+    state, a thermal runaway) and EKT steady T* of homogeneous simple shear (pydriver.theory)."""
+    from pydriver.theory.homogeneous import simple_shear
+
+    mkt = simple_shear(phi, e, "mkt", kstar=kstar)
+    return (simple_shear(phi, e, "kt").T_star, mkt.T_star if mkt.steady else None,
+            simple_shear(phi, e, "ekt").T_star)
+
+
+def verdict(dem: float, sigma: float | None, kt: float, mkt: float | None, ekt: float | None) -> str:
+    """The point's word in the map (VERDICTS): "undecided" without a DEM error bar; "MKT runs away" where MKT
+    has no steady state (readings.closer counts that against MKT); "EKT closest" where EKT is closer than
+    both KT and MKT; else MKT against KT by readings.closer."""
+    if sigma is None or not math.isfinite(sigma):
+        return "undecided"
+    if mkt is None or not math.isfinite(mkt):
+        return "MKT runs away"
+    if ekt is not None and closer(dem, sigma, ekt, kt) == "a" and closer(dem, sigma, ekt, mkt) == "a":
+        return "EKT closest"
+    return {"a": "MKT closer", "b": "KT closer", "indistinguishable": "not told apart",
+            "undecided": "undecided"}[closer(dem, sigma, mkt, kt)]
+
+
+def within(dem: float, sigma: float | None, model: float | None) -> bool | None:
+    """Whether a model is within SEPARATION_SIGMAS sigma of the DEM (None: no DEM error bar; a model without
+    a steady state is not)."""
+    if sigma is None or not math.isfinite(sigma):
+        return None
+    if model is None or not math.isfinite(model):
+        return False
+    return abs(model - dem) <= SEPARATION_SIGMAS * sigma
+
+
+@dataclass(frozen=True)
+class MapPoint:
+    kstar: float
+    e: float
+    phi: float
+    T: float
+    sigma: float | None      # judged_error, absolute
+    steady: bool
+    tc_ratio: float | None
+    kt: float
+    mkt: float | None
+    ekt: float
+    row: dict
+
+    @property
+    def verdict(self) -> str:
+        return verdict(self.T, self.sigma, self.kt, self.mkt, self.ekt)
+
+    @property
+    def mkt_within(self) -> bool | None:
+        return within(self.T, self.sigma, self.mkt)
+
+
+def map_point(row: dict[str, Any], theory: Any = theory_at) -> MapPoint:
+    T = float(row["T_star"])
+    rel = judged_error(row["T_star_err"] / T if row.get("T_star_err") is not None else None, bool(row["steady"]),
+                       row.get("trend_rel"))
+    kt, mkt, ekt = theory(row["kstar"], row["e"], row["phi"])
+    return MapPoint(row["kstar"], row["e"], row["phi"], T, None if rel is None else rel * T, bool(row["steady"]),
+                    row.get("tc_ratio"), kt, mkt, ekt, row)
+
+
+def map_points(rows: Sequence[dict[str, Any]], theory: Any = theory_at) -> list[MapPoint]:
+    """One point per (k*, e, phi) of the rows at the grid's size (N = 2000, strain >= 100): where a point
+    ran more than once, the longest run, then the latest."""
+    best: dict[tuple, dict] = {}
+    for r in rows:
+        if r["particles"] != GRID_PARTICLES or r["strain"] < GRID_MIN_STRAIN or r.get("T_star") is None:
+            continue
+        key = (r["kstar"], r["e"], r["phi"])
+        if key not in best or (r["strain"], r.get("date") or "") > (best[key]["strain"], best[key].get("date") or ""):
+            best[key] = r
+    return [map_point(r, theory) for _, r in sorted(best.items())]
+
+
+def missing(points: Sequence[MapPoint], grid: dict = GRID) -> dict[float, list[tuple[float, float]]]:
+    """The grid's (e, phi) with no stored run, per k*."""
+    have = {(p.kstar, p.e, p.phi) for p in points}
+    return {k: [(e, phi) for e in es for phi in phis if (k, e, phi) not in have] for k, (es, phis) in grid.items()}
+
+
+# ------------------------------------------------------------------ the readings
+def _k(k: float) -> str:
+    exp = int(math.floor(math.log10(k)))
+    mant = k / 10 ** exp
+    return f"1e{exp}" if abs(mant - 1) < 1e-9 else f"{mant:g}e{exp}"
+
+
+def threshold_reading(e: float, within_at: dict[float, dict[float, bool | None]],
+                      grid_phis: dict[float, Sequence[float]]) -> str:
+    """The smallest k* from which MKT is within 2 sigma of the DEM at every phi <= 0.57, at one e.
+
+    within_at: k* -> phi -> within (True/False; None: the DEM point has no error bar); grid_phis: k* -> the
+    grid's phi at this e (a grid phi without a stored point is missing). A k* holds where every phi <= 0.57
+    there is stored and within; it fails where any stored one is not; else it is open. The threshold is the
+    smallest k* such that it and every stiffer k* hold."""
+    ks = sorted(set(within_at) | set(grid_phis))
+    status: dict[float, str] = {}
+    why: dict[float, str] = {}
+    for k in ks:
+        phis = sorted({p for p in grid_phis.get(k, ()) if p <= PAPER_MKT_LIMIT_PHI + 1e-9}
+                      | {p for p in within_at.get(k, {}) if p <= PAPER_MKT_LIMIT_PHI + 1e-9})
+        got = within_at.get(k, {})
+        outside = [p for p in phis if got.get(p) is False]
+        open_ = [p for p in phis if got.get(p) is None]
+        if not phis:
+            continue
+        if outside:
+            status[k], why[k] = "fails", ("outside 2 sigma of the DEM at phi = "
+                                          + ", ".join(f"{p:g}" for p in outside))
+        elif open_:
+            status[k], why[k] = "open", ("missing or without an error bar at phi = "
+                                         + ", ".join(f"{p:g}" for p in open_))
+        else:
+            status[k] = "holds"
+    if not status:
+        return f"e = {e:g}: no k* with points at phi <= {PAPER_MKT_LIMIT_PHI:g}."
+    ks = sorted(status)
+    held = []
+    for k in reversed(ks):
+        if status[k] != "holds":
+            break
+        held.append(k)
+    below = ks[len(ks) - len(held) - 1] if len(held) < len(ks) else None
+    if not held:
+        top = ks[-1]
+        if status[top] == "fails":
+            return f"e = {e:g}: none in the range: at the stiffest k* = {_k(top)} MKT is {why[top]}."
+        return f"e = {e:g}: not decided yet: at the stiffest k* = {_k(top)} the DEM point is {why[top]}."
+    text = (f"e = {e:g}: from k* = {_k(held[-1])}: MKT is within 2 sigma of the DEM at every phi <= "
+            f"{PAPER_MKT_LIMIT_PHI:g} at k* = {', '.join(_k(k) for k in reversed(held))}")
+    if below is not None:
+        text += (f"; at k* = {_k(below)} it is {why[below]}" if status[below] == "fails" else
+                 f"; at k* = {_k(below)} the DEM point is {why[below]}, so the threshold may be lower")
+    return text + "."
+
+
+def boundary_reading(e: float, points: Sequence[MapPoint]) -> str:
+    """Where MKT is the better model than KT (readings.closer) at one e, per k*, and where it stops."""
+    parts = []
+    for k in sorted({p.kstar for p in points}):
+        col = sorted((p for p in points if p.kstar == k), key=lambda p: p.phi)
+        better = [p.phi for p in col if _mkt_better(p)]
+        if not better:
+            parts.append(f"at k* = {_k(k)} nowhere")
+            continue
+        above = [p.phi for p in col if p.phi > max(better)]
+        parts.append(f"at k* = {_k(k)} at phi = {', '.join(f'{x:g}' for x in better)}"
+                     + (f" (not above: from phi = {above[0]:g} it is not)" if above else ""))
+    return f"e = {e:g}: MKT is closer than KT " + "; ".join(parts) + "."
+
+
+def claim_reading(thresholds: dict[float, str]) -> str:
+    """Does the paper's claim (MKT with t_c = t_DEM matches the DEM up to phi = 0.57) hold anywhere?"""
+    holds = [e for e, s in sorted(thresholds.items()) if ": from k* = " in s]
+    open_ = [e for e, s in sorted(thresholds.items()) if "not decided yet" in s]
+    if holds:
+        text = ("The paper's claim, MKT with t_c = t_DEM within the DEM up to phi = 0.57, holds in the map at e = "
+                + ", ".join(f"{e:g}" for e in holds) + " (above the k* given)")
+    else:
+        text = "The paper's claim, MKT with t_c = t_DEM within the DEM up to phi = 0.57, holds nowhere in the map"
+    if open_:
+        text += "; undecided at e = " + ", ".join(f"{e:g}" for e in open_) + " until the missing points are run"
+    return text + "."
+
+
+# ------------------------------------------------------------------ the page and the figure
+def _rel(model: float | None, dem: float) -> str:
+    return "runaway" if model is None or not math.isfinite(model) else f"{(model - dem) / dem:+.1%}"
+
+
+def _f(x: float | None, spec: str) -> str:
+    return "-" if x is None or not math.isfinite(x) else format(x, spec)
+
+
+def point_table(points: Sequence[MapPoint]) -> str:
+    lines = ["| e | phi | DEM T* | +- (judged) | steady | KT | MKT | EKT | verdict | MKT within 2 sigma | t'/t_DEM |",
+             "|---|---|---|---|---|---|---|---|---|---|---|"]
+    for p in sorted(points, key=lambda p: (p.e, p.phi)):
+        w = p.mkt_within
+        lines.append(f"| {p.e:g} | {p.phi:g} | {p.T:.4g} | {_f(p.sigma, '.2g')} | {'yes' if p.steady else 'no'} | "
+                     f"{_rel(p.kt, p.T)} | {_rel(p.mkt, p.T)} | {_rel(p.ekt, p.T)} | {p.verdict} | "
+                     f"{'-' if w is None else 'yes' if w else 'no'} | {_f(p.tc_ratio, '.3f')} |")
+    return "\n".join(lines)
+
+
+def _mkt_better(p: MapPoint) -> bool:
+    """MKT closer than KT by readings.closer (also where EKT is closest of the three)."""
+    return p.verdict == "MKT closer" or (p.verdict == "EKT closest" and closer(p.T, p.sigma, p.mkt, p.kt) == "a")
+
+
+def boundary_segments(points: Sequence[MapPoint], grid: dict = GRID) -> list[tuple[tuple[float, float],
+                                                                                     tuple[float, float]]]:
+    """The boundary where MKT stops being the better model, at one e: the edge between every two grid
+    neighbours (in k* or in phi, both stored) of which MKT is closer than KT at one and not at the other,
+    drawn midway (in log10 k*, in phi). Returns ((x0, x1), (y0, y1)) segments."""
+    if not points:
+        return []
+    e = points[0].e
+    ks = sorted({p.kstar for p in points} | {k for k, (es, _) in grid.items() if e in es})
+    phis = sorted({p.phi for p in points} | {ph for es, phs in grid.values() if e in es for ph in phs})
+    at = {(p.kstar, p.phi): _mkt_better(p) for p in points}
+
+    def edges(values: list[float], i: int, log: bool) -> tuple[float, float]:
+        f = (lambda v: math.log10(v)) if log else (lambda v: v)
+        g = (lambda v: 10 ** v) if log else (lambda v: v)
+        step = 0.5 if log else 0.025
+        lo = (f(values[i - 1]) + f(values[i])) / 2 if i > 0 else f(values[i]) - step
+        hi = (f(values[i]) + f(values[i + 1])) / 2 if i + 1 < len(values) else f(values[i]) + step
+        return g(lo), g(hi)
+
+    segments = []
+    for i, k in enumerate(ks):
+        for j, phi in enumerate(phis):
+            here = at.get((k, phi))
+            if here is None:
+                continue
+            if i + 1 < len(ks) and at.get((ks[i + 1], phi)) is not None and at[(ks[i + 1], phi)] != here:
+                x = 10 ** ((math.log10(k) + math.log10(ks[i + 1])) / 2)
+                segments.append(((x, x), edges(phis, j, False)))
+            if j + 1 < len(phis) and at.get((k, phis[j + 1])) is not None and at[(k, phis[j + 1])] != here:
+                y = (phi + phis[j + 1]) / 2
+                segments.append((edges(ks, i, True), (y, y)))
+    return segments
+
+
+def regime_figure(points: Sequence[MapPoint], png: str | os.PathLike, grid: dict = GRID) -> None:
+    """The regime map: k* (log) against phi, one panel per e; each point coloured by its verdict and marked
+    with its t'/t_DEM; grid points not yet run as grey crosses; dashed, the boundary of the cells where MKT
+    is closer than KT (the 0.5 contour of that indicator on the (log10 k*, phi) grid)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    import numpy as np
+
+    es = sorted({p.e for p in points} | {e for es_, _ in grid.values() for e in es_})
+    fig, axes = plt.subplots(1, len(es), figsize=(3.0 * len(es), 4.0), sharey=True, squeeze=False)
+    gone = missing(points, grid)
+    for ax, e in zip(axes[0], es):
+        pts = [p for p in points if p.e == e]
+        for p in pts:
+            ax.scatter(p.kstar, p.phi, s=90, c=VERDICTS[p.verdict], edgecolors="k", linewidths=0.6, zorder=3)
+            if p.tc_ratio is not None:
+                ax.annotate(f"{p.tc_ratio:.2f}", (p.kstar, p.phi), textcoords="offset points", xytext=(6, 0),
+                            ha="left", va="center", fontsize=6.5)
+        miss = [(k, phi) for k, todo in gone.items() for ee, phi in todo if ee == e]
+        if miss:
+            ax.scatter([m[0] for m in miss], [m[1] for m in miss], marker="x", c="0.5", s=30, zorder=2)
+        for xs, ys in boundary_segments(pts, grid):
+            ax.plot(xs, ys, "k--", lw=1.2, zorder=1)
+        ax.set_xscale("log")
+        ax.set_title(f"e = {e:g}", fontsize=9)
+        ax.set_xlabel("k*")
+        ax.set_xlim(1e4, 4e7)
+        ax.set_ylim(0.37, 0.63)
+        ax.tick_params(labelsize=7)
+    axes[0][0].set_ylabel("phi")
+    handles = [plt.Line2D([], [], marker="o", ls="", markerfacecolor=c, markeredgecolor="k", label=v)
+               for v, c in VERDICTS.items()]
+    handles += [plt.Line2D([], [], marker="x", ls="", color="0.5", label="not run yet"),
+                plt.Line2D([], [], ls="--", color="k", label="MKT closer than KT: boundary")]
+    fig.tight_layout(rect=(0, 0.12, 1, 1))
+    fig.legend(handles=handles, loc="lower center", ncol=4, fontsize=7, frameon=False)
+    Path(png).parent.mkdir(parents=True, exist_ok=True)
+
+    def write(handle: Any) -> None:
+        fig.savefig(handle, format="png", dpi=90, metadata={"Software": None}, bbox_inches="tight")
+
+    write_atomic(png, write, binary=True)
+    plt.close(fig)
+
+
+def provenance(rows: Sequence[dict[str, Any]]) -> str:
+    groups: dict[tuple, int] = {}
+    for r in rows:
+        key = (r.get("commit") or "unknown", r.get("date") or "unknown", r.get("units") or "unknown",
+               r.get("source", "").split("/")[0] if r.get("identity") else r.get("source") or "")
+        groups[key] = groups.get(key, 0) + 1
+    lines = ["| runs | commit | date | units | from |", "|---|---|---|---|---|"]
+    lines += [f"| {n} | {c} | {d} | {u} | {s} |" for (c, d, u, s), n in sorted(groups.items(), key=lambda kv: kv[0][1])]
+    return "\n".join(lines)
+
+
+def render_page(rows: Sequence[dict[str, Any]], data_name: str, figure_name: str, command: str,
+                theory: Any = theory_at, grid: dict = GRID) -> tuple[str, list[MapPoint]]:
+    """The page's Markdown and the points it judged."""
+    points = map_points(rows, theory)
+    gone = missing(points, grid)
+    n_grid = sum(len(es) * len(ph) for es, ph in grid.values())
+    n_missing = sum(len(v) for v in gone.values())
+    dates = sorted({r["date"] for r in rows if r.get("date")})
+    es = sorted({p.e for p in points} | {e for es_, _ in grid.values() for e in es_})
+    thresholds = {}
+    for e in es:
+        within_at: dict[float, dict[float, bool | None]] = {}
+        for p in points:
+            if p.e == e:
+                within_at.setdefault(p.kstar, {})[p.phi] = p.mkt_within
+        grid_phis = {k: phis for k, (ees, phis) in grid.items() if e in ees}
+        thresholds[e] = threshold_reading(e, within_at, grid_phis)
+    counts = {v: sum(p.verdict == v for p in points) for v in VERDICTS}
+    out = [f"# The k* map: KT, MKT and EKT against the DEM simple shear over stiffness", "",
+           f"Rendered from `{data_name}` by `{command}`; do not edit by hand (docs/report.md, \"The k* map\"). "
+           f"Data as of {dates[-1] if dates else 'no run'}: {len(rows)} stored run(s), {len(points)} on the map's "
+           f"grid size (N = {GRID_PARTICLES}, strain >= {GRID_MIN_STRAIN:g}); the grid has {n_grid} points, "
+           f"{n_grid - n_missing} of them run and {n_missing} still missing.", "",
+           "Where the runs come from (the commit, date and units each ran at; T*, p*, tau* and t'/t_DEM are the "
+           "same physics in reduced and in SI units at the same k*):", "", provenance(rows), "",
+           f"KT, MKT (t_c = t_DEM, the contact time of the DEM's own law at that k*) and EKT are the steady "
+           f"homogeneous simple shear of `pydriver.theory.homogeneous`, exact roots (their own error 0). A model is "
+           f"closer than another only where the DEM lies more than {SEPARATION_SIGMAS:g} sigma from the two models' "
+           f"midpoint, on its side (`readings.closer`; sigma the DEM's judged error: its block error, or for a run "
+           f"not shown steady by its test the larger of that and T*'s change across the averaging window); MKT "
+           f"without a steady state is the further one. \"EKT closest\": EKT closer than both KT and MKT. Over the "
+           f"{len(points)} point(s): " + ", ".join(f"{v} {n}" for v, n in counts.items()) + ".", "",
+           f"## The threshold per e", "",
+           f"The smallest k* from which MKT is within {SEPARATION_SIGMAS:g} sigma of the DEM at every phi <= "
+           f"{PAPER_MKT_LIMIT_PHI:g} of the grid (and at every stiffer k*):", ""]
+    out += [f"- {thresholds[e]}" for e in es]
+    out += ["", claim_reading(thresholds), "", "## The regime map", "",
+            f"![regime map]({figure_name})", "",
+            "Each point coloured by its verdict and labelled with its measured t'/t_DEM (the mean contact time "
+            "over the binary one); grey crosses: grid points not run yet; dashed: the boundary of the cells where "
+            "MKT is closer than KT.", ""]
+    out += [f"- {boundary_reading(e, [p for p in points if p.e == e])}" for e in es if any(p.e == e for p in points)]
+    out += ["", "## Grid points still missing", ""]
+    if n_missing:
+        out += [f"- k* = {_k(k)}: " + ", ".join(f"(e = {e:g}, phi = {phi:g})" for e, phi in todo)
+                for k, todo in gone.items() if todo]
+    else:
+        out += ["None: every grid point is stored."]
+    extra = [p for p in points if p.kstar not in grid or p.e not in grid[p.kstar][0] or p.phi not in grid[p.kstar][1]]
+    out += ["", "## The points, per k*", "",
+            "Relative deviation of each model's T* from the DEM's, (model - DEM)/DEM; \"+-\" the DEM's judged "
+            "error (absolute, in T*)." + (f" {len(extra)} stored point(s) lie off the grid and are tabled too."
+                                          if extra else "")]
+    for k in sorted({p.kstar for p in points}):
+        out += ["", f"### k* = {_k(k)}", "", point_table([p for p in points if p.kstar == k])]
+    return "\n".join(out) + "\n", points
+
+
+def render(data: str | os.PathLike, to: str | os.PathLike, figure: str | os.PathLike | None = None,
+           command: str | None = None) -> list[MapPoint]:
+    """Write the page `to` and the figure (default: figures/kstar-regime-map.png beside the page) from the
+    store `data`."""
+    to = Path(to)
+    figure = Path(figure) if figure is not None else to.parent / "figures" / "kstar-regime-map.png"
+    rows = read_store(data)
+    if not rows:
+        raise FileNotFoundError(2, "no stored runs (collect some first)", str(data))
+    data_name = os.path.relpath(data, to.parent)
+    command = command or f"pydriver report kmap --data {data} --to {to}"
+    text, points = render_page(rows, data_name, os.path.relpath(figure, to.parent), command)
+    regime_figure(points, figure)
+    write_text_atomic(to, text)
+    return points
