@@ -8,8 +8,9 @@
 - dem, lammps: the bundled DEM (dem.run) or the same scene on LAMMPS (dem.lammps.run),
 and returns a `Comparison`: each engine's T*, p*, mu (plane shear: also phi_core, T_core and the wall slip),
 the particle engine's statistical error, each continuum model's error against it, and for every pair of models
-the verdict of the report's one rule (pydriver.report.readings.rank: a model is called closer only where the two
-errors differ by more than twice the DEM's statistical error, judged_error for a run not shown steady), and
+the verdict of the report's one rule (pydriver.report.readings.closer: a model is called closer only where the
+DEM lies more than twice its error from the two models' midpoint, on that model's side; judged_error for a run
+not shown steady; a model without a steady state is the further one), and
 the wall time of every run. The continuum engines run each model of `models` (KT, MKT, EKT by default).
 
 The numerics (`Numerics`: the continuum's model options, granularFoam's and the DEM's numerics) are given
@@ -183,7 +184,7 @@ class Deviation:
 
 @dataclass(frozen=True)
 class Verdict:
-    """Which of two models of one engine is closer to a particle engine in one quantity, by readings.rank."""
+    """Which of two models of one engine is closer to a particle engine in one quantity, by readings.closer."""
 
     engine: str
     reference: str
@@ -571,7 +572,8 @@ def comparison_table(c: Comparison) -> str:
                 for engine in dict.fromkeys(d.engine for d in devs):
                     parts = ", ".join(f"{d.model.upper()} {_pct(d.relative)}" for d in devs if d.engine == engine)
                     lines.append(f"  {q} vs {ref} (sigma {_pct(rel_sig, signed=False)}), {engine}: {parts}")
-        lines += ["", "verdict (a model is called closer only where the two errors differ by more than 2 sigma):"]
+        lines += ["", "verdict (a model is called closer only where the particle value lies more than 2 sigma from "
+                      "the two models' midpoint, on its side):"]
         for ref in dict.fromkeys(v.reference for v in c.verdicts):
             for q, _ in qs:
                 vs = [v for v in c.verdicts if v.reference == ref and v.quantity == q
