@@ -77,8 +77,8 @@ def main() -> None:
     for k, (root, path) in enumerate(_files()):
         rel = path.relative_to(root).as_posix()
         name = f"{'stock/' if root == STOCK else root.name + '/'}{rel}"
-        pf_s, pf = _best(lambda: ParsedParameterFile(str(path)))
-        fl_s, fl = _best(lambda: FoamFile(path).as_dict())
+        pf_s, pf = _best(lambda path=path: ParsedParameterFile(str(path)))
+        fl_s, fl = _best(lambda path=path: FoamFile(path).as_dict())
         totals["files"] += 1
         totals["pf_ok"] += pf_s is not None
         totals["fl_ok"] += fl_s is not None

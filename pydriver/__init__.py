@@ -1,3 +1,3 @@
-"""pydriver: kinetic theory (KT/MKT/EKT) of dense granular shear flow, the OpenFOAM driver and the paper's comparisons."""
+"""pydriver: kinetic theory (KT/MKT/EKT) of dense granular shear flow, the OpenFOAM driver, the paper's comparisons."""
 
 __version__ = "0.1.0"

@@ -15,7 +15,7 @@ from pathlib import Path
 from typing import IO, Any, Callable
 
 
-def write_atomic(path: str | os.PathLike, write: Callable[[IO], None], binary: bool = False) -> None:
+def write_atomic(path: str | os.PathLike[str], write: Callable[[IO[Any]], object], binary: bool = False) -> None:
     """Call write(handle) on a temporary file in path's folder, then rename it to path."""
     path = Path(path)
     fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")

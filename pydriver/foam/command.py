@@ -49,7 +49,8 @@ def _parser() -> argparse.ArgumentParser:
     return ap
 
 
-def run_existing(case: str | Path, show_progress: bool | None = None, sets: list[str] | tuple = ()) -> dict:
+def run_existing(case: str | Path, show_progress: bool | None = None,
+                 sets: list[str] | list[dictionaries.Setting] | tuple = ()) -> dict:
     """Change the entries `sets` (FILE:ENTRY/SUB=VALUE, pydriver.foam.dictionaries) of a case folder, then mesh,
     solve with the solver its controlDict names, and read it; the solver's own checks judge the rest.
 
@@ -252,7 +253,7 @@ def run_parameters(p: dict, case: str | Path | None = None, show_progress: bool 
         res = foam_run.run_case(case, processes=processes, vtk=True, end_time=p["end_time"],
                                 show_progress=show_progress, time_limit=float(p.get("max_wall_s", 900.0)))
     except foam_run.FoamRunError as exc:
-        if scene == "simple-shear" and exc.end_reason == "runaway":
+        if scene == "simple-shear" and exc.end_reason == "runaway" and exc.status is not None:
             # the solver's FatalError message, "THERMAL RUNAWAY at time t: ...", from its status file
             detail = exc.status["message"].split("THERMAL RUNAWAY", 1)[-1]
             return {"scene": scene, "model": model, "steady": False,
@@ -295,7 +296,8 @@ def run_parameters(p: dict, case: str | Path | None = None, show_progress: bool 
                    phi_core=float(np.interp(H / 2, y, prof["phi"])), T_core=float(np.interp(H / 2, y, prof["T"])),
                    slip=_wall_slip(case, p), profiles=str(path), phi_mean=p["phi_mean"],
                    phi_max=float(np.max(fields.alpha)), message=res.message)
-    out.update(status_facts(res.status))
+    if res.status is not None:  # granularFoam's runs always have it (run_case raises StaleBuild without)
+        out.update(status_facts(res.status))
     if coarse:
         out.update(coarse_start_cells=coarse["cells"], coarse_wall_s=coarse["wall_s"])
         out["total_s"] += coarse["total_s"]
@@ -445,6 +447,7 @@ def main(argv: list[str]) -> int:
             out = run_existing(args.case, show_progress=None if not args.json else False, sets=sets)
         else:
             out = run_parameters(p, args.case, show_progress=None if not args.json else False, force=args.force)
+            assert args.scene is not None  # without --existing a scene is given (refused above otherwise)
             gas = air_check(args.scene, p, out)
             if args.json:
                 out.update(gas)

@@ -159,8 +159,9 @@ def _run(cmd: list[str], case: Path, log_name: str, env: dict[str, str], progres
     return wall
 
 
-def _budget_summary(time_limit: float) -> str:
-    return f"stopped at its wall-time budget of {time_limit:g} s (raise max_wall_s to allow a longer run)"
+def _budget_summary(time_limit: float | None) -> str:
+    budget = f" of {time_limit:g} s" if time_limit is not None else ""
+    return f"stopped at its wall-time budget{budget} (raise max_wall_s to allow a longer run)"
 
 
 def _status_after(case: Path, program: str, log: Path, rc_ok: bool) -> dict | None:
@@ -241,7 +242,7 @@ def run_case(case: str | Path, processes: int = 1, vtk: bool = True, sample: boo
             raise
         if ours:
             status = _status_after(case, program, log, rc_ok=True)
-            if status["endReason"] == "wallBudget":
+            if status is not None and status["endReason"] == "wallBudget":  # rc_ok: never None (StaleBuild)
                 raise FoamRunError(program, log, _tail(log, 5), _budget_summary(time_limit), status)
         if processes > 1:
             _run([foam_env.program("reconstructPar"), "-latestTime"], case, "log.reconstructPar", env)

@@ -124,7 +124,7 @@ def render(script: str | Path, timeout: float = 600.0) -> subprocess.CompletedPr
     if pvbatch is None or xvfb is None:
         raise FileNotFoundError("ParaView's pvbatch or xvfb-run is missing: run `python3 -m pydriver setup "
                                 "--with-paraview`")
-    for attempt in range(2):
+    for _attempt in range(2):
         run = subprocess.run([xvfb, "-a", pvbatch, str(script)], capture_output=True, text=True, timeout=timeout)
         probing_crash = run.returncode != 0 and "RenderingCapabilities" in (run.stdout + run.stderr)
         if not probing_crash:

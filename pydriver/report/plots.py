@@ -7,6 +7,7 @@ import os
 import tempfile
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 import matplotlib
 
@@ -57,7 +58,8 @@ def simple_shear_theory(out: Path, kstar: float = 1e5, restitutions: tuple[float
         last_steady_phi[e] = None
         if len(steady_phi) < len(phis):
             last = [s for s in mkt if s.steady][-1]
-            ax.plot(steady_phi[-1], last.T_star, "x", color=colour, ms=8)
+            if last.T_star is not None:  # a steady state has it
+                ax.plot(steady_phi[-1], last.T_star, "x", color=colour, ms=8)
             last_steady_phi[e] = float(steady_phi[-1])
         for p, a, b in zip(phis, kt, mkt):
             rows.append([e, f"{p:.6g}", a.T_star, b.T_star if b.steady else "", b.K if b.steady else "",
@@ -79,7 +81,7 @@ def simple_shear_theory(out: Path, kstar: float = 1e5, restitutions: tuple[float
 def k_forms(out: Path) -> Figure:
     """Fig. 2: K(tau_c) from eq. 12 against the Luding fit, read with x = sqrt(pi) tau_c and as printed."""
     tau_c = np.linspace(0.0, 1.0, 201)
-    forms = {"exponential": "eq. 12: exp(-2 tau_c)", "luding": "eq. 13, x = sqrt(pi) tau_c",
+    forms: dict[closures.KForm, str] = {"exponential": "eq. 12: exp(-2 tau_c)", "luding": "eq. 13, x = sqrt(pi) tau_c",
              "luding-printed": "eq. 13-15 as printed, x = sqrt(pi tau_c)"}
     values = {f: closures.k_of_tau(tau_c, f) for f in forms}
     fig, ax = plt.subplots(figsize=(6.0, 4.2))
@@ -152,12 +154,12 @@ def simple_shear_overlay(out: Path, foam: list[dict], dem: list[dict], kstar: fl
             if pts:
                 ax.semilogy(*zip(*pts), style, color=colours[e], label=f"{model.upper()} e = {e:g}")
             rows += [["openfoam", model, e, p, t, ""] for p, t in pts]
-        pts = sorted((r["params"]["phi"], r["outputs"]["T_star"], r["outputs"]["T_star_err"])
-                     for r in _ok(dem) if r["params"]["e"] == e)
-        if pts:
-            phi, t, err = zip(*pts)
+        dem_pts = sorted((r["params"]["phi"], r["outputs"]["T_star"], r["outputs"]["T_star_err"])
+                         for r in _ok(dem) if r["params"]["e"] == e)
+        if dem_pts:
+            phi, t, err = zip(*dem_pts)
             ax.errorbar(phi, t, yerr=err, fmt="o", color=colours[e], ms=5, capsize=3, label=f"DEM e = {e:g}")
-            rows += [["dem", "dem", e, p, tt, ee] for p, tt, ee in pts]
+            rows += [["dem", "dem", e, p, tt, ee] for p, tt, ee in dem_pts]
     ax.set_xlabel(r"solid fraction $\phi$")
     ax.set_ylabel(r"$T/(\dot\gamma d)^2$")
     ax.set_title(f"Simple shear, k* = {kstar:.0e}: OpenFOAM KT (solid), MKT (dashed), DEM (points)", fontsize=9)
@@ -192,7 +194,7 @@ def regime_probe(out: Path, dem: list[dict]) -> Figure:
                               "the binary t_DEM; 1.5 (dotted) bounds the inertial regime, 2 (dashed) marks departure.")
 
 
-_MODEL_STYLE = {"dem": dict(ls="none", marker="o", ms=4, color="k", label="DEM"),
+_MODEL_STYLE: dict[str, dict[str, Any]] = {"dem": dict(ls="none", marker="o", ms=4, color="k", label="DEM"),
                 "kt": dict(ls="--", color="tab:blue", label="KT"),
                 "mkt": dict(ls="-", color="tab:red", label="MKT"),
                 "ekt": dict(ls="-.", color="tab:green", label="EKT")}
@@ -209,7 +211,7 @@ def plane_shear_profiles(out: Path, profiles: dict, U: float, H: float = 0.2) ->
             if prof is None:
                 continue
             style = _MODEL_STYLE[model]
-            for i, (values, name) in enumerate(((prof.T, "T"), (2 * prof.u / U, "2u/U"), (prof.phi, "phi"))):
+            for i, (values, _name) in enumerate(((prof.T, "T"), (2 * prof.u / U, "2u/U"), (prof.phi, "phi"))):
                 axes[i][j].plot(prof.y / H, values, **style)
             rows += [[e, model, y, u, T, p] for y, u, T, p in zip(prof.y, prof.u, prof.T, prof.phi)]
         axes[0][j].set_title(f"e = {e:g}")
@@ -317,7 +319,8 @@ def stiffness_scan(out: Path, dem: list[dict], phi: float, e: float) -> Figure:
     kt = simple_shear(phi, e, "kt").T_star
     mkt = [simple_shear(phi, e, "mkt", kstar=k) for k in kstars]
     fig, ax = plt.subplots(figsize=(6.0, 4.2))
-    ax.axhline(kt, color="tab:blue", ls="--", label="KT")
+    if kt is not None:  # KT has a steady state for every e < 1
+        ax.axhline(kt, color="tab:blue", ls="--", label="KT")
     steady = [(k, s.T_star) for k, s in zip(kstars, mkt) if s.steady]
     if steady:
         ax.loglog(*zip(*steady), "-", color="tab:red", label=r"MKT, $t_c = t_{DEM}$")
@@ -377,7 +380,7 @@ def dilute_reference(out: Path, dem: list[dict]) -> Figure:
     from pydriver.theory.dilute_usf import grad_over_navier_stokes
 
     fig, ax = plt.subplots(figsize=(6.0, 4.2))
-    rows = []
+    rows: list[list[object]] = []
     ratios = dem_over_kt(dem)
     colours = dict(zip(ratios, plt.cm.viridis(np.linspace(0.0, 0.9, max(1, len(ratios))))))
     for e, pts in ratios.items():

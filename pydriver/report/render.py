@@ -8,6 +8,7 @@ seen along z (x across, y up), walls grey and free particles coloured by their s
 from __future__ import annotations
 
 import os
+from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -43,14 +44,14 @@ def read_section(vtu: str | Path, thickness_in_d: float = 1.0) -> Section:
     return Section(pos[keep], radius[keep], wall[keep], np.linalg.norm(vel[keep], axis=1), phi)
 
 
-def render_sections(frames: list[tuple[str, str | Path]], png: str | Path, window: tuple[int, int] = (1200, 600)
+def render_sections(frames: Sequence[tuple[str, str | Path]], png: str | Path, window: tuple[int, int] = (1200, 600)
                     ) -> list[Section]:
     """Render one panel per (title, vtu) side by side into png; return the sections drawn."""
     import pyvista as pv
 
     pv.OFF_SCREEN = True
     sections = [read_section(vtu) for _, vtu in frames]
-    plotter = pv.Plotter(off_screen=True, shape=(1, len(frames)), window_size=window)
+    plotter = pv.Plotter(off_screen=True, shape=(1, len(frames)), window_size=list(window))
     vmax = max((float(s.speed[~s.wall].max()) for s in sections if np.any(~s.wall)), default=1.0)
     for i, ((title, _), sec) in enumerate(zip(frames, sections)):
         plotter.subplot(0, i)

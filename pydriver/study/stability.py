@@ -16,7 +16,7 @@ import sys
 import time
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import Any, Literal, cast
 
 from pydriver.report.stability_table import summary_markdown
 from pydriver.study.sweeps import Case, read_result, run_case_here
@@ -121,12 +121,19 @@ def _theory_note(corner: Corner) -> TheoryNote:
         return TheoryNote(f"theory refuses: {exc}")
 
 
+def _continuum(corner: Corner) -> Literal["kt", "mkt", "ekt"]:
+    """The corner's model as the closures name it (theory_note sends the DEM's corners elsewhere)."""
+    if corner.model not in ("kt", "mkt", "ekt"):
+        raise ValueError(f"{corner.label}: model {corner.model!r} is not a continuum model")
+    return cast(Literal["kt", "mkt", "ekt"], corner.model)
+
+
 def _shear_note(corner: Corner) -> TheoryNote:
     from pydriver.theory.homogeneous import minimum_kstar, simple_shear
 
     p = corner.params
     kstar = p.get("kstar", 1e5) if corner.model == "mkt" else None
-    state = simple_shear(p["phi"], p["e"], corner.model, kstar=kstar)
+    state = simple_shear(p["phi"], p["e"], _continuum(corner), kstar=kstar)
     if state.steady:
         return TheoryNote(f"theory: T* = {state.T_star:.6g}", True)
     note = f"theory: {state.reason}"
@@ -139,9 +146,9 @@ def _cooling_note(corner: Corner) -> TheoryNote:
     from pydriver.theory import closures, homogeneous
     from pydriver.foam import scenes
 
-    q = scenes.resolve("cooling", corner.model, dict(corner.params))
+    q: dict[str, Any] = scenes.resolve("cooling", corner.model, dict(corner.params))
     mat = closures.Granular(d=q["d"], rho=q["rho"], e=q["e"])
-    hist = homogeneous.cooling(q["phi"], mat, q["T0"], q["end_time"], corner.model, t_c=q.get("t_c", 0.0))
+    hist = homogeneous.cooling(q["phi"], mat, q["T0"], q["end_time"], _continuum(corner), t_c=q.get("t_c", 0.0))
     return TheoryNote(f"theory (scipy ODE): T_end = {hist.T[-1]:.6g}", True)  # a cooling has no runaway
 
 
@@ -151,14 +158,14 @@ def _bvp_note(corner: Corner) -> TheoryNote:
     from pydriver.foam import scenes
     from pydriver.theory.plane_shear_bvp import PlaneShearCase, solve
 
-    q = scenes.resolve("plane-shear", corner.model, dict(corner.params))
+    q: dict[str, Any] = scenes.resolve("plane-shear", corner.model, dict(corner.params))
     if q["e"] >= 1.0 and q["e_wall"] >= 1.0:
         return TheoryNote("theory: no dissipation anywhere (e = e_wall = 1): the shear heats without bound, "
                           "no steady state", False)
     key = (corner.model, q["e"], q["e_wall"], q["phi_mean"], q["specularity"], q["U"], q["H"], q["t_c"])
     if key not in _BVP_CACHE:
         mat = closures.Granular(d=q["d"], rho=q["rho"], e=q["e"])
-        sol = solve(PlaneShearCase(mat=mat, model=corner.model, t_c=q["t_c"], H=q["H"], U=q["U"],
+        sol = solve(PlaneShearCase(mat=mat, model=_continuum(corner), t_c=q["t_c"], H=q["H"], U=q["U"],
                                    phi_mean=q["phi_mean"], specularity=q["specularity"], e_wall=q["e_wall"]),
                     time_limit=20.0)
         _BVP_CACHE[key] = (TheoryNote(f"solve_bvp: T_core = {sol.T_core:.6g}, phi_core = {sol.phi_core:.4f}", True)

@@ -177,8 +177,8 @@ def load_sweep(path: str | Path) -> Sweep:
 
 def sweep_from_dict(data: dict[str, Any], source: str = "<python>") -> Sweep:
     if "case" in data:  # a template case folder instead of a scene: pydriver.study.backends.CaseBackend
-        template, grid = CaseBackend.load(data, source)
-        sweep = Sweep(template, ("case",), grid, "case", source)
+        template, entries = CaseBackend.load(data, source)
+        sweep = Sweep(template, ("case",), entries, "case", source)
         check_count(sweep)
         return sweep
     unknown = set(data) - {"scene", "model", "parameters", "points", "backend"}
@@ -254,7 +254,7 @@ def check_count(sweep: Sweep) -> None:
                              f"at most {MAX_CASES} cases per sweep (one folder each): split it over several sweep files")
     if count > WARN_CASES:
         warnings.warn(f"{sweep.source}: {count} cases, one folder and one result file each (more than "
-                      f"{WARN_CASES}); at most {MAX_CASES} are allowed")
+                      f"{WARN_CASES}); at most {MAX_CASES} are allowed", stacklevel=2)
 
 
 def _check_sizes(sweep: Sweep) -> None:
@@ -404,6 +404,8 @@ def _stop_workers(pool: ProcessPoolExecutor) -> None:
 
     pool.shutdown(wait=False, cancel_futures=True)
     for child in multiprocessing.active_children():
+        if child.pid is None:  # not started
+            continue
         try:
             os.kill(child.pid, signal.SIGINT)
         except (ProcessLookupError, TypeError):
@@ -452,7 +454,8 @@ def run_case(case: Case, case_dir: Path) -> dict[str, Any]:
             if built is not None:
                 record["identity"] = built.identity  # scene.identity(numerics) of the scene the backend built
             if built is not None and "built" in inspect.signature(backend.run).parameters:
-                outputs = backend.run(case.scene, case.model, dict(case.params), work, built=built)
+                outputs = backend.run(  # type: ignore[call-arg]  # `built` only where run takes it (checked)
+                    case.scene, case.model, dict(case.params), work, built=built)
             else:  # a backend (a test's, a user's subclass) whose run builds for itself
                 outputs = backend.run(case.scene, case.model, dict(case.params), work)
         # paths inside the work folder are reported where they will be after the rename below

@@ -5,13 +5,14 @@ from __future__ import annotations
 import json
 import math
 
-from pydriver.theory.homogeneous import simple_shear
+from pydriver.theory.closures import G0Form, KForm, MuForm
+from pydriver.theory.homogeneous import Model, simple_shear
 
 MKT_DEFAULT_KSTAR = 1e5  # the paper's simple-shear stiffness, used when MKT is asked without a contact time
 
 
-def print_simple_shear(phi: float, e: float, model: str, kstar: float | None, tc_gammadot: float | None,
-                       g0_form: str, mu_form: str, k_form: str, as_json: bool) -> bool:
+def print_simple_shear(phi: float, e: float, model: Model, kstar: float | None, tc_gammadot: float | None,
+                       g0_form: G0Form, mu_form: MuForm, k_form: KForm, as_json: bool) -> bool:
     """Print T*, p*, tau*, mu and K (or why there is no steady state); True when a steady state exists."""
     if model == "mkt" and kstar is None and tc_gammadot is None:
         kstar = MKT_DEFAULT_KSTAR

@@ -32,9 +32,11 @@ def reduced_shear_rate_squared(e: float | np.ndarray, order: Order = "grad") -> 
     zeta = (5.0 / 12.0) * (1.0 - e**2)
     nu_eta = (3.0 - e) * (1.0 + e) / 4.0
     if order == "grad":
-        return 1.5 * zeta * nu_eta**2 / (nu_eta - zeta)
+        grad: np.ndarray = 1.5 * zeta * nu_eta**2 / (nu_eta - zeta)
+        return grad
     if order == "navier-stokes":
-        return 1.5 * zeta * (nu_eta - 0.5 * zeta)
+        ns: np.ndarray = 1.5 * zeta * (nu_eta - 0.5 * zeta)
+        return ns
     raise ValueError(f"order = {order!r} is not known: allowed grad, navier-stokes")
 
 
@@ -42,10 +44,12 @@ def temperature_star(phi: float | np.ndarray, e: float | np.ndarray, order: Orde
     """T / (gammadot d)^2 of dilute steady simple shear at the given order (T per unit mass, <C^2>/3)."""
     phi = check_phi(phi)
     e = check_range("e", e, 0.0, 1.0)  # e = 1 excluded: no steady state
-    return 25.0 * math.pi / (9216.0 * phi**2 * reduced_shear_rate_squared(e, order))
+    T_star: np.ndarray = 25.0 * math.pi / (9216.0 * phi**2 * reduced_shear_rate_squared(e, order))
+    return T_star
 
 
 def grad_over_navier_stokes(e: float | np.ndarray) -> np.ndarray:
     """T_Grad / T_NS of dilute simple shear: how far the Navier-Stokes temperature (the kinetic theory's
     dilute end) lies above the Grad-order one at the same e."""
-    return reduced_shear_rate_squared(e, "navier-stokes") / reduced_shear_rate_squared(e, "grad")
+    ratio: np.ndarray = reduced_shear_rate_squared(e, "navier-stokes") / reduced_shear_rate_squared(e, "grad")
+    return ratio

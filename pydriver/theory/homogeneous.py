@@ -11,7 +11,7 @@ from __future__ import annotations
 import math
 import sys
 from dataclasses import asdict, dataclass
-from typing import Literal
+from typing import Any, Literal
 
 import numpy as np
 from scipy.integrate import solve_ivp
@@ -44,7 +44,7 @@ class SimpleShearState:
     T_star_kt: float         # the classical-KT value at the same (phi, e), for reference
     reason: str | None = None
 
-    def as_dict(self) -> dict:
+    def as_dict(self) -> dict[str, Any]:
         return asdict(self)
 
 
@@ -136,13 +136,14 @@ def _refuse_overflow(phi: float, e: float, mat: Granular) -> None:
 
 def _log_tau_peak(k_form: KForm) -> float:
     """ln tau_c where s^2 K(s) peaks (d ln K / d ln tau_c = -2): the edge of the stable branch."""
-    return brentq(lambda lt: _dlnK_dlntau(math.exp(lt), k_form) + 2.0, -20.0, 10.0, xtol=1e-14)
+    return float(brentq(lambda lt: _dlnK_dlntau(math.exp(lt), k_form) + 2.0, -20.0, 10.0, xtol=1e-14))
 
 
 def _runaway_limit(k_form: KForm) -> float:
     """tau_c at the peak of s^2 K(s): a steady state needs tau_c(T_KT) below s^2 K at the peak."""
     tau_peak = math.exp(_log_tau_peak(k_form))
-    return tau_peak * float(closures.k_of_tau(tau_peak, k_form)) ** 0.5
+    limit: float = tau_peak * float(closures.k_of_tau(tau_peak, k_form)) ** 0.5
+    return limit
 
 
 def _mkt_root(phi: float, tau: float, s_kt: float, mat: Granular, k_form: KForm) -> float | None:
@@ -168,7 +169,7 @@ def _mkt_root_bracketed(phi: float, tau: float, s_kt: float, mat: Granular, k_fo
         return None
     if balance(s_kt) >= 0.0:
         return s_kt
-    return brentq(balance, s_kt, s_peak, xtol=1e-15, rtol=4 * np.finfo(float).eps)
+    return float(brentq(balance, s_kt, s_peak, xtol=1e-15, rtol=4 * np.finfo(float).eps))
 
 
 def minimum_kstar(phi: float, e: float, g0_form: G0Form = "torquato", mu_form: MuForm = "gd99",
@@ -228,10 +229,12 @@ def haff_ratio(t_over_tE0: np.ndarray | float, e: float) -> np.ndarray:
     """Haff's law, the exact KT solution: T/T0 = [1 + (1-e^2)(1+3c*/32) t/(3 t_E0)]^-2 (docs/model.md section 5.2),
     with t_E0 the collision time of eq. 9 at T0."""
     rate = (1.0 - e**2) * (1.0 + 3.0 * float(closures.c_star(e)) / 32.0) / 3.0
-    return 1.0 / (1.0 + rate * np.asarray(t_over_tE0, dtype=float)) ** 2
+    ratio: np.ndarray = 1.0 / (1.0 + rate * np.asarray(t_over_tE0, dtype=float)) ** 2
+    return ratio
 
 
 def haff_temperature(t: np.ndarray | float, phi: float, mat: Granular, T0: float) -> np.ndarray:
     """Haff's law in SI units: T(t) for a gas of solid fraction phi starting at T0."""
     t_e0 = 1.0 / float(closures.collision_rate(phi, T0, mat.d, mat.g0_form))
-    return T0 * haff_ratio(np.asarray(t, dtype=float) / t_e0, mat.e)
+    T: np.ndarray = T0 * haff_ratio(np.asarray(t, dtype=float) / t_e0, mat.e)
+    return T

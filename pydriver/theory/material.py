@@ -77,7 +77,8 @@ class SizeDistribution:
                                  "particles diverges at d -> 0, diameters of zero")
         d_max = self.d50 / 0.5 ** (1.0 / self.spread)
         # fluids evaluates d**(n) at d = 0 for the moments: start a hair above it (no mass there for m > 3)
-        return fpsd.PSDGatesGaudinSchuhman(d_characteristic=d_max, m=self.spread, d_min=d_max * 1e-12)
+        return fpsd.PSDGatesGaudinSchuhman(  # type: ignore[no-untyped-call]  # fluids leaves it unannotated
+            d_characteristic=d_max, m=self.spread, d_min=d_max * 1e-12)
 
     def support(self) -> tuple[float, float]:
         """An interval of ln d holding all but ~1e-19 of both the mass and the number distribution."""
@@ -165,8 +166,9 @@ def describe(spec: SizeDistribution, sample: np.ndarray | None = None) -> SizeSu
     cov = std / mean
     single = cov <= POLYDISPERSE_COV
     note = "" if single else (
-        f"polydisperse beyond one diameter: number CoV {cov:.2f} > {POLYDISPERSE_COV} (span {(d90 - d10) / d50:.2f}); "
-        "the continuum's d32 result leaves out size segregation and the temperatures of the sizes apart")
+        f"polydisperse beyond one diameter: number CoV {cov:.2f} > {POLYDISPERSE_COV} "
+        f"(span {(d90 - d10) / d50:.2f}); the continuum's d32 result leaves out size segregation and the "
+        "temperatures of the sizes apart")
     extra: dict[str, Any] = {}
     if sample is not None:
         sample = np.asarray(sample, dtype=float)
@@ -190,7 +192,7 @@ def sample_diameters(spec: SizeDistribution, n: int, rng: np.random.Generator) -
     dist = spec.fluids()
     ln_d, cum = _number_cumulative(spec, dist)
     keep = np.concatenate([[True], np.diff(cum) > 0])  # a strictly increasing cumulative to invert
-    d = np.exp(np.interp(rng.random(int(n)), cum[keep], ln_d[keep]))
+    d: np.ndarray = np.exp(np.interp(rng.random(int(n)), cum[keep], ln_d[keep]))
     d50 = float(dist.dn(0.5))
     if d.size and not float(d.min()) > MIN_DIAMETER_RATIO * d50:
         key, value = ("psd_table", spec.table) if spec.form == "table" else ("psd_spread", spec.spread)

@@ -37,7 +37,7 @@ import math
 import time
 import warnings
 from dataclasses import dataclass, field
-from typing import Literal
+from typing import Any, Literal
 
 import numpy as np
 from scipy.integrate import solve_bvp
@@ -152,7 +152,7 @@ class PlaneShearSolution:
     n_nodes: int = 0
     Q: np.ndarray = field(default_factory=lambda: np.empty(0))   # kappa dT/dy + kappa_phi dphi/dy = -q_y, W/m^2
     M: np.ndarray = field(default_factory=lambda: np.empty(0))   # (1/H) int_0^y phi dy
-    segments: tuple = ()                     # branches of the segments solved (split at phi = 0.49, Torquato)
+    segments: tuple[str, ...] = ()           # branches of the segments solved (split at phi = 0.49, Torquato)
     sol: object = None                       # scipy's result on the solved (segmented, scaled) problem
 
     def raise_if_failed(self) -> "PlaneShearSolution":
@@ -177,16 +177,19 @@ def _dphip_dphi(phi: np.ndarray, mat: Granular) -> np.ndarray:
     phi = np.asarray(phi, dtype=float)
 
     def f(x: np.ndarray) -> np.ndarray:
-        return x * mat.coefficients(x).p_star
+        phip: np.ndarray = x * mat.coefficients(x).p_star
+        return phip
 
     if mat.g0_form != "torquato":
         h = np.minimum.reduce([np.full_like(phi, 1e-4), (PHI_MAX - phi) / 40.0, phi / 10.0])
-        return (8.0 * (f(phi + h) - f(phi - h)) - (f(phi + 2 * h) - f(phi - 2 * h))) / (12.0 * h)
+        central: np.ndarray = (8.0 * (f(phi + h) - f(phi - h)) - (f(phi + 2 * h) - f(phi - 2 * h))) / (12.0 * h)
+        return central
     high = phi >= _TORQUATO_SWITCH
     h = np.where(high, np.minimum(1e-4, (PHI_MAX - phi) / 40.0), np.minimum(1e-4, phi / 10.0))
     s = np.where(high, 1.0, -1.0)
     f0, f1, f2, f3, f4 = (f(phi + s * k * h) for k in range(5))
-    return s * (-25.0 * f0 + 48.0 * f1 - 36.0 * f2 + 16.0 * f3 - 3.0 * f4) / (12.0 * h)
+    one_sided: np.ndarray = s * (-25.0 * f0 + 48.0 * f1 - 36.0 * f2 + 16.0 * f3 - 3.0 * f4) / (12.0 * h)
+    return one_sided
 
 
 @dataclass(frozen=True)
@@ -228,9 +231,10 @@ def critical_phi(e: float, g0_form: str = "torquato", mu_form: str = "gd99") -> 
     mat = Granular(e=e, g0_form=g0_form, mu_form=mu_form)  # type: ignore[arg-type]
     case = PlaneShearCase(mat=mat)
 
-    def ratio(phi):
+    def ratio(phi: float | np.ndarray) -> np.ndarray:
         loc = _local(np.atleast_1d(phi), np.ones(np.size(phi)), case)
-        return loc.kappa_eff / loc.kappa
+        r: np.ndarray = loc.kappa_eff / loc.kappa
+        return r
 
     grid = np.linspace(0.01, PHI_MAX - 1e-4, 2000)
     r = ratio(grid)
@@ -269,11 +273,11 @@ class _Problem:
                    if case.mat.g0_form == "torquato" else case.mat)
         self.seg_case = tuple(dataclasses.replace(case, mat=low_mat) if b == "low" else case for b in branches)
 
-    def bounds(self, p: np.ndarray):
+    def bounds(self, p: np.ndarray) -> tuple[list[float], list[float]]:
         cuts = [0.0, *list(np.asarray(p[1:], dtype=float)), self.y_end]
         return cuts[:-1], cuts[1:]
 
-    def state(self, Yk: np.ndarray, k: int = 0):
+    def state(self, Yk: np.ndarray, k: int = 0) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         c = self.case
         u = c.U * Yk[0]
         T = np.maximum(self.Ts * Yk[1], 1e-12 * self.Ts)
@@ -308,7 +312,7 @@ class _Problem:
             out[5 * k:5 * k + 5] = (b[k] - a[k]) * self._rhs(Y[5 * k:5 * k + 5], S, k)
         return out
 
-    def wall_terms(self, Yw: np.ndarray, u_wall: float, k: int):
+    def wall_terms(self, Yw: np.ndarray, u_wall: float, k: int) -> tuple[float, float, float]:
         c = self.seg_case[k]
         u, T, phi, Q = self.state(Yw[:, None], k)
         loc = _local(phi, T, c, self.mu_blend)
@@ -339,7 +343,7 @@ class _Problem:
         return np.array(res)
 
     # ---- the solution as functions of the scaled position yhat in [0, y_end]
-    def evaluate(self, res, yhat: np.ndarray) -> np.ndarray:
+    def evaluate(self, res: Any, yhat: np.ndarray) -> np.ndarray:
         yhat = np.asarray(yhat, dtype=float)
         a, b = self.bounds(res.p)
         out = np.empty((5, yhat.size))
@@ -351,7 +355,7 @@ class _Problem:
                 out[:, m] = res.sol(xi)[5 * k:5 * k + 5]
         return out
 
-    def nodes(self, res):
+    def nodes(self, res: Any) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """(yhat, Y, segment index) at the collocation nodes, interfaces kept once."""
         a, b = self.bounds(res.p)
         ys, Ys, ks = [], [], []
@@ -362,7 +366,7 @@ class _Problem:
             ks.append(np.full(ys[-1].size, k))
         return np.concatenate(ys), np.concatenate(Ys, axis=1), np.concatenate(ks)
 
-    def physical(self, Y: np.ndarray, ks: np.ndarray):
+    def physical(self, Y: np.ndarray, ks: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         u, T, phi, Q = (np.empty(Y.shape[1]) for _ in range(4))
         for k in range(self.K + 1):
             m = ks == k
@@ -370,7 +374,7 @@ class _Problem:
         return u, T, phi, Q
 
 
-def uniform_guess(case: PlaneShearCase):
+def uniform_guess(case: PlaneShearCase) -> tuple[float, float, float]:
     """The uniform-state estimate: phi = phi_mean, homogeneous-shear T, JJ slip. Returns (gammadot, T, u_slip).
 
     Exact steady solution of KT when the wall heat balance G = D holds (see tests): eta gammadot = F u_sl
@@ -438,25 +442,27 @@ def _guess_from(prev: "PlaneShearSolution", case: PlaneShearCase, domain: Domain
                   n_segments=len(prev.segments))
 
 
-def _branches_for(guess: _Guess, mat: Granular):
+def _branches_for(guess: _Guess, mat: Granular) -> tuple[tuple[str, ...], list[float]]:
     """Segments (branches, interface positions) from the crossings of phi = 0.49 in the guess."""
     if mat.g0_form != "torquato":
         return ("any",), []
     phi = guess.Y[2]
     side = phi >= _TORQUATO_SWITCH
     idx = np.nonzero(side[1:] != side[:-1])[0]
-    cuts = []
+    cuts: list[float] = []
     for i in idx:
         y0, y1, f0, f1 = guess.yhat[i], guess.yhat[i + 1], phi[i] - _TORQUATO_SWITCH, phi[i + 1] - _TORQUATO_SWITCH
         cuts.append(float(y0 - f0 * (y1 - y0) / (f1 - f0)) if f1 != f0 else float(y0))
     # a crossing within a hair of an end or another crossing is dropped (its segment would be empty)
-    kept, last = [], 0.0
+    kept: list[float] = []
+    last = 0.0
     end = guess.yhat[-1]
     for c_ in cuts:
         if c_ - last > 1e-4 * end and end - c_ > 1e-4 * end:
             kept.append(c_)
             last = c_
-    branches, cur = [], bool(side[0])
+    branches: list[str] = []
+    cur = bool(side[0])
     for _ in range(len(kept) + 1):
         branches.append("high" if cur else "low")
         cur = not cur
@@ -466,7 +472,7 @@ def _branches_for(guess: _Guess, mat: Granular):
     return tuple(branches), kept
 
 
-def _mesh_for(guess: _Guess, prob: _Problem, cuts: list[float], n_points: int):
+def _mesh_for(guess: _Guess, prob: _Problem, cuts: list[float], n_points: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """solve_bvp's (x, Y, p) for the segmented problem, interpolating the guess onto each segment.
 
     The common mesh xi in [0, 1] is uniform, plus (for a guess from a solution) the guess's own nodes mapped
@@ -499,7 +505,7 @@ def _mesh_for(guess: _Guess, prob: _Problem, cuts: list[float], n_points: int):
     return xi, Y, p
 
 
-def _guess_from_result(prob: _Problem, res) -> _Guess:
+def _guess_from_result(prob: _Problem, res: Any) -> _Guess:
     yhat, Y, ks = prob.nodes(res)
     G = Y.copy()
     G[2] = np.clip(G[2], _PHI_FLOOR, 0.63)
@@ -507,7 +513,7 @@ def _guess_from_result(prob: _Problem, res) -> _Guess:
     return _Guess(yhat, G, float(prob.Ss * res.p[0]), from_solution=True, xi=res.x, n_segments=prob.K + 1)
 
 
-def _consistent(prob: _Problem, res) -> bool:
+def _consistent(prob: _Problem, res: Any) -> bool:
     """Each segment stays on its side of phi = 0.49 (else the segmentation is redone)."""
     for k, br in enumerate(prob.branches):
         phi = res.y[5 * k + 2]
@@ -519,7 +525,8 @@ def _consistent(prob: _Problem, res) -> bool:
     return all(bk > ak for ak, bk in zip(a, b))
 
 
-def _run_bvp(prob: _Problem, guess: _Guess, cuts, n_points, tol, max_nodes):
+def _run_bvp(prob: _Problem, guess: _Guess, cuts: list[float], n_points: int, tol: float, max_nodes: int) -> Any:
+    """scipy's solve_bvp result (scipy ships no types: Any), or None when the solve raised."""
     x, Y, p = _mesh_for(guess, prob, cuts, n_points)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", RuntimeWarning)
@@ -531,15 +538,15 @@ def _run_bvp(prob: _Problem, guess: _Guess, cuts, n_points, tol, max_nodes):
 
 
 def _attempt(case: PlaneShearCase, domain: Domain, guess: _Guess, tol: float, max_nodes: int, n_points: int,
-             phi_crit: float, coarse_first: bool, mu_blend: float = 1.0):
+             phi_crit: float, coarse_first: bool, mu_blend: float = 1.0) -> PlaneShearSolution | None:
     """Segment, solve, re-segment if the crossings moved; returns a packaged solution or None."""
     last = None
     if coarse_first:
         # Collocation across the kink at phi = 0.49 stalls near 1e-3. The coarse pass solves a regularised
         # problem instead: closures frozen at phi = 0.49 above it ("low" branch, Carnahan-Starling g0),
         # which is smooth, converges from the uniform state and locates the crossings well enough.
-        branches = ("low",) if case.mat.g0_form == "torquato" else ("any",)
-        prob = _Problem(case, domain, branches, mu_blend)
+        coarse: tuple[str, ...] = ("low",) if case.mat.g0_form == "torquato" else ("any",)
+        prob = _Problem(case, domain, coarse, mu_blend)
         res = _run_bvp(prob, guess, [], n_points, max(tol, 1e-4), min(max_nodes, 5000))
         if res is not None and np.all(np.isfinite(res.y)) and np.all(np.isfinite(res.p)):
             guess = _guess_from_result(prob, res)
@@ -560,7 +567,7 @@ def _attempt(case: PlaneShearCase, domain: Domain, guess: _Guess, tol: float, ma
     return _package(case, domain, last[1], last[0], tol, phi_crit)
 
 
-def _package(case: PlaneShearCase, domain: Domain, res, prob: _Problem, tol: float,
+def _package(case: PlaneShearCase, domain: Domain, res: Any, prob: _Problem, tol: float,
              phi_crit: float) -> PlaneShearSolution:
     """Turn scipy's result into a PlaneShearSolution with the physical checks."""
     yhat, Y, ks = prob.nodes(res)
@@ -582,8 +589,10 @@ def _package(case: PlaneShearCase, domain: Domain, res, prob: _Problem, tol: flo
         mid = prob.evaluate(res, np.array([0.5]))[:, 0]
         T_core, phi_core = float(mid[1] * prob.Ts), float(mid[2])
     status, msgs = "converged", []
-    locs = [_local(*prob.state(Y[:, ks == k], k)[2:0:-1], prob.seg_case[k], prob.mu_blend)
-            for k in range(prob.K + 1)]
+    locs = []
+    for k in range(prob.K + 1):
+        _, T_k, phi_k, _ = prob.state(Y[:, ks == k], k)
+        locs.append(_local(phi_k, T_k, prob.seg_case[k], prob.mu_blend))
     keff_ratio = float(min(np.min(lc.kappa_eff / lc.kappa) for lc in locs))
     pressure = np.concatenate([lc.pressure for lc in locs])
     if not res.success:
@@ -626,7 +635,8 @@ def _package(case: PlaneShearCase, domain: Domain, res, prob: _Problem, tol: flo
                               segments=prob.branches, sol=res)
 
 
-def energy_balance_error(case, u, T, phi, Q, S, res, prob, domain) -> float:
+def energy_balance_error(case: PlaneShearCase, u: np.ndarray, T: np.ndarray, phi: np.ndarray, Q: np.ndarray,
+                         S: float, res: Any, prob: _Problem, domain: Domain) -> float:
     """Relative error of the exact global balance  S U = int_0^H Gamma dy + D_0 + D_H + (J_0 - J_H).
 
     Derivation: integrate dQ/dy = Gamma - S du/dy over [0, H]: Q(H) - Q(0) = int Gamma - S (u(H) - u(0)).
@@ -651,7 +661,7 @@ def energy_balance_error(case, u, T, phi, Q, S, res, prob, domain) -> float:
         D0 = float(walls.wall_dissipation(phi[0], T[0], c.mat, c.wall_restitution, c.wall_form))
         DH = float(walls.wall_dissipation(phi[-1], T[-1], c.mat, c.wall_restitution, c.wall_form))
 
-    def J(i, k):
+    def J(i: int, k: int) -> float:
         if c.energy_bc == "total":
             return 0.0
         loc = _local(np.atleast_1d(phi[i]), np.atleast_1d(T[i]), prob.seg_case[k], prob.mu_blend)
@@ -699,7 +709,8 @@ def _solve(case: PlaneShearCase, n_points: int = 201, tol: float = 1e-8, domain:
     phi_crit = critical_phi(float(case.mat.e), case.mat.g0_form, case.mat.mu_form)
     stage_nodes = min(max_nodes, 5000)
 
-    def try_from(c, start, nodes=max_nodes, blend=1.0):
+    def try_from(c: PlaneShearCase, start: PlaneShearSolution | None, nodes: int = max_nodes,
+                 blend: float = 1.0) -> PlaneShearSolution | None:
         pc = critical_phi(float(c.mat.e), c.mat.g0_form, c.mat.mu_form)   # of the stage's own closure
         if start is None:
             return _attempt(c, domain, _uniform_guess(c, domain, n_points), tol, nodes, n_points,
@@ -712,7 +723,7 @@ def _solve(case: PlaneShearCase, n_points: int = 201, tol: float = 1e-8, domain:
         half = solve(case, n_points, tol, "half", max_nodes, None, continuation, max_steps, time_limit)
         if half.converged:
             initial = half
-    tried = []
+    tried: list[PlaneShearSolution | None] = []
     if initial is not None and initial.y.size:
         tried.append(try_from(case, initial, stage_nodes if continuation else max_nodes))
         if tried[-1] is not None and tried[-1].converged:
@@ -730,7 +741,7 @@ def _solve(case: PlaneShearCase, n_points: int = 201, tol: float = 1e-8, domain:
     mfix = case.mat.mu_form != "gd99"
     gd_mat = dataclasses.replace(case.mat, mu_form="gd99")
 
-    def stage(knob: str, s: float):
+    def stage(knob: str, s: float) -> tuple[PlaneShearCase, float]:
         """(case, blend) of a stage: knob "psi" (gd99, KT, phi0, log-Psi marched from psi0), "phi" (gd99, KT),
         "mu" (KT, blend s), "tc" (t_c = s t_c)."""
         if knob == "psi":
@@ -749,6 +760,7 @@ def _solve(case: PlaneShearCase, n_points: int = 201, tol: float = 1e-8, domain:
     knobs = (["psi"] if psi0 != case.specularity else []) + ["phi"] + (["mu"] if mfix else []) \
         + (["tc"] if case.model == "mkt" else [])
     b0 = 1.0
+    current: PlaneShearSolution | None
     if initial is not None and initial.converged and initial.case == stage("phi", 1.0)[0]:
         current = initial   # e.g. the gd99 KT solution of the same case: march only mu and t_c from it
         knobs = [k for k in knobs if k not in ("psi", "phi")]
@@ -784,7 +796,8 @@ def _solve(case: PlaneShearCase, n_points: int = 201, tol: float = 1e-8, domain:
                          f"the final solve from the last continuation stage failed: {why}")
 
 
-def _stalled(case, current, trial, knob, s, phi_crit, out_of_time, time_limit) -> PlaneShearSolution:
+def _stalled(case: PlaneShearCase, current: PlaneShearSolution, trial: PlaneShearSolution | None, knob: str,
+             s: float, phi_crit: float, out_of_time: bool, time_limit: float) -> PlaneShearSolution:
     last = trial.message if trial is not None else "solve_bvp raised"
     status = trial.status if trial is not None and trial.status != "converged" else "not_converged"
     why = f"time limit {time_limit:g} s" if out_of_time else "step too small"
@@ -844,15 +857,16 @@ def _table(argv: list[str] | None = None) -> int:
     print(f"{'e':>5} {'Psi':>4} {'walls':>6} {'model':>5} {'t_c[s]':>9} {'status':>14} {'phi_core':>8} "
           f"{'T_core[m2/s2]':>13} {'slip[m/s]':>9} {'S[Pa]':>9} {'P[Pa]':>9} {'time':>6}")
     for e in (0.9, 0.95):
-        mat = Granular(e=e, mu_form=a.mu_form)  # type: ignore[arg-type]
+        mat = Granular(e=e, mu_form=a.mu_form)
         k_n = a.kstar * mat.rho * mat.d**3 * (0.2 / 0.2) ** 2
         t_dem = float(lsd_contact_time(k_n, e, mat))
         for psi in (0.1, 0.5):
             for form in walls.WALL_FORMS:
                 kt = None
-                for model, t_c in (("kt", 0.0), ("mkt", t_dem)):
+                runs: tuple[tuple[Model, float], ...] = (("kt", 0.0), ("mkt", t_dem))
+                for model, t_c in runs:
                     c = PlaneShearCase(mat=mat, model=model, t_c=t_c, phi_mean=a.phi_mean, specularity=psi,
-                                       wall_form=form, energy_bc=a.energy_bc)  # type: ignore[arg-type]
+                                       wall_form=form, energy_bc=a.energy_bc)
                     t0 = time.monotonic()
                     s = solve(c, initial=kt, time_limit=a.time_limit)
                     kt = s if model == "kt" and s.converged else kt

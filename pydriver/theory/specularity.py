@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+from typing import Any
 
 from scipy.optimize import brentq
 
@@ -15,7 +16,7 @@ from pydriver.theory.walls import check_specularity
 
 
 def fit_specularity(case: PlaneShearCase, target_slip: float, bracket: tuple[float, float] = (0.01, 1.0),
-                    xtol: float = 1e-6, n_points: int = 101, **solve_kwargs) -> tuple[float, PlaneShearSolution]:
+                    xtol: float = 1e-6, n_points: int = 101, **solve_kwargs: Any) -> tuple[float, PlaneShearSolution]:
     """Specularity Psi for which the plane-shear BVP gives the wall slip |u_sl| = target_slip (m/s).
 
     `case` is a pydriver.theory.plane_shear_bvp.PlaneShearCase (its own specularity is ignored); the slip of
@@ -31,10 +32,10 @@ def fit_specularity(case: PlaneShearCase, target_slip: float, bracket: tuple[flo
     target = float(check_range("target_slip", target_slip, 0.0, math.inf))
     if target >= case.U / 2.0:
         raise ParameterError("target_slip", target_slip, f"(0, U/2 = {case.U / 2.0:g})")
-    cache: dict[float, object] = {}
-    previous = [None]
+    cache: dict[float, PlaneShearSolution] = {}
+    previous: list[PlaneShearSolution | None] = [None]
 
-    def run(psi: float):
+    def run(psi: float) -> PlaneShearSolution:
         if psi not in cache:
             sol = solve(dataclasses.replace(case, specularity=psi), n_points=n_points,
                         initial=previous[0], **solve_kwargs)
@@ -51,6 +52,6 @@ def fit_specularity(case: PlaneShearCase, target_slip: float, bracket: tuple[flo
     if f_lo * f_hi > 0.0:
         raise ValueError(f"target slip {target:g} m/s is outside the slip range "
                          f"[{run(hi).slip_velocity:g}, {run(lo).slip_velocity:g}] m/s of specularity in {bracket}")
-    log_psi = brentq(residual, math.log(lo), math.log(hi), xtol=xtol)
+    log_psi = float(brentq(residual, math.log(lo), math.log(hi), xtol=xtol))
     psi = math.exp(log_psi)
     return psi, run(psi)

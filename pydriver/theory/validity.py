@@ -37,7 +37,7 @@ def _tau_c_for_k(k: float, k_form: KForm) -> float:
     hi = 1.0
     while float(closures.k_of_tau(hi, k_form)) > k and hi < 1e6:
         hi *= 2.0
-    return brentq(lambda t: float(closures.k_of_tau(t, k_form)) - k, 0.0, hi, xtol=1e-14)
+    return float(brentq(lambda t: float(closures.k_of_tau(t, k_form)) - k, 0.0, hi, xtol=1e-14))
 
 
 def contact_time_for(T_star: float, phi: float, e: float, kstar: float | None = None,
@@ -45,6 +45,8 @@ def contact_time_for(T_star: float, phi: float, e: float, kstar: float | None = 
                      k_form: KForm = "exponential") -> ContactTimeFit:
     """The gammadot t_c for which MKT's steady T* equals T_star (and t_c / t_DEM when kstar is given)."""
     kt = simple_shear(phi, e, "kt", g0_form=g0_form, mu_form=mu_form)
+    if kt.T_star is None:  # e = 1: KT itself has no steady state
+        return ContactTimeFit(T_star, math.nan, math.nan, math.nan, False, f"KT has no steady state: {kt.reason}")
     t_kt = float(kt.T_star)
     if not (math.isfinite(T_star) and T_star > 0):
         return ContactTimeFit(T_star, t_kt, math.nan, math.nan, False, "no measured T*")

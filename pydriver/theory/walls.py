@@ -46,7 +46,7 @@ from pydriver.theory.closures import Granular, g0
 from pydriver.theory.validation import PHI_MAX, ParameterError, check_phi, check_range, check_restitution
 
 WallForm = Literal["mfix", "paper"]
-WALL_FORMS: tuple[str, ...] = ("mfix", "paper")
+WALL_FORMS: tuple[WallForm, ...] = ("mfix", "paper")
 PHI_C = 0.636  # packing fraction of the Johnson-Jackson wall terms (the paper's phi_c)
 
 _F_PREFACTOR = math.pi * math.sqrt(3.0) / (6.0 * PHI_C)
@@ -67,9 +67,8 @@ def wall_contact_factor(phi: float | np.ndarray, mat: Granular, form: WallForm =
     """chi_w: g0(phi) ("mfix") or 1/[1 - (phi/phi_c)^(1/3)] ("paper"). Refuses phi outside (0, 0.636)."""
     _check_form(form)
     p = check_phi(phi)
-    if form == "mfix":
-        return g0(p, mat.g0_form)
-    return 1.0 / (1.0 - np.cbrt(p / PHI_C))
+    chi: np.ndarray = g0(p, mat.g0_form) if form == "mfix" else 1.0 / (1.0 - np.cbrt(p / PHI_C))
+    return chi
 
 
 def friction_coefficient(phi: float | np.ndarray, T: float | np.ndarray, mat: Granular,
@@ -78,21 +77,24 @@ def friction_coefficient(phi: float | np.ndarray, T: float | np.ndarray, mat: Gr
     psi = check_specularity(specularity)
     T = check_range("T", T, 0.0, math.inf, low_open=False)
     chi = wall_contact_factor(phi, mat, form)
-    return _F_PREFACTOR * psi * mat.rho * np.asarray(phi, dtype=float) * chi * np.sqrt(T)
+    F: np.ndarray = _F_PREFACTOR * psi * mat.rho * np.asarray(phi, dtype=float) * chi * np.sqrt(T)
+    return F
 
 
 def wall_traction(phi: float | np.ndarray, T: float | np.ndarray, u_slip: float | np.ndarray, mat: Granular,
                   specularity: float = 0.1, form: WallForm = "mfix") -> np.ndarray:
     """Tangential traction of the wall on the medium, -F u_sl (Pa); u_sl = u_medium - u_wall."""
     u_slip = check_range("u_slip", u_slip, -math.inf, math.inf)
-    return -friction_coefficient(phi, T, mat, specularity, form) * u_slip
+    traction: np.ndarray = -friction_coefficient(phi, T, mat, specularity, form) * u_slip
+    return traction
 
 
 def slip_generation(phi: float | np.ndarray, T: float | np.ndarray, u_slip: float | np.ndarray, mat: Granular,
                     specularity: float = 0.1, form: WallForm = "mfix") -> np.ndarray:
     """G = F |u_sl|^2 (W/m^2), the pseudo-thermal energy the slipping wall feeds in (eq. 25 with |u_sl|^2)."""
     u_slip = check_range("u_slip", u_slip, -math.inf, math.inf)
-    return friction_coefficient(phi, T, mat, specularity, form) * u_slip**2
+    G: np.ndarray = friction_coefficient(phi, T, mat, specularity, form) * u_slip**2
+    return G
 
 
 def wall_dissipation(phi: float | np.ndarray, T: float | np.ndarray, mat: Granular,
@@ -104,15 +106,17 @@ def wall_dissipation(phi: float | np.ndarray, T: float | np.ndarray, mat: Granul
     ew = check_restitution(mat.e if e_wall is None else e_wall, "e_wall")
     T = check_range("T", T, 0.0, math.inf, low_open=False)
     chi = wall_contact_factor(phi, mat, form)
-    return _D_PREFACTOR * (1.0 - ew**2) * mat.rho * np.asarray(phi, dtype=float) * chi * T**1.5
+    D: np.ndarray = _D_PREFACTOR * (1.0 - ew**2) * mat.rho * np.asarray(phi, dtype=float) * chi * T**1.5
+    return D
 
 
 def net_wall_heat_flux(phi: float | np.ndarray, T: float | np.ndarray, u_slip: float | np.ndarray, mat: Granular,
                        specularity: float = 0.1, e_wall: float | None = None,
                        form: WallForm = "mfix") -> np.ndarray:
     """G - D (W/m^2): the heat flux INTO the medium at the wall (paper eq. 23: -n.q = D - G, n into the medium)."""
-    return (slip_generation(phi, T, u_slip, mat, specularity, form)
-            - wall_dissipation(phi, T, mat, e_wall, form))
+    net: np.ndarray = (slip_generation(phi, T, u_slip, mat, specularity, form)
+                       - wall_dissipation(phi, T, mat, e_wall, form))
+    return net
 
 
 __all__ = ["PHI_C", "PHI_MAX", "WALL_FORMS", "WallForm", "check_specularity", "wall_contact_factor",

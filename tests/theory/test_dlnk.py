@@ -49,7 +49,7 @@ def test_dlnK_dT_of_the_field_against_finite_difference(form: str) -> None:
             tau = t_c * float(closures.collision_rate(phi, T, d))
             h = 1e-5 * T
 
-            def lnK(t: float) -> float:
+            def lnK(t: float, phi: float = phi) -> float:
                 return math.log(float(closures.contact_correction(phi, t, d, t_c, "torquato", form)))
 
             fd = (lnK(T + h) - lnK(T - h)) / (2.0 * h)
