@@ -278,12 +278,19 @@ def _k(k: float) -> str:
 
 def threshold_reading(e: float, within_at: dict[float, dict[float, bool | None]],
                       grid_phis: dict[float, Sequence[float]]) -> str:
+    """threshold()'s sentence."""
+    return threshold(e, within_at, grid_phis)[1]
+
+
+def threshold(e: float, within_at: dict[float, dict[float, bool | None]],
+              grid_phis: dict[float, Sequence[float]]) -> tuple[str, str]:
     """The smallest k* from which MKT is within 2 sigma of the DEM at every phi <= 0.57, at one e.
 
     within_at: k* -> phi -> within (True/False; None: the DEM point has no error bar); grid_phis: k* -> the
     grid's phi at this e (a grid phi without a stored point is missing). A k* holds where every phi <= 0.57
     there is stored and within; it fails where any stored one is not; else it is open. The threshold is the
-    smallest k* such that it and every stiffer k* hold."""
+    smallest k* such that it and every stiffer k* hold. Returns (kind, sentence), kind "holds" (a threshold
+    found), "none" (none in the range), "open" (not decided yet) or "empty"."""
     ks = sorted(set(within_at) | set(grid_phis))
     status: dict[float, str] = {}
     why: dict[float, str] = {}
@@ -304,7 +311,7 @@ def threshold_reading(e: float, within_at: dict[float, dict[float, bool | None]]
         else:
             status[k] = "holds"
     if not status:
-        return f"e = {e:g}: no k* with points at phi <= {PAPER_MKT_LIMIT_PHI:g}."
+        return "empty", f"e = {e:g}: no k* with points at phi <= {PAPER_MKT_LIMIT_PHI:g}."
     ks = sorted(status)
     held = []
     for k in reversed(ks):
@@ -315,14 +322,14 @@ def threshold_reading(e: float, within_at: dict[float, dict[float, bool | None]]
     if not held:
         top = ks[-1]
         if status[top] == "fails":
-            return f"e = {e:g}: none in the range: at the stiffest k* = {_k(top)} MKT is {why[top]}."
-        return f"e = {e:g}: not decided yet: at the stiffest k* = {_k(top)} the DEM point is {why[top]}."
+            return "none", f"e = {e:g}: none in the range: at the stiffest k* = {_k(top)} MKT is {why[top]}."
+        return "open", f"e = {e:g}: not decided yet: at the stiffest k* = {_k(top)} the DEM point is {why[top]}."
     text = (f"e = {e:g}: from k* = {_k(held[-1])}: MKT is within 2 sigma of the DEM at every phi <= "
             f"{PAPER_MKT_LIMIT_PHI:g} at k* = {', '.join(_k(k) for k in reversed(held))}")
     if below is not None:
         text += (f"; at k* = {_k(below)} it is {why[below]}" if status[below] == "fails" else
                  f"; at k* = {_k(below)} the DEM point is {why[below]}, so the threshold may be lower")
-    return text + "."
+    return "holds", text + "."
 
 
 def boundary_reading(e: float, points: Sequence[MapPoint]) -> str:
@@ -340,10 +347,11 @@ def boundary_reading(e: float, points: Sequence[MapPoint]) -> str:
     return f"e = {e:g}: MKT is closer than KT " + "; ".join(parts) + "."
 
 
-def claim_reading(thresholds: dict[float, str]) -> str:
-    """Does the paper's claim (MKT with t_c = t_DEM matches the DEM up to phi = 0.57) hold anywhere?"""
-    holds = [e for e, s in sorted(thresholds.items()) if ": from k* = " in s]
-    open_ = [e for e, s in sorted(thresholds.items()) if "not decided yet" in s]
+def claim_reading(kinds: dict[float, str]) -> str:
+    """Does the paper's claim (MKT with t_c = t_DEM matches the DEM up to phi = 0.57) hold anywhere? kinds:
+    e -> threshold()'s kind."""
+    holds = [e for e, kind in sorted(kinds.items()) if kind == "holds"]
+    open_ = [e for e, kind in sorted(kinds.items()) if kind == "open"]
     if holds:
         text = ("The paper's claim, MKT with t_c = t_DEM within the DEM up to phi = 0.57, holds in the map at e = "
                 + ", ".join(f"{e:g}" for e in holds) + " (above the k* given)")
@@ -416,8 +424,8 @@ def boundary_segments(points: Sequence[MapPoint], grid: dict = GRID) -> list[tup
 
 def regime_figure(points: Sequence[MapPoint], png: str | os.PathLike, grid: dict = GRID) -> None:
     """The regime map: k* (log) against phi, one panel per e; each point coloured by its verdict and marked
-    with its t'/t_DEM; grid points not yet run as grey crosses; dashed, the boundary of the cells where MKT
-    is closer than KT (the 0.5 contour of that indicator on the (log10 k*, phi) grid)."""
+    with its t'/t_DEM; grid points not yet run as grey crosses; dashed, the boundary where MKT stops being
+    closer than KT (boundary_segments)."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -488,7 +496,7 @@ def render_page(rows: Sequence[dict[str, Any]], data_name: str, figure_name: str
             if p.e == e:
                 within_at.setdefault(p.kstar, {})[p.phi] = p.mkt_within
         grid_phis = {k: phis for k, (ees, phis) in grid.items() if e in ees}
-        thresholds[e] = threshold_reading(e, within_at, grid_phis)
+        thresholds[e] = threshold(e, within_at, grid_phis)
     counts = {v: sum(p.verdict == v for p in points) for v in VERDICTS}
     out = [f"# The k* map: KT, MKT and EKT against the DEM simple shear over stiffness", "",
            f"Rendered from `{data_name}` by `{command}`; do not edit by hand (docs/report.md, \"The k* map\"). "
@@ -507,8 +515,8 @@ def render_page(rows: Sequence[dict[str, Any]], data_name: str, figure_name: str
            f"## The threshold per e", "",
            f"The smallest k* from which MKT is within {SEPARATION_SIGMAS:g} sigma of the DEM at every phi <= "
            f"{PAPER_MKT_LIMIT_PHI:g} of the grid (and at every stiffer k*):", ""]
-    out += [f"- {thresholds[e]}" for e in es]
-    out += ["", claim_reading(thresholds), "", "## The regime map", "",
+    out += [f"- {thresholds[e][1]}" for e in es]
+    out += ["", claim_reading({e: kind for e, (kind, _) in thresholds.items()}), "", "## The regime map", "",
             f"![regime map]({figure_name})", "",
             "Each point coloured by its verdict and labelled with its measured t'/t_DEM (the mean contact time "
             "over the binary one); grey crosses: grid points not run yet; dashed: the boundary of the cells where "

@@ -89,13 +89,13 @@ def test_threshold_reading_flips() -> None:
 
 
 def test_claim_reading_flips() -> None:
-    holds = "e = 0.9: from k* = 1e6: MKT is within ..."
-    none = "e = 0.7: none in the range: ..."
-    open_ = "e = 0.99: not decided yet: ..."
-    assert "holds in the map at e = 0.9" in km.claim_reading({0.9: holds, 0.7: none})
-    text = km.claim_reading({0.7: none, 0.99: open_})
+    assert km.threshold(0.9, {1e7: {0.5: True, 0.57: True}}, {1e7: (0.5, 0.57)})[0] == "holds"
+    assert km.threshold(0.9, {1e7: {0.5: False, 0.57: True}}, {1e7: (0.5, 0.57)})[0] == "none"
+    assert km.threshold(0.9, {1e7: {0.5: True}}, {1e7: (0.5, 0.57)})[0] == "open"
+    assert "holds in the map at e = 0.9" in km.claim_reading({0.9: "holds", 0.7: "none"})
+    text = km.claim_reading({0.7: "none", 0.99: "open"})
     assert "holds nowhere in the map; undecided at e = 0.99 until the missing points are run." in text
-    assert km.claim_reading({0.7: none}).endswith("holds nowhere in the map.")
+    assert km.claim_reading({0.7: "none"}).endswith("holds nowhere in the map.")
 
 
 def _p(kstar, phi, verdict_args, tc=1.0):
