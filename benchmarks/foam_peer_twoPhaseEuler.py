@@ -13,11 +13,11 @@ measured on the same machine for the ratio.
 
 Homogeneous cooling (phi 0.3, the cooling default before the one scene model) is a state both solvers reach:
 one 8 mm cell, closed (the peer's faces are walls, granularFoam's empty), uniform alpha 0.3 at rest,
-T0 = 1e-4, e = 0.9, the same 4000 time steps over 100 initial collision times, the same three outer passes per step and the Theta equation solved
-to round-off by both; the air's viscosity is 1e-12 so that drag takes no energy (Haff's law holds for both).
-Each T_end is checked against Haff's law with that solver's own dissipation coefficient (the stock one
-lacks GD's (1 + 3c*/32)); best of --repeats alternating runs, wall and CPU time of the solver process
-(start-up included; CPU time is the steadier figure on a shared machine).
+T0 = 1e-4, e = 0.9, the same 4000 time steps over 100 initial collision times, the same three outer passes per step
+and the Theta equation solved to round-off by both; the air's viscosity is 1e-12 so that drag takes no energy
+(Haff's law holds for both). Each T_end is checked against Haff's law with that solver's own dissipation
+coefficient (the stock one lacks GD's (1 + 3c*/32)); best of --repeats alternating runs, wall and CPU time of
+the solver process (start-up included; CPU time is the steadier figure on a shared machine).
 
     .venv/bin/python benchmarks/foam_peer_twoPhaseEuler.py cooling [--repeats 3]
 """

@@ -2,8 +2,9 @@
 twoPhaseEulerFoam on Debian's own fluidisedBed tutorial (6000 cells, dt 2e-4 s, from its initial bed).
 
 Per step = (ExecutionTime at the last step - at the first step) / (steps - 1), from the solver's log: CPU
-seconds of the solver process (OpenFOAM's ExecutionTime), mesh reading and start-up left out. The variants
-run alternately, best of --repeats each: the machine may be shared, and the best run is the one least disturbed. Not a test.
+seconds of the solver process (OpenFOAM's ExecutionTime), mesh reading and start-up left out. The variants run
+alternately, best of --repeats each: the machine may be shared, and the best run is the one least disturbed.
+Not a test.
 
     .venv/bin/python benchmarks/twophase_mkt_cost.py [--steps 50] [--repeats 3]
 """
