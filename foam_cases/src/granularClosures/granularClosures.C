@@ -13,9 +13,11 @@ Description
     dictionary's restitution; tc stays as the dictionary gives it).
 
     Output: one header line, then one line a point, columns separated by
-    blanks, each value with 17 significant digits. pressure, dpdphi, eta,
-    lambda, kappa and kappaPhi are closures::transport()'s, what the solver
-    uses (closures::correct).
+    blanks, each value with 17 significant digits. Each point is one
+    closures::evaluate (g0 and the Garzo-Dufty set computed once); pressure,
+    dpdphi, eta, lambda, kappa and kappaPhi are closures::transport()'s, what
+    the solver uses (closures::correct), and the dissipation columns the
+    selected dissipationModel's fields.
 \*---------------------------------------------------------------------------*/
 
 #include "argList.H"
@@ -24,6 +26,7 @@ Description
 #include "IFstream.H"
 #include "primitiveEntry.H"
 #include "granularClosures.H"
+#include "EKTDissipation.H"
 #include <cstdio>
 #include <limits>
 #include <fstream>
@@ -103,22 +106,29 @@ int main(int argc, char *argv[])
         const auto* cEkt =
             isA<granular::dissipationModels::EKT>(c.dissipation());
         const scalar nan = std::numeric_limits<scalar>::quiet_NaN();
-        const granular::coefficients s = c.dimensionless(phi);
-        // the transport coefficients as the solver gets them (closures::correct)
-        scalar p, dpdphi, eta, lambda, kappa, kappaPhi;
-        c.transport(phi, T, p, dpdphi, eta, lambda, kappa, kappaPhi);
+        // the closures evaluated once at this point, as the solver gets
+        // them (closures::correct evaluates the cells the same way)
+        const granular::closureState s
+        (
+            c.evaluate(scalarField(1, phi), scalarField(1, T))
+        );
+        const scalarField du(1, divU);
+        const granular::transportFields t(c.transport(s));
+        const granular::dissipationModel& diss = c.dissipation();
         std::printf
         (
             "%.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g"
             " %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g"
             " %.17g %.17g %.17g %.17g %.17g %.17g %.17g\n",
-            phi, e, T, divU, s.g0, s.dg0, s.cStar, s.pStar, s.etaStar,
-            s.gammaStar, s.kappaStar, s.muStar, s.zetaStar,
-            p, dpdphi, eta, lambda, kappa, kappaPhi,
-            c.dissipationKT(phi, T), c.collisionRate(phi, T), c.K(phi, T),
-            c.dlnKdT(phi, T), cEkt ? cEkt->length(phi) : nan,
-            cEkt ? cEkt->Gamma(phi, T, divU) : nan, c.dissipation(phi, T, divU),
-            c.dDissipationdT(phi, T, divU)
+            phi, e, T, divU, s.g0[0], s.dg0[0], s.gd.cStar, s.gd.pStar[0],
+            s.gd.etaStar[0], s.gd.gammaStar[0], s.gd.kappaStar[0],
+            s.gd.muStar[0], s.gd.zetaStar[0],
+            t.p[0], t.dpdphi[0], t.eta[0], t.lambda[0], t.kappa[0],
+            t.kappaPhi[0],
+            s.GammaKT()()[0], s.collisionRate()()[0], diss.K(s)()[0],
+            diss.dlnKdT(s)()[0], cEkt ? cEkt->length(s)()[0] : nan,
+            cEkt ? cEkt->Gamma(s, du)()[0] : nan, diss.Gamma(s, du)()[0],
+            diss.dGammadT(s, du)()[0]
         );
     }
     return 0;

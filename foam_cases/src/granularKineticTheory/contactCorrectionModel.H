@@ -7,15 +7,22 @@ Description
     times the collision frequency (docs/model.md section 3.2), selected by the entry
     'KForm' (default exponential) of model MKT:
         exponential     K = exp(-2 tau_c)
-        luding          K = exp(psi(x)), x = sqrt(pi) tau_c
-        ludingPrinted   the same with x = sqrt(pi tau_c), as printed
-    psi(x) = -1.268 x + 0.01682 x^2 - 0.000578 x^3.
+        luding          Luding: K = exp(psi(x)), x = sqrt(pi) tau_c
+        ludingPrinted   LudingPrinted: the same with x = sqrt(pi tau_c), as printed
+    psi(x) = -1.268 x + 0.01682 x^2 - 0.000578 x^3 (granularFormulas.H).
+
+SourceFiles
+    contactCorrectionModel.C
+    contactCorrectionModels/exponentialContactCorrection.C
+    contactCorrectionModels/LudingContactCorrection.C
+    contactCorrectionModels/LudingPrintedContactCorrection.C
 \*---------------------------------------------------------------------------*/
 
 #ifndef granularContactCorrectionModel_H
 #define granularContactCorrectionModel_H
 
 #include "dictionary.H"
+#include "scalarField.H"
 #include "runTimeSelectionTables.H"
 
 namespace Foam
@@ -45,62 +52,12 @@ public:
 
     virtual ~contactCorrectionModel() = default;
 
-    //- K at tau_c
-    virtual scalar K(scalar tauC) const = 0;
+    //- K at every tau_c
+    virtual tmp<scalarField> K(const scalarField& tauC) const = 0;
 
-    //- d ln K/d ln tau_c
-    virtual scalar dlnKdlnTau(scalar tauC) const = 0;
+    //- d ln K/d ln tau_c at every tau_c
+    virtual tmp<scalarField> dlnKdlnTau(const scalarField& tauC) const = 0;
 };
-
-
-namespace contactCorrectionModels
-{
-
-class exponential
-:
-    public contactCorrectionModel
-{
-public:
-
-    TypeName("exponential");
-    explicit exponential(const dictionary& dict)
-    :
-        contactCorrectionModel(dict)
-    {}
-    scalar K(scalar tauC) const override;
-    scalar dlnKdlnTau(scalar tauC) const override;
-};
-
-
-class luding
-:
-    public contactCorrectionModel
-{
-public:
-
-    TypeName("luding");
-    explicit luding(const dictionary& dict) : contactCorrectionModel(dict) {}
-    scalar K(scalar tauC) const override;
-    scalar dlnKdlnTau(scalar tauC) const override;
-};
-
-
-class ludingPrinted
-:
-    public contactCorrectionModel
-{
-public:
-
-    TypeName("ludingPrinted");
-    explicit ludingPrinted(const dictionary& dict)
-    :
-        contactCorrectionModel(dict)
-    {}
-    scalar K(scalar tauC) const override;
-    scalar dlnKdlnTau(scalar tauC) const override;
-};
-
-} // End namespace contactCorrectionModels
 
 } // End namespace granular
 } // End namespace Foam

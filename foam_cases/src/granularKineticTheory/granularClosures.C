@@ -7,9 +7,6 @@
 #include "granularSelection.H"
 #include "IOdictionary.H"
 #include "Time.H"
-#include "mathematicalConstants.H"
-
-using namespace Foam::constant::mathematical;
 
 namespace Foam
 {
@@ -19,25 +16,13 @@ namespace granular
 }
 }
 
-// * * * * * * * * * * * * * * * Local helpers * * * * * * * * * * * * * * //
-
-namespace
-{
-    inline Foam::scalar sq(Foam::scalar x) { return x*x; }
-
-    const Foam::scalar sqrtPi = std::sqrt(Foam::constant::mathematical::pi);
-}
-
-
 // * * * * * * * * * * * * * * * * Constructors  * * * * * * * * * * * * * * //
 
 Foam::granular::closures::closures(const IOobject& io, const dictionary& dict)
 :
     regIOobject(io),
     dict_(dict),
-    d_(dimensionedScalar("d", dimLength, dict).value()),
-    rho_(0),
-    e_(0)
+    material_{dimensionedScalar("d", dimLength, dict).value(), 0, 0}
 {
     // the entries in the order the users meet them: model first
     if (!dict.found("model"))
@@ -46,15 +31,15 @@ Foam::granular::closures::closures(const IOobject& io, const dictionary& dict)
             << "entry 'model' is missing (in " << dict.name() << ")"
             << exit(FatalIOError);
     }
-    checkRange(dict, "d", d_, 0, GREAT, true, true);
-    rho_ = dimensionedScalar("rho", dimDensity, dict).value();
-    checkRange(dict, "rho", rho_, 0, GREAT, true, true);
-    e_ = dimensionedScalar("e", dimless, dict).value();
-    checkRange(dict, "e", e_, 0, 1, true, false);
+    checkRange(dict, "d", material_.d, 0, GREAT, true, true);
+    material_.rho = dimensionedScalar("rho", dimDensity, dict).value();
+    checkRange(dict, "rho", material_.rho, 0, GREAT, true, true);
+    material_.e = dimensionedScalar("e", dimless, dict).value();
+    checkRange(dict, "e", material_.e, 0, 1, true, false);
 
     radial_ = radialModel::New(dict);
     muStar_ = muStarModel::New(dict);
-    dissipation_ = dissipationModel::New(dict, *this);
+    dissipation_ = dissipationModel::New(dict, material_);
 }
 
 
@@ -108,182 +93,37 @@ Foam::granular::closures::New(const objectRegistry& db)
 
 // * * * * * * * * * * * * * * * Member Functions  * * * * * * * * * * * * * //
 
-Foam::scalar Foam::granular::closures::mass() const
-{
-    return rho_*pi*std::pow(d_, 3)/6.0;
-}
-
-
-Foam::scalar Foam::granular::closures::cStar(scalar e)
-{
-    return 32.0*(1.0 - e)*(1.0 - 2.0*sq(e))
-       /(81.0 - 17.0*e + 30.0*sq(e)*(1.0 - e));
-}
-
-
-Foam::granular::coefficients
-Foam::granular::closures::dimensionless(scalar phi) const
-{
-    return dimensionless(phi, e_);
-}
-
-
-Foam::granular::coefficients
-Foam::granular::closures::dimensionless(scalar phi, scalar e) const
-{
-    coefficients c;
-    const scalar chi = g0(phi);
-    const scalar dchi = dg0(phi);
-    const scalar cs = cStar(e);
-    c.g0 = chi;
-    c.dg0 = dchi;
-    c.cStar = cs;
-
-    const scalar pStar = 1.0 + 2.0*(1.0 + e)*phi*chi;
-    const scalar zeta0 = (5.0/12.0)*chi*(1.0 - sq(e))*(1.0 + 3.0*cs/32.0);
-    const scalar nuEta = chi*(1.0 - sq(1.0 - e)/4.0)*(1.0 - cs/64.0);
-    const scalar gammaStar =
-        (128.0/(5.0*pi))*sq(phi)*chi*(1.0 + e)*(1.0 - cs/32.0);
-    const scalar etaK =
-        (1.0 - 0.4*(1.0 + e)*(1.0 - 3.0*e)*phi*chi)/(nuEta - 0.5*zeta0);
-    const scalar etaStar =
-        etaK*(1.0 + 0.8*phi*chi*(1.0 + e)) + 0.6*gammaStar;
-    const scalar nuK =
-        (chi/3.0)*(1.0 + e)
-       *(1.0 + (33.0/16.0)*(1.0 - e) + (19.0 - 3.0*e)*cs/1024.0);
-    const scalar kappaK =
-        (2.0/3.0)
-       *(
-            1.0 + 0.5*(1.0 + pStar)*cs
-          + 0.6*phi*chi*sq(1.0 + e)
-           *(2.0*e - 1.0 + (0.5*(1.0 + e) - 5.0/(3.0*(1.0 + e)))*cs)
-        )/(nuK - 2.0*zeta0);
-    const scalar kappaStar =
-        kappaK*(1.0 + 1.2*phi*chi*(1.0 + e))
-      + (256.0/25.0)*(sq(phi)/pi)*chi*(1.0 + e)*(1.0 + 7.0*cs/32.0);
-
-    // The density derivative of the cooling rate: GD99 gives d ln chi/d phi,
-    // MFIX codes d chi/d phi (docs/model.md section 2.4)
-    const scalar dln = muStar_->densityDerivative(chi, dchi);
-    const scalar muK =
-        2.0*(
-            (1.0 + phi*dln)*zeta0*kappaK
-          + (pStar/3.0 + (2.0/3.0)*phi*(1.0 + e)*(chi + phi*dchi))*cs
-          - 0.8*phi*chi*(1.0 + 0.5*phi*dln)*(1.0 + e)
-           *(e*(1.0 - e) + 0.25*(4.0/3.0 + e*(1.0 - e))*cs)
-        )/(2.0*nuK - 3.0*zeta0);
-    const scalar muStar = muK*(1.0 + 1.2*phi*chi*(1.0 + e));
-    const scalar zetaStar =
-        (12.0/sqrtPi)*sq(phi)*chi*(1.0 - sq(e))*(1.0 + 3.0*cs/32.0);
-
-    c.pStar = pStar;
-    c.etaStar = etaStar;
-    c.gammaStar = gammaStar;
-    c.kappaStar = kappaStar;
-    c.muStar = muStar;
-    c.zetaStar = zetaStar;
-    return c;
-}
-
-
-Foam::scalar Foam::granular::closures::eta0(scalar T) const
-{
-    return 5.0*mass()/(16.0*std::pow(d_, 2))*std::sqrt(T/pi);
-}
-
-
-// The single-value accessors are transport() itself: one formula each, the
-// same numbers the solver uses (the granularClosures utility prints them)
-Foam::scalar Foam::granular::closures::pressure(scalar phi, scalar T) const
-{
-    scalar p, dpdphi, eta, lambda, kappa, kappaPhi;
-    transport(phi, T, p, dpdphi, eta, lambda, kappa, kappaPhi);
-    return p;
-}
-
-
-Foam::scalar Foam::granular::closures::dPressuredPhi
+Foam::granular::closureState Foam::granular::closures::evaluate
 (
-    scalar phi, scalar T
+    const scalarField& phi,
+    const scalarField& T
 ) const
 {
-    scalar p, dpdphi, eta, lambda, kappa, kappaPhi;
-    transport(phi, T, p, dpdphi, eta, lambda, kappa, kappaPhi);
-    return dpdphi;
+    return closureState(material_, phi, T, *radial_, *muStar_);
 }
 
 
-Foam::scalar Foam::granular::closures::shearViscosity
+Foam::granular::transportFields Foam::granular::closures::transport
 (
-    scalar phi, scalar T
+    const closureState& s
 ) const
 {
-    scalar p, dpdphi, eta, lambda, kappa, kappaPhi;
-    transport(phi, T, p, dpdphi, eta, lambda, kappa, kappaPhi);
-    return eta;
-}
-
-
-Foam::scalar Foam::granular::closures::bulkViscosity
-(
-    scalar phi, scalar T
-) const
-{
-    scalar p, dpdphi, eta, lambda, kappa, kappaPhi;
-    transport(phi, T, p, dpdphi, eta, lambda, kappa, kappaPhi);
-    return lambda;
-}
-
-
-Foam::scalar Foam::granular::closures::conductivity
-(
-    scalar phi, scalar T
-) const
-{
-    scalar p, dpdphi, eta, lambda, kappa, kappaPhi;
-    transport(phi, T, p, dpdphi, eta, lambda, kappa, kappaPhi);
-    return kappa;
-}
-
-
-Foam::scalar Foam::granular::closures::phiConductivity
-(
-    scalar phi, scalar T
-) const
-{
-    scalar p, dpdphi, eta, lambda, kappa, kappaPhi;
-    transport(phi, T, p, dpdphi, eta, lambda, kappa, kappaPhi);
-    return kappaPhi;
-}
-
-
-Foam::scalar Foam::granular::closures::dissipationKT
-(
-    scalar phi, scalar T
-) const
-{
-    return rho_*dimensionless(phi).zetaStar*std::pow(T, 1.5)/d_;
-}
-
-
-void Foam::granular::closures::transport
-(
-    scalar phi, scalar T,
-    scalar& p, scalar& dpdphi, scalar& eta, scalar& lambda,
-    scalar& kappa, scalar& kappaPhi
-) const
-{
-    const coefficients c = dimensionless(phi);
-    const scalar visc0 = eta0(T);
-    const scalar kappa0 = 3.75*visc0;
-    p = rho_*phi*T*c.pStar;
-    // d(phi p*)/dphi at fixed T: the only copy of dp/dphi
-    dpdphi =
-        rho_*T*(1.0 + 2.0*(1.0 + e_)*(2.0*phi*c.g0 + sq(phi)*c.dg0));
-    eta = visc0*c.etaStar;
-    lambda = visc0*c.gammaStar;
-    kappa = kappa0*c.kappaStar;
-    kappaPhi = T*kappa0*c.muStar/phi;
+    const scalar rho = material_.rho;
+    const scalar e = material_.e;
+    const scalarField& phi = s.phi;
+    const scalarField& T = s.T;
+    const scalarField visc0(s.eta0());
+    const scalarField kappa0(3.75*visc0);
+    return transportFields
+    {
+        rho*phi*T*s.gd.pStar,
+        // d(phi p*)/dphi at fixed T: the only copy of dp/dphi
+        rho*T*(1.0 + 2.0*(1.0 + e)*(2.0*phi*s.g0 + sqr(phi)*s.dg0)),
+        visc0*s.gd.etaStar,
+        visc0*s.gd.gammaStar,
+        kappa0*s.gd.kappaStar,
+        T*kappa0*s.gd.muStar/phi
+    };
 }
 
 
@@ -299,38 +139,36 @@ void Foam::granular::closures::correct
     volScalarField& kappaPhi
 ) const
 {
-    forAll(alpha, celli)
+    // the cells (patchi = -1), then every non-coupled patch
+    for (label patchi = -1; patchi < alpha.boundaryField().size(); ++patchi)
     {
-        transport
-        (
-            alpha[celli], max(Theta[celli], VSMALL),
-            p[celli], dpdalpha[celli], eta[celli], lambda[celli],
-            kappa[celli], kappaPhi[celli]
-        );
-    }
-    forAll(alpha.boundaryField(), patchi)
-    {
-        const fvPatchScalarField& ab = alpha.boundaryField()[patchi];
-        if (ab.coupled())
+        if (patchi >= 0 && alpha.boundaryField()[patchi].coupled())
         {
             continue;
         }
-        const fvPatchScalarField& Tb = Theta.boundaryField()[patchi];
-        scalarField& pb = p.boundaryFieldRef()[patchi];
-        scalarField& db = dpdalpha.boundaryFieldRef()[patchi];
-        scalarField& eb = eta.boundaryFieldRef()[patchi];
-        scalarField& lb = lambda.boundaryFieldRef()[patchi];
-        scalarField& kb = kappa.boundaryFieldRef()[patchi];
-        scalarField& kpb = kappaPhi.boundaryFieldRef()[patchi];
-        forAll(ab, facei)
+        const auto values = [patchi](const volScalarField& f)
+            -> const scalarField&
         {
-            transport
-            (
-                ab[facei], max(Tb[facei], VSMALL),
-                pb[facei], db[facei], eb[facei], lb[facei],
-                kb[facei], kpb[facei]
-            );
-        }
+            return patchi < 0
+                ? f.primitiveField()
+                : static_cast<const scalarField&>(f.boundaryField()[patchi]);
+        };
+        const auto ref = [patchi](volScalarField& f) -> scalarField&
+        {
+            return patchi < 0
+                ? f.primitiveFieldRef()
+                : static_cast<scalarField&>(f.boundaryFieldRef()[patchi]);
+        };
+        const transportFields t
+        (
+            transport(evaluate(values(alpha), max(values(Theta), VSMALL)))
+        );
+        ref(p) = t.p;
+        ref(dpdalpha) = t.dpdphi;
+        ref(eta) = t.eta;
+        ref(lambda) = t.lambda;
+        ref(kappa) = t.kappa;
+        ref(kappaPhi) = t.kappaPhi;
     }
     p.correctBoundaryConditions();
     dpdalpha.correctBoundaryConditions();
@@ -341,12 +179,47 @@ void Foam::granular::closures::correct
 }
 
 
-Foam::scalar Foam::granular::closures::collisionRate
+Foam::scalar Foam::granular::closures::shearViscosity
 (
     scalar phi, scalar T
 ) const
 {
-    return 12.0/d_*phi*g0(phi)*std::sqrt(T/pi);
+    return transport(evaluate(scalarField(1, phi), scalarField(1, T))).eta[0];
+}
+
+
+Foam::scalar Foam::granular::closures::dissipation
+(
+    scalar phi, scalar T, scalar divU
+) const
+{
+    return dissipation_->Gamma
+    (
+        evaluate(scalarField(1, phi), scalarField(1, T)),
+        scalarField(1, divU)
+    )()[0];
+}
+
+
+Foam::scalar Foam::granular::closures::dDissipationdT
+(
+    scalar phi, scalar T, scalar divU
+) const
+{
+    return dissipation_->dGammadT
+    (
+        evaluate(scalarField(1, phi), scalarField(1, T)),
+        scalarField(1, divU)
+    )()[0];
+}
+
+
+Foam::scalar Foam::granular::closures::dlnKdT(scalar phi, scalar T) const
+{
+    return dissipation_->dlnKdT
+    (
+        evaluate(scalarField(1, phi), scalarField(1, T))
+    )()[0];
 }
 
 

@@ -17,9 +17,13 @@ Description
     returns the same object afterwards (the solver and the Johnson-Jackson
     wall conditions share it: one read, one set of warnings).
 
-    The formulas mirror pydriver/theory/closures.py term by term (same
-    operation order), tested against it to 1e-12 relative
-    (tests/foam/test_closures.py through the granularClosures utility).
+    evaluate(phi, T) computes g0, dg0/dphi and the Garzo-Dufty set once
+    (a closureState, of the cells, a patch's faces or any points);
+    transport(state) and the dissipation model's fields read it. The
+    formulas live in granularFormulas.H (shared with twoPhaseMKT), mirror
+    pydriver/theory/closures.py term by term (same operation order) and are
+    tested against it to 1e-12 relative (tests/foam/test_closures.py
+    through the granularClosures utility).
 
     Units: SI; T is the granular temperature per unit mass (m^2/s^2);
     eta, kappa in Pa s (kg/m/s); Gamma in W/m^3.
@@ -47,6 +51,8 @@ Description
 #include "dictionary.H"
 #include "dimensionedScalar.H"
 #include "volFields.H"
+#include "granularFormulas.H"
+#include "closureState.H"
 #include "radialModel.H"
 #include "muStarModel.H"
 #include "dissipationModel.H"
@@ -56,12 +62,18 @@ namespace Foam
 namespace granular
 {
 
-//- Dimensionless Garzo-Dufty coefficients at one (phi, e)
-struct coefficients
+//- The transport coefficients at a closureState's points
+struct transportFields
 {
-    scalar g0, dg0, cStar;
-    scalar pStar, etaStar, gammaStar, kappaStar, muStar, zetaStar;
+    //- Particle pressure rho phi T p* (Pa) and dp/dphi at fixed T
+    scalarField p, dpdphi;
+    //- Shear and bulk viscosity (Pa s)
+    scalarField eta, lambda;
+    //- Conductivity kappa and kappa_phi = T kappa0 mu*/phi:
+    //  q = -kappa grad T - kappa_phi grad phi
+    scalarField kappa, kappaPhi;
 };
+
 
 class closures
 :
@@ -69,12 +81,9 @@ class closures
 {
     //- The dictionary read (granularProperties); must outlive the closures
     const dictionary& dict_;
-    scalar d_;
-    scalar rho_;
-    scalar e_;
+    material material_;
     autoPtr<radialModel> radial_;
     autoPtr<muStarModel> muStar_;
-    //- Constructed last: it may ask the closures for the material and g0
     autoPtr<dissipationModel> dissipation_;
 
 public:
@@ -91,51 +100,29 @@ public:
 
     // Access
     const dictionary& dict() const { return dict_; }
+    const material& mat() const { return material_; }
     const radialModel& radial() const { return *radial_; }
     const muStarModel& muStar() const { return *muStar_; }
     const dissipationModel& dissipation() const { return *dissipation_; }
     //- The name of the dissipation model (KT, MKT, EKT or a user's)
     const word& modelName() const { return dissipation_->type(); }
-    scalar d() const { return d_; }
-    scalar rho() const { return rho_; }
-    scalar e() const { return e_; }
+    scalar d() const { return material_.d; }
+    scalar rho() const { return material_.rho; }
+    scalar e() const { return material_.e; }
     //- The MKT cutoff time (0 for models without one)
     scalar tc() const { return dissipation_->tc(); }
-    scalar mass() const;
+    scalar mass() const { return material_.mass(); }
 
-    // Section 1
-    scalar g0(scalar phi) const { return radial_->g0(phi); }
-    scalar dg0(scalar phi) const { return radial_->g0prime(phi); }
+    // Evaluation (fields)
 
-    // Section 2
-    static scalar cStar(scalar e);
-    coefficients dimensionless(scalar phi) const;
-    coefficients dimensionless(scalar phi, scalar e) const;
+    //- g0, dg0/dphi and the Garzo-Dufty set at phi and T (T > 0), once
+    closureState evaluate(const scalarField& phi, const scalarField& T) const;
 
-    scalar eta0(scalar T) const;
-    //- The six transport coefficients one at a time: each is transport()'s
-    //  output (one formula, the one the solver uses through correct())
-    scalar pressure(scalar phi, scalar T) const;
-    //- dp/dphi at fixed T
-    scalar dPressuredPhi(scalar phi, scalar T) const;
-    scalar shearViscosity(scalar phi, scalar T) const;
-    scalar bulkViscosity(scalar phi, scalar T) const;
-    scalar conductivity(scalar phi, scalar T) const;
-    //- kappa_phi = T kappa0 mu*/phi: q = -kappa grad T - kappa_phi grad phi
-    scalar phiConductivity(scalar phi, scalar T) const;
-    //- Gamma with K = 1 (W/m^3)
-    scalar dissipationKT(scalar phi, scalar T) const;
+    //- The transport coefficients of an evaluation
+    transportFields transport(const closureState& s) const;
 
-    //- All transport coefficients at once (one dimensionless evaluation)
-    void transport
-    (
-        scalar phi, scalar T,
-        scalar& p, scalar& dpdphi, scalar& eta, scalar& lambda,
-        scalar& kappa, scalar& kappaPhi
-    ) const;
-
-    //- The transport fields from alpha and Theta, in the cells and on the
-    //  non-coupled patches; coupled patches evaluated
+    //- The transport fields from alpha and Theta (floored at VSMALL), in
+    //  the cells and on the non-coupled patches; coupled patches evaluated
     void correct
     (
         const volScalarField& alpha,
@@ -148,26 +135,16 @@ public:
         volScalarField& kappaPhi
     ) const;
 
-    // Section 3
-    scalar collisionRate(scalar phi, scalar T) const;
-    //- K(phi, T) of the dissipation model (1 for KT and EKT)
-    scalar K(scalar phi, scalar T) const { return dissipation_->K(phi, T); }
-    //- d ln K / dT at fixed phi
-    scalar dlnKdT(scalar phi, scalar T) const
-    {
-        return dissipation_->dlnKdT(phi, T);
-    }
+    // One point (the runaway scan, the utility's checks): each evaluates
+    // the closures once at (phi, T)
 
+    scalar shearViscosity(scalar phi, scalar T) const;
     //- The dissipation of the selected model (W/m^3)
-    scalar dissipation(scalar phi, scalar T, scalar divU = 0) const
-    {
-        return dissipation_->Gamma(phi, T, divU);
-    }
+    scalar dissipation(scalar phi, scalar T, scalar divU = 0) const;
     //- Its derivative with respect to T at fixed phi, divU
-    scalar dDissipationdT(scalar phi, scalar T, scalar divU = 0) const
-    {
-        return dissipation_->dGammadT(phi, T, divU);
-    }
+    scalar dDissipationdT(scalar phi, scalar T, scalar divU = 0) const;
+    //- d ln K / dT at fixed phi
+    scalar dlnKdT(scalar phi, scalar T) const;
 
     //- Nothing to write: the closures are read, never written
     bool writeData(Ostream&) const override { return true; }

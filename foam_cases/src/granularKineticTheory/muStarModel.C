@@ -1,6 +1,5 @@
 #include "muStarModel.H"
 #include "granularSelection.H"
-#include "addToRunTimeSelectionTable.H"
 
 namespace Foam
 {
@@ -8,14 +7,6 @@ namespace granular
 {
     defineTypeNameAndDebug(muStarModel, 0);
     defineRunTimeSelectionTable(muStarModel, dictionary);
-
-namespace muStarModels
-{
-    defineTypeNameAndDebug(gd99, 0);
-    addToRunTimeSelectionTable(muStarModel, gd99, dictionary);
-    defineTypeNameAndDebug(mfix, 0);
-    addToRunTimeSelectionTable(muStarModel, mfix, dictionary);
-}
 }
 }
 

@@ -6,14 +6,20 @@ Description
     The form of mu_k* (the grad-phi heat flux coefficient, docs/model.md section 2.4),
     selected by the entry 'muForm' (default gd99). The forms differ in the
     density derivative of the cooling rate that enters mu_k:
-        gd99   d ln chi/d phi  (Garzo-Dufty 1999)
-        mfix   d chi/d phi     (as MFIX codes it; docs/model.md section 2.4)
+        gd99   GarzoDufty: d ln chi/d phi  (Garzo-Dufty 1999)
+        mfix   MFIX:       d chi/d phi     (as MFIX codes it; docs/model.md section 2.4)
+
+SourceFiles
+    muStarModel.C
+    muStarModels/GarzoDuftyMuStar.C
+    muStarModels/MFIXMuStar.C
 \*---------------------------------------------------------------------------*/
 
 #ifndef granularMuStarModel_H
 #define granularMuStarModel_H
 
 #include "dictionary.H"
+#include "scalarField.H"
 #include "runTimeSelectionTables.H"
 
 namespace Foam
@@ -44,43 +50,12 @@ public:
     virtual ~muStarModel() = default;
 
     //- The density derivative in mu_k from chi = g0 and dchi = dg0/dphi
-    virtual scalar densityDerivative(scalar chi, scalar dchi) const = 0;
+    virtual tmp<scalarField> densityDerivative
+    (
+        const scalarField& chi,
+        const scalarField& dchi
+    ) const = 0;
 };
-
-
-namespace muStarModels
-{
-
-class gd99
-:
-    public muStarModel
-{
-public:
-
-    TypeName("gd99");
-    explicit gd99(const dictionary& dict) : muStarModel(dict) {}
-    scalar densityDerivative(scalar chi, scalar dchi) const override
-    {
-        return dchi/chi;
-    }
-};
-
-
-class mfix
-:
-    public muStarModel
-{
-public:
-
-    TypeName("mfix");
-    explicit mfix(const dictionary& dict) : muStarModel(dict) {}
-    scalar densityDerivative(scalar, scalar dchi) const override
-    {
-        return dchi;
-    }
-};
-
-} // End namespace muStarModels
 
 } // End namespace granular
 } // End namespace Foam

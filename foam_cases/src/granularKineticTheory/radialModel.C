@@ -1,6 +1,6 @@
 #include "radialModel.H"
+#include "granularFields.H"
 #include "granularSelection.H"
-#include "addToRunTimeSelectionTable.H"
 
 namespace Foam
 {
@@ -8,33 +8,7 @@ namespace granular
 {
     defineTypeNameAndDebug(radialModel, 0);
     defineRunTimeSelectionTable(radialModel, dictionary);
-
-namespace radialModels
-{
-    defineTypeNameAndDebug(torquato, 0);
-    addToRunTimeSelectionTable(radialModel, torquato, dictionary);
-    defineTypeNameAndDebug(carnahanStarling, 0);
-    addToRunTimeSelectionTable(radialModel, carnahanStarling, dictionary);
 }
-}
-}
-
-
-namespace
-{
-    // Every expression as pydriver/theory/closures.py computes it
-    inline Foam::scalar csG0(Foam::scalar p)
-    {
-        return (2.0 - p)/(2.0*std::pow(1.0 - p, 3));
-    }
-
-    inline Foam::scalar csG0prime(Foam::scalar p)
-    {
-        return (5.0 - 2.0*p)/(2.0*std::pow(1.0 - p, 4));
-    }
-
-    // (2-0.49)/(2(1-0.49)^3), as Python computes it
-    const Foam::scalar g0AtSwitch = csG0(Foam::granular::phiSwitch);
 }
 
 
@@ -53,107 +27,41 @@ Foam::granular::radialModel::New(const dictionary& dict)
 Foam::tmp<Foam::volScalarField>
 Foam::granular::radialModel::g0(const volScalarField& alpha) const
 {
-    tmp<volScalarField> tg
+    return volField
     (
-        new volScalarField
-        (
-            IOobject("g0", alpha.time().timeName(), alpha.mesh()),
-            alpha.mesh(),
-            dimensionedScalar(dimless, Zero),
-            "calculated"
-        )
+        "g0", dimless, alpha,
+        [this](const scalarField& a) { return g0(a); }
     );
-    volScalarField& g = tg.ref();
-    forAll(g, celli)
-    {
-        g[celli] = g0(alpha[celli]);
-    }
-    forAll(g.boundaryField(), patchi)
-    {
-        scalarField& gb = g.boundaryFieldRef()[patchi];
-        const scalarField& ab = alpha.boundaryField()[patchi];
-        forAll(gb, facei)
-        {
-            gb[facei] = g0(ab[facei]);
-        }
-    }
-    return tg;
 }
 
 
 Foam::tmp<Foam::volScalarField>
 Foam::granular::radialModel::g0prime(const volScalarField& alpha) const
 {
-    tmp<volScalarField> tg
+    return volField
     (
-        new volScalarField
-        (
-            IOobject("g0prime", alpha.time().timeName(), alpha.mesh()),
-            alpha.mesh(),
-            dimensionedScalar(dimless, Zero),
-            "calculated"
-        )
+        "g0prime", dimless, alpha,
+        [this](const scalarField& a) { return g0prime(a); }
     );
-    volScalarField& g = tg.ref();
-    forAll(g, celli)
+}
+
+
+Foam::scalar Foam::granular::radialModel::g0(const scalar phi) const
+{
+    return g0(scalarField(1, phi))()[0];
+}
+
+
+void Foam::granular::radialModel::checkPhi(const UList<scalar>& phi)
+{
+    for (const scalar p : phi)
     {
-        g[celli] = g0prime(alpha[celli]);
-    }
-    forAll(g.boundaryField(), patchi)
-    {
-        scalarField& gb = g.boundaryFieldRef()[patchi];
-        const scalarField& ab = alpha.boundaryField()[patchi];
-        forAll(gb, facei)
+        if (!(p > 0 && p < phiMax))
         {
-            gb[facei] = g0prime(ab[facei]);
+            FatalErrorInFunction
+                << "g0: phi = " << p << " is out of range: allowed (0, "
+                << phiMax << ") (the radial distribution diverges at random"
+                << " close packing)" << exit(FatalError);
         }
     }
-    return tg;
-}
-
-
-void Foam::granular::radialModel::badPhi(scalar phi)
-{
-    FatalErrorInFunction
-        << "g0: phi = " << phi << " is out of range: allowed (0, " << phiMax
-        << ") (the radial distribution diverges at random close packing)"
-        << exit(FatalError);
-    ::abort();  // not reached: exit() above ends the run
-}
-
-
-Foam::scalar Foam::granular::radialModels::torquato::g0(scalar p) const
-{
-    checkPhi(p);
-    if (p < phiSwitch)
-    {
-        return csG0(p);
-    }
-    return g0AtSwitch*(phiMax - phiSwitch)/(phiMax - p);
-}
-
-
-Foam::scalar Foam::granular::radialModels::torquato::g0prime(scalar p) const
-{
-    checkPhi(p);
-    if (p < phiSwitch)
-    {
-        return csG0prime(p);
-    }
-    return g0AtSwitch*(phiMax - phiSwitch)/std::pow(phiMax - p, 2);
-}
-
-
-Foam::scalar Foam::granular::radialModels::carnahanStarling::g0(scalar p) const
-{
-    checkPhi(p);
-    return csG0(p);
-}
-
-
-Foam::scalar
-Foam::granular::radialModels::carnahanStarling::g0prime(scalar p) const
-{
-    checkPhi(p);
-    return csG0prime(p);
 }

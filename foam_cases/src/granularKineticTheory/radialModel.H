@@ -6,11 +6,18 @@ Description
     The radial distribution function at contact g0(phi) and its derivative
     (docs/model.md section 1), selected by the entry 'g0Form' of granularProperties
     (default torquato), as the stock kineticTheoryModels::radialModel:
-        torquato          Carnahan-Starling below phi = 0.49, Torquato's pole
-                          form g0(0.49)(phi_max - 0.49)/(phi_max - phi) above
-        carnahanStarling  (2 - phi)/(2 (1 - phi)^3)
-    A user library adds a form with addToRunTimeSelectionTable(radialModel,
-    <class>, dictionary).
+        torquato          Torquato: Carnahan-Starling below phi = 0.49, the
+                          pole form g0(0.49)(phi_max - 0.49)/(phi_max - phi) above
+        carnahanStarling  CarnahanStarling: (2 - phi)/(2 (1 - phi)^3)
+    (the formulas: granularFormulas.H). A model returns fields: of the cells,
+    of a patch's faces, or of any list of points; the volScalarField forms
+    evaluate the cells and every patch. A user library adds a form with
+    addToRunTimeSelectionTable(radialModel, <class>, dictionary).
+
+SourceFiles
+    radialModel.C
+    radialModels/TorquatoRadial.C
+    radialModels/CarnahanStarlingRadial.C
 \*---------------------------------------------------------------------------*/
 
 #ifndef granularRadialModel_H
@@ -19,18 +26,12 @@ Description
 #include "dictionary.H"
 #include "volFields.H"
 #include "runTimeSelectionTables.H"
+#include "granularFormulas.H"
 
 namespace Foam
 {
 namespace granular
 {
-
-//- Random close packing: g0 (Torquato) diverges here
-static const scalar phiMax = 0.636;
-//- Above this g0 is finite but steep: said in the log
-static const scalar phiNearPacking = 0.62;
-//- Torquato's switch from Carnahan-Starling to the pole form
-static const scalar phiSwitch = 0.49;
 
 class radialModel
 {
@@ -54,65 +55,26 @@ public:
 
     virtual ~radialModel() = default;
 
-    //- g0 at phi
-    virtual scalar g0(scalar phi) const = 0;
+    //- g0 at every phi (FatalError outside (0, phiMax))
+    virtual tmp<scalarField> g0(const scalarField& phi) const = 0;
 
-    //- dg0/dphi at phi
-    virtual scalar g0prime(scalar phi) const = 0;
+    //- dg0/dphi at every phi (FatalError outside (0, phiMax))
+    virtual tmp<scalarField> g0prime(const scalarField& phi) const = 0;
 
-    //- FatalError unless 0 < phi < phiMax (g0 diverges at random close
-    //  packing; beyond it every form returns garbage), naming the value
-    static void checkPhi(scalar phi)
-    {
-        if (!(phi > 0 && phi < phiMax))
-        {
-            badPhi(phi);
-        }
-    }
-
-    [[noreturn]] static void badPhi(scalar phi);
-
-    //- g0 of a field, in the cells and on every patch
+    //- g0 of alpha, in the cells and on every patch
     tmp<volScalarField> g0(const volScalarField& alpha) const;
 
-    //- dg0/dalpha of a field, in the cells and on every patch
+    //- dg0/dalpha of alpha, in the cells and on every patch
     tmp<volScalarField> g0prime(const volScalarField& alpha) const;
+
+    //- g0 at one phi
+    scalar g0(const scalar phi) const;
+
+    //- FatalError unless 0 < phi < phiMax everywhere (g0 diverges at random
+    //  close packing; beyond it every form returns garbage), naming the
+    //  first value outside
+    static void checkPhi(const UList<scalar>& phi);
 };
-
-
-namespace radialModels
-{
-
-class torquato
-:
-    public radialModel
-{
-public:
-
-    TypeName("torquato");
-
-    explicit torquato(const dictionary& dict) : radialModel(dict) {}
-
-    scalar g0(scalar phi) const override;
-    scalar g0prime(scalar phi) const override;
-};
-
-
-class carnahanStarling
-:
-    public radialModel
-{
-public:
-
-    TypeName("carnahanStarling");
-
-    explicit carnahanStarling(const dictionary& dict) : radialModel(dict) {}
-
-    scalar g0(scalar phi) const override;
-    scalar g0prime(scalar phi) const override;
-};
-
-} // End namespace radialModels
 
 } // End namespace granular
 } // End namespace Foam

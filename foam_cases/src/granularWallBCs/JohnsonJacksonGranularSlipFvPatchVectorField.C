@@ -130,16 +130,12 @@ void Foam::JohnsonJacksonGranularSlipFvPatchVectorField::updateCoeffs()
     refValue() =
         transform(I - sqr(nHat), vectorField(patch().size(), wallVelocity_));
 
-    scalarField& f = valueFraction();
-    forAll(f, facei)
-    {
-        const scalar F = granular::wallFriction
-        (
-            c, form_, specularity_, alpha[facei], Theta[facei]
-        );
-        const scalar cf = F/max(eta[facei], VSMALL);
-        f[facei] = cf/(cf + delta[facei]);
-    }
+    const scalarField cf
+    (
+        granular::wallFriction(c, form_, specularity_, alpha, Theta)
+       /max(eta, VSMALL)
+    );
+    valueFraction() = cf/(cf + delta);
 
     partialSlipFvPatchVectorField::updateCoeffs();
 }

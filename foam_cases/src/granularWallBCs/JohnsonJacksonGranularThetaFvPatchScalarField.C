@@ -169,18 +169,9 @@ void Foam::JohnsonJacksonGranularThetaFvPatchScalarField::wallHeat
     const scalarField magSqrUsl(magSqr(transform(I - sqr(nHat), U) - Uw));
     const scalarField& Theta = *this;
 
-    G.setSize(patch().size());
-    D.setSize(patch().size());
-    forAll(G, facei)
-    {
-        const scalar Tb = max(Theta[facei], VSMALL);
-        G[facei] = granular::wallFriction
-        (
-            c, form_, specularity_, alpha[facei], Tb
-        )*magSqrUsl[facei];
-        D[facei] = granular::wallDissipationCoeff(c, form_, ew, alpha[facei])
-           *std::pow(Tb, 1.5);
-    }
+    const scalarField Tb(max(Theta, VSMALL));
+    G = granular::wallFriction(c, form_, specularity_, alpha, Tb)*magSqrUsl;
+    D = granular::wallDissipationCoeff(c, form_, ew, alpha)*pow(Tb, 1.5);
 }
 
 

@@ -8,13 +8,15 @@
         (wall traction on the medium = -F u_sl, u_sl = U - U_wall)
     D = (sqrt(3) pi/(4 alpha_c)) (1 - e_w^2) rho alpha chi_w Theta^1.5
     G = F |u_sl|^2
-    heat flux into the medium at the wall = G - D;  alpha_c = 0.636
+    heat flux into the medium at the wall = G - D;  alpha_c = phiMax = 0.636
+    (granularFormulas.H). Each helper returns the field of a patch's faces.
 \*---------------------------------------------------------------------------*/
 
 #ifndef JohnsonJacksonGranularWall_H
 #define JohnsonJacksonGranularWall_H
 
 #include "granularClosures.H"
+#include "granularFormulas.H"
 #include "granularSelection.H"
 #include "Enum.H"
 #include "objectRegistry.H"
@@ -24,8 +26,6 @@ namespace Foam
 {
 namespace granular
 {
-
-static const scalar alphaC = 0.636;
 
 //- chi_w: g0 of the closures (mfix) or the paper's 1/[1 - (alpha/alpha_c)^(1/3)]
 enum class wallChiForm { mfix, paper };
@@ -47,33 +47,40 @@ inline scalar checkUnitEntry(const dictionary& dict, const word& key, scalar val
     return value;
 }
 
-inline scalar wallChi(const closures& c, wallChiForm form, scalar alpha)
+inline tmp<scalarField> wallChi
+(
+    const closures& c, wallChiForm form, const scalarField& alpha
+)
 {
     if (form == wallChiForm::mfix)
     {
-        return c.g0(alpha);
+        return c.radial().g0(alpha);
     }
-    return 1.0/(1.0 - std::cbrt(alpha/alphaC));
+    return 1.0/(1.0 - cbrt(alpha/phiMax));
 }
 
-inline scalar wallFriction
+inline tmp<scalarField> wallFriction
 (
-    const closures& c, wallChiForm form, scalar psi, scalar alpha, scalar Theta
+    const closures& c,
+    wallChiForm form,
+    scalar psi,
+    const scalarField& alpha,
+    const scalarField& Theta
 )
 {
     using constant::mathematical::pi;
-    return pi*std::sqrt(3.0)/(6.0*alphaC)*psi*c.rho()*alpha
-       *wallChi(c, form, alpha)*std::sqrt(max(Theta, 0.0));
+    return pi*std::sqrt(3.0)/(6.0*phiMax)*psi*c.rho()*alpha
+       *wallChi(c, form, alpha)*sqrt(max(Theta, 0.0));
 }
 
 //- D/Theta^1.5
-inline scalar wallDissipationCoeff
+inline tmp<scalarField> wallDissipationCoeff
 (
-    const closures& c, wallChiForm form, scalar ew, scalar alpha
+    const closures& c, wallChiForm form, scalar ew, const scalarField& alpha
 )
 {
     using constant::mathematical::pi;
-    return std::sqrt(3.0)*pi/(4.0*alphaC)*(1.0 - ew*ew)*c.rho()*alpha
+    return std::sqrt(3.0)*pi/(4.0*phiMax)*(1.0 - ew*ew)*c.rho()*alpha
        *wallChi(c, form, alpha);
 }
 

@@ -8,7 +8,6 @@
 \*---------------------------------------------------------------------------*/
 
 #include "dissipationModel.H"
-#include "granularClosures.H"
 #include "granularSelection.H"
 #include "addToRunTimeSelectionTable.H"
 
@@ -29,24 +28,35 @@ public:
 
     TypeName("constantK");
 
-    constantK(const dictionary& dict, const closures& owner)
+    constantK(const dictionary& dict, const material& mat)
     :
-        dissipationModel(dict, owner),
+        dissipationModel(dict, mat),
         K_(dict.get<scalar>("K"))
     {
         checkRange(dict, "K", K_, 0, GREAT, true, true);
     }
 
-    scalar K(scalar, scalar) const override { return K_; }
-
-    scalar Gamma(scalar phi, scalar T, scalar) const override
+    tmp<scalarField> K(const closureState& s) const override
     {
-        return K_*closures_.dissipationKT(phi, T);
+        return tmp<scalarField>(new scalarField(s.size(), K_));
     }
 
-    scalar dGammadT(scalar phi, scalar T, scalar divU) const override
+    tmp<scalarField> Gamma
+    (
+        const closureState& s,
+        const scalarField&
+    ) const override
     {
-        return 1.5*Gamma(phi, T, divU)/T;
+        return K_*s.GammaKT();
+    }
+
+    tmp<scalarField> dGammadT
+    (
+        const closureState& s,
+        const scalarField& divU
+    ) const override
+    {
+        return 1.5*Gamma(s, divU)/s.T;
     }
 
     void writeInfo(Ostream& os) const override

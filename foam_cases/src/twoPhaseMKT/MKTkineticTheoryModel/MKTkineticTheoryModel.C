@@ -7,6 +7,7 @@
 \*---------------------------------------------------------------------------*/
 
 #include "MKTkineticTheoryModel.H"
+#include "granularFormulas.H"
 #include "mathematicalConstants.H"
 #include "twoPhaseSystem.H"
 #include "fvOptions.H"
@@ -268,12 +269,13 @@ Foam::RASModels::MKTkineticTheoryModel::tcOverD
         return tc_/da;
     }
 
-    // t_DEM = sqrt((pi^2 + ln^2 e) m_eff/k_n), m_eff = m/2 = rho pi d^3/12:
-    // must equal pydriver/theory/closures.py lsd_contact_time
+    // t_DEM = sqrt((pi^2 + ln^2 e) m_eff/k_n), m_eff = m/2, m = rho pi d^3/6:
+    // the closures' formula (granularFormulas.H), as
+    // pydriver/theory/closures.py lsd_contact_time
     const scalar pi = constant::mathematical::pi;
-    return sqrt
+    return granular::formulas::contactTime<tmp<volScalarField>>
     (
-        (sqr(pi) + sqr(log(e_.value())))*rho*pi*pow3(da)/(12.0*kn_)
+        e_.value(), 0.5*(rho*pi*pow3(da)/6.0), kn_
     )/da;
 }
 

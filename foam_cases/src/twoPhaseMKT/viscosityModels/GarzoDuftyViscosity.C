@@ -1,10 +1,11 @@
 // Garzo-Dufty (1999) shear viscosity as an extra entry `GarzoDufty` of stock twoPhaseEulerFoam's
 // viscosityModel table. Stock convention: nu = eta/rho_s (alpha inside), so with
 // eta0 = (5 m/(16 d^2)) sqrt(Theta/pi) = (5 sqrt(pi)/96) rho d sqrt(Theta): nu = (5 sqrt(pi)/96) d sqrt(Theta) eta*.
+// eta*: granularKineticTheory/granularFormulas.H, the closures' own (pydriver/theory/closures.py eta_star).
 
 #include "viscosityModel.H"
 #include "addToRunTimeSelectionTable.H"
-#include "GarzoDufty.H"
+#include "granularFormulas.H"
 
 namespace Foam
 {
@@ -39,29 +40,9 @@ public:
     ) const
     {
         const scalar sqrtPi = sqrt(constant::mathematical::pi);
-        tmp<volScalarField> tetaStar
-        (
-            volScalarField::New("etaStar", alpha1.mesh(), dimless)
-        );
-        volScalarField& etaStar = tetaStar.ref();
-        forAll(etaStar, i)
-        {
-            etaStar[i] = Foam::GarzoDufty::etaStar(alpha1[i], g0[i], e.value());
-        }
-        volScalarField::Boundary& b = etaStar.boundaryFieldRef();
-        forAll(b, patchi)
-        {
-            forAll(b[patchi], facei)
-            {
-                b[patchi][facei] = Foam::GarzoDufty::etaStar
-                (
-                    alpha1.boundaryField()[patchi][facei],
-                    g0.boundaryField()[patchi][facei],
-                    e.value()
-                );
-            }
-        }
-        return (5.0*sqrtPi/96.0)*da*sqrt(Theta)*tetaStar;
+        return
+            (5.0*sqrtPi/96.0)*da*sqrt(Theta)
+           *granular::formulas::etaStar<volScalarField>(alpha1, g0, e.value());
     }
 };
 

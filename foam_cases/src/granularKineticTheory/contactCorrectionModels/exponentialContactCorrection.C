@@ -1,0 +1,32 @@
+#include "exponentialContactCorrection.H"
+#include "granularFormulas.H"
+#include "addToRunTimeSelectionTable.H"
+
+namespace Foam
+{
+namespace granular
+{
+namespace contactCorrectionModels
+{
+    defineTypeNameAndDebug(exponential, 0);
+    addToRunTimeSelectionTable(contactCorrectionModel, exponential, dictionary);
+}
+}
+}
+
+
+Foam::tmp<Foam::scalarField>
+Foam::granular::contactCorrectionModels::exponential::K(const scalarField& tauC) const
+{
+    return exp(-2.0*tauC);
+}
+
+
+Foam::tmp<Foam::scalarField>
+Foam::granular::contactCorrectionModels::exponential::dlnKdlnTau
+(
+    const scalarField& tauC
+) const
+{
+    return -2.0*tauC;
+}

@@ -1,0 +1,48 @@
+#include "KTDissipation.H"
+#include "granularSelection.H"
+#include "addToRunTimeSelectionTable.H"
+
+namespace Foam
+{
+namespace granular
+{
+namespace dissipationModels
+{
+    defineTypeNameAndDebug(KT, 0);
+    addToRunTimeSelectionTable(dissipationModel, KT, dictionary);
+}
+}
+}
+
+
+Foam::granular::dissipationModels::KT::KT
+(
+    const dictionary& dict,
+    const material& mat
+)
+:
+    dissipationModel(dict, mat)
+{
+    warnUnused(dict, {"KForm", "kn", "tc"}, "MKT", typeName);
+    warnUnused(dict, {"ektForm"}, "EKT", typeName);
+}
+
+
+Foam::tmp<Foam::scalarField> Foam::granular::dissipationModels::KT::Gamma
+(
+    const closureState& s,
+    const scalarField&
+) const
+{
+    return s.GammaKT();
+}
+
+
+Foam::tmp<Foam::scalarField> Foam::granular::dissipationModels::KT::dGammadT
+(
+    const closureState& s,
+    const scalarField& divU
+) const
+{
+    return Gamma(s, divU)*(1.5/s.T);
+}
