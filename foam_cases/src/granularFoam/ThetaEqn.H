@@ -120,29 +120,23 @@
         // effective conductivity kappa - kappaPhi p_T/p_alpha goes implicit
         // (bounded below by kappa/10), the rest of the flux explicit; the
         // sum is the flux kappa grad Theta + kappaPhi grad alpha exactly
-        const volScalarField kappaI
+        // kappa_eff once as a field: the floor's counts and kappaI from it
+        const volScalarField kappaEff
         (
-            "kappaI",
-            max
-            (
-                kappa
-              - kappaPhi*p
-               /max(Theta, dimensionedScalar("ThetaSmall", sqr(dimVelocity), VSMALL))
-               /dpdalpha,
-                0.1*kappa
-            )
+            "kappaEff",
+            kappa
+          - kappaPhi*p
+           /max(Theta, dimensionedScalar("ThetaSmall", sqr(dimVelocity), VSMALL))
+           /dpdalpha
         );
+        const volScalarField kappaI("kappaI", max(kappaEff, 0.1*kappa));
         {
             // the floor of kappaI, counted (stepLimits.H)
             label nFloor = 0, nNegative = 0;
-            forAll(kappaI, celli)
+            forAll(kappaEff, celli)
             {
-                const scalar kEff =
-                    kappa[celli]
-                  - kappaPhi[celli]*p[celli]/max(Theta[celli], VSMALL)
-                   /dpdalpha[celli];
-                nFloor += (kEff < 0.1*kappa[celli]);
-                nNegative += (kEff < 0);
+                nFloor += (kappaEff[celli] < 0.1*kappa[celli]);
+                nNegative += (kappaEff[celli] < 0);
             }
             reduce(nFloor, sumOp<label>());
             reduce(nNegative, sumOp<label>());

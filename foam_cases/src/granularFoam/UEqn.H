@@ -24,6 +24,30 @@ fvVectorMatrix UEqn
 // (gravity enters as a face flux with the pressure, alphaEqn.H)
 UEqn.relax();
 
+// The momentum predictor (control.momentumPredictor(), default on): U
+// solved with the momentum matrix, the pressure and body force as the face
+// fluxes of alphaEqn.H (no flux through walls). Without it U came only from
+// H(U)/A, one Jacobi sweep of the viscous operator per step: the shear
+// profile then took ~N^2 steps to cross N cells (80 cells: 7790 steps to
+// steady plane shear, 133 with the predictor). The steady state is the
+// same: U is still set by the flux correction below.
+if (control.momentumPredictor())
+{
+    surfaceScalarField phiF("phiF", -fvc::snGrad(p)*mesh.magSf());
+    if (hasGravity)
+    {
+        phiF += fvc::interpolate(alphaRho)*(g & mesh.Sf());
+    }
+    forAll(phiF.boundaryField(), patchi)
+    {
+        if (!phiF.boundaryField()[patchi].coupled())
+        {
+            phiF.boundaryFieldRef()[patchi] = 0;
+        }
+    }
+    solve(UEqn == fvc::reconstruct(phiF));
+}
+
 const volScalarField rAU("rAU", 1.0/UEqn.A());
 const surfaceScalarField rAUf("rAUf", fvc::interpolate(rAU));
 const volVectorField HbyA(constrainHbyA(rAU*UEqn.H(), U, p));

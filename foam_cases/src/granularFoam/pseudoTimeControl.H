@@ -5,7 +5,17 @@ Class
 Description
     The solution control of granularFoam (as simpleControl/pimpleControl are
     for the stock solvers): the entries of system/fvSolution granularFoam,
-    re-read every step, and the pseudo-time step control.
+    re-read every step, and the pseudo-time step control. One job per class,
+    each in files of its own; this class sequences them:
+        pseudoTimeState     the fields it takes back or extrapolates, and
+                            the updates it calls after changing them
+        pseudoTimeEntries   the entries re-read every step (validated)
+        stepSizeControl     the adaptive step: a failed step taken back and
+                            retried smaller, stall cuts, growth
+        steadyTest          the residual of a step and the steady test
+        aitkenAcceleration  the Aitken jumps along the slowest mode
+        pseudoTimeEnd       how the run ends and what it says then (STEADY,
+                            NOT STEADY, WALL BUDGET; the end reason)
 
         while (control.loop())              // the next step
         {
@@ -21,6 +31,11 @@ Description
 
     Entries (all optional):
         nOuterCorrectors   1;     outer (re-linearisation) passes per step
+        momentumPredictor  true;  solve U with the momentum matrix before the
+                                  alpha equation (as the stock solvers'
+                                  momentumPredictor); false: U only from
+                                  H(U)/A, one Jacobi sweep per step (~N^2
+                                  steps to a steady shear profile on N cells)
         steadyTolerance    0;     stop when the relative change of every
                                   field per time step is below it
         residualControl           as the stock solvers' SIMPLE/PIMPLE
@@ -69,13 +84,21 @@ Description
 
 SourceFiles
     pseudoTimeControl.C
+
 \*---------------------------------------------------------------------------*/
 
 #ifndef pseudoTimeControl_H
 #define pseudoTimeControl_H
 
 #include "fvCFD.H"
+#include "pseudoTimeState.H"
+#include "pseudoTimeEntries.H"
+#include "stepSizeControl.H"
+#include "steadyTest.H"
+#include "aitkenAcceleration.H"
+#include "pseudoTimeEnd.H"
 #include <functional>
+#include <string>
 
 namespace Foam
 {
@@ -85,93 +108,18 @@ class pseudoTimeControl
 public:
 
     //- The fields the control takes back or extrapolates
-    struct state
-    {
-        volScalarField& alpha;
-        volScalarField& Theta;
-        autoPtr<volVectorField>& U;
-        autoPtr<surfaceScalarField>& phi;
-        autoPtr<surfaceScalarField>& alphaPhi;
-    };
+    typedef pseudoTimeFields state;
 
 private:
 
     Time& runTime_;
-    const fvMesh& mesh_;
-    state fields_;
     const bool solveU_;
-    //- The transport coefficients from alpha and Theta
-    std::function<void()> updateTransport_;
-    //- The wall gradient of alpha from the wall-normal momentum balance
-    std::function<void()> alphaWall_;
-
-    // Entries, re-read every step
-    label nOuterCorrectors_;
-    //- The largest tolerance of a tested field (0: no steady test)
-    scalar steadyTolerance_;
-    //- The tolerance of Theta, U and alpha (steadyTolerance, or the
-    //  field's residualControl entry; 0: the field is not tested)
-    scalar tolTheta_;
-    scalar tolU_;
-    scalar tolAlpha_;
-    scalar ThetaMax_;
-    label runawaySteps_;
-    bool pseudoTransient_;
-    bool accelerate_;
-    label accelerateWindow_;
-    scalar accelerateTolerance_;
-    bool debugAccelerate_;
-
-    // The adaptive step, read once
-    bool adaptiveTimeStep_;
-    scalar deltaTMax_;
-    scalar maxThetaChange_;
-    label growSteps_;
-    scalar minDeltaTFraction_;
-    label stallSteps_;
-    label stallCuts_;
-
-    // State
-    const scalar totalVolume_;
-    const scalar solidVolume0_;
-    bool steady_;
-    bool settled_;           // ended in a limit cycle near the tolerance
-    bool stopped_;           // stopped at the wall-time budget
-    //- The log's STEADY / NOT STEADY / WALL BUDGET line of the run, or ""
-    std::string message_;
-    scalar lastResidual_;
-    label nStallCuts_;
-    scalar deltaTCeiling_;   // lowered for good when the iteration stalls
-    scalar blockLogResidual_;  // sum of log(residual) over the current block
-    label blockSteps_;
-    label blockRises_;       // steps of the block whose residual rose
-    scalar previousResidual_;
-    scalar lastBlockMean_;
-    label acceptedSinceCut_;
-    label nRejected_;
-    DynamicList<scalar> ratios_;  // Aitken: ratios of successive increments
-    scalar lastNorm_;
-    //- The fluxes at the start of the step (the fields are in oldTime())
-    autoPtr<surfaceScalarField> phiStart_;
-    autoPtr<surfaceScalarField> alphaPhiStart_;
-
-    void read();
-    //- Take the failed step back and set the smaller deltaT
-    void reject(const std::string& failure);
-    //- The stock solvers' first line of a step: "Time = t"
-    void printTime() const;
-    //- Say a closing line in the log and keep it as the run's message
-    void say(const OStringStream& line);
-    //- The Aitken jump along the slowest mode
-    void extrapolate();
-    //- Stall cuts and the growth of a cut step
-    void adaptStep();
-    void resetRatios();
-    //- alpha's boundary values after alpha changed under its wall gradient
-    //  (restored or extrapolated): where a wall value left (0, phi_max) the
-    //  gradient is set again from the new cell values (alphaWall), so that
-    //  the closures never see alpha beyond random close packing
-    void correctAlpha();
+    pseudoTimeState state_;
+    pseudoTimeEntries entries_;
+    steadyTest steady_;
+    stepSizeControl step_;
+    aitkenAcceleration aitken_;
+    pseudoTimeEnd end_;
 
 public:
 
@@ -186,22 +134,23 @@ public:
     );
 
     // Entries
-    label nOuterCorrectors() const { return nOuterCorrectors_; }
-    scalar steadyTolerance() const { return steadyTolerance_; }
-    scalar ThetaMax() const { return ThetaMax_; }
-    label runawaySteps() const { return runawaySteps_; }
-    bool pseudoTransient() const { return pseudoTransient_; }
+    label nOuterCorrectors() const { return entries_.nOuterCorrectors(); }
+    bool momentumPredictor() const { return entries_.momentumPredictor(); }
+    scalar steadyTolerance() const { return entries_.steadyTolerance(); }
+    scalar ThetaMax() const { return entries_.ThetaMax(); }
+    label runawaySteps() const { return entries_.runawaySteps(); }
+    bool pseudoTransient() const { return entries_.pseudoTransient(); }
 
     //- The residual of the last step (GREAT before the first)
-    scalar residual() const { return lastResidual_; }
-    bool steady() const { return steady_; }
+    scalar residual() const { return steady_.residual(); }
+    bool steady() const { return steady_.steady(); }
     //- Pseudo-time steps taken back
-    label rejectedSteps() const { return nRejected_; }
+    label rejectedSteps() const { return step_.rejectedSteps(); }
     //- Why the loop ended: steady, settled (a limit cycle), wallBudget or
     //  endTime (runStatus.H)
-    word endReason() const;
+    word endReason() const { return end_.endReason(steady_.steady()); }
     //- The log's STEADY / NOT STEADY / WALL BUDGET line, or ""
-    const std::string& message() const { return message_; }
+    const std::string& message() const { return end_.message(); }
 
     //- After the step: past wallBudget seconds of wall time (elapsed: this
     //  process's, the largest of all counts; 0: no budget) a run that would
