@@ -16,6 +16,7 @@ absolute numbers are unreliable, the ratios less so.
     .venv/bin/python benchmarks/dem_throughput.py            # N = 2e3, 2e4, 2e5; 1 and 2 threads; best of 3
     .venv/bin/python benchmarks/dem_throughput.py --quick    # N = 2e3, 2e4; about 3 minutes idle
     options: --sizes N.. --threads T.. --repeat R --particle-steps P --skin S --lammps-skin S --no-lammps
+             --json FILE (the rows: N, threads, dem_best, dem_median, lammps_best, lammps_median, ...)
              --spin (idle threads and ranks busy-wait, for an idle machine; default: they sleep / yield)
 LAMMPS (Debian: apt-get install -y lammps) is skipped with a message when `lmp` is absent.
 """
@@ -107,6 +108,8 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--quick", action="store_true", help="N = 2000 and 20000, 3e7 particle-steps each")
     ap.add_argument("--no-lammps", action="store_true")
     ap.add_argument("--spin", action="store_true", help="idle threads and MPI ranks busy-wait (default: sleep/yield)")
+    ap.add_argument("--json", metavar="FILE", default=None,
+                    help="also write the table as JSON rows (N, threads, dem_best, dem_median, lammps_best, ...)")
     a = ap.parse_args(argv)
     skin = SimpleShear().skin if a.skin is None else a.skin
     sizes = a.sizes or ([2000, 20000] if a.quick else [2000, 20000, 200000])
@@ -131,6 +134,7 @@ def main(argv: list[str] | None = None) -> int:
            f"{'dem/LAMMPS':>10} {'ns/ps':>6} {'rebuild/step':>12} {'B/ps':>5} {'BW-limit':>9} {'load':>11}")
     print(hdr)
     cost: dict[int, float] = {}
+    rows: list[dict] = []
     for n in sizes:
         s, state = start_state(n, skin)
         steps = max(200, int(psteps / n))
@@ -153,6 +157,11 @@ def main(argv: list[str] | None = None) -> int:
             lcol = f"{max(lmp_r):>11.3g} {'(' + format(statistics.median(lmp_r), '.3g') + ')':>9}" if lmp_r else \
                 f"{'-':>11} {'':>9}"
             ratio = f"{best / max(lmp_r):>10.2f}" if lmp_r else f"{'-':>10}"
+            rows.append({"N": n, "threads": th, "dem_best": best, "dem_median": statistics.median(dem_r),
+                         "lammps_best": max(lmp_r) if lmp_r else None,
+                         "lammps_median": statistics.median(lmp_r) if lmp_r else None,
+                         "ns_per_particle_step": 1e9 * th / best, "rebuilds_per_step": rb,
+                         "load": f"{l0}-{loadavg()}"})
             print(f"{n:>7} {th:>3} {best:>9.3g} {'(' + format(statistics.median(dem_r), '.3g') + ')':>9} {lcol} "
                   f"{ratio} {1e9 * th / best:>6.1f} {rb:>12.4f} {bps:>5.0f} {bw / bps:>9.3g} "
                   f"{l0 + '-' + loadavg():>11}", flush=True)
@@ -160,6 +169,10 @@ def main(argv: list[str] | None = None) -> int:
         lo, hi = min(cost.values()), max(cost.values())
         print(f"# one-thread cost per particle-step {', '.join(f'N={k}: {v:.1f} ns' for k, v in cost.items())}; "
               f"max/min {hi / lo:.2f} (goal <= 1.5)")
+    if a.json:
+        import json
+        Path(a.json).write_text(json.dumps({"date": time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime()),
+                                            "copy_bandwidth": bw, "rows": rows}, indent=1) + "\n")
     print("# ns/ps: thread-nanoseconds per particle-step; B/ps: bytes streamed per particle-step (one-thread sweep);"
           " BW-limit: particle-steps/s that the copy bandwidth alone allows")
     return 0

@@ -32,17 +32,17 @@ def decode(code: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     return c // 25 - 2, (c // 5) % 5 - 2, c % 5 - 2
 
 
-@njit(cache=True)
-def image_tables(box, shift_x, shear_vel, ox, oy, oz, ov):
-    """Per image code: the partner's position offset (ox, oy, oz) and velocity offset in x (ov) now."""
+@njit(cache=True, inline="always")
+def image_tables(box, shift_x, shear_vel, tab):
+    """Per image code c: the partner's position offset tab[0:3, c] and velocity offset in x tab[3, c] now."""
     for c in range(N_CODES):
         sx = c // 25 - 2
         sy = (c // 5) % 5 - 2
         sz = c % 5 - 2
-        ox[c] = sx * box[0] + sy * shift_x
-        oy[c] = sy * box[1]
-        oz[c] = sz * box[2]
-        ov[c] = sy * shear_vel
+        tab[0, c] = sx * box[0] + sy * shift_x
+        tab[1, c] = sy * box[1]
+        tab[2, c] = sz * box[2]
+        tab[3, c] = sy * shear_vel
 
 
 @njit(cache=True)
@@ -122,13 +122,22 @@ def bin_particles(cid, ncells):
 
 
 @njit(cache=True, inline="always")
-def _scan_row(i, pos, radius, free, box, ylo, ylen, ncell, periodic_y, le_shift, cstart, members, r_skin,
-              out_idx, out_img, base):
+def _scan_row(i, P, G, cstart, members, out_idx, out_img, base):
     """Store the partners j > i of particle i within r_i + r_j + skin (writes only below the buffer's end).
 
     The image of a visited cell follows from how its index wrapped, so the inner loop has no floor();
     a dimension with a single cell falls back to the nearest image per candidate. Returns the count.
     """
+    pos = P.pos
+    radius = P.radius
+    free = P.free
+    box = G.box
+    ylo = G.ylo
+    ylen = G.ylen
+    ncell = G.ncell
+    periodic_y = G.periodic_y
+    le_shift = G.le_shift
+    r_skin = G.skin
     Lx = box[0]
     Ly = box[1]
     Lz = box[2]
@@ -250,20 +259,25 @@ def _permute(a, perm):
 
 
 @njit(cache=True, parallel=True)
-def build_list(pos, vel, force, radius, mass, inv_mass, free, ids, dur_sum, dur_cnt, omega, torque, inv_inertia,
-               box, ylo, ylen, ncell, periodic_y, wrap_shift, shear_vel, le_shift, skin, sort, rot, tmp, perm,
-               nb_off, nb_idx, nb_img, nblk, sc_idx, sc_img):
-    """Wrap, sort by cell (if sort; walls first), fill the half list; return the number of entries.
+def build_list(P, G, sort, rot, tmp, perm, lst, nblk, scratch):
+    """Wrap, sort by cell (if sort; walls first), fill the half list lst = (off, idx, img); return its length.
 
+    P: dem.records.Particles (every per-particle array is permuted by the sort), G: dem.records.Grid.
     perm[new] = old index (identity without sort). rot: permute omega and torque too (zero without
     friction). The list is written only up to the buffers' length: a return value above it means the
     caller must grow the buffers and call again with sort=False (the arrays are sorted already).
-    nblk > 1: the rows are scanned in nblk parallel blocks, each into its share of the scratch sc_idx,
-    sc_img (as long as nb_idx), then copied into place; the list is the same as the serial one.
+    nblk > 1: the rows are scanned in nblk parallel blocks, each into its share of scratch = (sc_idx,
+    sc_img) (as long as idx), then copied into place; the list is the same as the serial one.
     """
+    nb_off, nb_idx, nb_img = lst
+    sc_idx, sc_img = scratch
+    pos = P.pos
+    free = P.free
     n = pos.shape[0]
-    wrap_positions(pos, vel, box, ylo, periodic_y, wrap_shift, shear_vel)
-    cid = cell_index(pos, box, ylo, ylen, ncell)
+    box = G.box
+    ncell = G.ncell
+    wrap_positions(pos, P.vel, box, G.ylo, G.periodic_y, G.wrap_shift, G.shear_vel)
+    cid = cell_index(pos, box, G.ylo, G.ylen, ncell)
     ncells = ncell[0] * ncell[1] * ncell[2]
     if sort:
         # key: walls before free particles (probes credit wall contacts by row), then the cell
@@ -276,19 +290,19 @@ def build_list(pos, vel, force, radius, mass, inv_mass, free, ids, dur_sum, dur_
             perm[q] = order[q]
             cid[q] = key[order[q]] % ncells
         _permute_rows(pos, perm, tmp)
-        _permute_rows(vel, perm, tmp)
-        _permute_rows(force, perm, tmp)
+        _permute_rows(P.vel, perm, tmp)
+        _permute_rows(P.force, perm, tmp)
         if rot:
-            _permute_rows(omega, perm, tmp)
-            _permute_rows(torque, perm, tmp)
-        _permute(radius, perm)
-        _permute(mass, perm)
-        _permute(inv_mass, perm)
+            _permute_rows(P.omega, perm, tmp)
+            _permute_rows(P.torque, perm, tmp)
+        _permute(P.radius, perm)
+        _permute(P.mass, perm)
+        _permute(P.inv_mass, perm)
         _permute(free, perm)
-        _permute(ids, perm)
-        _permute(dur_sum, perm)
-        _permute(dur_cnt, perm)
-        _permute(inv_inertia, perm)
+        _permute(P.ids, perm)
+        _permute(P.dur_sum, perm)
+        _permute(P.dur_cnt, perm)
+        _permute(P.inv_inertia, perm)
     else:
         for q in range(n):
             perm[q] = q
@@ -297,8 +311,7 @@ def build_list(pos, vel, force, radius, mass, inv_mass, free, ids, dur_sum, dur_
         m = 0
         for i in range(n):
             nb_off[i] = m
-            m += _scan_row(i, pos, radius, free, box, ylo, ylen, ncell, periodic_y, le_shift, cstart, members, skin,
-                           nb_idx, nb_img, m)
+            m += _scan_row(i, P, G, cstart, members, nb_idx, nb_img, m)
         nb_off[n] = m
         return m if m <= nb_idx.shape[0] else -m
     per = (n + nblk - 1) // nblk
@@ -312,8 +325,7 @@ def build_list(pos, vel, force, radius, mass, inv_mass, free, ids, dur_sum, dur_
         m = 0
         for i in range(lo, hi):
             nb_off[i] = m  # block-local for now
-            m += _scan_row(i, pos, radius, free, box, ylo, ylen, ncell, periodic_y, le_shift, cstart, members, skin,
-                           seg_i, seg_c, m)
+            m += _scan_row(i, P, G, cstart, members, seg_i, seg_c, m)
         used[b] = m
     total = 0
     fits = True

@@ -14,16 +14,28 @@ from dataclasses import dataclass
 import numpy as np
 from numba import njit, prange
 
+from .neighbour import decode as nbm_decode
 from .system import System
 
 
 @njit(cache=True, parallel=True)
-def _pair_sums(pos, vel, radius, mass, free, nb_off, nb_idx, nb_sx, nb_sy, nb_sz, box, shift_x, shear_vel,
-               k_n, c_pref, yc, gammadot, fric, nb_xi, k_t, out):
+def _pair_sums(P, lst, frame, law, fric, out):
     """Per-particle partial sums, out[i] = (m C C: xx yy zz xy xz yz, virial r f: same 6, E_el, contacts).
 
+    P: dem.records.Particles; lst = (off, idx, sx, sy, sz, xi) the list with decoded images; frame = (box,
+    Lees-Edwards offset, image velocity, yc, gammadot) of the profile; law: dem.records.Law.
     fric: the tangential force on i, k_t xi with xi the history the last force evaluation stored (already
     capped at Coulomb's limit), enters the virial (its symmetric part) and its spring energy E_el."""
+    pos = P.pos
+    vel = P.vel
+    radius = P.radius
+    mass = P.mass
+    free = P.free
+    nb_off, nb_idx, nb_sx, nb_sy, nb_sz, nb_xi = lst
+    box, shift_x, shear_vel, yc, gammadot = frame
+    k_n = law.k_n
+    c_pref = law.c_pref
+    k_t = law.k_t
     n = pos.shape[0]
     Lx, Ly, Lz = box[0], box[1], box[2]
     for i in prange(n):
@@ -123,10 +135,11 @@ def snapshot(sys: System, volume: float | None = None, yc: float | None = None,
     out = np.empty((sys.n, 14))
     fric = sys.mu > 0.0 and sys.nb_xi.shape[0] == sys.nb_idx.shape[0]
     shift = sys.shift0 + g.shear_velocity * (sys.t - sys.t_build)
-    _pair_sums(sys.pos, sys.vel, sys.radius, sys.mass, sys.free, sys.nb_off, sys.nb_idx, sys.nb_sx, sys.nb_sy,
-               sys.nb_sz, g.box, shift, g.shear_velocity, sys.k_n, sys.c_pref,
-               g.yc if yc is None else yc, g.gammadot if gammadot is None else gammadot, fric,
-               sys.nb_xi if fric else np.zeros((0, 3)), sys.kt_ratio * sys.k_n, out)
+    sx, sy, sz = nbm_decode(sys.nb_img)
+    lst = (sys.nb_off, sys.nb_idx, sx, sy, sz, sys.nb_xi if fric else np.zeros((0, 3)))
+    frame = (g.box, float(shift), float(g.shear_velocity), float(g.yc if yc is None else yc),
+             float(g.gammadot if gammadot is None else gammadot))
+    _pair_sums(sys.particles(), lst, frame, sys.law(), fric, out)
     s = out.sum(axis=0)
     V = g.volume if volume is None else volume
     kin = _tensor(s[0:6])

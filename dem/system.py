@@ -15,12 +15,15 @@ import numpy as np
 from . import neighbour as nbm
 from .boundaries import Geometry
 from .contact import dashpot_prefactor
-from .integrator import advance
+from .integrator import cross_block, kernels
+from .records import Contacts, Frame, Grid, Law, Particles, Work
 
 _ARRAYS = ("pos", "vel", "force", "radius", "mass", "inv_mass", "free", "ids", "ref", "aff",
            "nb_off", "nb_idx", "nb_img", "nb_start", "dur_sum", "dur_cnt",
            "omega", "torque", "inv_inertia", "nb_xi")
 _SCALARS = ("t", "t_build", "shift0", "steps", "n_builds", "pair_steps")
+_EMPTY = np.zeros(0)
+_EMPTY3 = np.zeros((0, 3))
 
 
 @dataclass
@@ -77,6 +80,9 @@ class System:
         self._cur = 0
         self._lists_n = n
         self._scratch: dict = {}
+        self._defer_key: tuple | None = None
+        self._list_gen = 0          # counts list changes (rebuilds, loaded states): the deferred set follows it
+        self._dlist = np.zeros(0, dtype=np.int64)
         self._check_box()
         self.rebuild(sort=self.sort_every > 0)
         self._initial_forces()
@@ -154,18 +160,15 @@ class System:
         nblk = numba.get_num_threads()
         off, idx, img = self._list_buffers(need)
         sc_idx, sc_img = self._scan_scratch(nblk, idx.shape[0])
-        m = nbm.build_list(self.pos, self.vel, self.force, self.radius, self.mass, self.inv_mass, self.free,
-                           self.ids, self.dur_sum, self.dur_cnt, self.omega, self.torque, self.inv_inertia, box,
-                           g.ylo, g.ylen, ncell, g.periodic_y, shift, g.shear_velocity, le, self.skin, bool(sort),
-                           fric, tmp, perm, off, idx, img, nblk, sc_idx, sc_img)
+        grid = Grid(box, g.ylo, g.ylen, ncell, g.periodic_y, shift, g.shear_velocity, le, self.skin)
+        m = nbm.build_list(self.particles(), grid, bool(sort), fric, tmp, perm, (off, idx, img), nblk,
+                           (sc_idx, sc_img))
         if m < 0:  # rare: the list outgrew its buffers
             off, idx, img = self._list_buffers(-m)
             sc_idx, sc_img = self._scan_scratch(nblk, idx.shape[0])
             perm2 = np.empty(n, dtype=np.int64)  # the arrays are sorted already
-            m = nbm.build_list(self.pos, self.vel, self.force, self.radius, self.mass, self.inv_mass, self.free,
-                               self.ids, self.dur_sum, self.dur_cnt, self.omega, self.torque, self.inv_inertia, box,
-                               g.ylo, g.ylen, ncell, g.periodic_y, shift, g.shear_velocity, le, self.skin, False,
-                               fric, tmp, perm2, off, idx, img, nblk, sc_idx, sc_img)
+            m = nbm.build_list(self.particles(), grid, False, fric, tmp, perm2, (off, idx, img), nblk,
+                               (sc_idx, sc_img))
         idx = idx[:m]
         img = img[:m]
         start = np.full(m, -1.0) if self.track_contacts else np.zeros(0)
@@ -180,6 +183,7 @@ class System:
                 xi[found] = self.nb_xi[hmap[found]]
             self.nb_xi = xi
         self.nb_off, self.nb_idx, self.nb_img, self.nb_start = off, idx, img, start
+        self._list_gen += 1
         self._cur = 1 - self._cur
         self.ref = self.pos.copy()
         self.aff = np.zeros(n)
@@ -187,52 +191,61 @@ class System:
         self.shift0 = shift
         self.n_builds += 1
 
-    def _buffers(self) -> tuple[np.ndarray, ...]:
-        """Scratch for the force kernels: per-thread buffers (one block of rows per numba thread), or with one
-        thread the serial sweep's accumulators; all-zero between steps."""
-        import numba
-        nt = numba.get_num_threads()
+    def particles(self) -> Particles:
+        """The per-particle arrays as one record (views, not copies) for the kernels."""
+        return Particles(self.pos, self.vel, self.force, self.omega, self.torque, self.inv_mass, self.inv_inertia,
+                         self.radius, self.mass, self.free, self.ids, self.ref, self.aff, self.dur_sum, self.dur_cnt)
+
+    def law(self) -> Law:
+        return Law(float(self.k_n), float(self.c_pref), float(self.kt_ratio * self.k_n), float(self.mu))
+
+    def frame(self) -> Frame:
+        g = self.geo
+        return Frame(g.box, float(g.yc), float(g.gammadot), float(g.shear_velocity), float(self.dt), float(self.skin),
+                     float(self.rc_max))
+
+    def _contacts(self, nblk: int, xi: np.ndarray | None = None) -> Contacts:
+        """The list as one record; the particles of pairs across the nblk thread blocks (recomputed when the
+        list or the block count changed since the last call)."""
+        key = (nblk, self._list_gen)
+        if self._defer_key != key:
+            defer = self._tmp("defer", (self.n,), np.int8)
+            self._dlist = cross_block(self.nb_off, self.nb_idx, nblk, defer)
+            self._defer_key = key
+        fric = self.mu > 0.0
+        return Contacts(self.nb_off, self.nb_idx, self.nb_img, self.nb_start if self.track_contacts else _EMPTY,
+                        (self.nb_xi if xi is None else xi) if fric else _EMPTY3, self._scratch["defer"], self._dlist)
+
+    def _work(self, nblk: int) -> Work:
+        """Scratch for the step: one force (and torque) buffer per thread block, all-zero between steps."""
         n = self.n
         nr = n if self.mu > 0.0 else 0
-        if nt == 1:
-            buf = self._tmp("buf1", (1, 0, 3))
-            tbuf = buf
-        else:
-            buf = self._tmp("buf", (nt, n, 3))
-            tbuf = self._tmp("tbuf", (nt, nr, 3))
-        acc = self._tmp("acc", (n if nt == 1 else 0, 3))
-        tacc = self._tmp("tacc", (nr if nt == 1 else 0, 3))
-        d2blk = self._tmp("d2blk", (nt,))
-        return acc, tacc, buf, tbuf, d2blk
+        return Work(self._tmp("buf", (nblk, n, 3)), self._tmp("tbuf", (nblk, nr, 3)), self._tmp("d2blk", (nblk,)),
+                    self._tmp("tab", (4, nbm.N_CODES)))
+
+    def _kernels(self, track: bool):
+        return kernels(self.mu > 0.0, track)
 
     def _initial_forces(self) -> None:
-        from .integrator import step_forces
+        import numba
+        nblk = numba.get_num_threads()
         g = self.geo
         fric = self.mu > 0.0
-        acc, tacc, buf, tbuf, d2blk = self._buffers()
-        nb_xi = self.nb_xi.copy() if fric else np.zeros((0, 3))  # an evaluation, not a step: history untouched
-        step_forces(self.pos, self.vel, self.omega, self.force, self.torque, acc, tacc, buf, tbuf, d2blk,
-                    self.inv_mass, self.inv_inertia, self.radius, self.mass, self.free, self.nb_off, self.nb_idx,
-                    self.nb_img, g.box, self.shift0 + g.shear_velocity * (self.t - self.t_build), g.shear_velocity,
-                    self.k_n, self.c_pref, self.t, False, self.nb_start, self.dur_sum, self.dur_cnt, self.ref,
-                    self.aff, g.yc, g.gammadot, 0.0, False, False, fric, nb_xi, self.kt_ratio * self.k_n, self.mu)
+        xi = self.nb_xi.copy() if fric else None  # an evaluation, not a step: history untouched
+        forces, _ = self._kernels(False)
+        forces(self.particles(), self._contacts(nblk, xi), self.law(), self._work(nblk), self.frame(),
+               self.shift0 + g.shear_velocity * (self.t - self.t_build), self.t)
 
     def run(self, nsteps: int) -> None:
         """Advance nsteps velocity-Verlet steps (rebuilding the list whenever the skin test asks)."""
-        g = self.geo
+        import numba
         left = int(nsteps)
         mid = False
+        _, advance = self._kernels(self.track_contacts)
         while left > 0:
-            acc, tacc, buf, tbuf, d2blk = self._buffers()
-            fric = self.mu > 0.0
-            done, need, t = advance(left, mid, self.pos, self.vel, self.omega, self.force, self.torque, acc, tacc, buf,
-                                    tbuf, d2blk, self.inv_mass, self.inv_inertia, self.radius, self.mass, self.free,
-                                    self.nb_off, self.nb_idx, self.nb_img,
-                                    self.nb_start if self.track_contacts else np.zeros(0), self.dur_sum,
-                                    self.dur_cnt, self.ref, self.aff, g.box, g.yc, g.gammadot, g.shear_velocity,
-                                    self.k_n, self.c_pref, self.dt, self.skin, self.rc_max, self.t, self.t_build,
-                                    self.shift0, self.track_contacts, fric,
-                                    self.nb_xi if fric else np.zeros((0, 3)), self.kt_ratio * self.k_n, self.mu)
+            nblk = numba.get_num_threads()
+            done, need, t = advance(left, mid, self.particles(), self._contacts(nblk), self.law(), self._work(nblk),
+                                    self.frame(), self.t, self.t_build, self.shift0)
             self.t = t
             self.steps += done
             self.pair_steps += done * int(self.nb_off[-1])
@@ -255,6 +268,7 @@ class System:
     def load_state(self, d) -> None:
         for name in _ARRAYS:
             setattr(self, name, np.ascontiguousarray(d[name]))
+        self._list_gen += 1
         self.t = float(d["t"])
         self.t_build = float(d["t_build"])
         self.shift0 = float(d["shift0"])
