@@ -8,8 +8,9 @@ the wall model are its ContinuumModel, granularFoam's mesh, steps and budget its
 validated once, when it is constructed. This module turns the three into the case parameters that
 pydriver.foam.case_writer writes (`case_parameters`) and derives what granularFoam's numerics need from
 them (the MKT cutoff t_c, the end time, the pseudo-time step and their checks). `resolve` does the same from
-a dictionary of `pydriver run --set` keys (`resolve_objects` from the objects scene_objects built of them) (the scene's, the ContinuumModel's and the FoamNumerics' alike);
-unknown keys and out-of-range values raise ParameterError naming the key.
+a dictionary of `pydriver run --set` keys (the scene's, the ContinuumModel's and the FoamNumerics' alike;
+`resolve_objects` from the objects that scene_objects built of them); unknown keys and out-of-range values
+raise ParameterError naming the key.
 """
 
 from __future__ import annotations
@@ -20,8 +21,8 @@ from typing import Any
 import numpy as np
 
 from pydriver.theory import closures
-from pydriver.theory.contact import lsd_time, sphere_mass
 from pydriver.theory import scene as scene_model
+from pydriver.theory.contact import lsd_time, sphere_mass
 from pydriver.theory.scene import ContinuumModel, FoamNumerics, Spec
 from pydriver.theory.validation import ParameterError
 

@@ -201,13 +201,15 @@ class _Validated:
 
     @classmethod
     def parse(cls, key: str, text: str) -> Any:
-        """The typed value of a KEY=VALUE text (for a command line), refused by name when not of the field's kind."""
+        """The typed value of a KEY=VALUE text (for a command line), refused by name when not of the field's kind
+        (`abc` for a number, 2.5 particles). Not range-checked: the construction that takes it is the one
+        validation (`e = 1.5` is refused there, by the same line)."""
         known = specs(cls)
         if key not in known:
             raise ParameterError(key, text, f"a known key of {cls.KIND}: " + ", ".join(known))
         spec = known[key]
         if spec.kind is str:
-            return spec.check(text)
+            return text
         try:
             value: Any = float(text)
             if spec.kind is int:
@@ -219,7 +221,7 @@ class _Validated:
                     value = int(value)  # 3e2
         except (ValueError, OverflowError):
             raise ParameterError(key, text, f"a number: {spec.allowed}") from None
-        return spec.check(value)
+        return value
 
     def fields_described(self) -> dict[str, dict[str, Any]]:
         return {name: {"value": getattr(self, name), "unit": spec.unit, "doc": spec.doc, "group": spec.group,

@@ -14,9 +14,7 @@ import shutil
 import subprocess
 import sys
 from pathlib import Path
-from unittest import mock
 
-import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
@@ -309,24 +307,8 @@ def test_compare_command_at_its_defaults() -> None:
 
 
 # ------------------------------------------------------------------ the two commands' defaults
-class _FakeSystem:
-    def __init__(self, geo, pos, vel, radius, mass, free, kn, e, dt, skin, **kw):
-        self.geo, self.radius, self.mass, self.free, self.kn, self.dt = geo, radius, mass, free, kn, dt
-
-
-def _dem_built(p):
-    """dem.scenes.build with numba's placement and System left out: the DEM's own derived values."""
-    import dem.scenes as dem_scenes
-
-    def place(n, radius, lo, hi, periodic, rng):
-        return np.zeros((int(n), 3))
-
-    with mock.patch.object(dem_scenes, "System", _FakeSystem), mock.patch.object(dem_scenes, "place", place):
-        return dem_scenes.build(p)
-
-
 @pytest.mark.parametrize("name", list(sc.SCENES))
-def test_run_and_dem_defaults_are_one_physical_state(name: str) -> None:
+def test_run_and_dem_defaults_are_one_physical_state(name: str, dem_build) -> None:
     """The scene each command builds from its defaults, in SI units: material, stiffness as t_DEM and k_n,
     geometry, driving; cooling's T0 too. The steady scenes' T0 is left out: it is where each engine starts
     (granularFoam 0.01 (gammadot d)^2, the DEM (gammadot d)^2), and the steady state does not depend on it."""
@@ -335,7 +317,7 @@ def test_run_and_dem_defaults_are_one_physical_state(name: str) -> None:
 
     foam = foam_scenes.resolve(name, "mkt", {})
     p, _ = dem.cli.parse([name])
-    b = _dem_built(p)
+    b = dem_build(p)
     assert (foam["e"], foam["d"], foam["rho"]) == (p.e, p.d, p.rho)
     assert foam["t_c"] == pytest.approx(b.t_dem, rel=1e-12)  # t_c = t_DEM of a pair of equal spheres
     if name == "simple-shear":
@@ -433,3 +415,15 @@ def test_lammps_column_is_lammps_run_of_the_same_scene() -> None:
         assert col.values[key] == pytest.approx(getattr(res, key), rel=1e-12)
         assert col.errors[key] == pytest.approx(getattr(res, f"{key}_err"), rel=1e-9)
     assert {d.reference for d in c.deviations} == {"lammps"}
+
+
+def test_one_check_of_e_on_compares_walk(e_checks, dem_build) -> None:
+    """`pydriver compare --set e=0.8`: split_sets types it (Spec.parse), the scene's construction checks it;
+    prepare, granularFoam's case parameters and the DEM's dataclass and build take it unchecked."""
+    scene, numerics = ce.split_sets("simple-shear", ["e=0.8", "particles=50"])
+    ce.prepare(scene, ("theory", "openfoam", "dem"), ("kt", "mkt"), numerics)
+    p = ce.dem_parameters(scene, numerics)
+    dem_build(p)
+    assert ce.foam_parameters(scene, "mkt", numerics)["e"] == 0.8 and p.e == 0.8
+    assert dem_build.systems[0].e == 0.8
+    assert e_checks == ["theory/scene.py:check"]

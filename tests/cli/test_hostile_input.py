@@ -115,24 +115,72 @@ def _theory_grid(path: Path, n: int = 400) -> None:
                     f'phi = [{phis}]\n')
 
 
+def _children(pid: int) -> list[int]:
+    """The live child processes of `pid` (Linux /proc)."""
+    kids: list[int] = []
+    for task in Path(f"/proc/{pid}/task").glob("*/children"):
+        try:
+            kids += [int(k) for k in task.read_text().split()]
+        except OSError:  # the thread ended
+            pass
+    return kids
+
+
+def _has_written(pid: int) -> bool:
+    """Whether the process wrote anything (/proc/PID/io wchar): a pool worker writes only once its initializer
+    ran (a result on the result pipe, a case's files), so it is past the point where Ctrl-C would reach
+    Python's default handler and print a traceback."""
+    try:
+        text = Path(f"/proc/{pid}/io").read_text()
+    except OSError:
+        return False
+    return int(re.search(r"^wchar: (\d+)$", text, re.M).group(1)) > 0  # type: ignore[union-attr]
+
+
 @pytest.mark.parametrize("workers", ["1", "2"])
 def test_ctrl_c_during_a_sweep_is_one_line_exit_130_and_resumes(tmp_path: Path, workers: str) -> None:
+    """Ctrl-C once every worker runs cases and some are complete, the sweep being unfinished: all three are
+    checked, and the SIGINT sent, with the sweep's process group stopped, so that no timing decides them (a
+    loaded machine made the two-worker case fail 1 in 3: a worker not yet started, or the sweep done first).
+    The grid (1000 cases, seconds of work) leaves the 50 ms polls many chances to see the unfinished state."""
+    n = 1000
     sweep_file = tmp_path / "s.toml"
-    _theory_grid(sweep_file)
+    _theory_grid(sweep_file, n)
     out = tmp_path / "out"
     proc = subprocess.Popen([sys.executable, "-m", "pydriver", "sweep", str(sweep_file), "--out", str(out),
                              "--workers", workers], cwd=REPO, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
                             text=True, start_new_session=True)
-    rc, _, err = _interrupt_when(proc, lambda: len(list((out / "cases").glob("*/result.json"))) >= 5)
+
+    def ready() -> bool:
+        done = len(list((out / "cases").glob("*/result.json")))
+        if done >= n:
+            raise AssertionError(f"the sweep finished all {n} cases before it could be interrupted")
+        workers_up = int(workers) == 1 or sum(map(_has_written, _children(proc.pid))) >= int(workers)
+        return workers_up and done >= 5
+
+    start = time.monotonic()
+    while True:
+        assert proc.poll() is None, proc.communicate()
+        assert time.monotonic() - start < 300, "never got ready"
+        os.killpg(proc.pid, signal.SIGSTOP)
+        try:
+            if ready():
+                os.killpg(proc.pid, signal.SIGINT)  # delivered at SIGCONT, the state as checked
+                break
+        finally:
+            os.killpg(proc.pid, signal.SIGCONT)
+        time.sleep(0.05)
+    _, err = proc.communicate(timeout=120)
+    rc = proc.returncode
     line = one_line(err)
     assert rc == 130 and "interrupted" in line and "resumes" in line, err
     kept = {p.parent.name for p in (out / "cases").glob("*/result.json") if ".partial" not in p.parent.name}
-    assert kept and all(read_result(out / "cases" / k)["status"] == "done" for k in kept)
-    again = pydriver("sweep", str(sweep_file), "--out", str(out), "--json")
+    assert kept and len(kept) < n and all(read_result(out / "cases" / k)["status"] == "done" for k in kept)
+    again = pydriver("sweep", str(sweep_file), "--out", str(out), "--json", "--workers", "2")
     assert again.returncode == 0, again.stderr
     summary = json.loads(again.stdout)
     assert summary["cases_skipped"] >= len(kept) and summary["cases_failed"] == 0
-    assert summary["cases_skipped"] + summary["cases_done"] == 400
+    assert summary["cases_skipped"] + summary["cases_done"] == n
 
 
 def test_ctrl_c_during_stability_is_one_line_exit_130(tmp_path: Path) -> None:
@@ -431,3 +479,33 @@ def test_dem_threads_above_the_cores_are_said(tmp_path: Path) -> None:
                    "samples=10", "threads=1024", "--quiet", "--out", str(tmp_path / "t"))
     assert run.returncode == 0, run.stderr
     assert "threads=1024 is more than numba's" in run.stderr and "running" in run.stderr
+
+
+# ------------------------------------------------------------------ one validation of e, every entry point
+BAD_E = "e = 1.5 is out of range: allowed (0, 1]"
+
+
+@pytest.mark.parametrize("argv", [
+    ["run", "simple-shear", "--set", "e=1.5"],
+    ["run", "plane-shear", "--model", "mkt", "--set", "e=1.5"],
+    ["dem", "simple-shear", "--set", "e=1.5"],
+    ["dem", "cooling", "--set", "e=1.5"],
+    ["compare", "simple-shear", "--set", "e=1.5"],
+    ["compare", "plane-shear", "--engines", "theory,dem", "--set", "e=1.5"],
+    ["scene", "show", "cooling", "--set", "e=1.5"],
+], ids=lambda a: "-".join(a[:2]))
+def test_a_bad_e_is_the_scenes_one_line_on_every_command(argv: list[str]) -> None:
+    """The scene's construction is the one validation of e: each command says the same line, exit 2."""
+    run = pydriver(*argv, timeout=120)
+    assert run.returncode == 2 and BAD_E in one_line(run.stderr), run.stderr
+
+
+@pytest.mark.parametrize("backend, model", [("dem", "dem"), ("openfoam", "mkt"), ("theory", "kt")])
+def test_a_bad_e_in_a_sweep_file_is_one_line_before_anything_runs(tmp_path: Path, backend: str, model: str) -> None:
+    path = tmp_path / "s.toml"
+    path.write_text(f'scene = "simple-shear"\nmodel = "{model}"\nbackend = "{backend}"\n[parameters]\n'
+                    'e = [0.9, 1.5]\n')
+    run = pydriver("sweep", str(path), "--out", str(tmp_path / "out"), timeout=120)
+    line = one_line(run.stderr)
+    assert run.returncode == 2 and "e = 1.5 is out of range: allowed (0, 1]" in line, run.stderr
+    assert not (tmp_path / "out").exists()

@@ -2,7 +2,6 @@
 from __future__ import annotations
 
 import dataclasses
-from pathlib import Path
 from unittest import mock
 
 import numpy as np
@@ -12,19 +11,6 @@ import dem.scenes as ds
 from pydriver.theory import scene as sc
 from pydriver.theory.validation import ParameterError
 
-
-class _FakeSystem:
-    def __init__(self, geo, pos, vel, radius, mass, free, kn, e, dt, skin, **kw):
-        self.geo, self.radius, self.mass, self.free, self.kn, self.dt = geo, radius, mass, free, kn, dt
-
-
-def _build(p):
-    """dem.scenes.build without numba (placement and System replaced): the derived values only."""
-    with mock.patch.object(ds, "System", _FakeSystem), \
-            mock.patch.object(ds, "place", lambda n, r, lo, hi, per, rng: np.zeros((int(n), 3))):
-        return ds.build(p)
-
-
 SCENES = [sc.SimpleShearScene(), sc.SimpleShearScene(tc=1e-4, mu=0.3, e=0.8, d=0.002, gammadot=3.0),
           sc.PlaneShearScene(), sc.PlaneShearScene(phi_mean=0.3, kn=2e4), sc.CoolingScene(),
           sc.CoolingScene(kn=50.0, phi=0.1), sc.CoolingScene(tc=0.02),
@@ -32,10 +18,10 @@ SCENES = [sc.SimpleShearScene(), sc.SimpleShearScene(tc=1e-4, mu=0.3, e=0.8, d=0
 
 
 @pytest.mark.parametrize("scene", SCENES, ids=lambda s: f"{s.NAME}-{s.identity()[:6]}")
-def test_the_dem_builds_the_scenes_state(scene) -> None:
+def test_the_dem_builds_the_scenes_state(scene, dem_build) -> None:
     p = ds.from_scene(scene)
     assert type(p) is ds.SCENES[scene.NAME]
-    b = _build(p)
+    b = dem_build(p)
     assert b.t_dem == pytest.approx(scene.t_dem, rel=1e-12)
     assert b.info["kn"] == pytest.approx(scene.kn_value, rel=1e-12)
     assert (p.e, p.mu, p.kt_ratio, p.rho) == (scene.e, scene.mu, scene.kt_ratio, scene.rho)
@@ -113,14 +99,14 @@ def test_a_physical_value_is_validated_by_the_scene() -> None:
     assert ds.SimpleShear(kn=5.0).to_scene().kstar is None  # kn > 0 overrides kstar, as before
 
 
-def test_the_command_line_takes_scene_and_numerics_keys() -> None:
+def test_the_command_line_takes_scene_and_numerics_keys(dem_build) -> None:
     from dem.cli import parse
 
     p, ns = parse(["simple-shear", "--set", "d=0.016", "T0=2.56e-4", "tc=1e-3", "threads=2", "strain=5"])
     scene = sc.SimpleShearScene(d=0.016, T0=2.56e-4, tc=1e-3)
     assert p.T0 == pytest.approx(1.0, rel=1e-15)  # m^2/s^2 on the command line, (gammadot d)^2 in the dataclass
     assert p.kn == scene.kn_value and (p.threads, p.strain) == (2, 5.0)
-    assert _build(p).t_dem == pytest.approx(1e-3, rel=1e-12)  # t_c in s
+    assert dem_build(p).t_dem == pytest.approx(1e-3, rel=1e-12)  # t_c in s
     p, _ = parse(["cooling", "--set", "tc_tE0=0.02", "time_tE=3"])
     assert (p.tc_tE0, p.kn, p.time_tE) == (0.02, 0.0, 3.0)
     p, _ = parse(["plane-shear", "--set", "phi_mean=0.3", "slices=8"])
@@ -137,34 +123,22 @@ def _e_checks(monkeypatch):
     return lambda: [c.args[1] for c in spy.call_args_list if c.args[0].name == "e"]
 
 
-class _CountedSystem(_FakeSystem):
-    made: list = []
-
-    def __init__(self, geo, pos, vel, radius, mass, free, kn, e, dt, skin, **kw):
-        super().__init__(geo, pos, vel, radius, mass, free, kn, e, dt, skin, **kw)
-        self.e = e
-        _CountedSystem.made.append(self)
-
-
-def _counted_build(monkeypatch) -> tuple[list, list]:
-    """(scene constructions of the DEM dataclasses, systems built), without numba."""
+def _counted_scenes(monkeypatch) -> list:
+    """The scene constructions of the DEM dataclasses from now on."""
     scenes: list = []
     build_scene = ds.Common._build_scene
     monkeypatch.setattr(ds.Common, "_build_scene", lambda self: scenes.append(self) or build_scene(self))
-    monkeypatch.setattr(ds, "System", _CountedSystem)
-    monkeypatch.setattr(ds, "place", lambda n, r, lo, hi, per, rng: np.zeros((int(n), 3)))
-    _CountedSystem.made = []
-    return scenes, _CountedSystem.made
+    return scenes
 
 
-def test_e_is_validated_once_from_the_command_line_to_the_built_system(monkeypatch) -> None:
+def test_e_is_validated_once_from_the_command_line_to_the_built_system(monkeypatch, dem_build) -> None:
     """`pydriver dem simple-shear --set e=0.95`: one range check of e (the scene's, at its construction), no
     second scene from the DEM's dataclass, and one system built, which the run takes."""
     import dem.runner
     from pydriver.cli import main
 
     e_checks = _e_checks(monkeypatch)
-    scenes, systems = _counted_build(monkeypatch)
+    scenes, systems = _counted_scenes(monkeypatch), dem_build.systems
     ran: list = []
 
     class _Result:
@@ -179,13 +153,13 @@ def test_e_is_validated_once_from_the_command_line_to_the_built_system(monkeypat
     assert len(ran) == 1 and ran[0][1].system is systems[0] and ran[0][0].e == 0.95
 
 
-def test_e_is_validated_once_from_the_dataclass_to_the_built_system(monkeypatch) -> None:
+def test_e_is_validated_once_from_the_dataclass_to_the_built_system(monkeypatch, dem_build) -> None:
     """dem.run(SimpleShear(e=0.95, ...)) and from_scene: one range check of e, one scene, one build."""
     import dem
     import dem.runner
 
     e_checks = _e_checks(monkeypatch)
-    scenes, systems = _counted_build(monkeypatch)
+    scenes, systems = _counted_scenes(monkeypatch), dem_build.systems
     built: list = []
 
     class Built(Exception):
@@ -202,48 +176,21 @@ def test_e_is_validated_once_from_the_dataclass_to_the_built_system(monkeypatch)
     assert e_checks() == [0.95] and len(scenes) == 1 and len(built) == 1 and systems[0].e == 0.95
     scenes.clear()
     p = ds.from_scene(sc.SimpleShearScene(e=0.95))
-    _build(p)
+    dem_build(p)
     assert e_checks() == [0.95, 0.95] and scenes == [] and p.to_scene().e == 0.95  # the scene's, not again
-
-
-def _every_e_check(monkeypatch) -> list[str]:
-    """The places (file:function, the first caller outside validation.py) of every range check of e from now
-    on: pydriver.theory.validation.check_range named e, however it is reached (the scene's Spec.check, a
-    formula's guard, check_restitution)."""
-    import sys
-
-    from pydriver.theory import validation
-
-    original = validation.check_range
-    places: list[str] = []
-
-    def counted(name, value, *args, **kwargs):
-        if name == "e":
-            frame = sys._getframe(1)
-            while frame.f_code.co_filename.endswith("validation.py"):
-                frame = frame.f_back
-            places.append(f"{Path(frame.f_code.co_filename).parent.name}/{Path(frame.f_code.co_filename).name}:"
-                          f"{frame.f_code.co_name}")
-        return original(name, value, *args, **kwargs)
-
-    for module in list(sys.modules.values()):
-        if getattr(module, "__name__", "").startswith(("pydriver", "dem")) and \
-                getattr(module, "check_range", None) is original:
-            monkeypatch.setattr(module, "check_range", counted)
-    return places
 
 
 SCENE_CHECK = "theory/scene.py:check"  # the one validation: the scene's construction (Spec.check of e)
 
 
 @pytest.mark.parametrize("name", list(sc.SCENES))
-def test_one_check_of_e_from_the_command_line_to_the_solvers_dictionary(monkeypatch, tmp_path, name) -> None:
+def test_one_check_of_e_from_the_command_line_to_the_solvers_dictionary(e_checks, tmp_path, name) -> None:
     """`pydriver run NAME --set e=0.8`: parse_sets types it, the scene's construction checks it, the case
     parameters and the written dictionary take it unchecked: one range check of e in all (KT and MKT)."""
     from pydriver.foam import case_writer
     from pydriver.foam import scenes as foam_scenes
 
-    places = _every_e_check(monkeypatch)
+    places = e_checks
     for model in ("kt", "mkt"):
         p = foam_scenes.resolve(name, model, foam_scenes.parse_sets(name, ["e=0.8"]))
         case_writer.write_case(p, tmp_path / model)
@@ -252,16 +199,16 @@ def test_one_check_of_e_from_the_command_line_to_the_solvers_dictionary(monkeypa
 
 
 @pytest.mark.parametrize("name", list(sc.SCENES))
-def test_one_check_of_e_from_the_command_line_to_the_dems_system(monkeypatch, name) -> None:
+def test_one_check_of_e_from_the_command_line_to_the_dems_system(e_checks, dem_build, name) -> None:
     """`pydriver dem NAME --set e=0.8`: dem.cli types it, the scene checks it, the DEM's dataclass and build()
     take it unchecked, up to the System (whose dashpot_prefactor guards a direct caller of dem.system.System:
     dem/contact.py, outside this walk's files, is the one further check, counted here by name)."""
     from dem.cli import parse
 
-    places = _every_e_check(monkeypatch)
+    places = e_checks
     extra = ["particles=1000"] if name == "plane-shear" else ["particles=50"]
     p, _ = parse([name, "--set", "e=0.8", *extra])
-    _build(p)
+    dem_build(p)
     assert places == [SCENE_CHECK] and p.e == 0.8
     places.clear()
     ds.from_scene(sc.SCENES[name](e=0.8))
@@ -279,3 +226,15 @@ def test_a_formula_called_directly_still_refuses_a_bad_e() -> None:
     assert contact.lsd_damping(1e3, 0.9, 1e-3) == contact.damping_coefficient(1e3, 0.9, 1e-3)
     spec = sc.specs(sc.SimpleShearScene)["e"]
     assert (spec.low, spec.high, spec.low_open, spec.high_open) == (0.0, 1.0, True, False)  # check_restitution's
+
+
+def test_the_dem_build_fixture_compiles_nothing_and_keeps_the_systems(dem_build) -> None:
+    """tests/conftest.py's dem_build: dem.scenes.build with a stand-in System (no numba kernel), the systems
+    it made listed, the derived values the real build's."""
+    import dem.system
+
+    p = ds.SimpleShear(particles=50)
+    b = dem_build(p)
+    assert dem_build.systems == [b.system] and not isinstance(b.system, dem.system.System)
+    assert (b.system.e, b.system.kn, b.system.dt) == (p.e, b.info["kn"], b.info["dt"])
+    assert b.t_dem == pytest.approx(p.to_scene().t_dem, rel=1e-12)

@@ -15,7 +15,6 @@ import re
 import subprocess
 import sys
 from pathlib import Path
-from unittest import mock
 
 import numpy as np
 import pytest
@@ -197,10 +196,14 @@ def test_parse_text() -> None:
     assert sc.DemNumerics.parse("seed", str(2 ** 63 - 1)) == 2 ** 63 - 1
     assert sc.DemNumerics.parse("seed", "1e18") == 10 ** 18
     assert sc.PlaneShearScene.parse("wall_lattice", "square") == "square"
-    for key, text in (("e", "1.5"), ("e", "abc"), ("e", "nan"), ("particles", "2.5"), ("particles", "1e999"),
-                      ("wall_lattice", "hex"), ("cells", "40"), ("particles", "")):
+    for key, text in (("e", "abc"), ("particles", "2.5"), ("particles", "1e999"), ("cells", "40"),
+                      ("particles", "")):  # no value of the field's kind (cells: no field of the scene)
         with pytest.raises(ParameterError) as exc:
             sc.PlaneShearScene.parse(key, text)
+        assert_refused(exc, key)
+    for key, text in (("e", "1.5"), ("e", "nan"), ("wall_lattice", "hex")):  # typed; the construction refuses
+        with pytest.raises(ParameterError) as exc:
+            sc.PlaneShearScene.from_dict({key: sc.PlaneShearScene.parse(key, text)})
         assert_refused(exc, key)
 
 
@@ -549,22 +552,6 @@ def test_numerics_and_model_defaults_are_todays() -> None:
 
 
 # ------------------------------------------------------------------ the engines accept the defaults
-class _FakeSystem:
-    def __init__(self, geo, pos, vel, radius, mass, free, kn, e, dt, skin, **kw):
-        self.geo, self.radius, self.mass, self.free, self.kn, self.dt = geo, radius, mass, free, kn, dt
-
-
-def _dem_build(p):
-    """dem.scenes.build with the numba placement and System replaced (no kernel compiles): its derived values."""
-    import dem.scenes as dem_scenes
-
-    def place(n, radius, lo, hi, periodic, rng):
-        return np.zeros((int(n), 3))
-
-    with mock.patch.object(dem_scenes, "System", _FakeSystem), mock.patch.object(dem_scenes, "place", place):
-        return dem_scenes.build(p)
-
-
 def dem_inputs(s: sc._Scene) -> dict:
     """The scene as today's DEM dataclass keys (what the wiring must map)."""
     out = {k: getattr(s, k) for k in ("e", "d", "rho", "mu", "kt_ratio", "polydispersity")}
@@ -598,13 +585,13 @@ def foam_inputs(s: sc._Scene) -> dict:
 
 
 @pytest.mark.parametrize("name", list(sc.SCENES))
-def test_defaults_are_one_state_both_engines_accept(name: str) -> None:
+def test_defaults_are_one_state_both_engines_accept(name: str, dem_build) -> None:
     import dem.scenes as dem_scenes
     from pydriver.foam import scenes as foam_scenes
 
     s = sc.SCENES[name]()
     p = dem_scenes.SCENES[name](**dem_inputs(s))
-    b = _dem_build(p)
+    b = dem_build(p)
     assert b.t_dem == pytest.approx(s.t_dem, rel=1e-12)
     assert b.info["kn"] == pytest.approx(s.kn_value, rel=1e-12)
     if name == "cooling":
@@ -659,11 +646,11 @@ def test_foams_builder_of_built_objects_is_resolves() -> None:
     from pydriver.foam import scenes as foam_scenes
     from pydriver.study.backends import OpenFoamBackend
 
-    for name, given in [("simple-shear", {"e": 0.8}), ("simple-shear", {"T0": 1e-4}), ("cooling", {}),
+    for name, sets in [("simple-shear", {"e": 0.8}), ("simple-shear", {"T0": 1e-4}), ("cooling", {}),
                         ("plane-shear", {"e": 0.7, "cells": 40}), ("plane-shear", {"T0": 2e-4})]:
-        objects = foam_scenes.scene_objects(name, "mkt", given)
-        assert foam_scenes.resolve_objects(*objects, given) == foam_scenes.resolve(name, "mkt", given)
-        assert OpenFoamBackend().build(name, "mkt", dict(given)).run_input == foam_scenes.resolve(name, "mkt", given)
+        objects = foam_scenes.scene_objects(name, "mkt", sets)
+        assert foam_scenes.resolve_objects(*objects, sets) == foam_scenes.resolve(name, "mkt", sets)
+        assert OpenFoamBackend().build(name, "mkt", dict(sets)).run_input == foam_scenes.resolve(name, "mkt", sets)
     with pytest.raises(ParameterError, match=r"^mu = 0.5 is out of range"):
         foam_scenes.resolve_objects(*foam_scenes.scene_objects("simple-shear", "kt", {"mu": 0.5}), {"mu": 0.5})
     source = (REPO / "pydriver" / "study" / "backends.py").read_text()
