@@ -9,7 +9,6 @@ from __future__ import annotations
 
 import math
 
-import numpy as np
 from numba import njit
 
 from pydriver.theory.contact import contact_time, damping_coefficient, kn_from_kstar  # noqa: F401  (the one t_DEM)

@@ -14,7 +14,7 @@ scene is refused rather than run with a restitution that differs from e pair by 
 
 Measurement: every probe sample is a particle dump (id, x, v) read back into a dem System, and the
 bundled DEM's own probes (snapshot, slice_profiles, wall_forces, block_average, steady_state_test via
-runner._summarise) measure it, so both engines are measured by the same code. With friction the
+sampling.summarise) measure it, so both engines are measured by the same code. With friction the
 tangential history is not in a dump, so the stress then comes from LAMMPS (compute pressure about the
 shear profile; wall forces from compute group/group). Contact durations are not measured (NaN).
 """
@@ -39,7 +39,7 @@ from .scenes import Built, Common, Cooling, PlaneShear, SimpleShear, build
 from .system import System
 
 if TYPE_CHECKING:
-    from .runner import Result
+    from .sampling import Result
 
 ENGINES = ("dem", "lammps")
 MAX_PROCESSES = 4096
@@ -177,12 +177,10 @@ def _check_supported(p: Common) -> None:
 
 
 def _plan_counts(p: Common, b: Built) -> tuple[int, int, int, int]:
-    """(elastic chunks, elastic chunk, shear chunks, shear chunk) exactly as dem.runner.run plans them."""
-    nsamp = int(p.samples)
-    n_el = max(1, min(nsamp // 10, b.elastic_steps)) if b.elastic_steps > 0 else 0
-    el_chunk = b.elastic_steps // n_el if n_el else 0
-    n_chunks = min(nsamp, b.total_steps)
-    return n_el, el_chunk, n_chunks, b.total_steps // n_chunks
+    """(elastic chunks, elastic chunk, shear chunks, shear chunk) of the one chunk plan (sampling.chunk_plan)."""
+    from .sampling import chunk_plan
+    plan, n_el = chunk_plan(p, b)
+    return n_el, plan[0] if n_el else 0, len(plan) - n_el, plan[n_el]
 
 
 def write_scene(p: Common, b: Built, folder: Path) -> Plan:
@@ -345,7 +343,7 @@ def run(p: Common, out: str | Path | None = None, processes: int = 1, progress: 
     them), with the deck, data file and LAMMPS log under out/lammps/. FileNotFoundError without `lmp`.
     """
     from .output import FrameWriter
-    from .runner import _Progress, _set_threads, _summarise, _write_outputs, check_budget, record_sample
+    from .sampling import Progress, averaging_start, check_budget, record_sample, set_threads, summarise, write_outputs
 
     if isinstance(processes, bool) or not isinstance(processes, int) or not 1 <= processes <= MAX_PROCESSES:
         raise ValueError(f"processes={processes!r} is out of range: allowed integer 1 <= processes <= {MAX_PROCESSES}")
@@ -354,7 +352,7 @@ def run(p: Common, out: str | Path | None = None, processes: int = 1, progress: 
     if lmp is None:
         raise FileNotFoundError("LAMMPS `lmp` not found: install Debian's lammps (python3 -m pydriver setup)")
     wall0 = time.perf_counter()
-    _set_threads(p.threads)  # the probes' numba threads, as dem's runner
+    set_threads(p.threads)  # the probes' numba threads, as dem's runner
     b = build(p) if built is None else built  # built: as dem.runner.run's
     s = b.system
     total_ps = s.n * (b.total_steps + b.elastic_steps)
@@ -378,12 +376,12 @@ def run(p: Common, out: str | Path | None = None, processes: int = 1, progress: 
     prof_acc: dict[str, np.ndarray] = {}
     n_prof = 0
     n_el = plan.info["n_el_chunks"]
-    avg_chunk0 = n_el + int(math.floor(p.avg_from * plan.info["n_chunks"]))
+    avg_chunk0 = averaging_start(p, n_el, plan.info["n_chunks"])
     t_avg0 = float("nan")
     last: System | None = None
     yc_plane = 0.5 * p.H if isinstance(p, PlaneShear) else 0.0
     prober = Prober(p, b)
-    bar = _Progress(float(samples[-1][4] + samples[-1][2] * plan.dt), progress)
+    bar = Progress(float(samples[-1][4] + samples[-1][2] * plan.dt), progress)
     with open(folder / "lammps.out", "w") as screen:
         proc = subprocess.Popen(cmd, cwd=folder, stdout=screen, stderr=subprocess.STDOUT)
         try:
@@ -447,7 +445,7 @@ def run(p: Common, out: str | Path | None = None, processes: int = 1, progress: 
     last.t = t_off
     last.steps = b.total_steps + b.elastic_steps
     wall_s = time.perf_counter() - wall0
-    res = _summarise(p, b, last, state, prof_acc, n_prof, avg_chunk0, t_avg0, rate, wall_s, outp)
+    res = summarise(p, b, last, state, prof_acc, n_prof, avg_chunk0, t_avg0, rate, wall_s, outp)
     res.chunks = ci
     res.collision_frequency = float("nan")  # contact durations and counts are not measured on LAMMPS
     for key in ("contacts_ended", "wall_contacts_ended"):
@@ -456,7 +454,7 @@ def run(p: Common, out: str | Path | None = None, processes: int = 1, progress: 
     res.info.update({"engine": "lammps", "processes": processes, "lammps_loop_s": loop_s,
                      "lammps_version": _version(log)})
     if outp is not None:
-        _write_outputs(outp, p, b, res, state, processes)
+        write_outputs(outp, p, b, res, state, processes)
         _mark_engine(outp / "metadata.json", res, processes)
         if not keep_dumps:  # the samples are in timeseries/profiles; dumps of a large run are gigabytes
             for name, *_ in plan.phases:

@@ -32,7 +32,7 @@ def decode(code: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     return c // 25 - 2, (c // 5) % 5 - 2, c % 5 - 2
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def image_tables(box, shift_x, shear_vel, tab):
     """Per image code c: the partner's position offset tab[0:3, c] and velocity offset in x tab[3, c] now."""
     for c in range(N_CODES):
@@ -259,18 +259,18 @@ def _permute(a, perm):
 
 
 @njit(cache=True, parallel=True)
-def build_list(P, G, sort, rot, tmp, perm, lst, nblk, scratch):
-    """Wrap, sort by cell (if sort; walls first), fill the half list lst = (off, idx, img); return its length.
+def build_list(P, G, sort, rot, tmp, perm, nb_off, nb_idx, nb_img, nblk, sc_idx, sc_img):
+    """Wrap, sort by cell (if sort; walls first), fill the half list (nb_off, nb_idx, nb_img); return its length.
 
     P: dem.records.Particles (every per-particle array is permuted by the sort), G: dem.records.Grid.
     perm[new] = old index (identity without sort). rot: permute omega and torque too (zero without
     friction). The list is written only up to the buffers' length: a return value above it means the
     caller must grow the buffers and call again with sort=False (the arrays are sorted already).
-    nblk > 1: the rows are scanned in nblk parallel blocks, each into its share of scratch = (sc_idx,
-    sc_img) (as long as idx), then copied into place; the list is the same as the serial one.
+    nblk > 1: the rows are scanned in nblk parallel blocks, each into its share of the scratch sc_idx,
+    sc_img (as long as nb_idx), then copied into place; the list is the same as the serial one.
+    The arrays it fills are arguments of their own: numba's parallel passes drop a write to an array taken
+    out of a tuple or record argument outside a called function (the list's end, nb_off[n], was lost so).
     """
-    nb_off, nb_idx, nb_img = lst
-    sc_idx, sc_img = scratch
     pos = P.pos
     free = P.free
     n = pos.shape[0]

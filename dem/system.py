@@ -7,7 +7,6 @@ capacity) are not state: they are all-zero, or overwritten, between steps.
 """
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -161,14 +160,12 @@ class System:
         off, idx, img = self._list_buffers(need)
         sc_idx, sc_img = self._scan_scratch(nblk, idx.shape[0])
         grid = Grid(box, g.ylo, g.ylen, ncell, g.periodic_y, shift, g.shear_velocity, le, self.skin)
-        m = nbm.build_list(self.particles(), grid, bool(sort), fric, tmp, perm, (off, idx, img), nblk,
-                           (sc_idx, sc_img))
+        m = nbm.build_list(self.particles(), grid, bool(sort), fric, tmp, perm, off, idx, img, nblk, sc_idx, sc_img)
         if m < 0:  # rare: the list outgrew its buffers
             off, idx, img = self._list_buffers(-m)
             sc_idx, sc_img = self._scan_scratch(nblk, idx.shape[0])
             perm2 = np.empty(n, dtype=np.int64)  # the arrays are sorted already
-            m = nbm.build_list(self.particles(), grid, False, fric, tmp, perm2, (off, idx, img), nblk,
-                               (sc_idx, sc_img))
+            m = nbm.build_list(self.particles(), grid, False, fric, tmp, perm2, off, idx, img, nblk, sc_idx, sc_img)
         idx = idx[:m]
         img = img[:m]
         start = np.full(m, -1.0) if self.track_contacts else np.zeros(0)

@@ -32,3 +32,31 @@ def test_editing_another_dem_file_changes_the_kernel_cache(tmp_path: Path) -> No
     assert _cache_dir(tmp_path, env) != first  # the kernels inlining the law are compiled afresh
     env["NUMBA_CACHE_DIR"] = str(tmp_path / "mine")
     assert _cache_dir(tmp_path, env) == "None"  # a user's own cache folder is left alone
+
+
+_RUN_BOTH_LAWS = """
+import numba
+numba.set_num_threads(2)
+from dem.scenes import SimpleShear, build
+from dem import integrator
+for mu in (0.0, 0.3):
+    s = build(SimpleShear(phi=0.5, e=0.9, kstar=1e5, d=1, rho=1, gammadot=1, T0=1, particles=500, strain=0.2,
+                          mu=mu, threads=2)).system
+    s.run(30)
+misses = sum(sum(k.stats.cache_misses.values()) for ks in integrator._KERNELS.values() for k in ks)
+hits = sum(sum(k.stats.cache_hits.values()) for ks in integrator._KERNELS.values() for k in ks)
+print(misses, hits, len(integrator._sweep.signatures))
+"""
+
+
+def test_a_second_process_loads_the_law_specialised_kernels_from_the_cache() -> None:
+    """The kernels are closures over (friction, tracking) bools and call literal-dispatched functions:
+    numba keys a closure's cache on its cell values, so a second process compiles nothing."""
+    env = {**os.environ}
+    env.pop("NUMBA_CACHE_DIR", None)
+    run = lambda: subprocess.run([sys.executable, "-c", _RUN_BOTH_LAWS], cwd=REPO, env=env, capture_output=True,  # noqa: E731
+                                 text=True, check=True).stdout.split()
+    run()  # compiles into dem's cache folder unless it is warm already
+    misses, hits, compiled = (int(v) for v in run())
+    assert misses == 0 and hits >= 4, (misses, hits)  # forces and advance of both laws, from the cache
+    assert compiled == 0  # the block sweep was not compiled in this process either
