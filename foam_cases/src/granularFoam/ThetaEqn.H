@@ -37,17 +37,34 @@
         mesh,
         dimensionedScalar(dimPower/dimVolume/sqr(dimVelocity), Zero)
     );
+    // The closures evaluated once for all cells (g0 and the Garzo-Dufty set),
+    // the dissipation model's Gamma, dGamma/dTheta and d ln K/dTheta from it
+    const granular::closureState cells
+    (
+        closures.evaluate
+        (
+            alpha.primitiveField(), max(Theta.primitiveField(), VSMALL)
+        )
+    );
+    const scalarField divUc
+    (
+        solveU
+      ? scalarField(tdivU().primitiveField())
+      : scalarField(alpha.size(), Zero)
+    );
+    const granular::dissipationModel& dissipation = closures.dissipation();
+    const scalarField Gamma(dissipation.Gamma(cells, divUc));
+    const scalarField dGammadTheta(dissipation.dGammadT(cells, divUc));
+    const scalarField dlnKdTheta(dissipation.dlnKdT(cells));
     label nRunaway = 0;
     label nDropped = 0;
     runawayCell = -1;
     forAll(Su, celli)
     {
-        const scalar a = alpha[celli];
         const scalar T0 = max(Theta[celli], VSMALL);
-        const scalar divU = solveU ? tdivU()[celli] : 0;
         const scalar H0 = production[celli];
-        const scalar G0 = closures.dissipation(a, T0, divU);
-        const scalar dG = closures.dDissipationdT(a, T0, divU);
+        const scalar G0 = Gamma[celli];
+        const scalar dG = dGammadTheta[celli];
         const scalar dS = 0.5*H0/T0 - dG;
         if (dS < 0)
         {
@@ -70,7 +87,7 @@
         (
             !solveU
          && H0 > G0
-         && 1.0/T0 + closures.dlnKdT(a, T0) <= 0
+         && 1.0/T0 + dlnKdTheta[celli] <= 0
         )
         {
             ++nRunaway;
