@@ -16,7 +16,9 @@ the wall time of every run. The continuum engines run each model of `models` (KT
 The numerics (`Numerics`: the continuum's model options, granularFoam's and the DEM's numerics) are given
 beside the scene, never inside it; `split_sets` routes each KEY=VALUE of the command line to the one of
 scene, ContinuumModel, FoamNumerics, DemNumerics that declares it (a key two of them declare, such as
-`processes`, takes a prefix: foam.processes, dem.processes).
+`processes`, takes a prefix: foam.processes, dem.processes). A setting that none of the engines compared
+takes (cells without openfoam, strain in plane shear) is refused by name before anything runs
+(check_numerics), naming the engines that take it.
 
 Quantities and their errors (docs/report.md, "pydriver compare"):
 - simple shear: T*, p*, mu = tau*/p* of the whole box; the DEM's block errors of T* and p*, and of mu
@@ -24,7 +26,9 @@ Quantities and their errors (docs/report.md, "pydriver compare"):
 - plane shear: the core at y = H/2 (phi_core, T_core, and T* = T_core/(U d/H)^2), the DEM's core from its
   slice profile with the report's error (sqrt(2) times the block error of its four middle slices' T), the
   wall slip (the DEM's extrapolated to the wall plane, pydriver.study.comparison.dem_wall_slip); p* and mu of
-  the BVP (uniform P and S) and the DEM's (its walls' stresses) where the engine gives them;
+  the BVP (uniform P and S) and the DEM's (its walls' stresses); granularFoam's p* from its written field p
+  at mid-gap, no mu (it writes no shear-stress field); the DEM's slip has no error bar (its output keeps the
+  window's mean profile, no blocks): the comparison's `notes` say both;
 - cooling: T/T0 at the DEM's run length (time, else time_tE t_E0), the DEM's error sqrt(2/(3N)) of a
   Maxwellian sample's temperature.
 """
@@ -230,6 +234,8 @@ class Comparison:
     columns: tuple[Column, ...]
     deviations: tuple[Deviation, ...]
     verdicts: tuple[Verdict, ...]
+    #: what the columns cannot give and why (a quantity an engine's output lacks, an error bar it has no blocks for)
+    notes: tuple[str, ...] = ()
 
     @property
     def failed(self) -> bool:
@@ -261,7 +267,7 @@ class Comparison:
                 "verdicts": [{"engine": v.engine, "reference": v.reference, "quantity": v.quantity, "a": v.a,
                               "b": v.b, "error_a": v.error_a, "error_b": v.error_b, "sigma": v.sigma,
                               "ranking": v.ranking, "sentence": v.sentence} for v in self.verdicts],
-                "wall_s": self.wall_s(), "failed": self.failed}
+                "notes": list(self.notes), "wall_s": self.wall_s(), "failed": self.failed}
 
 
 # ------------------------------------------------------------------ the engines
@@ -360,13 +366,41 @@ def run_openfoam(scene: sc._Scene, model: str, numerics: Numerics, case: Path) -
     elif isinstance(scene, sc.PlaneShearScene):
         scale = (scene.gammadot * scene.d) ** 2
         T_core = _num(out.get("T_core"))
+        P = core_pressure(Path(out["case"]), scene.H) if out.get("case") else None
         values.update(phi_core=out.get("phi_core"), T_core=T_core, slip=out.get("slip"),
-                      T_star=None if T_core is None else T_core / scale)
+                      T_star=None if T_core is None else T_core / scale,
+                      p_star=None if P is None else P / (scene.rho * scale))  # mu: no shear-stress field
     else:
         values["T_ratio"] = _num(out.get("T_end")) / scene.T0 if _num(out.get("T_end")) is not None else None  # type: ignore[operator]
     steady = out.get("steady")
     note = None if steady in (True, None) else (out.get("reason") or out.get("message") or "not steady")
     return Column("openfoam", model, {k: _num(v) for k, v in values.items()}, {}, steady, wall, note, raw=out)
+
+
+def core_pressure(case: Path, H: float) -> float | None:
+    """granularFoam's granular pressure p (Pa) at mid-gap of a plane-shear case, from its written field p
+    (pydriver.foam.read; uniform across the gap at a steady state); None where the case has no p field."""
+    import numpy as np
+
+    from pydriver.foam import read as foam_read
+
+    try:
+        fields = foam_read.read_fields(case)
+    except (OSError, ValueError, KeyError):
+        return None
+    if fields.p is None:
+        return None
+    order = np.argsort(fields.centres[:, 1])
+    return _num(float(np.interp(0.5 * H, fields.centres[order, 1], np.asarray(fields.p, float)[order])))
+
+
+#: what an engine's output cannot give, said in the comparison's notes when that engine's column is in it
+MISSING = {("openfoam", "plane-shear"): "openfoam: mu not given in plane shear (granularFoam writes no "
+                                        "shear-stress field; p* is its field p at mid-gap)",
+           ("dem", "plane-shear"): "dem: the wall slip has no error bar (the DEM's plane-shear output keeps its "
+                                   "profile averaged over the window, not per block): no verdict on slip",
+           ("lammps", "plane-shear"): "lammps: the wall slip has no error bar (the profile is averaged over the "
+                                      "window, not per block): no verdict on slip"}
 
 
 def dem_parameters(scene: sc._Scene, numerics: Numerics) -> Any:
@@ -460,6 +494,58 @@ def check(scene: sc._Scene, engines: Sequence[str], models: Sequence[str]) -> No
             raise ParameterError("model-set", model, "one of " + ", ".join(MODELS))
 
 
+#: ContinuumModel's fields the closures (engine theory) take, by scene; granularFoam's are foam.scenes.MODEL_KEYS
+THEORY_MODEL_KEYS = {"simple-shear": ("g0_form", "mu_form", "k_form"), "cooling": ("g0_form", "mu_form", "k_form"),
+                     "plane-shear": ("g0_form", "mu_form", "k_form", "specularity", "e_wall", "wall_form",
+                                     "flux_form")}
+
+
+def numerics_users(scene_name: str) -> dict[tuple[str, str], tuple[str, ...]]:
+    """(owner, key) -> the engines that take it for this scene, for every field of the ContinuumModel
+    ("model"), FoamNumerics ("foam") and DemNumerics ("dem"); an empty tuple: no engine does (cells in a
+    one-cell scene, strain in plane shear). The cooling's run length (dem.time, dem.time_tE) is every
+    engine's: the continuum engines integrate to the DEM's end time."""
+    import dem.scenes as dem_scenes
+    from pydriver.foam import scenes as foam_scenes
+
+    dem_keys = set(dem_scenes.SCENES[scene_name].numerics_keys())
+    users: dict[tuple[str, str], tuple[str, ...]] = {}
+    for key in sc.specs(sc.ContinuumModel):
+        users[("model", key)] = tuple(e for e, keys in (("theory", THEORY_MODEL_KEYS[scene_name]),
+                                                        ("openfoam", foam_scenes.MODEL_KEYS[scene_name]))
+                                      if key in keys)
+    for key in sc.specs(sc.FoamNumerics):
+        users[("foam", key)] = ("openfoam",) if key in foam_scenes.NUMERICS_KEYS[scene_name] else ()
+    for key in sc.specs(sc.DemNumerics):
+        if key == "processes":
+            users[("dem", key)] = ("lammps",)
+        elif scene_name == "cooling" and key in ("time", "time_tE"):
+            users[("dem", key)] = ("theory", "openfoam", "dem")
+        else:
+            users[("dem", key)] = ("dem", "lammps") if key in dem_keys else ()
+    return users
+
+
+def check_numerics(scene: sc._Scene, engines: Sequence[str], numerics: Numerics) -> None:
+    """Refuse, by name and before anything runs, a setting of the numerics (one that differs from its default)
+    that none of the engines compared takes: a key of an engine left out (cells without openfoam), or one no
+    engine takes for this scene (strain in plane shear). An unknown key is refused earlier (split_sets)."""
+    users = numerics_users(scene.NAME)
+    dem_default = (sc.DemNumerics(), sc.DemNumerics.for_scene(scene.NAME))
+    given = [("model", k, v) for k, v in numerics.model.to_dict().items()
+             if k != "model" and v != sc.specs(sc.ContinuumModel)[k].default]
+    given += [("foam", k, v) for k, v in numerics.foam.to_dict().items() if v != sc.specs(sc.FoamNumerics)[k].default]
+    given += [("dem", k, v) for k, v in numerics.dem_for(scene).to_dict().items()
+              if all(v != getattr(d, k) for d in dem_default)]
+    for owner, key, value in given:
+        takers = users[(owner, key)]
+        if set(takers) & set(engines):
+            continue
+        name = key if len(_owners(key, type(scene))) == 1 else f"{owner}.{key}"
+        where = (f"it is {' and '.join(takers)}'s" if takers else f"no engine takes it in scene {scene.NAME}")
+        raise ParameterError(name, value, f"a setting of an engine compared ({', '.join(engines)}): {where}")
+
+
 def prepare(scene: sc._Scene, engines: Sequence[str], models: Sequence[str], numerics: Numerics) -> None:
     """Every engine's input built and checked before anything runs: a bad value is refused by name (exit 2)."""
     for engine in engines:
@@ -488,6 +574,7 @@ def compare(scene: sc._Scene, engines: Sequence[str] = DEFAULT_ENGINES, models: 
     numerics = numerics or Numerics()
     engines, models = tuple(engines), tuple(models)
     check(scene, engines, models)
+    check_numerics(scene, engines, numerics)
     say = progress or (lambda _line: None)
     prepare(scene, engines, models, numerics)
     columns: list[Column] = []
@@ -515,7 +602,8 @@ def compare(scene: sc._Scene, engines: Sequence[str] = DEFAULT_ENGINES, models: 
                 say(f"compare: {label}: {col.wall_s:.1f} s")
                 columns.append(col)
     devs = deviations_of(columns, [q for q, _ in QUANTITIES[scene.NAME]])
-    return Comparison(scene, numerics, engines, models, tuple(columns), tuple(devs), tuple(verdicts(devs)))
+    notes = tuple(MISSING[(e, scene.NAME)] for e in engines if (e, scene.NAME) in MISSING)
+    return Comparison(scene, numerics, engines, models, tuple(columns), tuple(devs), tuple(verdicts(devs)), notes)
 
 
 # ------------------------------------------------------------------ text
@@ -557,6 +645,8 @@ def comparison_table(c: Comparison) -> str:
     for col in cols:
         if col.note:
             lines.append(f"  {col.label}: {col.note}")
+    for note in c.notes:
+        lines.append(f"  {note}")
     if c.deviations:
         lines += ["", "error against the particle run, (model - reference)/reference; sigma: the error the verdict "
                       "is judged against, relative (the block error; for a run not shown steady its drift where "

@@ -10,10 +10,12 @@ from __future__ import annotations
 
 import json
 import math
+import re
 import shutil
 import subprocess
 import sys
 from pathlib import Path
+from unittest import mock
 
 import pytest
 from hypothesis import given, settings
@@ -21,6 +23,7 @@ from hypothesis import strategies as st
 
 from pydriver.study import compare_engines as ce
 from pydriver.theory import scene as sc
+from pydriver.theory.validation import ParameterError
 
 REPO = Path(__file__).resolve().parents[2]
 
@@ -356,6 +359,14 @@ def test_plane_shear_on_every_engine_small(tmp_path: Path) -> None:
     assert particles.errors["T_core"] == pytest.approx(math.sqrt(2.0) * res.T_star_err * (2.0 * 0.008) ** 2)
     assert {v.quantity for v in c.verdicts} == set()  # one model: no pair to rank
     assert {d.quantity for d in c.deviations} == {q for q, _ in ce.QUANTITIES["plane-shear"]}
+    # granularFoam's p*: its field p at mid-gap, the BVP's uniform P; no mu (no shear-stress field)
+    scale = 2700.0 * (2.0 * 0.008) ** 2
+    assert foam.values["p_star"] == ce.core_pressure(tmp_path / "c" / "openfoam-kt", 0.1) / scale
+    assert foam.values["p_star"] == pytest.approx(theory.values["p_star"], rel=0.05)
+    assert foam.values["mu"] is None and particles.errors["slip"] is None
+    assert any(n.startswith("openfoam: mu not given") for n in c.notes)
+    assert any(n.startswith("dem: the wall slip has no error bar") for n in c.notes)
+    assert all(n in ce.comparison_table(c) for n in c.notes) and c.to_dict()["notes"] == list(c.notes)
 
 
 @pytest.mark.openfoam
@@ -427,3 +438,39 @@ def test_one_check_of_e_on_compares_walk(e_checks, dem_build) -> None:
     assert ce.foam_parameters(scene, "mkt", numerics)["e"] == 0.8 and p.e == 0.8
     assert dem_build.systems[0].e == 0.8
     assert e_checks == ["theory/scene.py:check"]
+
+
+@pytest.mark.parametrize("name, sets, engines, refused", [
+    ("plane-shear", ["cells=80"], ("theory", "dem"), "cells = 80 is out of range: allowed a setting of an engine "
+                                                     "compared (theory, dem): it is openfoam's"),
+    ("plane-shear", ["strain=5"], ("theory", "openfoam", "dem"), "no engine takes it in scene plane-shear"),
+    ("simple-shear", ["cells=80"], ("theory", "openfoam"), "no engine takes it in scene simple-shear"),
+    ("simple-shear", ["dem.processes=2"], ("theory", "dem"), "dem.processes = 2 is out of range: allowed a setting "
+                                                             "of an engine compared (theory, dem): it is lammps's"),
+    ("plane-shear", ["specularity=0.2"], ("dem",), "it is theory and openfoam's"),
+    ("simple-shear", ["samples=40"], ("theory", "openfoam"), "it is dem and lammps's"),
+    ("cooling", ["time_tE=3"], ("theory",), None),  # the cooling's end time: every engine's
+    ("simple-shear", ["g0_form=carnahan-starling", "strain=4"], ("theory", "dem"), None),
+    ("plane-shear", ["cells=20", "specularity=0.2", "slices=10"], ("openfoam", "dem"), None),
+])
+def test_a_setting_no_engine_compared_takes_is_refused_by_name(name, sets, engines, refused) -> None:
+    """A numerics key that the chosen engines do not use is not silently ignored: one line naming the key and
+    the engines that take it, before anything runs (compare calls check_numerics first)."""
+    scene, numerics = ce.split_sets(name, sets)
+    if refused is None:
+        ce.check_numerics(scene, engines, numerics)
+        return
+    with pytest.raises(ParameterError, match=re.escape(refused)):
+        ce.check_numerics(scene, engines, numerics)
+    with mock.patch.object(ce, "run_theory", side_effect=AssertionError("ran")), \
+            mock.patch.object(ce, "run_particles", side_effect=AssertionError("ran")), \
+            mock.patch.object(ce, "run_openfoam", side_effect=AssertionError("ran")):
+        with pytest.raises(ParameterError, match=re.escape(refused)):
+            ce.compare(scene, engines, ("kt",), numerics)
+
+
+def test_a_setting_no_engine_compared_takes_is_one_line_exit_2() -> None:
+    run = pydriver("compare", "plane-shear", "--engines", "theory,dem", "--set", "cells=80", timeout=120)
+    lines = run.stderr.strip().splitlines()
+    assert run.returncode == 2 and len(lines) == 1 and "Traceback" not in run.stderr, run.stderr
+    assert "cells = 80" in lines[0] and "openfoam" in lines[0]
