@@ -39,10 +39,10 @@ MODEL_KEYS = {"simple-shear": ("g0_form", "mu_form", "k_form", "ekt_form"),
               "cooling": ("g0_form", "mu_form", "k_form", "ekt_form"),
               "plane-shear": ("g0_form", "mu_form", "k_form", "ekt_form", "specularity", "e_wall", "wall_form",
                               "flux_form")}
-#: granularFoam's start of the steady scenes where T0 is not given, in (gammadot d)^2: an initial guess of the
-#: pseudo-time iteration, scale-free (a fixed T0 would start gammadot = 1e-6 1/s above MKT's unstable root);
-#: the steady state does not depend on it. A given T0 (the scene's field) is the start.
-T_START = {"simple-shear": 0.01, "plane-shear": 1.0}
+#: granularFoam's start of the steady scenes where `pydriver run` is not given T0, in (gammadot d)^2: the scene
+#: model's CONTINUUM_START (a pseudo-time iteration's scale-free initial guess; the steady state does not depend
+#: on it; Scene.starts() says every engine's start). A given T0, and a scene's case_parameters, start at its T0.
+T_START = scene_model.CONTINUUM_START
 
 
 def keys(scene: str) -> dict[str, Spec]:

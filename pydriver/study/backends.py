@@ -46,6 +46,13 @@ def _continuum_sizes(params: dict[str, Any]) -> dict[str, Any]:
     return summary.as_dict()
 
 
+def _scene_default(scene: str, key: str) -> Any:
+    """The default of a scene's field (pydriver.theory.scene): what every engine takes where the case leaves it out."""
+    from pydriver.theory import scene as sc
+
+    return sc.specs(sc.SCENES[scene])[key].default
+
+
 def _warned(check: dict[str, Any]) -> dict[str, Any]:
     """A dry-granular check's outputs, warned about (once per sweep's summary) when the gas matters."""
     if check.get("gas_matters"):
@@ -121,8 +128,8 @@ class TheoryBackend:
               "d": "diameter, m (only for the gas check: T* does not depend on it)",
               "rho": "density, kg/m^3 (gas check)", "gammadot": "shear rate, 1/s (gas check)"}
     _COOLING = {"phi": "solid fraction", "e": "restitution", "d": "diameter, m", "rho": "density, kg/m^3",
-                "T0": "initial temperature, m^2/s^2", "t_end": "end time, s", "kn": "normal stiffness N/m",
-                "tc": "contact time, s", "k_form": "K form"}
+                "T0": "initial temperature, m^2/s^2 (default the scene's, 1e-4)", "t_end": "end time, s",
+                "kn": "normal stiffness N/m", "tc": "contact time, s", "k_form": "K form"}
 
     def keys(self, scene: str, model: str) -> dict[str, str]:
         if scene == "simple-shear":
@@ -196,7 +203,8 @@ class TheoryBackend:
             t_c = params.get("tc", 0.0)
             if "kn" in params:
                 t_c = float(closures.lsd_contact_time(params["kn"], mat.e, mat))
-            hist = homogeneous.cooling(params["phi"], mat, params.get("T0", 1e-3), params.get("t_end", 1.0),
+            T0 = params.get("T0", _scene_default("cooling", "T0"))  # the scene's start, as the other engines'
+            hist = homogeneous.cooling(params["phi"], mat, T0, params.get("t_end", 1.0),
                                        model, t_c=t_c, k_form=params.get("k_form", "exponential"))
             series = case_dir / "cooling.csv"
             write_csv_atomic(series, ["t", "T"], [[t, T] for t, T in zip(hist.t, hist.T)])
@@ -438,7 +446,6 @@ def theory_identity(scene: str, model: str, params: dict[str, Any]) -> str | Non
     if "tc_gammadot" in p:
         physical["tc"] = p["tc_gammadot"] / float(p.get("gammadot", 1.0))
     if scene == "cooling":
-        physical.setdefault("T0", 1e-3)  # the theory backend's start
         if "tc" in physical or "kn" in physical:
             physical.setdefault("tc_tE0", None)
     try:

@@ -625,6 +625,8 @@ def scene_table(scene: sc._Scene) -> str:
         value = d["value"]
         shown = "-" if value is None else (format(value, ".6g") if isinstance(value, float) else str(value))
         lines.append(f"{name:<16} {shown:>14}  {d['unit']:<9} {d['doc']}")
+    lines += ["", "where each engine starts (docs/model.md section 14)"]
+    lines += [f"{engine:<16} {text}" for engine, text in info["starts"].items()]
     lines.append("")
     lines.append("* differs from the default")
     return "\n".join(lines)

@@ -54,6 +54,11 @@ MAX_STEPS = 10 ** 15  # the DEM's limit on the steps of one run
 MIN_FREE_PER_SLICE = 5
 MIN_FREE_PARTICLES = MIN_FREE_PER_SLICE * 20
 ID_LENGTH = 16  # hex digits of identity()
+#: the continuum's (granularFoam's) start of the steady scenes when `pydriver run` is not given T0, in
+#: (gammadot d)^2: an initial guess of its pseudo-time iteration, scale-free (a fixed T0 in m^2/s^2 would
+#: start a gammadot = 1e-6 1/s case above MKT's unstable root); the steady state does not depend on it.
+#: pydriver.foam.scenes.T_START is this table. Scene.starts() says where every engine starts.
+CONTINUUM_START = {"simple-shear": 0.01, "plane-shear": 1.0}
 
 
 # ------------------------------------------------------------------ the one field helper
@@ -427,11 +432,26 @@ class _Scene(_Validated):
         return out
 
     def describe(self) -> dict[str, Any]:
-        """Every field with value, unit, doc, group, default and range, and the derived quantities with units."""
+        """Every field with value, unit, doc, group, default and range, the derived quantities with units, and
+        where each engine starts (`starts`)."""
         values = self.derived()
         return {"scene": self.NAME, "identity": self.identity(), "fields": self.fields_described(),
                 "derived": {name: {"value": values[name], "unit": unit, "doc": doc}
-                            for name, unit, doc in self.DERIVED}}
+                            for name, unit, doc in self.DERIVED},
+                "starts": self.starts()}
+
+    def starts(self) -> dict[str, str]:
+        """Where each engine starts from this scene, in words (docs/model.md section 14): theory, openfoam
+        (through the scene: `pydriver compare`, a sweep), openfoam_run (`pydriver run` without T0), dem (and
+        lammps). They differ only where the physics lets them: a steady state does not depend on its start."""
+        return {}
+
+    def _continuum_start(self) -> str:
+        scale = (self.shear_rate * self.d) ** 2  # type: ignore[operator]
+        k = CONTINUUM_START[self.NAME]
+        return (f"`pydriver run` without T0: T0 = {k:g} (gammadot d)^2 = {k * scale:.4g} m^2/s^2, the pseudo-time "
+                f"iteration's scale-free initial guess (T0 given: that T0); the steady state does not depend on it "
+                f"below MKT's unstable root")
 
 
 _SHEARED = (("kstar_value", "-", "k* = k_n/(rho d^3 gammadot^2)"),
@@ -476,6 +496,15 @@ class SimpleShearScene(_Scene):
     def T0_star(self) -> float:
         return self.T0 / (self.gammadot * self.d) ** 2
 
+    def starts(self) -> dict[str, str]:
+        return {"theory": "no start: the steady state solved directly (section 5.1)",
+                "openfoam": f"T0 = {self.T0:.4g} m^2/s^2 (T* = {self.T0_star:.4g}) in its one cell, the initial "
+                            f"state of its pseudo-time iteration to the steady state",
+                "openfoam_run": self._continuum_start(),
+                "dem": f"{self.particles} particles placed at random, Maxwellian velocities at T0 = {self.T0:.4g} "
+                       f"m^2/s^2 (T* = {self.T0_star:.4g}) about the linear shear profile, then sheared; the "
+                       f"average is taken over the second part of the run (avg_from)"}
+
 
 @dataclass(frozen=True)
 class PlaneShearScene(_Scene):
@@ -511,6 +540,17 @@ class PlaneShearScene(_Scene):
                               "(wall_count in all)", group="geometry", kind=str, choices=WALL_LATTICES)
     U: float = param(0.2, "m/s", "relative wall speed (walls at -U/2, +U/2)", group="driving")
     T0: float = param(1e-4, "m^2/s^2", "initial granular temperature", group="initial")
+
+    def starts(self) -> dict[str, str]:
+        return {"theory": "no start: the steady boundary-value problem solved from the solver's own initial "
+                          "guess (section 6.4)",
+                "openfoam": f"uniform phi = phi_mean, T0 = {self.T0:.4g} m^2/s^2, the initial state of its "
+                            f"pseudo-time iteration to the steady state (a mesh finer than 80 cells starts from "
+                            f"the steady state on 4x fewer cells, itself started so)",
+                "openfoam_run": self._continuum_start(),
+                "dem": f"{self.n_free} free particles placed at random between the walls, Maxwellian velocities at "
+                       f"T0 = {self.T0:.4g} m^2/s^2, an elastic phase (e = 1, walls at rest, elastic_time) that "
+                       f"randomises it, then the shear; the average is taken over the second part of the run"}
 
     def _named(self, *keys: str) -> tuple[str, Any]:
         """(names, values) of those of KEYS that differ from their defaults (else the first): a rule on several
@@ -620,6 +660,13 @@ class CoolingScene(_Scene):
         with warnings.catch_warnings():  # near packing: flagged where the theory is used, not on every look-up
             warnings.simplefilter("ignore", NearPackingWarning)
             return 1.0 / float(closures.collision_rate(self.phi, self.T0, self.d))
+
+    def starts(self) -> dict[str, str]:
+        state = f"T0 = {self.T0:.4g} m^2/s^2 at phi = {self.phi:g}, at rest"
+        return {"theory": f"{state}: the ODE of section 5.2 from there (a transient: the start is the physics)",
+                "openfoam": f"{state}, in its one cell, time-accurate", "openfoam_run": f"{state} (its default, "
+                "the scene's)",
+                "dem": f"{self.particles} particles placed at random, Maxwellian velocities at {state}"}
 
     @property
     def tc_tE0_value(self) -> float:

@@ -667,3 +667,45 @@ def test_foams_wall_particles_are_the_scenes_wall_count() -> None:
     assert "particles" not in foam_scenes.resolve("plane-shear", "kt", {"particles": 7000, "wall_count": default - 1})
     source = (REPO / "pydriver" / "foam" / "scenes.py").read_text()
     assert "WALL_PARTICLES" not in source and not re.search(r"[=(,]\s*695\b", source)
+
+
+@pytest.mark.parametrize("name", list(sc.SCENES))
+def test_each_engines_start_is_said_and_is_what_it_does(name: str, dem_build) -> None:
+    """describe()'s `starts`: every engine's starting state in words, and each is what that engine does with
+    the scene: granularFoam from the scene at its T0, `pydriver run` without T0 at CONTINUUM_START (the
+    steady scenes), the DEM's Maxwellian at T0 (dem.initial rescales it to T0 exactly)."""
+    import dem.scenes as dem_scenes
+    from pydriver.foam import scenes as foam_scenes
+
+    s = sc.SCENES[name]()
+    starts = s.describe()["starts"]
+    assert set(starts) == {"theory", "openfoam", "openfoam_run", "dem"} and all(starts.values())
+    assert f"T0 = {s.T0:.4g} m^2/s^2" in starts["openfoam"] and f"{s.T0:.4g} m^2/s^2" in starts["dem"]
+    assert foam_scenes.T_START is sc.CONTINUUM_START  # one table
+    p = foam_scenes.case_parameters(s, sc.ContinuumModel(model="kt"), sc.FoamNumerics())
+    assert p["T0"] == s.T0  # through the scene: the scene's T0
+    run = foam_scenes.resolve(name, "kt", {})
+    if name in sc.CONTINUUM_START:
+        k = sc.CONTINUUM_START[name]
+        assert run["T0"] == k * (s.shear_rate * s.d) ** 2 and f"T0 = {k:g} (gammadot d)^2" in starts["openfoam_run"]
+    else:
+        assert run["T0"] == s.T0  # cooling: the start is the physics, the scene's everywhere
+    b = dem_build(dem_scenes.from_scene(s))
+    system = dem_build.systems[0]
+    free = system.free != 0
+    m, v = system.mass[free], system.vel[free]
+    T = float((m[:, None] * v ** 2).sum() / (3.0 * m.sum()))
+    if name == "simple-shear":  # about the linear profile: the fluctuation is T0
+        y = np.asarray(system.pos)[:, 1]
+        v = v - np.column_stack([s.gammadot * (y - b.system.geo.yc), 0 * y, 0 * y])
+        T = float((m[:, None] * v ** 2).sum() / (3.0 * m.sum()))
+    assert T == pytest.approx(s.T0, rel=1e-9)
+
+
+def test_the_theory_backends_cooling_starts_at_the_scenes_T0(tmp_path: Path) -> None:
+    """A theory cooling case without T0 starts where granularFoam and the DEM do: the scene's T0 (was 1e-3)."""
+    from pydriver.study.backends import TheoryBackend
+
+    out = TheoryBackend().run("cooling", "kt", {"phi": 0.1, "e": 0.9, "t_end": 0.01}, tmp_path)
+    t, T = np.loadtxt(tmp_path / out["series"], delimiter=",", skiprows=1, unpack=True)
+    assert T[0] == sc.CoolingScene().T0
