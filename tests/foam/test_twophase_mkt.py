@@ -3,7 +3,9 @@ fluidisedBed tutorial, three time steps in a copy.
 
 Independent answers: the stock kineticTheory model run by the same solver (t_c = 0 must give its fields);
 pydriver's closures (K, t_DEM, Torquato g0, Garzo-Dufty) for the K-scaled dissipation, kappa and nut that the
-model writes; OpenFOAM's own FatalIOError for bad entries.
+model writes (to 1e-12, as tests/foam/test_closures.py checks granularKineticTheory: both libraries take these
+formulas from the one header granularKineticTheory/granularFormulas.H); OpenFOAM's own FatalIOError for bad
+entries.
 """
 
 from __future__ import annotations
@@ -132,6 +134,7 @@ def test_dissipation_lowered_by_the_closures_K(tmp_path, contact):
     t_c = 3e-4 if contact.startswith("tc") else float(closures.lsd_contact_time(2.0, e, mat))
     times = _times(case)
     lowest_k = 1.0
+    dense = 0  # points on the pole branch of Torquato's g0 (alpha >= 0.49, granularFormulas.H)
     for before, now in zip(times[:-1], times[1:]):
         # correct() runs once per step, on the step's final alpha, from the Theta of the step before
         alpha = _field(case, now, "alpha.particles")
@@ -156,7 +159,9 @@ def test_dissipation_lowered_by_the_closures_K(tmp_path, contact):
         nu_py = closures.transport(alpha[plain], theta1[plain], mat).shear_viscosity / rho
         np.testing.assert_allclose(_field(case, now, "nut.particles")[plain], nu_py, rtol=1e-12, atol=0)
         lowest_k = min(lowest_k, float(k_py.min()))
+        dense += int((a >= closures.PHI_TORQUATO_SWITCH).sum())
     assert lowest_k < 0.8  # K really lowers the source somewhere
+    assert dense > 100  # both branches of the shared g0 formula are compared, not only Carnahan-Starling
 
 
 @pytest.mark.parametrize("coeffs,expect", [

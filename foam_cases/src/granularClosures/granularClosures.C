@@ -108,10 +108,7 @@ int main(int argc, char *argv[])
         const scalar nan = std::numeric_limits<scalar>::quiet_NaN();
         // the closures evaluated once at this point, as the solver gets
         // them (closures::correct evaluates the cells the same way)
-        const granular::closureState s
-        (
-            c.evaluate(scalarField(1, phi), scalarField(1, T))
-        );
+        const granular::closureState s(c.evaluate(phi, T));
         const scalarField du(1, divU);
         const granular::transportFields t(c.transport(s));
         const granular::dissipationModel& diss = c.dissipation();

@@ -51,5 +51,8 @@ Foam::tmp<Foam::scalarField> Foam::granular::closureState::GammaKT() const
 Foam::tmp<Foam::scalarField>
 Foam::granular::closureState::collisionRate() const
 {
-    return 12.0/mat.d*phi*g0*sqrt(T/pi);
+    return tmp<scalarField>
+    (
+        new scalarField(formulas::collisionRate<scalarField>(mat.d, phi, g0, T))
+    );
 }

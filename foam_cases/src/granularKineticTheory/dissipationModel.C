@@ -27,6 +27,26 @@ Foam::granular::dissipationModel::New
 }
 
 
+Foam::tmp<Foam::scalarField> Foam::granular::dissipationModel::Gamma
+(
+    const closureState& s,
+    const scalarField&
+) const
+{
+    return s.GammaKT()*K(s);
+}
+
+
+Foam::tmp<Foam::scalarField> Foam::granular::dissipationModel::dGammadT
+(
+    const closureState& s,
+    const scalarField& divU
+) const
+{
+    return Gamma(s, divU)*(1.5/s.T + dlnKdT(s));
+}
+
+
 Foam::tmp<Foam::scalarField>
 Foam::granular::dissipationModel::K(const closureState& s) const
 {

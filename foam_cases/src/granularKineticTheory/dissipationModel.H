@@ -12,7 +12,9 @@ Description
               (sedfoam | f3f2)
     A model is constructed from its dictionary and the material (d, rho, e)
     and evaluated on a closureState (the closures at phi and T, computed
-    once): every function returns a field of the state's points.
+    once): every function returns a field of the state's points. A model of
+    the form Gamma_KT K overrides K and dlnKdT only (MKT); KT is the base
+    with K = 1; EKT overrides Gamma and dGammadT.
     A user library adds a model with
         addToRunTimeSelectionTable(dissipationModel, <class>, dictionary)
     and is loaded by libs ("lib<name>.so") in system/controlDict.
@@ -63,19 +65,21 @@ public:
 
     virtual ~dissipationModel() = default;
 
-    //- Gamma at the state's points, with div U there
+    //- Gamma at the state's points, with div U there; the default is
+    //  Gamma_KT K (KT: K = 1; MKT: K(tau_c))
     virtual tmp<scalarField> Gamma
     (
         const closureState& s,
         const scalarField& divU
-    ) const = 0;
+    ) const;
 
-    //- dGamma/dT at fixed phi, div U
+    //- dGamma/dT at fixed phi, div U; the default is that of Gamma_KT K,
+    //  Gamma (1.5/T + d ln K/dT)
     virtual tmp<scalarField> dGammadT
     (
         const closureState& s,
         const scalarField& divU
-    ) const = 0;
+    ) const;
 
     //- The factor on Gamma_KT (1 unless the model corrects it)
     virtual tmp<scalarField> K(const closureState& s) const;

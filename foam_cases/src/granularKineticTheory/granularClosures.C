@@ -179,12 +179,22 @@ void Foam::granular::closures::correct
 }
 
 
+Foam::granular::closureState Foam::granular::closures::evaluate
+(
+    const scalar phi,
+    const scalar T
+) const
+{
+    return evaluate(scalarField(1, phi), scalarField(1, T));
+}
+
+
 Foam::scalar Foam::granular::closures::shearViscosity
 (
     scalar phi, scalar T
 ) const
 {
-    return transport(evaluate(scalarField(1, phi), scalarField(1, T))).eta[0];
+    return transport(evaluate(phi, T)).eta[0];
 }
 
 
@@ -193,11 +203,7 @@ Foam::scalar Foam::granular::closures::dissipation
     scalar phi, scalar T, scalar divU
 ) const
 {
-    return dissipation_->Gamma
-    (
-        evaluate(scalarField(1, phi), scalarField(1, T)),
-        scalarField(1, divU)
-    )()[0];
+    return dissipation_->Gamma(evaluate(phi, T), scalarField(1, divU))()[0];
 }
 
 
@@ -206,20 +212,14 @@ Foam::scalar Foam::granular::closures::dDissipationdT
     scalar phi, scalar T, scalar divU
 ) const
 {
-    return dissipation_->dGammadT
-    (
-        evaluate(scalarField(1, phi), scalarField(1, T)),
-        scalarField(1, divU)
-    )()[0];
+    return
+        dissipation_->dGammadT(evaluate(phi, T), scalarField(1, divU))()[0];
 }
 
 
 Foam::scalar Foam::granular::closures::dlnKdT(scalar phi, scalar T) const
 {
-    return dissipation_->dlnKdT
-    (
-        evaluate(scalarField(1, phi), scalarField(1, T))
-    )()[0];
+    return dissipation_->dlnKdT(evaluate(phi, T))()[0];
 }
 
 

@@ -135,8 +135,10 @@ public:
         volScalarField& kappaPhi
     ) const;
 
-    // One point (the runaway scan, the utility's checks): each evaluates
-    // the closures once at (phi, T)
+    // One point (the runaway scan): each evaluates the closures once
+
+    //- evaluate() at one (phi, T)
+    closureState evaluate(const scalar phi, const scalar T) const;
 
     scalar shearViscosity(scalar phi, scalar T) const;
     //- The dissipation of the selected model (W/m^3)

@@ -9,8 +9,9 @@
     - g0 and dg0/dphi: Carnahan-Starling and Torquato (docs/model.md 1);
     - the Garzo-Dufty (1999) dimensionless set as MFIX codes it
       (docs/model.md 2): c*, p*, eta*, gamma*, kappa*, mu*, zeta*;
-    - t_DEM, the binary contact time of the linear spring-dashpot;
-    - Luding's psi(x) of the MKT correction K (docs/model.md 3.2).
+    - the collision frequency, the exponential K (docs/model.md eq. 12),
+      Luding's psi(x) of the MKT correction K (docs/model.md 3.2) and t_DEM,
+      the binary contact time of the linear spring-dashpot.
 
     Every expression mirrors pydriver/theory/closures.py in the same operation
     order; tests/foam/test_closures.py (granularKineticTheory, through the
@@ -18,10 +19,12 @@
     written K, gammaCoeff, kappa, nut) check both libraries against it to
     1e-12 relative.
 
-    The Garzo-Dufty functions are templates on the field type: scalar, a
-    scalarField (cells or faces) or a volScalarField; an expression is
+    The Garzo-Dufty and MKT functions are templates on the field type:
+    scalar, a scalarField (cells or faces) or a volScalarField; an expression is
     evaluated in the same order for each, element by element. The g0 forms
     have a branch and are scalar: a field maps them (granularFields.H).
+    A Field result is returned by value: a caller returning tmp<scalarField>
+    wraps it in new scalarField(...) (a tmp of the temporary would dangle).
     None of these checks its arguments: the callers do (the closures refuse
     phi outside (0, phiMax), twoPhaseMKT keeps the pole out of reach).
 \*---------------------------------------------------------------------------*/
@@ -271,6 +274,26 @@ GarzoDuftyCoefficients<Type> garzoDufty
 
 
 // * * * * * * * * * * * * * * * Section 3: MKT * * * * * * * * * * * * * * //
+
+//- The collision frequency 12/d phi g0 sqrt(T/pi) (d may be a field)
+template<class Type, class DiameterType>
+Type collisionRate
+(
+    const DiameterType& d, const Type& phi, const Type& g0, const Type& T
+)
+{
+    using constant::mathematical::pi;
+    using std::sqrt;
+    return Type(12.0/d*phi*g0*sqrt(T/pi));
+}
+
+//- K = exp(-2 tau_c), docs/model.md eq. 12 (KForm exponential)
+template<class Type>
+Type exponentialK(const Type& tauC)
+{
+    using std::exp;
+    return Type(exp(-2.0*tauC));
+}
 
 //- t_DEM = sqrt((pi^2 + ln^2 e) m_eff/kn): the binary contact time of the
 //  linear spring-dashpot (equal spheres: m_eff = m/2); MassType and

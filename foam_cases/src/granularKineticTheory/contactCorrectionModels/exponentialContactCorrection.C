@@ -18,7 +18,7 @@ namespace contactCorrectionModels
 Foam::tmp<Foam::scalarField>
 Foam::granular::contactCorrectionModels::exponential::K(const scalarField& tauC) const
 {
-    return exp(-2.0*tauC);
+    return tmp<scalarField>(new scalarField(formulas::exponentialK(tauC)));
 }
 
 

@@ -59,16 +59,24 @@ Foam::granular::dissipationModels::EKT::length(const closureState& s) const
 }
 
 
+Foam::tmp<Foam::scalarField>
+Foam::granular::dissipationModels::EKT::coefficient
+(
+    const closureState& s
+) const
+{
+    return 3.0*(1.0 - sqr(s.mat.e))*sqr(s.phi)*s.mat.rho*s.g0;
+}
+
+
 Foam::tmp<Foam::scalarField> Foam::granular::dissipationModels::EKT::Gamma
 (
     const closureState& s,
     const scalarField& divU
 ) const
 {
-    const scalar e = s.mat.e;
     const scalarField L(length(s)*s.mat.d);
-    return 3.0*(1.0 - sqr(e))*sqr(s.phi)*s.mat.rho*s.g0
-       *(4.0/L*sqrt(s.T/pi) - divU)*s.T;
+    return coefficient(s)*(4.0/L*sqrt(s.T/pi) - divU)*s.T;
 }
 
 
@@ -79,8 +87,6 @@ Foam::granular::dissipationModels::EKT::dGammadT
     const scalarField& divU
 ) const
 {
-    const scalar e = s.mat.e;
     const scalarField L(length(s)*s.mat.d);
-    return 3.0*(1.0 - sqr(e))*sqr(s.phi)*s.mat.rho*s.g0
-       *(1.5*4.0/L*sqrt(s.T/pi) - divU);
+    return coefficient(s)*(1.5*4.0/L*sqrt(s.T/pi) - divU);
 }

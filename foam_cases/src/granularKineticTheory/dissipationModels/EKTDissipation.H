@@ -39,6 +39,9 @@ private:
 
     lengthForm form_;
 
+    //- 3 (1 - e^2) phi^2 rho g0
+    tmp<scalarField> coefficient(const closureState& s) const;
+
 public:
 
     TypeName("EKT");

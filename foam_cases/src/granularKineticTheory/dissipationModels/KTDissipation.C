@@ -27,22 +27,3 @@ Foam::granular::dissipationModels::KT::KT
     warnUnused(dict, {"ektForm"}, "EKT", typeName);
 }
 
-
-Foam::tmp<Foam::scalarField> Foam::granular::dissipationModels::KT::Gamma
-(
-    const closureState& s,
-    const scalarField&
-) const
-{
-    return s.GammaKT();
-}
-
-
-Foam::tmp<Foam::scalarField> Foam::granular::dissipationModels::KT::dGammadT
-(
-    const closureState& s,
-    const scalarField& divU
-) const
-{
-    return Gamma(s, divU)*(1.5/s.T);
-}

@@ -4,7 +4,7 @@ Class
 
 Description
     Classical kinetic theory: Gamma = Gamma_KT = rho zeta* T^1.5/d
-    (Garzo-Dufty; model KT).
+    (Garzo-Dufty; model KT): dissipationModel's Gamma_KT K with K = 1.
 
 SourceFiles
     KTDissipation.C
@@ -31,18 +31,6 @@ public:
     TypeName("KT");
 
     KT(const dictionary& dict, const material& mat);
-
-    tmp<scalarField> Gamma
-    (
-        const closureState& s,
-        const scalarField& divU
-    ) const override;
-
-    tmp<scalarField> dGammadT
-    (
-        const closureState& s,
-        const scalarField& divU
-    ) const override;
 };
 
 } // End namespace dissipationModels

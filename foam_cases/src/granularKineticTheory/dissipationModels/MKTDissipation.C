@@ -79,23 +79,3 @@ Foam::granular::dissipationModels::MKT::dlnKdT(const closureState& s) const
     return KForm_->dlnKdlnTau(tc_*s.collisionRate())/(2.0*s.T);
 }
 
-
-Foam::tmp<Foam::scalarField> Foam::granular::dissipationModels::MKT::Gamma
-(
-    const closureState& s,
-    const scalarField&
-) const
-{
-    return s.GammaKT()*K(s);
-}
-
-
-Foam::tmp<Foam::scalarField>
-Foam::granular::dissipationModels::MKT::dGammadT
-(
-    const closureState& s,
-    const scalarField& divU
-) const
-{
-    return Gamma(s, divU)*(1.5/s.T + dlnKdT(s));
-}

@@ -5,7 +5,8 @@ Class
 Description
     Modified kinetic theory: Gamma = Gamma_KT K(tau_c), tau_c = t_c times the
     collision frequency, K from 'KForm' (contactCorrectionModel); the cutoff
-    t_c from 'kn' (t_c = t_DEM(kn, e), m_eff = m/2) or 'tc' (s) (model MKT).
+    t_c from 'kn' (t_c = t_DEM(kn, e), m_eff = m/2) or 'tc' (s) (model MKT):
+    dissipationModel's Gamma_KT K with this K.
 
 SourceFiles
     MKTDissipation.C
@@ -43,18 +44,6 @@ public:
 
     tmp<scalarField> K(const closureState& s) const override;
     tmp<scalarField> dlnKdT(const closureState& s) const override;
-
-    tmp<scalarField> Gamma
-    (
-        const closureState& s,
-        const scalarField& divU
-    ) const override;
-
-    tmp<scalarField> dGammadT
-    (
-        const closureState& s,
-        const scalarField& divU
-    ) const override;
 };
 
 } // End namespace dissipationModels

@@ -2,7 +2,7 @@
     Copy of OpenFOAM v1912's kineticTheoryModel.C (twoPhaseEulerFoam,
     Copyright (C) 2011-2016 OpenFOAM Foundation, GPL v3), renamed
     MKTkineticTheoryModel. Differences (marked "MKT" below): the tc/kn and
-    writeDiagnostics entries (readMKT, tcOverD), and K multiplying
+    writeDiagnostics entries (readMKT, contactTime), and K multiplying
     gammaCoeff in correct(). Everything else is the stock code unchanged.
 \*---------------------------------------------------------------------------*/
 
@@ -258,7 +258,7 @@ void Foam::RASModels::MKTkineticTheoryModel::readMKT()
 
 
 Foam::tmp<Foam::volScalarField>
-Foam::RASModels::MKTkineticTheoryModel::tcOverD
+Foam::RASModels::MKTkineticTheoryModel::contactTime
 (
     const volScalarField& rho,
     const volScalarField& da
@@ -266,7 +266,7 @@ Foam::RASModels::MKTkineticTheoryModel::tcOverD
 {
     if (kn_.value() <= 0)
     {
-        return tc_/da;
+        return volScalarField::New("tc", rho.mesh(), tc_);
     }
 
     // t_DEM = sqrt((pi^2 + ln^2 e) m_eff/k_n), m_eff = m/2, m = rho pi d^3/6:
@@ -276,7 +276,7 @@ Foam::RASModels::MKTkineticTheoryModel::tcOverD
     return granular::formulas::contactTime<tmp<volScalarField>>
     (
         e_.value(), 0.5*(rho*pi*pow3(da)/6.0), kn_
-    )/da;
+    );
 }
 
 
@@ -484,10 +484,18 @@ void Foam::RASModels::MKTkineticTheoryModel::correct()
             rho*(2.0*nut_*D + (lambda_ - (2.0/3.0)*nut_)*tr(D)*I)
         );
 
-        // MKT: K = exp(-24 (t_c/d) alpha g0 sqrt(Theta/pi)), with the g0 of
-        // the dissipation; must equal pydriver/theory/closures.py
-        // contact_correction (K = 1 exactly when t_c = 0)
-        K_ = exp(-24.0*tcOverD(rho, da)*alpha*gs0_*ThetaSqrt/sqrtPi);
+        // MKT: K = exp(-2 t_c 12/d alpha g0 sqrt(Theta/pi)), with the g0 of
+        // the dissipation: the closures' formulas (granularFormulas.H), as
+        // pydriver/theory/closures.py contact_correction (K = 1 exactly
+        // when t_c = 0)
+        K_ = granular::formulas::exponentialK<volScalarField>
+        (
+            contactTime(rho, da)
+           *granular::formulas::collisionRate<volScalarField>
+            (
+                da, alpha, gs0_, Theta_
+            )
+        );
 
         // Dissipation (Eq. 3.24, p.50), times K (MKT)
         volScalarField gammaCoeff

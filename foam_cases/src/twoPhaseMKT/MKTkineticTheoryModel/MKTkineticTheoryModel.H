@@ -111,8 +111,8 @@ class MKTkineticTheoryModel
         //- Read and check tc/kn and writeDiagnostics (FatalIOError on bad input)
         void readMKT();
 
-        //- t_c/d in every cell: tc_/d, or t_DEM/d from kn_, e_, rho and d
-        tmp<volScalarField> tcOverD
+        //- t_c in every cell: tc_, or t_DEM from kn_, e_, rho and d
+        tmp<volScalarField> contactTime
         (
             const volScalarField& rho,
             const volScalarField& da
