@@ -238,3 +238,25 @@ def test_the_dem_build_fixture_compiles_nothing_and_keeps_the_systems(dem_build)
     assert dem_build.systems == [b.system] and not isinstance(b.system, dem.system.System)
     assert (b.system.e, b.system.kn, b.system.dt) == (p.e, b.info["kn"], b.info["dt"])
     assert b.t_dem == pytest.approx(p.to_scene().t_dem, rel=1e-12)
+
+
+@pytest.mark.parametrize("backend, model", [("dem", "dem"), ("openfoam", "mkt")])
+def test_one_check_of_e_from_a_sweep_file_to_the_run_input(e_checks, dem_build, tmp_path, backend, model) -> None:
+    """A sweep file's e: the backend builds each case once at load (the scene's construction, the one check);
+    the run takes the built input (the DEM's system, granularFoam's dictionary) without a second check."""
+    from pydriver.foam import case_writer
+    from pydriver.study.sweeps import load_sweep
+
+    path = tmp_path / "s.toml"
+    path.write_text(f'scene = "simple-shear"\nmodel = "{model}"\nbackend = "{backend}"\n[parameters]\n'
+                    'e = [0.8, 0.7]\nparticles = 50\n' if backend == "dem" else
+                    f'scene = "simple-shear"\nmodel = "{model}"\nbackend = "{backend}"\n[parameters]\n'
+                    'e = [0.8, 0.7]\n')
+    sweep = load_sweep(path)
+    assert e_checks == [SCENE_CHECK, SCENE_CHECK]  # one per case
+    for case_id, built in sweep.built.items():
+        if backend == "dem":
+            dem_build(built.run_input)
+        else:
+            case_writer.write_case(dict(built.run_input), tmp_path / case_id)
+    assert e_checks == [SCENE_CHECK, SCENE_CHECK]
