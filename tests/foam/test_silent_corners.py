@@ -165,8 +165,10 @@ def test_kappa_floor_is_counted_and_reported(tmp_path):
     p = scenes.resolve("plane-shear", "kt", {"cells": 20, "particles": 9000, "mu_form": "mfix"})
     case = case_writer.write_case(p, tmp_path / "case")
     control = case / "system" / "controlDict"
-    text = re.sub(r"^endTime .*$", "endTime         3160;", control.read_text(), flags=re.M)
-    control.write_text(re.sub(r"^writeInterval .*$", "writeInterval   3160;", text, flags=re.M))
+    # the floor first acts at t = 580-620 (momentum predictor; 3140 without it); the run ends in NO CONVERGENCE
+    # at t ~ 720, so it stops at 660, where kappa_eff < 0 in 4 cells
+    text = re.sub(r"^endTime .*$", "endTime         660;", control.read_text(), flags=re.M)
+    control.write_text(re.sub(r"^writeInterval .*$", "writeInterval   660;", text, flags=re.M))
     with pytest.warns(UserWarning, match="limits of the solver changed the answer"):
         out = run_cli.run_existing(case, show_progress=False)
     assert out["limited_steps"] >= 1

@@ -116,12 +116,14 @@ def test_converged_plane_shear(tmp_path):
 
 
 def test_wall_budget_stop(tmp_path):
-    """A fine mesh from the uniform start with a 2 s budget: the solver stops itself after the first step past it,
-    writes that time, and says so; the driver reports the budget as before (the process was killed then)."""
+    """A fine mesh from the uniform start, in steps of 0.01 shear times (the smallest allowed: far from steady
+    in 2 s since the momentum predictor reaches the steady state in ~140 steps of 20), with a 2 s budget: the
+    solver stops itself after the first step past it, writes that time, and says so; the driver reports the
+    budget as before (the process was killed then)."""
     case = tmp_path / "run"
     with pytest.raises(foam_run.FoamRunError, match=r"stopped at its wall-time budget of 2 s") as info:
-        run_cli.run_scene("plane-shear", "kt", {"cells": 160, "coarse_start": "off", "max_wall_s": 2}, case,
-                          show_progress=False)
+        run_cli.run_scene("plane-shear", "kt", {"cells": 160, "coarse_start": "off", "deltaT": 0.01, "max_wall_s": 2},
+                          case, show_progress=False)
     status = _same_as_log(case)
     assert info.value.end_reason == "wallBudget" and status["steady"] is False
     seconds = float(re.search(r"after ([0-9.]+) s of wall time", status["message"]).group(1))

@@ -24,7 +24,8 @@ fvVectorMatrix UEqn
 // (gravity enters as a face flux with the pressure, alphaEqn.H)
 UEqn.relax();
 
-// The momentum predictor (control.momentumPredictor(), default on): U
+// The momentum predictor (control.momentumPredictor(), default on without
+// gravity): U
 // solved with the momentum matrix, the pressure and body force as the face
 // fluxes of alphaEqn.H (no flux through walls). Without it U came only from
 // H(U)/A, one Jacobi sweep of the viscous operator per step: the shear

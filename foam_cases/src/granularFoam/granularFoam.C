@@ -96,7 +96,7 @@ int main(int argc, char *argv[])
     pseudoTimeControl control
     (
         runTime, mesh, {alpha, Theta, UPtr, phiPtr, alphaPhiPtr}, solveU,
-        updateTransport, alphaWall
+        hasGravity, updateTransport, alphaWall
     );
     status.track(control, limits);
 

@@ -8,6 +8,7 @@ Foam::pseudoTimeControl::pseudoTimeControl
     const fvMesh& mesh,
     const state& fields,
     bool solveU,
+    bool hasGravity,
     std::function<void()> updateTransport,
     std::function<void()> alphaWall
 )
@@ -15,7 +16,7 @@ Foam::pseudoTimeControl::pseudoTimeControl
     runTime_(runTime),
     solveU_(solveU),
     state_(fields, updateTransport, alphaWall),
-    entries_(mesh, solveU),
+    entries_(mesh, solveU, !hasGravity),
     steady_(mesh, state_, solveU),
     step_(runTime, state_, entries_, solveU),
     aitken_(state_),

@@ -35,7 +35,12 @@ Description
                                   alpha equation (as the stock solvers'
                                   momentumPredictor); false: U only from
                                   H(U)/A, one Jacobi sweep per step (~N^2
-                                  steps to a steady shear profile on N cells)
+                                  steps to a steady shear profile on N
+                                  cells). Default false with gravity (the
+                                  bed at rest of tests/foam/
+                                  test_silent_corners.py ends in NO
+                                  CONVERGENCE with it: the weight drives the
+                                  predicted U, unrelaxed)
         steadyTolerance    0;     stop when the relative change of every
                                   field per time step is below it
         residualControl           as the stock solvers' SIMPLE/PIMPLE
@@ -129,6 +134,7 @@ public:
         const fvMesh& mesh,
         const state& fields,
         bool solveU,
+        bool hasGravity,
         std::function<void()> updateTransport,
         std::function<void()> alphaWall
     );

@@ -2,10 +2,16 @@
 
 // * * * * * * * * * * * * * * * * Constructors  * * * * * * * * * * * * * * //
 
-Foam::pseudoTimeEntries::pseudoTimeEntries(const fvMesh& mesh, bool solveU)
+Foam::pseudoTimeEntries::pseudoTimeEntries
+(
+    const fvMesh& mesh,
+    bool solveU,
+    bool predictorDefault
+)
 :
     mesh_(mesh),
-    solveU_(solveU)
+    solveU_(solveU),
+    predictorDefault_(predictorDefault)
 {
     read();
 }
@@ -24,7 +30,7 @@ void Foam::pseudoTimeEntries::read()
     const dictionary controls(this->controls());
     nOuterCorrectors_ = controls.getOrDefault<label>("nOuterCorrectors", 1);
     momentumPredictor_ =
-        controls.getOrDefault<bool>("momentumPredictor", false);
+        controls.getOrDefault<bool>("momentumPredictor", predictorDefault_);
     const scalar steadyTolerance =
         controls.getOrDefault<scalar>("steadyTolerance", 0);
     ThetaMax_ = controls.getOrDefault<scalar>("ThetaMax", 1e6);

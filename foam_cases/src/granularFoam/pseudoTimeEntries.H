@@ -23,6 +23,8 @@ class pseudoTimeEntries
 {
     const fvMesh& mesh_;
     const bool solveU_;
+    //- momentumPredictor where the entry is not given
+    const bool predictorDefault_;
 
     label nOuterCorrectors_;
     bool momentumPredictor_;
@@ -43,8 +45,9 @@ class pseudoTimeEntries
 
 public:
 
-    //- Read the entries (solveU: U and alpha are solved, and tested)
-    pseudoTimeEntries(const fvMesh& mesh, bool solveU);
+    //- Read the entries (solveU: U and alpha are solved, and tested;
+    //  predictorDefault: momentumPredictor where the entry is not given)
+    pseudoTimeEntries(const fvMesh& mesh, bool solveU, bool predictorDefault);
 
     //- The sub-dictionary granularFoam of system/fvSolution (or empty)
     dictionary controls() const;
