@@ -10,8 +10,9 @@ reached (a scene's construction, a formula's guard, check_restitution).
 from __future__ import annotations
 
 import sys
+from collections.abc import Callable
 from pathlib import Path
-from typing import Any, Callable
+from typing import Any
 
 import numpy as np
 import pytest
