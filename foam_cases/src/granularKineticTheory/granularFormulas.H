@@ -114,7 +114,10 @@ Type zeta0(const Type& chi, const scalar e, const scalar cs)
 
 //- gamma*: the bulk viscosity
 template<class Type>
-Type gammaStar(const Type& phi, const Type& chi, const scalar e, const scalar cs)
+Type gammaStar
+(
+    const Type& phi, const Type& chi, const scalar e, const scalar cs
+)
 {
     using constant::mathematical::pi;
     return Type((128.0/(5.0*pi))*sqr(phi)*chi*(1.0 + e)*(1.0 - cs/32.0));

@@ -46,12 +46,6 @@ Foam::granular::radialModel::g0prime(const volScalarField& alpha) const
 }
 
 
-Foam::scalar Foam::granular::radialModel::g0(const scalar phi) const
-{
-    return g0(scalarField(1, phi))()[0];
-}
-
-
 void Foam::granular::radialModel::checkPhi(const UList<scalar>& phi)
 {
     for (const scalar p : phi)

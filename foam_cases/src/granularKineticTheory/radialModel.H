@@ -67,9 +67,6 @@ public:
     //- dg0/dalpha of alpha, in the cells and on every patch
     tmp<volScalarField> g0prime(const volScalarField& alpha) const;
 
-    //- g0 at one phi
-    scalar g0(const scalar phi) const;
-
     //- FatalError unless 0 < phi < phiMax everywhere (g0 diverges at random
     //  close packing; beyond it every form returns garbage), naming the
     //  first value outside

@@ -16,7 +16,10 @@ namespace contactCorrectionModels
 
 
 Foam::tmp<Foam::scalarField>
-Foam::granular::contactCorrectionModels::Luding::K(const scalarField& tauC) const
+Foam::granular::contactCorrectionModels::Luding::K
+(
+    const scalarField& tauC
+) const
 {
     using constant::mathematical::pi;
     return exp(formulas::ludingPsi<scalarField>(std::sqrt(pi)*tauC));

@@ -9,14 +9,22 @@ namespace granular
 namespace contactCorrectionModels
 {
     defineTypeNameAndDebug(LudingPrinted, 0);
-    addToRunTimeSelectionTable(contactCorrectionModel, LudingPrinted, dictionary);
+    addToRunTimeSelectionTable
+    (
+        contactCorrectionModel,
+        LudingPrinted,
+        dictionary
+    );
 }
 }
 }
 
 
 Foam::tmp<Foam::scalarField>
-Foam::granular::contactCorrectionModels::LudingPrinted::K(const scalarField& tauC) const
+Foam::granular::contactCorrectionModels::LudingPrinted::K
+(
+    const scalarField& tauC
+) const
 {
     using constant::mathematical::pi;
     return exp(formulas::ludingPsi<scalarField>(sqrt(pi*tauC)));

@@ -3,7 +3,8 @@ Class
     Foam::granular::contactCorrectionModels::LudingPrinted
 
 Description
-    Luding's K = exp(psi(x)) with x = sqrt(pi tau_c), as printed (KForm ludingPrinted).
+    Luding's K = exp(psi(x)) with x = sqrt(pi tau_c), as printed
+    (KForm ludingPrinted).
 
 SourceFiles
     LudingPrintedContactCorrection.C
@@ -29,7 +30,10 @@ public:
 
     TypeName("ludingPrinted");
 
-    explicit LudingPrinted(const dictionary& dict) : contactCorrectionModel(dict) {}
+    explicit LudingPrinted(const dictionary& dict)
+    :
+        contactCorrectionModel(dict)
+    {}
 
     tmp<scalarField> K(const scalarField& tauC) const override;
     tmp<scalarField> dlnKdlnTau(const scalarField& tauC) const override;

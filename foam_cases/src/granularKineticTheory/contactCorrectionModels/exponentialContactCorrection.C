@@ -16,7 +16,10 @@ namespace contactCorrectionModels
 
 
 Foam::tmp<Foam::scalarField>
-Foam::granular::contactCorrectionModels::exponential::K(const scalarField& tauC) const
+Foam::granular::contactCorrectionModels::exponential::K
+(
+    const scalarField& tauC
+) const
 {
     return tmp<scalarField>(new scalarField(formulas::exponentialK(tauC)));
 }

@@ -29,7 +29,10 @@ public:
 
     TypeName("exponential");
 
-    explicit exponential(const dictionary& dict) : contactCorrectionModel(dict) {}
+    explicit exponential(const dictionary& dict)
+    :
+        contactCorrectionModel(dict)
+    {}
 
     tmp<scalarField> K(const scalarField& tauC) const override;
     tmp<scalarField> dlnKdlnTau(const scalarField& tauC) const override;

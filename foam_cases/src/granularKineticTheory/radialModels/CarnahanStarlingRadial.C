@@ -24,7 +24,10 @@ Foam::granular::radialModels::CarnahanStarling::g0(const scalarField& phi) const
 
 
 Foam::tmp<Foam::scalarField>
-Foam::granular::radialModels::CarnahanStarling::g0prime(const scalarField& phi) const
+Foam::granular::radialModels::CarnahanStarling::g0prime
+(
+    const scalarField& phi
+) const
 {
     checkPhi(phi);
     return pointwise(phi, formulas::carnahanStarlingG0prime);
