@@ -48,7 +48,7 @@ def _pair_normal(i, j, c, d, r, meff, vel, ov, law):
 
 
 @njit(cache=True, inline="always")
-def _pair_friction(i, j, k, c, d, r, rad, meff, P, xi, law, dt):
+def _pair_friction(i, j, k, d, r, rad, meff, vel, omega, xi, law, dt):
     """Frictional pair (paper eq. 18 with gamma_t = 0, Coulomb's limit): force on i and the torque lever terms.
 
     xi[k] (per contact, kept across rebuilds) integrates the tangential relative velocity at the contact
@@ -56,8 +56,6 @@ def _pair_friction(i, j, k, c, d, r, rad, meff, P, xi, law, dt):
     then rescaled: sliding). Lever arms a = r - delta/2 (mid-overlap contact point: they sum to the
     distance, so angular momentum is conserved exactly). Returns (force on i, n x F_t, a_i, a_j).
     """
-    vel = P.vel
-    omega = P.omega
     rc = d[3]
     nx = d[0] / r
     ny = d[1] / r
@@ -117,13 +115,16 @@ def row_forces(i, P, C, law, tab, f, tq, t, dt, fric, track):
     Image code c of an entry: the partner sits at r_j + (ox, oy, oz)[c] and moves with v_j + (ov[c], 0, 0).
     Wall particles have infinite mass for the contact law (m_eff = m of the free partner); wall-wall
     pairs are not in the list. Returns (force on i, torque on i; zero without friction).
-    Arrays are bound to locals before they are written (numba drops a write through a record's field
-    inside a parallel loop).
     """
+    # every field bound here, unconditionally (a field read inside a branch of the hot loop costs
+    # reference counting numba does not prune there, 300 ns a particle)
     pos = P.pos
+    vel = P.vel
+    omega = P.omega
     radius = P.radius
     mass = P.mass
     free = P.free
+    off = C.off
     idx = C.idx
     img = C.img
     start = C.start
@@ -146,7 +147,7 @@ def row_forces(i, P, C, law, tab, f, tq, t, dt, fric, track):
     ri = radius[i]
     mi = mass[i]
     wi = free[i] == 0
-    for k in range(C.off[i], C.off[i + 1]):
+    for k in range(off[i], off[i + 1]):
         j = idx[k]
         c = img[k]
         dx = pos[j, 0] + ox[c] - xi
@@ -165,8 +166,8 @@ def row_forces(i, P, C, law, tab, f, tq, t, dt, fric, track):
             else:
                 meff = mi * mj / (mi + mj)
             if fric:
-                gx, gy, gz, cx, cy, cz, ai, aj = _pair_friction(i, j, k, c, (dx, dy, dz, rc), r, (ri, rj, ov[c]),
-                                                                meff, P, hist, law, dt)
+                gx, gy, gz, cx, cy, cz, ai, aj = _pair_friction(i, j, k, (dx, dy, dz, rc), r, (ri, rj, ov[c]),
+                                                                meff, vel, omega, hist, law, dt)
                 txi += ai * cx
                 tyi += ai * cy
                 tzi += ai * cz
@@ -174,7 +175,7 @@ def row_forces(i, P, C, law, tab, f, tq, t, dt, fric, track):
                 tq[j, 1] += aj * cy
                 tq[j, 2] += aj * cz
             else:
-                gx, gy, gz = _pair_normal(i, j, c, (dx, dy, dz, rc), r, meff, P.vel, ov, law)
+                gx, gy, gz = _pair_normal(i, j, c, (dx, dy, dz, rc), r, meff, vel, ov, law)
             fx += gx
             fy += gy
             fz += gz

@@ -38,69 +38,79 @@ from .neighbour import image_tables  # noqa: E402
 
 
 @njit(cache=True, inline="always")
-def _finish(i, P, F, f, tq, nk, drift, fric, dt):
+def _arrays(P):
+    """The arrays `_finish` touches, as one tuple taken once per sweep (not per particle: see `_finish`)."""
+    return P.pos, P.vel, P.force, P.aff, P.ref, P.inv_mass, P.free, P.torque, P.omega, P.inv_inertia
+
+
+@njit(cache=True, inline="always")
+def _finish(i, A, F, f, tq, nk, drift, fric, dt):
     """Particle i once its force f (torque tq) is complete: nk half kicks v += (dt/2 / m) F, then the drift.
 
-    Without drift (a run's last step, a force evaluation) F and the torque are stored instead: they are
-    read only then (the opening kick of the next call uses them). Returns the squared displacement since
-    the last build relative to the affine flow gammadot (y - yc) (0 for a wall, which is not kicked).
+    F and the torque are stored too (read only after a run's last step, whose opening kick the next call
+    does with them). Returns the squared displacement since the last build relative to the affine flow
+    gammadot (y - yc) (0 for a wall, which is not kicked, and without drift).
+    A = `_arrays(P)`, taken by the caller before its loop. Every array is read and written unconditionally,
+    the branches act on scalars only: a store inside a run-time branch, or the record's fields taken for
+    each particle, cost 50-60 ns a particle in numba (20x this whole function); and numba's parallel
+    passes drop a write through a record's field (P.force[i] = ...) inside a parallel loop.
     """
-    # (arrays bound to locals before they are written: numba drops a write through a record's field,
-    # P.force[i] = ..., inside a parallel loop)
-    force = P.force
-    vel = P.vel
+    pos, vel, force, aff, ref, inv_mass, free, torque, omega, inv_inertia = A
     f0, f1, f2 = f
-    fr = P.free[i] != 0
-    if not drift:
-        force[i, 0] = f0
-        force[i, 1] = f1
-        force[i, 2] = f2
+    fr = free[i] != 0
+    h = 0.5 * dt * inv_mass[i]
     vx = vel[i, 0]
     vy = vel[i, 1]
     vz = vel[i, 2]
+    x = pos[i, 0]
+    y = pos[i, 1]
+    z = pos[i, 2]
+    a = aff[i]
+    rx = ref[i, 0]
+    ry = ref[i, 1]
+    rz = ref[i, 2]
     if fr:
-        h = 0.5 * dt * P.inv_mass[i]
         for _ in range(nk):
             vx += h * f0
             vy += h * f1
             vz += h * f2
-    vel[i, 0] = vx
-    vel[i, 1] = vy
-    vel[i, 2] = vz
     d2 = 0.0
     if drift:
-        pos = P.pos
-        aff = P.aff
-        ref = P.ref
-        x = pos[i, 0]
-        y = pos[i, 1]
-        z = pos[i, 2]
-        a = aff[i] + (y - F.yc) * dt
+        a = a + (y - F.yc) * dt
         x += vx * dt
         y += vy * dt
         z += vz * dt
-        pos[i, 0] = x
-        pos[i, 1] = y
-        pos[i, 2] = z
-        aff[i] = a
-        ex = x - ref[i, 0] - F.gammadot * a
-        ey = y - ref[i, 1]
-        ez = z - ref[i, 2]
+        ex = x - rx - F.gammadot * a
+        ey = y - ry
+        ez = z - rz
         d2 = ex * ex + ey * ey + ez * ez
-    if fric:
-        torque = P.torque
-        omega = P.omega
+    force[i, 0] = f0
+    force[i, 1] = f1
+    force[i, 2] = f2
+    vel[i, 0] = vx
+    vel[i, 1] = vy
+    vel[i, 2] = vz
+    pos[i, 0] = x
+    pos[i, 1] = y
+    pos[i, 2] = z
+    aff[i] = a
+    if fric:  # a compile-time constant: no run-time branch
         t0, t1, t2 = tq
-        if not drift:
-            torque[i, 0] = t0
-            torque[i, 1] = t1
-            torque[i, 2] = t2
+        g = 0.5 * dt * inv_inertia[i]
+        w0 = omega[i, 0]
+        w1 = omega[i, 1]
+        w2 = omega[i, 2]
         if fr:
-            g = 0.5 * dt * P.inv_inertia[i]
             for _ in range(nk):
-                omega[i, 0] += g * t0
-                omega[i, 1] += g * t1
-                omega[i, 2] += g * t2
+                w0 += g * t0
+                w1 += g * t1
+                w2 += g * t2
+        torque[i, 0] = t0
+        torque[i, 1] = t1
+        torque[i, 2] = t2
+        omega[i, 0] = w0
+        omega[i, 1] = w1
+        omega[i, 2] = w2
     return d2 if fr else 0.0
 
 
@@ -109,11 +119,13 @@ def _opening(lo, hi, P, F, fric):
     """The opening half kick with F(t) and the drift of rows lo..hi-1, unfused (the first step after a return)."""
     literally(fric)
     m = 0.0
+    A = _arrays(P)
     frc = P.force
     trq = P.torque
+    dt = F.dt
     for i in range(lo, hi):
         tq = (trq[i, 0], trq[i, 1], trq[i, 2]) if fric else (0.0, 0.0, 0.0)
-        d2 = _finish(i, P, F, (frc[i, 0], frc[i, 1], frc[i, 2]), tq, 1, True, fric, F.dt)
+        d2 = _finish(i, A, F, (frc[i, 0], frc[i, 1], frc[i, 2]), tq, 1, True, fric, dt)
         if d2 > m:
             m = d2
     return m
@@ -133,11 +145,13 @@ def _sweep(b, lo, hi, P, C, law, W, F, S, fric, track):
     t, dt, nk, drift = S
     f = W.buf[b]
     tq = W.tbuf[b]
+    tab = W.tab
+    A = _arrays(P)
     defer = C.defer
     any_deferred = C.dlist.shape[0] > 0
     m = 0.0
     for i in range(lo, hi):
-        fx, fy, fz, tx, ty, tz = row_forces(i, P, C, law, W.tab, f, tq, t, dt, fric, track)
+        fx, fy, fz, tx, ty, tz = row_forces(i, P, C, law, tab, f, tq, t, dt, fric, track)
         if any_deferred and defer[i] != 0:
             f[i, 0] += fx
             f[i, 1] += fy
@@ -163,7 +177,7 @@ def _sweep(b, lo, hi, P, C, law, W, F, S, fric, track):
             tq[i, 0] = 0.0
             tq[i, 1] = 0.0
             tq[i, 2] = 0.0
-        d2 = _finish(i, P, F, (f0, f1, f2), (t0, t1, t2), nk, drift, fric, dt)
+        d2 = _finish(i, A, F, (f0, f1, f2), (t0, t1, t2), nk, drift, fric, dt)
         if d2 > m:
             m = d2
     return m
@@ -178,9 +192,11 @@ def _deferred(P, C, W, F, S, fric):
     tbuf = W.tbuf
     n = P.pos.shape[0]
     per = (n + buf.shape[0] - 1) // buf.shape[0]
+    dlist = C.dlist
+    A = _arrays(P)
     m = 0.0
-    for q in range(C.dlist.shape[0]):
-        i = C.dlist[q]
+    for q in range(dlist.shape[0]):
+        i = dlist[q]
         f0 = 0.0
         f1 = 0.0
         f2 = 0.0
@@ -201,7 +217,7 @@ def _deferred(P, C, W, F, S, fric):
                 tbuf[b, i, 0] = 0.0
                 tbuf[b, i, 1] = 0.0
                 tbuf[b, i, 2] = 0.0
-        d2 = _finish(i, P, F, (f0, f1, f2), (t0, t1, t2), nk, drift, fric, dt)
+        d2 = _finish(i, A, F, (f0, f1, f2), (t0, t1, t2), nk, drift, fric, dt)
         if d2 > m:
             m = d2
     return m
@@ -277,7 +293,12 @@ def _compile(fric: bool, track: bool):
         while True:
             last = done + 1 >= nsteps
             image_tables(F.box, shift0 + F.le_shear * (t - t_build), F.le_shear, W.tab)
-            d2 = _step(P, C, law, W, F, (t, dt, 1 if last else 2, not last), fric, track)
+            # the step's kind as constants (numba types them literal, so each kind is its own compiled sweep:
+            # half kicks and drift decided at run time cost 5x, 86 against 17 ns a particle at N = 2e4)
+            if last:
+                d2 = _step(P, C, law, W, F, (t, dt, 1, False), fric, track)
+            else:
+                d2 = _step(P, C, law, W, F, (t, dt, 2, True), fric, track)
             done += 1
             if last:
                 return done, False, t
