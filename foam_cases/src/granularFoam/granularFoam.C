@@ -22,14 +22,17 @@ Description
         rho alpha DU/Dt = -grad p + div(2 eta S + lambda div(U) I) [+ rho alpha g]
         (3/2) rho alpha DTheta/Dt = div(kappa grad Theta + kappa_phi grad alpha)
                                    - sigma:grad U - Gamma K
-    The particle pressure enters the alpha equation implicitly (a diffusion
-    term with the face mobility alpha rAU dp/dalpha); alpha is then updated
-    conservatively from the final face fluxes (Euler ddt), so the total
-    solid volume is conserved to round-off. The dissipation is linearised
-    in Theta (Newton where the net source decreases with Theta, else
-    Picard) and is implicit. The pseudo-time stepping, its adaptive step and
-    the steady test are one control (pseudoTimeControl.H, system/fvSolution
-    granularFoam); the models are run-time selected (granularClosures.H).
+    U is first solved with the momentum matrix (momentumPredictor, default
+    on without gravity), then corrected with the face fluxes of the alpha
+    equation. The particle pressure enters the alpha equation implicitly
+    (a diffusion term with the face mobility alpha rAU dp/dalpha); alpha is
+    then updated conservatively from the final face fluxes (Euler ddt), so
+    the total solid volume is conserved to round-off. The dissipation is
+    linearised in Theta (Newton where the net source decreases with Theta,
+    else Picard) and is implicit. The pseudo-time stepping, its adaptive
+    step and the steady test are one control (pseudoTimeControl.H, one
+    class per job, system/fvSolution granularFoam); the models are run-time
+    selected (granularClosures.H).
 
     What happened (end reason, steady, residual, steps taken back, bounded
     or limited) is written for programs to postProcessing/granularFoam/
