@@ -1,6 +1,7 @@
 /*---------------------------------------------------------------------------*\
     Helpers of the run-time selection of the granular models: one error line
-    naming the entry, the value, the allowed words and the file.
+    naming the entry, the value, the allowed words and the file; the
+    registration of a model (makeGranularModel).
 \*---------------------------------------------------------------------------*/
 
 #ifndef granularSelection_H
@@ -9,6 +10,23 @@
 #include "dictionary.H"
 #include "Enum.H"
 #include "wordList.H"
+#include "addToRunTimeSelectionTable.H"
+
+//- In a model's .C: its type name and its entry in the dictionary selection
+//  table of its base, e.g.
+//      makeGranularModel(radialModel, radialModels, Torquato)
+#define makeGranularModel(Base, Models, Model)                                 \
+    namespace Foam                                                            \
+    {                                                                         \
+    namespace granular                                                        \
+    {                                                                         \
+    namespace Models                                                          \
+    {                                                                         \
+        defineTypeNameAndDebug(Model, 0);                                     \
+        addToRunTimeSelectionTable(Base, Model, dictionary);                  \
+    }                                                                         \
+    }                                                                         \
+    }
 
 namespace Foam
 {

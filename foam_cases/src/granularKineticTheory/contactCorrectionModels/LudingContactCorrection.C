@@ -1,18 +1,8 @@
 #include "LudingContactCorrection.H"
+#include "granularSelection.H"
 #include "granularFormulas.H"
-#include "addToRunTimeSelectionTable.H"
 
-namespace Foam
-{
-namespace granular
-{
-namespace contactCorrectionModels
-{
-    defineTypeNameAndDebug(Luding, 0);
-    addToRunTimeSelectionTable(contactCorrectionModel, Luding, dictionary);
-}
-}
-}
+makeGranularModel(contactCorrectionModel, contactCorrectionModels, Luding)
 
 
 Foam::tmp<Foam::scalarField>

@@ -1,23 +1,11 @@
 #include "LudingPrintedContactCorrection.H"
+#include "granularSelection.H"
 #include "granularFormulas.H"
-#include "addToRunTimeSelectionTable.H"
 
-namespace Foam
-{
-namespace granular
-{
-namespace contactCorrectionModels
-{
-    defineTypeNameAndDebug(LudingPrinted, 0);
-    addToRunTimeSelectionTable
-    (
-        contactCorrectionModel,
-        LudingPrinted,
-        dictionary
-    );
-}
-}
-}
+makeGranularModel
+(
+    contactCorrectionModel, contactCorrectionModels, LudingPrinted
+)
 
 
 Foam::tmp<Foam::scalarField>

@@ -1,18 +1,8 @@
 #include "exponentialContactCorrection.H"
+#include "granularSelection.H"
 #include "granularFormulas.H"
-#include "addToRunTimeSelectionTable.H"
 
-namespace Foam
-{
-namespace granular
-{
-namespace contactCorrectionModels
-{
-    defineTypeNameAndDebug(exponential, 0);
-    addToRunTimeSelectionTable(contactCorrectionModel, exponential, dictionary);
-}
-}
-}
+makeGranularModel(contactCorrectionModel, contactCorrectionModels, exponential)
 
 
 Foam::tmp<Foam::scalarField>

@@ -1,18 +1,7 @@
 #include "EKTDissipation.H"
 #include "granularSelection.H"
-#include "addToRunTimeSelectionTable.H"
 
-namespace Foam
-{
-namespace granular
-{
-namespace dissipationModels
-{
-    defineTypeNameAndDebug(EKT, 0);
-    addToRunTimeSelectionTable(dissipationModel, EKT, dictionary);
-}
-}
-}
+makeGranularModel(dissipationModel, dissipationModels, EKT)
 
 const Foam::Enum<Foam::granular::dissipationModels::EKT::lengthForm>
 Foam::granular::dissipationModels::EKT::lengthFormNames

@@ -1,18 +1,7 @@
 #include "KTDissipation.H"
 #include "granularSelection.H"
-#include "addToRunTimeSelectionTable.H"
 
-namespace Foam
-{
-namespace granular
-{
-namespace dissipationModels
-{
-    defineTypeNameAndDebug(KT, 0);
-    addToRunTimeSelectionTable(dissipationModel, KT, dictionary);
-}
-}
-}
+makeGranularModel(dissipationModel, dissipationModels, KT)
 
 
 Foam::granular::dissipationModels::KT::KT

@@ -1,19 +1,8 @@
 #include "MKTDissipation.H"
 #include "dimensionedScalar.H"
 #include "granularSelection.H"
-#include "addToRunTimeSelectionTable.H"
 
-namespace Foam
-{
-namespace granular
-{
-namespace dissipationModels
-{
-    defineTypeNameAndDebug(MKT, 0);
-    addToRunTimeSelectionTable(dissipationModel, MKT, dictionary);
-}
-}
-}
+makeGranularModel(dissipationModel, dissipationModels, MKT)
 
 
 Foam::granular::dissipationModels::MKT::MKT

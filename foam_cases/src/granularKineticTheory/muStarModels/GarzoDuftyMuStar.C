@@ -1,17 +1,7 @@
 #include "GarzoDuftyMuStar.H"
-#include "addToRunTimeSelectionTable.H"
+#include "granularSelection.H"
 
-namespace Foam
-{
-namespace granular
-{
-namespace muStarModels
-{
-    defineTypeNameAndDebug(GarzoDufty, 0);
-    addToRunTimeSelectionTable(muStarModel, GarzoDufty, dictionary);
-}
-}
-}
+makeGranularModel(muStarModel, muStarModels, GarzoDufty)
 
 
 Foam::tmp<Foam::scalarField>

@@ -1,17 +1,7 @@
 #include "MFIXMuStar.H"
-#include "addToRunTimeSelectionTable.H"
+#include "granularSelection.H"
 
-namespace Foam
-{
-namespace granular
-{
-namespace muStarModels
-{
-    defineTypeNameAndDebug(MFIX, 0);
-    addToRunTimeSelectionTable(muStarModel, MFIX, dictionary);
-}
-}
-}
+makeGranularModel(muStarModel, muStarModels, MFIX)
 
 
 Foam::tmp<Foam::scalarField>

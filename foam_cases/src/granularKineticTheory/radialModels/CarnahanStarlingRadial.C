@@ -1,18 +1,8 @@
 #include "CarnahanStarlingRadial.H"
+#include "granularSelection.H"
 #include "granularFields.H"
-#include "addToRunTimeSelectionTable.H"
 
-namespace Foam
-{
-namespace granular
-{
-namespace radialModels
-{
-    defineTypeNameAndDebug(CarnahanStarling, 0);
-    addToRunTimeSelectionTable(radialModel, CarnahanStarling, dictionary);
-}
-}
-}
+makeGranularModel(radialModel, radialModels, CarnahanStarling)
 
 
 Foam::tmp<Foam::scalarField>

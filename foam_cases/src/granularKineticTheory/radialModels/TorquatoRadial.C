@@ -1,18 +1,8 @@
 #include "TorquatoRadial.H"
+#include "granularSelection.H"
 #include "granularFields.H"
-#include "addToRunTimeSelectionTable.H"
 
-namespace Foam
-{
-namespace granular
-{
-namespace radialModels
-{
-    defineTypeNameAndDebug(Torquato, 0);
-    addToRunTimeSelectionTable(radialModel, Torquato, dictionary);
-}
-}
-}
+makeGranularModel(radialModel, radialModels, Torquato)
 
 
 Foam::tmp<Foam::scalarField>
