@@ -14,7 +14,6 @@ from typing import Any
 
 import numpy as np
 
-from .contact import dashpot_prefactor
 from .output import CheckpointError, FrameWriter, dumps, load_checkpoint, save_checkpoint
 from .sampling import (
     ASSUMED_RATE,
@@ -102,22 +101,8 @@ def run(p: Common, out: str | Path | None = None, progress: bool = False, restar
     next_ckpt = (step_at // p.checkpoint_every + 1) * p.checkpoint_every if p.checkpoint_every else None
     yc_plane = 0.5 * p.H if isinstance(p, PlaneShear) else 0.0
 
-    def set_phase(ci: int) -> None:
-        # plane shear: elastic phase (e = 1, walls at rest), then shear (e, walls at -+U/2, affine reference on)
-        if not isinstance(p, PlaneShear):
-            return
-        shearing = ci >= n_el_chunks
-        s.c_pref = dashpot_prefactor(p.e) if shearing else 0.0
-        w = s.free == 0
-        want = b.wall_velocity if shearing else 0.0
-        new_vx = np.where(s.pos[:, 1] > yc_plane, want, -want)
-        if np.any(s.vel[w, 0] != new_vx[w]) or (s.geo.gammadot != (b.gammadot if shearing else 0.0)):
-            s.vel[w, 0] = new_vx[w]
-            s.geo.gammadot = b.gammadot if shearing else 0.0
-            s.rebuild(sort=False)  # restart the displacement test in the new reference frame
-
     for ci in range(start, len(plan)):
-        set_phase(ci)
+        b.set_phase(ci >= n_el_chunks)  # plane shear's phases are the scene's (dem.scenes.Built)
         if ci == avg_chunk0 and not math.isfinite(t_avg0):
             s.reset_contact_stats()
             t_avg0 = s.t
