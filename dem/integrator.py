@@ -38,6 +38,17 @@ from .neighbour import image_tables  # noqa: E402
 
 
 @njit(cache=True, inline="always")
+def _kicked(v, h, f, nk):
+    """The 3-vector v (scalars) after nk half kicks v += h f (h = dt/2 over the mass, or over the inertia)."""
+    v0, v1, v2 = v
+    for _ in range(nk):
+        v0 += h * f[0]
+        v1 += h * f[1]
+        v2 += h * f[2]
+    return v0, v1, v2
+
+
+@njit(cache=True, inline="always")
 def _arrays(P):
     """The arrays `_finish` touches, as one tuple taken once per sweep (not per particle: see `_finish`)."""
     return P.pos, P.vel, P.force, P.aff, P.ref, P.inv_mass, P.free, P.torque, P.omega, P.inv_inertia
@@ -70,10 +81,7 @@ def _finish(i, A, F, f, tq, nk, drift, fric, dt):
     ry = ref[i, 1]
     rz = ref[i, 2]
     if fr:
-        for _ in range(nk):
-            vx += h * f0
-            vy += h * f1
-            vz += h * f2
+        vx, vy, vz = _kicked((vx, vy, vz), h, f, nk)
     d2 = 0.0
     if drift:
         a = a + (y - F.yc) * dt
@@ -101,10 +109,7 @@ def _finish(i, A, F, f, tq, nk, drift, fric, dt):
         w1 = omega[i, 1]
         w2 = omega[i, 2]
         if fr:
-            for _ in range(nk):
-                w0 += g * t0
-                w1 += g * t1
-                w2 += g * t2
+            w0, w1, w2 = _kicked((w0, w1, w2), g, tq, nk)
         torque[i, 0] = t0
         torque[i, 1] = t1
         torque[i, 2] = t2
