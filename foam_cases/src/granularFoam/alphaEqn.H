@@ -55,7 +55,6 @@
         }
     }
 
-    const volScalarField alphaStar("alphaStar", alpha);
     const surfaceScalarField alphaPhiStar
     (
         "alphaPhiStar",
@@ -64,18 +63,29 @@
       : alphaf*(phiHbyA - phiP)
     );
 
+    // solved for the increment dAlpha = alpha - alpha* (round-off relative
+    // to the increment, not to alpha: the flux correction Dp snGrad(dAlpha)
+    // is no difference of nearly equal numbers times a large Dp)
+    volScalarField dAlpha
+    (
+        IOobject("dAlpha", runTime.timeName(), mesh),
+        mesh,
+        dimensionedScalar(dimless, Zero),
+        alpha.boundaryField().types()
+    );
+    const dimensionedScalar rDeltaT(1.0/runTime.deltaT());
     fvScalarMatrix alphaEqn
     (
-        fvm::ddt(alpha)
+        fvm::Sp(rDeltaT, dAlpha)
+      + rDeltaT*(alpha - alpha.oldTime())
       + fvc::div(alphaPhiStar)
-      - fvm::laplacian(Dp, alpha)
-      + fvc::laplacian(Dp, alphaStar)
+      - fvm::laplacian(Dp, dAlpha)
     );
-    alphaEqn.solve();
+    alphaEqn.solve(mesh.solver("alpha"));
 
     alphaPhi =
         alphaPhiStar
-      - Dp*(fvc::snGrad(alpha) - fvc::snGrad(alphaStar))*mesh.magSf();
+      - Dp*fvc::snGrad(dAlpha)*mesh.magSf();
     forAll(alphaPhi.boundaryField(), patchi)
     {
         if (!alphaPhi.boundaryField()[patchi].coupled())
