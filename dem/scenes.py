@@ -347,7 +347,7 @@ class Built:
     n_free: int = 0
     n_wall: int = 0
     info: dict = field(default_factory=dict)
-    shear_c_pref: float | None = None  # plane shear: the dashpot of the shear phase (None: one phase only)
+    shear_e: float | None = None       # plane shear: the restitution of the shear phase (None: one phase only)
     y_mid: float = 0.0                 # plane shear: the plane between the walls (lower and upper wall)
 
     def set_phase(self, shearing: bool) -> None:
@@ -355,10 +355,10 @@ class Built:
         reference flow gammadot = U/H on); a change of frame rebuilds the list, which restarts the
         displacement test in it. Set before every chunk (a restart continues with the phase of its chunk);
         nothing for the scenes of one phase."""
-        if self.shear_c_pref is None:
+        if self.shear_e is None:
             return
         s = self.system
-        s.c_pref = self.shear_c_pref if shearing else 0.0
+        s.c_pref = dashpot_prefactor(self.shear_e) if shearing else 0.0
         w = s.free == 0
         want = self.wall_velocity if shearing else 0.0
         new_vx = np.where(s.pos[:, 1] > self.y_mid, want, -want)
@@ -466,7 +466,7 @@ def _build_plane(p: PlaneShear, rng: np.random.Generator) -> Built:
     el_steps = _steps(p, dt, p.elastic_time, "elastic_time", given=False)
     phi_box = float(np.sum(math.pi * dia ** 3 / 6.0)) / (p.L * p.H * p.W)
     return Built(sysm, t_dem, gd, _steps(p, dt, p.time, "time"), elastic_steps=el_steps, wall_velocity=0.5 * p.U,
-                 n_free=nfree, n_wall=nw, shear_c_pref=dashpot_prefactor(p.e), y_mid=0.5 * p.H,
+                 n_free=nfree, n_wall=nw, shear_e=p.e, y_mid=0.5 * p.H,
                  info={"kn": kn, "dt": dt, "t_dem": t_dem, "t_dem_min": t_min, "phi_box": phi_box,
                        "wall_particles": nw, "wall_particles_per_wall": [int(low.shape[0]), int(up.shape[0])],
                        "wall_lattice": p.wall_lattice})
