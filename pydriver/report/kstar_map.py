@@ -277,19 +277,22 @@ def _k(k: float) -> str:
 
 
 def threshold_reading(e: float, within_at: dict[float, dict[float, bool | None]],
-                      grid_phis: dict[float, Sequence[float]]) -> str:
+                      grid_phis: dict[float, Sequence[float]],
+                      detail: dict[float, dict[float, str]] | None = None) -> str:
     """threshold()'s sentence."""
-    return threshold(e, within_at, grid_phis)[1]
+    return threshold(e, within_at, grid_phis, detail)[1]
 
 
 def threshold(e: float, within_at: dict[float, dict[float, bool | None]],
-              grid_phis: dict[float, Sequence[float]]) -> tuple[str, str]:
+              grid_phis: dict[float, Sequence[float]],
+              detail: dict[float, dict[float, str]] | None = None) -> tuple[str, str]:
     """The smallest k* from which MKT is within 2 sigma of the DEM at every phi <= 0.57, at one e.
 
     within_at: k* -> phi -> within (True/False; None: the DEM point has no error bar); grid_phis: k* -> the
     grid's phi at this e (a grid phi without a stored point is missing). A k* holds where every phi <= 0.57
     there is stored and within; it fails where any stored one is not; else it is open. The threshold is the
-    smallest k* such that it and every stiffer k* hold. Returns (kind, sentence), kind "holds" (a threshold
+    smallest k* such that it and every stiffer k* hold. detail: k* -> phi -> words put in brackets after a
+    phi where MKT is outside (its deviation against 2 sigma). Returns (kind, sentence), kind "holds" (a threshold
     found), "none" (none in the range), "open" (not decided yet) or "empty"."""
     ks = sorted(set(within_at) | set(grid_phis))
     status: dict[float, str] = {}
@@ -303,8 +306,10 @@ def threshold(e: float, within_at: dict[float, dict[float, bool | None]],
         if not phis:
             continue
         if outside:
+            said = (detail or {}).get(k, {})
             status[k], why[k] = "fails", ("outside 2 sigma of the DEM at phi = "
-                                          + ", ".join(f"{p:g}" for p in outside))
+                                          + ", ".join(f"{p:g}" + (f" ({said[p]})" if p in said else "")
+                                                      for p in outside))
         elif open_:
             status[k], why[k] = "open", ("missing or without an error bar at phi = "
                                          + ", ".join(f"{p:g}" for p in open_))
@@ -492,11 +497,16 @@ def render_page(rows: Sequence[dict[str, Any]], data_name: str, figure_name: str
     thresholds = {}
     for e in es:
         within_at: dict[float, dict[float, bool | None]] = {}
+        detail: dict[float, dict[float, str]] = {}
         for p in points:
             if p.e == e:
                 within_at.setdefault(p.kstar, {})[p.phi] = p.mkt_within
+                if p.sigma is not None:
+                    detail.setdefault(p.kstar, {})[p.phi] = (
+                        "no steady state" if p.mkt is None else
+                        f"{_rel(p.mkt, p.T)} against 2 sigma = {SEPARATION_SIGMAS * p.sigma / p.T:.1%}")
         grid_phis = {k: phis for k, (ees, phis) in grid.items() if e in ees}
-        thresholds[e] = threshold(e, within_at, grid_phis)
+        thresholds[e] = threshold(e, within_at, grid_phis, detail)
     counts = {v: sum(p.verdict == v for p in points) for v in VERDICTS}
     out = [f"# The k* map: KT, MKT and EKT against the DEM simple shear over stiffness", "",
            f"Rendered from `{data_name}` by `{command}`; do not edit by hand (docs/report.md, \"The k* map\"). "

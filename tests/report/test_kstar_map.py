@@ -74,6 +74,9 @@ def test_threshold_reading_flips() -> None:
     # the stiffest fails: none in the range, however well the softer do
     text = km.threshold_reading(0.9, {1e5: ok, 1e6: ok, 1e7: {0.5: False, 0.57: True}}, GRID_PHIS)
     assert text == "e = 0.9: none in the range: at the stiffest k* = 1e7 MKT is outside 2 sigma of the DEM at phi = 0.5."
+    # with the deviations said
+    text = km.threshold_reading(0.9, {1e7: {0.5: False, 0.57: True}}, GRID_PHIS, {1e7: {0.5: "-2.5% against 0.4%"}})
+    assert text.endswith("outside 2 sigma of the DEM at phi = 0.5 (-2.5% against 0.4%).")
     # the stiffest missing a point: not decided, never silently dropped
     text = km.threshold_reading(0.9, {1e5: ok, 1e6: ok, 1e7: {0.5: True}}, GRID_PHIS)
     assert "not decided yet: at the stiffest k* = 1e7 the DEM point is missing or without an error bar at phi = 0.57" in text
