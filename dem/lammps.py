@@ -335,6 +335,38 @@ class Prober:
 
 
 # --- the run ------------------------------------------------------------------------------------------------
+class _Dumps:
+    """LAMMPS as a sampling engine (dem.sampling.Engine): chunk ci is the dump of sample ci, read once the next
+    one exists (LAMMPS writes in order) or LAMMPS has ended, deleted once read, and loaded into the Prober."""
+
+    def __init__(self, proc, folder: Path, samples: list, prober: Prober, dt: float, keep_dumps: bool,
+                 state: dict) -> None:
+        self.proc, self.folder, self.samples, self.prober, self.dt = proc, folder, samples, prober, dt
+        self.keep_dumps, self.state = keep_dumps, state
+        self.last: System | None = None
+
+    def window_start(self) -> float:
+        return float(self.state["t"][-1]) if self.state["t"] else 0.0  # the last sample's time: the chunk's start
+
+    def chunk(self, ci: int) -> tuple[System, float] | None:
+        _, name, st, _, t_base = self.samples[ci]
+        path = self.folder / name / f"{st}.dump"
+        nxt = (self.folder / self.samples[ci + 1][1] / f"{self.samples[ci + 1][2]}.dump"
+               if ci + 1 < len(self.samples) else None)
+        while self.proc.poll() is None and not (nxt is not None and nxt.exists()):
+            time.sleep(0.02)
+        if self.proc.returncode not in (None, 0):
+            return None
+        _, _, pos, vel, xy = read_dump(path)
+        if not self.keep_dumps:
+            path.unlink()
+        self.last = self.prober.load(pos, vel, xy, name)
+        return self.last, float(t_base + st * self.dt)
+
+    def after_sample(self, ci: int, n_prof: int, t_avg0: float) -> bool:
+        return False
+
+
 def run(p: Common, out: str | Path | None = None, processes: int = 1, progress: bool = False,
         keep_dumps: bool = False, built: Built | None = None) -> Result:
     """Run scene p in LAMMPS on `processes` MPI ranks; returns dem.runner.Result measured by dem's probes.
@@ -343,7 +375,7 @@ def run(p: Common, out: str | Path | None = None, processes: int = 1, progress: 
     them), with the deck, data file and LAMMPS log under out/lammps/. FileNotFoundError without `lmp`.
     """
     from .output import FrameWriter
-    from .sampling import Progress, averaging_start, check_budget, record_sample, set_threads, summarise, write_outputs
+    from .sampling import Progress, averaging_start, check_budget, sample_loop, set_threads, summarise, write_outputs
 
     if isinstance(processes, bool) or not isinstance(processes, int) or not 1 <= processes <= MAX_PROCESSES:
         raise ValueError(f"processes={processes!r} is out of range: allowed integer 1 <= processes <= {MAX_PROCESSES}")
@@ -374,40 +406,22 @@ def run(p: Common, out: str | Path | None = None, processes: int = 1, progress: 
                for st in plan.sample_steps(k)]
     state: dict[str, list] = {k: [] for k in ("t", "T", "p", "tau", "Eel", "Ekin", "contacts", "Tcore")}
     prof_acc: dict[str, np.ndarray] = {}
-    n_prof = 0
     n_el = plan.info["n_el_chunks"]
     avg_chunk0 = averaging_start(p, n_el, plan.info["n_chunks"])
-    t_avg0 = float("nan")
-    last: System | None = None
-    yc_plane = 0.5 * p.H if isinstance(p, PlaneShear) else 0.0
     prober = Prober(p, b)
     bar = Progress(float(samples[-1][4] + samples[-1][2] * plan.dt), progress)
     with open(folder / "lammps.out", "w") as screen:
         proc = subprocess.Popen(cmd, cwd=folder, stdout=screen, stderr=subprocess.STDOUT)
+        dumps = _Dumps(proc, folder, samples, prober, plan.dt, keep_dumps, state)
         try:
-            for ci, (k, name, st, every, t_base) in enumerate(samples):
-                path = folder / name / f"{st}.dump"
-                nxt = (folder / samples[ci + 1][1] / f"{samples[ci + 1][2]}.dump") if ci + 1 < len(samples) else None
-                while proc.poll() is None and not (nxt is not None and nxt.exists()):
-                    time.sleep(0.02)
-                if proc.returncode not in (None, 0):
-                    break
-                if ci == avg_chunk0:
-                    t_avg0 = float(state["t"][-1]) if state["t"] else 0.0
-                _, _, pos, vel, xy = read_dump(path)
-                if not keep_dumps:
-                    path.unlink()
-                ps = prober.load(pos, vel, xy, name)
-                n_prof += record_sample(ps, p, yc_plane, float(t_base + st * plan.dt), state, prof_acc,
-                                        averaging=ci >= avg_chunk0)
-                bar.update(state["t"][-1])
-                last = ps
+            n_prof, t_avg0 = sample_loop(dumps, p, range(len(samples)), avg_chunk0, state, prof_acc, bar)
             proc.wait()
         finally:
             bar.close()
             if proc.poll() is None:  # interrupted while LAMMPS runs: stop it, do not leave it behind
                 proc.kill()
                 proc.wait()
+    last = dumps.last
     log = (folder / "log.lammps").read_text() if (folder / "log.lammps").exists() else ""
     if proc.returncode != 0:
         err = [ln for ln in (log + (folder / "lammps.out").read_text()).splitlines() if "ERROR" in ln]

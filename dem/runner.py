@@ -22,12 +22,12 @@ from .sampling import (
     averaging_start,
     check_budget,
     chunk_plan,
-    record_sample,
     summarise,
     write_outputs,
 )
+from .sampling import sample_loop
 from .sampling import set_threads as _set_threads  # noqa: F401  (dem.cli's name for it)
-from .scenes import Built, Common, PlaneShear, build
+from .scenes import Built, Common, build
 from .version import __version__
 
 
@@ -92,51 +92,11 @@ def run(p: Common, out: str | Path | None = None, progress: bool = False, restar
         frame_entries = meta.get("frames") or []
     frames = FrameWriter(outp, entries=frame_entries) if (outp is not None and p.frames > 0) else None
     bar = Progress(float(sum(plan)) * s.dt, progress)
-    ps_timed = 0
-    t_timed = 0.0
-    step_at = sum(plan[:start])
-    next_frame = -(-step_at // p.frames) * p.frames if p.frames else step_at  # the uninterrupted run's next frame
-    last_ckpt_wall = time.perf_counter()
-    done_chunks = start
-    next_ckpt = (step_at // p.checkpoint_every + 1) * p.checkpoint_every if p.checkpoint_every else None
-    yc_plane = 0.5 * p.H if isinstance(p, PlaneShear) else 0.0
-
-    for ci in range(start, len(plan)):
-        b.set_phase(ci >= n_el_chunks)  # plane shear's phases are the scene's (dem.scenes.Built)
-        if ci == avg_chunk0 and not math.isfinite(t_avg0):
-            s.reset_contact_stats()
-            t_avg0 = s.t
-        nst = plan[ci]
-        while nst > 0:
-            todo = nst
-            if frames is not None:
-                if step_at >= next_frame:
-                    frames.write(s.t, s.pos, s.vel, s.radius, s.ids, s.free)
-                    next_frame += p.frames
-                todo = min(todo, max(1, next_frame - step_at))
-            c0 = time.perf_counter()
-            s.run(todo)
-            dtw = time.perf_counter() - c0
-            if ci > start:  # the first chunk carries the compilation (or cache load)
-                ps_timed += todo * s.n
-                t_timed += dtw
-            step_at += todo
-            nst -= todo
-        n_prof += record_sample(s, p, yc_plane, s.t, state, prof_acc, averaging=ci >= avg_chunk0)
-        bar.update(s.t)
-        done_chunks = ci + 1
-        want_ckpt = next_ckpt is not None and step_at >= next_ckpt
-        # the last chunk is followed by the final checkpoint anyway
-        wall_due = (checkpoint_wall_s is not None and done_chunks < len(plan)
-                    and time.perf_counter() - last_ckpt_wall >= checkpoint_wall_s)
-        stop = stop_after_chunks is not None and done_chunks - start >= stop_after_chunks
-        if outp is not None and (want_ckpt or wall_due or stop):
-            _checkpoint(outp / "checkpoint.npz", s, state, prof_acc, n_prof, done_chunks, t_avg0, p, frames)
-            last_ckpt_wall = time.perf_counter()
-            while next_ckpt is not None and step_at >= next_ckpt:
-                next_ckpt += p.checkpoint_every
-        if stop:
-            break
+    eng = _DemChunks(p, b, plan, n_el_chunks, start, frames, outp, state, prof_acc, checkpoint_wall_s,
+                     stop_after_chunks)
+    n_prof, t_avg0 = sample_loop(eng, p, range(start, len(plan)), avg_chunk0, state, prof_acc, bar, n_prof, t_avg0)
+    done_chunks = eng.done_chunks
+    ps_timed, t_timed = eng.ps_timed, eng.t_timed
     bar.close()
     finished = stop_after_chunks is None or done_chunks >= len(plan)
     wall_s = time.perf_counter() - wall0
@@ -148,6 +108,66 @@ def run(p: Common, out: str | Path | None = None, progress: bool = False, restar
         _checkpoint(outp / "checkpoint.npz", s, state, prof_acc, n_prof, len(plan), t_avg0, p, frames)
         write_outputs(outp, p, b, res, state, threads)
     return res
+
+
+class _DemChunks:
+    """The bundled DEM as a sampling engine (sampling.Engine): steps each chunk of the plan (frames written on
+    the way, the plane-shear phase set first), and checkpoints at chunk boundaries when due."""
+
+    def __init__(self, p, b: Built, plan: list[int], n_el_chunks: int, start: int, frames, outp, state: dict,
+                 prof_acc: dict, checkpoint_wall_s: float | None, stop_after_chunks: int | None) -> None:
+        self.p, self.b, self.s, self.plan, self.n_el, self.start = p, b, b.system, plan, n_el_chunks, start
+        self.frames, self.outp, self.state, self.prof_acc = frames, outp, state, prof_acc
+        self.checkpoint_wall_s, self.stop_after_chunks = checkpoint_wall_s, stop_after_chunks
+        self.ps_timed = 0
+        self.t_timed = 0.0
+        self.step_at = sum(plan[:start])
+        # the uninterrupted run's next frame and checkpoint
+        self.next_frame = -(-self.step_at // p.frames) * p.frames if p.frames else self.step_at
+        self.next_ckpt = (self.step_at // p.checkpoint_every + 1) * p.checkpoint_every if p.checkpoint_every else None
+        self.last_ckpt_wall = time.perf_counter()
+        self.done_chunks = start
+
+    def window_start(self) -> float:
+        self.s.reset_contact_stats()
+        return self.s.t
+
+    def chunk(self, ci: int):
+        s, p = self.s, self.p
+        self.b.set_phase(ci >= self.n_el)  # plane shear's phases are the scene's (dem.scenes.Built)
+        nst = self.plan[ci]
+        while nst > 0:
+            todo = nst
+            if self.frames is not None:
+                if self.step_at >= self.next_frame:
+                    self.frames.write(s.t, s.pos, s.vel, s.radius, s.ids, s.free)
+                    self.next_frame += p.frames
+                todo = min(todo, max(1, self.next_frame - self.step_at))
+            c0 = time.perf_counter()
+            s.run(todo)
+            dtw = time.perf_counter() - c0
+            if ci > self.start:  # the first chunk carries the compilation (or cache load)
+                self.ps_timed += todo * s.n
+                self.t_timed += dtw
+            self.step_at += todo
+            nst -= todo
+        return s, s.t
+
+    def after_sample(self, ci: int, n_prof: int, t_avg0: float) -> bool:
+        p = self.p
+        self.done_chunks = ci + 1
+        want_ckpt = self.next_ckpt is not None and self.step_at >= self.next_ckpt
+        # the last chunk is followed by the final checkpoint anyway
+        wall_due = (self.checkpoint_wall_s is not None and self.done_chunks < len(self.plan)
+                    and time.perf_counter() - self.last_ckpt_wall >= self.checkpoint_wall_s)
+        stop = self.stop_after_chunks is not None and self.done_chunks - self.start >= self.stop_after_chunks
+        if self.outp is not None and (want_ckpt or wall_due or stop):
+            _checkpoint(self.outp / "checkpoint.npz", self.s, self.state, self.prof_acc, n_prof, self.done_chunks,
+                        t_avg0, p, self.frames)
+            self.last_ckpt_wall = time.perf_counter()
+            while self.next_ckpt is not None and self.step_at >= self.next_ckpt:
+                self.next_ckpt += p.checkpoint_every
+        return stop
 
 
 def default_gas(scene: str | None = None, given: Any = None) -> str:

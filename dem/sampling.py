@@ -11,7 +11,7 @@ import sys as _sys
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import Any, Protocol
 
 import numpy as np
 
@@ -32,6 +32,39 @@ def chunk_plan(p: Common, b: Built) -> tuple[list[int], int]:
     n_chunks = min(nsamp, b.total_steps)
     chunk = b.total_steps // n_chunks
     return [el_chunk] * n_el + [chunk] * (n_chunks - 1) + [b.total_steps - chunk * (n_chunks - 1)], n_el
+
+
+class Engine(Protocol):
+    """What the one sampling loop (`sample_loop`) asks of an engine, chunk by chunk."""
+
+    def window_start(self) -> float:
+        """The averaging window begins before the chunk about to run: its start time (and any reset)."""
+
+    def chunk(self, ci: int) -> tuple[Any, float] | None:
+        """Run chunk ci; the state to probe (a dem System) and its time, or None when the engine stopped."""
+
+    def after_sample(self, ci: int, n_prof: int, t_avg0: float) -> bool:
+        """After chunk ci's sample (checkpoints, ...); True ends the loop early."""
+
+
+def sample_loop(engine: Engine, p: Common, chunks: range, avg_chunk0: int, state: dict, prof_acc: dict,
+                bar: Progress, n_prof: int = 0, t_avg0: float = float("nan")) -> tuple[int, float]:
+    """The sampling of both engines: each chunk is run, its end state probed into `state` (and the plane
+    shear's profiles inside the averaging window into prof_acc), the progress shown. Returns (profiles
+    added in all, the averaging window's start time)."""
+    yc_plane = 0.5 * p.H if isinstance(p, PlaneShear) else 0.0
+    for ci in chunks:
+        if ci == avg_chunk0 and not math.isfinite(t_avg0):
+            t_avg0 = engine.window_start()
+        got = engine.chunk(ci)
+        if got is None:
+            break
+        s, t = got
+        n_prof += record_sample(s, p, yc_plane, t, state, prof_acc, averaging=ci >= avg_chunk0)
+        bar.update(t)
+        if engine.after_sample(ci, n_prof, t_avg0):
+            break
+    return n_prof, t_avg0
 
 
 def averaging_start(p: Common, n_el: int, n_chunks: int) -> int:
