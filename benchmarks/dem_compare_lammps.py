@@ -5,6 +5,7 @@
 e = 0.9, k* = 2e5, dt = t_DEM/50; both average T over the second half of the strain. LAMMPS measures T
 with compute temp/deform (fluctuation about the imposed linear profile), like dem.
 """
+
 from __future__ import annotations
 
 import argparse
@@ -27,6 +28,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--kstar", type=float, default=2e5)
     a = ap.parse_args(argv)
     import dem_lammps
+
     if dem_lammps.lammps_binary() is None:
         print("skipped: `lmp` not found (Debian: apt-get install -y lammps)")
         return 0
@@ -36,11 +38,15 @@ def main(argv: list[str] | None = None) -> int:
         r = dem.run(p)
         s = build(p).system  # the same start (same seed) for LAMMPS
         steps = r.particle_steps // s.n
-        lr = dem_lammps.run_lammps(s, rho=p.rho, e=p.e, gammadot=p.gammadot, steps=steps, avg_from=steps // 2,
-                                   skin=p.skin * p.d)
-        sig = (r.T_star_err ** 2 + lr["T_star_err"] ** 2) ** 0.5
-        print(f"{phi:>5} {r.T_star:>8.4f}+-{r.T_star_err:.4f} {lr['T_star']:>8.4f}+-{lr['T_star_err']:.4f} "
-              f"{(r.T_star - lr['T_star']) / sig:>10.2f}", flush=True)
+        lr = dem_lammps.run_lammps(
+            s, rho=p.rho, e=p.e, gammadot=p.gammadot, steps=steps, avg_from=steps // 2, skin=p.skin * p.d
+        )
+        sig = (r.T_star_err**2 + lr["T_star_err"] ** 2) ** 0.5
+        print(
+            f"{phi:>5} {r.T_star:>8.4f}+-{r.T_star_err:.4f} {lr['T_star']:>8.4f}+-{lr['T_star_err']:.4f} "
+            f"{(r.T_star - lr['T_star']) / sig:>10.2f}",
+            flush=True,
+        )
     return 0
 
 

@@ -9,6 +9,7 @@ seeds' own spread (how far one run's block error understates the real one).
     python3 benchmarks/engine_seed_spread.py --seeds 8                # frictional, the test's scene
     python3 benchmarks/engine_seed_spread.py --seeds 8 --mu 0 --phi 0.3 # frictionless
 """
+
 from __future__ import annotations
 
 import argparse
@@ -41,8 +42,16 @@ def main() -> None:
     engines = {"dem": dem.run, "lammps": lammps.run}
     rows: dict[str, list[dict]] = {name: [] for name in a.engines.split(",")}
     for seed in range(1, a.seeds + 1):
-        p = SimpleShear(phi=a.phi, e=a.e, kstar=a.kstar, particles=a.particles, strain=a.strain,
-                        samples=a.samples, mu=a.mu, seed=seed)
+        p = SimpleShear(
+            phi=a.phi,
+            e=a.e,
+            kstar=a.kstar,
+            particles=a.particles,
+            strain=a.strain,
+            samples=a.samples,
+            mu=a.mu,
+            seed=seed,
+        )
         for engine in rows:
             run = engines[engine]
             t0 = time.perf_counter()
@@ -50,21 +59,31 @@ def main() -> None:
             row = {n: float(getattr(r, n)) for n in NAMES} | {n + "_err": float(getattr(r, n + "_err")) for n in NAMES}
             row |= {"seed": seed, "wall_s": time.perf_counter() - t0}
             rows[engine].append(row)
-            print(f"seed {seed:2d} {engine:6s} " + "  ".join(f"{n} {row[n]:.5f} +- {row[n + '_err']:.5f}"
-                                                          for n in NAMES), flush=True)
-    print(f"\nscene: phi {a.phi} e {a.e} mu {a.mu} k* {a.kstar:g} N {a.particles} strain {a.strain}, "
-          f"{a.seeds} seeds per engine")
+            print(
+                f"seed {seed:2d} {engine:6s} " + "  ".join(f"{n} {row[n]:.5f} +- {row[n + '_err']:.5f}" for n in NAMES),
+                flush=True,
+            )
+    print(
+        f"\nscene: phi {a.phi} e {a.e} mu {a.mu} k* {a.kstar:g} N {a.particles} strain {a.strain}, "
+        f"{a.seeds} seeds per engine"
+    )
     for n in NAMES if len(rows) == 2 else ():
         stats = {}
         for engine, rs in rows.items():
             x = np.array([r[n] for r in rs])
-            stats[engine] = (x.mean(), x.std(ddof=1) / math.sqrt(x.size), x.std(ddof=1),
-                             float(np.mean([r[n + "_err"] for r in rs])))
+            stats[engine] = (
+                x.mean(),
+                x.std(ddof=1) / math.sqrt(x.size),
+                x.std(ddof=1),
+                float(np.mean([r[n + "_err"] for r in rs])),
+            )
         (md, sd, spd, bd), (ml, sl, spl, bl) = stats["dem"], stats["lammps"]
         diff, sig = ml - md, math.hypot(sd, sl)
-        print(f"{n:9s} dem {md:.5f} +- {sd:.5f}  lammps {ml:.5f} +- {sl:.5f}  lammps-dem {diff:+.5f} "
-              f"({diff / md:+.2%}) +- {sig:.5f}  t = {diff / sig:+.2f}   one run: seed spread "
-              f"{spd:.5f}/{spl:.5f}, block error {bd:.5f}/{bl:.5f} (dem/lammps)")
+        print(
+            f"{n:9s} dem {md:.5f} +- {sd:.5f}  lammps {ml:.5f} +- {sl:.5f}  lammps-dem {diff:+.5f} "
+            f"({diff / md:+.2%}) +- {sig:.5f}  t = {diff / sig:+.2f}   one run: seed spread "
+            f"{spd:.5f}/{spl:.5f}, block error {bd:.5f}/{bl:.5f} (dem/lammps)"
+        )
     if a.json:
         with open(a.json, "w") as fh:
             json.dump({"args": vars(a), "rows": rows}, fh, indent=1)

@@ -25,7 +25,8 @@ import warnings
 from pathlib import Path
 
 from pydriver import setup_env
-from pydriver.foam import dictionaries, env as foam_env
+from pydriver.foam import dictionaries
+from pydriver.foam import env as foam_env
 
 CASES = [foam_env.CASES / n for n in ("simpleShear", "homogeneousCooling", "planeShear", "fluidisedBedMKT")]
 STOCK = setup_env.OPENFOAM_SRC / setup_env.FLUIDISED_BED
@@ -33,8 +34,12 @@ STOCK = setup_env.OPENFOAM_SRC / setup_env.FLUIDISED_BED
 
 def _files():
     roots = CASES + ([STOCK] if STOCK.is_dir() else [])
-    return [(root, p) for root in roots for p in sorted(root.rglob("*"))
-            if p.is_file() and p.parent.name in ("system", "constant", "0") and not p.name.startswith(".")]
+    return [
+        (root, p)
+        for root in roots
+        for p in sorted(root.rglob("*"))
+        if p.is_file() and p.parent.name in ("system", "constant", "0") and not p.name.startswith(".")
+    ]
 
 
 def _best(f, n=3):
@@ -72,8 +77,22 @@ def main() -> None:
 
     warnings.simplefilter("ignore")
     tmp = Path(tempfile.mkdtemp())
-    rows, totals = [], {"pf_s": 0.0, "fl_s": 0.0, "pf_ok": 0, "fl_ok": 0, "files": 0, "agree": 0, "numbers": 0,
-                        "edits": 0, "pf_lines": 0, "fl_lines": 0, "ours_lines": 0}
+    rows, totals = (
+        [],
+        {
+            "pf_s": 0.0,
+            "fl_s": 0.0,
+            "pf_ok": 0,
+            "fl_ok": 0,
+            "files": 0,
+            "agree": 0,
+            "numbers": 0,
+            "edits": 0,
+            "pf_lines": 0,
+            "fl_lines": 0,
+            "ours_lines": 0,
+        },
+    )
     for k, (root, path) in enumerate(_files()):
         rel = path.relative_to(root).as_posix()
         name = f"{'stock/' if root == STOCK else root.name + '/'}{rel}"
@@ -122,19 +141,38 @@ def main() -> None:
             totals["edits"] += 1
             for key, v in zip(("pf_lines", "fl_lines", "ours_lines"), lines):
                 totals[key] += v if isinstance(v, int) else 0
-        rows.append((name, "ok" if pf_s is not None else pf, "ok" if fl_s is not None else fl,
-                     f"{1e3 * pf_s:.1f}" if pf_s else "-", f"{1e3 * fl_s:.1f}" if fl_s else "-",
-                     f"{agree}/{len(nums)}", *lines))
-    head = ("file", "PyFoam", "foamlib", "PyFoam ms", "foamlib ms", "numbers agree", "lines PyFoam",
-            "lines foamlib", "lines apply")
+        rows.append(
+            (
+                name,
+                "ok" if pf_s is not None else pf,
+                "ok" if fl_s is not None else fl,
+                f"{1e3 * pf_s:.1f}" if pf_s else "-",
+                f"{1e3 * fl_s:.1f}" if fl_s else "-",
+                f"{agree}/{len(nums)}",
+                *lines,
+            )
+        )
+    head = (
+        "file",
+        "PyFoam",
+        "foamlib",
+        "PyFoam ms",
+        "foamlib ms",
+        "numbers agree",
+        "lines PyFoam",
+        "lines foamlib",
+        "lines apply",
+    )
     print("| " + " | ".join(head) + " |")
     print("|" + "---|" * len(head))
     for r in rows:
         print("| " + " | ".join(str(x) for x in r) + " |")
-    print(f"\nfiles {totals['files']}: parsed by PyFoam {totals['pf_ok']}, by foamlib {totals['fl_ok']}; parse time "
-          f"PyFoam {totals['pf_s']:.2f} s, foamlib {totals['fl_s']:.2f} s; numbers read alike "
-          f"{totals['agree']}/{totals['numbers']}; one-entry edits {totals['edits']}: lines changed PyFoam "
-          f"{totals['pf_lines']}, foamlib {totals['fl_lines']}, apply {totals['ours_lines']}")
+    print(
+        f"\nfiles {totals['files']}: parsed by PyFoam {totals['pf_ok']}, by foamlib {totals['fl_ok']}; parse time "
+        f"PyFoam {totals['pf_s']:.2f} s, foamlib {totals['fl_s']:.2f} s; numbers read alike "
+        f"{totals['agree']}/{totals['numbers']}; one-entry edits {totals['edits']}: lines changed PyFoam "
+        f"{totals['pf_lines']}, foamlib {totals['fl_lines']}, apply {totals['ours_lines']}"
+    )
     shutil.rmtree(tmp)
 
 

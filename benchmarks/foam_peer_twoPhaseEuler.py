@@ -33,10 +33,9 @@ import tempfile
 import time
 from pathlib import Path
 
-import numpy as np
-
-from pydriver.foam import case_writer, env as foam_env
-from pydriver.foam import command as run_cli, scenes
+from pydriver.foam import case_writer, scenes
+from pydriver.foam import command as run_cli
+from pydriver.foam import env as foam_env
 from pydriver.foam.read import read_internal_field
 from pydriver.theory import closures
 
@@ -90,7 +89,10 @@ def _w(case: Path, rel: str, text: str, cls: str = "dictionary") -> None:
 
 
 def _field(case, name, dims, internal, walls_bottom, walls_top, cls="volScalarField"):
-    _w(case, f"0/{name}", f"""dimensions {dims};
+    _w(
+        case,
+        f"0/{name}",
+        f"""dimensions {dims};
 internalField {internal};
 boundaryField
 {{
@@ -100,20 +102,29 @@ boundaryField
     right {{ type cyclic; }}
     frontAndBack {{ type empty; }}
 }}
-""", cls)
+""",
+        cls,
+    )
 
 
 def write_peer(case: Path, p: dict, end_time: float) -> None:
     U = p["U"]
     # the same mesh as our solver's plane-shear case, so the peer solves the identical geometry
     case_writer._write(case / "system" / "blockMeshDict", case_writer._plane_mesh(p))
-    _w(case, "system/controlDict", f"""application twoPhaseEulerFoam; startFrom startTime; startTime 0;
+    _w(
+        case,
+        "system/controlDict",
+        f"""application twoPhaseEulerFoam; startFrom startTime; startTime 0;
 stopAt endTime; endTime {end_time}; deltaT 1e-4; writeControl runTime; writeInterval {end_time};
 purgeWrite 0; writeFormat ascii; writePrecision 10; writeCompression off; timeFormat general;
 timePrecision 8; runTimeModifiable no; adjustTimeStep yes; maxCo 0.5; maxDeltaT 0.01;
-""")
+""",
+    )
     _w(case, "system/fvSchemes", FV_SCHEMES)
-    _w(case, "system/fvSolution", """solvers
+    _w(
+        case,
+        "system/fvSolution",
+        """solvers
 {
     "alpha.*" { nAlphaCorr 1; nAlphaSubCycles 2; smoothLimiter 0.1; implicitPhasePressure yes;
                 solver smoothSolver; smoother symGaussSeidel; tolerance 1e-9; relTol 0; minIter 1; }
@@ -125,61 +136,94 @@ timePrecision 8; runTimeModifiable no; adjustTimeStep yes; maxCo 0.5; maxDeltaT 
 }
 PIMPLE { nOuterCorrectors 3; nCorrectors 1; nNonOrthogonalCorrectors 0; pRefCell 0; pRefValue 1e5; }
 relaxationFactors { equations { ".*" 1; } }
-""")
+""",
+    )
     _w(case, "constant/g", "dimensions [0 1 -2 0 0 0 0]; value (0 0 0);\n", "uniformDimensionedVectorField")
     _w(case, "constant/phaseProperties", PHASE_PROPERTIES.format(d=p["d"]))
-    _w(case, "constant/thermophysicalProperties.air", """thermoType { type heRhoThermo; mixture pureMixture;
+    _w(
+        case,
+        "constant/thermophysicalProperties.air",
+        """thermoType { type heRhoThermo; mixture pureMixture;
 transport const; thermo hConst; equationOfState perfectGas; specie specie; energy sensibleInternalEnergy; }
 mixture { specie { molWeight 28.9; } thermodynamics { Cp 1007; Hf 0; } transport { mu 1.84e-05; Pr 0.7; } }
-""")
+""",
+    )
     _w(case, "constant/thermophysicalProperties.particles", PARTICLE_THERMO.format(rho=p["rho"]))
     _w(case, "constant/turbulenceProperties.air", "simulationType laminar;\n")
-    _w(case, "constant/turbulenceProperties.particles", f"""simulationType RAS;
+    _w(
+        case,
+        "constant/turbulenceProperties.particles",
+        f"""simulationType RAS;
 RAS
 {{
     RASModel kineticTheory; turbulence on; printCoeffs on;
     kineticTheoryCoeffs
     {{
-        equilibrium off; e {p['e']}; alphaMax 0.636; alphaMinFriction 0.635; residualAlpha 1e-4;
+        equilibrium off; e {p["e"]}; alphaMax 0.636; alphaMinFriction 0.635; residualAlpha 1e-4;
         viscosityModel Gidaspow; conductivityModel Gidaspow; granularPressureModel Lun;
         frictionalStressModel JohnsonJackson; radialModel SinclairJackson;
         JohnsonJacksonCoeffs {{ Fr 0; eta 2; p 5; phi 28.5; alphaDeltaMin 0.05; }}
     }}
 }}
-""")
+""",
+    )
     a = p["phi_mean"]
     calc = "type calculated; value $internalField;"
     _field(case, "alpha.particles", "[0 0 0 0 0 0 0]", f"uniform {a}", "type zeroGradient;", "type zeroGradient;")
     _field(case, "alpha.air", "[0 0 0 0 0 0 0]", f"uniform {1 - a}", "type zeroGradient;", "type zeroGradient;")
     for phase in ("particles", "air"):
-        _field(case, f"U.{phase}", "[0 1 -1 0 0 0 0]", "uniform (0 0 0)",
-               f"type fixedValue; value uniform ({-U / 2} 0 0);", f"type fixedValue; value uniform ({U / 2} 0 0);",
-               "volVectorField")
+        _field(
+            case,
+            f"U.{phase}",
+            "[0 1 -1 0 0 0 0]",
+            "uniform (0 0 0)",
+            f"type fixedValue; value uniform ({-U / 2} 0 0);",
+            f"type fixedValue; value uniform ({U / 2} 0 0);",
+            "volVectorField",
+        )
         _field(case, f"T.{phase}", "[0 0 0 1 0 0 0]", "uniform 300", "type zeroGradient;", "type zeroGradient;")
         _field(case, f"alphat.{phase}", "[1 -1 -1 0 0 0 0]", "uniform 0", calc, calc)
     _field(case, "nut.particles", "[0 2 -1 0 0 0 0]", "uniform 0", calc, calc)
-    _field(case, "Theta.particles", "[0 2 -2 0 0 0 0]", f"uniform {p['T0']}", "type zeroGradient;",
-           "type zeroGradient;")
+    _field(
+        case, "Theta.particles", "[0 2 -2 0 0 0 0]", f"uniform {p['T0']}", "type zeroGradient;", "type zeroGradient;"
+    )
     _field(case, "p", "[1 -1 -2 0 0 0 0]", "uniform 1e5", calc, calc)
-    _field(case, "p_rgh", "[1 -1 -2 0 0 0 0]", "uniform 1e5", "type fixedFluxPressure; value $internalField;",
-           "type fixedFluxPressure; value $internalField;")
+    _field(
+        case,
+        "p_rgh",
+        "[1 -1 -2 0 0 0 0]",
+        "uniform 1e5",
+        "type fixedFluxPressure; value $internalField;",
+        "type fixedFluxPressure; value $internalField;",
+    )
 
 
 def write_peer_cooling(case: Path, p: dict) -> None:
     """The stock solver's homogeneous cooling: granularFoam's one cell, faces as walls, fluids at rest."""
     dt = p["end_time"] / int(p["steps"])
-    _w(case, "system/blockMeshDict", f"""scale {p['d']};
+    _w(
+        case,
+        "system/blockMeshDict",
+        f"""scale {p["d"]};
 vertices ((0 0 0) (1 0 0) (1 1 0) (0 1 0) (0 0 1) (1 0 1) (1 1 1) (0 1 1));
 blocks (hex (0 1 2 3 4 5 6 7) (1 1 1) simpleGrading (1 1 1));
 boundary ( walls {{ type wall; faces ((0 3 2 1) (4 5 6 7) (0 1 5 4) (2 3 7 6) (0 4 7 3) (1 2 6 5)); }} );
-""")
-    _w(case, "system/controlDict", f"""application twoPhaseEulerFoam; startFrom startTime; startTime 0;
-stopAt endTime; endTime {p['end_time']!r}; deltaT {dt!r}; writeControl timeStep; writeInterval {p['steps']};
+""",
+    )
+    _w(
+        case,
+        "system/controlDict",
+        f"""application twoPhaseEulerFoam; startFrom startTime; startTime 0;
+stopAt endTime; endTime {p["end_time"]!r}; deltaT {dt!r}; writeControl timeStep; writeInterval {p["steps"]};
 purgeWrite 0; writeFormat ascii; writePrecision 17; writeCompression off; timeFormat general;
 timePrecision 12; runTimeModifiable no; adjustTimeStep no;
-""")
+""",
+    )
     _w(case, "system/fvSchemes", FV_SCHEMES)
-    _w(case, "system/fvSolution", """solvers
+    _w(
+        case,
+        "system/fvSolution",
+        """solvers
 {
     "alpha.*" { nAlphaCorr 1; nAlphaSubCycles 1; smoothLimiter 0.1; implicitPhasePressure yes;
                 solver smoothSolver; smoother symGaussSeidel; tolerance 1e-9; relTol 0; minIter 1; }
@@ -192,33 +236,46 @@ timePrecision 12; runTimeModifiable no; adjustTimeStep no;
 }
 PIMPLE { nOuterCorrectors 3; nCorrectors 1; nNonOrthogonalCorrectors 0; pRefCell 0; pRefValue 1e5; }
 relaxationFactors { equations { ".*" 1; } }
-""")
+""",
+    )
     _w(case, "constant/g", "dimensions [0 1 -2 0 0 0 0]; value (0 0 0);\n", "uniformDimensionedVectorField")
     _w(case, "constant/phaseProperties", PHASE_PROPERTIES.format(d=p["d"]))
-    _w(case, "constant/thermophysicalProperties.air", """thermoType { type heRhoThermo; mixture pureMixture;
+    _w(
+        case,
+        "constant/thermophysicalProperties.air",
+        """thermoType { type heRhoThermo; mixture pureMixture;
 transport const; thermo hConst; equationOfState perfectGas; specie specie; energy sensibleInternalEnergy; }
 mixture { specie { molWeight 28.9; } thermodynamics { Cp 1007; Hf 0; } transport { mu 1e-12; Pr 0.7; } }
-""")
+""",
+    )
     _w(case, "constant/thermophysicalProperties.particles", PARTICLE_THERMO.format(rho=p["rho"]))
     _w(case, "constant/turbulenceProperties.air", "simulationType laminar;\n")
-    _w(case, "constant/turbulenceProperties.particles", f"""simulationType RAS;
+    _w(
+        case,
+        "constant/turbulenceProperties.particles",
+        f"""simulationType RAS;
 RAS
 {{
     RASModel kineticTheory; turbulence on; printCoeffs on;
     kineticTheoryCoeffs
     {{
-        equilibrium off; e {p['e']}; alphaMax 0.636; alphaMinFriction 0.635; residualAlpha 1e-4;
+        equilibrium off; e {p["e"]}; alphaMax 0.636; alphaMinFriction 0.635; residualAlpha 1e-4;
         viscosityModel Gidaspow; conductivityModel Gidaspow; granularPressureModel Lun;
         frictionalStressModel JohnsonJackson; radialModel CarnahanStarling;
         JohnsonJacksonCoeffs {{ Fr 0; eta 2; p 5; phi 28.5; alphaDeltaMin 0.05; }}
     }}
 }}
-""")
+""",
+    )
     a = p["phi"]
 
     def field(name: str, dims: str, internal: str, wall: str, cls: str = "volScalarField") -> None:
-        _w(case, f"0/{name}", f"dimensions {dims};\ninternalField {internal};\n"
-                              f"boundaryField {{ walls {{ {wall} }} }}\n", cls)
+        _w(
+            case,
+            f"0/{name}",
+            f"dimensions {dims};\ninternalField {internal};\nboundaryField {{ walls {{ {wall} }} }}\n",
+            cls,
+        )
 
     calc = "type calculated; value $internalField;"
     field("alpha.particles", "[0 0 0 0 0 0 0]", f"uniform {a}", "type zeroGradient;")
@@ -259,8 +316,13 @@ def cooling(repeats: int) -> int:
     mat = closures.Granular(d=p["d"], rho=p["rho"], e=p["e"], g0_form="carnahan-starling")
     # (3/2) rho phi dT/dt = -Gamma: ours with GD's Gamma, the stock one with 12 (1-e^2) phi^2 rho g0 T^1.5/(d sqrt(pi))
     rate_ours = float(closures.transport(p["phi"], 1.0, mat).dissipation_kt) / (1.5 * p["rho"] * p["phi"])
-    rate_peer = (8.0 * (1 - p["e"] ** 2) * p["phi"] * float(closures.g0(p["phi"], "carnahan-starling"))
-                 / (p["d"] * math.sqrt(math.pi)))
+    rate_peer = (
+        8.0
+        * (1 - p["e"] ** 2)
+        * p["phi"]
+        * float(closures.g0(p["phi"], "carnahan-starling"))
+        / (p["d"] * math.sqrt(math.pi))
+    )
     with tempfile.TemporaryDirectory() as tmp:
         ours = case_writer.write_case(p, Path(tmp) / "ours")
         peer = Path(tmp) / "peer"
@@ -279,14 +341,22 @@ def cooling(repeats: int) -> int:
         t_peer = float(read_internal_field(peer, max(end, key=float), "Theta.particles")[0])
     haff_ours = _haff(p["T0"], rate_ours, p["end_time"])
     haff_peer = _haff(p["T0"], rate_peer, p["end_time"])
-    print(f"homogeneous cooling, one cell, phi {p['phi']}, e {p['e']}, T0 {p['T0']}, {p['steps']} steps to "
-          f"t = {p['end_time']:.4g} s (100 t_E0); best of {repeats} alternating runs (shared machine)")
-    for name, label, t_end, haff in (("granularFoam", "granularFoam (KT, GD)", t_ours, haff_ours),
-                                     ("twoPhaseEulerFoam", "twoPhaseEulerFoam (stock KT)", t_peer, haff_peer)):
-        print(f"  {label:29s} {wall[name]:7.2f} s wall {cpu[name]:7.2f} s CPU   T_end {t_end:.6e}  "
-              f"Haff {haff:.6e}  rel. error {abs(t_end / haff - 1):.1e}")
-    print(f"  ratio twoPhaseEulerFoam / granularFoam: {wall['twoPhaseEulerFoam'] / wall['granularFoam']:.1f}x wall, "
-          f"{cpu['twoPhaseEulerFoam'] / cpu['granularFoam']:.1f}x CPU")
+    print(
+        f"homogeneous cooling, one cell, phi {p['phi']}, e {p['e']}, T0 {p['T0']}, {p['steps']} steps to "
+        f"t = {p['end_time']:.4g} s (100 t_E0); best of {repeats} alternating runs (shared machine)"
+    )
+    for name, label, t_end, haff in (
+        ("granularFoam", "granularFoam (KT, GD)", t_ours, haff_ours),
+        ("twoPhaseEulerFoam", "twoPhaseEulerFoam (stock KT)", t_peer, haff_peer),
+    ):
+        print(
+            f"  {label:29s} {wall[name]:7.2f} s wall {cpu[name]:7.2f} s CPU   T_end {t_end:.6e}  "
+            f"Haff {haff:.6e}  rel. error {abs(t_end / haff - 1):.1e}"
+        )
+    print(
+        f"  ratio twoPhaseEulerFoam / granularFoam: {wall['twoPhaseEulerFoam'] / wall['granularFoam']:.1f}x wall, "
+        f"{cpu['twoPhaseEulerFoam'] / cpu['granularFoam']:.1f}x CPU"
+    )
     return 0
 
 
@@ -325,19 +395,27 @@ def main() -> int:
         times = [float(line.split("=")[1]) for line in text.splitlines() if line.startswith("Time = ")]
         t_sim = times[-1] if times else 0.0
         failed = "FOAM FATAL" in text
-    print(f"granularFoam (KT, {args.cells} cells): steady in {ours['wall_s']:.2f} s wall, "
-          f"phi_core {ours['phi_core']:.4f}")
-    state = "failed: " + text[text.index("FOAM FATAL"):][:300] if failed else (
-        "finished" if finished else "stopped at the budget")
-    print(f"twoPhaseEulerFoam (stock KT, {args.cells} cells): {state}; {wall:.1f} s wall for {t_sim:.3f} s "
-          f"simulated ({len(times)} time steps)")
+    print(
+        f"granularFoam (KT, {args.cells} cells): steady in {ours['wall_s']:.2f} s wall, phi_core {ours['phi_core']:.4f}"
+    )
+    state = (
+        "failed: " + text[text.index("FOAM FATAL") :][:300]
+        if failed
+        else ("finished" if finished else "stopped at the budget")
+    )
+    print(
+        f"twoPhaseEulerFoam (stock KT, {args.cells} cells): {state}; {wall:.1f} s wall for {t_sim:.3f} s "
+        f"simulated ({len(times)} time steps)"
+    )
     if t_sim > 0 and not failed:
         # the physical relaxation of plane shear takes O(100 s) (granularFoam's unaccelerated pseudo-time,
         # and the paper's DEM: ~60-100 s): lower bound of the peer's wall time to steady
         need = 100.0
         est = wall / t_sim * need
-        print(f"peer wall time for {need:.0f} s of simulated shear (extrapolated): {est:.0f} s; "
-              f"ratio to granularFoam's time to steady >= {est / ours['wall_s']:.0f}x")
+        print(
+            f"peer wall time for {need:.0f} s of simulated shear (extrapolated): {est:.0f} s; "
+            f"ratio to granularFoam's time to steady >= {est / ours['wall_s']:.0f}x"
+        )
     return 0
 
 

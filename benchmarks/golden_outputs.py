@@ -11,6 +11,7 @@ trajectories are ISA-independent, docs/working-here.md, but not thread-count-ind
 The runs go through the command line (`pydriver ... --json`), the interface users have; a command line
 that the refactor changes gets its new spelling in RUNS, never other physics.
 """
+
 from __future__ import annotations
 
 import argparse
@@ -29,33 +30,111 @@ REL = 1e-12
 
 THEORY = ["--phi", "0.5", "--e", "0.9", "--kstar", "1e5"]
 FOAM_SIMPLE = ["phi=0.49", "e=0.9", "kstar=1e5", "d=0.008", "rho=2700", "gammadot=1"]
-FOAM_PLANE = ["e=0.9", "kstar=2e5", "d=0.008", "rho=2700", "U=0.2", "H=0.2", "cells=40", "phi_mean=0.456",
-              "specularity=0.1"]
-DEM_SIMPLE = ["phi=0.5", "e=0.9", "kstar=1e5", "d=1", "rho=1", "gammadot=1", "T0=1", "particles=500", "strain=3",
-              "samples=10", "seed=7"]
-DEM_PLANE = ["e=0.9", "kstar=1e4", "d=0.008", "rho=2700", "U=0.2", "L=0.08", "H=0.08", "W=0.048",
-             "particles=500", "wall_count=120", "elastic_time=0.02", "steps=2000", "samples=10", "slices=5",
-             "seed=3"]
-DEM_COOL = ["phi=0.1", "e=0.8", "d=1", "rho=1.909859317102744", "particles=300", "T0=1", "tc_tE0=0.01", "time_tE=5",
-            "samples=10", "seed=2", "gas=none"]  # reduced units (d = 1, rho = 6/pi): recorded without an air check
+FOAM_PLANE = [
+    "e=0.9",
+    "kstar=2e5",
+    "d=0.008",
+    "rho=2700",
+    "U=0.2",
+    "H=0.2",
+    "cells=40",
+    "phi_mean=0.456",
+    "specularity=0.1",
+]
+DEM_SIMPLE = [
+    "phi=0.5",
+    "e=0.9",
+    "kstar=1e5",
+    "d=1",
+    "rho=1",
+    "gammadot=1",
+    "T0=1",
+    "particles=500",
+    "strain=3",
+    "samples=10",
+    "seed=7",
+]
+DEM_PLANE = [
+    "e=0.9",
+    "kstar=1e4",
+    "d=0.008",
+    "rho=2700",
+    "U=0.2",
+    "L=0.08",
+    "H=0.08",
+    "W=0.048",
+    "particles=500",
+    "wall_count=120",
+    "elastic_time=0.02",
+    "steps=2000",
+    "samples=10",
+    "slices=5",
+    "seed=3",
+]
+DEM_COOL = [
+    "phi=0.1",
+    "e=0.8",
+    "d=1",
+    "rho=1.909859317102744",
+    "particles=300",
+    "T0=1",
+    "tc_tE0=0.01",
+    "time_tE=5",
+    "samples=10",
+    "seed=2",
+    "gas=none",
+]  # reduced units (d = 1, rho = 6/pi): recorded without an air check
 
 RUNS: dict[str, list[str]] = {
-    **{f"theory-simple-shear-{m}": ["theory", "simple-shear", *THEORY, "--model", m, "--json"]
-       for m in ("kt", "mkt", "ekt")},
-    **{f"openfoam-simple-shear-{m}": ["run", "simple-shear", "--model", m, "--set", *FOAM_SIMPLE, "--json"]
-       for m in ("kt", "mkt", "ekt")},
-    **{f"openfoam-plane-shear-{m}": ["run", "plane-shear", "--model", m, "--set", *FOAM_PLANE, "--json"]
-       for m in ("kt", "mkt", "ekt")},
+    **{
+        f"theory-simple-shear-{m}": ["theory", "simple-shear", *THEORY, "--model", m, "--json"]
+        for m in ("kt", "mkt", "ekt")
+    },
+    **{
+        f"openfoam-simple-shear-{m}": ["run", "simple-shear", "--model", m, "--set", *FOAM_SIMPLE, "--json"]
+        for m in ("kt", "mkt", "ekt")
+    },
+    **{
+        f"openfoam-plane-shear-{m}": ["run", "plane-shear", "--model", m, "--set", *FOAM_PLANE, "--json"]
+        for m in ("kt", "mkt", "ekt")
+    },
     "dem-simple-shear-1thread": ["dem", "simple-shear", "--set", *DEM_SIMPLE, "threads=1", "--json", "--quiet"],
     "dem-simple-shear-2threads": ["dem", "simple-shear", "--set", *DEM_SIMPLE, "threads=2", "--json", "--quiet"],
-    "dem-simple-shear-friction": ["dem", "simple-shear", "--set", *DEM_SIMPLE, "mu=0.3", "threads=1", "--json",
-                                  "--quiet"],
+    "dem-simple-shear-friction": [
+        "dem",
+        "simple-shear",
+        "--set",
+        *DEM_SIMPLE,
+        "mu=0.3",
+        "threads=1",
+        "--json",
+        "--quiet",
+    ],
     "dem-plane-shear": ["dem", "plane-shear", "--set", *DEM_PLANE, "threads=1", "--json", "--quiet"],
     "dem-cooling": ["dem", "cooling", "--set", *DEM_COOL, "threads=1", "--json", "--quiet"],
 }
 # run-dependent entries: paths, times, rates, versions
-VOLATILE = ("out", "case", "wall", "time_s", "_s", "rate", "per_s", "version", "log", "date", "host", "elapsed",
-            "seconds", "resumed", "file", "vtk", "dir", "path", "message")
+VOLATILE = (
+    "out",
+    "case",
+    "wall",
+    "time_s",
+    "_s",
+    "rate",
+    "per_s",
+    "version",
+    "log",
+    "date",
+    "host",
+    "elapsed",
+    "seconds",
+    "resumed",
+    "file",
+    "vtk",
+    "dir",
+    "path",
+    "message",
+)
 
 
 def _volatile(key: str) -> bool:
@@ -103,8 +182,11 @@ def run_one(name: str, argv: list[str], work: Path) -> dict[str, object]:
     proc = subprocess.run([PY, "-m", "pydriver", *argv], cwd=REPO, capture_output=True, text=True)
     if proc.returncode != 0:
         raise SystemExit(f"golden: {name} failed (exit {proc.returncode}): {proc.stderr.strip()[-400:]}")
-    values = {k: v for k, v in _numbers(json.loads(proc.stdout)).items()
-              if not (isinstance(v, str) and v.startswith(str(work)))}  # paths into this run's folder
+    values = {
+        k: v
+        for k, v in _numbers(json.loads(proc.stdout)).items()
+        if not (isinstance(v, str) and v.startswith(str(work)))
+    }  # paths into this run's folder
     prof = out / "profiles.csv"
     if prof.exists():  # the profiles' numbers, not their path
         lines = prof.read_text().split("\n")

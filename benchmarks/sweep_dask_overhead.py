@@ -7,6 +7,7 @@ the cluster's start-up is timed apart (a real cluster is started once, for many 
 a warm-up sweep first (imports in the worker processes), then `--repeats` fresh sweeps of `--cases` cases.
 Run:  .venv/bin/python benchmarks/sweep_dask_overhead.py [--cases 96] [--repeats 3]
 """
+
 from __future__ import annotations
 
 import argparse
@@ -23,8 +24,9 @@ from pydriver.study.sweeps import run_sweep, sweep_from_dict  # noqa: E402
 
 def grid(cases: int):
     phis = [round(0.05 + 0.5 * i / max(1, cases // 2 - 1), 6) for i in range(cases // 2)]
-    return sweep_from_dict({"scene": "simple-shear", "model": ["kt", "ekt"], "backend": "theory",
-                            "parameters": {"e": 0.9, "phi": phis}})
+    return sweep_from_dict(
+        {"scene": "simple-shear", "model": ["kt", "ekt"], "backend": "theory", "parameters": {"e": 0.9, "phi": phis}}
+    )
 
 
 def best_of(repeats: int, run) -> float:
@@ -62,8 +64,10 @@ def main(argv: list[str] | None = None) -> int:
     print(f"{n} theory cases, best of {args.repeats}; 2 worker processes each way")
     print(f"  serial (workers=1)          {serial:8.3f} s  {1e3 * serial / n:8.2f} ms/case")
     print(f"  local pool (workers=2)      {t_pool:8.3f} s  {1e3 * t_pool / n:8.2f} ms/case")
-    print(f"  dask LocalCluster (2x1)     {t_dask:8.3f} s  {1e3 * t_dask / n:8.2f} ms/case "
-          f"(cluster start {t_start:.2f} s, not included)")
+    print(
+        f"  dask LocalCluster (2x1)     {t_dask:8.3f} s  {1e3 * t_dask / n:8.2f} ms/case "
+        f"(cluster start {t_start:.2f} s, not included)"
+    )
     print(f"  dask / local pool           {t_dask / t_pool:8.2f}")
     print(f"  dask overhead per case      {1e3 * (t_dask - t_pool) / n:8.2f} ms over the pool")
     return 0

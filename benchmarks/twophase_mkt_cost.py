@@ -25,8 +25,9 @@ TUTORIAL = setup_env.OPENFOAM_SRC / setup_env.FLUIDISED_BED
 VARIANTS: dict[str, str | None] = {
     "stock kineticTheory": None,
     "MKTkineticTheory, tc 1e-5": "tc 1e-5;",
-    "MKT + Torquato + GarzoDufty": ("tc 1e-5; radialModel Torquato; viscosityModel GarzoDufty; "
-                                    "conductivityModel GarzoDufty;"),
+    "MKT + Torquato + GarzoDufty": (
+        "tc 1e-5; radialModel Torquato; viscosityModel GarzoDufty; conductivityModel GarzoDufty;"
+    ),
 }
 
 
@@ -36,16 +37,17 @@ def prepare(root: Path, name: str, coeffs: str | None, steps: int) -> Path:
     ctrl = case / "system/controlDict"
     text = ctrl.read_text()
     dt = float(re.search(r"^deltaT\s+(\S+);", text, re.M).group(1))
-    for key, value in (("endTime", f"{steps * dt:.10g}"), ("writeControl", "timeStep"),
-                       ("writeInterval", str(steps))):
+    for key, value in (("endTime", f"{steps * dt:.10g}"), ("writeControl", "timeStep"), ("writeInterval", str(steps))):
         text = re.sub(rf"^{key}\s+.*;", f"{key} {value};", text, flags=re.M)
-    text = text[:text.index("functions")]  # the tutorial's fieldAverage: the same for both, left out
+    text = text[: text.index("functions")]  # the tutorial's fieldAverage: the same for both, left out
     if coeffs is not None:
         text += 'libs ("libtwoPhaseMKT.so");\n'
         turb = case / "constant/turbulenceProperties.particles"
         t = turb.read_text().replace("RASModel kineticTheory;", "RASModel MKTkineticTheory;")
-        t = t.replace("    phasePressureCoeffs", "    MKTkineticTheoryCoeffs { $kineticTheoryCoeffs; "
-                      f"{coeffs} }}\n    phasePressureCoeffs")
+        t = t.replace(
+            "    phasePressureCoeffs",
+            f"    MKTkineticTheoryCoeffs {{ $kineticTheoryCoeffs; {coeffs} }}\n    phasePressureCoeffs",
+        )
         turb.write_text(t)
     ctrl.write_text(text)
     subprocess.run(["blockMesh"], cwd=case, env=foam_env.run_environment(), capture_output=True, check=True)
@@ -56,8 +58,9 @@ def seconds_per_step(case: Path) -> float:
     for old in case.iterdir():
         if old.is_dir() and re.fullmatch(r"[0-9.e-]+", old.name) and old.name != "0":
             shutil.rmtree(old)
-    proc = subprocess.run(["twoPhaseEulerFoam"], cwd=case, env=foam_env.run_environment(), capture_output=True,
-                          text=True)
+    proc = subprocess.run(
+        ["twoPhaseEulerFoam"], cwd=case, env=foam_env.run_environment(), capture_output=True, text=True
+    )
     if proc.returncode != 0:
         raise SystemExit(f"twoPhaseEulerFoam failed in {case}:\n{proc.stdout[-2000:]}{proc.stderr[-2000:]}")
     times = [float(x) for x in re.findall(r"^ExecutionTime = (\S+) s", proc.stdout, re.M)]
@@ -81,8 +84,10 @@ def main() -> int:
             for name, case in cases.items():
                 best[name] = min(best[name], seconds_per_step(case))
     base = best["stock kineticTheory"]
-    print(f"fluidisedBed tutorial, 6000 cells, {args.steps} steps, best of {args.repeats} alternating runs "
-          f"(shared machine: the best run is the least disturbed)")
+    print(
+        f"fluidisedBed tutorial, 6000 cells, {args.steps} steps, best of {args.repeats} alternating runs "
+        f"(shared machine: the best run is the least disturbed)"
+    )
     for name, sec in best.items():
         print(f"  {name:32s} {1e3 * sec:8.2f} ms CPU/step   ratio to stock {sec / base:6.3f}")
     return 0

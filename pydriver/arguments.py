@@ -3,17 +3,19 @@
 Standard library only, imported by the CLI layers of both packages (pydriver.cli, pydriver.foam.command,
 dem.cli), so it sits at the bottom of the import graph beside pydriver.atomic.
 """
+
 from __future__ import annotations
 
 import argparse
 import math
-from typing import Callable, NoReturn
+from collections.abc import Callable
+from typing import NoReturn
 
 # The exit codes of every command (pydriver and dem alike; the README's table):
-EXIT_FAILED = 1           # a run, or a case of a sweep, failed; the disk is full or read-only
-EXIT_BAD_INPUT = 2        # refused before anything ran: bad input, or an output folder another sweep holds
+EXIT_FAILED = 1  # a run, or a case of a sweep, failed; the disk is full or read-only
+EXIT_BAD_INPUT = 2  # refused before anything ran: bad input, or an output folder another sweep holds
 EXIT_NO_STEADY_STATE = 3  # the physics has no steady state (MKT's thermal runaway, elastic heating)
-EXIT_INTERRUPTED = 130    # Ctrl-C (SIGINT), as a shell reports it: what was complete is kept and resumes
+EXIT_INTERRUPTED = 130  # Ctrl-C (SIGINT), as a shell reports it: what was complete is kept and resumes
 
 
 class UsageError(ValueError):
@@ -40,8 +42,7 @@ class OneLineParser(argparse.ArgumentParser):
         return super()._get_values(action, arg_strings)
 
 
-def number(name: str, low: float, high: float, low_open: bool = True, high_open: bool = True
-           ) -> Callable[[str], float]:
+def number(name: str, low: float, high: float, low_open: bool = True, high_open: bool = True) -> Callable[[str], float]:
     """An argparse type: a float inside an interval, with an error that names the range."""
     lo, hi = ("(" if low_open else "["), (")" if high_open else "]")
     hi_text = "inf" if math.isinf(high) else f"{high:g}"

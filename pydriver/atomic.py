@@ -11,8 +11,9 @@ import csv
 import json
 import os
 import tempfile
+from collections.abc import Callable
 from pathlib import Path
-from typing import IO, Any, Callable
+from typing import IO, Any
 
 
 def write_atomic(path: str | os.PathLike[str], write: Callable[[IO[Any]], object], binary: bool = False) -> None:
@@ -20,14 +21,16 @@ def write_atomic(path: str | os.PathLike[str], write: Callable[[IO[Any]], object
     path = Path(path)
     fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
     try:
-        with (os.fdopen(fd, "wb") if binary else os.fdopen(fd, "w", newline="")) as handle:
+        with os.fdopen(fd, "wb") if binary else os.fdopen(fd, "w", newline="") as handle:
             write(handle)
             handle.flush()
             os.fsync(handle.fileno())
         os.replace(tmp, path)
     except OSError as exc:
         Path(tmp).unlink(missing_ok=True)
-        if exc.filename is None and exc.errno is not None:  # a failed write() or fsync() names no file: the target, for the message
+        if (
+            exc.filename is None and exc.errno is not None
+        ):  # a failed write() or fsync() names no file: the target, for the message
             raise OSError(exc.errno, exc.strerror, str(path)) from exc
         raise
     except BaseException:
@@ -39,8 +42,9 @@ def write_text_atomic(path: str | os.PathLike, text: str) -> None:
     write_atomic(path, lambda handle: handle.write(text))
 
 
-def write_json_atomic(path: str | os.PathLike, payload: Any, default: Callable[[Any], Any] | None = None,
-                      indent: int = 1) -> None:
+def write_json_atomic(
+    path: str | os.PathLike, payload: Any, default: Callable[[Any], Any] | None = None, indent: int = 1
+) -> None:
     write_atomic(path, lambda handle: json.dump(payload, handle, indent=indent, default=default))
 
 

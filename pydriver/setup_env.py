@@ -26,7 +26,7 @@ USER_MODEL_TEST = REPO / "tests" / "foam" / "userModel"
 # Downloaded and extracted OpenFOAM sources are shared by every checkout on the machine.
 CACHE = Path(os.environ.get("GRANULAR_CACHE", Path.home() / ".cache" / "granular-mkt"))
 OPENFOAM_VERSION = "1912.200626"
-OPENFOAM_SRC = CACHE / f"OpenFOAM-v1912"
+OPENFOAM_SRC = CACHE / "OpenFOAM-v1912"
 DEBIAN_FOAM_DIR = Path("/usr/share/openfoam")
 # Where the setup records this checkout, so that a case folder copied anywhere finds the build (its Allrun)
 BUILD_RECORD = Path(os.environ.get("XDG_CONFIG_HOME") or Path.home() / ".config") / "granular-mkt" / "root"
@@ -50,14 +50,27 @@ def _say(message: str) -> None:
     print(f"[setup] {message}", flush=True)
 
 
-def _run(step: str, cmd: list[str] | str, hint: str, env: dict[str, str] | None = None,
-         cwd: Path | None = None, log: Path | None = None) -> None:
+def _run(
+    step: str,
+    cmd: list[str] | str,
+    hint: str,
+    env: dict[str, str] | None = None,
+    cwd: Path | None = None,
+    log: Path | None = None,
+) -> None:
     """Run one command of a step; on failure raise SetupError naming the step, the hint and the log tail."""
     shell = isinstance(cmd, str)
     try:
-        proc = subprocess.run(cmd, shell=shell, env=env, cwd=cwd, text=True,
-                              stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
-                              executable="/bin/bash" if shell else None)
+        proc = subprocess.run(
+            cmd,
+            shell=shell,
+            env=env,
+            cwd=cwd,
+            text=True,
+            stdout=subprocess.PIPE,
+            stderr=subprocess.STDOUT,
+            executable="/bin/bash" if shell else None,
+        )
     except FileNotFoundError as exc:
         raise SetupError(f"step '{step}' failed: {exc}. {hint}") from None
     if log is not None:
@@ -92,13 +105,19 @@ def _tree_hash(root: Path, patterns: tuple[str, ...]) -> str:
 
 # ---------------------------------------------------------------- step 1: Debian packages
 def install_debian_packages(extra: tuple[str, ...] = ()) -> None:
-    missing = [p for p in (*APT_PACKAGES, *extra) if subprocess.run(
-        ["dpkg-query", "-W", "-f=${Status}", p], capture_output=True, text=True).stdout != "install ok installed"]
+    missing = [
+        p
+        for p in (*APT_PACKAGES, *extra)
+        if subprocess.run(["dpkg-query", "-W", "-f=${Status}", p], capture_output=True, text=True).stdout
+        != "install ok installed"
+    ]
     if not missing:
         return
     if os.geteuid() != 0:
-        raise SetupError(f"step 'apt' needs root to install {' '.join(missing)}: run the setup as root, "
-                         f"or install them with: sudo apt-get install {' '.join(missing)}")
+        raise SetupError(
+            f"step 'apt' needs root to install {' '.join(missing)}: run the setup as root, "
+            f"or install them with: sudo apt-get install {' '.join(missing)}"
+        )
     _say(f"installing Debian packages: {' '.join(missing)}")
     env = dict(os.environ, DEBIAN_FRONTEND="noninteractive")
     _run("apt", ["apt-get", "update", "-qq"], "check the network access to Debian's mirrors", env=env)
@@ -109,16 +128,21 @@ def install_debian_packages(extra: tuple[str, ...] = ()) -> None:
 def _ensure_deb_src() -> None:
     listed = Path("/etc/apt/sources.list.d")
     for f in [Path("/etc/apt/sources.list"), *listed.glob("*.sources"), *listed.glob("*.list")]:
-        if f.is_file() and any(line.strip().startswith(("deb-src", "Types: deb-src", "Types: deb deb-src"))
-                               for line in f.read_text().splitlines()):
+        if f.is_file() and any(
+            line.strip().startswith(("deb-src", "Types: deb-src", "Types: deb deb-src"))
+            for line in f.read_text().splitlines()
+        ):
             return
     main = listed / "debian.sources"
     if not main.is_file():
-        raise SetupError("step 'deb-src' failed: no /etc/apt/sources.list.d/debian.sources to copy the "
-                         "mirror from; add a deb-src entry for bookworm main by hand")
+        raise SetupError(
+            "step 'deb-src' failed: no /etc/apt/sources.list.d/debian.sources to copy the "
+            "mirror from; add a deb-src entry for bookworm main by hand"
+        )
     stanza = main.read_text().split("\n\n")[0]
-    lines = [("Types: deb-src" if ln.startswith("Types:") else ln) for ln in stanza.splitlines()
-             if not ln.startswith("#")]
+    lines = [
+        ("Types: deb-src" if ln.startswith("Types:") else ln) for ln in stanza.splitlines() if not ln.startswith("#")
+    ]
     DEB_SRC_FILE.write_text("\n".join(lines) + "\n")
     _run("deb-src", ["apt-get", "update", "-qq"], "check the deb-src entry in " + str(DEB_SRC_FILE))
 
@@ -131,12 +155,17 @@ def fetch_openfoam_sources() -> None:
     tarball = CACHE / f"openfoam_{OPENFOAM_VERSION}.orig.tar.bz2"
     if not tarball.is_file():
         if os.geteuid() != 0:
-            raise SetupError("step 'source' needs root once, to add a deb-src entry and download "
-                             "Debian's openfoam source package")
+            raise SetupError(
+                "step 'source' needs root once, to add a deb-src entry and download Debian's openfoam source package"
+            )
         _ensure_deb_src()
         _say("downloading Debian's openfoam source package (45 MB) for its headers and wmake")
-        _run("source", ["apt-get", "source", "--download-only", "openfoam"],
-             "check that the deb-src entry reaches Debian's mirror", cwd=CACHE)
+        _run(
+            "source",
+            ["apt-get", "source", "--download-only", "openfoam"],
+            "check that the deb-src entry reaches Debian's mirror",
+            cwd=CACHE,
+        )
         found = sorted(CACHE.glob("openfoam_*.orig.tar.*"))
         if not found:
             raise SetupError("step 'source' failed: apt-get source wrote no openfoam_*.orig.tar.* in " + str(CACHE))
@@ -145,9 +174,11 @@ def fetch_openfoam_sources() -> None:
     tmp = CACHE / "extract.tmp"
     shutil.rmtree(tmp, ignore_errors=True)
     tmp.mkdir()
-    _run("extract", ["tar", "-xjf", str(tarball), "-C", str(tmp),
-                     "--exclude=*/tutorials", "--exclude=*/doc"], "the tarball may be corrupt: delete "
-         f"{tarball} and run the setup again")
+    _run(
+        "extract",
+        ["tar", "-xjf", str(tarball), "-C", str(tmp), "--exclude=*/tutorials", "--exclude=*/doc"],
+        f"the tarball may be corrupt: delete {tarball} and run the setup again",
+    )
     top = [p for p in tmp.iterdir() if p.is_dir()]
     if len(top) != 1:
         raise SetupError(f"step 'extract' failed: expected one folder in the tarball, found {top}")
@@ -168,8 +199,11 @@ def extract_fluidised_bed_tutorial() -> None:
     tmp = CACHE / "extract-tutorial.tmp"
     shutil.rmtree(tmp, ignore_errors=True)
     tmp.mkdir()
-    _run("tutorial", ["tar", "-xjf", str(tarball), "-C", str(tmp), "--wildcards", f"*/{FLUIDISED_BED}"],
-         f"the tarball may be corrupt: delete {tarball} and run the setup again")
+    _run(
+        "tutorial",
+        ["tar", "-xjf", str(tarball), "-C", str(tmp), "--wildcards", f"*/{FLUIDISED_BED}"],
+        f"the tarball may be corrupt: delete {tarball} and run the setup again",
+    )
     found = list(tmp.glob(f"*/{FLUIDISED_BED}"))
     if len(found) != 1:
         raise SetupError(f"step 'tutorial' failed: no {FLUIDISED_BED} in {tarball}")
@@ -182,15 +216,19 @@ def extract_fluidised_bed_tutorial() -> None:
 
 def build_environment() -> dict[str, str]:
     """The environment of the extracted tree's etc/bashrc, with the project's own bin and lib folders."""
-    script = (f"export USER=${{USER:-root}}; set +eu; "
-              f"export FOAM_USER_APPBIN={APPBIN} FOAM_USER_LIBBIN={LIBBIN}; "
-              f"source {OPENFOAM_SRC}/etc/bashrc WM_PROJECT_USER_DIR={BUILD / 'user'} >/dev/null 2>&1; "
-              f"export FOAM_USER_APPBIN={APPBIN} FOAM_USER_LIBBIN={LIBBIN}; env -0")
+    script = (
+        f"export USER=${{USER:-root}}; set +eu; "
+        f"export FOAM_USER_APPBIN={APPBIN} FOAM_USER_LIBBIN={LIBBIN}; "
+        f"source {OPENFOAM_SRC}/etc/bashrc WM_PROJECT_USER_DIR={BUILD / 'user'} >/dev/null 2>&1; "
+        f"export FOAM_USER_APPBIN={APPBIN} FOAM_USER_LIBBIN={LIBBIN}; env -0"
+    )
     out = subprocess.run(["bash", "-c", script], capture_output=True, check=True).stdout
     env = dict(item.split("=", 1) for item in out.decode().split("\0") if "=" in item)
     if "WM_PROJECT_DIR" not in env:
-        raise SetupError(f"step 'environment' failed: sourcing {OPENFOAM_SRC}/etc/bashrc set no "
-                         f"WM_PROJECT_DIR; delete {OPENFOAM_SRC} and run the setup again")
+        raise SetupError(
+            f"step 'environment' failed: sourcing {OPENFOAM_SRC}/etc/bashrc set no "
+            f"WM_PROJECT_DIR; delete {OPENFOAM_SRC} and run the setup again"
+        )
     env["LD_LIBRARY_PATH"] = f"{LIBBIN}:{env.get('LD_LIBRARY_PATH', '')}"
     return env
 
@@ -202,14 +240,27 @@ def build_wmake_and_headers() -> None:
     env = build_environment()
     logs = CACHE / "logs"
     _say("building wmake's tools")
-    _run("wmake", [str(OPENFOAM_SRC / "wmake/src/Allmake")], "see the log; g++, make and flex are needed",
-         env=env, cwd=OPENFOAM_SRC / "wmake/src", log=logs / "wmake.log")
+    _run(
+        "wmake",
+        [str(OPENFOAM_SRC / "wmake/src/Allmake")],
+        "see the log; g++, make and flex are needed",
+        env=env,
+        cwd=OPENFOAM_SRC / "wmake/src",
+        log=logs / "wmake.log",
+    )
     _say("making the lnInclude folders of the OpenFOAM sources")
-    _run("lnInclude", ["wmakeLnIncludeAll", "src"], "see the log", env=env, cwd=OPENFOAM_SRC,
-         log=logs / "lnInclude.log")
+    _run(
+        "lnInclude", ["wmakeLnIncludeAll", "src"], "see the log", env=env, cwd=OPENFOAM_SRC, log=logs / "lnInclude.log"
+    )
     for folder in EXTRA_LNINCLUDE:
-        _run("lnInclude", ["wmakeLnInclude", folder], "see the log", env=env, cwd=OPENFOAM_SRC,
-             log=logs / "lnInclude-extra.log")
+        _run(
+            "lnInclude",
+            ["wmakeLnInclude", folder],
+            "see the log",
+            env=env,
+            cwd=OPENFOAM_SRC,
+            log=logs / "lnInclude-extra.log",
+        )
     _write_stamp(stamp, OPENFOAM_VERSION)
 
 
@@ -222,8 +273,9 @@ def _wmake_targets() -> list[Path]:
 
 def build_project_cpp() -> None:
     targets = _wmake_targets()
-    key = OPENFOAM_VERSION + "".join(_tree_hash(root, ("*.C", "*.H", "files", "options"))
-                                     for root in (FOAM_SOURCES, USER_MODEL_TEST))
+    key = OPENFOAM_VERSION + "".join(
+        _tree_hash(root, ("*.C", "*.H", "files", "options")) for root in (FOAM_SOURCES, USER_MODEL_TEST)
+    )
     stamp = BUILD / ".cpp-built"
     if _stamp_ok(stamp, key):
         return
@@ -236,15 +288,27 @@ def build_project_cpp() -> None:
         kind = ["libso"] if "LIB" in (target / "Make/files").read_text() else []
         log = BUILD / "logs" / f"wmake-{str(name).replace('/', '-')}.log"
         try:
-            _run(f"build {name}", ["wmake", *kind], "fix the compile error shown (log kept)", env=env,
-                 cwd=target, log=log)
+            _run(
+                f"build {name}",
+                ["wmake", *kind],
+                "fix the compile error shown (log kept)",
+                env=env,
+                cwd=target,
+                log=log,
+            )
         except SetupError:
             # wmake's Make/<platform> files can come out empty on a first build (seen once on a fresh
             # machine: 'sed: can't read Make/.../files', then a link without objects): clear them, try once more
             shutil.rmtree(target / "Make" / env.get("WM_OPTIONS", "linux64GccDPInt32Opt"), ignore_errors=True)
             _say(f"building {name} again, its Make/{env.get('WM_OPTIONS', '')} files cleared")
-            _run(f"build {name}", ["wmake", *kind], "fix the compile error shown (log kept)", env=env,
-                 cwd=target, log=log)
+            _run(
+                f"build {name}",
+                ["wmake", *kind],
+                "fix the compile error shown (log kept)",
+                env=env,
+                cwd=target,
+                log=log,
+            )
     _write_stamp(stamp, key)
 
 
@@ -267,13 +331,15 @@ def install_venv() -> None:
         return
     if not (VENV / "bin" / "python").exists():
         _say(f"creating the virtual environment {VENV}")
-        _run("venv", [sys.executable, "-m", "venv", str(VENV)],
-             "install Python's venv module (Debian: apt-get install python3-venv)")
+        _run(
+            "venv",
+            [sys.executable, "-m", "venv", str(VENV)],
+            "install Python's venv module (Debian: apt-get install python3-venv)",
+        )
     _say("installing the project, its dependencies and the test tools into the virtual environment")
     pip = [str(VENV / "bin" / "python"), "-m", "pip", "install", "-q", "--disable-pip-version-check"]
     # the `test` extra (pyproject.toml): pytest, hypothesis, import-linter, ruff, mypy, clang-format, pre-commit
-    _run("pip", [*pip, "-e", f"{REPO}[test]"], "check the network access to PyPI",
-         log=BUILD / "logs" / "pip.log")
+    _run("pip", [*pip, "-e", f"{REPO}[test]"], "check the network access to PyPI", log=BUILD / "logs" / "pip.log")
     _write_stamp(stamp, key)
 
 
@@ -281,10 +347,15 @@ def setup(verbose: bool = True, with_paraview: bool = False) -> float:
     """Run every step; return the wall time in seconds. with_paraview: also Debian's paraview and xvfb (the
     overlay test renders with pvbatch headless; about a minute to install)."""
     start = time.perf_counter()
-    steps = [lambda: install_debian_packages(PARAVIEW_PACKAGES if with_paraview else ()),
-             fetch_openfoam_sources, extract_fluidised_bed_tutorial,
-             build_wmake_and_headers,
-             build_project_cpp, record_build, install_venv]
+    steps = [
+        lambda: install_debian_packages(PARAVIEW_PACKAGES if with_paraview else ()),
+        fetch_openfoam_sources,
+        extract_fluidised_bed_tutorial,
+        build_wmake_and_headers,
+        build_project_cpp,
+        record_build,
+        install_venv,
+    ]
     for step in steps:
         step()
     wall = time.perf_counter() - start

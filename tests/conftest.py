@@ -7,6 +7,7 @@ milliseconds; the systems it made are in `dem_build.systems`.
 the restitution e from the fixture's start: pydriver.theory.validation.check_range named e, however it is
 reached (a scene's construction, a formula's guard, check_restitution).
 """
+
 from __future__ import annotations
 
 import sys
@@ -66,7 +67,9 @@ def e_checks(monkeypatch: pytest.MonkeyPatch) -> list[str]:
         return original(name, value, *args, **kwargs)
 
     for module in list(sys.modules.values()):
-        if getattr(module, "__name__", "").startswith(("pydriver", "dem")) and \
-                getattr(module, "check_range", None) is original:
+        if (
+            getattr(module, "__name__", "").startswith(("pydriver", "dem"))
+            and getattr(module, "check_range", None) is original
+        ):
             monkeypatch.setattr(module, "check_range", counted)
     return places

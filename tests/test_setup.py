@@ -18,5 +18,7 @@ def test_second_setup_runs_no_step(monkeypatch: pytest.MonkeyPatch) -> None:
 
 
 def test_failed_step_names_the_step_and_the_remedy() -> None:
-    with pytest.raises(setup_env.SetupError, match=r"(?s)step .demo. failed with exit code 3:.*some output.*-> do this"):
+    with pytest.raises(
+        setup_env.SetupError, match=r"(?s)step .demo. failed with exit code 3:.*some output.*-> do this"
+    ):
         setup_env._run("demo", "echo some output; exit 3", "do this")

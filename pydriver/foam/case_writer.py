@@ -73,7 +73,9 @@ def granular_properties(p: dict) -> str:
 
 
 def _one_cell_mesh(p: dict) -> str:
-    return _header(p, "dictionary", "blockMeshDict", "system") + f"""scale   {_num(p['d'])};
+    return (
+        _header(p, "dictionary", "blockMeshDict", "system")
+        + f"""scale   {_num(p["d"])};
 
 vertices ((0 0 0) (1 0 0) (1 1 0) (0 1 0) (0 0 1) (1 0 1) (1 1 1) (0 1 1));
 
@@ -89,11 +91,14 @@ boundary
     }}
 );
 """
+    )
 
 
 def _plane_mesh(p: dict) -> str:
     L, H, W = p["L"], p["H"], p["W"]
-    return _header(p, "dictionary", "blockMeshDict", "system") + f"""scale   1;
+    return (
+        _header(p, "dictionary", "blockMeshDict", "system")
+        + f"""scale   1;
 
 // x: flow (periodic), y: gradient (walls at y = 0 and H), z: spanwise (no gradients)
 vertices
@@ -102,7 +107,7 @@ vertices
     (0 0 {_num(W)}) ({_num(L)} 0 {_num(W)}) ({_num(L)} {_num(H)} {_num(W)}) (0 {_num(H)} {_num(W)})
 );
 
-blocks (hex (0 1 2 3 4 5 6 7) (1 {int(p['cells'])} 1) simpleGrading (1 1 1));
+blocks (hex (0 1 2 3 4 5 6 7) (1 {int(p["cells"])} 1) simpleGrading (1 1 1));
 
 boundary
 (
@@ -113,12 +118,16 @@ boundary
     frontAndBack {{ type empty; faces ((0 3 2 1) (4 5 6 7)); }}
 );
 """
+    )
 
 
 def _control(p: dict, delta_t: float, end_time: float, write_interval: float | None = None) -> str:
     libs = 'libs    ("libgranularWallBCs.so");\n\n' if p["scene"] == "plane-shear" else ""
     wi = end_time if write_interval is None else write_interval
-    return _header(p, "dictionary", "controlDict", "system") + libs + f"""application     granularFoam;
+    return (
+        _header(p, "dictionary", "controlDict", "system")
+        + libs
+        + f"""application     granularFoam;
 startFrom       startTime;
 startTime       0;
 stopAt          endTime;
@@ -134,12 +143,15 @@ timeFormat      general;
 timePrecision   12;
 runTimeModifiable false;
 """
+    )
 
 
 def _schemes(p: dict) -> str:
     head = _header(p, "dictionary", "fvSchemes", "system")
     if p["scene"] == "simple-shear":
-        return head + """// pseudo-time to the steady state of the local Theta balance
+        return (
+            head
+            + """// pseudo-time to the steady state of the local Theta balance
 ddtSchemes      { default Euler; }
 // OpenFOAM requires these sections; the homogeneous Theta balance has no spatial terms
 gradSchemes     {}
@@ -148,8 +160,11 @@ laplacianSchemes {}
 interpolationSchemes {}
 snGradSchemes   {}
 """
+        )
     if p["scene"] == "cooling":
-        return head + """// time-accurate second-order cooling
+        return (
+            head
+            + """// time-accurate second-order cooling
 ddtSchemes      { default backward; }
 // OpenFOAM requires these sections; the homogeneous Theta balance has no spatial terms
 gradSchemes     {}
@@ -158,7 +173,10 @@ laplacianSchemes {}
 interpolationSchemes {}
 snGradSchemes   {}
 """
-    return head + """// Euler pseudo-time (alpha is updated conservatively with Euler: keep it)
+        )
+    return (
+        head
+        + """// Euler pseudo-time (alpha is updated conservatively with Euler: keep it)
 ddtSchemes      { default Euler; }
 gradSchemes     { default Gauss linear; }
 divSchemes
@@ -179,6 +197,7 @@ laplacianSchemes { default Gauss linear corrected; }
 interpolationSchemes { default linear; }
 snGradSchemes   { default corrected; }
 """
+    )
 
 
 def _solution(p: dict) -> str:
@@ -186,7 +205,9 @@ def _solution(p: dict) -> str:
     # the divergence guard scales with the scene's temperature: a fixed m^2/s^2 cap misfires at high shear rates
     theta_max = 1e3 * p["T0"] if p["scene"] == "cooling" else 1e12 * (p["gammadot"] * p["d"]) ** 2
     if p["scene"] == "simple-shear":
-        return head + f"""solvers
+        return (
+            head
+            + f"""solvers
 {{
     Theta {{ solver diagonal; }}
 }}
@@ -199,8 +220,11 @@ granularFoam
     ThetaMax         {_num(theta_max)};   // divergence guard: 1e12 (gammadot d)^2
 }}
 """
+        )
     if p["scene"] == "cooling":
-        return head + f"""solvers
+        return (
+            head
+            + f"""solvers
 {{
     Theta {{ solver diagonal; }}
 }}
@@ -211,7 +235,10 @@ granularFoam
     ThetaMax         {_num(theta_max)};   // divergence guard: 1e3 T0 (cooling never heats)
 }}
 """
-    return head + f"""solvers
+        )
+    return (
+        head
+        + f"""solvers
 {{
     alpha {{ solver PCG; preconditioner DIC; tolerance 1e-14; relTol 0; }}
     U     {{ solver PBiCGStab; preconditioner DILU; tolerance 1e-14; relTol 0; }}
@@ -221,7 +248,7 @@ granularFoam
 granularFoam
 {{
     nOuterCorrectors 1;
-    steadyTolerance  {_num(p['tolerance'])};    // relative change of alpha, U, Theta per pseudo-time step
+    steadyTolerance  {_num(p["tolerance"])};    // relative change of alpha, U, Theta per pseudo-time step
     ThetaMax         {_num(theta_max)};   // divergence guard: 1e12 (U d/H)^2
     pseudoTransient  true;      // inertial particle-pressure mobility (same steady state, see docs/solver.md)
     accelerate       true;      // Aitken jumps along the slowest mode (same steady state)
@@ -229,11 +256,14 @@ granularFoam
     accelerateTolerance 5e-3;
 }}
 """
+    )
 
 
 def _field(p: dict, cls: str, name: str, dims: str, internal: str, patches: dict[str, str]) -> str:
     body = "\n".join(f"    {k}\n    {{\n{v}    }}" for k, v in patches.items())
-    return _header(p, cls, name, "0") + f"""dimensions      {dims};
+    return (
+        _header(p, cls, name, "0")
+        + f"""dimensions      {dims};
 
 internalField   {internal};
 
@@ -242,6 +272,7 @@ boundaryField
 {body}
 }}
 """
+    )
 
 
 def _nonuniform(values, vector: bool = False) -> str:
@@ -282,7 +313,7 @@ run() {  # run LOG PROGRAM [ARGS...]: the output into LOG; a failure ends Allrun
     [ -n "$why" ] || why=$(grep -v '^[[:space:]]*$' "$log" | tail -n 1)
     fail "$1 failed (exit $rc): ${why:-no output} (log: $log)"
 }
-"""
+"""  # noqa: E501  (shell lines of the Allrun: written verbatim)
 
 
 def _allrun(p: dict) -> str:
@@ -290,32 +321,38 @@ def _allrun(p: dict) -> str:
     plane = p["scene"] == "plane-shear"
     lines = ["#!/bin/bash", "# Run this case with OpenFOAM's own programs (Debian ships no RunFunctions)."]
     if plane:
-        lines += ["# ./Allrun -parallel: on system/decomposeParDict's numberOfSubdomains processes (decomposePar,",
-                  "# mpirun, reconstructPar); ./Allrun -serial: one process" +
-                  (f" (by default: {n} processes)" if n > 1 else " (the default)")]
+        lines += [
+            "# ./Allrun -parallel: on system/decomposeParDict's numberOfSubdomains processes (decomposePar,",
+            "# mpirun, reconstructPar); ./Allrun -serial: one process"
+            + (f" (by default: {n} processes)" if n > 1 else " (the default)"),
+        ]
     lines.append(ALLRUN_FIND_BUILD.replace("@NEED@", "bin/granularFoam").rstrip("\n"))
     if plane:
-        lines += ["parallel=" + ("yes" if n > 1 else "no"),
-                  'case "$1" in',
-                  "    -parallel) parallel=yes ;;",
-                  "    -serial) parallel=no ;;",
-                  '    "") ;;',
-                  '    *) fail "unknown option \'$1\': allowed -parallel, -serial" ;;',
-                  "esac",
-                  ""]
+        lines += [
+            "parallel=" + ("yes" if n > 1 else "no"),
+            'case "$1" in',
+            "    -parallel) parallel=yes ;;",
+            "    -serial) parallel=no ;;",
+            '    "") ;;',
+            "    *) fail \"unknown option '$1': allowed -parallel, -serial\" ;;",
+            "esac",
+            "",
+        ]
     lines.append("run log.blockMesh blockMesh")
     solve = "run log.granularFoam granularFoam"
     if plane:
-        lines += ['if [ "$parallel" = yes ]; then',
-                  '    [ -f system/decomposeParDict ] || fail "-parallel needs system/decomposeParDict"',
-                  "    n=$(foamDictionary -entry numberOfSubdomains -value system/decomposeParDict)",
-                  "    run log.decomposePar decomposePar -force",
-                  '    run log.granularFoam mpirun -np "$n" --allow-run-as-root --oversubscribe -x WM_PROJECT_DIR '
-                  "-x LD_LIBRARY_PATH granularFoam -parallel",
-                  "    run log.reconstructPar reconstructPar -latestTime",
-                  "else",
-                  f"    {solve}",
-                  "fi"]
+        lines += [
+            'if [ "$parallel" = yes ]; then',
+            '    [ -f system/decomposeParDict ] || fail "-parallel needs system/decomposeParDict"',
+            "    n=$(foamDictionary -entry numberOfSubdomains -value system/decomposeParDict)",
+            "    run log.decomposePar decomposePar -force",
+            '    run log.granularFoam mpirun -np "$n" --allow-run-as-root --oversubscribe -x WM_PROJECT_DIR '
+            "-x LD_LIBRARY_PATH granularFoam -parallel",
+            "    run log.reconstructPar reconstructPar -latestTime",
+            "else",
+            f"    {solve}",
+            "fi",
+        ]
     else:
         lines.append(solve)
     lines.append("run log.foamToVTK foamToVTK -latestTime")
@@ -337,7 +374,9 @@ exit 0
 
 def _sample(p: dict) -> str:
     L, H, W = p["L"], p["H"], p["W"]
-    return _header(p, "dictionary", "sample", "system") + f"""// y-profiles at the cell centres, to CSV: postProcess -dict system/sample -latestTime
+    return (
+        _header(p, "dictionary", "sample", "system")
+        + f"""// y-profiles at the cell centres, to CSV: postProcess -dict system/sample -latestTime
 // (writes postProcessing/sample/<time>/yProfile_*.csv)
 functions
 {{
@@ -361,14 +400,18 @@ functions
     }}
 }}
 """
+    )
 
 
 def _decompose(p: dict) -> str:
     n = int(p["processes"])
-    return _header(p, "dictionary", "decomposeParDict", "system") + f"""numberOfSubdomains {n};
+    return (
+        _header(p, "dictionary", "decomposeParDict", "system")
+        + f"""numberOfSubdomains {n};
 method          simple;
 coeffs          {{ n (1 {n} 1); }}
 """
+    )
 
 
 def write_case(p: dict, case: str | os.PathLike, initial: dict | None = None) -> Path:
@@ -389,18 +432,26 @@ def write_case(p: dict, case: str | os.PathLike, initial: dict | None = None) ->
         # pseudo-time steps much longer than the relaxation time: a Newton/Picard iteration to steady state
         dt = 1e4 / p["gammadot"]
         _write(case / "system" / "controlDict", _control(p, dt, p["end_time"]))
-        _write(case / "0" / "alpha", _field(p, "volScalarField", "alpha", "[0 0 0 0 0 0 0]",
-                                            f"uniform {_num(p['phi'])}", empty))
-        _write(case / "0" / "Theta", _field(p, "volScalarField", "Theta", "[0 2 -2 0 0 0 0]",
-                                            f"uniform {_num(p['T0'])}", empty))
+        _write(
+            case / "0" / "alpha",
+            _field(p, "volScalarField", "alpha", "[0 0 0 0 0 0 0]", f"uniform {_num(p['phi'])}", empty),
+        )
+        _write(
+            case / "0" / "Theta",
+            _field(p, "volScalarField", "Theta", "[0 2 -2 0 0 0 0]", f"uniform {_num(p['T0'])}", empty),
+        )
     elif scene == "cooling":
         _write(case / "system" / "blockMeshDict", _one_cell_mesh(p))
         dt = p["end_time"] / int(p["steps"])
         _write(case / "system" / "controlDict", _control(p, dt, p["end_time"]))
-        _write(case / "0" / "alpha", _field(p, "volScalarField", "alpha", "[0 0 0 0 0 0 0]",
-                                            f"uniform {_num(p['phi'])}", empty))
-        _write(case / "0" / "Theta", _field(p, "volScalarField", "Theta", "[0 2 -2 0 0 0 0]",
-                                            f"uniform {_num(p['T0'])}", empty))
+        _write(
+            case / "0" / "alpha",
+            _field(p, "volScalarField", "alpha", "[0 0 0 0 0 0 0]", f"uniform {_num(p['phi'])}", empty),
+        )
+        _write(
+            case / "0" / "Theta",
+            _field(p, "volScalarField", "Theta", "[0 2 -2 0 0 0 0]", f"uniform {_num(p['T0'])}", empty),
+        )
     else:
         _write(case / "system" / "blockMeshDict", _plane_mesh(p))
         _write(case / "system" / "controlDict", _control(p, p["deltaT"], p["end_time"]))
@@ -422,29 +473,47 @@ def write_case(p: dict, case: str | os.PathLike, initial: dict | None = None) ->
         cyc = "        type            cyclic;\n"
         emp = "        type            empty;\n"
         # zero normal pressure gradient at the walls: granularFoam sets this gradient each step
-        zg = ("        type            fixedGradient;\n"
-              "        gradient        uniform 0;\n")
+        zg = "        type            fixedGradient;\n        gradient        uniform 0;\n"
 
         def slip(sign: float) -> str:
-            return (f"        type            JohnsonJacksonGranularSlip;\n"
-                    f"        specularity     {_num(p['specularity'])};\n"
-                    f"        wallVelocity    ({_num(sign * U / 2)} 0 0);\n"
-                    f"        form            {p['wall_form']};\n"
-                    f"        value           uniform ({_num(sign * U / 2)} 0 0);\n")
+            return (
+                f"        type            JohnsonJacksonGranularSlip;\n"
+                f"        specularity     {_num(p['specularity'])};\n"
+                f"        wallVelocity    ({_num(sign * U / 2)} 0 0);\n"
+                f"        form            {p['wall_form']};\n"
+                f"        value           uniform ({_num(sign * U / 2)} 0 0);\n"
+            )
 
-        theta_wall = (f"        type            JohnsonJacksonGranularTheta;\n"
-                      f"        specularity     {_num(p['specularity'])};\n"
-                      f"        restitution     {_num(p['e_wall'])};\n"
-                      f"        form            {p['wall_form']};\n"
-                      f"        fluxForm        {p['flux_form']};\n"
-                      f"        value           uniform {_num(p['T0'])};\n")
+        theta_wall = (
+            f"        type            JohnsonJacksonGranularTheta;\n"
+            f"        specularity     {_num(p['specularity'])};\n"
+            f"        restitution     {_num(p['e_wall'])};\n"
+            f"        form            {p['wall_form']};\n"
+            f"        fluxForm        {p['flux_form']};\n"
+            f"        value           uniform {_num(p['T0'])};\n"
+        )
         base = {"left": cyc, "right": cyc, "frontAndBack": emp}
-        _write(case / "0" / "alpha", _field(p, "volScalarField", "alpha", "[0 0 0 0 0 0 0]", alpha_int,
-                                            {"bottom": zg, "top": zg, **base}))
-        _write(case / "0" / "Theta", _field(p, "volScalarField", "Theta", "[0 2 -2 0 0 0 0]", theta_int,
-                                            {"bottom": theta_wall, "top": theta_wall, **base}))
-        _write(case / "0" / "U", _field(p, "volVectorField", "U", "[0 1 -1 0 0 0 0]", u_int,
-                                        {"bottom": slip(-1.0), "top": slip(1.0), **base}))
+        _write(
+            case / "0" / "alpha",
+            _field(p, "volScalarField", "alpha", "[0 0 0 0 0 0 0]", alpha_int, {"bottom": zg, "top": zg, **base}),
+        )
+        _write(
+            case / "0" / "Theta",
+            _field(
+                p,
+                "volScalarField",
+                "Theta",
+                "[0 2 -2 0 0 0 0]",
+                theta_int,
+                {"bottom": theta_wall, "top": theta_wall, **base},
+            ),
+        )
+        _write(
+            case / "0" / "U",
+            _field(
+                p, "volVectorField", "U", "[0 1 -1 0 0 0 0]", u_int, {"bottom": slip(-1.0), "top": slip(1.0), **base}
+            ),
+        )
     _write(case / "Allrun", _allrun(p), executable=True)
     _write(case / "Allclean", ALLCLEAN, executable=True)
     return case

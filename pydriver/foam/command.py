@@ -21,8 +21,10 @@ from pathlib import Path
 import numpy as np
 
 from pydriver.arguments import EXIT_NO_STEADY_STATE, OneLineParser, UsageError
-from pydriver.foam import case_writer, dictionaries, env as foam_env
-from pydriver.foam import read as foam_read, run as foam_run, scenes
+from pydriver.foam import case_writer, dictionaries, scenes
+from pydriver.foam import env as foam_env
+from pydriver.foam import read as foam_read
+from pydriver.foam import run as foam_run
 from pydriver.foam.dictionaries import DictionaryError
 from pydriver.theory import material
 from pydriver.theory.validation import PHI_MAX, PHI_NEAR_PACKING, ParameterError
@@ -37,20 +39,31 @@ def _parser() -> argparse.ArgumentParser:
     ap = OneLineParser(prog="pydriver run", description="Run a scene with the OpenFOAM solver granularFoam")
     ap.add_argument("scene", choices=scenes.SCENES, nargs="?", help="the scene (not with --existing)")
     ap.add_argument("--model", default="kt", choices=scenes.MODELS)
-    ap.add_argument("--set", dest="sets", action="extend", nargs="+", default=[], metavar="KEY=VALUE",
-                    help="a parameter (repeatable); keys per scene: " +
-                         "; ".join(f"{s}: {', '.join(sorted(scenes.keys(s)))}" for s in scenes.SCENES) +
-                         "; with --existing: FILE:ENTRY/SUB=VALUE, an entry of the case's dictionaries")
+    ap.add_argument(
+        "--set",
+        dest="sets",
+        action="extend",
+        nargs="+",
+        default=[],
+        metavar="KEY=VALUE",
+        help="a parameter (repeatable); keys per scene: "
+        + "; ".join(f"{s}: {', '.join(sorted(scenes.keys(s)))}" for s in scenes.SCENES)
+        + "; with --existing: FILE:ENTRY/SUB=VALUE, an entry of the case's dictionaries",
+    )
     ap.add_argument("--case", default=None, help="case directory (default: runs/<scene>-<model>-<time>)")
     ap.add_argument("--json", action="store_true", help="print one JSON object")
     ap.add_argument("--force", action="store_true", help="replace an existing case folder")
-    ap.add_argument("--existing", action="store_true",
-                    help="run the case folder given by --case as it is (dictionaries edited by hand are kept)")
+    ap.add_argument(
+        "--existing",
+        action="store_true",
+        help="run the case folder given by --case as it is (dictionaries edited by hand are kept)",
+    )
     return ap
 
 
-def run_existing(case: str | Path, show_progress: bool | None = None,
-                 sets: list[str] | list[dictionaries.Setting] | tuple = ()) -> dict:
+def run_existing(
+    case: str | Path, show_progress: bool | None = None, sets: list[str] | list[dictionaries.Setting] | tuple = ()
+) -> dict:
     """Change the entries `sets` (FILE:ENTRY/SUB=VALUE, pydriver.foam.dictionaries) of a case folder, then mesh,
     solve with the solver its controlDict names, and read it; the solver's own checks judge the rest.
 
@@ -76,13 +89,27 @@ def run_existing(case: str | Path, show_progress: bool | None = None,
     except BaseException as exc:
         restored = dictionaries.restore(before)
         if restored and isinstance(exc, foam_run.FoamRunError):
-            raise foam_run.FoamRunError(exc.program, exc.log, exc.tail, f"{exc.summary}; the changed "
-                                        f"{'file was' if len(restored) == 1 else 'files were'} put back as "
-                                        f"they were ({', '.join(restored)})", exc.status) from None
+            raise foam_run.FoamRunError(
+                exc.program,
+                exc.log,
+                exc.tail,
+                f"{exc.summary}; the changed "
+                f"{'file was' if len(restored) == 1 else 'files were'} put back as "
+                f"they were ({', '.join(restored)})",
+                exc.status,
+            ) from None
         raise
     t, _, fields = foam_read.read_cell_fields(case)
-    out: dict = {"case": str(case), "application": solver, "processes": processes, "time": t,
-                 "steady": res.steady, "message": res.message, "wall_s": res.wall_s, "log": str(res.log)}
+    out: dict = {
+        "case": str(case),
+        "application": solver,
+        "processes": processes,
+        "time": t,
+        "steady": res.steady,
+        "message": res.message,
+        "wall_s": res.wall_s,
+        "log": str(res.log),
+    }
     out.update({s.address: s.text for s in settings})
     out.update(field_summary(fields))
     if "alpha_max" in out:
@@ -117,13 +144,18 @@ def check_case_path(case: str | Path) -> None:
     bad = _INVALID_IN_FOAM_PATH.search(full)
     if bad:
         what = {" ": "a space", "\t": "a tab", '"': "a double quote", "'": "a quote"}.get(bad.group(0), "white space")
-        raise ParameterError("--case", str(case), f"a path without spaces or quotes: its absolute path {full!r} "
-                                                  f"holds {what}, which OpenFOAM's file names drop (blockMesh "
-                                                  f"would look for another folder); move or link the case")
+        raise ParameterError(
+            "--case",
+            str(case),
+            f"a path without spaces or quotes: its absolute path {full!r} "
+            f"holds {what}, which OpenFOAM's file names drop (blockMesh "
+            f"would look for another folder); move or link the case",
+        )
 
 
 def _start_time(case: Path, settings) -> float:
     """The time the run starts from: controlDict's startFrom (latestTime, firstTime or startTime)."""
+
     def entry(name):
         given = next((s.text for s in settings if s.address == f"system/controlDict:{name}"), None)
         try:
@@ -157,6 +189,7 @@ def _written_times(case: Path, start: float, since: float) -> list[str]:
 def _no_time_written(case: Path, solver: str, start: float) -> str:
     """Why a run that exited 0 left nothing but its start: the controlDict's endTime before its first write
     time, or a program that solved nothing."""
+
     def entry(name):
         try:
             return dictionaries.get(case, "system/controlDict", name)
@@ -166,31 +199,42 @@ def _no_time_written(case: Path, solver: str, start: float) -> str:
     end, interval, control, dt = entry("endTime"), entry("writeInterval"), entry("writeControl"), entry("deltaT")
     try:
         first = float(interval) * (float(dt) if str(control) == "timeStep" else 1.0)
-        if str(control) in ("timeStep", "runTime", "adjustableRunTime", "adjusted", "adjustable") \
-                and float(end) < start + first:
-            return (f"wrote no time after the start {start:g}: endTime {float(end):g} is before the first write "
-                    f"time {start + first:g} (writeControl {control}, writeInterval {interval}): only the initial "
-                    f"fields are there; raise endTime or lower writeInterval")
+        if (
+            str(control) in ("timeStep", "runTime", "adjustableRunTime", "adjusted", "adjustable")
+            and float(end) < start + first
+        ):
+            return (
+                f"wrote no time after the start {start:g}: endTime {float(end):g} is before the first write "
+                f"time {start + first:g} (writeControl {control}, writeInterval {interval}): only the initial "
+                f"fields are there; raise endTime or lower writeInterval"
+            )
     except (TypeError, ValueError):
         pass
-    return (f"advanced no time: no time folder after the start {start:g} was written (is '{solver}' an OpenFOAM "
-            f"solver of this case?)")
+    return (
+        f"advanced no time: no time folder after the start {start:g} was written (is '{solver}' an OpenFOAM "
+        f"solver of this case?)"
+    )
 
 
 def existing_solver(case: str | Path, settings: list[dictionaries.Setting] | tuple = ()) -> str:
     """The solver a case folder names (controlDict's application, after `settings`), refused in one line when
     it is no OpenFOAM application: the project's (build/bin) or Debian's (/usr/bin, linked to libOpenFOAM)."""
-    name = next((s.text.strip('"') for s in settings if s.address == "system/controlDict:application"), None) \
-        or dictionaries.application(case)
+    name = next(
+        (s.text.strip('"') for s in settings if s.address == "system/controlDict:application"), None
+    ) or dictionaries.application(case)
     try:
         path = foam_env.program(name)
     except foam_env.FoamNotBuilt:
-        raise dictionaries.DictionaryError("system/controlDict:application", name,
-                                           f"no solver '{name}' in {foam_env.APPBIN} or /usr/bin") from None
+        raise dictionaries.DictionaryError(
+            "system/controlDict:application", name, f"no solver '{name}' in {foam_env.APPBIN} or /usr/bin"
+        ) from None
     if not foam_env.is_openfoam_application(path):
-        raise dictionaries.DictionaryError("system/controlDict:application", name,
-                                           f"{path} is no OpenFOAM application (not the project's, in "
-                                           f"{foam_env.APPBIN}, nor one of Debian's OpenFOAM programs)")
+        raise dictionaries.DictionaryError(
+            "system/controlDict:application",
+            name,
+            f"{path} is no OpenFOAM application (not the project's, in "
+            f"{foam_env.APPBIN}, nor one of Debian's OpenFOAM programs)",
+        )
     return name
 
 
@@ -214,26 +258,36 @@ def existing_processes(case: str | Path, settings: list[dictionaries.Setting] | 
     if n < 1:
         raise dictionaries.DictionaryError(DECOMPOSE, given, "a whole number >= 1 (1: serial)")
     if n > MAX_SUBDOMAINS:
-        raise dictionaries.DictionaryError(DECOMPOSE, given, f"at most {MAX_SUBDOMAINS} subdomains (decomposePar "
-                                                             f"writes a processor folder for each)")
+        raise dictionaries.DictionaryError(
+            DECOMPOSE, given, f"at most {MAX_SUBDOMAINS} subdomains (decomposePar writes a processor folder for each)"
+        )
     cells = foam_read.mesh_cells(case)
     if cells is not None and n > cells:
-        raise dictionaries.DictionaryError(DECOMPOSE, given, f"at most the mesh's {cells} "
-                                                             f"{'cell' if cells == 1 else 'cells'} (each subdomain "
-                                                             f"needs one)")
+        raise dictionaries.DictionaryError(
+            DECOMPOSE,
+            given,
+            f"at most the mesh's {cells} {'cell' if cells == 1 else 'cells'} (each subdomain needs one)",
+        )
     return n
 
 
-def run_scene(scene: str, model: str, params: dict, case: str | Path | None = None,
-              show_progress: bool | None = None, force: bool = False) -> dict:
+def run_scene(
+    scene: str,
+    model: str,
+    params: dict,
+    case: str | Path | None = None,
+    show_progress: bool | None = None,
+    force: bool = False,
+) -> dict:
     """Resolve, write, run and read one scene; returns the summary dictionary (what --json prints).
 
     An existing, non-empty case folder is never overwritten unless force=True (then it is replaced)."""
     return run_parameters(scenes.resolve(scene, model, params), case, show_progress=show_progress, force=force)
 
 
-def run_parameters(p: dict, case: str | Path | None = None, show_progress: bool | None = None,
-                   force: bool = False) -> dict:
+def run_parameters(
+    p: dict, case: str | Path | None = None, show_progress: bool | None = None, force: bool = False
+) -> dict:
     """Write, run and read the case of case parameters `p` (pydriver.foam.scenes.resolve or case_parameters),
     as run_scene."""
     scene, model = str(p["scene"]), str(p["model"])
@@ -241,8 +295,9 @@ def run_parameters(p: dict, case: str | Path | None = None, show_progress: bool 
     check_case_path(case)
     if case.exists() and (not case.is_dir() or any(case.iterdir())):
         if not force:
-            raise ParameterError("case", str(case), "a new or empty folder (it exists and holds files; "
-                                                    "--force replaces it)")
+            raise ParameterError(
+                "case", str(case), "a new or empty folder (it exists and holds files; --force replaces it)"
+            )
         import shutil
 
         shutil.rmtree(case) if case.is_dir() else case.unlink()
@@ -250,19 +305,41 @@ def run_parameters(p: dict, case: str | Path | None = None, show_progress: bool 
     case_writer.write_case(p, case, initial=initial)
     processes = int(p["processes"])
     try:
-        res = foam_run.run_case(case, processes=processes, vtk=True, end_time=p["end_time"],
-                                show_progress=show_progress, time_limit=float(p.get("max_wall_s", 900.0)))
+        res = foam_run.run_case(
+            case,
+            processes=processes,
+            vtk=True,
+            end_time=p["end_time"],
+            show_progress=show_progress,
+            time_limit=float(p.get("max_wall_s", 900.0)),
+        )
     except foam_run.FoamRunError as exc:
         if scene == "simple-shear" and exc.end_reason == "runaway" and exc.status is not None:
             # the solver's FatalError message, "THERMAL RUNAWAY at time t: ...", from its status file
             detail = exc.status["message"].split("THERMAL RUNAWAY", 1)[-1]
-            return {"scene": scene, "model": model, "steady": False,
-                    "reason": "thermal runaway " + " ".join(detail.split()),
-                    "T_star": None, "p_star": None, "tau_star": None, "mu": None, "K": None,
-                    "wall_s": None, "case": str(case), "log": str(case / "log.granularFoam")}
+            return {
+                "scene": scene,
+                "model": model,
+                "steady": False,
+                "reason": "thermal runaway " + " ".join(detail.split()),
+                "T_star": None,
+                "p_star": None,
+                "tau_star": None,
+                "mu": None,
+                "K": None,
+                "wall_s": None,
+                "case": str(case),
+                "log": str(case / "log.granularFoam"),
+            }
         raise
-    out: dict = {"scene": scene, "model": model, "case": str(case), "wall_s": res.wall_s,
-                 "total_s": res.total_s, "log": str(res.log)}
+    out: dict = {
+        "scene": scene,
+        "model": model,
+        "case": str(case),
+        "wall_s": res.wall_s,
+        "total_s": res.total_s,
+        "log": str(res.log),
+    }
     fields = foam_read.read_fields(case)
     from pydriver.theory.closures import Granular, contact_correction, transport
 
@@ -274,17 +351,24 @@ def run_parameters(p: dict, case: str | Path | None = None, show_progress: bool 
         tr = transport(phi, T, mat)
         K = float(contact_correction(phi, T, d, p["t_c"], p["g0_form"], p["k_form"])) if model == "mkt" else 1.0
         scale = rho * (gd * d) ** 2
-        out.update(steady=bool(res.steady), T_star=T / (gd * d) ** 2, p_star=float(tr.pressure) / scale,
-                   tau_star=float(tr.shear_viscosity) * gd / scale,
-                   mu=float(tr.shear_viscosity) * gd / float(tr.pressure), K=K, Theta=T,
-                   reason=None if res.steady else res.message, message=res.message)
+        out.update(
+            steady=bool(res.steady),
+            T_star=T / (gd * d) ** 2,
+            p_star=float(tr.pressure) / scale,
+            tau_star=float(tr.shear_viscosity) * gd / scale,
+            mu=float(tr.shear_viscosity) * gd / float(tr.pressure),
+            K=K,
+            Theta=T,
+            reason=None if res.steady else res.message,
+            message=res.message,
+        )
     elif scene == "cooling":
         series = foam_read.read_series(case)
         path = case / "cooling_series.csv"
-        np.savetxt(path, np.column_stack([series[:, 0], series[:, 1]]), delimiter=",", header="t,T",
-                   comments="", fmt="%.17g")
-        out.update(series=str(path), T_end=float(series[-1, 1]), t_end=float(series[-1, 0]), t_E0=p["t_E0"],
-                   T0=p["T0"])
+        np.savetxt(
+            path, np.column_stack([series[:, 0], series[:, 1]]), delimiter=",", header="t,T", comments="", fmt="%.17g"
+        )
+        out.update(series=str(path), T_end=float(series[-1, 1]), t_end=float(series[-1, 0]), t_E0=p["t_E0"], T0=p["T0"])
     else:
         prof = foam_read.profiles(fields)
         path = foam_read.write_profiles_csv(prof, case / "profiles.csv")
@@ -292,10 +376,17 @@ def run_parameters(p: dict, case: str | Path | None = None, show_progress: bool 
         vol0 = p["phi_mean"] * p["L"] * p["H"] * p["W"]
         mass_error = float((series[-1, 5] - vol0) / vol0)
         y, H = prof["y"], p["H"]
-        out.update(steady=bool(res.steady), mass_error=mass_error,
-                   phi_core=float(np.interp(H / 2, y, prof["phi"])), T_core=float(np.interp(H / 2, y, prof["T"])),
-                   slip=_wall_slip(case, p), profiles=str(path), phi_mean=p["phi_mean"],
-                   phi_max=float(np.max(fields.alpha)), message=res.message)
+        out.update(
+            steady=bool(res.steady),
+            mass_error=mass_error,
+            phi_core=float(np.interp(H / 2, y, prof["phi"])),
+            T_core=float(np.interp(H / 2, y, prof["T"])),
+            slip=_wall_slip(case, p),
+            profiles=str(path),
+            phi_mean=p["phi_mean"],
+            phi_max=float(np.max(fields.alpha)),
+            message=res.message,
+        )
     if res.status is not None:  # granularFoam's runs always have it (run_case raises StaleBuild without)
         out.update(status_facts(res.status))
     if coarse:
@@ -305,12 +396,14 @@ def run_parameters(p: dict, case: str | Path | None = None, show_progress: bool 
     return out
 
 
-def run_scene_object(scene, model, numerics, case: str | Path | None = None, show_progress: bool | None = None,
-                     force: bool = False) -> dict:
+def run_scene_object(
+    scene, model, numerics, case: str | Path | None = None, show_progress: bool | None = None, force: bool = False
+) -> dict:
     """run_scene for a pydriver.theory.scene scene with its ContinuumModel and FoamNumerics (the case parameters
     of pydriver.foam.scenes.case_parameters); the same summary dictionary."""
-    return run_parameters(scenes.case_parameters(scene, model, numerics), case, show_progress=show_progress,
-                          force=force)
+    return run_parameters(
+        scenes.case_parameters(scene, model, numerics), case, show_progress=show_progress, force=force
+    )
 
 
 SEQUENCE_ABOVE = 80  # plane-shear meshes finer than this start from the solution on 4x fewer cells
@@ -327,8 +420,9 @@ def _coarse_start(p: dict, case: Path) -> tuple[dict | None, dict]:
         return None, {}
     coarse_cells = cells // 4
     try:
-        coarse = run_parameters({**p, "cells": coarse_cells},
-                                case=case / f"coarse_start_{coarse_cells}_cells", show_progress=False)
+        coarse = run_parameters(
+            {**p, "cells": coarse_cells}, case=case / f"coarse_start_{coarse_cells}_cells", show_progress=False
+        )
     except foam_run.FoamRunError:
         return None, {}
     if not coarse.get("steady"):
@@ -337,10 +431,16 @@ def _coarse_start(p: dict, case: Path) -> tuple[dict | None, dict]:
     y = (np.arange(cells) + 0.5) * p["H"] / cells
     alpha = np.interp(y, prof[:, 0], prof[:, 3])
     alpha *= p["phi_mean"] / alpha.mean()  # uniform cells: the mean over cells is the mean over y
-    initial = {"alpha": alpha.tolist(), "Theta": np.interp(y, prof[:, 0], prof[:, 2]).tolist(),
-               "Ux": np.interp(y, prof[:, 0], prof[:, 1]).tolist()}
-    return initial, {"cells": coarse_cells, "wall_s": coarse["wall_s"] + coarse.get("coarse_wall_s", 0.0),
-                     "total_s": coarse["total_s"]}
+    initial = {
+        "alpha": alpha.tolist(),
+        "Theta": np.interp(y, prof[:, 0], prof[:, 2]).tolist(),
+        "Ux": np.interp(y, prof[:, 0], prof[:, 1]).tolist(),
+    }
+    return initial, {
+        "cells": coarse_cells,
+        "wall_s": coarse["wall_s"] + coarse.get("coarse_wall_s", 0.0),
+        "total_s": coarse["total_s"],
+    }
 
 
 def status_facts(status: dict) -> dict:
@@ -348,9 +448,13 @@ def status_facts(status: dict) -> dict:
     ended, the accepted steps in which a bound acted (a "BOUNDING" line), the pseudo-time steps taken back
     ("REJECTED step"), the accepted steps in which a limit changed the answer ("LIMITS at time ...": alpha's
     wall-gradient clamp, the kappa_eff floor, a dropped negative EKT dissipation) and the last such line's text."""
-    return {"bounded_steps": status["boundedSteps"], "rejected_steps": status["rejectedSteps"],
-            "limited_steps": status["limitedSteps"], "last_limits": status["lastLimits"],
-            "end_reason": status["endReason"]}
+    return {
+        "bounded_steps": status["boundedSteps"],
+        "rejected_steps": status["rejectedSteps"],
+        "limited_steps": status["limitedSteps"],
+        "last_limits": status["lastLimits"],
+        "end_reason": status["endReason"],
+    }
 
 
 def _warn_about(out: dict) -> None:
@@ -358,14 +462,23 @@ def _warn_about(out: dict) -> None:
     import warnings
 
     if out.get("phi_max", 0.0) > PHI_NEAR_PACKING:
-        warnings.warn(f"the solution reaches phi = {out['phi_max']:.4f}, near random close packing "
-                      f"({PHI_MAX}); g0 is very large there and the kinetic theory is at its edge", stacklevel=3)
+        warnings.warn(
+            f"the solution reaches phi = {out['phi_max']:.4f}, near random close packing "
+            f"({PHI_MAX}); g0 is very large there and the kinetic theory is at its edge",
+            stacklevel=3,
+        )
     if out.get("limited_steps"):
-        warnings.warn(f"limits of the solver changed the answer in {out['limited_steps']} accepted steps (last: "
-                      f"{out['last_limits']}; see 'LIMITS' in {out['log']})", stacklevel=3)
+        warnings.warn(
+            f"limits of the solver changed the answer in {out['limited_steps']} accepted steps (last: "
+            f"{out['last_limits']}; see 'LIMITS' in {out['log']})",
+            stacklevel=3,
+        )
     if out.get("bounded_steps"):
-        warnings.warn(f"the solver's bounds on alpha or Theta acted in {out['bounded_steps']} accepted steps "
-                      f"(see 'BOUNDING' in {out['log']}); the result is not an unbounded solution", stacklevel=3)
+        warnings.warn(
+            f"the solver's bounds on alpha or Theta acted in {out['bounded_steps']} accepted steps "
+            f"(see 'BOUNDING' in {out['log']}); the result is not an unbounded solution",
+            stacklevel=3,
+        )
 
 
 def _wall_slip(case: Path, p: dict) -> float:
@@ -399,7 +512,10 @@ def _is_number(s: str) -> bool:
 def _failed_exit(p: dict, exc: Exception) -> int:
     """3 (as `pydriver theory`) where the solver stopped for a temperature without bound and the theory has
     no steady state either (elastic heating, MKT's runaway; the stability matrix's rule), else 1."""
-    if getattr(exc, "end_reason", None) not in ("runaway", "diverged"):  # granularFoam's status file says why it stopped
+    if getattr(exc, "end_reason", None) not in (
+        "runaway",
+        "diverged",
+    ):  # granularFoam's status file says why it stopped
         return 1
     scene, model = p["scene"], p["model"]
     if scene == "plane-shear":
@@ -408,9 +524,15 @@ def _failed_exit(p: dict, exc: Exception) -> int:
         return 1
     from pydriver.theory.homogeneous import simple_shear
 
-    state = simple_shear(p["phi"], p["e"], model, tau=p.get("tau") if model == "mkt" else None,
-                         g0_form=p.get("g0_form", "torquato"), mu_form=p.get("mu_form", "gd99"),
-                         k_form=p.get("k_form", "exponential"))
+    state = simple_shear(
+        p["phi"],
+        p["e"],
+        model,
+        tau=p.get("tau") if model == "mkt" else None,
+        g0_form=p.get("g0_form", "torquato"),
+        mu_form=p.get("mu_form", "gd99"),
+        k_form=p.get("k_form", "exponential"),
+    )
     return 1 if state.steady else EXIT_NO_STEADY_STATE
 
 
@@ -426,8 +548,12 @@ def main(argv: list[str]) -> int:
     try:
         if args.existing:
             if args.case is None or args.scene is not None:
-                raise ParameterError("--existing", "given", "with --case DIR only (no scene: the case's own "
-                                                            "dictionaries are run; --set FILE:ENTRY=VALUE changes them)")
+                raise ParameterError(
+                    "--existing",
+                    "given",
+                    "with --case DIR only (no scene: the case's own "
+                    "dictionaries are run; --set FILE:ENTRY=VALUE changes them)",
+                )
             check_case_path(args.case)
             sets = [dictionaries.parse_assignment(text) for text in args.sets]
             dictionaries.check(args.case, sets)

@@ -18,10 +18,11 @@ import math
 import re
 import shutil
 import threading
+from collections.abc import Iterable, Iterator
 from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, Iterable, Iterator
+from typing import IO, Any
 
 from pydriver.atomic import write_atomic, write_text_atomic
 from pydriver.theory.validation import ParameterError
@@ -61,8 +62,9 @@ def is_address(key: str) -> bool:
 def setting(key: str, value: Any) -> Setting:
     """A Setting from an address `FILE:ENTRY/SUB` and a value (a number, or OpenFOAM text)."""
     if not is_address(key):
-        raise DictionaryError(key, value, "not a dictionary address: write FILE:ENTRY/SUB, e.g. "
-                                          "constant/granularProperties:e")
+        raise DictionaryError(
+            key, value, "not a dictionary address: write FILE:ENTRY/SUB, e.g. constant/granularProperties:e"
+        )
     file, entry = key.split(":", 1)
     parts = tuple(p for p in entry.strip().split("/") if p)
     rel = Path(file.strip())
@@ -118,8 +120,9 @@ def _value_text(text: str, address: str) -> Any:
     if data is None or list(data.keys()) != ["x"]:
         raise DictionaryError(address, text, "not one OpenFOAM value (a number, a word, a vector, a list, ...)")
     if any(isinstance(t, float) and not math.isfinite(t) for t in _tokens(data["x"])):
-        raise DictionaryError(address, text, "not a finite number: beyond the largest double (1.8e308), it "
-                                             "would be read as inf")
+        raise DictionaryError(
+            address, text, "not a finite number: beyond the largest double (1.8e308), it would be read as inf"
+        )
     return data["x"]
 
 
@@ -172,8 +175,12 @@ def _kind(v: Any) -> str:
     if isinstance(v, (dict, DictProxy)):
         return "dictionary"
     if isinstance(v, TupleProxy):
-        if len(v) >= 2 and isinstance(v[-2], Dimension) and isinstance(v[-1], (int, float)) \
-                and not isinstance(v[-1], bool):
+        if (
+            len(v) >= 2
+            and isinstance(v[-2], Dimension)
+            and isinstance(v[-1], (int, float))
+            and not isinstance(v[-1], bool)
+        ):
             return "dimensioned"
         return "words"
     if isinstance(v, (list, UnparsedList)):
@@ -183,10 +190,17 @@ def _kind(v: Any) -> str:
     return type(v).__name__
 
 
-_ARTICLE = {"switch": "a switch (on, off, true, false, yes, no)", "field": "a field value (uniform X, or X)",
-            "vector": "a vector (x y z)", "number": "a number", "dictionary": "a dictionary",
-            "dimensioned": "a number (the dimensions are kept)", "words": "one or more words",
-            "list": "a list ( ... )", "word": "a word"}
+_ARTICLE = {
+    "switch": "a switch (on, off, true, false, yes, no)",
+    "field": "a field value (uniform X, or X)",
+    "vector": "a vector (x y z)",
+    "number": "a number",
+    "dictionary": "a dictionary",
+    "dimensioned": "a number (the dimensions are kept)",
+    "words": "one or more words",
+    "list": "a list ( ... )",
+    "word": "a word",
+}
 
 
 def _field_rank(f: Any) -> str:
@@ -208,20 +222,31 @@ def _converted(old: Any, new: Any, s: Setting) -> Any:
     shown = shown if len(shown) <= 40 else shown[:37] + "..."
 
     def refuse() -> DictionaryError:
-        return DictionaryError(s.address, s.text, f"{_ARTICLE.get(was, was)} stands there (it holds "
-                                                  f"'{shown}'), not {_ARTICLE.get(given, given)}")
+        return DictionaryError(
+            s.address,
+            s.text,
+            f"{_ARTICLE.get(was, was)} stands there (it holds '{shown}'), not {_ARTICLE.get(given, given)}",
+        )
 
     if was == "dictionary":
-        raise DictionaryError(s.address, s.text, f"a dictionary stands there: address one of its entries "
-                                                 f"({', '.join(k for k in old.keys() if isinstance(k, str))})")
+        raise DictionaryError(
+            s.address,
+            s.text,
+            f"a dictionary stands there: address one of its entries "
+            f"({', '.join(k for k in old.keys() if isinstance(k, str))})",
+        )
     if was == "dimensioned":
         if given == "number":
             return TupleProxy([*old[:-1], new])
         if given == "dimensioned" and str(new[-2]).split() == str(old[-2]).split():
             return TupleProxy([*old[:-2], *new[-2:]])
-        raise DictionaryError(s.address, s.text, f"a number with dimensions {' '.join(str(old[-2]).split())} "
-                                                 f"stands there (it holds '{shown}'): give a number, or the same "
-                                                 f"dimensions and a number")
+        raise DictionaryError(
+            s.address,
+            s.text,
+            f"a number with dimensions {' '.join(str(old[-2]).split())} "
+            f"stands there (it holds '{shown}'): give a number, or the same "
+            f"dimensions and a number",
+        )
     if was == "field":
         rank = _field_rank(old)
         if given == "field":
@@ -254,8 +279,12 @@ def _real_path(case: Path, s: Setting) -> Path:
     path = case / s.file
     real, top = path.resolve(), case.resolve()
     if real != top and top not in real.parents:
-        raise DictionaryError(s.address, s.text, f"{s.file} is {real} through a symbolic link, outside the case "
-                                                 f"{top}: only the case's own files are changed")
+        raise DictionaryError(
+            s.address,
+            s.text,
+            f"{s.file} is {real} through a symbolic link, outside the case "
+            f"{top}: only the case's own files are changed",
+        )
     return real
 
 
@@ -302,13 +331,16 @@ def apply(case: str | Path, settings: Iterable[Setting]) -> list[Path]:
         if text is None:
             import warnings
 
-            warnings.warn(f"{shown}: foamlib cannot place the entry in the file's text; PyFoam rewrites the whole "
-                          f"file (its layout and some comments change)", stacklevel=2)
+            warnings.warn(
+                f"{shown}: foamlib cannot place the entry in the file's text; PyFoam rewrites the whole "
+                f"file (its layout and some comments change)",
+                stacklevel=2,
+            )
             with _WRITER, _exact_vectors():
                 text = str(plan.parsed)
             if text.startswith(_PYFOAM_BANNER):  # the user's own banner (everything before FoamFile) instead
                 banner = plan.original.split("FoamFile", 1)[0] if "FoamFile" in plan.original else ""
-                text = banner + text[len(_PYFOAM_BANNER):].lstrip("\n")
+                text = banner + text[len(_PYFOAM_BANNER) :].lstrip("\n")
         _check_written(text, plan.parsed.content, plan)
         plan.text = text
     for plan in plans.values():  # every file checked and rendered before the first is written
@@ -349,17 +381,17 @@ def _entry_with_value(entry: str, s: Setting, value: Any) -> str | None:
     semi = entry.rstrip().rfind(";")
     if m is None or semi < m.end():
         return None
-    head, old, tail = entry[:m.end()], entry[m.end():semi], entry[semi:]
+    head, old, tail = entry[: m.end()], entry[m.end() : semi], entry[semi:]
     given = s.text.strip()
-    lead = old[:len(old) - len(old.lstrip())]
-    trail = old[len(old.rstrip()):]
+    lead = old[: len(old) - len(old.lstrip())]
+    trail = old[len(old.rstrip()) :]
     body = old.strip()
     if isinstance(value, Field) and not re.match(r"(non)?uniform\b", given):
         body = f"uniform {given}"
     elif _kind(value) == "dimensioned" and "[" in body and "[" not in given:
         body = re.sub(r"\S+$", given, body)  # the number after the dimensions
     elif _kind(value) == "dimensioned" and "[" in body:
-        body = body[:body.index("[")] + given  # a name before the dimensions kept
+        body = body[: body.index("[")] + given  # a name before the dimensions kept
     else:
         body = given
     return head + lead + body + trail + tail
@@ -385,7 +417,11 @@ def restore(saved: dict[str, tuple[Path, bytes]]) -> list[str]:
                 continue
         except OSError:
             pass
-        write_atomic(path, lambda handle, data=data: handle.write(data), binary=True)
+
+        def write(handle: IO[Any], data: bytes = data) -> object:
+            return handle.write(data)
+
+        write_atomic(path, write, binary=True)
         back.append(name)
     return back
 
@@ -396,12 +432,15 @@ def _exact_vectors() -> Iterator[None]:
     from PyFoam.Basics.DataStructures import FixedLength
 
     original = FixedLength.__str__
-    FixedLength.__str__ = lambda self: "(" + " ".join(repr(v) if isinstance(v, float) else str(v)  # type: ignore
-                                                      for v in self.vals) + ")"
+
+    def exact(self: Any) -> str:
+        return "(" + " ".join(repr(v) if isinstance(v, float) else str(v) for v in self.vals) + ")"
+
+    FixedLength.__str__ = exact
     try:
         yield
     finally:
-        FixedLength.__str__ = original  # type: ignore[method-assign]
+        FixedLength.__str__ = original
 
 
 def _tokens(value: Any) -> list[Any]:
@@ -421,7 +460,7 @@ def _tokens(value: Any) -> list[Any]:
     return [value if isinstance(value, (int, float)) else str(value)]
 
 
-def _check_written(text: str, content: Any, plan: "_Plan") -> None:
+def _check_written(text: str, content: Any, plan: _Plan) -> None:
     """Refuse to write a file PyFoam would not read back as the values meant (a rounded number, a lost entry);
     the refusal names the file, the entry and what would have been read instead."""
     from PyFoam.RunDictionary.ParsedParameterFile import FoamStringParser
@@ -430,22 +469,27 @@ def _check_written(text: str, content: Any, plan: "_Plan") -> None:
     try:
         back = FoamStringParser(re.sub(r"FoamFile\s*\{[^}]*\}", "", text, count=1)).data
     except Exception as exc:
-        raise DictionaryError(shown, "", f"PyFoam cannot read back what would be written ({exc}); the file is "
-                                         f"left as it was") from None
+        raise DictionaryError(
+            shown, "", f"PyFoam cannot read back what would be written ({exc}); the file is left as it was"
+        ) from None
     for key in content.keys():
         if key == "FoamFile":
             continue
         if key not in back:
-            raise DictionaryError(f"{shown}:{key}", "", "the entry would be lost in writing; the file is left "
-                                                        "as it was")
+            raise DictionaryError(
+                f"{shown}:{key}", "", "the entry would be lost in writing; the file is left as it was"
+            )
         want, got = _tokens(content[key]), _tokens(back[key])
         if got != want:
             named = [s for s, _ in plan.changes if s.entry[0] == key]
             where = named[0].address if named else f"{shown}:{key}"
             diff = next(((w, g) for w, g in zip(want, got) if w != g), (want[-1:], got[-1:]))
-            raise DictionaryError(where, named[0].text if named else "",
-                                  f"would not read back exactly from {shown} (meant {diff[0]!r}, read back "
-                                  f"{diff[1]!r}); the file is left as it was")
+            raise DictionaryError(
+                where,
+                named[0].text if named else "",
+                f"would not read back exactly from {shown} (meant {diff[0]!r}, read back "
+                f"{diff[1]!r}); the file is left as it was",
+            )
 
 
 def _freeze_switches(node: Any) -> None:
@@ -482,8 +526,12 @@ def _clone_ignore(folder: str, names: list[str]) -> list[str]:
     out = []
     for n in names:
         p = top / n
-        if (p.is_dir() and _is_time(n) and float(n) != 0.0 and top.joinpath("system").is_dir()) \
-                or n.startswith(("log.", "processor")) or n in _RUN_OUTPUTS or n.endswith(".foam"):
+        if (
+            (p.is_dir() and _is_time(n) and float(n) != 0.0 and top.joinpath("system").is_dir())
+            or n.startswith(("log.", "processor"))
+            or n in _RUN_OUTPUTS
+            or n.endswith(".foam")
+        ):
             out.append(n)
     return out
 

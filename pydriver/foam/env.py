@@ -45,8 +45,9 @@ def program(name: str) -> str:
         return str(own)
     found = shutil.which(name, path="/usr/bin:/bin")
     if found is None:
-        raise FoamNotBuilt(f"OpenFOAM program '{name}' not found in {APPBIN} or /usr/bin: "
-                           f"run `python3 -m pydriver setup`")
+        raise FoamNotBuilt(
+            f"OpenFOAM program '{name}' not found in {APPBIN} or /usr/bin: run `python3 -m pydriver setup`"
+        )
     return found
 
 

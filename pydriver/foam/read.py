@@ -15,10 +15,10 @@ import numpy as np
 @dataclass
 class Fields:
     time: float
-    centres: np.ndarray           # (n, 3) cell centres, m
+    centres: np.ndarray  # (n, 3) cell centres, m
     alpha: np.ndarray
     Theta: np.ndarray
-    U: np.ndarray | None          # (n, 3) or None
+    U: np.ndarray | None  # (n, 3) or None
     p: np.ndarray | None
 
 
@@ -72,8 +72,9 @@ def latest_time(case: str | Path) -> str:
     return max(times)[1]
 
 
-def read_cell_fields(case: str | Path, names: tuple[str, ...] | None = None
-                     ) -> tuple[float, np.ndarray, dict[str, np.ndarray]]:
+def read_cell_fields(
+    case: str | Path, names: tuple[str, ...] | None = None
+) -> tuple[float, np.ndarray, dict[str, np.ndarray]]:
     """The latest time, the cell centres and every cell field (or those in `names` that exist): geometry and
     fields from foamToVTK's VTU with meshio; a field's values are then taken at full precision from the
     ASCII time directory (foamToVTK writes float32) when both agree to float32 precision. Vector fields
@@ -89,7 +90,7 @@ def read_cell_fields(case: str | Path, names: tuple[str, ...] | None = None
     times = sorted((float(d.name), d.name) for d in Path(case).iterdir() if d.is_dir() and _is_time(d.name))
     time_name = times[-1][1] if times else None
     out: dict[str, np.ndarray] = {}
-    for name in (names if names is not None else tuple(data)):
+    for name in names if names is not None else tuple(data):
         vtu = data.get(name)
         if vtu is None or name == "cellID":
             continue
@@ -97,8 +98,11 @@ def read_cell_fields(case: str | Path, names: tuple[str, ...] | None = None
         vtu = vtu.ravel() if vtu.size == n else vtu.reshape(n, -1)  # scalars flat, vectors and tensors (n, k)
         exact = read_internal_field(case, time_name, name) if time_name else None
         if exact is not None and exact.size in (1, 3, vtu.size):
-            exact = np.broadcast_to(exact, vtu.shape).astype(float) if exact.size in (1, 3) and exact.size != vtu.size \
+            exact = (
+                np.broadcast_to(exact, vtu.shape).astype(float)
+                if exact.size in (1, 3) and exact.size != vtu.size
                 else exact.reshape(vtu.shape)
+            )
             scale = max(float(np.max(np.abs(vtu))), 1e-300)
             if np.max(np.abs(exact - vtu)) <= 1e-6 * scale:
                 vtu = np.array(exact)
@@ -156,8 +160,10 @@ def read_status(case: str | Path) -> dict | None:
 
     status = json.loads(path.read_text())
     if status.get("solver") != "granularFoam" or status.get("format") != STATUS_FORMAT:
-        raise ValueError(f"{path}: format {status.get('format')!r} of {status.get('solver')!r}, this driver reads "
-                         f"granularFoam's format {STATUS_FORMAT}: rerun `python3 -m pydriver setup`")
+        raise ValueError(
+            f"{path}: format {status.get('format')!r} of {status.get('solver')!r}, this driver reads "
+            f"granularFoam's format {STATUS_FORMAT}: rerun `python3 -m pydriver setup`"
+        )
     return status
 
 

@@ -57,7 +57,7 @@ def _summary(text: str, returncode: int | None = None) -> str:
     for i, line in enumerate(lines):
         if "FOAM FATAL" in line:
             words: list[str] = []
-            for follow in lines[i + 1:i + 30]:
+            for follow in lines[i + 1 : i + 30]:
                 s = follow.strip()
                 if s.startswith(("From function", "From ", "FOAM exiting", "FOAM aborting")):
                     break
@@ -73,8 +73,12 @@ def _summary(text: str, returncode: int | None = None) -> str:
         import signal
 
         name = signal.Signals(-returncode).name
-        what = {"SIGFPE": "floating-point exception", "SIGSEGV": "segmentation fault",
-                "SIGKILL": "killed", "SIGXFSZ": "file size limit exceeded"}.get(name, "signal")
+        what = {
+            "SIGFPE": "floating-point exception",
+            "SIGSEGV": "segmentation fault",
+            "SIGKILL": "killed",
+            "SIGXFSZ": "file size limit exceeded",
+        }.get(name, "signal")
         return f"crashed with {name} ({what}){where}"
     if any("sigFpe" in ln or "Floating point exception" in ln for ln in lines):
         return f"crashed with a floating-point exception (sigFpe){where}"
@@ -92,10 +96,10 @@ def _float(text: str) -> float:
 @dataclass
 class RunResult:
     case: Path
-    steady: bool | None        # None: the case has no steady-state control (cooling), or a stock solver ran
-    wall_s: float              # wall time of the solver alone
-    total_s: float             # wall time of every program together
-    message: str               # the solver's STEADY / NOT STEADY line, or ""
+    steady: bool | None  # None: the case has no steady-state control (cooling), or a stock solver ran
+    wall_s: float  # wall time of the solver alone
+    total_s: float  # wall time of every program together
+    message: str  # the solver's STEADY / NOT STEADY line, or ""
     log: Path
     status: dict | None = None  # granularFoam's status file (read.read_status); None for other solvers
 
@@ -107,12 +111,20 @@ def _tail(log: Path, n: int = 25) -> str:
     # OpenFOAM's FATAL ERROR block is what a user needs: show it whole when present
     for i, line in enumerate(lines):
         if "FOAM FATAL" in line:
-            return "\n".join(lines[i:i + 20])
+            return "\n".join(lines[i : i + 20])
     return "\n".join(lines[-n:])
 
 
-def _run(cmd: list[str], case: Path, log_name: str, env: dict[str, str], progress=None,
-         end_time: float | None = None, time_limit: float | None = None, kill_after: float | None = None) -> float:
+def _run(
+    cmd: list[str],
+    case: Path,
+    log_name: str,
+    env: dict[str, str],
+    progress=None,
+    end_time: float | None = None,
+    time_limit: float | None = None,
+    kill_after: float | None = None,
+) -> float:
     """Run one program into its log; `time_limit`: its wall-time budget (a program killed past it is reported as
     stopped at it), `kill_after`: when it is killed (default: at the budget; granularFoam stops by itself at
     its -wallBudget, so it is killed only later, if a step hangs)."""
@@ -120,8 +132,9 @@ def _run(cmd: list[str], case: Path, log_name: str, env: dict[str, str], progres
     env = {**env, "PWD": str(case)}  # OpenFOAM compares PWD with its cwd and warns at every path lookup
     start = time.perf_counter()
     with open(log, "w") as out:
-        proc = subprocess.Popen(cmd, cwd=case, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
-                                text=True, bufsize=1)
+        proc = subprocess.Popen(
+            cmd, cwd=case, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, bufsize=1
+        )
         assert proc.stdout is not None
         # every run has a wall-time budget: past it the program is stopped and the case reported as such
         timer = threading.Timer(kill_after or time_limit, proc.kill) if time_limit else None
@@ -175,21 +188,31 @@ def _status_after(case: Path, program: str, log: Path, rc_ok: bool) -> dict | No
     except ValueError as exc:
         raise StaleBuild(f"{program}: {exc}") from None
     if status is None and rc_ok:
-        raise StaleBuild(f"{program} wrote no {foam_read.STATUS} in {case} (log: {log}): the solver was built "
-                         f"before its status file; rerun `python3 -m pydriver setup`")
+        raise StaleBuild(
+            f"{program} wrote no {foam_read.STATUS} in {case} (log: {log}): the solver was built "
+            f"before its status file; rerun `python3 -m pydriver setup`"
+        )
     return status
 
 
-def run_case(case: str | Path, processes: int = 1, vtk: bool = True, sample: bool = False,
-             end_time: float | None = None, show_progress: bool | None = None,
-             time_limit: float | None = None, solver: str | None = None) -> RunResult:
+def run_case(
+    case: str | Path,
+    processes: int = 1,
+    vtk: bool = True,
+    sample: bool = False,
+    end_time: float | None = None,
+    show_progress: bool | None = None,
+    time_limit: float | None = None,
+    solver: str | None = None,
+) -> RunResult:
     """Mesh (when the case has a blockMeshDict), solve and post-process `case`; `solver` defaults to granularFoam
     (a case folder's own controlDict `application`, e.g. Debian's twoPhaseEulerFoam, for `run --existing`)."""
     case = Path(case).resolve()
     missing = foam_env.missing_build()
     if missing:
-        raise foam_env.FoamNotBuilt(f"the project's OpenFOAM build is missing ({missing}): "
-                                    f"run `python3 -m pydriver setup`")
+        raise foam_env.FoamNotBuilt(
+            f"the project's OpenFOAM build is missing ({missing}): run `python3 -m pydriver setup`"
+        )
     env = foam_env.run_environment()
     t0 = time.perf_counter()
     if (case / "system" / "blockMeshDict").is_file() or (case / "constant" / "polyMesh" / "blockMeshDict").is_file():
@@ -219,6 +242,7 @@ def run_case(case: str | Path, processes: int = 1, vtk: bool = True, sample: boo
 
         def progress(fraction: float, residual: float) -> None:
             bar.update(task, completed=min(fraction, 1.0), description=f"{name} residual {residual:.2e}")
+
     log = case / f"log.{name}"
     status = None
     program = name if processes <= 1 else f"mpirun {name}"
@@ -227,18 +251,39 @@ def run_case(case: str | Path, processes: int = 1, vtk: bool = True, sample: boo
             _run([foam_env.program("decomposePar"), "-force"], case, "log.decomposePar", env)
         try:
             if processes > 1:
-                wall = _run(["mpirun", "-np", str(processes), "--allow-run-as-root", "--oversubscribe",
-                             solver, "-parallel", *extra], case, log.name, env, progress, end_time, time_limit,
-                            kill_after)
+                wall = _run(
+                    [
+                        "mpirun",
+                        "-np",
+                        str(processes),
+                        "--allow-run-as-root",
+                        "--oversubscribe",
+                        solver,
+                        "-parallel",
+                        *extra,
+                    ],
+                    case,
+                    log.name,
+                    env,
+                    progress,
+                    end_time,
+                    time_limit,
+                    kill_after,
+                )
             else:
                 wall = _run([solver, *extra], case, log.name, env, progress, end_time, time_limit, kill_after)
         except FoamRunError as exc:
             if ours:
                 exc.status = _status_after(case, program, log, rc_ok=False)
                 if exc.status is None:
-                    raise FoamRunError(exc.program, exc.log, exc.tail, f"{exc.summary}; it wrote no "
-                                       f"postProcessing/granularFoam/status.json (it stopped before its start, "
-                                       f"or was built before that file: then rerun `python3 -m pydriver setup`)") from None
+                    raise FoamRunError(
+                        exc.program,
+                        exc.log,
+                        exc.tail,
+                        f"{exc.summary}; it wrote no "
+                        f"postProcessing/granularFoam/status.json (it stopped before its start, "
+                        f"or was built before that file: then rerun `python3 -m pydriver setup`)",
+                    ) from None
             raise
         if ours:
             status = _status_after(case, program, log, rc_ok=True)
@@ -252,7 +297,12 @@ def run_case(case: str | Path, processes: int = 1, vtk: bool = True, sample: boo
     if vtk:
         _run([foam_env.program("foamToVTK"), "-latestTime"], case, "log.foamToVTK", env)
     if sample:
-        _run([foam_env.program("postProcess"), "-dict", "system/sample", "-fields", "(alpha U Theta)", "-latestTime"], case, "log.sample", env)
+        _run(
+            [foam_env.program("postProcess"), "-dict", "system/sample", "-fields", "(alpha U Theta)", "-latestTime"],
+            case,
+            "log.sample",
+            env,
+        )
     (case / f"{case.name}.foam").touch()
     steady = status["steady"] if status else None
     message = status["message"] if status else ""

@@ -30,15 +30,17 @@ SCENES = ("simple-shear", "plane-shear", "cooling")
 MODELS = ("kt", "mkt", "ekt")
 
 #: FoamNumerics' fields each scene's case takes (the others do not apply to it)
-NUMERICS_KEYS = {"simple-shear": ("end_time", "processes", "max_wall_s"),
-                 "cooling": ("end_time", "processes", "max_wall_s", "steps"),
-                 "plane-shear": ("cells", "deltaT", "tolerance", "processes", "end_time", "max_wall_s",
-                                 "coarse_start")}
+NUMERICS_KEYS = {
+    "simple-shear": ("end_time", "processes", "max_wall_s"),
+    "cooling": ("end_time", "processes", "max_wall_s", "steps"),
+    "plane-shear": ("cells", "deltaT", "tolerance", "processes", "end_time", "max_wall_s", "coarse_start"),
+}
 #: ContinuumModel's fields each scene's case takes (the wall model only between walls; the model is --model)
-MODEL_KEYS = {"simple-shear": ("g0_form", "mu_form", "k_form", "ekt_form"),
-              "cooling": ("g0_form", "mu_form", "k_form", "ekt_form"),
-              "plane-shear": ("g0_form", "mu_form", "k_form", "ekt_form", "specularity", "e_wall", "wall_form",
-                              "flux_form")}
+MODEL_KEYS = {
+    "simple-shear": ("g0_form", "mu_form", "k_form", "ekt_form"),
+    "cooling": ("g0_form", "mu_form", "k_form", "ekt_form"),
+    "plane-shear": ("g0_form", "mu_form", "k_form", "ekt_form", "specularity", "e_wall", "wall_form", "flux_form"),
+}
 #: granularFoam's start of the steady scenes where `pydriver run` is not given T0, in (gammadot d)^2: the scene
 #: model's CONTINUUM_START (a pseudo-time iteration's scale-free initial guess; the steady state does not depend
 #: on it; Scene.starts() says every engine's start). A given T0, and a scene's case_parameters, start at its T0.
@@ -51,8 +53,11 @@ def keys(scene: str) -> dict[str, Spec]:
     if scene not in SCENES:
         raise ParameterError("scene", scene, "one of " + ", ".join(SCENES))
     model, numerics = scene_model.specs(ContinuumModel), scene_model.specs(FoamNumerics)
-    return {**scene_model.specs(scene_model.SCENES[scene]), **{k: model[k] for k in MODEL_KEYS[scene]},
-            **{k: numerics[k] for k in NUMERICS_KEYS[scene]}}
+    return {
+        **scene_model.specs(scene_model.SCENES[scene]),
+        **{k: model[k] for k in MODEL_KEYS[scene]},
+        **{k: numerics[k] for k in NUMERICS_KEYS[scene]},
+    }
 
 
 def _unknown(scene: str, key: str, value: object) -> ParameterError:
@@ -91,7 +96,9 @@ def parse_sets(scene: str, sets: list[str]) -> dict[str, object]:
     return out
 
 
-def scene_objects(scene: str, model: str, given: dict[str, object]):
+def scene_objects(
+    scene: str, model: str, given: dict[str, object]
+) -> tuple[scene_model._Scene, ContinuumModel, FoamNumerics]:
     """(scene, ContinuumModel, FoamNumerics) of a dictionary of `pydriver run --set` keys, each validated once."""
     if scene not in SCENES:
         raise ParameterError("scene", scene, "one of " + ", ".join(SCENES))
@@ -108,8 +115,11 @@ def scene_objects(scene: str, model: str, given: dict[str, object]):
             parts[2][key] = value
         else:
             raise _unknown(scene, key, value)
-    return (scene_model.SCENES[scene].from_dict(parts[0]), ContinuumModel(model=model, **parts[1]),
-            FoamNumerics(**parts[2]))
+    return (
+        scene_model.SCENES[scene].from_dict(parts[0]),
+        ContinuumModel(model=model, **parts[1]),
+        FoamNumerics(**parts[2]),
+    )
 
 
 def resolve(scene: str, model: str, given: dict[str, object]) -> dict[str, object]:
@@ -125,8 +135,13 @@ def resolve_objects(s, m: ContinuumModel, f: FoamNumerics, given: dict[str, obje
     T0 in `given`: the scene's T0 is the start; else granularFoam's start T_START of a steady scene. A
     refusal of what granularFoam cannot run names the keys of `given` (ParameterError)."""
     scene = s.NAME
-    return _build(s, m, f, t_start=None if "T0" in given or scene not in T_START else T_START[scene],
-                  named=(", ".join(sorted(given)) or "defaults", _shown(given)))
+    return _build(
+        s,
+        m,
+        f,
+        t_start=None if "T0" in given or scene not in T_START else T_START[scene],
+        named=(", ".join(sorted(given)) or "defaults", _shown(given)),
+    )
 
 
 def case_parameters(scene, model: ContinuumModel, numerics: FoamNumerics) -> dict[str, object]:
@@ -137,9 +152,17 @@ def case_parameters(scene, model: ContinuumModel, numerics: FoamNumerics) -> dic
     wall particles (PlaneShearScene's wall_count default), else by phi_mean = scene.mean_phi. ParameterError
     by name for what granularFoam cannot run (mu > 0) and for numerics that do not fit the scene (deltaT,
     processes, steps)."""
-    changed = [k for k, v in {**scene.to_dict(), **numerics.to_dict()}.items()
-               if v is not None and (k in scene_model.specs(scene) and v != scene_model.specs(scene)[k].default
-                                     or k in scene_model.specs(numerics) and v != scene_model.specs(numerics)[k].default)]
+    changed = [
+        k
+        for k, v in {**scene.to_dict(), **numerics.to_dict()}.items()
+        if v is not None
+        and (
+            k in scene_model.specs(scene)
+            and v != scene_model.specs(scene)[k].default
+            or k in scene_model.specs(numerics)
+            and v != scene_model.specs(numerics)[k].default
+        )
+    ]
     return _build(scene, model, numerics, t_start=None, named=(", ".join(changed) or "defaults", None))
 
 
@@ -157,8 +180,10 @@ def _build(s, m: ContinuumModel, f: FoamNumerics, t_start: float | None, named: 
         raise ParameterError(*named, f"values whose derived quantities are finite numbers ({exc})") from None
     derived = sorted(k for k, v in p.items() if isinstance(v, float) and not math.isfinite(v))
     if derived:
-        raise ParameterError(*named, f"values whose derived quantities are finite numbers "
-                                     f"({', '.join(f'{k} = {p[k]}' for k in derived)})")
+        raise ParameterError(
+            *named,
+            f"values whose derived quantities are finite numbers ({', '.join(f'{k} = {p[k]}' for k in derived)})",
+        )
     return p
 
 
@@ -166,7 +191,7 @@ def _parameters(s, m: ContinuumModel, f: FoamNumerics, t_start: float | None) ->
     scene, model = s.NAME, m.model
     if s.mu != 0.0:
         raise ParameterError("mu", s.mu, "0 for granularFoam (frictionless kinetic theory; the DEM takes mu)")
-    p: dict[str, object] = {"e": s.e, "d": s.d, "rho": s.rho}
+    p: dict[str, Any] = {"e": s.e, "d": s.d, "rho": s.rho}  # floats, ints and words, by key
     if scene == "simple-shear":
         p.update(phi=s.phi, gammadot=s.gammadot)
     elif scene == "cooling":
@@ -211,9 +236,13 @@ def _parameters(s, m: ContinuumModel, f: FoamNumerics, t_start: float | None) ->
         p.setdefault("end_time", 100.0 * t_e0)
         # time-accurate: a step longer than the initial collision time overshoots T below zero (refused)
         if p["end_time"] / int(p["steps"]) > t_e0:
-            raise ParameterError("steps", p["steps"], f">= end_time/t_E0 = {math.ceil(p['end_time'] / t_e0)} "
-                                                      f"(a time step of at most one initial collision time "
-                                                      f"t_E0 = {t_e0:.3g} s)")
+            raise ParameterError(
+                "steps",
+                p["steps"],
+                f">= end_time/t_E0 = {math.ceil(p['end_time'] / t_e0)} "
+                f"(a time step of at most one initial collision time "
+                f"t_E0 = {t_e0:.3g} s)",
+            )
     if scene == "plane-shear":
         # pseudo-time in shear times 1/gammadot, so that fast and slow walls take the same number of steps
         p.setdefault("deltaT", 20.0 / p["gammadot"])
@@ -227,6 +256,7 @@ def _parameters(s, m: ContinuumModel, f: FoamNumerics, t_start: float | None) ->
     if p["processes"] > 1 and scene != "plane-shear":
         raise ParameterError("processes", p["processes"], "1 for the one-cell scenes (parallel is for plane-shear)")
     if scene == "plane-shear" and p["processes"] > int(p["cells"]):
-        raise ParameterError("processes", p["processes"], f"at most cells = {int(p['cells'])} (each subdomain "
-                                                          f"needs a cell)")
+        raise ParameterError(
+            "processes", p["processes"], f"at most cells = {int(p['cells'])} (each subdomain needs a cell)"
+        )
     return p

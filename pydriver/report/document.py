@@ -6,9 +6,9 @@ are decided by the numbers here, never written in advance.
 
 from __future__ import annotations
 
-import math
+from collections.abc import Callable
 from pathlib import Path
-from typing import Any, Callable
+from typing import Any
 
 from pydriver.report import readings
 from pydriver.report.stability_table import summary_markdown
@@ -26,15 +26,35 @@ def _shear_reading(errors: list[dict]) -> str:
     by_case: dict[str, dict[str, Any]] = {}
     for r in errors:
         if r["scene"] == "simple-shear":
-            entry = by_case.setdefault(r["case"], {"e": r["e"], "phi": r["phi"], "stat": r["reference_stat_error"],
-                                                   "steady": r.get("reference_steady", True),
-                                                   "drift": r.get("reference_drift")})
+            entry = by_case.setdefault(
+                r["case"],
+                {
+                    "e": r["e"],
+                    "phi": r["phi"],
+                    "stat": r["reference_stat_error"],
+                    "steady": r.get("reference_steady", True),
+                    "drift": r.get("reference_drift"),
+                },
+            )
             entry[r["model"]] = r.get("deviation")  # signed (readings.closer); None: no steady state
             if r.get("deviation") is None and not r.get("runaway", True):
                 entry.setdefault("failed", []).append(r["model"])
-    return readings.shear_verdicts([readings.ShearPoint(v["e"], v["phi"], v.get("kt"), v.get("mkt"), v.get("ekt"),
-                                                        v["stat"], v["steady"], v["drift"], tuple(v.get("failed", ())))
-                                    for v in by_case.values()])
+    return readings.shear_verdicts(
+        [
+            readings.ShearPoint(
+                v["e"],
+                v["phi"],
+                v.get("kt"),
+                v.get("mkt"),
+                v.get("ekt"),
+                v["stat"],
+                v["steady"],
+                v["drift"],
+                tuple(v.get("failed", ())),
+            )
+            for v in by_case.values()
+        ]
+    )
 
 
 def _dilute_reading(shear_dem: list[dict]) -> str:
@@ -50,15 +70,20 @@ def _regime_reading(shear_dem: list[dict]) -> str:
     for r in shear_dem:
         if r["status"] == "done" and r["outputs"].get("tc_ratio") is not None:  # null: no contact ended
             o = r["outputs"]
-            points.setdefault(r["params"]["e"], []).append((r["params"]["phi"], o["tc_ratio"], o.get("elastic_fraction")))
+            points.setdefault(r["params"]["e"], []).append(
+                (r["params"]["phi"], o["tc_ratio"], o.get("elastic_fraction"))
+            )
     return readings.regime_reading(points)
 
 
 def _plane_reading(findings: dict[str, Any], plane_dem: dict, fmt: Callable) -> str:
-    lines = ["| e | source | phi_core | T_core (m^2/s^2) | wall slip (m/s) | L2 error T | L2 error u | L2 error phi |",
-             "|---|---|---|---|---|---|---|---|"]
-    errors = {(r["case"], r["model"], r["quantity"]): r["error"] for r in findings["errors"]
-              if r["scene"] == "plane-shear"}
+    lines = [
+        "| e | source | phi_core | T_core (m^2/s^2) | wall slip (m/s) | L2 error T | L2 error u | L2 error phi |",
+        "|---|---|---|---|---|---|---|---|",
+    ]
+    errors = {
+        (r["case"], r["model"], r["quantity"]): r["error"] for r in findings["errors"] if r["scene"] == "plane-shear"
+    }
     for e, profs in findings["profiles"].items():
         for model in ("dem", "kt", "mkt", "ekt"):
             if model not in profs:
@@ -66,9 +91,11 @@ def _plane_reading(findings: dict[str, Any], plane_dem: dict, fmt: Callable) -> 
             core = findings["cores"][(e, model)]
             slip = findings["slips"][e][model]
             c = f"e={e:g}"
-            lines.append(f"| {e:g} | {model.upper()} | {fmt(core.phi)} | {fmt(core.T)} | "
-                         f"{fmt(slip)} | {fmt(errors.get((c, model, 'T')))} | {fmt(errors.get((c, model, 'u')))} | "
-                         f"{fmt(errors.get((c, model, 'phi')))} |")
+            lines.append(
+                f"| {e:g} | {model.upper()} | {fmt(core.phi)} | {fmt(core.T)} | "
+                f"{fmt(slip)} | {fmt(errors.get((c, model, 'T')))} | {fmt(errors.get((c, model, 'u')))} | "
+                f"{fmt(errors.get((c, model, 'phi')))} |"
+            )
     claims = []
     for e, paper_phi in PAPER_CORE_PHI.items():
         if e not in findings["profiles"]:
@@ -77,25 +104,40 @@ def _plane_reading(findings: dict[str, Any], plane_dem: dict, fmt: Callable) -> 
         models = {m: c for (ee, m), c in findings["cores"].items() if ee == e and m != "dem"}
         claims.append("- " + readings.core_phi_reading(e, paper_phi, dem))
         claims.append("  " + readings.core_temperature_reading(e, dem, models))
-    psi = "; ".join(f"e = {e:g}: Psi = {fmt(v['psi'])} (DEM slip {fmt(v.get('dem_slip'))} m/s; {v['note']})"
-                    for e, v in findings["psi"].items())
-    steady = "; ".join(f"e = {e:g}: {'steady' if r['status'] == 'done' and r['outputs'].get('steady') else 'NOT steady by its test'}"
-                       for e, r in plane_dem.items())
-    air = "; ".join(f"e = {e:g}: {r['outputs'].get('gas_message', 'not judged')}" for e, r in plane_dem.items()
-                    if r["status"] == "done")
+    psi = "; ".join(
+        f"e = {e:g}: Psi = {fmt(v['psi'])} (DEM slip {fmt(v.get('dem_slip'))} m/s; {v['note']})"
+        for e, v in findings["psi"].items()
+    )
+    steady = "; ".join(
+        f"e = {e:g}: {'steady' if r['status'] == 'done' and r['outputs'].get('steady') else 'NOT steady by its test'}"
+        for e, r in plane_dem.items()
+    )
+    air = "; ".join(
+        f"e = {e:g}: {r['outputs'].get('gas_message', 'not judged')}"
+        for e, r in plane_dem.items()
+        if r["status"] == "done"
+    )
     claims.append(f"\nIs the scene dry granular flow? {air or 'no DEM run to judge it at'}.")
-    return ("\n".join(lines) + "\n\n" + "\n".join(claims) + f"\n\nSpecularity fitted to the DEM slip with the "
-            f"steady MKT solution (pydriver.theory.specularity.fit_specularity), then used for every model: {psi}. "
-            f"DEM steady-state test at the end of the run: {steady}.")
+    return (
+        "\n".join(lines) + "\n\n" + "\n".join(claims) + f"\n\nSpecularity fitted to the DEM slip with the "
+        f"steady MKT solution (pydriver.theory.specularity.fit_specularity), then used for every model: {psi}. "
+        f"DEM steady-state test at the end of the run: {steady}."
+    )
 
 
 def _density_reading(density: dict[tuple[float, str], dict[str, Any]], fmt: Callable) -> str:
     if not density:
-        return ("Other mean solid fractions and walls: not run at these sizes (the full reproduction runs phi_mean "
-                "0.19 and 0.35, and the square wall).")
-    lines = ["Plane shear at other mean solid fractions and on other wall lattices (e = 0.9; Psi fitted to each "
-             "DEM slip, so per wall):", "",
-             "| phi_mean | wall | source | phi_core | T_core (m^2/s^2) |", "|---|---|---|---|---|"]
+        return (
+            "Other mean solid fractions and walls: not run at these sizes (the full reproduction runs phi_mean "
+            "0.19 and 0.35, and the square wall)."
+        )
+    lines = [
+        "Plane shear at other mean solid fractions and on other wall lattices (e = 0.9; Psi fitted to each "
+        "DEM slip, so per wall):",
+        "",
+        "| phi_mean | wall | source | phi_core | T_core (m^2/s^2) |",
+        "|---|---|---|---|---|",
+    ]
     claims = []
     for (phi_mean, wall), d in sorted(density.items()):
         for model in ("dem", "kt", "mkt", "ekt"):
@@ -104,8 +146,10 @@ def _density_reading(density: dict[tuple[float, str], dict[str, Any]], fmt: Call
                 lines.append(f"| {phi_mean:g} | {wall} | {model.upper()} | {fmt(c.phi)} | {fmt(c.T)} |")
         models = {m: c for m, c in d["cores"].items() if m != "dem"}
         steady = "steady" if d["steady"] else "NOT steady by its test"
-        claims.append(f"- phi_mean = {phi_mean:g}, {wall} wall (DEM {steady}; Psi = {fmt(d['psi']['psi'])}, "
-                      f"{d['psi']['note']}): " + readings.core_temperature_reading(0.9, d["cores"].get("dem"), models))
+        claims.append(
+            f"- phi_mean = {phi_mean:g}, {wall} wall (DEM {steady}; Psi = {fmt(d['psi']['psi'])}, "
+            f"{d['psi']['note']}): " + readings.core_temperature_reading(0.9, d["cores"].get("dem"), models)
+        )
     return "\n".join(lines) + "\n\n" + "\n".join(claims)
 
 
@@ -113,52 +157,71 @@ def shear_point_table(rows: list[dict], fmt: Callable) -> str:
     """The DEM's simple-shear points beside KT, MKT and EKT (T* = T/(gammadot d)^2)."""
     if not rows:
         return "No DEM simple-shear point finished."
-    lines = ["| e | phi | DEM T* | +- | steady | KT | MKT | EKT | t'/t_DEM | elastic share |",
-             "|---|---|---|---|---|---|---|---|---|---|"]
+    lines = [
+        "| e | phi | DEM T* | +- | steady | KT | MKT | EKT | t'/t_DEM | elastic share |",
+        "|---|---|---|---|---|---|---|---|---|---|",
+    ]
     for r in rows:
         kt, mkt, ekt = (fmt(r[m], ".4g") for m in ("kt", "mkt", "ekt"))
-        lines.append(f"| {r['e']:g} | {r['phi']:g} | {fmt(r['T_star'], '.4g')} | {fmt(r['T_star_err'], '.2g')} | "
-                     f"{'yes' if r['steady'] else 'no'} | {kt} | {mkt} | {ekt} | "
-                     f"{fmt(r['tc_ratio'], '.3f')} | {fmt(r['elastic_fraction'], '.3f')} |")
+        lines.append(
+            f"| {r['e']:g} | {r['phi']:g} | {fmt(r['T_star'], '.4g')} | {fmt(r['T_star_err'], '.2g')} | "
+            f"{'yes' if r['steady'] else 'no'} | {kt} | {mkt} | {ekt} | "
+            f"{fmt(r['tc_ratio'], '.3f')} | {fmt(r['elastic_fraction'], '.3f')} |"
+        )
     steady = sum(r["steady"] for r in rows)
-    return (f"{steady} of the {len(rows)} DEM points pass their steady test; \"no\" means not shown steady "
-            f"at this run length.\n\n" + "\n".join(lines))
+    return (
+        f'{steady} of the {len(rows)} DEM points pass their steady test; "no" means not shown steady '
+        f"at this run length.\n\n" + "\n".join(lines)
+    )
 
 
 def _error_table(errors: list[dict], fmt: Callable) -> str:
-    lines = ["| scene | case | model | quantity | error | model wall s | reference | reference wall s | note |",
-             "|---|---|---|---|---|---|---|---|---|"]
+    lines = [
+        "| scene | case | model | quantity | error | model wall s | reference | reference wall s | note |",
+        "|---|---|---|---|---|---|---|---|---|",
+    ]
     for r in errors:
-        lines.append(f"| {r['scene']} | {r['case']} | {r['model']} | {r['quantity']} | {fmt(r['error'])} | "
-                     f"{fmt(r['model_wall_s'])} | {r['reference']} | {fmt(r['reference_wall_s'])} | {r['note']} |")
+        lines.append(
+            f"| {r['scene']} | {r['case']} | {r['model']} | {r['quantity']} | {fmt(r['error'])} | "
+            f"{fmt(r['model_wall_s'])} | {r['reference']} | {fmt(r['reference_wall_s'])} | {r['note']} |"
+        )
     return "\n".join(lines)
 
 
 def _validity_table(rows: list[dict], fmt: Callable) -> str:
-    lines = ["| e | phi | DEM T* | KT T* | t_c/t_DEM matching the DEM | range from the DEM's error | note |",
-             "|---|---|---|---|---|---|---|"]
+    lines = [
+        "| e | phi | DEM T* | KT T* | t_c/t_DEM matching the DEM | range from the DEM's error | note |",
+        "|---|---|---|---|---|---|---|",
+    ]
     for r in sorted(rows, key=lambda r: (r["e"], r["phi"])):
-        lines.append(f"| {r['e']:g} | {r['phi']:g} | {fmt(r['T_star'])} +- {fmt(r['T_star_err'])} | "
-                     f"{fmt(r['T_star_kt'])} | {fmt(r['ratio'])} | {fmt(r['ratio_low'])} - {fmt(r['ratio_high'])} | "
-                     f"{r['note']} |")
+        lines.append(
+            f"| {r['e']:g} | {r['phi']:g} | {fmt(r['T_star'])} +- {fmt(r['T_star_err'])} | "
+            f"{fmt(r['T_star_kt'])} | {fmt(r['ratio'])} | {fmt(r['ratio_low'])} - {fmt(r['ratio_high'])} | "
+            f"{r['note']} |"
+        )
     return "\n".join(lines)
 
 
 def _tradeoff_table(rows: list[dict], fmt: Callable) -> str:
-    lines = ["| scene | case | model | error against the DEM | model wall s | DEM wall s for the same error |",
-             "|---|---|---|---|---|---|"]
+    lines = [
+        "| scene | case | model | error against the DEM | model wall s | DEM wall s for the same error |",
+        "|---|---|---|---|---|---|",
+    ]
     for r in rows:
         dem = fmt(r["dem_wall_s_same_error"]) + (" (extrapolated)" if r["extrapolated"] else "")
-        lines.append(f"| {r['scene']} | {r['case']} | {r['model'].upper()} | {fmt(r['error'])} | "
-                     f"{fmt(r['wall_s'])} | {dem} |")
+        lines.append(
+            f"| {r['scene']} | {r['case']} | {r['model'].upper()} | {fmt(r['error'])} | {fmt(r['wall_s'])} | {dem} |"
+        )
     return "\n".join(lines)
 
 
 def _size_note(name: str) -> str:
     if name.startswith("full"):
         return "These are the paper's sizes; docs/results.md keeps the dated verdicts of such a run."
-    return ("These sizes are smaller than the paper's (fewer particles, shorter runs): every verdict below is "
-            "indicative. The verdicts at the paper's sizes are in docs/results.md.")
+    return (
+        "These sizes are smaller than the paper's (fewer particles, shorter runs): every verdict below is "
+        "indicative. The verdicts at the paper's sizes are in docs/results.md."
+    )
 
 
 def _failures(failed: list[str]) -> str:
@@ -169,22 +232,45 @@ def _failures(failed: list[str]) -> str:
 
 def _stability_section(rows: list[dict]) -> str:
     errors = [r for r in rows if r["outcome"] == "error"]
-    verdict = ("No case ended in an error (NaN, crash or unexplained failure)." if not errors else
-               f"{len(errors)} case(s) ended in an error: " + "; ".join(f"{r['label']} ({r['model']})" for r in errors))
-    return (f"Every corner of parameter space below ran with a budget and got one outcome: converged (with its "
-            f"final residual and the independent answer beside it: the closures for the homogeneous scenes, "
-            f"scipy's solve_bvp for plane shear), no steady state (with the theory's verdict), or refused (with "
-            f"the reason). {verdict} Table: stability/stability.csv.\n\n" + summary_markdown(rows))
+    verdict = (
+        "No case ended in an error (NaN, crash or unexplained failure)."
+        if not errors
+        else f"{len(errors)} case(s) ended in an error: " + "; ".join(f"{r['label']} ({r['model']})" for r in errors)
+    )
+    return (
+        f"Every corner of parameter space below ran with a budget and got one outcome: converged (with its "
+        f"final residual and the independent answer beside it: the closures for the homogeneous scenes, "
+        f"scipy's solve_bvp for plane shear), no steady state (with the theory's verdict), or refused (with "
+        f"the reason). {verdict} Table: stability/stability.csv.\n\n" + summary_markdown(rows)
+    )
 
 
-def build_report(out: Path, sizes: Any, versions: str, figs: dict[str, Any], findings: dict[str, Any],
-                 shear_dem: list[dict], plane_dem: dict, plane_foam: dict, wall_s: float, fmt: Callable) -> str:
+def build_report(
+    out: Path,
+    sizes: Any,
+    versions: str,
+    figs: dict[str, Any],
+    findings: dict[str, Any],
+    shear_dem: list[dict],
+    plane_dem: dict,
+    plane_foam: dict,
+    wall_s: float,
+    fmt: Callable,
+) -> str:
     thresholds = "\n".join(f"| {e:g} | {k:.3g} |" for e, k in findings["thresholds"])
     fig1 = figs["fig1"]
-    foam_case = next((r["outputs"]["case"] for recs in plane_foam.values() for r in recs
-                      if r["status"] == "done" and r["model"] == "mkt"), None)
-    dem_pvd = next((str(Path(r["outputs"]["out"]) / "particles.pvd") for r in plane_dem.values()
-                    if r["status"] == "done"), None)
+    foam_case = next(
+        (
+            r["outputs"]["case"]
+            for recs in plane_foam.values()
+            for r in recs
+            if r["status"] == "done" and r["model"] == "mkt"
+        ),
+        None,
+    )
+    dem_pvd = next(
+        (str(Path(r["outputs"]["out"]) / "particles.pvd") for r in plane_dem.values() if r["status"] == "done"), None
+    )
     return f"""# Modified kinetic theory: reproduction of the paper's comparisons
 
 Paper: Physics of Fluids 29, 043302 (2017). Model as implemented: docs/model.md.

@@ -103,16 +103,28 @@ BAR_TITLE = "Theta, granular temperature"
 BAR_UNIT = "(m^2/s^2)"
 
 
-def write_overlay_script(script: str | Path, foam_case: str | Path, particles_pvd: str | Path,
-                         screenshot: str | Path, size: tuple[int, int] = (1000, 700)) -> Path:
+def write_overlay_script(
+    script: str | Path,
+    foam_case: str | Path,
+    particles_pvd: str | Path,
+    screenshot: str | Path,
+    size: tuple[int, int] = (1000, 700),
+) -> Path:
     """Write the ParaView script for a case folder (its case.foam is created if missing) and a DEM PVD."""
     script, foam_case = Path(script), Path(foam_case)
     foam_file = foam_case / "case.foam" if foam_case.is_dir() else foam_case
     if not foam_file.exists():
         foam_file.touch()  # ParaView's OpenFOAM reader opens the case through an empty .foam file
-    text = _TEMPLATE.format(script_name=script.name, foam=str(foam_file.resolve()),
-                            pvd=str(Path(particles_pvd).resolve()), png=str(Path(screenshot).resolve()),
-                            width=size[0], height=size[1], bar_title=BAR_TITLE, bar_unit=BAR_UNIT)
+    text = _TEMPLATE.format(
+        script_name=script.name,
+        foam=str(foam_file.resolve()),
+        pvd=str(Path(particles_pvd).resolve()),
+        png=str(Path(screenshot).resolve()),
+        width=size[0],
+        height=size[1],
+        bar_title=BAR_TITLE,
+        bar_unit=BAR_UNIT,
+    )
     write_text_atomic(script, text)
     return script
 
@@ -122,8 +134,9 @@ def render(script: str | Path, timeout: float = 600.0) -> subprocess.CompletedPr
     probing OpenGL (vtkPVRenderingCapabilitiesInformation) before the script starts: one retry for that."""
     pvbatch, xvfb = shutil.which("pvbatch"), shutil.which("xvfb-run")
     if pvbatch is None or xvfb is None:
-        raise FileNotFoundError("ParaView's pvbatch or xvfb-run is missing: run `python3 -m pydriver setup "
-                                "--with-paraview`")
+        raise FileNotFoundError(
+            "ParaView's pvbatch or xvfb-run is missing: run `python3 -m pydriver setup --with-paraview`"
+        )
     for _attempt in range(2):
         run = subprocess.run([xvfb, "-a", pvbatch, str(script)], capture_output=True, text=True, timeout=timeout)
         probing_crash = run.returncode != 0 and "RenderingCapabilities" in (run.stdout + run.stderr)

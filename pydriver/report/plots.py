@@ -2,9 +2,7 @@
 
 from __future__ import annotations
 
-import csv
 import os
-import tempfile
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -15,8 +13,8 @@ matplotlib.use("Agg")  # no screen on the machines this runs on
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from pydriver.theory import closures  # noqa: E402
 from pydriver.atomic import write_csv_atomic  # noqa: E402,F401  (re-exported: plots.write_csv_atomic)
+from pydriver.theory import closures  # noqa: E402
 from pydriver.theory.homogeneous import simple_shear  # noqa: E402
 
 PAPER_RESTITUTIONS = (0.7, 0.8, 0.9, 0.95, 0.99)
@@ -37,8 +35,9 @@ def _save(fig: plt.Figure, path: Path) -> None:
     os.replace(tmp, path)
 
 
-def simple_shear_theory(out: Path, kstar: float = 1e5, restitutions: tuple[float, ...] = PAPER_RESTITUTIONS,
-                        n_phi: int = 116) -> Figure:
+def simple_shear_theory(
+    out: Path, kstar: float = 1e5, restitutions: tuple[float, ...] = PAPER_RESTITUTIONS, n_phi: int = 116
+) -> Figure:
     """Fig. 4, theory part: T* = T/(gammadot d)^2 against phi, KT (solid) and MKT at k* (dashed).
 
     MKT curves stop where the steady state ceases to exist (thermal runaway); the stop is marked.
@@ -53,8 +52,7 @@ def simple_shear_theory(out: Path, kstar: float = 1e5, restitutions: tuple[float
         mkt = [simple_shear(p, e, "mkt", kstar=kstar) for p in phis]
         ax.semilogy(phis, [s.T_star for s in kt], "-", color=colour, label=f"KT e = {e:g}")
         steady_phi = [p for p, s in zip(phis, mkt) if s.steady]
-        ax.semilogy(steady_phi, [s.T_star for s in mkt if s.steady], "--", color=colour,
-                    label=f"MKT e = {e:g}")
+        ax.semilogy(steady_phi, [s.T_star for s in mkt if s.steady], "--", color=colour, label=f"MKT e = {e:g}")
         last_steady_phi[e] = None
         if len(steady_phi) < len(phis):
             last = [s for s in mkt if s.steady][-1]
@@ -62,8 +60,7 @@ def simple_shear_theory(out: Path, kstar: float = 1e5, restitutions: tuple[float
                 ax.plot(steady_phi[-1], last.T_star, "x", color=colour, ms=8)
             last_steady_phi[e] = float(steady_phi[-1])
         for p, a, b in zip(phis, kt, mkt):
-            rows.append([e, f"{p:.6g}", a.T_star, b.T_star if b.steady else "", b.K if b.steady else "",
-                         int(b.steady)])
+            rows.append([e, f"{p:.6g}", a.T_star, b.T_star if b.steady else "", b.K if b.steady else "", int(b.steady)])
     ax.set_xlabel(r"solid fraction $\phi$")
     ax.set_ylabel(r"$T/(\dot\gamma d)^2$")
     ax.set_title(f"Homogeneous simple shear: KT (solid), MKT at $k^*$ = {kstar:.0e} (dashed)", fontsize=10)
@@ -73,16 +70,23 @@ def simple_shear_theory(out: Path, kstar: float = 1e5, restitutions: tuple[float
     png, table = out / "fig4_simple_shear_theory.png", out / "fig4_simple_shear_theory.csv"
     _save(fig, png)
     write_csv_atomic(table, ["e", "phi", "T_star_kt", "T_star_mkt", "K_mkt", "mkt_steady"], rows)
-    return Figure(png, table, f"Fig. 4 (theory): T* against phi, KT and MKT at k* = {kstar:g}; "
-                              "x marks the last MKT steady state before the thermal runaway.",
-                  {"last_steady_phi": last_steady_phi})
+    return Figure(
+        png,
+        table,
+        f"Fig. 4 (theory): T* against phi, KT and MKT at k* = {kstar:g}; "
+        "x marks the last MKT steady state before the thermal runaway.",
+        {"last_steady_phi": last_steady_phi},
+    )
 
 
 def k_forms(out: Path) -> Figure:
     """Fig. 2: K(tau_c) from eq. 12 against the Luding fit, read with x = sqrt(pi) tau_c and as printed."""
     tau_c = np.linspace(0.0, 1.0, 201)
-    forms: dict[closures.KForm, str] = {"exponential": "eq. 12: exp(-2 tau_c)", "luding": "eq. 13, x = sqrt(pi) tau_c",
-             "luding-printed": "eq. 13-15 as printed, x = sqrt(pi tau_c)"}
+    forms: dict[closures.KForm, str] = {
+        "exponential": "eq. 12: exp(-2 tau_c)",
+        "luding": "eq. 13, x = sqrt(pi) tau_c",
+        "luding-printed": "eq. 13-15 as printed, x = sqrt(pi tau_c)",
+    }
     values = {f: closures.k_of_tau(tau_c, f) for f in forms}
     fig, ax = plt.subplots(figsize=(6.0, 4.2))
     for (form, label), style in zip(forms.items(), ("-", "--", ":")):
@@ -96,8 +100,12 @@ def k_forms(out: Path) -> Figure:
     _save(fig, png)
     write_csv_atomic(table, ["tau_c", *forms], [[t, *(values[f][i] for f in forms)] for i, t in enumerate(tau_c)])
     gaps = {f: float(np.max(np.abs(values[f] - values["exponential"]))) for f in ("luding", "luding-printed")}
-    return Figure(png, table, "Fig. 2: K against tau_c, eq. 12 and the Luding fit in both readings of eq. 15.",
-                  {"max_gap_sqrt_pi": gaps["luding"], "max_gap_printed": gaps["luding-printed"]})
+    return Figure(
+        png,
+        table,
+        "Fig. 2: K against tau_c, eq. 12 and the Luding fit in both readings of eq. 15.",
+        {"max_gap_sqrt_pi": gaps["luding"], "max_gap_printed": gaps["luding-printed"]},
+    )
 
 
 def collision_frequency(out: Path) -> Figure:
@@ -121,11 +129,18 @@ def collision_frequency(out: Path) -> Figure:
     out.mkdir(parents=True, exist_ok=True)
     png, table = out / "fig1_collision_frequency.png", out / "fig1_collision_frequency.csv"
     _save(fig, png)
-    write_csv_atomic(table, ["phi", "nu_eq9", "nu_kumaran", "ratio_kumaran_over_eq9"],
-                     [[p, a, b, b / a] for p, a, b in zip(phis, eq9, kumaran)])
+    write_csv_atomic(
+        table,
+        ["phi", "nu_eq9", "nu_kumaran", "ratio_kumaran_over_eq9"],
+        [[p, a, b, b / a] for p, a, b in zip(phis, eq9, kumaran)],
+    )
     ratio_062 = float(kumaran[-1] / eq9[-1])
-    return Figure(png, table, "Fig. 1: scaled collision frequency, eq. 9 against Kumaran's expression.",
-                  {"ratio_at_0.62": ratio_062, "ratio_at_0.5": float(11.039 / 0.14 / closures.collision_rate(0.5, 1.0, 1.0))})
+    return Figure(
+        png,
+        table,
+        "Fig. 1: scaled collision frequency, eq. 9 against Kumaran's expression.",
+        {"ratio_at_0.62": ratio_062, "ratio_at_0.5": float(11.039 / 0.14 / closures.collision_rate(0.5, 1.0, 1.0))},
+    )
 
 
 def minimum_kstar_table(phi: float = 0.57) -> list[tuple[float, float]]:
@@ -135,27 +150,33 @@ def minimum_kstar_table(phi: float = 0.57) -> list[tuple[float, float]]:
     return [(e, minimum_kstar(phi, e)) for e in PAPER_RESTITUTIONS]
 
 
-
 # ------------------------------------------------------------------ figures from runs (the reproduction)
 def _ok(records: list[dict], model: str | None = None) -> list[dict]:
     return [r for r in records if r["status"] == "done" and (model is None or r["model"] == model)]
 
 
-def simple_shear_overlay(out: Path, foam: list[dict], dem: list[dict], kstar: float,
-                         restitutions: tuple[float, ...] = PAPER_RESTITUTIONS) -> Figure:
+def simple_shear_overlay(
+    out: Path, foam: list[dict], dem: list[dict], kstar: float, restitutions: tuple[float, ...] = PAPER_RESTITUTIONS
+) -> Figure:
     """Fig. 4: T* against phi; KT (solid) and MKT (dashed) from the OpenFOAM solver, DEM points with error bars."""
     fig, ax = plt.subplots(figsize=(6.6, 4.8))
     colours = dict(zip(restitutions, plt.cm.viridis(np.linspace(0.0, 0.9, len(restitutions)))))
     rows: list[list[object]] = []
     for e in restitutions:
         for model, style in (("kt", "-"), ("mkt", "--")):
-            pts = sorted((r["params"]["phi"], r["outputs"]["T_star"]) for r in _ok(foam, model)
-                         if r["params"]["e"] == e and r["outputs"].get("steady") and r["outputs"].get("T_star"))
+            pts = sorted(
+                (r["params"]["phi"], r["outputs"]["T_star"])
+                for r in _ok(foam, model)
+                if r["params"]["e"] == e and r["outputs"].get("steady") and r["outputs"].get("T_star")
+            )
             if pts:
                 ax.semilogy(*zip(*pts), style, color=colours[e], label=f"{model.upper()} e = {e:g}")
             rows += [["openfoam", model, e, p, t, ""] for p, t in pts]
-        dem_pts = sorted((r["params"]["phi"], r["outputs"]["T_star"], r["outputs"]["T_star_err"])
-                         for r in _ok(dem) if r["params"]["e"] == e)
+        dem_pts = sorted(
+            (r["params"]["phi"], r["outputs"]["T_star"], r["outputs"]["T_star_err"])
+            for r in _ok(dem)
+            if r["params"]["e"] == e
+        )
         if dem_pts:
             phi, t, err = zip(*dem_pts)
             ax.errorbar(phi, t, yerr=err, fmt="o", color=colours[e], ms=5, capsize=3, label=f"DEM e = {e:g}")
@@ -168,8 +189,12 @@ def simple_shear_overlay(out: Path, foam: list[dict], dem: list[dict], kstar: fl
     png, table = out / "fig4_simple_shear.png", out / "fig4_simple_shear.csv"
     _save(fig, png)
     write_csv_atomic(table, ["source", "model", "e", "phi", "T_star", "T_star_err"], rows)
-    return Figure(png, table, f"Fig. 4: T* against phi at k* = {kstar:g}: KT and MKT curves from the OpenFOAM "
-                              "solver (one-cell cases), DEM points with block-averaged error bars.")
+    return Figure(
+        png,
+        table,
+        f"Fig. 4: T* against phi at k* = {kstar:g}: KT and MKT curves from the OpenFOAM "
+        "solver (one-cell cases), DEM points with block-averaged error bars.",
+    )
 
 
 def regime_probe(out: Path, dem: list[dict]) -> Figure:
@@ -177,8 +202,11 @@ def regime_probe(out: Path, dem: list[dict]) -> Figure:
     fig, ax = plt.subplots(figsize=(5.6, 4.0))
     rows = []
     for e in sorted({r["params"]["e"] for r in _ok(dem)}):
-        pts = sorted((r["params"]["phi"], r["outputs"]["tc_ratio"], r["outputs"].get("elastic_fraction"))
-                     for r in _ok(dem) if r["params"]["e"] == e and r["outputs"].get("tc_ratio") is not None)
+        pts = sorted(
+            (r["params"]["phi"], r["outputs"]["tc_ratio"], r["outputs"].get("elastic_fraction"))
+            for r in _ok(dem)
+            if r["params"]["e"] == e and r["outputs"].get("tc_ratio") is not None
+        )
         ax.plot([p[0] for p in pts], [p[1] for p in pts], "o-", label=f"e = {e:g}")
         rows += [[e, *p] for p in pts]
     ax.axhline(1.5, color="grey", ls=":", lw=1)
@@ -190,14 +218,20 @@ def regime_probe(out: Path, dem: list[dict]) -> Figure:
     png, table = out / "fig3_contact_time_ratio.png", out / "fig3_contact_time_ratio.csv"
     _save(fig, png)
     write_csv_atomic(table, ["e", "phi", "tc_ratio", "elastic_fraction"], rows)
-    return Figure(png, table, "Regime probe (the paper's Fig. 3 reading): measured mean contact duration over "
-                              "the binary t_DEM; 1.5 (dotted) bounds the inertial regime, 2 (dashed) marks departure.")
+    return Figure(
+        png,
+        table,
+        "Regime probe (the paper's Fig. 3 reading): measured mean contact duration over "
+        "the binary t_DEM; 1.5 (dotted) bounds the inertial regime, 2 (dashed) marks departure.",
+    )
 
 
-_MODEL_STYLE: dict[str, dict[str, Any]] = {"dem": dict(ls="none", marker="o", ms=4, color="k", label="DEM"),
-                "kt": dict(ls="--", color="tab:blue", label="KT"),
-                "mkt": dict(ls="-", color="tab:red", label="MKT"),
-                "ekt": dict(ls="-.", color="tab:green", label="EKT")}
+_MODEL_STYLE: dict[str, dict[str, Any]] = {
+    "dem": dict(ls="none", marker="o", ms=4, color="k", label="DEM"),
+    "kt": dict(ls="--", color="tab:blue", label="KT"),
+    "mkt": dict(ls="-", color="tab:red", label="MKT"),
+    "ekt": dict(ls="-.", color="tab:green", label="EKT"),
+}
 
 
 def plane_shear_profiles(out: Path, profiles: dict, U: float, H: float = 0.2) -> Figure:
@@ -223,8 +257,12 @@ def plane_shear_profiles(out: Path, profiles: dict, U: float, H: float = 0.2) ->
     png, table = out / "fig7_9_plane_shear_profiles.png", out / "fig7_9_plane_shear_profiles.csv"
     _save(fig, png)
     write_csv_atomic(table, ["e", "model", "y", "u", "T", "phi"], rows)
-    return Figure(png, table, "Figs. 7-9: plane-shear profiles of T, 2u/U and phi: DEM (dots), KT (dashed), "
-                              "MKT (line), OpenFOAM at the specularity fitted to the DEM slip.")
+    return Figure(
+        png,
+        table,
+        "Figs. 7-9: plane-shear profiles of T, 2u/U and phi: DEM (dots), KT (dashed), "
+        "MKT (line), OpenFOAM at the specularity fitted to the DEM slip.",
+    )
 
 
 def plane_shear_temperature_models(out: Path, profiles: dict, H: float = 0.2) -> Figure:
@@ -259,8 +297,15 @@ def error_against_time(out: Path, rows: list[dict]) -> Figure:
         if not (np.isfinite(r["error"]) and np.isfinite(r["model_wall_s"]) and r["error"] > 0):
             continue
         label = f"{r['scene']} {r['model'].upper()}"
-        ax.loglog(r["model_wall_s"], r["error"], marker.get(r["scene"], "."), color=colour.get(r["model"], "grey"),
-                  label=None if label in seen else label, ms=6, mfc="none" if r["scene"].endswith("mesh") else None)
+        ax.loglog(
+            r["model_wall_s"],
+            r["error"],
+            marker.get(r["scene"], "."),
+            color=colour.get(r["model"], "grey"),
+            label=None if label in seen else label,
+            ms=6,
+            mfc="none" if r["scene"].endswith("mesh") else None,
+        )
         seen.add(label)
     ax.set_xlabel("wall time of the run, s")
     ax.set_ylabel("relative error (against DEM; mesh: against finest; DEM: statistical)")
@@ -271,8 +316,16 @@ def error_against_time(out: Path, rows: list[dict]) -> Figure:
     return Figure(png, out / "error_vs_runtime.csv", "Error against run time for every run of the reproduction.")
 
 
-def _finish(fig: plt.Figure, ax: plt.Axes, out: Path, stem: str, header: list[str], rows: list[list[object]],
-            caption: str, legend_columns: int = 1) -> Figure:
+def _finish(
+    fig: plt.Figure,
+    ax: plt.Axes,
+    out: Path,
+    stem: str,
+    header: list[str],
+    rows: list[list[object]],
+    caption: str,
+    legend_columns: int = 1,
+) -> Figure:
     """Legend and grid, then the PNG and the CSV it is drawn from (both atomically): one figure's last steps."""
     ax.legend(fontsize=7, ncol=legend_columns)
     ax.grid(True, which="both", alpha=0.3)
@@ -297,8 +350,9 @@ def validity_map(out: Path, rows: list[dict]) -> Figure:
             phi, ratio, low, high = (np.array(v) for v in zip(*ok))
             low = np.where(np.isfinite(low), low, 0.0)
             high = np.where(np.isfinite(high), high, ratio)
-            ax.errorbar(phi, ratio, yerr=[ratio - low, high - ratio], fmt="o-", color=colours[e], capsize=3,
-                        label=f"e = {e:g}")
+            ax.errorbar(
+                phi, ratio, yerr=[ratio - low, high - ratio], fmt="o-", color=colours[e], capsize=3, label=f"e = {e:g}"
+            )
         cold = [p[0] for p in pts if not np.isfinite(p[1])]
         if cold:
             ax.plot(cold, [0.0] * len(cold), "v", color=colours[e], ms=7, mfc="none")
@@ -307,10 +361,17 @@ def validity_map(out: Path, rows: list[dict]) -> Figure:
     ax.set_xlabel(r"$\phi$")
     ax.set_ylabel(r"$t_c/t_{DEM}$ matching the DEM's $T^*$")
     ax.set_title("MKT validity map (open triangles at 0: DEM colder than KT, no t_c)", fontsize=9)
-    return _finish(fig, ax, out, "fig_validity_map", ["e", "phi", "ratio", "ratio_low", "ratio_high"], table,
-                   "MKT validity map: for every DEM point, the contact time t_c (over t_DEM) that "
-                                 "makes MKT's steady T* equal the DEM's, with the range from the DEM's error bar. "
-                   "A diagnostic beside the paper's model, not a substitute for it.")
+    return _finish(
+        fig,
+        ax,
+        out,
+        "fig_validity_map",
+        ["e", "phi", "ratio", "ratio_low", "ratio_high"],
+        table,
+        "MKT validity map: for every DEM point, the contact time t_c (over t_DEM) that "
+        "makes MKT's steady T* equal the DEM's, with the range from the DEM's error bar. "
+        "A diagnostic beside the paper's model, not a substitute for it.",
+    )
 
 
 def stiffness_scan(out: Path, dem: list[dict], phi: float, e: float) -> Figure:
@@ -333,10 +394,15 @@ def stiffness_scan(out: Path, dem: list[dict], phi: float, e: float) -> Figure:
     ax.set_xlabel(r"$k^* = k_n/(\rho d^3 \dot\gamma^2)$")
     ax.set_ylabel(r"$T^*$")
     ax.set_title(f"Stiffness scan, phi = {phi:g}, e = {e:g}", fontsize=9)
-    return _finish(fig, ax, out, "fig_stiffness_scan", ["source", "kstar", "T_star", "T_star_err"],
-                   [["dem", *p] for p in pts] + [["mkt", k, s, ""] for k, s in steady] + [["kt", "", kt, ""]],
-                   f"Stiffness scan at phi = {phi:g}, e = {e:g}: DEM T* against k*, with KT (no k*) and MKT with "
-                   "t_c = t_DEM.")
+    return _finish(
+        fig,
+        ax,
+        out,
+        "fig_stiffness_scan",
+        ["source", "kstar", "T_star", "T_star_err"],
+        [["dem", *p] for p in pts] + [["mkt", k, s, ""] for k, s in steady] + [["kt", "", kt, ""]],
+        f"Stiffness scan at phi = {phi:g}, e = {e:g}: DEM T* against k*, with KT (no k*) and MKT with t_c = t_DEM.",
+    )
 
 
 def error_tradeoff(out: Path, dem_lengths: dict[str, list[dict]], models: list[dict]) -> Figure:
@@ -351,15 +417,27 @@ def error_tradeoff(out: Path, dem_lengths: dict[str, list[dict]], models: list[d
         rows += [[scene, "dem", r["length_s"], r["wall_s"], r["rel_error"]] for r in series]
     for m in models:
         if np.isfinite(m["error"]) and m["error"] > 0 and np.isfinite(m["wall_s"]):
-            ax.loglog(m["wall_s"], m["error"], "s" if m["scene"] == "plane-shear" else "o",
-                      color=colour.get(m["model"], "grey"), label=f"{m['model'].upper()} {m['scene']}")
+            ax.loglog(
+                m["wall_s"],
+                m["error"],
+                "s" if m["scene"] == "plane-shear" else "o",
+                color=colour.get(m["model"], "grey"),
+                label=f"{m['model'].upper()} {m['scene']}",
+            )
         rows.append([m["scene"], m["model"], "", m["wall_s"], m["error"]])
     ax.set_xlabel("wall time, s")
     ax.set_ylabel("relative error of T (model: against the DEM)")
-    return _finish(fig, ax, out, "fig_error_tradeoff", ["scene", "method", "dem_length_s", "wall_s", "rel_error"], rows,
-                   "Cost for a given accuracy: the DEM's statistical error of T against its wall time (averages over "
-                   "the first part of one long run), and each continuum model's error against the DEM at its own "
-                   "wall time.")
+    return _finish(
+        fig,
+        ax,
+        out,
+        "fig_error_tradeoff",
+        ["scene", "method", "dem_length_s", "wall_s", "rel_error"],
+        rows,
+        "Cost for a given accuracy: the DEM's statistical error of T against its wall time (averages over "
+        "the first part of one long run), and each continuum model's error against the DEM at its own "
+        "wall time.",
+    )
 
 
 def dem_over_kt(dem: list[dict]) -> dict[float, list[tuple[float, float, float]]]:
@@ -392,7 +470,14 @@ def dilute_reference(out: Path, dem: list[dict]) -> Figure:
     ax.axhline(1.0, color="grey", lw=1)
     ax.set_xlabel(r"$\phi$")
     ax.set_ylabel(r"$T^*_{DEM} / T^*_{KT}$")
-    return _finish(fig, ax, out, "fig_dilute_reference", ["e", "phi", "dem_over_kt", "err", "grad_over_ns_dilute"],
-                   rows, "DEM T* over KT's against phi; dashed: the dilute limit of uniform shear at Grad order over "
-                   "Navier-Stokes order (Santos, Garzo and Dufty 2004), where KT's dilute end is Navier-Stokes.",
-                   legend_columns=2)
+    return _finish(
+        fig,
+        ax,
+        out,
+        "fig_dilute_reference",
+        ["e", "phi", "dem_over_kt", "err", "grad_over_ns_dilute"],
+        rows,
+        "DEM T* over KT's against phi; dashed: the dilute limit of uniform shear at Grad order over "
+        "Navier-Stokes order (Santos, Garzo and Dufty 2004), where KT's dilute end is Navier-Stokes.",
+        legend_columns=2,
+    )

@@ -18,11 +18,11 @@ import numpy as np
 
 @dataclass(frozen=True)
 class Section:
-    centres: np.ndarray   # (n, 3) of the particles in the slab
+    centres: np.ndarray  # (n, 3) of the particles in the slab
     radius: np.ndarray
-    wall: np.ndarray      # bool
+    wall: np.ndarray  # bool
     speed: np.ndarray
-    phi_slab: float       # solid fraction of free particles in the slab's middle third of height
+    phi_slab: float  # solid fraction of free particles in the slab's middle third of height
 
 
 def read_section(vtu: str | Path, thickness_in_d: float = 1.0) -> Section:
@@ -44,8 +44,9 @@ def read_section(vtu: str | Path, thickness_in_d: float = 1.0) -> Section:
     return Section(pos[keep], radius[keep], wall[keep], np.linalg.norm(vel[keep], axis=1), phi)
 
 
-def render_sections(frames: Sequence[tuple[str, str | Path]], png: str | Path, window: tuple[int, int] = (1200, 600)
-                    ) -> list[Section]:
+def render_sections(
+    frames: Sequence[tuple[str, str | Path]], png: str | Path, window: tuple[int, int] = (1200, 600)
+) -> list[Section]:
     """Render one panel per (title, vtu) side by side into png; return the sections drawn."""
     import pyvista as pv
 
@@ -55,16 +56,19 @@ def render_sections(frames: Sequence[tuple[str, str | Path]], png: str | Path, w
     vmax = max((float(s.speed[~s.wall].max()) for s in sections if np.any(~s.wall)), default=1.0)
     for i, ((title, _), sec) in enumerate(zip(frames, sections)):
         plotter.subplot(0, i)
-        for mask, kwargs in ((sec.wall, {"color": "grey"}), (~sec.wall, {"scalars": "speed", "cmap": "viridis",
-                                                                        "clim": (0.0, vmax)})):
+        for mask, kwargs in (
+            (sec.wall, {"color": "grey"}),
+            (~sec.wall, {"scalars": "speed", "cmap": "viridis", "clim": (0.0, vmax)}),
+        ):
             if not np.any(mask):
                 continue
             cloud = pv.PolyData(sec.centres[mask])
             cloud["radius"] = sec.radius[mask]
             if "scalars" in kwargs:  # walls carry no speed array, so their plain colour is not overridden
                 cloud["speed"] = sec.speed[mask]
-            glyphs = cloud.glyph(geom=pv.Sphere(radius=1.0, theta_resolution=12, phi_resolution=12),
-                                 scale="radius", orient=False)
+            glyphs = cloud.glyph(
+                geom=pv.Sphere(radius=1.0, theta_resolution=12, phi_resolution=12), scale="radius", orient=False
+            )
             if "scalars" not in kwargs:
                 glyphs.point_data.clear()
             plotter.add_mesh(glyphs, show_scalar_bar=False, **kwargs)

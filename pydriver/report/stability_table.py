@@ -9,11 +9,16 @@ def summary_markdown(rows: list[dict[str, Any]]) -> str:
     counts: dict[str, int] = {}
     for r in rows:
         counts[r["outcome"]] = counts.get(r["outcome"], 0) + 1
-    lines = [f"Outcomes: " + ", ".join(f"{k} {v}" for k, v in sorted(counts.items())), "",
-             "| case | scene | model | parameters | outcome | evidence | independent answer | rel. diff | wall s |",
-             "|---|---|---|---|---|---|---|---|---|"]
+    lines = [
+        "Outcomes: " + ", ".join(f"{k} {v}" for k, v in sorted(counts.items())),
+        "",
+        "| case | scene | model | parameters | outcome | evidence | independent answer | rel. diff | wall s |",
+        "|---|---|---|---|---|---|---|---|---|",
+    ]
     for r in rows:
-        lines.append(f"| {r['label']} | {r['scene']} | {r['model']} | {r['params']} | {r['outcome']} | "
-                     f"{r['evidence'].replace('|', '/')} | {r['theory'].replace('|', '/')} | "
-                     f"{r['difference_to_theory']} | {r['wall_s']} |")
+        lines.append(
+            f"| {r['label']} | {r['scene']} | {r['model']} | {r['params']} | {r['outcome']} | "
+            f"{r['evidence'].replace('|', '/')} | {r['theory'].replace('|', '/')} | "
+            f"{r['difference_to_theory']} | {r['wall_s']} |"
+        )
     return "\n".join(lines)

@@ -8,6 +8,7 @@ psd_spread, psd_table), which the DEM samples and the continuum replaces by its 
 air around the particles (gas_T, gas_p). Every case's outputs carry the distribution's diameters
 (psd_*) when one is given, and the dry-granular check (gas_*) at the temperature the case reached.
 """
+
 from __future__ import annotations
 
 import copy
@@ -16,18 +17,26 @@ import shutil
 import warnings
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, Protocol
+from typing import TYPE_CHECKING, Any, Protocol, cast
 
 from pydriver.atomic import write_csv_atomic
 from pydriver.theory import material
 from pydriver.theory.validation import PHI_MAX, ParameterError, check_range
 
-PSD_KEYS = {"psd": "size distribution: lognormal | ggs | table (pydriver.theory.material)",
-            "psd_d50": "mass median diameter of the psd, m", "psd_spread": "lognormal s | ggs exponent m",
-            "psd_table": "CSV of d (m), passing (cumulative mass fraction)"}
-GAS_KEYS = {"gas": "air (default) | none: the gas between the particles, none for vacuum or reduced units",
-            "gas_T": "air temperature, K (dry-granular check; default 293.15)",
-            "gas_p": "air pressure, Pa (dry-granular check; default 101325)"}
+if TYPE_CHECKING:
+    from dem.scenes import Common
+
+PSD_KEYS = {
+    "psd": "size distribution: lognormal | ggs | table (pydriver.theory.material)",
+    "psd_d50": "mass median diameter of the psd, m",
+    "psd_spread": "lognormal s | ggs exponent m",
+    "psd_table": "CSV of d (m), passing (cumulative mass fraction)",
+}
+GAS_KEYS = {
+    "gas": "air (default) | none: the gas between the particles, none for vacuum or reduced units",
+    "gas_T": "air temperature, K (dry-granular check; default 293.15)",
+    "gas_p": "air pressure, Pa (dry-granular check; default 101325)",
+}
 
 
 def _continuum_sizes(params: dict[str, Any]) -> dict[str, Any]:
@@ -37,11 +46,12 @@ def _continuum_sizes(params: dict[str, Any]) -> dict[str, Any]:
     if psd == "none":
         return {}
     if "d" in params:
-        raise ParameterError("d", params["d"], "left out with a psd: the continuum's d is the distribution's "
-                             "Sauter mean")
+        raise ParameterError(
+            "d", params["d"], "left out with a psd: the continuum's d is the distribution's Sauter mean"
+        )
     summary = material.describe(material.SizeDistribution(psd, float(keys[0]), float(keys[1]), str(keys[2])))
     if not summary.single_d:
-        warnings.warn(summary.note)
+        warnings.warn(summary.note, stacklevel=2)
     params["d"] = summary.d32
     return summary.as_dict()
 
@@ -56,7 +66,7 @@ def _scene_default(scene: str, key: str) -> Any:
 def _warned(check: dict[str, Any]) -> dict[str, Any]:
     """A dry-granular check's outputs, warned about (once per sweep's summary) when the gas matters."""
     if check.get("gas_matters"):
-        warnings.warn(material.GAS_WARNING)
+        warnings.warn(material.GAS_WARNING, stacklevel=2)
     return check
 
 
@@ -68,8 +78,9 @@ def check_text(where: str, values: tuple[Any, ...]) -> None:
             raise ParameterError(where, value, "a number, or a string without control characters (NUL, newline, tab)")
 
 
-def _number(key: str, value: Any, low: float = 0.0, low_open: bool = True, high: float = math.inf,
-            high_open: bool = True) -> None:
+def _number(
+    key: str, value: Any, low: float = 0.0, low_open: bool = True, high: float = math.inf, high_open: bool = True
+) -> None:
     """A sweep value that must be a finite number in an interval (a string "0.9" is not one): else a
     ParameterError naming the key, before any case runs."""
     if isinstance(value, bool) or not isinstance(value, (int, float)):
@@ -122,14 +133,29 @@ class TheoryBackend:
     """The closures' answer for the homogeneous scenes: seconds for a whole sweep, no OpenFOAM needed."""
 
     name = "theory"
-    _SHEAR = {"phi": "solid fraction", "e": "restitution", "kstar": "k_n/(rho d^3 gammadot^2)",
-              "tc_gammadot": "gammadot t_c", "g0_form": "torquato|carnahan-starling",
-              "mu_form": "gd99|mfix", "k_form": "exponential|luding|luding-printed",
-              "d": "diameter, m (only for the gas check: T* does not depend on it)",
-              "rho": "density, kg/m^3 (gas check)", "gammadot": "shear rate, 1/s (gas check)"}
-    _COOLING = {"phi": "solid fraction", "e": "restitution", "d": "diameter, m", "rho": "density, kg/m^3",
-                "T0": "initial temperature, m^2/s^2 (default the scene's, 1e-4)", "t_end": "end time, s",
-                "kn": "normal stiffness N/m", "tc": "contact time, s", "k_form": "K form"}
+    _SHEAR = {
+        "phi": "solid fraction",
+        "e": "restitution",
+        "kstar": "k_n/(rho d^3 gammadot^2)",
+        "tc_gammadot": "gammadot t_c",
+        "g0_form": "torquato|carnahan-starling",
+        "mu_form": "gd99|mfix",
+        "k_form": "exponential|luding|luding-printed",
+        "d": "diameter, m (only for the gas check: T* does not depend on it)",
+        "rho": "density, kg/m^3 (gas check)",
+        "gammadot": "shear rate, 1/s (gas check)",
+    }
+    _COOLING = {
+        "phi": "solid fraction",
+        "e": "restitution",
+        "d": "diameter, m",
+        "rho": "density, kg/m^3",
+        "T0": "initial temperature, m^2/s^2 (default the scene's, 1e-4)",
+        "t_end": "end time, s",
+        "kn": "normal stiffness N/m",
+        "tc": "contact time, s",
+        "k_form": "K form",
+    }
 
     def keys(self, scene: str, model: str) -> dict[str, str]:
         if scene == "simple-shear":
@@ -145,8 +171,14 @@ class TheoryBackend:
 
         if model == "dem":
             raise ParameterError("model", model, "kt, mkt or ekt with the theory backend")
-        choices = {"g0_form": G0_FORMS, "mu_form": MU_FORMS, "k_form": K_FORMS, "gas": ("air", "none"),
-                   "psd": material.PSD_FORMS, "psd_table": None}
+        choices = {
+            "g0_form": G0_FORMS,
+            "mu_form": MU_FORMS,
+            "k_form": K_FORMS,
+            "gas": ("air", "none"),
+            "psd": material.PSD_FORMS,
+            "psd_table": None,
+        }
         for key, value in params.items():
             if key in choices:
                 allowed = choices[key]
@@ -172,8 +204,9 @@ class TheoryBackend:
             self.validate(scene, model, params)
         return Built(theory_identity(scene, model, params))
 
-    def run(self, scene: str, model: str, params: dict[str, Any], case_dir: Path,
-            built: Built | None = None) -> dict[str, Any]:
+    def run(
+        self, scene: str, model: str, params: dict[str, Any], case_dir: Path, built: Built | None = None
+    ) -> dict[str, Any]:
         params = dict(params)
         gas = material.parse_gas(params)
         sizes = _continuum_sizes(params)
@@ -191,12 +224,18 @@ class TheoryBackend:
 
         if model == "dem":
             raise ParameterError("model", model, "kt, mkt or ekt with the theory backend")
+        theory_model = cast("homogeneous.Model", model)  # the theory's models (checked by simple_shear, cooling)
         if scene == "simple-shear":
             state = homogeneous.simple_shear(
-                params["phi"], params["e"], model, tau=params.get("tc_gammadot"),
+                params["phi"],
+                params["e"],
+                theory_model,
+                tau=params.get("tc_gammadot"),
                 kstar=params.get("kstar") if model == "mkt" else None,
-                g0_form=params.get("g0_form", "torquato"), mu_form=params.get("mu_form", "gd99"),
-                k_form=params.get("k_form", "exponential"))
+                g0_form=params.get("g0_form", "torquato"),
+                mu_form=params.get("mu_form", "gd99"),
+                k_form=params.get("k_form", "exponential"),
+            )
             return state.as_dict()
         if scene == "cooling":
             mat = closures.Granular(d=params.get("d", 0.008), rho=params.get("rho", 2700.0), e=params["e"])
@@ -204,8 +243,15 @@ class TheoryBackend:
             if "kn" in params:
                 t_c = float(closures.lsd_contact_time(params["kn"], mat.e, mat))
             T0 = params.get("T0", _scene_default("cooling", "T0"))  # the scene's start, as the other engines'
-            hist = homogeneous.cooling(params["phi"], mat, T0, params.get("t_end", 1.0),
-                                       model, t_c=t_c, k_form=params.get("k_form", "exponential"))
+            hist = homogeneous.cooling(
+                params["phi"],
+                mat,
+                T0,
+                params.get("t_end", 1.0),
+                theory_model,
+                t_c=t_c,
+                k_form=params.get("k_form", "exponential"),
+            )
             series = case_dir / "cooling.csv"
             write_csv_atomic(series, ["t", "T"], [[t, T] for t, T in zip(hist.t, hist.T)])
             return {"T_end": float(hist.T[-1]), "t_E0": hist.t_E0, "series": str(series.name)}
@@ -223,11 +269,10 @@ class DemBackend:
     CHECKPOINT = "checkpoint.npz"
     ENGINE_KEYS = {"engine": "dem (bundled numba) or lammps", "processes": "MPI ranks of LAMMPS (engine lammps)"}
 
-    def _scene_class(self, scene: str) -> type:
+    def _scene_class(self, scene: str) -> type[Common]:
         from dem import scenes
 
-        return {"simple-shear": scenes.SimpleShear, "plane-shear": scenes.PlaneShear,
-                "cooling": scenes.Cooling}[scene]
+        return {"simple-shear": scenes.SimpleShear, "plane-shear": scenes.PlaneShear, "cooling": scenes.Cooling}[scene]
 
     def keys(self, scene: str, model: str) -> dict[str, str]:
         """The scene's keys (pydriver.theory.scene, the same as `pydriver dem --set`: SI units, simple shear's
@@ -237,9 +282,12 @@ class DemBackend:
 
         cls = self._scene_class(scene)
         numerics = sc.specs(sc.DemNumerics)
-        return {**{k: f"{v.doc} ({v.unit})" for k, v in sc.specs(sc.SCENES[scene]).items()},
-                **{k: f"{numerics[k].doc} ({numerics[k].unit})" for k in cls.numerics_keys() if k in numerics},
-                **self.ENGINE_KEYS, **GAS_KEYS}
+        return {
+            **{k: f"{v.doc} ({v.unit})" for k, v in sc.specs(sc.SCENES[scene]).items()},
+            **{k: f"{numerics[k].doc} ({numerics[k].unit})" for k in cls.numerics_keys() if k in numerics},
+            **self.ENGINE_KEYS,
+            **GAS_KEYS,
+        }
 
     def resumable(self, scene: str, model: str, params: dict[str, Any], case_dir: Path) -> bool:
         return (case_dir / self.CHECKPOINT).is_file()  # whether it fits this case is judged when it is loaded
@@ -267,19 +315,28 @@ class DemBackend:
         numerics = {k: v for k, v in params.items() if k in numerics_keys}
         unknown = sorted(set(params) - set(physical) - set(numerics))
         if unknown:
-            raise ParameterError(unknown[0], params[unknown[0]], f"a key of the DEM's {scene}: "
-                                 + ", ".join(self.keys(scene, "dem")))
+            raise ParameterError(
+                unknown[0], params[unknown[0]], f"a key of the DEM's {scene}: " + ", ".join(self.keys(scene, "dem"))
+            )
         the_scene = sc.SCENES[scene].from_dict(physical)
         the_numerics = sc.DemNumerics.for_scene(scene, **numerics, processes=processes)
-        return Built(the_scene.identity(the_numerics), the_scene, the_numerics,
-                     from_scene(the_scene, the_numerics), engine, processes, gas)
+        return Built(
+            the_scene.identity(the_numerics),
+            the_scene,
+            the_numerics,
+            from_scene(the_scene, the_numerics),
+            engine,
+            processes,
+            gas,
+        )
 
     def validate(self, scene: str, model: str, params: dict[str, Any]) -> None:
         """`build`'s checks, for a caller that does not keep what it builds."""
         self.build(scene, model, params)
 
-    def run(self, scene: str, model: str, params: dict[str, Any], case_dir: Path,
-            built: Built | None = None) -> dict[str, Any]:
+    def run(
+        self, scene: str, model: str, params: dict[str, Any], case_dir: Path, built: Built | None = None
+    ) -> dict[str, Any]:
         from dem.output import CheckpointError
         from dem.runner import run
 
@@ -290,18 +347,28 @@ class DemBackend:
         if engine == "lammps":  # not checkpointed: an interrupted LAMMPS case reruns from its start
             from dem import lammps
 
-            return {**self._finish(lammps.run(scene_params, out=case_dir, processes=processes), scene_params, gas),
-                    "engine": "lammps", "processes": processes}
+            return {
+                **self._finish(lammps.run(scene_params, out=case_dir, processes=processes), scene_params, gas),
+                "engine": "lammps",
+                "processes": processes,
+            }
         checkpoint = case_dir / self.CHECKPOINT
         if checkpoint.is_file():
             try:
-                return self._finish(run(scene_params, out=case_dir, restart=checkpoint,
-                                        checkpoint_wall_s=self.checkpoint_wall_s), scene_params, gas)
+                return self._finish(
+                    run(scene_params, out=case_dir, restart=checkpoint, checkpoint_wall_s=self.checkpoint_wall_s),
+                    scene_params,
+                    gas,
+                )
             except CheckpointError as exc:
-                warnings.warn(f"an interrupted DEM run's checkpoint was not used, the case started afresh: {exc}")
+                warnings.warn(
+                    f"an interrupted DEM run's checkpoint was not used, the case started afresh: {exc}", stacklevel=2
+                )
                 shutil.rmtree(case_dir)
                 case_dir.mkdir()
-        return self._finish(run(scene_params, out=case_dir, checkpoint_wall_s=self.checkpoint_wall_s), scene_params, gas)
+        return self._finish(
+            run(scene_params, out=case_dir, checkpoint_wall_s=self.checkpoint_wall_s), scene_params, gas
+        )
 
     @staticmethod
     def _finish(result: Any, p: Any, gas: tuple[float, float] | None) -> dict[str, Any]:
@@ -311,7 +378,7 @@ class DemBackend:
         out = result.summary()
         sizes = dict(getattr(result, "info", {}).get("psd", {}))
         if sizes and not sizes.get("psd_single_d", True):
-            warnings.warn(sizes["psd_note"])
+            warnings.warn(sizes["psd_note"], stacklevel=2)
         return {**out, **sizes, **_warned(air_check(result, p, gas))}
 
 
@@ -333,8 +400,11 @@ class OpenFoamBackend:
 
         table = scenes.keys(scene)
         for key, value in params.items():  # a string where a number belongs would fail inside the range check
-            if key in table and table[key].kind is not str and (isinstance(value, bool)
-                                                               or not isinstance(value, (int, float))):
+            if (
+                key in table
+                and table[key].kind is not str
+                and (isinstance(value, bool) or not isinstance(value, (int, float)))
+            ):
                 raise ParameterError(key, value, "a number (not a string)")
         _check_gas(params)
         params = dict(params)
@@ -346,8 +416,7 @@ class OpenFoamBackend:
             summary = material.describe(s.size_distribution())
             sizes, notes = summary.as_dict(), (() if summary.single_d else (summary.note,))
         p = scenes.resolve_objects(s, m, f, params)  # scenes.resolve without building the objects again
-        return Built(s.identity((m, f)), s, (m, f), p, gas=gas, sizes=tuple(sizes.items()),
-                     notes=notes)
+        return Built(s.identity((m, f)), s, (m, f), p, gas=gas, sizes=tuple(sizes.items()), notes=notes)
 
     def validate(self, scene: str, model: str, params: dict[str, Any]) -> None:
         """`build`'s checks, for a caller that does not keep what it builds."""
@@ -355,14 +424,15 @@ class OpenFoamBackend:
             warnings.simplefilter("ignore")
             self.build(scene, model, params)
 
-    def run(self, scene: str, model: str, params: dict[str, Any], case_dir: Path,
-            built: Built | None = None) -> dict[str, Any]:
+    def run(
+        self, scene: str, model: str, params: dict[str, Any], case_dir: Path, built: Built | None = None
+    ) -> dict[str, Any]:
         from pydriver.foam import command as run_cli
 
         if built is None:
             built = self.build(scene, model, params)
         for note in built.notes:
-            warnings.warn(note)
+            warnings.warn(note, stacklevel=2)
         p = dict(built.run_input)
         out = run_cli.run_parameters(p, case=case_dir / "case", show_progress=False)
         return {**out, **dict(built.sizes), **_warned(run_cli.air_check(scene, p, out, built.gas))}
@@ -390,8 +460,12 @@ class CaseBackend:
 
         unknown = sorted(set(data) - {"case", "parameters", "backend"})
         if unknown:
-            raise ParameterError(unknown[0], data[unknown[0]], "with case = ...: the keys case, parameters (no "
-                                 "scene or model: the template's controlDict names its solver)")
+            raise ParameterError(
+                unknown[0],
+                data[unknown[0]],
+                "with case = ...: the keys case, parameters (no "
+                "scene or model: the template's controlDict names its solver)",
+            )
         if data.get("backend", "case") != "case":
             raise ParameterError("backend", data["backend"], "case (or left out) with case = ...")
         given = data["case"]
@@ -405,7 +479,7 @@ class CaseBackend:
             raise ParameterError("case", given, f"an OpenFOAM case folder (no system/controlDict in {template})")
         raw = data.get("parameters", {})
         if not isinstance(raw, dict):
-            raise ParameterError("parameters", raw, "a table of \"FILE:ENTRY\" = value or [values]")
+            raise ParameterError("parameters", raw, 'a table of "FILE:ENTRY" = value or [values]')
         grid: dict[str, tuple[Any, ...]] = {}
         settings = []
         for key, value in raw.items():
@@ -426,8 +500,9 @@ class CaseBackend:
         from pydriver.foam import dictionaries
 
         clone = dictionaries.clone_case(scene, case_dir / self.CLONE)
-        return run_cli.run_existing(clone, show_progress=False,
-                                    sets=[dictionaries.setting(k, v) for k, v in params.items()])
+        return run_cli.run_existing(
+            clone, show_progress=False, sets=[dictionaries.setting(k, v) for k, v in params.items()]
+        )
 
 
 def theory_identity(scene: str, model: str, params: dict[str, Any]) -> str | None:

@@ -37,16 +37,16 @@ class Profile:
     phi: np.ndarray
 
     @classmethod
-    def from_continuum(cls, path: str | Path) -> "Profile":
+    def from_continuum(cls, path: str | Path) -> Profile:
         c = read_csv_columns(path)
         return cls(c["y"], c["u"], c["T"], c["phi"])
 
     @classmethod
-    def from_dem(cls, path: str | Path) -> "Profile":
+    def from_dem(cls, path: str | Path) -> Profile:
         c = read_csv_columns(path)
         return cls(c["y"], c["ux"], c["T"], c["phi"])
 
-    def at(self, y: np.ndarray) -> "Profile":
+    def at(self, y: np.ndarray) -> Profile:
         return Profile(y, np.interp(y, self.y, self.u), np.interp(y, self.y, self.T), np.interp(y, self.y, self.phi))
 
     def core(self, H: float) -> dict[str, float]:
@@ -68,8 +68,11 @@ def profile_errors(model: Profile, dem: Profile, exclude_wall_slices: int = 1) -
     inner = slice(exclude_wall_slices, len(dem.y) - exclude_wall_slices)
     y = dem.y[inner]
     on_dem = model.at(y)
-    return {"L2_T": relative_l2(on_dem.T, dem.T[inner]), "L2_u": relative_l2(on_dem.u, dem.u[inner]),
-            "L2_phi": relative_l2(on_dem.phi, dem.phi[inner])}
+    return {
+        "L2_T": relative_l2(on_dem.T, dem.T[inner]),
+        "L2_u": relative_l2(on_dem.u, dem.u[inner]),
+        "L2_phi": relative_l2(on_dem.phi, dem.phi[inner]),
+    }
 
 
 def dem_wall_slip(dem: Profile, U: float, H: float) -> float:
@@ -86,8 +89,9 @@ def relative_error(model: float | None, reference: float | None) -> float:
     return abs(model - reference) / abs(reference)
 
 
-def error_against_run_length(t: np.ndarray, x: np.ndarray, t_start: float, n_lengths: int = 6
-                             ) -> list[dict[str, float]]:
+def error_against_run_length(
+    t: np.ndarray, x: np.ndarray, t_start: float, n_lengths: int = 6
+) -> list[dict[str, float]]:
     """The DEM's statistical error of the mean of x over the first L seconds of its averaging window.
 
     One long run, averages over growing prefixes [t_start, t_start + L] (L from 1/16 of the window to all
@@ -105,8 +109,13 @@ def error_against_run_length(t: np.ndarray, x: np.ndarray, t_start: float, n_len
     for length in window * np.geomspace(1.0 / 16.0, 1.0, n_lengths):
         part = x[t <= t_start + length + 1e-12]
         mean, err = block_average(part)
-        rows.append({"length_s": float(length), "samples": int(part.size),
-                     "rel_error": float(err / abs(mean)) if mean else math.nan})
+        rows.append(
+            {
+                "length_s": float(length),
+                "samples": int(part.size),
+                "rel_error": float(err / abs(mean)) if mean else math.nan,
+            }
+        )
     return rows
 
 

@@ -21,9 +21,10 @@ import fcntl
 import hashlib
 import json
 import os
+from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 from pathlib import Path
-from typing import Any, Callable, Iterator
+from typing import Any
 
 from pydriver.theory.validation import ParameterError
 
@@ -40,22 +41,27 @@ def connect(scheduler: str, timeout_s: float = CONNECT_TIMEOUT_S) -> Any:
     try:
         from distributed import Client
     except ImportError:  # a venv from before the dependency: the setup installs it
-        raise ParameterError("--scheduler", scheduler, "a dask scheduler, with dask[distributed] installed "
-                             "(run `python3 -m pydriver setup`)") from None
+        raise ParameterError(
+            "--scheduler",
+            scheduler,
+            "a dask scheduler, with dask[distributed] installed (run `python3 -m pydriver setup`)",
+        ) from None
     as_file = Path(scheduler)
     try:
         if as_file.is_file():
             return Client(scheduler_file=str(as_file), timeout=timeout_s, set_as_default=False)
         if "://" not in scheduler and ":" not in scheduler:
-            raise ParameterError("--scheduler", scheduler, "a scheduler address (tcp://HOST:PORT) or an "
-                                 "existing scheduler file")
+            raise ParameterError(
+                "--scheduler", scheduler, "a scheduler address (tcp://HOST:PORT) or an existing scheduler file"
+            )
         return Client(scheduler, timeout=timeout_s, set_as_default=False)
     except ParameterError:
         raise
     except (OSError, TimeoutError, ValueError) as exc:
         reason = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
-        raise ParameterError("--scheduler", scheduler, f"a running dask scheduler (none answered within "
-                             f"{timeout_s:g} s: {reason})") from None
+        raise ParameterError(
+            "--scheduler", scheduler, f"a running dask scheduler (none answered within {timeout_s:g} s: {reason})"
+        ) from None
 
 
 @contextmanager
@@ -78,8 +84,7 @@ def _result_text(result_file: Path) -> str | None:
         return None
 
 
-def run_case_once(run_case: RunCase, case: Any, case_dir: str, result_name: str, stale: str | None
-                  ) -> dict[str, Any]:
+def run_case_once(run_case: RunCase, case: Any, case_dir: str, result_name: str, stale: str | None) -> dict[str, Any]:
     """The task a worker runs: the case, unless another attempt recorded it since the client looked.
 
     `stale` is the result file's text when the client submitted the case (a failed case being retried),
@@ -100,9 +105,16 @@ def task_key(out: Path, case: Any) -> str:
     return f"pydriver-case-{case.case_id}-{hashlib.sha1(str(out).encode()).hexdigest()[:8]}"
 
 
-def run_cases(cases: list[Any], out: Path, scheduler: str, record: Callable[[dict[str, Any]], None],
-              lost: Callable[[Any, str], None], run_case: RunCase, result_name: str,
-              fault_type: type[Exception]) -> None:
+def run_cases(
+    cases: list[Any],
+    out: Path,
+    scheduler: str,
+    record: Callable[[dict[str, Any]], None],
+    lost: Callable[[Any, str], None],
+    run_case: RunCase,
+    result_name: str,
+    fault_type: type[Exception],
+) -> None:
     """Run `cases` on the scheduler's workers with run_case(case, folder) (sweeps.run_case), calling
     record(result) as each completes, in completion order.
 
@@ -118,9 +130,17 @@ def run_cases(cases: list[Any], out: Path, scheduler: str, record: Callable[[dic
         futures = {}
         for case in cases:
             case_dir = out / "cases" / case.case_id
-            fut = client.submit(run_case_once, run_case, case, str(case_dir), result_name,
-                                _result_text(case_dir / result_name), key=task_key(out, case), pure=False,
-                                retries=0)
+            fut = client.submit(
+                run_case_once,
+                run_case,
+                case,
+                str(case_dir),
+                result_name,
+                _result_text(case_dir / result_name),
+                key=task_key(out, case),
+                pure=False,
+                retries=0,
+            )
             futures[fut] = case
         done = as_completed(list(futures), loop=client.loop)
         for fut in done:
@@ -134,8 +154,11 @@ def run_cases(cases: list[Any], out: Path, scheduler: str, record: Callable[[dic
                         other.cancel()
                 continue
             except KilledWorker as exc:
-                lost(case, f"KilledWorker: the workers running it died repeatedly ({exc}); not recorded, "
-                           "a rerun tries it again")
+                lost(
+                    case,
+                    f"KilledWorker: the workers running it died repeatedly ({exc}); not recorded, "
+                    "a rerun tries it again",
+                )
                 continue
             except Exception as exc:  # a cancelled future or a dask-side error: unrecorded, rerun retries
                 if fut.cancelled():

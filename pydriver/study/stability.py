@@ -44,9 +44,12 @@ def corners(level: str = "quick") -> list[Corner]:
     if level not in LEVELS:
         raise ParameterError("stability level", level, "one of " + ", ".join(LEVELS))
     if level == "smoke":
-        return [_shear("restitution e = 0.5", "kt", e=0.5, phi=0.3), _shear("restitution e = 1", "kt", e=1.0, phi=0.3),
-                _shear("stiffness k* = 1000", "mkt", e=0.9, phi=0.5, kstar=1e3),
-                _shear("solid fraction phi = 0.65", "kt", e=0.9, phi=0.65)]
+        return [
+            _shear("restitution e = 0.5", "kt", e=0.5, phi=0.3),
+            _shear("restitution e = 1", "kt", e=1.0, phi=0.3),
+            _shear("stiffness k* = 1000", "mkt", e=0.9, phi=0.5, kstar=1e3),
+            _shear("solid fraction phi = 0.65", "kt", e=0.9, phi=0.65),
+        ]
     quick = level == "quick"
     out: list[Corner] = []
     for model in ("kt", "mkt"):
@@ -68,29 +71,42 @@ def corners(level: str = "quick") -> list[Corner]:
         out.append(Corner("plane shear, paper's case", "plane-shear", model, dict(plane)))
         for U in (0.002, 20.0):
             out.append(Corner(f"plane shear wall speed U = {U:g} m/s", "plane-shear", model, {**plane, "U": U}))
-        for cells in ((5, 80) if quick else (5, 160, 640)):
+        for cells in (5, 80) if quick else (5, 160, 640):
             out.append(Corner(f"plane shear {cells} cells", "plane-shear", model, {**plane, "cells": cells}))
         for dt in (1e-6, 10.0, 1000.0, 1e4):
             out.append(Corner(f"plane shear pseudo-time step {dt:g} s", "plane-shear", model, {**plane, "deltaT": dt}))
-        out.append(Corner("plane shear phi_mean = 0.6 (core would pass packing)", "plane-shear", model,
-                          {**plane, "phi_mean": 0.6}))
+        out.append(
+            Corner(
+                "plane shear phi_mean = 0.6 (core would pass packing)", "plane-shear", model, {**plane, "phi_mean": 0.6}
+            )
+        )
         out.append(Corner("plane shear phi_mean = 0.64", "plane-shear", model, {**plane, "phi_mean": 0.64}))
         out.append(Corner("plane shear elastic e = 1", "plane-shear", model, {**plane, "e": 1.0}))
     out.append(Corner("plane shear soft k* = 1e3", "plane-shear", "mkt", {**plane, "kstar": 1e3}))
     # the DEM's default budget (1e11) admits the paper's runs; these corners keep the old 5e9 to test the refusal
     dem_small = {"particles": 64, "strain": 0.5, "phi": 0.3, "max_particle_steps": 5e9}
-    out += [Corner("DEM e = 1 (elastic shear)", "simple-shear", "dem", {**dem_small, "e": 1.0, "kstar": 1e4}),
-            Corner("DEM e = 0.5", "simple-shear", "dem", {**dem_small, "e": 0.5, "kstar": 1e4, "strain": 5.0}),
-            Corner("DEM near vacuum phi = 1e-3", "simple-shear", "dem", {**dem_small, "e": 0.9, "kstar": 1e4, "phi": 1e-3}),
-            Corner("DEM dense phi = 0.6, 64 particles", "simple-shear", "dem",
-                   {**dem_small, "e": 0.9, "kstar": 1e4, "phi": 0.6}),
-            Corner("DEM dense phi = 0.6, 500 particles", "simple-shear", "dem",
-                   {**dem_small, "e": 0.9, "kstar": 1e4, "phi": 0.6, "particles": 500, "strain": 1.0}),
-            Corner("DEM soft k* = 1e3", "simple-shear", "dem", {**dem_small, "e": 0.9, "kstar": 1e3}),
-            Corner("DEM stiff k* = 1e9", "simple-shear", "dem", {**dem_small, "e": 0.9, "kstar": 1e9, "strain": 100.0}),
-            Corner("DEM time step above t_DEM/50", "simple-shear", "dem", {**dem_small, "e": 0.9, "kstar": 1e4, "dt": 1.0}),
-            Corner("DEM time step tiny (1e-9 s)", "simple-shear", "dem", {**dem_small, "e": 0.9, "kstar": 1e4, "dt": 1e-9}),
-            Corner("DEM phi = 0.65", "simple-shear", "dem", {**dem_small, "e": 0.9, "kstar": 1e4, "phi": 0.65})]
+    out += [
+        Corner("DEM e = 1 (elastic shear)", "simple-shear", "dem", {**dem_small, "e": 1.0, "kstar": 1e4}),
+        Corner("DEM e = 0.5", "simple-shear", "dem", {**dem_small, "e": 0.5, "kstar": 1e4, "strain": 5.0}),
+        Corner("DEM near vacuum phi = 1e-3", "simple-shear", "dem", {**dem_small, "e": 0.9, "kstar": 1e4, "phi": 1e-3}),
+        Corner(
+            "DEM dense phi = 0.6, 64 particles",
+            "simple-shear",
+            "dem",
+            {**dem_small, "e": 0.9, "kstar": 1e4, "phi": 0.6},
+        ),
+        Corner(
+            "DEM dense phi = 0.6, 500 particles",
+            "simple-shear",
+            "dem",
+            {**dem_small, "e": 0.9, "kstar": 1e4, "phi": 0.6, "particles": 500, "strain": 1.0},
+        ),
+        Corner("DEM soft k* = 1e3", "simple-shear", "dem", {**dem_small, "e": 0.9, "kstar": 1e3}),
+        Corner("DEM stiff k* = 1e9", "simple-shear", "dem", {**dem_small, "e": 0.9, "kstar": 1e9, "strain": 100.0}),
+        Corner("DEM time step above t_DEM/50", "simple-shear", "dem", {**dem_small, "e": 0.9, "kstar": 1e4, "dt": 1.0}),
+        Corner("DEM time step tiny (1e-9 s)", "simple-shear", "dem", {**dem_small, "e": 0.9, "kstar": 1e4, "dt": 1e-9}),
+        Corner("DEM phi = 0.65", "simple-shear", "dem", {**dem_small, "e": 0.9, "kstar": 1e4, "phi": 0.65}),
+    ]
     return out
 
 
@@ -143,8 +159,8 @@ def _shear_note(corner: Corner) -> TheoryNote:
 
 
 def _cooling_note(corner: Corner) -> TheoryNote:
-    from pydriver.theory import closures, homogeneous
     from pydriver.foam import scenes
+    from pydriver.theory import closures, homogeneous
 
     q: dict[str, Any] = scenes.resolve("cooling", corner.model, dict(corner.params))
     mat = closures.Granular(d=q["d"], rho=q["rho"], e=q["e"])
@@ -154,22 +170,36 @@ def _cooling_note(corner: Corner) -> TheoryNote:
 
 def _bvp_note(corner: Corner) -> TheoryNote:
     """solve_bvp's steady profile for the same physics (mesh and pseudo-time step do not enter), cached."""
-    from pydriver.theory import closures
     from pydriver.foam import scenes
+    from pydriver.theory import closures
     from pydriver.theory.plane_shear_bvp import PlaneShearCase, solve
 
     q: dict[str, Any] = scenes.resolve("plane-shear", corner.model, dict(corner.params))
     if q["e"] >= 1.0 and q["e_wall"] >= 1.0:
-        return TheoryNote("theory: no dissipation anywhere (e = e_wall = 1): the shear heats without bound, "
-                          "no steady state", False)
+        return TheoryNote(
+            "theory: no dissipation anywhere (e = e_wall = 1): the shear heats without bound, no steady state", False
+        )
     key = (corner.model, q["e"], q["e_wall"], q["phi_mean"], q["specularity"], q["U"], q["H"], q["t_c"])
     if key not in _BVP_CACHE:
         mat = closures.Granular(d=q["d"], rho=q["rho"], e=q["e"])
-        sol = solve(PlaneShearCase(mat=mat, model=_continuum(corner), t_c=q["t_c"], H=q["H"], U=q["U"],
-                                   phi_mean=q["phi_mean"], specularity=q["specularity"], e_wall=q["e_wall"]),
-                    time_limit=20.0)
-        _BVP_CACHE[key] = (TheoryNote(f"solve_bvp: T_core = {sol.T_core:.6g}, phi_core = {sol.phi_core:.4f}", True)
-                           if sol.converged else TheoryNote(f"solve_bvp: {sol.status} within 20 s ({sol.message[:120]})"))
+        sol = solve(
+            PlaneShearCase(
+                mat=mat,
+                model=_continuum(corner),
+                t_c=q["t_c"],
+                H=q["H"],
+                U=q["U"],
+                phi_mean=q["phi_mean"],
+                specularity=q["specularity"],
+                e_wall=q["e_wall"],
+            ),
+            time_limit=20.0,
+        )
+        _BVP_CACHE[key] = (
+            TheoryNote(f"solve_bvp: T_core = {sol.T_core:.6g}, phi_core = {sol.phi_core:.4f}", True)
+            if sol.converged
+            else TheoryNote(f"solve_bvp: {sol.status} within 20 s ({sol.message[:120]})")
+        )
     return _BVP_CACHE[key]
 
 
@@ -206,20 +236,27 @@ def classify(record: dict[str, Any]) -> tuple[str, str]:
     primary = ("T_star", "p_star", "tau_star", "T_core", "phi_core", "T_end", "Theta")
     # a DEM result holds a non-finite number as null (strict JSON; the solver's null means "none": a runaway)
     dem = record.get("backend") == "dem"
-    bad = [k for k in primary if k in outputs and ((dem and outputs[k] is None) or (
-        isinstance(outputs[k], float) and not math.isfinite(outputs[k])))]
+    bad = [
+        k
+        for k in primary
+        if k in outputs
+        and ((dem and outputs[k] is None) or (isinstance(outputs[k], float) and not math.isfinite(outputs[k])))
+    ]
     if bad:
         return "error", f"non-finite {', '.join(bad)} in the outputs"
     if outputs.get("steady") is False and "settled at residual" in str(outputs.get("message")):
         # a limit cycle within 1000x the tolerance around a state that no longer drifts: its residual is said
-        return "converged", (f"T_core = {outputs.get('T_core', float('nan')):.6g}; phi_core = "
-                             f"{outputs.get('phi_core', float('nan')):.6g}; " + str(outputs["message"]))[:300]
+        return "converged", (
+            f"T_core = {outputs.get('T_core', float('nan')):.6g}; phi_core = "
+            f"{outputs.get('phi_core', float('nan')):.6g}; " + str(outputs["message"])
+        )[:300]
     if outputs.get("steady") is False:
         why = outputs.get("reason") or outputs.get("message") or ""
         if not why and record.get("backend") == "dem":
             strain = record.get("params", {}).get("strain")
-            why = (f"the DEM's steady-state test on T*(t) did not pass within the run's strain {strain}"
-                   + (f"; T* = {outputs['T_star']:.4g} at the end" if isinstance(outputs.get("T_star"), float) else ""))
+            why = f"the DEM's steady-state test on T*(t) did not pass within the run's strain {strain}" + (
+                f"; T* = {outputs['T_star']:.4g} at the end" if isinstance(outputs.get("T_star"), float) else ""
+            )
         return "no steady state", (why or "the steady-state test did not pass within the run")[:300]
     parts = []
     for key, name in (("T_star", "T*"), ("T_core", "T_core"), ("phi_core", "phi_core"), ("T_end", "T_end")):
@@ -231,8 +268,9 @@ def classify(record: dict[str, Any]) -> tuple[str, str]:
         parts.append(f"BOUNDS ACTED in {outputs['bounded_steps']} accepted steps")
     if outputs.get("message"):
         parts.append(str(outputs["message"]))
-    if "t_dem_measured" in outputs and not (isinstance(outputs["t_dem_measured"], float)
-                                            and math.isfinite(outputs["t_dem_measured"])):
+    if "t_dem_measured" in outputs and not (
+        isinstance(outputs["t_dem_measured"], float) and math.isfinite(outputs["t_dem_measured"])
+    ):
         parts.append("no contact ended in the averaging window: contact time not measured")
     return "converged", "; ".join(parts)[:300]
 
@@ -244,8 +282,9 @@ def reconcile(outcome: str, evidence: str, theory: TheoryNote) -> tuple[str, str
     if outcome == "error" and any(w in evidence for w in ("DIVERGED", "NO CONVERGENCE")) and theory.steady is False:
         return "no steady state", "temperature grew without bound: " + evidence
     if outcome == "no steady state" and "THERMAL RUNAWAY" in evidence and theory.steady is True:
-        return "error", (f"the solver reported a thermal runaway where the theory has a steady state "
-                         f"({theory.text}): " + evidence)[:300]
+        return "error", (
+            f"the solver reported a thermal runaway where the theory has a steady state ({theory.text}): " + evidence
+        )[:300]
     return outcome, evidence
 
 
@@ -277,16 +316,25 @@ def run_matrix(out: str | Path, level: str = "quick") -> list[dict[str, Any]]:
         if record is None:
             start = time.perf_counter()
             record = run_case_here(case, folder)
-            print(f"[stability] {corner.label} ({corner.model}): {record['status']} in "
-                  f"{time.perf_counter() - start:.1f} s", file=sys.stderr, flush=True)  # stdout: the table or JSON
+            print(
+                f"[stability] {corner.label} ({corner.model}): {record['status']} in "
+                f"{time.perf_counter() - start:.1f} s",
+                file=sys.stderr,
+                flush=True,
+            )  # stdout: the table or JSON
         outcome, evidence = classify(record)
         evidence = evidence.replace(f"{case.case_id}.partial", case.case_id)  # logs live in the final folder
         theory = _theory_note(corner)
         outcome, evidence = reconcile(outcome, evidence, theory)
-        row = {"label": corner.label, "scene": corner.scene, "model": corner.model,
-               "params": " ".join(f"{k}={v:g}" if isinstance(v, float) else f"{k}={v}"
-                                  for k, v in corner.params.items()),
-               "outcome": outcome, "evidence": evidence, "theory": theory.text}
+        row = {
+            "label": corner.label,
+            "scene": corner.scene,
+            "model": corner.model,
+            "params": " ".join(f"{k}={v:g}" if isinstance(v, float) else f"{k}={v}" for k, v in corner.params.items()),
+            "outcome": outcome,
+            "evidence": evidence,
+            "theory": theory.text,
+        }
         row["difference_to_theory"] = _agreement(row, record) if outcome == "converged" else ""
         row.update(wall_s=round(record["wall_s"], 3), warnings="; ".join(record.get("warnings", [])))
         rows.append(row)

@@ -30,16 +30,16 @@ import re
 import shutil
 import signal
 import sys
-import tempfile
 import time
 import tomllib
 import traceback
 import warnings
+from collections.abc import Callable, Iterator
 from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
 from contextlib import ExitStack, contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import IO, Any, Callable, Iterator, Protocol
+from typing import Any
 
 from pydriver.atomic import write_csv_atomic, write_json_atomic
 from pydriver.study.backends import BACKENDS, Backend, CaseBackend, case_identity, check_text
@@ -121,8 +121,11 @@ class Sweep:
         combos = itertools.product(*(self.grid[n] for n in names))
         grid_points = [dict(zip(names, combo)) for combo in combos] or [{}]
         points = [{**g, **extra} for g in grid_points for extra in (self.points or ({},))]
-        cases = [Case(self.scene, model, _backend_name(self.backend, model), point)
-                 for model in self.models for point in points]
+        cases = [
+            Case(self.scene, model, _backend_name(self.backend, model), point)
+            for model in self.models
+            for point in points
+        ]
         if self.built:
             cases = [Case(c.scene, c.model, c.backend, c.params, self.built.get(c.case_id)) for c in cases]
         return cases
@@ -140,9 +143,16 @@ class SweepSummary:
     warnings: list[str] = field(default_factory=list)
 
     def as_dict(self) -> dict[str, Any]:
-        return {"cases_total": self.cases_total, "cases_done": self.cases_done,
-                "cases_skipped": self.cases_skipped, "cases_failed": self.cases_failed,
-                "table": self.table, "out": self.out, "failures": self.failures, "warnings": self.warnings}
+        return {
+            "cases_total": self.cases_total,
+            "cases_done": self.cases_done,
+            "cases_skipped": self.cases_skipped,
+            "cases_failed": self.cases_failed,
+            "table": self.table,
+            "out": self.out,
+            "failures": self.failures,
+            "warnings": self.warnings,
+        }
 
 
 def _fmt(value: Any) -> str:
@@ -166,8 +176,9 @@ def load_sweep(path: str | Path) -> Sweep:
     except IsADirectoryError:
         raise ParameterError("sweep file", str(path), "a TOML file (this is a folder)") from None
     except UnicodeDecodeError as exc:
-        raise ParameterError("sweep file", str(path), f"a UTF-8 TOML text file (byte {exc.start} is not UTF-8: "
-                                                      "a binary file?)") from None
+        raise ParameterError(
+            "sweep file", str(path), f"a UTF-8 TOML text file (byte {exc.start} is not UTF-8: a binary file?)"
+        ) from None
     except OSError as exc:  # unreadable: named here, not taken for a write failure
         raise ParameterError("sweep file", str(path), f"a readable TOML file ({exc.strerror or exc})") from None
     except tomllib.TOMLDecodeError as exc:
@@ -183,9 +194,11 @@ def sweep_from_dict(data: dict[str, Any], source: str = "<python>") -> Sweep:
         return sweep
     unknown = set(data) - {"scene", "model", "parameters", "points", "backend"}
     if unknown:
-        raise ParameterError(sorted(unknown)[0], data[sorted(unknown)[0]],
-                             "top-level keys scene, model, parameters, points, backend (or case = a template "
-                             "case folder)")
+        raise ParameterError(
+            sorted(unknown)[0],
+            data[sorted(unknown)[0]],
+            "top-level keys scene, model, parameters, points, backend (or case = a template case folder)",
+        )
     scene = data.get("scene")
     if scene not in SCENES:
         raise ParameterError("scene", scene, "one of " + ", ".join(SCENES))
@@ -217,8 +230,9 @@ def sweep_from_dict(data: dict[str, Any], source: str = "<python>") -> Sweep:
         allowed = chosen.keys(scene, model)
         for where, value in named.items():
             if where.rsplit(".", 1)[1] not in allowed:
-                raise ParameterError(where, value,
-                                     f"a parameter of {scene}/{model} ({chosen.name}): " + ", ".join(sorted(allowed)))
+                raise ParameterError(
+                    where, value, f"a parameter of {scene}/{model} ({chosen.name}): " + ", ".join(sorted(allowed))
+                )
     _check_sizes(sweep)
     built: dict[str, Any] = {}
     for case in sweep.cases():  # refuse out-of-range values too: the backend builds each case's objects once
@@ -250,11 +264,17 @@ def check_count(sweep: Sweep) -> None:
     """Refuse a grid of more than MAX_CASES cases (before one is made), warn above WARN_CASES."""
     count = sweep.count()
     if count > MAX_CASES:
-        raise ParameterError("parameters", f"a grid of {count} cases",
-                             f"at most {MAX_CASES} cases per sweep (one folder each): split it over several sweep files")
+        raise ParameterError(
+            "parameters",
+            f"a grid of {count} cases",
+            f"at most {MAX_CASES} cases per sweep (one folder each): split it over several sweep files",
+        )
     if count > WARN_CASES:
-        warnings.warn(f"{sweep.source}: {count} cases, one folder and one result file each (more than "
-                      f"{WARN_CASES}); at most {MAX_CASES} are allowed", stacklevel=2)
+        warnings.warn(
+            f"{sweep.source}: {count} cases, one folder and one result file each (more than "
+            f"{WARN_CASES}); at most {MAX_CASES} are allowed",
+            stacklevel=2,
+        )
 
 
 def _check_sizes(sweep: Sweep) -> None:
@@ -268,8 +288,9 @@ def _check_sizes(sweep: Sweep) -> None:
         if spec[0] == "none" or spec in seen:
             continue
         if "d" in case.params:
-            raise ParameterError("parameters.d", case.params["d"], "left out with a psd: d is then the "
-                                 "distribution's Sauter mean")
+            raise ParameterError(
+                "parameters.d", case.params["d"], "left out with a psd: d is then the distribution's Sauter mean"
+            )
         seen.add(spec)
         try:
             describe(SizeDistribution(str(spec[0]), float(spec[1]), float(spec[2]), str(spec[3])))
@@ -313,8 +334,9 @@ def read_result(case_dir: Path) -> dict[str, Any] | None:
     except (FileNotFoundError, json.JSONDecodeError):
         return None
     if isinstance(record, dict) and "identity" not in record and "params" in record:
-        record["identity"] = case_identity(record.get("scene", ""), record.get("model", ""),
-                                           record.get("backend", ""), record["params"])
+        record["identity"] = case_identity(
+            record.get("scene", ""), record.get("model", ""), record.get("backend", ""), record["params"]
+        )
     return record
 
 
@@ -349,8 +371,12 @@ def storage_fault(exc: BaseException, where: Path, judge_free_space: bool = Fals
     named = Path(os.fsdecode(path)) if isinstance(path, (str, bytes, os.PathLike)) else None
     shown = str(named) if named and not named.resolve().is_relative_to(where.resolve()) else str(where)
     text = os.strerror(code)
-    return StorageFault(code, f"{text[:1].lower()}{text[1:]} ({errno.errorcode[code]}); the cases completed so far "
-                              "are kept, and rerunning the same command resumes the rest", shown)
+    return StorageFault(
+        code,
+        f"{text[:1].lower()}{text[1:]} ({errno.errorcode[code]}); the cases completed so far "
+        "are kept, and rerunning the same command resumes the rest",
+        shown,
+    )
 
 
 @contextmanager
@@ -391,10 +417,12 @@ def _pool(workers: int, cases: list[Case]) -> ProcessPoolExecutor:
     import multiprocessing
 
     if _numba_threads_started() and any(c.backend == "dem" for c in cases):
-        return ProcessPoolExecutor(max_workers=workers, mp_context=multiprocessing.get_context("forkserver"),
-                                   initializer=_worker_start)
-    return ProcessPoolExecutor(max_workers=workers, mp_context=multiprocessing.get_context("fork"),
-                               initializer=_worker_start)
+        return ProcessPoolExecutor(
+            max_workers=workers, mp_context=multiprocessing.get_context("forkserver"), initializer=_worker_start
+        )
+    return ProcessPoolExecutor(
+        max_workers=workers, mp_context=multiprocessing.get_context("fork"), initializer=_worker_start
+    )
 
 
 def _stop_workers(pool: ProcessPoolExecutor) -> None:
@@ -442,8 +470,14 @@ def run_case(case: Case, case_dir: Path) -> dict[str, Any]:
             shutil.rmtree(work, ignore_errors=True)  # an attempt killed mid-way: start it afresh
         work.mkdir(parents=True, exist_ok=True)
     start = time.perf_counter()
-    record: dict[str, Any] = {"scene": case.scene, "model": case.model, "backend": case.backend,
-                              "params": case.params, "case_id": case.case_id, "identity": None}
+    record: dict[str, Any] = {
+        "scene": case.scene,
+        "model": case.model,
+        "backend": case.backend,
+        "params": case.params,
+        "case_id": case.case_id,
+        "identity": None,
+    }
     caught: list[warnings.WarningMessage] = []
     try:
         with warnings.catch_warnings(record=True) as caught:
@@ -455,7 +489,8 @@ def run_case(case: Case, case_dir: Path) -> dict[str, Any]:
                 record["identity"] = built.identity  # scene.identity(numerics) of the scene the backend built
             if built is not None and "built" in inspect.signature(backend.run).parameters:
                 outputs = backend.run(  # type: ignore[call-arg]  # `built` only where run takes it (checked)
-                    case.scene, case.model, dict(case.params), work, built=built)
+                    case.scene, case.model, dict(case.params), work, built=built
+                )
             else:  # a backend (a test's, a user's subclass) whose run builds for itself
                 outputs = backend.run(case.scene, case.model, dict(case.params), work)
         # paths inside the work folder are reported where they will be after the rename below
@@ -466,13 +501,19 @@ def run_case(case: Case, case_dir: Path) -> dict[str, Any]:
         if fault is not None:
             raise fault from exc
         # a log named in the reason is read after the rename below: the final folder, not .partial
-        record.update(status="failed", outputs={}, reason=f"{type(exc).__name__}: {exc}".replace(str(work), str(case_dir)))
+        record.update(
+            status="failed", outputs={}, reason=f"{type(exc).__name__}: {exc}".replace(str(work), str(case_dir))
+        )
     except Exception as exc:  # a bug in a backend: keep the trace in the record, go on with the others
         fault = storage_fault(exc, work, judge_free_space=True)
         if fault is not None:
             raise fault from exc
-        record.update(status="failed", outputs={}, reason=f"{type(exc).__name__}: {exc}".replace(str(work), str(case_dir)),
-                      trace=traceback.format_exc(limit=8).replace(str(work), str(case_dir)))
+        record.update(
+            status="failed",
+            outputs={},
+            reason=f"{type(exc).__name__}: {exc}".replace(str(work), str(case_dir)),
+            trace=traceback.format_exc(limit=8).replace(str(work), str(case_dir)),
+        )
     record["wall_s"] = time.perf_counter() - start
     # warnings (near packing, ...) belong to the case: stored with it, shown once by the sweep
     record["warnings"] = sorted({str(w.message) for w in caught if not issubclass(w.category, ResourceWarning)})
@@ -497,10 +538,18 @@ def _columns(param_keys: set[str], output_keys: set[str]) -> tuple[list[str], li
 
 
 def _row(r: dict[str, Any], param_keys: list[str], output_keys: list[str]) -> list[Any]:
-    return [r["case_id"], r["scene"], r["model"], r["backend"], r.get("identity") or "",
-            *(r["params"].get(k, "") for k in param_keys),
-            *(_cell(r.get("outputs", {}).get(k)) for k in output_keys), f"{r['wall_s']:.4g}", r["status"],
-            r.get("reason") or ""]
+    return [
+        r["case_id"],
+        r["scene"],
+        r["model"],
+        r["backend"],
+        r.get("identity") or "",
+        *(r["params"].get(k, "") for k in param_keys),
+        *(_cell(r.get("outputs", {}).get(k)) for k in output_keys),
+        f"{r['wall_s']:.4g}",
+        r["status"],
+        r.get("reason") or "",
+    ]
 
 
 def _write_records(table: Path, records: list[dict[str, Any]]) -> tuple[list[str], list[str]]:
@@ -532,7 +581,7 @@ def _append_row(table: Path, row: list[Any]) -> None:
         size = os.fstat(fd).st_size
         try:
             while data:
-                data = data[os.write(fd, data):]
+                data = data[os.write(fd, data) :]
         except OSError as exc:
             os.ftruncate(fd, size)
             raise OSError(exc.errno, exc.strerror, str(table)) from exc
@@ -581,8 +630,10 @@ def _locked(out: Path) -> Iterator[None]:
     except BlockingIOError:
         holder = os.pread(fd, 32, 0).decode(errors="replace").strip() or "?"
         os.close(fd)
-        raise SweepBusy(f"{out} is in use by another sweep (process {holder}, lock {path}): wait for it to end, "
-                        "or give another --out") from None
+        raise SweepBusy(
+            f"{out} is in use by another sweep (process {holder}, lock {path}): wait for it to end, "
+            "or give another --out"
+        ) from None
     try:
         os.ftruncate(fd, 0)
         os.pwrite(fd, f"{os.getpid()}\n".encode(), 0)
@@ -599,29 +650,53 @@ def _cell(value: Any) -> Any:
     return value
 
 
-def run_sweep(sweep: Sweep, out: str | Path, workers: int = 1, retry_failed: bool = False,
-              progress: bool = True, on_case: Callable[[dict[str, Any]], None] | None = None,
-              scheduler: str | None = None) -> SweepSummary:
+def run_sweep(
+    sweep: Sweep,
+    out: str | Path,
+    workers: int = 1,
+    retry_failed: bool = False,
+    progress: bool = True,
+    on_case: Callable[[dict[str, Any]], None] | None = None,
+    scheduler: str | None = None,
+) -> SweepSummary:
     """Run every case not yet complete, `workers` at a time (or on the dask scheduler at `scheduler`, an
     address or a scheduler file); return the counts and the table path."""
     if workers < 1:
         raise ParameterError("workers", workers, "an integer >= 1")
     if scheduler is not None and workers != 1:
-        raise ParameterError("workers", workers, "1 (the default) with --scheduler: the cluster's workers "
-                             "decide how many cases run at once")
+        raise ParameterError(
+            "workers",
+            workers,
+            "1 (the default) with --scheduler: the cluster's workers decide how many cases run at once",
+        )
     out = Path(out).resolve()
     with ExitStack() as held:
         with _storage_faults(out):
             (out / "cases").mkdir(parents=True, exist_ok=True)
             held.enter_context(_locked(out))
-            _write_json_atomic(out / "sweep.json", {"scene": sweep.scene, "models": sweep.models,
-                                                    "grid": sweep.grid, "points": sweep.points,
-                                                    "backend": sweep.backend, "source": sweep.source})
+            _write_json_atomic(
+                out / "sweep.json",
+                {
+                    "scene": sweep.scene,
+                    "models": sweep.models,
+                    "grid": sweep.grid,
+                    "points": sweep.points,
+                    "backend": sweep.backend,
+                    "source": sweep.source,
+                },
+            )
         return _run_locked(sweep, out, workers, retry_failed, progress, on_case, scheduler)
 
 
-def _run_locked(sweep: Sweep, out: Path, workers: int, retry_failed: bool, progress: bool,
-                on_case: Callable[[dict[str, Any]], None] | None, scheduler: str | None) -> SweepSummary:
+def _run_locked(
+    sweep: Sweep,
+    out: Path,
+    workers: int,
+    retry_failed: bool,
+    progress: bool,
+    on_case: Callable[[dict[str, Any]], None] | None,
+    scheduler: str | None,
+) -> SweepSummary:
     """run_sweep's work, with the output folder made and locked."""
     cases = sweep.cases()
     summary = SweepSummary(cases_total=len(cases), out=str(out))

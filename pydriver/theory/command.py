@@ -11,13 +11,30 @@ from pydriver.theory.homogeneous import Model, simple_shear
 MKT_DEFAULT_KSTAR = 1e5  # the paper's simple-shear stiffness, used when MKT is asked without a contact time
 
 
-def print_simple_shear(phi: float, e: float, model: Model, kstar: float | None, tc_gammadot: float | None,
-                       g0_form: G0Form, mu_form: MuForm, k_form: KForm, as_json: bool) -> bool:
+def print_simple_shear(
+    phi: float,
+    e: float,
+    model: Model,
+    kstar: float | None,
+    tc_gammadot: float | None,
+    g0_form: G0Form,
+    mu_form: MuForm,
+    k_form: KForm,
+    as_json: bool,
+) -> bool:
     """Print T*, p*, tau*, mu and K (or why there is no steady state); True when a steady state exists."""
     if model == "mkt" and kstar is None and tc_gammadot is None:
         kstar = MKT_DEFAULT_KSTAR
-    state = simple_shear(phi, e, model, tau=tc_gammadot if model == "mkt" else None,
-                         kstar=kstar if model == "mkt" else None, g0_form=g0_form, mu_form=mu_form, k_form=k_form)
+    state = simple_shear(
+        phi,
+        e,
+        model,
+        tau=tc_gammadot if model == "mkt" else None,
+        kstar=kstar if model == "mkt" else None,
+        g0_form=g0_form,
+        mu_form=mu_form,
+        k_form=k_form,
+    )
     if as_json:
         out = state.as_dict()
         out["kstar"] = kstar if model == "mkt" else None

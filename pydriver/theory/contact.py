@@ -3,9 +3,11 @@
 One source for the DEM (which integrates this contact law) and for the theory (MKT's t_c = t_DEM):
 the DEM imports these, the theory never imports the DEM.
 """
+
 from __future__ import annotations
 
 import math
+from typing import cast
 
 import numpy as np
 
@@ -30,8 +32,9 @@ def contact_time(k_n: float | np.ndarray, e: float | np.ndarray, m_eff: float | 
     return _as_input(_t_dem(k, ee, m), k_n, e, m_eff)
 
 
-def damping_coefficient(k_n: float | np.ndarray, e: float | np.ndarray,
-                        m_eff: float | np.ndarray) -> float | np.ndarray:
+def damping_coefficient(
+    k_n: float | np.ndarray, e: float | np.ndarray, m_eff: float | np.ndarray
+) -> float | np.ndarray:
     """gamma_n (1/s) of F = -gamma_n m_eff v_n so that a binary collision restitutes exactly e: -2 ln(e)/t_DEM.
     Checked as contact_time (once); lsd_damping is the formula alone."""
     k = check_range("k_n", k_n, 0.0, math.inf)
@@ -41,29 +44,31 @@ def damping_coefficient(k_n: float | np.ndarray, e: float | np.ndarray,
 
 
 def _t_dem(k: np.ndarray, e: np.ndarray, m: np.ndarray) -> np.ndarray:
-    return np.sqrt((math.pi ** 2 + np.log(e) ** 2) * m / k)
+    return cast(np.ndarray, np.sqrt((math.pi**2 + np.log(e) ** 2) * m / k))
 
 
 def lsd_time(k_n: float | np.ndarray, e: float | np.ndarray, m_eff: float | np.ndarray) -> float | np.ndarray:
     """contact_time's formula on inputs already validated (a scene's fields, checked once at its construction):
     no range check, so that the walk of e from a scene to the DEM's system and to the solver's dictionary
     passes through one validation. Outside a scene, call contact_time."""
-    return _as_input(_t_dem(np.asarray(k_n, dtype=float), np.asarray(e, dtype=float),
-                            np.asarray(m_eff, dtype=float)), k_n, e, m_eff)
+    return _as_input(
+        _t_dem(np.asarray(k_n, dtype=float), np.asarray(e, dtype=float), np.asarray(m_eff, dtype=float)), k_n, e, m_eff
+    )
 
 
 def lsd_damping(k_n: float | np.ndarray, e: float | np.ndarray, m_eff: float | np.ndarray) -> float | np.ndarray:
     """damping_coefficient's formula on inputs already validated (a scene's); outside a scene, call that."""
     ee = np.asarray(e, dtype=float)
-    return _as_input(-2.0 * np.log(ee) / _t_dem(np.asarray(k_n, dtype=float), ee, np.asarray(m_eff, dtype=float)),
-                     k_n, e, m_eff)
+    return _as_input(
+        -2.0 * np.log(ee) / _t_dem(np.asarray(k_n, dtype=float), ee, np.asarray(m_eff, dtype=float)), k_n, e, m_eff
+    )
 
 
 def sphere_mass(d: float | np.ndarray, rho: float | np.ndarray) -> float | np.ndarray:
     """The mass rho pi d^3/6 of a sphere (kg), the one formula (closures.Granular.mass, the scenes' mass)."""
-    return rho * math.pi * d ** 3 / 6.0
+    return rho * math.pi * d**3 / 6.0
 
 
 def kn_from_kstar(kstar: float, rho: float, d: float, gammadot: float) -> float:
     """k_n = k* rho d^3 gammadot^2 (Campbell's stiffness parameter)."""
-    return kstar * rho * d ** 3 * gammadot ** 2
+    return kstar * rho * d**3 * gammadot**2

@@ -34,14 +34,14 @@ class SimpleShearState:
     model: str
     phi: float
     e: float
-    tau: float               # gammadot * t_c (0 for KT and EKT)
+    tau: float  # gammadot * t_c (0 for KT and EKT)
     steady: bool
-    T_star: float | None     # T / (gammadot d)^2
-    p_star: float | None     # p / (rho d^2 gammadot^2)
-    tau_star: float | None   # shear stress / (rho d^2 gammadot^2)
-    mu: float | None         # tau_star / p_star
-    K: float | None          # K at the steady state (1 for KT and EKT)
-    T_star_kt: float         # the classical-KT value at the same (phi, e), for reference
+    T_star: float | None  # T / (gammadot d)^2
+    p_star: float | None  # p / (rho d^2 gammadot^2)
+    tau_star: float | None  # shear stress / (rho d^2 gammadot^2)
+    mu: float | None  # tau_star / p_star
+    K: float | None  # K at the steady state (1 for KT and EKT)
+    T_star_kt: float  # the classical-KT value at the same (phi, e), for reference
     reason: str | None = None
 
     def as_dict(self) -> dict[str, Any]:
@@ -66,9 +66,16 @@ def _dlnK_dlntau(tau_c: float, k_form: KForm) -> float:
     return x * dpsi if k_form == "luding" else 0.5 * x * dpsi
 
 
-def simple_shear(phi: float, e: float, model: Model = "kt", tau: float | None = None,
-                 kstar: float | None = None, g0_form: G0Form = "torquato", mu_form: MuForm = "gd99",
-                 k_form: KForm = "exponential") -> SimpleShearState:
+def simple_shear(
+    phi: float,
+    e: float,
+    model: Model = "kt",
+    tau: float | None = None,
+    kstar: float | None = None,
+    g0_form: G0Form = "torquato",
+    mu_form: MuForm = "gd99",
+    k_form: KForm = "exponential",
+) -> SimpleShearState:
     """Steady state of homogeneous simple shear for KT, MKT (needs tau = gammadot t_c or kstar) or EKT."""
     _model_check(model)
     phi = float(check_phi(phi))
@@ -82,7 +89,9 @@ def simple_shear(phi: float, e: float, model: Model = "kt", tau: float | None = 
             with np.errstate(over="ignore", divide="ignore"):
                 tau = float(closures.tau_from_kstar(kstar, e))
             if not math.isfinite(tau):  # a vanishing k*: t_c beyond a double, named by what was given
-                raise ParameterError("kstar", kstar, f"(0, inf) with a finite gammadot t_c (got {tau}): a stiffer kstar")
+                raise ParameterError(
+                    "kstar", kstar, f"(0, inf) with a finite gammadot t_c (got {tau}): a stiffer kstar"
+                )
         tau = float(check_range("tc_gammadot", tau, 0.0, math.inf))
     else:
         tau = 0.0
@@ -91,9 +100,20 @@ def simple_shear(phi: float, e: float, model: Model = "kt", tau: float | None = 
         unit = closures.transport(phi, 1.0, mat)
     heating = float(unit.shear_viscosity)  # eta gammadot^2 = heating * sqrt(T*)
     if e == 1.0:
-        return SimpleShearState(model, phi, e, tau, False, None, None, None, None, None, math.inf,
-                                "no steady state: elastic particles (e = 1) do not dissipate, "
-                                "so simple shear heats without bound")
+        return SimpleShearState(
+            model,
+            phi,
+            e,
+            tau,
+            False,
+            None,
+            None,
+            None,
+            None,
+            None,
+            math.inf,
+            "no steady state: elastic particles (e = 1) do not dissipate, so simple shear heats without bound",
+        )
     dissipation = float(unit.dissipation_kt)
     t_kt = heating / dissipation if dissipation > 0.0 else math.inf
     if not math.isfinite(t_kt):
@@ -110,10 +130,21 @@ def simple_shear(phi: float, e: float, model: Model = "kt", tau: float | None = 
         if root is None:
             tau_c_kt = tau * float(closures.collision_rate(phi, t_kt, 1.0, g0_form))
             return SimpleShearState(
-                model, phi, e, tau, False, None, None, None, None, None, t_kt,
+                model,
+                phi,
+                e,
+                tau,
+                False,
+                None,
+                None,
+                None,
+                None,
+                None,
+                t_kt,
                 f"no steady state: thermal runaway (MKT dissipation ~ T^1.5 K(T) cannot balance heating "
                 f"~ T^0.5; tau_c at the KT temperature = {tau_c_kt:.4g} exceeds the limit "
-                f"{_runaway_limit(k_form):.4g}; stiffen the particles: raise kstar)")
+                f"{_runaway_limit(k_form):.4g}; stiffen the particles: raise kstar)",
+            )
         T_star = root**2
         K = float(closures.contact_correction(phi, T_star, 1.0, tau, g0_form, k_form))
     c = mat.coefficients(phi)
@@ -130,8 +161,9 @@ def _refuse_overflow(phi: float, e: float, mat: Granular) -> None:
     unit = closures.transport(ref, 1.0, mat)
     c = float(unit.shear_viscosity) / float(unit.dissipation_kt) * ref**2
     phi_min = math.sqrt(c / sys.float_info.max) * 1.01
-    raise ParameterError("phi", phi, f"[{phi_min:.2g}, {PHI_MAX}) for e = {e:g}: more dilute, "
-                                     f"T* ~ {c:.3g}/phi^2 overflows a double")
+    raise ParameterError(
+        "phi", phi, f"[{phi_min:.2g}, {PHI_MAX}) for e = {e:g}: more dilute, T* ~ {c:.3g}/phi^2 overflows a double"
+    )
 
 
 def _log_tau_peak(k_form: KForm) -> float:
@@ -172,12 +204,20 @@ def _mkt_root_bracketed(phi: float, tau: float, s_kt: float, mat: Granular, k_fo
     return float(brentq(balance, s_kt, s_peak, xtol=1e-15, rtol=4 * np.finfo(float).eps))
 
 
-def minimum_kstar(phi: float, e: float, g0_form: G0Form = "torquato", mu_form: MuForm = "gd99",
-                  k_form: KForm = "exponential") -> float:
+def minimum_kstar(
+    phi: float, e: float, g0_form: G0Form = "torquato", mu_form: MuForm = "gd99", k_form: KForm = "exponential"
+) -> float:
     """Smallest k* with an MKT steady state (docs/model.md section 5.1), by bisection on log k*."""
+
     def steady(log_k: float) -> float:
-        return 1.0 if simple_shear(phi, e, "mkt", kstar=math.exp(log_k), g0_form=g0_form,
-                                   mu_form=mu_form, k_form=k_form).steady else -1.0
+        return (
+            1.0
+            if simple_shear(
+                phi, e, "mkt", kstar=math.exp(log_k), g0_form=g0_form, mu_form=mu_form, k_form=k_form
+            ).steady
+            else -1.0
+        )
+
     lo, hi = math.log(1e-2), math.log(1e14)
     if steady(lo) > 0:
         return math.exp(lo)
@@ -195,13 +235,21 @@ def minimum_kstar(phi: float, e: float, g0_form: G0Form = "torquato", mu_form: M
 # ------------------------------------------------------------------ homogeneous cooling
 @dataclass(frozen=True)
 class CoolingHistory:
-    t: np.ndarray   # s
-    T: np.ndarray   # m^2/s^2
-    t_E0: float     # initial collision time of eq. 9, s
+    t: np.ndarray  # s
+    T: np.ndarray  # m^2/s^2
+    t_E0: float  # initial collision time of eq. 9, s
 
 
-def cooling(phi: float, mat: Granular, T0: float, t_end: float, model: Model = "kt", t_c: float = 0.0,
-            k_form: KForm = "exponential", n_out: int = 200) -> CoolingHistory:
+def cooling(
+    phi: float,
+    mat: Granular,
+    T0: float,
+    t_end: float,
+    model: Model = "kt",
+    t_c: float = 0.0,
+    k_form: KForm = "exponential",
+    n_out: int = 200,
+) -> CoolingHistory:
     """T(t) of a homogeneous cooling state: (3/2) rho phi dT/dt = -Gamma K (or EKT's Gamma), by scipy."""
     _model_check(model)
     phi = float(check_phi(phi))

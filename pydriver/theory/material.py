@@ -24,7 +24,6 @@ from __future__ import annotations
 import csv
 import math
 from dataclasses import asdict, dataclass
-from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -51,9 +50,9 @@ class SizeDistribution:
     """A scene's particle sizes: the form and its keys, as given."""
 
     form: str = "none"
-    d50: float = 0.0          # mass median diameter, m (lognormal, ggs)
-    spread: float = 0.0       # lognormal: s = std of ln d; ggs: exponent m
-    table: str = ""           # CSV with columns d (m) and passing (cumulative mass fraction), form = table
+    d50: float = 0.0  # mass median diameter, m (lognormal, ggs)
+    spread: float = 0.0  # lognormal: s = std of ln d; ggs: exponent m
+    table: str = ""  # CSV with columns d (m) and passing (cumulative mass fraction), form = table
 
     def fluids(self) -> Any:
         """The fluids distribution (mass basis); every bad key is a ParameterError naming it."""
@@ -73,12 +72,16 @@ class SizeDistribution:
         # GGS: the number density goes as d^(m-4) and the Sauter mean needs the integral of d^(m-2): at
         # m <= 3 the particles pile up at d -> 0 (infinitely many per unit mass)
         if not (math.isfinite(self.spread) and self.spread > 3.0):
-            raise ParameterError("psd_spread", self.spread, "(3, inf) for ggs: at m <= 3 the number of "
-                                 "particles diverges at d -> 0, diameters of zero")
+            raise ParameterError(
+                "psd_spread",
+                self.spread,
+                "(3, inf) for ggs: at m <= 3 the number of particles diverges at d -> 0, diameters of zero",
+            )
         d_max = self.d50 / 0.5 ** (1.0 / self.spread)
         # fluids evaluates d**(n) at d = 0 for the moments: start a hair above it (no mass there for m > 3)
         return fpsd.PSDGatesGaudinSchuhman(  # type: ignore[no-untyped-call]  # fluids leaves it unannotated
-            d_characteristic=d_max, m=self.spread, d_min=d_max * 1e-12)
+            d_characteristic=d_max, m=self.spread, d_min=d_max * 1e-12
+        )
 
     def support(self) -> tuple[float, float]:
         """An interval of ln d holding all but ~1e-19 of both the mass and the number distribution."""
@@ -109,8 +112,12 @@ def read_table(path: str) -> tuple[np.ndarray, np.ndarray]:
         raise ParameterError("psd_table", path, "a CSV with a header d,passing and numbers below it") from None
     if ds.size < 2 or not np.all(np.isfinite(ds)) or ds[0] <= 0 or np.any(np.diff(ds) <= 0):
         raise ParameterError("psd_table", path, "at least two rows with d > 0 increasing")
-    if not np.all(np.isfinite(passing)) or np.any(np.diff(passing) < 0) or passing[0] != 0.0 \
-            or abs(passing[-1] - 1.0) > 1e-6:
+    if (
+        not np.all(np.isfinite(passing))
+        or np.any(np.diff(passing) < 0)
+        or passing[0] != 0.0
+        or abs(passing[-1] - 1.0) > 1e-6
+    ):
         raise ParameterError("psd_table", path, "passing non-decreasing from 0 (the smallest size) to 1")
     return ds, passing
 
@@ -120,15 +127,15 @@ class SizeSummary:
     """What a run records about its sizes: the distribution's and, for the DEM, the sample's."""
 
     psd: str
-    d50: float                # mass median, m
-    d10: float                # mass basis, m
+    d50: float  # mass median, m
+    d10: float  # mass basis, m
     d90: float
-    span: float               # (d90 - d10) / d50
-    d32: float                # Sauter mean of the distribution, m: the continuum's d
-    number_cov: float         # std/mean of the number distribution
-    single_d: bool            # number_cov <= POLYDISPERSE_COV: one d describes the packing
-    note: str                 # empty, or what one d leaves out
-    sample_n: int = 0         # the DEM's particles drawn (0: no sample)
+    span: float  # (d90 - d10) / d50
+    d32: float  # Sauter mean of the distribution, m: the continuum's d
+    number_cov: float  # std/mean of the number distribution
+    single_d: bool  # number_cov <= POLYDISPERSE_COV: one d describes the packing
+    note: str  # empty, or what one d leaves out
+    sample_n: int = 0  # the DEM's particles drawn (0: no sample)
     sample_d32: float = math.nan
     sample_d_min: float = math.nan
     sample_d_max: float = math.nan
@@ -143,7 +150,7 @@ def _number_cumulative(spec: SizeDistribution, dist: Any) -> tuple[np.ndarray, n
     ln_d = np.linspace(lo, hi, GRID)
     d = np.exp(ln_d)
     q3 = np.array([float(dist.pdf(x)) for x in d])  # fluids' pdf takes scalars
-    weight = q3 * d ** -2.0                             # q0(d) d, the density in ln d, unnormalised
+    weight = q3 * d**-2.0  # q0(d) d, the density in ln d, unnormalised
     cum = np.concatenate([[0.0], np.cumsum(0.5 * (weight[1:] + weight[:-1]) * np.diff(ln_d))])
     if not (np.isfinite(cum[-1]) and cum[-1] > 0):
         raise ParameterError("psd_spread", spec.spread, "a spread whose number distribution is finite")
@@ -165,15 +172,24 @@ def describe(spec: SizeDistribution, sample: np.ndarray | None = None) -> SizeSu
     d10, d50, d90 = (float(dist.dn(f)) for f in (0.1, 0.5, 0.9))
     cov = std / mean
     single = cov <= POLYDISPERSE_COV
-    note = "" if single else (
-        f"polydisperse beyond one diameter: number CoV {cov:.2f} > {POLYDISPERSE_COV} "
-        f"(span {(d90 - d10) / d50:.2f}); the continuum's d32 result leaves out size segregation and the "
-        "temperatures of the sizes apart")
+    note = (
+        ""
+        if single
+        else (
+            f"polydisperse beyond one diameter: number CoV {cov:.2f} > {POLYDISPERSE_COV} "
+            f"(span {(d90 - d10) / d50:.2f}); the continuum's d32 result leaves out size segregation and the "
+            "temperatures of the sizes apart"
+        )
+    )
     extra: dict[str, Any] = {}
     if sample is not None:
         sample = np.asarray(sample, dtype=float)
-        extra = {"sample_n": int(sample.size), "sample_d32": float(np.sum(sample**3) / np.sum(sample**2)),
-                 "sample_d_min": float(sample.min()), "sample_d_max": float(sample.max())}
+        extra = {
+            "sample_n": int(sample.size),
+            "sample_d32": float(np.sum(sample**3) / np.sum(sample**2)),
+            "sample_d_min": float(sample.min()),
+            "sample_d_max": float(sample.max()),
+        }
     return SizeSummary(spec.form, d50, d10, d90, (d90 - d10) / d50, d32, cov, single, note, **extra)
 
 
@@ -196,9 +212,13 @@ def sample_diameters(spec: SizeDistribution, n: int, rng: np.random.Generator) -
     d50 = float(dist.dn(0.5))
     if d.size and not float(d.min()) > MIN_DIAMETER_RATIO * d50:
         key, value = ("psd_table", spec.table) if spec.form == "table" else ("psd_spread", spec.spread)
-        raise ParameterError(key, value, f"a spread whose {n} particles stay above {MIN_DIAMETER_RATIO:g} d50 "
-                             f"(one drew d = {float(d.min()):.3g} m, d50 = {d50:.3g} m): diameters of zero "
-                             "for the DEM's time step")
+        raise ParameterError(
+            key,
+            value,
+            f"a spread whose {n} particles stay above {MIN_DIAMETER_RATIO:g} d50 "
+            f"(one drew d = {float(d.min()):.3g} m, d50 = {d50:.3g} m): diameters of zero "
+            "for the DEM's time step",
+        )
     return d
 
 
@@ -207,6 +227,7 @@ def sample_diameters(spec: SizeDistribution, n: int, rng: np.random.Generator) -
 class GasCheck:
     """Whether the dry-granular assumption holds: air at T_gas, p_gas around particles of d, rho at T."""
 
+    # fmt: off
     gas: str
     T_air: float              # K
     p_air: float              # Pa
@@ -221,6 +242,7 @@ class GasCheck:
     drag_to_pressure: float   # n F_D(v_f) d / p
     gas_matters: bool
     message: str
+    # fmt: on
 
     def as_dict(self, prefix: str = "gas_") -> dict[str, Any]:
         return {(k if k.startswith(prefix) or k == "gas" else prefix + k): v for k, v in asdict(self).items()}
@@ -237,8 +259,9 @@ def air(T_gas: float, p_gas: float) -> tuple[float, float]:
     return float(ATMOSPHERE_1976.density(T_gas, p_gas)), float(ATMOSPHERE_1976.viscosity(T_gas))
 
 
-def gas_check(d: float, rho_p: float, phi: float, e: float, T: float, T_gas: float = 293.15,
-              p_gas: float = 101325.0) -> GasCheck:
+def gas_check(
+    d: float, rho_p: float, phi: float, e: float, T: float, T_gas: float = 293.15, p_gas: float = 101325.0
+) -> GasCheck:
     """The two numbers and the verdict for particles of diameter d and density rho_p at (phi, T)."""
     from fluids.drag import drag_sphere
 
@@ -257,14 +280,18 @@ def gas_check(d: float, rho_p: float, phi: float, e: float, T: float, T_gas: flo
     ratio = drag_stress / pressure
     matters = (1.0 - kept) > RESTITUTION_LOSS or ratio > DRAG_RATIO
     verdict = "the gas matters: the dry-granular model does not hold" if matters else "dry granular holds"
-    message = (f"air at {T_gas:g} K, {p_gas:g} Pa around d = {d:.3g} m, rho = {rho_p:g} kg/m^3 particles: "
-               f"collision Stokes number {stokes:.3g} (restitution kept {kept:.3f}), drag/granular pressure "
-               f"{ratio:.3g}: {verdict}")
+    message = (
+        f"air at {T_gas:g} K, {p_gas:g} Pa around d = {d:.3g} m, rho = {rho_p:g} kg/m^3 particles: "
+        f"collision Stokes number {stokes:.3g} (restitution kept {kept:.3f}), drag/granular pressure "
+        f"{ratio:.3g}: {verdict}"
+    )
     return GasCheck("air", T_gas, p_gas, rho_g, mu_g, d, rho_p, T, stokes, kept, re, ratio, matters, message)
 
 
-GAS_WARNING = ("the interstitial air matters in some cases (gas_matters = True: collision Stokes number or "
-               "drag/granular pressure past its threshold): the dry-granular model does not hold there")
+GAS_WARNING = (
+    "the interstitial air matters in some cases (gas_matters = True: collision Stokes number or "
+    "drag/granular pressure past its threshold): the dry-granular model does not hold there"
+)
 AIR = (293.15, 101325.0)  # the default gas state around a run in physical units: air at 20 C and 1 atm
 
 
@@ -277,13 +304,17 @@ def parse_gas(params: dict[str, Any], default: str = "air") -> tuple[float, floa
     return state if gas == "air" else None
 
 
-def gas_outputs(d: float, rho: float, phi: float | None, e: float, T: float | None,
-                gas: tuple[float, float] | None) -> dict[str, Any]:
+def gas_outputs(
+    d: float, rho: float, phi: float | None, e: float, T: float | None, gas: tuple[float, float] | None
+) -> dict[str, Any]:
     """The dry-granular check as output entries (gas_matters, gas_message, ...) at a run's phi and T; no
     verdict, with the reason, for gas = none or a run without a temperature."""
     if gas is None:
-        return {"gas": "none", "gas_matters": None, "gas_message": "gas = none: no gas judged (as asked: vacuum, "
-                "or a scene meant in reduced units)"}
+        return {
+            "gas": "none",
+            "gas_matters": None,
+            "gas_message": "gas = none: no gas judged (as asked: vacuum, or a scene meant in reduced units)",
+        }
     if T is None or phi is None or not (math.isfinite(T) and T > 0 and phi > 0):
         return {"gas_matters": None, "gas_message": "no temperature to judge the gas at"}
     try:

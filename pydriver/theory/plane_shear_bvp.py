@@ -44,9 +44,16 @@ from scipy.integrate import solve_bvp
 from scipy.optimize import brentq
 
 from pydriver.theory import walls
-from pydriver.theory.closures import (Granular, K_FORMS, KForm, dissipation, ekt_dissipation, transport)
-from pydriver.theory.validation import (PHI_MAX, PHI_NEAR_PACKING, NearPackingWarning, ParameterError,
-                                 check_phi, check_positive, check_range, check_restitution)
+from pydriver.theory.closures import K_FORMS, Granular, KForm, dissipation, ekt_dissipation, transport
+from pydriver.theory.validation import (
+    PHI_MAX,
+    PHI_NEAR_PACKING,
+    NearPackingWarning,
+    ParameterError,
+    check_positive,
+    check_range,
+    check_restitution,
+)
 
 Model = Literal["kt", "mkt", "ekt"]
 EnergyBC = Literal["conductive", "total"]
@@ -60,7 +67,7 @@ _PHI_CEIL = PHI_MAX - 1e-7
 _TORQUATO_SWITCH = 0.49
 
 
-_DEADLINE = [math.inf]   # monotonic time after which solve_bvp is interrupted (set by solve's time_limit)
+_DEADLINE = [math.inf]  # monotonic time after which solve_bvp is interrupted (set by solve's time_limit)
 
 
 class _OutOfTime(RuntimeError):
@@ -79,6 +86,7 @@ class PlaneShearError(RuntimeError):
 class PlaneShearCase:
     """One steady plane-shear case (SI units). Defaults: the paper's Table II, 7500 particles, e = 0.9."""
 
+    # fmt: off
     mat: Granular = field(default_factory=Granular)
     model: Model = "kt"
     t_c: float = 0.0                 # contact (cutoff) time of MKT, s; must be > 0 for "mkt", 0 otherwise
@@ -90,6 +98,7 @@ class PlaneShearCase:
     wall_form: walls.WallForm = "mfix"
     energy_bc: EnergyBC = "conductive"
     k_form: KForm = "exponential"
+    # fmt: on
 
     def __post_init__(self) -> None:
         if self.model not in MODELS:
@@ -132,6 +141,7 @@ class PlaneShearSolution:
     When not converged the arrays hold the last iterate, for diagnosis only (never NaN: empty if not finite).
     """
 
+    # fmt: off
     case: PlaneShearCase
     y: np.ndarray
     u: np.ndarray
@@ -154,8 +164,9 @@ class PlaneShearSolution:
     M: np.ndarray = field(default_factory=lambda: np.empty(0))   # (1/H) int_0^y phi dy
     segments: tuple[str, ...] = ()           # branches of the segments solved (split at phi = 0.49, Torquato)
     sol: object = None                       # scipy's result on the solved (segmented, scaled) problem
+    # fmt: on
 
-    def raise_if_failed(self) -> "PlaneShearSolution":
+    def raise_if_failed(self) -> PlaneShearSolution:
         if not self.converged:
             raise PlaneShearError(self.status, self.message)
         return self
@@ -197,7 +208,7 @@ class _Local:
     eta: np.ndarray
     kappa: np.ndarray
     kappa_eff: np.ndarray
-    dphi_dT: np.ndarray      # -(dp/dT)/(dp/dphi) at uniform pressure
+    dphi_dT: np.ndarray  # -(dp/dT)/(dp/dphi) at uniform pressure
     pressure: np.ndarray
     gamma: np.ndarray
 
@@ -258,8 +269,9 @@ class _Problem:
     Torquato's dense branch (phi clipped to >= 0.49 in the iterates).
     """
 
-    def __init__(self, case: PlaneShearCase, domain: Domain, branches: tuple[str, ...] = ("any",),
-                 mu_blend: float = 1.0):
+    def __init__(
+        self, case: PlaneShearCase, domain: Domain, branches: tuple[str, ...] = ("any",), mu_blend: float = 1.0
+    ):
         self.case = case
         self.mu_blend = mu_blend
         self.domain = domain
@@ -269,8 +281,9 @@ class _Problem:
         self.Ss = case.mat.rho * self.Ts
         self.Qs = self.Ss * case.U
         self.y_end = 0.5 if domain == "half" else 1.0
-        low_mat = (dataclasses.replace(case.mat, g0_form="carnahan-starling")
-                   if case.mat.g0_form == "torquato" else case.mat)
+        low_mat = (
+            dataclasses.replace(case.mat, g0_form="carnahan-starling") if case.mat.g0_form == "torquato" else case.mat
+        )
         self.seg_case = tuple(dataclasses.replace(case, mat=low_mat) if b == "low" else case for b in branches)
 
     def bounds(self, p: np.ndarray) -> tuple[list[float], list[float]]:
@@ -309,7 +322,7 @@ class _Problem:
         a, b = self.bounds(p)
         out = np.empty_like(Y)
         for k in range(self.K + 1):
-            out[5 * k:5 * k + 5] = (b[k] - a[k]) * self._rhs(Y[5 * k:5 * k + 5], S, k)
+            out[5 * k : 5 * k + 5] = (b[k] - a[k]) * self._rhs(Y[5 * k : 5 * k + 5], S, k)
         return out
 
     def wall_terms(self, Yw: np.ndarray, u_wall: float, k: int) -> tuple[float, float, float]:
@@ -329,16 +342,16 @@ class _Problem:
         c = self.case
         S = self.Ss * p[0]
         K = self.K
-        Y0, YE = Ya[0:5], Yb[5 * K:5 * K + 5]
+        Y0, YE = Ya[0:5], Yb[5 * K : 5 * K + 5]
         Fu0, Q0, net0 = self.wall_terms(Y0, -0.5 * c.U, 0)
-        res = [Y0[4], (S - Fu0) / self.Ss, (Q0 + net0) / self.Qs]   # flux into medium at y=0: -Q0 = G - D
+        res = [Y0[4], (S - Fu0) / self.Ss, (Q0 + net0) / self.Qs]  # flux into medium at y=0: -Q0 = G - D
         if self.domain == "half":
             res += [YE[4] - 0.5 * c.phi_mean, YE[0], YE[3]]
         else:
             FuH, QH, netH = self.wall_terms(YE, 0.5 * c.U, K)
             res += [YE[4] - c.phi_mean, (-S - FuH) / self.Ss, (QH - netH) / self.Qs]  # into medium at H: Q = G - D
         for k in range(K):
-            res += list(Yb[5 * k:5 * k + 5] - Ya[5 * k + 5:5 * k + 10])
+            res += list(Yb[5 * k : 5 * k + 5] - Ya[5 * k + 5 : 5 * k + 10])
             res.append(Yb[5 * k + 2] - _TORQUATO_SWITCH)
         return np.array(res)
 
@@ -352,7 +365,7 @@ class _Problem:
             m = k_of == k
             if np.any(m):
                 xi = (yhat[m] - a[k]) / (b[k] - a[k])
-                out[:, m] = res.sol(xi)[5 * k:5 * k + 5]
+                out[:, m] = res.sol(xi)[5 * k : 5 * k + 5]
         return out
 
     def nodes(self, res: Any) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -362,7 +375,7 @@ class _Problem:
         for k in range(self.K + 1):
             sl = slice(0, None) if k == 0 else slice(1, None)
             ys.append((a[k] + (b[k] - a[k]) * res.x)[sl])
-            Ys.append(res.y[5 * k:5 * k + 5, sl])
+            Ys.append(res.y[5 * k : 5 * k + 5, sl])
             ks.append(np.full(ys[-1].size, k))
         return np.concatenate(ys), np.concatenate(Ys, axis=1), np.concatenate(ks)
 
@@ -391,7 +404,7 @@ def uniform_guess(case: PlaneShearCase) -> tuple[float, float, float]:
     usl = lam * gd
     if g1 > 0:
         T = gd**2 * float(tr.shear_viscosity[0]) / g1
-    elif case.wall_restitution < 1.0:   # elastic particles: the walls' G = D sets T
+    elif case.wall_restitution < 1.0:  # elastic particles: the walls' G = D sets T
         T = (2.0 / 3.0) * case.specularity * usl**2 / (1.0 - case.wall_restitution**2)
     else:
         T = (gd * case.mat.d) ** 2
@@ -404,8 +417,8 @@ class _Guess:
 
     yhat: np.ndarray
     Y: np.ndarray
-    S: float       # Pa
-    from_solution: bool = False   # True: keep its nodes in the new mesh (steep layers stay resolved)
+    S: float  # Pa
+    from_solution: bool = False  # True: keep its nodes in the new mesh (steep layers stay resolved)
     xi: np.ndarray | None = None  # the segment mesh of the solve it came from
     n_segments: int = 0
 
@@ -422,7 +435,7 @@ def _uniform_guess(case: PlaneShearCase, domain: Domain, n_points: int) -> _Gues
     return _Guess(x, Y, S)
 
 
-def _guess_from(prev: "PlaneShearSolution", case: PlaneShearCase, domain: Domain) -> _Guess:
+def _guess_from(prev: PlaneShearSolution, case: PlaneShearCase, domain: Domain) -> _Guess:
     """A previous solution re-expressed in the scales of `case` (phi shifted to the new phi_mean)."""
     pc = prev.case
     if domain == "half":
@@ -438,8 +451,7 @@ def _guess_from(prev: "PlaneShearSolution", case: PlaneShearCase, domain: Domain
     Y[3] = prev.Q[m] / (case.mat.rho * case.T_scale * case.U)
     Y[4] = prev.M[m] + shift * yhat
     xi = prev.sol.x if prev.sol is not None and hasattr(prev.sol, "x") else None
-    return _Guess(yhat, Y, prev.S * (case.U / pc.U) ** 2, from_solution=True, xi=xi,
-                  n_segments=len(prev.segments))
+    return _Guess(yhat, Y, prev.S * (case.U / pc.U) ** 2, from_solution=True, xi=xi, n_segments=len(prev.segments))
 
 
 def _branches_for(guess: _Guess, mat: Granular) -> tuple[tuple[str, ...], list[float]]:
@@ -472,7 +484,9 @@ def _branches_for(guess: _Guess, mat: Granular) -> tuple[tuple[str, ...], list[f
     return tuple(branches), kept
 
 
-def _mesh_for(guess: _Guess, prob: _Problem, cuts: list[float], n_points: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+def _mesh_for(
+    guess: _Guess, prob: _Problem, cuts: list[float], n_points: int
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """solve_bvp's (x, Y, p) for the segmented problem, interpolating the guess onto each segment.
 
     The common mesh xi in [0, 1] is uniform, plus (for a guess from a solution) the guess's own nodes mapped
@@ -484,7 +498,7 @@ def _mesh_for(guess: _Guess, prob: _Problem, cuts: list[float], n_points: int) -
     xi = np.linspace(0.0, 1.0, max(n_points // (K + 1), 21))
     if guess.from_solution and guess.xi is not None and guess.n_segments == K + 1:
         xi = guess.xi
-        if xi.size > 2 * n_points:   # thin by index: keeps the adapted relative density, not the node count
+        if xi.size > 2 * n_points:  # thin by index: keeps the adapted relative density, not the node count
             xi = xi[np.unique(np.round(np.linspace(0, xi.size - 1, 2 * n_points)).astype(int))]
     elif guess.from_solution:
         parts = [xi]
@@ -532,13 +546,29 @@ def _run_bvp(prob: _Problem, guess: _Guess, cuts: list[float], n_points: int, to
         warnings.simplefilter("ignore", RuntimeWarning)
         try:
             return solve_bvp(prob.fun, prob.bc, x, Y, p=p, tol=tol, bc_tol=tol, max_nodes=max_nodes)
-        except (ParameterError, ValueError, FloatingPointError, ArithmeticError, MemoryError,
-                np.linalg.LinAlgError, RuntimeError):
-            return None   # a diverged iterate (closure refused it, or the sparse LU failed): a failed try
+        except (
+            ParameterError,
+            ValueError,
+            FloatingPointError,
+            ArithmeticError,
+            MemoryError,
+            np.linalg.LinAlgError,
+            RuntimeError,
+        ):
+            return None  # a diverged iterate (closure refused it, or the sparse LU failed): a failed try
 
 
-def _attempt(case: PlaneShearCase, domain: Domain, guess: _Guess, tol: float, max_nodes: int, n_points: int,
-             phi_crit: float, coarse_first: bool, mu_blend: float = 1.0) -> PlaneShearSolution | None:
+def _attempt(
+    case: PlaneShearCase,
+    domain: Domain,
+    guess: _Guess,
+    tol: float,
+    max_nodes: int,
+    n_points: int,
+    phi_crit: float,
+    coarse_first: bool,
+    mu_blend: float = 1.0,
+) -> PlaneShearSolution | None:
     """Segment, solve, re-segment if the crossings moved; returns a packaged solution or None."""
     last = None
     if coarse_first:
@@ -560,15 +590,16 @@ def _attempt(case: PlaneShearCase, domain: Domain, guess: _Guess, tol: float, ma
         if res.success and _consistent(prob, res):
             break
         if not res.success and not np.max(res.rms_residuals) < 1.0:
-            break   # diverged: fail fast, the continuation takes a smaller step
+            break  # diverged: fail fast, the continuation takes a smaller step
         guess = _guess_from_result(prob, res)
     if last is None:
         return None
     return _package(case, domain, last[1], last[0], tol, phi_crit)
 
 
-def _package(case: PlaneShearCase, domain: Domain, res: Any, prob: _Problem, tol: float,
-             phi_crit: float) -> PlaneShearSolution:
+def _package(
+    case: PlaneShearCase, domain: Domain, res: Any, prob: _Problem, tol: float, phi_crit: float
+) -> PlaneShearSolution:
     """Turn scipy's result into a PlaneShearSolution with the physical checks."""
     yhat, Y, ks = prob.nodes(res)
     u, T, phi, Q = prob.physical(Y, ks)
@@ -603,10 +634,12 @@ def _package(case: PlaneShearCase, domain: Domain, res: Any, prob: _Problem, tol
         msgs.append("the segmentation at phi = 0.49 did not settle")
     if res.success and (keff_ratio <= 1e-5 or (prob.mu_blend >= 1.0 and np.max(phi) >= phi_crit)):
         status = "ill_posed"
-        msgs.append(f"effective conductivity at uniform pressure kappa_eff = kappa - kappa_phi (dp/dT)/(dp/dphi) "
-                    f"reaches {keff_ratio:.3g} kappa (max phi in profile {np.max(phi):.4f}; kappa_eff < 0 above "
-                    f"phi_crit = {phi_crit:.4f} for e = {case.mat.e}, mu_form '{case.mat.mu_form}'): the steady "
-                    f"problem is ill-posed there")
+        msgs.append(
+            f"effective conductivity at uniform pressure kappa_eff = kappa - kappa_phi (dp/dT)/(dp/dphi) "
+            f"reaches {keff_ratio:.3g} kappa (max phi in profile {np.max(phi):.4f}; kappa_eff < 0 above "
+            f"phi_crit = {phi_crit:.4f} for e = {case.mat.e}, mu_form '{case.mat.mu_form}'): the steady "
+            f"problem is ill-posed there"
+        )
     if np.max(Y[2]) >= _PHI_CEIL:
         status = "near_packing" if status == "converged" else status
         msgs.append(f"phi reaches random close packing {PHI_MAX}")
@@ -620,23 +653,53 @@ def _package(case: PlaneShearCase, domain: Domain, res: Any, prob: _Problem, tol
     converged = status == "converged"
     eb = energy_balance_error(case, u_full, T_full, phi_full, Q_full, S, res, prob, domain)
     if converged:
-        msgs.insert(0, f"converged on {res.x.size} x {prob.K + 1} segment nodes, residual {residual:.2e}, "
-                       f"energy balance error {eb:.1e}")
+        msgs.insert(
+            0,
+            f"converged on {res.x.size} x {prob.K + 1} segment nodes, residual {residual:.2e}, "
+            f"energy balance error {eb:.1e}",
+        )
         if np.max(phi) > PHI_NEAR_PACKING:
             msgs.append(f"note: phi reaches {np.max(phi):.4f} > {PHI_NEAR_PACKING} (near packing)")
     if not converged and not residual < 1e-3:
         msgs.append("iterate diverged: profiles discarded")
         return dataclasses.replace(_failure(case, status, "; ".join(msgs)), residual=residual, phi_crit=phi_crit)
-    return PlaneShearSolution(case=case, y=y_full, u=u_full, T=T_full, phi=phi_full, P=float(np.mean(pressure)),
-                              S=S, slip_velocity=float(u_full[0] + 0.5 * case.U), phi_core=phi_core,
-                              T_core=T_core, converged=converged, residual=residual, message="; ".join(msgs),
-                              status=status, energy_balance_error=eb, phi_crit=phi_crit,
-                              kappa_eff_min_ratio=keff_ratio, n_nodes=int(y_full.size), Q=Q_full, M=M_full,
-                              segments=prob.branches, sol=res)
+    return PlaneShearSolution(
+        case=case,
+        y=y_full,
+        u=u_full,
+        T=T_full,
+        phi=phi_full,
+        P=float(np.mean(pressure)),
+        S=S,
+        slip_velocity=float(u_full[0] + 0.5 * case.U),
+        phi_core=phi_core,
+        T_core=T_core,
+        converged=converged,
+        residual=residual,
+        message="; ".join(msgs),
+        status=status,
+        energy_balance_error=eb,
+        phi_crit=phi_crit,
+        kappa_eff_min_ratio=keff_ratio,
+        n_nodes=int(y_full.size),
+        Q=Q_full,
+        M=M_full,
+        segments=prob.branches,
+        sol=res,
+    )
 
 
-def energy_balance_error(case: PlaneShearCase, u: np.ndarray, T: np.ndarray, phi: np.ndarray, Q: np.ndarray,
-                         S: float, res: Any, prob: _Problem, domain: Domain) -> float:
+def energy_balance_error(
+    case: PlaneShearCase,
+    u: np.ndarray,
+    T: np.ndarray,
+    phi: np.ndarray,
+    Q: np.ndarray,
+    S: float,
+    res: Any,
+    prob: _Problem,
+    domain: Domain,
+) -> float:
     """Relative error of the exact global balance  S U = int_0^H Gamma dy + D_0 + D_H + (J_0 - J_H).
 
     Derivation: integrate dQ/dy = Gamma - S du/dy over [0, H]: Q(H) - Q(0) = int Gamma - S (u(H) - u(0)).
@@ -673,9 +736,17 @@ def energy_balance_error(case: PlaneShearCase, u: np.ndarray, T: np.ndarray, phi
     return abs(work - int_gamma - D0 - DH - (J0 - JH)) / abs(work)
 
 
-def solve(case: PlaneShearCase, n_points: int = 201, tol: float = 1e-8, domain: Domain = "half",
-          max_nodes: int = 50000, initial: PlaneShearSolution | None = None,
-          continuation: bool = True, max_steps: int = 80, time_limit: float = 120.0) -> PlaneShearSolution:
+def solve(
+    case: PlaneShearCase,
+    n_points: int = 201,
+    tol: float = 1e-8,
+    domain: Domain = "half",
+    max_nodes: int = 50000,
+    initial: PlaneShearSolution | None = None,
+    continuation: bool = True,
+    max_steps: int = 80,
+    time_limit: float = 120.0,
+) -> PlaneShearSolution:
     """Steady plane shear for `case`; see _solve (this wrapper enforces time_limit inside solve_bvp too)."""
     saved = _DEADLINE[0]
     _DEADLINE[0] = min(saved, time.monotonic() + time_limit + 5.0)
@@ -685,9 +756,17 @@ def solve(case: PlaneShearCase, n_points: int = 201, tol: float = 1e-8, domain: 
         _DEADLINE[0] = saved
 
 
-def _solve(case: PlaneShearCase, n_points: int = 201, tol: float = 1e-8, domain: Domain = "half",
-           max_nodes: int = 50000, initial: PlaneShearSolution | None = None,
-           continuation: bool = True, max_steps: int = 80, time_limit: float = 120.0) -> PlaneShearSolution:
+def _solve(
+    case: PlaneShearCase,
+    n_points: int = 201,
+    tol: float = 1e-8,
+    domain: Domain = "half",
+    max_nodes: int = 50000,
+    initial: PlaneShearSolution | None = None,
+    continuation: bool = True,
+    max_steps: int = 80,
+    time_limit: float = 120.0,
+) -> PlaneShearSolution:
     """Steady plane shear for `case`. Returns a PlaneShearSolution; check .converged (or .raise_if_failed()).
 
     Strategy: (1) from `initial` (a previous solution, re-scaled), else (2) from the uniform state (after
@@ -709,14 +788,25 @@ def _solve(case: PlaneShearCase, n_points: int = 201, tol: float = 1e-8, domain:
     phi_crit = critical_phi(float(case.mat.e), case.mat.g0_form, case.mat.mu_form)
     stage_nodes = min(max_nodes, 5000)
 
-    def try_from(c: PlaneShearCase, start: PlaneShearSolution | None, nodes: int = max_nodes,
-                 blend: float = 1.0) -> PlaneShearSolution | None:
-        pc = critical_phi(float(c.mat.e), c.mat.g0_form, c.mat.mu_form)   # of the stage's own closure
+    def try_from(
+        c: PlaneShearCase, start: PlaneShearSolution | None, nodes: int = max_nodes, blend: float = 1.0
+    ) -> PlaneShearSolution | None:
+        pc = critical_phi(float(c.mat.e), c.mat.g0_form, c.mat.mu_form)  # of the stage's own closure
         if start is None:
-            return _attempt(c, domain, _uniform_guess(c, domain, n_points), tol, nodes, n_points,
-                            pc, coarse_first=True, mu_blend=blend)
-        return _attempt(c, domain, _guess_from(start, c, domain), tol, nodes, n_points, pc,
-                        coarse_first=False, mu_blend=blend)
+            return _attempt(
+                c,
+                domain,
+                _uniform_guess(c, domain, n_points),
+                tol,
+                nodes,
+                n_points,
+                pc,
+                coarse_first=True,
+                mu_blend=blend,
+            )
+        return _attempt(
+            c, domain, _guess_from(start, c, domain), tol, nodes, n_points, pc, coarse_first=False, mu_blend=blend
+        )
 
     if domain == "full" and (initial is None or not initial.y.size):
         # the half-domain problem is the robust one: its mirrored solution starts the full-domain solve
@@ -745,24 +835,39 @@ def _solve(case: PlaneShearCase, n_points: int = 201, tol: float = 1e-8, domain:
         """(case, blend) of a stage: knob "psi" (gd99, KT, phi0, log-Psi marched from psi0), "phi" (gd99, KT),
         "mu" (KT, blend s), "tc" (t_c = s t_c)."""
         if knob == "psi":
-            c = dataclasses.replace(case, mat=gd_mat, model="kt" if case.model == "mkt" else case.model, t_c=0.0,
-                                    phi_mean=phi0, specularity=psi0 * (case.specularity / psi0) ** s)
+            c = dataclasses.replace(
+                case,
+                mat=gd_mat,
+                model="kt" if case.model == "mkt" else case.model,
+                t_c=0.0,
+                phi_mean=phi0,
+                specularity=psi0 * (case.specularity / psi0) ** s,
+            )
             return c, 1.0
         if knob == "phi":
-            c = dataclasses.replace(case, mat=gd_mat, model="kt" if case.model == "mkt" else case.model, t_c=0.0,
-                                    phi_mean=phi0 + s * (case.phi_mean - phi0))
+            c = dataclasses.replace(
+                case,
+                mat=gd_mat,
+                model="kt" if case.model == "mkt" else case.model,
+                t_c=0.0,
+                phi_mean=phi0 + s * (case.phi_mean - phi0),
+            )
             return c, 1.0
         if knob == "mu":
             c = dataclasses.replace(case, model="kt" if case.model == "mkt" else case.model, t_c=0.0)
             return c, s
         return dataclasses.replace(case, t_c=case.t_c * s), 1.0
 
-    knobs = (["psi"] if psi0 != case.specularity else []) + ["phi"] + (["mu"] if mfix else []) \
+    knobs = (
+        (["psi"] if psi0 != case.specularity else [])
+        + ["phi"]
+        + (["mu"] if mfix else [])
         + (["tc"] if case.model == "mkt" else [])
+    )
     b0 = 1.0
     current: PlaneShearSolution | None
     if initial is not None and initial.converged and initial.case == stage("phi", 1.0)[0]:
-        current = initial   # e.g. the gd99 KT solution of the same case: march only mu and t_c from it
+        current = initial  # e.g. the gd99 KT solution of the same case: march only mu and t_c from it
         knobs = [k for k in knobs if k not in ("psi", "phi")]
     else:
         c0, b0 = stage("psi", 0.0)
@@ -788,53 +893,100 @@ def _solve(case: PlaneShearCase, n_points: int = 201, tol: float = 1e-8, domain:
                 ds *= 0.5
     if current.case == case and blend >= 1.0:
         return current
-    final = try_from(case, current)   # the target, full node budget
+    final = try_from(case, current)  # the target, full node budget
     if final is not None and final.converged:
         return final
     why = final.message if final is not None else "solve_bvp raised"
-    return _with_message(current, case, final.status if final is not None else "not_converged",
-                         f"the final solve from the last continuation stage failed: {why}")
+    return _with_message(
+        current,
+        case,
+        final.status if final is not None else "not_converged",
+        f"the final solve from the last continuation stage failed: {why}",
+    )
 
 
-def _stalled(case: PlaneShearCase, current: PlaneShearSolution, trial: PlaneShearSolution | None, knob: str,
-             s: float, phi_crit: float, out_of_time: bool, time_limit: float) -> PlaneShearSolution:
+def _stalled(
+    case: PlaneShearCase,
+    current: PlaneShearSolution,
+    trial: PlaneShearSolution | None,
+    knob: str,
+    s: float,
+    phi_crit: float,
+    out_of_time: bool,
+    time_limit: float,
+) -> PlaneShearSolution:
     last = trial.message if trial is not None else "solve_bvp raised"
     status = trial.status if trial is not None and trial.status != "converged" else "not_converged"
     why = f"time limit {time_limit:g} s" if out_of_time else "step too small"
     name = {"psi": "specularity", "phi": "phi_mean", "mu": "the gd99 -> mfix blend of kappa_phi", "tc": "t_c"}[knob]
-    msg = (f"continuation in {name} stalled ({why}) at fraction {s:.4f} (phi_mean {current.case.phi_mean:.4f}, "
-           f"t_c {current.case.t_c:g}, max phi {np.max(current.phi):.4f}); last try: {last}")
-    near = current.kappa_eff_min_ratio < 0.2 or (current.case.mat.mu_form == case.mat.mu_form
-                                                  and np.max(current.phi) > phi_crit - 0.01)
+    msg = (
+        f"continuation in {name} stalled ({why}) at fraction {s:.4f} (phi_mean {current.case.phi_mean:.4f}, "
+        f"t_c {current.case.t_c:g}, max phi {np.max(current.phi):.4f}); last try: {last}"
+    )
+    near = current.kappa_eff_min_ratio < 0.2 or (
+        current.case.mat.mu_form == case.mat.mu_form and np.max(current.phi) > phi_crit - 0.01
+    )
     if status in ("not_converged", "ill_posed") and near:
         status = "ill_posed"
-        msg = (f"no steady solution: the core approaches phi_crit = {phi_crit:.4f} where the effective conductivity "
-               f"at uniform pressure kappa_eff = kappa - kappa_phi (dp/dT)/(dp/dphi) changes sign (e = {case.mat.e}, "
-               f"mu_form '{case.mat.mu_form}'; min kappa_eff/kappa {current.kappa_eff_min_ratio:.3g} at the last "
-               f"converged stage): the steady problem is ill-posed beyond it. " + msg)
+        msg = (
+            f"no steady solution: the core approaches phi_crit = {phi_crit:.4f} where the effective conductivity "
+            f"at uniform pressure kappa_eff = kappa - kappa_phi (dp/dT)/(dp/dphi) changes sign (e = {case.mat.e}, "
+            f"mu_form '{case.mat.mu_form}'; min kappa_eff/kappa {current.kappa_eff_min_ratio:.3g} at the last "
+            f"converged stage): the steady problem is ill-posed beyond it. " + msg
+        )
     elif knob == "tc" and status == "not_converged":
         status = "no_steady_state"
-        msg += ("; with MKT this is the signature of thermal runaway (dissipation ~ T^1.5 exp(-b sqrt T) "
-                "cannot balance the heating)")
+        msg += (
+            "; with MKT this is the signature of thermal runaway (dissipation ~ T^1.5 exp(-b sqrt T) "
+            "cannot balance the heating)"
+        )
     return _with_message(current, case, status, msg)
 
 
 def _failure(case: PlaneShearCase, status: str, message: str) -> PlaneShearSolution:
     e = np.empty(0)
-    return PlaneShearSolution(case=case, y=e, u=e, T=e, phi=e, P=math.nan, S=math.nan, slip_velocity=math.nan,
-                              phi_core=math.nan, T_core=math.nan, converged=False, residual=math.inf,
-                              message=message, status=status)
+    return PlaneShearSolution(
+        case=case,
+        y=e,
+        u=e,
+        T=e,
+        phi=e,
+        P=math.nan,
+        S=math.nan,
+        slip_velocity=math.nan,
+        phi_core=math.nan,
+        T_core=math.nan,
+        converged=False,
+        residual=math.inf,
+        message=message,
+        status=status,
+    )
 
 
 def _with_message(last: PlaneShearSolution, case: PlaneShearCase, status: str, message: str) -> PlaneShearSolution:
     """A failure for `case`, carrying the last converged stage's profile (labelled) for diagnosis."""
-    return dataclasses.replace(last, case=case, converged=False, status=status,
-                               message=f"{message} [arrays: last converged continuation stage, phi_mean "
-                                       f"{last.case.phi_mean:.4f}, t_c {last.case.t_c:g}]")
+    return dataclasses.replace(
+        last,
+        case=case,
+        converged=False,
+        status=status,
+        message=f"{message} [arrays: last converged continuation stage, phi_mean "
+        f"{last.case.phi_mean:.4f}, t_c {last.case.t_c:g}]",
+    )
 
 
-__all__ = ["PlaneShearCase", "PlaneShearSolution", "PlaneShearError", "solve", "critical_phi", "uniform_guess",
-           "energy_balance_error", "MODELS", "ENERGY_BCS", "DOMAINS"]
+__all__ = [
+    "PlaneShearCase",
+    "PlaneShearSolution",
+    "PlaneShearError",
+    "solve",
+    "critical_phi",
+    "uniform_guess",
+    "energy_balance_error",
+    "MODELS",
+    "ENERGY_BCS",
+    "DOMAINS",
+]
 
 
 def _table(argv: list[str] | None = None) -> int:
@@ -843,19 +995,25 @@ def _table(argv: list[str] | None = None) -> int:
 
     from pydriver.theory.closures import lsd_contact_time
 
-    ap = argparse.ArgumentParser(prog="python -m pydriver.theory.plane_shear_bvp",
-                                 description="steady plane shear (paper Table II) by solve_bvp")
+    ap = argparse.ArgumentParser(
+        prog="python -m pydriver.theory.plane_shear_bvp", description="steady plane shear (paper Table II) by solve_bvp"
+    )
     ap.add_argument("--phi-mean", type=float, default=0.456)
-    ap.add_argument("--kstar", type=float, default=1e5,
-                    help="k* = k_n/(rho d^3 (U/H)^2) fixing t_c = t_DEM of MKT (default 1e5)")
+    ap.add_argument(
+        "--kstar", type=float, default=1e5, help="k* = k_n/(rho d^3 (U/H)^2) fixing t_c = t_DEM of MKT (default 1e5)"
+    )
     ap.add_argument("--energy-bc", default="conductive", choices=ENERGY_BCS)
     ap.add_argument("--mu-form", default="gd99", choices=("gd99", "mfix"))
     ap.add_argument("--time-limit", type=float, default=90.0)
     a = ap.parse_args(argv)
-    print(f"# phi_mean {a.phi_mean}, H = 0.2 m, U = 0.2 m/s, d = 8 mm, rho = 2700, e_wall = e, "
-          f"energy bc '{a.energy_bc}', mu_form '{a.mu_form}', k* = {a.kstar:g}")
-    print(f"{'e':>5} {'Psi':>4} {'walls':>6} {'model':>5} {'t_c[s]':>9} {'status':>14} {'phi_core':>8} "
-          f"{'T_core[m2/s2]':>13} {'slip[m/s]':>9} {'S[Pa]':>9} {'P[Pa]':>9} {'time':>6}")
+    print(
+        f"# phi_mean {a.phi_mean}, H = 0.2 m, U = 0.2 m/s, d = 8 mm, rho = 2700, e_wall = e, "
+        f"energy bc '{a.energy_bc}', mu_form '{a.mu_form}', k* = {a.kstar:g}"
+    )
+    print(
+        f"{'e':>5} {'Psi':>4} {'walls':>6} {'model':>5} {'t_c[s]':>9} {'status':>14} {'phi_core':>8} "
+        f"{'T_core[m2/s2]':>13} {'slip[m/s]':>9} {'S[Pa]':>9} {'P[Pa]':>9} {'time':>6}"
+    )
     for e in (0.9, 0.95):
         mat = Granular(e=e, mu_form=a.mu_form)
         k_n = a.kstar * mat.rho * mat.d**3 * (0.2 / 0.2) ** 2
@@ -865,14 +1023,24 @@ def _table(argv: list[str] | None = None) -> int:
                 kt = None
                 runs: tuple[tuple[Model, float], ...] = (("kt", 0.0), ("mkt", t_dem))
                 for model, t_c in runs:
-                    c = PlaneShearCase(mat=mat, model=model, t_c=t_c, phi_mean=a.phi_mean, specularity=psi,
-                                       wall_form=form, energy_bc=a.energy_bc)
+                    c = PlaneShearCase(
+                        mat=mat,
+                        model=model,
+                        t_c=t_c,
+                        phi_mean=a.phi_mean,
+                        specularity=psi,
+                        wall_form=form,
+                        energy_bc=a.energy_bc,
+                    )
                     t0 = time.monotonic()
                     s = solve(c, initial=kt, time_limit=a.time_limit)
                     kt = s if model == "kt" and s.converged else kt
-                    print(f"{e:5.2f} {psi:4.1f} {form:>6} {model:>5} {t_c:9.3e} {s.status:>14} {s.phi_core:8.4f} "
-                          f"{s.T_core:13.4e} {s.slip_velocity:9.5f} {s.S:9.4f} {s.P:9.4f} "
-                          f"{time.monotonic() - t0:5.1f}s", flush=True)
+                    print(
+                        f"{e:5.2f} {psi:4.1f} {form:>6} {model:>5} {t_c:9.3e} {s.status:>14} {s.phi_core:8.4f} "
+                        f"{s.T_core:13.4e} {s.slip_velocity:9.5f} {s.S:9.4f} {s.P:9.4f} "
+                        f"{time.monotonic() - t0:5.1f}s",
+                        flush=True,
+                    )
     return 0
 
 

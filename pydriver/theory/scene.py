@@ -32,8 +32,9 @@ import json
 import math
 import sys
 import warnings
+from collections.abc import Iterable
 from dataclasses import dataclass, field, fields
-from typing import Any, ClassVar, Iterable
+from typing import Any, ClassVar, Self, cast
 
 import numpy as np
 
@@ -47,8 +48,8 @@ from pydriver.theory.walls import WALL_FORMS
 GROUPS = ("material", "contact", "geometry", "driving", "initial")
 MODELS = ("kt", "mkt", "ekt")
 WALL_LATTICES = ("staggered", "square", "random")  # the DEM's walls (dem.boundaries.WALL_LATTICES)
-MAX_PARTICLES = 10 ** 8  # the DEM's limit on a particle count, also on the wall particles a box implies
-MAX_STEPS = 10 ** 15  # the DEM's limit on the steps of one run
+MAX_PARTICLES = 10**8  # the DEM's limit on a particle count, also on the wall particles a box implies
+MAX_STEPS = 10**15  # the DEM's limit on the steps of one run
 #: plane shear: free particles at least this many (5 per slice of the DEM's 20 profile slices; with fewer,
 #: slices in the core are often empty and T_core is NaN). The DEM checks its own slice count against it.
 MIN_FREE_PER_SLICE = 5
@@ -70,16 +71,16 @@ class Spec:
     unit: str
     doc: str
     group: str
-    kind: type                       # float, int or str
-    default: Any                     # the documented default (None: not given unless chosen)
+    kind: type  # float, int or str
+    default: Any  # the documented default (None: not given unless chosen)
     low: float | None = None
     high: float | None = None
     low_open: bool = True
     high_open: bool = True
     choices: tuple[str, ...] = ()
-    one_of: str = ""                 # an exclusive group: at most one of its fields is given
-    optional: bool = False           # None is a valid value (`not given`, or `derived`; the doc says which)
-    fill: bool = False               # held as None unless given, then filled in (d: the default or the psd's d32)
+    one_of: str = ""  # an exclusive group: at most one of its fields is given
+    optional: bool = False  # None is a valid value (`not given`, or `derived`; the doc says which)
+    fill: bool = False  # held as None unless given, then filled in (d: the default or the psd's d32)
 
     @property
     def allowed(self) -> str:
@@ -111,25 +112,43 @@ class Spec:
                 raise ValueError  # 2.5 particles (nan and inf too)
             typed: Any = int(value) if self.kind is int else float(value) + 0.0  # -0.0 -> 0.0, one zero for identity
             check_range(self.name, float(typed), low, high, self.low_open, self.high_open)
-            if self.kind is int and not ((typed > low if self.low_open else typed >= low)
-                                         and (typed < high if self.high_open else typed <= high)):
+            if self.kind is int and not (
+                (typed > low if self.low_open else typed >= low) and (typed < high if self.high_open else typed <= high)
+            ):
                 raise ValueError  # past the doubles' resolution (2**63 against 2**63 - 1): Python compares exactly
         except (ParameterError, ValueError, OverflowError):  # OverflowError: an int beyond the doubles
             raise ParameterError(self.name, value, self.allowed) from None
         if self.kind is float and typed != 0.0 and abs(typed) < sys.float_info.min:
             # subnormal: the solver's dictionary reader may take it for 0
-            raise ParameterError(self.name, value, f"a normal double, |{self.name}| >= {sys.float_info.min:.4g} "
-                                                   f"(or 0 where allowed): {self.allowed}")
+            raise ParameterError(
+                self.name,
+                value,
+                f"a normal double, |{self.name}| >= {sys.float_info.min:.4g} (or 0 where allowed): {self.allowed}",
+            )
         return typed
 
 
-def param(default: Any, unit: str, doc: str, *, group: str, kind: type = float, low: float | None = 0.0,
-          high: float | None = None, low_open: bool = True, high_open: bool = True,
-          choices: Iterable[str] = (), one_of: str = "", optional: bool = False, fill: bool = False) -> Any:
+def param(
+    default: Any,
+    unit: str,
+    doc: str,
+    *,
+    group: str,
+    kind: type = float,
+    low: float | None = 0.0,
+    high: float | None = None,
+    low_open: bool = True,
+    high_open: bool = True,
+    choices: Iterable[str] = (),
+    one_of: str = "",
+    optional: bool = False,
+    fill: bool = False,
+) -> Any:
     """A dataclass field with its Spec. A field of an exclusive group (`one_of`) holds None unless given; the
     group's field with a default is filled in when none of the group is given; so is a `fill` field (d)."""
-    spec = Spec("", unit, doc, group, kind, default, low, high, low_open, high_open, tuple(choices), one_of,
-                optional, fill)
+    spec = Spec(
+        "", unit, doc, group, kind, default, low, high, low_open, high_open, tuple(choices), one_of, optional, fill
+    )
     return field(default=None if one_of or fill else default, metadata={"spec": spec})
 
 
@@ -138,7 +157,7 @@ def specs(cls_or_obj: Any) -> dict[str, Spec]:
     return dict(_specs(cls_or_obj if isinstance(cls_or_obj, type) else type(cls_or_obj)))
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def _specs(cls: type) -> tuple[tuple[str, Spec], ...]:
     return tuple((f.name, dataclasses.replace(f.metadata["spec"], name=f.name)) for f in fields(cls))
 
@@ -160,11 +179,12 @@ class _Validated:
         for name, spec in table.items():
             if spec.one_of:
                 groups.setdefault(spec.one_of, []).append(name)
-        for group, names in groups.items():
+        for names in groups.values():
             given = [n for n in names if getattr(self, n) is not None]
             if len(given) > 1:
-                raise ParameterError(given[1], getattr(self, given[1]),
-                                     f"not together with {given[0]}: give one of {', '.join(names)}")
+                raise ParameterError(
+                    given[1], getattr(self, given[1]), f"not together with {given[0]}: give one of {', '.join(names)}"
+                )
             if not given:
                 for n in names:
                     if table[n].default is not None:
@@ -180,7 +200,7 @@ class _Validated:
         return {f.name: getattr(self, f.name) for f in fields(self)}  # type: ignore[arg-type]
 
     @classmethod
-    def from_dict(cls, values: dict[str, Any]) -> Any:
+    def from_dict(cls, values: dict[str, Any]) -> Self:
         """A new validated object from field values; an unknown key is refused by name."""
         known = specs(cls)
         for key, value in values.items():
@@ -229,9 +249,17 @@ class _Validated:
         return value
 
     def fields_described(self) -> dict[str, dict[str, Any]]:
-        return {name: {"value": getattr(self, name), "unit": spec.unit, "doc": spec.doc, "group": spec.group,
-                       "default": spec.default, "allowed": spec.allowed}
-                for name, spec in specs(self).items()}
+        return {
+            name: {
+                "value": getattr(self, name),
+                "unit": spec.unit,
+                "doc": spec.doc,
+                "group": spec.group,
+                "default": spec.default,
+                "allowed": spec.allowed,
+            }
+            for name, spec in specs(self).items()
+        }
 
 
 # ------------------------------------------------------------------ the scenes
@@ -252,31 +280,68 @@ class _Scene(_Validated):
     )
 
     # material
-    d: float = param(0.008, "m", "particle diameter (with a psd: its Sauter mean, leave it out)", group="material",
-                     fill=True)
+    d: float = param(
+        0.008, "m", "particle diameter (with a psd: its Sauter mean, leave it out)", group="material", fill=True
+    )
     rho: float = param(2700.0, "kg/m^3", "particle material density", group="material")
-    psd: str = param("none", "-", "size distribution (fluids): lognormal|ggs (psd_d50, psd_spread) or table "
-                     "(psd_table); d becomes its Sauter mean", group="material", kind=str, choices=PSD_FORMS)
-    psd_d50: float = param(0.0, "m", "mass median diameter of a lognormal|ggs psd (0: no psd)", group="material",
-                           low_open=False)
-    psd_spread: float = param(0.0, "-", "psd spread: lognormal s (std of ln d), ggs exponent m (> 3)",
-                              group="material", low_open=False)
-    psd_table: str = param("", "-", "psd = table: CSV with columns d (m), passing (cumulative mass fraction)",
-                           group="material", kind=str)
-    polydispersity: float = param(0.0, "-", "DEM diameters uniform in d (1 +- this) (0: monodisperse)",
-                                  group="material", low_open=False, high=0.5, high_open=False)
+    psd: str = param(
+        "none",
+        "-",
+        "size distribution (fluids): lognormal|ggs (psd_d50, psd_spread) or table "
+        "(psd_table); d becomes its Sauter mean",
+        group="material",
+        kind=str,
+        choices=PSD_FORMS,
+    )
+    psd_d50: float = param(
+        0.0, "m", "mass median diameter of a lognormal|ggs psd (0: no psd)", group="material", low_open=False
+    )
+    psd_spread: float = param(
+        0.0, "-", "psd spread: lognormal s (std of ln d), ggs exponent m (> 3)", group="material", low_open=False
+    )
+    psd_table: str = param(
+        "", "-", "psd = table: CSV with columns d (m), passing (cumulative mass fraction)", group="material", kind=str
+    )
+    polydispersity: float = param(
+        0.0,
+        "-",
+        "DEM diameters uniform in d (1 +- this) (0: monodisperse)",
+        group="material",
+        low_open=False,
+        high=0.5,
+        high_open=False,
+    )
     # contact
     e: float = param(0.9, "-", "normal restitution coefficient", group="contact", high=1.0, high_open=False)
-    kstar: float | None = param(None, "-", "Campbell's stiffness k* = k_n/(rho d^3 gammadot^2) (one of kstar, kn, "
-                                "tc)", group="contact", one_of="stiffness")
-    kn: float | None = param(None, "N/m", "normal spring stiffness k_n (one of kstar, kn, tc)", group="contact",
-                             one_of="stiffness")
-    tc: float | None = param(None, "s", "contact time t_c = t_DEM of a pair of equal spheres (one of kstar, kn, "
-                             "tc)", group="contact", one_of="stiffness")
-    mu: float = param(0.0, "-", "Coulomb friction (0: frictionless, no tangential force, no rotation)",
-                      group="contact", low_open=False, high=10.0, high_open=False)
-    kt_ratio: float = param(2.0 / 7.0, "-", "k_t/k_n of the tangential spring (with mu > 0)", group="contact",
-                            high=10.0, high_open=False)
+    kstar: float | None = param(
+        None,
+        "-",
+        "Campbell's stiffness k* = k_n/(rho d^3 gammadot^2) (one of kstar, kn, tc)",
+        group="contact",
+        one_of="stiffness",
+    )
+    kn: float | None = param(
+        None, "N/m", "normal spring stiffness k_n (one of kstar, kn, tc)", group="contact", one_of="stiffness"
+    )
+    tc: float | None = param(
+        None,
+        "s",
+        "contact time t_c = t_DEM of a pair of equal spheres (one of kstar, kn, tc)",
+        group="contact",
+        one_of="stiffness",
+    )
+    mu: float = param(
+        0.0,
+        "-",
+        "Coulomb friction (0: frictionless, no tangential force, no rotation)",
+        group="contact",
+        low_open=False,
+        high=10.0,
+        high_open=False,
+    )
+    kt_ratio: float = param(
+        2.0 / 7.0, "-", "k_t/k_n of the tangential spring (with mu > 0)", group="contact", high=10.0, high_open=False
+    )
 
     PSD_KEYS: ClassVar[tuple[str, ...]] = ("psd", "psd_d50", "psd_spread", "psd_table")
 
@@ -296,8 +361,11 @@ class _Scene(_Validated):
             for key in ("psd_d50", "psd_spread", "psd_table"):
                 spec = specs(self)[key]
                 if getattr(self, key) != spec.default:
-                    raise ParameterError(key, getattr(self, key), f"{spec.default!r} without a psd (psd = "
-                                         f"{', '.join(PSD_FORMS[1:])} takes it)")
+                    raise ParameterError(
+                        key,
+                        getattr(self, key),
+                        f"{spec.default!r} without a psd (psd = {', '.join(PSD_FORMS[1:])} takes it)",
+                    )
             if self.d is None:
                 object.__setattr__(self, "d", specs(self)["d"].default)
         else:
@@ -341,12 +409,16 @@ class _Scene(_Validated):
     def _refuse_derived(self, bad: list[str]) -> None:
         """ParameterError naming the fields that differ from their defaults, for a derivation that failed."""
         table = specs(self)
-        changed = [n for n, s in table.items()
-                   if s.kind is not str and getattr(self, n) is not None and getattr(self, n) != s.default]
+        changed = [
+            n
+            for n, s in table.items()
+            if s.kind is not str and getattr(self, n) is not None and getattr(self, n) != s.default
+        ]
         changed = changed or [n for n, s in table.items() if s.kind is not str and getattr(self, n) is not None]
         shown = getattr(self, changed[0]) if len(changed) == 1 else tuple(getattr(self, n) for n in changed)
-        raise ParameterError(", ".join(changed), shown,
-                             f"values whose derived quantities are finite numbers ({'; '.join(bad)})")
+        raise ParameterError(
+            ", ".join(changed), shown, f"values whose derived quantities are finite numbers ({'; '.join(bad)})"
+        )
 
     # ---- derived quantities
     def size_distribution(self) -> SizeDistribution:
@@ -388,7 +460,7 @@ class _Scene(_Validated):
         """t_DEM in s of a pair of equal spheres at d (m_eff = m/2); the given tc where tc is given."""
         if self.kn is None and self.kstar is None:
             return self._contact_time_given()
-        return lsd_time(self.kn_value, self.e, self.m_eff)
+        return cast(float, lsd_time(self.kn_value, self.e, self.m_eff))  # float inputs: a float
 
     @property
     def damping(self) -> float:
@@ -417,8 +489,11 @@ class _Scene(_Validated):
         """A short sha256 of the canonical JSON of the scene's name and fields and, given, the numerics (a
         ContinuumModel, FoamNumerics, DemNumerics, or a sequence of them): stable across Python runs and key order."""
         parts = [] if numerics is None else (list(numerics) if isinstance(numerics, (list, tuple)) else [numerics])
-        doc = {"scene": self.NAME, "fields": self.to_dict(),
-               "numerics": [{"kind": type(n).__name__, "fields": n.to_dict()} for n in parts]}
+        doc = {
+            "scene": self.NAME,
+            "fields": self.to_dict(),
+            "numerics": [{"kind": type(n).__name__, "fields": n.to_dict()} for n in parts],
+        }
         return hashlib.sha256(_canonical(doc).encode("ascii")).hexdigest()[:ID_LENGTH]
 
     def derived(self) -> dict[str, Any]:
@@ -435,10 +510,13 @@ class _Scene(_Validated):
         """Every field with value, unit, doc, group, default and range, the derived quantities with units, and
         where each engine starts (`starts`)."""
         values = self.derived()
-        return {"scene": self.NAME, "identity": self.identity(), "fields": self.fields_described(),
-                "derived": {name: {"value": values[name], "unit": unit, "doc": doc}
-                            for name, unit, doc in self.DERIVED},
-                "starts": self.starts()}
+        return {
+            "scene": self.NAME,
+            "identity": self.identity(),
+            "fields": self.fields_described(),
+            "derived": {name: {"value": values[name], "unit": unit, "doc": doc} for name, unit, doc in self.DERIVED},
+            "starts": self.starts(),
+        }
 
     def starts(self) -> dict[str, str]:
         """Where each engine starts from this scene, in words (docs/model.md section 14): theory, openfoam
@@ -449,13 +527,17 @@ class _Scene(_Validated):
     def _continuum_start(self) -> str:
         scale = (self.shear_rate * self.d) ** 2  # type: ignore[operator]
         k = CONTINUUM_START[self.NAME]
-        return (f"`pydriver run` without T0: T0 = {k:g} (gammadot d)^2 = {k * scale:.4g} m^2/s^2, the pseudo-time "
-                f"iteration's scale-free initial guess (T0 given: that T0); the steady state does not depend on it "
-                f"below MKT's unstable root")
+        return (
+            f"`pydriver run` without T0: T0 = {k:g} (gammadot d)^2 = {k * scale:.4g} m^2/s^2, the pseudo-time "
+            f"iteration's scale-free initial guess (T0 given: that T0); the steady state does not depend on it "
+            f"below MKT's unstable root"
+        )
 
 
-_SHEARED = (("kstar_value", "-", "k* = k_n/(rho d^3 gammadot^2)"),
-            ("tau", "-", "gammadot t_DEM, the dimensionless MKT cutoff"))
+_SHEARED = (
+    ("kstar_value", "-", "k* = k_n/(rho d^3 gammadot^2)"),
+    ("tau", "-", "gammadot t_DEM, the dimensionless MKT cutoff"),
+)
 
 
 @dataclass(frozen=True)
@@ -470,19 +552,38 @@ class SimpleShearScene(_Scene):
 
     NAME = "simple-shear"
     KIND = "scene simple-shear"
-    DERIVED = _Scene.DERIVED + _SHEARED + (
-        ("box_side", "m", "side of the cubic box: (N pi d^3/6/phi)^(1/3) (monodisperse at d)"),
-        ("T0_star", "-", "initial temperature over (gammadot d)^2"),
+    DERIVED = (
+        _Scene.DERIVED
+        + _SHEARED
+        + (
+            ("box_side", "m", "side of the cubic box: (N pi d^3/6/phi)^(1/3) (monodisperse at d)"),
+            ("T0_star", "-", "initial temperature over (gammadot d)^2"),
+        )
     )
 
-    kstar: float | None = param(1e5, "-", "Campbell's stiffness k* = k_n/(rho d^3 gammadot^2) (one of kstar, kn, "
-                                "tc)", group="contact", one_of="stiffness")
+    kstar: float | None = param(
+        1e5,
+        "-",
+        "Campbell's stiffness k* = k_n/(rho d^3 gammadot^2) (one of kstar, kn, tc)",
+        group="contact",
+        one_of="stiffness",
+    )
     phi: float = param(0.5, "-", "solid volume fraction", group="geometry", high=PHI_MAX)
-    particles: int = param(2000, "-", "number of particles in the periodic box (DEM)", group="geometry", kind=int,
-                           low=2, low_open=False, high=MAX_PARTICLES, high_open=False)
+    particles: int = param(
+        2000,
+        "-",
+        "number of particles in the periodic box (DEM)",
+        group="geometry",
+        kind=int,
+        low=2,
+        low_open=False,
+        high=MAX_PARTICLES,
+        high_open=False,
+    )
     gammadot: float = param(1.0, "1/s", "shear rate", group="driving")
-    T0: float = param(6.4e-5, "m^2/s^2", "initial granular temperature (default (gammadot d)^2 at the defaults)",
-                      group="initial")
+    T0: float = param(
+        6.4e-5, "m^2/s^2", "initial granular temperature (default (gammadot d)^2 at the defaults)", group="initial"
+    )
 
     @property
     def shear_rate(self) -> float:
@@ -490,20 +591,22 @@ class SimpleShearScene(_Scene):
 
     @property
     def box_side(self) -> float:
-        return (self.particles * math.pi * self.d ** 3 / 6.0 / self.phi) ** (1.0 / 3.0)
+        return cast(float, (self.particles * math.pi * self.d**3 / 6.0 / self.phi) ** (1.0 / 3.0))  # a positive base
 
     @property
     def T0_star(self) -> float:
         return self.T0 / (self.gammadot * self.d) ** 2
 
     def starts(self) -> dict[str, str]:
-        return {"theory": "no start: the steady state solved directly (section 5.1)",
-                "openfoam": f"T0 = {self.T0:.4g} m^2/s^2 (T* = {self.T0_star:.4g}) in its one cell, the initial "
-                            f"state of its pseudo-time iteration to the steady state",
-                "openfoam_run": self._continuum_start(),
-                "dem": f"{self.particles} particles placed at random, Maxwellian velocities at T0 = {self.T0:.4g} "
-                       f"m^2/s^2 (T* = {self.T0_star:.4g}) about the linear shear profile, then sheared; the "
-                       f"average is taken over the second part of the run (avg_from)"}
+        return {
+            "theory": "no start: the steady state solved directly (section 5.1)",
+            "openfoam": f"T0 = {self.T0:.4g} m^2/s^2 (T* = {self.T0_star:.4g}) in its one cell, the initial "
+            f"state of its pseudo-time iteration to the steady state",
+            "openfoam_run": self._continuum_start(),
+            "dem": f"{self.particles} particles placed at random, Maxwellian velocities at T0 = {self.T0:.4g} "
+            f"m^2/s^2 (T* = {self.T0_star:.4g}) about the linear shear profile, then sheared; the "
+            f"average is taken over the second part of the run (avg_from)",
+        }
 
 
 @dataclass(frozen=True)
@@ -517,40 +620,80 @@ class PlaneShearScene(_Scene):
 
     NAME = "plane-shear"
     KIND = "scene plane-shear"
-    DERIVED = _Scene.DERIVED + _SHEARED + (
-        ("gammadot", "1/s", "nominal shear rate U/H"),
-        ("n_particles", "-", "particles including the wall particles (from phi_mean where given)"),
-        ("n_free", "-", "free particles, n_particles - wall_count"),
-        ("mean_phi", "-", "mean solid fraction of the free particles N_free pi d^3/6/(L H W) (or phi_mean)"),
+    DERIVED = (
+        _Scene.DERIVED
+        + _SHEARED
+        + (
+            ("gammadot", "1/s", "nominal shear rate U/H"),
+            ("n_particles", "-", "particles including the wall particles (from phi_mean where given)"),
+            ("n_free", "-", "free particles, n_particles - wall_count"),
+            ("mean_phi", "-", "mean solid fraction of the free particles N_free pi d^3/6/(L H W) (or phi_mean)"),
+        )
     )
 
-    kstar: float | None = param(2e5, "-", "Campbell's stiffness k* = k_n/(rho d^3 (U/H)^2) (one of kstar, kn, tc)",
-                                group="contact", one_of="stiffness")
+    kstar: float | None = param(
+        2e5,
+        "-",
+        "Campbell's stiffness k* = k_n/(rho d^3 (U/H)^2) (one of kstar, kn, tc)",
+        group="contact",
+        one_of="stiffness",
+    )
     H: float = param(0.2, "m", "gap between the walls (y)", group="geometry")
     L: float = param(0.2, "m", "box length in the flow direction (x, periodic)", group="geometry")
     W: float = param(0.1, "m", "box width, spanwise (z, periodic)", group="geometry")
-    particles: int | None = param(7500, "-", "particles including wall_count wall particles (one of particles, "
-                                  "phi_mean)", group="geometry", kind=int, low=1, low_open=False, high=MAX_PARTICLES,
-                                  high_open=False, one_of="filling")
-    phi_mean: float | None = param(None, "-", "mean solid fraction of the free particles (one of particles, "
-                                   "phi_mean)", group="geometry", high=PHI_MAX, one_of="filling")
-    wall_count: int = param(695, "-", "wall particles counted in `particles` (the paper's Table II: 695)",
-                            group="geometry", kind=int, low_open=False, high=MAX_PARTICLES, high_open=False)
-    wall_lattice: str = param("staggered", "-", "DEM wall spheres: staggered rows, square lattice, or random "
-                              "(wall_count in all)", group="geometry", kind=str, choices=WALL_LATTICES)
+    particles: int | None = param(
+        7500,
+        "-",
+        "particles including wall_count wall particles (one of particles, phi_mean)",
+        group="geometry",
+        kind=int,
+        low=1,
+        low_open=False,
+        high=MAX_PARTICLES,
+        high_open=False,
+        one_of="filling",
+    )
+    phi_mean: float | None = param(
+        None,
+        "-",
+        "mean solid fraction of the free particles (one of particles, phi_mean)",
+        group="geometry",
+        high=PHI_MAX,
+        one_of="filling",
+    )
+    wall_count: int = param(
+        695,
+        "-",
+        "wall particles counted in `particles` (the paper's Table II: 695)",
+        group="geometry",
+        kind=int,
+        low_open=False,
+        high=MAX_PARTICLES,
+        high_open=False,
+    )
+    wall_lattice: str = param(
+        "staggered",
+        "-",
+        "DEM wall spheres: staggered rows, square lattice, or random (wall_count in all)",
+        group="geometry",
+        kind=str,
+        choices=WALL_LATTICES,
+    )
     U: float = param(0.2, "m/s", "relative wall speed (walls at -U/2, +U/2)", group="driving")
     T0: float = param(1e-4, "m^2/s^2", "initial granular temperature", group="initial")
 
     def starts(self) -> dict[str, str]:
-        return {"theory": "no start: the steady boundary-value problem solved from the solver's own initial "
-                          "guess (section 6.4)",
-                "openfoam": f"uniform phi = phi_mean, T0 = {self.T0:.4g} m^2/s^2, the initial state of its "
-                            f"pseudo-time iteration to the steady state (a mesh finer than 80 cells starts from "
-                            f"the steady state on 4x fewer cells, itself started so)",
-                "openfoam_run": self._continuum_start(),
-                "dem": f"{self.n_free} free particles placed at random between the walls, Maxwellian velocities at "
-                       f"T0 = {self.T0:.4g} m^2/s^2, an elastic phase (e = 1, walls at rest, elastic_time) that "
-                       f"randomises it, then the shear; the average is taken over the second part of the run"}
+        return {
+            "theory": "no start: the steady boundary-value problem solved from the solver's own initial "
+            "guess (section 6.4)",
+            "openfoam": f"uniform phi = phi_mean, T0 = {self.T0:.4g} m^2/s^2, the initial state of its "
+            f"pseudo-time iteration to the steady state (a mesh finer than 80 cells starts from "
+            f"the steady state on 4x fewer cells, itself started so)",
+            "openfoam_run": self._continuum_start(),
+            "dem": f"{self.n_free} free particles placed at random between the walls, Maxwellian velocities at "
+            f"T0 = {self.T0:.4g} m^2/s^2, an elastic phase (e = 1, walls at rest, elastic_time) that "
+            f"randomises it, then the shear; the average is taken over the second part of the run",
+        }
 
     def _named(self, *keys: str) -> tuple[str, Any]:
         """(names, values) of those of KEYS that differ from their defaults (else the first): a rule on several
@@ -562,35 +705,44 @@ class PlaneShearScene(_Scene):
         return ", ".join(changed), shown
 
     def _scene_rules(self) -> None:
-        v_p = math.pi * self.d ** 3 / 6.0
+        v_p = math.pi * self.d**3 / 6.0
         volume = self.L * self.H * self.W
         need = self.wall_count + MIN_FREE_PARTICLES
         if self.phi_mean is None:
             assert self.particles is not None
             if self.particles < need:
-                raise ParameterError(*self._named("particles", "wall_count"),
-                                     f"particles >= wall_count + {MIN_FREE_PARTICLES} free = {need} "
-                                     f"(particles = {self.particles}, wall_count = {self.wall_count})")
+                raise ParameterError(
+                    *self._named("particles", "wall_count"),
+                    f"particles >= wall_count + {MIN_FREE_PARTICLES} free = {need} "
+                    f"(particles = {self.particles}, wall_count = {self.wall_count})",
+                )
             phi = (self.particles - self.wall_count) * v_p / volume
             if not 0.0 < phi < PHI_MAX:
-                raise ParameterError(*self._named("particles", "wall_count", "d", "L", "H", "W"),
-                                     f"a count giving 0 < phi_mean < {PHI_MAX} (got {phi:.4g})")
+                raise ParameterError(
+                    *self._named("particles", "wall_count", "d", "L", "H", "W"),
+                    f"a count giving 0 < phi_mean < {PHI_MAX} (got {phi:.4g})",
+                )
         else:
             n = self.n_particles
             if not need <= n <= MAX_PARTICLES:
-                raise ParameterError(*self._named("phi_mean", "wall_count", "d", "L", "H", "W"),
-                                     f"a fraction giving [{need}, {MAX_PARTICLES}] particles with wall_count = "
-                                     f"{self.wall_count} (got {n})")
+                raise ParameterError(
+                    *self._named("phi_mean", "wall_count", "d", "L", "H", "W"),
+                    f"a fraction giving [{need}, {MAX_PARTICLES}] particles with wall_count = "
+                    f"{self.wall_count} (got {n})",
+                )
         if self.wall_lattice == "random":
             if self.wall_count < 2:
-                raise ParameterError(*self._named("wall_count", "wall_lattice"),
-                                     "wall_count >= 2 with wall_lattice = random")
+                raise ParameterError(
+                    *self._named("wall_count", "wall_lattice"), "wall_count >= 2 with wall_lattice = random"
+                )
         else:
             per_wall = (self.L / self.d) * (self.W / (math.sqrt(3.0) / 2.0 * self.d))
             if not 2.0 * per_wall <= MAX_PARTICLES:
-                raise ParameterError(*self._named("L", "W", "d", "wall_lattice"),
-                                     f"a box whose lattice walls hold at most {MAX_PARTICLES:.0e} particles (about "
-                                     f"{2.0 * per_wall:.3g})")
+                raise ParameterError(
+                    *self._named("L", "W", "d", "wall_lattice"),
+                    f"a box whose lattice walls hold at most {MAX_PARTICLES:.0e} particles (about "
+                    f"{2.0 * per_wall:.3g})",
+                )
 
     @property
     def shear_rate(self) -> float:
@@ -604,7 +756,7 @@ class PlaneShearScene(_Scene):
     def n_particles(self) -> int:
         if self.particles is not None:
             return self.particles
-        n_free = self.phi_mean * self.L * self.H * self.W / (math.pi * self.d ** 3 / 6.0)  # type: ignore[operator]
+        n_free = self.phi_mean * self.L * self.H * self.W / (math.pi * self.d**3 / 6.0)  # type: ignore[operator]
         if not n_free <= 2 * MAX_PARTICLES:  # inf or nan too: a count past the limit, which the rules refuse
             return 2 * MAX_PARTICLES + 1
         return self.wall_count + int(round(n_free))
@@ -617,7 +769,7 @@ class PlaneShearScene(_Scene):
     def mean_phi(self) -> float:
         if self.phi_mean is not None:
             return self.phi_mean
-        return self.n_free * math.pi * self.d ** 3 / 6.0 / (self.L * self.H * self.W)
+        return self.n_free * math.pi * self.d**3 / 6.0 / (self.L * self.H * self.W)
 
 
 @dataclass(frozen=True)
@@ -641,13 +793,34 @@ class CoolingScene(_Scene):
         ("box_side", "m", "side of the cubic box: (N pi d^3/6/phi)^(1/3) (monodisperse at d)"),
     )
 
-    kstar: float | None = param(None, "-", "not defined without a shear rate: give kn, tc or tc_tE0 instead",
-                                group="contact", one_of="stiffness")
-    tc_tE0: float | None = param(0.01, "-", "contact time over the initial collision time, t_DEM/t_E0 (one of kn, "
-                                 "tc, tc_tE0)", group="contact", one_of="stiffness", high=1.0, high_open=False)
+    kstar: float | None = param(
+        None,
+        "-",
+        "not defined without a shear rate: give kn, tc or tc_tE0 instead",
+        group="contact",
+        one_of="stiffness",
+    )
+    tc_tE0: float | None = param(
+        0.01,
+        "-",
+        "contact time over the initial collision time, t_DEM/t_E0 (one of kn, tc, tc_tE0)",
+        group="contact",
+        one_of="stiffness",
+        high=1.0,
+        high_open=False,
+    )
     phi: float = param(0.05, "-", "solid volume fraction", group="geometry", high=PHI_MAX)
-    particles: int = param(1000, "-", "number of particles in the periodic box (DEM)", group="geometry", kind=int,
-                           low=2, low_open=False, high=MAX_PARTICLES, high_open=False)
+    particles: int = param(
+        1000,
+        "-",
+        "number of particles in the periodic box (DEM)",
+        group="geometry",
+        kind=int,
+        low=2,
+        low_open=False,
+        high=MAX_PARTICLES,
+        high_open=False,
+    )
     T0: float = param(1e-4, "m^2/s^2", "initial granular temperature", group="initial")
 
     def _contact_time_given(self) -> float:
@@ -663,10 +836,12 @@ class CoolingScene(_Scene):
 
     def starts(self) -> dict[str, str]:
         state = f"T0 = {self.T0:.4g} m^2/s^2 at phi = {self.phi:g}, at rest"
-        return {"theory": f"{state}: the ODE of section 5.2 from there (a transient: the start is the physics)",
-                "openfoam": f"{state}, in its one cell, time-accurate", "openfoam_run": f"{state} (its default, "
-                "the scene's)",
-                "dem": f"{self.particles} particles placed at random, Maxwellian velocities at {state}"}
+        return {
+            "theory": f"{state}: the ODE of section 5.2 from there (a transient: the start is the physics)",
+            "openfoam": f"{state}, in its one cell, time-accurate",
+            "openfoam_run": f"{state} (its default, the scene's)",
+            "dem": f"{self.particles} particles placed at random, Maxwellian velocities at {state}",
+        }
 
     @property
     def tc_tE0_value(self) -> float:
@@ -674,11 +849,14 @@ class CoolingScene(_Scene):
 
     @property
     def box_side(self) -> float:
-        return (self.particles * math.pi * self.d ** 3 / 6.0 / self.phi) ** (1.0 / 3.0)
+        return cast(float, (self.particles * math.pi * self.d**3 / 6.0 / self.phi) ** (1.0 / 3.0))  # a positive base
 
 
-SCENES: dict[str, type[_Scene]] = {"simple-shear": SimpleShearScene, "plane-shear": PlaneShearScene,
-                                   "cooling": CoolingScene}
+SCENES: dict[str, type[_Scene]] = {
+    "simple-shear": SimpleShearScene,
+    "plane-shear": PlaneShearScene,
+    "cooling": CoolingScene,
+}
 
 
 def from_name(name: str, **values: Any) -> _Scene:
@@ -695,24 +873,60 @@ class ContinuumModel(_Validated):
 
     KIND = "the continuum model"
 
-    model: str = param("mkt", "-", "kinetic theory: kt, mkt (K-corrected dissipation) or ekt (Jenkins)",
-                       group="model", kind=str, choices=MODELS)
-    g0_form: str = param("torquato", "-", "radial distribution at contact (docs/model.md section 1)",
-                         group="model", kind=str, choices=closures.G0_FORMS)
-    mu_form: str = param("gd99", "-", "density derivative in mu_k* (section 2.4)", group="model", kind=str,
-                         choices=closures.MU_FORMS)
-    k_form: str = param("exponential", "-", "form of K (section 3.2)", group="model", kind=str,
-                        choices=closures.K_FORMS)
-    ekt_form: str = param("sedfoam", "-", "EKT correlation length (section 7)", group="model", kind=str,
-                          choices=closures.EKT_FORMS)
-    specularity: float = param(0.1, "-", "wall specularity Psi (plane shear; section 6.2)", group="walls",
-                               low_open=False, high=1.0, high_open=False)
-    e_wall: float | None = param(None, "-", "particle-wall restitution (None: the particles' e)", group="walls",
-                                 high=1.0, high_open=False, optional=True)
-    wall_form: str = param("mfix", "-", "wall contact factor chi_w (section 6.2)", group="walls", kind=str,
-                           choices=WALL_FORMS)
-    flux_form: str = param("conductive", "-", "flux the wall energy condition applies to (section 6.2)",
-                           group="walls", kind=str, choices=ENERGY_BCS)
+    model: str = param(
+        "mkt",
+        "-",
+        "kinetic theory: kt, mkt (K-corrected dissipation) or ekt (Jenkins)",
+        group="model",
+        kind=str,
+        choices=MODELS,
+    )
+    g0_form: str = param(
+        "torquato",
+        "-",
+        "radial distribution at contact (docs/model.md section 1)",
+        group="model",
+        kind=str,
+        choices=closures.G0_FORMS,
+    )
+    mu_form: str = param(
+        "gd99", "-", "density derivative in mu_k* (section 2.4)", group="model", kind=str, choices=closures.MU_FORMS
+    )
+    k_form: str = param(
+        "exponential", "-", "form of K (section 3.2)", group="model", kind=str, choices=closures.K_FORMS
+    )
+    ekt_form: str = param(
+        "sedfoam", "-", "EKT correlation length (section 7)", group="model", kind=str, choices=closures.EKT_FORMS
+    )
+    specularity: float = param(
+        0.1,
+        "-",
+        "wall specularity Psi (plane shear; section 6.2)",
+        group="walls",
+        low_open=False,
+        high=1.0,
+        high_open=False,
+    )
+    e_wall: float | None = param(
+        None,
+        "-",
+        "particle-wall restitution (None: the particles' e)",
+        group="walls",
+        high=1.0,
+        high_open=False,
+        optional=True,
+    )
+    wall_form: str = param(
+        "mfix", "-", "wall contact factor chi_w (section 6.2)", group="walls", kind=str, choices=WALL_FORMS
+    )
+    flux_form: str = param(
+        "conductive",
+        "-",
+        "flux the wall energy condition applies to (section 6.2)",
+        group="walls",
+        kind=str,
+        choices=ENERGY_BCS,
+    )
 
 
 @dataclass(frozen=True)
@@ -721,23 +935,46 @@ class FoamNumerics(_Validated):
 
     KIND = "granularFoam's numerics"
 
-    cells: int = param(40, "-", "cells across the gap (plane shear)", group="numerics", kind=int, low=2,
-                       low_open=False, high=100_000)
-    deltaT: float | None = param(None, "s", "pseudo-time step (None: 20/gammadot in plane shear)",
-                                 group="numerics", optional=True)
-    tolerance: float = param(1e-8, "-", "steady-state tolerance (relative change per step, plane shear)",
-                             group="numerics")
-    processes: int = param(1, "-", "MPI processes (plane shear)", group="numerics", kind=int, low=1,
-                           low_open=False, high=64, high_open=False)
-    end_time: float | None = param(None, "s", "end time (None: 2e7/gammadot in simple shear, 100 t_E0 in "
-                                   "cooling, max(4e6/gammadot, 2e5 deltaT) in plane shear)", group="numerics",
-                                   optional=True)
+    cells: int = param(
+        40, "-", "cells across the gap (plane shear)", group="numerics", kind=int, low=2, low_open=False, high=100_000
+    )
+    deltaT: float | None = param(
+        None, "s", "pseudo-time step (None: 20/gammadot in plane shear)", group="numerics", optional=True
+    )
+    tolerance: float = param(
+        1e-8, "-", "steady-state tolerance (relative change per step, plane shear)", group="numerics"
+    )
+    processes: int = param(
+        1,
+        "-",
+        "MPI processes (plane shear)",
+        group="numerics",
+        kind=int,
+        low=1,
+        low_open=False,
+        high=64,
+        high_open=False,
+    )
+    end_time: float | None = param(
+        None,
+        "s",
+        "end time (None: 2e7/gammadot in simple shear, 100 t_E0 in "
+        "cooling, max(4e6/gammadot, 2e5 deltaT) in plane shear)",
+        group="numerics",
+        optional=True,
+    )
     max_wall_s: float = param(900.0, "s", "wall-time budget of the solver run", group="numerics")
-    coarse_start: str = param("auto", "-", "auto: a mesh finer than 80 cells starts from the steady state on 4x "
-                              "fewer cells; off: from the uniform state", group="numerics", kind=str,
-                              choices=("auto", "off"))
-    steps: int = param(4000, "-", "time steps of the cooling run", group="numerics", kind=int, low=1,
-                       low_open=False, high=10_000_000)
+    coarse_start: str = param(
+        "auto",
+        "-",
+        "auto: a mesh finer than 80 cells starts from the steady state on 4x fewer cells; off: from the uniform state",
+        group="numerics",
+        kind=str,
+        choices=("auto", "off"),
+    )
+    steps: int = param(
+        4000, "-", "time steps of the cooling run", group="numerics", kind=int, low=1, low_open=False, high=10_000_000
+    )
 
 
 @dataclass(frozen=True)
@@ -747,45 +984,120 @@ class DemNumerics(_Validated):
     KIND = "the DEM's numerics"
     SCENE_DEFAULTS: ClassVar[dict[str, dict[str, Any]]] = {"plane-shear": {"time": 60.0}}
 
-    dt: float = param(0.0, "s", "time step (0: t_DEM/50 of the lightest pair; at most that)", group="numerics",
-                      low_open=False)
+    dt: float = param(
+        0.0, "s", "time step (0: t_DEM/50 of the lightest pair; at most that)", group="numerics", low_open=False
+    )
     skin: float = param(0.1, "d", "Verlet skin in diameters", group="numerics", high=2.0, high_open=False)
-    threads: int = param(1, "-", "numba threads", group="numerics", kind=int, low=1, low_open=False, high=1024,
-                         high_open=False)
-    processes: int = param(1, "-", "MPI ranks of LAMMPS (engine lammps)", group="numerics", kind=int, low=1,
-                           low_open=False, high=4096, high_open=False)
-    seed: int = param(1, "-", "random seed", group="numerics", kind=int, low_open=False, high=2 ** 63 - 1,
-                      high_open=False)
-    samples: int = param(400, "-", "probe samples over the run", group="numerics", kind=int, low=8, low_open=False,
-                         high=10 ** 7, high_open=False)
-    frames: int = param(0, "-", "a VTU frame every this many steps (0: none)", group="numerics", kind=int,
-                        low_open=False)
-    avg_from: float = param(0.5, "-", "fraction of the run after which averages start", group="numerics",
-                            low_open=False, high=0.95, high_open=False)
-    checkpoint_every: int = param(0, "-", "checkpoint every this many steps (0: at the end only)", group="numerics",
-                                  kind=int, low_open=False)
-    sort_every: int = param(1, "-", "spatial sort every this many list rebuilds (0: never)", group="numerics",
-                            kind=int, low_open=False, high=10 ** 6, high_open=False)
-    max_particle_steps: float = param(1e11, "-", "budget: a run costing more particle-steps is refused",
-                                      group="numerics")
-    steps: int = param(0, "-", "steps of the run (0: from strain, time or time_tE)", group="numerics", kind=int,
-                       low_open=False, high=MAX_STEPS, high_open=False)
+    threads: int = param(
+        1, "-", "numba threads", group="numerics", kind=int, low=1, low_open=False, high=1024, high_open=False
+    )
+    processes: int = param(
+        1,
+        "-",
+        "MPI ranks of LAMMPS (engine lammps)",
+        group="numerics",
+        kind=int,
+        low=1,
+        low_open=False,
+        high=4096,
+        high_open=False,
+    )
+    seed: int = param(
+        1, "-", "random seed", group="numerics", kind=int, low_open=False, high=2**63 - 1, high_open=False
+    )
+    samples: int = param(
+        400,
+        "-",
+        "probe samples over the run",
+        group="numerics",
+        kind=int,
+        low=8,
+        low_open=False,
+        high=10**7,
+        high_open=False,
+    )
+    frames: int = param(
+        0, "-", "a VTU frame every this many steps (0: none)", group="numerics", kind=int, low_open=False
+    )
+    avg_from: float = param(
+        0.5,
+        "-",
+        "fraction of the run after which averages start",
+        group="numerics",
+        low_open=False,
+        high=0.95,
+        high_open=False,
+    )
+    checkpoint_every: int = param(
+        0, "-", "checkpoint every this many steps (0: at the end only)", group="numerics", kind=int, low_open=False
+    )
+    sort_every: int = param(
+        1,
+        "-",
+        "spatial sort every this many list rebuilds (0: never)",
+        group="numerics",
+        kind=int,
+        low_open=False,
+        high=10**6,
+        high_open=False,
+    )
+    max_particle_steps: float = param(
+        1e11, "-", "budget: a run costing more particle-steps is refused", group="numerics"
+    )
+    steps: int = param(
+        0,
+        "-",
+        "steps of the run (0: from strain, time or time_tE)",
+        group="numerics",
+        kind=int,
+        low_open=False,
+        high=MAX_STEPS,
+        high_open=False,
+    )
     strain: float = param(100.0, "-", "total shear strain (simple shear)", group="numerics")
-    time: float = param(0.0, "s", "simulated time (0: from strain or time_tE; plane shear: the shear time, 60 s)",
-                        group="numerics", low_open=False)
+    time: float = param(
+        0.0,
+        "s",
+        "simulated time (0: from strain or time_tE; plane shear: the shear time, 60 s)",
+        group="numerics",
+        low_open=False,
+    )
     time_tE: float = param(20.0, "-", "run length in units of t_E0 (cooling)", group="numerics")
-    elastic_time: float = param(1.0, "s", "elastic randomisation phase before the shear (plane shear)",
-                                group="numerics", low_open=False)
-    slices: int = param(20, "-", "slices in y for the profiles (plane shear)", group="numerics", kind=int, low=1,
-                        low_open=False, high=10 ** 4, high_open=False)
+    elastic_time: float = param(
+        1.0, "s", "elastic randomisation phase before the shear (plane shear)", group="numerics", low_open=False
+    )
+    slices: int = param(
+        20,
+        "-",
+        "slices in y for the profiles (plane shear)",
+        group="numerics",
+        kind=int,
+        low=1,
+        low_open=False,
+        high=10**4,
+        high_open=False,
+    )
 
     @classmethod
-    def for_scene(cls, name: str, **changes: Any) -> "DemNumerics":
+    def for_scene(cls, name: str, **changes: Any) -> DemNumerics:
         """The DEM's defaults for scene NAME (plane shear runs 60 s of shear by default), with these changes."""
         if name not in SCENES:
             raise ParameterError("scene", name, "one of " + ", ".join(SCENES))
         return cls.from_dict({**cls.SCENE_DEFAULTS.get(name, {}), **changes})
 
 
-__all__ = ["GROUPS", "SCENES", "Spec", "param", "specs", "from_name", "SimpleShearScene", "PlaneShearScene",
-           "CoolingScene", "ContinuumModel", "FoamNumerics", "DemNumerics", "MIN_FREE_PARTICLES"]
+__all__ = [
+    "GROUPS",
+    "SCENES",
+    "Spec",
+    "param",
+    "specs",
+    "from_name",
+    "SimpleShearScene",
+    "PlaneShearScene",
+    "CoolingScene",
+    "ContinuumModel",
+    "FoamNumerics",
+    "DemNumerics",
+    "MIN_FREE_PARTICLES",
+]

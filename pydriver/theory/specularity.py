@@ -2,6 +2,7 @@
 
 Separate from walls (the wall conditions) and plane_shear_bvp (the solver that uses them), which it needs both of.
 """
+
 from __future__ import annotations
 
 import dataclasses
@@ -15,8 +16,14 @@ from pydriver.theory.validation import ParameterError, check_range
 from pydriver.theory.walls import check_specularity
 
 
-def fit_specularity(case: PlaneShearCase, target_slip: float, bracket: tuple[float, float] = (0.01, 1.0),
-                    xtol: float = 1e-6, n_points: int = 101, **solve_kwargs: Any) -> tuple[float, PlaneShearSolution]:
+def fit_specularity(
+    case: PlaneShearCase,
+    target_slip: float,
+    bracket: tuple[float, float] = (0.01, 1.0),
+    xtol: float = 1e-6,
+    n_points: int = 101,
+    **solve_kwargs: Any,
+) -> tuple[float, PlaneShearSolution]:
     """Specularity Psi for which the plane-shear BVP gives the wall slip |u_sl| = target_slip (m/s).
 
     `case` is a pydriver.theory.plane_shear_bvp.PlaneShearCase (its own specularity is ignored); the slip of
@@ -37,8 +44,9 @@ def fit_specularity(case: PlaneShearCase, target_slip: float, bracket: tuple[flo
 
     def run(psi: float) -> PlaneShearSolution:
         if psi not in cache:
-            sol = solve(dataclasses.replace(case, specularity=psi), n_points=n_points,
-                        initial=previous[0], **solve_kwargs)
+            sol = solve(
+                dataclasses.replace(case, specularity=psi), n_points=n_points, initial=previous[0], **solve_kwargs
+            )
             if not sol.converged:
                 raise PlaneShearError(sol.status, f"at specularity {psi:g}: {sol.message}")
             cache[psi] = sol
@@ -50,8 +58,10 @@ def fit_specularity(case: PlaneShearCase, target_slip: float, bracket: tuple[flo
 
     f_lo, f_hi = residual(math.log(lo)), residual(math.log(hi))
     if f_lo * f_hi > 0.0:
-        raise ValueError(f"target slip {target:g} m/s is outside the slip range "
-                         f"[{run(hi).slip_velocity:g}, {run(lo).slip_velocity:g}] m/s of specularity in {bracket}")
+        raise ValueError(
+            f"target slip {target:g} m/s is outside the slip range "
+            f"[{run(hi).slip_velocity:g}, {run(lo).slip_velocity:g}] m/s of specularity in {bracket}"
+        )
     log_psi = float(brentq(residual, math.log(lo), math.log(hi), xtol=xtol))
     psi = math.exp(log_psi)
     return psi, run(psi)

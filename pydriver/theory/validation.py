@@ -28,8 +28,9 @@ def _describe(value: object) -> object:
     return float(arr) if arr.ndim == 0 else f"array with values in [{np.nanmin(arr):g}, {np.nanmax(arr):g}]"
 
 
-def check_range(name: str, value: float | np.ndarray, low: float, high: float,
-                low_open: bool = True, high_open: bool = True) -> np.ndarray:
+def check_range(
+    name: str, value: float | np.ndarray, low: float, high: float, low_open: bool = True, high_open: bool = True
+) -> np.ndarray:
     """Return value as an array; raise ParameterError naming `name` if any element is outside the interval."""
     arr = np.asarray(value, dtype=float)
     ok = np.isfinite(arr)
@@ -47,9 +48,12 @@ def check_phi(phi: float | np.ndarray, name: str = "phi") -> np.ndarray:
     """Solid fraction in (0, 0.636); warn (once per call) when above 0.62, near packing."""
     arr = check_range(name, phi, 0.0, PHI_MAX)
     if np.any(arr > PHI_NEAR_PACKING):
-        warnings.warn(f"{name} = {_describe(phi)} is near random close packing ({PHI_MAX}); g0 is "
-                      f"{'large' if arr.max() < 0.63 else 'very large'} and the kinetic theory is at its edge",
-                      NearPackingWarning, stacklevel=3)
+        warnings.warn(
+            f"{name} = {_describe(phi)} is near random close packing ({PHI_MAX}); g0 is "
+            f"{'large' if arr.max() < 0.63 else 'very large'} and the kinetic theory is at its edge",
+            NearPackingWarning,
+            stacklevel=3,
+        )
     return arr
 
 

@@ -26,7 +26,7 @@ class ContactTimeFit:
     T_star_kt: float
     tc_gammadot: float
     ratio: float
-    stable: bool          # the state lies on MKT's stable (lower) branch: tau_c below the runaway peak
+    stable: bool  # the state lies on MKT's stable (lower) branch: tau_c below the runaway peak
     reason: str
 
 
@@ -40,9 +40,15 @@ def _tau_c_for_k(k: float, k_form: KForm) -> float:
     return float(brentq(lambda t: float(closures.k_of_tau(t, k_form)) - k, 0.0, hi, xtol=1e-14))
 
 
-def contact_time_for(T_star: float, phi: float, e: float, kstar: float | None = None,
-                     g0_form: G0Form = "torquato", mu_form: MuForm = "gd99",
-                     k_form: KForm = "exponential") -> ContactTimeFit:
+def contact_time_for(
+    T_star: float,
+    phi: float,
+    e: float,
+    kstar: float | None = None,
+    g0_form: G0Form = "torquato",
+    mu_form: MuForm = "gd99",
+    k_form: KForm = "exponential",
+) -> ContactTimeFit:
     """The gammadot t_c for which MKT's steady T* equals T_star (and t_c / t_DEM when kstar is given)."""
     kt = simple_shear(phi, e, "kt", g0_form=g0_form, mu_form=mu_form)
     if kt.T_star is None:  # e = 1: KT itself has no steady state
@@ -51,12 +57,19 @@ def contact_time_for(T_star: float, phi: float, e: float, kstar: float | None = 
     if not (math.isfinite(T_star) and T_star > 0):
         return ContactTimeFit(T_star, t_kt, math.nan, math.nan, False, "no measured T*")
     if T_star < t_kt:
-        return ContactTimeFit(T_star, t_kt, math.nan, math.nan, False,
-                              f"T* = {T_star:.4g} is below KT's {t_kt:.4g}: no t_c >= 0 (K <= 1 only heats)")
+        return ContactTimeFit(
+            T_star,
+            t_kt,
+            math.nan,
+            math.nan,
+            False,
+            f"T* = {T_star:.4g} is below KT's {t_kt:.4g}: no t_c >= 0 (K <= 1 only heats)",
+        )
     tau_c = _tau_c_for_k(t_kt / T_star, k_form)
     rate = float(closures.collision_rate(phi, T_star, 1.0, g0_form))  # t_E^-1 / gammadot at d = gammadot = 1
     tc_gd = tau_c / rate
     stable = tau_c <= math.exp(_log_tau_peak(k_form))
     ratio = tc_gd / float(closures.tau_from_kstar(kstar, e)) if kstar is not None else math.nan
-    return ContactTimeFit(T_star, t_kt, tc_gd, ratio, stable,
-                          "" if stable else "on MKT's unstable upper branch (beyond the runaway peak)")
+    return ContactTimeFit(
+        T_star, t_kt, tc_gd, ratio, stable, "" if stable else "on MKT's unstable upper branch (beyond the runaway peak)"
+    )

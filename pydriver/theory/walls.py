@@ -71,8 +71,9 @@ def wall_contact_factor(phi: float | np.ndarray, mat: Granular, form: WallForm =
     return chi
 
 
-def friction_coefficient(phi: float | np.ndarray, T: float | np.ndarray, mat: Granular,
-                         specularity: float = 0.1, form: WallForm = "mfix") -> np.ndarray:
+def friction_coefficient(
+    phi: float | np.ndarray, T: float | np.ndarray, mat: Granular, specularity: float = 0.1, form: WallForm = "mfix"
+) -> np.ndarray:
     """F = (pi sqrt(3)/(6 phi_c)) Psi rho phi chi_w sqrt(T): wall traction on the medium is -F u_sl."""
     psi = check_specularity(specularity)
     T = check_range("T", T, 0.0, math.inf, low_open=False)
@@ -81,24 +82,37 @@ def friction_coefficient(phi: float | np.ndarray, T: float | np.ndarray, mat: Gr
     return F
 
 
-def wall_traction(phi: float | np.ndarray, T: float | np.ndarray, u_slip: float | np.ndarray, mat: Granular,
-                  specularity: float = 0.1, form: WallForm = "mfix") -> np.ndarray:
+def wall_traction(
+    phi: float | np.ndarray,
+    T: float | np.ndarray,
+    u_slip: float | np.ndarray,
+    mat: Granular,
+    specularity: float = 0.1,
+    form: WallForm = "mfix",
+) -> np.ndarray:
     """Tangential traction of the wall on the medium, -F u_sl (Pa); u_sl = u_medium - u_wall."""
     u_slip = check_range("u_slip", u_slip, -math.inf, math.inf)
     traction: np.ndarray = -friction_coefficient(phi, T, mat, specularity, form) * u_slip
     return traction
 
 
-def slip_generation(phi: float | np.ndarray, T: float | np.ndarray, u_slip: float | np.ndarray, mat: Granular,
-                    specularity: float = 0.1, form: WallForm = "mfix") -> np.ndarray:
+def slip_generation(
+    phi: float | np.ndarray,
+    T: float | np.ndarray,
+    u_slip: float | np.ndarray,
+    mat: Granular,
+    specularity: float = 0.1,
+    form: WallForm = "mfix",
+) -> np.ndarray:
     """G = F |u_sl|^2 (W/m^2), the pseudo-thermal energy the slipping wall feeds in (eq. 25 with |u_sl|^2)."""
     u_slip = check_range("u_slip", u_slip, -math.inf, math.inf)
     G: np.ndarray = friction_coefficient(phi, T, mat, specularity, form) * u_slip**2
     return G
 
 
-def wall_dissipation(phi: float | np.ndarray, T: float | np.ndarray, mat: Granular,
-                     e_wall: float | None = None, form: WallForm = "mfix") -> np.ndarray:
+def wall_dissipation(
+    phi: float | np.ndarray, T: float | np.ndarray, mat: Granular, e_wall: float | None = None, form: WallForm = "mfix"
+) -> np.ndarray:
     """D = (sqrt(3) pi/(4 phi_c)) (1-e_w^2) rho phi chi_w T^1.5 (W/m^2), the loss in particle-wall collisions.
 
     e_wall defaults to the particle restitution mat.e.
@@ -110,15 +124,32 @@ def wall_dissipation(phi: float | np.ndarray, T: float | np.ndarray, mat: Granul
     return D
 
 
-def net_wall_heat_flux(phi: float | np.ndarray, T: float | np.ndarray, u_slip: float | np.ndarray, mat: Granular,
-                       specularity: float = 0.1, e_wall: float | None = None,
-                       form: WallForm = "mfix") -> np.ndarray:
+def net_wall_heat_flux(
+    phi: float | np.ndarray,
+    T: float | np.ndarray,
+    u_slip: float | np.ndarray,
+    mat: Granular,
+    specularity: float = 0.1,
+    e_wall: float | None = None,
+    form: WallForm = "mfix",
+) -> np.ndarray:
     """G - D (W/m^2): the heat flux INTO the medium at the wall (paper eq. 23: -n.q = D - G, n into the medium)."""
-    net: np.ndarray = (slip_generation(phi, T, u_slip, mat, specularity, form)
-                       - wall_dissipation(phi, T, mat, e_wall, form))
+    net: np.ndarray = slip_generation(phi, T, u_slip, mat, specularity, form) - wall_dissipation(
+        phi, T, mat, e_wall, form
+    )
     return net
 
 
-__all__ = ["PHI_C", "PHI_MAX", "WALL_FORMS", "WallForm", "check_specularity", "wall_contact_factor",
-           "friction_coefficient", "wall_traction", "slip_generation", "wall_dissipation",
-           "net_wall_heat_flux"]
+__all__ = [
+    "PHI_C",
+    "PHI_MAX",
+    "WALL_FORMS",
+    "WallForm",
+    "check_specularity",
+    "wall_contact_factor",
+    "friction_coefficient",
+    "wall_traction",
+    "slip_generation",
+    "wall_dissipation",
+    "net_wall_heat_flux",
+]

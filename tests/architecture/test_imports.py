@@ -3,6 +3,7 @@
 Both read the import statements themselves (grimp), function-level imports included, so a circle hidden
 inside a function body counts. The contract check is shown to fail on a copy with one forbidden import.
 """
+
 from __future__ import annotations
 
 import shutil
@@ -20,8 +21,14 @@ LINT = Path(sys.executable).with_name("lint-imports")
 def _lint(root: Path) -> subprocess.CompletedProcess[str]:
     if not LINT.is_file():
         pytest.fail(f"import-linter is not installed in this environment ({LINT}): run `python3 -m pydriver setup`")
-    return subprocess.run([str(LINT), "--no-cache"], cwd=root, capture_output=True, text=True, timeout=300,
-                          env={"PATH": "/usr/bin:/bin", "PYTHONPATH": str(root)})
+    return subprocess.run(
+        [str(LINT), "--no-cache"],
+        cwd=root,
+        capture_output=True,
+        text=True,
+        timeout=300,
+        env={"PATH": "/usr/bin:/bin", "PYTHONPATH": str(root)},
+    )
 
 
 def test_contracts_hold() -> None:
@@ -30,12 +37,15 @@ def test_contracts_hold() -> None:
     assert "0 broken" in run.stdout
 
 
-@pytest.mark.parametrize("module, line, contract", [
-    ("pydriver/theory/closures.py", "from pydriver.study import sweeps", "The theory is a leaf"),
-    ("dem/probes.py", "from pydriver.foam import scenes", "The DEM takes only the theory"),
-    ("pydriver/foam/scenes.py", "import pydriver.report.plots", "Layers"),
-    ("pydriver/report/plots.py", "from dem import runner", "Only the studies and the CLI run the DEM"),
-])
+@pytest.mark.parametrize(
+    "module, line, contract",
+    [
+        ("pydriver/theory/closures.py", "from pydriver.study import sweeps", "The theory is a leaf"),
+        ("dem/probes.py", "from pydriver.foam import scenes", "The DEM takes only the theory"),
+        ("pydriver/foam/scenes.py", "import pydriver.report.plots", "Layers"),
+        ("pydriver/report/plots.py", "from dem import runner", "Only the studies and the CLI run the DEM"),
+    ],
+)
 def test_a_forbidden_import_breaks_its_contract(tmp_path: Path, module: str, line: str, contract: str) -> None:
     for part in ("pydriver", "dem"):
         shutil.copytree(REPO / part, tmp_path / part, ignore=shutil.ignore_patterns("__pycache__"))

@@ -29,8 +29,9 @@ REPO = Path(__file__).resolve().parents[2]
 
 
 def pydriver(*args: str, timeout: float = 300) -> subprocess.CompletedProcess:
-    return subprocess.run([sys.executable, "-m", "pydriver", *args], capture_output=True, text=True, cwd=REPO,
-                          timeout=timeout)
+    return subprocess.run(
+        [sys.executable, "-m", "pydriver", *args], capture_output=True, text=True, cwd=REPO, timeout=timeout
+    )
 
 
 def _solver_built() -> bool:
@@ -63,15 +64,18 @@ def test_scene_show_text_and_json() -> None:
     assert out["fields"]["phi_mean"]["value"] == 0.4 and out["fields"]["particles"]["value"] is None
 
 
-@pytest.mark.parametrize("args, key", [
-    (("simple-shear", "--set", "e=1.5"), "e"),
-    (("simple-shear", "--set", "nope=1"), "nope"),
-    (("simple-shear", "--set", "phi=abc"), "phi"),
-    (("simple-shear", "--set", "kstar=1e5", "kn=100"), "kn"),
-    (("cooling", "--set", "kstar=1e5"), "kstar"),
-    (("planeshear",), "scene"),
-    (("simple-shear", "--set", "phi"), "--set"),
-])
+@pytest.mark.parametrize(
+    "args, key",
+    [
+        (("simple-shear", "--set", "e=1.5"), "e"),
+        (("simple-shear", "--set", "nope=1"), "nope"),
+        (("simple-shear", "--set", "phi=abc"), "phi"),
+        (("simple-shear", "--set", "kstar=1e5", "kn=100"), "kn"),
+        (("cooling", "--set", "kstar=1e5"), "kstar"),
+        (("planeshear",), "scene"),
+        (("simple-shear", "--set", "phi"), "--set"),
+    ],
+)
 def test_scene_show_bad_input_is_one_line_exit_2(args, key) -> None:
     run = pydriver("scene", "show", *args)
     assert run.returncode == 2, (run.stdout, run.stderr)
@@ -81,8 +85,10 @@ def test_scene_show_bad_input_is_one_line_exit_2(args, key) -> None:
 
 # ------------------------------------------------------------------ the keys
 def test_sets_go_to_the_one_class_that_declares_them() -> None:
-    scene, numerics = ce.split_sets("simple-shear", ["phi=0.4", "g0_form=carnahan-starling", "cells=8",
-                                                     "strain=5", "dem.processes=3", "foam.steps=10"])
+    scene, numerics = ce.split_sets(
+        "simple-shear",
+        ["phi=0.4", "g0_form=carnahan-starling", "cells=8", "strain=5", "dem.processes=3", "foam.steps=10"],
+    )
     assert scene == sc.SimpleShearScene(phi=0.4)
     assert numerics.model == sc.ContinuumModel(g0_form="carnahan-starling")
     assert numerics.foam == sc.FoamNumerics(cells=8, steps=10)
@@ -91,29 +97,35 @@ def test_sets_go_to_the_one_class_that_declares_them() -> None:
     assert plane.dem == sc.DemNumerics.for_scene("plane-shear")  # the DEM's 60 s of plane shear
 
 
-@pytest.mark.parametrize("sets, key, words", [
-    (["processes=2"], "processes", "foam.processes, dem.processes"),
-    (["steps=2"], "steps", "foam.steps, dem.steps"),
-    (["model=kt"], "model", "--model-set"),
-    (["dem.cells=3"], "cells", "a known key of the DEM's numerics"),
-    (["x.phi=3"], "x.phi", "PREFIX"),
-    (["nope=1"], "nope", "a key of scene simple-shear"),
-    (["strain=-1"], "strain", "out of range"),
-])
+@pytest.mark.parametrize(
+    "sets, key, words",
+    [
+        (["processes=2"], "processes", "foam.processes, dem.processes"),
+        (["steps=2"], "steps", "foam.steps, dem.steps"),
+        (["model=kt"], "model", "--model-set"),
+        (["dem.cells=3"], "cells", "a known key of the DEM's numerics"),
+        (["x.phi=3"], "x.phi", "PREFIX"),
+        (["nope=1"], "nope", "a key of scene simple-shear"),
+        (["strain=-1"], "strain", "out of range"),
+    ],
+)
 def test_bad_sets_refused_by_name(sets, key, words) -> None:
     with pytest.raises(ValueError) as exc:
         ce.split_sets("simple-shear", sets)
     assert str(exc.value).startswith(f"{key} = ") and words in str(exc.value)
 
 
-@pytest.mark.parametrize("args, key", [
-    (("simple-shear", "--engines", "theory,fluent"), "engines"),
-    (("simple-shear", "--engines", "theory", "--model-set", "kt,dem"), "model-set"),
-    (("simple-shear", "--engines", "theory", "--set", "processes=2"), "processes"),
-    (("cooling", "--engines", "theory,lammps"), "engines"),
-    (("simple-shear", "--engines", "theory,openfoam", "--set", "mu=0.3"), "mu"),  # granularFoam is frictionless
-    (("simple-shear", "--engines", "theory", "--model-set", "ekt", "--set", "ekt_form=f3-f2"), "ekt_form"),
-])
+@pytest.mark.parametrize(
+    "args, key",
+    [
+        (("simple-shear", "--engines", "theory,fluent"), "engines"),
+        (("simple-shear", "--engines", "theory", "--model-set", "kt,dem"), "model-set"),
+        (("simple-shear", "--engines", "theory", "--set", "processes=2"), "processes"),
+        (("cooling", "--engines", "theory,lammps"), "engines"),
+        (("simple-shear", "--engines", "theory,openfoam", "--set", "mu=0.3"), "mu"),  # granularFoam is frictionless
+        (("simple-shear", "--engines", "theory", "--model-set", "ekt", "--set", "ekt_form=f3-f2"), "ekt_form"),
+    ],
+)
 def test_compare_bad_input_is_one_line_exit_2(args, key) -> None:
     run = pydriver("compare", *args)
     assert run.returncode == 2, (run.stdout, run.stderr)
@@ -154,8 +166,8 @@ def test_theory_column_is_the_plane_shear_bvp() -> None:
     scene = sc.PlaneShearScene(phi_mean=0.4, U=0.3)
     c = ce.compare(scene, engines=("theory",), models=("mkt",))
     mat = Granular(d=0.008, rho=2700.0, e=0.9)
-    kn = 2e5 * 2700.0 * 0.008 ** 3 * (0.3 / 0.2) ** 2
-    t_c = math.sqrt((math.pi ** 2 + math.log(0.9) ** 2) * mat.mass / 2.0 / kn)
+    kn = 2e5 * 2700.0 * 0.008**3 * (0.3 / 0.2) ** 2
+    t_c = math.sqrt((math.pi**2 + math.log(0.9) ** 2) * mat.mass / 2.0 / kn)
     sol = bvp.solve(bvp.PlaneShearCase(mat=mat, model="mkt", t_c=t_c, H=0.2, U=0.3, phi_mean=0.4))
     assert sol.converged
     v = c.column("theory", "mkt").values
@@ -171,8 +183,9 @@ def test_theory_column_is_the_cooling_ode() -> None:
     from pydriver.theory import closures, homogeneous
 
     scene = sc.CoolingScene(phi=0.1, T0=2e-4)
-    c = ce.compare(scene, engines=("theory",), models=("kt", "mkt"),
-                   numerics=ce.Numerics(dem=sc.DemNumerics(time_tE=5.0)))
+    c = ce.compare(
+        scene, engines=("theory",), models=("kt", "mkt"), numerics=ce.Numerics(dem=sc.DemNumerics(time_tE=5.0))
+    )
     mat = closures.Granular(d=0.008, rho=2700.0, e=0.9)
     t_e0 = 1.0 / float(closures.collision_rate(0.1, 2e-4, 0.008))
     kt = homogeneous.cooling(0.1, mat, 2e-4, 5.0 * t_e0, "kt")
@@ -180,8 +193,9 @@ def test_theory_column_is_the_cooling_ode() -> None:
     assert c.column("theory", "kt").values["T_ratio"] == pytest.approx(kt.T[-1] / 2e-4, rel=1e-9)
     assert c.column("theory", "mkt").values["T_ratio"] == pytest.approx(mkt.T[-1] / 2e-4, rel=1e-9)
     # and KT is Haff's law (docs/model.md section 5.2)
-    assert c.column("theory", "kt").values["T_ratio"] == pytest.approx(float(homogeneous.haff_ratio(5.0, 0.9)),
-                                                                       rel=1e-6)
+    assert c.column("theory", "kt").values["T_ratio"] == pytest.approx(
+        float(homogeneous.haff_ratio(5.0, 0.9)), rel=1e-6
+    )
 
 
 def test_dem_column_is_dem_run_of_the_same_scene() -> None:
@@ -195,8 +209,20 @@ def test_dem_column_is_dem_run_of_the_same_scene() -> None:
     c = ce.compare(scene, engines=("theory", "dem"), models=("kt", "mkt"), numerics=numerics)
     col = c.column("dem")
     assert not col.failed, col.note
-    p = SimpleShear(phi=0.3, e=0.8, d=0.008, rho=2700.0, gammadot=1.0, particles=300, kstar=5e4,
-                    T0=6.4e-5 / (1.0 * 0.008) ** 2, strain=4.0, threads=1, seed=7, samples=40)
+    p = SimpleShear(
+        phi=0.3,
+        e=0.8,
+        d=0.008,
+        rho=2700.0,
+        gammadot=1.0,
+        particles=300,
+        kstar=5e4,
+        T0=6.4e-5 / (1.0 * 0.008) ** 2,
+        strain=4.0,
+        threads=1,
+        seed=7,
+        samples=40,
+    )
     res = dem.run(p)
     assert col.values["T_star"] == res.T_star and col.errors["T_star"] == res.T_star_err
     assert col.values["p_star"] == res.p_star and col.errors["p_star"] == res.p_star_err
@@ -208,34 +234,46 @@ def test_dem_column_is_dem_run_of_the_same_scene() -> None:
     assert dev.sigma == (res.T_star_err if res.steady else dev.sigma)
 
 
-@pytest.mark.parametrize("kt, mkt, sigma, want", [   # the DEM at 1.0; numbers exact in binary
-    (1.5, 1.125, 0.0625, "mkt"),              # errors 0.5 and 0.125 differ by 0.375 > 2 sigma
-    (1.125, 1.5, 0.0625, "kt"),               # the other way round
-    (0.5, 0.875, 0.0625, "mkt"),              # below the DEM: errors, not signed differences
-    (1.375, 1.125, 0.125, "indistinguishable"),  # a difference of exactly 2 sigma is not enough
-    (1.375, 1.125, 0.124, "mkt"),             # just above 2 sigma
-    (1.5, 1.125, 0.25, "indistinguishable"),  # the same errors with a wider DEM error bar
-    (0.6875, 1.125, 0.0625, "indistinguishable"),  # straddling: errors 0.1875 apart, the midpoint 1.5 sigma off
-    (1.5, None, 0.0625, "kt"),                # MKT without a steady state: against MKT (readings.closer)
-    (None, None, 0.0625, "undecided"),        # neither has one
-    (1.5, 1.125, None, "undecided"),          # no DEM error bar
-])
+@pytest.mark.parametrize(
+    "kt, mkt, sigma, want",
+    [  # the DEM at 1.0; numbers exact in binary
+        (1.5, 1.125, 0.0625, "mkt"),  # errors 0.5 and 0.125 differ by 0.375 > 2 sigma
+        (1.125, 1.5, 0.0625, "kt"),  # the other way round
+        (0.5, 0.875, 0.0625, "mkt"),  # below the DEM: errors, not signed differences
+        (1.375, 1.125, 0.125, "indistinguishable"),  # a difference of exactly 2 sigma is not enough
+        (1.375, 1.125, 0.124, "mkt"),  # just above 2 sigma
+        (1.5, 1.125, 0.25, "indistinguishable"),  # the same errors with a wider DEM error bar
+        (0.6875, 1.125, 0.0625, "indistinguishable"),  # straddling: errors 0.1875 apart, the midpoint 1.5 sigma off
+        (1.5, None, 0.0625, "kt"),  # MKT without a steady state: against MKT (readings.closer)
+        (None, None, 0.0625, "undecided"),  # neither has one
+        (1.5, 1.125, None, "undecided"),  # no DEM error bar
+    ],
+)
 def test_verdict_flips_at_two_sigma(kt, mkt, sigma, want) -> None:
     dem = ce.Column("dem", None, {"T_star": 1.0}, {"T_star": sigma}, True, 1.0)
-    cols = [ce.Column("theory", "kt", {"T_star": kt}, {}, True, 0.0),
-            ce.Column("theory", "mkt", {"T_star": mkt}, {}, mkt is not None, 0.0), dem]
+    cols = [
+        ce.Column("theory", "kt", {"T_star": kt}, {}, True, 0.0),
+        ce.Column("theory", "mkt", {"T_star": mkt}, {}, mkt is not None, 0.0),
+        dem,
+    ]
     (v,) = ce.verdicts(ce.deviations_of(cols, ["T_star"]))
     assert (v.a, v.b) == ("kt", "mkt")
     assert v.ranking == {"kt": "a", "mkt": "b"}.get(want, want)
-    words = {"mkt": "MKT closer than KT", "kt": "KT closer than MKT", "indistinguishable": "not told apart",
-             "undecided": "undecided"}[want]
+    words = {
+        "mkt": "MKT closer than KT",
+        "kt": "KT closer than MKT",
+        "indistinguishable": "not told apart",
+        "undecided": "undecided",
+    }[want]
     assert v.sentence.endswith(words) or words in v.sentence
 
 
 def test_verdict_of_a_dem_run_not_shown_steady_uses_its_drift() -> None:
     """readings.judged_error: the larger of the block error and the drift; no drift measured: undecided."""
-    cols = [ce.Column("theory", "kt", {"T_star": 1.5}, {}, True, 0.0),
-            ce.Column("theory", "mkt", {"T_star": 1.125}, {}, True, 0.0)]
+    cols = [
+        ce.Column("theory", "kt", {"T_star": 1.5}, {}, True, 0.0),
+        ce.Column("theory", "mkt", {"T_star": 1.125}, {}, True, 0.0),
+    ]
     drifting = ce.Column("dem", None, {"T_star": 1.0}, {"T_star": 0.01}, False, 1.0, drift={"T_star": 0.25})
     (v,) = ce.verdicts(ce.deviations_of(cols + [drifting], ["T_star"]))
     assert v.sigma == 0.25 and v.ranking == "indistinguishable"
@@ -260,8 +298,20 @@ def test_openfoam_column_is_pydriver_run(tmp_path: Path) -> None:
     scene = sc.SimpleShearScene(phi=0.45, e=0.85, kstar=5e4)
     c = ce.compare(scene, engines=("openfoam",), models=("kt", "mkt"), out=tmp_path / "cmp")
     for model in ("kt", "mkt"):
-        run = pydriver("run", "simple-shear", "--model", model, "--set", "phi=0.45", "e=0.85", "kstar=5e4",
-                       "T0=6.4e-5", "--case", str(tmp_path / f"run-{model}"), "--json")
+        run = pydriver(
+            "run",
+            "simple-shear",
+            "--model",
+            model,
+            "--set",
+            "phi=0.45",
+            "e=0.85",
+            "kstar=5e4",
+            "T0=6.4e-5",
+            "--case",
+            str(tmp_path / f"run-{model}"),
+            "--json",
+        )
         assert run.returncode == 0, run.stderr
         want = json.loads(run.stdout)
         col = c.column("openfoam", model)
@@ -276,13 +326,25 @@ def test_openfoam_column_is_pydriver_run(tmp_path: Path) -> None:
 def test_compare_command_small_json(tmp_path: Path) -> None:
     """The command at small sizes (N = 500, strain 5): one JSON object, every engine's column, verdicts for
     each engine's every pair of models in every quantity."""
-    run = pydriver("compare", "simple-shear", "--engines", "theory,openfoam,dem", "--set", "particles=500",
-                   "strain=5", "samples=50", "--out", str(tmp_path / "c"), "--json")
+    run = pydriver(
+        "compare",
+        "simple-shear",
+        "--engines",
+        "theory,openfoam,dem",
+        "--set",
+        "particles=500",
+        "strain=5",
+        "samples=50",
+        "--out",
+        str(tmp_path / "c"),
+        "--json",
+    )
     assert run.returncode == 0, run.stderr
     out = json.loads(run.stdout)
     labels = [(col["engine"], col["model"]) for col in out["columns"]]
-    assert labels == [("theory", m) for m in ("kt", "mkt", "ekt")] + [("openfoam", m) for m in ("kt", "mkt", "ekt")] \
-        + [("dem", None)]
+    assert labels == [("theory", m) for m in ("kt", "mkt", "ekt")] + [("openfoam", m) for m in ("kt", "mkt", "ekt")] + [
+        ("dem", None)
+    ]
     assert set(out["wall_s"]) == {"theory", "openfoam", "dem"} and out["wall_s"]["dem"] > 0
     assert len(out["verdicts"]) == 2 * 3 * 3  # 2 engines x 3 pairs x 3 quantities
     assert {v["ranking"] for v in out["verdicts"]} <= {"a", "b", "indistinguishable", "undecided"}
@@ -306,7 +368,9 @@ def test_compare_command_at_its_defaults() -> None:
     assert "theory KT" in text and "openfoam MKT" in text and "dem" in text
     assert "verdict (a model is called closer only where" in text
     assert "wall time: theory" in text and ", dem " in text
-    assert sum(line.startswith("T_star vs dem") or line.startswith("  T_star vs dem") for line in text.splitlines()) >= 2
+    assert (
+        sum(line.startswith("T_star vs dem") or line.startswith("  T_star vs dem") for line in text.splitlines()) >= 2
+    )
 
 
 # ------------------------------------------------------------------ the two commands' defaults
@@ -345,8 +409,7 @@ def test_plane_shear_on_every_engine_small(tmp_path: Path) -> None:
 
     scene = sc.PlaneShearScene(particles=770, wall_count=170, H=0.1, L=0.1, W=0.05, wall_lattice="random")
     _, numerics = ce.split_sets("plane-shear", ["time=1", "elastic_time=0.2", "samples=40", "cells=10"])
-    c = ce.compare(scene, engines=("theory", "openfoam", "dem"), models=("kt",), numerics=numerics,
-                   out=tmp_path / "c")
+    c = ce.compare(scene, engines=("theory", "openfoam", "dem"), models=("kt",), numerics=numerics, out=tmp_path / "c")
     assert not c.failed, [col.note for col in c.columns]
     theory, foam, particles = c.column("theory", "kt"), c.column("openfoam", "kt"), c.column("dem")
     assert all(theory.values[q] is not None for q, _ in ce.QUANTITIES["plane-shear"])
@@ -378,8 +441,9 @@ def test_cooling_on_theory_openfoam_and_dem(tmp_path: Path) -> None:
     from dem.scenes import from_scene
 
     scene, numerics = ce.split_sets("cooling", ["particles=300", "time_tE=5", "samples=40"])
-    c = ce.compare(scene, engines=("theory", "openfoam", "dem"), models=("kt", "mkt"), numerics=numerics,
-                   out=tmp_path / "c")
+    c = ce.compare(
+        scene, engines=("theory", "openfoam", "dem"), models=("kt", "mkt"), numerics=numerics, out=tmp_path / "c"
+    )
     assert not c.failed, [col.note for col in c.columns]
     res = dem.run(from_scene(scene, numerics.dem))
     assert c.column("dem").values["T_ratio"] == res.T_star and c.column("dem").errors["T_ratio"] == res.T_star_err
@@ -392,8 +456,10 @@ def test_cooling_on_theory_openfoam_and_dem(tmp_path: Path) -> None:
     assert len(c.verdicts) == 2  # one pair on each continuum engine
 
 
-KEYS = sorted({k for cls in (sc.SimpleShearScene, sc.ContinuumModel, sc.FoamNumerics, sc.DemNumerics)
-               for k in sc.specs(cls)} | {"nope", "foam.cells", "dem.steps", "scene.phi", "model.k_form", "x.y"})
+KEYS = sorted(
+    {k for cls in (sc.SimpleShearScene, sc.ContinuumModel, sc.FoamNumerics, sc.DemNumerics) for k in sc.specs(cls)}
+    | {"nope", "foam.cells", "dem.steps", "scene.phi", "model.k_form", "x.y"}
+)
 
 
 @settings(max_examples=200, deadline=None, derandomize=True, database=None)
@@ -407,8 +473,10 @@ def test_fuzz_sets_build_or_are_refused_by_name(items) -> None:
         line = str(exc)
         assert "\n" not in line
         named = line.split(" = ", 1)[0].split(", ")
-        assert any(n in {k for k, _ in items} | {k.rpartition(".")[2] for k, _ in items} | {"--set"}
-                   for n in named) or "derived" in line, line
+        assert (
+            any(n in {k for k, _ in items} | {k.rpartition(".")[2] for k, _ in items} | {"--set"} for n in named)
+            or "derived" in line
+        ), line
 
 
 @pytest.mark.skipif(shutil.which("lmp") is None, reason="Debian's lammps is not installed (apt-get install lammps)")
@@ -440,19 +508,30 @@ def test_one_check_of_e_on_compares_walk(e_checks, dem_build) -> None:
     assert e_checks == ["theory/scene.py:check"]
 
 
-@pytest.mark.parametrize("name, sets, engines, refused", [
-    ("plane-shear", ["cells=80"], ("theory", "dem"), "cells = 80 is out of range: allowed a setting of an engine "
-                                                     "compared (theory, dem): it is openfoam's"),
-    ("plane-shear", ["strain=5"], ("theory", "openfoam", "dem"), "no engine takes it in scene plane-shear"),
-    ("simple-shear", ["cells=80"], ("theory", "openfoam"), "no engine takes it in scene simple-shear"),
-    ("simple-shear", ["dem.processes=2"], ("theory", "dem"), "dem.processes = 2 is out of range: allowed a setting "
-                                                             "of an engine compared (theory, dem): it is lammps's"),
-    ("plane-shear", ["specularity=0.2"], ("dem",), "it is theory and openfoam's"),
-    ("simple-shear", ["samples=40"], ("theory", "openfoam"), "it is dem and lammps's"),
-    ("cooling", ["time_tE=3"], ("theory",), None),  # the cooling's end time: every engine's
-    ("simple-shear", ["g0_form=carnahan-starling", "strain=4"], ("theory", "dem"), None),
-    ("plane-shear", ["cells=20", "specularity=0.2", "slices=10"], ("openfoam", "dem"), None),
-])
+@pytest.mark.parametrize(
+    "name, sets, engines, refused",
+    [
+        (
+            "plane-shear",
+            ["cells=80"],
+            ("theory", "dem"),
+            "cells = 80 is out of range: allowed a setting of an engine compared (theory, dem): it is openfoam's",
+        ),
+        ("plane-shear", ["strain=5"], ("theory", "openfoam", "dem"), "no engine takes it in scene plane-shear"),
+        ("simple-shear", ["cells=80"], ("theory", "openfoam"), "no engine takes it in scene simple-shear"),
+        (
+            "simple-shear",
+            ["dem.processes=2"],
+            ("theory", "dem"),
+            "dem.processes = 2 is out of range: allowed a setting of an engine compared (theory, dem): it is lammps's",
+        ),
+        ("plane-shear", ["specularity=0.2"], ("dem",), "it is theory and openfoam's"),
+        ("simple-shear", ["samples=40"], ("theory", "openfoam"), "it is dem and lammps's"),
+        ("cooling", ["time_tE=3"], ("theory",), None),  # the cooling's end time: every engine's
+        ("simple-shear", ["g0_form=carnahan-starling", "strain=4"], ("theory", "dem"), None),
+        ("plane-shear", ["cells=20", "specularity=0.2", "slices=10"], ("openfoam", "dem"), None),
+    ],
+)
 def test_a_setting_no_engine_compared_takes_is_refused_by_name(name, sets, engines, refused) -> None:
     """A numerics key that the chosen engines do not use is not silently ignored: one line naming the key and
     the engines that take it, before anything runs (compare calls check_numerics first)."""
@@ -462,9 +541,11 @@ def test_a_setting_no_engine_compared_takes_is_refused_by_name(name, sets, engin
         return
     with pytest.raises(ParameterError, match=re.escape(refused)):
         ce.check_numerics(scene, engines, numerics)
-    with mock.patch.object(ce, "run_theory", side_effect=AssertionError("ran")), \
-            mock.patch.object(ce, "run_particles", side_effect=AssertionError("ran")), \
-            mock.patch.object(ce, "run_openfoam", side_effect=AssertionError("ran")):
+    with (
+        mock.patch.object(ce, "run_theory", side_effect=AssertionError("ran")),
+        mock.patch.object(ce, "run_particles", side_effect=AssertionError("ran")),
+        mock.patch.object(ce, "run_openfoam", side_effect=AssertionError("ran")),
+    ):
         with pytest.raises(ParameterError, match=re.escape(refused)):
             ce.compare(scene, engines, ("kt",), numerics)
 

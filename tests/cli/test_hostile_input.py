@@ -11,7 +11,6 @@ from __future__ import annotations
 import csv
 import fcntl
 import json
-import math
 import os
 import re
 import signal
@@ -26,16 +25,16 @@ import pytest
 from pydriver import arguments
 from pydriver.study import sweeps
 from pydriver.study.backends import TheoryBackend
-from pydriver.study.sweeps import Case, load_sweep, read_result, run_case, run_sweep, sweep_from_dict
-
+from pydriver.study.sweeps import Case, read_result, run_case, run_sweep, sweep_from_dict
 from tests.cli.test_bad_input_fuzz import assert_refused, call
 
 REPO = Path(__file__).resolve().parents[2]
 
 
 def pydriver(*args: str, timeout: float = 300, **kwargs: Any) -> subprocess.CompletedProcess:
-    return subprocess.run([sys.executable, "-m", "pydriver", *args], capture_output=True, text=True, cwd=REPO,
-                          timeout=timeout, **kwargs)
+    return subprocess.run(
+        [sys.executable, "-m", "pydriver", *args], capture_output=True, text=True, cwd=REPO, timeout=timeout, **kwargs
+    )
 
 
 def one_line(err: str) -> str:
@@ -54,14 +53,17 @@ needs_solver = pytest.mark.skipif(not _solver_built(), reason="granularFoam not 
 
 
 # ------------------------------------------------------------------ tracebacks
-@pytest.mark.parametrize("argv, key", [
-    (["dem", "simple-shear", "--set", "particles=200", "strain=1e308"], "strain"),
-    (["dem", "simple-shear", "--set", "particles=200", "steps=1e308"], "steps"),
-    (["dem", "cooling", "--set", "particles=200", "time_tE=1e308"], "time_tE"),
-    (["dem", "simple-shear", "--engine", "lammps", "--set", "particles=200", "steps=1e308"], "steps"),
-    (["dem", "plane-shear", "--set", "particles=800", "elastic_time=1e308"], "elastic_time"),
-    (["dem", "simple-shear", "--set", "particles=200", "gammadot=1e308"], "gammadot"),
-])
+@pytest.mark.parametrize(
+    "argv, key",
+    [
+        (["dem", "simple-shear", "--set", "particles=200", "strain=1e308"], "strain"),
+        (["dem", "simple-shear", "--set", "particles=200", "steps=1e308"], "steps"),
+        (["dem", "cooling", "--set", "particles=200", "time_tE=1e308"], "time_tE"),
+        (["dem", "simple-shear", "--engine", "lammps", "--set", "particles=200", "steps=1e308"], "steps"),
+        (["dem", "plane-shear", "--set", "particles=800", "elastic_time=1e308"], "elastic_time"),
+        (["dem", "simple-shear", "--set", "particles=200", "gammadot=1e308"], "gammadot"),
+    ],
+)
 def test_dem_run_lengths_that_overflow_are_refused(argv: list[str], key: str) -> None:
     """Was OverflowError with a traceback (rc 1): int() of an infinite step count, or kn from gammadot^2."""
     rc, _, err = call(argv, build=True)
@@ -81,8 +83,9 @@ def test_sweep_string_value_refused_on_every_backend(tmp_path: Path) -> None:
     """e = "0.9" raised TypeError on the openfoam backend (the theory backend ran it)."""
     for backend, model in (("openfoam", "kt"), ("theory", "kt"), ("dem", "dem")):
         path = tmp_path / f"{backend}.toml"
-        path.write_text(f'scene = "simple-shear"\nmodel = "{model}"\nbackend = "{backend}"\n'
-                        '[parameters]\ne = "0.9"\nphi = 0.3\n')
+        path.write_text(
+            f'scene = "simple-shear"\nmodel = "{model}"\nbackend = "{backend}"\n[parameters]\ne = "0.9"\nphi = 0.3\n'
+        )
         assert_refused(["sweep", str(path), "--out", str(tmp_path / backend)], "e")
         assert not (tmp_path / backend).exists()
 
@@ -90,8 +93,9 @@ def test_sweep_string_value_refused_on_every_backend(tmp_path: Path) -> None:
 def test_theory_backend_checks_every_case_at_load(tmp_path: Path) -> None:
     """A list with nan in the middle ran on the theory backend; openfoam and dem refused it at load."""
     path = tmp_path / "s.toml"
-    path.write_text('scene = "simple-shear"\nmodel = "kt"\nbackend = "theory"\n[parameters]\ne = 0.9\n'
-                    'phi = [0.2, nan, 0.4]\n')
+    path.write_text(
+        'scene = "simple-shear"\nmodel = "kt"\nbackend = "theory"\n[parameters]\ne = 0.9\nphi = [0.2, nan, 0.4]\n'
+    )
     assert_refused(["sweep", str(path), "--out", str(tmp_path / "out")], "phi")
     assert not (tmp_path / "out").exists()
 
@@ -111,8 +115,9 @@ def _interrupt_when(proc: subprocess.Popen, ready: Any, limit: float = 120.0) ->
 
 def _theory_grid(path: Path, n: int = 400) -> None:
     phis = ", ".join(f"{0.05 + 0.5 * i / n:.6f}" for i in range(n))
-    path.write_text(f'scene = "simple-shear"\nmodel = "kt"\nbackend = "theory"\n[parameters]\ne = 0.9\n'
-                    f'phi = [{phis}]\n')
+    path.write_text(
+        f'scene = "simple-shear"\nmodel = "kt"\nbackend = "theory"\n[parameters]\ne = 0.9\nphi = [{phis}]\n'
+    )
 
 
 def _children(pid: int) -> list[int]:
@@ -147,9 +152,14 @@ def test_ctrl_c_during_a_sweep_is_one_line_exit_130_and_resumes(tmp_path: Path, 
     sweep_file = tmp_path / "s.toml"
     _theory_grid(sweep_file, n)
     out = tmp_path / "out"
-    proc = subprocess.Popen([sys.executable, "-m", "pydriver", "sweep", str(sweep_file), "--out", str(out),
-                             "--workers", workers], cwd=REPO, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
-                            text=True, start_new_session=True)
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "pydriver", "sweep", str(sweep_file), "--out", str(out), "--workers", workers],
+        cwd=REPO,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+        start_new_session=True,
+    )
 
     def ready() -> bool:
         done = len(list((out / "cases").glob("*/result.json")))
@@ -185,8 +195,14 @@ def test_ctrl_c_during_a_sweep_is_one_line_exit_130_and_resumes(tmp_path: Path, 
 
 def test_ctrl_c_during_stability_is_one_line_exit_130(tmp_path: Path) -> None:
     """The real matrix, interrupted in its first cases (OpenFOAM's, or their failures where it is not built)."""
-    proc = subprocess.Popen([sys.executable, "-m", "pydriver", "stability", "--out", str(tmp_path / "st")], cwd=REPO,
-                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, start_new_session=True)
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "pydriver", "stability", "--out", str(tmp_path / "st")],
+        cwd=REPO,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+        start_new_session=True,
+    )
     rc, _, err = _interrupt_when(proc, lambda: (tmp_path / "st" / "cases").is_dir(), limit=60)
     assert rc == 130 and "interrupted" in one_line(err), err
 
@@ -194,9 +210,14 @@ def test_ctrl_c_during_stability_is_one_line_exit_130(tmp_path: Path) -> None:
 @needs_solver
 def test_ctrl_c_during_run_is_one_line_exit_130(tmp_path: Path) -> None:
     case = tmp_path / "case"
-    proc = subprocess.Popen([sys.executable, "-m", "pydriver", "run", "plane-shear", "--model", "kt", "--case",
-                             str(case)], cwd=REPO, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
-                            start_new_session=True)
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "pydriver", "run", "plane-shear", "--model", "kt", "--case", str(case)],
+        cwd=REPO,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+        start_new_session=True,
+    )
     rc, _, err = _interrupt_when(proc, lambda: (case / "log.granularFoam").is_file())
     assert rc == 130 and "interrupted" in one_line(err), err
 
@@ -213,10 +234,14 @@ def test_result_files_are_strict_json(tmp_path: Path, monkeypatch: pytest.Monkey
     """DEM results held bare NaN (steady_since, tc_ratio, t_dem_measured): JSON.parse fails on that."""
     import numpy as np
 
-    monkeypatch.setattr(TheoryBackend, "run", lambda self, *a: {"tc_ratio": float("nan"), "t": np.float64("inf"),
-                                                               "series": [1.0, float("nan")], "ok": 1.5})
-    (case,) = sweep_from_dict({"scene": "simple-shear", "model": "kt", "backend": "theory",
-                               "parameters": {"e": 0.9, "phi": 0.3}}).cases()
+    monkeypatch.setattr(
+        TheoryBackend,
+        "run",
+        lambda self, *a: {"tc_ratio": float("nan"), "t": np.float64("inf"), "series": [1.0, float("nan")], "ok": 1.5},
+    )
+    (case,) = sweep_from_dict(
+        {"scene": "simple-shear", "model": "kt", "backend": "theory", "parameters": {"e": 0.9, "phi": 0.3}}
+    ).cases()
     record = run_case(case, tmp_path / case.case_id)
     stored = _strict_json((tmp_path / case.case_id / "result.json").read_text())
     assert stored["outputs"] == {"tc_ratio": None, "t": None, "series": [1.0, None], "ok": 1.5}
@@ -227,8 +252,14 @@ def test_table_grows_by_appending_not_by_rereading_every_case(tmp_path: Path, mo
     """The table was rebuilt from every result file after each case: n^2/2 reads. Now each result file is read
     once at the start and once for the final table, and the table is current after every case."""
     n = 40
-    sweep = sweep_from_dict({"scene": "simple-shear", "model": "kt", "backend": "theory",
-                             "parameters": {"e": 0.9, "phi": [0.05 + 0.01 * i for i in range(n)]}})
+    sweep = sweep_from_dict(
+        {
+            "scene": "simple-shear",
+            "model": "kt",
+            "backend": "theory",
+            "parameters": {"e": 0.9, "phi": [0.05 + 0.01 * i for i in range(n)]},
+        }
+    )
     reads = [0]
     real = sweeps.read_result
 
@@ -253,8 +284,12 @@ def test_table_grows_by_appending_not_by_rereading_every_case(tmp_path: Path, mo
 
 def test_huge_grid_refused_before_cases_are_made(monkeypatch: pytest.MonkeyPatch) -> None:
     values = [0.1 + 1e-6 * i for i in range(1000)]
-    spec = {"scene": "simple-shear", "model": "kt", "backend": "theory",
-            "parameters": {"phi": values, "e": [0.5 + 1e-4 * i for i in range(1000)]}}
+    spec = {
+        "scene": "simple-shear",
+        "model": "kt",
+        "backend": "theory",
+        "parameters": {"phi": values, "e": [0.5 + 1e-4 * i for i in range(1000)]},
+    }
     made = []
     monkeypatch.setattr(sweeps.Sweep, "cases", lambda self: made.append(1) or [])
     with pytest.raises(sweeps.ParameterError, match=f"at most {sweeps.MAX_CASES} cases"):
@@ -263,8 +298,14 @@ def test_huge_grid_refused_before_cases_are_made(monkeypatch: pytest.MonkeyPatch
     monkeypatch.undo()
     monkeypatch.setattr(sweeps, "WARN_CASES", 3)
     with pytest.warns(UserWarning, match="4 cases"):
-        sweep_from_dict({"scene": "simple-shear", "model": "kt", "backend": "theory",
-                         "parameters": {"phi": [0.1, 0.2], "e": [0.8, 0.9]}})
+        sweep_from_dict(
+            {
+                "scene": "simple-shear",
+                "model": "kt",
+                "backend": "theory",
+                "parameters": {"phi": [0.1, 0.2], "e": [0.8, 0.9]},
+            }
+        )
 
 
 # ------------------------------------------------------------------ lost work, locks and exit codes
@@ -308,12 +349,19 @@ def test_two_sweeps_at_once_one_runs_one_is_refused(tmp_path: Path) -> None:
     sweep_file = tmp_path / "s.toml"
     _theory_grid(sweep_file, 40)
     out = tmp_path / "out"
-    slow = ("import sys, time\nfrom pydriver import cli\nfrom pydriver.study.backends import TheoryBackend\n"
-            "real = TheoryBackend.run\n"
-            "TheoryBackend.run = lambda self, *a: (time.sleep(0.25), real(self, *a))[1]  # 10 s in all\n"
-            "sys.exit(cli.main(sys.argv[1:]))\n")
-    first = subprocess.Popen([sys.executable, "-c", slow, "sweep", str(sweep_file), "--out", str(out)],
-                             cwd=REPO, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    slow = (
+        "import sys, time\nfrom pydriver import cli\nfrom pydriver.study.backends import TheoryBackend\n"
+        "real = TheoryBackend.run\n"
+        "TheoryBackend.run = lambda self, *a: (time.sleep(0.25), real(self, *a))[1]  # 10 s in all\n"
+        "sys.exit(cli.main(sys.argv[1:]))\n"
+    )
+    first = subprocess.Popen(
+        [sys.executable, "-c", slow, "sweep", str(sweep_file), "--out", str(out)],
+        cwd=REPO,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
     start = time.monotonic()
     while not list((out / "cases").glob("*/result.json")):
         assert first.poll() is None and time.monotonic() - start < 120, first.communicate()
@@ -324,17 +372,25 @@ def test_two_sweeps_at_once_one_runs_one_is_refused(tmp_path: Path) -> None:
     assert second.returncode == 2 and "in use by another sweep" in one_line(second.stderr)
 
 
-def test_sweep_with_a_failed_case_exits_1(tmp_path: Path, monkeypatch: pytest.MonkeyPatch,
-                                          capsys: pytest.CaptureFixture[str]) -> None:
+def test_sweep_with_a_failed_case_exits_1(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
     from pydriver import cli
 
     real = TheoryBackend._run
-    monkeypatch.setattr(TheoryBackend, "_run", lambda self, scene, model, params, case_dir: (
-        real(self, scene, model, params, case_dir) if params["phi"] != 0.2 else (_ for _ in ()).throw(
-            RuntimeError("no answer at phi = 0.2"))))
+    monkeypatch.setattr(
+        TheoryBackend,
+        "_run",
+        lambda self, scene, model, params, case_dir: (
+            real(self, scene, model, params, case_dir)
+            if params["phi"] != 0.2
+            else (_ for _ in ()).throw(RuntimeError("no answer at phi = 0.2"))
+        ),
+    )
     sweep_file = tmp_path / "s.toml"
-    sweep_file.write_text('scene = "simple-shear"\nmodel = "kt"\nbackend = "theory"\n[parameters]\ne = 0.9\n'
-                          'phi = [0.1, 0.2]\n')
+    sweep_file.write_text(
+        'scene = "simple-shear"\nmodel = "kt"\nbackend = "theory"\n[parameters]\ne = 0.9\nphi = [0.1, 0.2]\n'
+    )
     assert cli.main(["sweep", str(sweep_file), "--out", str(tmp_path / "out")]) == arguments.EXIT_FAILED
     assert "1 failed" in capsys.readouterr().out
     # rerun: the failed case is kept (not retried) and still fails the sweep, in --json too
@@ -364,15 +420,36 @@ def _limited(args: list[str], limit: int) -> subprocess.CompletedProcess:
     def apply() -> None:
         resource.setrlimit(resource.RLIMIT_FSIZE, (limit, limit))
 
-    return subprocess.run([sys.executable, "-m", "pydriver", *args], capture_output=True, text=True, cwd=REPO,
-                          timeout=300, preexec_fn=apply)
+    return subprocess.run(
+        [sys.executable, "-m", "pydriver", *args],
+        capture_output=True,
+        text=True,
+        cwd=REPO,
+        timeout=300,
+        preexec_fn=apply,
+    )
 
 
 def test_dem_past_a_file_size_limit_names_the_file(tmp_path: Path) -> None:
     """Was: `cannot write : File too large`."""
     out = tmp_path / "d"
-    run = _limited(["dem", "simple-shear", "--set", "particles=64", "phi=0.3", "kstar=1e3", "strain=1", "samples=20",
-                    "threads=1", "--quiet", "--out", str(out)], 2048)
+    run = _limited(
+        [
+            "dem",
+            "simple-shear",
+            "--set",
+            "particles=64",
+            "phi=0.3",
+            "kstar=1e3",
+            "strain=1",
+            "samples=20",
+            "threads=1",
+            "--quiet",
+            "--out",
+            str(out),
+        ],
+        2048,
+    )
     line = one_line(run.stderr)
     assert run.returncode == 1 and f"cannot write {out}" in line and "File too large" in line, line
     assert not list(out.glob(".*.tmp"))
@@ -384,8 +461,21 @@ def test_lammps_past_a_file_size_limit_leaves_no_truncated_start_data(tmp_path: 
     if lammps_binary() is None:
         pytest.skip("LAMMPS not installed")
     out = tmp_path / "l"
-    run = _limited(["dem", "simple-shear", "--engine", "lammps", "--set", "particles=200", "strain=1",
-                    "--quiet", "--out", str(out)], 8192)
+    run = _limited(
+        [
+            "dem",
+            "simple-shear",
+            "--engine",
+            "lammps",
+            "--set",
+            "particles=200",
+            "strain=1",
+            "--quiet",
+            "--out",
+            str(out),
+        ],
+        8192,
+    )
     line = one_line(run.stderr)
     assert run.returncode == 1 and "start.data" in line and "File too large" in line, line
     assert not list(out.rglob("start.data")) and not list(out.rglob("*.tmp"))
@@ -405,8 +495,16 @@ def test_theory_prints_the_value_as_given() -> None:
     assert rc == 2 and "e = 1.0000001 is out of range" in one_line(err)
 
 
-@pytest.mark.parametrize("key, text", [("shear_phi", ""), ("dem_shear_particles", "-5"), ("stability", "bogus"),
-                                       ("plane_walls", "hexagonal"), ("dem_shear_e", "0.9,nan")])
+@pytest.mark.parametrize(
+    "key, text",
+    [
+        ("shear_phi", ""),
+        ("dem_shear_particles", "-5"),
+        ("stability", "bogus"),
+        ("plane_walls", "hexagonal"),
+        ("dem_shear_e", "0.9,nan"),
+    ],
+)
 def test_reproduce_bad_sizes_refused_before_it_starts(tmp_path: Path, key: str, text: str) -> None:
     rc, _, err = call(["reproduce", "--out", str(tmp_path / "r"), "--set", f"{key}={text}"], reproduce=True)
     assert rc == 2 and key in one_line(err), err
@@ -421,8 +519,10 @@ def test_sweep_file_faults_name_the_file_or_key(tmp_path: Path) -> None:
     folder.mkdir()
     assert_refused(["sweep", str(folder), "--out", str(tmp_path / "o2")], str(folder))
     nul = tmp_path / "n.toml"
-    nul.write_text('scene = "simple-shear"\nmodel = "kt"\nbackend = "theory"\n[parameters]\ne = 0.9\nphi = 0.3\n'
-                   'psd = "table"\npsd_table = "a\\u0000b.csv"\n')
+    nul.write_text(
+        'scene = "simple-shear"\nmodel = "kt"\nbackend = "theory"\n[parameters]\ne = 0.9\nphi = 0.3\n'
+        'psd = "table"\npsd_table = "a\\u0000b.csv"\n'
+    )
     assert_refused(["sweep", str(nul), "--out", str(tmp_path / "o3")], "psd_table")
 
 
@@ -430,15 +530,24 @@ def test_run_subnormal_T0_refused(tmp_path: Path) -> None:
     assert_refused(["run", "simple-shear", "--set", "T0=1e-320"], "T0")
 
 
-def test_stability_json_is_alone_on_stdout_and_quick_full_refused(tmp_path: Path,
-                                                                  monkeypatch: pytest.MonkeyPatch) -> None:
+def test_stability_json_is_alone_on_stdout_and_quick_full_refused(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
     from pydriver import cli
     from pydriver.study import stability
 
     real = stability.corners
     monkeypatch.setattr(stability, "corners", lambda level: real("smoke")[:2])
-    monkeypatch.setattr(stability, "run_case_here", lambda case, folder: {
-        "status": "done", "outputs": {"T_star": 1.0, "steady": True}, "wall_s": 0.0, "warnings": []})
+    monkeypatch.setattr(
+        stability,
+        "run_case_here",
+        lambda case, folder: {
+            "status": "done",
+            "outputs": {"T_star": 1.0, "steady": True},
+            "wall_s": 0.0,
+            "warnings": [],
+        },
+    )
     import contextlib
     import io
 
@@ -453,14 +562,16 @@ def test_stability_json_is_alone_on_stdout_and_quick_full_refused(tmp_path: Path
 
 def test_failed_case_reason_names_the_final_folder(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
     """A failed template-case row pointed at .partial/case/log.granularFoam, gone after the rename."""
+
     def fails(self: TheoryBackend, scene: str, model: str, params: dict, case_dir: Path) -> dict:
         (case_dir / "case").mkdir()
         (case_dir / "case" / "log.granularFoam").write_text("FOAM FATAL ERROR\n")
         raise RuntimeError(f"granularFoam failed (log: {case_dir / 'case' / 'log.granularFoam'})")
 
     monkeypatch.setattr(TheoryBackend, "run", fails)
-    (case,) = sweep_from_dict({"scene": "simple-shear", "model": "kt", "backend": "theory",
-                               "parameters": {"e": 0.9, "phi": 0.3}}).cases()
+    (case,) = sweep_from_dict(
+        {"scene": "simple-shear", "model": "kt", "backend": "theory", "parameters": {"e": 0.9, "phi": 0.3}}
+    ).cases()
     record = run_case(case, tmp_path / case.case_id)
     log = Path(re.search(r"log: (\S+)\)", record["reason"]).group(1))
     assert ".partial" not in record["reason"] and log.is_file()
@@ -468,15 +579,31 @@ def test_failed_case_reason_names_the_final_folder(tmp_path: Path, monkeypatch: 
 
 def test_sweep_case_folder_names_are_portable() -> None:
     """`case_constant-turbulenceProperties.particles:RAS-...`: a ':' is no portable file name character."""
-    case = Case("/x/tmpl", "case", "case", {"constant/turbulenceProperties.particles:RAS/kineticTheoryCoeffs/e": 0.9,
-                                            "system/controlDict:endTime": 2})
+    case = Case(
+        "/x/tmpl",
+        "case",
+        "case",
+        {"constant/turbulenceProperties.particles:RAS/kineticTheoryCoeffs/e": 0.9, "system/controlDict:endTime": 2},
+    )
     assert re.fullmatch(r"[A-Za-z0-9._+-]+", case.case_id), case.case_id
     assert case.case_id != Case("/x/tmpl", "case", "case", {"system/controlDict:endTime": 2}).case_id
 
 
 def test_dem_threads_above_the_cores_are_said(tmp_path: Path) -> None:
-    run = pydriver("dem", "simple-shear", "--set", "particles=64", "phi=0.3", "kstar=1e3", "strain=0.2",
-                   "samples=10", "threads=1024", "--quiet", "--out", str(tmp_path / "t"))
+    run = pydriver(
+        "dem",
+        "simple-shear",
+        "--set",
+        "particles=64",
+        "phi=0.3",
+        "kstar=1e3",
+        "strain=0.2",
+        "samples=10",
+        "threads=1024",
+        "--quiet",
+        "--out",
+        str(tmp_path / "t"),
+    )
     assert run.returncode == 0, run.stderr
     assert "threads=1024 is more than numba's" in run.stderr and "running" in run.stderr
 
@@ -485,15 +612,19 @@ def test_dem_threads_above_the_cores_are_said(tmp_path: Path) -> None:
 BAD_E = "e = 1.5 is out of range: allowed (0, 1]"
 
 
-@pytest.mark.parametrize("argv", [
-    ["run", "simple-shear", "--set", "e=1.5"],
-    ["run", "plane-shear", "--model", "mkt", "--set", "e=1.5"],
-    ["dem", "simple-shear", "--set", "e=1.5"],
-    ["dem", "cooling", "--set", "e=1.5"],
-    ["compare", "simple-shear", "--set", "e=1.5"],
-    ["compare", "plane-shear", "--engines", "theory,dem", "--set", "e=1.5"],
-    ["scene", "show", "cooling", "--set", "e=1.5"],
-], ids=lambda a: "-".join(a[:2]))
+@pytest.mark.parametrize(
+    "argv",
+    [
+        ["run", "simple-shear", "--set", "e=1.5"],
+        ["run", "plane-shear", "--model", "mkt", "--set", "e=1.5"],
+        ["dem", "simple-shear", "--set", "e=1.5"],
+        ["dem", "cooling", "--set", "e=1.5"],
+        ["compare", "simple-shear", "--set", "e=1.5"],
+        ["compare", "plane-shear", "--engines", "theory,dem", "--set", "e=1.5"],
+        ["scene", "show", "cooling", "--set", "e=1.5"],
+    ],
+    ids=lambda a: "-".join(a[:2]),
+)
 def test_a_bad_e_is_the_scenes_one_line_on_every_command(argv: list[str]) -> None:
     """The scene's construction is the one validation of e: each command says the same line, exit 2."""
     run = pydriver(*argv, timeout=120)
@@ -503,8 +634,7 @@ def test_a_bad_e_is_the_scenes_one_line_on_every_command(argv: list[str]) -> Non
 @pytest.mark.parametrize("backend, model", [("dem", "dem"), ("openfoam", "mkt"), ("theory", "kt")])
 def test_a_bad_e_in_a_sweep_file_is_one_line_before_anything_runs(tmp_path: Path, backend: str, model: str) -> None:
     path = tmp_path / "s.toml"
-    path.write_text(f'scene = "simple-shear"\nmodel = "{model}"\nbackend = "{backend}"\n[parameters]\n'
-                    'e = [0.9, 1.5]\n')
+    path.write_text(f'scene = "simple-shear"\nmodel = "{model}"\nbackend = "{backend}"\n[parameters]\ne = [0.9, 1.5]\n')
     run = pydriver("sweep", str(path), "--out", str(tmp_path / "out"), timeout=120)
     line = one_line(run.stderr)
     assert run.returncode == 2 and "e = 1.5 is out of range: allowed (0, 1]" in line, run.stderr

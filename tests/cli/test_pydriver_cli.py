@@ -15,14 +15,16 @@ REPO = Path(__file__).resolve().parents[2]
 
 
 def pydriver(*args: str) -> subprocess.CompletedProcess:
-    return subprocess.run([sys.executable, "-m", "pydriver", *args], capture_output=True, text=True,
-                          cwd=REPO, timeout=120)
+    return subprocess.run(
+        [sys.executable, "-m", "pydriver", *args], capture_output=True, text=True, cwd=REPO, timeout=120
+    )
 
 
 @pytest.mark.plumbing
 def test_theory_json_matches_library() -> None:
-    run = pydriver("theory", "simple-shear", "--phi", "0.49", "--e", "0.95", "--model", "mkt",
-                   "--kstar", "1e5", "--json")
+    run = pydriver(
+        "theory", "simple-shear", "--phi", "0.49", "--e", "0.95", "--model", "mkt", "--kstar", "1e5", "--json"
+    )
     assert run.returncode == 0, run.stderr
     out = json.loads(run.stdout)
     expected = simple_shear(0.49, 0.95, "mkt", kstar=1e5)
@@ -48,24 +50,46 @@ def test_tc_gammadot_equals_kstar_route() -> None:
     from pydriver.theory.closures import tau_from_kstar
 
     tau = float(tau_from_kstar(2e5, 0.9))
-    a = json.loads(pydriver("theory", "simple-shear", "--phi", "0.5", "--e", "0.9", "--model", "mkt",
-                            "--tc-gammadot", repr(tau), "--json").stdout)
-    b = json.loads(pydriver("theory", "simple-shear", "--phi", "0.5", "--e", "0.9", "--model", "mkt",
-                            "--kstar", "2e5", "--json").stdout)
+    a = json.loads(
+        pydriver(
+            "theory",
+            "simple-shear",
+            "--phi",
+            "0.5",
+            "--e",
+            "0.9",
+            "--model",
+            "mkt",
+            "--tc-gammadot",
+            repr(tau),
+            "--json",
+        ).stdout
+    )
+    b = json.loads(
+        pydriver(
+            "theory", "simple-shear", "--phi", "0.5", "--e", "0.9", "--model", "mkt", "--kstar", "2e5", "--json"
+        ).stdout
+    )
     assert a["T_star"] == pytest.approx(b["T_star"], rel=1e-14)
 
 
-@pytest.mark.parametrize("args, fragment", [
-    (["--phi", "0.7", "--e", "0.9"], "phi = 0.7 is out of range: allowed (0, 0.636)"),
-    (["--phi", "0", "--e", "0.9"], "phi = 0 is out of range: allowed (0, 0.636)"),
-    (["--phi", "abc", "--e", "0.9"], "phi = 'abc' is not a number"),
-    (["--phi", "0.3", "--e", "1.5"], "e = 1.5 is out of range: allowed (0, 1]"),
-    (["--phi", "0.3", "--e", "0"], "e = 0 is out of range: allowed (0, 1]"),
-    (["--phi", "0.3", "--e", "0.9", "--model", "mkt", "--kstar", "0"], "kstar = 0 is out of range: allowed (0, inf)"),
-    (["--phi", "0.3", "--e", "0.9", "--model", "mkt", "--kstar", "-3"], "kstar = -3 is out of range"),
-    (["--phi", "0.3", "--e", "0.9", "--model", "mkt", "--tc-gammadot", "nan"], "tc-gammadot = nan is out of range"),
-    (["--phi", "0.3", "--e", "0.9", "--model", "foo"], "invalid choice: 'foo'"),
-])
+@pytest.mark.parametrize(
+    "args, fragment",
+    [
+        (["--phi", "0.7", "--e", "0.9"], "phi = 0.7 is out of range: allowed (0, 0.636)"),
+        (["--phi", "0", "--e", "0.9"], "phi = 0 is out of range: allowed (0, 0.636)"),
+        (["--phi", "abc", "--e", "0.9"], "phi = 'abc' is not a number"),
+        (["--phi", "0.3", "--e", "1.5"], "e = 1.5 is out of range: allowed (0, 1]"),
+        (["--phi", "0.3", "--e", "0"], "e = 0 is out of range: allowed (0, 1]"),
+        (
+            ["--phi", "0.3", "--e", "0.9", "--model", "mkt", "--kstar", "0"],
+            "kstar = 0 is out of range: allowed (0, inf)",
+        ),
+        (["--phi", "0.3", "--e", "0.9", "--model", "mkt", "--kstar", "-3"], "kstar = -3 is out of range"),
+        (["--phi", "0.3", "--e", "0.9", "--model", "mkt", "--tc-gammadot", "nan"], "tc-gammadot = nan is out of range"),
+        (["--phi", "0.3", "--e", "0.9", "--model", "foo"], "invalid choice: 'foo'"),
+    ],
+)
 def test_bad_input_one_line_no_traceback(args: list[str], fragment: str) -> None:
     run = pydriver("theory", "simple-shear", *args)
     assert run.returncode == 2
@@ -105,23 +129,51 @@ def test_test_command_passes_options_to_pytest(tmp_path: Path) -> None:
 def test_dem_and_run_print_the_air_check(tmp_path: Path) -> None:
     """`pydriver dem` and `pydriver run` judge the air at the state they reached, as sweeps do: a 50 um powder
     sheared at 1/s in air is not dry granular (collision Stokes number rho_p d v / 9 mu_air, v = 4 sqrt(T/pi),
-    by hand here at the run's T); a run meant in reduced units (gas=none) is not judged; the continuum's default 8 mm glass
-    is dry."""
+    by hand here at the run's T); a run meant in reduced units (gas=none) is not judged; the continuum's default 8 mm
+    glass is dry."""
     import math
 
     from pydriver.theory.material import air
 
     d, rho = 5e-5, 2500.0
-    run = pydriver("dem", "simple-shear", "--set", "particles=64", "phi=0.3", "strain=1", "kstar=1e3", f"d={d}",
-                   f"rho={rho}", "threads=1", "--quiet", "--json", "--out", str(tmp_path / "powder"))
+    run = pydriver(
+        "dem",
+        "simple-shear",
+        "--set",
+        "particles=64",
+        "phi=0.3",
+        "strain=1",
+        "kstar=1e3",
+        f"d={d}",
+        f"rho={rho}",
+        "threads=1",
+        "--quiet",
+        "--json",
+        "--out",
+        str(tmp_path / "powder"),
+    )
     assert run.returncode == 0, run.stderr
     out = json.loads(run.stdout.strip().splitlines()[-1])
     T = out["T_star"] * (1.0 * d) ** 2
     _, mu = air(293.15, 101325.0)
     assert out["gas_stokes"] == pytest.approx(rho * d * 4.0 * math.sqrt(T / math.pi) / (9.0 * mu), rel=1e-9)
     assert out["gas_matters"] is True and "gas matters" in out["gas_message"]
-    reduced = pydriver("dem", "simple-shear", "--set", "particles=64", "phi=0.3", "strain=1", "kstar=1e3",
-                       "d=1", "rho=1", "gas=none", "threads=1", "--quiet", "--out", str(tmp_path / "reduced"))
+    reduced = pydriver(
+        "dem",
+        "simple-shear",
+        "--set",
+        "particles=64",
+        "phi=0.3",
+        "strain=1",
+        "kstar=1e3",
+        "d=1",
+        "rho=1",
+        "gas=none",
+        "threads=1",
+        "--quiet",
+        "--out",
+        str(tmp_path / "reduced"),
+    )
     assert reduced.returncode == 0, reduced.stderr
     assert any(line.startswith("air") and "no gas judged" in line for line in reduced.stdout.splitlines())
     from pydriver.setup_env import APPBIN

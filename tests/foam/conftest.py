@@ -13,5 +13,8 @@ def pytest_collection_modifyitems(config, items):
             continue
         missing = foam_env.missing_build(closures_only=item.path.name == "test_closures.py")
         if missing is not None:
-            item.add_marker(pytest.mark.skip(reason=f"the project's OpenFOAM build is missing ({missing}): "
-                                                    f"run `python3 -m pydriver setup`"))
+            item.add_marker(
+                pytest.mark.skip(
+                    reason=f"the project's OpenFOAM build is missing ({missing}): run `python3 -m pydriver setup`"
+                )
+            )

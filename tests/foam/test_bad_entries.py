@@ -7,8 +7,9 @@ import subprocess
 
 import pytest
 
-from pydriver.foam import case_writer, env as foam_env
-from pydriver.foam import command as run_cli, scenes
+from pydriver.foam import case_writer, scenes
+from pydriver.foam import command as run_cli
+from pydriver.foam import env as foam_env
 from pydriver.theory.validation import ParameterError
 
 pytestmark = pytest.mark.openfoam
@@ -27,21 +28,24 @@ def _solve(case, env):
     return proc.returncode, proc.stdout + proc.stderr
 
 
-@pytest.mark.parametrize("pattern,replacement,expect", [
-    (r"^e .*$", "e           1.5;", "entry 'e' = 1.5 is out of range"),
-    (r"^e .*$", "e           0;", "entry 'e' = 0 is out of range"),
-    (r"^d .*$", "d           [0 1 0 0 0 0 0] -0.01;", "entry 'd' = -0.01 is out of range"),
-    (r"^d .*$", "d           [0 2 0 0 0 0 0] 0.008;", "dimensions"),
-    (r"^rho .*$", "", "rho"),
-    (r"^model .*$", "model       XKT;", "entry 'model' = XKT"),
-    (r"^g0Form .*$", "g0Form      hardSpheres;", "entry 'g0Form' = hardSpheres"),
-    (r"^muForm .*$", "muForm      gd2000;", "entry 'muForm' = gd2000"),
-    (r"^KForm .*$", "KForm       linear;", "entry 'KForm' = linear"),
-    (r"^kn .*$", "kn          [1 0 -2 0 0 0 0] -5;", "entry 'kn' = -5 is out of range"),
-    (r"^kn .*$", "", "exactly one of the entries 'kn'"),
-    (r"^equations .*$", "equations   (Theta p);", "entry 'equations' names 'p'"),
-    (r"^shearRate .*$", "shearRate   [0 0 -1 0 0 0 0] -1;", "entry 'shearRate' = -1 is out of range"),
-])
+@pytest.mark.parametrize(
+    "pattern,replacement,expect",
+    [
+        (r"^e .*$", "e           1.5;", "entry 'e' = 1.5 is out of range"),
+        (r"^e .*$", "e           0;", "entry 'e' = 0 is out of range"),
+        (r"^d .*$", "d           [0 1 0 0 0 0 0] -0.01;", "entry 'd' = -0.01 is out of range"),
+        (r"^d .*$", "d           [0 2 0 0 0 0 0] 0.008;", "dimensions"),
+        (r"^rho .*$", "", "rho"),
+        (r"^model .*$", "model       XKT;", "entry 'model' = XKT"),
+        (r"^g0Form .*$", "g0Form      hardSpheres;", "entry 'g0Form' = hardSpheres"),
+        (r"^muForm .*$", "muForm      gd2000;", "entry 'muForm' = gd2000"),
+        (r"^KForm .*$", "KForm       linear;", "entry 'KForm' = linear"),
+        (r"^kn .*$", "kn          [1 0 -2 0 0 0 0] -5;", "entry 'kn' = -5 is out of range"),
+        (r"^kn .*$", "", "exactly one of the entries 'kn'"),
+        (r"^equations .*$", "equations   (Theta p);", "entry 'equations' names 'p'"),
+        (r"^shearRate .*$", "shearRate   [0 0 -1 0 0 0 0] -1;", "entry 'shearRate' = -1 is out of range"),
+    ],
+)
 def test_bad_granular_properties(tmp_path, pattern, replacement, expect):
     case, env = _case(tmp_path)
     path = case / "constant" / "granularProperties"
@@ -76,17 +80,20 @@ def test_bad_wall_entries(tmp_path):
     assert rc != 0 and "entry 'fluxForm' = radiative" in out
 
 
-@pytest.mark.parametrize("argv,name", [
-    (["simple-shear", "--set", "phi=0.7"], "phi"),
-    (["simple-shear", "--set", "e=1.2"], "e"),
-    (["simple-shear", "--set", "colour=red"], "colour"),
-    (["plane-shear", "--set", "particles=100"], "particles"),
-    (["plane-shear", "--set", "specularity=2"], "specularity"),
-    (["plane-shear", "--set", "cells=1"], "cells"),
-    (["cooling", "--model", "mkt", "--set", "kstar=1e5"], "kstar"),
-    (["simple-shear", "--set", "kstar=1e5", "--set", "kn=3"], "kn"),
-    (["plane-shear", "--set", "cells=4", "--set", "processes=8"], "processes"),  # more subdomains than cells
-])
+@pytest.mark.parametrize(
+    "argv,name",
+    [
+        (["simple-shear", "--set", "phi=0.7"], "phi"),
+        (["simple-shear", "--set", "e=1.2"], "e"),
+        (["simple-shear", "--set", "colour=red"], "colour"),
+        (["plane-shear", "--set", "particles=100"], "particles"),
+        (["plane-shear", "--set", "specularity=2"], "specularity"),
+        (["plane-shear", "--set", "cells=1"], "cells"),
+        (["cooling", "--model", "mkt", "--set", "kstar=1e5"], "kstar"),
+        (["simple-shear", "--set", "kstar=1e5", "--set", "kn=3"], "kn"),
+        (["plane-shear", "--set", "cells=4", "--set", "processes=8"], "processes"),  # more subdomains than cells
+    ],
+)
 def test_cli_refuses_by_name(argv, name, capsys):
     rc = run_cli.main(argv)
     err = capsys.readouterr().err
@@ -108,8 +115,12 @@ def test_hand_edited_case_shows_the_solvers_fatal_error(tmp_path):
     run_cli.run_scene("simple-shear", "kt", {}, case=case, show_progress=False)
     props = case / "constant" / "granularProperties"
     props.write_text(re.sub(r"^e .*$", "e           1.5;", props.read_text(), flags=re.M))
-    proc = subprocess.run([sys.executable, "-m", "pydriver", "run", "--existing", "--case", str(case)],
-                          capture_output=True, text=True, cwd=foam_env.REPO)
+    proc = subprocess.run(
+        [sys.executable, "-m", "pydriver", "run", "--existing", "--case", str(case)],
+        capture_output=True,
+        text=True,
+        cwd=foam_env.REPO,
+    )
     assert proc.returncode == 1
     lines = proc.stderr.strip().splitlines()
     assert len(lines) == 1 and "Traceback" not in proc.stderr

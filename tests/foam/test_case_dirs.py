@@ -11,7 +11,8 @@ import subprocess
 import numpy as np
 import pytest
 
-from pydriver.foam import case_writer, env as foam_env, scenes
+from pydriver.foam import case_writer, scenes
+from pydriver.foam import env as foam_env
 
 pytestmark = pytest.mark.openfoam
 
@@ -58,8 +59,9 @@ def test_allrun_allclean(tmp_path, name):
     assert left == sorted(p.name for p in (foam_env.CASES / name).iterdir())
 
 
-@pytest.mark.parametrize("sets", [{"flux_form": "total"}, {"wall_form": "paper"},
-                                  {"e": 0.95, "e_wall": 0.8, "specularity": 0.3}])
+@pytest.mark.parametrize(
+    "sets", [{"flux_form": "total"}, {"wall_form": "paper"}, {"e": 0.95, "e_wall": 0.8, "specularity": 0.3}]
+)
 def test_wall_variants_against_bvp(tmp_path, sets):
     bvp = pytest.importorskip("pydriver.theory.plane_shear_bvp")
     from pydriver.foam import command as run_cli
@@ -68,9 +70,18 @@ def test_wall_variants_against_bvp(tmp_path, sets):
     given = {"cells": 20, **sets}
     out = run_cli.run_scene("plane-shear", "kt", given, tmp_path / "c", show_progress=False)
     p = scenes.resolve("plane-shear", "kt", given)
-    sol = bvp.solve(bvp.PlaneShearCase(mat=Granular(d=p["d"], rho=p["rho"], e=p["e"]), model="kt",
-                                       phi_mean=p["phi_mean"], specularity=p["specularity"], e_wall=p["e_wall"],
-                                       wall_form=p["wall_form"], energy_bc=p["flux_form"]), tol=1e-6)
+    sol = bvp.solve(
+        bvp.PlaneShearCase(
+            mat=Granular(d=p["d"], rho=p["rho"], e=p["e"]),
+            model="kt",
+            phi_mean=p["phi_mean"],
+            specularity=p["specularity"],
+            e_wall=p["e_wall"],
+            wall_form=p["wall_form"],
+            energy_bc=p["flux_form"],
+        ),
+        tol=1e-6,
+    )
     assert out["steady"] and abs(out["mass_error"]) < 1e-10
     # 20 cells: second-order discretisation error (docs/solver.md) of about 1 % on phi, 20 % on the core T
     assert out["phi_core"] == pytest.approx(sol.phi_core, abs=0.01)
@@ -99,8 +110,9 @@ def test_a_copied_case_without_the_build_says_why_in_one_line(tmp_path, name):
     """Before: `./Allrun` exited 127 (granularFoam) or 1 (libtwoPhaseMKT.so) and printed nothing; the reason
     was only in a log. Now: exit 1 and one line that says what is missing and what to run."""
     case = _copy(name, tmp_path)
-    proc = subprocess.run(["./Allrun"], cwd=case, env=_bare_env(tmp_path / "no-record"), capture_output=True,
-                          text=True, timeout=120)
+    proc = subprocess.run(
+        ["./Allrun"], cwd=case, env=_bare_env(tmp_path / "no-record"), capture_output=True, text=True, timeout=120
+    )
     lines = proc.stderr.strip().splitlines()
     assert proc.returncode == 1 and len(lines) == 1 and not proc.stdout.strip(), (proc.stdout, proc.stderr)
     need = "libtwoPhaseMKT.so" if name == "fluidisedBedMKT" else "granularFoam"
@@ -115,8 +127,7 @@ def test_a_copied_case_finds_the_build_the_setup_recorded(tmp_path):
     config = tmp_path / "config"
     setup_env.record_build(config / "granular-mkt" / "root")
     case = _copy("simpleShear", tmp_path)
-    proc = subprocess.run(["./Allrun"], cwd=case, env=_bare_env(config), capture_output=True, text=True,
-                          timeout=300)
+    proc = subprocess.run(["./Allrun"], cwd=case, env=_bare_env(config), capture_output=True, text=True, timeout=300)
     assert proc.returncode == 0, proc.stdout + proc.stderr
     assert proc.stdout.startswith("STEADY:") and any((case / "VTK").iterdir())
 
@@ -132,8 +143,7 @@ def test_a_failing_program_is_one_line_with_its_reason(tmp_path):
     text = path.read_text()
     assert "tc              1e-5;" in text
     path.write_text(text.replace("tc              1e-5;", "tc              -1;"))
-    proc = subprocess.run(["./Allrun"], cwd=case, env=_bare_env(config), capture_output=True, text=True,
-                          timeout=300)
+    proc = subprocess.run(["./Allrun"], cwd=case, env=_bare_env(config), capture_output=True, text=True, timeout=300)
     lines = proc.stderr.strip().splitlines()
     assert proc.returncode == 1 and len(lines) == 1, proc.stdout + proc.stderr
     assert lines[0].startswith("Allrun: twoPhaseEulerFoam failed") and "tc" in lines[0], lines[0]

@@ -16,7 +16,8 @@ import sys
 import numpy as np
 import pytest
 
-from pydriver.foam import env as foam_env, read as foam_read
+from pydriver.foam import env as foam_env
+from pydriver.foam import read as foam_read
 from pydriver.foam.dictionaries import tree_digest
 from pydriver.study.sweeps import load_sweep, read_result, run_sweep
 from pydriver.theory import homogeneous
@@ -38,8 +39,10 @@ def test_granularfoam_template_sweep_is_the_closures_and_resumes(tmp_path):
     shutil.copytree(foam_env.CASES / "simpleShear", template)  # MKT, phi 0.49, k* = 1e5 (kn 138.24 N/m)
     (template / "log.old").write_text("a log of an earlier run: not part of a clone")
     before = tree_digest(template)
-    spec = _write(tmp_path / "sweep.toml", 'case = "myCase"   # relative to this file\n[parameters]\n'
-                                           '"constant/granularProperties:e" = [0.8, 0.95]\n')
+    spec = _write(
+        tmp_path / "sweep.toml",
+        'case = "myCase"   # relative to this file\n[parameters]\n"constant/granularProperties:e" = [0.8, 0.95]\n',
+    )
     sweep = load_sweep(spec)
     assert sweep.scene == str(template.resolve()) and sweep.backend == "case"
     out = tmp_path / "out"
@@ -48,7 +51,7 @@ def test_granularfoam_template_sweep_is_the_closures_and_resumes(tmp_path):
     for case in sweep.cases():
         record = read_result(out / "cases" / case.case_id)
         e = case.params["constant/granularProperties:e"]
-        T_star = record["outputs"]["Theta_max"] / 0.008 ** 2  # gammadot = 1/s
+        T_star = record["outputs"]["Theta_max"] / 0.008**2  # gammadot = 1/s
         assert T_star == pytest.approx(homogeneous.simple_shear(0.49, e, "mkt", kstar=1e5).T_star, rel=1e-9)
         assert not (out / "cases" / case.case_id / "case" / "log.old").exists()
     assert tree_digest(template) == before
@@ -66,10 +69,13 @@ def test_granularfoam_template_sweep_is_the_closures_and_resumes(tmp_path):
 def test_stock_solver_template_sweep(tmp_path):
     before = tree_digest(FLUIDISED)
     particles = "constant/turbulenceProperties.particles:RAS"
-    spec = _write(tmp_path / "bed.toml", f'case = "{FLUIDISED}"\n[parameters]\n'
-                  f'"{particles}/RASModel" = ["kineticTheory", "MKTkineticTheory"]\n'
-                  f'"{particles}/MKTkineticTheoryCoeffs/tc" = [0, 1e-4]\n'
-                  '"system/controlDict:endTime" = 0.0004\n"system/controlDict:writeInterval" = 0.0004\n')
+    spec = _write(
+        tmp_path / "bed.toml",
+        f'case = "{FLUIDISED}"\n[parameters]\n'
+        f'"{particles}/RASModel" = ["kineticTheory", "MKTkineticTheory"]\n'
+        f'"{particles}/MKTkineticTheoryCoeffs/tc" = [0, 1e-4]\n'
+        '"system/controlDict:endTime" = 0.0004\n"system/controlDict:writeInterval" = 0.0004\n',
+    )
     sweep = load_sweep(spec)
     out = tmp_path / "out"
     summary = run_sweep(sweep, out, workers=2, progress=False)
@@ -100,7 +106,7 @@ def test_bad_template_sweep_refused_before_anything_runs(tmp_path):
         '"constant/granularProperties:phi" = 0.5': ["constant/granularProperties:phi", "no entry 'phi'"],
         '"constant/transportProperties:nu" = 1e-5': ["constant/transportProperties", "no such dictionary file"],
         '"0/Theta:boundaryField/top/value" = 0': ["0/Theta:boundaryField/top/value", "no entry 'top'"],
-        'e = 0.9': ["e", "FILE:ENTRY"],
+        "e = 0.9": ["e", "FILE:ENTRY"],
     }
     for line, named in cases.items():
         spec = _write(tmp_path / "bad.toml", f'case = "myCase"\n[parameters]\n{line}\n')
@@ -115,8 +121,13 @@ def test_bad_template_sweep_refused_before_anything_runs(tmp_path):
         load_sweep(_write(tmp_path / "bad.toml", 'case = "noSuchCase"\n'))
     # the command line: one line, exit 2, no output folder, the template as it was
     spec = _write(tmp_path / "bad.toml", 'case = "myCase"\n[parameters]\n"constant/granularProperties:model" = 2\n')
-    proc = subprocess.run([sys.executable, "-m", "pydriver", "sweep", str(spec), "--out", str(tmp_path / "out")],
-                          capture_output=True, text=True, cwd=foam_env.REPO, timeout=120)
+    proc = subprocess.run(
+        [sys.executable, "-m", "pydriver", "sweep", str(spec), "--out", str(tmp_path / "out")],
+        capture_output=True,
+        text=True,
+        cwd=foam_env.REPO,
+        timeout=120,
+    )
     lines = proc.stderr.strip().splitlines()
     assert proc.returncode == 2 and len(lines) == 1 and "constant/granularProperties:model" in lines[0], proc.stderr
     assert not (tmp_path / "out").exists()

@@ -15,7 +15,8 @@ from concurrent.futures import ThreadPoolExecutor
 import numpy as np
 import pytest
 
-from pydriver.foam import case_writer, dictionaries, env as foam_env, scenes
+from pydriver.foam import case_writer, dictionaries, scenes
+from pydriver.foam import env as foam_env
 from pydriver.foam.dictionaries import DictionaryError, parse_assignment, tree_digest
 
 FLUIDISED = foam_env.CASES / "fluidisedBedMKT"
@@ -59,8 +60,17 @@ def _tokens(value) -> list[str]:
 def _split(text: str) -> list[str]:
     """OpenFOAM text as tokens; a list's leading element count (foamDictionary writes it) left out."""
     raw = re.sub(r"([(){};\[\]])", r" \1 ", text).split()
-    return [t for i, t in enumerate(raw) if t != ";" and not (
-        t.isdigit() and i + 1 < len(raw) and raw[i + 1] == "(" and (i == 0 or raw[i - 1].startswith(("List<", "nonuniform"))))]
+    return [
+        t
+        for i, t in enumerate(raw)
+        if t != ";"
+        and not (
+            t.isdigit()
+            and i + 1 < len(raw)
+            and raw[i + 1] == "("
+            and (i == 0 or raw[i - 1].startswith(("List<", "nonuniform")))
+        )
+    ]
 
 
 def _same(a: list[str], b: list[str]) -> bool:
@@ -82,8 +92,14 @@ def _same(a: list[str], b: list[str]) -> bool:
 def _foam_value(case, file: str, entry: tuple[str, ...]) -> list[str]:
     """What OpenFOAM's foamDictionary reads for FILE:ENTRY (-value, full precision), as tokens."""
     env = {**foam_env.run_environment(), "PWD": str(case)}
-    proc = subprocess.run([FOAM_DICTIONARY, "-precision", "17", "-entry", "/".join(entry), "-value", file],
-                          cwd=case, env=env, capture_output=True, text=True, timeout=60)
+    proc = subprocess.run(
+        [FOAM_DICTIONARY, "-precision", "17", "-entry", "/".join(entry), "-value", file],
+        cwd=case,
+        env=env,
+        capture_output=True,
+        text=True,
+        timeout=60,
+    )
     assert proc.returncode == 0, (file, entry, proc.stdout[-500:] + proc.stderr[-500:])
     return _split(proc.stdout)
 
@@ -117,23 +133,26 @@ def test_addresses():
 GOOD = "constant/granularProperties:e=0.95"
 
 
-@pytest.mark.parametrize("assignment,named", [
-    ("constant/granularPropertie:e=0.9", ["constant/granularPropertie", "no such dictionary file"]),
-    ("constant/granularProperties:ee=0.9", ["constant/granularProperties:ee", "no entry 'ee'"]),
-    ("0/Theta:boundaryField/topp/specularity=0.2", ["0/Theta:boundaryField/topp/specularity", "no entry 'topp'"]),
-    ("constant/granularProperties:e=high", ["constant/granularProperties:e", "a number stands there", "word"]),
-    ("0/Theta:boundaryField/top/specularity=rough", ["0/Theta:boundaryField/top/specularity", "a number stands"]),
-    ("constant/granularProperties:model=3", ["constant/granularProperties:model", "a word stands there"]),
-    ("0/Theta:boundaryField/top=0.2", ["0/Theta:boundaryField/top", "a dictionary stands there"]),
-    ("constant/granularProperties:d=[0 2 0 0 0 0 0] 0.01", ["constant/granularProperties:d", "dimensions"]),
-    ("system/fvSolution:granularFoam/accelerate=0.5", ["system/fvSolution:granularFoam/accelerate", "a switch"]),
-    ("0/U:internalField=0.3", ["0/U:internalField", "a field value"]),
-    ("constant/granularProperties:e/x=1", ["constant/granularProperties:e/x", "'e' is not a dictionary"]),
-    ("../elsewhere:e=1", ["../elsewhere:e", "inside the case"]),
-    ("constant/granularProperties=0.9", ["constant/granularProperties", "FILE:ENTRY"]),
-    ("constant/granularProperties:e", ["constant/granularProperties:e", "FILE:ENTRY=VALUE"]),
-    ("constant/granularProperties:e=(1 2", ["constant/granularProperties:e", "not one OpenFOAM value"]),
-])
+@pytest.mark.parametrize(
+    "assignment,named",
+    [
+        ("constant/granularPropertie:e=0.9", ["constant/granularPropertie", "no such dictionary file"]),
+        ("constant/granularProperties:ee=0.9", ["constant/granularProperties:ee", "no entry 'ee'"]),
+        ("0/Theta:boundaryField/topp/specularity=0.2", ["0/Theta:boundaryField/topp/specularity", "no entry 'topp'"]),
+        ("constant/granularProperties:e=high", ["constant/granularProperties:e", "a number stands there", "word"]),
+        ("0/Theta:boundaryField/top/specularity=rough", ["0/Theta:boundaryField/top/specularity", "a number stands"]),
+        ("constant/granularProperties:model=3", ["constant/granularProperties:model", "a word stands there"]),
+        ("0/Theta:boundaryField/top=0.2", ["0/Theta:boundaryField/top", "a dictionary stands there"]),
+        ("constant/granularProperties:d=[0 2 0 0 0 0 0] 0.01", ["constant/granularProperties:d", "dimensions"]),
+        ("system/fvSolution:granularFoam/accelerate=0.5", ["system/fvSolution:granularFoam/accelerate", "a switch"]),
+        ("0/U:internalField=0.3", ["0/U:internalField", "a field value"]),
+        ("constant/granularProperties:e/x=1", ["constant/granularProperties:e/x", "'e' is not a dictionary"]),
+        ("../elsewhere:e=1", ["../elsewhere:e", "inside the case"]),
+        ("constant/granularProperties=0.9", ["constant/granularProperties", "FILE:ENTRY"]),
+        ("constant/granularProperties:e", ["constant/granularProperties:e", "FILE:ENTRY=VALUE"]),
+        ("constant/granularProperties:e=(1 2", ["constant/granularProperties:e", "not one OpenFOAM value"]),
+    ],
+)
 def test_refused_before_anything_is_written(plane_case, assignment, named):
     before = tree_digest(plane_case)
     with pytest.raises(DictionaryError) as err:
@@ -149,11 +168,13 @@ def test_apply_keeps_every_other_entry(plane_case):
     files = [p for p in plane_case.rglob("*") if p.is_file() and not p.name.startswith("All")]
     before = {p: dict(_leaves(_parsed(p))) for p in files}
     raw = {p: p.read_bytes() for p in files}
-    changes = {("constant/granularProperties", ("e",)): "0.95",
-               ("0/Theta", ("boundaryField", "top", "specularity")): "0.2",
-               ("0/alpha", ("internalField",)): "uniform 0.4",
-               ("system/fvSolution", ("granularFoam", "pseudoTransient")): "false",
-               ("constant/granularProperties", ("d",)): "0.01"}
+    changes = {
+        ("constant/granularProperties", ("e",)): "0.95",
+        ("0/Theta", ("boundaryField", "top", "specularity")): "0.2",
+        ("0/alpha", ("internalField",)): "uniform 0.4",
+        ("system/fvSolution", ("granularFoam", "pseudoTransient")): "false",
+        ("constant/granularProperties", ("d",)): "0.01",
+    }
     written = dictionaries.apply(plane_case, [dictionaries.Setting(f, e, v) for (f, e), v in changes.items()])
     assert sorted(written) == sorted({plane_case / f for f, _ in changes})
     for p in files:
@@ -176,14 +197,18 @@ def test_apply_keeps_every_other_entry(plane_case):
     solution = (plane_case / "system" / "fvSolution").read_text()
     assert re.search(r"\baccelerate\s+true;", solution), "switch words stay as written (PyFoam writes yes/no)"
     # in place: the dimensions and the column alignment of the file kept (PyFoam wrote "d [ 0 1 0 0 0 0 0 ] 0.01 ;")
-    assert re.search(r"^d           \[0 1 0 0 0 0 0\] 0\.01;", (plane_case / "constant/granularProperties").read_text(),
-                     re.M)
+    assert re.search(
+        r"^d           \[0 1 0 0 0 0 0\] 0\.01;", (plane_case / "constant/granularProperties").read_text(), re.M
+    )
 
 
 def _number_entries(path):
     """(keyword path, number) of every plain-number entry of a dictionary file, as PyFoam reads it."""
-    return [(entry, value) for entry, value in _leaves(_parsed(path))
-            if isinstance(value, (int, float)) and not isinstance(value, bool)]
+    return [
+        (entry, value)
+        for entry, value in _leaves(_parsed(path))
+        if isinstance(value, (int, float)) and not isinstance(value, bool)
+    ]
 
 
 def _shipped_dictionaries():
@@ -194,8 +219,12 @@ def _shipped_dictionaries():
     stock = setup_env.OPENFOAM_SRC / setup_env.FLUIDISED_BED
     if stock.is_dir():
         roots.append(stock)
-    return [(root, p) for root in roots for p in sorted(root.rglob("*"))
-            if p.is_file() and p.parent.name in ("system", "constant", "0") and not p.name.startswith(".")]
+    return [
+        (root, p)
+        for root in roots
+        for p in sorted(root.rglob("*"))
+        if p.is_file() and p.parent.name in ("system", "constant", "0") and not p.name.startswith(".")
+    ]
 
 
 def test_a_one_entry_setting_changes_that_entry_alone(tmp_path):
@@ -219,10 +248,13 @@ def test_a_one_entry_setting_changes_that_entry_alone(tmp_path):
         changed = [i for i, (x, y) in enumerate(zip(a, b)) if x != y]
         assert len(a) == len(b) and len(changed) == 1, (rel, entry, changed)
         line_a, line_b = a[changed[0]], b[changed[0]]
-        head = line_a[:len(line_a) - len(line_a.lstrip())]
+        head = line_a[: len(line_a) - len(line_a.lstrip())]
         assert line_b.startswith(head) and new in line_b, (rel, line_a, line_b)
-        assert re.sub(re.escape(new), "X", line_b, count=1) == re.sub(r"(?<=\s)\S+(?=\s*;)", "X", line_a, count=1), \
-            (rel, line_a, line_b)
+        assert re.sub(re.escape(new), "X", line_b, count=1) == re.sub(r"(?<=\s)\S+(?=\s*;)", "X", line_a, count=1), (
+            rel,
+            line_a,
+            line_b,
+        )
         tried += 1
     assert tried >= 15
 
@@ -231,12 +263,21 @@ def test_a_one_entry_setting_changes_that_entry_alone(tmp_path):
 def test_foam_dictionary_reads_what_pyfoam_wrote(plane_case, bed_case):
     """New values as foamDictionary reads them; every other entry of the rewritten files as it read it before;
     the stock case's `$kineticTheoryCoeffs` macro and its comments survive PyFoam's writer."""
-    cases = {plane_case: ["0/Theta:boundaryField/top/specularity=0.2", "constant/granularProperties:e=0.95",
-                          "0/U:boundaryField/bottom/wallVelocity=(-0.2 0 0)", "0/alpha:internalField=0.4",
-                          "system/fvSolution:granularFoam/accelerate=off"],
-             bed_case: ["constant/turbulenceProperties.particles:RAS/kineticTheoryCoeffs/e=0.7",
-                        "constant/turbulenceProperties.particles:RAS/MKTkineticTheoryCoeffs/tc=2e-05",
-                        "system/controlDict:endTime=0.001", "0/Theta.particles:internalField=uniform 1e-3"]}
+    cases = {
+        plane_case: [
+            "0/Theta:boundaryField/top/specularity=0.2",
+            "constant/granularProperties:e=0.95",
+            "0/U:boundaryField/bottom/wallVelocity=(-0.2 0 0)",
+            "0/alpha:internalField=0.4",
+            "system/fvSolution:granularFoam/accelerate=off",
+        ],
+        bed_case: [
+            "constant/turbulenceProperties.particles:RAS/kineticTheoryCoeffs/e=0.7",
+            "constant/turbulenceProperties.particles:RAS/MKTkineticTheoryCoeffs/tc=2e-05",
+            "system/controlDict:endTime=0.001",
+            "0/Theta.particles:internalField=uniform 1e-3",
+        ],
+    }
     for case, sets in cases.items():
         settings = [parse_assignment(s) for s in sets]
         files = sorted({s.file for s in settings})
@@ -247,21 +288,26 @@ def test_foam_dictionary_reads_what_pyfoam_wrote(plane_case, bed_case):
         for ((f, e), old), now in zip(before.items(), _foam_values(case, entries)):
             if (f, e) in changed:
                 want = _split(changed[(f, e)])
-                assert _same(now[-len(want):], want) and not _same(now, old), (f, e, now)
+                assert _same(now[-len(want) :], want) and not _same(now, old), (f, e, now)
             else:
                 assert _same(now, old), (f, e, old, now)
     # the macro: MKTkineticTheoryCoeffs takes e from kineticTheoryCoeffs, as OpenFOAM expands it
-    assert _foam_value(bed_case, "constant/turbulenceProperties.particles",
-                       ("RAS", "MKTkineticTheoryCoeffs", "e")) == ["0.69999999999999996"]
+    assert _foam_value(bed_case, "constant/turbulenceProperties.particles", ("RAS", "MKTkineticTheoryCoeffs", "e")) == [
+        "0.69999999999999996"
+    ]
     text = (bed_case / "constant/turbulenceProperties.particles").read_text()
     assert "$kineticTheoryCoeffs" in text and "// MKT: was kineticTheory" in text
     assert re.search(r"\bturbulence\s+on;", text)
 
 
-SCENES = [("simple-shear", "mkt", {}), ("plane-shear", "mkt", {"cells": 8, "processes": 2}),
-          ("cooling", "ekt", {}), ("simple-shear", "kt", {"g0_form": "carnahan-starling"}),
-          ("plane-shear", "ekt", {"cells": 8, "wall_form": "paper", "flux_form": "total"}),
-          ("cooling", "mkt", {"tc": 1e-5, "k_form": "luding"})]
+SCENES = [
+    ("simple-shear", "mkt", {}),
+    ("plane-shear", "mkt", {"cells": 8, "processes": 2}),
+    ("cooling", "ekt", {}),
+    ("simple-shear", "kt", {"g0_form": "carnahan-starling"}),
+    ("plane-shear", "ekt", {"cells": 8, "wall_form": "paper", "flux_form": "total"}),
+    ("cooling", "mkt", {"tc": 1e-5, "k_form": "luding"}),
+]
 
 
 @needs_foam_dictionary
@@ -270,8 +316,9 @@ def test_case_writer_files_read_the_same_in_pyfoam_and_openfoam(tmp_path, scene,
     case = case_writer.write_case(scenes.resolve(scene, model, sets), tmp_path / "case")
     files = [p for p in sorted(case.rglob("*")) if p.is_file() and not p.name.startswith("All")]
     assert any(p.name == "granularProperties" for p in files)
-    leaves = [(p.relative_to(case).as_posix(), entry, value) for p in files
-              for entry, value in _leaves(_parsed(p))]  # PyFoam parses every file the writer writes
+    leaves = [
+        (p.relative_to(case).as_posix(), entry, value) for p in files for entry, value in _leaves(_parsed(p))
+    ]  # PyFoam parses every file the writer writes
     read = _foam_values(case, [(rel, entry) for rel, entry, _ in leaves])
     for (rel, entry, value), foam in zip(leaves, read):
         assert _same(_tokens(value), foam), (rel, entry, _tokens(value)[:20], foam[:20])
@@ -286,5 +333,6 @@ def test_include_directive_survives(tmp_path):
     props = case / "constant" / "granularProperties"
     props.write_text(re.sub(r"^e .*$", '#include "extra"\ne 0.9;', props.read_text(), flags=re.M))
     dictionaries.apply(case, [parse_assignment("constant/granularProperties:e=0.8")])
-    assert _foam_values(case, [("constant/granularProperties", ("eWall",)), ("constant/granularProperties", ("e",))]) \
-        == [["0.69999999999999996"], ["0.80000000000000004"]]
+    assert _foam_values(
+        case, [("constant/granularProperties", ("eWall",)), ("constant/granularProperties", ("e",))]
+    ) == [["0.69999999999999996"], ["0.80000000000000004"]]

@@ -18,13 +18,18 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from pydriver.foam import case_writer, command as run_cli, dictionaries, scenes
+from pydriver.foam import case_writer, dictionaries, scenes
+from pydriver.foam import command as run_cli
 from pydriver.foam.dictionaries import DictionaryError
 from pydriver.theory.validation import ParameterError
 
-FUZZ = settings(max_examples=int(os.environ.get("FUZZ_EXAMPLES", "60")), deadline=None,
-                derandomize=not os.environ.get("FUZZ_RANDOM"), database=None,
-                suppress_health_check=[HealthCheck.too_slow, HealthCheck.function_scoped_fixture])
+FUZZ = settings(
+    max_examples=int(os.environ.get("FUZZ_EXAMPLES", "60")),
+    deadline=None,
+    derandomize=not os.environ.get("FUZZ_RANDOM"),
+    database=None,
+    suppress_health_check=[HealthCheck.too_slow, HealthCheck.function_scoped_fixture],
+)
 
 
 @pytest.fixture(scope="module")
@@ -41,7 +46,8 @@ def _fresh(template: Path) -> Path:
 number_texts = st.one_of(
     st.floats(allow_nan=False, allow_infinity=False, width=64).map(repr),
     st.tuples(st.sampled_from(["", "-", "+"]), st.integers(1, 9), st.integers(-999, 999)).map(
-        lambda t: f"{t[0]}{t[1]}e{t[2]}"),
+        lambda t: f"{t[0]}{t[1]}e{t[2]}"
+    ),
     st.sampled_from(["1e999", "-1e999", "1e308", "1.7976931348623157e308", "2e308", "5e-324", "1e-400"]),
 )
 
@@ -84,8 +90,9 @@ def test_a_case_path_with_white_space_or_quotes_is_refused(tmp_path, bad, where)
 def test_a_subdomain_count_is_refused_above_cells_and_the_limit(tmp_path, cells, n):
     mesh = tmp_path / "case" / "system"
     mesh.mkdir(parents=True, exist_ok=True)
-    (mesh / "blockMeshDict").write_text("blocks ( hex (0 1 2 3 4 5 6 7) (%d %d %d) simpleGrading (1 1 1) );\n"
-                                        % cells)
+    (mesh / "blockMeshDict").write_text(
+        "blocks ( hex (0 1 2 3 4 5 6 7) ({} {} {}) simpleGrading (1 1 1) );\n".format(*cells)
+    )
     total = cells[0] * cells[1] * cells[2]
     setting = dictionaries.parse_assignment(f"{run_cli.DECOMPOSE}={n}")
     if 1 <= n <= min(total, run_cli.MAX_SUBDOMAINS):

@@ -16,8 +16,10 @@ import sys
 import numpy as np
 import pytest
 
-from pydriver.foam import case_writer, command as run_cli, env as foam_env, read as foam_read, scenes
-from pydriver.foam import dictionaries
+from pydriver.foam import case_writer, dictionaries, scenes
+from pydriver.foam import command as run_cli
+from pydriver.foam import env as foam_env
+from pydriver.foam import read as foam_read
 from pydriver.foam.dictionaries import tree_digest
 from pydriver.theory import homogeneous
 
@@ -44,8 +46,9 @@ def test_changed_specularity_equals_the_writers_case(tmp_path):
     case = case_writer.write_case(scenes.resolve("plane-shear", "kt", base), tmp_path / "edited")
     sets = [f"0/{field}:boundaryField/{wall}/specularity=0.3" for field in ("Theta", "U") for wall in ("top", "bottom")]
     edited = run_cli.run_existing(case, show_progress=False, sets=sets)
-    written = run_cli.run_scene("plane-shear", "kt", {**base, "specularity": 0.3}, tmp_path / "written",
-                                show_progress=False)
+    written = run_cli.run_scene(
+        "plane-shear", "kt", {**base, "specularity": 0.3}, tmp_path / "written", show_progress=False
+    )
     assert edited["steady"] and written["steady"]
     a, b = foam_read.read_fields(case), foam_read.read_fields(tmp_path / "written")
     for name in ("alpha", "Theta", "U"):
@@ -55,14 +58,19 @@ def test_changed_specularity_equals_the_writers_case(tmp_path):
     assert abs(default["T_core"] - written["T_core"]) > 1e-3 * written["T_core"]  # Psi matters here
 
 
-@pytest.mark.parametrize("sets,named", [
-    (["constant/granularProperties:e=soft"], ["constant/granularProperties:e", "a number stands there"]),
-    (["constant/granularProperties:e=0.95", "0/Theta:boundaryField/lid/value=0"],
-     ["0/Theta:boundaryField/lid/value", "no entry 'lid'"]),
-    (["constant/granularProperties:model=0.5"], ["constant/granularProperties:model", "a word"]),
-    (["system/controlDict:application=noSuchFoam"], ["system/controlDict:application", "noSuchFoam"]),
-    (["e=0.95"], ["e", "FILE:ENTRY"]),
-])
+@pytest.mark.parametrize(
+    "sets,named",
+    [
+        (["constant/granularProperties:e=soft"], ["constant/granularProperties:e", "a number stands there"]),
+        (
+            ["constant/granularProperties:e=0.95", "0/Theta:boundaryField/lid/value=0"],
+            ["0/Theta:boundaryField/lid/value", "no entry 'lid'"],
+        ),
+        (["constant/granularProperties:model=0.5"], ["constant/granularProperties:model", "a word"]),
+        (["system/controlDict:application=noSuchFoam"], ["system/controlDict:application", "noSuchFoam"]),
+        (["e=0.95"], ["e", "FILE:ENTRY"]),
+    ],
+)
 def test_bad_setting_is_one_line_and_runs_nothing(tmp_path, sets, named):
     case = case_writer.write_case(scenes.resolve("simple-shear", "kt", {}), tmp_path / "case")
     before = tree_digest(case)
@@ -90,7 +98,7 @@ def test_a_case_with_a_decomposeParDict_runs_in_parallel_and_equals_serial(tmp_p
     par = run_cli.run_existing(case, show_progress=False)
     assert par["processes"] == 2 and par["steady"] and (case / "processor1").is_dir()
     assert "granularFoam -parallel" in (case / "log.granularFoam").read_text()
-    ser = run_cli.run_scene("plane-shear", "kt", params, tmp_path / "ser", show_progress=False)
+    run_cli.run_scene("plane-shear", "kt", params, tmp_path / "ser", show_progress=False)
     a, b = foam_read.read_fields(case), foam_read.read_fields(tmp_path / "ser")
     for name in ("alpha", "Theta", "U"):
         x, y = getattr(a, name), getattr(b, name)
@@ -102,9 +110,23 @@ def test_a_case_with_a_decomposeParDict_runs_in_parallel_and_equals_serial(tmp_p
 def test_a_bad_subdomain_count_is_one_line_and_runs_nothing(tmp_path):
     case = case_writer.write_case(scenes.resolve("plane-shear", "kt", {"cells": 20, "processes": 2}), tmp_path / "c")
     before = tree_digest(case)
-    proc = subprocess.run([sys.executable, "-m", "pydriver", "run", "--existing", "--case", str(case), "--set",
-                           "system/decomposeParDict:numberOfSubdomains=0"],
-                          capture_output=True, text=True, cwd=foam_env.REPO, timeout=120)
+    proc = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "pydriver",
+            "run",
+            "--existing",
+            "--case",
+            str(case),
+            "--set",
+            "system/decomposeParDict:numberOfSubdomains=0",
+        ],
+        capture_output=True,
+        text=True,
+        cwd=foam_env.REPO,
+        timeout=120,
+    )
     lines = proc.stderr.strip().splitlines()
     assert proc.returncode == 2 and len(lines) == 1 and "Traceback" not in proc.stderr, proc.stderr
     assert "system/decomposeParDict:numberOfSubdomains" in lines[0] and ">= 1" in lines[0]
@@ -146,8 +168,9 @@ def test_a_run_that_reaches_no_write_time_fails_and_says_why(tmp_path):
 def test_a_run_that_writes_lists_no_orig_fields(tmp_path):
     """Two steps written: the result is the written time, and the tutorial's *.orig copies are no result."""
     case = _bed(tmp_path)
-    out = run_cli.run_existing(case, show_progress=False, sets=["system/controlDict:endTime=0.0004",
-                                                                "system/controlDict:writeInterval=0.0002"])
+    out = run_cli.run_existing(
+        case, show_progress=False, sets=["system/controlDict:endTime=0.0004", "system/controlDict:writeInterval=0.0002"]
+    )
     assert out["time"] == pytest.approx(0.0004) and "alpha.particles_mean" in out
     assert not [k for k in out if ".orig" in k]
     # fields as the reader gives them at a time folder that holds the copies (the tutorial's 0): no .orig result
@@ -159,7 +182,7 @@ def test_a_run_that_writes_lists_no_orig_fields(tmp_path):
 def test_a_sweep_case_that_writes_no_time_counts_as_failed(tmp_path):
     from pydriver.study.sweeps import load_sweep, run_sweep
 
-    template = _bed(tmp_path)
+    _bed(tmp_path)
     spec = tmp_path / "sweep.toml"
     spec.write_text('case = "bed"\n[parameters]\n"system/controlDict:endTime" = [0.004]\n')
     summary = run_sweep(load_sweep(spec), tmp_path / "out", progress=False)
@@ -216,8 +239,9 @@ def test_a_setting_through_a_symbolic_link_out_of_the_case_is_refused(tmp_path):
 
 def test_more_subdomains_than_cells_or_the_limit_are_refused(tmp_path):
     case = case_writer.write_case(scenes.resolve("simple-shear", "kt", {}), tmp_path / "case")
-    (case / "system" / "decomposeParDict").write_text(case_writer._decompose(
-        {**scenes.resolve("plane-shear", "kt", {}), "processes": 2}))
+    (case / "system" / "decomposeParDict").write_text(
+        case_writer._decompose({**scenes.resolve("plane-shear", "kt", {}), "processes": 2})
+    )
     before = tree_digest(case)
     line = _one_line(_cli(case, f"{run_cli.DECOMPOSE}=1000000"), 2)
     assert run_cli.DECOMPOSE in line and f"at most {run_cli.MAX_SUBDOMAINS}" in line, line
@@ -242,8 +266,13 @@ def test_a_case_path_with_a_space_is_refused_up_front(tmp_path, scene):
         case_writer.write_case(scenes.resolve("simple-shear", "kt", {}), folder)
         proc = _cli(folder)
     else:
-        proc = subprocess.run([sys.executable, "-m", "pydriver", "run", scene, "--case", str(folder)],
-                              capture_output=True, text=True, cwd=foam_env.REPO, timeout=120)
+        proc = subprocess.run(
+            [sys.executable, "-m", "pydriver", "run", scene, "--case", str(folder)],
+            capture_output=True,
+            text=True,
+            cwd=foam_env.REPO,
+            timeout=120,
+        )
     line = _one_line(proc, 2)
     assert "--case" in line and "space" in line, line
     assert not list(folder.glob("log.*"))

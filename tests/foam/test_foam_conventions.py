@@ -13,7 +13,10 @@ import re
 import numpy as np
 import pytest
 
-from pydriver.foam import case_writer, command as run_cli, read as foam_read, run as foam_run, scenes
+from pydriver.foam import case_writer, scenes
+from pydriver.foam import command as run_cli
+from pydriver.foam import read as foam_read
+from pydriver.foam import run as foam_run
 
 pytestmark = pytest.mark.openfoam
 
@@ -69,8 +72,12 @@ def test_series_carries_the_residual_of_its_step(plane_case, tmp_path):
         if case != plane_case:
             foam_run.run_case(case, show_progress=False)
         log = (case / "log.granularFoam").read_text()
-        logged = [(float(s[0].split()[2]), float(ln.split()[2])) for s in _steps(log)
-                  for ln in s if ln.startswith("residual = ")]
+        logged = [
+            (float(s[0].split()[2]), float(ln.split()[2]))
+            for s in _steps(log)
+            for ln in s
+            if ln.startswith("residual = ")
+        ]
         series = foam_read.read_series(case)
         assert series.shape[0] == len(logged)
         np.testing.assert_allclose(series[:, 0], [t for t, _ in logged], rtol=1e-12)

@@ -10,18 +10,27 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from pydriver.foam import command as run_cli
 from pydriver.foam import read as foam_read
 from pydriver.theory import homogeneous
-from pydriver.foam import command as run_cli
 from pydriver.theory.closures import Granular
 
 pytestmark = pytest.mark.openfoam
 
 SHEAR_CASES = [
-    ("kt", 0.05, 0.7, None), ("kt", 0.30, 0.9, None), ("kt", 0.49, 0.95, None), ("kt", 0.60, 0.99, None),
-    ("mkt", 0.30, 0.9, 1e5), ("mkt", 0.49, 0.9, 1e5), ("mkt", 0.49, 0.95, 1e5), ("mkt", 0.57, 0.7, 3e4),
-    ("mkt", 0.57, 0.9, 1e6), ("mkt", 0.2, 0.8, 1e3),
-    ("ekt", 0.30, 0.9, None), ("ekt", 0.55, 0.8, None), ("ekt", 0.1, 0.95, None),
+    ("kt", 0.05, 0.7, None),
+    ("kt", 0.30, 0.9, None),
+    ("kt", 0.49, 0.95, None),
+    ("kt", 0.60, 0.99, None),
+    ("mkt", 0.30, 0.9, 1e5),
+    ("mkt", 0.49, 0.9, 1e5),
+    ("mkt", 0.49, 0.95, 1e5),
+    ("mkt", 0.57, 0.7, 3e4),
+    ("mkt", 0.57, 0.9, 1e6),
+    ("mkt", 0.2, 0.8, 1e3),
+    ("ekt", 0.30, 0.9, None),
+    ("ekt", 0.55, 0.8, None),
+    ("ekt", 0.1, 0.95, None),
 ]
 
 
@@ -41,8 +50,9 @@ def test_simple_shear_equals_theory(tmp_path, model, phi, e, kstar):
 def test_simple_shear_model_md_numbers(tmp_path):
     """docs/model.md section 9: KT T* = 1.236 (0.30, 0.9), MKT at k* = 1e5: 1.311."""
     kt = run_cli.run_scene("simple-shear", "kt", {"phi": 0.30, "e": 0.9}, tmp_path / "kt", show_progress=False)
-    mkt = run_cli.run_scene("simple-shear", "mkt", {"phi": 0.30, "e": 0.9, "kstar": 1e5}, tmp_path / "mkt",
-                            show_progress=False)
+    mkt = run_cli.run_scene(
+        "simple-shear", "mkt", {"phi": 0.30, "e": 0.9, "kstar": 1e5}, tmp_path / "mkt", show_progress=False
+    )
     assert kt["T_star"] == pytest.approx(1.236, abs=6e-4)
     assert mkt["T_star"] == pytest.approx(1.311, abs=6e-4)
 
@@ -51,16 +61,29 @@ def test_simple_shear_model_md_numbers(tmp_path):
 def test_simple_shear_runaway_reported(tmp_path, phi, e, kstar):
     theory = homogeneous.simple_shear(phi, e, "mkt", kstar=kstar)
     assert not theory.steady
-    out = run_cli.run_scene("simple-shear", "mkt", {"phi": phi, "e": e, "kstar": kstar}, tmp_path / "case",
-                            show_progress=False)
+    out = run_cli.run_scene(
+        "simple-shear", "mkt", {"phi": phi, "e": e, "kstar": kstar}, tmp_path / "case", show_progress=False
+    )
     assert out["steady"] is False
     assert "runaway" in out["reason"].lower()
     assert out["T_star"] is None
 
 
 def test_runaway_exit_code_and_message(tmp_path, capsys):
-    rc = run_cli.main(["simple-shear", "--model", "mkt", "--set", "phi=0.6", "--set", "kstar=1e5",
-                       "--case", str(tmp_path / "c"), "--json"])
+    rc = run_cli.main(
+        [
+            "simple-shear",
+            "--model",
+            "mkt",
+            "--set",
+            "phi=0.6",
+            "--set",
+            "kstar=1e5",
+            "--case",
+            str(tmp_path / "c"),
+            "--json",
+        ]
+    )
     assert rc == 0
     assert '"steady": false' in capsys.readouterr().out
 
@@ -84,8 +107,15 @@ def test_cooling_kt_is_haff(tmp_path, e):
     assert T[-1] / 1e-4 == pytest.approx(want, rel=2e-3)
 
 
-@pytest.mark.parametrize("model,sets", [("mkt", {"kn": 50.0}), ("mkt", {"tc": 0.01, "k_form": "luding"}),
-                                        ("ekt", {}), ("ekt", {"ekt_form": "f3-f2", "phi": 0.5})])
+@pytest.mark.parametrize(
+    "model,sets",
+    [
+        ("mkt", {"kn": 50.0}),
+        ("mkt", {"tc": 0.01, "k_form": "luding"}),
+        ("ekt", {}),
+        ("ekt", {"ekt_form": "f3-f2", "phi": 0.5}),
+    ],
+)
 def test_cooling_equals_python_ode(tmp_path, model, sets):
     params = {"phi": 0.3, "e": 0.9, "T0": 1e-4, **sets}
     out, t, T = _cooling(tmp_path, model, params)
@@ -93,15 +123,18 @@ def test_cooling_equals_python_ode(tmp_path, model, sets):
     phi = params["phi"]
     if model == "mkt":
         t_c = params.get("tc") or float(np.sqrt((np.pi**2 + np.log(0.9) ** 2) * mat.mass / 2 / params["kn"]))
-        ref = homogeneous.cooling(phi, mat, 1e-4, t[-1], "mkt", t_c=t_c, k_form=params.get("k_form", "exponential"),
-                                  n_out=2001)
+        ref = homogeneous.cooling(
+            phi, mat, 1e-4, t[-1], "mkt", t_c=t_c, k_form=params.get("k_form", "exponential"), n_out=2001
+        )
     else:
         if params.get("ekt_form", "sedfoam") != "sedfoam":
             pytest.importorskip("inspect")
             import inspect
+
             if "ekt_form" not in inspect.signature(homogeneous.cooling).parameters:
                 # the Python ODE with the f3-f2 length, integrated here
                 from scipy.integrate import solve_ivp
+
                 from pydriver.theory.closures import ekt_dissipation
 
                 def rate(_t, y):

@@ -4,7 +4,8 @@ Mass conservation to 1e-10, the dense core of MKT at e = 0.9, 7500 particles (ho
 profiles of phi, u and T of KT, MKT and EKT at 20, 40 and 80 cells against the independent solve_bvp solution
 of pydriver.theory.plane_shear_bvp (and the wall slip and wall Theta), each within 1.5x the error measured at
 that mesh, with the second-order convergence that the measured errors show (also for fluxForm total against the
-BVP's total energy condition), and parallel (mpirun, 2 processes) equal to serial for every model. The refinement to 640 cells is benchmarks/foam_plane_shear.py.
+BVP's total energy condition), and parallel (mpirun, 2 processes) equal to serial for every model. The refinement
+to 640 cells is benchmarks/foam_plane_shear.py.
 """
 
 from __future__ import annotations
@@ -15,7 +16,9 @@ import shutil
 import numpy as np
 import pytest
 
-from pydriver.foam import command as run_cli, read as foam_read, scenes
+from pydriver.foam import command as run_cli
+from pydriver.foam import read as foam_read
+from pydriver.foam import scenes
 
 pytestmark = pytest.mark.openfoam
 
@@ -30,15 +33,15 @@ MODELS = ("kt", "mkt", "ekt")
 # |T_wall/T_bvp(0) - 1| (the wall face values).
 QUANTITIES = ("phi", "u/(U/2)", "T (relative)", "slip (relative)", "T at the wall (relative)")
 TOLERANCE = {
-    ("kt", 20): (9.4e-3, 1.3e-2, 0.25, 2.1e-2, 4.0e-2),      # measured 6.27e-3, 8.67e-3, 0.164, 1.42e-2, 2.66e-2
-    ("kt", 40): (2.3e-3, 3.1e-3, 6.0e-2, 4.9e-3, 9.3e-3),    # measured 1.55e-3, 2.07e-3, 4.00e-2, 3.26e-3, 6.17e-3
-    ("kt", 80): (6.0e-4, 8.0e-4, 1.5e-2, 1.2e-3, 2.3e-3),    # measured 4.00e-4, 5.35e-4, 1.03e-2, 8.13e-4, 1.56e-3
-    ("mkt", 20): (8.0e-3, 1.2e-2, 0.15, 2.3e-2, 3.8e-2),     # measured 5.35e-3, 7.97e-3, 0.103, 1.53e-2, 2.53e-2
-    ("mkt", 40): (2.0e-3, 2.9e-3, 3.8e-2, 5.5e-3, 9.1e-3),   # measured 1.34e-3, 1.95e-3, 2.53e-2, 3.66e-3, 6.09e-3
-    ("mkt", 80): (5.1e-4, 7.4e-4, 9.7e-3, 1.4e-3, 2.3e-3),   # measured 3.41e-4, 4.93e-4, 6.44e-3, 9.07e-4, 1.53e-3
-    ("ekt", 20): (6.5e-3, 1.0e-2, 0.12, 1.9e-2, 3.2e-2),     # measured 4.34e-3, 6.68e-3, 8.17e-2, 1.27e-2, 2.14e-2
-    ("ekt", 40): (1.6e-3, 2.5e-3, 3.1e-2, 4.5e-3, 7.7e-3),   # measured 1.07e-3, 1.65e-3, 2.06e-2, 3.02e-3, 5.14e-3
-    ("ekt", 80): (3.8e-4, 5.8e-4, 7.3e-3, 1.1e-3, 1.8e-3),   # measured 2.51e-4, 3.90e-4, 4.87e-3, 7.20e-4, 1.20e-3
+    ("kt", 20): (9.4e-3, 1.3e-2, 0.25, 2.1e-2, 4.0e-2),  # measured 6.27e-3, 8.67e-3, 0.164, 1.42e-2, 2.66e-2
+    ("kt", 40): (2.3e-3, 3.1e-3, 6.0e-2, 4.9e-3, 9.3e-3),  # measured 1.55e-3, 2.07e-3, 4.00e-2, 3.26e-3, 6.17e-3
+    ("kt", 80): (6.0e-4, 8.0e-4, 1.5e-2, 1.2e-3, 2.3e-3),  # measured 4.00e-4, 5.35e-4, 1.03e-2, 8.13e-4, 1.56e-3
+    ("mkt", 20): (8.0e-3, 1.2e-2, 0.15, 2.3e-2, 3.8e-2),  # measured 5.35e-3, 7.97e-3, 0.103, 1.53e-2, 2.53e-2
+    ("mkt", 40): (2.0e-3, 2.9e-3, 3.8e-2, 5.5e-3, 9.1e-3),  # measured 1.34e-3, 1.95e-3, 2.53e-2, 3.66e-3, 6.09e-3
+    ("mkt", 80): (5.1e-4, 7.4e-4, 9.7e-3, 1.4e-3, 2.3e-3),  # measured 3.41e-4, 4.93e-4, 6.44e-3, 9.07e-4, 1.53e-3
+    ("ekt", 20): (6.5e-3, 1.0e-2, 0.12, 1.9e-2, 3.2e-2),  # measured 4.34e-3, 6.68e-3, 8.17e-2, 1.27e-2, 2.14e-2
+    ("ekt", 40): (1.6e-3, 2.5e-3, 3.1e-2, 4.5e-3, 7.7e-3),  # measured 1.07e-3, 1.65e-3, 2.06e-2, 3.02e-3, 5.14e-3
+    ("ekt", 80): (3.8e-4, 5.8e-4, 7.3e-3, 1.1e-3, 1.8e-3),  # measured 2.51e-4, 3.90e-4, 4.87e-3, 7.20e-4, 1.20e-3
 }
 # observed orders 20->40->80 lie in 1.95-2.12 for every quantity and model (second-order FV, smooth solution)
 ORDER_RANGE = (1.85, 2.25)
@@ -54,16 +57,21 @@ def run(tmp_path_factory):
     def get(model: str, cells: int, processes: int = 1, flux_form: str = "conductive") -> dict:
         key = (model, cells, processes, flux_form)
         if key not in done:
-            params = {"cells": cells, "flux_form": flux_form, "kstar": KSTAR,
-                      **({"processes": processes} if processes > 1 else {})}
-            done[key] = run_cli.run_scene("plane-shear", model, params, base / "-".join(map(str, key)),
-                                          show_progress=False)
+            params = {
+                "cells": cells,
+                "flux_form": flux_form,
+                "kstar": KSTAR,
+                **({"processes": processes} if processes > 1 else {}),
+            }
+            done[key] = run_cli.run_scene(
+                "plane-shear", model, params, base / "-".join(map(str, key)), show_progress=False
+            )
         return done[key]
 
     return get
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def _bvp(model: str, flux_form: str = "conductive"):
     """The solve_bvp reference of the same scene: same material, t_c, phi_mean, walls and flux form."""
     from pydriver.theory import plane_shear_bvp as bvp
@@ -71,9 +79,17 @@ def _bvp(model: str, flux_form: str = "conductive"):
 
     p = scenes.resolve("plane-shear", model, {"flux_form": flux_form, "kstar": KSTAR})
     mat = Granular(d=p["d"], rho=p["rho"], e=p["e"], g0_form=p["g0_form"], mu_form=p["mu_form"])
-    case = bvp.PlaneShearCase(mat=mat, model=model, t_c=p["t_c"], phi_mean=p["phi_mean"],
-                              specularity=p["specularity"], e_wall=p["e_wall"], wall_form=p["wall_form"],
-                              energy_bc=p["flux_form"], k_form=p["k_form"])
+    case = bvp.PlaneShearCase(
+        mat=mat,
+        model=model,
+        t_c=p["t_c"],
+        phi_mean=p["phi_mean"],
+        specularity=p["specularity"],
+        e_wall=p["e_wall"],
+        wall_form=p["wall_form"],
+        energy_bc=p["flux_form"],
+        k_form=p["k_form"],
+    )
     sol = bvp.solve(case, tol=1e-8)
     assert sol.converged, sol.message
     return sol, p
@@ -86,11 +102,13 @@ def _errors(run, model: str, cells: int, flux_form: str = "conductive") -> tuple
     y, u, T, phi = np.loadtxt(out["profiles"], delimiter=",", skiprows=1).T
     T_wall = float(foam_read.read_patch_entry(out["case"], foam_read.latest_time(out["case"]), "Theta", "bottom")[0])
     # solve_bvp's adaptive mesh has >1000 nodes: its linear interpolation error is < 1e-6, far below these
-    return (float(np.max(np.abs(phi - np.interp(y, sol.y, sol.phi)))),
-            float(np.max(np.abs(u - np.interp(y, sol.y, sol.u)))) / (p["U"] / 2),
-            float(np.max(np.abs(T / np.interp(y, sol.y, sol.T) - 1.0))),
-            abs(out["slip"] / sol.slip_velocity - 1.0),
-            abs(T_wall / sol.T[0] - 1.0))
+    return (
+        float(np.max(np.abs(phi - np.interp(y, sol.y, sol.phi)))),
+        float(np.max(np.abs(u - np.interp(y, sol.y, sol.u)))) / (p["U"] / 2),
+        float(np.max(np.abs(T / np.interp(y, sol.y, sol.T) - 1.0))),
+        abs(out["slip"] / sol.slip_velocity - 1.0),
+        abs(T_wall / sol.T[0] - 1.0),
+    )
 
 
 @pytest.fixture(scope="module")
@@ -127,8 +145,9 @@ def test_profiles_csv_and_symmetry(kt_mkt):
         assert np.allclose(phi, phi[::-1], rtol=1e-5)
 
 
-MESH_CASES = [pytest.param(m, n, marks=[pytest.mark.slow] if n == 80 else [], id=f"{m}-{n}")
-              for m in MODELS for n in MESHES]
+MESH_CASES = [
+    pytest.param(m, n, marks=[pytest.mark.slow] if n == 80 else [], id=f"{m}-{n}") for m in MODELS for n in MESHES
+]
 
 
 @pytest.mark.parametrize("model,cells", MESH_CASES)
@@ -181,8 +200,9 @@ def test_mesh_sequencing_reaches_the_same_steady_state(tmp_path, monkeypatch):
     from pydriver.foam import command as run_cli
 
     monkeypatch.setattr(run_cli, "SEQUENCE_ABOVE", 20)
-    plain = run_cli.run_scene("plane-shear", "mkt", {"cells": 40, "coarse_start": "off"}, case=tmp_path / "plain",
-                              show_progress=False)
+    plain = run_cli.run_scene(
+        "plane-shear", "mkt", {"cells": 40, "coarse_start": "off"}, case=tmp_path / "plain", show_progress=False
+    )
     sequenced = run_cli.run_scene("plane-shear", "mkt", {"cells": 40}, case=tmp_path / "seq", show_progress=False)
     assert "coarse_start_cells" not in plain and sequenced["coarse_start_cells"] == 10
     assert sequenced["T_core"] == pytest.approx(plain["T_core"], rel=2e-5)

@@ -21,9 +21,27 @@ REPO = Path(__file__).resolve().parents[2]
 def test_kt_plane_shear_bagnold_scaling(tmp_path: Path) -> None:
     results = {}
     for U in (0.002, 20.0):
-        run = subprocess.run([sys.executable, "-m", "pydriver", "run", "plane-shear", "--model", "kt",
-                              "--set", f"U={U}", "cells=20", "--case", str(tmp_path / f"U{U}"), "--json"],
-                             capture_output=True, text=True, cwd=REPO, timeout=600)
+        run = subprocess.run(
+            [
+                sys.executable,
+                "-m",
+                "pydriver",
+                "run",
+                "plane-shear",
+                "--model",
+                "kt",
+                "--set",
+                f"U={U}",
+                "cells=20",
+                "--case",
+                str(tmp_path / f"U{U}"),
+                "--json",
+            ],
+            capture_output=True,
+            text=True,
+            cwd=REPO,
+            timeout=600,
+        )
         assert run.returncode == 0, run.stderr[-2000:]
         results[U] = json.loads(run.stdout)
     slow, fast = results[0.002], results[20.0]

@@ -62,7 +62,7 @@ def test_run_defaults_are_the_scenes(monkeypatch, capsys, name: str) -> None:
     rc, p = _captured(monkeypatch, [name, "--model", "mkt", "--json"])
     assert rc == 0
     s, m, f = sc.SCENES[name](), sc.ContinuumModel(), sc.FoamNumerics()
-    for key, spec in sc.specs(s).items():
+    for key in sc.specs(s):
         if key in p and getattr(s, key) is not None and key != "T0":  # derived ones (kn, tc, phi_mean) below
             assert p[key] == getattr(s, key), key
     for key in scenes.MODEL_KEYS[name]:
@@ -100,8 +100,11 @@ def test_a_value_is_checked_once_from_the_command_line_to_the_case(monkeypatch, 
     assert rc == 0 and p["e"] == 0.8 and p["e_wall"] == 0.8
     assert calls == [0.8]
     for name, value in vars(scenes).items():
-        assert not (isinstance(value, dict) and isinstance(next(iter(value.values()), None), dict)
-                    and "e" in next(iter(value.values()))), name  # no {scene: {key: range}} table
+        assert not (
+            isinstance(value, dict)
+            and isinstance(next(iter(value.values()), None), dict)
+            and "e" in next(iter(value.values()))
+        ), name  # no {scene: {key: range}} table
     assert not hasattr(scenes, "PARAMETERS") and not hasattr(scenes, "DEFAULTS")
     for name, cls in sc.SCENES.items():
         for key, spec in sc.specs(cls).items():
@@ -109,8 +112,9 @@ def test_a_value_is_checked_once_from_the_command_line_to_the_case(monkeypatch, 
 
 
 def test_keys_of_all_three_kinds_and_unknown_keys_in_one_line(monkeypatch, capsys) -> None:
-    rc, p = _captured(monkeypatch, ["plane-shear", "--model", "mkt", "--set", "U=0.4", "wall_form=paper",
-                                    "cells=20", "--json"])
+    rc, p = _captured(
+        monkeypatch, ["plane-shear", "--model", "mkt", "--set", "U=0.4", "wall_form=paper", "cells=20", "--json"]
+    )
     assert rc == 0 and (p["U"], p["wall_form"], p["cells"], p["gammadot"]) == (0.4, "paper", 20, 2.0)
     rc, _ = _captured(monkeypatch, ["simple-shear", "--set", "nonsense=1"])
     err = capsys.readouterr().err.strip().splitlines()

@@ -38,8 +38,9 @@ def _bed_at_rest(tmp_path, pseudo: bool, end_time: float = 20000.0):
     case = case_writer.write_case(p, tmp_path / "bed")
     U = case / "0" / "U"
     t = re.sub(r"wallVelocity\s+\([^)]*\);", "wallVelocity    (0 0 0);", U.read_text())
-    t = re.sub(r"internalField\s+nonuniform List<vector>.*?\)\s*;\s*\n", "internalField   uniform (0 0 0);\n", t,
-               flags=re.S)
+    t = re.sub(
+        r"internalField\s+nonuniform List<vector>.*?\)\s*;\s*\n", "internalField   uniform (0 0 0);\n", t, flags=re.S
+    )
     U.write_text(re.sub(r"value\s+uniform \([^)]*\);", "value           uniform (0 0 0);", t))
     theta = case / "0" / "Theta"
     theta.write_text(re.sub(r"restitution\s+[^;]*;", "restitution     1;", theta.read_text()))
@@ -47,8 +48,9 @@ def _bed_at_rest(tmp_path, pseudo: bool, end_time: float = 20000.0):
     props = case / "constant" / "granularProperties"
     props.write_text(props.read_text() + f"g           [0 1 -2 0 0 0 0] (0 {-G!r} 0);\n")
     fv = case / "system" / "fvSolution"
-    fv.write_text(re.sub(r"pseudoTransient\s+\w+;", f"pseudoTransient  {'true' if pseudo else 'false'};",
-                         fv.read_text()))
+    fv.write_text(
+        re.sub(r"pseudoTransient\s+\w+;", f"pseudoTransient  {'true' if pseudo else 'false'};", fv.read_text())
+    )
     control = case / "system" / "controlDict"
     text = re.sub(r"^endTime .*$", f"endTime         {end_time!r};", control.read_text(), flags=re.M)
     control.write_text(re.sub(r"^writeInterval .*$", f"writeInterval   {end_time!r};", text, flags=re.M))
@@ -88,10 +90,10 @@ def test_bed_at_rest_is_hydrostatic(tmp_path):
     alpha = foam_read.read_internal_field(case, str(t), "alpha")
     Theta = foam_read.read_internal_field(case, str(t), "Theta")
     U = foam_read.read_internal_field(case, str(t), "U")
-    assert np.max(np.abs(U)) < 1e-12           # at rest (measured 3e-17 m/s)
+    assert np.max(np.abs(U)) < 1e-12  # at rest (measured 3e-17 m/s)
     assert np.ptp(Theta) < 1e-12 * Theta.mean()  # uniform: no dissipation, no heat flux (measured 1.6e-14)
     want = _hydrostatic(p, float(Theta.mean()), len(alpha))
-    assert want[0] - want[-1] > 3e-3            # the bed is stratified: the comparison can fail
+    assert want[0] - want[-1] > 3e-3  # the bed is stratified: the comparison can fail
     # second-order FV against the exact ODE: measured max error 1.01e-8 at 20 cells (the former cell-centred
     # gravity left 6.6e-6 m/s in the wall cells and grad p 12 % off rho alpha g next to the walls)
     assert np.max(np.abs(alpha - want)) < 2e-8, np.max(np.abs(alpha - want))
@@ -110,16 +112,21 @@ def test_g0_refuses_random_close_packing(tmp_path):
     (tmp_path / "system" / "controlDict").write_text(
         "FoamFile { version 2.0; format ascii; class dictionary; object controlDict; }\n"
         "application granularClosures; startFrom startTime; startTime 0; stopAt endTime; endTime 1;\n"
-        "deltaT 1; writeControl timeStep; writeInterval 1;\n")
+        "deltaT 1; writeControl timeStep; writeInterval 1;\n"
+    )
     (tmp_path / "constant" / "granularProperties").write_text(
         "FoamFile { version 2.0; format ascii; class dictionary; object granularProperties; }\n"
         "model KT;\nd [0 1 0 0 0 0 0] 0.008;\nrho [1 -3 0 0 0 0 0] 2700;\ne 0.9;\n"
-        "g0Form carnahanStarling;\n")
+        "g0Form carnahanStarling;\n"
+    )
     for phi in ("0.64", "0.636"):
         (tmp_path / "points").write_text(f"{phi} 0.9 1e-3 0\n")
-        proc = subprocess.run([foam_env.program("granularClosures"), "-case", str(tmp_path), "-points",
-                               str(tmp_path / "points")], env=foam_env.run_environment(), capture_output=True,
-                              text=True)
+        proc = subprocess.run(
+            [foam_env.program("granularClosures"), "-case", str(tmp_path), "-points", str(tmp_path / "points")],
+            env=foam_env.run_environment(),
+            capture_output=True,
+            text=True,
+        )
         assert proc.returncode != 0
         assert f"g0: phi = {phi} is out of range: allowed (0, 0.636)" in proc.stdout + proc.stderr
         with pytest.raises(Exception, match="phi"):  # the Python closures refuse the same value
@@ -132,8 +139,9 @@ def test_runaway_above_the_upper_root_names_both_roots(tmp_path):
     mat = cl.Granular(d=p["d"], rho=p["rho"], e=p["e"])
 
     def net(T):
-        return (float(cl.transport(p["phi"], T, mat).shear_viscosity) * p["gammadot"] ** 2
-                - float(cl.dissipation(p["phi"], T, mat, p["t_c"], "exponential")))
+        return float(cl.transport(p["phi"], T, mat).shear_viscosity) * p["gammadot"] ** 2 - float(
+            cl.dissipation(p["phi"], T, mat, p["t_c"], "exponential")
+        )
 
     upper = brentq(net, 1e-3, 10.0, xtol=1e-300, rtol=1e-13)
     lower = homogeneous.simple_shear(p["phi"], p["e"], "mkt", kstar=p["kstar"]).T_star * (p["gammadot"] * p["d"]) ** 2
@@ -207,6 +215,8 @@ def test_wall_gradient_clamp_is_counted_and_reported(tmp_path):
         hi = 0.5 * (0.636 - alpha_c[i]) * delta
         assert grad == pytest.approx(hi, rel=1e-12)
         a_b = alpha_c[i] + grad / delta
-        dp_dphi = p["rho"] * theta_b * (1.0 + 2.0 * (1.0 + p["e"]) * (2.0 * a_b * cl.g0(a_b) + a_b**2 * cl.dg0_dphi(a_b)))
+        dp_dphi = (
+            p["rho"] * theta_b * (1.0 + 2.0 * (1.0 + p["e"]) * (2.0 * a_b * cl.g0(a_b) + a_b**2 * cl.dg0_dphi(a_b)))
+        )
         free = -float(cl.transport(a_b, theta_b, mat).pressure) / theta_b / dp_dphi * (theta_b - theta_c[i]) * delta
         assert free > 1.5 * hi  # measured 3.09 against the clamp 1.80

@@ -67,14 +67,29 @@ def _log_facts(log) -> dict:
     per_limit = None
     if summary:
         n = [int(x) for x in re.findall(r"\b(\d+)\b", summary)]
-        per_limit = {"wallClamp": n[1], "kappaFloor": n[2], "kappaNegative": n[3], "wallKappaFloor": n[4],
-                     "ektDropped": n[5]}
+        per_limit = {
+            "wallClamp": n[1],
+            "kappaFloor": n[2],
+            "kappaNegative": n[3],
+            "wallKappaFloor": n[4],
+            "ektDropped": n[5],
+        }
         assert n[0] == len(limits)
     total_rejected = next((int(ln.split()[2]) for ln in lines if ln.startswith("REJECTED STEPS:")), 0)
     assert total_rejected in (0, rejected)
-    return {"endReason": end_reason, "message": message, "steady": steady, "timeName": time_name,
-            "residual": residual, "acceptedSteps": accepted, "rejectedSteps": rejected, "boundedSteps": bounded,
-            "limitedSteps": len(limits), "lastLimits": limits[-1] if limits else None, "limits": per_limit}
+    return {
+        "endReason": end_reason,
+        "message": message,
+        "steady": steady,
+        "timeName": time_name,
+        "residual": residual,
+        "acceptedSteps": accepted,
+        "rejectedSteps": rejected,
+        "boundedSteps": bounded,
+        "limitedSteps": len(limits),
+        "lastLimits": limits[-1] if limits else None,
+        "limits": per_limit,
+    }
 
 
 def _status(case) -> dict:
@@ -88,8 +103,7 @@ def _status(case) -> dict:
 def _same_as_log(case, tolerance_given: bool = True) -> dict:
     status = _status(case)
     log = _log_facts(case / "log.granularFoam")
-    for key in ("endReason", "message", "acceptedSteps", "rejectedSteps", "boundedSteps",
-                "limitedSteps", "lastLimits"):
+    for key in ("endReason", "message", "acceptedSteps", "rejectedSteps", "boundedSteps", "limitedSteps", "lastLimits"):
         assert status[key] == log[key], (key, status[key], log[key])
     if log["steady"] is not None or log["endReason"] not in ("endTime", "fatal"):
         assert status["steady"] is (log["steady"] if log["steady"] is not None else False)
@@ -109,8 +123,12 @@ def test_converged_plane_shear(tmp_path):
     assert status["endReason"] == "steady" and status["steady"] is True and out["steady"] is True
     assert status["residual"] < status["steadyTolerance"] == pytest.approx(1e-8)
     assert out["message"] == status["message"] and out["end_reason"] == "steady"
-    assert (out["bounded_steps"], out["rejected_steps"], out["limited_steps"], out["last_limits"]) == \
-        (status["boundedSteps"], status["rejectedSteps"], status["limitedSteps"], status["lastLimits"])
+    assert (out["bounded_steps"], out["rejected_steps"], out["limited_steps"], out["last_limits"]) == (
+        status["boundedSteps"],
+        status["rejectedSteps"],
+        status["limitedSteps"],
+        status["lastLimits"],
+    )
     # the series' last row is the converged step
     assert foam_read.read_series(tmp_path / "run")[-1, 6] == status["residual"]
 
@@ -122,8 +140,13 @@ def test_wall_budget_stop(tmp_path):
     budget as before (the process was killed then)."""
     case = tmp_path / "run"
     with pytest.raises(foam_run.FoamRunError, match=r"stopped at its wall-time budget of 2 s") as info:
-        run_cli.run_scene("plane-shear", "kt", {"cells": 160, "coarse_start": "off", "deltaT": 0.01, "max_wall_s": 2},
-                          case, show_progress=False)
+        run_cli.run_scene(
+            "plane-shear",
+            "kt",
+            {"cells": 160, "coarse_start": "off", "deltaT": 0.01, "max_wall_s": 2},
+            case,
+            show_progress=False,
+        )
     status = _same_as_log(case)
     assert info.value.end_reason == "wallBudget" and status["steady"] is False
     seconds = float(re.search(r"after ([0-9.]+) s of wall time", status["message"]).group(1))
@@ -134,13 +157,14 @@ def test_wall_budget_stop(tmp_path):
 def test_runaway_of_mkt_simple_shear_at_small_kstar(tmp_path):
     """k* = 1e3 at phi = 0.5: the theory has no steady state; the solver's FatalError is in the file, and the
     driver's reason is its message."""
-    out = run_cli.run_scene("simple-shear", "mkt", {"phi": 0.5, "e": 0.9, "kstar": 1e3}, tmp_path / "run",
-                            show_progress=False)
+    out = run_cli.run_scene(
+        "simple-shear", "mkt", {"phi": 0.5, "e": 0.9, "kstar": 1e3}, tmp_path / "run", show_progress=False
+    )
     status = _same_as_log(tmp_path / "run")
     assert status["endReason"] == "runaway" and status["steady"] is False
     assert status["message"].startswith("THERMAL RUNAWAY at time")
     assert out["steady"] is False
-    assert out["reason"] == "thermal runaway " + status["message"][len("THERMAL RUNAWAY "):]
+    assert out["reason"] == "thermal runaway " + status["message"][len("THERMAL RUNAWAY ") :]
 
 
 def test_limit_acted(tmp_path):
@@ -165,8 +189,9 @@ def test_fatal_error_on_a_bad_entry(tmp_path):
     env = {**foam_env.run_environment(), "PWD": str(case)}
     subprocess.run([foam_env.program("blockMesh")], cwd=case, env=env, capture_output=True, check=True)
     with open(case / "log.granularFoam", "w") as log:
-        rc = subprocess.run([foam_env.program("granularFoam")], cwd=case, env=env, stdout=log,
-                            stderr=subprocess.STDOUT).returncode
+        rc = subprocess.run(
+            [foam_env.program("granularFoam")], cwd=case, env=env, stdout=log, stderr=subprocess.STDOUT
+        ).returncode
     assert rc != 0
     status = _same_as_log(case)
     assert status["endReason"] == "fatal" and status["steady"] is None and status["acceptedSteps"] == 0
@@ -213,12 +238,15 @@ boundaryField
 """)
 
 
-@pytest.mark.parametrize("value, slip", [
-    ("uniform (-0.07 0.4 0)", 0.03),
-    ("nonuniform List<vector> 1((-0.07 0.4 0))", 0.03),
-    ("nonuniform List<vector> 2((-0.07 0.4 0) (-0.09 0.6 0))", 0.02),  # the face mean of x
-    ("nonuniform List<vector> \n2\n(\n(-0.07 0.4 0)\n(-0.09 0.6 0)\n)\n", 0.02),
-])
+@pytest.mark.parametrize(
+    "value, slip",
+    [
+        ("uniform (-0.07 0.4 0)", 0.03),
+        ("nonuniform List<vector> 1((-0.07 0.4 0))", 0.03),
+        ("nonuniform List<vector> 2((-0.07 0.4 0) (-0.09 0.6 0))", 0.02),  # the face mean of x
+        ("nonuniform List<vector> \n2\n(\n(-0.07 0.4 0)\n(-0.09 0.6 0)\n)\n", 0.02),
+    ],
+)
 def test_wall_slip_takes_the_x_component(tmp_path, value, slip):
     _u_file(tmp_path, value)
     assert run_cli._wall_slip(tmp_path, {"U": 0.2}) == pytest.approx(slip, rel=1e-12)

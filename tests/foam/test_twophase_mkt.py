@@ -49,17 +49,23 @@ def _case(root: Path, name: str, coeffs: str | None) -> Path:
     ctrl = case / "system/controlDict"
     text = ctrl.read_text()
     dt = float(re.search(r"^deltaT\s+(\S+);", text, re.M).group(1))
-    for key, value in (("endTime", f"{STEPS * dt:.10g}"), ("writeControl", "timeStep"), ("writeInterval", "1"),
-                       ("writePrecision", "17")):
+    for key, value in (
+        ("endTime", f"{STEPS * dt:.10g}"),
+        ("writeControl", "timeStep"),
+        ("writeInterval", "1"),
+        ("writePrecision", "17"),
+    ):
         text = re.sub(rf"^{key}\s+.*;", f"{key} {value};", text, flags=re.M)
-    text = text[:text.index("functions")]  # the tutorial's fieldAverage is not under test
+    text = text[: text.index("functions")]  # the tutorial's fieldAverage is not under test
     if coeffs is not None:
         text += 'libs ("libtwoPhaseMKT.so");\n'
         turb = case / TURB
         t = turb.read_text().replace("RASModel kineticTheory;", "RASModel MKTkineticTheory;")
-        t = t.replace("    phasePressureCoeffs",
-                      f"    MKTkineticTheoryCoeffs\n    {{\n        $kineticTheoryCoeffs;\n{coeffs}\n    }}\n\n"
-                      f"    phasePressureCoeffs")
+        t = t.replace(
+            "    phasePressureCoeffs",
+            f"    MKTkineticTheoryCoeffs\n    {{\n        $kineticTheoryCoeffs;\n{coeffs}\n    }}\n\n"
+            f"    phasePressureCoeffs",
+        )
         turb.write_text(t)
     ctrl.write_text(text)
     return case
@@ -77,14 +83,19 @@ def _run(case: Path, check: bool = True) -> tuple[int, str]:
 
 def _entry(case: Path, file: str, entry: str) -> float:
     env = foam_env.run_environment()
-    out = subprocess.run(["foamDictionary", "-entry", entry, "-value", file], cwd=case, env=env,
-                         capture_output=True, text=True, check=True).stdout
+    out = subprocess.run(
+        ["foamDictionary", "-entry", entry, "-value", file],
+        cwd=case,
+        env=env,
+        capture_output=True,
+        text=True,
+        check=True,
+    ).stdout
     return float(out.split()[-1])
 
 
 def _times(case: Path) -> list[str]:
-    return sorted((p.name for p in case.iterdir() if re.fullmatch(r"[0-9.e-]+", p.name) and p.name != "0"),
-                  key=float)
+    return sorted((p.name for p in case.iterdir() if re.fullmatch(r"[0-9.e-]+", p.name) and p.name != "0"), key=float)
 
 
 def _field(case: Path, time: str, name: str) -> np.ndarray:
@@ -120,9 +131,16 @@ def test_tc_zero_gives_the_stock_kinetic_theory(tmp_path):
 
 @pytest.mark.parametrize("contact", ["tc 3e-4;", "kn 2;"])
 def test_dissipation_lowered_by_the_closures_K(tmp_path, contact):
-    coeffs = "\n".join(f"        {line}" for line in (
-        contact, "writeDiagnostics on;", "radialModel Torquato;", "viscosityModel GarzoDufty;",
-        "conductivityModel GarzoDufty;"))
+    coeffs = "\n".join(
+        f"        {line}"
+        for line in (
+            contact,
+            "writeDiagnostics on;",
+            "radialModel Torquato;",
+            "viscosityModel GarzoDufty;",
+            "conductivityModel GarzoDufty;",
+        )
+    )
     case = _case(tmp_path, "mkt", coeffs)
     _run(case)
     rho = _entry(case, "constant/thermophysicalProperties.particles", "mixture/equationOfState/rho")
@@ -148,11 +166,16 @@ def test_dissipation_lowered_by_the_closures_K(tmp_path, contact):
         # the stock dissipation coefficient (kineticTheoryModel.C, Eq. 3.24), times the closures' K
         g0 = closures.g0(a, "torquato")
         gamma_stock = 12.0 * (1 - e**2) * np.maximum(a**2, residual) * rho * g0 / d * np.sqrt(t0 / math.pi)
-        np.testing.assert_allclose(_field(case, now, "gammaCoeff.particles")[inside], k_py * gamma_stock,
-                                   rtol=1e-12, atol=0)
+        np.testing.assert_allclose(
+            _field(case, now, "gammaCoeff.particles")[inside], k_py * gamma_stock, rtol=1e-12, atol=0
+        )
         # Garzo-Dufty conductivity, on the same state as the dissipation
-        np.testing.assert_allclose(_field(case, now, "kappa.particles")[inside],
-                                   closures.transport(a, t0, mat).conductivity, rtol=1e-12, atol=0)
+        np.testing.assert_allclose(
+            _field(case, now, "kappa.particles")[inside],
+            closures.transport(a, t0, mat).conductivity,
+            rtol=1e-12,
+            atol=0,
+        )
         # Garzo-Dufty viscosity on the new Theta, where no frictional viscosity is added
         theta1 = _field(case, now, "Theta.particles")
         plain = inside & (alpha < alpha_min_friction) & (theta1 > 0)
@@ -164,14 +187,17 @@ def test_dissipation_lowered_by_the_closures_K(tmp_path, contact):
     assert dense > 100  # both branches of the shared g0 formula are compared, not only Carnahan-Starling
 
 
-@pytest.mark.parametrize("coeffs,expect", [
-    ("tc -1e-5;", r"entry tc = -1\S*e-05 in .*turbulenceProperties\.particles.*must be >= 0"),
-    ("kn -3;", r"entry kn = -3\S* in .*turbulenceProperties\.particles.*must be > 0"),
-    ("tc 1e-5; kn 2;", r"give exactly one of tc"),
-    ("writeDiagnostics on;", r"give exactly one of tc"),
-    ("radialModel Torquatoo; tc 1e-5;", r"(?s)Unknown radialModel type Torquatoo.*Torquato"),
-    ("equilibrium on; tc 1e-5;", r"entry equilibrium on .* with t_c > 0"),
-])
+@pytest.mark.parametrize(
+    "coeffs,expect",
+    [
+        ("tc -1e-5;", r"entry tc = -1\S*e-05 in .*turbulenceProperties\.particles.*must be >= 0"),
+        ("kn -3;", r"entry kn = -3\S* in .*turbulenceProperties\.particles.*must be > 0"),
+        ("tc 1e-5; kn 2;", r"give exactly one of tc"),
+        ("writeDiagnostics on;", r"give exactly one of tc"),
+        ("radialModel Torquatoo; tc 1e-5;", r"(?s)Unknown radialModel type Torquatoo.*Torquato"),
+        ("equilibrium on; tc 1e-5;", r"entry equilibrium on .* with t_c > 0"),
+    ],
+)
 def test_bad_entries_give_fatal_io_error(tmp_path, coeffs, expect):
     case = _case(tmp_path, "bad", f"        {coeffs}")
     rc, out = _run(case, check=False)
@@ -196,9 +222,15 @@ def test_fluidised_bed_mkt_case_allrun_allclean(tmp_path):
     """foam_cases/fluidisedBedMKT differs from the tutorial only by the switch, and its Allrun runs it (two
     steps here) with the project's library; Allclean leaves the committed files."""
     committed = foam_env.CASES / "fluidisedBedMKT"
-    changed = {str(p.relative_to(committed)) for p in committed.rglob("*") if p.is_file()
-               and (not (TUTORIAL / p.relative_to(committed)).is_file()
-                    or (TUTORIAL / p.relative_to(committed)).read_bytes() != p.read_bytes())}
+    changed = {
+        str(p.relative_to(committed))
+        for p in committed.rglob("*")
+        if p.is_file()
+        and (
+            not (TUTORIAL / p.relative_to(committed)).is_file()
+            or (TUTORIAL / p.relative_to(committed)).read_bytes() != p.read_bytes()
+        )
+    }
     assert changed == {"Allrun", "Allclean", "system/controlDict", TURB}
     case = tmp_path / "fluidisedBedMKT"
     shutil.copytree(committed, case)

@@ -52,7 +52,7 @@ def test_constant_k_model_from_a_user_library(tmp_path, phi, e, K):
     # the solver's steady state to its steady tolerance (1e-13 per step); measured ~1e-15
     assert T_star == pytest.approx(closed, rel=1e-9)
     log = (case / "log.granularFoam").read_text()
-    assert f"model constantK" in log and "constant K = " in log
+    assert "model constantK" in log and "constant K = " in log
 
 
 @pytest.mark.skipif(not LIB.is_file(), reason=f"{LIB} is not built: run `python3 -m pydriver setup`")

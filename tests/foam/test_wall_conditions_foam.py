@@ -20,12 +20,12 @@ from __future__ import annotations
 
 from pathlib import Path
 
-import numpy as np
 import pytest
 
 from pydriver.foam import command as run_cli
 from pydriver.foam.read import latest_time, read_internal_field, read_patch_entry
-from pydriver.theory import closures as cl, walls
+from pydriver.theory import closures as cl
+from pydriver.theory import walls
 
 pytestmark = pytest.mark.openfoam
 
@@ -52,8 +52,13 @@ def _kappa_eff(tr: cl.Transport, phi: float, T: float, mat: cl.Granular) -> floa
 @pytest.mark.parametrize("flux_form", ["conductive", "total"])
 @pytest.mark.parametrize("wall_form", ["mfix", "paper"])
 def test_wall_conditions_against_python(tmp_path, wall_form, flux_form):
-    params = {"cells": CELLS, "wall_form": wall_form, "flux_form": flux_form, "e_wall": E_WALL,
-              "specularity": SPECULARITY}
+    params = {
+        "cells": CELLS,
+        "wall_form": wall_form,
+        "flux_form": flux_form,
+        "e_wall": E_WALL,
+        "specularity": SPECULARITY,
+    }
     out = run_cli.run_scene("plane-shear", "kt", params, tmp_path / "case", show_progress=False)
     assert out["steady"], out["message"]
     case = Path(out["case"])
@@ -85,9 +90,10 @@ def test_wall_conditions_against_python(tmp_path, wall_form, flux_form):
         assert traction == pytest.approx(-F * slip, rel=RTOL), f"{patch}: eta dU/dn vs -F u_sl"
         k_b = float(tr.conductivity) if flux_form == "conductive" else _kappa_eff(tr, phi_b, T_b, mat)
         flux_in = k_b * (T_b - T_c) * delta
-        assert abs(flux_in - (G - D)) < RTOL * max(G, D), \
-            (f"{patch}, fluxForm {flux_form}: k dTheta/dn = {flux_in:.10e} but G - D = {G - D:.10e} "
-             f"(G {G:.6e}, D {D:.6e}, k = {'kappa' if flux_form == 'conductive' else 'kappa_eff'})")
+        assert abs(flux_in - (G - D)) < RTOL * max(G, D), (
+            f"{patch}, fluxForm {flux_form}: k dTheta/dn = {flux_in:.10e} but G - D = {G - D:.10e} "
+            f"(G {G:.6e}, D {D:.6e}, k = {'kappa' if flux_form == 'conductive' else 'kappa_eff'})"
+        )
         # the grad-alpha heat flux through the face, against its closed form at (phi_b, T_b)
         q_alpha = float(read_patch_entry(case, t, "Theta", patch, "alphaHeatFluxDensity")[0])
         dT_dn = (T_b - T_c) * delta

@@ -13,7 +13,9 @@ from pydriver.study.comparison import Profile, dem_wall_slip, profile_errors, re
 def test_relative_l2_known_value() -> None:
     ref = np.array([1.0, 2.0, 2.0])
     assert relative_l2(ref * 1.1, ref) == pytest.approx(0.1, rel=1e-14)
-    assert relative_l2(ref + np.array([0.0, 0.0, 3.0]), ref) == pytest.approx(math.sqrt(3.0) / math.sqrt(3.0), rel=1e-14)
+    assert relative_l2(ref + np.array([0.0, 0.0, 3.0]), ref) == pytest.approx(
+        math.sqrt(3.0) / math.sqrt(3.0), rel=1e-14
+    )
 
 
 def test_dem_wall_slip_of_a_linear_profile() -> None:

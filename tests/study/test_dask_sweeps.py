@@ -35,8 +35,9 @@ def cluster():
     old = os.environ.get("PYTHONPATH")
     os.environ["PYTHONPATH"] = here + (os.pathsep + old if old else "")  # the spawned workers import dask_gate
     try:
-        with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
-                                      dashboard_address=None) as local:
+        with distributed.LocalCluster(
+            n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None
+        ) as local:
             yield local
     finally:
         if old is None:
@@ -52,14 +53,21 @@ def _rows(table: str) -> list[dict[str, str]]:
 
 def _check_against_theory(rows: list[dict[str, str]]) -> None:
     for row in rows:
-        expected = simple_shear(float(row["phi"]), float(row["e"]), row["model"],
-                                kstar=1e5 if row["model"] == "mkt" else None)
+        expected = simple_shear(
+            float(row["phi"]), float(row["e"]), row["model"], kstar=1e5 if row["model"] == "mkt" else None
+        )
         assert float(row["T_star"]) == pytest.approx(expected.T_star, rel=1e-14)
 
 
 def test_dask_sweep_gives_the_local_pools_table(cluster, tmp_path: Path) -> None:
-    sweep = sweep_from_dict({"scene": "simple-shear", "model": ["kt", "mkt"], "backend": "theory",
-                             "parameters": {k: list(v) for k, v in GRID.items()}})
+    sweep = sweep_from_dict(
+        {
+            "scene": "simple-shear",
+            "model": ["kt", "mkt"],
+            "backend": "theory",
+            "parameters": {k: list(v) for k, v in GRID.items()},
+        }
+    )
     local = run_sweep(sweep, tmp_path / "local", workers=2, progress=False)
     on_dask = run_sweep(sweep, tmp_path / "dask", scheduler=cluster.scheduler_address, progress=False)
     assert (on_dask.cases_total, on_dask.cases_done, on_dask.cases_failed) == (12, 12, 0)
@@ -123,11 +131,13 @@ def test_client_killed_mid_sweep_resumes_with_each_case_once(cluster, tmp_path: 
     with distributed.Client(cluster.scheduler_address, set_as_default=False) as client:
         client.register_plugin(dask_gate.GatePlugin(str(gate)))
     out = tmp_path / "out"
-    code = (f"import sys; sys.path.insert(0, {str(Path(__file__).parent)!r}); import dask_gate, pathlib\n"
-            f"dask_gate.install(pathlib.Path({str(gate)!r}))\n"
-            "from pydriver.study.sweeps import Sweep, run_sweep\n"
-            f"run_sweep(Sweep('simple-shear', ('kt', 'mkt'), {GRID!r}, backend=dask_gate.NAME), {str(out)!r}, "
-            f"scheduler={cluster.scheduler_address!r}, progress=False)\n")
+    code = (
+        f"import sys; sys.path.insert(0, {str(Path(__file__).parent)!r}); import dask_gate, pathlib\n"
+        f"dask_gate.install(pathlib.Path({str(gate)!r}))\n"
+        "from pydriver.study.sweeps import Sweep, run_sweep\n"
+        f"run_sweep(Sweep('simple-shear', ('kt', 'mkt'), {GRID!r}, backend=dask_gate.NAME), {str(out)!r}, "
+        f"scheduler={cluster.scheduler_address!r}, progress=False)\n"
+    )
     child = subprocess.Popen([sys.executable, "-c", code])
     try:
         deadline = time.monotonic() + 60
@@ -155,8 +165,9 @@ def test_client_killed_mid_sweep_resumes_with_each_case_once(cluster, tmp_path: 
 
 
 def test_an_attempt_finding_the_case_recorded_returns_it_without_rerunning(tmp_path: Path) -> None:
-    sweep = sweep_from_dict({"scene": "simple-shear", "model": "kt", "backend": "theory",
-                             "parameters": {"e": 0.9, "phi": 0.3}})
+    sweep = sweep_from_dict(
+        {"scene": "simple-shear", "model": "kt", "backend": "theory", "parameters": {"e": 0.9, "phi": 0.3}}
+    )
     case = sweep.cases()[0]
     folder = tmp_path / "cases" / case.case_id
     folder.parent.mkdir(parents=True)
@@ -166,19 +177,28 @@ def test_an_attempt_finding_the_case_recorded_returns_it_without_rerunning(tmp_p
     assert dask_runner.run_case_once(run_case, case, str(folder), "result.json", None) == json.loads(json.dumps(first))
     assert (folder / "result.json").stat().st_mtime_ns == stamp
     # a failed result seen at submission (stale = its text) is retried, as --retry-failed asks
-    retried = dask_runner.run_case_once(run_case, case, str(folder), "result.json",
-                                        (folder / "result.json").read_text())
+    retried = dask_runner.run_case_once(
+        run_case, case, str(folder), "result.json", (folder / "result.json").read_text()
+    )
     assert retried["status"] == "done" and (folder / "result.json").stat().st_mtime_ns != stamp
 
 
-@pytest.mark.parametrize("extra, fragment", [
-    (["--scheduler", "no-such-scheduler-file.json"], "--scheduler = 'no-such-scheduler-file.json'"),
-    (["--scheduler", "tcp://127.0.0.1:8786", "--workers", "2"], "workers = 2"),
-])
+@pytest.mark.parametrize(
+    "extra, fragment",
+    [
+        (["--scheduler", "no-such-scheduler-file.json"], "--scheduler = 'no-such-scheduler-file.json'"),
+        (["--scheduler", "tcp://127.0.0.1:8786", "--workers", "2"], "workers = 2"),
+    ],
+)
 def test_bad_scheduler_input_is_one_line(tmp_path: Path, extra: list[str], fragment: str) -> None:
     path = tmp_path / "s.toml"
     path.write_text('scene = "simple-shear"\nmodel = "kt"\nbackend = "theory"\n[parameters]\ne = 0.9\nphi = 0.3\n')
-    run = subprocess.run([sys.executable, "-m", "pydriver", "sweep", str(path), "--out", str(tmp_path / "o"),
-                          *extra], capture_output=True, text=True, cwd=REPO, timeout=120)
+    run = subprocess.run(
+        [sys.executable, "-m", "pydriver", "sweep", str(path), "--out", str(tmp_path / "o"), *extra],
+        capture_output=True,
+        text=True,
+        cwd=REPO,
+        timeout=120,
+    )
     assert run.returncode == 2 and len(run.stderr.strip().splitlines()) == 1, run.stderr
     assert fragment in run.stderr and "Traceback" not in run.stderr

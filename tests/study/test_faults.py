@@ -27,8 +27,21 @@ from pydriver.study.backends import TheoryBackend
 from pydriver.study.sweeps import StorageFault, load_sweep, read_result, run_sweep, sweep_from_dict
 
 REPO = Path(__file__).resolve().parents[2]
-PHYSICS = ("T_star", "T_star_err", "p_star", "p_star_err", "tau_star", "tau_star_err", "tc_ratio", "t_dem",
-           "t_dem_measured", "elastic_fraction", "collision_frequency", "steady", "particle_steps")
+PHYSICS = (
+    "T_star",
+    "T_star_err",
+    "p_star",
+    "p_star_err",
+    "tau_star",
+    "tau_star_err",
+    "tc_ratio",
+    "t_dem",
+    "t_dem_measured",
+    "elastic_fraction",
+    "collision_frequency",
+    "steady",
+    "particle_steps",
+)
 # about 3 s of DEM on an idle core (1.6e5 steps of 200 particles): long enough to be killed mid-way
 DEM_SWEEP = textwrap.dedent("""
     scene = "simple-shear"
@@ -58,8 +71,11 @@ def _table(path: Path) -> list[dict[str, str]]:
 
 
 def _results(out: Path) -> dict[str, str]:
-    return {p.name: (p / "result.json").read_text() for p in (out / "cases").iterdir()
-            if not p.name.endswith(".partial") and (p / "result.json").exists()}
+    return {
+        p.name: (p / "result.json").read_text()
+        for p in (out / "cases").iterdir()
+        if not p.name.endswith(".partial") and (p / "result.json").exists()
+    }
 
 
 # ------------------------------------------------------------------ a DEM case killed mid-way
@@ -76,8 +92,13 @@ def test_killed_dem_case_resumes_bit_identically(tmp_path: Path) -> None:
         BACKENDS["dem"].checkpoint_wall_s = 0.2  # checkpoint often, so that the kill finds one
         run_sweep(load_sweep(sys.argv[1]), sys.argv[2], progress=False)
     """)
-    child = subprocess.Popen([sys.executable, "-c", code, str(sweep_file), str(killed)], cwd=REPO,
-                             stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, start_new_session=True)
+    child = subprocess.Popen(
+        [sys.executable, "-c", code, str(sweep_file), str(killed)],
+        cwd=REPO,
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.PIPE,
+        start_new_session=True,
+    )
     try:
         deadline = time.monotonic() + COMPILE_ALLOWANCE_S
         while not (partial / "checkpoint.npz").exists() and child.poll() is None and time.monotonic() < deadline:
@@ -88,6 +109,7 @@ def test_killed_dem_case_resumes_bit_identically(tmp_path: Path) -> None:
     assert (partial / "checkpoint.npz").exists(), f"no checkpoint appeared: {err.decode()[-2000:]}"
     assert not (killed / "cases" / case.case_id).exists(), "the case finished before the kill: lengthen the scene"
     from dem.output import load_checkpoint
+
     _, meta = load_checkpoint(partial / "checkpoint.npz")
     assert 0 < meta["chunk"] < 200
 
@@ -101,8 +123,9 @@ def test_killed_dem_case_resumes_bit_identically(tmp_path: Path) -> None:
     assert b["outputs"]["resumed_from_chunk"] == 0
     assert {k: a["outputs"][k] for k in PHYSICS} == {k: b["outputs"][k] for k in PHYSICS}
     series = "timeseries.csv"
-    assert (killed / "cases" / case.case_id / series).read_bytes() == \
-        (tmp_path / "uninterrupted" / "cases" / case.case_id / series).read_bytes()
+    assert (killed / "cases" / case.case_id / series).read_bytes() == (
+        tmp_path / "uninterrupted" / "cases" / case.case_id / series
+    ).read_bytes()
 
 
 @pytest.mark.parametrize("spoil", ["garbage", "other parameters"])
@@ -147,8 +170,9 @@ def _enospc() -> OSError:
 
 
 @pytest.mark.parametrize("where", ["backend", "result file"])
-def test_full_disk_stops_the_sweep_and_rerun_completes(tmp_path: Path, monkeypatch: pytest.MonkeyPatch,
-                                                       where: str) -> None:
+def test_full_disk_stops_the_sweep_and_rerun_completes(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, where: str
+) -> None:
     (tmp_path / "s.toml").write_text(THEORY_SWEEP)
     sweep = load_sweep(tmp_path / "s.toml")
     out = tmp_path / "out"
@@ -156,8 +180,9 @@ def test_full_disk_stops_the_sweep_and_rerun_completes(tmp_path: Path, monkeypat
         fault = _Fault(TheoryBackend.run, 4, _enospc())
         monkeypatch.setattr(TheoryBackend, "run", lambda self, *a: fault(self, *a))
     else:
-        monkeypatch.setattr(sweeps, "_write_json_atomic",
-                            _Fault(sweeps._write_json_atomic, 4, _enospc(), only="result.json"))
+        monkeypatch.setattr(
+            sweeps, "_write_json_atomic", _Fault(sweeps._write_json_atomic, 4, _enospc(), only="result.json")
+        )
     with pytest.raises(StorageFault) as info:
         run_sweep(sweep, out, progress=False)
     message = str(info.value.strerror)
@@ -177,8 +202,9 @@ def test_full_disk_stops_the_sweep_and_rerun_completes(tmp_path: Path, monkeypat
     assert len(_table(out / "results.csv")) == 12 and not list((out / "cases").glob("*.partial"))
 
 
-def test_full_disk_is_one_line_from_the_command(tmp_path: Path, monkeypatch: pytest.MonkeyPatch,
-                                                capsys: pytest.CaptureFixture[str]) -> None:
+def test_full_disk_is_one_line_from_the_command(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
     (tmp_path / "s.toml").write_text(THEORY_SWEEP)
     fault = _Fault(TheoryBackend.run, 2, _enospc())
     monkeypatch.setattr(TheoryBackend, "run", lambda self, *a: fault(self, *a))
@@ -189,20 +215,23 @@ def test_full_disk_is_one_line_from_the_command(tmp_path: Path, monkeypatch: pyt
     assert "no space left on device (ENOSPC)" in err
 
 
-def test_solver_failure_with_no_room_left_counts_as_a_full_disk(tmp_path: Path,
-                                                                monkeypatch: pytest.MonkeyPatch) -> None:
+def test_solver_failure_with_no_room_left_counts_as_a_full_disk(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
     """OpenFOAM reports a failed write as its own FATAL IO ERROR (a FoamRunError, no errno): judged by the space."""
+
     def solver_cannot_write(self: TheoryBackend, *args: Any) -> dict[str, Any]:
-        raise RuntimeError("granularFoam failed: error in IOstream \"50000/uniform/time\" (log: log.granularFoam)")
+        raise RuntimeError('granularFoam failed: error in IOstream "50000/uniform/time" (log: log.granularFoam)')
 
     monkeypatch.setattr(TheoryBackend, "run", solver_cannot_write)
-    sweep = sweep_from_dict({"scene": "simple-shear", "model": "kt", "backend": "theory",
-                             "parameters": {"e": 0.9, "phi": 0.3}})
+    sweep = sweep_from_dict(
+        {"scene": "simple-shear", "model": "kt", "backend": "theory", "parameters": {"e": 0.9, "phi": 0.3}}
+    )
     monkeypatch.setattr(sweeps, "_free_bytes", lambda path: 0)
     with pytest.raises(StorageFault, match="no space left on device"):
         run_sweep(sweep, tmp_path / "full", progress=False)
     assert _results(tmp_path / "full") == {}
-    monkeypatch.setattr(sweeps, "_free_bytes", lambda path: 10 ** 12)  # room: the solver's own failure
+    monkeypatch.setattr(sweeps, "_free_bytes", lambda path: 10**12)  # room: the solver's own failure
     summary = run_sweep(sweep, tmp_path / "roomy", progress=False)
     assert summary.cases_failed == 1 and "IOstream" in summary.failures[0]["reason"]
 
@@ -242,8 +271,9 @@ def _file_size_limit(limit: int):
 
 def _limited_sweep(args: list[str], limit: int, code: str | None = None) -> subprocess.CompletedProcess:
     command = [sys.executable, "-c", code, *args] if code else [sys.executable, "-m", "pydriver", *args]
-    return subprocess.run(command, capture_output=True, text=True, cwd=REPO, timeout=600,
-                          preexec_fn=_file_size_limit(limit))
+    return subprocess.run(
+        command, capture_output=True, text=True, cwd=REPO, timeout=600, preexec_fn=_file_size_limit(limit)
+    )
 
 
 def test_file_size_limit_stops_the_sweep_then_rerun_completes(tmp_path: Path) -> None:
@@ -277,10 +307,12 @@ def test_dem_checkpoint_past_a_file_size_limit_keeps_the_last_whole_one(tmp_path
     later write: the previous checkpoint stays whole, no temporary, and the rerun resumes from it and ends
     as the uninterrupted run did."""
     from dem.output import load_checkpoint
+
     params = {"phi": 0.4, "particles": 200, "kstar": 1e4, "strain": 2.0, "samples": 50}
     sweep_file = tmp_path / "dem.toml"
-    sweep_file.write_text('scene = "simple-shear"\nmodel = "dem"\n[parameters]\n' +
-                          "".join(f"{k} = {v}\n" for k, v in params.items()))
+    sweep_file.write_text(
+        'scene = "simple-shear"\nmodel = "dem"\n[parameters]\n' + "".join(f"{k} = {v}\n" for k, v in params.items())
+    )
     (case,) = load_sweep(sweep_file).cases()
     run_sweep(load_sweep(sweep_file), tmp_path / "ref", progress=False)
     reference = read_result(tmp_path / "ref" / "cases" / case.case_id)
@@ -316,8 +348,9 @@ def _mount_tmpfs(where: Path, size: str) -> None:
     if os.geteuid() != 0:
         pytest.skip("mounting a small tmpfs needs root")
     where.mkdir()
-    mount = subprocess.run(["mount", "-t", "tmpfs", "-o", f"size={size}", "tmpfs", str(where)],
-                           capture_output=True, text=True)
+    mount = subprocess.run(
+        ["mount", "-t", "tmpfs", "-o", f"size={size}", "tmpfs", str(where)], capture_output=True, text=True
+    )
     if mount.returncode != 0:
         pytest.skip(f"cannot mount a tmpfs here ({mount.stderr.strip() or mount.returncode}): no real full disk")
 
@@ -335,8 +368,13 @@ def _fill(disk: Path, leave: int) -> Path:
 
 
 def _sweep_command(sweep_file: Path, out: Path) -> subprocess.CompletedProcess:
-    return subprocess.run([sys.executable, "-m", "pydriver", "sweep", str(sweep_file), "--out", str(out)],
-                          capture_output=True, text=True, cwd=REPO, timeout=300)
+    return subprocess.run(
+        [sys.executable, "-m", "pydriver", "sweep", str(sweep_file), "--out", str(out)],
+        capture_output=True,
+        text=True,
+        cwd=REPO,
+        timeout=300,
+    )
 
 
 def test_real_full_disk_then_room_again(tmp_path: Path) -> None:
@@ -378,12 +416,19 @@ def test_real_full_disk_then_room_again(tmp_path: Path) -> None:
         _umount(disk)
 
 
-def test_dem_case_on_a_full_disk_resumes_from_its_last_whole_checkpoint(tmp_path: Path,
-                                                                       monkeypatch: pytest.MonkeyPatch) -> None:
+def test_dem_case_on_a_full_disk_resumes_from_its_last_whole_checkpoint(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
     """Room for one checkpoint, not for its replacement: the failed write leaves the old one whole, no temporary."""
     from dem.output import load_checkpoint
-    sweep = sweep_from_dict({"scene": "simple-shear", "model": "dem", "parameters": {
-        "phi": 0.4, "particles": 200, "kstar": 1e4, "strain": 2.0, "samples": 50}})
+
+    sweep = sweep_from_dict(
+        {
+            "scene": "simple-shear",
+            "model": "dem",
+            "parameters": {"phi": 0.4, "particles": 200, "kstar": 1e4, "strain": 2.0, "samples": 50},
+        }
+    )
     (case,) = sweep.cases()
     disk = tmp_path / "disk"
     _mount_tmpfs(disk, "2m")  # skipped (without root) before the reference sweep is spent
@@ -405,8 +450,9 @@ def test_dem_case_on_a_full_disk_resumes_from_its_last_whole_checkpoint(tmp_path
         assert resumed is not None and reference is not None
         assert resumed["outputs"]["resumed_from_chunk"] == meta["chunk"]
         assert {k: resumed["outputs"][k] for k in PHYSICS} == {k: reference["outputs"][k] for k in PHYSICS}
-        assert (out / "cases" / case.case_id / "timeseries.csv").read_bytes() == \
-            (tmp_path / "ref" / "cases" / case.case_id / "timeseries.csv").read_bytes()
+        assert (out / "cases" / case.case_id / "timeseries.csv").read_bytes() == (
+            tmp_path / "ref" / "cases" / case.case_id / "timeseries.csv"
+        ).read_bytes()
     finally:
         _umount(disk)
 

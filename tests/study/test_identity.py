@@ -1,6 +1,7 @@
 """A sweep case records the identity of the scene its backend built (scene.identity(numerics)); a result.json
 written before that is read with the identity computed from its parameters; the cases are built once, at load;
 a DEM sweep takes the scene's keys (simple shear's T0 in m^2/s^2, as `pydriver dem --set`)."""
+
 from __future__ import annotations
 
 import json
@@ -15,14 +16,19 @@ from pydriver.theory.validation import ParameterError
 
 
 def test_theory_case_records_its_identity_and_an_old_result_gets_it_computed(tmp_path):
-    sweep = sweep_from_dict({"scene": "simple-shear", "model": "kt", "backend": "theory",
-                             "parameters": {"e": 0.9, "phi": [0.3, 0.4], "kstar": 1e5}})
+    sweep = sweep_from_dict(
+        {
+            "scene": "simple-shear",
+            "model": "kt",
+            "backend": "theory",
+            "parameters": {"e": 0.9, "phi": [0.3, 0.4], "kstar": 1e5},
+        }
+    )
     run_sweep(sweep, tmp_path, progress=False)
     for case in sweep.cases():
         folder = tmp_path / "cases" / case.case_id
         record = json.loads((folder / "result.json").read_text())
-        want = sc.SimpleShearScene(e=0.9, phi=case.params["phi"], kstar=1e5).identity(
-            [sc.ContinuumModel(model="kt")])
+        want = sc.SimpleShearScene(e=0.9, phi=case.params["phi"], kstar=1e5).identity([sc.ContinuumModel(model="kt")])
         assert record["identity"] == want == case.built.identity
         del record["identity"]  # as written before the identity was recorded
         (folder / "result.json").write_text(json.dumps(record))
@@ -32,9 +38,13 @@ def test_theory_case_records_its_identity_and_an_old_result_gets_it_computed(tmp
 
 
 def test_dem_sweep_takes_the_scene_keys_and_is_built_once_at_load():
-    sweep = sweep_from_dict({"scene": "simple-shear", "model": "dem",
-                             "parameters": {"e": 0.9, "phi": 0.3, "particles": 64, "strain": 1.0,
-                                            "T0": 6.4e-5 * 4}})
+    sweep = sweep_from_dict(
+        {
+            "scene": "simple-shear",
+            "model": "dem",
+            "parameters": {"e": 0.9, "phi": 0.3, "particles": 64, "strain": 1.0, "T0": 6.4e-5 * 4},
+        }
+    )
     (case,) = sweep.cases()
     built = case.built
     scene = sc.SimpleShearScene(e=0.9, phi=0.3, particles=64, T0=6.4e-5 * 4)

@@ -32,11 +32,37 @@ def _only(out: Path) -> dict:
 
 
 def test_a_psd_scene_runs_in_the_dem_and_in_the_continuum(tmp_path: Path) -> None:
-    dem = run_sweep(sweep_from_dict({"scene": "simple-shear", "model": "dem", "parameters": {
-        "e": 0.9, "phi": 0.2, "particles": 200, "strain": 2.0, "rho": 2500.0, "gammadot": 1.0, **PSD}}),
-        tmp_path / "dem", progress=False)
-    theory = run_sweep(sweep_from_dict({"scene": "simple-shear", "model": "kt", "backend": "theory", "parameters": {
-        "e": 0.9, "phi": 0.2, "rho": 2500.0, "gammadot": 1.0, **PSD}}), tmp_path / "theory", progress=False)
+    dem = run_sweep(
+        sweep_from_dict(
+            {
+                "scene": "simple-shear",
+                "model": "dem",
+                "parameters": {
+                    "e": 0.9,
+                    "phi": 0.2,
+                    "particles": 200,
+                    "strain": 2.0,
+                    "rho": 2500.0,
+                    "gammadot": 1.0,
+                    **PSD,
+                },
+            }
+        ),
+        tmp_path / "dem",
+        progress=False,
+    )
+    theory = run_sweep(
+        sweep_from_dict(
+            {
+                "scene": "simple-shear",
+                "model": "kt",
+                "backend": "theory",
+                "parameters": {"e": 0.9, "phi": 0.2, "rho": 2500.0, "gammadot": 1.0, **PSD},
+            }
+        ),
+        tmp_path / "theory",
+        progress=False,
+    )
     assert dem.cases_done == theory.cases_done == 1
     d_out, t_out = _only(tmp_path / "dem")["outputs"], _only(tmp_path / "theory")["outputs"]
     # one distribution, one Sauter mean: the analytic one, in both
@@ -59,60 +85,118 @@ def test_a_psd_scene_runs_in_the_dem_and_in_the_continuum(tmp_path: Path) -> Non
 
 
 def test_the_continuum_uses_the_sauter_mean(tmp_path: Path) -> None:
-    out = run_sweep(sweep_from_dict({"scene": "cooling", "model": "kt", "backend": "theory", "parameters": {
-        "e": 0.9, "phi": 0.1, "T0": 1e-3, "t_end": 1.0, **PSD}}), tmp_path, progress=False)
+    out = run_sweep(
+        sweep_from_dict(
+            {
+                "scene": "cooling",
+                "model": "kt",
+                "backend": "theory",
+                "parameters": {"e": 0.9, "phi": 0.1, "T0": 1e-3, "t_end": 1.0, **PSD},
+            }
+        ),
+        tmp_path,
+        progress=False,
+    )
     assert out.cases_done == 1
     outputs = _only(tmp_path)["outputs"]
     assert outputs["t_E0"] == pytest.approx(1.0 / float(collision_rate(0.1, 1e-3, D32)), rel=2e-5)
 
 
 def test_fine_powder_in_air_is_warned_about(tmp_path: Path) -> None:
-    out = run_sweep(sweep_from_dict({"scene": "simple-shear", "model": "kt", "backend": "theory", "parameters": {
-        "e": 0.9, "phi": 0.5, "d": 50e-6, "rho": 2500.0, "gammadot": 1.0}}), tmp_path, progress=False)
+    out = run_sweep(
+        sweep_from_dict(
+            {
+                "scene": "simple-shear",
+                "model": "kt",
+                "backend": "theory",
+                "parameters": {"e": 0.9, "phi": 0.5, "d": 50e-6, "rho": 2500.0, "gammadot": 1.0},
+            }
+        ),
+        tmp_path,
+        progress=False,
+    )
     assert _only(tmp_path)["outputs"]["gas_matters"] is True
     assert any("interstitial air matters" in w for w in out.warnings)
 
 
 def test_broad_distribution_is_reported_not_hidden(tmp_path: Path) -> None:
-    out = run_sweep(sweep_from_dict({"scene": "simple-shear", "model": "kt", "backend": "theory", "parameters": {
-        "e": 0.9, "phi": 0.3, "psd": "lognormal", "psd_d50": 1e-3, "psd_spread": 0.6}}), tmp_path, progress=False)
+    out = run_sweep(
+        sweep_from_dict(
+            {
+                "scene": "simple-shear",
+                "model": "kt",
+                "backend": "theory",
+                "parameters": {"e": 0.9, "phi": 0.3, "psd": "lognormal", "psd_d50": 1e-3, "psd_spread": 0.6},
+            }
+        ),
+        tmp_path,
+        progress=False,
+    )
     outputs = _only(tmp_path)["outputs"]
     assert outputs["psd_single_d"] is False and outputs["psd_number_cov"] > 0.3
     assert any("polydisperse beyond one diameter" in w for w in out.warnings)
 
 
-@pytest.mark.parametrize("extra, fragment", [
-    ('psd = "lognormal"\npsd_d50 = -0.001\npsd_spread = 0.2', "parameters.psd_d50 = -0.001"),
-    ('psd = "ggs"\npsd_d50 = 0.001\npsd_spread = 2.0', "parameters.psd_spread = 2.0"),
-    ('psd = "weibull"\npsd_d50 = 0.001\npsd_spread = 2.0', "parameters.psd = 'weibull'"),
-    ('psd = "lognormal"\npsd_d50 = 0.001\npsd_spread = 0.2\nd = 0.002', "parameters.d = 0.002"),
-])
+@pytest.mark.parametrize(
+    "extra, fragment",
+    [
+        ('psd = "lognormal"\npsd_d50 = -0.001\npsd_spread = 0.2', "parameters.psd_d50 = -0.001"),
+        ('psd = "ggs"\npsd_d50 = 0.001\npsd_spread = 2.0', "parameters.psd_spread = 2.0"),
+        ('psd = "weibull"\npsd_d50 = 0.001\npsd_spread = 2.0', "parameters.psd = 'weibull'"),
+        ('psd = "lognormal"\npsd_d50 = 0.001\npsd_spread = 0.2\nd = 0.002', "parameters.d = 0.002"),
+    ],
+)
 def test_bad_distribution_in_a_sweep_is_one_line(tmp_path: Path, extra: str, fragment: str) -> None:
     path = tmp_path / "bad.toml"
-    path.write_text(f'scene = "simple-shear"\nmodel = "kt"\nbackend = "theory"\n[parameters]\ne = 0.9\nphi = 0.3\n{extra}\n')
+    path.write_text(
+        f'scene = "simple-shear"\nmodel = "kt"\nbackend = "theory"\n[parameters]\ne = 0.9\nphi = 0.3\n{extra}\n'
+    )
     with pytest.raises(ParameterError) as info:
         load_sweep(path)
     assert fragment in str(info.value)
-    run = subprocess.run([sys.executable, "-m", "pydriver", "sweep", str(path), "--out", str(tmp_path / "o")],
-                         capture_output=True, text=True, cwd=REPO, timeout=120)
+    run = subprocess.run(
+        [sys.executable, "-m", "pydriver", "sweep", str(path), "--out", str(tmp_path / "o")],
+        capture_output=True,
+        text=True,
+        cwd=REPO,
+        timeout=120,
+    )
     assert run.returncode == 2 and len(run.stderr.strip().splitlines()) == 1 and fragment in run.stderr
 
 
-@pytest.mark.parametrize("sets, fragment", [
-    (["psd=lognormal", "psd_d50=-1", "psd_spread=0.2"], "psd_d50"),
-    (["psd=weibull"], "psd = 'weibull'"),
-    (["psd=lognormal", "psd_d50=1", "psd_spread=1.5", "phi=0.05"], "psd_spread = 1.5"),  # diameters of zero
-])
+@pytest.mark.parametrize(
+    "sets, fragment",
+    [
+        (["psd=lognormal", "psd_d50=-1", "psd_spread=0.2"], "psd_d50"),
+        (["psd=weibull"], "psd = 'weibull'"),
+        (["psd=lognormal", "psd_d50=1", "psd_spread=1.5", "phi=0.05"], "psd_spread = 1.5"),  # diameters of zero
+    ],
+)
 def test_bad_distribution_in_the_dem_command_is_one_line(sets: list[str], fragment: str) -> None:
-    run = subprocess.run([sys.executable, "-m", "dem", "simple-shear", "--set", *sets, "--quiet"],
-                         capture_output=True, text=True, cwd=REPO, timeout=120)
+    run = subprocess.run(
+        [sys.executable, "-m", "dem", "simple-shear", "--set", *sets, "--quiet"],
+        capture_output=True,
+        text=True,
+        cwd=REPO,
+        timeout=120,
+    )
     assert run.returncode == 2 and len(run.stderr.strip().splitlines()) == 1, run.stderr
     assert fragment in run.stderr and "Traceback" not in run.stderr
 
 
 def test_gas_none_skips_the_check_for_reduced_units(tmp_path: Path) -> None:
-    run_sweep(sweep_from_dict({"scene": "simple-shear", "model": "kt", "backend": "theory", "parameters": {
-        "e": 0.9, "phi": 0.5, "d": 50e-6, "gas": "none"}}), tmp_path, progress=False)
+    run_sweep(
+        sweep_from_dict(
+            {
+                "scene": "simple-shear",
+                "model": "kt",
+                "backend": "theory",
+                "parameters": {"e": 0.9, "phi": 0.5, "d": 50e-6, "gas": "none"},
+            }
+        ),
+        tmp_path,
+        progress=False,
+    )
     outputs = _only(tmp_path)["outputs"]
     assert outputs["gas"] == "none" and outputs["gas_matters"] is None
 
@@ -126,8 +210,11 @@ def _solver_built() -> bool:
 @pytest.mark.openfoam
 @pytest.mark.skipif(not _solver_built(), reason="granularFoam not built: run `python3 -m pydriver setup`")
 def test_openfoam_runs_a_psd_scene_at_its_sauter_mean(tmp_path: Path) -> None:
-    run_sweep(sweep_from_dict({"scene": "simple-shear", "model": "kt", "parameters": {"e": 0.9, "phi": 0.3, **PSD}}),
-              tmp_path, progress=False)
+    run_sweep(
+        sweep_from_dict({"scene": "simple-shear", "model": "kt", "parameters": {"e": 0.9, "phi": 0.3, **PSD}}),
+        tmp_path,
+        progress=False,
+    )
     record = _only(tmp_path)
     props = (Path(record["outputs"]["case"]) / "constant" / "granularProperties").read_text()
     line = next(text for text in props.splitlines() if text.strip().startswith("d "))

@@ -14,12 +14,25 @@ import pytest
 from pydriver.setup_env import APPBIN
 from pydriver.study.reproduce import TEST
 
-pytestmark = [pytest.mark.openfoam,
-              pytest.mark.skipif(not (APPBIN / "granularFoam").exists(), reason="granularFoam not built: run the setup")]
+pytestmark = [
+    pytest.mark.openfoam,
+    pytest.mark.skipif(not (APPBIN / "granularFoam").exists(), reason="granularFoam not built: run the setup"),
+]
 
-FIGURES = ["fig1_collision_frequency", "fig2_K_forms", "fig3_contact_time_ratio", "fig4_simple_shear",
-           "fig4_simple_shear_theory", "fig7_9_plane_shear_profiles", "fig10_temperature_models", "error_vs_runtime",
-           "fig_validity_map", "fig_stiffness_scan", "fig_error_tradeoff", "fig_dilute_reference"]
+FIGURES = [
+    "fig1_collision_frequency",
+    "fig2_K_forms",
+    "fig3_contact_time_ratio",
+    "fig4_simple_shear",
+    "fig4_simple_shear_theory",
+    "fig7_9_plane_shear_profiles",
+    "fig10_temperature_models",
+    "error_vs_runtime",
+    "fig_validity_map",
+    "fig_stiffness_scan",
+    "fig_error_tradeoff",
+    "fig_dilute_reference",
+]
 
 
 def _rows(path: Path) -> list[dict[str, str]]:
@@ -48,14 +61,21 @@ def test_every_figure_and_table_is_written(reproduction: Path) -> None:
 
 
 def _results(reproduction: Path, sweep: str) -> list[dict]:
-    return [json.loads((case / "result.json").read_text())
-            for case in sorted((reproduction / "sweeps" / sweep / "cases").iterdir())]
+    return [
+        json.loads((case / "result.json").read_text())
+        for case in sorted((reproduction / "sweeps" / sweep / "cases").iterdir())
+    ]
 
 
 def _plane_dem(reproduction: Path, wall: str = "staggered", main: bool = True) -> list[dict]:
     """The plane-shear DEM boxes at e = 0.9 on `wall`; main: the box of the e list (it writes frames)."""
-    return [r for r in _results(reproduction, "plane-shear-dem") if r["params"]["e"] == 0.9
-            and r["params"].get("wall_lattice", "staggered") == wall and ("frames" in r["params"]) == main]
+    return [
+        r
+        for r in _results(reproduction, "plane-shear-dem")
+        if r["params"]["e"] == 0.9
+        and r["params"].get("wall_lattice", "staggered") == wall
+        and ("frames" in r["params"]) == main
+    ]
 
 
 def test_fig4_curves_come_from_the_solver_runs(reproduction: Path) -> None:
@@ -64,8 +84,9 @@ def test_fig4_curves_come_from_the_solver_runs(reproduction: Path) -> None:
     rows = [r for r in _rows(reproduction / "fig4_simple_shear.csv") if r["source"] == "openfoam"]
     assert rows
     for row in rows:
-        theory = simple_shear(float(row["phi"]), float(row["e"]), row["model"],
-                              kstar=1e5 if row["model"] == "mkt" else None)
+        theory = simple_shear(
+            float(row["phi"]), float(row["e"]), row["model"], kstar=1e5 if row["model"] == "mkt" else None
+        )
         assert float(row["T_star"]) == pytest.approx(theory.T_star, rel=1e-6)
 
 
@@ -88,8 +109,11 @@ def test_plane_shear_profile_errors_recomputed(reproduction: Path) -> None:
 
     [dem_case] = _plane_dem(reproduction)
     dem = Profile.from_dem(Path(dem_case["outputs"]["out"]) / "profiles.csv")
-    table = {(r["model"], r["quantity"]): float(r["error"]) for r in _rows(reproduction / "error_vs_runtime.csv")
-             if r["scene"] == "plane-shear"}
+    table = {
+        (r["model"], r["quantity"]): float(r["error"])
+        for r in _rows(reproduction / "error_vs_runtime.csv")
+        if r["scene"] == "plane-shear"
+    }
     for rec in _results(reproduction, "plane-shear-openfoam-e0.9"):
         errs = profile_errors(Profile.from_continuum(rec["outputs"]["profiles"]), dem)
         for q in ("T", "u", "phi"):
@@ -118,8 +142,17 @@ def test_report_has_the_stability_section(reproduction: Path) -> None:
 
 def _physics(out: Path) -> dict[str, dict]:
     """Every stored case's outputs, less what depends on the machine (wall times, paths, rates)."""
-    skip = ("wall_s", "total_s", "particle_steps_per_s", "case", "log", "out", "profiles", "series",
-            "resumed_from_chunk")
+    skip = (
+        "wall_s",
+        "total_s",
+        "particle_steps_per_s",
+        "case",
+        "log",
+        "out",
+        "profiles",
+        "series",
+        "resumed_from_chunk",
+    )
     found = {}
     for result in sorted(out.glob("**/cases/*/result.json")):
         rec = json.loads(result.read_text())
@@ -158,12 +191,17 @@ def test_killed_reproduction_resumes_to_the_same_numbers(reproduction: Path, tmp
 
 def test_specularity_fit_recovers_known_psi_from_continuum_fake_dem(tmp_path: Path) -> None:
     """A plane-shear OpenFOAM run at Psi = 0.3, sampled on 20 slices like the DEM, must give Psi back."""
+    from pydriver.foam.command import run_scene
     from pydriver.study.comparison import Profile
     from pydriver.study.reproduce import QUICK, _fit_specularity
-    from pydriver.foam.command import run_scene
 
-    out = run_scene("plane-shear", "mkt", {"e": 0.9, "phi_mean": 0.456, "specularity": 0.3, "kstar": 2e5,
-                                           "cells": 80}, case=tmp_path / "case", show_progress=False)
+    out = run_scene(
+        "plane-shear",
+        "mkt",
+        {"e": 0.9, "phi_mean": 0.456, "specularity": 0.3, "kstar": 2e5, "cells": 80},
+        case=tmp_path / "case",
+        show_progress=False,
+    )
     prof = Profile.from_continuum(out["profiles"])
     y = (np.arange(20) + 0.5) * 0.01
     fake = prof.at(y)

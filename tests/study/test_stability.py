@@ -2,14 +2,15 @@
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import pytest
 
 from pydriver.setup_env import APPBIN
 
-pytestmark = [pytest.mark.openfoam, pytest.mark.slow,
-              pytest.mark.skipif(not (APPBIN / "granularFoam").exists(), reason="granularFoam not built: run the setup")]
+pytestmark = [
+    pytest.mark.openfoam,
+    pytest.mark.slow,
+    pytest.mark.skipif(not (APPBIN / "granularFoam").exists(), reason="granularFoam not built: run the setup"),
+]
 
 
 @pytest.fixture(scope="module")
@@ -40,8 +41,14 @@ def test_simple_shear_corners_match_theory(matrix: list[dict]) -> None:
         if phi >= 0.636:
             assert r["outcome"] == "refused" and "0.636" in r["evidence"]
             continue
-        theory = simple_shear(phi, e, r["model"], kstar=float(params.get("kstar", 1e5)) if r["model"] == "mkt" else None)
-        assert r["outcome"] == ("converged" if theory.steady else "no steady state"), (r["label"], r["model"], r["evidence"])
+        theory = simple_shear(
+            phi, e, r["model"], kstar=float(params.get("kstar", 1e5)) if r["model"] == "mkt" else None
+        )
+        assert r["outcome"] == ("converged" if theory.steady else "no steady state"), (
+            r["label"],
+            r["model"],
+            r["evidence"],
+        )
 
 
 def _number(text: str, name: str) -> float:
@@ -86,9 +93,11 @@ def test_dense_plane_shear_converges_and_says_it_is_near_packing(matrix: list[di
         phi_core = _number(r["evidence"], "phi_core")
         assert 0.6 < phi_core < 0.636
         assert ("near random close packing" in r["warnings"]) == (phi_core > 0.62), (model, r["warnings"])
-    assert _number(_row(matrix, "plane shear phi_mean = 0.6 (core would pass packing)", "mkt")["evidence"],
-                   "T_core") > 10 * _number(_row(matrix, "plane shear phi_mean = 0.6 (core would pass packing)",
-                                                 "kt")["evidence"], "T_core")  # MKT's dense core is far hotter
+    assert _number(
+        _row(matrix, "plane shear phi_mean = 0.6 (core would pass packing)", "mkt")["evidence"], "T_core"
+    ) > 10 * _number(
+        _row(matrix, "plane shear phi_mean = 0.6 (core would pass packing)", "kt")["evidence"], "T_core"
+    )  # MKT's dense core is far hotter
 
 
 def test_elastic_plane_shear_is_never_called_steady(matrix: list[dict]) -> None:
@@ -128,8 +137,11 @@ def test_a_crash_is_an_error_not_a_refusal() -> None:
     for a refusal."""
     from pydriver.study.stability import classify
 
-    crash = {"status": "failed", "reason": "FoamRunError: granularFoam failed: crashed with SIGFPE (floating-point "
-                                           "exception) after 'Time = 1500' (log: x); PWD is not the cwd()"}
+    crash = {
+        "status": "failed",
+        "reason": "FoamRunError: granularFoam failed: crashed with SIGFPE (floating-point "
+        "exception) after 'Time = 1500' (log: x); PWD is not the cwd()",
+    }
     assert classify(crash)[0] == "error"
     refusal = {"status": "failed", "reason": "ParameterError: phi = 0.7 is out of range: allowed (0, 0.636)"}
     assert classify(refusal)[0] == "refused"
@@ -146,8 +158,11 @@ def test_a_runaway_is_no_steady_state_only_where_the_theory_has_none() -> None:
     from pydriver.theory.homogeneous import minimum_kstar
 
     threshold = minimum_kstar(0.5, 0.9)
-    stopped = {"status": "failed", "reason": "FoamRunError: granularFoam failed: THERMAL RUNAWAY at Time = 12: "
-                                             "T grows without bound (roots: none)"}
+    stopped = {
+        "status": "failed",
+        "reason": "FoamRunError: granularFoam failed: THERMAL RUNAWAY at Time = 12: "
+        "T grows without bound (roots: none)",
+    }
     outcome, evidence = classify(stopped)
     assert outcome == "no steady state"
     for kstar, expected in ((0.5 * threshold, "no steady state"), (2.0 * threshold, "error")):

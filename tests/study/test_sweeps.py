@@ -14,8 +14,8 @@ from pathlib import Path
 
 import pytest
 
-from pydriver.theory.homogeneous import simple_shear
 from pydriver.study.sweeps import load_sweep, read_result, run_sweep, sweep_from_dict
+from pydriver.theory.homogeneous import simple_shear
 from pydriver.theory.validation import ParameterError
 
 REPO = Path(__file__).resolve().parents[2]
@@ -43,8 +43,9 @@ def test_sweep_runs_every_case_and_table_matches_theory(tmp_path: Path) -> None:
     rows = _table(Path(summary.table))
     assert len(rows) == 12
     for row in rows:
-        expected = simple_shear(float(row["phi"]), float(row["e"]), row["model"],
-                                kstar=1e5 if row["model"] == "mkt" else None)
+        expected = simple_shear(
+            float(row["phi"]), float(row["e"]), row["model"], kstar=1e5 if row["model"] == "mkt" else None
+        )
         assert float(row["T_star"]) == pytest.approx(expected.T_star, rel=1e-14)
         assert row["status"] == "done"
 
@@ -70,8 +71,9 @@ def test_sweep_killed_resumes_without_rerunning(tmp_path: Path) -> None:
     out = tmp_path / "out"
     child = _kill_after(5, sweep_file, out)
     assert child.returncode == -9
-    finished = {p.name: p.joinpath("result.json").read_text() for p in (out / "cases").iterdir()
-                if (p / "result.json").exists()}
+    finished = {
+        p.name: p.joinpath("result.json").read_text() for p in (out / "cases").iterdir() if (p / "result.json").exists()
+    }
     assert len(finished) == 5
     # a case caught mid-way leaves only a .partial folder: simulate one, it must be cleared and rerun
     (out / "cases" / "kt_stale.partial").mkdir()
@@ -95,8 +97,9 @@ def test_failed_case_is_recorded_and_others_finish(tmp_path: Path, monkeypatch: 
         return real(self, scene, model, params, case_dir)
 
     monkeypatch.setattr(TheoryBackend, "_run", fails_at_095)
-    sweep = sweep_from_dict({"scene": "simple-shear", "model": "kt", "backend": "theory",
-                             "parameters": {"e": [0.9, 0.95], "phi": 0.3}})
+    sweep = sweep_from_dict(
+        {"scene": "simple-shear", "model": "kt", "backend": "theory", "parameters": {"e": [0.9, 0.95], "phi": 0.3}}
+    )
     summary = run_sweep(sweep, tmp_path, progress=False)
     assert (summary.cases_done, summary.cases_failed) == (1, 1)
     rows = {row["e"]: row for row in _table(Path(summary.table))}
@@ -106,8 +109,14 @@ def test_failed_case_is_recorded_and_others_finish(tmp_path: Path, monkeypatch: 
 
 @pytest.mark.plumbing
 def test_parallel_workers_give_the_same_table(tmp_path: Path) -> None:
-    sweep = sweep_from_dict({"scene": "simple-shear", "model": ["kt", "ekt"], "backend": "theory",
-                             "parameters": {"e": [0.7, 0.95], "phi": [0.2, 0.4]}})
+    sweep = sweep_from_dict(
+        {
+            "scene": "simple-shear",
+            "model": ["kt", "ekt"],
+            "backend": "theory",
+            "parameters": {"e": [0.7, 0.95], "phi": [0.2, 0.4]},
+        }
+    )
     serial = run_sweep(sweep, tmp_path / "a", progress=False)
     parallel = run_sweep(sweep, tmp_path / "b", workers=2, progress=False)
     strip = lambda rows: sorted((r["case_id"], r["T_star"]) for r in rows)  # noqa: E731
@@ -116,23 +125,39 @@ def test_parallel_workers_give_the_same_table(tmp_path: Path) -> None:
 
 def test_points_run_once_per_grid_combination_each_with_its_values(tmp_path: Path) -> None:
     """`points` are cases that are no grid: (e, phi) pairs here, each crossed with the grid's models and kstar."""
-    sweep = sweep_from_dict({"scene": "simple-shear", "model": ["kt", "mkt"], "backend": "theory",
-                             "parameters": {"kstar": [1e5, 1e6]},
-                             "points": [{"e": 0.7, "phi": 0.2}, {"e": 0.95, "phi": 0.5}]})
+    sweep = sweep_from_dict(
+        {
+            "scene": "simple-shear",
+            "model": ["kt", "mkt"],
+            "backend": "theory",
+            "parameters": {"kstar": [1e5, 1e6]},
+            "points": [{"e": 0.7, "phi": 0.2}, {"e": 0.95, "phi": 0.5}],
+        }
+    )
     summary = run_sweep(sweep, tmp_path, progress=False)
     rows = _table(Path(summary.table))
     assert (summary.cases_done, len(rows)) == (8, 8)
     assert {(r["e"], r["phi"]) for r in rows} == {("0.7", "0.2"), ("0.95", "0.5")}
     for row in rows:
-        expected = simple_shear(float(row["phi"]), float(row["e"]), row["model"],
-                                kstar=float(row["kstar"]) if row["model"] == "mkt" else None)
+        expected = simple_shear(
+            float(row["phi"]),
+            float(row["e"]),
+            row["model"],
+            kstar=float(row["kstar"]) if row["model"] == "mkt" else None,
+        )
         assert float(row["T_star"]) == pytest.approx(expected.T_star, rel=1e-14)
     assert json.loads((tmp_path / "sweep.json").read_text())["points"][1] == {"e": 0.95, "phi": 0.5}
 
 
 def test_cooling_sweep_writes_series(tmp_path: Path) -> None:
-    sweep = sweep_from_dict({"scene": "cooling", "model": "kt", "backend": "theory",
-                             "parameters": {"e": 0.9, "phi": 0.1, "T0": 1e-3, "t_end": 2.0}})
+    sweep = sweep_from_dict(
+        {
+            "scene": "cooling",
+            "model": "kt",
+            "backend": "theory",
+            "parameters": {"e": 0.9, "phi": 0.1, "T0": 1e-3, "t_end": 2.0},
+        }
+    )
     summary = run_sweep(sweep, tmp_path, progress=False)
     case = next((tmp_path / "cases").iterdir())
     assert read_result(case)["status"] == "done"
@@ -140,26 +165,38 @@ def test_cooling_sweep_writes_series(tmp_path: Path) -> None:
     assert summary.cases_done == 1
 
 
-@pytest.mark.parametrize("text, fragment", [
-    ('scene = "simple-shear"\nmodel = "kt"\nbackend = "theory"\n[parameters]\nfoo = 1', "parameters.foo = 1"),
-    ('scene = "simple-shear"\nmodel = "kt"\n[parameters\n', "valid TOML"),
-    ('scene = "nope"\nmodel = "kt"', "scene = 'nope'"),
-    ('scene = "cooling"\nmodel = ["kt", "xx"]', "model = 'xx'"),
-    ('scene = "cooling"\nmodel = "kt"\nextra = 1', "extra = 1"),
-    ('scene = "simple-shear"\nmodel = "kt"\nbackend = "theory"\n[parameters]\ne = 0.9\n[[points]]\ne = 0.8',
-     "points[0].e = 0.8"),
-    ('scene = "simple-shear"\nmodel = "kt"\nbackend = "theory"\n[[points]]\nphi = 0.3\n[[points]]\nfoo = 2',
-     "points[1].foo = 2"),
-    ('scene = "simple-shear"\nmodel = "kt"\nbackend = "theory"\n[[points]]\nphi = [0.3, 0.4]', "points[0].phi"),
-])
+@pytest.mark.parametrize(
+    "text, fragment",
+    [
+        ('scene = "simple-shear"\nmodel = "kt"\nbackend = "theory"\n[parameters]\nfoo = 1', "parameters.foo = 1"),
+        ('scene = "simple-shear"\nmodel = "kt"\n[parameters\n', "valid TOML"),
+        ('scene = "nope"\nmodel = "kt"', "scene = 'nope'"),
+        ('scene = "cooling"\nmodel = ["kt", "xx"]', "model = 'xx'"),
+        ('scene = "cooling"\nmodel = "kt"\nextra = 1', "extra = 1"),
+        (
+            'scene = "simple-shear"\nmodel = "kt"\nbackend = "theory"\n[parameters]\ne = 0.9\n[[points]]\ne = 0.8',
+            "points[0].e = 0.8",
+        ),
+        (
+            'scene = "simple-shear"\nmodel = "kt"\nbackend = "theory"\n[[points]]\nphi = 0.3\n[[points]]\nfoo = 2',
+            "points[1].foo = 2",
+        ),
+        ('scene = "simple-shear"\nmodel = "kt"\nbackend = "theory"\n[[points]]\nphi = [0.3, 0.4]', "points[0].phi"),
+    ],
+)
 def test_bad_sweep_files_are_refused_by_name(tmp_path: Path, text: str, fragment: str) -> None:
     path = tmp_path / "bad.toml"
     path.write_text(text)
     with pytest.raises(ParameterError) as info:
         load_sweep(path)
     assert fragment in str(info.value)
-    run = subprocess.run([sys.executable, "-m", "pydriver", "sweep", str(path), "--out", str(tmp_path / "o")],
-                         capture_output=True, text=True, cwd=REPO, timeout=120)
+    run = subprocess.run(
+        [sys.executable, "-m", "pydriver", "sweep", str(path), "--out", str(tmp_path / "o")],
+        capture_output=True,
+        text=True,
+        cwd=REPO,
+        timeout=120,
+    )
     assert run.returncode == 2 and len(run.stderr.strip().splitlines()) == 1 and fragment in run.stderr
 
 
@@ -167,8 +204,13 @@ def test_bad_sweep_files_are_refused_by_name(tmp_path: Path, text: str, fragment
 def test_sweep_command_json(tmp_path: Path) -> None:
     path = tmp_path / "s.toml"
     path.write_text(SWEEP)
-    run = subprocess.run([sys.executable, "-m", "pydriver", "sweep", str(path), "--out", str(tmp_path / "o"),
-                          "--json"], capture_output=True, text=True, cwd=REPO, timeout=120)
+    run = subprocess.run(
+        [sys.executable, "-m", "pydriver", "sweep", str(path), "--out", str(tmp_path / "o"), "--json"],
+        capture_output=True,
+        text=True,
+        cwd=REPO,
+        timeout=120,
+    )
     assert run.returncode == 0, run.stderr
     out = json.loads(run.stdout)
     assert (out["cases_total"], out["cases_done"], out["cases_skipped"], out["cases_failed"]) == (12, 12, 0, 0)
@@ -186,11 +228,23 @@ def _solver_built() -> bool:
 def test_openfoam_sweep_equals_theory_sweep(tmp_path: Path) -> None:
     """The same grid on both backends: OpenFOAM's one-cell simple shear against the closures' root."""
     grid = {"e": [0.9], "phi": [0.3, 0.6]}
-    foam = run_sweep(sweep_from_dict({"scene": "simple-shear", "model": ["kt", "mkt"], "parameters": grid}),
-                     tmp_path / "foam", progress=False)
-    theory = run_sweep(sweep_from_dict({"scene": "simple-shear", "model": ["kt", "mkt"], "backend": "theory",
-                                        "parameters": {**grid, "kstar": [1e5]}}), tmp_path / "theory",
-                       progress=False)
+    foam = run_sweep(
+        sweep_from_dict({"scene": "simple-shear", "model": ["kt", "mkt"], "parameters": grid}),
+        tmp_path / "foam",
+        progress=False,
+    )
+    theory = run_sweep(
+        sweep_from_dict(
+            {
+                "scene": "simple-shear",
+                "model": ["kt", "mkt"],
+                "backend": "theory",
+                "parameters": {**grid, "kstar": [1e5]},
+            }
+        ),
+        tmp_path / "theory",
+        progress=False,
+    )
     assert foam.cases_done == theory.cases_done == 4
     by_key = lambda rows: {(r["model"], r["phi"]): r for r in rows}  # noqa: E731
     f, t = by_key(_table(Path(foam.table))), by_key(_table(Path(theory.table)))
@@ -205,8 +259,13 @@ def test_openfoam_sweep_equals_theory_sweep(tmp_path: Path) -> None:
 def test_unwritable_output_folder_is_one_clear_line(tmp_path: Path) -> None:
     path = tmp_path / "s.toml"
     path.write_text(SWEEP)
-    run = subprocess.run([sys.executable, "-m", "pydriver", "sweep", str(path), "--out", "/proc/no/such/folder"],
-                         capture_output=True, text=True, cwd=REPO, timeout=120)
+    run = subprocess.run(
+        [sys.executable, "-m", "pydriver", "sweep", str(path), "--out", "/proc/no/such/folder"],
+        capture_output=True,
+        text=True,
+        cwd=REPO,
+        timeout=120,
+    )
     assert run.returncode == 1 and "Traceback" not in run.stderr
     assert run.stderr.strip().startswith("pydriver: error: cannot write /proc/no")
 
@@ -232,7 +291,12 @@ def test_a_dem_sweep_after_a_dem_case_in_this_process_keeps_its_workers() -> Non
         late = run_sweep(three, out / "three", workers=2, progress=False)
         print(one.cases_done, summary.cases_done, summary.cases_failed, late.cases_done, late.cases_failed)
     """)
-    run = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=300,
-                         cwd=Path(__file__).resolve().parents[2])
+    run = subprocess.run(
+        [sys.executable, "-c", script],
+        capture_output=True,
+        text=True,
+        timeout=300,
+        cwd=Path(__file__).resolve().parents[2],
+    )
     assert run.returncode == 0, run.stderr[-2000:]
     assert run.stdout.split()[-5:] == ["1", "2", "0", "2", "0"], run.stdout

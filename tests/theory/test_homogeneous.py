@@ -12,13 +12,13 @@ from scipy.special import expi
 
 from pydriver.theory import closures
 from pydriver.theory.closures import Granular
-from pydriver.theory.homogeneous import (_mkt_root_bracketed, cooling, haff_temperature, minimum_kstar,
-                                  simple_shear)
+from pydriver.theory.homogeneous import _mkt_root_bracketed, cooling, haff_temperature, minimum_kstar, simple_shear
 from pydriver.theory.validation import ParameterError
 
 
-@pytest.mark.parametrize("phi, e, kt, mkt", [(0.30, 0.9, 1.236, 1.311), (0.49, 0.9, 0.902, 1.104),
-                                             (0.49, 0.95, 1.831, 2.477)])
+@pytest.mark.parametrize(
+    "phi, e, kt, mkt", [(0.30, 0.9, 1.236, 1.311), (0.49, 0.9, 0.902, 1.104), (0.49, 0.95, 1.831, 2.477)]
+)
 def test_simple_shear_reference_values(phi: float, e: float, kt: float, mkt: float) -> None:
     """docs/model.md section 9, from an independent prototype (KT, and MKT at k* = 1e5)."""
     assert simple_shear(phi, e, "kt").T_star == pytest.approx(kt, abs=6e-4)
@@ -88,8 +88,11 @@ def test_dimensional_balance_gives_the_scaled_answer(model: str) -> None:
 
     def net(T: float) -> float:
         heat = float(closures.transport(phi, T, mat).shear_viscosity) * gammadot**2
-        loss = (float(closures.ekt_dissipation(phi, T, mat)) if model == "ekt"
-                else float(closures.dissipation(phi, T, mat, t_c=t_c)))
+        loss = (
+            float(closures.ekt_dissipation(phi, T, mat))
+            if model == "ekt"
+            else float(closures.dissipation(phi, T, mat, t_c=t_c))
+        )
         return heat - loss
 
     T = brentq(net, 1e-8, 1e-3 * (gammadot * mat.d) ** 2 * 1e4, xtol=1e-16, rtol=1e-14)
@@ -122,10 +125,16 @@ def test_stress_ratio_and_scaled_stresses() -> None:
     assert s.tau_star == pytest.approx(5 * math.sqrt(math.pi) / 96 * eta_star * math.sqrt(s.T_star), rel=1e-13)
 
 
-@pytest.mark.parametrize("kwargs, name", [({"phi": 0.7, "e": 0.9}, "phi"), ({"phi": 0.3, "e": 0.0}, "e"),
-                                          ({"phi": 0.3, "e": 0.9, "model": "mkt"}, "kstar"),
-                                          ({"phi": 0.3, "e": 0.9, "model": "xx"}, "model"),
-                                          ({"phi": 0.3, "e": 0.9, "model": "mkt", "kstar": -5}, "kstar")])
+@pytest.mark.parametrize(
+    "kwargs, name",
+    [
+        ({"phi": 0.7, "e": 0.9}, "phi"),
+        ({"phi": 0.3, "e": 0.0}, "e"),
+        ({"phi": 0.3, "e": 0.9, "model": "mkt"}, "kstar"),
+        ({"phi": 0.3, "e": 0.9, "model": "xx"}, "model"),
+        ({"phi": 0.3, "e": 0.9, "model": "mkt", "kstar": -5}, "kstar"),
+    ],
+)
 def test_simple_shear_refuses_bad_input(kwargs: dict, name: str) -> None:
     with pytest.raises(ParameterError, match=rf"^{name} = "):
         simple_shear(**kwargs)

@@ -76,13 +76,16 @@ def test_polydispersity_beyond_one_d_is_reported() -> None:
     assert broad.span == pytest.approx(2 * math.sinh(norm.ppf(0.9) * 0.6), rel=1e-6)
 
 
-@pytest.mark.parametrize("spec, key", [
-    (M.SizeDistribution("lognormal", d50=-1e-3, spread=0.2), "psd_d50"),
-    (M.SizeDistribution("lognormal", d50=1e-3, spread=0.0), "psd_spread"),
-    (M.SizeDistribution("ggs", d50=1e-3, spread=2.0), "psd_spread"),   # number diverges at d -> 0
-    (M.SizeDistribution("weibull", d50=1e-3, spread=2.0), "psd"),
-    (M.SizeDistribution("table", table="/no/such.csv"), "psd_table"),
-])
+@pytest.mark.parametrize(
+    "spec, key",
+    [
+        (M.SizeDistribution("lognormal", d50=-1e-3, spread=0.2), "psd_d50"),
+        (M.SizeDistribution("lognormal", d50=1e-3, spread=0.0), "psd_spread"),
+        (M.SizeDistribution("ggs", d50=1e-3, spread=2.0), "psd_spread"),  # number diverges at d -> 0
+        (M.SizeDistribution("weibull", d50=1e-3, spread=2.0), "psd"),
+        (M.SizeDistribution("table", table="/no/such.csv"), "psd_table"),
+    ],
+)
 def test_bad_distribution_is_one_line_naming_the_key(spec: M.SizeDistribution, key: str) -> None:
     with pytest.raises(ParameterError) as info:
         M.sample_diameters(spec, 100, np.random.default_rng(1))

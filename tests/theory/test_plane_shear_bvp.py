@@ -13,7 +13,7 @@ from pydriver.theory.plane_shear_bvp import PlaneShearCase, critical_phi, solve
 from pydriver.theory.validation import ParameterError
 
 MAT = Granular(d=0.008, rho=2700.0, e=0.9)
-DENSE = PlaneShearCase(mat=MAT, phi_mean=0.456, specularity=0.1)   # paper Table II, 7500 particles
+DENSE = PlaneShearCase(mat=MAT, phi_mean=0.456, specularity=0.1)  # paper Table II, 7500 particles
 
 
 @pytest.fixture(scope="module")
@@ -31,7 +31,9 @@ def uniform_exact(phi, psi, mat, H=0.2, U=0.2):
     """
     c = dimensionless(phi, mat.e, mat.g0_form, mat.mu_form)
     eta_per_sqrtT = 5 * math.sqrt(math.pi) / 96 * mat.rho * mat.d * float(c.eta_star)
-    F_per_sqrtT = math.pi * math.sqrt(3) / (6 * 0.636) * psi * mat.rho * phi * float(walls.wall_contact_factor(phi, mat))
+    F_per_sqrtT = (
+        math.pi * math.sqrt(3) / (6 * 0.636) * psi * mat.rho * phi * float(walls.wall_contact_factor(phi, mat))
+    )
     lam = eta_per_sqrtT / F_per_sqrtT
     gd = U / (H + 2 * lam)
     T = 5 * math.sqrt(math.pi) / 96 * float(c.eta_star) * (gd * mat.d) ** 2 / float(c.zeta_star)
@@ -77,7 +79,7 @@ def test_elastic_interior_energy_balance():
     s = prev
     assert float(np.max(dissipation(s.phi, s.T, case.mat))) == 0.0
     assert s.S * case.U == pytest.approx(wall_D(s, 0) + wall_D(s, -1), rel=1e-8)
-    assert np.argmax(s.T) == s.T.size // 2   # heated in the bulk, cooled at the walls: hottest at mid-height
+    assert np.argmax(s.T) == s.T.size // 2  # heated in the bulk, cooled at the walls: hottest at mid-height
 
 
 @pytest.mark.parametrize("wall_form", walls.WALL_FORMS)
@@ -133,13 +135,15 @@ def test_grid_and_tolerance_independence(dense_kt):
 def test_kt_vs_mkt_dense_core(dense_kt, capsys):
     mkt = solve(dataclasses.replace(DENSE, model="mkt", t_c=5e-3)).raise_if_failed()
     with capsys.disabled():
-        print(f"\n  e=0.9 phi_mean=0.456 Psi=0.1 mfix walls: KT phi_core={dense_kt.phi_core:.4f} "
-              f"T_core={dense_kt.T_core:.3e} slip={dense_kt.slip_velocity:.4f}; MKT(t_c=5ms) "
-              f"phi_core={mkt.phi_core:.4f} T_core={mkt.T_core:.3e} slip={mkt.slip_velocity:.4f}")
-    assert dense_kt.phi_core > 0.55            # the paper's dense core (~0.57)
-    assert mkt.T_core > dense_kt.T_core        # MKT core hotter than KT
+        print(
+            f"\n  e=0.9 phi_mean=0.456 Psi=0.1 mfix walls: KT phi_core={dense_kt.phi_core:.4f} "
+            f"T_core={dense_kt.T_core:.3e} slip={dense_kt.slip_velocity:.4f}; MKT(t_c=5ms) "
+            f"phi_core={mkt.phi_core:.4f} T_core={mkt.T_core:.3e} slip={mkt.slip_velocity:.4f}"
+        )
+    assert dense_kt.phi_core > 0.55  # the paper's dense core (~0.57)
+    assert mkt.T_core > dense_kt.T_core  # MKT core hotter than KT
     assert mkt.phi_core < dense_kt.phi_core
-    assert np.max(dense_kt.phi) == pytest.approx(dense_kt.phi_core)   # densest at mid-height
+    assert np.max(dense_kt.phi) == pytest.approx(dense_kt.phi_core)  # densest at mid-height
 
 
 def test_mfix_mu_form_ill_posed_near_packing():

@@ -25,9 +25,13 @@ from pydriver.theory import scene as sc
 from pydriver.theory.validation import PHI_MAX, ParameterError
 
 REPO = Path(__file__).resolve().parents[2]
-FUZZ = settings(max_examples=int(os.environ.get("FUZZ_EXAMPLES", "150")), deadline=None,
-                derandomize=not os.environ.get("FUZZ_RANDOM"), database=None,
-                suppress_health_check=[HealthCheck.too_slow])
+FUZZ = settings(
+    max_examples=int(os.environ.get("FUZZ_EXAMPLES", "150")),
+    deadline=None,
+    derandomize=not os.environ.get("FUZZ_RANDOM"),
+    database=None,
+    suppress_health_check=[HealthCheck.too_slow],
+)
 
 SCENE_CLASSES = list(sc.SCENES.values())
 OTHER_CLASSES = [sc.ContinuumModel, sc.FoamNumerics, sc.DemNumerics]
@@ -87,11 +91,27 @@ def test_scenes_have_material_contact_geometry_driving(name: str) -> None:
     assert {"material", "contact", "geometry", "initial"} <= groups
     assert ("driving" in groups) == (name != "cooling")  # cooling is not driven
     keys = set(sc.specs(sc.SCENES[name]))
-    assert {"e", "d", "rho", "psd", "psd_d50", "psd_spread", "psd_table", "polydispersity", "kstar", "kn", "tc",
-            "mu", "kt_ratio", "T0"} <= keys
-    extra = {"simple-shear": {"phi", "particles", "gammadot"},
-             "plane-shear": {"U", "H", "L", "W", "particles", "phi_mean", "wall_count", "wall_lattice"},
-             "cooling": {"phi", "particles", "tc_tE0"}}[name]
+    assert {
+        "e",
+        "d",
+        "rho",
+        "psd",
+        "psd_d50",
+        "psd_spread",
+        "psd_table",
+        "polydispersity",
+        "kstar",
+        "kn",
+        "tc",
+        "mu",
+        "kt_ratio",
+        "T0",
+    } <= keys
+    extra = {
+        "simple-shear": {"phi", "particles", "gammadot"},
+        "plane-shear": {"U", "H", "L", "W", "particles", "phi_mean", "wall_count", "wall_lattice"},
+        "cooling": {"phi", "particles", "tc_tE0"},
+    }[name]
     assert extra <= keys
     numerics = set(sc.specs(sc.DemNumerics)) | set(sc.specs(sc.FoamNumerics)) | set(sc.specs(sc.ContinuumModel))
     assert not keys & numerics, keys & numerics  # the numerics and the model options are not scene fields
@@ -140,16 +160,22 @@ def test_scene_by_name_and_unknown_keys() -> None:
 def _bad_values(spec: sc.Spec) -> list[object]:
     out: list[object] = [math.nan, math.inf, -math.inf]
     if spec.low is not None:
-        below = spec.low if spec.low_open else (spec.low - 1 if spec.kind is int else
-                                                 float(np.nextafter(spec.low, -math.inf)))
+        below = (
+            spec.low
+            if spec.low_open
+            else (spec.low - 1 if spec.kind is int else float(np.nextafter(spec.low, -math.inf)))
+        )
         out.append(int(below) if spec.kind is int else below)
         out.append(-1e300)
     if spec.high is not None:
-        above = spec.high if spec.high_open else (spec.high + 1 if spec.kind is int else
-                                                   float(np.nextafter(spec.high, math.inf)))
+        above = (
+            spec.high
+            if spec.high_open
+            else (spec.high + 1 if spec.kind is int else float(np.nextafter(spec.high, math.inf)))
+        )
         out.append(int(above) if spec.kind is int else above)
     if spec.kind is int:
-        out += [2.5, 10 ** 400]
+        out += [2.5, 10**400]
     out += ["0.5", True, [0.5]]
     return out
 
@@ -193,11 +219,16 @@ def test_parse_text() -> None:
     assert sc.SimpleShearScene.parse("e", "0.7") == 0.7
     assert sc.SimpleShearScene.parse("particles", "300") == 300
     assert sc.SimpleShearScene.parse("particles", "3e2") == 300
-    assert sc.DemNumerics.parse("seed", str(2 ** 63 - 1)) == 2 ** 63 - 1
-    assert sc.DemNumerics.parse("seed", "1e18") == 10 ** 18
+    assert sc.DemNumerics.parse("seed", str(2**63 - 1)) == 2**63 - 1
+    assert sc.DemNumerics.parse("seed", "1e18") == 10**18
     assert sc.PlaneShearScene.parse("wall_lattice", "square") == "square"
-    for key, text in (("e", "abc"), ("particles", "2.5"), ("particles", "1e999"), ("cells", "40"),
-                      ("particles", "")):  # no value of the field's kind (cells: no field of the scene)
+    for key, text in (
+        ("e", "abc"),
+        ("particles", "2.5"),
+        ("particles", "1e999"),
+        ("cells", "40"),
+        ("particles", ""),
+    ):  # no value of the field's kind (cells: no field of the scene)
         with pytest.raises(ParameterError) as exc:
             sc.PlaneShearScene.parse(key, text)
         assert_refused(exc, key)
@@ -211,9 +242,15 @@ def _fuzz_keys(cls) -> list[str]:
     return [n for n in sc.specs(cls) if n != "psd"]  # psd alone needs its d50/spread: tested below
 
 
-ANY_VALUE = st.one_of(st.floats(allow_nan=True, allow_infinity=True), st.integers(min_value=-10 ** 30,
-                      max_value=10 ** 30), st.integers().map(lambda i: i * 10 ** 300), st.text(max_size=8),
-                      st.booleans(), st.none(), st.sampled_from(["staggered", "random", "lognormal", "ggs", "mkt"]))
+ANY_VALUE = st.one_of(
+    st.floats(allow_nan=True, allow_infinity=True),
+    st.integers(min_value=-(10**30), max_value=10**30),
+    st.integers().map(lambda i: i * 10**300),
+    st.text(max_size=8),
+    st.booleans(),
+    st.none(),
+    st.sampled_from(["staggered", "random", "lognormal", "ggs", "mkt"]),
+)
 
 
 @pytest.mark.filterwarnings("error::RuntimeWarning")  # no overflow left to a later use of a valid scene
@@ -248,10 +285,18 @@ def _inside(spec: sc.Spec):
     low = -1e300 if spec.low is None else spec.low
     high = 1e300 if spec.high is None else spec.high
     if spec.kind is int:
-        return st.integers(min_value=int(low) + (1 if spec.low_open else 0),
-                           max_value=int(min(high, 10 ** 18)) - (1 if spec.high_open else 0))
-    return st.floats(min_value=low, max_value=high, exclude_min=spec.low_open, exclude_max=spec.high_open,
-                     allow_nan=False, allow_infinity=False)
+        return st.integers(
+            min_value=int(low) + (1 if spec.low_open else 0),
+            max_value=int(min(high, 10**18)) - (1 if spec.high_open else 0),
+        )
+    return st.floats(
+        min_value=low,
+        max_value=high,
+        exclude_min=spec.low_open,
+        exclude_max=spec.high_open,
+        allow_nan=False,
+        allow_infinity=False,
+    )
 
 
 # ------------------------------------------------------------------ cross-field rules
@@ -290,7 +335,7 @@ def test_particles_or_phi_mean() -> None:
         p.with_(wall_count=7500 - sc.MIN_FREE_PARTICLES + 1)
     assert_refused(exc, "wall_count")
     with pytest.raises(ParameterError) as exc:
-        p.with_(particles=10 ** 6)  # phi_mean above packing
+        p.with_(particles=10**6)  # phi_mean above packing
     assert_refused(exc, "particles")
     with pytest.raises(ParameterError) as exc:
         p.with_(H=0.01)  # the same count in a thin gap: above packing, the changed key is named
@@ -306,16 +351,19 @@ def test_particles_or_phi_mean() -> None:
     assert_refused(exc, "d")
 
 
-@pytest.mark.parametrize("cls,changes,names", [
-    (sc.SimpleShearScene, {"d": 1e102}, "d"),
-    (sc.SimpleShearScene, {"d": 1e-120}, "d"),
-    (sc.SimpleShearScene, {"d": 1e5, "rho": 1e300}, "d, rho"),
-    (sc.SimpleShearScene, {"gammadot": 1e-300}, "gammadot"),
-    (sc.PlaneShearScene, {"U": 1e-300}, "U"),
-    (sc.CoolingScene, {"T0": 1e300, "phi": 0.6, "d": 1e-300}, "d"),
-    (sc.CoolingScene, {"tc": 1e160}, "tc"),  # k_n subnormal: its dashpot would overflow to 0 (found by the fuzz)
-    (sc.PlaneShearScene, {"tc": 1e160}, "tc"),
-])
+@pytest.mark.parametrize(
+    "cls,changes,names",
+    [
+        (sc.SimpleShearScene, {"d": 1e102}, "d"),
+        (sc.SimpleShearScene, {"d": 1e-120}, "d"),
+        (sc.SimpleShearScene, {"d": 1e5, "rho": 1e300}, "d, rho"),
+        (sc.SimpleShearScene, {"gammadot": 1e-300}, "gammadot"),
+        (sc.PlaneShearScene, {"U": 1e-300}, "U"),
+        (sc.CoolingScene, {"T0": 1e300, "phi": 0.6, "d": 1e-300}, "d"),
+        (sc.CoolingScene, {"tc": 1e160}, "tc"),  # k_n subnormal: its dashpot would overflow to 0 (found by the fuzz)
+        (sc.PlaneShearScene, {"tc": 1e160}, "tc"),
+    ],
+)
 def test_overflowing_derived_quantities_refused_by_name(cls, changes, names) -> None:
     with pytest.raises(ParameterError) as exc:
         cls(**changes)
@@ -332,7 +380,7 @@ def test_size_distribution_sets_d_to_the_sauter_mean(tmp_path: Path) -> None:
     assert s.d == pytest.approx(sauter_mean(SizeDistribution("lognormal", 0.008, 0.2)), rel=1e-12)
     assert s.d != 0.008
     assert sc.SimpleShearScene.from_dict(s.to_dict()) == s  # d as stored is accepted back
-    assert s.mass == pytest.approx(2700.0 * math.pi * s.d ** 3 / 6.0, rel=1e-14)
+    assert s.mass == pytest.approx(2700.0 * math.pi * s.d**3 / 6.0, rel=1e-14)
     for changes, key in (({"d": 0.008}, "d"), ({"polydispersity": 0.1}, "polydispersity"), ({}, "psd_d50")):
         base = {"psd": "lognormal", "psd_d50": 0.008, "psd_spread": 0.2, **changes}
         if key == "psd_d50":
@@ -356,35 +404,42 @@ def test_size_distribution_sets_d_to_the_sauter_mean(tmp_path: Path) -> None:
 
 # ------------------------------------------------------------------ derived quantities, independent formulas
 def _t_dem(kn: float, e: float, m: float) -> float:
-    return math.sqrt((math.pi ** 2 + math.log(e) ** 2) * (m / 2.0) / kn)
+    return math.sqrt((math.pi**2 + math.log(e) ** 2) * (m / 2.0) / kn)
 
 
 def _g0_cs(phi: float) -> float:  # Carnahan-Starling (below phi = 0.49 Torquato is this)
     return (2.0 - phi) / (2.0 * (1.0 - phi) ** 3)
 
 
-@pytest.mark.parametrize("given", [{}, {"e": 0.7, "d": 0.002, "rho": 1000.0, "gammadot": 3.0, "kstar": 5e4},
-                                   {"kn": 80.0, "phi": 0.3, "particles": 500}, {"tc": 1e-3, "e": 1.0}])
+@pytest.mark.parametrize(
+    "given",
+    [
+        {},
+        {"e": 0.7, "d": 0.002, "rho": 1000.0, "gammadot": 3.0, "kstar": 5e4},
+        {"kn": 80.0, "phi": 0.3, "particles": 500},
+        {"tc": 1e-3, "e": 1.0},
+    ],
+)
 def test_simple_shear_derived(given) -> None:
     s = sc.SimpleShearScene(**given)
-    m = s.rho * math.pi * s.d ** 3 / 6.0
+    m = s.rho * math.pi * s.d**3 / 6.0
     assert s.mass == pytest.approx(m, rel=1e-14)
     assert s.m_eff == pytest.approx(m / 2.0, rel=1e-14)
     if "kn" in given:
         kn = given["kn"]
     elif "tc" in given:
-        kn = (math.pi ** 2 + math.log(s.e) ** 2) * (m / 2.0) / given["tc"] ** 2
+        kn = (math.pi**2 + math.log(s.e) ** 2) * (m / 2.0) / given["tc"] ** 2
         assert s.t_dem == given["tc"]
     else:
-        kn = s.kstar * s.rho * s.d ** 3 * s.gammadot ** 2
+        kn = s.kstar * s.rho * s.d**3 * s.gammadot**2
     assert s.kn_value == pytest.approx(kn, rel=1e-12)
     assert s.t_dem == pytest.approx(_t_dem(kn, s.e, m), rel=1e-12)
-    assert s.kstar_value == pytest.approx(kn / (s.rho * s.d ** 3 * s.gammadot ** 2), rel=1e-12)
+    assert s.kstar_value == pytest.approx(kn / (s.rho * s.d**3 * s.gammadot**2), rel=1e-12)
     assert s.tau == pytest.approx(s.gammadot * _t_dem(kn, s.e, m), rel=1e-12)
     assert s.damping == pytest.approx(-2.0 * math.log(s.e) / _t_dem(kn, s.e, m), abs=1e-300)
     assert math.copysign(1.0, s.damping) == 1.0  # e = 1: +0
     assert s.kt_value == pytest.approx(s.kt_ratio * kn, rel=1e-12)
-    assert s.box_side ** 3 * s.phi == pytest.approx(s.particles * math.pi * s.d ** 3 / 6.0, rel=1e-12)
+    assert s.box_side**3 * s.phi == pytest.approx(s.particles * math.pi * s.d**3 / 6.0, rel=1e-12)
     assert s.T0_star == pytest.approx(s.T0 / (s.gammadot * s.d) ** 2, rel=1e-14)
 
 
@@ -392,8 +447,7 @@ def test_simple_shear_tau_from_kstar_is_the_theorys() -> None:
     """gammadot t_DEM depends on k* and e only (docs/model.md section 3.3): sqrt((pi^2 + ln^2 e)(pi/12)/k*)."""
     for d, rho, g in ((0.008, 2700.0, 1.0), (1.0, 1.0, 1.0), (3e-4, 8000.0, 40.0)):
         s = sc.SimpleShearScene(d=d, rho=rho, gammadot=g, kstar=1e5, e=0.9)
-        assert s.tau == pytest.approx(math.sqrt((math.pi ** 2 + math.log(0.9) ** 2) * (math.pi / 12.0) / 1e5),
-                                      rel=1e-12)
+        assert s.tau == pytest.approx(math.sqrt((math.pi**2 + math.log(0.9) ** 2) * (math.pi / 12.0) / 1e5), rel=1e-12)
 
 
 def test_plane_shear_derived() -> None:
@@ -401,25 +455,25 @@ def test_plane_shear_derived() -> None:
     assert p.gammadot == p.U / p.H == 1.0
     n_free = 7500 - 695
     assert p.n_free == n_free
-    assert p.mean_phi == pytest.approx(n_free * math.pi * 0.008 ** 3 / 6.0 / (0.2 * 0.2 * 0.1), rel=1e-14)
+    assert p.mean_phi == pytest.approx(n_free * math.pi * 0.008**3 / 6.0 / (0.2 * 0.2 * 0.1), rel=1e-14)
     assert p.mean_phi == pytest.approx(0.456, abs=5e-4)  # the paper's Table II phi_mean 0.46
-    assert p.kn_value == pytest.approx(2e5 * 2700.0 * 0.008 ** 3 * (0.2 / 0.2) ** 2, rel=1e-14)
+    assert p.kn_value == pytest.approx(2e5 * 2700.0 * 0.008**3 * (0.2 / 0.2) ** 2, rel=1e-14)
     assert p.kstar_value == 2e5
     # phi_mean -> particles -> phi_mean (to one particle)
     q = p.with_(phi_mean=0.35)
-    volume_each = math.pi * 0.008 ** 3 / 6.0
+    volume_each = math.pi * 0.008**3 / 6.0
     assert q.n_particles == 695 + round(0.35 * 0.2 * 0.2 * 0.1 / volume_each)
     back = p.with_(particles=q.n_particles)
     assert abs(back.mean_phi - 0.35) <= volume_each / (0.2 * 0.2 * 0.1)
     fast = p.with_(U=2.0)
     assert fast.gammadot == 10.0
-    assert fast.kn_value == pytest.approx(2e5 * 2700.0 * 0.008 ** 3 * 100.0, rel=1e-14)
+    assert fast.kn_value == pytest.approx(2e5 * 2700.0 * 0.008**3 * 100.0, rel=1e-14)
 
 
 @pytest.mark.parametrize("given", [{}, {"phi": 0.3, "T0": 1.0, "tc_tE0": 0.05}, {"kn": 1e3}, {"tc": 0.002}])
 def test_cooling_derived(given) -> None:
     c = sc.CoolingScene(**given)
-    m = c.rho * math.pi * c.d ** 3 / 6.0
+    m = c.rho * math.pi * c.d**3 / 6.0
     t_e0 = 1.0 / ((12.0 / c.d) * c.phi * _g0_cs(c.phi) * math.sqrt(c.T0 / math.pi))  # eq. 9 at T0
     assert c.t_E0 == pytest.approx(t_e0, rel=1e-13)
     if "kn" in given:
@@ -430,9 +484,9 @@ def test_cooling_derived(given) -> None:
         t = given.get("tc_tE0", 0.01) * t_e0
     assert c.t_dem == pytest.approx(t, rel=1e-12)
     assert c.tc_tE0_value == pytest.approx(t / t_e0, rel=1e-12)
-    assert c.kn_value == pytest.approx((math.pi ** 2 + math.log(c.e) ** 2) * (m / 2.0) / t ** 2, rel=1e-12)
+    assert c.kn_value == pytest.approx((math.pi**2 + math.log(c.e) ** 2) * (m / 2.0) / t**2, rel=1e-12)
     assert c.kstar_value is None and c.tau is None and c.shear_rate is None
-    assert c.box_side ** 3 * c.phi == pytest.approx(c.particles * math.pi * c.d ** 3 / 6.0, rel=1e-12)
+    assert c.box_side**3 * c.phi == pytest.approx(c.particles * math.pi * c.d**3 / 6.0, rel=1e-12)
 
 
 # ------------------------------------------------------------------ identity
@@ -472,11 +526,13 @@ def test_identity_sensitive_to_every_field(cls, tmp_path: Path) -> None:
             changed = base.with_(**{name: _another(spec, getattr(base, name))})
         assert changed.identity() not in seen, name
         seen.add(changed.identity())
-    for psd in (base.with_(psd="lognormal", psd_d50=0.008, psd_spread=0.2),
-                base.with_(psd="lognormal", psd_d50=0.008, psd_spread=0.25),
-                base.with_(psd="lognormal", psd_d50=0.009, psd_spread=0.2),
-                base.with_(psd="ggs", psd_d50=0.008, psd_spread=4.0),
-                base.with_(psd="table", psd_table=str(table))):
+    for psd in (
+        base.with_(psd="lognormal", psd_d50=0.008, psd_spread=0.2),
+        base.with_(psd="lognormal", psd_d50=0.008, psd_spread=0.25),
+        base.with_(psd="lognormal", psd_d50=0.009, psd_spread=0.2),
+        base.with_(psd="ggs", psd_d50=0.008, psd_spread=4.0),
+        base.with_(psd="table", psd_table=str(table)),
+    ):
         assert psd.identity() not in seen
         seen.add(psd.identity())
     assert cls.__name__ and len(base.identity()) == sc.ID_LENGTH
@@ -507,12 +563,20 @@ def test_identity_stable_across_runs_and_order() -> None:
     assert sc.PlaneShearScene(e=0.95, particles=5913.0).identity() == s.identity()  # 5913.0 is 5913
     assert sc.SimpleShearScene(gammadot=1).identity() == sc.SimpleShearScene().identity()  # 1 is 1.0
     assert sc.SimpleShearScene(mu=-0.0).identity() == sc.SimpleShearScene().identity()
-    code = ("from pydriver.theory import scene as sc; s = sc.PlaneShearScene(e=0.95, particles=5913); "
-            "print(s.identity(), s.identity((sc.ContinuumModel(), sc.FoamNumerics())))")
+    code = (
+        "from pydriver.theory import scene as sc; s = sc.PlaneShearScene(e=0.95, particles=5913); "
+        "print(s.identity(), s.identity((sc.ContinuumModel(), sc.FoamNumerics())))"
+    )
     got = set()
     for seed in ("1", "2"):
-        run = subprocess.run([sys.executable, "-c", code], cwd=REPO, capture_output=True, text=True, timeout=120,
-                             env={**os.environ, "PYTHONHASHSEED": seed})
+        run = subprocess.run(
+            [sys.executable, "-c", code],
+            cwd=REPO,
+            capture_output=True,
+            text=True,
+            timeout=120,
+            env={**os.environ, "PYTHONHASHSEED": seed},
+        )
         assert run.returncode == 0, run.stderr[-2000:]
         got.add(run.stdout.strip())
     assert got == {f"{s.identity()} {s.identity((sc.ContinuumModel(), sc.FoamNumerics()))}"}
@@ -520,29 +584,42 @@ def test_identity_stable_across_runs_and_order() -> None:
 
 # ------------------------------------------------------------------ the numerics and the model options
 def test_numerics_and_model_defaults_are_todays() -> None:
-    from pydriver.foam import scenes as foam_scenes
-
     import dem.scenes as dem_scenes
+    from pydriver.foam import scenes as foam_scenes
 
     m = sc.ContinuumModel()
     # pydriver.foam.scenes' defaults before the scene model became their source (git 1a77068)
-    defaults = {"g0_form": "torquato", "mu_form": "gd99", "k_form": "exponential", "ekt_form": "sedfoam",
-                "specularity": 0.1, "wall_form": "mfix", "flux_form": "conductive", "cells": 40, "tolerance": 1e-8,
-                "processes": 1, "coarse_start": "auto"}
+    defaults = {
+        "g0_form": "torquato",
+        "mu_form": "gd99",
+        "k_form": "exponential",
+        "ekt_form": "sedfoam",
+        "specularity": 0.1,
+        "wall_form": "mfix",
+        "flux_form": "conductive",
+        "cells": 40,
+        "tolerance": 1e-8,
+        "processes": 1,
+        "coarse_start": "auto",
+    }
     for key in ("g0_form", "mu_form", "k_form", "ekt_form", "specularity", "wall_form", "flux_form"):
         assert getattr(m, key) == defaults[key], key
     assert m.e_wall is None  # the particles' e, as resolve sets it
     assert foam_scenes.resolve("plane-shear", "kt", {"e": 0.8})["e_wall"] == 0.8
     f = sc.FoamNumerics()
-    assert (f.cells, f.tolerance, f.processes, f.coarse_start) == (defaults["cells"], defaults["tolerance"],
-                                                                   defaults["processes"], defaults["coarse_start"])
+    assert (f.cells, f.tolerance, f.processes, f.coarse_start) == (
+        defaults["cells"],
+        defaults["tolerance"],
+        defaults["processes"],
+        defaults["coarse_start"],
+    )
     assert f.steps == 4000  # foam's cooling steps
     for key in ("cells", "deltaT", "tolerance", "processes", "end_time", "max_wall_s", "coarse_start", "steps"):
         assert key in foam_scenes.keys("plane-shear") or key in foam_scenes.keys("cooling"), key
     dem_fields = {}
     for cls in (dem_scenes.SimpleShear, dem_scenes.PlaneShear, dem_scenes.Cooling):
         dem_fields.update({(cls.scene, k): v for k, v in cls().to_dict().items()})
-    for name, spec in sc.specs(sc.DemNumerics).items():
+    for name in sc.specs(sc.DemNumerics):
         if name == "processes":
             continue  # LAMMPS's ranks, a command-line setting of the DEM today
         for scene_name in sc.SCENES:
@@ -564,8 +641,16 @@ def dem_inputs(s: sc._Scene) -> dict:
     if isinstance(s, sc.SimpleShearScene):
         out.update(phi=s.phi, particles=s.particles, gammadot=s.gammadot, T0=s.T0_star)  # T0 in (gammadot d)^2
     elif isinstance(s, sc.PlaneShearScene):
-        out.update(U=s.U, H=s.H, L=s.L, W=s.W, particles=s.n_particles, wall_count=s.wall_count,
-                   wall_lattice=s.wall_lattice, T0=s.T0)
+        out.update(
+            U=s.U,
+            H=s.H,
+            L=s.L,
+            W=s.W,
+            particles=s.n_particles,
+            wall_count=s.wall_count,
+            wall_lattice=s.wall_lattice,
+            T0=s.T0,
+        )
     else:
         out.update(phi=s.phi, particles=s.particles, T0=s.T0)
     return out
@@ -626,7 +711,7 @@ def test_the_physical_state_the_engines_disagreed_on() -> None:
     from pydriver.foam import scenes as foam_scenes
 
     s = sc.SimpleShearScene()
-    foam = {"phi": 0.49, "d": 0.008, "kstar": 1e5}   # before the scene model (git 1a77068)
+    foam = {"phi": 0.49, "d": 0.008, "kstar": 1e5}  # before the scene model (git 1a77068)
     dem_then = {"phi": 0.3, "d": 1.0, "kstar": 2e5}  # before the scene model (git 4bb8e05)
     dem = dem_scenes.SimpleShear()
     assert (foam["phi"], dem_then["phi"], dem.phi, s.phi) == (0.49, 0.3, 0.5, 0.5)
@@ -646,8 +731,13 @@ def test_foams_builder_of_built_objects_is_resolves() -> None:
     from pydriver.foam import scenes as foam_scenes
     from pydriver.study.backends import OpenFoamBackend
 
-    for name, sets in [("simple-shear", {"e": 0.8}), ("simple-shear", {"T0": 1e-4}), ("cooling", {}),
-                        ("plane-shear", {"e": 0.7, "cells": 40}), ("plane-shear", {"T0": 2e-4})]:
+    for name, sets in [
+        ("simple-shear", {"e": 0.8}),
+        ("simple-shear", {"T0": 1e-4}),
+        ("cooling", {}),
+        ("plane-shear", {"e": 0.7, "cells": 40}),
+        ("plane-shear", {"T0": 2e-4}),
+    ]:
         objects = foam_scenes.scene_objects(name, "mkt", sets)
         assert foam_scenes.resolve_objects(*objects, sets) == foam_scenes.resolve(name, "mkt", sets)
         assert OpenFoamBackend().build(name, "mkt", dict(sets)).run_input == foam_scenes.resolve(name, "mkt", sets)
@@ -694,11 +784,11 @@ def test_each_engines_start_is_said_and_is_what_it_does(name: str, dem_build) ->
     system = dem_build.systems[0]
     free = system.free != 0
     m, v = system.mass[free], system.vel[free]
-    T = float((m[:, None] * v ** 2).sum() / (3.0 * m.sum()))
+    T = float((m[:, None] * v**2).sum() / (3.0 * m.sum()))
     if name == "simple-shear":  # about the linear profile: the fluctuation is T0
         y = np.asarray(system.pos)[:, 1]
         v = v - np.column_stack([s.gammadot * (y - b.system.geo.yc), 0 * y, 0 * y])
-        T = float((m[:, None] * v ** 2).sum() / (3.0 * m.sum()))
+        T = float((m[:, None] * v**2).sum() / (3.0 * m.sum()))
     assert T == pytest.approx(s.T0, rel=1e-9)
 
 

@@ -117,7 +117,8 @@ def test_dissipation_units_and_form() -> None:
     tr = closures.transport(phi, T, mat)
     m = 2700 * math.pi * 0.008**3 / 6
     assert float(tr.shear_viscosity) == pytest.approx(
-        5 * m / (16 * 0.008**2) * math.sqrt(T / math.pi) * float(dimensionless(phi, 0.9).eta_star), rel=1e-13)
+        5 * m / (16 * 0.008**2) * math.sqrt(T / math.pi) * float(dimensionless(phi, 0.9).eta_star), rel=1e-13
+    )
     assert float(tr.pressure) == pytest.approx(2700 * phi * T * (1 + 2 * 1.9 * phi * float(g0(phi))), rel=1e-13)
 
 
@@ -129,11 +130,18 @@ def test_vectorised_equals_scalar() -> None:
     vec = closures.transport(phis, Ts, mat)
     for i, (p, T) in enumerate(zip(phis, Ts)):
         one = closures.transport(float(p), float(T), mat)
-        for field in ("pressure", "shear_viscosity", "bulk_viscosity", "conductivity", "phi_conductivity",
-                      "dissipation_kt"):
+        for field in (
+            "pressure",
+            "shear_viscosity",
+            "bulk_viscosity",
+            "conductivity",
+            "phi_conductivity",
+            "dissipation_kt",
+        ):
             assert getattr(vec, field)[i] == pytest.approx(float(getattr(one, field)), rel=1e-15)
     assert closures.dissipation(phis, Ts, mat, t_c=1e-4) == pytest.approx(
-        [float(closures.dissipation(float(p), float(T), mat, t_c=1e-4)) for p, T in zip(phis, Ts)], rel=1e-15)
+        [float(closures.dissipation(float(p), float(T), mat, t_c=1e-4)) for p, T in zip(phis, Ts)], rel=1e-15
+    )
 
 
 def test_ekt_reduces_to_kt_without_c_star_when_length_is_d() -> None:
@@ -154,13 +162,22 @@ def test_lsd_contact_time_single_source() -> None:
     mat = Granular(d=0.008, rho=2700.0, e=0.9)
     k_n = 1e4
     m_eff = mat.mass / 2
-    expected = math.pi / math.sqrt(2 * k_n / mat.mass - (-2 * math.log(0.9) / math.sqrt(
-        (math.pi**2 + math.log(0.9) ** 2) * m_eff / k_n)) ** 2 / 4)
+    expected = math.pi / math.sqrt(
+        2 * k_n / mat.mass - (-2 * math.log(0.9) / math.sqrt((math.pi**2 + math.log(0.9) ** 2) * m_eff / k_n)) ** 2 / 4
+    )
     assert float(closures.lsd_contact_time(k_n, 0.9, mat)) == pytest.approx(expected, rel=1e-12)
 
 
-@pytest.mark.parametrize("kwargs, name", [({"d": -1.0}, "d"), ({"rho": 0.0}, "rho"), ({"e": 1.2}, "e"),
-                                          ({"g0_form": "foo"}, "g0_form"), ({"mu_form": "x"}, "mu_form")])
+@pytest.mark.parametrize(
+    "kwargs, name",
+    [
+        ({"d": -1.0}, "d"),
+        ({"rho": 0.0}, "rho"),
+        ({"e": 1.2}, "e"),
+        ({"g0_form": "foo"}, "g0_form"),
+        ({"mu_form": "x"}, "mu_form"),
+    ],
+)
 def test_granular_refuses_bad_parameters(kwargs: dict, name: str) -> None:
     with pytest.raises(ParameterError, match=rf"^{name} = "):
         Granular(**kwargs)

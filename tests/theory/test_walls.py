@@ -17,9 +17,11 @@ PHI_C = 0.636
 
 def eq24_literal(phi, T, e_w, d, rho):
     """Paper eq. 24 typed as printed."""
-    return ((1.0 / 4.0) * math.pi * rho * d**3 * T * (1 - e_w**2)) \
-        * (np.sqrt(3 * T) / (d * ((PHI_C / phi) ** (1.0 / 3.0) - 1))) \
+    return (
+        ((1.0 / 4.0) * math.pi * rho * d**3 * T * (1 - e_w**2))
+        * (np.sqrt(3 * T) / (d * ((PHI_C / phi) ** (1.0 / 3.0) - 1)))
         * (1.0 / (d**2 * (PHI_C / phi) ** (2.0 / 3.0)))
+    )
 
 
 def test_paper_dissipation_is_eq24_at_random_points():
@@ -47,11 +49,14 @@ def test_paper_momentum_term_is_eq22():
 def test_mfix_form_uses_g0():
     phi = np.linspace(0.05, 0.6, 12)
     T = 1e-4
-    ratio_F = walls.friction_coefficient(phi, T, MAT, 0.2, "mfix") / walls.friction_coefficient(phi, T, MAT, 0.2, "paper")
+    ratio_F = walls.friction_coefficient(phi, T, MAT, 0.2, "mfix") / walls.friction_coefficient(
+        phi, T, MAT, 0.2, "paper"
+    )
     np.testing.assert_allclose(ratio_F, g0(phi) * (1 - (phi / PHI_C) ** (1 / 3)), rtol=1e-12)
     D = walls.wall_dissipation(phi, T, MAT, 0.8, "mfix")
-    np.testing.assert_allclose(D, math.sqrt(3) * math.pi / (4 * PHI_C) * (1 - 0.64) * MAT.rho * phi * g0(phi) * T**1.5,
-                               rtol=1e-12)
+    np.testing.assert_allclose(
+        D, math.sqrt(3) * math.pi / (4 * PHI_C) * (1 - 0.64) * MAT.rho * phi * g0(phi) * T**1.5, rtol=1e-12
+    )
 
 
 @pytest.mark.parametrize("form", walls.WALL_FORMS)
@@ -69,12 +74,14 @@ def test_limits(form):
     # dilute limit: chi_w -> 1, F/phi -> pi sqrt(3)/(6 phi_c) Psi rho sqrt(T)
     small = 1e-12  # the paper's factor approaches 1 like (phi/phi_c)^(1/3)
     assert walls.friction_coefficient(small, T, MAT, 0.5, form) / small == pytest.approx(
-        math.pi * math.sqrt(3) / (6 * PHI_C) * 0.5 * MAT.rho * math.sqrt(T), rel=2 * (small / PHI_C) ** (1 / 3))
+        math.pi * math.sqrt(3) / (6 * PHI_C) * 0.5 * MAT.rho * math.sqrt(T), rel=2 * (small / PHI_C) ** (1 / 3)
+    )
     # default e_wall is the particle restitution
     assert walls.wall_dissipation(phi, T, MAT, None, form) == walls.wall_dissipation(phi, T, MAT, MAT.e, form)
     # net flux into the medium
     assert walls.net_wall_heat_flux(phi, T, u, MAT, 0.5, 0.9, form) == pytest.approx(
-        walls.slip_generation(phi, T, u, MAT, 0.5, form) - walls.wall_dissipation(phi, T, MAT, 0.9, form))
+        walls.slip_generation(phi, T, u, MAT, 0.5, form) - walls.wall_dissipation(phi, T, MAT, 0.9, form)
+    )
 
 
 def test_vectorised_and_validated():
