@@ -1,0 +1,120 @@
+"""The calibrated-closures page: the fit recovers known constants, never sees a held-out row, and its
+verdict words follow the numbers (pydriver.report.calibrated_closures)."""
+
+import datetime as dt
+from dataclasses import replace
+from pathlib import Path
+
+import pytest
+
+from pydriver.report import calibrated_closures as cc
+from pydriver.theory import calibrated
+
+DATA = Path(__file__).resolve().parents[2] / "docs" / "data" / "dem-simple-shear.csv"
+GRID = [(e, phi) for e in (0.7, 0.9, 0.95, 0.99) for phi in (0.4, 0.5, 0.55, 0.57)]
+
+
+def synthetic(variant, constants, kstar=1e5):
+    pts = []
+    for e, phi in GRID:
+        T = calibrated.t_star(variant, phi, e, kstar, constants)
+        if T is None:  # a runaway: no synthetic DEM value there
+            continue
+        pts.append(cc.Point(kstar, e, phi, T, 0.01 * T, True))
+    assert len(pts) >= 10
+    return pts
+
+
+@pytest.mark.parametrize("variant, constants", [("tdem", (0.4,)), ("shear", (0.0018, 0.3))])
+def test_fit_recovers_known_constants(variant, constants):
+    f = cc.fit(variant, synthetic(variant, constants))
+    assert f.constants == pytest.approx(constants, rel=1e-5)
+    assert f.chi2 < 1e-8
+
+
+def test_split_is_by_kstar():
+    train, held = cc.split(cc.read_points(DATA))
+    assert train and held
+    assert {p.kstar for p in train} == {1e5}
+    assert 1e5 not in {p.kstar for p in held}
+
+
+def test_changing_a_held_out_row_does_not_change_the_fit(tmp_path):
+    text = DATA.read_text().splitlines()
+    header = text[0].split(",")
+    col_k, col_t = header.index("kstar"), header.index("T_star")
+    changed = []
+    for line in text:
+        cells = line.split(",")
+        if cells[0] != "kstar" and float(cells[col_k]) != 1e5:
+            cells[col_t] = str(float(cells[col_t]) * 3.0)  # every held-out T* tripled
+        changed.append(",".join(cells))
+    other = tmp_path / "changed.csv"
+    other.write_text("\n".join(changed) + "\n")
+    a, b = cc.read_points(DATA), cc.read_points(other)
+    assert [p.T for p in a if p.kstar != 1e5] != [p.T for p in b if p.kstar != 1e5]
+    for v in calibrated.VARIANTS:
+        assert cc.fit(v, cc.split(a)[0]).constants == cc.fit(v, cc.split(b)[0]).constants
+
+
+def test_pairwise_and_standing_words():
+    p = cc.Point(1e6, 0.9, 0.5, 1.0, 0.01, True)
+    models = {"KT": 0.9, "MKT": 1.01, "EKT": None}
+    assert cc.pairwise(p, models, "MKT", "KT") == "closer"
+    assert cc.pairwise(p, models, "KT", "MKT") == "worse"
+    assert cc.pairwise(p, models, "KT", "EKT") == "closer"  # a runaway is the further
+    assert cc.standing(p, models, "MKT") == "closest"
+    assert cc.standing(p, models, "KT") == "worse"
+    models["KT"] = 0.995  # straddling within 2 sigma of the midpoint
+    assert cc.pairwise(p, models, "MKT", "KT") == "not told apart"
+    assert cc.standing(p, models, "MKT") == "not told apart"
+
+
+def _fit(variant, name_constants):
+    return cc.Fit(variant, name_constants, 0.0, 1)
+
+
+def test_conclusion_flips():
+    fits = [_fit("tdem", (1.0,)), _fit("shear", (0.002, 0.0))]
+    rm = {calibrated.NAMES[f.variant]: (0.1, 10, 0) for f in fits}
+    win, lose = cc.Score(5, 1, 2, 0), cc.Score(2, 1, 5, 0)
+    scores = {(calibrated.NAMES[f.variant], b): lose for f in fits for b in cc.BASELINES}
+    assert cc.conclusion(fits, scores, rm).startswith("No calibrated candidate beats both KT and EKT")
+    name = calibrated.NAMES["shear"]
+    scores[(name, "KT")] = win
+    assert cc.conclusion(fits, scores, rm).startswith("No calibrated candidate")
+    scores[(name, "EKT")] = win
+    assert cc.conclusion(fits, scores, rm).startswith(f"On the held-out set, {name} beats both KT and EKT")
+
+
+def test_cooling_reading_flips():
+    assert "extra heating" in cc.cooling_reading(_fit("shear", (0.002, -0.1)))
+    assert "unused" in cc.cooling_reading(_fit("shear", (0.002, 0.0)))
+    assert "cools below KT" in cc.cooling_reading(_fit("shear", (0.002, 0.2)))
+
+
+def test_page_renders_dated_and_names_the_sets(tmp_path):
+    to = tmp_path / "page.md"
+    page = cc.render(DATA, to, today=dt.date(2026, 12, 24))
+    assert to.read_text() == page
+    assert "Rendered on 2026-12-24" in page
+    train, held = cc.split(cc.read_points(DATA))
+    assert f"Training set: the {len(train)} run(s) at k* = 1e5" in page
+    assert f"Held-out set: the {len(held)} run(s)" in page
+    assert "Held-out set:" in page and "2e4, 1e6, 1e7" in page
+    assert "not judged here" in page  # plane shear out of scope
+    for name in calibrated.NAMES.values():
+        assert "calibrated" in name and name in page
+
+
+def test_point_with_no_error_is_left_out_of_the_fit():
+    pts = synthetic("tdem", (0.4,))
+    bad = [replace(pts[0], T=100.0, sigma=None)] + pts[1:]
+    assert cc.fit("tdem", bad).constants == pytest.approx((0.4,), rel=1e-5)
+
+
+def test_fit_quality_reading_flips():
+    good = [cc.Fit("tdem", (1.0,), 9.0, 10), cc.Fit("shear", (0.002, 0.0), 8.0, 10)]
+    assert "about within" in cc.fit_quality_reading(good)
+    bad = [cc.Fit("tdem", (1.0,), 900.0, 10), cc.Fit("shear", (0.002, 0.0), 800.0, 10)]
+    assert "neither describes" in cc.fit_quality_reading(bad)
