@@ -34,36 +34,29 @@ Description
 
 using namespace Foam;
 
-int main(int argc, char *argv[])
+int
+main(int argc, char* argv[])
 {
     argList::noParallel();
     argList::addOption("points", "file", "file with lines 'phi e T divU'");
-    #include "setRootCase.H"
-    #include "createTime.H"
+#include "setRootCase.H"
+#include "createTime.H"
 
-    IOdictionary props
-    (
-        IOobject
-        (
-            "granularProperties",
-            runTime.constant(),
-            runTime,
-            IOobject::MUST_READ,
-            IOobject::NO_WRITE
-        )
-    );
+    IOdictionary props(IOobject(
+        "granularProperties", runTime.constant(), runTime, IOobject::MUST_READ,
+        IOobject::NO_WRITE
+    ));
     const granular::closures& base = granular::closures::New(runTime);
 
     const fileName pointsFile(args.get<fileName>("points"));
     std::ifstream in(pointsFile.c_str());
     if (!in.good())
     {
-        FatalErrorInFunction
-            << "cannot read the points file " << pointsFile << exit(FatalError);
+        FatalErrorInFunction << "cannot read the points file " << pointsFile
+                             << exit(FatalError);
     }
 
-    std::printf
-    (
+    std::printf(
         "# model %s d %.17g rho %.17g tc %.17g\n"
         "phi e T divU g0 dg0 cStar pStar etaStar gammaStar kappaStar muStar"
         " zetaStar pressure dpdphi eta lambda kappa kappaPhi GammaKT"
@@ -90,21 +83,15 @@ int main(int argc, char *argv[])
             pointDict.remove("kn");
             pointDict.set(new primitiveEntry("tc", token(base.tc())));
         }
-        const granular::closures c
-        (
-            IOobject
-            (
-                "pointClosures",
-                runTime.constant(),
-                runTime,
-                IOobject::NO_READ,
-                IOobject::NO_WRITE,
-                false
+        const granular::closures c(
+            IOobject(
+                "pointClosures", runTime.constant(), runTime, IOobject::NO_READ,
+                IOobject::NO_WRITE, false
             ),
             pointDict
         );
-        const auto* cEkt =
-            isA<granular::dissipationModels::EKT>(c.dissipation());
+        const auto* cEkt
+            = isA<granular::dissipationModels::EKT>(c.dissipation());
         const scalar nan = std::numeric_limits<scalar>::quiet_NaN();
         // the closures evaluated once at this point, as the solver gets
         // them (closures::correct evaluates the cells the same way)
@@ -112,18 +99,16 @@ int main(int argc, char *argv[])
         const scalarField du(1, divU);
         const granular::transportFields t(c.transport(s));
         const granular::dissipationModel& diss = c.dissipation();
-        std::printf
-        (
+        std::printf(
             "%.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g"
             " %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g"
             " %.17g %.17g %.17g %.17g %.17g %.17g %.17g\n",
             phi, e, T, divU, s.g0[0], s.dg0[0], s.gd.cStar, s.gd.pStar[0],
             s.gd.etaStar[0], s.gd.gammaStar[0], s.gd.kappaStar[0],
-            s.gd.muStar[0], s.gd.zetaStar[0],
-            t.p[0], t.dpdphi[0], t.eta[0], t.lambda[0], t.kappa[0],
-            t.kappaPhi[0],
-            s.GammaKT()()[0], s.collisionRate()()[0], diss.K(s)()[0],
-            diss.dlnKdT(s)()[0], cEkt ? cEkt->length(s)()[0] : nan,
+            s.gd.muStar[0], s.gd.zetaStar[0], t.p[0], t.dpdphi[0], t.eta[0],
+            t.lambda[0], t.kappa[0], t.kappaPhi[0], s.GammaKT()()[0],
+            s.collisionRate()()[0], diss.K(s)()[0], diss.dlnKdT(s)()[0],
+            cEkt ? cEkt->length(s)()[0] : nan,
             cEkt ? cEkt->Gamma(s, du)()[0] : nan, diss.Gamma(s, du)()[0],
             diss.dGammadT(s, du)()[0]
         );

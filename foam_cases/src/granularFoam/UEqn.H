@@ -4,22 +4,18 @@ volVectorField& U = UPtr();
 surfaceScalarField& phi = phiPtr();
 surfaceScalarField& alphaPhi = alphaPhiPtr();
 
-const volScalarField alphaRho("alphaRho", rho*alpha);
-const surfaceScalarField alphaRhoPhi("alphaRhoPhi", rho*alphaPhi);
+const volScalarField alphaRho("alphaRho", rho* alpha);
+const surfaceScalarField alphaRhoPhi("alphaRhoPhi", rho* alphaPhi);
 
 // The normal viscous stresses (4/3 eta + lambda) are stiffer than the
 // shear one: over-implicit with the coefficient etaN = 4/3 eta + lambda and
 // the excess taken back explicitly (exact at convergence)
-const volScalarField etaN("etaN", 4.0/3.0*eta + lambda);
-fvVectorMatrix UEqn
-(
-    alphaRho()*fvm::ddt(U)
-  + fvm::div(alphaRhoPhi, U)
-  - fvm::Sp(fvc::div(alphaRhoPhi), U)
-  - fvm::laplacian(etaN, U)
-  + fvc::laplacian(etaN - eta, U)
-  - fvc::div(eta*dev2(T(fvc::grad(U))))
-  - fvc::grad(lambda*fvc::div(phi))
+const volScalarField etaN("etaN", 4.0 / 3.0 * eta + lambda);
+fvVectorMatrix UEqn(
+    alphaRho() * fvm::ddt(U) + fvm::div(alphaRhoPhi, U)
+    - fvm::Sp(fvc::div(alphaRhoPhi), U) - fvm::laplacian(etaN, U)
+    + fvc::laplacian(etaN - eta, U) - fvc::div(eta * dev2(T(fvc::grad(U))))
+    - fvc::grad(lambda * fvc::div(phi))
 );
 // (gravity enters as a face flux with the pressure, alphaEqn.H)
 UEqn.relax();
@@ -34,10 +30,10 @@ UEqn.relax();
 // same: U is still set by the flux correction below.
 if (control.momentumPredictor())
 {
-    surfaceScalarField phiF("phiF", -fvc::snGrad(p)*mesh.magSf());
+    surfaceScalarField phiF("phiF", -fvc::snGrad(p) * mesh.magSf());
     if (hasGravity)
     {
-        phiF += fvc::interpolate(alphaRho)*(g & mesh.Sf());
+        phiF += fvc::interpolate(alphaRho) * (g & mesh.Sf());
     }
     forAll(phiF.boundaryField(), patchi)
     {
@@ -49,7 +45,7 @@ if (control.momentumPredictor())
     solve(UEqn == fvc::reconstruct(phiF));
 }
 
-const volScalarField rAU("rAU", 1.0/UEqn.A());
+const volScalarField rAU("rAU", 1.0 / UEqn.A());
 const surfaceScalarField rAUf("rAUf", fvc::interpolate(rAU));
-const volVectorField HbyA(constrainHbyA(rAU*UEqn.H(), U, p));
+const volVectorField HbyA(constrainHbyA(rAU* UEqn.H(), U, p));
 surfaceScalarField phiHbyA("phiHbyA", fvc::flux(HbyA));

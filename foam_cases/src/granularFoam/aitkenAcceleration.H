@@ -33,7 +33,7 @@ namespace Foam
 class aitkenAcceleration
 {
     const pseudoTimeState& state_;
-    DynamicList<scalar> ratios_;  // ratios of successive increments
+    DynamicList<scalar> ratios_; // ratios of successive increments
     scalar lastNorm_;
 
 public:

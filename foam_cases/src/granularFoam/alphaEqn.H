@@ -22,28 +22,18 @@
     surfaceScalarField rAUp("rAUp", rAUf);
     if (control.pseudoTransient())
     {
-        rAUp = max
-        (
-            rAUf,
-            fvc::interpolate(runTime.deltaT()/alphaRho)
-        );
+        rAUp = max(rAUf, fvc::interpolate(runTime.deltaT() / alphaRho));
     }
     // The body force as a face flux with the pressure's mobility (as the
     // buoyant solvers do): at rest the faces balance snGrad(p) against
     // (rho alpha)_f g.n exactly, pseudoTransient or not (a cell-centred
     // force in HbyA is balanced with rAU_f, and its reconstruction next to
     // a wall, where no pressure flux acts, leaves a spurious velocity)
-    surfaceScalarField phiG
-    (
-        "phiG",
-        rAUp*fvc::interpolate(alphaRho)*(g & mesh.Sf())
+    surfaceScalarField phiG(
+        "phiG", rAUp * fvc::interpolate(alphaRho) * (g & mesh.Sf())
     );
-    surfaceScalarField phiP("phiP", rAUp*fvc::snGrad(p)*mesh.magSf());
-    surfaceScalarField Dp
-    (
-        "Dp",
-        alphaf*rAUp*fvc::interpolate(dpdalpha)
-    );
+    surfaceScalarField phiP("phiP", rAUp * fvc::snGrad(p) * mesh.magSf());
+    surfaceScalarField Dp("Dp", alphaf * rAUp * fvc::interpolate(dpdalpha));
     forAll(phiP.boundaryField(), patchi)
     {
         if (!phiP.boundaryField()[patchi].coupled())
@@ -55,37 +45,26 @@
         }
     }
 
-    const surfaceScalarField alphaPhiStar
-    (
-        "alphaPhiStar",
-        hasGravity
-      ? alphaf*(phiHbyA + phiG - phiP)
-      : alphaf*(phiHbyA - phiP)
+    const surfaceScalarField alphaPhiStar(
+        "alphaPhiStar", hasGravity ? alphaf * (phiHbyA + phiG - phiP)
+                                   : alphaf * (phiHbyA - phiP)
     );
 
     // solved for the increment dAlpha = alpha - alpha* (round-off relative
     // to the increment, not to alpha: the flux correction Dp snGrad(dAlpha)
     // is no difference of nearly equal numbers times a large Dp)
-    volScalarField dAlpha
-    (
-        IOobject("dAlpha", runTime.timeName(), mesh),
-        mesh,
-        dimensionedScalar(dimless, Zero),
-        alpha.boundaryField().types()
+    volScalarField dAlpha(
+        IOobject("dAlpha", runTime.timeName(), mesh), mesh,
+        dimensionedScalar(dimless, Zero), alpha.boundaryField().types()
     );
-    const dimensionedScalar rDeltaT(1.0/runTime.deltaT());
-    fvScalarMatrix alphaEqn
-    (
-        fvm::Sp(rDeltaT, dAlpha)
-      + rDeltaT*(alpha - alpha.oldTime())
-      + fvc::div(alphaPhiStar)
-      - fvm::laplacian(Dp, dAlpha)
+    const dimensionedScalar rDeltaT(1.0 / runTime.deltaT());
+    fvScalarMatrix alphaEqn(
+        fvm::Sp(rDeltaT, dAlpha) + rDeltaT * (alpha - alpha.oldTime())
+        + fvc::div(alphaPhiStar) - fvm::laplacian(Dp, dAlpha)
     );
     alphaEqn.solve(mesh.solver("alpha"));
 
-    alphaPhi =
-        alphaPhiStar
-      - Dp*fvc::snGrad(dAlpha)*mesh.magSf();
+    alphaPhi = alphaPhiStar - Dp * fvc::snGrad(dAlpha) * mesh.magSf();
     forAll(alphaPhi.boundaryField(), patchi)
     {
         if (!alphaPhi.boundaryField()[patchi].coupled())
@@ -96,9 +75,9 @@
 
     // The conservative update from the final fluxes (Euler): the total
     // solid volume changes only by round-off
-    alpha.primitiveFieldRef() =
-        alpha.oldTime().primitiveField()
-      - runTime.deltaTValue()*fvc::div(alphaPhi)().primitiveField();
+    alpha.primitiveFieldRef()
+        = alpha.oldTime().primitiveField()
+          - runTime.deltaTValue() * fvc::div(alphaPhi)().primitiveField();
     alpha.correctBoundaryConditions();
     alphaWall();
 
@@ -109,8 +88,16 @@
         const scalar aHigh = granular::phiMax - 1e-6;
         forAll(alpha, celli)
         {
-            if (alpha[celli] < aLow) { alpha[celli] = aLow; ++nLow; }
-            else if (alpha[celli] > aHigh) { alpha[celli] = aHigh; ++nHigh; }
+            if (alpha[celli] < aLow)
+            {
+                alpha[celli] = aLow;
+                ++nLow;
+            }
+            else if (alpha[celli] > aHigh)
+            {
+                alpha[celli] = aHigh;
+                ++nHigh;
+            }
         }
         reduce(nLow, sumOp<label>());
         reduce(nHigh, sumOp<label>());
@@ -118,10 +105,10 @@
         limits.bounded += nLow + nHigh;
         if (nLow || nHigh)
         {
-            Info<< "BOUNDING alpha: " << nLow << " cells raised to " << aLow
-                << ", " << nHigh << " cells lowered to " << aHigh
-                << " (random close packing " << granular::phiMax
-                << "); mass is no longer conserved exactly" << endl;
+            Info << "BOUNDING alpha: " << nLow << " cells raised to " << aLow
+                 << ", " << nHigh << " cells lowered to " << aHigh
+                 << " (random close packing " << granular::phiMax
+                 << "); mass is no longer conserved exactly" << endl;
             alpha.correctBoundaryConditions();
             // the wall gradient was set from the unbounded cells: where it
             // now puts a wall value outside (0, phi_max), set it again
@@ -131,8 +118,8 @@
                 const fvPatchScalarField& ab = alpha.boundaryField()[patchi];
                 if (!ab.coupled() && ab.size())
                 {
-                    outside =
-                        outside || min(ab) <= 0 || max(ab) >= granular::phiMax;
+                    outside = outside || min(ab) <= 0
+                              || max(ab) >= granular::phiMax;
                 }
             }
             if (returnReduce(outside, orOp<bool>()))
@@ -143,7 +130,7 @@
     }
 
     // Volumetric flux and velocity consistent with the solid flux
-    phi = alphaPhi/alphaf;
-    U = HbyA + rAU*fvc::reconstruct((phi - phiHbyA)/rAUf);
+    phi = alphaPhi / alphaf;
+    U = HbyA + rAU * fvc::reconstruct((phi - phiHbyA) / rAUf);
     U.correctBoundaryConditions();
 }

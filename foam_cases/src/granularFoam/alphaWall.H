@@ -12,11 +12,9 @@ forAll(alpha.boundaryField(), patchi)
     {
         continue;
     }
-    fixedGradientFvPatchScalarField& ab =
-        refCast<fixedGradientFvPatchScalarField>
-        (
-            alpha.boundaryFieldRef()[patchi]
-        );
+    fixedGradientFvPatchScalarField& ab
+        = refCast<fixedGradientFvPatchScalarField>(alpha.boundaryFieldRef(
+        )[patchi]);
     const scalarField ac(ab.patchInternalField());
     const scalarField dTdn(Theta.boundaryField()[patchi].snGrad());
     const scalarField& Tb = Theta.boundaryField()[patchi];
@@ -24,19 +22,20 @@ forAll(alpha.boundaryField(), patchi)
     const scalarField& db = dpdalpha.boundaryField()[patchi];
     const scalarField& delta = ab.patch().deltaCoeffs();
     // the weight per volume along the outward normal (zero without gravity)
-    const scalarField rhoGn(rho.value()*(g.value() & ab.patch().nf()));
+    const scalarField rhoGn(rho.value() * (g.value() & ab.patch().nf()));
     scalarField& grad = ab.gradient();
     label nClamped = 0;
     forAll(grad, facei)
     {
-        scalar gradN = -pb[facei]/max(Tb[facei], VSMALL)/db[facei]*dTdn[facei];
+        scalar gradN
+            = -pb[facei] / max(Tb[facei], VSMALL) / db[facei] * dTdn[facei];
         if (hasGravity)
         {
-            gradN += rhoGn[facei]*ab[facei]/db[facei];
+            gradN += rhoGn[facei] * ab[facei] / db[facei];
         }
         // keep the wall value within (ac/2, (ac + phiMax)/2)
-        const scalar hi = 0.5*(granular::phiMax - ac[facei])*delta[facei];
-        const scalar lo = -0.5*ac[facei]*delta[facei];
+        const scalar hi = 0.5 * (granular::phiMax - ac[facei]) * delta[facei];
+        const scalar lo = -0.5 * ac[facei] * delta[facei];
         grad[facei] = min(max(gradN, lo), hi);
         nClamped += (grad[facei] != gradN);
     }

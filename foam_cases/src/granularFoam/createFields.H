@@ -1,14 +1,13 @@
-Info<< "Reading granularProperties\n" << endl;
+Info << "Reading granularProperties\n" << endl;
 
 // The closures of this mesh (registered: the wall conditions share them)
 const granular::closures& closures = granular::closures::New(mesh);
 const dictionary& granularProperties = closures.dict();
 
-Info<< "    model " << closures.modelName()
-    << ", d = " << closures.d() << " m, rho = " << closures.rho()
-    << " kg/m^3, e = " << closures.e();
+Info << "    model " << closures.modelName() << ", d = " << closures.d()
+     << " m, rho = " << closures.rho() << " kg/m^3, e = " << closures.e();
 closures.dissipation().writeInfo(Info);
-Info<< nl << endl;
+Info << nl << endl;
 
 // Which equations the case solves
 const wordList equations(granularProperties.get<wordList>("equations"));
@@ -17,9 +16,12 @@ bool solveAlpha = false;
 bool solveTheta = false;
 for (const word& eq : equations)
 {
-    if (eq == "U") solveU = true;
-    else if (eq == "alpha") solveAlpha = true;
-    else if (eq == "Theta") solveTheta = true;
+    if (eq == "U")
+        solveU = true;
+    else if (eq == "alpha")
+        solveAlpha = true;
+    else if (eq == "Theta")
+        solveTheta = true;
     else
     {
         FatalIOErrorInFunction(granularProperties)
@@ -38,10 +40,9 @@ if (!solveTheta || solveU != solveAlpha)
 scalar shearRate = 0;
 if (!solveU && granularProperties.found("shearRate"))
 {
-    shearRate = dimensionedScalar
-    (
-        "shearRate", dimless/dimTime, granularProperties
-    ).value();
+    shearRate
+        = dimensionedScalar("shearRate", dimless / dimTime, granularProperties)
+              .value();
     if (!(shearRate >= 0 && shearRate < GREAT))
     {
         FatalIOErrorInFunction(granularProperties)
@@ -59,20 +60,15 @@ else if (solveU && granularProperties.found("shearRate"))
 
 // Gravity only if the case sets it
 const bool hasGravity = granularProperties.found("g");
-const dimensionedVector g
-(
-    hasGravity
-  ? dimensionedVector("g", dimAcceleration, granularProperties)
-  : dimensionedVector("g", dimAcceleration, Zero)
-);
+const dimensionedVector
+    g(hasGravity ? dimensionedVector("g", dimAcceleration, granularProperties)
+                 : dimensionedVector("g", dimAcceleration, Zero));
 
 const dimensionedScalar rho("rho", dimDensity, closures.rho());
 
-Info<< "Reading field alpha\n" << endl;
-volScalarField alpha
-(
-    IOobject
-    (
+Info << "Reading field alpha\n" << endl;
+volScalarField alpha(
+    IOobject(
         "alpha",
         runTime.timeName(),
         mesh,
@@ -82,11 +78,9 @@ volScalarField alpha
     mesh
 );
 
-Info<< "Reading field Theta\n" << endl;
-volScalarField Theta
-(
-    IOobject
-    (
+Info << "Reading field Theta\n" << endl;
+volScalarField Theta(
+    IOobject(
         "Theta",
         runTime.timeName(),
         mesh,
@@ -109,48 +103,46 @@ volScalarField Theta
     }
     if (aMax > granular::phiNearPacking)
     {
-        Info<< "NOTE: alpha up to " << aMax << " is near random close packing ("
-            << granular::phiMax << "): g0 is large" << endl;
+        Info << "NOTE: alpha up to " << aMax
+             << " is near random close packing (" << granular::phiMax
+             << "): g0 is large" << endl;
     }
     const scalar tMin = gMin(Theta.primitiveField());
     if (!(tMin > 0))
     {
-        FatalErrorInFunction
-            << "field Theta has minimum " << tMin
-            << ": the granular temperature must be positive" << exit(FatalError);
+        FatalErrorInFunction << "field Theta has minimum " << tMin
+                             << ": the granular temperature must be positive"
+                             << exit(FatalError);
     }
 }
 
 // Transport coefficients (registered: the wall conditions look them up)
-#define granularField(name, dims)                                             \
-    volScalarField name                                                       \
-    (                                                                         \
-        IOobject(#name, runTime.timeName(), mesh,                             \
-            IOobject::NO_READ, IOobject::NO_WRITE),                           \
-        mesh,                                                                 \
-        dimensionedScalar(dims, Zero)                                         \
+#define granularField(name, dims)                                              \
+    volScalarField name(                                                       \
+        IOobject(                                                              \
+            #name, runTime.timeName(), mesh, IOobject::NO_READ,                \
+            IOobject::NO_WRITE                                                 \
+        ),                                                                     \
+        mesh, dimensionedScalar(dims, Zero)                                    \
     )
 
 granularField(eta, dimDynamicViscosity);
 granularField(lambda, dimDynamicViscosity);
 granularField(kappa, dimDynamicViscosity);
-granularField(kappaPhi, dimMass*dimLength/pow3(dimTime));
+granularField(kappaPhi, dimMass* dimLength / pow3(dimTime));
 granularField(dpdalpha, dimPressure);
 #undef granularField
 
-volScalarField p
-(
-    IOobject
-    (
-        "p",
-        runTime.timeName(),
-        mesh,
-        IOobject::NO_READ,
-        solveU ? IOobject::AUTO_WRITE : IOobject::NO_WRITE
-    ),
-    mesh,
-    dimensionedScalar(dimPressure, Zero)
-);
+volScalarField
+    p(IOobject(
+          "p",
+          runTime.timeName(),
+          mesh,
+          IOobject::NO_READ,
+          solveU ? IOobject::AUTO_WRITE : IOobject::NO_WRITE
+      ),
+      mesh,
+      dimensionedScalar(dimPressure, Zero));
 
 // Velocity and fluxes: plane shear and general flows only
 autoPtr<volVectorField> UPtr;
@@ -158,69 +150,43 @@ autoPtr<surfaceScalarField> phiPtr;
 autoPtr<surfaceScalarField> alphaPhiPtr;
 if (solveU)
 {
-    Info<< "Reading field U\n" << endl;
-    UPtr.reset
-    (
-        new volVectorField
-        (
-            IOobject
-            (
-                "U",
-                runTime.timeName(),
-                mesh,
-                IOobject::MUST_READ,
-                IOobject::AUTO_WRITE
-            ),
-            mesh
-        )
-    );
-    phiPtr.reset
-    (
-        new surfaceScalarField
-        (
-            IOobject
-            (
-                "phi",
-                runTime.timeName(),
-                mesh,
-                IOobject::READ_IF_PRESENT,
-                IOobject::NO_WRITE
-            ),
-            fvc::flux(UPtr())
-        )
-    );
-    alphaPhiPtr.reset
-    (
-        new surfaceScalarField
-        (
-            IOobject
-            (
-                "alphaPhi",
-                runTime.timeName(),
-                mesh,
-                IOobject::NO_READ,
-                IOobject::NO_WRITE
-            ),
-            fvc::interpolate(alpha)*phiPtr()
-        )
-    );
+    Info << "Reading field U\n" << endl;
+    UPtr.reset(new volVectorField(
+        IOobject(
+            "U", runTime.timeName(), mesh, IOobject::MUST_READ,
+            IOobject::AUTO_WRITE
+        ),
+        mesh
+    ));
+    phiPtr.reset(new surfaceScalarField(
+        IOobject(
+            "phi", runTime.timeName(), mesh, IOobject::READ_IF_PRESENT,
+            IOobject::NO_WRITE
+        ),
+        fvc::flux(UPtr())
+    ));
+    alphaPhiPtr.reset(new surfaceScalarField(
+        IOobject(
+            "alphaPhi", runTime.timeName(), mesh, IOobject::NO_READ,
+            IOobject::NO_WRITE
+        ),
+        fvc::interpolate(alpha) * phiPtr()
+    ));
 }
 
 // The time series of the domain averages
 autoPtr<OFstream> seriesPtr;
 if (Pstream::master())
 {
-    const fileName dir
-    (
-        runTime.globalPath()/"postProcessing"/"granularFoam"
-       /runTime.timeName()
+    const fileName dir(
+        runTime.globalPath() / "postProcessing" / "granularFoam"
+        / runTime.timeName()
     );
     mkDir(dir);
-    seriesPtr.reset(new OFstream(dir/"series.dat"));
+    seriesPtr.reset(new OFstream(dir / "series.dat"));
     seriesPtr().precision(17);
-    seriesPtr()
-        << "# time  mean(Theta)  min(Theta)  max(Theta)  mean(alpha)"
-        << "  solidVolume  residual" << nl;
+    seriesPtr() << "# time  mean(Theta)  min(Theta)  max(Theta)  mean(alpha)"
+                << "  solidVolume  residual" << nl;
 }
 
 const scalar totalVolume = gSum(mesh.V());

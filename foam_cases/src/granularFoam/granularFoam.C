@@ -53,61 +53,53 @@ Description
 
 // * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * //
 
-int main(int argc, char *argv[])
+int
+main(int argc, char* argv[])
 {
-    argList::addNote
-    (
-        "Dry granular flow by kinetic theory (KT, MKT, EKT)"
-    );
-    argList::addOption
-    (
-        "wallBudget",
-        "seconds",
+    argList::addNote("Dry granular flow by kinetic theory (KT, MKT, EKT)");
+    argList::addOption(
+        "wallBudget", "seconds",
         "stop (fields written, status endReason wallBudget) after the first"
         " step past this much wall time"
     );
 
     const auto wallStart = std::chrono::steady_clock::now();
 
-    #include "postProcess.H"
-    #include "setRootCaseLists.H"
-    #include "createTime.H"
+#include "postProcess.H"
+#include "setRootCaseLists.H"
+#include "createTime.H"
 
     // postProcessing/granularFoam/status.json: what happened, for programs
     runStatus status(runTime);
     const scalar wallBudget = args.getOrDefault<scalar>("wallBudget", 0);
-    #include "createMesh.H"
-    #include "createFields.H"
+#include "createMesh.H"
+#include "createFields.H"
 
-    stepLimits limits;        // the limits that acted in this step
+    stepLimits limits; // the limits that acted in this step
 
     // The transport coefficients from the closures at the current alpha, Theta
-    const auto updateTransport = [&]()
-    {
-        closures.correct
-        (
+    const auto updateTransport = [&]() {
+        closures.correct(
             alpha, Theta, p, dpdalpha, eta, lambda, kappa, kappaPhi
         );
     };
     // The wall gradient of alpha where it is fixedGradient (alphaWall.H)
-    const auto alphaWall = [&]()
-    {
-        #include "alphaWall.H"
+    const auto alphaWall = [&]() {
+#include "alphaWall.H"
     };
     updateTransport();
 
-    pseudoTimeControl control
-    (
+    pseudoTimeControl control(
         runTime, mesh, {alpha, Theta, UPtr, phiPtr, alphaPhiPtr}, solveU,
         hasGravity, updateTransport, alphaWall
     );
     status.track(control, limits);
 
-    Info<< "\nStarting time loop\n" << endl;
+    Info << "\nStarting time loop\n" << endl;
 
-    label runawayCount = 0;   // steps in a row with a cellwise runaway
-    label runawayCell = -1;   // a cell of the last runaway step (local)
-    label alphaBounded = 0;   // cells alpha's bounds acted on in this step
+    label runawayCount = 0; // steps in a row with a cellwise runaway
+    label runawayCell = -1; // a cell of the last runaway step (local)
+    label alphaBounded = 0; // cells alpha's bounds acted on in this step
 
     while (control.loop())
     {
@@ -121,11 +113,11 @@ int main(int argc, char *argv[])
             {
                 if (solveU)
                 {
-                    #include "UEqn.H"
-                    #include "alphaEqn.H"
+#include "UEqn.H"
+#include "alphaEqn.H"
                 }
                 updateTransport();
-                #include "ThetaEqn.H"
+#include "ThetaEqn.H"
                 if (solveU)
                 {
                     alphaWall();
@@ -135,21 +127,19 @@ int main(int argc, char *argv[])
         } while (!control.accept(alphaBounded));
         limits.report(Info, runTime.timeName());
 
-        #include "checks.H"
+#include "checks.H"
         control.checkSteady();
-        status.accepted();  // as many as the log's "residual = " lines
-        #include "writeSeries.H"
+        status.accepted(); // as many as the log's "residual = " lines
+#include "writeSeries.H"
 
         runTime.write();
 
         control.converge();
-        control.checkWallBudget
-        (
-            wallBudget,
-            std::chrono::duration<double>
-            (
-                std::chrono::steady_clock::now() - wallStart
-            ).count()
+        control.checkWallBudget(
+            wallBudget, std::chrono::duration<double>(
+                            std::chrono::steady_clock::now() - wallStart
+                        )
+                            .count()
         );
         if (runTime.writeTime())
         {
@@ -162,7 +152,7 @@ int main(int argc, char *argv[])
     status.end(control.endReason(), control.message());
 
     runTime.printExecutionTime(Info);
-    Info<< "End\n" << endl;
+    Info << "End\n" << endl;
 
     return 0;
 }

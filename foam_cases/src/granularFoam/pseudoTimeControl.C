@@ -2,8 +2,7 @@
 
 // * * * * * * * * * * * * * * * * Constructors  * * * * * * * * * * * * * * //
 
-Foam::pseudoTimeControl::pseudoTimeControl
-(
+Foam::pseudoTimeControl::pseudoTimeControl(
     Time& runTime,
     const fvMesh& mesh,
     const state& fields,
@@ -12,21 +11,22 @@ Foam::pseudoTimeControl::pseudoTimeControl
     std::function<void()> updateTransport,
     std::function<void()> alphaWall
 )
-:
-    runTime_(runTime),
-    solveU_(solveU),
-    state_(fields, updateTransport, alphaWall),
-    entries_(mesh, solveU, !hasGravity),
-    steady_(mesh, state_, solveU),
-    step_(runTime, state_, entries_, solveU),
-    aitken_(state_),
-    end_(runTime)
-{}
+    : runTime_(runTime),
+      solveU_(solveU),
+      state_(fields, updateTransport, alphaWall),
+      entries_(mesh, solveU, !hasGravity),
+      steady_(mesh, state_, solveU),
+      step_(runTime, state_, entries_, solveU),
+      aitken_(state_),
+      end_(runTime)
+{
+}
 
 
 // * * * * * * * * * * * * * * * Member Functions  * * * * * * * * * * * * * //
 
-bool Foam::pseudoTimeControl::loop()
+bool
+Foam::pseudoTimeControl::loop()
 {
     if (steady_.steady() || end_.settled() || end_.stopped() || !runTime_.run())
     {
@@ -40,18 +40,20 @@ bool Foam::pseudoTimeControl::loop()
 }
 
 
-bool Foam::pseudoTimeControl::accept(const label alphaBounded)
+bool
+Foam::pseudoTimeControl::accept(const label alphaBounded)
 {
     if (step_.accept(alphaBounded, entries_.ThetaMax()))
     {
         return true;
     }
-    aitken_.reset();  // taken back: the sequence of increments starts again
+    aitken_.reset(); // taken back: the sequence of increments starts again
     return false;
 }
 
 
-void Foam::pseudoTimeControl::checkSteady()
+void
+Foam::pseudoTimeControl::checkSteady()
 {
     if (steady_.check(entries_, step_.residualScale()))
     {
@@ -60,7 +62,8 @@ void Foam::pseudoTimeControl::checkSteady()
 }
 
 
-void Foam::pseudoTimeControl::converge()
+void
+Foam::pseudoTimeControl::converge()
 {
     if (steady_.steady() && !runTime_.writeTime())
     {
@@ -70,34 +73,29 @@ void Foam::pseudoTimeControl::converge()
     {
         aitken_.extrapolate(entries_);
     }
-    if
-    (
-        step_.adaptive() && !steady_.steady()
-     && step_.adapt(steady_.residual(), entries_.steadyTolerance(), end_)
-    )
+    if (step_.adaptive() && !steady_.steady()
+        && step_.adapt(steady_.residual(), entries_.steadyTolerance(), end_))
     {
-        aitken_.reset();  // deltaT changed
+        aitken_.reset(); // deltaT changed
     }
 }
 
 
-void Foam::pseudoTimeControl::checkWallBudget
-(
-    const scalar wallBudget,
-    const scalar elapsed
+void
+Foam::pseudoTimeControl::checkWallBudget(
+    const scalar wallBudget, const scalar elapsed
 )
 {
-    end_.checkWallBudget
-    (
+    end_.checkWallBudget(
         wallBudget, elapsed, steady_.steady(), steady_.residual()
     );
 }
 
 
-void Foam::pseudoTimeControl::report()
+void
+Foam::pseudoTimeControl::report()
 {
-    end_.report
-    (
+    end_.report(
         step_.rejectedSteps(), entries_.steadyTolerance(), steady_.steady(),
         steady_.residual()
     );

@@ -128,8 +128,7 @@ private:
 
 public:
 
-    pseudoTimeControl
-    (
+    pseudoTimeControl(
         Time& runTime,
         const fvMesh& mesh,
         const state& fields,

@@ -26,8 +26,8 @@ namespace Foam
 class pseudoTimeEnd
 {
     Time& runTime_;
-    bool settled_;           // ended in a limit cycle near the tolerance
-    bool stopped_;           // stopped at the wall-time budget
+    bool settled_; // ended in a limit cycle near the tolerance
+    bool stopped_; // stopped at the wall-time budget
     //- The log's STEADY / NOT STEADY / WALL BUDGET line of the run, or ""
     std::string message_;
 
@@ -56,21 +56,13 @@ public:
     //- After the step: past wallBudget seconds of wall time (elapsed: this
     //  process's, the largest of all counts; 0: no budget) a run that would
     //  go on stops, its fields written, "WALL BUDGET: ..." said
-    void checkWallBudget
-    (
-        scalar wallBudget,
-        scalar elapsed,
-        bool steady,
-        scalar residual
+    void checkWallBudget(
+        scalar wallBudget, scalar elapsed, bool steady, scalar residual
     );
 
     //- The closing lines of the log (rejected steps, not steady)
-    void report
-    (
-        label nRejected,
-        scalar steadyTolerance,
-        bool steady,
-        scalar residual
+    void report(
+        label nRejected, scalar steadyTolerance, bool steady, scalar residual
     );
 };
 

@@ -2,16 +2,12 @@
 
 // * * * * * * * * * * * * * * * * Constructors  * * * * * * * * * * * * * * //
 
-Foam::pseudoTimeEntries::pseudoTimeEntries
-(
-    const fvMesh& mesh,
-    bool solveU,
-    bool predictorDefault
+Foam::pseudoTimeEntries::pseudoTimeEntries(
+    const fvMesh& mesh, bool solveU, bool predictorDefault
 )
-:
-    mesh_(mesh),
-    solveU_(solveU),
-    predictorDefault_(predictorDefault)
+    : mesh_(mesh),
+      solveU_(solveU),
+      predictorDefault_(predictorDefault)
 {
     read();
 }
@@ -19,26 +15,28 @@ Foam::pseudoTimeEntries::pseudoTimeEntries
 
 // * * * * * * * * * * * * * * * Member Functions  * * * * * * * * * * * * * //
 
-Foam::dictionary Foam::pseudoTimeEntries::controls() const
+Foam::dictionary
+Foam::pseudoTimeEntries::controls() const
 {
     return mesh_.solutionDict().subOrEmptyDict("granularFoam");
 }
 
 
-void Foam::pseudoTimeEntries::read()
+void
+Foam::pseudoTimeEntries::read()
 {
     const dictionary controls(this->controls());
     nOuterCorrectors_ = controls.getOrDefault<label>("nOuterCorrectors", 1);
-    momentumPredictor_ =
-        controls.getOrDefault<bool>("momentumPredictor", predictorDefault_);
-    const scalar steadyTolerance =
-        controls.getOrDefault<scalar>("steadyTolerance", 0);
+    momentumPredictor_
+        = controls.getOrDefault<bool>("momentumPredictor", predictorDefault_);
+    const scalar steadyTolerance
+        = controls.getOrDefault<scalar>("steadyTolerance", 0);
     ThetaMax_ = controls.getOrDefault<scalar>("ThetaMax", 1e6);
     pseudoTransient_ = controls.getOrDefault<bool>("pseudoTransient", false);
     accelerate_ = controls.getOrDefault<bool>("accelerate", false);
     accelerateWindow_ = controls.getOrDefault<label>("accelerateWindow", 20);
-    accelerateTolerance_ =
-        controls.getOrDefault<scalar>("accelerateTolerance", 2e-3);
+    accelerateTolerance_
+        = controls.getOrDefault<scalar>("accelerateTolerance", 2e-3);
     debugAccelerate_ = controls.getOrDefault<bool>("debugAccelerate", false);
     runawaySteps_ = controls.getOrDefault<label>("runawaySteps", 20);
     if (nOuterCorrectors_ < 1)
@@ -64,11 +62,10 @@ void Foam::pseudoTimeEntries::read()
         for (const entry& e : rc)
         {
             const word& name = e.keyword();
-            scalar* tol =
-                name == "Theta" ? &tolTheta_
-              : name == "U" ? &tolU_
-              : name == "alpha" ? &tolAlpha_
-              : nullptr;
+            scalar* tol = name == "Theta"   ? &tolTheta_
+                          : name == "U"     ? &tolU_
+                          : name == "alpha" ? &tolAlpha_
+                                            : nullptr;
             if (!tol)
             {
                 FatalIOErrorInFunction(rc)

@@ -3,7 +3,8 @@
 
 // * * * * * * * * * * * * * * * Member Functions  * * * * * * * * * * * * * //
 
-void Foam::pseudoTimeState::correctAlpha() const
+void
+Foam::pseudoTimeState::correctAlpha() const
 {
     volScalarField& alpha = fields_.alpha;
     alpha.correctBoundaryConditions();

@@ -34,9 +34,10 @@ struct pseudoTimeFields
 
 
 //- The stock solvers' first line of a step: "Time = t"
-inline void printTime(const Time& runTime)
+inline void
+printTime(const Time& runTime)
 {
-    Info<< "Time = " << runTime.timeName() << nl << endl;
+    Info << "Time = " << runTime.timeName() << nl << endl;
 }
 
 
@@ -50,17 +51,16 @@ class pseudoTimeState
 
 public:
 
-    pseudoTimeState
-    (
+    pseudoTimeState(
         const pseudoTimeFields& fields,
         std::function<void()> updateTransport,
         std::function<void()> alphaWall
     )
-    :
-        fields_(fields),
-        updateTransport_(updateTransport),
-        alphaWall_(alphaWall)
-    {}
+        : fields_(fields),
+          updateTransport_(updateTransport),
+          alphaWall_(alphaWall)
+    {
+    }
 
     volScalarField& alpha() const { return fields_.alpha; }
     volScalarField& Theta() const { return fields_.Theta; }

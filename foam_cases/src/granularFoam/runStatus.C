@@ -15,7 +15,8 @@
 namespace
 {
 
-std::string jsonString(const std::string& s)
+std::string
+jsonString(const std::string& s)
 {
     std::ostringstream os;
     os << '"';
@@ -23,16 +24,26 @@ std::string jsonString(const std::string& s)
     {
         switch (c)
         {
-            case '"': os << "\\\""; break;
-            case '\\': os << "\\\\"; break;
-            case '\n': os << "\\n"; break;
-            case '\t': os << "\\t"; break;
-            case '\r': os << "\\r"; break;
+            case '"':
+                os << "\\\"";
+                break;
+            case '\\':
+                os << "\\\\";
+                break;
+            case '\n':
+                os << "\\n";
+                break;
+            case '\t':
+                os << "\\t";
+                break;
+            case '\r':
+                os << "\\r";
+                break;
             default:
                 if (static_cast<unsigned char>(c) < 0x20)
                 {
-                    os << "\\u" << std::hex << std::setw(4)
-                       << std::setfill('0') << int(c) << std::dec;
+                    os << "\\u" << std::hex << std::setw(4) << std::setfill('0')
+                       << int(c) << std::dec;
                 }
                 else
                 {
@@ -45,9 +56,10 @@ std::string jsonString(const std::string& s)
 }
 
 //- A number at full precision; null where it is not finite or not set
-std::string jsonNumber(const Foam::scalar x)
+std::string
+jsonNumber(const Foam::scalar x)
 {
-    if (!std::isfinite(x) || std::abs(x) >= 0.5*Foam::GREAT)
+    if (!std::isfinite(x) || std::abs(x) >= 0.5 * Foam::GREAT)
     {
         return "null";
     }
@@ -62,7 +74,8 @@ std::string jsonNumber(const Foam::scalar x)
 Foam::runStatus* Foam::runStatus::current_ = nullptr;
 
 
-void Foam::runStatus::atExit()
+void
+Foam::runStatus::atExit()
 {
     // std::exit from a FatalError (serial and parallel) comes here; a normal
     // end has ended_ set, a signal does not come here at all
@@ -91,19 +104,18 @@ void Foam::runStatus::atExit()
 // * * * * * * * * * * * * * * * * Constructors  * * * * * * * * * * * * * * //
 
 Foam::runStatus::runStatus(const Time& runTime)
-:
-    runTime_(runTime),
-    file_
-    (
-        runTime.globalPath()/"postProcessing"/"granularFoam"/"status.json"
-    ),
-    control_(nullptr),
-    limits_(nullptr),
-    acceptedSteps_(0),
-    endReason_("running"),
-    message_(),
-    failure_(),
-    ended_(false)
+    : runTime_(runTime),
+      file_(
+          runTime.globalPath() / "postProcessing" / "granularFoam"
+          / "status.json"
+      ),
+      control_(nullptr),
+      limits_(nullptr),
+      acceptedSteps_(0),
+      endReason_("running"),
+      message_(),
+      failure_(),
+      ended_(false)
 {
     if (Pstream::master())
     {
@@ -131,10 +143,9 @@ Foam::runStatus::~runStatus()
 
 // * * * * * * * * * * * * * * * Member Functions  * * * * * * * * * * * * * //
 
-void Foam::runStatus::track
-(
-    const pseudoTimeControl& control,
-    const stepLimits& limits
+void
+Foam::runStatus::track(
+    const pseudoTimeControl& control, const stepLimits& limits
 )
 {
     control_ = &control;
@@ -142,7 +153,8 @@ void Foam::runStatus::track
 }
 
 
-void Foam::runStatus::failing(const word& reason)
+void
+Foam::runStatus::failing(const word& reason)
 {
     if (current_)
     {
@@ -151,7 +163,8 @@ void Foam::runStatus::failing(const word& reason)
 }
 
 
-void Foam::runStatus::end(const word& reason, const std::string& message)
+void
+Foam::runStatus::end(const word& reason, const std::string& message)
 {
     endReason_ = reason;
     message_ = message;
@@ -160,7 +173,8 @@ void Foam::runStatus::end(const word& reason, const std::string& message)
 }
 
 
-void Foam::runStatus::write() const
+void
+Foam::runStatus::write() const
 {
     if (!Pstream::master())
     {
@@ -172,43 +186,38 @@ void Foam::runStatus::write() const
     {
         steady = "true";
     }
-    else if
-    (
-        tol > 0
-     && endReason_ != "running"
-     && endReason_ != "fatal"
-    )
+    else if (tol > 0 && endReason_ != "running" && endReason_ != "fatal")
     {
         steady = "false";
     }
 
     std::ostringstream os;
-    os  << "{\n"
-        << "  \"solver\": \"granularFoam\",\n"
-        << "  \"format\": 1,\n"
-        << "  \"endReason\": " << jsonString(endReason_) << ",\n"
-        << "  \"message\": " << jsonString(message_) << ",\n"
-        << "  \"steady\": " << steady << ",\n"
-        << "  \"time\": " << jsonNumber(runTime_.value()) << ",\n"
-        << "  \"timeName\": " << jsonString(runTime_.timeName()) << ",\n"
-        << "  \"residual\": "
-        << (control_ ? jsonNumber(control_->residual()) : "null") << ",\n"
-        << "  \"steadyTolerance\": " << jsonNumber(tol) << ",\n"
-        << "  \"acceptedSteps\": " << acceptedSteps_ << ",\n"
-        << "  \"rejectedSteps\": "
-        << (control_ ? control_->rejectedSteps() : 0) << ",\n";
+    os << "{\n"
+       << "  \"solver\": \"granularFoam\",\n"
+       << "  \"format\": 1,\n"
+       << "  \"endReason\": " << jsonString(endReason_) << ",\n"
+       << "  \"message\": " << jsonString(message_) << ",\n"
+       << "  \"steady\": " << steady << ",\n"
+       << "  \"time\": " << jsonNumber(runTime_.value()) << ",\n"
+       << "  \"timeName\": " << jsonString(runTime_.timeName()) << ",\n"
+       << "  \"residual\": "
+       << (control_ ? jsonNumber(control_->residual()) : "null") << ",\n"
+       << "  \"steadyTolerance\": " << jsonNumber(tol) << ",\n"
+       << "  \"acceptedSteps\": " << acceptedSteps_ << ",\n"
+       << "  \"rejectedSteps\": " << (control_ ? control_->rejectedSteps() : 0)
+       << ",\n";
     const stepLimits none;
     const stepLimits& l = limits_ ? *limits_ : none;
-    os  << "  \"boundedSteps\": " << l.boundedSteps << ",\n"
-        << "  \"limitedSteps\": " << l.steps << ",\n"
-        << "  \"limits\": {\"wallClamp\": " << l.wallClampSteps
-        << ", \"kappaFloor\": " << l.kappaFloorSteps
-        << ", \"kappaNegative\": " << l.kappaNegativeSteps
-        << ", \"wallKappaFloor\": " << l.wallKappaFloorSteps
-        << ", \"ektDropped\": " << l.ektDroppedSteps << "},\n"
-        << "  \"lastLimits\": "
-        << (l.steps ? jsonString(l.lastText) : std::string("null")) << "\n"
-        << "}\n";
+    os << "  \"boundedSteps\": " << l.boundedSteps << ",\n"
+       << "  \"limitedSteps\": " << l.steps << ",\n"
+       << "  \"limits\": {\"wallClamp\": " << l.wallClampSteps
+       << ", \"kappaFloor\": " << l.kappaFloorSteps
+       << ", \"kappaNegative\": " << l.kappaNegativeSteps
+       << ", \"wallKappaFloor\": " << l.wallKappaFloorSteps
+       << ", \"ektDropped\": " << l.ektDroppedSteps << "},\n"
+       << "  \"lastLimits\": "
+       << (l.steps ? jsonString(l.lastText) : std::string("null")) << "\n"
+       << "}\n";
 
     // atomically: a reader sees the old file or the new one, never half
     const std::string path = file_;
@@ -219,8 +228,7 @@ void Foam::runStatus::write() const
         return;
     }
     const std::string text = os.str();
-    const bool ok =
-        std::fwrite(text.data(), 1, text.size(), f) == text.size();
+    const bool ok = std::fwrite(text.data(), 1, text.size(), f) == text.size();
     if (std::fclose(f) == 0 && ok)
     {
         std::rename(tmp.c_str(), path.c_str());

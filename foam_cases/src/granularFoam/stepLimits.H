@@ -58,7 +58,8 @@ struct stepLimits
     //- Start of a step (or of its retry)
     void reset()
     {
-        wallClamp = kappaFloor = kappaNegative = wallKappaFloor = ektDropped = 0;
+        wallClamp = kappaFloor = kappaNegative = wallKappaFloor = ektDropped
+            = 0;
         bounded = 0;
     }
 
@@ -81,25 +82,25 @@ struct stepLimits
         if (wallClamp)
         {
             items << " alpha wall gradient clamped on " << wallClamp
-                << " faces;";
+                  << " faces;";
         }
         if (kappaFloor)
         {
             items << " kappa_eff raised to kappa/10 in " << kappaFloor
-                << " cells (kappa_eff < 0 in " << kappaNegative << ");";
+                  << " cells (kappa_eff < 0 in " << kappaNegative << ");";
         }
         if (wallKappaFloor)
         {
-            items << " wall kappa_eff raised to kappa/10 on "
-                << wallKappaFloor << " faces;";
+            items << " wall kappa_eff raised to kappa/10 on " << wallKappaFloor
+                  << " faces;";
         }
         if (ektDropped)
         {
             items << " negative EKT dissipation dropped in " << ektDropped
-                << " cells;";
+                  << " cells;";
         }
         const std::string text = items.str();
-        os  << "LIMITS at time " << timeName << ":" << text.c_str() << endl;
+        os << "LIMITS at time " << timeName << ":" << text.c_str() << endl;
         // the status file's lastLimits: the items without the leading
         // blank and the last ';'
         lastText = text.substr(1, text.size() - 2);
@@ -112,12 +113,12 @@ struct stepLimits
         {
             return;
         }
-        os  << "LIMITS ACTED in " << steps << " accepted steps: alpha wall"
-            << " clamp in " << wallClampSteps << ", kappa_eff floor in "
-            << kappaFloorSteps << " (kappa_eff < 0 in " << kappaNegativeSteps
-            << "), wall kappa_eff floor in " << wallKappaFloorSteps
-            << ", negative EKT dissipation dropped in " << ektDroppedSteps
-            << "; the result depends on these limits" << endl;
+        os << "LIMITS ACTED in " << steps << " accepted steps: alpha wall"
+           << " clamp in " << wallClampSteps << ", kappa_eff floor in "
+           << kappaFloorSteps << " (kappa_eff < 0 in " << kappaNegativeSteps
+           << "), wall kappa_eff floor in " << wallKappaFloorSteps
+           << ", negative EKT dissipation dropped in " << ektDroppedSteps
+           << "; the result depends on these limits" << endl;
     }
 };
 

@@ -4,35 +4,32 @@
 
 // * * * * * * * * * * * * * * * * Constructors  * * * * * * * * * * * * * * //
 
-Foam::stepSizeControl::stepSizeControl
-(
+Foam::stepSizeControl::stepSizeControl(
     Time& runTime,
     const pseudoTimeState& state,
     const pseudoTimeEntries& entries,
     bool solveU
 )
-:
-    runTime_(runTime),
-    state_(state),
-    nStallCuts_(0),
-    deltaTCeiling_(runTime.deltaTValue()),
-    blockLogResidual_(0),
-    blockSteps_(0),
-    blockRises_(0),
-    previousResidual_(GREAT),
-    lastBlockMean_(GREAT),
-    acceptedSinceCut_(0),
-    nRejected_(0)
+    : runTime_(runTime),
+      state_(state),
+      nStallCuts_(0),
+      deltaTCeiling_(runTime.deltaTValue()),
+      blockLogResidual_(0),
+      blockSteps_(0),
+      blockRises_(0),
+      previousResidual_(GREAT),
+      lastBlockMean_(GREAT),
+      acceptedSinceCut_(0),
+      nRejected_(0)
 {
     const dictionary controls(entries.controls());
-    adaptive_ =
-        solveU && entries.steadyTolerance() > 0
-     && controls.getOrDefault<bool>("adaptiveTimeStep", true);
+    adaptive_ = solveU && entries.steadyTolerance() > 0
+                && controls.getOrDefault<bool>("adaptiveTimeStep", true);
     deltaTMax_ = runTime_.deltaTValue();
     maxThetaChange_ = controls.getOrDefault<scalar>("maxThetaChange", 100);
     growSteps_ = controls.getOrDefault<label>("growSteps", 10);
-    minDeltaTFraction_ =
-        controls.getOrDefault<scalar>("minDeltaTFraction", 1e-6);
+    minDeltaTFraction_
+        = controls.getOrDefault<scalar>("minDeltaTFraction", 1e-6);
     if (maxThetaChange_ <= 1)
     {
         FatalIOErrorInFunction(controls)
@@ -64,11 +61,12 @@ Foam::stepSizeControl::stepSizeControl
 
 // * * * * * * * * * * * * * * Private Member Functions  * * * * * * * * * * //
 
-void Foam::stepSizeControl::reject(const std::string& failure)
+void
+Foam::stepSizeControl::reject(const std::string& failure)
 {
     const scalar dtFailed = runTime_.deltaTValue();
-    const scalar dtNew = 0.25*dtFailed;
-    if (dtNew < minDeltaTFraction_*deltaTMax_)
+    const scalar dtNew = 0.25 * dtFailed;
+    if (dtNew < minDeltaTFraction_ * deltaTMax_)
     {
         runStatus::failing("noConvergence");
         FatalErrorInFunction
@@ -76,14 +74,14 @@ void Foam::stepSizeControl::reject(const std::string& failure)
             << ": the step fails (" << failure.c_str()
             << ") even with the pseudo-time step cut to " << dtFailed
             << " s, below minDeltaTFraction*deltaT = "
-            << minDeltaTFraction_*deltaTMax_
+            << minDeltaTFraction_ * deltaTMax_
             << " s: no steady state was reached from this start"
             << exit(FatalError);
     }
     ++nRejected_;
-    Info<< "REJECTED step at time " << runTime_.timeName() << ": "
-        << failure.c_str() << "; deltaT " << dtFailed << " -> " << dtNew
-        << endl;
+    Info << "REJECTED step at time " << runTime_.timeName() << ": "
+         << failure.c_str() << "; deltaT " << dtFailed << " -> " << dtNew
+         << endl;
 
     volScalarField& alpha = state_.alpha();
     volScalarField& Theta = state_.Theta();
@@ -101,10 +99,7 @@ void Foam::stepSizeControl::reject(const std::string& failure)
     state_.updateTransport();
 
     runTime_.setDeltaT(dtNew, false);
-    runTime_.setTime
-    (
-        runTime_.value() - dtFailed + dtNew, runTime_.timeIndex()
-    );
+    runTime_.setTime(runTime_.value() - dtFailed + dtNew, runTime_.timeIndex());
     acceptedSinceCut_ = 0;
     printTime(runTime_);
 }
@@ -112,33 +107,28 @@ void Foam::stepSizeControl::reject(const std::string& failure)
 
 // * * * * * * * * * * * * * * * Member Functions  * * * * * * * * * * * * * //
 
-Foam::scalar Foam::stepSizeControl::residualScale() const
+Foam::scalar
+Foam::stepSizeControl::residualScale() const
 {
-    return adaptive_ ? deltaTMax_/runTime_.deltaTValue() : 1;
+    return adaptive_ ? deltaTMax_ / runTime_.deltaTValue() : 1;
 }
 
 
-void Foam::stepSizeControl::start()
+void
+Foam::stepSizeControl::start()
 {
     if (adaptive_)
     {
-        phiStart_.reset
-        (
-            new surfaceScalarField("phiStart", state_.phi())
-        );
-        alphaPhiStart_.reset
-        (
+        phiStart_.reset(new surfaceScalarField("phiStart", state_.phi()));
+        alphaPhiStart_.reset(
             new surfaceScalarField("alphaPhiStart", state_.alphaPhi())
         );
     }
 }
 
 
-bool Foam::stepSizeControl::accept
-(
-    const label alphaBounded,
-    const scalar ThetaMax
-)
+bool
+Foam::stepSizeControl::accept(const label alphaBounded, const scalar ThetaMax)
 {
     if (!adaptive_)
     {
@@ -149,10 +139,9 @@ bool Foam::stepSizeControl::accept
     OStringStream failure;
     const scalarField& T = Theta.primitiveField();
     const scalarField& T0 = Theta.oldTime().primitiveField();
-    const bool finite =
-        std::isfinite(gSum(T))
-     && std::isfinite(gSum(alpha.primitiveField()))
-     && std::isfinite(gSum(magSqr(state_.U().primitiveField())));
+    const bool finite
+        = std::isfinite(gSum(T)) && std::isfinite(gSum(alpha.primitiveField()))
+          && std::isfinite(gSum(magSqr(state_.U().primitiveField())));
     if (!finite)
     {
         failure << "non-finite alpha, U or Theta";
@@ -160,7 +149,7 @@ bool Foam::stepSizeControl::accept
     else if (alphaBounded > 0)
     {
         failure << "alpha left (0, " << granular::phiMax << ") in "
-            << alphaBounded << " cells";
+                << alphaBounded << " cells";
     }
     else if (gMax(T) > ThetaMax)
     {
@@ -173,7 +162,7 @@ bool Foam::stepSizeControl::accept
         {
             const scalar a = max(T[celli], VSMALL);
             const scalar b = max(T0[celli], VSMALL);
-            change = max(change, max(a/b, b/a));
+            change = max(change, max(a / b, b / a));
         }
         reduce(change, maxOp<scalar>());
         if (change <= maxThetaChange_)
@@ -181,34 +170,29 @@ bool Foam::stepSizeControl::accept
             return true;
         }
         failure << "Theta changed by a factor " << change
-            << " > maxThetaChange " << maxThetaChange_ << " in one step";
+                << " > maxThetaChange " << maxThetaChange_ << " in one step";
     }
     reject(failure.str());
     return false;
 }
 
 
-bool Foam::stepSizeControl::adapt
-(
-    const scalar residual,
-    const scalar steadyTolerance,
-    pseudoTimeEnd& end
+bool
+Foam::stepSizeControl::adapt(
+    const scalar residual, const scalar steadyTolerance, pseudoTimeEnd& end
 )
 {
     bool changed = false;
     blockLogResidual_ += Foam::log(max(residual, VSMALL));
     blockRises_ += (residual > previousResidual_);
     previousResidual_ = residual;
-    if (++blockSteps_ >= max(stallSteps_/2, 1))
+    if (++blockSteps_ >= max(stallSteps_ / 2, 1))
     {
-        const scalar blockMean = blockLogResidual_/blockSteps_;
-        if
-        (
-            blockMean > lastBlockMean_ + Foam::log(0.9)
-         && blockRises_ > 0.3*blockSteps_
-         && blockMean < Foam::log(1000*steadyTolerance)
-         && 0.25*runTime_.deltaTValue() >= minDeltaTFraction_*deltaTMax_
-        )
+        const scalar blockMean = blockLogResidual_ / blockSteps_;
+        if (blockMean > lastBlockMean_ + Foam::log(0.9)
+            && blockRises_ > 0.3 * blockSteps_
+            && blockMean < Foam::log(1000 * steadyTolerance)
+            && 0.25 * runTime_.deltaTValue() >= minDeltaTFraction_ * deltaTMax_)
         {
             if (nStallCuts_++ >= stallCuts_)
             {
@@ -216,12 +200,11 @@ bool Foam::stepSizeControl::adapt
             }
             else
             {
-                deltaTCeiling_ = 0.25*runTime_.deltaTValue();
-                Info<< "STALLED: the residual fell by less than 10 % over "
-                    << blockSteps_ << " steps and rose in " << blockRises_
-                    << " of them; deltaT " << runTime_.deltaTValue()
-                    << " -> " << deltaTCeiling_ << " for the rest of the run"
-                    << endl;
+                deltaTCeiling_ = 0.25 * runTime_.deltaTValue();
+                Info << "STALLED: the residual fell by less than 10 % over "
+                     << blockSteps_ << " steps and rose in " << blockRises_
+                     << " of them; deltaT " << runTime_.deltaTValue() << " -> "
+                     << deltaTCeiling_ << " for the rest of the run" << endl;
                 runTime_.setDeltaT(deltaTCeiling_, false);
                 acceptedSinceCut_ = 0;
                 changed = true;
@@ -236,15 +219,11 @@ bool Foam::stepSizeControl::adapt
         blockSteps_ = 0;
         blockRises_ = 0;
     }
-    if
-    (
-        runTime_.deltaTValue() < deltaTCeiling_
-     && ++acceptedSinceCut_ >= growSteps_
-    )
+    if (runTime_.deltaTValue() < deltaTCeiling_
+        && ++acceptedSinceCut_ >= growSteps_)
     {
-        runTime_.setDeltaT
-        (
-            min(2*runTime_.deltaTValue(), deltaTCeiling_), false
+        runTime_.setDeltaT(
+            min(2 * runTime_.deltaTValue(), deltaTCeiling_), false
         );
         acceptedSinceCut_ = 0;
         changed = true;

@@ -51,10 +51,10 @@ class stepSizeControl
 
     // State
     label nStallCuts_;
-    scalar deltaTCeiling_;     // lowered for good when the iteration stalls
-    scalar blockLogResidual_;  // sum of log(residual) over the current block
+    scalar deltaTCeiling_;    // lowered for good when the iteration stalls
+    scalar blockLogResidual_; // sum of log(residual) over the current block
     label blockSteps_;
-    label blockRises_;         // steps of the block whose residual rose
+    label blockRises_; // steps of the block whose residual rose
     scalar previousResidual_;
     scalar lastBlockMean_;
     label acceptedSinceCut_;
@@ -69,8 +69,7 @@ class stepSizeControl
 public:
 
     //- Read the entries (adaptive only with U solved and a steady test)
-    stepSizeControl
-    (
+    stepSizeControl(
         Time& runTime,
         const pseudoTimeState& state,
         const pseudoTimeEntries& entries,

@@ -61,8 +61,7 @@ public:
     const formulas::GarzoDuftyCoefficients<scalarField> gd;
 
     //- Evaluate at phi and T (T > 0) with the given g0 and mu* forms
-    closureState
-    (
+    closureState(
         const material& mat,
         const scalarField& phi,
         const scalarField& T,

@@ -5,8 +5,8 @@ namespace Foam
 {
 namespace granular
 {
-    defineTypeNameAndDebug(contactCorrectionModel, 0);
-    defineRunTimeSelectionTable(contactCorrectionModel, dictionary);
+defineTypeNameAndDebug(contactCorrectionModel, 0);
+defineRunTimeSelectionTable(contactCorrectionModel, dictionary);
 }
 }
 
@@ -15,8 +15,7 @@ Foam::autoPtr<Foam::granular::contactCorrectionModel>
 Foam::granular::contactCorrectionModel::New(const dictionary& dict)
 {
     word name;
-    auto cstr = selectFrom
-    (
+    auto cstr = selectFrom(
         *dictionaryConstructorTablePtr_, dict, "KForm", "exponential", name
     );
     return autoPtr<contactCorrectionModel>(cstr(dict));

@@ -36,8 +36,7 @@ public:
 
     TypeName("contactCorrectionModel");
 
-    declareRunTimeSelectionTable
-    (
+    declareRunTimeSelectionTable(
         autoPtr,
         contactCorrectionModel,
         dictionary,

@@ -5,45 +5,39 @@ namespace Foam
 {
 namespace granular
 {
-    defineTypeNameAndDebug(dissipationModel, 0);
-    defineRunTimeSelectionTable(dissipationModel, dictionary);
+defineTypeNameAndDebug(dissipationModel, 0);
+defineRunTimeSelectionTable(dissipationModel, dictionary);
 }
 }
 
 
 Foam::autoPtr<Foam::granular::dissipationModel>
-Foam::granular::dissipationModel::New
-(
-    const dictionary& dict,
-    const material& mat
+Foam::granular::dissipationModel::New(
+    const dictionary& dict, const material& mat
 )
 {
     word name;
-    auto cstr = selectFrom
-    (
+    auto cstr = selectFrom(
         *dictionaryConstructorTablePtr_, dict, "model", word::null, name
     );
     return autoPtr<dissipationModel>(cstr(dict, mat));
 }
 
 
-Foam::tmp<Foam::scalarField> Foam::granular::dissipationModel::Gamma
-(
-    const closureState& s,
-    const scalarField&
-) const
+Foam::tmp<Foam::scalarField>
+Foam::granular::dissipationModel::
+    Gamma(const closureState& s, const scalarField&) const
 {
-    return s.GammaKT()*K(s);
+    return s.GammaKT() * K(s);
 }
 
 
-Foam::tmp<Foam::scalarField> Foam::granular::dissipationModel::dGammadT
-(
-    const closureState& s,
-    const scalarField& divU
+Foam::tmp<Foam::scalarField>
+Foam::granular::dissipationModel::dGammadT(
+    const closureState& s, const scalarField& divU
 ) const
 {
-    return Gamma(s, divU)*(1.5/s.T + dlnKdT(s));
+    return Gamma(s, divU) * (1.5 / s.T + dlnKdT(s));
 }
 
 

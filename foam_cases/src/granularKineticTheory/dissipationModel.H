@@ -45,8 +45,7 @@ public:
 
     TypeName("dissipationModel");
 
-    declareRunTimeSelectionTable
-    (
+    declareRunTimeSelectionTable(
         autoPtr,
         dissipationModel,
         dictionary,
@@ -57,29 +56,20 @@ public:
     dissipationModel(const dictionary&, const material&) {}
 
     //- The model named by 'model'
-    static autoPtr<dissipationModel> New
-    (
-        const dictionary& dict,
-        const material& mat
-    );
+    static autoPtr<dissipationModel>
+    New(const dictionary& dict, const material& mat);
 
     virtual ~dissipationModel() = default;
 
     //- Gamma at the state's points, with div U there; the default is
     //  Gamma_KT K (KT: K = 1; MKT: K(tau_c))
-    virtual tmp<scalarField> Gamma
-    (
-        const closureState& s,
-        const scalarField& divU
-    ) const;
+    virtual tmp<scalarField>
+    Gamma(const closureState& s, const scalarField& divU) const;
 
     //- dGamma/dT at fixed phi, div U; the default is that of Gamma_KT K,
     //  Gamma (1.5/T + d ln K/dT)
-    virtual tmp<scalarField> dGammadT
-    (
-        const closureState& s,
-        const scalarField& divU
-    ) const;
+    virtual tmp<scalarField>
+    dGammadT(const closureState& s, const scalarField& divU) const;
 
     //- The factor on Gamma_KT (1 unless the model corrects it)
     virtual tmp<scalarField> K(const closureState& s) const;

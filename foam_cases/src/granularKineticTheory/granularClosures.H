@@ -75,9 +75,7 @@ struct transportFields
 };
 
 
-class closures
-:
-    public regIOobject
+class closures : public regIOobject
 {
     //- The dictionary read (granularProperties); must outlive the closures
     const dictionary& dict_;
@@ -123,8 +121,7 @@ public:
 
     //- The transport fields from alpha and Theta (floored at VSMALL), in
     //  the cells and on the non-coupled patches; coupled patches evaluated
-    void correct
-    (
+    void correct(
         const volScalarField& alpha,
         const volScalarField& Theta,
         volScalarField& p,

@@ -21,7 +21,8 @@ namespace granular
 
 //- f(x[i]) for every element of x
 template<class Function>
-tmp<scalarField> pointwise(const UList<scalar>& x, Function f)
+tmp<scalarField>
+pointwise(const UList<scalar>& x, Function f)
 {
     tmp<scalarField> tres(new scalarField(x.size()));
     scalarField& res = tres.ref();
@@ -35,16 +36,15 @@ tmp<scalarField> pointwise(const UList<scalar>& x, Function f)
 
 //- f of the cell values and of every patch's values of alpha
 template<class Function>
-tmp<volScalarField> volField
-(
+tmp<volScalarField>
+volField(
     const word& name,
     const dimensionSet& dims,
     const volScalarField& alpha,
     Function f
 )
 {
-    tmp<volScalarField> tres
-    (
+    tmp<volScalarField> tres(
         volScalarField::New(name, alpha.mesh(), dimensionedScalar(dims, Zero))
     );
     volScalarField& res = tres.ref();

@@ -1,8 +1,8 @@
 #include "granularSelection.H"
 #include "error.H"
 
-void Foam::granular::unknownEntry
-(
+void
+Foam::granular::unknownEntry(
     const dictionary& dict,
     const word& key,
     const word& value,
@@ -15,37 +15,39 @@ void Foam::granular::unknownEntry
     {
         FatalIOError << (i ? ", " : "") << allowed[i];
     }
-    FatalIOError
-        << " (in " << dict.name() << ")" << exit(FatalIOError);
-    ::abort();  // not reached: exit() above ends the run
+    FatalIOError << " (in " << dict.name() << ")" << exit(FatalIOError);
+    ::abort(); // not reached: exit() above ends the run
 }
 
 
-void Foam::granular::checkRange
-(
-    const dictionary& dict, const word& key, scalar value,
-    scalar low, scalar high, bool lowOpen, bool highOpen
+void
+Foam::granular::checkRange(
+    const dictionary& dict,
+    const word& key,
+    scalar value,
+    scalar low,
+    scalar high,
+    bool lowOpen,
+    bool highOpen
 )
 {
-    const bool ok =
-        std::isfinite(value)
-     && (lowOpen ? value > low : value >= low)
-     && (highOpen ? value < high : value <= high);
+    const bool ok = std::isfinite(value)
+                    && (lowOpen ? value > low : value >= low)
+                    && (highOpen ? value < high : value <= high);
 
     if (!ok)
     {
         FatalIOErrorInFunction(dict)
             << "entry '" << key << "' = " << value << " is out of range: "
-            << "allowed " << (lowOpen ? "(" : "[") << low << ", "
-            << high << (highOpen ? ")" : "]")
-            << " (in " << dict.name() << ")"
+            << "allowed " << (lowOpen ? "(" : "[") << low << ", " << high
+            << (highOpen ? ")" : "]") << " (in " << dict.name() << ")"
             << exit(FatalIOError);
     }
 }
 
 
-void Foam::granular::warnUnused
-(
+void
+Foam::granular::warnUnused(
     const dictionary& dict,
     const wordList& keys,
     const word& usedBy,
@@ -56,9 +58,9 @@ void Foam::granular::warnUnused
     {
         if (dict.found(key))
         {
-            WarningInFunction
-                << "entry '" << key << "' is used by model " << usedBy
-                << " only; ignored for model " << selected << endl;
+            WarningInFunction << "entry '" << key << "' is used by model "
+                              << usedBy << " only; ignored for model "
+                              << selected << endl;
         }
     }
 }

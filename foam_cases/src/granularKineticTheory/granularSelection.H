@@ -16,16 +16,16 @@
 //  table of its base, e.g.
 //      makeGranularModel(radialModel, radialModels, Torquato)
 #define makeGranularModel(Base, Models, Model)                                 \
-    namespace Foam                                                            \
-    {                                                                         \
-    namespace granular                                                        \
-    {                                                                         \
-    namespace Models                                                          \
-    {                                                                         \
-        defineTypeNameAndDebug(Model, 0);                                     \
-        addToRunTimeSelectionTable(Base, Model, dictionary);                  \
-    }                                                                         \
-    }                                                                         \
+    namespace Foam                                                             \
+    {                                                                          \
+    namespace granular                                                         \
+    {                                                                          \
+    namespace Models                                                           \
+    {                                                                          \
+    defineTypeNameAndDebug(Model, 0);                                          \
+    addToRunTimeSelectionTable(Base, Model, dictionary);                       \
+    }                                                                          \
+    }                                                                          \
     }
 
 namespace Foam
@@ -34,8 +34,7 @@ namespace granular
 {
 
 //- FatalIOError: entry 'key' = value is not one of (allowed) (in file)
-[[noreturn]] void unknownEntry
-(
+[[noreturn]] void unknownEntry(
     const dictionary& dict,
     const word& key,
     const word& value,
@@ -45,8 +44,8 @@ namespace granular
 //- The constructor of a selection table for the word of entry 'key'
 //  (or deflt when the entry is absent), or the error above
 template<class Table>
-typename Table::mapped_type selectFrom
-(
+typename Table::mapped_type
+selectFrom(
     const Table& table,
     const dictionary& dict,
     const word& key,
@@ -54,7 +53,8 @@ typename Table::mapped_type selectFrom
     word& name
 )
 {
-    name = deflt.empty() ? dict.get<word>(key) : dict.getOrDefault<word>(key, deflt);
+    name = deflt.empty() ? dict.get<word>(key)
+                         : dict.getOrDefault<word>(key, deflt);
     const auto iter = table.cfind(name);
     if (!iter.found())
     {
@@ -65,8 +65,8 @@ typename Table::mapped_type selectFrom
 
 //- An enumeration read by its word, with the error above
 template<class EnumType>
-EnumType readEnum
-(
+EnumType
+readEnum(
     const Enum<EnumType>& names,
     const dictionary& dict,
     const word& key,
@@ -82,15 +82,18 @@ EnumType readEnum
 }
 
 //- FatalIOError unless value lies in the range, naming entry and file
-void checkRange
-(
-    const dictionary& dict, const word& key, scalar value,
-    scalar low, scalar high, bool lowOpen, bool highOpen
+void checkRange(
+    const dictionary& dict,
+    const word& key,
+    scalar value,
+    scalar low,
+    scalar high,
+    bool lowOpen,
+    bool highOpen
 );
 
 //- Warning for entries the selected model does not use
-void warnUnused
-(
+void warnUnused(
     const dictionary& dict,
     const wordList& keys,
     const word& usedBy,

@@ -5,8 +5,8 @@ namespace Foam
 {
 namespace granular
 {
-    defineTypeNameAndDebug(muStarModel, 0);
-    defineRunTimeSelectionTable(muStarModel, dictionary);
+defineTypeNameAndDebug(muStarModel, 0);
+defineRunTimeSelectionTable(muStarModel, dictionary);
 }
 }
 
@@ -15,8 +15,7 @@ Foam::autoPtr<Foam::granular::muStarModel>
 Foam::granular::muStarModel::New(const dictionary& dict)
 {
     word name;
-    auto cstr = selectFrom
-    (
+    auto cstr = selectFrom(
         *dictionaryConstructorTablePtr_, dict, "muForm", "gd99", name
     );
     return autoPtr<muStarModel>(cstr(dict));

@@ -33,13 +33,8 @@ public:
 
     TypeName("muStarModel");
 
-    declareRunTimeSelectionTable
-    (
-        autoPtr,
-        muStarModel,
-        dictionary,
-        (const dictionary& dict),
-        (dict)
+    declareRunTimeSelectionTable(
+        autoPtr, muStarModel, dictionary, (const dictionary& dict), (dict)
     );
 
     explicit muStarModel(const dictionary&) {}
@@ -50,10 +45,8 @@ public:
     virtual ~muStarModel() = default;
 
     //- The density derivative in mu_k from chi = g0 and dchi = dg0/dphi
-    virtual tmp<scalarField> densityDerivative
-    (
-        const scalarField& chi,
-        const scalarField& dchi
+    virtual tmp<scalarField> densityDerivative(
+        const scalarField& chi, const scalarField& dchi
     ) const = 0;
 };
 

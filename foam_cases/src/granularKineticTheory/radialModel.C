@@ -6,8 +6,8 @@ namespace Foam
 {
 namespace granular
 {
-    defineTypeNameAndDebug(radialModel, 0);
-    defineRunTimeSelectionTable(radialModel, dictionary);
+defineTypeNameAndDebug(radialModel, 0);
+defineRunTimeSelectionTable(radialModel, dictionary);
 }
 }
 
@@ -16,8 +16,7 @@ Foam::autoPtr<Foam::granular::radialModel>
 Foam::granular::radialModel::New(const dictionary& dict)
 {
     word name;
-    auto cstr = selectFrom
-    (
+    auto cstr = selectFrom(
         *dictionaryConstructorTablePtr_, dict, "g0Form", "torquato", name
     );
     return autoPtr<radialModel>(cstr(dict));
@@ -27,10 +26,8 @@ Foam::granular::radialModel::New(const dictionary& dict)
 Foam::tmp<Foam::volScalarField>
 Foam::granular::radialModel::g0(const volScalarField& alpha) const
 {
-    return volField
-    (
-        "g0", dimless, alpha,
-        [this](const scalarField& a) { return g0(a); }
+    return volField(
+        "g0", dimless, alpha, [this](const scalarField& a) { return g0(a); }
     );
 }
 
@@ -38,15 +35,15 @@ Foam::granular::radialModel::g0(const volScalarField& alpha) const
 Foam::tmp<Foam::volScalarField>
 Foam::granular::radialModel::g0prime(const volScalarField& alpha) const
 {
-    return volField
-    (
+    return volField(
         "g0prime", dimless, alpha,
         [this](const scalarField& a) { return g0prime(a); }
     );
 }
 
 
-void Foam::granular::radialModel::checkPhi(const UList<scalar>& phi)
+void
+Foam::granular::radialModel::checkPhi(const UList<scalar>& phi)
 {
     for (const scalar p : phi)
     {

@@ -39,13 +39,8 @@ public:
 
     TypeName("radialModel");
 
-    declareRunTimeSelectionTable
-    (
-        autoPtr,
-        radialModel,
-        dictionary,
-        (const dictionary& dict),
-        (dict)
+    declareRunTimeSelectionTable(
+        autoPtr, radialModel, dictionary, (const dictionary& dict), (dict)
     );
 
     explicit radialModel(const dictionary&) {}

@@ -32,8 +32,7 @@ namespace Foam
 {
 
 class JohnsonJacksonGranularSlipFvPatchVectorField
-:
-    public partialSlipFvPatchVectorField
+    : public partialSlipFvPatchVectorField
 {
     scalar specularity_;
     vector wallVelocity_;
@@ -43,53 +42,27 @@ public:
 
     TypeName("JohnsonJacksonGranularSlip");
 
-    JohnsonJacksonGranularSlipFvPatchVectorField
-    (
-        const fvPatch&,
-        const DimensionedField<vector, volMesh>&
-    );
+    JohnsonJacksonGranularSlipFvPatchVectorField(const fvPatch&, const DimensionedField<vector, volMesh>&);
 
-    JohnsonJacksonGranularSlipFvPatchVectorField
-    (
-        const fvPatch&,
-        const DimensionedField<vector, volMesh>&,
-        const dictionary&
-    );
+    JohnsonJacksonGranularSlipFvPatchVectorField(const fvPatch&, const DimensionedField<vector, volMesh>&, const dictionary&);
 
-    JohnsonJacksonGranularSlipFvPatchVectorField
-    (
-        const JohnsonJacksonGranularSlipFvPatchVectorField&,
-        const fvPatch&,
-        const DimensionedField<vector, volMesh>&,
-        const fvPatchFieldMapper&
-    );
+    JohnsonJacksonGranularSlipFvPatchVectorField(const JohnsonJacksonGranularSlipFvPatchVectorField&, const fvPatch&, const DimensionedField<vector, volMesh>&, const fvPatchFieldMapper&);
 
-    JohnsonJacksonGranularSlipFvPatchVectorField
-    (
-        const JohnsonJacksonGranularSlipFvPatchVectorField&
-    );
+    JohnsonJacksonGranularSlipFvPatchVectorField(const JohnsonJacksonGranularSlipFvPatchVectorField&);
 
-    JohnsonJacksonGranularSlipFvPatchVectorField
-    (
-        const JohnsonJacksonGranularSlipFvPatchVectorField&,
-        const DimensionedField<vector, volMesh>&
-    );
+    JohnsonJacksonGranularSlipFvPatchVectorField(const JohnsonJacksonGranularSlipFvPatchVectorField&, const DimensionedField<vector, volMesh>&);
 
     virtual tmp<fvPatchVectorField> clone() const
     {
-        return tmp<fvPatchVectorField>
-        (
+        return tmp<fvPatchVectorField>(
             new JohnsonJacksonGranularSlipFvPatchVectorField(*this)
         );
     }
 
-    virtual tmp<fvPatchVectorField> clone
-    (
-        const DimensionedField<vector, volMesh>& iF
-    ) const
+    virtual tmp<fvPatchVectorField>
+    clone(const DimensionedField<vector, volMesh>& iF) const
     {
-        return tmp<fvPatchVectorField>
-        (
+        return tmp<fvPatchVectorField>(
             new JohnsonJacksonGranularSlipFvPatchVectorField(*this, iF)
         );
     }

@@ -43,19 +43,22 @@ namespace Foam
 {
 
 class JohnsonJacksonGranularThetaFvPatchScalarField
-:
-    public mixedFvPatchScalarField
+    : public mixedFvPatchScalarField
 {
 public:
 
     //- What G - D balances: the conductive flux or the total heat flux
-    enum class fluxFormType { conductive, total };
+    enum class fluxFormType
+    {
+        conductive,
+        total
+    };
     static const Enum<fluxFormType> fluxFormNames;
 
 private:
 
     scalar specularity_;
-    scalar restitution_;   // negative: e of granularProperties
+    scalar restitution_; // negative: e of granularProperties
     granular::wallChiForm form_;
     fluxFormType fluxForm_;
     //- Faces where kappa_eff was floored at the last update (total form)
@@ -65,53 +68,27 @@ public:
 
     TypeName("JohnsonJacksonGranularTheta");
 
-    JohnsonJacksonGranularThetaFvPatchScalarField
-    (
-        const fvPatch&,
-        const DimensionedField<scalar, volMesh>&
-    );
+    JohnsonJacksonGranularThetaFvPatchScalarField(const fvPatch&, const DimensionedField<scalar, volMesh>&);
 
-    JohnsonJacksonGranularThetaFvPatchScalarField
-    (
-        const fvPatch&,
-        const DimensionedField<scalar, volMesh>&,
-        const dictionary&
-    );
+    JohnsonJacksonGranularThetaFvPatchScalarField(const fvPatch&, const DimensionedField<scalar, volMesh>&, const dictionary&);
 
-    JohnsonJacksonGranularThetaFvPatchScalarField
-    (
-        const JohnsonJacksonGranularThetaFvPatchScalarField&,
-        const fvPatch&,
-        const DimensionedField<scalar, volMesh>&,
-        const fvPatchFieldMapper&
-    );
+    JohnsonJacksonGranularThetaFvPatchScalarField(const JohnsonJacksonGranularThetaFvPatchScalarField&, const fvPatch&, const DimensionedField<scalar, volMesh>&, const fvPatchFieldMapper&);
 
-    JohnsonJacksonGranularThetaFvPatchScalarField
-    (
-        const JohnsonJacksonGranularThetaFvPatchScalarField&
-    );
+    JohnsonJacksonGranularThetaFvPatchScalarField(const JohnsonJacksonGranularThetaFvPatchScalarField&);
 
-    JohnsonJacksonGranularThetaFvPatchScalarField
-    (
-        const JohnsonJacksonGranularThetaFvPatchScalarField&,
-        const DimensionedField<scalar, volMesh>&
-    );
+    JohnsonJacksonGranularThetaFvPatchScalarField(const JohnsonJacksonGranularThetaFvPatchScalarField&, const DimensionedField<scalar, volMesh>&);
 
     virtual tmp<fvPatchScalarField> clone() const
     {
-        return tmp<fvPatchScalarField>
-        (
+        return tmp<fvPatchScalarField>(
             new JohnsonJacksonGranularThetaFvPatchScalarField(*this)
         );
     }
 
-    virtual tmp<fvPatchScalarField> clone
-    (
-        const DimensionedField<scalar, volMesh>& iF
-    ) const
+    virtual tmp<fvPatchScalarField>
+    clone(const DimensionedField<scalar, volMesh>& iF) const
     {
-        return tmp<fvPatchScalarField>
-        (
+        return tmp<fvPatchScalarField>(
             new JohnsonJacksonGranularThetaFvPatchScalarField(*this, iF)
         );
     }
@@ -144,14 +121,14 @@ public:
 
 namespace granular
 {
-    //- The grad-alpha heat flux through a wall patch of Theta: the
-    //  Johnson-Jackson condition's alphaHeatFlux(), zero for any other
-    //  condition (no solid crosses a wall)
-    tmp<scalarField> wallAlphaHeatFlux(const fvPatchScalarField& Theta);
+//- The grad-alpha heat flux through a wall patch of Theta: the
+//  Johnson-Jackson condition's alphaHeatFlux(), zero for any other
+//  condition (no solid crosses a wall)
+tmp<scalarField> wallAlphaHeatFlux(const fvPatchScalarField& Theta);
 
-    //- The faces of a wall patch of Theta where the Johnson-Jackson
-    //  condition floored kappa_eff (0 for any other condition)
-    label wallKappaFloored(const fvPatchScalarField& Theta);
+//- The faces of a wall patch of Theta where the Johnson-Jackson
+//  condition floored kappa_eff (0 for any other condition)
+label wallKappaFloored(const fvPatchScalarField& Theta);
 }
 
 } // End namespace Foam

@@ -28,15 +28,21 @@ namespace granular
 {
 
 //- chi_w: g0 of the closures (mfix) or the paper's 1/[1 - (alpha/alpha_c)^(1/3)]
-enum class wallChiForm { mfix, paper };
+enum class wallChiForm
+{
+    mfix,
+    paper
+};
 extern const Enum<wallChiForm> wallChiFormNames;
 
-inline wallChiForm readWallForm(const dictionary& dict)
+inline wallChiForm
+readWallForm(const dictionary& dict)
 {
     return readEnum(wallChiFormNames, dict, "form", wallChiForm::mfix);
 }
 
-inline scalar checkUnitEntry(const dictionary& dict, const word& key, scalar value)
+inline scalar
+checkUnitEntry(const dictionary& dict, const word& key, scalar value)
 {
     if (!(value >= 0 && value <= 1))
     {
@@ -47,20 +53,18 @@ inline scalar checkUnitEntry(const dictionary& dict, const word& key, scalar val
     return value;
 }
 
-inline tmp<scalarField> wallChi
-(
-    const closures& c, wallChiForm form, const scalarField& alpha
-)
+inline tmp<scalarField>
+wallChi(const closures& c, wallChiForm form, const scalarField& alpha)
 {
     if (form == wallChiForm::mfix)
     {
         return c.radial().g0(alpha);
     }
-    return 1.0/(1.0 - cbrt(alpha/phiMax));
+    return 1.0 / (1.0 - cbrt(alpha / phiMax));
 }
 
-inline tmp<scalarField> wallFriction
-(
+inline tmp<scalarField>
+wallFriction(
     const closures& c,
     wallChiForm form,
     scalar psi,
@@ -69,19 +73,19 @@ inline tmp<scalarField> wallFriction
 )
 {
     using constant::mathematical::pi;
-    return pi*std::sqrt(3.0)/(6.0*phiMax)*psi*c.rho()*alpha
-       *wallChi(c, form, alpha)*sqrt(max(Theta, 0.0));
+    return pi * std::sqrt(3.0) / (6.0 * phiMax) * psi * c.rho() * alpha
+           * wallChi(c, form, alpha) * sqrt(max(Theta, 0.0));
 }
 
 //- D/Theta^1.5
-inline tmp<scalarField> wallDissipationCoeff
-(
+inline tmp<scalarField>
+wallDissipationCoeff(
     const closures& c, wallChiForm form, scalar ew, const scalarField& alpha
 )
 {
     using constant::mathematical::pi;
-    return std::sqrt(3.0)*pi/(4.0*phiMax)*(1.0 - ew*ew)*c.rho()*alpha
-       *wallChi(c, form, alpha);
+    return std::sqrt(3.0) * pi / (4.0 * phiMax) * (1.0 - ew * ew) * c.rho()
+           * alpha * wallChi(c, form, alpha);
 }
 
 } // End namespace granular

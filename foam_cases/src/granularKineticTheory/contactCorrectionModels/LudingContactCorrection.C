@@ -5,24 +5,20 @@
 makeGranularModel(contactCorrectionModel, contactCorrectionModels, Luding)
 
 
-Foam::tmp<Foam::scalarField>
-Foam::granular::contactCorrectionModels::Luding::K
-(
-    const scalarField& tauC
-) const
+    Foam::tmp<Foam::scalarField> Foam::granular::contactCorrectionModels::
+        Luding::K(const scalarField& tauC) const
 {
     using constant::mathematical::pi;
-    return exp(formulas::ludingPsi<scalarField>(std::sqrt(pi)*tauC));
+    return exp(formulas::ludingPsi<scalarField>(std::sqrt(pi) * tauC));
 }
 
 
 Foam::tmp<Foam::scalarField>
-Foam::granular::contactCorrectionModels::Luding::dlnKdlnTau
-(
+Foam::granular::contactCorrectionModels::Luding::dlnKdlnTau(
     const scalarField& tauC
 ) const
 {
     using constant::mathematical::pi;
-    const scalarField x(std::sqrt(pi)*tauC);
-    return x*formulas::ludingPsiPrime(x);
+    const scalarField x(std::sqrt(pi) * tauC);
+    return x * formulas::ludingPsiPrime(x);
 }

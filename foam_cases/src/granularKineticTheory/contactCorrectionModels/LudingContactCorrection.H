@@ -21,18 +21,16 @@ namespace granular
 namespace contactCorrectionModels
 {
 
-class Luding
-:
-    public contactCorrectionModel
+class Luding : public contactCorrectionModel
 {
 public:
 
     TypeName("luding");
 
     explicit Luding(const dictionary& dict)
-    :
-        contactCorrectionModel(dict)
-    {}
+        : contactCorrectionModel(dict)
+    {
+    }
 
     tmp<scalarField> K(const scalarField& tauC) const override;
     tmp<scalarField> dlnKdlnTau(const scalarField& tauC) const override;

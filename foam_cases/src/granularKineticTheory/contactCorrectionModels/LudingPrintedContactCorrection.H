@@ -22,18 +22,16 @@ namespace granular
 namespace contactCorrectionModels
 {
 
-class LudingPrinted
-:
-    public contactCorrectionModel
+class LudingPrinted : public contactCorrectionModel
 {
 public:
 
     TypeName("ludingPrinted");
 
     explicit LudingPrinted(const dictionary& dict)
-    :
-        contactCorrectionModel(dict)
-    {}
+        : contactCorrectionModel(dict)
+    {
+    }
 
     tmp<scalarField> K(const scalarField& tauC) const override;
     tmp<scalarField> dlnKdlnTau(const scalarField& tauC) const override;

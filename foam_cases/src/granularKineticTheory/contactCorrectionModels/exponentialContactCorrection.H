@@ -21,18 +21,16 @@ namespace granular
 namespace contactCorrectionModels
 {
 
-class exponential
-:
-    public contactCorrectionModel
+class exponential : public contactCorrectionModel
 {
 public:
 
     TypeName("exponential");
 
     explicit exponential(const dictionary& dict)
-    :
-        contactCorrectionModel(dict)
-    {}
+        : contactCorrectionModel(dict)
+    {
+    }
 
     tmp<scalarField> K(const scalarField& tauC) const override;
     tmp<scalarField> dlnKdlnTau(const scalarField& tauC) const override;

@@ -26,13 +26,15 @@ namespace granular
 namespace dissipationModels
 {
 
-class EKT
-:
-    public dissipationModel
+class EKT : public dissipationModel
 {
 public:
 
-    enum lengthForm { sedfoam, f3f2 };
+    enum lengthForm
+    {
+        sedfoam,
+        f3f2
+    };
     static const Enum<lengthForm> lengthFormNames;
 
 private:
@@ -53,17 +55,11 @@ public:
     //- L/d at the state's points
     tmp<scalarField> length(const closureState& s) const;
 
-    tmp<scalarField> Gamma
-    (
-        const closureState& s,
-        const scalarField& divU
-    ) const override;
+    tmp<scalarField>
+    Gamma(const closureState& s, const scalarField& divU) const override;
 
-    tmp<scalarField> dGammadT
-    (
-        const closureState& s,
-        const scalarField& divU
-    ) const override;
+    tmp<scalarField>
+    dGammadT(const closureState& s, const scalarField& divU) const override;
 };
 
 } // End namespace dissipationModels

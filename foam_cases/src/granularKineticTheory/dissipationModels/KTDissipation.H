@@ -22,9 +22,7 @@ namespace granular
 namespace dissipationModels
 {
 
-class KT
-:
-    public dissipationModel
+class KT : public dissipationModel
 {
 public:
 

@@ -5,15 +5,12 @@
 makeGranularModel(dissipationModel, dissipationModels, MKT)
 
 
-Foam::granular::dissipationModels::MKT::MKT
-(
-    const dictionary& dict,
-    const material& mat
-)
-:
-    dissipationModel(dict, mat),
-    KForm_(contactCorrectionModel::New(dict)),
-    tc_(0)
+    Foam::granular::dissipationModels::MKT::MKT(
+        const dictionary& dict, const material& mat
+    )
+    : dissipationModel(dict, mat),
+      KForm_(contactCorrectionModel::New(dict)),
+      tc_(0)
 {
     warnUnused(dict, {"ektForm"}, "EKT", typeName);
     const bool hasKn = dict.found("kn");
@@ -27,10 +24,10 @@ Foam::granular::dissipationModels::MKT::MKT
     }
     if (hasKn)
     {
-        const scalar kn =
-            dimensionedScalar("kn", dimMass/sqr(dimTime), dict).value();
+        const scalar kn
+            = dimensionedScalar("kn", dimMass / sqr(dimTime), dict).value();
         checkRange(dict, "kn", kn, 0, GREAT, true, true);
-        tc_ = formulas::contactTime<scalar>(mat.e, 0.5*mat.mass(), kn);
+        tc_ = formulas::contactTime<scalar>(mat.e, 0.5 * mat.mass(), kn);
     }
     else
     {
@@ -40,9 +37,10 @@ Foam::granular::dissipationModels::MKT::MKT
 }
 
 
-void Foam::granular::dissipationModels::MKT::writeInfo(Ostream& os) const
+void
+Foam::granular::dissipationModels::MKT::writeInfo(Ostream& os) const
 {
-    os  << ", tc = " << tc_ << " s";
+    os << ", tc = " << tc_ << " s";
 }
 
 
@@ -53,7 +51,7 @@ Foam::granular::dissipationModels::MKT::K(const closureState& s) const
     {
         return dissipationModel::K(s);
     }
-    return KForm_->K(tc_*s.collisionRate());
+    return KForm_->K(tc_ * s.collisionRate());
 }
 
 
@@ -65,6 +63,5 @@ Foam::granular::dissipationModels::MKT::dlnKdT(const closureState& s) const
         return dissipationModel::dlnKdT(s);
     }
     // tau_c ~ sqrt(T)
-    return KForm_->dlnKdlnTau(tc_*s.collisionRate())/(2.0*s.T);
+    return KForm_->dlnKdlnTau(tc_ * s.collisionRate()) / (2.0 * s.T);
 }
-

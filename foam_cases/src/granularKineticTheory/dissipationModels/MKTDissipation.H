@@ -25,9 +25,7 @@ namespace granular
 namespace dissipationModels
 {
 
-class MKT
-:
-    public dissipationModel
+class MKT : public dissipationModel
 {
     autoPtr<contactCorrectionModel> KForm_;
     scalar tc_;

@@ -4,12 +4,8 @@
 makeGranularModel(muStarModel, muStarModels, GarzoDufty)
 
 
-Foam::tmp<Foam::scalarField>
-Foam::granular::muStarModels::GarzoDufty::densityDerivative
-(
-    const scalarField& chi,
-    const scalarField& dchi
-) const
+    Foam::tmp<Foam::scalarField> Foam::granular::muStarModels::GarzoDufty::
+        densityDerivative(const scalarField& chi, const scalarField& dchi) const
 {
-    return dchi/chi;
+    return dchi / chi;
 }

@@ -22,20 +22,19 @@ namespace granular
 namespace muStarModels
 {
 
-class GarzoDufty
-:
-    public muStarModel
+class GarzoDufty : public muStarModel
 {
 public:
 
     TypeName("gd99");
 
-    explicit GarzoDufty(const dictionary& dict) : muStarModel(dict) {}
+    explicit GarzoDufty(const dictionary& dict)
+        : muStarModel(dict)
+    {
+    }
 
-    tmp<scalarField> densityDerivative
-    (
-        const scalarField& chi,
-        const scalarField& dchi
+    tmp<scalarField> densityDerivative(
+        const scalarField& chi, const scalarField& dchi
     ) const override;
 };
 

@@ -4,12 +4,8 @@
 makeGranularModel(muStarModel, muStarModels, MFIX)
 
 
-Foam::tmp<Foam::scalarField>
-Foam::granular::muStarModels::MFIX::densityDerivative
-(
-    const scalarField&,
-    const scalarField& dchi
-) const
+    Foam::tmp<Foam::scalarField> Foam::granular::muStarModels::MFIX::
+        densityDerivative(const scalarField&, const scalarField& dchi) const
 {
     return tmp<scalarField>(new scalarField(dchi));
 }

@@ -22,20 +22,19 @@ namespace granular
 namespace muStarModels
 {
 
-class MFIX
-:
-    public muStarModel
+class MFIX : public muStarModel
 {
 public:
 
     TypeName("mfix");
 
-    explicit MFIX(const dictionary& dict) : muStarModel(dict) {}
+    explicit MFIX(const dictionary& dict)
+        : muStarModel(dict)
+    {
+    }
 
-    tmp<scalarField> densityDerivative
-    (
-        const scalarField& chi,
-        const scalarField& dchi
+    tmp<scalarField> densityDerivative(
+        const scalarField& chi, const scalarField& dchi
     ) const override;
 };
 

@@ -5,8 +5,8 @@
 makeGranularModel(radialModel, radialModels, CarnahanStarling)
 
 
-Foam::tmp<Foam::scalarField>
-Foam::granular::radialModels::CarnahanStarling::g0(const scalarField& phi) const
+    Foam::tmp<Foam::scalarField> Foam::granular::radialModels::
+        CarnahanStarling::g0(const scalarField& phi) const
 {
     checkPhi(phi);
     return pointwise(phi, formulas::carnahanStarlingG0);
@@ -14,9 +14,7 @@ Foam::granular::radialModels::CarnahanStarling::g0(const scalarField& phi) const
 
 
 Foam::tmp<Foam::scalarField>
-Foam::granular::radialModels::CarnahanStarling::g0prime
-(
-    const scalarField& phi
+Foam::granular::radialModels::CarnahanStarling::g0prime(const scalarField& phi
 ) const
 {
     checkPhi(phi);

@@ -22,15 +22,16 @@ namespace granular
 namespace radialModels
 {
 
-class CarnahanStarling
-:
-    public radialModel
+class CarnahanStarling : public radialModel
 {
 public:
 
     TypeName("carnahanStarling");
 
-    explicit CarnahanStarling(const dictionary& dict) : radialModel(dict) {}
+    explicit CarnahanStarling(const dictionary& dict)
+        : radialModel(dict)
+    {
+    }
 
     using radialModel::g0;
     using radialModel::g0prime;

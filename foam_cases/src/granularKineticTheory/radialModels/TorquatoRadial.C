@@ -5,8 +5,9 @@
 makeGranularModel(radialModel, radialModels, Torquato)
 
 
-Foam::tmp<Foam::scalarField>
-Foam::granular::radialModels::Torquato::g0(const scalarField& phi) const
+    Foam::tmp<Foam::scalarField> Foam::granular::radialModels::Torquato::g0(
+        const scalarField& phi
+    ) const
 {
     checkPhi(phi);
     return pointwise(phi, formulas::torquatoG0);

@@ -23,15 +23,16 @@ namespace granular
 namespace radialModels
 {
 
-class Torquato
-:
-    public radialModel
+class Torquato : public radialModel
 {
 public:
 
     TypeName("torquato");
 
-    explicit Torquato(const dictionary& dict) : radialModel(dict) {}
+    explicit Torquato(const dictionary& dict)
+        : radialModel(dict)
+    {
+    }
 
     using radialModel::g0;
     using radialModel::g0prime;

@@ -54,80 +54,70 @@ namespace RASModels
 {
 
 class MKTkineticTheoryModel
-:
-    public eddyViscosity
-    <
-        RASModel<EddyDiffusivity<phaseCompressibleTurbulenceModel>>
-    >
+    : public eddyViscosity<
+          RASModel<EddyDiffusivity<phaseCompressibleTurbulenceModel>>>
 {
     // Private data (as the stock kineticTheoryModel, then the MKT entries)
 
-        const phaseModel& phase_;
+    const phaseModel& phase_;
 
-        autoPtr<kineticTheoryModels::viscosityModel> viscosityModel_;
-        autoPtr<kineticTheoryModels::conductivityModel> conductivityModel_;
-        autoPtr<kineticTheoryModels::radialModel> radialModel_;
-        autoPtr<kineticTheoryModels::granularPressureModel>
-            granularPressureModel_;
-        autoPtr<kineticTheoryModels::frictionalStressModel>
-            frictionalStressModel_;
+    autoPtr<kineticTheoryModels::viscosityModel> viscosityModel_;
+    autoPtr<kineticTheoryModels::conductivityModel> conductivityModel_;
+    autoPtr<kineticTheoryModels::radialModel> radialModel_;
+    autoPtr<kineticTheoryModels::granularPressureModel> granularPressureModel_;
+    autoPtr<kineticTheoryModels::frictionalStressModel> frictionalStressModel_;
 
-        Switch equilibrium_;
-        dimensionedScalar e_;
-        dimensionedScalar alphaMax_;
-        dimensionedScalar alphaMinFriction_;
-        dimensionedScalar residualAlpha_;
-        dimensionedScalar maxNut_;
+    Switch equilibrium_;
+    dimensionedScalar e_;
+    dimensionedScalar alphaMax_;
+    dimensionedScalar alphaMinFriction_;
+    dimensionedScalar residualAlpha_;
+    dimensionedScalar maxNut_;
 
-        volScalarField Theta_;
-        volScalarField lambda_;
-        volScalarField gs0_;
-        volScalarField kappa_;
-        volScalarField nuFric_;
+    volScalarField Theta_;
+    volScalarField lambda_;
+    volScalarField gs0_;
+    volScalarField kappa_;
+    volScalarField nuFric_;
 
-        // MKT
+    // MKT
 
-            //- Contact time t_c (s) when given directly (tc entry)
-            dimensionedScalar tc_;
+    //- Contact time t_c (s) when given directly (tc entry)
+    dimensionedScalar tc_;
 
-            //- Spring stiffness (N/m) when t_c = t_DEM (kn entry); 0: unused
-            dimensionedScalar kn_;
+    //- Spring stiffness (N/m) when t_c = t_DEM (kn entry); 0: unused
+    dimensionedScalar kn_;
 
-            //- Write K and gammaCoeff at write times
-            Switch writeDiagnostics_;
+    //- Write K and gammaCoeff at write times
+    Switch writeDiagnostics_;
 
-            //- Contact-duration correction of this time step
-            volScalarField K_;
+    //- Contact-duration correction of this time step
+    volScalarField K_;
 
-            //- Dissipation coefficient including K (Theta sink = gammaCoeff*Theta)
-            volScalarField gammaCoeff_;
+    //- Dissipation coefficient including K (Theta sink = gammaCoeff*Theta)
+    volScalarField gammaCoeff_;
 
 
     // Private Member Functions
 
-        void correctNut()
-        {}
+    void correctNut() {}
 
-        //- Read and check tc/kn and writeDiagnostics (FatalIOError on bad input)
-        void readMKT();
+    //- Read and check tc/kn and writeDiagnostics (FatalIOError on bad input)
+    void readMKT();
 
-        //- t_c in every cell: tc_, or t_DEM from kn_, e_, rho and d
-        tmp<volScalarField> contactTime
-        (
-            const volScalarField& rho,
-            const volScalarField& da
-        ) const;
+    //- t_c in every cell: tc_, or t_DEM from kn_, e_, rho and d
+    tmp<volScalarField>
+    contactTime(const volScalarField& rho, const volScalarField& da) const;
 
-        MKTkineticTheoryModel(const MKTkineticTheoryModel&) = delete;
-        void operator=(const MKTkineticTheoryModel&) = delete;
+    MKTkineticTheoryModel(const MKTkineticTheoryModel&) = delete;
+    void operator=(const MKTkineticTheoryModel&) = delete;
 
 
 public:
 
     TypeName("MKTkineticTheory");
 
-    MKTkineticTheoryModel
-    (
+    MKTkineticTheoryModel(
         const volScalarField& alpha,
         const volScalarField& rho,
         const volVectorField& U,
@@ -143,26 +133,23 @@ public:
 
     // Member Functions (as the stock kineticTheoryModel)
 
-        virtual bool read();
+    virtual bool read();
 
-        virtual tmp<volScalarField> nuEff() const
-        {
-            return this->nut();
-        }
+    virtual tmp<volScalarField> nuEff() const { return this->nut(); }
 
-        virtual tmp<scalarField> nuEff(const label patchi) const
-        {
-            return this->nut(patchi);
-        }
+    virtual tmp<scalarField> nuEff(const label patchi) const
+    {
+        return this->nut(patchi);
+    }
 
-        virtual tmp<volScalarField> k() const;
-        virtual tmp<volScalarField> epsilon() const;
-        virtual tmp<volSymmTensorField> R() const;
-        virtual tmp<volScalarField> pPrime() const;
-        virtual tmp<surfaceScalarField> pPrimef() const;
-        virtual tmp<volSymmTensorField> devRhoReff() const;
-        virtual tmp<fvVectorMatrix> divDevRhoReff(volVectorField& U) const;
-        virtual void correct();
+    virtual tmp<volScalarField> k() const;
+    virtual tmp<volScalarField> epsilon() const;
+    virtual tmp<volSymmTensorField> R() const;
+    virtual tmp<volScalarField> pPrime() const;
+    virtual tmp<surfaceScalarField> pPrimef() const;
+    virtual tmp<volSymmTensorField> devRhoReff() const;
+    virtual tmp<fvVectorMatrix> divDevRhoReff(volVectorField& U) const;
+    virtual void correct();
 };
 
 

@@ -15,8 +15,7 @@
 #include "RASModel.H"
 #include "LESModel.H"
 
-makeTurbulenceModelTypes
-(
+makeTurbulenceModelTypes(
     volScalarField,
     volScalarField,
     compressibleTurbulenceModel,
@@ -26,5 +25,6 @@ makeTurbulenceModelTypes
 );
 
 #include "MKTkineticTheoryModel.H"
-makeTurbulenceModel
-(phaseModelPhaseCompressibleTurbulenceModel, RAS, MKTkineticTheoryModel);
+makeTurbulenceModel(
+    phaseModelPhaseCompressibleTurbulenceModel, RAS, MKTkineticTheoryModel
+);

@@ -14,23 +14,20 @@ namespace kineticTheoryModels
 namespace conductivityModels
 {
 
-class GarzoDufty
-:
-    public conductivityModel
+class GarzoDufty : public conductivityModel
 {
 public:
 
     TypeName("GarzoDufty");
 
     GarzoDufty(const dictionary& dict)
-    :
-        conductivityModel(dict)
-    {}
+        : conductivityModel(dict)
+    {
+    }
 
     virtual ~GarzoDufty() = default;
 
-    tmp<volScalarField> kappa
-    (
+    tmp<volScalarField> kappa(
         const volScalarField& alpha1,
         const volScalarField& Theta,
         const volScalarField& g0,
@@ -40,12 +37,10 @@ public:
     ) const
     {
         const scalar sqrtPi = sqrt(constant::mathematical::pi);
-        return
-            3.75*(5.0*sqrtPi/96.0)*rho1*da*sqrt(Theta)
-           *granular::formulas::kappaStar<volScalarField>
-            (
-                alpha1, g0, e.value()
-            );
+        return 3.75 * (5.0 * sqrtPi / 96.0) * rho1 * da * sqrt(Theta)
+               * granular::formulas::kappaStar<volScalarField>(
+                   alpha1, g0, e.value()
+               );
     }
 };
 

@@ -16,9 +16,7 @@ namespace kineticTheoryModels
 namespace radialModels
 {
 
-class Torquato
-:
-    public radialModel
+class Torquato : public radialModel
 {
     // Keeps the pole out of reach (alpha >= 0.636 has no g0); the closures refuse such alpha
     static scalar reachable(const scalar a)
@@ -28,22 +26,17 @@ class Torquato
 
     static tmp<scalarField> g0(const scalarField& alpha)
     {
-        return granular::pointwise
-        (
-            alpha,
-            [](scalar a) { return granular::formulas::torquatoG0(reachable(a)); }
+        return granular::pointwise(
+            alpha, [](scalar a)
+            { return granular::formulas::torquatoG0(reachable(a)); }
         );
     }
 
     static tmp<scalarField> g0prime(const scalarField& alpha)
     {
-        return granular::pointwise
-        (
-            alpha,
-            [](scalar a)
-            {
-                return granular::formulas::torquatoG0prime(reachable(a));
-            }
+        return granular::pointwise(
+            alpha, [](scalar a)
+            { return granular::formulas::torquatoG0prime(reachable(a)); }
         );
     }
 
@@ -52,34 +45,27 @@ public:
     TypeName("Torquato");
 
     Torquato(const dictionary& dict)
-    :
-        radialModel(dict)
-    {}
+        : radialModel(dict)
+    {
+    }
 
     virtual ~Torquato() = default;
 
-    tmp<volScalarField> g0
-    (
-        const volScalarField& alpha,
-        const dimensionedScalar&,
-        const dimensionedScalar&
-    ) const
+    tmp<volScalarField>
+    g0(const volScalarField& alpha,
+       const dimensionedScalar&,
+       const dimensionedScalar&) const
     {
-        return granular::volField
-        (
+        return granular::volField(
             "g0", dimless, alpha, [](const scalarField& a) { return g0(a); }
         );
     }
 
-    tmp<volScalarField> g0prime
-    (
-        const volScalarField& alpha,
-        const dimensionedScalar&,
-        const dimensionedScalar&
-    ) const
+    tmp<volScalarField>
+    g0prime(const volScalarField& alpha, const dimensionedScalar&, const dimensionedScalar&)
+        const
     {
-        return granular::volField
-        (
+        return granular::volField(
             "g0prime", dimless, alpha,
             [](const scalarField& a) { return g0prime(a); }
         );

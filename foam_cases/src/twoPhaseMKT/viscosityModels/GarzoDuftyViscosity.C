@@ -14,35 +14,32 @@ namespace kineticTheoryModels
 namespace viscosityModels
 {
 
-class GarzoDufty
-:
-    public viscosityModel
+class GarzoDufty : public viscosityModel
 {
 public:
 
     TypeName("GarzoDufty");
 
     GarzoDufty(const dictionary& dict)
-    :
-        viscosityModel(dict)
-    {}
+        : viscosityModel(dict)
+    {
+    }
 
     virtual ~GarzoDufty() = default;
 
-    tmp<volScalarField> nu
-    (
-        const volScalarField& alpha1,
-        const volScalarField& Theta,
-        const volScalarField& g0,
-        const volScalarField&,
-        const volScalarField& da,
-        const dimensionedScalar& e
-    ) const
+    tmp<volScalarField>
+    nu(const volScalarField& alpha1,
+       const volScalarField& Theta,
+       const volScalarField& g0,
+       const volScalarField&,
+       const volScalarField& da,
+       const dimensionedScalar& e) const
     {
         const scalar sqrtPi = sqrt(constant::mathematical::pi);
-        return
-            (5.0*sqrtPi/96.0)*da*sqrt(Theta)
-           *granular::formulas::etaStar<volScalarField>(alpha1, g0, e.value());
+        return (5.0 * sqrtPi / 96.0) * da * sqrt(Theta)
+               * granular::formulas::etaStar<volScalarField>(
+                   alpha1, g0, e.value()
+               );
     }
 };
 
