@@ -20,6 +20,7 @@ absolute numbers are unreliable, the ratios less so.
              --spin (idle threads and ranks busy-wait, for an idle machine; default: they sleep / yield)
 LAMMPS (Debian: apt-get install -y lammps) is skipped with a message when `lmp` is absent.
 """
+
 from __future__ import annotations
 
 import argparse
@@ -108,30 +109,45 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--quick", action="store_true", help="N = 2000 and 20000, 3e7 particle-steps each")
     ap.add_argument("--no-lammps", action="store_true")
     ap.add_argument("--spin", action="store_true", help="idle threads and MPI ranks busy-wait (default: sleep/yield)")
-    ap.add_argument("--json", metavar="FILE", default=None,
-                    help="also write the table as JSON rows (N, threads, dem_best, dem_median, lammps_best, ...)")
+    ap.add_argument(
+        "--json",
+        metavar="FILE",
+        default=None,
+        help="also write the table as JSON rows (N, threads, dem_best, dem_median, lammps_best, ...)",
+    )
     a = ap.parse_args(argv)
     skin = SimpleShear().skin if a.skin is None else a.skin
     sizes = a.sizes or ([2000, 20000] if a.quick else [2000, 20000, 200000])
     psteps = a.particle_steps or (3e7 if a.quick else 1e8)
     if a.repeat < 1 or psteps <= 0 or min(sizes) < 100 or min(a.threads) < 1:
-        print("dem_throughput: need --repeat >= 1, --particle-steps > 0, --sizes >= 100, --threads >= 1",
-              file=sys.stderr)
+        print(
+            "dem_throughput: need --repeat >= 1, --particle-steps > 0, --sizes >= 100, --threads >= 1", file=sys.stderr
+        )
         return 2
     import dem_lammps
+
     lmp = None if a.no_lammps else dem_lammps.lammps_binary()
     if lmp is None:
-        print("LAMMPS column skipped: " + ("--no-lammps given" if a.no_lammps else
-                                            "`lmp` not found (Debian: apt-get install -y lammps)"))
+        print(
+            "LAMMPS column skipped: "
+            + ("--no-lammps given" if a.no_lammps else "`lmp` not found (Debian: apt-get install -y lammps)")
+        )
     bw = stream_bandwidth()
-    print(f"# {time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())}, {os.cpu_count()} CPUs, numba "
-          f"{numba.__version__} ({numba.config.THREADING_LAYER} layer), one-thread copy bandwidth {bw / 1e9:.1f} GB/s; "
-          f"OMP_WAIT_POLICY={os.environ.get('OMP_WAIT_POLICY')}, "
-          f"OMPI_MCA_mpi_yield_when_idle={os.environ.get('OMPI_MCA_mpi_yield_when_idle')}")
-    print(f"# phi 0.5, e 0.9, k* 2e5, skin {skin} d (LAMMPS {a.lammps_skin} d); {psteps:.2g} particle-steps per measurement; "
-          f"best of {a.repeat} alternating (median in brackets)")
-    hdr = (f"{'N':>7} {'thr':>3} {'dem best':>9} {'(median)':>9} {'LAMMPS best':>11} {'(median)':>9} "
-           f"{'dem/LAMMPS':>10} {'ns/ps':>6} {'rebuild/step':>12} {'B/ps':>5} {'BW-limit':>9} {'load':>11}")
+    print(
+        f"# {time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())}, {os.cpu_count()} CPUs, numba "
+        f"{numba.__version__} ({numba.config.THREADING_LAYER} layer), one-thread copy bandwidth {bw / 1e9:.1f} GB/s; "
+        f"OMP_WAIT_POLICY={os.environ.get('OMP_WAIT_POLICY')}, "
+        f"OMPI_MCA_mpi_yield_when_idle={os.environ.get('OMPI_MCA_mpi_yield_when_idle')}"
+    )
+    print(
+        f"# phi 0.5, e 0.9, k* 2e5, skin {skin} d (LAMMPS {a.lammps_skin} d); {psteps:.2g} particle-steps per "
+        "measurement; "
+        f"best of {a.repeat} alternating (median in brackets)"
+    )
+    hdr = (
+        f"{'N':>7} {'thr':>3} {'dem best':>9} {'(median)':>9} {'LAMMPS best':>11} {'(median)':>9} "
+        f"{'dem/LAMMPS':>10} {'ns/ps':>6} {'rebuild/step':>12} {'B/ps':>5} {'BW-limit':>9} {'load':>11}"
+    )
     print(hdr)
     cost: dict[int, float] = {}
     rows: list[dict] = []
@@ -147,34 +163,59 @@ def main(argv: list[str] | None = None) -> int:
                 dem_r.append(r)
                 if lmp is not None:
                     s.load_state({k: np.copy(v) for k, v in state.items()})
-                    out = dem_lammps.run_lammps(s, rho=1.0, e=0.9, gammadot=1.0, steps=steps, procs=th,
-                                               skin=a.lammps_skin)
+                    out = dem_lammps.run_lammps(
+                        s, rho=1.0, e=0.9, gammadot=1.0, steps=steps, procs=th, skin=a.lammps_skin
+                    )
                     lmp_r.append(out["particle_steps_per_s"])
             best = max(dem_r)
             if th == 1:
                 cost[n] = 1e9 / best
             bps = bytes_per_particle_step(ent)
-            lcol = f"{max(lmp_r):>11.3g} {'(' + format(statistics.median(lmp_r), '.3g') + ')':>9}" if lmp_r else \
-                f"{'-':>11} {'':>9}"
+            lcol = (
+                f"{max(lmp_r):>11.3g} {'(' + format(statistics.median(lmp_r), '.3g') + ')':>9}"
+                if lmp_r
+                else f"{'-':>11} {'':>9}"
+            )
             ratio = f"{best / max(lmp_r):>10.2f}" if lmp_r else f"{'-':>10}"
-            rows.append({"N": n, "threads": th, "dem_best": best, "dem_median": statistics.median(dem_r),
-                         "lammps_best": max(lmp_r) if lmp_r else None,
-                         "lammps_median": statistics.median(lmp_r) if lmp_r else None,
-                         "ns_per_particle_step": 1e9 * th / best, "rebuilds_per_step": rb,
-                         "load": f"{l0}-{loadavg()}"})
-            print(f"{n:>7} {th:>3} {best:>9.3g} {'(' + format(statistics.median(dem_r), '.3g') + ')':>9} {lcol} "
-                  f"{ratio} {1e9 * th / best:>6.1f} {rb:>12.4f} {bps:>5.0f} {bw / bps:>9.3g} "
-                  f"{l0 + '-' + loadavg():>11}", flush=True)
+            rows.append(
+                {
+                    "N": n,
+                    "threads": th,
+                    "dem_best": best,
+                    "dem_median": statistics.median(dem_r),
+                    "lammps_best": max(lmp_r) if lmp_r else None,
+                    "lammps_median": statistics.median(lmp_r) if lmp_r else None,
+                    "ns_per_particle_step": 1e9 * th / best,
+                    "rebuilds_per_step": rb,
+                    "load": f"{l0}-{loadavg()}",
+                }
+            )
+            print(
+                f"{n:>7} {th:>3} {best:>9.3g} {'(' + format(statistics.median(dem_r), '.3g') + ')':>9} {lcol} "
+                f"{ratio} {1e9 * th / best:>6.1f} {rb:>12.4f} {bps:>5.0f} {bw / bps:>9.3g} "
+                f"{l0 + '-' + loadavg():>11}",
+                flush=True,
+            )
     if len(cost) > 1:
         lo, hi = min(cost.values()), max(cost.values())
-        print(f"# one-thread cost per particle-step {', '.join(f'N={k}: {v:.1f} ns' for k, v in cost.items())}; "
-              f"max/min {hi / lo:.2f} (goal <= 1.5)")
+        print(
+            f"# one-thread cost per particle-step {', '.join(f'N={k}: {v:.1f} ns' for k, v in cost.items())}; "
+            f"max/min {hi / lo:.2f} (goal <= 1.5)"
+        )
     if a.json:
         import json
-        Path(a.json).write_text(json.dumps({"date": time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime()),
-                                            "copy_bandwidth": bw, "rows": rows}, indent=1) + "\n")
-    print("# ns/ps: thread-nanoseconds per particle-step; B/ps: bytes streamed per particle-step (one-thread sweep);"
-          " BW-limit: particle-steps/s that the copy bandwidth alone allows")
+
+        Path(a.json).write_text(
+            json.dumps(
+                {"date": time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime()), "copy_bandwidth": bw, "rows": rows},
+                indent=1,
+            )
+            + "\n"
+        )
+    print(
+        "# ns/ps: thread-nanoseconds per particle-step; B/ps: bytes streamed per particle-step (one-thread sweep);"
+        " BW-limit: particle-steps/s that the copy bandwidth alone allows"
+    )
     return 0
 
 

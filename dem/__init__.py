@@ -1,4 +1,5 @@
 """dem: a numba discrete-element code for frictionless linear spring-dashpot spheres (the paper's reference)."""
+
 import hashlib
 import os
 import shutil
@@ -34,7 +35,8 @@ def _kernel_cache_dir() -> Path | None:
             shutil.rmtree(d, ignore_errors=True)
     except OSError:  # a read-only home: numba's default (__pycache__ beside the sources) still works
         return None
-    numba.config.CACHE_DIR = str(folder)  # read when each @njit(cache=True) is applied, i.e. at import below
+    # read when each @njit(cache=True) is applied, i.e. at import below (numba.config sets its names at run time)
+    numba.config.CACHE_DIR = str(folder)  # type: ignore[attr-defined]
     return folder
 
 
@@ -45,8 +47,10 @@ def __getattr__(name):
     # lazy, so `import dem.contact` (used by pydriver) does not pull in the whole engine
     if name in ("run", "Result", "estimate_cost"):
         from . import runner
+
         return getattr(runner, name)
     if name in ("SimpleShear", "PlaneShear", "Cooling", "SCENES"):
         from . import scenes
+
         return getattr(scenes, name)
     raise AttributeError(name)

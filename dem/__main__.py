@@ -1,4 +1,5 @@
 """`python -m dem ...` runs the DEM command line."""
+
 import sys
 
 from .cli import main

@@ -6,6 +6,7 @@ and moves at +gammadot Ly in x. The mean flow is u_x = gammadot (y - yc), yc = L
 Plane shear: y not periodic; each wall is a layer of particles whose centres lie on the wall plane,
 moving rigidly with it (infinite mass for the contact law), so a free particle meets half-buried bumps.
 """
+
 from __future__ import annotations
 
 import math
@@ -21,9 +22,9 @@ class Geometry:
     Lz: float
     periodic_y: bool = True
     lees_edwards: bool = False
-    gammadot: float = 0.0   # imposed (LE) or nominal (walls: U/H) shear rate; sets the affine reference flow
-    ylo: float = 0.0        # lower edge of the cell grid in y
-    ylen: float = 0.0       # extent of the cell grid in y (defaults to Ly)
+    gammadot: float = 0.0  # imposed (LE) or nominal (walls: U/H) shear rate; sets the affine reference flow
+    ylo: float = 0.0  # lower edge of the cell grid in y
+    ylen: float = 0.0  # extent of the cell grid in y (defaults to Ly)
 
     def __post_init__(self) -> None:
         if self.ylen <= 0.0:
@@ -69,12 +70,19 @@ def image_displacement(ri: np.ndarray, rj: np.ndarray, geo: Geometry, t: float) 
 
 
 WALL_LATTICES = ("staggered", "square", "random")
-RANDOM_SPACING = 0.75   # least centre distance of a random wall, in d (see wall_layer)
-LEAK_MARGIN = 0.9       # a wall is refused if a hole lets a free centre within sqrt(1 - 0.9^2) d = 0.44 d of the plane
+RANDOM_SPACING = 0.75  # least centre distance of a random wall, in d (see wall_layer)
+LEAK_MARGIN = 0.9  # a wall is refused if a hole lets a free centre within sqrt(1 - 0.9^2) d = 0.44 d of the plane
 
 
-def wall_layer(Lx: float, Lz: float, d: float, y: float, lattice: str = "staggered", count: int = 0,
-               rng: np.random.Generator | None = None) -> np.ndarray:
+def wall_layer(
+    Lx: float,
+    Lz: float,
+    d: float,
+    y: float,
+    lattice: str = "staggered",
+    count: int = 0,
+    rng: np.random.Generator | None = None,
+) -> np.ndarray:
     """One bumpy wall of spheres of diameter d with centres on the plane y, periodic in x and z.
 
     staggered: rows along x at spacing Lx/round(Lx/d) (= d for the paper's 25 d), rows in z staggered by
@@ -101,13 +109,21 @@ def wall_layer(Lx: float, Lz: float, d: float, y: float, lattice: str = "stagger
         ax = Lx / nx
         az = Lz / nz
         stagger = lattice == "staggered"
-        xz = np.array([(kx * ax + (0.5 * ax if (stagger and kz % 2) else 0.0), (kz + 0.5) * az)
-                       for kz in range(nz) for kx in range(nx)], dtype=np.float64)
+        xz = np.array(
+            [
+                (kx * ax + (0.5 * ax if (stagger and kz % 2) else 0.0), (kz + 0.5) * az)
+                for kz in range(nz)
+                for kx in range(nx)
+            ],
+            dtype=np.float64,
+        )
     hole = largest_hole(xz, Lx, Lz, d)
     if hole >= LEAK_MARGIN * d:
         what = f"a random wall of {count} spheres" if lattice == "random" else f"wall_lattice={lattice!r}"
-        raise ValueError(f"{what} leaves a hole of {hole / d:.3g} d in a {Lx:g} x {Lz:g} wall: "
-                         f"allowed holes < {LEAK_MARGIN:g} d (more wall particles, or another lattice)")
+        raise ValueError(
+            f"{what} leaves a hole of {hole / d:.3g} d in a {Lx:g} x {Lz:g} wall: "
+            f"allowed holes < {LEAK_MARGIN:g} d (more wall particles, or another lattice)"
+        )
     return np.column_stack([xz[:, 0], np.full(xz.shape[0], float(y)), xz[:, 1]])
 
 
@@ -131,9 +147,11 @@ def _random_wall(Lx: float, Lz: float, d: float, count: int, rng: np.random.Gene
         pts[k] = p
         k += 1
     if k < count:
-        dens = 0.547 / (math.pi / 4.0 * RANDOM_SPACING ** 2)  # random-addition jamming density per d^2
-        raise ValueError(f"random addition at spacing {RANDOM_SPACING:g} d placed only {k} of {count} spheres "
-                         f"on a wall: allowed about < {0.9 * dens * Lx * Lz / d ** 2:.0f} per wall in this box")
+        dens = 0.547 / (math.pi / 4.0 * RANDOM_SPACING**2)  # random-addition jamming density per d^2
+        raise ValueError(
+            f"random addition at spacing {RANDOM_SPACING:g} d placed only {k} of {count} spheres "
+            f"on a wall: allowed about < {0.9 * dens * Lx * Lz / d**2:.0f} per wall in this box"
+        )
     return pts
 
 

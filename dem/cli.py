@@ -5,6 +5,7 @@ line on stderr naming the parameter, its value and the allowed range, and exit c
 full disk 1; Ctrl-C 130. The run checkpoints every CHECKPOINT_WALL_S s of wall time into --out, and the
 same command rerun into an --out holding a checkpoint continues from it (as --restart would).
 """
+
 from __future__ import annotations
 
 import argparse
@@ -15,11 +16,10 @@ import warnings
 from dataclasses import fields
 from pathlib import Path
 
+from pydriver.arguments import OneLineParser, UsageError
+
 ALIASES = {"N": "particles", "n": "particles", "k_n": "kn", "k*": "kstar", "restitution": "e"}
 CHECKPOINT_WALL_S = 30.0  # a killed run loses at most about this much work; a checkpoint costs milliseconds
-
-
-from pydriver.arguments import OneLineParser, UsageError
 
 
 def _bad_input(message: str) -> UsageError:
@@ -28,25 +28,43 @@ def _bad_input(message: str) -> UsageError:
 
 def _parser() -> argparse.ArgumentParser:
     from .scenes import SCENES
-    p = OneLineParser(prog="dem", description="Bundled numba DEM: linear spring-dashpot spheres "
-                "(frictionless), Lees-Edwards simple shear, plane shear between particle walls, cooling.")
+
+    p = OneLineParser(
+        prog="dem",
+        description="Bundled numba DEM: linear spring-dashpot spheres "
+        "(frictionless), Lees-Edwards simple shear, plane shear between particle walls, cooling.",
+    )
     p.add_argument("scene", choices=sorted(SCENES), help="which scene to run")
-    p.add_argument("--set", action="append", default=[], nargs="+", metavar="KEY=VALUE",
-                   help="a scene key (pydriver.theory.scene, SI units) or a DEM numerics key (repeatable); see "
-                   "--keys")
+    p.add_argument(
+        "--set",
+        action="append",
+        default=[],
+        nargs="+",
+        metavar="KEY=VALUE",
+        help="a scene key (pydriver.theory.scene, SI units) or a DEM numerics key (repeatable); see --keys",
+    )
     p.add_argument("--out", default=None, help="output folder (default runs/dem/<scene>-<time>)")
     p.add_argument("--json", action="store_true", help="print one JSON object with the results on stdout")
-    p.add_argument("--restart", default=None, help="continue from a checkpoint.npz of the same parameters (an "
-                   "--out holding one continues from it without --restart)")
+    p.add_argument(
+        "--restart",
+        default=None,
+        help="continue from a checkpoint.npz of the same parameters (an "
+        "--out holding one continues from it without --restart)",
+    )
     p.add_argument("--keys", action="store_true", help="list the --set keys with units, defaults and ranges, then exit")
     p.add_argument("--quiet", action="store_true", help="no progress output on stderr")
-    p.add_argument("--engine", choices=("dem", "lammps"), default="dem",
-                   help="dem (bundled numba) or lammps (mpirun -np processes lmp; --set processes=N)")
+    p.add_argument(
+        "--engine",
+        choices=("dem", "lammps"),
+        default="dem",
+        help="dem (bundled numba) or lammps (mpirun -np processes lmp; --set processes=N)",
+    )
     return p
 
 
 def _coerce(cls, key: str, text: str):
-    """A numerics key's value (the DEM's own fields: numbers, checked against their range at the dataclass's construction)."""
+    """A numerics key's value (the DEM's own fields: numbers, checked against their range at the dataclass's
+    construction)."""
     md = {f.name: f for f in fields(cls)}[key].metadata
     rng = f"{'integer ' if md['int'] else ''}{md['lo']:g} {'<' if md['lo_open'] else '<='} {key} <= {md['hi']:g}"
     try:
@@ -62,23 +80,32 @@ def _coerce(cls, key: str, text: str):
     return v
 
 
-GAS_KEYS = {"gas": "air (default) or none: the gas the dry-granular check judges (none: vacuum, or a scene "
-                   "meant in reduced units)",
-            "gas_T": "gas temperature, K (default 293.15)", "gas_p": "gas pressure, Pa (default 101325)"}
+GAS_KEYS = {
+    "gas": "air (default) or none: the gas the dry-granular check judges (none: vacuum, or a scene "
+    "meant in reduced units)",
+    "gas_T": "gas temperature, K (default 293.15)",
+    "gas_p": "gas pressure, Pa (default 101325)",
+}
 
 
 def allowed_keys(scene: str) -> dict[str, str]:
     """Every --set key of a scene with its doc: the scene's (pydriver.theory.scene), the DEM's numerics,
     `processes` (LAMMPS's ranks) and the gas keys."""
-    from .scenes import SCENES
     from pydriver.theory.scene import specs
 
+    from .scenes import SCENES
+
     cls = SCENES[scene]
-    keys = {k: f"{s.doc} ({s.unit}; default {s.default!r}; allowed {s.allowed})"
-            for k, s in specs(cls.SCENE_CLASS).items()}
+    keys = {
+        k: f"{s.doc} ({s.unit}; default {s.default!r}; allowed {s.allowed})" for k, s in specs(cls.SCENE_CLASS).items()
+    }
     numerics = {f.name: f for f in fields(cls) if f.name in cls.numerics_keys()}
-    keys.update({k: f"{f.metadata['doc']} (default {f.default!r}; allowed [{f.metadata['lo']:g}, "
-                    f"{f.metadata['hi']:g}])" for k, f in numerics.items()})
+    keys.update(
+        {
+            k: f"{f.metadata['doc']} (default {f.default!r}; allowed [{f.metadata['lo']:g}, {f.metadata['hi']:g}])"
+            for k, f in numerics.items()
+        }
+    )
     keys["processes"] = "MPI ranks of LAMMPS (--engine lammps; default 1)"
     keys.update(GAS_KEYS)
     return keys
@@ -89,8 +116,10 @@ def parse(argv: list[str]):
     (a ValueError) naming a scene key. The scene's keys (pydriver.theory.scene: SI units, t_c in s, simple
     shear's T0 in m^2/s^2) make the scene, validated once (a value is only typed here); the DEM's numerics
     keys go to its dataclass, which takes the scene as it is and checks the numerics and its own rules."""
-    from .scenes import SCENES, _scene_kwargs
     from pydriver.theory.scene import specs
+
+    from .scenes import SCENES, _scene_kwargs
+
     ns = _parser().parse_args(argv)
     cls = SCENES[ns.scene]
     scene_cls = cls.SCENE_CLASS
@@ -132,14 +161,16 @@ def _typed(kind: type, text: str):
             continue
         if kind is float or convert is int:
             return value
-        return int(value) if value.is_integer() else text
+        return int(value) if float(value).is_integer() else text
     return text
 
 
 def _gas(keys: dict[str, str]):
     """The gas state (T, p) judged around the run, or None with gas = none (default air: dem.runner.default_gas)."""
     from pydriver.theory.material import parse_gas
+
     from .runner import default_gas
+
     values: dict = {}
     for k, text in keys.items():
         if k == "gas":
@@ -157,6 +188,7 @@ def _gas(keys: dict[str, str]):
 
 def _processes(text: str, engine: str) -> int:
     from .lammps import MAX_PROCESSES
+
     if engine != "lammps":
         raise _bad_input(f"processes={text!r} is only for --engine lammps: allowed with --engine lammps")
     try:
@@ -170,6 +202,7 @@ def _processes(text: str, engine: str) -> int:
 
 def main(argv: list[str] | None = None) -> int:
     from .output import dumps
+
     argv = list(sys.argv[1:] if argv is None else argv)
     if warnings.showwarning is getattr(warnings, "_showwarning_orig", None):  # `python -m dem`: one line each
         warnings.showwarning = lambda message, *_a, **_k: print(f"dem: warning: {message}", file=sys.stderr)
@@ -179,9 +212,11 @@ def main(argv: list[str] | None = None) -> int:
             for k, doc in allowed_keys(ns.scene).items():
                 print(f"{k:18s} {doc}")
             return 0
+        import numpy as np
+
         from .runner import _set_threads
         from .scenes import build
-        import numpy as np
+
         _set_threads(params.threads)  # the system's first forces are summed at the run's thread count
         try:
             with np.errstate(over="raise", invalid="raise", divide="raise"):  # an error, not a warning line
@@ -189,10 +224,12 @@ def main(argv: list[str] | None = None) -> int:
         except ArithmeticError as exc:  # in range one by one, but a derived value (kn from gammadot^2) overflows
             keys = ", ".join(sorted(ns.given)) or "the defaults"
             what = "divides by zero" if isinstance(exc, ZeroDivisionError) or "divide" in str(exc) else "overflows"
-            raise ValueError(f"{keys}: allowed values whose derived quantities are finite numbers (one {what} "
-                             "the doubles)") from None
+            raise ValueError(
+                f"{keys}: allowed values whose derived quantities are finite numbers (one {what} the doubles)"
+            ) from None
         if ns.engine == "lammps":
             from .lammps import _check_supported
+
             _check_supported(params)  # cooling and size distributions are refused before anything runs
             if ns.restart:
                 raise ValueError(f"--restart={ns.restart!r} is only for --engine dem: allowed without --restart")
@@ -202,32 +239,45 @@ def main(argv: list[str] | None = None) -> int:
     except ValueError as exc:
         print(f"dem: error: {exc}", file=sys.stderr)
         return 2
-    from .runner import air_check, run
     from .output import CheckpointError
+    from .runner import air_check, run
+
     out = ns.out or str(Path("runs") / "dem" / f"{params.scene}-{time.strftime('%Y%m%d-%H%M%S')}")
     found = Path(out) / "checkpoint.npz"
     resume = ns.engine == "dem" and ns.restart is None and found.is_file()  # a killed run: continue, not overwrite
     try:
         if ns.engine == "lammps":
             from .lammps import run as run_lammps
+
             res = run_lammps(params, out=out, processes=ns.processes, progress=not ns.quiet, built=built)
         else:
             if resume and not ns.quiet:
-                print(f"dem: continuing from {found} (the checkpoint of an earlier run into this --out)",
-                      file=sys.stderr)
-            res = run(params, out=out, progress=not ns.quiet, restart=found if resume else ns.restart,
-                      checkpoint_wall_s=CHECKPOINT_WALL_S, built=built)
+                print(
+                    f"dem: continuing from {found} (the checkpoint of an earlier run into this --out)", file=sys.stderr
+                )
+            res = run(
+                params,
+                out=out,
+                progress=not ns.quiet,
+                restart=found if resume else ns.restart,
+                checkpoint_wall_s=CHECKPOINT_WALL_S,
+                built=built,
+            )
     except RuntimeError as exc:  # LAMMPS itself failed: its first ERROR line
         print(f"dem: error: {exc}", file=sys.stderr)
         return 1
     except KeyboardInterrupt:
-        print("dem: interrupted: rerunning the same command with the same --out continues from the last "
-              "checkpoint", file=sys.stderr)
+        print(
+            "dem: interrupted: rerunning the same command with the same --out continues from the last checkpoint",
+            file=sys.stderr,
+        )
         return 130
     except CheckpointError as exc:
         if resume:  # not this run's: refused rather than overwritten
-            exc = CheckpointError(f"--out {out} holds the checkpoint of another run ({exc}); give another --out, "
-                                  f"or remove {found} to start afresh")
+            exc = CheckpointError(
+                f"--out {out} holds the checkpoint of another run ({exc}); give another --out, "
+                f"or remove {found} to start afresh"
+            )
         print(f"dem: error: {exc}", file=sys.stderr)
         return 2
     except (ValueError, FileNotFoundError, KeyError) as exc:

@@ -3,6 +3,7 @@
 Below phi ~ 0.3 random sequential addition (truly random); above it a randomly depleted FCC lattice
 with random jitter (random addition jams near 0.38), which the first strain units melt.
 """
+
 from __future__ import annotations
 
 import math
@@ -93,7 +94,7 @@ def _lattice_sites(L: np.ndarray, dmax: float, periodic, fcc: bool) -> tuple[np.
                 nk = int(usable / a_min + 0.5)  # layers at 0 .. (nk - 1/2) a
                 a.append(usable / max(nk - 0.5, 0.5))
             else:
-                nk = int(usable / a_min) + 1    # layers at 0 .. (nk - 1) a
+                nk = int(usable / a_min) + 1  # layers at 0 .. (nk - 1) a
                 a.append(usable / max(nk - 1, 1))
             ncell.append(nk)
     if min(ncell) < 1:
@@ -109,16 +110,24 @@ def _lattice_sites(L: np.ndarray, dmax: float, periodic, fcc: bool) -> tuple[np.
     return sites, nn
 
 
-def _lattice(n: int, radius: np.ndarray, lo: np.ndarray, hi: np.ndarray, periodic: tuple[bool, bool, bool],
-             rng: np.random.Generator) -> np.ndarray:
+def _lattice(
+    n: int,
+    radius: np.ndarray,
+    lo: np.ndarray,
+    hi: np.ndarray,
+    periodic: tuple[bool, bool, bool],
+    rng: np.random.Generator,
+) -> np.ndarray:
     dmax = 2.0 * float(radius.max())
     L = hi - lo
     best = max((_lattice_sites(L, dmax, periodic, fcc) for fcc in (True, False)), key=lambda x: x[0].shape[0])
     sites, nn = best
     if sites.shape[0] < n:
-        raise ValueError(f"phi is out of range for {n} particles: allowed a phi whose box holds {n} "
-                         f"overlap-free lattice sites for the start (this box holds {sites.shape[0]}); "
-                         f"lower phi, or use more particles (a larger box fits the lattice better)")
+        raise ValueError(
+            f"phi is out of range for {n} particles: allowed a phi whose box holds {n} "
+            f"overlap-free lattice sites for the start (this box holds {sites.shape[0]}); "
+            f"lower phi, or use more particles (a larger box fits the lattice better)"
+        )
     sites = sites + lo
     keep = rng.choice(sites.shape[0], size=n, replace=False)
     pts = sites[np.sort(keep)]
@@ -135,14 +144,16 @@ def _lattice(n: int, radius: np.ndarray, lo: np.ndarray, hi: np.ndarray, periodi
     return pts
 
 
-def place(n: int, radius: np.ndarray, lo, hi, periodic: tuple[bool, bool, bool], rng: np.random.Generator) -> np.ndarray:
+def place(
+    n: int, radius: np.ndarray, lo, hi, periodic: tuple[bool, bool, bool], rng: np.random.Generator
+) -> np.ndarray:
     """n overlap-free centres in the box [lo, hi) (non-periodic walls keep centres >= r inside)."""
     lo = np.asarray(lo, dtype=float)
     hi = np.asarray(hi, dtype=float)
     vol = float(np.prod(hi - lo))
-    phi = float(np.sum(4.0 / 3.0 * math.pi * radius ** 3)) / vol
+    phi = float(np.sum(4.0 / 3.0 * math.pi * radius**3)) / vol
     if phi < 0.3:
-        pos, k = _rsa(n, radius, lo, hi, np.array(periodic), int(rng.integers(2 ** 31 - 1)), 20000)
+        pos, k = _rsa(n, radius, lo, hi, np.array(periodic), int(rng.integers(2**31 - 1)), 20000)
         if k == n:
             return pos
     return _lattice(n, radius, lo, hi, periodic, rng)
@@ -153,7 +164,7 @@ def maxwellian(mass: np.ndarray, T: float, rng: np.random.Generator) -> np.ndarr
     n = mass.shape[0]
     v = rng.normal(size=(n, 3)) * math.sqrt(T)
     v -= (mass[:, None] * v).sum(axis=0) / mass.sum()
-    T_now = float((mass[:, None] * v ** 2).sum() / (3.0 * mass.sum()))
+    T_now = float((mass[:, None] * v**2).sum() / (3.0 * mass.sum()))
     if T_now > 0:
         v *= math.sqrt(T / T_now)
     return v

@@ -20,6 +20,7 @@ plain fused sweep, and a particle's force is summed in the same order as by the 
 step (per-block buffers, then a fixed-order sum): the trajectories are those of before, bit for bit.
 The kicks are one expression whether fused or not, so a restart between chunks is bit-identical.
 """
+
 from __future__ import annotations
 
 import os

@@ -11,6 +11,7 @@ can only reach contact (r < rc) after 2D + gammadot*tau*(rc + 2D) >= skin, D the
 relative to the affine flow u = gammadot (y - yc) x. Measuring in the sheared frame, not the lab frame,
 is what keeps rebuilds rare in tall sheared boxes.
 """
+
 from __future__ import annotations
 
 import math
@@ -320,8 +321,8 @@ def build_list(P, G, sort, rot, tmp, perm, nb_off, nb_idx, nb_img, nblk, sc_idx,
     for b in prange(nblk):
         lo = b * per
         hi = min(n, lo + per)
-        seg_i = sc_idx[b * capb:(b + 1) * capb]
-        seg_c = sc_img[b * capb:(b + 1) * capb]
+        seg_i = sc_idx[b * capb : (b + 1) * capb]
+        seg_c = sc_img[b * capb : (b + 1) * capb]
         m = 0
         for i in range(lo, hi):
             nb_off[i] = m  # block-local for now
@@ -373,21 +374,22 @@ def history_map(old_off, old_idx, new_off, new_idx, perm):
     return out
 
 
-def brute_force_pairs(pos: np.ndarray, radius: np.ndarray, box: np.ndarray, cutoff_extra: float,
-                      periodic_y: bool, le_shift: float) -> set[tuple[int, int]]:
+def brute_force_pairs(
+    pos: np.ndarray, radius: np.ndarray, box: np.ndarray, cutoff_extra: float, periodic_y: bool, le_shift: float
+) -> set[tuple[int, int]]:
     """All pairs i<j closer than r_i + r_j + cutoff_extra (nearest image, Lees-Edwards aware): the test oracle."""
     n = pos.shape[0]
     out: set[tuple[int, int]] = set()
     Lx, Ly, Lz = box
     for i in range(n):
-        d = pos[i + 1:] - pos[i]
+        d = pos[i + 1 :] - pos[i]
         if periodic_y:
             sy = -np.floor(d[:, 1] / Ly + 0.5)
             d[:, 1] += sy * Ly
             d[:, 0] += sy * le_shift
         d[:, 0] -= np.floor(d[:, 0] / Lx + 0.5) * Lx
         d[:, 2] -= np.floor(d[:, 2] / Lz + 0.5) * Lz
-        r = np.sqrt((d ** 2).sum(axis=1))
-        hit = np.nonzero(r < radius[i] + radius[i + 1:] + cutoff_extra)[0]
+        r = np.sqrt((d**2).sum(axis=1))
+        hit = np.nonzero(r < radius[i] + radius[i + 1 :] + cutoff_extra)[0]
         out.update((i, i + 1 + int(k)) for k in hit)
     return out

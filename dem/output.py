@@ -1,11 +1,12 @@
 """Output: run metadata (JSON), time series and profiles (CSV), particle frames (VTU + .pvd), checkpoints."""
+
 from __future__ import annotations
 
 import json
 import math
-import os
+from collections.abc import Iterable
 from pathlib import Path
-from typing import Any, Iterable
+from typing import Any
 
 import numpy as np
 
@@ -42,8 +43,9 @@ def write_csv(path: Path, columns: dict[str, Iterable[float]]) -> None:
     names = list(columns)
     data = np.column_stack([np.asarray(list(columns[k]), dtype=float) for k in names]) if names else np.zeros((0, 0))
     # atomic: a full disk leaves the old file or none, and the error names the file
-    write_atomic(path, lambda handle: np.savetxt(handle, data, delimiter=",", header=",".join(names), comments="",
-                                                 fmt="%.10g"))
+    write_atomic(
+        path, lambda handle: np.savetxt(handle, data, delimiter=",", header=",".join(names), comments="", fmt="%.10g")
+    )
 
 
 def read_csv(path: Path) -> dict[str, np.ndarray]:
@@ -64,23 +66,35 @@ class FrameWriter:
         # a restarted run continues the numbering and the .pvd of the frames written before its checkpoint
         self.entries: list[tuple[float, str]] = [(float(t), str(f)) for t, f in (entries or [])]
 
-    def write(self, t: float, pos: np.ndarray, vel: np.ndarray, radius: np.ndarray, ids: np.ndarray,
-              free: np.ndarray) -> None:
+    def write(
+        self, t: float, pos: np.ndarray, vel: np.ndarray, radius: np.ndarray, ids: np.ndarray, free: np.ndarray
+    ) -> None:
         import meshio
+
         order = np.argsort(ids)  # stable particle order across frames (the code sorts spatially)
         n = pos.shape[0]
         fname = f"{self.name}_{len(self.entries):06d}.vtu"
-        mesh = meshio.Mesh(points=pos[order], cells=[("vertex", np.arange(n).reshape(-1, 1))],
-                           point_data={"velocity": vel[order], "radius": radius[order],
-                                       "diameter": 2.0 * radius[order], "id": ids[order].astype(np.int64),
-                                       "wall": (free[order] == 0).astype(np.int32)})
+        mesh = meshio.Mesh(
+            points=pos[order],
+            cells=[("vertex", np.arange(n).reshape(-1, 1))],
+            point_data={
+                "velocity": vel[order],
+                "radius": radius[order],
+                "diameter": 2.0 * radius[order],
+                "id": ids[order].astype(np.int64),
+                "wall": (free[order] == 0).astype(np.int32),
+            },
+        )
         mesh.write(self.dir / fname)
         self.entries.append((t, f"frames/{fname}"))
         self._write_pvd()
 
     def _write_pvd(self) -> None:
-        lines = ['<?xml version="1.0"?>',
-                 '<VTKFile type="Collection" version="0.1" byte_order="LittleEndian">', "  <Collection>"]
+        lines = [
+            '<?xml version="1.0"?>',
+            '<VTKFile type="Collection" version="0.1" byte_order="LittleEndian">',
+            "  <Collection>",
+        ]
         for t, f in self.entries:
             lines.append(f'    <DataSet timestep="{t:.10g}" group="" part="0" file="{f}"/>')
         lines += ["  </Collection>", "</VTKFile>", ""]
@@ -96,8 +110,8 @@ def save_checkpoint(path: Path, arrays: dict[str, np.ndarray], meta: dict) -> No
 
     Atomic and durable: written to a temporary file, fsync'd, then renamed over the old checkpoint, so a
     kill or a full disk at any moment leaves the previous checkpoint intact and no temporary behind."""
-    write_atomic(path, lambda handle: np.savez(handle, __meta__=np.array(json.dumps(_clean(meta))), **arrays),
-                 binary=True)
+    entries: dict[str, Any] = {"__meta__": np.array(json.dumps(_clean(meta))), **arrays}
+    write_atomic(path, lambda handle: np.savez(handle, **entries), binary=True)
 
 
 def load_checkpoint(path: Path) -> tuple[dict[str, np.ndarray], dict]:

@@ -6,6 +6,7 @@ shear (positions are unwrapped between rebuilds, so y and vx stay consistent), i
 fit of u_x(y) inside each slice (the slice mean for u_y, u_z), zero in cooling (total momentum is
 removed at the start).
 """
+
 from __future__ import annotations
 
 import math
@@ -102,11 +103,11 @@ def _pair_sums(P, lst, frame, law, fric, out):
 @dataclass
 class Snapshot:
     t: float
-    T: float             # granular temperature per unit mass (m^2/s^2)
-    stress: np.ndarray   # 3x3 total (kinetic + contact), positive in compression
+    T: float  # granular temperature per unit mass (m^2/s^2)
+    stress: np.ndarray  # 3x3 total (kinetic + contact), positive in compression
     stress_kin: np.ndarray
-    E_kin: float         # fluctuating kinetic energy
-    E_el: float          # elastic energy stored in overlaps
+    E_kin: float  # fluctuating kinetic energy
+    E_el: float  # elastic energy stored in overlaps
     contacts: int
 
     @property
@@ -128,8 +129,9 @@ def _tensor(s: np.ndarray) -> np.ndarray:
     return np.array([[s[0], s[3], s[4]], [s[3], s[1], s[5]], [s[4], s[5], s[2]]])
 
 
-def snapshot(sys: System, volume: float | None = None, yc: float | None = None,
-             gammadot: float | None = None) -> Snapshot:
+def snapshot(
+    sys: System, volume: float | None = None, yc: float | None = None, gammadot: float | None = None
+) -> Snapshot:
     """Homogeneous probes about the affine profile of the system's geometry (or the one given)."""
     g = sys.geo
     out = np.empty((sys.n, 14))
@@ -137,8 +139,13 @@ def snapshot(sys: System, volume: float | None = None, yc: float | None = None,
     shift = sys.shift0 + g.shear_velocity * (sys.t - sys.t_build)
     sx, sy, sz = nbm_decode(sys.nb_img)
     lst = (sys.nb_off, sys.nb_idx, sx, sy, sz, sys.nb_xi if fric else np.zeros((0, 3)))
-    frame = (g.box, float(shift), float(g.shear_velocity), float(g.yc if yc is None else yc),
-             float(g.gammadot if gammadot is None else gammadot))
+    frame = (
+        g.box,
+        float(shift),
+        float(g.shear_velocity),
+        float(g.yc if yc is None else yc),
+        float(g.gammadot if gammadot is None else gammadot),
+    )
     _pair_sums(sys.particles(), lst, frame, sys.law(), fric, out)
     s = out.sum(axis=0)
     V = g.volume if volume is None else volume
@@ -146,18 +153,26 @@ def snapshot(sys: System, volume: float | None = None, yc: float | None = None,
     vir = _tensor(s[6:12])
     mfree = float(sys.mass[sys.free != 0].sum())
     T = float(np.trace(kin) / (3.0 * mfree))
-    return Snapshot(t=sys.t, T=T, stress=(kin + vir) / V, stress_kin=kin / V, E_kin=0.5 * float(np.trace(kin)),
-                    E_el=float(s[12]), contacts=int(s[13]))
+    return Snapshot(
+        t=sys.t,
+        T=T,
+        stress=(kin + vir) / V,
+        stress_kin=kin / V,
+        E_kin=0.5 * float(np.trace(kin)),
+        E_el=float(s[12]),
+        contacts=int(s[13]),
+    )
 
 
 @dataclass
 class ContactStats:
     """Ended contacts since the last reset: between free particles, and with wall particles (apart)."""
-    t_mean: float        # mean duration of free-free contacts (t'_DEM)
-    frequency: float     # free-free collisions per free particle per unit time
-    count: int           # ended free-free contacts
-    wall_t_mean: float   # mean duration of free-wall contacts (m_eff = m: longer than t'_DEM)
-    wall_count: int      # ended free-wall contacts
+
+    t_mean: float  # mean duration of free-free contacts (t'_DEM)
+    frequency: float  # free-free collisions per free particle per unit time
+    count: int  # ended free-free contacts
+    wall_t_mean: float  # mean duration of free-wall contacts (m_eff = m: longer than t'_DEM)
+    wall_count: int  # ended free-wall contacts
 
 
 def contact_stats(sys: System, elapsed: float) -> ContactStats:
@@ -201,7 +216,7 @@ def slice_profiles(sys: System, y0: float, y1: float, nslices: int) -> dict[str,
     edges = np.linspace(y0, y1, nslices + 1)
     k = np.clip(((y - y0) / (y1 - y0) * nslices).astype(np.int64), 0, nslices - 1)
     M = np.bincount(k, weights=m, minlength=nslices)
-    u = np.stack([np.bincount(k, weights=m * v[:, c], minlength=nslices) for c in range(3)], axis=1)
+    u: np.ndarray = np.stack([np.bincount(k, weights=m * v[:, c], minlength=nslices) for c in range(3)], axis=1)
     with np.errstate(invalid="ignore", divide="ignore"):
         u = u / M[:, None]
         ybar = np.bincount(k, weights=m * y, minlength=nslices) / M
@@ -211,7 +226,7 @@ def slice_profiles(sys: System, y0: float, y1: float, nslices: int) -> dict[str,
     dudy = np.divide(syu, syy, out=np.zeros(nslices), where=syy > 0)  # one particle: no slope
     C = v - u[k]
     C[:, 0] -= dudy[k] * dy
-    C2 = (C ** 2).sum(axis=1)
+    C2 = (C**2).sum(axis=1)
     with np.errstate(invalid="ignore", divide="ignore"):
         T = np.bincount(k, weights=m * C2, minlength=nslices) / (3.0 * M)
     # volume of each sphere inside each slab: integral of pi (r^2 - s^2) over the overlap
@@ -219,7 +234,7 @@ def slice_profiles(sys: System, y0: float, y1: float, nslices: int) -> dict[str,
     for s in range(nslices):
         a = np.clip(edges[s] - y, -r, r)
         b = np.clip(edges[s + 1] - y, -r, r)
-        vol[s] = np.sum(math.pi * (r * r * (b - a) - (b ** 3 - a ** 3) / 3.0))
+        vol[s] = np.sum(math.pi * (r * r * (b - a) - (b**3 - a**3) / 3.0))
     area = sys.geo.Lx * sys.geo.Lz
     phi = vol / (area * np.diff(edges))
     yc = 0.5 * (edges[1:] + edges[:-1])
@@ -282,10 +297,18 @@ def trend_test(x: np.ndarray, nblocks: int = 20, alpha: float = 0.05) -> dict[st
     K -= K % 2
     nan = float("nan")
     if K < 8:
-        return {"no_trend": False, "trend": nan, "trend_err": nan, "trend_t": nan, "start_offset": nan,
-                "start_offset_err": nan, "start_t": nan, "dof": nan}
+        return {
+            "no_trend": False,
+            "trend": nan,
+            "trend_err": nan,
+            "trend_t": nan,
+            "start_offset": nan,
+            "start_offset_err": nan,
+            "start_t": nan,
+            "dof": nan,
+        }
     m = x.size // K
-    b = x[x.size - m * K:].reshape(K, m).mean(axis=1)  # the window's end is kept whole
+    b = x[x.size - m * K :].reshape(K, m).mean(axis=1)  # the window's end is kept whole
     h = K // 2
     bh = b[h:]
     th = np.arange(h) - 0.5 * (h - 1)
@@ -307,8 +330,16 @@ def trend_test(x: np.ndarray, nblocks: int = 20, alpha: float = 0.05) -> dict[st
         return abs(v) / e if e > 0 else (0.0 if v == 0 else math.inf)
 
     t_tr, t_st = tv(slope, err), tv(off, off_err)
-    return {"no_trend": bool(t_tr <= crit and t_st <= crit), "trend": slope, "trend_err": err, "trend_t": t_tr,
-            "start_offset": off, "start_offset_err": off_err, "start_t": t_st, "dof": dof}
+    return {
+        "no_trend": bool(t_tr <= crit and t_st <= crit),
+        "trend": slope,
+        "trend_err": err,
+        "trend_t": t_tr,
+        "start_offset": off,
+        "start_offset_err": off_err,
+        "start_t": t_st,
+        "dof": dof,
+    }
 
 
 def steady_state_test(x: np.ndarray) -> dict[str, float | bool]:

@@ -4,13 +4,15 @@ namedtuples of arrays and floats (numba unboxes them as one argument each, field
 compiled code), so no kernel takes more than a dozen arguments. dem.system.System owns the arrays and
 builds these views on each call into numba (a few microseconds, once per list rebuild).
 """
+
 from __future__ import annotations
 
 from collections import namedtuple
 
 # per particle (row i of every array): state, constants, reference of the rebuild test, contact statistics
-Particles = namedtuple("Particles", "pos vel force omega torque inv_mass inv_inertia radius mass free ids ref aff "
-                                    "dur_sum dur_cnt")
+Particles = namedtuple(
+    "Particles", "pos vel force omega torque inv_mass inv_inertia radius mass free ids ref aff dur_sum dur_cnt"
+)
 # the half Verlet list (CSR rows off, partner idx, image code img) and per-entry state: contact start time
 # (empty unless durations are tracked) and tangential history xi (empty without friction); defer/dlist: the
 # particles in a pair that spans two thread blocks (finished after the parallel sweep, see dem.integrator)

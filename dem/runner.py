@@ -3,6 +3,7 @@
 The run is a fixed list of chunks (one probe sample each), so a restart from a checkpoint taken
 between chunks continues with exactly the same steps as the uninterrupted run.
 """
+
 from __future__ import annotations
 
 import json
@@ -22,10 +23,10 @@ from .sampling import (
     averaging_start,
     check_budget,
     chunk_plan,
+    sample_loop,
     summarise,
     write_outputs,
 )
-from .sampling import sample_loop
 from .sampling import set_threads as _set_threads  # noqa: F401  (dem.cli's name for it)
 from .scenes import Built, Common, build
 from .version import __version__
@@ -39,9 +40,15 @@ def estimate_cost(p: Common) -> tuple[int, int, int]:
     return n, steps, n * steps
 
 
-def run(p: Common, out: str | Path | None = None, progress: bool = False, restart: str | Path | None = None,
-        stop_after_chunks: int | None = None, checkpoint_wall_s: float | None = None,
-        built: Built | None = None) -> Result:
+def run(
+    p: Common,
+    out: str | Path | None = None,
+    progress: bool = False,
+    restart: str | Path | None = None,
+    stop_after_chunks: int | None = None,
+    checkpoint_wall_s: float | None = None,
+    built: Built | None = None,
+) -> Result:
     """Run scene parameters p; write files into out (if given) and return the averaged Result.
 
     restart: a checkpoint.npz written by an earlier run of the same parameters; it continues bit-identically.
@@ -66,11 +73,13 @@ def run(p: Common, out: str | Path | None = None, progress: bool = False, restar
     check_budget(p, s.n, int(sum(plan)), threads)
     if progress or total_ps > 1e9:
         est = total_ps / (ASSUMED_RATE * threads)
-        print(f"dem: {p.scene}: {s.n} particles x {sum(plan)} steps = {total_ps:.3g} particle-steps "
-              f"(roughly {est:.0f} s at {ASSUMED_RATE:.0e} particle-steps/s per thread)", file=_sys.stderr)
+        print(
+            f"dem: {p.scene}: {s.n} particles x {sum(plan)} steps = {total_ps:.3g} particle-steps "
+            f"(roughly {est:.0f} s at {ASSUMED_RATE:.0e} particle-steps/s per thread)",
+            file=_sys.stderr,
+        )
     avg_chunk0 = averaging_start(p, n_el_chunks, len(plan) - n_el_chunks)
-    state: dict[str, list] = {"t": [], "T": [], "p": [], "tau": [], "Eel": [], "Ekin": [], "contacts": [],
-                              "Tcore": []}
+    state: dict[str, list] = {"t": [], "T": [], "p": [], "tau": [], "Eel": [], "Ekin": [], "contacts": [], "Tcore": []}
     prof_acc: dict[str, np.ndarray] = {}
     n_prof = 0
     start = 0
@@ -92,8 +101,9 @@ def run(p: Common, out: str | Path | None = None, progress: bool = False, restar
         frame_entries = meta.get("frames") or []
     frames = FrameWriter(outp, entries=frame_entries) if (outp is not None and p.frames > 0) else None
     bar = Progress(float(sum(plan)) * s.dt, progress)
-    eng = _DemChunks(p, b, plan, n_el_chunks, start, frames, outp, state, prof_acc, checkpoint_wall_s,
-                     stop_after_chunks)
+    eng = _DemChunks(
+        p, b, plan, n_el_chunks, start, frames, outp, state, prof_acc, checkpoint_wall_s, stop_after_chunks
+    )
     n_prof, t_avg0 = sample_loop(eng, p, range(start, len(plan)), avg_chunk0, state, prof_acc, bar, n_prof, t_avg0)
     done_chunks = eng.done_chunks
     ps_timed, t_timed = eng.ps_timed, eng.t_timed
@@ -114,8 +124,20 @@ class _DemChunks:
     """The bundled DEM as a sampling engine (sampling.Engine): steps each chunk of the plan (frames written on
     the way, the plane-shear phase set first), and checkpoints at chunk boundaries when due."""
 
-    def __init__(self, p, b: Built, plan: list[int], n_el_chunks: int, start: int, frames, outp, state: dict,
-                 prof_acc: dict, checkpoint_wall_s: float | None, stop_after_chunks: int | None) -> None:
+    def __init__(
+        self,
+        p,
+        b: Built,
+        plan: list[int],
+        n_el_chunks: int,
+        start: int,
+        frames,
+        outp,
+        state: dict,
+        prof_acc: dict,
+        checkpoint_wall_s: float | None,
+        stop_after_chunks: int | None,
+    ) -> None:
         self.p, self.b, self.s, self.plan, self.n_el, self.start = p, b, b.system, plan, n_el_chunks, start
         self.frames, self.outp, self.state, self.prof_acc = frames, outp, state, prof_acc
         self.checkpoint_wall_s, self.stop_after_chunks = checkpoint_wall_s, stop_after_chunks
@@ -158,12 +180,24 @@ class _DemChunks:
         self.done_chunks = ci + 1
         want_ckpt = self.next_ckpt is not None and self.step_at >= self.next_ckpt
         # the last chunk is followed by the final checkpoint anyway
-        wall_due = (self.checkpoint_wall_s is not None and self.done_chunks < len(self.plan)
-                    and time.perf_counter() - self.last_ckpt_wall >= self.checkpoint_wall_s)
+        wall_due = (
+            self.checkpoint_wall_s is not None
+            and self.done_chunks < len(self.plan)
+            and time.perf_counter() - self.last_ckpt_wall >= self.checkpoint_wall_s
+        )
         stop = self.stop_after_chunks is not None and self.done_chunks - self.start >= self.stop_after_chunks
         if self.outp is not None and (want_ckpt or wall_due or stop):
-            _checkpoint(self.outp / "checkpoint.npz", self.s, self.state, self.prof_acc, n_prof, self.done_chunks,
-                        t_avg0, p, self.frames)
+            _checkpoint(
+                self.outp / "checkpoint.npz",
+                self.s,
+                self.state,
+                self.prof_acc,
+                n_prof,
+                self.done_chunks,
+                t_avg0,
+                p,
+                self.frames,
+            )
             self.last_ckpt_wall = time.perf_counter()
             while self.next_ckpt is not None and self.step_at >= self.next_ckpt:
                 self.next_ckpt += p.checkpoint_every
@@ -203,9 +237,15 @@ def _checkpoint(path: Path, s, state, prof_acc, n_prof, chunk, t_avg0, p, frames
     arrays = {"sys_" + k: v for k, v in s.state_dict().items()}
     arrays.update({"ser_" + k: np.asarray(v, dtype=float) for k, v in state.items()})
     arrays.update({"prof_" + k: np.asarray(v) for k, v in prof_acc.items()})
-    meta = {"scene": p.scene, "params": p.to_dict(), "chunk": chunk, "n_prof": n_prof,
-            "t_avg0": t_avg0 if math.isfinite(t_avg0) else None, "version": __version__,
-            "frames": [list(entry) for entry in frames.entries] if frames is not None else []}
+    meta = {
+        "scene": p.scene,
+        "params": p.to_dict(),
+        "chunk": chunk,
+        "n_prof": n_prof,
+        "t_avg0": t_avg0 if math.isfinite(t_avg0) else None,
+        "version": __version__,
+        "frames": [list(entry) for entry in frames.entries] if frames is not None else [],
+    }
     save_checkpoint(path, arrays, meta)
 
 
@@ -225,5 +265,3 @@ def _check_restart(path: Path, arrays: dict, meta: dict, p: Common, n_plan: int,
     if not isinstance(meta.get("n_prof"), int):
         raise CheckpointError(f"checkpoint {path} lacks n_prof")
     return chunk
-
-

@@ -4,6 +4,7 @@ dem.runner (the bundled DEM) and dem.lammps (LAMMPS) run a scene as the same fix
 probe sample each (`chunk_plan`); every sample is a dem System measured by dem's own probes
 (`record_sample`), and `summarise` and `write_outputs` make the one Result and the same files from them.
 """
+
 from __future__ import annotations
 
 import math
@@ -47,8 +48,17 @@ class Engine(Protocol):
         """After chunk ci's sample (checkpoints, ...); True ends the loop early."""
 
 
-def sample_loop(engine: Engine, p: Common, chunks: range, avg_chunk0: int, state: dict, prof_acc: dict,
-                bar: Progress, n_prof: int = 0, t_avg0: float = float("nan")) -> tuple[int, float]:
+def sample_loop(
+    engine: Engine,
+    p: Common,
+    chunks: range,
+    avg_chunk0: int,
+    state: dict,
+    prof_acc: dict,
+    bar: Progress,
+    n_prof: int = 0,
+    t_avg0: float = float("nan"),
+) -> tuple[int, float]:
     """The sampling of both engines: each chunk is run, its end state probed into `state` (and the plane
     shear's profiles inside the averaging window into prof_acc), the progress shown. Returns (profiles
     added in all, the averaging window's start time)."""
@@ -85,28 +95,67 @@ class Result:
     t_dem: float
     t_dem_measured: float
     elastic_fraction: float
-    collision_frequency: float    # collisions per particle per unit time (x 1/gammadot where sheared)
+    collision_frequency: float  # collisions per particle per unit time (x 1/gammadot where sheared)
     steady: bool
     particle_steps: int
     particle_steps_per_s: float
     wall_s: float
     out: str | None
-    resumed_from_chunk: int = 0   # the chunk a restart continued from (0: a fresh run); not physics
-    chunks: int = 0               # probe chunks in the run's plan
+    resumed_from_chunk: int = 0  # the chunk a restart continued from (0: a fresh run); not physics
+    chunks: int = 0  # probe chunks in the run's plan
     params: dict = field(default_factory=dict)
     info: dict = field(default_factory=dict)
     series: dict = field(default_factory=dict, repr=False)
     profiles: dict = field(default_factory=dict, repr=False)
 
     def summary(self) -> dict[str, Any]:
-        keys = ("scene", "T_star", "T_star_err", "p_star", "p_star_err", "tau_star", "tau_star_err", "tc_ratio",
-                "t_dem", "t_dem_measured", "elastic_fraction", "collision_frequency", "steady", "particle_steps",
-                "particle_steps_per_s", "wall_s", "out", "resumed_from_chunk", "chunks")
+        keys = (
+            "scene",
+            "T_star",
+            "T_star_err",
+            "p_star",
+            "p_star_err",
+            "tau_star",
+            "tau_star_err",
+            "tc_ratio",
+            "t_dem",
+            "t_dem_measured",
+            "elastic_fraction",
+            "collision_frequency",
+            "steady",
+            "particle_steps",
+            "particle_steps_per_s",
+            "wall_s",
+            "out",
+            "resumed_from_chunk",
+            "chunks",
+        )
         d = {k: getattr(self, k) for k in keys}
-        d.update({k: v for k, v in self.info.items() if k in ("phi", "phi_box", "kn", "dt", "n_free", "n_wall",
-                                                              "haff_max_dev", "steady_detail", "wall_lattice",
-                                                              "t_dem_min", "contacts_ended", "wall_contacts_ended",
-                                                              "t_dem_measured_wall", "tc_ratio_wall", "steady_since", "t_avg0")})
+        d.update(
+            {
+                k: v
+                for k, v in self.info.items()
+                if k
+                in (
+                    "phi",
+                    "phi_box",
+                    "kn",
+                    "dt",
+                    "n_free",
+                    "n_wall",
+                    "haff_max_dev",
+                    "steady_detail",
+                    "wall_lattice",
+                    "t_dem_min",
+                    "contacts_ended",
+                    "wall_contacts_ended",
+                    "t_dem_measured_wall",
+                    "tc_ratio_wall",
+                    "steady_since",
+                    "t_avg0",
+                )
+            }
+        )
         return d
 
 
@@ -114,10 +163,13 @@ def set_threads(n: int) -> int:
     import warnings
 
     import numba
-    most = numba.config.NUMBA_NUM_THREADS
+
+    most = numba.config.NUMBA_NUM_THREADS  # type: ignore[attr-defined]  # numba.config sets its names at run time
     if int(n) > most:  # said, not silent: the run's cost estimate and its metadata use the count that runs
-        warnings.warn(f"threads={int(n)} is more than numba's {most} (NUMBA_NUM_THREADS, the cores here): "
-                      f"running {most} threads")
+        warnings.warn(
+            f"threads={int(n)} is more than numba's {most} (NUMBA_NUM_THREADS, the cores here): running {most} threads",
+            stacklevel=2,
+        )
     n = max(1, min(int(n), most))
     numba.set_num_threads(n)
     return n
@@ -134,8 +186,14 @@ class Progress:
         self.t0 = time.perf_counter()
         if enabled and _sys.stderr.isatty():
             from rich.progress import BarColumn, Progress, TextColumn, TimeRemainingColumn
-            self.bar = Progress(TextColumn("t = {task.fields[t]:.4g} s"), BarColumn(), TextColumn("{task.percentage:>5.1f}%"),
-                                TimeRemainingColumn(), transient=True)
+
+            self.bar = Progress(
+                TextColumn("t = {task.fields[t]:.4g} s"),
+                BarColumn(),
+                TextColumn("{task.percentage:>5.1f}%"),
+                TimeRemainingColumn(),
+                transient=True,
+            )
             self.bar.start()
             self.task = self.bar.add_task("dem", total=total_t, t=0.0)
 
@@ -164,10 +222,12 @@ def check_budget(p: Common, particles: int, steps: int, threads: int = 1) -> Non
     if total_ps <= p.max_particle_steps:
         return
     hours = total_ps / (ASSUMED_RATE * max(1, threads)) / 3600.0
-    raise ValueError(f"max_particle_steps={p.max_particle_steps:g} is below the run's cost: {particles} particles x "
-                     f"{steps} steps = {total_ps:.3g} particle-steps (about {hours:.3g} h at {ASSUMED_RATE:.0e} "
-                     f"particle-steps/s per thread); to run it anyway raise the budget: --set "
-                     f"max_particle_steps={10.0 ** math.ceil(math.log10(total_ps)):.0e} (Python: max_particle_steps=...)")
+    raise ValueError(
+        f"max_particle_steps={p.max_particle_steps:g} is below the run's cost: {particles} particles x "
+        f"{steps} steps = {total_ps:.3g} particle-steps (about {hours:.3g} h at {ASSUMED_RATE:.0e} "
+        f"particle-steps/s per thread); to run it anyway raise the budget: --set "
+        f"max_particle_steps={10.0 ** math.ceil(math.log10(total_ps)):.0e} (Python: max_particle_steps=...)"
+    )
 
 
 def record_sample(s, p, yc_plane: float, t: float, state: dict, prof_acc: dict, averaging: bool) -> int:
@@ -209,7 +269,6 @@ def summarise(p, b: Built, s, state, prof_acc, n_prof, avg_chunk0, t_avg0, rate,
     t = np.asarray(state["t"])
     nb_avg = max(0, avg_chunk0)
     win = slice(nb_avg, None)
-    m0 = p.rho * math.pi * p.d ** 3 / 6.0
     info = dict(b.info)
     info["n_free"] = b.n_free
     info["n_wall"] = b.n_wall
@@ -239,7 +298,7 @@ def summarise(p, b: Built, s, state, prof_acc, n_prof, avg_chunk0, t_avg0, rate,
     else:
         gd = b.gammadot
         Tsc = (gd * p.d) ** 2
-        ssc = p.rho * p.d ** 2 * gd ** 2
+        ssc = p.rho * p.d**2 * gd**2
         key = "Tcore" if isinstance(p, PlaneShear) else "T"
         Tw = np.asarray(state[key])[win] / Tsc
         Ts, Terr = block_average(Tw)
@@ -256,24 +315,57 @@ def summarise(p, b: Built, s, state, prof_acc, n_prof, avg_chunk0, t_avg0, rate,
             profiles = {k: (v / n_prof if k != "y" else v) for k, v in prof_acc.items()}
             profiles["T_star"] = profiles["T"] / Tsc
             profiles["ux_over_U"] = profiles["ux"] / p.U
-    return Result(scene=p.scene, T_star=Ts, T_star_err=Terr, p_star=ps, p_star_err=pe, tau_star=ts, tau_star_err=te,
-                  tc_ratio=tdm / b.t_dem if math.isfinite(tdm) else float("nan"), t_dem=b.t_dem, t_dem_measured=tdm,
-                  elastic_fraction=ef, collision_frequency=freq_s, steady=steady,
-                  particle_steps=int(s.steps) * s.n, particle_steps_per_s=rate, wall_s=wall_s,
-                  out=str(outp) if outp is not None else None, params=p.to_dict(), info=info,
-                  series={k: np.asarray(v) for k, v in state.items()}, profiles=profiles)
+    return Result(
+        scene=p.scene,
+        T_star=Ts,
+        T_star_err=Terr,
+        p_star=ps,
+        p_star_err=pe,
+        tau_star=ts,
+        tau_star_err=te,
+        tc_ratio=tdm / b.t_dem if math.isfinite(tdm) else float("nan"),
+        t_dem=b.t_dem,
+        t_dem_measured=tdm,
+        elastic_fraction=ef,
+        collision_frequency=freq_s,
+        steady=steady,
+        particle_steps=int(s.steps) * s.n,
+        particle_steps_per_s=rate,
+        wall_s=wall_s,
+        out=str(outp) if outp is not None else None,
+        params=p.to_dict(),
+        info=info,
+        series={k: np.asarray(v) for k, v in state.items()},
+        profiles=profiles,
+    )
 
 
 def write_outputs(outp: Path, p, b: Built, res: Result, state, threads: int) -> None:
     import platform
 
     import numba
-    meta = {"scene": p.scene, "version": __version__, "params": p.to_dict(), "seed": p.seed, "threads": threads,
-            "derived": b.info, "result": res.summary(), "wall_s": res.wall_s,
-            "numba": numba.__version__, "numpy": np.__version__, "python": platform.python_version(),
-            "host": platform.node(), "created_utc": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()),
-            "files": {"timeseries": "timeseries.csv", "profiles": "profiles.csv" if res.profiles else None,
-                      "checkpoint": "checkpoint.npz", "frames": "particles.pvd" if p.frames else None}}
+
+    meta = {
+        "scene": p.scene,
+        "version": __version__,
+        "params": p.to_dict(),
+        "seed": p.seed,
+        "threads": threads,
+        "derived": b.info,
+        "result": res.summary(),
+        "wall_s": res.wall_s,
+        "numba": numba.__version__,
+        "numpy": np.__version__,
+        "python": platform.python_version(),
+        "host": platform.node(),
+        "created_utc": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()),
+        "files": {
+            "timeseries": "timeseries.csv",
+            "profiles": "profiles.csv" if res.profiles else None,
+            "checkpoint": "checkpoint.npz",
+            "frames": "particles.pvd" if p.frames else None,
+        },
+    }
     write_json(outp / "metadata.json", meta)
     ser = res.series
     cols: dict = {"t": ser["t"]}
@@ -283,7 +375,7 @@ def write_outputs(outp: Path, p, b: Built, res: Result, state, threads: int) -> 
         cols["T_star"] = ser["T"] / (gd * p.d) ** 2
         if isinstance(p, PlaneShear):
             cols["T_core_star"] = ser["Tcore"] / (gd * p.d) ** 2
-        ssc = p.rho * p.d ** 2 * gd ** 2
+        ssc = p.rho * p.d**2 * gd**2
         cols["p_star"] = ser["p"] / ssc
         cols["tau_star"] = ser["tau"] / ssc
     else:
@@ -299,6 +391,15 @@ def write_outputs(outp: Path, p, b: Built, res: Result, state, threads: int) -> 
     write_csv(outp / "timeseries.csv", cols)
     if res.profiles:
         pr = res.profiles
-        write_csv(outp / "profiles.csv", {"y": pr["y"], "y_over_H": pr["y"] / p.H, "ux": pr["ux"],
-                                          "ux_over_U": pr["ux_over_U"], "T": pr["T"], "T_star": pr["T_star"],
-                                          "phi": pr["phi"]})
+        write_csv(
+            outp / "profiles.csv",
+            {
+                "y": pr["y"],
+                "y_over_H": pr["y"] / p.H,
+                "ux": pr["ux"],
+                "ux_over_U": pr["ux_over_U"],
+                "T": pr["T"],
+                "T_star": pr["T_star"],
+                "phi": pr["phi"],
+            },
+        )

@@ -13,11 +13,18 @@ import math
 import os
 import sys
 import warnings
-from typing import Sequence
+from collections.abc import Sequence
 
 from pydriver import __version__
-from pydriver.arguments import (EXIT_BAD_INPUT, EXIT_FAILED, EXIT_INTERRUPTED, EXIT_NO_STEADY_STATE, OneLineParser,
-                                UsageError, number)
+from pydriver.arguments import (
+    EXIT_BAD_INPUT,
+    EXIT_FAILED,
+    EXIT_INTERRUPTED,
+    EXIT_NO_STEADY_STATE,
+    OneLineParser,
+    UsageError,
+    number,
+)
 
 
 def _build_parser() -> OneLineParser:
@@ -27,8 +34,10 @@ def _build_parser() -> OneLineParser:
 
     parser = OneLineParser(prog="pydriver", description=__doc__.splitlines()[0])
     parser.add_argument("--version", action="version", version=f"pydriver {__version__}")
-    parser.epilog = ("exit codes: 0 done, 1 a run or a case failed (or a full disk), 2 bad input (nothing ran), "
-                     "3 no steady state, 130 interrupted")
+    parser.epilog = (
+        "exit codes: 0 done, 1 a run or a case failed (or a full disk), 2 bad input (nothing ran), "
+        "3 no steady state, 130 interrupted"
+    )
     sub = parser.add_subparsers(dest="command", required=True, parser_class=OneLineParser)
 
     setup = sub.add_parser("setup", help="install and build everything (idempotent; seconds when done)")
@@ -43,17 +52,21 @@ def _build_parser() -> OneLineParser:
     shear.add_argument("--e", required=True, type=number("e", 0.0, 1.0, high_open=False))
     shear.add_argument("--model", choices=MODELS, default="kt")
     stiff = shear.add_mutually_exclusive_group()
-    stiff.add_argument("--kstar", type=number("kstar", 0.0, math.inf),
-                       help="k_n/(rho d^3 gammadot^2); MKT default 1e5")
-    stiff.add_argument("--tc-gammadot", type=number("tc-gammadot", 0.0, math.inf),
-                       help="gammadot * t_c, the contact time given directly")
+    stiff.add_argument("--kstar", type=number("kstar", 0.0, math.inf), help="k_n/(rho d^3 gammadot^2); MKT default 1e5")
+    stiff.add_argument(
+        "--tc-gammadot",
+        type=number("tc-gammadot", 0.0, math.inf),
+        help="gammadot * t_c, the contact time given directly",
+    )
     shear.add_argument("--g0", choices=G0_FORMS, default="torquato")
     shear.add_argument("--mu-form", choices=MU_FORMS, default="gd99")
     shear.add_argument("--k-form", choices=K_FORMS, default="exponential")
     shear.add_argument("--json", action="store_true")
 
-    for name, helptext in (("run", "run a scene with the OpenFOAM solver"),
-                           ("dem", "run a scene with the bundled DEM")):
+    for name, helptext in (
+        ("run", "run a scene with the OpenFOAM solver"),
+        ("dem", "run a scene with the bundled DEM"),
+    ):
         passthrough = sub.add_parser(name, help=helptext, add_help=False)
         passthrough.add_argument("args", nargs=argparse.REMAINDER)
 
@@ -61,19 +74,37 @@ def _build_parser() -> OneLineParser:
     scene_sub = scene.add_subparsers(dest="action", required=True, parser_class=OneLineParser)
     show = scene_sub.add_parser("show", help="print a scene with its derived quantities and units")
     show.add_argument("name", help="simple-shear, plane-shear or cooling")
-    show.add_argument("--set", dest="sets", action="extend", nargs="+", default=[], metavar="KEY=VALUE",
-                      help="change a field of the scene (pydriver/theory/scene.py)")
+    show.add_argument(
+        "--set",
+        dest="sets",
+        action="extend",
+        nargs="+",
+        default=[],
+        metavar="KEY=VALUE",
+        help="change a field of the scene (pydriver/theory/scene.py)",
+    )
     show.add_argument("--json", action="store_true")
 
     compare = sub.add_parser("compare", help="one scene on several engines, side by side, with the 2-sigma verdict")
     compare.add_argument("name", help="simple-shear, plane-shear or cooling")
-    compare.add_argument("--engines", default="theory,openfoam,dem",
-                         help="comma-separated: theory, openfoam, dem, lammps (default theory,openfoam,dem)")
-    compare.add_argument("--model-set", default="kt,mkt,ekt",
-                         help="the continuum models run on theory and openfoam (default kt,mkt,ekt)")
-    compare.add_argument("--set", dest="sets", action="extend", nargs="+", default=[], metavar="KEY=VALUE",
-                         help="a field of the scene, the continuum model, granularFoam's or the DEM's numerics "
-                              "(a key two declare takes a prefix: foam.processes, dem.processes)")
+    compare.add_argument(
+        "--engines",
+        default="theory,openfoam,dem",
+        help="comma-separated: theory, openfoam, dem, lammps (default theory,openfoam,dem)",
+    )
+    compare.add_argument(
+        "--model-set", default="kt,mkt,ekt", help="the continuum models run on theory and openfoam (default kt,mkt,ekt)"
+    )
+    compare.add_argument(
+        "--set",
+        dest="sets",
+        action="extend",
+        nargs="+",
+        default=[],
+        metavar="KEY=VALUE",
+        help="a field of the scene, the continuum model, granularFoam's or the DEM's numerics "
+        "(a key two declare takes a prefix: foam.processes, dem.processes)",
+    )
     compare.add_argument("--out", default=None, help="keep the runs' files here (default: a temporary folder)")
     compare.add_argument("--json", action="store_true")
 
@@ -82,9 +113,13 @@ def _build_parser() -> OneLineParser:
     sweep.add_argument("--out", default=None, help="output folder (default: runs/<file stem>)")
     sweep.add_argument("--workers", type=int, default=1, help="cases run at once (default 1)")
     sweep.add_argument("--retry-failed", action="store_true", help="rerun the cases recorded as failed")
-    sweep.add_argument("--scheduler", default=None, metavar="ADDRESS",
-                       help="run the cases on a dask.distributed scheduler: tcp://HOST:PORT or a scheduler file "
-                            "(the output folder must be shared with the workers; docs/sweeps.md)")
+    sweep.add_argument(
+        "--scheduler",
+        default=None,
+        metavar="ADDRESS",
+        help="run the cases on a dask.distributed scheduler: tcp://HOST:PORT or a scheduler file "
+        "(the output folder must be shared with the workers; docs/sweeps.md)",
+    )
     sweep.add_argument("--json", action="store_true")
 
     stability = sub.add_parser("stability", help="the solver and the DEM over extreme and stiff cases")
@@ -99,12 +134,21 @@ def _build_parser() -> OneLineParser:
     size.add_argument("--quick", action="store_true", help="default: small sizes, minutes")
     size.add_argument("--full", action="store_true", help="the paper's sizes, hours")
     reproduce.add_argument("--out", default="results", help="output folder (default: results)")
-    reproduce.add_argument("--set", dest="sets", action="extend", nargs="+", default=[], metavar="KEY=VALUE",
-                           help="change one size of the chosen level, e.g. dem_shear_strain=50 (the report says so)")
+    reproduce.add_argument(
+        "--set",
+        dest="sets",
+        action="extend",
+        nargs="+",
+        default=[],
+        metavar="KEY=VALUE",
+        help="change one size of the chosen level, e.g. dem_shear_strain=50 (the report says so)",
+    )
     report = sub.add_parser("report", help="the k* map: collect DEM simple-shear runs into the store, render the map")
     report_sub = report.add_subparsers(dest="action", required=True, parser_class=OneLineParser)
-    collect = report_sub.add_parser("collect", help="merge the finished DEM simple-shear cases of sweep output "
-                                                    "folders into the store (atomic, idempotent)")
+    collect = report_sub.add_parser(
+        "collect",
+        help="merge the finished DEM simple-shear cases of sweep output folders into the store (atomic, idempotent)",
+    )
     collect.add_argument("folders", nargs="+", metavar="SWEEP_DIR")
     collect.add_argument("--to", default="docs/data/dem-simple-shear.csv", help="the store (CSV)")
     collect.add_argument("--commit", default=None, help="the commit the runs ran at (a case folder does not say)")
@@ -161,8 +205,17 @@ def main(argv: Sequence[str] | None = None) -> int:
         if args.command == "theory":
             from pydriver.theory.command import print_simple_shear
 
-            steady = print_simple_shear(args.phi, args.e, args.model, args.kstar, args.tc_gammadot, args.g0,
-                                        args.mu_form, args.k_form, args.json)
+            steady = print_simple_shear(
+                args.phi,
+                args.e,
+                args.model,
+                args.kstar,
+                args.tc_gammadot,
+                args.g0,
+                args.mu_form,
+                args.k_form,
+                args.json,
+            )
             return 0 if steady else EXIT_NO_STEADY_STATE
         if args.command == "run":
             return _passthrough("pydriver.foam.command", args.args)
@@ -175,8 +228,9 @@ def main(argv: Sequence[str] | None = None) -> int:
         if args.command == "compare":
             from pydriver.study import compare_engines
 
-            return compare_engines.compare_command(args.name, args.engines, args.model_set, args.sets, args.out,
-                                                   args.json)
+            return compare_engines.compare_command(
+                args.name, args.engines, args.model_set, args.sets, args.out, args.json
+            )
         if args.command == "sweep":
             from pydriver.study import commands
 
@@ -201,8 +255,11 @@ def main(argv: Sequence[str] | None = None) -> int:
             bad = [item for item in args.sets if "=" not in item]
             if bad:
                 raise UsageError(f"--set {bad[0]!r}: expected KEY=VALUE", "pydriver reproduce")
-            return reproduce(out=args.out, size="full" if args.full else "quick",
-                             overrides=dict(item.split("=", 1) for item in args.sets))
+            return reproduce(
+                out=args.out,
+                size="full" if args.full else "quick",
+                overrides=dict(item.split("=", 1) for item in args.sets),
+            )
     except UsageError as exc:  # argparse's complaint, as one line
         print(exc.line(), file=sys.stderr)
         return EXIT_BAD_INPUT

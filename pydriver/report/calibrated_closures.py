@@ -185,7 +185,7 @@ def standing(p: Point, models: Models, name: str) -> str:
 
 def rms(p_models: Sequence[tuple[Point, Models]], name: str) -> tuple[float, int, int]:
     """RMS relative error of T* over the points where the model is steady; (rms, steady points, runaways)."""
-    devs = [(m[name] - p.T) / p.T for p, m in p_models if m[name] is not None]  # type: ignore[operator]
+    devs = [(v - p.T) / p.T for p, m in p_models if (v := m[name]) is not None]
     runaways = sum(1 for _, m in p_models if m[name] is None)
     return (math.sqrt(sum(d * d for d in devs) / len(devs)) if devs else math.nan, len(devs), runaways)
 

@@ -17,21 +17,55 @@ import datetime as dt
 import json
 import math
 import os
+from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, Iterable, Sequence
+from typing import Any
 
 from pydriver.atomic import write_atomic, write_text_atomic
 from pydriver.report.readings import PAPER_MKT_LIMIT_PHI, SEPARATION_SIGMAS, closer, judged_error
 
 #: the store's columns, in order
-COLUMNS = ["kstar", "e", "phi", "particles", "strain", "T_star", "T_star_err", "steady", "trend_rel", "tc_ratio",
-           "p_star", "p_star_err", "tau_star", "tau_star_err", "elastic_fraction", "identity", "case_id", "units",
-           "commit", "date", "source"]
+COLUMNS = [
+    "kstar",
+    "e",
+    "phi",
+    "particles",
+    "strain",
+    "T_star",
+    "T_star_err",
+    "steady",
+    "trend_rel",
+    "tc_ratio",
+    "p_star",
+    "p_star_err",
+    "tau_star",
+    "tau_star_err",
+    "elastic_fraction",
+    "identity",
+    "case_id",
+    "units",
+    "commit",
+    "date",
+    "source",
+]
 #: a run's point: what two runs of the same physics share (the merge key of a run without a scene identity)
 KEY = ("kstar", "e", "phi", "particles", "strain")
-_FLOATS = {"kstar", "e", "phi", "strain", "T_star", "T_star_err", "trend_rel", "tc_ratio", "p_star", "p_star_err",
-           "tau_star", "tau_star_err", "elastic_fraction"}
+_FLOATS = {
+    "kstar",
+    "e",
+    "phi",
+    "strain",
+    "T_star",
+    "T_star_err",
+    "trend_rel",
+    "tc_ratio",
+    "p_star",
+    "p_star_err",
+    "tau_star",
+    "tau_star_err",
+    "elastic_fraction",
+}
 
 #: the map's grid (the "When MKT helps" issue): k* -> (e values, phi values); N = 2000, strain >= 100
 _PHIS = (0.4, 0.5, 0.55, 0.57, 0.6)
@@ -45,8 +79,14 @@ GRID_PARTICLES = 2000
 GRID_MIN_STRAIN = 100.0
 
 #: the verdict of one point, in the figure's colours
-VERDICTS = {"MKT closer": "tab:green", "KT closer": "tab:blue", "EKT closest": "tab:purple",
-            "not told apart": "0.6", "MKT runs away": "tab:red", "undecided": "white"}
+VERDICTS = {
+    "MKT closer": "tab:green",
+    "KT closer": "tab:blue",
+    "EKT closest": "tab:purple",
+    "not told apart": "0.6",
+    "MKT runs away": "tab:red",
+    "undecided": "white",
+}
 
 
 # ------------------------------------------------------------------ the store
@@ -102,7 +142,9 @@ def _point(row: dict[str, Any]) -> tuple:
     return tuple(float(row[k]) for k in KEY)
 
 
-def merge(stored: Sequence[dict[str, Any]], new: Sequence[dict[str, Any]]) -> tuple[list[dict[str, Any]], dict[str, int]]:
+def merge(
+    stored: Sequence[dict[str, Any]], new: Sequence[dict[str, Any]]
+) -> tuple[list[dict[str, Any]], dict[str, int]]:
     """The store with the new rows merged in: a new row replaces the stored row of the same scene identity,
     else the stored row of the same point (KEY) that has no identity or the same; otherwise it is added. A
     row equal to the stored one changes nothing, so collecting the same folders twice is a no-op."""
@@ -111,8 +153,14 @@ def merge(stored: Sequence[dict[str, Any]], new: Sequence[dict[str, Any]]) -> tu
     for n in new:
         at = next((i for i, r in enumerate(rows) if n.get("identity") and r.get("identity") == n["identity"]), None)
         if at is None:
-            at = next((i for i, r in enumerate(rows) if _point(r) == _point(n)
-                       and (not r.get("identity") or r.get("identity") == n.get("identity"))), None)
+            at = next(
+                (
+                    i
+                    for i, r in enumerate(rows)
+                    if _point(r) == _point(n) and (not r.get("identity") or r.get("identity") == n.get("identity"))
+                ),
+                None,
+            )
         if at is None:
             rows.append(dict(n))
             counts["added"] += 1
@@ -150,19 +198,33 @@ def run_row(case: Path, commit: str | None = None) -> dict[str, Any] | None:
         return None
     p, o = record.get("params", {}), record.get("outputs", {})
     detail = o.get("steady_detail") or {}
-    when = dt.datetime.fromtimestamp((case / "result.json").stat().st_mtime, dt.timezone.utc)
-    return {"kstar": float(p["kstar"]), "e": float(p["e"]), "phi": float(p["phi"]),
-            "particles": int(p.get("particles", o.get("n_free", 0))), "strain": float(p["strain"]),
-            "T_star": o.get("T_star"), "T_star_err": o.get("T_star_err"), "steady": bool(o.get("steady")),
-            "trend_rel": detail.get("trend_rel"), "tc_ratio": o.get("tc_ratio"), "p_star": o.get("p_star"),
-            "p_star_err": o.get("p_star_err"), "tau_star": o.get("tau_star"), "tau_star_err": o.get("tau_star_err"),
-            "elastic_fraction": o.get("elastic_fraction"), "identity": record.get("identity") or None,
-            "case_id": record.get("case_id"), "units": _units(case), "commit": commit or "unknown",
-            "date": when.date().isoformat(), "source": case.parent.parent.name + "/" + case.name}
+    when = dt.datetime.fromtimestamp((case / "result.json").stat().st_mtime, dt.UTC)
+    return {
+        "kstar": float(p["kstar"]),
+        "e": float(p["e"]),
+        "phi": float(p["phi"]),
+        "particles": int(p.get("particles", o.get("n_free", 0))),
+        "strain": float(p["strain"]),
+        "T_star": o.get("T_star"),
+        "T_star_err": o.get("T_star_err"),
+        "steady": bool(o.get("steady")),
+        "trend_rel": detail.get("trend_rel"),
+        "tc_ratio": o.get("tc_ratio"),
+        "p_star": o.get("p_star"),
+        "p_star_err": o.get("p_star_err"),
+        "tau_star": o.get("tau_star"),
+        "tau_star_err": o.get("tau_star_err"),
+        "elastic_fraction": o.get("elastic_fraction"),
+        "identity": record.get("identity") or None,
+        "case_id": record.get("case_id"),
+        "units": _units(case),
+        "commit": commit or "unknown",
+        "date": when.date().isoformat(),
+        "source": case.parent.parent.name + "/" + case.name,
+    }
 
 
-def collect(folders: Sequence[str | os.PathLike], to: str | os.PathLike, commit: str | None = None
-            ) -> dict[str, int]:
+def collect(folders: Sequence[str | os.PathLike], to: str | os.PathLike, commit: str | None = None) -> dict[str, int]:
     """Merge the finished DEM simple-shear cases of the sweep output folders into the store `to`
     (written atomically; idempotent). Returns the counts: added, replaced, unchanged, skipped (unfinished
     or not a DEM simple-shear case)."""
@@ -184,14 +246,13 @@ def collect(folders: Sequence[str | os.PathLike], to: str | os.PathLike, commit:
 
 
 # ------------------------------------------------------------------ one point judged
-def theory_at(kstar: float, e: float, phi: float) -> tuple[float, float | None, float]:
+def theory_at(kstar: float, e: float, phi: float) -> tuple[float | None, float | None, float | None]:
     """KT, MKT (t_c = t_DEM: the contact time of the DEM's own law at this k*; None where it has no steady
     state, a thermal runaway) and EKT steady T* of homogeneous simple shear (pydriver.theory)."""
     from pydriver.theory.homogeneous import simple_shear
 
     mkt = simple_shear(phi, e, "mkt", kstar=kstar)
-    return (simple_shear(phi, e, "kt").T_star, mkt.T_star if mkt.steady else None,
-            simple_shear(phi, e, "ekt").T_star)
+    return (simple_shear(phi, e, "kt").T_star, mkt.T_star if mkt.steady else None, simple_shear(phi, e, "ekt").T_star)
 
 
 def verdict(dem: float, sigma: float | None, kt: float, mkt: float | None, ekt: float | None) -> str:
@@ -204,8 +265,9 @@ def verdict(dem: float, sigma: float | None, kt: float, mkt: float | None, ekt: 
         return "MKT runs away"
     if ekt is not None and closer(dem, sigma, ekt, kt) == "a" and closer(dem, sigma, ekt, mkt) == "a":
         return "EKT closest"
-    return {"a": "MKT closer", "b": "KT closer", "indistinguishable": "not told apart",
-            "undecided": "undecided"}[closer(dem, sigma, mkt, kt)]
+    return {"a": "MKT closer", "b": "KT closer", "indistinguishable": "not told apart", "undecided": "undecided"}[
+        closer(dem, sigma, mkt, kt)
+    ]
 
 
 def within(dem: float, sigma: float | None, model: float | None) -> bool | None:
@@ -224,7 +286,7 @@ class MapPoint:
     e: float
     phi: float
     T: float
-    sigma: float | None      # judged_error, absolute
+    sigma: float | None  # judged_error, absolute
     steady: bool
     tc_ratio: float | None
     kt: float
@@ -243,11 +305,23 @@ class MapPoint:
 
 def map_point(row: dict[str, Any], theory: Any = theory_at) -> MapPoint:
     T = float(row["T_star"])
-    rel = judged_error(row["T_star_err"] / T if row.get("T_star_err") is not None else None, bool(row["steady"]),
-                       row.get("trend_rel"))
+    rel = judged_error(
+        row["T_star_err"] / T if row.get("T_star_err") is not None else None, bool(row["steady"]), row.get("trend_rel")
+    )
     kt, mkt, ekt = theory(row["kstar"], row["e"], row["phi"])
-    return MapPoint(row["kstar"], row["e"], row["phi"], T, None if rel is None else rel * T, bool(row["steady"]),
-                    row.get("tc_ratio"), kt, mkt, ekt, row)
+    return MapPoint(
+        row["kstar"],
+        row["e"],
+        row["phi"],
+        T,
+        None if rel is None else rel * T,
+        bool(row["steady"]),
+        row.get("tc_ratio"),
+        kt,
+        mkt,
+        ekt,
+        row,
+    )
 
 
 def map_points(rows: Sequence[dict[str, Any]], theory: Any = theory_at) -> list[MapPoint]:
@@ -272,20 +346,26 @@ def missing(points: Sequence[MapPoint], grid: dict = GRID) -> dict[float, list[t
 # ------------------------------------------------------------------ the readings
 def _k(k: float) -> str:
     exp = int(math.floor(math.log10(k)))
-    mant = k / 10 ** exp
+    mant = k / 10**exp
     return f"1e{exp}" if abs(mant - 1) < 1e-9 else f"{mant:g}e{exp}"
 
 
-def threshold_reading(e: float, within_at: dict[float, dict[float, bool | None]],
-                      grid_phis: dict[float, Sequence[float]],
-                      detail: dict[float, dict[float, str]] | None = None) -> str:
+def threshold_reading(
+    e: float,
+    within_at: dict[float, dict[float, bool | None]],
+    grid_phis: dict[float, Sequence[float]],
+    detail: dict[float, dict[float, str]] | None = None,
+) -> str:
     """threshold()'s sentence."""
     return threshold(e, within_at, grid_phis, detail)[1]
 
 
-def threshold(e: float, within_at: dict[float, dict[float, bool | None]],
-              grid_phis: dict[float, Sequence[float]],
-              detail: dict[float, dict[float, str]] | None = None) -> tuple[str, str]:
+def threshold(
+    e: float,
+    within_at: dict[float, dict[float, bool | None]],
+    grid_phis: dict[float, Sequence[float]],
+    detail: dict[float, dict[float, str]] | None = None,
+) -> tuple[str, str]:
     """The smallest k* from which MKT is within 2 sigma of the DEM at every phi <= 0.57, at one e.
 
     within_at: k* -> phi -> within (True/False; None: the DEM point has no error bar); grid_phis: k* -> the
@@ -298,8 +378,10 @@ def threshold(e: float, within_at: dict[float, dict[float, bool | None]],
     status: dict[float, str] = {}
     why: dict[float, str] = {}
     for k in ks:
-        phis = sorted({p for p in grid_phis.get(k, ()) if p <= PAPER_MKT_LIMIT_PHI + 1e-9}
-                      | {p for p in within_at.get(k, {}) if p <= PAPER_MKT_LIMIT_PHI + 1e-9})
+        phis = sorted(
+            {p for p in grid_phis.get(k, ()) if p <= PAPER_MKT_LIMIT_PHI + 1e-9}
+            | {p for p in within_at.get(k, {}) if p <= PAPER_MKT_LIMIT_PHI + 1e-9}
+        )
         got = within_at.get(k, {})
         outside = [p for p in phis if got.get(p) is False]
         open_ = [p for p in phis if got.get(p) is None]
@@ -307,12 +389,18 @@ def threshold(e: float, within_at: dict[float, dict[float, bool | None]],
             continue
         if outside:
             said = (detail or {}).get(k, {})
-            status[k], why[k] = "fails", ("outside 2 sigma of the DEM at phi = "
-                                          + ", ".join(f"{p:g}" + (f" ({said[p]})" if p in said else "")
-                                                      for p in outside))
+            status[k], why[k] = (
+                "fails",
+                (
+                    "outside 2 sigma of the DEM at phi = "
+                    + ", ".join(f"{p:g}" + (f" ({said[p]})" if p in said else "") for p in outside)
+                ),
+            )
         elif open_:
-            status[k], why[k] = "open", ("missing or without an error bar at phi = "
-                                         + ", ".join(f"{p:g}" for p in open_))
+            status[k], why[k] = (
+                "open",
+                ("missing or without an error bar at phi = " + ", ".join(f"{p:g}" for p in open_)),
+            )
         else:
             status[k] = "holds"
     if not status:
@@ -329,11 +417,16 @@ def threshold(e: float, within_at: dict[float, dict[float, bool | None]],
         if status[top] == "fails":
             return "none", f"e = {e:g}: none in the range: at the stiffest k* = {_k(top)} MKT is {why[top]}."
         return "open", f"e = {e:g}: not decided yet: at the stiffest k* = {_k(top)} the DEM point is {why[top]}."
-    text = (f"e = {e:g}: from k* = {_k(held[-1])}: MKT is within 2 sigma of the DEM at every phi <= "
-            f"{PAPER_MKT_LIMIT_PHI:g} at k* = {', '.join(_k(k) for k in reversed(held))}")
+    text = (
+        f"e = {e:g}: from k* = {_k(held[-1])}: MKT is within 2 sigma of the DEM at every phi <= "
+        f"{PAPER_MKT_LIMIT_PHI:g} at k* = {', '.join(_k(k) for k in reversed(held))}"
+    )
     if below is not None:
-        text += (f"; at k* = {_k(below)} it is {why[below]}" if status[below] == "fails" else
-                 f"; at k* = {_k(below)} the DEM point is {why[below]}, so the threshold may be lower")
+        text += (
+            f"; at k* = {_k(below)} it is {why[below]}"
+            if status[below] == "fails"
+            else f"; at k* = {_k(below)} the DEM point is {why[below]}, so the threshold may be lower"
+        )
     return "holds", text + "."
 
 
@@ -347,8 +440,10 @@ def boundary_reading(e: float, points: Sequence[MapPoint]) -> str:
             parts.append(f"at k* = {_k(k)} nowhere")
             continue
         above = [p.phi for p in col if p.phi > max(better)]
-        parts.append(f"at k* = {_k(k)} at phi = {', '.join(f'{x:g}' for x in better)}"
-                     + (f" (not above: from phi = {above[0]:g} it is not)" if above else ""))
+        parts.append(
+            f"at k* = {_k(k)} at phi = {', '.join(f'{x:g}' for x in better)}"
+            + (f" (not above: from phi = {above[0]:g} it is not)" if above else "")
+        )
     return f"e = {e:g}: MKT is closer than KT " + "; ".join(parts) + "."
 
 
@@ -358,8 +453,11 @@ def claim_reading(kinds: dict[float, str]) -> str:
     holds = [e for e, kind in sorted(kinds.items()) if kind == "holds"]
     open_ = [e for e, kind in sorted(kinds.items()) if kind == "open"]
     if holds:
-        text = ("The paper's claim, MKT with t_c = t_DEM within the DEM up to phi = 0.57, holds in the map at e = "
-                + ", ".join(f"{e:g}" for e in holds) + " (above the k* given)")
+        text = (
+            "The paper's claim, MKT with t_c = t_DEM within the DEM up to phi = 0.57, holds in the map at e = "
+            + ", ".join(f"{e:g}" for e in holds)
+            + " (above the k* given)"
+        )
     else:
         text = "The paper's claim, MKT with t_c = t_DEM within the DEM up to phi = 0.57, holds nowhere in the map"
     if open_:
@@ -377,13 +475,17 @@ def _f(x: float | None, spec: str) -> str:
 
 
 def point_table(points: Sequence[MapPoint]) -> str:
-    lines = ["| e | phi | DEM T* | +- (judged) | steady | KT | MKT | EKT | verdict | MKT within 2 sigma | t'/t_DEM |",
-             "|---|---|---|---|---|---|---|---|---|---|---|"]
+    lines = [
+        "| e | phi | DEM T* | +- (judged) | steady | KT | MKT | EKT | verdict | MKT within 2 sigma | t'/t_DEM |",
+        "|---|---|---|---|---|---|---|---|---|---|---|",
+    ]
     for p in sorted(points, key=lambda p: (p.e, p.phi)):
         w = p.mkt_within
-        lines.append(f"| {p.e:g} | {p.phi:g} | {p.T:.4g} | {_f(p.sigma, '.2g')} | {'yes' if p.steady else 'no'} | "
-                     f"{_rel(p.kt, p.T)} | {_rel(p.mkt, p.T)} | {_rel(p.ekt, p.T)} | {p.verdict} | "
-                     f"{'-' if w is None else 'yes' if w else 'no'} | {_f(p.tc_ratio, '.3f')} |")
+        lines.append(
+            f"| {p.e:g} | {p.phi:g} | {p.T:.4g} | {_f(p.sigma, '.2g')} | {'yes' if p.steady else 'no'} | "
+            f"{_rel(p.kt, p.T)} | {_rel(p.mkt, p.T)} | {_rel(p.ekt, p.T)} | {p.verdict} | "
+            f"{'-' if w is None else 'yes' if w else 'no'} | {_f(p.tc_ratio, '.3f')} |"
+        )
     return "\n".join(lines)
 
 
@@ -392,8 +494,9 @@ def _mkt_better(p: MapPoint) -> bool:
     return p.verdict == "MKT closer" or (p.verdict == "EKT closest" and closer(p.T, p.sigma, p.mkt, p.kt) == "a")
 
 
-def boundary_segments(points: Sequence[MapPoint], grid: dict = GRID) -> list[tuple[tuple[float, float],
-                                                                                     tuple[float, float]]]:
+def boundary_segments(
+    points: Sequence[MapPoint], grid: dict = GRID
+) -> list[tuple[tuple[float, float], tuple[float, float]]]:
     """The boundary where MKT stops being the better model, at one e: the edge between every two grid
     neighbours (in k* or in phi, both stored) of which MKT is closer than KT at one and not at the other,
     drawn midway (in log10 k*, in phi). Returns ((x0, x1), (y0, y1)) segments."""
@@ -406,7 +509,7 @@ def boundary_segments(points: Sequence[MapPoint], grid: dict = GRID) -> list[tup
 
     def edges(values: list[float], i: int, log: bool) -> tuple[float, float]:
         f = (lambda v: math.log10(v)) if log else (lambda v: v)
-        g = (lambda v: 10 ** v) if log else (lambda v: v)
+        g = (lambda v: 10**v) if log else (lambda v: v)
         step = 0.5 if log else 0.025
         lo = (f(values[i - 1]) + f(values[i])) / 2 if i > 0 else f(values[i]) - step
         hi = (f(values[i]) + f(values[i + 1])) / 2 if i + 1 < len(values) else f(values[i]) + step
@@ -435,7 +538,6 @@ def regime_figure(points: Sequence[MapPoint], png: str | os.PathLike, grid: dict
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    import numpy as np
 
     es = sorted({p.e for p in points} | {e for es_, _ in grid.values() for e in es_})
     fig, axes = plt.subplots(1, len(es), figsize=(3.0 * len(es), 4.0), sharey=True, squeeze=False)
@@ -445,8 +547,15 @@ def regime_figure(points: Sequence[MapPoint], png: str | os.PathLike, grid: dict
         for p in pts:
             ax.scatter(p.kstar, p.phi, s=90, c=VERDICTS[p.verdict], edgecolors="k", linewidths=0.6, zorder=3)
             if p.tc_ratio is not None:
-                ax.annotate(f"{p.tc_ratio:.2f}", (p.kstar, p.phi), textcoords="offset points", xytext=(6, 0),
-                            ha="left", va="center", fontsize=6.5)
+                ax.annotate(
+                    f"{p.tc_ratio:.2f}",
+                    (p.kstar, p.phi),
+                    textcoords="offset points",
+                    xytext=(6, 0),
+                    ha="left",
+                    va="center",
+                    fontsize=6.5,
+                )
         miss = [(k, phi) for k, todo in gone.items() for ee, phi in todo if ee == e]
         if miss:
             ax.scatter([m[0] for m in miss], [m[1] for m in miss], marker="x", c="0.5", s=30, zorder=2)
@@ -459,10 +568,14 @@ def regime_figure(points: Sequence[MapPoint], png: str | os.PathLike, grid: dict
         ax.set_ylim(0.37, 0.63)
         ax.tick_params(labelsize=7)
     axes[0][0].set_ylabel("phi")
-    handles = [plt.Line2D([], [], marker="o", ls="", markerfacecolor=c, markeredgecolor="k", label=v)
-               for v, c in VERDICTS.items()]
-    handles += [plt.Line2D([], [], marker="x", ls="", color="0.5", label="not run yet"),
-                plt.Line2D([], [], ls="--", color="k", label="MKT closer than KT: boundary")]
+    handles = [
+        plt.Line2D([], [], marker="o", ls="", markerfacecolor=c, markeredgecolor="k", label=v)
+        for v, c in VERDICTS.items()
+    ]
+    handles += [
+        plt.Line2D([], [], marker="x", ls="", color="0.5", label="not run yet"),
+        plt.Line2D([], [], ls="--", color="k", label="MKT closer than KT: boundary"),
+    ]
     fig.tight_layout(rect=(0, 0.12, 1, 1))
     fig.legend(handles=handles, loc="lower center", ncol=4, fontsize=7, frameon=False)
     Path(png).parent.mkdir(parents=True, exist_ok=True)
@@ -477,16 +590,26 @@ def regime_figure(points: Sequence[MapPoint], png: str | os.PathLike, grid: dict
 def provenance(rows: Sequence[dict[str, Any]]) -> str:
     groups: dict[tuple, int] = {}
     for r in rows:
-        key = (r.get("commit") or "unknown", r.get("date") or "unknown", r.get("units") or "unknown",
-               r.get("source", "").split("/")[0] if r.get("identity") else r.get("source") or "")
+        key = (
+            r.get("commit") or "unknown",
+            r.get("date") or "unknown",
+            r.get("units") or "unknown",
+            r.get("source", "").split("/")[0] if r.get("identity") else r.get("source") or "",
+        )
         groups[key] = groups.get(key, 0) + 1
     lines = ["| runs | commit | date | units | from |", "|---|---|---|---|---|"]
     lines += [f"| {n} | {c} | {d} | {u} | {s} |" for (c, d, u, s), n in sorted(groups.items(), key=lambda kv: kv[0][1])]
     return "\n".join(lines)
 
 
-def render_page(rows: Sequence[dict[str, Any]], data_name: str, figure_name: str, command: str,
-                theory: Any = theory_at, grid: dict = GRID) -> tuple[str, list[MapPoint]]:
+def render_page(
+    rows: Sequence[dict[str, Any]],
+    data_name: str,
+    figure_name: str,
+    command: str,
+    theory: Any = theory_at,
+    grid: dict = GRID,
+) -> tuple[str, list[MapPoint]]:
     """The page's Markdown and the points it judged."""
     points = map_points(rows, theory)
     gone = missing(points, grid)
@@ -503,53 +626,81 @@ def render_page(rows: Sequence[dict[str, Any]], data_name: str, figure_name: str
                 within_at.setdefault(p.kstar, {})[p.phi] = p.mkt_within
                 if p.sigma is not None:
                     detail.setdefault(p.kstar, {})[p.phi] = (
-                        "no steady state" if p.mkt is None else
-                        f"{_rel(p.mkt, p.T)} against 2 sigma = {SEPARATION_SIGMAS * p.sigma / p.T:.1%}")
+                        "no steady state"
+                        if p.mkt is None
+                        else f"{_rel(p.mkt, p.T)} against 2 sigma = {SEPARATION_SIGMAS * p.sigma / p.T:.1%}"
+                    )
         grid_phis = {k: phis for k, (ees, phis) in grid.items() if e in ees}
         thresholds[e] = threshold(e, within_at, grid_phis, detail)
     counts = {v: sum(p.verdict == v for p in points) for v in VERDICTS}
-    out = [f"# The k* map: KT, MKT and EKT against the DEM simple shear over stiffness", "",
-           f"Rendered from `{data_name}` by `{command}`; do not edit by hand (docs/report.md, \"The k* map\"). "
-           f"Data as of {dates[-1] if dates else 'no run'}: {len(rows)} stored run(s), {len(points)} on the map's "
-           f"grid size (N = {GRID_PARTICLES}, strain >= {GRID_MIN_STRAIN:g}); the grid has {n_grid} points, "
-           f"{n_grid - n_missing} of them run and {n_missing} still missing.", "",
-           "Where the runs come from (the commit, date and units each ran at; T*, p*, tau* and t'/t_DEM are the "
-           "same physics in reduced and in SI units at the same k*):", "", provenance(rows), "",
-           f"KT, MKT (t_c = t_DEM, the contact time of the DEM's own law at that k*) and EKT are the steady "
-           f"homogeneous simple shear of `pydriver.theory.homogeneous`, exact roots (their own error 0). A model is "
-           f"closer than another only where the DEM lies more than {SEPARATION_SIGMAS:g} sigma from the two models' "
-           f"midpoint, on its side (`readings.closer`; sigma the DEM's judged error: its block error, or for a run "
-           f"not shown steady by its test the larger of that and T*'s change across the averaging window); MKT "
-           f"without a steady state is the further one. \"EKT closest\": EKT closer than both KT and MKT. Over the "
-           f"{len(points)} point(s): " + ", ".join(f"{v} {n}" for v, n in counts.items()) + ".", "",
-           f"## The threshold per e", "",
-           f"The smallest k* from which MKT is within {SEPARATION_SIGMAS:g} sigma of the DEM at every phi <= "
-           f"{PAPER_MKT_LIMIT_PHI:g} of the grid (and at every stiffer k*):", ""]
+    out = [
+        "# The k* map: KT, MKT and EKT against the DEM simple shear over stiffness",
+        "",
+        f'Rendered from `{data_name}` by `{command}`; do not edit by hand (docs/report.md, "The k* map"). '
+        f"Data as of {dates[-1] if dates else 'no run'}: {len(rows)} stored run(s), {len(points)} on the map's "
+        f"grid size (N = {GRID_PARTICLES}, strain >= {GRID_MIN_STRAIN:g}); the grid has {n_grid} points, "
+        f"{n_grid - n_missing} of them run and {n_missing} still missing.",
+        "",
+        "Where the runs come from (the commit, date and units each ran at; T*, p*, tau* and t'/t_DEM are the "
+        "same physics in reduced and in SI units at the same k*):",
+        "",
+        provenance(rows),
+        "",
+        f"KT, MKT (t_c = t_DEM, the contact time of the DEM's own law at that k*) and EKT are the steady "
+        f"homogeneous simple shear of `pydriver.theory.homogeneous`, exact roots (their own error 0). A model is "
+        f"closer than another only where the DEM lies more than {SEPARATION_SIGMAS:g} sigma from the two models' "
+        f"midpoint, on its side (`readings.closer`; sigma the DEM's judged error: its block error, or for a run "
+        f"not shown steady by its test the larger of that and T*'s change across the averaging window); MKT "
+        f'without a steady state is the further one. "EKT closest": EKT closer than both KT and MKT. Over the '
+        f"{len(points)} point(s): " + ", ".join(f"{v} {n}" for v, n in counts.items()) + ".",
+        "",
+        "## The threshold per e",
+        "",
+        f"The smallest k* from which MKT is within {SEPARATION_SIGMAS:g} sigma of the DEM at every phi <= "
+        f"{PAPER_MKT_LIMIT_PHI:g} of the grid (and at every stiffer k*):",
+        "",
+    ]
     out += [f"- {thresholds[e][1]}" for e in es]
-    out += ["", claim_reading({e: kind for e, (kind, _) in thresholds.items()}), "", "## The regime map", "",
-            f"![regime map]({figure_name})", "",
-            "Each point coloured by its verdict and labelled with its measured t'/t_DEM (the mean contact time "
-            "over the binary one); grey crosses: grid points not run yet; dashed: the boundary of the cells where "
-            "MKT is closer than KT.", ""]
+    out += [
+        "",
+        claim_reading({e: kind for e, (kind, _) in thresholds.items()}),
+        "",
+        "## The regime map",
+        "",
+        f"![regime map]({figure_name})",
+        "",
+        "Each point coloured by its verdict and labelled with its measured t'/t_DEM (the mean contact time "
+        "over the binary one); grey crosses: grid points not run yet; dashed: the boundary of the cells where "
+        "MKT is closer than KT.",
+        "",
+    ]
     out += [f"- {boundary_reading(e, [p for p in points if p.e == e])}" for e in es if any(p.e == e for p in points)]
     out += ["", "## Grid points still missing", ""]
     if n_missing:
-        out += [f"- k* = {_k(k)}: " + ", ".join(f"(e = {e:g}, phi = {phi:g})" for e, phi in todo)
-                for k, todo in gone.items() if todo]
+        out += [
+            f"- k* = {_k(k)}: " + ", ".join(f"(e = {e:g}, phi = {phi:g})" for e, phi in todo)
+            for k, todo in gone.items()
+            if todo
+        ]
     else:
         out += ["None: every grid point is stored."]
     extra = [p for p in points if p.kstar not in grid or p.e not in grid[p.kstar][0] or p.phi not in grid[p.kstar][1]]
-    out += ["", "## The points, per k*", "",
-            "Relative deviation of each model's T* from the DEM's, (model - DEM)/DEM; \"+-\" the DEM's judged "
-            "error (absolute, in T*)." + (f" {len(extra)} stored point(s) lie off the grid and are tabled too."
-                                          if extra else "")]
+    out += [
+        "",
+        "## The points, per k*",
+        "",
+        "Relative deviation of each model's T* from the DEM's, (model - DEM)/DEM; \"+-\" the DEM's judged "
+        "error (absolute, in T*)."
+        + (f" {len(extra)} stored point(s) lie off the grid and are tabled too." if extra else ""),
+    ]
     for k in sorted({p.kstar for p in points}):
         out += ["", f"### k* = {_k(k)}", "", point_table([p for p in points if p.kstar == k])]
     return "\n".join(out) + "\n", points
 
 
-def render(data: str | os.PathLike, to: str | os.PathLike, figure: str | os.PathLike | None = None,
-           command: str | None = None) -> list[MapPoint]:
+def render(
+    data: str | os.PathLike, to: str | os.PathLike, figure: str | os.PathLike | None = None, command: str | None = None
+) -> list[MapPoint]:
     """Write the page `to` and the figure (default: figures/kstar-regime-map.png beside the page) from the
     store `data`."""
     to = Path(to)

@@ -37,13 +37,18 @@ from __future__ import annotations
 
 import math
 import time
+from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Iterable, Sequence
+from typing import TYPE_CHECKING, Any, cast
 
 from pydriver.report.readings import Ranking, closer, judged_error
 from pydriver.theory import scene as sc
 from pydriver.theory.validation import ParameterError
+
+if TYPE_CHECKING:
+    from pydriver.theory import closures, homogeneous, walls
+    from pydriver.theory.plane_shear_bvp import EnergyBC
 
 ENGINES = ("theory", "openfoam", "dem", "lammps")
 CONTINUUM_ENGINES = ("theory", "openfoam")
@@ -53,8 +58,14 @@ DEFAULT_ENGINES = ("theory", "openfoam", "dem")
 #: the quantities of each scene, in the order the table shows them (unit in the second place)
 QUANTITIES: dict[str, tuple[tuple[str, str], ...]] = {
     "simple-shear": (("T_star", "-"), ("p_star", "-"), ("mu", "-")),
-    "plane-shear": (("T_star", "-"), ("p_star", "-"), ("mu", "-"), ("phi_core", "-"), ("T_core", "m^2/s^2"),
-                    ("slip", "m/s")),
+    "plane-shear": (
+        ("T_star", "-"),
+        ("p_star", "-"),
+        ("mu", "-"),
+        ("phi_core", "-"),
+        ("T_core", "m^2/s^2"),
+        ("slip", "m/s"),
+    ),
     "cooling": (("T_ratio", "-"),),
 }
 #: which engines run which scene (anything else is refused in one line before anything runs)
@@ -106,21 +117,28 @@ def split_sets(scene_name: str, items: Iterable[str]) -> tuple[sc._Scene, Numeri
         else:
             owners = _owners(bare, scene_cls)
             if len(owners) > 1:
-                raise ParameterError(key, text, "a prefixed key here, one of " +
-                                     ", ".join(f"{o}.{bare}" for o in owners))
+                raise ParameterError(
+                    key, text, "a prefixed key here, one of " + ", ".join(f"{o}.{bare}" for o in owners)
+                )
             if not owners:
                 known = sorted(set(sc.specs(scene_cls)) | {k for c in PREFIXES.values() if c for k in sc.specs(c)})
-                raise ParameterError(key, text, f"a key of scene {scene_name}, the continuum model, granularFoam's "
-                                                f"or the DEM's numerics: " + ", ".join(known))
+                raise ParameterError(
+                    key,
+                    text,
+                    f"a key of scene {scene_name}, the continuum model, granularFoam's "
+                    f"or the DEM's numerics: " + ", ".join(known),
+                )
         owner = owners[0]
         if owner == "model" and bare == "model":
             raise ParameterError(key, text, "--model-set (the continuum models compared), not --set")
-        cls = scene_cls if owner == "scene" else PREFIXES[owner]
-        values[owner][bare] = cls.parse(bare, text)  # type: ignore[union-attr]
+        cls = PREFIXES[owner] or scene_cls  # "scene": the scene's class (its PREFIXES entry is None)
+        values[owner][bare] = cls.parse(bare, text)
     scene = scene_cls.from_dict(values["scene"])
-    numerics = Numerics(model=sc.ContinuumModel.from_dict(values["model"]),
-                        foam=sc.FoamNumerics.from_dict(values["foam"]),
-                        dem=sc.DemNumerics.for_scene(scene_name, **values["dem"]))
+    numerics = Numerics(
+        model=sc.ContinuumModel.from_dict(values["model"]),
+        foam=sc.FoamNumerics.from_dict(values["foam"]),
+        dem=sc.DemNumerics.for_scene(scene_name, **values["dem"]),
+    )
     return scene, numerics
 
 
@@ -146,12 +164,12 @@ class Column:
     """One run: an engine (and for a continuum engine its model) with its values, errors and wall time."""
 
     engine: str
-    model: str | None                 # kt, mkt or ekt for theory and openfoam; None for dem and lammps
-    values: dict[str, float | None]   # by QUANTITIES name (None: the engine does not give it, or no steady state)
-    errors: dict[str, float | None]   # the particle engine's statistical errors (absolute), by the same names
+    model: str | None  # kt, mkt or ekt for theory and openfoam; None for dem and lammps
+    values: dict[str, float | None]  # by QUANTITIES name (None: the engine does not give it, or no steady state)
+    errors: dict[str, float | None]  # the particle engine's statistical errors (absolute), by the same names
     steady: bool | None
     wall_s: float
-    note: str | None = None           # why values are missing: "no steady state: ...", "failed: ..."
+    note: str | None = None  # why values are missing: "no steady state: ...", "failed: ..."
     failed: bool = False
     drift: dict[str, float | None] = field(default_factory=dict)  # the DEM's fitted change across its window
     raw: dict[str, Any] = field(default_factory=dict, repr=False)
@@ -171,7 +189,7 @@ class Deviation:
     quantity: str
     value: float | None
     reference_value: float | None
-    sigma: float | None               # the error the verdict is judged against (judged_error), absolute
+    sigma: float | None  # the error the verdict is judged against (judged_error), absolute
 
     @property
     def error(self) -> float | None:
@@ -181,9 +199,9 @@ class Deviation:
 
     @property
     def relative(self) -> float | None:
-        if self.error is None or not self.reference_value:
+        if self.value is None or not self.reference_value:  # None: no error (as .error); 0: no relative one
             return None
-        return (self.value - self.reference_value) / abs(self.reference_value)  # type: ignore[operator]
+        return (self.value - self.reference_value) / abs(self.reference_value)
 
 
 @dataclass(frozen=True)
@@ -203,9 +221,12 @@ class Verdict:
     @property
     def sentence(self) -> str:
         A, B = self.a.upper(), self.b.upper()
-        return {"a": f"{A} closer than {B}", "b": f"{B} closer than {A}",
-                "indistinguishable": f"{A} and {B} not told apart",
-                "undecided": f"{A} against {B} undecided"}[self.ranking]
+        return {
+            "a": f"{A} closer than {B}",
+            "b": f"{B} closer than {A}",
+            "indistinguishable": f"{A} and {B} not told apart",
+            "undecided": f"{A} against {B} undecided",
+        }[self.ranking]
 
 
 def verdicts(deviations: Sequence[Deviation]) -> list[Verdict]:
@@ -217,11 +238,22 @@ def verdicts(deviations: Sequence[Deviation]) -> list[Verdict]:
     out = []
     for (engine, reference, quantity), devs in groups.items():
         for i, da in enumerate(devs):
-            for db in devs[i + 1:]:
+            for db in devs[i + 1 :]:
                 # readings.closer: the DEM's side of the two models' midpoint; a model value None (no steady
                 # state) counts against that model
-                out.append(Verdict(engine, reference, quantity, da.model, db.model, da.error, db.error, da.sigma,
-                                   closer(da.reference_value, da.sigma, da.value, db.value)))
+                out.append(
+                    Verdict(
+                        engine,
+                        reference,
+                        quantity,
+                        da.model,
+                        db.model,
+                        da.error,
+                        db.error,
+                        da.sigma,
+                        closer(da.reference_value, da.sigma, da.value, db.value),
+                    )
+                )
     return out
 
 
@@ -252,22 +284,64 @@ class Comparison:
         return out
 
     def to_dict(self) -> dict[str, Any]:
-        return {"scene": self.scene.NAME, "identity": self.scene.identity(
-                    [self.numerics.model, self.numerics.foam, self.numerics.dem_for(self.scene)]),
-                "fields": self.scene.to_dict(), "derived": self.scene.derived(),
-                "model_options": self.numerics.model.to_dict(), "foam_numerics": self.numerics.foam.to_dict(),
-                "dem_numerics": self.numerics.dem_for(self.scene).to_dict(),
-                "engines": list(self.engines), "models": list(self.models),
-                "columns": [{"engine": c.engine, "model": c.model, "values": c.values, "errors": c.errors,
-                             "steady": c.steady, "wall_s": c.wall_s, "note": c.note, "failed": c.failed}
-                            for c in self.columns],
-                "deviations": [{"engine": d.engine, "model": d.model, "reference": d.reference,
-                                "quantity": d.quantity, "value": d.value, "reference_value": d.reference_value,
-                                "error": d.error, "relative": d.relative, "sigma": d.sigma} for d in self.deviations],
-                "verdicts": [{"engine": v.engine, "reference": v.reference, "quantity": v.quantity, "a": v.a,
-                              "b": v.b, "error_a": v.error_a, "error_b": v.error_b, "sigma": v.sigma,
-                              "ranking": v.ranking, "sentence": v.sentence} for v in self.verdicts],
-                "notes": list(self.notes), "wall_s": self.wall_s(), "failed": self.failed}
+        return {
+            "scene": self.scene.NAME,
+            "identity": self.scene.identity(
+                [self.numerics.model, self.numerics.foam, self.numerics.dem_for(self.scene)]
+            ),
+            "fields": self.scene.to_dict(),
+            "derived": self.scene.derived(),
+            "model_options": self.numerics.model.to_dict(),
+            "foam_numerics": self.numerics.foam.to_dict(),
+            "dem_numerics": self.numerics.dem_for(self.scene).to_dict(),
+            "engines": list(self.engines),
+            "models": list(self.models),
+            "columns": [
+                {
+                    "engine": c.engine,
+                    "model": c.model,
+                    "values": c.values,
+                    "errors": c.errors,
+                    "steady": c.steady,
+                    "wall_s": c.wall_s,
+                    "note": c.note,
+                    "failed": c.failed,
+                }
+                for c in self.columns
+            ],
+            "deviations": [
+                {
+                    "engine": d.engine,
+                    "model": d.model,
+                    "reference": d.reference,
+                    "quantity": d.quantity,
+                    "value": d.value,
+                    "reference_value": d.reference_value,
+                    "error": d.error,
+                    "relative": d.relative,
+                    "sigma": d.sigma,
+                }
+                for d in self.deviations
+            ],
+            "verdicts": [
+                {
+                    "engine": v.engine,
+                    "reference": v.reference,
+                    "quantity": v.quantity,
+                    "a": v.a,
+                    "b": v.b,
+                    "error_a": v.error_a,
+                    "error_b": v.error_b,
+                    "sigma": v.sigma,
+                    "ranking": v.ranking,
+                    "sentence": v.sentence,
+                }
+                for v in self.verdicts
+            ],
+            "notes": list(self.notes),
+            "wall_s": self.wall_s(),
+            "failed": self.failed,
+        }
 
 
 # ------------------------------------------------------------------ the engines
@@ -279,10 +353,16 @@ def _num(x: Any) -> float | None:
     return x if math.isfinite(x) else None
 
 
-def _granular(scene: sc._Scene, m: sc.ContinuumModel):
+def _forms(m: sc.ContinuumModel) -> tuple[closures.G0Form, closures.MuForm, closures.KForm]:
+    """The model's closure forms as the theory's literals (ContinuumModel checked them against its choices)."""
+    return cast("closures.G0Form", m.g0_form), cast("closures.MuForm", m.mu_form), cast("closures.KForm", m.k_form)
+
+
+def _granular(scene: sc._Scene, m: sc.ContinuumModel) -> closures.Granular:
     from pydriver.theory.closures import Granular
 
-    return Granular(d=scene.d, rho=scene.rho, e=scene.e, g0_form=m.g0_form, mu_form=m.mu_form)  # type: ignore[arg-type]
+    g0_form, mu_form, _ = _forms(m)
+    return Granular(d=scene.d, rho=scene.rho, e=scene.e, g0_form=g0_form, mu_form=mu_form)
 
 
 def run_theory(scene: sc._Scene, model: str, numerics: Numerics) -> Column:
@@ -292,41 +372,75 @@ def run_theory(scene: sc._Scene, model: str, numerics: Numerics) -> Column:
     m = numerics.model
     if model == "ekt" and m.ekt_form != sc.specs(sc.ContinuumModel)["ekt_form"].default:
         raise ParameterError("ekt_form", m.ekt_form, "sedfoam with engine theory (its closures take no other form)")
+    theory_model = cast("homogeneous.Model", model)  # the theory's models (simple_shear, the BVP, cooling check it)
+    g0_form, mu_form, k_form = _forms(m)
     start = time.perf_counter()
     values: dict[str, float | None] = {q: None for q, _ in QUANTITIES[scene.NAME]}
-    note, steady, raw = None, True, {}
+    note: str | None = None
+    steady: bool | None = True
+    raw: dict[str, Any] = {}
     if isinstance(scene, sc.SimpleShearScene):
-        state = homogeneous.simple_shear(scene.phi, scene.e, model, tau=scene.tau if model == "mkt" else None,  # type: ignore[arg-type]
-                                         g0_form=m.g0_form, mu_form=m.mu_form, k_form=m.k_form)  # type: ignore[arg-type]
+        state = homogeneous.simple_shear(
+            scene.phi,
+            scene.e,
+            theory_model,
+            tau=scene.tau if model == "mkt" else None,
+            g0_form=g0_form,
+            mu_form=mu_form,
+            k_form=k_form,
+        )
         raw, steady = state.as_dict(), state.steady
         values.update(T_star=state.T_star, p_star=state.p_star, mu=state.mu)
         note = None if state.steady else state.reason
     elif isinstance(scene, sc.PlaneShearScene):
         from pydriver.theory import plane_shear_bvp as bvp
 
-        case = bvp.PlaneShearCase(mat=_granular(scene, m), model=model, t_c=scene.t_dem if model == "mkt" else 0.0,  # type: ignore[arg-type]
-                                  H=scene.H, U=scene.U, phi_mean=scene.mean_phi, specularity=m.specularity,
-                                  e_wall=m.e_wall, wall_form=m.wall_form, energy_bc=m.flux_form,  # type: ignore[arg-type]
-                                  k_form=m.k_form)  # type: ignore[arg-type]
+        case = bvp.PlaneShearCase(
+            mat=_granular(scene, m),
+            model=theory_model,
+            t_c=scene.t_dem if model == "mkt" else 0.0,
+            H=scene.H,
+            U=scene.U,
+            phi_mean=scene.mean_phi,
+            specularity=m.specularity,
+            e_wall=m.e_wall,
+            wall_form=cast("walls.WallForm", m.wall_form),  # ContinuumModel's choices: walls.WALL_FORMS
+            energy_bc=cast("EnergyBC", m.flux_form),  # and plane_shear_bvp.ENERGY_BCS
+            k_form=k_form,
+        )
         sol = bvp.solve(case)
         steady = sol.converged
         raw = {"status": sol.status, "message": sol.message, "P": sol.P, "S": sol.S}
         if sol.converged:
             scale = (scene.gammadot * scene.d) ** 2
-            values.update(T_star=sol.T_core / scale, p_star=sol.P / (scene.rho * scale), mu=sol.S / sol.P,
-                          phi_core=sol.phi_core, T_core=sol.T_core, slip=sol.slip_velocity)
+            values.update(
+                T_star=sol.T_core / scale,
+                p_star=sol.P / (scene.rho * scale),
+                mu=sol.S / sol.P,
+                phi_core=sol.phi_core,
+                T_core=sol.T_core,
+                slip=sol.slip_velocity,
+            )
         else:
             note = f"no solution: {sol.status}: {sol.message}"
     else:
         assert isinstance(scene, sc.CoolingScene)
         t_end = cooling_time(scene, numerics.dem_for(scene))
-        hist = homogeneous.cooling(scene.phi, _granular(scene, m), scene.T0, t_end, model,  # type: ignore[arg-type]
-                                   t_c=scene.t_dem if model == "mkt" else 0.0, k_form=m.k_form)  # type: ignore[arg-type]
+        hist = homogeneous.cooling(
+            scene.phi,
+            _granular(scene, m),
+            scene.T0,
+            t_end,
+            theory_model,
+            t_c=scene.t_dem if model == "mkt" else 0.0,
+            k_form=k_form,
+        )
         values["T_ratio"] = float(hist.T[-1]) / scene.T0
         steady = None
         raw = {"t_end": t_end, "t_E0": hist.t_E0, "T_end": float(hist.T[-1])}
-    return Column("theory", model, {k: _num(v) for k, v in values.items()}, {}, steady,
-                  time.perf_counter() - start, note, raw=raw)
+    return Column(
+        "theory", model, {k: _num(v) for k, v in values.items()}, {}, steady, time.perf_counter() - start, note, raw=raw
+    )
 
 
 def cooling_time(scene: sc.CoolingScene, dem: sc.DemNumerics) -> float:
@@ -357,8 +471,9 @@ def run_openfoam(scene: sc._Scene, model: str, numerics: Numerics, case: Path) -
     from pydriver.foam import command as foam_command
 
     start = time.perf_counter()
-    out = foam_command.run_scene_object(scene, *foam_inputs(scene, model, numerics), case=case,
-                                        show_progress=False, force=True)
+    out = foam_command.run_scene_object(
+        scene, *foam_inputs(scene, model, numerics), case=case, show_progress=False, force=True
+    )
     wall = time.perf_counter() - start
     values: dict[str, float | None] = {q: None for q, _ in QUANTITIES[scene.NAME]}
     if isinstance(scene, sc.SimpleShearScene):
@@ -367,11 +482,17 @@ def run_openfoam(scene: sc._Scene, model: str, numerics: Numerics, case: Path) -
         scale = (scene.gammadot * scene.d) ** 2
         T_core = _num(out.get("T_core"))
         P = core_pressure(Path(out["case"]), scene.H) if out.get("case") else None
-        values.update(phi_core=out.get("phi_core"), T_core=T_core, slip=out.get("slip"),
-                      T_star=None if T_core is None else T_core / scale,
-                      p_star=None if P is None else P / (scene.rho * scale))  # mu: no shear-stress field
+        values.update(
+            phi_core=out.get("phi_core"),
+            T_core=T_core,
+            slip=out.get("slip"),
+            T_star=None if T_core is None else T_core / scale,
+            p_star=None if P is None else P / (scene.rho * scale),
+        )  # mu: no shear-stress field
     else:
-        values["T_ratio"] = _num(out.get("T_end")) / scene.T0 if _num(out.get("T_end")) is not None else None  # type: ignore[operator]
+        assert isinstance(scene, sc.CoolingScene)
+        T_end = _num(out.get("T_end"))
+        values["T_ratio"] = None if T_end is None else T_end / scene.T0
     steady = out.get("steady")
     note = None if steady in (True, None) else (out.get("reason") or out.get("message") or "not steady")
     return Column("openfoam", model, {k: _num(v) for k, v in values.items()}, {}, steady, wall, note, raw=out)
@@ -395,12 +516,14 @@ def core_pressure(case: Path, H: float) -> float | None:
 
 
 #: what an engine's output cannot give, said in the comparison's notes when that engine's column is in it
-MISSING = {("openfoam", "plane-shear"): "openfoam: mu not given in plane shear (granularFoam writes no "
-                                        "shear-stress field; p* is its field p at mid-gap)",
-           ("dem", "plane-shear"): "dem: the wall slip has no error bar (the DEM's plane-shear output keeps its "
-                                   "profile averaged over the window, not per block): no verdict on slip",
-           ("lammps", "plane-shear"): "lammps: the wall slip has no error bar (the profile is averaged over the "
-                                      "window, not per block): no verdict on slip"}
+MISSING = {
+    ("openfoam", "plane-shear"): "openfoam: mu not given in plane shear (granularFoam writes no "
+    "shear-stress field; p* is its field p at mid-gap)",
+    ("dem", "plane-shear"): "dem: the wall slip has no error bar (the DEM's plane-shear output keeps its "
+    "profile averaged over the window, not per block): no verdict on slip",
+    ("lammps", "plane-shear"): "lammps: the wall slip has no error bar (the profile is averaged over the "
+    "window, not per block): no verdict on slip",
+}
 
 
 def dem_parameters(scene: sc._Scene, numerics: Numerics) -> Any:
@@ -410,8 +533,9 @@ def dem_parameters(scene: sc._Scene, numerics: Numerics) -> Any:
     return dem_scenes.from_scene(scene, numerics.dem_for(scene))
 
 
-def run_particles(scene: sc._Scene, engine: str, numerics: Numerics, out: Path | None,
-                  progress: bool = False) -> Column:
+def run_particles(
+    scene: sc._Scene, engine: str, numerics: Numerics, out: Path | None, progress: bool = False
+) -> Column:
     """The bundled DEM (dem.run) or LAMMPS (dem.lammps.run) on the scene; progress: the engine's own lines on
     stderr."""
     import dem
@@ -442,26 +566,41 @@ def particle_column(scene: sc._Scene, engine: str, res: Any, wall_s: float) -> C
         values.update(p_star=res.p_star, mu=res.tau_star / res.p_star if res.p_star else None)
         errors["p_star"] = res.p_star_err
         if res.p_star and res.tau_star:
-            errors["mu"] = abs(res.tau_star / res.p_star) * math.hypot(res.tau_star_err / res.tau_star,
-                                                                      res.p_star_err / res.p_star)
+            errors["mu"] = abs(res.tau_star / res.p_star) * math.hypot(
+                res.tau_star_err / res.tau_star, res.p_star_err / res.p_star
+            )
         if isinstance(scene, sc.SimpleShearScene):
             values["T_star"], errors["T_star"] = res.T_star, res.T_star_err
             drift["T_star"] = None if trend is None else abs(trend)
         else:
             from pydriver.study.comparison import Profile, dem_wall_slip
 
+            assert isinstance(scene, sc.PlaneShearScene)
             prof = Profile(res.profiles["y"], res.profiles["ux"], res.profiles["T"], res.profiles["phi"])
             core = prof.core(scene.H)
             scale = (scene.gammadot * scene.d) ** 2
             core_err = None if _num(res.T_star_err) is None else math.sqrt(2.0) * res.T_star_err
-            values.update(T_star=core["T_core"] / scale, T_core=core["T_core"], phi_core=core["phi_core"],
-                          slip=dem_wall_slip(prof, scene.U, scene.H))
+            values.update(
+                T_star=core["T_core"] / scale,
+                T_core=core["T_core"],
+                phi_core=core["phi_core"],
+                slip=dem_wall_slip(prof, scene.U, scene.H),
+            )
             errors.update(T_star=core_err, T_core=None if core_err is None else core_err * scale)
-            drift.update(T_star=None if trend is None else abs(trend),
-                         T_core=None if trend is None else abs(trend) * scale)
-    return Column(engine, None, {k: _num(v) for k, v in values.items()}, {k: _num(v) for k, v in errors.items()},
-                  steady, wall_s, None if steady in (True, None) else "not shown steady by its test",
-                  drift=drift, raw=res.summary())
+            drift.update(
+                T_star=None if trend is None else abs(trend), T_core=None if trend is None else abs(trend) * scale
+            )
+    return Column(
+        engine,
+        None,
+        {k: _num(v) for k, v in values.items()},
+        {k: _num(v) for k, v in errors.items()},
+        steady,
+        wall_s,
+        None if steady in (True, None) else "not shown steady by its test",
+        drift=drift,
+        raw=res.summary(),
+    )
 
 
 # ------------------------------------------------------------------ the comparison
@@ -476,8 +615,9 @@ def deviations_of(columns: Sequence[Column], quantities: Iterable[str]) -> list[
             for q in names:
                 steady = True if ref.steady is None else ref.steady
                 sigma = judged_error(ref.errors.get(q), steady, ref.drift.get(q))
-                out.append(Deviation(col.engine, col.model or "", ref.engine, q, col.values.get(q),
-                                     ref.values.get(q), sigma))
+                out.append(
+                    Deviation(col.engine, col.model or "", ref.engine, q, col.values.get(q), ref.values.get(q), sigma)
+                )
     return out
 
 
@@ -487,17 +627,22 @@ def check(scene: sc._Scene, engines: Sequence[str], models: Sequence[str]) -> No
         if engine not in ENGINES:
             raise ParameterError("engines", engine, "one of " + ", ".join(ENGINES))
         if engine not in SUPPORTED[scene.NAME]:
-            raise ParameterError("engines", engine, f"one of {', '.join(SUPPORTED[scene.NAME])} for scene "
-                                                    f"{scene.NAME} (not supported there)")
+            raise ParameterError(
+                "engines",
+                engine,
+                f"one of {', '.join(SUPPORTED[scene.NAME])} for scene {scene.NAME} (not supported there)",
+            )
     for model in models:
         if model not in MODELS:
             raise ParameterError("model-set", model, "one of " + ", ".join(MODELS))
 
 
 #: ContinuumModel's fields the closures (engine theory) take, by scene; granularFoam's are foam.scenes.MODEL_KEYS
-THEORY_MODEL_KEYS = {"simple-shear": ("g0_form", "mu_form", "k_form"), "cooling": ("g0_form", "mu_form", "k_form"),
-                     "plane-shear": ("g0_form", "mu_form", "k_form", "specularity", "e_wall", "wall_form",
-                                     "flux_form")}
+THEORY_MODEL_KEYS = {
+    "simple-shear": ("g0_form", "mu_form", "k_form"),
+    "cooling": ("g0_form", "mu_form", "k_form"),
+    "plane-shear": ("g0_form", "mu_form", "k_form", "specularity", "e_wall", "wall_form", "flux_form"),
+}
 
 
 def numerics_users(scene_name: str) -> dict[tuple[str, str], tuple[str, ...]]:
@@ -511,9 +656,11 @@ def numerics_users(scene_name: str) -> dict[tuple[str, str], tuple[str, ...]]:
     dem_keys = set(dem_scenes.SCENES[scene_name].numerics_keys())
     users: dict[tuple[str, str], tuple[str, ...]] = {}
     for key in sc.specs(sc.ContinuumModel):
-        users[("model", key)] = tuple(e for e, keys in (("theory", THEORY_MODEL_KEYS[scene_name]),
-                                                        ("openfoam", foam_scenes.MODEL_KEYS[scene_name]))
-                                      if key in keys)
+        users[("model", key)] = tuple(
+            e
+            for e, keys in (("theory", THEORY_MODEL_KEYS[scene_name]), ("openfoam", foam_scenes.MODEL_KEYS[scene_name]))
+            if key in keys
+        )
     for key in sc.specs(sc.FoamNumerics):
         users[("foam", key)] = ("openfoam",) if key in foam_scenes.NUMERICS_KEYS[scene_name] else ()
     for key in sc.specs(sc.DemNumerics):
@@ -532,17 +679,23 @@ def check_numerics(scene: sc._Scene, engines: Sequence[str], numerics: Numerics)
     engine takes for this scene (strain in plane shear). An unknown key is refused earlier (split_sets)."""
     users = numerics_users(scene.NAME)
     dem_default = (sc.DemNumerics(), sc.DemNumerics.for_scene(scene.NAME))
-    given = [("model", k, v) for k, v in numerics.model.to_dict().items()
-             if k != "model" and v != sc.specs(sc.ContinuumModel)[k].default]
+    given = [
+        ("model", k, v)
+        for k, v in numerics.model.to_dict().items()
+        if k != "model" and v != sc.specs(sc.ContinuumModel)[k].default
+    ]
     given += [("foam", k, v) for k, v in numerics.foam.to_dict().items() if v != sc.specs(sc.FoamNumerics)[k].default]
-    given += [("dem", k, v) for k, v in numerics.dem_for(scene).to_dict().items()
-              if all(v != getattr(d, k) for d in dem_default)]
+    given += [
+        ("dem", k, v)
+        for k, v in numerics.dem_for(scene).to_dict().items()
+        if all(v != getattr(d, k) for d in dem_default)
+    ]
     for owner, key, value in given:
         takers = users[(owner, key)]
         if set(takers) & set(engines):
             continue
         name = key if len(_owners(key, type(scene))) == 1 else f"{owner}.{key}"
-        where = (f"it is {' and '.join(takers)}'s" if takers else f"no engine takes it in scene {scene.NAME}")
+        where = f"it is {' and '.join(takers)}'s" if takers else f"no engine takes it in scene {scene.NAME}"
         raise ParameterError(name, value, f"a setting of an engine compared ({', '.join(engines)}): {where}")
 
 
@@ -557,13 +710,21 @@ def prepare(scene: sc._Scene, engines: Sequence[str], models: Sequence[str], num
         elif engine == "theory" and "ekt" in models:
             default = sc.specs(sc.ContinuumModel)["ekt_form"].default
             if numerics.model.ekt_form != default:
-                raise ParameterError("ekt_form", numerics.model.ekt_form,
-                                     f"{default} with engine theory (its closures take no other form)")
+                raise ParameterError(
+                    "ekt_form",
+                    numerics.model.ekt_form,
+                    f"{default} with engine theory (its closures take no other form)",
+                )
 
 
-def compare(scene: sc._Scene, engines: Sequence[str] = DEFAULT_ENGINES, models: Sequence[str] = MODELS,
-            numerics: Numerics | None = None, out: str | Path | None = None,
-            progress: Any = None) -> Comparison:
+def compare(
+    scene: sc._Scene,
+    engines: Sequence[str] = DEFAULT_ENGINES,
+    models: Sequence[str] = MODELS,
+    numerics: Numerics | None = None,
+    out: str | Path | None = None,
+    progress: Any = None,
+) -> Comparison:
     """Run `scene` on each engine (each model of `models` on the continuum engines) and compare.
 
     out: a folder for the OpenFOAM cases (out/openfoam-MODEL) and the particle runs' files (out/dem,
@@ -588,17 +749,28 @@ def compare(scene: sc._Scene, engines: Sequence[str] = DEFAULT_ENGINES, models: 
                 start = time.perf_counter()
                 try:
                     if eng == "theory":
-                        col = run_theory(scene, model, numerics)  # type: ignore[arg-type]
+                        assert model is not None  # a continuum engine's run has its model (runs above)
+                        col = run_theory(scene, model, numerics)
                     elif eng == "openfoam":
-                        col = run_openfoam(scene, model, numerics, root / f"openfoam-{model}")  # type: ignore[arg-type]
+                        assert model is not None
+                        col = run_openfoam(scene, model, numerics, root / f"openfoam-{model}")
                     else:
-                        col = run_particles(scene, eng, numerics, None if out is None else root / eng,
-                                            progress=progress is not None)
+                        col = run_particles(
+                            scene, eng, numerics, None if out is None else root / eng, progress=progress is not None
+                        )
                 except ParameterError:
                     raise  # bad input: refused, as the command's exit 2
                 except (RuntimeError, OSError, ValueError) as exc:  # the solver's, LAMMPS's, a full disk
-                    col = Column(eng, model, {q: None for q, _ in QUANTITIES[scene.NAME]}, {}, None,
-                                 time.perf_counter() - start, f"failed: {' '.join(str(exc).split())}", failed=True)
+                    col = Column(
+                        eng,
+                        model,
+                        {q: None for q, _ in QUANTITIES[scene.NAME]},
+                        {},
+                        None,
+                        time.perf_counter() - start,
+                        f"failed: {' '.join(str(exc).split())}",
+                        failed=True,
+                    )
                 say(f"compare: {label}: {col.wall_s:.1f} s")
                 columns.append(col)
     devs = deviations_of(columns, [q for q, _ in QUANTITIES[scene.NAME]])
@@ -638,11 +810,13 @@ def comparison_table(c: Comparison) -> str:
     cols = list(c.columns)
     cells = [[_cell(col, q) for q, _ in qs] + [_fmt(col.wall_s, ".3g")] for col in cols]
     widths = [max(len(col.label), *(len(x) for x in cell)) + 2 for col, cell in zip(cols, cells)]
-    lines = [f"{c.scene.NAME} (scene {c.scene.identity()}): " + ", ".join(
-        f"{k} = {v:g}" if isinstance(v, float) else f"{k} = {v}" for k, v in _headline(c.scene).items())]
+    lines = [
+        f"{c.scene.NAME} (scene {c.scene.identity()}): "
+        + ", ".join(f"{k} = {v:g}" if isinstance(v, float) else f"{k} = {v}" for k, v in _headline(c.scene).items())
+    ]
     lines.append("")
     lines.append(f"{'':<10}" + "".join(f"{col.label:>{w}}" for col, w in zip(cols, widths)))
-    for i, (q, unit) in enumerate(list(qs) + [("wall s", "s")]):
+    for i, (q, _unit) in enumerate(list(qs) + [("wall s", "s")]):
         lines.append(f"{q:<10}" + "".join(f"{cell[i]:>{w}}" for cell, w in zip(cells, widths)))
     for col in cols:
         if col.note:
@@ -650,9 +824,12 @@ def comparison_table(c: Comparison) -> str:
     for note in c.notes:
         lines.append(f"  {note}")
     if c.deviations:
-        lines += ["", "error against the particle run, (model - reference)/reference; sigma: the error the verdict "
-                      "is judged against, relative (the block error; for a run not shown steady its drift where "
-                      "larger, else -)"]
+        lines += [
+            "",
+            "error against the particle run, (model - reference)/reference; sigma: the error the verdict "
+            "is judged against, relative (the block error; for a run not shown steady its drift where "
+            "larger, else -)",
+        ]
         for ref in dict.fromkeys(d.reference for d in c.deviations):
             for q, _ in qs:
                 devs = [d for d in c.deviations if d.reference == ref and d.quantity == q]
@@ -664,15 +841,22 @@ def comparison_table(c: Comparison) -> str:
                 for engine in dict.fromkeys(d.engine for d in devs):
                     parts = ", ".join(f"{d.model.upper()} {_pct(d.relative)}" for d in devs if d.engine == engine)
                     lines.append(f"  {q} vs {ref} (sigma {_pct(rel_sig, signed=False)}), {engine}: {parts}")
-        lines += ["", "verdict (a model is called closer only where the particle value lies more than 2 sigma from "
-                      "the two models' midpoint, on its side):"]
+        lines += [
+            "",
+            "verdict (a model is called closer only where the particle value lies more than 2 sigma from "
+            "the two models' midpoint, on its side):",
+        ]
         for ref in dict.fromkeys(v.reference for v in c.verdicts):
             for q, _ in qs:
-                vs = [v for v in c.verdicts if v.reference == ref and v.quantity == q
-                      and not (v.error_a is None and v.error_b is None)]
+                vs = [
+                    v
+                    for v in c.verdicts
+                    if v.reference == ref and v.quantity == q and not (v.error_a is None and v.error_b is None)
+                ]
                 for engine in dict.fromkeys(v.engine for v in vs):
-                    lines.append(f"  {q} vs {ref}, {engine}: " + "; ".join(v.sentence for v in vs
-                                                                           if v.engine == engine))
+                    lines.append(
+                        f"  {q} vs {ref}, {engine}: " + "; ".join(v.sentence for v in vs if v.engine == engine)
+                    )
     lines.append("")
     lines.append("wall time: " + ", ".join(f"{k} {v:.3g} s" for k, v in c.wall_s().items()))
     return "\n".join(lines)
@@ -690,9 +874,11 @@ def _pct(x: float | None, signed: bool = True) -> str:
 
 
 def _headline(scene: sc._Scene) -> dict[str, Any]:
-    keys = {"simple-shear": ("phi", "e", "kstar_value", "particles"),
-            "plane-shear": ("mean_phi", "e", "kstar_value", "n_particles", "U", "H"),
-            "cooling": ("phi", "e", "tc_tE0_value", "particles")}[scene.NAME]
+    keys = {
+        "simple-shear": ("phi", "e", "kstar_value", "particles"),
+        "plane-shear": ("mean_phi", "e", "kstar_value", "n_particles", "U", "H"),
+        "cooling": ("phi", "e", "tc_tE0_value", "particles"),
+    }[scene.NAME]
     return {k: getattr(scene, k) for k in keys}
 
 
@@ -730,8 +916,9 @@ def show_command(name: str, sets: Sequence[str], as_json: bool) -> int:
     return 0
 
 
-def compare_command(name: str, engines: str, model_set: str, sets: Sequence[str], out: str | None,
-                    as_json: bool) -> int:
+def compare_command(
+    name: str, engines: str, model_set: str, sets: Sequence[str], out: str | None, as_json: bool
+) -> int:
     """`pydriver compare`: 0 done, 1 an engine's run failed (its column says why); bad input is ParameterError."""
     import json
     import sys
@@ -739,7 +926,13 @@ def compare_command(name: str, engines: str, model_set: str, sets: Sequence[str]
     from pydriver.arguments import EXIT_FAILED
 
     scene, numerics = split_sets(name, sets)
-    result = compare(scene, parse_engines(engines), parse_models(model_set), numerics, out=out,
-                     progress=None if as_json else (lambda line: print(line, file=sys.stderr, flush=True)))
+    result = compare(
+        scene,
+        parse_engines(engines),
+        parse_models(model_set),
+        numerics,
+        out=out,
+        progress=None if as_json else (lambda line: print(line, file=sys.stderr, flush=True)),
+    )
     print(json.dumps(_strict(result.to_dict()), allow_nan=False) if as_json else comparison_table(result))
     return EXIT_FAILED if result.failed else 0

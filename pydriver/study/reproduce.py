@@ -18,17 +18,17 @@ import math
 import platform
 import sys
 import time
+from collections.abc import Callable
 from dataclasses import dataclass
 from importlib import metadata
 from pathlib import Path
-from typing import Any, Callable
+from typing import Any
 
 import numpy as np
 
 from pydriver import __version__
-
-from pydriver.report import plots
 from pydriver.atomic import write_text_atomic
+from pydriver.report import plots
 from pydriver.study.comparison import Profile, dem_wall_slip, profile_errors, read_csv_columns, relative_error
 from pydriver.study.sweeps import SweepSummary, run_sweep, sweep_from_dict
 from pydriver.theory.scene import PlaneShearScene, SimpleShearScene
@@ -37,6 +37,17 @@ from pydriver.theory.scene import PlaneShearScene, SimpleShearScene
 #: 695 wall particles, Table II; the k* of each scene). A size below replaces a scene key where it names one.
 SHEAR_SCENE = SimpleShearScene()
 PLANE_SCENE = PlaneShearScene()
+
+
+def _default_kstar(scene: SimpleShearScene | PlaneShearScene) -> float:
+    """A scene's default k*: a number (k* and k_n are alternatives; the defaults give k*)."""
+    if scene.kstar is None:
+        raise ValueError(f"{scene.NAME}: the scene's defaults give no k*")
+    return scene.kstar
+
+
+SHEAR_KSTAR = _default_kstar(SHEAR_SCENE)
+PLANE_KSTAR = _default_kstar(PLANE_SCENE)
 WALL_COUNT = PLANE_SCENE.wall_count  # the paper's glued particles (both walls); N_free = N - 695 gives its phi
 
 
@@ -44,10 +55,11 @@ WALL_COUNT = PLANE_SCENE.wall_count  # the paper's glued particles (both walls);
 class Sizes:
     """What a reproduction runs. `quick` fits 15 minutes on 2 cores; `full` is the paper's size."""
 
+    # fmt: off
     name: str
     shear_e: tuple[float, ...] = plots.PAPER_RESTITUTIONS
     shear_phi: tuple[float, ...] = tuple(np.round(np.linspace(0.05, 0.62, 12), 4))
-    kstar: float = SHEAR_SCENE.kstar                     # simple shear stiffness (Fig. 4): 1e5
+    kstar: float = SHEAR_KSTAR                           # simple shear stiffness (Fig. 4): 1e5
     dem_shear_e: tuple[float, ...] = (0.7, 0.9)
     dem_shear_phi: tuple[float, ...] = (0.2, 0.4, 0.5, 0.57)
     dem_shear_particles: int = 500
@@ -65,7 +77,7 @@ class Sizes:
     plane_time: float = 20.0                             # s of shear after the elastic phase; the paper's box
                                                          # relaxes for ~150 s at e = 0.9 (docs/dem.md): full
                                                          # runs 360 s, averaged over the second half
-    plane_kstar: float = PLANE_SCENE.kstar               # 2e5; with gammadot = U/H: k_n = 276 N/m
+    plane_kstar: float = PLANE_KSTAR                     # 2e5; with gammadot = U/H: k_n = 276 N/m
     plane_cells: int = 40
     mesh_cells: tuple[int, ...] = (10, 20, 40, 80)
     threads: int = 2
@@ -75,47 +87,103 @@ class Sizes:
     size_particles: tuple[int, ...] = (250,)             # besides dem_shear_particles, for the size effect
     fit_time_limit: float = 60.0                         # s per BVP solve while fitting the specularity
     stability: str = "quick"                             # the stability matrix: full | quick | smoke
+    # fmt: on
 
     def plane_scene(self, **changes: Any) -> PlaneShearScene:
         """The plane-shear box of these sizes: the scene's defaults with plane_L, plane_W, plane_kstar and
         plane_phi_mean (and CHANGES, scene keys)."""
-        return PLANE_SCENE.with_(**{"L": self.plane_L, "W": self.plane_W, "kstar": self.plane_kstar,
-                                    "phi_mean": self.plane_phi_mean, **changes})
+        return PLANE_SCENE.with_(
+            **{
+                "L": self.plane_L,
+                "W": self.plane_W,
+                "kstar": self.plane_kstar,
+                "phi_mean": self.plane_phi_mean,
+                **changes,
+            }
+        )
 
     def describe(self) -> str:
         box = self.plane_scene()
         n_free = round(self.plane_phi_mean * box.L * box.H * box.W / (math.pi * box.d**3 / 6))
-        return (f"{self.name}: simple-shear continuum e = {list(self.shear_e)}, {len(self.shear_phi)} values of phi "
-                f"in [{min(self.shear_phi)}, {max(self.shear_phi)}], k* = {self.kstar:g}; DEM simple shear "
-                f"N = {self.dem_shear_particles}, strain {self.dem_shear_strain:g}, e = {list(self.dem_shear_e)}, "
-                f"phi = {list(self.dem_shear_phi)}; DEM plane shear box {self.plane_L} x {box.H:g} x {self.plane_W} m "
-                f"({n_free} free particles, phi_mean = {self.plane_phi_mean}), {self.plane_time:g} s of shear, "
-                f"k* = {self.plane_kstar:g}"
-                + (f"; also phi_mean = {list(self.plane_density_phi)} at e = 0.9, "
-                   f"{self.plane_density_time or self.plane_time:g} s" if self.plane_density_phi else "")
-                + f"; OpenFOAM plane shear {self.plane_cells} cells; mesh study "
-                f"{list(self.mesh_cells)} cells")
+        return (
+            f"{self.name}: simple-shear continuum e = {list(self.shear_e)}, {len(self.shear_phi)} values of phi "
+            f"in [{min(self.shear_phi)}, {max(self.shear_phi)}], k* = {self.kstar:g}; DEM simple shear "
+            f"N = {self.dem_shear_particles}, strain {self.dem_shear_strain:g}, e = {list(self.dem_shear_e)}, "
+            f"phi = {list(self.dem_shear_phi)}; DEM plane shear box {self.plane_L} x {box.H:g} x {self.plane_W} m "
+            f"({n_free} free particles, phi_mean = {self.plane_phi_mean}), {self.plane_time:g} s of shear, "
+            f"k* = {self.plane_kstar:g}"
+            + (
+                f"; also phi_mean = {list(self.plane_density_phi)} at e = 0.9, "
+                f"{self.plane_density_time or self.plane_time:g} s"
+                if self.plane_density_phi
+                else ""
+            )
+            + f"; OpenFOAM plane shear {self.plane_cells} cells; mesh study "
+            f"{list(self.mesh_cells)} cells"
+        )
 
 
 # quick: DEM runs long enough to pass their own steady test (N = 2000, strain 60: 1000 particles cannot
 # start at phi = 0.57; a plane-shear box 10 x 20 x 5 cm sheared 240 s, whose core settles by ~90 s: at
 # 5 cm in x the core T wanders for minutes and the test fails at 240 and 480 s alike, docs/dem.md),
 # within 15 minutes on 2 cores (one DEM thread: at ~1000 particles the two-thread step is slower than one)
-QUICK = Sizes("quick", dem_shear_particles=2000, dem_shear_strain=60.0, dem_shear_phi=(0.2, 0.5, 0.57),
-              size_particles=(1000,), plane_L=0.1, plane_W=0.05, plane_time=240.0, threads=1)
-FULL = Sizes("full", shear_phi=tuple(np.round(np.linspace(0.05, 0.62, 24), 4)),
-             dem_shear_e=plots.PAPER_RESTITUTIONS, dem_shear_phi=(0.1, 0.2, 0.3, 0.4, 0.5, 0.55, 0.57, 0.6),
-             dem_shear_particles=2000, dem_shear_strain=100.0, plane_L=PLANE_SCENE.L, plane_W=PLANE_SCENE.W,
-             plane_time=360.0, plane_density_phi=(0.19, 0.35), plane_density_time=600.0, plane_walls=("square",),
-             dem_shear_kstar_alt=2e5,
-             mesh_cells=(10, 20, 40, 80, 160), stability="quick",
-             stiffness_kstars=(2e4, 5e4, 1e5, 2e5, 5e5, 1e6), size_particles=(1000,))
+QUICK = Sizes(
+    "quick",
+    dem_shear_particles=2000,
+    dem_shear_strain=60.0,
+    dem_shear_phi=(0.2, 0.5, 0.57),
+    size_particles=(1000,),
+    plane_L=0.1,
+    plane_W=0.05,
+    plane_time=240.0,
+    threads=1,
+)
+FULL = Sizes(
+    "full",
+    shear_phi=tuple(np.round(np.linspace(0.05, 0.62, 24), 4)),
+    dem_shear_e=plots.PAPER_RESTITUTIONS,
+    dem_shear_phi=(0.1, 0.2, 0.3, 0.4, 0.5, 0.55, 0.57, 0.6),
+    dem_shear_particles=2000,
+    dem_shear_strain=100.0,
+    plane_L=PLANE_SCENE.L,
+    plane_W=PLANE_SCENE.W,
+    plane_time=360.0,
+    plane_density_phi=(0.19, 0.35),
+    plane_density_time=600.0,
+    plane_walls=("square",),
+    dem_shear_kstar_alt=2e5,
+    mesh_cells=(10, 20, 40, 80, 160),
+    stability="quick",
+    stiffness_kstars=(2e4, 5e4, 1e5, 2e5, 5e5, 1e6),
+    size_particles=(1000,),
+)
 # seconds-scale, for the end-to-end test: every part runs for real, on tiny systems
-TEST = Sizes("test", shear_e=(0.9,), shear_phi=(0.3, 0.5), dem_shear_e=(0.9,), dem_shear_phi=(0.3,),
-             dem_shear_particles=64, dem_shear_strain=2.0, plane_e=(0.9,), plane_L=0.05, plane_W=0.05,
-             plane_time=1.0, plane_cells=10, mesh_cells=(5, 10), threads=1, fit_time_limit=5.0,
-             stability="smoke", probe_e=0.9, probe_phi=0.3, stiffness_kstars=(2e4,), size_particles=(32,),
-             plane_density_phi=(0.3,), plane_density_time=1.5, plane_walls=("square",), dem_shear_kstar_alt=2e5)
+TEST = Sizes(
+    "test",
+    shear_e=(0.9,),
+    shear_phi=(0.3, 0.5),
+    dem_shear_e=(0.9,),
+    dem_shear_phi=(0.3,),
+    dem_shear_particles=64,
+    dem_shear_strain=2.0,
+    plane_e=(0.9,),
+    plane_L=0.05,
+    plane_W=0.05,
+    plane_time=1.0,
+    plane_cells=10,
+    mesh_cells=(5, 10),
+    threads=1,
+    fit_time_limit=5.0,
+    stability="smoke",
+    probe_e=0.9,
+    probe_phi=0.3,
+    stiffness_kstars=(2e4,),
+    size_particles=(32,),
+    plane_density_phi=(0.3,),
+    plane_density_time=1.5,
+    plane_walls=("square",),
+    dem_shear_kstar_alt=2e5,
+)
 SIZES = {"quick": QUICK, "full": FULL, "test": TEST}
 
 
@@ -141,8 +209,10 @@ def _sweep(out: Path, name: str, spec: dict[str, Any], workers: int) -> tuple[Sw
     start = time.perf_counter()
     summary = run_sweep(sweep, out / "sweeps" / name, workers=workers, progress=False)
     records = [r for c in sweep.cases() if (r := read_result(out / "sweeps" / name / "cases" / c.case_id))]
-    _say(f"{name}: {summary.cases_total} cases ({summary.cases_skipped} found complete, {summary.cases_done} run, "
-         f"{summary.cases_failed} failed) in {time.perf_counter() - start:.0f} s")
+    _say(
+        f"{name}: {summary.cases_total} cases ({summary.cases_skipped} found complete, {summary.cases_done} run, "
+        f"{summary.cases_failed} failed) in {time.perf_counter() - start:.0f} s"
+    )
     for failure in summary.failures:
         _say(f"  failed: {failure['case_id']}: {failure['reason'][:300]}")
     for text in summary.warnings:
@@ -186,11 +256,17 @@ def _check_size(key: str, text: str, value: Any) -> None:
     allowed = {"stability": LEVELS, "plane_walls": WALL_LATTICES}.get(key)
     for item in items:
         if allowed is not None and item not in allowed:
-            raise ParameterError(key, text, "one of " + ", ".join(allowed) + (" (comma-separated)" if
-                                                                               isinstance(value, tuple) else ""))
+            raise ParameterError(
+                key, text, "one of " + ", ".join(allowed) + (" (comma-separated)" if isinstance(value, tuple) else "")
+            )
         if isinstance(item, (int, float)) and not (math.isfinite(item) and item > 0):
-            raise ParameterError(key, text, "positive finite numbers" if isinstance(value, tuple)
-                                 else f"a positive finite {'whole ' if isinstance(item, int) else ''}number")
+            raise ParameterError(
+                key,
+                text,
+                "positive finite numbers"
+                if isinstance(value, tuple)
+                else f"a positive finite {'whole ' if isinstance(item, int) else ''}number",
+            )
 
 
 def sizes_with(size: str, overrides: dict[str, str] | None = None) -> Sizes:
@@ -256,46 +332,90 @@ def reproduce(out: str | Path = "results", size: str = "quick", overrides: dict[
 
     # 2. simple shear, OpenFOAM --------------------------------------------------------------------
     part("simple shear, OpenFOAM (KT, MKT, EKT)")
-    shear_foam = sweep("simple-shear-openfoam",
-                           {"scene": "simple-shear", "model": ["kt", "mkt", "ekt"],
-                            "parameters": {"e": list(sizes.shear_e), "phi": list(sizes.shear_phi),
-                                           "kstar": sizes.kstar}}, workers=2)
+    shear_foam = sweep(
+        "simple-shear-openfoam",
+        {
+            "scene": "simple-shear",
+            "model": ["kt", "mkt", "ekt"],
+            "parameters": {"e": list(sizes.shear_e), "phi": list(sizes.shear_phi), "kstar": sizes.kstar},
+        },
+        workers=2,
+    )
 
     # 3. simple shear, DEM -------------------------------------------------------------------------
     part("simple shear, DEM")
-    shear_dem = sweep("simple-shear-dem",
-                          {"scene": "simple-shear", "model": "dem",
-                           "parameters": {"e": list(sizes.dem_shear_e), "phi": list(sizes.dem_shear_phi),
-                                          "kstar": sizes.kstar, "particles": sizes.dem_shear_particles,
-                                          "strain": sizes.dem_shear_strain, "threads": 1}}, workers=2)
+    shear_dem = sweep(
+        "simple-shear-dem",
+        {
+            "scene": "simple-shear",
+            "model": "dem",
+            "parameters": {
+                "e": list(sizes.dem_shear_e),
+                "phi": list(sizes.dem_shear_phi),
+                "kstar": sizes.kstar,
+                "particles": sizes.dem_shear_particles,
+                "strain": sizes.dem_shear_strain,
+                "threads": 1,
+            },
+        },
+        workers=2,
+    )
     # continuum at exactly the DEM's points, for the error table
-    shear_foam_at_dem = sweep("simple-shear-openfoam-at-dem",
-                                  {"scene": "simple-shear", "model": ["kt", "mkt", "ekt"],
-                                   "parameters": {"e": list(sizes.dem_shear_e), "phi": list(sizes.dem_shear_phi),
-                                                  "kstar": sizes.kstar}}, workers=2)
+    shear_foam_at_dem = sweep(
+        "simple-shear-openfoam-at-dem",
+        {
+            "scene": "simple-shear",
+            "model": ["kt", "mkt", "ekt"],
+            "parameters": {"e": list(sizes.dem_shear_e), "phi": list(sizes.dem_shear_phi), "kstar": sizes.kstar},
+        },
+        workers=2,
+    )
 
     # 3b. the representative point: stiffness scan and system size ------------------------------------
     part("simple shear, DEM: stiffness scan and system size")
     probe = {"e": sizes.probe_e, "phi": sizes.probe_phi, "strain": sizes.dem_shear_strain, "threads": 1}
-    stiffness_dem = sweep("simple-shear-dem-stiffness",
-                          {"scene": "simple-shear", "model": "dem",
-                           "parameters": {**probe, "kstar": list(sizes.stiffness_kstars),
-                                          "particles": sizes.dem_shear_particles}}, workers=2)
-    size_dem = sweep("simple-shear-dem-size",
-                     {"scene": "simple-shear", "model": "dem",
-                      "parameters": {**probe, "kstar": sizes.kstar, "particles": list(sizes.size_particles)}},
-                     workers=2)
+    stiffness_dem = sweep(
+        "simple-shear-dem-stiffness",
+        {
+            "scene": "simple-shear",
+            "model": "dem",
+            "parameters": {**probe, "kstar": list(sizes.stiffness_kstars), "particles": sizes.dem_shear_particles},
+        },
+        workers=2,
+    )
+    size_dem = sweep(
+        "simple-shear-dem-size",
+        {
+            "scene": "simple-shear",
+            "model": "dem",
+            "parameters": {**probe, "kstar": sizes.kstar, "particles": list(sizes.size_particles)},
+        },
+        workers=2,
+    )
 
     shear_dem_alt: list[dict[str, Any]] = []
     shear_foam_alt: list[dict[str, Any]] = []
     if sizes.dem_shear_kstar_alt is not None:
         alt = {"e": 0.9, "phi": list(sizes.dem_shear_phi), "kstar": sizes.dem_shear_kstar_alt}
-        shear_dem_alt = sweep(f"simple-shear-dem-kstar{sizes.dem_shear_kstar_alt:g}",
-                              {"scene": "simple-shear", "model": "dem",
-                               "parameters": {**alt, "particles": sizes.dem_shear_particles,
-                                              "strain": sizes.dem_shear_strain, "threads": 1}}, workers=2)
-        shear_foam_alt = sweep(f"simple-shear-openfoam-kstar{sizes.dem_shear_kstar_alt:g}",
-                               {"scene": "simple-shear", "model": ["kt", "mkt", "ekt"], "parameters": alt}, workers=2)
+        shear_dem_alt = sweep(
+            f"simple-shear-dem-kstar{sizes.dem_shear_kstar_alt:g}",
+            {
+                "scene": "simple-shear",
+                "model": "dem",
+                "parameters": {
+                    **alt,
+                    "particles": sizes.dem_shear_particles,
+                    "strain": sizes.dem_shear_strain,
+                    "threads": 1,
+                },
+            },
+            workers=2,
+        )
+        shear_foam_alt = sweep(
+            f"simple-shear-openfoam-kstar{sizes.dem_shear_kstar_alt:g}",
+            {"scene": "simple-shear", "model": ["kt", "mkt", "ekt"], "parameters": alt},
+            workers=2,
+        )
 
     # 4. plane shear, DEM: every box (the e list; at e = 0.9 the other phi_mean and walls) in one sweep,
     # two side by side on one thread each (at 7500 particles two one-thread runs do 1.3x the work of one
@@ -305,8 +425,9 @@ def reproduce(out: str | Path = "results", size: str = "quick", overrides: dict[
     extra += [(sizes.plane_phi_mean, wall) for wall in sizes.plane_walls if wall != "staggered"]
     boxes = [(e, sizes.plane_phi_mean, "staggered") for e in sizes.plane_e] + [(0.9, pm, w) for pm, w in extra]
     plane_records = _plane_dem(sweep, sizes, boxes)
-    plane_dem: dict[float, dict[str, Any]] = {e: plane_records[(e, sizes.plane_phi_mean, "staggered")]
-                                              for e in sizes.plane_e}
+    plane_dem: dict[float, dict[str, Any]] = {
+        e: plane_records[(e, sizes.plane_phi_mean, "staggered")] for e in sizes.plane_e
+    }
 
     # 5. specularity from the DEM slip ---------------------------------------------------------------
     part("specularity fitted to the DEM wall slip")
@@ -316,11 +437,21 @@ def reproduce(out: str | Path = "results", size: str = "quick", overrides: dict[
     part("plane shear, OpenFOAM (KT, MKT, EKT)")
     plane_foam: dict[float, list[dict[str, Any]]] = {}
     for e in sizes.plane_e:
-        plane_foam[e] = sweep(f"plane-shear-openfoam-e{e:g}",
-                                  {"scene": "plane-shear", "model": ["kt", "mkt", "ekt"],
-                                   "parameters": {"e": e, "phi_mean": sizes.plane_phi_mean,
-                                                  "specularity": psi[e]["psi"], "kstar": sizes.plane_kstar,
-                                                  "cells": sizes.plane_cells}}, workers=2)
+        plane_foam[e] = sweep(
+            f"plane-shear-openfoam-e{e:g}",
+            {
+                "scene": "plane-shear",
+                "model": ["kt", "mkt", "ekt"],
+                "parameters": {
+                    "e": e,
+                    "phi_mean": sizes.plane_phi_mean,
+                    "specularity": psi[e]["psi"],
+                    "kstar": sizes.plane_kstar,
+                    "cells": sizes.plane_cells,
+                },
+            },
+            workers=2,
+        )
 
     # 6b. plane shear at other mean solid fractions and on other walls (e = 0.9): Psi fitted to the DEM,
     # KT/MKT/EKT; the default wall keeps its case names, another wall is named in its own
@@ -331,19 +462,41 @@ def reproduce(out: str | Path = "results", size: str = "quick", overrides: dict[
         suffix = f"-phi{phi_mean:g}" + ("" if wall == "staggered" else f"-{wall}")
         dem_rec = plane_records[(0.9, phi_mean, wall)]
         fit = _fit_specularity(0.9, dem_rec, sizes, phi_mean)
-        foam = sweep(f"plane-shear-openfoam-e0.9{suffix}",
-                     {"scene": "plane-shear", "model": ["kt", "mkt", "ekt"],
-                      "parameters": {"e": 0.9, "phi_mean": phi_mean, "specularity": fit["psi"],
-                                     "kstar": sizes.plane_kstar, "cells": sizes.plane_cells}}, workers=2)
+        foam = sweep(
+            f"plane-shear-openfoam-e0.9{suffix}",
+            {
+                "scene": "plane-shear",
+                "model": ["kt", "mkt", "ekt"],
+                "parameters": {
+                    "e": 0.9,
+                    "phi_mean": phi_mean,
+                    "specularity": fit["psi"],
+                    "kstar": sizes.plane_kstar,
+                    "cells": sizes.plane_cells,
+                },
+            },
+            workers=2,
+        )
         density[(phi_mean, wall)] = {"dem": dem_rec, "psi": fit, "foam": foam}
 
     # 7. mesh refinement -----------------------------------------------------------------------------
     part("mesh refinement (OpenFOAM plane shear, MKT)")
     e_mesh = sizes.plane_e[-1]
-    mesh = sweep("plane-shear-mesh",
-                     {"scene": "plane-shear", "model": "mkt",
-                      "parameters": {"e": e_mesh, "phi_mean": sizes.plane_phi_mean, "specularity": psi[e_mesh]["psi"],
-                                     "kstar": sizes.plane_kstar, "cells": list(sizes.mesh_cells)}}, workers=2)
+    mesh = sweep(
+        "plane-shear-mesh",
+        {
+            "scene": "plane-shear",
+            "model": "mkt",
+            "parameters": {
+                "e": e_mesh,
+                "phi_mean": sizes.plane_phi_mean,
+                "specularity": psi[e_mesh]["psi"],
+                "kstar": sizes.plane_kstar,
+                "cells": list(sizes.mesh_cells),
+            },
+        },
+        workers=2,
+    )
 
     # 8. stability matrix ----------------------------------------------------------------------------
     part(f"stability matrix ({sizes.stability})")
@@ -364,34 +517,76 @@ def reproduce(out: str | Path = "results", size: str = "quick", overrides: dict[
     fig_err = plots.error_against_time(out, errors)
     header = list(dict.fromkeys(k for r in errors for k in r)) or ["none"]  # rows differ in keys (e, phi)
     plots.write_csv_atomic(out / "error_vs_runtime.csv", header, [[r.get(k, "") for k in header] for r in errors])
-    slips = {e: {model: dem_wall_slip(prof, box.U, box.H) if model == "dem"
-                 else abs(float(prof.at([0.0]).u[0]) + box.U / 2)
-                 for model, prof in profs.items()} for e, profs in profiles.items()}
+    slips = {
+        e: {
+            model: dem_wall_slip(prof, box.U, box.H)
+            if model == "dem"
+            else abs(float(prof.at(np.array([0.0])).u[0]) + box.U / 2)
+            for model, prof in profs.items()
+        }
+        for e, profs in profiles.items()
+    }
     validity = _validity_rows(shear_dem, sizes.kstar)
     fig_validity = plots.validity_map(out, validity)
     fig_dilute = plots.dilute_reference(out, shear_dem) if any(r["status"] == "done" for r in shear_dem) else None
     fig_stiffness = plots.stiffness_scan(out, stiffness_dem, sizes.probe_phi, sizes.probe_e)
     dem_lengths, tradeoff = _tradeoff(shear_dem, errors, plane_dem, profiles, sizes)
     fig_tradeoff = plots.error_tradeoff(out, dem_lengths, tradeoff)
-    sizes_found = [(r["params"]["particles"], r["outputs"]["T_star"], r["outputs"]["T_star_err"])
-                   for r in size_dem + [_probe_record(shear_dem, sizes)] if r and r["status"] == "done"]
+    sizes_found = [
+        (r["params"]["particles"], r["outputs"]["T_star"], r["outputs"]["T_star_err"])
+        for r in size_dem + [_probe_record(shear_dem, sizes)]
+        if r and r["status"] == "done"
+    ]
     mesh_rel = _mesh_core_error(mesh, sizes.plane_cells)  # the continuum cores' own error, for readings.closer
-    findings.update(psi=psi, profiles=profiles, slips=slips, cores=_cores(plane_dem, profiles, mesh_rel), errors=errors,
-                    thresholds=thresholds, stability=stability_rows, validity=validity, tradeoff=tradeoff,
-                    sizes=sizes_found, failed=failed, density=_density_cores(density, mesh_rel), mesh_core_error=mesh_rel,
-                    shear_points=shear_point_rows(shear_dem, shear_foam_at_dem),
-                    stiffness_scan=_stiffness_scan(stiffness_dem, sizes),
-                    stiffness_alt=_stiffness_alt(shear_dem, shear_dem_alt, shear_foam_at_dem, shear_foam_alt,
-                                                 sizes))
+    findings.update(
+        psi=psi,
+        profiles=profiles,
+        slips=slips,
+        cores=_cores(plane_dem, profiles, mesh_rel),
+        errors=errors,
+        thresholds=thresholds,
+        stability=stability_rows,
+        validity=validity,
+        tradeoff=tradeoff,
+        sizes=sizes_found,
+        failed=failed,
+        density=_density_cores(density, mesh_rel),
+        mesh_core_error=mesh_rel,
+        shear_points=shear_point_rows(shear_dem, shear_foam_at_dem),
+        stiffness_scan=_stiffness_scan(stiffness_dem, sizes),
+        stiffness_alt=_stiffness_alt(shear_dem, shear_dem_alt, shear_foam_at_dem, shear_foam_alt, sizes),
+    )
     overlay = _overlay(out, plane_dem, plane_foam)
-    figs = {"overlay": overlay, "fig1": fig1, "fig2": fig2, "fig4_theory": fig4_theory, "fig4": fig4, "fig3": fig3, "fig789": fig789,
-            "fig10": fig10, "fig6": fig6, "fig_err": fig_err, "fig_validity": fig_validity,
-            "fig_stiffness": fig_stiffness, "fig_tradeoff": fig_tradeoff, "fig_dilute": fig_dilute}
+    figs = {
+        "overlay": overlay,
+        "fig1": fig1,
+        "fig2": fig2,
+        "fig4_theory": fig4_theory,
+        "fig4": fig4,
+        "fig3": fig3,
+        "fig789": fig789,
+        "fig10": fig10,
+        "fig6": fig6,
+        "fig_err": fig_err,
+        "fig_validity": fig_validity,
+        "fig_stiffness": fig_stiffness,
+        "fig_tradeoff": fig_tradeoff,
+        "fig_dilute": fig_dilute,
+    }
     from pydriver.report.document import build_report
 
-    report = build_report(out=out, sizes=sizes, versions=_versions(), figs=figs, findings=findings,
-                          shear_dem=shear_dem, plane_dem=plane_dem, plane_foam=plane_foam,
-                          wall_s=time.perf_counter() - wall0, fmt=_fmt)
+    report = build_report(
+        out=out,
+        sizes=sizes,
+        versions=_versions(),
+        figs=figs,
+        findings=findings,
+        shear_dem=shear_dem,
+        plane_dem=plane_dem,
+        plane_foam=plane_foam,
+        wall_s=time.perf_counter() - wall0,
+        fmt=_fmt,
+    )
     write_text_atomic(out / "report.md", report)
     _say(f"report: {out / 'report.md'} ({time.perf_counter() - wall0:.0f} s)")
     if failed:
@@ -400,16 +595,22 @@ def reproduce(out: str | Path = "results", size: str = "quick", overrides: dict[
     return 0
 
 
-def _plane_dem(sweep: Callable[[str, dict[str, Any], int], list[dict[str, Any]]], sizes: Sizes,
-               boxes: list[tuple[float, float, str]]) -> dict[tuple[float, float, str], dict[str, Any]]:
+def _plane_dem(
+    sweep: Callable[[str, dict[str, Any], int], list[dict[str, Any]]],
+    sizes: Sizes,
+    boxes: list[tuple[float, float, str]],
+) -> dict[tuple[float, float, str], dict[str, Any]]:
     """Run the plane-shear DEM boxes (e, phi_mean, wall lattice) as one sweep of points, two at a time on
     one thread each, the largest first so that the last one to start is the shortest; the records by box.
     The boxes of the e list (staggered wall, plane_phi_mean) write particle frames for Fig. 6."""
     points = []
     for e, phi_mean, wall in boxes:
         looser = phi_mean != sizes.plane_phi_mean and sizes.plane_density_time > 0
-        point: dict[str, Any] = {"e": e, "particles": plane_particles(sizes, phi_mean),
-                                 "time": sizes.plane_density_time if looser else sizes.plane_time}
+        point: dict[str, Any] = {
+            "e": e,
+            "particles": plane_particles(sizes, phi_mean),
+            "time": sizes.plane_density_time if looser else sizes.plane_time,
+        }
         if wall != "staggered":
             point["wall_lattice"] = wall
         elif phi_mean == sizes.plane_phi_mean:
@@ -418,10 +619,17 @@ def _plane_dem(sweep: Callable[[str, dict[str, Any], int], list[dict[str, Any]]]
     # the costliest first (particles x shear time), so that the last to start is the shortest
     order = sorted(range(len(boxes)), key=lambda i: -points[i]["particles"] * points[i]["time"])
     workers = min(2, len(boxes))
-    common = {"L": sizes.plane_L, "W": sizes.plane_W, "kstar": sizes.plane_kstar,
-              "threads": 1 if workers > 1 else sizes.threads}
-    records = sweep("plane-shear-dem", {"scene": "plane-shear", "model": "dem", "parameters": common,
-                                        "points": [points[i] for i in order]}, workers)
+    common = {
+        "L": sizes.plane_L,
+        "W": sizes.plane_W,
+        "kstar": sizes.plane_kstar,
+        "threads": 1 if workers > 1 else sizes.threads,
+    }
+    records = sweep(
+        "plane-shear-dem",
+        {"scene": "plane-shear", "model": "dem", "parameters": common, "points": [points[i] for i in order]},
+        workers,
+    )
     from pydriver.study.backends import case_identity
 
     by_box: dict[tuple[float, float, str], dict[str, Any]] = {}
@@ -431,17 +639,19 @@ def _plane_dem(sweep: Callable[[str, dict[str, Any], int], list[dict[str, Any]]]
         # built it; computed from the parameters for a result.json written before it was recorded)
         identity = case_identity("plane-shear", "dem", "dem", wanted)
         found = [r for r in records if identity is not None and r.get("identity") == identity]
-        by_box[box] = found[0] if found else {"status": "failed", "params": wanted, "outputs": {},
-                                              "reason": "no result recorded"}
+        by_box[box] = (
+            found[0] if found else {"status": "failed", "params": wanted, "outputs": {}, "reason": "no result recorded"}
+        )
     return by_box
 
 
-def _fit_specularity(e: float, dem_record: dict[str, Any], sizes: Sizes, phi_mean: float | None = None
-                     ) -> dict[str, Any]:
+def _fit_specularity(
+    e: float, dem_record: dict[str, Any], sizes: Sizes, phi_mean: float | None = None
+) -> dict[str, Any]:
     """Psi of the steady MKT solution whose wall slip equals the DEM's (the paper's calibration)."""
-    from pydriver.theory.specularity import fit_specularity
     from pydriver.theory.closures import Granular, lsd_contact_time
     from pydriver.theory.plane_shear_bvp import PlaneShearCase
+    from pydriver.theory.specularity import fit_specularity
 
     if dem_record["status"] != "done":
         return {"psi": 0.1, "dem_slip": math.nan, "note": f"DEM failed ({dem_record.get('reason')}); Psi = 0.1"}
@@ -452,8 +662,12 @@ def _fit_specularity(e: float, dem_record: dict[str, Any], sizes: Sizes, phi_mea
     from dem.contact import kn_from_kstar
 
     kn = kn_from_kstar(sizes.plane_kstar, mat.rho, mat.d, box.U / box.H)  # gammadot = U/H, as the DEM
-    case = PlaneShearCase(mat=mat, model="mkt", t_c=float(lsd_contact_time(kn, e, mat)),
-                          phi_mean=sizes.plane_phi_mean if phi_mean is None else phi_mean)
+    case = PlaneShearCase(
+        mat=mat,
+        model="mkt",
+        t_c=float(lsd_contact_time(kn, e, mat)),
+        phi_mean=sizes.plane_phi_mean if phi_mean is None else phi_mean,
+    )
     try:
         value, solution = fit_specularity(case, slip, time_limit=sizes.fit_time_limit)
         return {"psi": value, "dem_slip": slip, "bvp_slip": solution.slip_velocity, "note": "fitted"}
@@ -462,8 +676,9 @@ def _fit_specularity(e: float, dem_record: dict[str, Any], sizes: Sizes, phi_mea
         return {"psi": fallback, "dem_slip": slip, "note": f"fit failed ({exc}); Psi = {fallback}"}
 
 
-def _plane_profiles(plane_dem: dict[float, dict[str, Any]], plane_foam: dict[float, list[dict[str, Any]]]
-                    ) -> dict[float, dict[str, Profile]]:
+def _plane_profiles(
+    plane_dem: dict[float, dict[str, Any]], plane_foam: dict[float, list[dict[str, Any]]]
+) -> dict[float, dict[str, Profile]]:
     profiles: dict[float, dict[str, Profile]] = {}
     for e, dem_record in plane_dem.items():
         profiles[e] = {}
@@ -484,7 +699,10 @@ def _render_sections(out: Path, plane_dem: dict[float, dict[str, Any]]) -> plots
             continue
         frames = sorted((Path(rec["outputs"]["out"]) / "frames").glob("*.vtu"))
         if len(frames) >= 2:
-            panels += [(f"e = {e:g}, t = 0 (lattice start)", str(frames[0])), (f"e = {e:g}, end of run", str(frames[-1]))]
+            panels += [
+                (f"e = {e:g}, t = 0 (lattice start)", str(frames[0])),
+                (f"e = {e:g}, end of run", str(frames[-1])),
+            ]
     if not panels:
         return None
     png = out / "fig6_sections.png"
@@ -493,9 +711,13 @@ def _render_sections(out: Path, plane_dem: dict[float, dict[str, Any]]) -> plots
     except Exception as exc:  # off-screen rendering unavailable: the report says so, the rest stands
         _say(f"fig6 not rendered: {exc}")
         return None
-    return plots.Figure(png, png, "Fig. 6: section through the centre (one diameter thick), start and end of the "
-                                  "DEM plane shear; walls grey, free particles coloured by speed.",
-                        {"phi_slab": [(title, s.phi_slab) for (title, _), s in zip(panels, sections)]})
+    return plots.Figure(
+        png,
+        png,
+        "Fig. 6: section through the centre (one diameter thick), start and end of the "
+        "DEM plane shear; walls grey, free particles coloured by speed.",
+        {"phi_slab": [(title, s.phi_slab) for (title, _), s in zip(panels, sections)]},
+    )
 
 
 def _error_table(shear_dem, shear_foam, plane_dem, plane_foam, profiles, mesh) -> list[dict[str, Any]]:
@@ -510,18 +732,27 @@ def _error_table(shear_dem, shear_foam, plane_dem, plane_foam, profiles, mesh) -
         t_model = rec["outputs"].get("T_star") if rec["status"] == "done" else None
         why = f"{rec.get('reason')} {(rec.get('outputs') or {}).get('reason')}".lower()
         t_dem = dem["outputs"]["T_star"]
-        rows.append({"scene": "simple-shear", "case": f"e={key[0]:g} phi={key[1]:g}", "e": key[0], "phi": key[1],
-                     "model": rec["model"],
-                     "quantity": "T*", "error": relative_error(t_model, t_dem),
-                     # signed, for readings.closer (the side of the DEM); a runaway has no steady state
-                     "deviation": None if t_model is None or not t_dem else (t_model - t_dem) / abs(t_dem),
-                     "runaway": t_model is None and "runaway" in why,
-                     "reference_stat_error": dem["outputs"]["T_star_err"] / dem["outputs"]["T_star"],
-                     "reference_steady": bool(dem["outputs"].get("steady")),
-                     "reference_drift": (dem["outputs"].get("steady_detail") or {}).get("trend_rel"),
-                     "model_wall_s": rec["outputs"].get("wall_s") or rec["wall_s"],
-                     "reference_wall_s": dem["outputs"]["wall_s"], "reference": "DEM",
-                     "note": "" if t_model is not None else (rec["outputs"].get("reason") or rec.get("reason") or "")})
+        rows.append(
+            {
+                "scene": "simple-shear",
+                "case": f"e={key[0]:g} phi={key[1]:g}",
+                "e": key[0],
+                "phi": key[1],
+                "model": rec["model"],
+                "quantity": "T*",
+                "error": relative_error(t_model, t_dem),
+                # signed, for readings.closer (the side of the DEM); a runaway has no steady state
+                "deviation": None if t_model is None or not t_dem else (t_model - t_dem) / abs(t_dem),
+                "runaway": t_model is None and "runaway" in why,
+                "reference_stat_error": dem["outputs"]["T_star_err"] / dem["outputs"]["T_star"],
+                "reference_steady": bool(dem["outputs"].get("steady")),
+                "reference_drift": (dem["outputs"].get("steady_detail") or {}).get("trend_rel"),
+                "model_wall_s": rec["outputs"].get("wall_s") or rec["wall_s"],
+                "reference_wall_s": dem["outputs"]["wall_s"],
+                "reference": "DEM",
+                "note": "" if t_model is not None else (rec["outputs"].get("reason") or rec.get("reason") or ""),
+            }
+        )
     for e, profs in profiles.items():
         if "dem" not in profs:
             continue
@@ -530,42 +761,72 @@ def _error_table(shear_dem, shear_foam, plane_dem, plane_foam, profiles, mesh) -
                 continue
             err = profile_errors(profs[rec["model"]], profs["dem"])
             for q in ("T", "u", "phi"):
-                rows.append({"scene": "plane-shear", "case": f"e={e:g}", "model": rec["model"], "quantity": q,
-                             "error": err[f"L2_{q}"], "reference_stat_error": math.nan,
-                             "model_wall_s": rec["outputs"]["wall_s"],
-                             "reference_wall_s": plane_dem[e]["outputs"]["wall_s"], "reference": "DEM", "note": ""})
+                rows.append(
+                    {
+                        "scene": "plane-shear",
+                        "case": f"e={e:g}",
+                        "model": rec["model"],
+                        "quantity": q,
+                        "error": err[f"L2_{q}"],
+                        "reference_stat_error": math.nan,
+                        "model_wall_s": rec["outputs"]["wall_s"],
+                        "reference_wall_s": plane_dem[e]["outputs"]["wall_s"],
+                        "reference": "DEM",
+                        "note": "",
+                    }
+                )
     done = sorted((r for r in mesh if r["status"] == "done"), key=lambda r: r["params"]["cells"])
     if len(done) >= 2:
         finest = Profile.from_continuum(done[-1]["outputs"]["profiles"])
         for rec in done[:-1]:
             prof = Profile.from_continuum(rec["outputs"]["profiles"])
             on_fine = prof.at(finest.y)
-            rows.append({"scene": "plane-shear mesh", "case": f"cells={rec['params']['cells']}", "model": "mkt",
-                         "quantity": "T", "error": float(np.sqrt(np.mean((on_fine.T - finest.T) ** 2)) /
-                                                         np.sqrt(np.mean(finest.T ** 2))),
-                         "reference_stat_error": math.nan, "model_wall_s": rec["outputs"]["wall_s"],
-                         "reference_wall_s": done[-1]["outputs"]["wall_s"],
-                         "reference": f"{done[-1]['params']['cells']} cells", "note": ""})
+            rows.append(
+                {
+                    "scene": "plane-shear mesh",
+                    "case": f"cells={rec['params']['cells']}",
+                    "model": "mkt",
+                    "quantity": "T",
+                    "error": float(np.sqrt(np.mean((on_fine.T - finest.T) ** 2)) / np.sqrt(np.mean(finest.T**2))),
+                    "reference_stat_error": math.nan,
+                    "model_wall_s": rec["outputs"]["wall_s"],
+                    "reference_wall_s": done[-1]["outputs"]["wall_s"],
+                    "reference": f"{done[-1]['params']['cells']} cells",
+                    "note": "",
+                }
+            )
     for rec in shear_dem:
         if rec["status"] == "done":
             o = rec["outputs"]
-            rows.append({"scene": "simple-shear DEM", "case": f"e={rec['params']['e']:g} phi={rec['params']['phi']:g}",
-                         "model": "dem", "quantity": "T* (statistical)", "error": o["T_star_err"] / o["T_star"],
-                         "reference_stat_error": math.nan, "model_wall_s": o["wall_s"], "reference_wall_s": math.nan,
-                         "reference": "block averages", "note": "" if o["steady"] else "steady-state test failed"})
+            rows.append(
+                {
+                    "scene": "simple-shear DEM",
+                    "case": f"e={rec['params']['e']:g} phi={rec['params']['phi']:g}",
+                    "model": "dem",
+                    "quantity": "T* (statistical)",
+                    "error": o["T_star_err"] / o["T_star"],
+                    "reference_stat_error": math.nan,
+                    "model_wall_s": o["wall_s"],
+                    "reference_wall_s": math.nan,
+                    "reference": "block averages",
+                    "note": "" if o["steady"] else "steady-state test failed",
+                }
+            )
     return rows
 
 
-def _overlay(out: Path, plane_dem: dict[float, dict[str, Any]],
-             plane_foam: dict[float, list[dict[str, Any]]]) -> plots.Figure | None:
+def _overlay(
+    out: Path, plane_dem: dict[float, dict[str, Any]], plane_foam: dict[float, list[dict[str, Any]]]
+) -> plots.Figure | None:
     """overlay.py (ParaView: the MKT case and the DEM particles of the same e in one view), run by pvbatch
     under xvfb when ParaView is installed (`setup --with-paraview`); the script is written either way."""
     from pydriver.report.overlay import render, write_overlay_script
 
     for e, rec in plane_dem.items():
         pvd = Path(rec["outputs"]["out"]) / "particles.pvd" if rec["status"] == "done" else None
-        case = next((r["outputs"]["case"] for r in plane_foam.get(e, []) if r["status"] == "done" and
-                     r["model"] == "mkt"), None)
+        case = next(
+            (r["outputs"]["case"] for r in plane_foam.get(e, []) if r["status"] == "done" and r["model"] == "mkt"), None
+        )
         if pvd is None or not pvd.is_file() or case is None:
             continue
         png = out / "overlay.png"
@@ -578,8 +839,12 @@ def _overlay(out: Path, plane_dem: dict[float, dict[str, Any]],
         if run.returncode != 0 or not png.is_file():
             _say(f"overlay.png not rendered: {(run.stderr or run.stdout).strip().splitlines()[-1:]}")
             return None
-        return plots.Figure(png, script, f"ParaView overlay (pvbatch, overlay.py): the MKT case's Theta at e = {e:g} "
-                                         "and the DEM's last particle frame, walls grey, in one view.")
+        return plots.Figure(
+            png,
+            script,
+            f"ParaView overlay (pvbatch, overlay.py): the MKT case's Theta at e = {e:g} "
+            "and the DEM's last particle frame, walls grey, in one view.",
+        )
     return None
 
 
@@ -596,9 +861,20 @@ def _validity_rows(shear_dem: list[dict[str, Any]], kstar: float) -> list[dict[s
         fit = contact_time_for(t, phi, e, kstar=kstar)
         low = contact_time_for(t - err, phi, e, kstar=kstar).ratio if math.isfinite(err) else math.nan
         high = contact_time_for(t + err, phi, e, kstar=kstar).ratio if math.isfinite(err) else math.nan
-        rows.append({"e": e, "phi": phi, "T_star": t, "T_star_err": err, "T_star_kt": fit.T_star_kt,
-                     "ratio": fit.ratio, "ratio_low": low, "ratio_high": high, "stable": fit.stable,
-                     "note": fit.reason})
+        rows.append(
+            {
+                "e": e,
+                "phi": phi,
+                "T_star": t,
+                "T_star_err": err,
+                "T_star_kt": fit.T_star_kt,
+                "ratio": fit.ratio,
+                "ratio_low": low,
+                "ratio_high": high,
+                "stable": fit.stable,
+                "note": fit.reason,
+            }
+        )
     return rows
 
 
@@ -636,8 +912,16 @@ def _tradeoff(shear_dem, errors, plane_dem, profiles, sizes: Sizes) -> tuple[dic
         case = f"e={probe['params']['e']:g} phi={probe['params']['phi']:g}"
         for r in errors:
             if r["scene"] == "simple-shear" and r["case"] == case:
-                models.append({"scene": "simple-shear", "case": case, "model": r["model"], "error": r["error"],
-                               "wall_s": r["model_wall_s"], "lengths": "simple shear"})
+                models.append(
+                    {
+                        "scene": "simple-shear",
+                        "case": case,
+                        "model": r["model"],
+                        "error": r["error"],
+                        "wall_s": r["model_wall_s"],
+                        "lengths": "simple shear",
+                    }
+                )
     e = sizes.plane_e[-1]
     dem_prof = profiles.get(e, {}).get("dem")
     if dem_prof is not None:
@@ -645,9 +929,16 @@ def _tradeoff(shear_dem, errors, plane_dem, profiles, sizes: Sizes) -> tuple[dic
         for r in errors:
             if r["scene"] == "plane-shear" and r["case"] == f"e={e:g}" and r["quantity"] == "T":
                 core = profiles[e][r["model"]].core(PLANE_SCENE.H)["T_core"]
-                models.append({"scene": "plane-shear", "case": f"e={e:g} core", "model": r["model"],
-                               "error": relative_error(core, dem_core), "wall_s": r["model_wall_s"],
-                               "lengths": "plane shear"})
+                models.append(
+                    {
+                        "scene": "plane-shear",
+                        "case": f"e={e:g} core",
+                        "model": r["model"],
+                        "error": relative_error(core, dem_core),
+                        "wall_s": r["model_wall_s"],
+                        "lengths": "plane shear",
+                    }
+                )
     for m in models:
         rows = lengths[m.pop("lengths")]
         m["dem_lengths"] = bool(rows)
@@ -682,20 +973,33 @@ def shear_point_rows(shear_dem: list[dict[str, Any]], shear_foam: list[dict[str,
         if rec["status"] != "done":
             continue
         o, key = rec["outputs"], (rec["params"]["e"], rec["params"]["phi"])
-        rows.append({"e": key[0], "phi": key[1], "T_star": o["T_star"], "T_star_err": o["T_star_err"],
-                     "steady": bool(o.get("steady")), "tc_ratio": o.get("tc_ratio"),
-                     "elastic_fraction": o.get("elastic_fraction"),
-                     **{m: models.get(key, {}).get(m) for m in ("kt", "mkt", "ekt")}})
+        rows.append(
+            {
+                "e": key[0],
+                "phi": key[1],
+                "T_star": o["T_star"],
+                "T_star_err": o["T_star_err"],
+                "steady": bool(o.get("steady")),
+                "tc_ratio": o.get("tc_ratio"),
+                "elastic_fraction": o.get("elastic_fraction"),
+                **{m: models.get(key, {}).get(m) for m in ("kt", "mkt", "ekt")},
+            }
+        )
     return sorted(rows, key=lambda r: (r["e"], r["phi"]))
 
 
-def _stiffness_scan(records: list[dict[str, Any]], sizes: Sizes) -> tuple[list, dict, float]:
+def _stiffness_scan(
+    records: list[dict[str, Any]], sizes: Sizes
+) -> tuple[list[tuple[Any, Any, Any]], dict[Any, float | None], float | None]:
     """The DEM points (k*, T*, error) of the stiffness scan, MKT's T* (t_c = t_DEM) at each k* (None where
     it runs away) and KT's T*, at the representative point."""
     from pydriver.theory.homogeneous import simple_shear
 
-    points = [(r["params"]["kstar"], r["outputs"]["T_star"], r["outputs"]["T_star_err"]) for r in records
-              if r["status"] == "done"]
+    points = [
+        (r["params"]["kstar"], r["outputs"]["T_star"], r["outputs"]["T_star_err"])
+        for r in records
+        if r["status"] == "done"
+    ]
     mkt = {}
     for k, _, _ in points:
         state = simple_shear(sizes.probe_phi, sizes.probe_e, "mkt", kstar=k)
@@ -703,13 +1007,14 @@ def _stiffness_scan(records: list[dict[str, Any]], sizes: Sizes) -> tuple[list, 
     return points, mkt, simple_shear(sizes.probe_phi, sizes.probe_e, "kt").T_star
 
 
-def _density_cores(density: dict[tuple[float, str], dict[str, Any]], mesh_rel: float | None = None
-                   ) -> dict[tuple[float, str], dict[str, Any]]:
+def _density_cores(
+    density: dict[tuple[float, str], dict[str, Any]], mesh_rel: float | None = None
+) -> dict[tuple[float, str], dict[str, Any]]:
     """For each extra (phi_mean, wall lattice): the cores of the DEM and of each model (with the mesh error
     mesh_rel, as _cores), the fitted specularity and the DEM's wall slip."""
     from pydriver.report.readings import Core
 
-    found: dict[float, dict[str, Any]] = {}
+    found: dict[tuple[float, str], dict[str, Any]] = {}
     for key, parts in density.items():
         cores: dict[str, Any] = {}
         if parts["dem"]["status"] == "done":
@@ -718,10 +1023,14 @@ def _density_cores(density: dict[tuple[float, str], dict[str, Any]], mesh_rel: f
         for rec in parts["foam"]:
             if rec["status"] == "done":
                 c = Profile.from_continuum(rec["outputs"]["profiles"]).core(PLANE_SCENE.H)
-                cores[rec["model"]] = Core(T=c["T_core"], phi=c["phi_core"],
-                                           T_err=None if mesh_rel is None else mesh_rel * abs(c["T_core"]))
-        found[key] = {"cores": cores, "psi": parts["psi"],
-                           "steady": parts["dem"]["status"] == "done" and bool(parts["dem"]["outputs"].get("steady"))}
+                cores[rec["model"]] = Core(
+                    T=c["T_core"], phi=c["phi_core"], T_err=None if mesh_rel is None else mesh_rel * abs(c["T_core"])
+                )
+        found[key] = {
+            "cores": cores,
+            "psi": parts["psi"],
+            "steady": parts["dem"]["status"] == "done" and bool(parts["dem"]["outputs"].get("steady")),
+        }
     return found
 
 
@@ -732,8 +1041,11 @@ def _stiffness_alt(dem_a, dem_b, foam_a, foam_b, sizes: Sizes) -> list[dict[str,
         return []
 
     def by_phi(records, model=None):
-        return {r["params"]["phi"]: r["outputs"] for r in records
-                if r["status"] == "done" and r["params"]["e"] == 0.9 and (model is None or r["model"] == model)}
+        return {
+            r["params"]["phi"]: r["outputs"]
+            for r in records
+            if r["status"] == "done" and r["params"]["e"] == 0.9 and (model is None or r["model"] == model)
+        }
 
     da, db = by_phi(dem_a), by_phi(dem_b)
     ma, mb = by_phi(foam_a, "mkt"), by_phi(foam_b, "mkt")
@@ -741,10 +1053,21 @@ def _stiffness_alt(dem_a, dem_b, foam_a, foam_b, sizes: Sizes) -> list[dict[str,
     for phi in sorted(set(da) & set(db)):
         ratio = db[phi]["T_star"] / da[phi]["T_star"]
         err = ratio * math.hypot(da[phi]["T_star_err"] / da[phi]["T_star"], db[phi]["T_star_err"] / db[phi]["T_star"])
-        mkt = (mb[phi]["T_star"] / ma[phi]["T_star"] if phi in ma and phi in mb and ma[phi].get("T_star")
-               and mb[phi].get("T_star") else math.nan)
-        rows.append({"phi": phi, "kstar_a": sizes.kstar, "kstar_b": sizes.dem_shear_kstar_alt, "dem_ratio": ratio,
-                     "dem_ratio_err": err, "mkt_ratio": mkt})
+        mkt = (
+            mb[phi]["T_star"] / ma[phi]["T_star"]
+            if phi in ma and phi in mb and ma[phi].get("T_star") and mb[phi].get("T_star")
+            else math.nan
+        )
+        rows.append(
+            {
+                "phi": phi,
+                "kstar_a": sizes.kstar,
+                "kstar_b": sizes.dem_shear_kstar_alt,
+                "dem_ratio": ratio,
+                "dem_ratio_err": err,
+                "mkt_ratio": mkt,
+            }
+        )
     return rows
 
 
@@ -760,8 +1083,9 @@ def _cores(plane_dem, profiles, mesh_rel: float | None = None) -> dict[tuple[flo
                 cores[(e, model)] = _dem_core(plane_dem[e], prof)
             else:
                 c = prof.core(PLANE_SCENE.H)
-                cores[(e, model)] = Core(T=c["T_core"], phi=c["phi_core"],
-                                         T_err=None if mesh_rel is None else mesh_rel * abs(c["T_core"]))
+                cores[(e, model)] = Core(
+                    T=c["T_core"], phi=c["phi_core"], T_err=None if mesh_rel is None else mesh_rel * abs(c["T_core"])
+                )
     return cores
 
 
@@ -773,8 +1097,10 @@ def _mesh_core_error(mesh: list[dict[str, Any]], cells: int) -> float | None:
     done = sorted((r for r in mesh if r["status"] == "done"), key=lambda r: r["params"]["cells"])
     if len(done) < 2:
         return None
-    core = {r["params"]["cells"]: Profile.from_continuum(r["outputs"]["profiles"]).core(PLANE_SCENE.H)["T_core"]
-            for r in done}
+    core = {
+        r["params"]["cells"]: Profile.from_continuum(r["outputs"]["profiles"]).core(PLANE_SCENE.H)["T_core"]
+        for r in done
+    }
     finest = done[-1]["params"]["cells"]
     at = cells if cells in core and cells != finest else done[-2]["params"]["cells"]
     return abs(core[at] - core[finest]) / abs(core[finest]) if core[finest] else None
@@ -785,8 +1111,13 @@ def _dem_core(record: dict[str, Any], profile: Profile) -> Any:
     from pydriver.report.readings import Core
 
     c = profile.core(PLANE_SCENE.H)
-    return Core(T=c["T_core"], phi=c["phi_core"], T_err=_dem_core_error(record),
-                steady=bool(record["outputs"].get("steady")), T_drift=_dem_core_drift(record))
+    return Core(
+        T=c["T_core"],
+        phi=c["phi_core"],
+        T_err=_dem_core_error(record),
+        steady=bool(record["outputs"].get("steady")),
+        T_drift=_dem_core_drift(record),
+    )
 
 
 def _core_scale(record: dict[str, Any]) -> float:

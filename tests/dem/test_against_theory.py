@@ -14,6 +14,7 @@
 - LAMMPS (gran/hooke, the same start) for dense T*, where no theory is exact (skipped, saying so,
   without `lmp`).
 """
+
 from __future__ import annotations
 
 import math
@@ -34,6 +35,7 @@ from dem.scenes import Cooling, SimpleShear, build
 def one_thread():
     """System.run uses numba's current thread count (dem.run sets it from `threads`; here we call System)."""
     import numba
+
     before = numba.get_num_threads()
     numba.set_num_threads(1)
     yield
@@ -63,14 +65,17 @@ def brute_force(s) -> dict:
     v_app = -np.einsum("ij,ij->i", dv, n)
     meff = m[i] * m[j] / (m[i] + m[j])
     gamma = damping_coefficient(s.k_n, s.e, meff) if s.e < 1.0 else np.zeros_like(meff)
-    fn = s.k_n * delta + gamma * meff * v_app                  # repulsive, along -n on i
+    fn = s.k_n * delta + gamma * meff * v_app  # repulsive, along -n on i
     c = vel.copy()
-    c[:, 0] -= g.gammadot * (pos[:, 1] - g.yc)                  # peculiar velocity
+    c[:, 0] -= g.gammadot * (pos[:, 1] - g.yc)  # peculiar velocity
     kinetic = np.einsum("i,ij,ik->jk", m, c, c)
-    virial = np.einsum("i,ij,ik->jk", fn, -d, -n)               # sum r_ij (x) f_ij, r_ij = r_i - r_j
-    return {"stress": (kinetic + virial) / g.volume, "E": 0.5 * float(np.sum(m[:, None] * c * c))
-            + 0.5 * s.k_n * float(np.sum(delta ** 2)), "D": float(np.sum(gamma * meff * v_app ** 2)),
-            "T": float(np.sum(m[:, None] * c * c) / (3.0 * m.sum()))}
+    virial = np.einsum("i,ij,ik->jk", fn, -d, -n)  # sum r_ij (x) f_ij, r_ij = r_i - r_j
+    return {
+        "stress": (kinetic + virial) / g.volume,
+        "E": 0.5 * float(np.sum(m[:, None] * c * c)) + 0.5 * s.k_n * float(np.sum(delta**2)),
+        "D": float(np.sum(gamma * meff * v_app**2)),
+        "T": float(np.sum(m[:, None] * c * c) / (3.0 * m.sum())),
+    }
 
 
 def _balance(e: float, steps: int, every: int) -> dict:
@@ -88,8 +93,15 @@ def _balance(e: float, steps: int, every: int) -> dict:
     D = np.array([r["D"] for r in rows])
     work = p.gammadot * s.geo.volume * float(np.trapezoid(tau, t))
     dissipated = float(np.trapezoid(D, t))
-    return {"dE": rows[-1]["E"] - rows[0]["E"], "work": work, "dissipated": dissipated,
-            "T0": rows[0]["T"], "T1": rows[-1]["T"], "last": rows[-1], "s": s}
+    return {
+        "dE": rows[-1]["E"] - rows[0]["E"],
+        "work": work,
+        "dissipated": dissipated,
+        "T0": rows[0]["T"],
+        "T1": rows[-1]["T"],
+        "last": rows[-1],
+        "s": s,
+    }
 
 
 def test_elastic_shear_heats_by_exactly_the_shear_work():
@@ -150,9 +162,11 @@ def test_lees_edwards_boundaries_alone_impose_the_linear_profile():
     st = np.array(stresses)
     tau = -st[:, 0, 1].mean()
     err = lambda a: a.std(ddof=1) / math.sqrt(a.size)  # noqa: E731  (samples 0.5 strain apart: ~independent)
-    print(f"slope/gammadot = {slope / p.gammadot:.4f}, intercept = {icpt:.3g}, max residual/(gammadot Ly) = "
-          f"{np.abs(resid).max() / (p.gammadot * g.Ly):.3g}; tau = {tau:.4g}, sigma_xz = {st[:, 0, 2].mean():.3g} "
-          f"+- {err(st[:, 0, 2]):.2g}, sigma_yz = {st[:, 1, 2].mean():.3g} +- {err(st[:, 1, 2]):.2g}")
+    print(
+        f"slope/gammadot = {slope / p.gammadot:.4f}, intercept = {icpt:.3g}, max residual/(gammadot Ly) = "
+        f"{np.abs(resid).max() / (p.gammadot * g.Ly):.3g}; tau = {tau:.4g}, sigma_xz = {st[:, 0, 2].mean():.3g} "
+        f"+- {err(st[:, 0, 2]):.2g}, sigma_yz = {st[:, 1, 2].mean():.3g} +- {err(st[:, 1, 2]):.2g}"
+    )
     assert slope == pytest.approx(p.gammadot, rel=SLOPE_TOL)
     assert np.abs(resid).max() < RESID_TOL * p.gammadot * g.Ly
     assert abs(icpt) < RESID_TOL * p.gammadot * g.Ly
@@ -165,8 +179,9 @@ STRAIN_SETTLE, STRAIN_SAMPLE, SAMPLES = 10.0, 0.5, 40
 SLOPE_TOL, RESID_TOL = 0.04, 0.008
 
 
-def binary_contact_times(k_n: float, m_eff: float, d: float, T: float, n: int = 4000,
-                         steps_per_tc: int = 1000, seed: int = 0) -> np.ndarray:
+def binary_contact_times(
+    k_n: float, m_eff: float, d: float, T: float, n: int = 4000, steps_per_tc: int = 1000, seed: int = 0
+) -> np.ndarray:
     """Durations of elastic LSD collisions drawn as an equilibrium gas collides, from the two-body problem.
 
     Collisions come with relative speed g weighted g^3 exp(-g^2/(4T)) (flux times the Maxwellian of the
@@ -210,8 +225,20 @@ def test_contact_time_probe_against_binary_collisions_in_a_dilute_gas():
     Measured: DEM 0.9452 t_DEM (554 contacts, dt = t_DEM/200), two-body 0.9436 +- 0.0013 (4000 collisions)."""
     p0 = Cooling(d=1.0, rho=6.0 / math.pi, T0=1.0, phi=0.05, e=1.0, particles=300, tc_tE0=0.03, time_tE=4.0, samples=20)
     b = build(p0)
-    r = dem.run(Cooling(d=1.0, rho=6.0 / math.pi, T0=1.0, phi=0.05, e=1.0, particles=300, tc_tE0=0.03, time_tE=4.0,
-                        samples=20, dt=b.t_dem / 200))
+    r = dem.run(
+        Cooling(
+            d=1.0,
+            rho=6.0 / math.pi,
+            T0=1.0,
+            phi=0.05,
+            e=1.0,
+            particles=300,
+            tc_tE0=0.03,
+            time_tE=4.0,
+            samples=20,
+            dt=b.t_dem / 200,
+        )
+    )
     durations = binary_contact_times(b.info["kn"], float(b.system.mass[0]) / 2.0, p0.d, p0.T0) / b.t_dem
     expected = float(durations.mean())
     count = int(r.info["contacts_ended"])
@@ -220,8 +247,9 @@ def test_contact_time_probe_against_binary_collisions_in_a_dilute_gas():
     assert count > 300
     assert r.tc_ratio == pytest.approx(expected, abs=3 * sigma), (r.tc_ratio, expected, sigma)
     assert 1.0 - r.tc_ratio > 10 * sigma  # the probe sees the oblique contacts' shortening, not just t_DEM
-    assert binary_contact_times(b.info["kn"], float(b.system.mass[0]) / 2.0, p0.d, 1e-8 * p0.T0, n=200).mean() == \
-        pytest.approx(b.t_dem, rel=1e-3)  # slow collisions: the orbit barely turns, head-on t_DEM
+    assert binary_contact_times(
+        b.info["kn"], float(b.system.mass[0]) / 2.0, p0.d, 1e-8 * p0.T0, n=200
+    ).mean() == pytest.approx(b.t_dem, rel=1e-3)  # slow collisions: the orbit barely turns, head-on t_DEM
 
 
 # ------------------------------------------------------------------ LAMMPS, where no theory is exact
@@ -235,8 +263,11 @@ def _lammps():
 LMP = shutil.which("lmp") or shutil.which("lmp_serial")
 
 
-@pytest.mark.skipif(LMP is None, reason="LAMMPS not installed (`lmp` not on PATH; Debian: apt-get install lammps): "
-                                        "the dense T* against LAMMPS is NOT checked")
+@pytest.mark.skipif(
+    LMP is None,
+    reason="LAMMPS not installed (`lmp` not on PATH; Debian: apt-get install lammps): "
+    "the dense T* against LAMMPS is NOT checked",
+)
 def test_dense_shear_temperature_against_lammps(tmp_path):
     """phi = 0.5, e = 0.9: dem's T* and LAMMPS gran/hooke's (its own temp/deform) from the same start, same
     k_n, gamma_n, dt, steps; four independent seeds each, the means within 5 errors of their difference
@@ -247,8 +278,16 @@ def test_dense_shear_temperature_against_lammps(tmp_path):
         r = dem.run(p)
         s = build(p).system
         steps = r.particle_steps // s.n
-        lr = _lammps().run_lammps(s, rho=p.rho, e=p.e, gammadot=p.gammadot, steps=steps, avg_from=steps // 2,
-                                  skin=p.skin * p.d, workdir=str(tmp_path))
+        lr = _lammps().run_lammps(
+            s,
+            rho=p.rho,
+            e=p.e,
+            gammadot=p.gammadot,
+            steps=steps,
+            avg_from=steps // 2,
+            skin=p.skin * p.d,
+            workdir=str(tmp_path),
+        )
         dems.append(r.T_star)
         lmps.append(lr["T_star"])
     a, b = np.array(dems), np.array(lmps)

@@ -1,4 +1,5 @@
 """Elastic gas conserves energy (kinetic + spring) to the integrator's order; momentum is conserved."""
+
 from __future__ import annotations
 
 import math
@@ -17,7 +18,7 @@ def test_elastic_gas_conserves_energy():
     b = build(Cooling(d=1.0, rho=6.0 / math.pi, phi=0.3, e=1.0, particles=400, tc_tE0=0.05, T0=1.0))
     s = b.system
     E0 = _energy(s)
-    es, ncoll0 = [], 0
+    es = []
     for _ in range(40):
         s.run(250)
         es.append(_energy(s))
@@ -29,15 +30,17 @@ def test_elastic_gas_conserves_energy():
 
 
 def test_momentum_conserved_dissipative():
-    for scene in (Cooling(d=1.0, rho=6.0 / math.pi, T0=1.0, phi=0.4, e=0.7, particles=400, tc_tE0=0.05),
-                  SimpleShear(d=1.0, rho=1.0, phi=0.4, e=0.7, particles=400, kstar=1e4)):
+    for scene in (
+        Cooling(d=1.0, rho=6.0 / math.pi, T0=1.0, phi=0.4, e=0.7, particles=400, tc_tE0=0.05),
+        SimpleShear(d=1.0, rho=1.0, phi=0.4, e=0.7, particles=400, kstar=1e4),
+    ):
         s = build(scene).system
         g = s.geo
         P0 = (s.mass[:, None] * s.vel).sum(axis=0)
         Pp0 = (s.mass * (s.vel[:, 0] - g.gammadot * (s.pos[:, 1] - g.yc))).sum()
         s.run(3000)
         P1 = (s.mass[:, None] * s.vel).sum(axis=0)
-        scale = np.sqrt((s.mass[:, None] * s.vel ** 2).sum() * s.mass.sum())
+        scale = np.sqrt((s.mass[:, None] * s.vel**2).sum() * s.mass.sum())
         if isinstance(scene, Cooling):
             np.testing.assert_allclose(P1, P0, atol=1e-11 * scale)
         else:

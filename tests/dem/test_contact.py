@@ -1,33 +1,42 @@
 """Binary collisions of the LSD model against its analytic solution (docs/model.md sections 3.3 and 9)."""
+
 from __future__ import annotations
 
 import math
 
 import numpy as np
 import pytest
+from conftest import make_system
 
 from dem.boundaries import Geometry
 from dem.contact import contact_time, damping_coefficient
-from conftest import make_system
 
 
 def test_contact_time_formula_and_arrays():
     kn, e, m = 2.0e5, 0.9, 0.5
     t = contact_time(kn, e, m)
     assert isinstance(t, float)
-    assert t == pytest.approx(math.sqrt((math.pi ** 2 + math.log(e) ** 2) * m / kn), rel=1e-14)
+    assert t == pytest.approx(math.sqrt((math.pi**2 + math.log(e) ** 2) * m / kn), rel=1e-14)
     g = damping_coefficient(kn, e, m)
     # eq. 16 of the paper with m_eff = m/2: t_DEM = pi (2 k/m - gamma^2/4)^-1/2, here with m = 2 m_eff
-    assert t == pytest.approx(math.pi / math.sqrt(kn / m - g ** 2 / 4), rel=1e-12)
+    assert t == pytest.approx(math.pi / math.sqrt(kn / m - g**2 / 4), rel=1e-12)
     arr = contact_time(np.array([1e4, 1e5]), np.array([0.7, 1.0]), 1.0)
     assert arr.shape == (2,)
     assert arr[1] == pytest.approx(math.pi * math.sqrt(1.0 / 1e5))
     assert damping_coefficient(1e4, 1.0, 1.0) == 0.0
 
 
-@pytest.mark.parametrize("kw, name", [({"k_n": -1.0}, "k_n"), ({"e": 0.0}, "e"), ({"e": 1.2}, "e"),
-                                      ({"m_eff": 0.0}, "m_eff"), ({"e": np.array([0.5, 2.0])}, "e"),
-                                      ({"k_n": float("nan")}, "k_n")])
+@pytest.mark.parametrize(
+    "kw, name",
+    [
+        ({"k_n": -1.0}, "k_n"),
+        ({"e": 0.0}, "e"),
+        ({"e": 1.2}, "e"),
+        ({"m_eff": 0.0}, "m_eff"),
+        ({"e": np.array([0.5, 2.0])}, "e"),
+        ({"k_n": float("nan")}, "k_n"),
+    ],
+)
 def test_contact_validation(kw, name):
     args = {"k_n": 1e4, "e": 0.9, "m_eff": 1.0}
     args.update(kw)

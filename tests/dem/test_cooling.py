@@ -1,4 +1,5 @@
 """Homogeneous cooling follows Haff's law in the dilute limit (docs/model.md section 9)."""
+
 from __future__ import annotations
 
 import math
@@ -19,8 +20,21 @@ def test_haff_reference_values():
 
 def test_cooling_follows_haff():
     n, phi, e = 2000, 0.05, 0.9
-    r = dem.run(Cooling(d=1.0, rho=6.0 / math.pi, T0=1.0, phi=phi, e=e, particles=n, tc_tE0=0.01, time_tE=20.0,
-                        samples=40, skin=0.3, avg_from=0.25))
+    r = dem.run(
+        Cooling(
+            d=1.0,
+            rho=6.0 / math.pi,
+            T0=1.0,
+            phi=phi,
+            e=e,
+            particles=n,
+            tc_tE0=0.01,
+            time_tE=20.0,
+            samples=40,
+            skin=0.3,
+            avg_from=0.25,
+        )
+    )
     tE = r.info["t_E0"]
     t = r.series["t"] / tE
     ratio = (r.series["T"] / 1.0) / haff(t, e)

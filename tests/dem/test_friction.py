@@ -1,4 +1,5 @@
 """Optional tangential spring with Coulomb limit and rotation (mu > 0): conservation laws and limits."""
+
 from __future__ import annotations
 
 import numpy as np
@@ -15,13 +16,14 @@ def _pair(mu: float, b: float = 0.5, e: float = 0.8):
     geo = Geometry(12.0, 12.0, 12.0)
     pos = np.array([[5.0, 6.0, 6.0], [6.05, 6.0 + b, 6.0]])
     vel = np.array([[0.5, 0, 0], [-0.5, 0, 0]])
-    s = System(geo, pos, vel, np.full(2, 0.5), np.full(2, 1.0), np.ones(2, np.int8), kn, e, dt, 0.2,
-               sort_every=0, mu=mu)
+    s = System(
+        geo, pos, vel, np.full(2, 0.5), np.full(2, 1.0), np.ones(2, np.int8), kn, e, dt, 0.2, sort_every=0, mu=mu
+    )
     return s
 
 
 def _angular_momentum(s):
-    I = 0.4 * s.mass * s.radius ** 2
+    I = 0.4 * s.mass * s.radius**2
     return (s.mass[:, None] * np.cross(s.pos, s.vel)).sum(axis=0) + (I[:, None] * s.omega).sum(axis=0)
 
 
@@ -36,7 +38,7 @@ def test_oblique_frictional_collision_conserves_momenta(mu):
     np.testing.assert_allclose(_angular_momentum(s), L0, atol=1e-10)
     assert s.omega[0, 2] == pytest.approx(s.omega[1, 2], rel=1e-9)  # equal spheres spin alike
     # energy is not created
-    E = 0.5 * (s.mass[:, None] * s.vel ** 2).sum() + 0.5 * (0.4 * s.mass * s.radius ** 2 * (s.omega ** 2).sum(axis=1)).sum()
+    E = 0.5 * (s.mass[:, None] * s.vel**2).sum() + 0.5 * (0.4 * s.mass * s.radius**2 * (s.omega**2).sum(axis=1)).sum()
     assert E < 0.25 + 1e-12
 
 
@@ -58,6 +60,7 @@ def test_coulomb_limit_and_frictionless_equivalence():
 
 def test_frictional_shear_runs_and_restarts_bit_identically():
     from dem.scenes import SimpleShear, build
+
     p = SimpleShear(d=1.0, rho=1.0, phi=0.45, particles=300, kstar=1e4, strain=1.0, mu=0.5)
     a = build(p).system
     a.run(800)

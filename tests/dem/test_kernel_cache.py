@@ -3,6 +3,7 @@
 Numba alone would keep integrator.py's compiled step (which inlines contact.py's law) after contact.py
 changes; dem points the cache at a folder named by a hash of all of dem/*.py instead.
 """
+
 from __future__ import annotations
 
 import os
@@ -15,8 +16,14 @@ REPO = Path(__file__).resolve().parents[2]
 
 
 def _cache_dir(root: Path, env: dict[str, str]) -> str:
-    out = subprocess.run([sys.executable, "-c", "import dem; print(dem.KERNEL_CACHE)"], cwd=root, env=env,
-                         capture_output=True, text=True, check=True)
+    out = subprocess.run(
+        [sys.executable, "-c", "import dem; print(dem.KERNEL_CACHE)"],
+        cwd=root,
+        env=env,
+        capture_output=True,
+        text=True,
+        check=True,
+    )
     return out.stdout.strip()
 
 
@@ -54,8 +61,12 @@ def test_a_second_process_loads_the_law_specialised_kernels_from_the_cache() -> 
     numba keys a closure's cache on its cell values, so a second process compiles nothing."""
     env = {**os.environ}
     env.pop("NUMBA_CACHE_DIR", None)
-    run = lambda: subprocess.run([sys.executable, "-c", _RUN_BOTH_LAWS], cwd=REPO, env=env, capture_output=True,  # noqa: E731
-                                 text=True, check=True).stdout.split()
+
+    def run() -> list[str]:
+        return subprocess.run(
+            [sys.executable, "-c", _RUN_BOTH_LAWS], cwd=REPO, env=env, capture_output=True, text=True, check=True
+        ).stdout.split()
+
     run()  # compiles into dem's cache folder unless it is warm already
     misses, hits, compiled = (int(v) for v in run())
     assert misses == 0 and hits >= 4, (misses, hits)  # forces and advance of both laws, from the cache

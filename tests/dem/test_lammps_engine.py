@@ -2,6 +2,7 @@
 the same trajectory at first (same start, law, step) and the same T* in the statistics; plane-shear
 profiles and particle frames come back in dem's files. LAMMPS is the independent method here.
 """
+
 from __future__ import annotations
 
 import json
@@ -17,16 +18,29 @@ from dem.cli import main
 from dem.output import read_csv
 from dem.scenes import PlaneShear, SimpleShear
 
-needs_lmp = pytest.mark.skipif(lammps.lammps_binary() is None,
-                               reason="LAMMPS `lmp` not found: `python3 -m pydriver setup` installs Debian's lammps")
+needs_lmp = pytest.mark.skipif(
+    lammps.lammps_binary() is None,
+    reason="LAMMPS `lmp` not found: `python3 -m pydriver setup` installs Debian's lammps",
+)
 D = 0.008
 
 
 def _small_plane(**kw) -> PlaneShear:
     # 10 d x 10 d x 6 d between staggered walls (120 wall spheres), 300 free; k* = 1e4: 3000 steps are a
     # strain of 0.9, short enough for both engines to stay on one trajectory
-    base = dict(L=10 * D, H=10 * D, W=6 * D, particles=310, wall_count=10, kstar=1e4, elastic_time=0.02,
-                steps=3000, samples=30, slices=5, e=0.8)
+    base = dict(
+        L=10 * D,
+        H=10 * D,
+        W=6 * D,
+        particles=310,
+        wall_count=10,
+        kstar=1e4,
+        elastic_time=0.02,
+        steps=3000,
+        samples=30,
+        slices=5,
+        e=0.8,
+    )
     base.update(kw)
     return PlaneShear(**base)
 
@@ -132,6 +146,7 @@ def test_plane_shear_profiles_read_back_and_agree(tmp_path):
     assert (out / "lammps" / "in.scene").is_file() and not list((out / "lammps" / "shear").glob("*.dump"))
     # ParaView frames: elastic phase and shear, every 1000 steps, with every particle
     import meshio
+
     vtus = sorted((out / "frames").glob("*.vtu"))
     assert len(vtus) >= 4 and 'file="frames/' in (out / "particles.pvd").read_text()
     m = meshio.read(vtus[-1])
@@ -154,22 +169,44 @@ def test_plane_shear_with_friction_wall_forces_from_lammps():
 @needs_lmp
 def test_cli_engine_lammps(tmp_path, capsys):
     out = tmp_path / "cli"
-    rc = main(["simple-shear", "--engine", "lammps", "--set", "phi=0.3", "d=1", "rho=1", "T0=1", "particles=300",
-               "strain=0.5", "kstar=1e4", "samples=10", "processes=1", "--out", str(out), "--json", "--quiet"])
+    rc = main(
+        [
+            "simple-shear",
+            "--engine",
+            "lammps",
+            "--set",
+            "phi=0.3",
+            "d=1",
+            "rho=1",
+            "T0=1",
+            "particles=300",
+            "strain=0.5",
+            "kstar=1e4",
+            "samples=10",
+            "processes=1",
+            "--out",
+            str(out),
+            "--json",
+            "--quiet",
+        ]
+    )
     assert rc == 0
     obj = json.loads(capsys.readouterr().out)
     assert obj["T_star"] > 0 and obj["chunks"] == 10 and obj["out"] == str(out)
     assert len(read_csv(out / "timeseries.csv")["T_star"]) == 10
 
 
-@pytest.mark.parametrize("args, words", [
-    (["cooling", "--engine", "lammps"], ["scene=cooling", "allowed simple-shear, plane-shear"]),
-    (["simple-shear", "--engine", "lammps", "--set", "polydispersity=0.1"], ["polydispersity=0.1", "allowed 0"]),
-    (["simple-shear", "--engine", "lammps", "--set", "processes=0"], ["processes='0'", "1 <= processes"]),
-    (["simple-shear", "--engine", "lammps", "--set", "processes=1.5"], ["processes='1.5'", "integer"]),
-    (["simple-shear", "--set", "processes=2"], ["processes='2'", "--engine lammps"]),
-    (["simple-shear", "--engine", "lammps", "--restart", "x.npz"], ["--restart", "--engine dem"]),
-])
+@pytest.mark.parametrize(
+    "args, words",
+    [
+        (["cooling", "--engine", "lammps"], ["scene=cooling", "allowed simple-shear, plane-shear"]),
+        (["simple-shear", "--engine", "lammps", "--set", "polydispersity=0.1"], ["polydispersity=0.1", "allowed 0"]),
+        (["simple-shear", "--engine", "lammps", "--set", "processes=0"], ["processes='0'", "1 <= processes"]),
+        (["simple-shear", "--engine", "lammps", "--set", "processes=1.5"], ["processes='1.5'", "integer"]),
+        (["simple-shear", "--set", "processes=2"], ["processes='2'", "--engine lammps"]),
+        (["simple-shear", "--engine", "lammps", "--restart", "x.npz"], ["--restart", "--engine dem"]),
+    ],
+)
 def test_cli_engine_bad_input_one_line(args, words, capsys):
     rc = main(args + ["--quiet"])
     err = capsys.readouterr().err.strip()
@@ -182,8 +219,20 @@ def test_missing_lmp_is_one_line(monkeypatch, tmp_path, capsys):
     monkeypatch.setattr(lammps, "lammps_binary", lambda: None)
     with pytest.raises(FileNotFoundError, match="lmp"):
         lammps.run(SimpleShear(phi=0.3, d=1.0, rho=1.0, kstar=2e5, particles=100, strain=0.1))
-    rc = main(["simple-shear", "--engine", "lammps", "--set", "phi=0.3", "particles=100", "strain=0.1", "--out",
-               str(tmp_path / "x"), "--quiet"])
+    rc = main(
+        [
+            "simple-shear",
+            "--engine",
+            "lammps",
+            "--set",
+            "phi=0.3",
+            "particles=100",
+            "strain=0.1",
+            "--out",
+            str(tmp_path / "x"),
+            "--quiet",
+        ]
+    )
     err = capsys.readouterr().err.strip()
     assert rc == 2 and len(err.splitlines()) == 1 and "lmp" in err
 
@@ -192,14 +241,18 @@ def test_deck_damping_gives_e_for_each_pair(tmp_path):
     """The plane-shear deck's two dampings are -2 ln(e)/t_DEM for m_eff = m/2 (free-free) and m (free-wall),
     so both restitute e; the simple-shear deck's gran/hooke gamma_n is the free-free one."""
     from pydriver.theory.contact import contact_time
+
     p = _small_plane(steps=10, samples=8)
     b = dem.scenes.build(p)
     lammps.write_scene(p, b, tmp_path / "ps")
     deck = (tmp_path / "ps" / "in.scene").read_text()
-    m = p.rho * math.pi * p.d ** 3 / 6
+    m = p.rho * math.pi * p.d**3 / 6
     kn = b.system.k_n
-    coeff = {ln.split()[1] + ln.split()[2]: float(ln.split()[5]) for ln in deck.splitlines()
-             if ln.startswith("pair_coeff") and "hooke" in ln}
+    coeff = {
+        ln.split()[1] + ln.split()[2]: float(ln.split()[5])
+        for ln in deck.splitlines()
+        if ln.startswith("pair_coeff") and "hooke" in ln
+    }
     assert coeff["11"] == pytest.approx(-2 * math.log(p.e) / contact_time(kn, p.e, m / 2), rel=1e-12)
     assert coeff["12"] == pytest.approx(-2 * math.log(p.e) / contact_time(kn, p.e, m), rel=1e-12)
     assert "fix 2 walls freeze" in deck and "units box" in deck
@@ -211,8 +264,22 @@ def test_deck_damping_gives_e_for_each_pair(tmp_path):
 def test_sweep_case_on_lammps(tmp_path):
     """A sweep's DEM case takes engine = "lammps" (and processes) and records the engine with its result."""
     from pydriver.study.sweeps import read_result, run_sweep, sweep_from_dict
-    sweep = sweep_from_dict({"scene": "simple-shear", "model": "dem", "parameters": {
-        "engine": "lammps", "processes": 1, "phi": 0.3, "particles": 200, "strain": 0.5, "kstar": 1e4, "samples": 10}})
+
+    sweep = sweep_from_dict(
+        {
+            "scene": "simple-shear",
+            "model": "dem",
+            "parameters": {
+                "engine": "lammps",
+                "processes": 1,
+                "phi": 0.3,
+                "particles": 200,
+                "strain": 0.5,
+                "kstar": 1e4,
+                "samples": 10,
+            },
+        }
+    )
     res = run_sweep(sweep, tmp_path / "sw", progress=False)
     assert res.cases_done == 1
     (case,) = [c for c in (tmp_path / "sw" / "cases").iterdir() if not c.name.endswith(".partial")]

@@ -1,14 +1,15 @@
 """Neighbour search against brute force, and Lees-Edwards images across the shear boundary."""
+
 from __future__ import annotations
 
 import math
 
 import numpy as np
 import pytest
+from conftest import make_system
 
 from dem.boundaries import Geometry, image_displacement
 from dem.neighbour import brute_force_pairs
-from conftest import make_system
 
 
 def listed_pairs(s) -> set[tuple[int, int]]:
@@ -28,14 +29,25 @@ def contact_pairs_from_list(s) -> set[tuple[int, int]]:
     for i in range(s.n):
         for k in range(s.nb_off[i], s.nb_off[i + 1]):
             j = int(s.nb_idx[k])
-            d = s.pos[j] + np.array([s.nb_sx[k] * g.Lx + s.nb_sy[k] * shift, s.nb_sy[k] * g.Ly, s.nb_sz[k] * g.Lz]) - s.pos[i]
+            d = (
+                s.pos[j]
+                + np.array([s.nb_sx[k] * g.Lx + s.nb_sy[k] * shift, s.nb_sy[k] * g.Ly, s.nb_sz[k] * g.Lz])
+                - s.pos[i]
+            )
             if d @ d < (s.radius[i] + s.radius[j]) ** 2:
                 out.add((min(i, j), max(i, j)))
     return out
 
 
-@pytest.mark.parametrize("gammadot, t, L", [(0.0, 0.0, (9.0, 9.0, 9.0)), (1.0, 3.7, (9.0, 7.0, 11.0)),
-                                             (0.5, 123.4, (13.0, 4.5, 6.0)), (1.0, 1.3, (3.5, 3.5, 3.5))])
+@pytest.mark.parametrize(
+    "gammadot, t, L",
+    [
+        (0.0, 0.0, (9.0, 9.0, 9.0)),
+        (1.0, 3.7, (9.0, 7.0, 11.0)),
+        (0.5, 123.4, (13.0, 4.5, 6.0)),
+        (1.0, 1.3, (3.5, 3.5, 3.5)),
+    ],
+)
 def test_list_equals_brute_force(rng, gammadot, t, L):
     # random (overlapping) configurations: the list must hold exactly the pairs within r_i + r_j + skin
     n = 300
@@ -52,12 +64,13 @@ def test_list_equals_brute_force(rng, gammadot, t, L):
     # each listed pair appears once (half list), in the row of its lower index
     assert int(s.nb_off[-1]) == len(want)
     for i in range(s.n):
-        assert np.all(s.nb_idx[s.nb_off[i]:s.nb_off[i + 1]] > i)
+        assert np.all(s.nb_idx[s.nb_off[i] : s.nb_off[i + 1]] > i)
 
 
 def test_list_stays_valid_while_shearing(rng):
     # dense sheared system: every contact found by brute force is in the list with the right image, always
     from dem.scenes import SimpleShear, build
+
     b = build(SimpleShear(d=1.0, rho=1.0, phi=0.5, particles=400, kstar=2e3, strain=1.0, T0=4.0, skin=0.05))
     s = b.system
     g = s.geo
@@ -75,7 +88,7 @@ def test_lees_edwards_image_force():
     geo = Geometry(L, L, L, periodic_y=True, lees_edwards=True, gammadot=gd)
     shift = geo.le_shift(t)
     p0 = np.array([4.0, 9.8, 5.0])
-    img = p0 + np.array([0.3, 0.75, 0.1])              # where the image of 1 must be
+    img = p0 + np.array([0.3, 0.75, 0.1])  # where the image of 1 must be
     p1 = img - np.array([shift, L, 0.0])
     p1[0] %= L
     v0 = np.array([gd * (p0[1] - L / 2), 0.0, 0.0])
@@ -88,9 +101,10 @@ def test_lees_edwards_image_force():
     d = img - p0
     r = np.linalg.norm(d)
     nvec = d / r
-    v_img = v1 + np.array([gd * L, 0, 0])              # the image moves with the upper box
+    v_img = v1 + np.array([gd * L, 0, 0])  # the image moves with the upper box
     v_app = -(v_img - v0) @ nvec
     from dem.contact import dashpot_prefactor
+
     fn = kn * (1.0 - r) + dashpot_prefactor(e) * math.sqrt(kn * 0.5) * v_app
     f = s.force[np.argsort(s.ids)]  # the system sorts particles spatially; ids give the original order
     np.testing.assert_allclose(f[0], -fn * nvec, rtol=1e-12, atol=1e-9)
@@ -124,7 +138,9 @@ def test_wrap_keeps_sheared_velocity_consistent():
 def test_forces_equal_brute_force_pair_sum(rng, threads):
     # the fused one-thread sweep and the two-region parallel path against a direct O(N^2) sum of eq. 17
     import numba
+
     from dem.contact import dashpot_prefactor
+
     if numba.config.NUMBA_NUM_THREADS < threads:
         pytest.skip("not enough threads")
     numba.set_num_threads(threads)

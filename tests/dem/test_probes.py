@@ -1,14 +1,15 @@
 """Probes against hand-computed answers: stress virial, elastic energy, slices, block errors, steady test."""
+
 from __future__ import annotations
 
 import math
 
 import numpy as np
 import pytest
+from conftest import make_system
 
 from dem.boundaries import Geometry
 from dem.probes import block_average, slice_profiles, snapshot, steady_state_test
-from conftest import make_system
 
 
 def test_virial_and_elastic_energy_of_one_contact():
@@ -79,8 +80,14 @@ def _cloud(n_per_slice: int, nslices: int, H: float, G: float, T0: float, seed: 
     pos = np.column_stack([rng.random(n), y, rng.random(n)])
     vel = rng.normal(scale=math.sqrt(T0), size=(n, 3))
     vel[:, 0] += G * (y - 0.5 * H)
-    return SimpleNamespace(pos=pos, vel=vel, mass=np.full(n, 2.0), radius=np.full(n, 1e-3),
-                           free=np.ones(n, np.int8), geo=Geometry(1.0, H, 1.0, periodic_y=False))
+    return SimpleNamespace(
+        pos=pos,
+        vel=vel,
+        mass=np.full(n, 2.0),
+        radius=np.full(n, 1e-3),
+        free=np.ones(n, np.int8),
+        geo=Geometry(1.0, H, 1.0, periodic_y=False),
+    )
 
 
 def test_slice_temperature_is_about_the_in_slice_linear_profile():

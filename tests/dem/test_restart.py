@@ -1,6 +1,7 @@
 """Checkpoint and restart continue bit-identically; runs are deterministic: bit-identical for a given thread
 count (also between processes), and 1 and 2 threads agree to round-off (they then diverge chaotically).
 """
+
 from __future__ import annotations
 
 from pathlib import Path
@@ -38,8 +39,9 @@ def test_run_restart_bit_identical(tmp_path, scene):
         p = SimpleShear(d=1.0, rho=1.0, phi=0.4, particles=300, kstar=1e4, strain=2.0, samples=20)
     else:
         # a small plane-shear box (the elastic phase, then shear across the phase switch)
-        p = PlaneShear(particles=260, wall_count=0, L=0.08, H=0.08, W=0.05, kstar=2e3, time=0.5,
-                       elastic_time=0.1, samples=20)
+        p = PlaneShear(
+            particles=260, wall_count=0, L=0.08, H=0.08, W=0.05, kstar=2e3, time=0.5, elastic_time=0.1, samples=20
+        )
     full = tmp_path / "full"
     r_full = dem.run(p, out=full)
     part = tmp_path / "part"
@@ -75,9 +77,16 @@ def _run_with_threads(threads: int, out: Path) -> dict:
     import os
     import subprocess
     import sys
+
     env = {**os.environ, "NUMBA_NUM_THREADS": str(threads)}
-    done = subprocess.run([sys.executable, "-c", _THREAD_CHILD, str(out)], env=env, capture_output=True, text=True,
-                          cwd=Path(__file__).resolve().parents[2], timeout=900)
+    done = subprocess.run(
+        [sys.executable, "-c", _THREAD_CHILD, str(out)],
+        env=env,
+        capture_output=True,
+        text=True,
+        cwd=Path(__file__).resolve().parents[2],
+        timeout=900,
+    )
     assert done.returncode == 0, done.stderr[-2000:]
     with np.load(out) as f:
         return {k: f[k] for k in f.files}
@@ -123,17 +132,21 @@ def test_restart_records_its_chunk_and_continues_frames(tmp_path):
     resumed = dem.run(p, out=tmp_path / "part", restart=tmp_path / "part" / "checkpoint.npz")
     assert (resumed.resumed_from_chunk, resumed.chunks) == (4, 10)
     assert (tmp_path / "full" / "particles.pvd").read_text() == (tmp_path / "part" / "particles.pvd").read_text()
-    assert sorted(f.name for f in (tmp_path / "full" / "frames").iterdir()) == \
-        sorted(f.name for f in (tmp_path / "part" / "frames").iterdir())
+    assert sorted(f.name for f in (tmp_path / "full" / "frames").iterdir()) == sorted(
+        f.name for f in (tmp_path / "part" / "frames").iterdir()
+    )
 
 
 def test_unusable_checkpoint_is_refused_before_any_step(tmp_path):
     from dem.output import CheckpointError
+
     p = SimpleShear(d=1.0, rho=1.0, phi=0.4, particles=100, kstar=1e4, strain=0.3, samples=10)
     dem.run(p, out=tmp_path / "a", stop_after_chunks=3)
     ckpt = tmp_path / "a" / "checkpoint.npz"
     with pytest.raises(CheckpointError, match="other parameters"):
-        dem.run(SimpleShear(d=1.0, rho=1.0, phi=0.4, particles=100, kstar=1e4, strain=0.3, samples=10, seed=2), restart=ckpt)
+        dem.run(
+            SimpleShear(d=1.0, rho=1.0, phi=0.4, particles=100, kstar=1e4, strain=0.3, samples=10, seed=2), restart=ckpt
+        )
     ckpt.write_bytes(ckpt.read_bytes()[: ckpt.stat().st_size // 2])  # a torn file (not a rename: never ours)
     with pytest.raises(CheckpointError, match="unreadable"):
         dem.run(p, restart=ckpt)
@@ -146,6 +159,7 @@ def test_failed_checkpoint_write_keeps_the_old_one_and_no_temporary(tmp_path, mo
     import errno
 
     from dem import output
+
     path = tmp_path / "checkpoint.npz"
     output.save_checkpoint(path, {"x": np.arange(3.0)}, {"chunk": 1})
     before = path.read_bytes()

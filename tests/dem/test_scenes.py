@@ -1,4 +1,5 @@
 """Scene set-up: the time step from the lightest pair of a polydisperse mix, and the particle-step budget."""
+
 from __future__ import annotations
 
 import math
@@ -22,11 +23,14 @@ def _lightest_pair_brute(mass: np.ndarray, free: np.ndarray) -> float:
     return best
 
 
-@pytest.mark.parametrize("params", [
-    SimpleShear(d=1.0, rho=1.0, particles=300, phi=0.2, polydispersity=0.3, strain=1.0, kstar=2e4),
-    Cooling(d=1.0, rho=6.0 / math.pi, T0=1.0, particles=300, polydispersity=0.4, time_tE=0.1),
-    PlaneShear(particles=120, wall_count=0, L=0.08, H=0.08, W=0.064, polydispersity=0.3, time=0.1),
-])
+@pytest.mark.parametrize(
+    "params",
+    [
+        SimpleShear(d=1.0, rho=1.0, particles=300, phi=0.2, polydispersity=0.3, strain=1.0, kstar=2e4),
+        Cooling(d=1.0, rho=6.0 / math.pi, T0=1.0, particles=300, polydispersity=0.4, time_tE=0.1),
+        PlaneShear(particles=120, wall_count=0, L=0.08, H=0.08, W=0.064, polydispersity=0.3, time=0.1),
+    ],
+)
 def test_time_step_from_the_lightest_pair(params):
     b = build(params)
     s = b.system

@@ -2,6 +2,7 @@
 plus a linear drift, a ramp that ends early, or an exponential relaxation. The test must flag those that
 two halves of the window miss, and keep false alarms rare where the window is long against the noise's
 correlation time."""
+
 from __future__ import annotations
 
 import math
@@ -80,8 +81,13 @@ def test_a_relaxation_at_the_start_is_caught_where_two_halves_miss_it(a):
     # (time constant a quarter of the window, 20 standard errors): the halves test is fooled by the
     # ramp inflating its own first-half error; the start-against-end test is not
     S = sem(N, a)
-    ramp = lambda rng: ar1(N, a, rng) + 40.0 * S * np.clip(1.0 - t01 / 0.3, 0.0, None)
-    relax = lambda rng: ar1(N, a, rng) + 20.0 * S * np.exp(-t01 / 0.25)
+
+    def ramp(rng):
+        return ar1(N, a, rng) + 40.0 * S * np.clip(1.0 - t01 / 0.3, 0.0, None)
+
+    def relax(rng):
+        return ar1(N, a, rng) + 20.0 * S * np.exp(-t01 / 0.25)
+
     assert rate(ramp, steady) >= 0.85 and rate(ramp, halves_agree) < 0.5
     assert rate(relax, steady) >= 0.75
 
@@ -98,8 +104,7 @@ def test_steady_since_finds_the_end_of_a_ramp():
     rng = np.random.default_rng(3)
     n = 2000
     t = np.linspace(0.0, 300.0, n)
-    found = np.array([steady_since(t, ar1(n, 0.9, rng) + 40.0 * np.clip(1.0 - t / 90.0, 0.0, None))
-                      for _ in range(20)])
+    found = np.array([steady_since(t, ar1(n, 0.9, rng) + 40.0 * np.clip(1.0 - t / 90.0, 0.0, None)) for _ in range(20)])
     ok = found[np.isfinite(found)]  # NaN: some later window failed by chance (a false alarm)
     assert ok.size >= 17 and np.all(ok >= 60.0) and np.median(ok) <= 135.0, found
     assert np.isnan(steady_since(t, np.linspace(0.0, 50.0, n) + ar1(n, 0.9, rng)))  # never settles

@@ -13,11 +13,26 @@ from pydriver.study import reproduce
 
 
 def _rows(kt, mkt, *, mkt_runaway=True):
-    base = {"scene": "simple-shear", "case": "e=0.9 phi=0.5", "e": 0.9, "phi": 0.5, "quantity": "T*",
-            "reference_stat_error": 0.01, "reference_steady": True, "reference_drift": 0.001}
-    return [dict(base, model="kt", deviation=kt, error=abs(kt), runaway=False),
-            dict(base, model="mkt", deviation=mkt, error=math.nan if mkt is None else abs(mkt),
-                 runaway=mkt is None and mkt_runaway)]
+    base = {
+        "scene": "simple-shear",
+        "case": "e=0.9 phi=0.5",
+        "e": 0.9,
+        "phi": 0.5,
+        "quantity": "T*",
+        "reference_stat_error": 0.01,
+        "reference_steady": True,
+        "reference_drift": 0.001,
+    }
+    return [
+        dict(base, model="kt", deviation=kt, error=abs(kt), runaway=False),
+        dict(
+            base,
+            model="mkt",
+            deviation=mkt,
+            error=math.nan if mkt is None else abs(mkt),
+            runaway=mkt is None and mkt_runaway,
+        ),
+    ]
 
 
 def test_signed_deviations_reach_the_rule() -> None:

@@ -6,7 +6,6 @@ The numbers are made up on purpose, one set on each side of each verdict."""
 from __future__ import annotations
 
 import json
-import math
 import os
 from pathlib import Path
 
@@ -16,16 +15,19 @@ from pydriver.report import kstar_map as km
 
 
 # ------------------------------------------------------------------ one point
-@pytest.mark.parametrize("sigma, kt, mkt, ekt, want", [
-    (0.01, 0.80, 1.05, 0.80, "MKT closer"),        # DEM 1.0: MKT 5 % hot, KT 20 % cold, midpoint 0.925
-    (0.01, 0.95, 1.30, 0.95, "KT closer"),         # midpoint 1.125: the DEM on KT's side
-    (0.01, 0.95, 1.30, 0.99, "EKT closest"),       # EKT beyond 2 sigma closer than both
-    (0.01, 0.95, 1.30, 1.06, "KT closer"),         # EKT and KT straddle the DEM, not told apart: no "closest"
-    (0.05, 0.90, 1.14, 0.90, "not told apart"),    # straddling: midpoint 1.02, within 2 x 0.05
-    (0.005, 0.90, 1.14, 0.90, "KT closer"),        # the same, the DEM sharper: midpoint 4 sigma off
-    (0.01, 0.90, None, 0.90, "MKT runs away"),     # no steady state: counts against MKT
-    (None, 0.90, 1.05, 0.90, "undecided"),         # no DEM error bar
-])
+@pytest.mark.parametrize(
+    "sigma, kt, mkt, ekt, want",
+    [
+        (0.01, 0.80, 1.05, 0.80, "MKT closer"),  # DEM 1.0: MKT 5 % hot, KT 20 % cold, midpoint 0.925
+        (0.01, 0.95, 1.30, 0.95, "KT closer"),  # midpoint 1.125: the DEM on KT's side
+        (0.01, 0.95, 1.30, 0.99, "EKT closest"),  # EKT beyond 2 sigma closer than both
+        (0.01, 0.95, 1.30, 1.06, "KT closer"),  # EKT and KT straddle the DEM, not told apart: no "closest"
+        (0.05, 0.90, 1.14, 0.90, "not told apart"),  # straddling: midpoint 1.02, within 2 x 0.05
+        (0.005, 0.90, 1.14, 0.90, "KT closer"),  # the same, the DEM sharper: midpoint 4 sigma off
+        (0.01, 0.90, None, 0.90, "MKT runs away"),  # no steady state: counts against MKT
+        (None, 0.90, 1.05, 0.90, "undecided"),  # no DEM error bar
+    ],
+)
 def test_point_verdict_flips(sigma, kt, mkt, ekt, want) -> None:
     assert km.verdict(1.0, sigma, kt, mkt, ekt) == want
 
@@ -37,12 +39,20 @@ def test_within_two_sigma() -> None:
 
 
 def test_map_point_judges_an_unsteady_run_against_its_drift() -> None:
-    row = {"kstar": 1e6, "e": 0.9, "phi": 0.5, "T_star": 2.0, "T_star_err": 0.002, "steady": False,
-           "trend_rel": -0.03, "tc_ratio": 1.01}
-    theory = lambda k, e, phi: (1.6, 2.05, 1.6)   # noqa: E731
+    row = {
+        "kstar": 1e6,
+        "e": 0.9,
+        "phi": 0.5,
+        "T_star": 2.0,
+        "T_star_err": 0.002,
+        "steady": False,
+        "trend_rel": -0.03,
+        "tc_ratio": 1.01,
+    }
+    theory = lambda k, e, phi: (1.6, 2.05, 1.6)  # noqa: E731
     p = km.map_point(row, theory=theory)
-    assert p.sigma == pytest.approx(0.06)          # 3 % of 2.0, larger than the block error
-    assert p.verdict == "MKT closer" and p.mkt_within is True   # 0.05 off, within 2 x 0.06
+    assert p.sigma == pytest.approx(0.06)  # 3 % of 2.0, larger than the block error
+    assert p.verdict == "MKT closer" and p.mkt_within is True  # 0.05 off, within 2 x 0.06
     steady = km.map_point(dict(row, steady=True), theory=theory)
     assert steady.sigma == pytest.approx(0.002) and steady.mkt_within is False
     unknown = km.map_point(dict(row, trend_rel=None), theory=theory)
@@ -70,21 +80,33 @@ def test_threshold_reading_flips() -> None:
     assert "at k* = 1e5 it is outside 2 sigma of the DEM at phi = 0.5." in text
     # holding everywhere: the softest k*, with nothing below
     text = km.threshold_reading(0.9, {1e5: ok, 1e6: ok, 1e7: {0.5: True, 0.57: True}}, GRID_PHIS)
-    assert text == "e = 0.9: from k* = 1e5: MKT is within 2 sigma of the DEM at every phi <= 0.57 at k* = 1e5, 1e6, 1e7."
+    assert (
+        text == "e = 0.9: from k* = 1e5: MKT is within 2 sigma of the DEM at every phi <= 0.57 at k* = 1e5, 1e6, 1e7."
+    )
     # the stiffest fails: none in the range, however well the softer do
     text = km.threshold_reading(0.9, {1e5: ok, 1e6: ok, 1e7: {0.5: False, 0.57: True}}, GRID_PHIS)
-    assert text == "e = 0.9: none in the range: at the stiffest k* = 1e7 MKT is outside 2 sigma of the DEM at phi = 0.5."
+    assert (
+        text == "e = 0.9: none in the range: at the stiffest k* = 1e7 MKT is outside 2 sigma of the DEM at phi = 0.5."
+    )
     # with the deviations said
     text = km.threshold_reading(0.9, {1e7: {0.5: False, 0.57: True}}, GRID_PHIS, {1e7: {0.5: "-2.5% against 0.4%"}})
     assert text.endswith("outside 2 sigma of the DEM at phi = 0.5 (-2.5% against 0.4%).")
     # the stiffest missing a point: not decided, never silently dropped
     text = km.threshold_reading(0.9, {1e5: ok, 1e6: ok, 1e7: {0.5: True}}, GRID_PHIS)
-    assert "not decided yet: at the stiffest k* = 1e7 the DEM point is missing or without an error bar at phi = 0.57" in text
+    assert (
+        "not decided yet: at the stiffest k* = 1e7 the DEM point is missing or without an error bar at phi = 0.57"
+        in text
+    )
     # a softer k* missing a point below a holding one: the threshold may be lower
     text = km.threshold_reading(0.9, {1e5: {0.4: True}, 1e6: ok, 1e7: {0.5: True, 0.57: None}}, GRID_PHIS)
     assert "not decided yet" in text and "phi = 0.57" in text
     text = km.threshold_reading(0.9, {1e5: {0.4: True}, 1e6: ok, 1e7: {0.5: True, 0.57: True}}, GRID_PHIS)
-    assert "from k* = 1e6" in text and "at k* = 1e5 the DEM point is missing or without an error bar at phi = 0.5, 0.57, so the threshold may be lower" in text
+    assert (
+        "from k* = 1e6" in text
+        and "at k* = 1e5 the DEM point is missing or without an error bar at phi = 0.5, 0.57, so the threshold may "
+        "be lower"
+        in text
+    )
     # phi above 0.57 never counts
     text = km.threshold_reading(0.9, {1e7: {0.5: True, 0.57: True, 0.6: False}}, {1e7: (0.5, 0.57, 0.6)})
     assert "from k* = 1e7" in text
@@ -120,7 +142,7 @@ def test_boundary_reading_and_segments_follow_the_verdicts() -> None:
     # the missing (1e5, 0.4) and (1e5, 0.57)
     horizontal = sorted(round(ys[0], 4) for xs, ys in segs if ys[0] == ys[1])
     vertical = [xs[0] for xs, ys in segs if xs[0] == xs[1]]
-    assert horizontal == [0.45, 0.535] and vertical == [pytest.approx(10 ** 5.5)]
+    assert horizontal == [0.45, 0.535] and vertical == [pytest.approx(10**5.5)]
     # all MKT-better: no boundary
     assert km.boundary_segments([_p(1e6, 0.5, MKT_BETTER), _p(1e6, 0.57, MKT_BETTER)], grid) == []
     # an EKT-closest point where MKT also beats KT counts as MKT better
@@ -130,15 +152,31 @@ def test_boundary_reading_and_segments_follow_the_verdicts() -> None:
 
 
 # ------------------------------------------------------------------ the store and collect
-def _case(root: Path, name: str, *, kstar=1e6, e=0.9, phi=0.5, T=1.0, status="done", model="dem",
-          identity="abc123") -> Path:
+def _case(
+    root: Path, name: str, *, kstar=1e6, e=0.9, phi=0.5, T=1.0, status="done", model="dem", identity="abc123"
+) -> Path:
     case = root / "cases" / name
     case.mkdir(parents=True)
-    record = {"scene": "simple-shear", "model": model, "status": status, "case_id": name, "identity": identity,
-              "params": {"e": e, "kstar": kstar, "particles": 2000, "phi": phi, "strain": 100.0},
-              "outputs": {"T_star": T, "T_star_err": 0.004, "p_star": 6.8, "p_star_err": 0.1, "tau_star": 2.1,
-                          "tau_star_err": 0.05, "tc_ratio": 1.008, "elastic_fraction": 0.01, "steady": True,
-                          "steady_detail": {"trend_rel": -0.007}}}
+    record = {
+        "scene": "simple-shear",
+        "model": model,
+        "status": status,
+        "case_id": name,
+        "identity": identity,
+        "params": {"e": e, "kstar": kstar, "particles": 2000, "phi": phi, "strain": 100.0},
+        "outputs": {
+            "T_star": T,
+            "T_star_err": 0.004,
+            "p_star": 6.8,
+            "p_star_err": 0.1,
+            "tau_star": 2.1,
+            "tau_star_err": 0.05,
+            "tc_ratio": 1.008,
+            "elastic_fraction": 0.01,
+            "steady": True,
+            "steady_detail": {"trend_rel": -0.007},
+        },
+    }
     (case / "result.json").write_text(json.dumps(record))
     (case / "metadata.json").write_text(json.dumps({"params": {"d": 0.008, "rho": 2700.0, "gammadot": 1.0}}))
     return case
@@ -147,15 +185,40 @@ def _case(root: Path, name: str, *, kstar=1e6, e=0.9, phi=0.5, T=1.0, status="do
 def test_collect_is_idempotent_and_merges_by_identity_or_point(tmp_path: Path) -> None:
     sweep = tmp_path / "out"
     _case(sweep, "a", phi=0.5, identity="id-a")
-    _case(sweep, "b", phi=0.57, identity="id-b", status="failed")      # unfinished: skipped
-    _case(sweep, "c", phi=0.4, identity="id-c", model="kt")            # not a DEM run: skipped
-    (sweep / "cases" / "d.partial").mkdir()                             # running: no result.json
+    _case(sweep, "b", phi=0.57, identity="id-b", status="failed")  # unfinished: skipped
+    _case(sweep, "c", phi=0.4, identity="id-c", model="kt")  # not a DEM run: skipped
+    (sweep / "cases" / "d.partial").mkdir()  # running: no result.json
     store = tmp_path / "data" / "runs.csv"
     # a stored row of the same point without identity (a seeded run) is replaced by the collected one
-    km.write_store(store, [{"kstar": 1e6, "e": 0.9, "phi": 0.5, "particles": 2000, "strain": 100.0, "T_star": 0.93,
-                            "T_star_err": 0.004, "steady": True, "commit": "2210e10", "date": "2026-12-20"},
-                           {"kstar": 2e4, "e": 0.9, "phi": 0.5, "particles": 2000, "strain": 100.0, "T_star": 0.94,
-                            "T_star_err": 0.004, "steady": True, "commit": "2210e10", "date": "2026-12-20"}])
+    km.write_store(
+        store,
+        [
+            {
+                "kstar": 1e6,
+                "e": 0.9,
+                "phi": 0.5,
+                "particles": 2000,
+                "strain": 100.0,
+                "T_star": 0.93,
+                "T_star_err": 0.004,
+                "steady": True,
+                "commit": "2210e10",
+                "date": "2026-12-20",
+            },
+            {
+                "kstar": 2e4,
+                "e": 0.9,
+                "phi": 0.5,
+                "particles": 2000,
+                "strain": 100.0,
+                "T_star": 0.94,
+                "T_star_err": 0.004,
+                "steady": True,
+                "commit": "2210e10",
+                "date": "2026-12-20",
+            },
+        ],
+    )
     counts = km.collect([sweep], store, commit="b4f12fb")
     assert counts == {"added": 0, "replaced": 1, "unchanged": 0, "skipped": 2}
     rows = km.read_store(store)
@@ -166,10 +229,11 @@ def test_collect_is_idempotent_and_merges_by_identity_or_point(tmp_path: Path) -
     first = store.read_bytes()
     mtime = os.stat(store).st_mtime_ns
     assert km.collect([sweep], store, commit="b4f12fb") == {"added": 0, "replaced": 0, "unchanged": 1, "skipped": 2}
-    assert store.read_bytes() == first and os.stat(store).st_mtime_ns == mtime   # not even rewritten
+    assert store.read_bytes() == first and os.stat(store).st_mtime_ns == mtime  # not even rewritten
     # a rerun of the same identity replaces its row; a new identity at another point is added
     (sweep / "cases" / "a" / "result.json").unlink()
     import shutil
+
     shutil.rmtree(sweep / "cases" / "a")
     _case(sweep, "a", phi=0.5, identity="id-a", T=1.01)
     _case(sweep, "e", phi=0.55, identity="id-e")
@@ -181,16 +245,33 @@ def test_collect_is_idempotent_and_merges_by_identity_or_point(tmp_path: Path) -
 
 # ------------------------------------------------------------------ the page
 def _row(kstar, e, phi, T=1.0, err=0.004, tc=1.01, commit="c1", date="2026-12-20"):
-    return {"kstar": kstar, "e": e, "phi": phi, "particles": 2000, "strain": 100.0, "T_star": T, "T_star_err": err,
-            "steady": True, "trend_rel": 0.001, "tc_ratio": tc, "commit": commit, "date": date,
-            "units": "reduced (d = 1, rho = 1, gammadot = 1)", "source": "somewhere"}
+    return {
+        "kstar": kstar,
+        "e": e,
+        "phi": phi,
+        "particles": 2000,
+        "strain": 100.0,
+        "T_star": T,
+        "T_star_err": err,
+        "steady": True,
+        "trend_rel": 0.001,
+        "tc_ratio": tc,
+        "commit": commit,
+        "date": date,
+        "units": "reduced (d = 1, rho = 1, gammadot = 1)",
+        "source": "somewhere",
+    }
 
 
 def test_page_lists_missing_points_and_says_where_the_data_came_from(tmp_path: Path) -> None:
     grid = {1e6: ((0.9,), (0.5, 0.57)), 1e7: ((0.9,), (0.5, 0.57))}
-    rows = [_row(1e6, 0.9, 0.5), _row(1e6, 0.9, 0.57, date="2026-12-24", commit="c2"), _row(1e7, 0.9, 0.5),
-            dict(_row(1e6, 0.9, 0.5), particles=500)]          # another size: stored, not on the map
-    theory = lambda k, e, phi: (0.9, 1.0 if k == 1e7 else 1.003, 0.9)   # noqa: E731
+    rows = [
+        _row(1e6, 0.9, 0.5),
+        _row(1e6, 0.9, 0.57, date="2026-12-24", commit="c2"),
+        _row(1e7, 0.9, 0.5),
+        dict(_row(1e6, 0.9, 0.5), particles=500),
+    ]  # another size: stored, not on the map
+    theory = lambda k, e, phi: (0.9, 1.0 if k == 1e7 else 1.003, 0.9)  # noqa: E731
     text, points = km.render_page(rows, "data/x.csv", "figures/y.png", "pydriver report kmap", theory, grid)
     assert len(points) == 3
     assert "Data as of 2026-12-24: 4 stored run(s), 3 on the map's grid size" in text
@@ -219,6 +300,6 @@ def test_cli_collects_and_renders(tmp_path: Path, capsys: pytest.CaptureFixture)
     assert "1 added" in capsys.readouterr().out
     assert main(["report", "kmap", "--data", str(store), "--to", str(page)]) == 0
     text = page.read_text()
-    assert "k* = 1e6" in text and "(e = 0.99, phi = 0.6)" in text   # the rest of the grid: missing
+    assert "k* = 1e6" in text and "(e = 0.99, phi = 0.6)" in text  # the rest of the grid: missing
     assert (tmp_path / "docs" / "figures" / "kstar-regime-map.png").is_file()
     assert main(["report", "kmap", "--data", str(tmp_path / "none.csv"), "--to", str(page)]) == 1

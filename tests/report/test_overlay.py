@@ -14,9 +14,10 @@ import pytest
 from pydriver.report.overlay import render, write_overlay_script
 
 PVBATCH, XVFB = shutil.which("pvbatch"), shutil.which("xvfb-run")
-needs_paraview = pytest.mark.skipif(PVBATCH is None or XVFB is None,
-                                    reason="ParaView's pvbatch or xvfb-run is missing: run "
-                                           "`python3 -m pydriver setup --with-paraview`")
+needs_paraview = pytest.mark.skipif(
+    PVBATCH is None or XVFB is None,
+    reason="ParaView's pvbatch or xvfb-run is missing: run `python3 -m pydriver setup --with-paraview`",
+)
 
 
 def _particles(out: Path, L: float, H: float, W: float, d: float) -> Path:

@@ -37,10 +37,10 @@ def test_closer_where_the_models_straddle_the_dem() -> None:
 
 def test_closer_counts_the_models_own_errors() -> None:
     # sigma_m^2 = sigma_D^2 + (sigma_A^2 + sigma_B^2)/4: midpoint 0.15 from the DEM, sigma_D 0.01
-    assert rd.closer(1.0, 0.01, 1.1, 1.2, a_sigma=0.1, b_sigma=0.1) == "a"       # sigma_m 0.073
+    assert rd.closer(1.0, 0.01, 1.1, 1.2, a_sigma=0.1, b_sigma=0.1) == "a"  # sigma_m 0.073
     assert rd.closer(1.0, 0.01, 1.1, 1.2, a_sigma=0.15, b_sigma=0.1) == "indistinguishable"  # 0.091
-    assert rd.closer(1.0, 0.01, 1.1, 1.2, a_sigma=None, b_sigma=None) == "a"     # None: an algebraic model
-    assert rd.closer(1.0, 0.01, 1.1, 1.2, a_sigma=math.nan) == "undecided"      # an unknown model error
+    assert rd.closer(1.0, 0.01, 1.1, 1.2, a_sigma=None, b_sigma=None) == "a"  # None: an algebraic model
+    assert rd.closer(1.0, 0.01, 1.1, 1.2, a_sigma=math.nan) == "undecided"  # an unknown model error
 
 
 def test_closer_runaway_counts_against_the_model() -> None:
@@ -98,11 +98,14 @@ def test_shear_verdict_ranks_only_beyond_the_dem_error() -> None:
     assert "claim is supported" in rd.shear_verdicts([_point(0.3, 0.05, 0.01), _point(0.2, 0.02, 0.01, 0.57)])
     assert "claim is not supported" in rd.shear_verdicts([_point(0.05, 0.3, 0.01)])
     assert "partly supported (1/2)" in rd.shear_verdicts([_point(0.3, 0.05, 0.01), _point(0.05, 0.3, 0.01, 0.4)])
+
     # a DEM run not shown steady is judged against its drift across the window (where larger than its block
     # error), and decides nothing without one, however small its block error
     def unsteady(drift):
-        return rd.ShearPoint(e=0.99, phi=0.1, kt=0.3, mkt=0.05, ekt=0.3, dem_rel_err=0.01, dem_steady=False,
-                             dem_drift_rel=drift)
+        return rd.ShearPoint(
+            e=0.99, phi=0.1, kt=0.3, mkt=0.05, ekt=0.3, dem_rel_err=0.01, dem_steady=False, dem_drift_rel=drift
+        )
+
     text = rd.shear_verdicts([unsteady(None)])
     assert "MKT is closer at 0 point(s)" in text and "| DEM not shown steady |" in text
     text = rd.shear_verdicts([unsteady(-0.05)])
@@ -134,16 +137,19 @@ def test_core_temperature_reading_uses_the_dem_error_when_there_is_one() -> None
     assert "KT overpredicts it and MKT is further from it than KT" in over and "Nearest in the core: KT" in over
     close = rd.core_temperature_reading(0.9, dem, {"kt": rd.Core(0.9e-5, 0.58), "mkt": rd.Core(1.05e-5, 0.57)})
     assert "KT is not told apart from it and MKT is not told apart from KT" in close
-    no_bar = rd.core_temperature_reading(0.9, rd.Core(T=1e-5, phi=0.57),
-                                         {"kt": rd.Core(0.5e-5, 0.58), "mkt": rd.Core(0.95e-5, 0.57)})
+    no_bar = rd.core_temperature_reading(
+        0.9, rd.Core(T=1e-5, phi=0.57), {"kt": rd.Core(0.5e-5, 0.58), "mkt": rd.Core(0.95e-5, 0.57)}
+    )
     assert "indicative only" in no_bar
     # a box not shown steady is judged against its drift across the window where that exceeds its block error
     drifting = {"kt": rd.Core(0.5e-5, 0.58), "mkt": rd.Core(0.95e-5, 0.57)}
-    small = rd.core_temperature_reading(0.9, rd.Core(1.0e-5, 0.57, T_err=0.01e-5, steady=False, T_drift=0.05e-5),
-                                        drifting)
+    small = rd.core_temperature_reading(
+        0.9, rd.Core(1.0e-5, 0.57, T_err=0.01e-5, steady=False, T_drift=0.05e-5), drifting
+    )
     assert "KT underpredicts it and MKT is closer to it than KT (DEM error 5e-07: the box is not shown steady" in small
-    large = rd.core_temperature_reading(0.9, rd.Core(1.0e-5, 0.57, T_err=0.01e-5, steady=False, T_drift=0.3e-5),
-                                        drifting)
+    large = rd.core_temperature_reading(
+        0.9, rd.Core(1.0e-5, 0.57, T_err=0.01e-5, steady=False, T_drift=0.3e-5), drifting
+    )
     assert "KT is not told apart from it and MKT is not told apart from KT (DEM error 3e-06" in large
     unknown = rd.core_temperature_reading(0.9, rd.Core(1.0e-5, 0.57, T_err=0.01e-5, steady=False), drifting)
     assert "no verdict, since the DEM box is not shown steady" in unknown
@@ -157,15 +163,18 @@ def test_core_temperature_reading_uses_the_dem_error_when_there_is_one() -> None
     assert "KT underpredicts it and MKT is not told apart from KT" in blurred
     # KT's own error also enters "underpredicts": 0.2 below the DEM, sigma sqrt(0.01^2 + 0.12^2) x 1e-5
     wide = {"kt": rd.Core(0.8e-5, 0.58, T_err=0.12e-5), "mkt": rd.Core(1.15e-5, 0.57)}
-    assert "KT is not told apart from it" in rd.core_temperature_reading(0.9, rd.Core(1.0e-5, 0.57, T_err=0.01e-5),
-                                                                        wide)
+    assert "KT is not told apart from it" in rd.core_temperature_reading(
+        0.9, rd.Core(1.0e-5, 0.57, T_err=0.01e-5), wide
+    )
 
 
 def test_validity_reading_sorts_points_by_where_one_lies() -> None:
-    rows = [{"e": 0.9, "phi": 0.3, "ratio": 1.1, "ratio_low": 0.8, "ratio_high": 1.4},
-            {"e": 0.9, "phi": 0.5, "ratio": 3.0, "ratio_low": 2.5, "ratio_high": 3.5},
-            {"e": 0.9, "phi": 0.57, "ratio": 0.3, "ratio_low": 0.2, "ratio_high": 0.4},
-            {"e": 0.7, "phi": 0.2, "ratio": math.nan, "ratio_low": math.nan, "ratio_high": math.nan}]
+    rows = [
+        {"e": 0.9, "phi": 0.3, "ratio": 1.1, "ratio_low": 0.8, "ratio_high": 1.4},
+        {"e": 0.9, "phi": 0.5, "ratio": 3.0, "ratio_low": 2.5, "ratio_high": 3.5},
+        {"e": 0.9, "phi": 0.57, "ratio": 0.3, "ratio_low": 0.2, "ratio_high": 0.4},
+        {"e": 0.7, "phi": 0.2, "ratio": math.nan, "ratio_low": math.nan, "ratio_high": math.nan},
+    ]
     text = rd.validity_reading(rows)
     assert "within the DEM's error at 1 of 4 point(s): (e = 0.9, phi = 0.3)" in text
     assert "longer t_c is needed at (e = 0.9, phi = 0.5) 3" in text
@@ -199,13 +208,20 @@ def test_stiffness_response_reading() -> None:
     row = {"phi": 0.5, "kstar_a": 1e5, "kstar_b": 2e5, "dem_ratio": 0.90, "dem_ratio_err": 0.01, "mkt_ratio": 0.91}
     assert "matches the DEM's within twice its error at 1 of 1" in rd.stiffness_response_reading([row])
     far = dict(row, mkt_ratio=0.80)
-    assert "at 0 of 1" in rd.stiffness_response_reading([far]) and "it does not at phi = 0.5" in \
-        rd.stiffness_response_reading([far])
+    assert "at 0 of 1" in rd.stiffness_response_reading(
+        [far]
+    ) and "it does not at phi = 0.5" in rd.stiffness_response_reading([far])
 
 
 def test_tradeoff_reading_says_when_the_dem_lengths_are_missing() -> None:
-    row = {"model": "kt", "case": "c", "error": 0.2, "wall_s": 1.0, "dem_wall_s_same_error": math.nan,
-           "dem_lengths": False}
+    row = {
+        "model": "kt",
+        "case": "c",
+        "error": 0.2,
+        "wall_s": 1.0,
+        "dem_wall_s_same_error": math.nan,
+        "dem_lengths": False,
+    }
     assert "was not recorded" in rd.tradeoff_reading([row]) and "longest DEM run" not in rd.tradeoff_reading([row])
 
 
