@@ -5,6 +5,7 @@ F_n = k_n delta + gamma_n m_eff v_app, with v_app = -(v_j - v_i).n the normal ap
 For a pair tuned to restitution e the contact lasts exactly t_DEM = sqrt((pi^2 + ln^2 e) m_eff / k_n)
 and restitutes exactly e when gamma_n = -2 ln(e) / t_DEM (the damped half-oscillation).
 """
+
 from __future__ import annotations
 
 import math
@@ -16,10 +17,18 @@ from pydriver.theory.validation import check_range
 
 
 def dashpot_prefactor(e: float) -> float:
-    """c_ij / sqrt(k_n m_eff): the dashpot gamma_n m_eff = 2|ln e| sqrt(k_n m_eff/(pi^2+ln^2 e)) per pair."""
+    """c_ij / sqrt(k_n m_eff): the dashpot gamma_n m_eff = 2|ln e| sqrt(k_n m_eff/(pi^2+ln^2 e)) per pair.
+    Checks e (a direct caller's one-line error); lsd_prefactor is the formula alone."""
     check_range("e", e, 0.0, 1.0, high_open=False)
+    return lsd_prefactor(e)
+
+
+def lsd_prefactor(e: float) -> float:
+    """dashpot_prefactor's formula on an e already validated (a scene's field, checked once at its construction,
+    as pydriver.theory.contact.lsd_time): no range check, so that the walk of e from a scene to the DEM's
+    system passes through one validation. Outside a scene, call dashpot_prefactor."""
     le = math.log(e)
-    return 2.0 * abs(le) / math.sqrt(math.pi ** 2 + le * le)
+    return 2.0 * abs(le) / math.sqrt(math.pi**2 + le * le)
 
 
 @njit(cache=True, inline="always")
@@ -101,8 +110,16 @@ def _pair_friction(i, j, k, d, r, rad, meff, vel, omega, xi, law, dt):
     xi[k, 1] = sy2
     xi[k, 2] = sz_
     # force on i: -fn n + F_t; torques (a_i n) x F_t on i, (-a_j n) x (-F_t) on j
-    return (-fn * nx + ftx, -fn * ny + fty, -fn * nz + ftz, ny * ftz - nz * fty, nz * ftx - nx * ftz,
-            nx * fty - ny * ftx, ai, aj)
+    return (
+        -fn * nx + ftx,
+        -fn * ny + fty,
+        -fn * nz + ftz,
+        ny * ftz - nz * fty,
+        nz * ftx - nx * ftz,
+        nx * fty - ny * ftx,
+        ai,
+        aj,
+    )
 
 
 @njit(cache=True, inline="always")
@@ -166,8 +183,9 @@ def row_forces(i, P, C, law, tab, f, tq, t, dt, fric, track):
             else:
                 meff = mi * mj / (mi + mj)
             if fric:
-                gx, gy, gz, cx, cy, cz, ai, aj = _pair_friction(i, j, k, (dx, dy, dz, rc), r, (ri, rj, ov[c]),
-                                                                meff, vel, omega, hist, law, dt)
+                gx, gy, gz, cx, cy, cz, ai, aj = _pair_friction(
+                    i, j, k, (dx, dy, dz, rc), r, (ri, rj, ov[c]), meff, vel, omega, hist, law, dt
+                )
                 txi += ai * cx
                 tyi += ai * cy
                 tzi += ai * cz

@@ -18,6 +18,7 @@ sampling.summarise) measure it, so both engines are measured by the same code. W
 tangential history is not in a dump, so the stress then comes from LAMMPS (compute pressure about the
 shear profile; wall forces from compute group/group). Contact durations are not measured (NaN).
 """
+
 from __future__ import annotations
 
 import math
@@ -34,7 +35,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from .boundaries import Geometry
-from .contact import damping_coefficient, dashpot_prefactor
+from .contact import damping_coefficient, lsd_prefactor
 from .scenes import Built, Common, Cooling, PlaneShear, SimpleShear, build
 from .system import System
 
@@ -77,8 +78,8 @@ def write_data(path: Path, s: System, rho: float, types: np.ndarray | None = Non
     """LAMMPS atom_style sphere data file of a dem System (ids = dem ids + 1; type 2 = wall particles).
 
     Lees-Edwards: the offset one step ahead becomes the tilt xy (|xy| <= Lx/2; see below), positions are
-    wrapped into the triclinic cell of the current offset with the image velocity, and vx gains gammadot Ly/2 (LAMMPS's deforming box streams at
-    h_rate (y - ylo), zero at the bottom, not at mid-height as dem's profile).
+    wrapped into the triclinic cell of the current offset with the image velocity, and vx gains gammadot Ly/2
+    (LAMMPS's deforming box streams at h_rate (y - ylo), zero at the bottom, not at mid-height as dem's profile).
     """
     g = s.geo
     xy = _tilt(g, s.t)
@@ -99,61 +100,88 @@ def write_data(path: Path, s: System, rho: float, types: np.ndarray | None = Non
         vel[:, 0] += g.gammadot * 0.5 * g.Ly
     types = np.ones(s.n, np.int64) if types is None else np.asarray(types, np.int64)
     ntypes = int(types.max())
-    lines = ["dem export (dem/lammps.py)", "", f"{s.n} atoms", f"{ntypes} atom types", "",
-             f"0 {_f(g.Lx)} xlo xhi", f"{_f(ylo)} {_f(yhi)} ylo yhi", f"0 {_f(g.Lz)} zlo zhi"]
+    lines = [
+        "dem export (dem/lammps.py)",
+        "",
+        f"{s.n} atoms",
+        f"{ntypes} atom types",
+        "",
+        f"0 {_f(g.Lx)} xlo xhi",
+        f"{_f(ylo)} {_f(yhi)} ylo yhi",
+        f"0 {_f(g.Lz)} zlo zhi",
+    ]
     if g.lees_edwards:
         lines.append(f"{_f(xy_box)} 0 0 xy xz yz")
     lines += ["", "Atoms # sphere", ""]
     ids = s.ids + 1
     for i in range(s.n):
         x = pos[i, 0] - math.floor((pos[i, 0] - (pos[i, 1] - ylo) / g.Ly * xy) / g.Lx) * g.Lx
-        lines.append(f"{ids[i]} {types[i]} {_f(2 * s.radius[i])} {_f(rho)} {_f(x)} {_f(pos[i, 1])} "
-                     f"{_f(pos[i, 2] % g.Lz)}")
+        lines.append(
+            f"{ids[i]} {types[i]} {_f(2 * s.radius[i])} {_f(rho)} {_f(x)} {_f(pos[i, 1])} {_f(pos[i, 2] % g.Lz)}"
+        )
     lines += ["", "Velocities", ""]
     for i in range(s.n):
         lines.append(f"{ids[i]} {_f(vel[i, 0])} {_f(vel[i, 1])} {_f(vel[i, 2])} 0 0 0")
     from pydriver.atomic import write_text_atomic
+
     write_text_atomic(path, "\n".join(lines) + "\n")  # a full disk leaves no truncated start.data behind
 
 
 def _gran_hooke(kn: float, gamma_n: float, mu: float, kt_ratio: float) -> str:
     # frictionless: gran/hooke (no history); friction: the tangential spring with gamma_t = 0, as dem
     if mu > 0.0:
-        return (f"pair_style gran/hooke/history {_f(kn)} {_f(kt_ratio * kn)} {_f(gamma_n)} 0.0 {_f(mu)} 0\n"
-                "pair_coeff * *\n")
+        return (
+            f"pair_style gran/hooke/history {_f(kn)} {_f(kt_ratio * kn)} {_f(gamma_n)} 0.0 {_f(mu)} 0\npair_coeff * *\n"
+        )
     return f"pair_style gran/hooke {_f(kn)} 0.0 {_f(gamma_n)} 0.0 0.0 0\npair_coeff * *\n"
 
 
 def _granular_pair(kn: float, eta_ff: float, eta_fw: float, mu: float, kt_ratio: float) -> str:
     """pair granular for plane shear: a damping per pair type, so free-free and free-wall both restitute e."""
-    tang = (f"tangential linear_history {_f(kt_ratio * kn)} 0.0 {_f(mu)}" if mu > 0.0
-            else "tangential linear_nohistory 0.0 0.0")
-    return ("pair_style granular\n"
-            f"pair_coeff 1 1 hooke {_f(kn)} {_f(eta_ff)} damping mass_velocity {tang}\n"
-            f"pair_coeff 1 2 hooke {_f(kn)} {_f(eta_fw)} damping mass_velocity {tang}\n"
-            f"pair_coeff 2 2 hooke {_f(kn)} 0.0 damping mass_velocity {tang}\n")
+    tang = (
+        f"tangential linear_history {_f(kt_ratio * kn)} 0.0 {_f(mu)}"
+        if mu > 0.0
+        else "tangential linear_nohistory 0.0 0.0"
+    )
+    return (
+        "pair_style granular\n"
+        f"pair_coeff 1 1 hooke {_f(kn)} {_f(eta_ff)} damping mass_velocity {tang}\n"
+        f"pair_coeff 1 2 hooke {_f(kn)} {_f(eta_fw)} damping mass_velocity {tang}\n"
+        f"pair_coeff 2 2 hooke {_f(kn)} 0.0 damping mass_velocity {tang}\n"
+    )
 
 
-def shear_setup(s: System, e: float, gammadot: float, skin: float, mu: float = 0.0, kt_ratio: float = 2.0 / 7.0,
-                data: str = "start.data") -> str:
+def shear_setup(
+    s: System,
+    e: float,
+    gammadot: float,
+    skin: float,
+    mu: float = 0.0,
+    kt_ratio: float = 2.0 / 7.0,
+    data: str = "start.data",
+) -> str:
     """Deck lines of Lees-Edwards simple shear up to the integrator and the box deformation (no output, no run).
 
     The benchmark (benchmarks/dem_lammps.py) and the scene runner both start from these lines.
     """
     m0 = float(s.mass[0])
-    gn = damping_coefficient(s.k_n, e, m0 / 2)
-    return ("units lj\natom_style sphere\ndimension 3\nboundary p p p\ncomm_modify vel yes\nnewton off\n"
-            f"read_data {data}\n" + _gran_hooke(s.k_n, gn, mu, kt_ratio) +
-            f"neighbor {_f(skin)} bin\nneigh_modify delay 0 every 1 check yes\natom_modify sort 1000 2.0\n"
-            f"timestep {_f(s.dt)}\nfix 1 all nve/sphere\n"
-            f"fix 2 all deform 1 xy erate {_f(gammadot)} remap v flip yes\n")
+    gn = float(damping_coefficient(s.k_n, e, m0 / 2))
+    return (
+        "units lj\natom_style sphere\ndimension 3\nboundary p p p\ncomm_modify vel yes\nnewton off\n"
+        f"read_data {data}\n"
+        + _gran_hooke(s.k_n, gn, mu, kt_ratio)
+        + f"neighbor {_f(skin)} bin\nneigh_modify delay 0 every 1 check yes\natom_modify sort 1000 2.0\n"
+        f"timestep {_f(s.dt)}\nfix 1 all nve/sphere\n"
+        f"fix 2 all deform 1 xy erate {_f(gammadot)} remap v flip yes\n"
+    )
 
 
 # --- scene decks -------------------------------------------------------------------------------------------
 @dataclass
 class Plan:
     """Where the samples of a LAMMPS run are: one phase (simple shear) or elastic + shear (plane shear)."""
-    phases: list[tuple[str, int, int, int]]    # (name, steps, sample every, samples) in order
+
+    phases: list[tuple[str, int, int, int]]  # (name, steps, sample every, samples) in order
     folder: Path
     dt: float
     frames_every: int = 0
@@ -172,13 +200,16 @@ def _check_supported(p: Common) -> None:
     if isinstance(p, Cooling):
         raise ValueError("scene=cooling is not available with --engine lammps: allowed simple-shear, plane-shear")
     if p.polydispersity != 0.0:
-        raise ValueError(f"polydispersity={p.polydispersity!r} is not available with --engine lammps: allowed 0 "
-                         f"(LAMMPS 2022's damping cannot give every pair of a size distribution the restitution e)")
+        raise ValueError(
+            f"polydispersity={p.polydispersity!r} is not available with --engine lammps: allowed 0 "
+            f"(LAMMPS 2022's damping cannot give every pair of a size distribution the restitution e)"
+        )
 
 
 def _plan_counts(p: Common, b: Built) -> tuple[int, int, int, int]:
     """(elastic chunks, elastic chunk, shear chunks, shear chunk) of the one chunk plan (sampling.chunk_plan)."""
     from .sampling import chunk_plan
+
     plan, n_el = chunk_plan(p, b)
     return n_el, plan[0] if n_el else 0, len(plan) - n_el, plan[n_el]
 
@@ -189,9 +220,11 @@ def write_scene(p: Common, b: Built, folder: Path) -> Plan:
     s = b.system
     dia = 2.0 * s.radius[s.free != 0]
     if float(dia.max() - dia.min()) > 1e-12 * float(dia.max()):  # a size distribution by any key (psd too)
-        raise ValueError(f"d={p.d!r}: the scene's free particles have diameters {dia.min():.4g} to {dia.max():.4g}; "
-                         f"allowed one diameter with --engine lammps (LAMMPS 2022's damping cannot give every "
-                         f"pair of a size distribution the restitution e)")
+        raise ValueError(
+            f"d={p.d!r}: the scene's free particles have diameters {dia.min():.4g} to {dia.max():.4g}; "
+            f"allowed one diameter with --engine lammps (LAMMPS 2022's damping cannot give every "
+            f"pair of a size distribution the restitution e)"
+        )
     folder.mkdir(parents=True, exist_ok=True)
     n_el, el_chunk, n_chunks, chunk = _plan_counts(p, b)
     fmt = "dump_modify {name} format float %.17g\n"
@@ -205,27 +238,33 @@ def write_scene(p: Common, b: Built, folder: Path) -> Plan:
             (folder / "frames_shear").mkdir(exist_ok=True)
             deck += f"dump frm all custom {frames} frames_shear/*.dump {DUMP_COLS}\n" + fmt.format(name="frm")
         if p.mu > 0.0:  # stress with the tangential forces, about the imposed profile
-            deck += ("compute tdef all temp/deform\ncompute pr all pressure tdef\n"
-                     f"thermo_style custom step c_pr[*]\nthermo_modify format float %.12g\nthermo {chunk}\n")
+            deck += (
+                "compute tdef all temp/deform\ncompute pr all pressure tdef\n"
+                f"thermo_style custom step c_pr[*]\nthermo_modify format float %.12g\nthermo {chunk}\n"
+            )
         else:
             deck += "thermo 1000\n"
-        deck += f"run {b.total_steps}\nwrite_dump all custom shear/{b.total_steps}.dump {DUMP_COLS} " \
-                f"modify format float %.17g\n"
+        deck += (
+            f"run {b.total_steps}\nwrite_dump all custom shear/{b.total_steps}.dump {DUMP_COLS} "
+            f"modify format float %.17g\n"
+        )
         phases = [("shear", b.total_steps, chunk, n_chunks)]
     elif isinstance(p, PlaneShear):
         types = np.where(s.free == 0, 2, 1)
         write_data(folder / "start.data", s, p.rho, types)
-        m0 = p.rho * math.pi * p.d ** 3 / 6.0
-        eta_ff = damping_coefficient(s.k_n, p.e, m0 / 2)
-        eta_fw = damping_coefficient(s.k_n, p.e, m0)
+        m0 = p.rho * math.pi * p.d**3 / 6.0
+        eta_ff = float(damping_coefficient(s.k_n, p.e, m0 / 2))
+        eta_fw = float(damping_coefficient(s.k_n, p.e, m0))
         el_steps = n_el * el_chunk
-        deck = ("units lj\natom_style sphere\ndimension 3\nboundary p f p\ncomm_modify vel yes\nnewton off\n"
-                "read_data start.data\ngroup free type 1\ngroup walls type 2\n"
-                f"region upper block INF INF {_f(0.5 * p.H)} INF INF INF units box\n"
-                "group upreg region upper\ngroup upper intersect upreg walls\ngroup lower subtract walls upper\n"
-                f"neighbor {_f(p.skin * p.d)} bin\nneigh_modify delay 0 every 1 check yes exclude type 2 2\n"
-                f"atom_modify sort 1000 {_f(2.0 * p.d)}\ntimestep {_f(s.dt)}\n"
-                "fix 1 all nve/sphere\n")
+        deck = (
+            "units lj\natom_style sphere\ndimension 3\nboundary p f p\ncomm_modify vel yes\nnewton off\n"
+            "read_data start.data\ngroup free type 1\ngroup walls type 2\n"
+            f"region upper block INF INF {_f(0.5 * p.H)} INF INF INF units box\n"
+            "group upreg region upper\ngroup upper intersect upreg walls\ngroup lower subtract walls upper\n"
+            f"neighbor {_f(p.skin * p.d)} bin\nneigh_modify delay 0 every 1 check yes exclude type 2 2\n"
+            f"atom_modify sort 1000 {_f(2.0 * p.d)}\ntimestep {_f(s.dt)}\n"
+            "fix 1 all nve/sphere\n"
+        )
         if p.mu > 0.0:  # wall forces with the tangential part, which a dump cannot give: summed before freeze
             deck += "fix fl lower setforce NULL NULL NULL\nfix fu upper setforce NULL NULL NULL\n"
         deck += "fix 2 walls freeze\n"
@@ -234,15 +273,19 @@ def write_scene(p: Common, b: Built, folder: Path) -> Plan:
         def phase(name: str, steps: int, every: int, count: int, eta1: float, eta2: float, vwall: float) -> str:
             (folder / name).mkdir(exist_ok=True)
             txt = _granular_pair(s.k_n, eta1, eta2, p.mu, p.kt_ratio)
-            txt += (f"velocity upper set {_f(vwall)} 0.0 0.0 units box\nvelocity lower set {_f(-vwall)} 0.0 0.0 units box\n"
-                    "reset_timestep 0\n"
-                    f"dump smp all custom {every} {name}/*.dump {DUMP_COLS}\n" + fmt.format(name="smp"))
+            txt += (
+                f"velocity upper set {_f(vwall)} 0.0 0.0 units box\nvelocity lower set {_f(-vwall)} 0.0 0.0 units box\n"
+                "reset_timestep 0\n"
+                f"dump smp all custom {every} {name}/*.dump {DUMP_COLS}\n" + fmt.format(name="smp")
+            )
             if frames:
                 (folder / f"frames_{name}").mkdir(exist_ok=True)
                 txt += f"dump frm all custom {frames} frames_{name}/*.dump {DUMP_COLS}\n" + fmt.format(name="frm")
             if p.mu > 0.0:
-                txt += (f"thermo_style custom step f_fl[*] f_fu[*]\nthermo_modify format float %.12g norm no\n"
-                        f"thermo {every}\n")
+                txt += (
+                    f"thermo_style custom step f_fl[*] f_fu[*]\nthermo_modify format float %.12g norm no\n"
+                    f"thermo {every}\n"
+                )
             else:
                 txt += "thermo 1000\n"
             txt += f"run {steps}\nundump smp\n"
@@ -287,8 +330,12 @@ def thermo_blocks(log: str) -> list[np.ndarray]:
 
 def loop_times(log: str) -> list[tuple[float, int, int, int]]:
     """(seconds, processes, steps, atoms) of every `run` in a LAMMPS log."""
-    return [(float(a), int(pr), int(b), int(c)) for a, pr, b, c in
-            re.findall(r"Loop time of ([0-9.eE+-]+) on (\d+) procs for (\d+) steps with (\d+) atoms", log)]
+    return [
+        (float(a), int(pr), int(b), int(c))
+        for a, pr, b, c in re.findall(
+            r"Loop time of ([0-9.eE+-]+) on (\d+) procs for (\d+) steps with (\d+) atoms", log
+        )
+    ]
 
 
 class Prober:
@@ -306,10 +353,24 @@ class Prober:
         if isinstance(p, SimpleShear):
             geo = Geometry(g0.Lx, g0.Ly, g0.Lz, periodic_y=True, lees_edwards=True, gammadot=g0.gammadot)
         else:
-            geo = Geometry(g0.Lx, g0.Ly, g0.Lz, periodic_y=False, lees_edwards=False, gammadot=0.0,
-                           ylo=g0.ylo, ylen=g0.ylen)
-        self.sys = System(geo, s0.pos[order], s0.vel[order], s0.radius[order], s0.mass[order], s0.free[order],
-                          s0.k_n, p.e, s0.dt, s0.skin, track_contacts=False, sort_every=0)
+            geo = Geometry(
+                g0.Lx, g0.Ly, g0.Lz, periodic_y=False, lees_edwards=False, gammadot=0.0, ylo=g0.ylo, ylen=g0.ylen
+            )
+        self.sys = System(
+            geo,
+            s0.pos[order],
+            s0.vel[order],
+            s0.radius[order],
+            s0.mass[order],
+            s0.free[order],
+            s0.k_n,
+            p.e,
+            s0.dt,
+            s0.skin,
+            track_contacts=False,
+            sort_every=0,
+            e_checked=True,
+        )
 
     def load(self, pos: np.ndarray, vel: np.ndarray, xy: float, phase: str) -> System:
         s = self.sys
@@ -327,7 +388,7 @@ class Prober:
         else:
             shearing = phase == "shear"
             g.gammadot = self.b.gammadot if shearing else 0.0
-            s.c_pref = dashpot_prefactor(self.p.e if shearing else 1.0)
+            s.c_pref = lsd_prefactor(self.p.e if shearing else 1.0)  # the scene's e, validated once
             s.t = 0.0
             s.rebuild(sort=False)
             s._initial_forces()  # wall_forces reads the force of this state (normal force only)
@@ -339,8 +400,9 @@ class _Dumps:
     """LAMMPS as a sampling engine (dem.sampling.Engine): chunk ci is the dump of sample ci, read once the next
     one exists (LAMMPS writes in order) or LAMMPS has ended, deleted once read, and loaded into the Prober."""
 
-    def __init__(self, proc, folder: Path, samples: list, prober: Prober, dt: float, keep_dumps: bool,
-                 state: dict) -> None:
+    def __init__(
+        self, proc, folder: Path, samples: list, prober: Prober, dt: float, keep_dumps: bool, state: dict
+    ) -> None:
         self.proc, self.folder, self.samples, self.prober, self.dt = proc, folder, samples, prober, dt
         self.keep_dumps, self.state = keep_dumps, state
         self.last: System | None = None
@@ -351,8 +413,11 @@ class _Dumps:
     def chunk(self, ci: int) -> tuple[System, float] | None:
         _, name, st, _, t_base = self.samples[ci]
         path = self.folder / name / f"{st}.dump"
-        nxt = (self.folder / self.samples[ci + 1][1] / f"{self.samples[ci + 1][2]}.dump"
-               if ci + 1 < len(self.samples) else None)
+        nxt = (
+            self.folder / self.samples[ci + 1][1] / f"{self.samples[ci + 1][2]}.dump"
+            if ci + 1 < len(self.samples)
+            else None
+        )
         while self.proc.poll() is None and not (nxt is not None and nxt.exists()):
             time.sleep(0.02)
         if self.proc.returncode not in (None, 0):
@@ -367,8 +432,14 @@ class _Dumps:
         return False
 
 
-def run(p: Common, out: str | Path | None = None, processes: int = 1, progress: bool = False,
-        keep_dumps: bool = False, built: Built | None = None) -> Result:
+def run(
+    p: Common,
+    out: str | Path | None = None,
+    processes: int = 1,
+    progress: bool = False,
+    keep_dumps: bool = False,
+    built: Built | None = None,
+) -> Result:
     """Run scene p in LAMMPS on `processes` MPI ranks; returns dem.runner.Result measured by dem's probes.
 
     out: the results folder (metadata.json, timeseries.csv, profiles.csv, particles.pvd as dem writes
@@ -390,6 +461,7 @@ def run(p: Common, out: str | Path | None = None, processes: int = 1, progress: 
     total_ps = s.n * (b.total_steps + b.elastic_steps)
     check_budget(p, s.n, b.total_steps + b.elastic_steps, processes)  # the DEM's own refusal and message
     import tempfile
+
     outp = Path(out) if out is not None else None
     folder = (outp / "lammps") if outp is not None else Path(tempfile.mkdtemp(prefix="dem_lammps_"))
     if folder.exists():
@@ -397,13 +469,20 @@ def run(p: Common, out: str | Path | None = None, processes: int = 1, progress: 
     plan = write_scene(p, b, folder)
     cmd = launch_command(lmp, processes)
     if progress:
-        print(f"dem: {p.scene} on LAMMPS ({processes} process{'es' if processes > 1 else ''}): {s.n} particles x "
-              f"{b.total_steps + b.elastic_steps} steps = {total_ps:.3g} particle-steps", file=_sys.stderr)
+        print(
+            f"dem: {p.scene} on LAMMPS ({processes} process{'es' if processes > 1 else ''}): {s.n} particles x "
+            f"{b.total_steps + b.elastic_steps} steps = {total_ps:.3g} particle-steps",
+            file=_sys.stderr,
+        )
     # samples are measured while LAMMPS runs, each dump deleted once read, so a large run never holds
     # more than a few dumps on disk; a dump is complete once the next one exists (LAMMPS writes in order)
-    samples = [(k, name, st, every, t_base) for k, (name, steps, every, _), t_base in
-               zip(range(len(plan.phases)), plan.phases, np.cumsum([0] + [ph[1] for ph in plan.phases]) * plan.dt)
-               for st in plan.sample_steps(k)]
+    samples = [
+        (k, name, st, every, t_base)
+        for k, (name, steps, every, _), t_base in zip(
+            range(len(plan.phases)), plan.phases, np.cumsum([0] + [ph[1] for ph in plan.phases]) * plan.dt
+        )
+        for st in plan.sample_steps(k)
+    ]
     state: dict[str, list] = {k: [] for k in ("t", "T", "p", "tau", "Eel", "Ekin", "contacts", "Tcore")}
     prof_acc: dict[str, np.ndarray] = {}
     n_el = plan.info["n_el_chunks"]
@@ -431,13 +510,14 @@ def run(p: Common, out: str | Path | None = None, processes: int = 1, progress: 
     rate = s.n * sum(lt[2] for lt in loops) / loop_s if loop_s > 0 else float("nan")
     if p.mu > 0:  # with friction the stress is LAMMPS's (thermo lines of each phase's run)
         blocks = thermo_blocks(log)
-        for ci, (k, name, st, every, t_base) in enumerate(samples):
+        for ci, (k, _name, st, _every, _t_base) in enumerate(samples):
             row = blocks[k][blocks[k][:, 0] == st]
             if not row.size:
                 state["p"][ci] = state["tau"][ci] = float("nan")
             elif isinstance(p, SimpleShear):  # pxx pyy pzz pxy pxz pyz about the profile, + in compression
                 state["p"][ci], state["tau"][ci] = float(row[0, 1:4].mean()), float(-row[0, 4])
             else:  # the force on each wall, summed before fix freeze zeroes it
+                assert isinstance(p, PlaneShear)  # the scenes with walls: plane shear (_check_supported)
                 fl, fu = row[0, 1:4], row[0, 4:7]
                 A = p.L * p.W
                 state["p"][ci], state["tau"][ci] = 0.5 * (fu[1] - fl[1]) / A, 0.5 * (-fu[0] + fl[0]) / A
@@ -465,8 +545,9 @@ def run(p: Common, out: str | Path | None = None, processes: int = 1, progress: 
     for key in ("contacts_ended", "wall_contacts_ended"):
         if key in res.info:
             res.info[key] = None
-    res.info.update({"engine": "lammps", "processes": processes, "lammps_loop_s": loop_s,
-                     "lammps_version": _version(log)})
+    res.info.update(
+        {"engine": "lammps", "processes": processes, "lammps_loop_s": loop_s, "lammps_version": _version(log)}
+    )
     if outp is not None:
         write_outputs(outp, p, b, res, state, processes)
         _mark_engine(outp / "metadata.json", res, processes)
@@ -490,6 +571,7 @@ def _mark_engine(meta_path: Path, res, processes: int) -> None:
     import json
 
     from .output import write_json
+
     meta = json.loads(meta_path.read_text())
     meta["engine"] = "lammps"
     meta["processes"] = processes

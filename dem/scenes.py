@@ -18,6 +18,7 @@ particle-step budget.
 `from_scene(scene, numerics)` gives the dataclass for a scene and a DemNumerics (the scene is not
 validated again).
 """
+
 from __future__ import annotations
 
 import math
@@ -29,10 +30,10 @@ import numpy as np
 from pydriver.theory import scene as sc
 from pydriver.theory.contact import lsd_time  # t_DEM's formula: e was checked once, by the scene
 from pydriver.theory.material import SizeDistribution
-from pydriver.theory.validation import ParameterError
+from pydriver.theory.validation import PHI_MAX, ParameterError
 
 from .boundaries import Geometry, wall_layer
-from .contact import dashpot_prefactor, kn_from_kstar
+from .contact import kn_from_kstar, lsd_prefactor
 from .initial import maxwellian, place
 from .system import System
 
@@ -57,9 +58,13 @@ def _phys(scene_cls: type, name: str, default: Any = _SAME, doc: str = "", lo_op
     if spec.kind is str:
         md.update({"choices": spec.choices} if spec.choices else {"text": True})
     else:
-        md.update(lo=-INF if spec.low is None else spec.low, hi=INF if spec.high is None else spec.high,
-                  lo_open=spec.low_open if lo_open is None else lo_open, hi_open=spec.high_open,
-                  int=spec.kind is int)
+        md.update(
+            lo=-INF if spec.low is None else spec.low,
+            hi=INF if spec.high is None else spec.high,
+            lo_open=spec.low_open if lo_open is None else lo_open,
+            hi_open=spec.high_open,
+            int=spec.kind is int,
+        )
     return field(default=spec.default if default is _SAME else default, metadata=md)
 
 
@@ -83,15 +88,16 @@ class Common:
 
     dt: float = _f(0.0, 0.0, INF, "time step (0: t_DEM/50; at most t_DEM/50)")
     skin: float = _f(0.1, 0.0, 2.0, "Verlet skin in diameters", lo_open=True)
-    seed: int = _f(1, 0, 2 ** 63 - 1, "random seed", integer=True)
+    seed: int = _f(1, 0, 2**63 - 1, "random seed", integer=True)
     threads: int = _f(1, 1, 1024, "numba threads", integer=True)
     frames: int = _f(0, 0, INF, "write a VTU frame every this many steps (0: none)", integer=True)
-    samples: int = _f(400, 8, 10 ** 7, "number of probe samples over the run", integer=True)
+    samples: int = _f(400, 8, 10**7, "number of probe samples over the run", integer=True)
     avg_from: float = _f(0.5, 0.0, 0.95, "fraction of the run after which averages start")
     checkpoint_every: int = _f(0, 0, INF, "checkpoint every this many steps (0: at the end only)", integer=True)
-    sort_every: int = _f(1, 0, 10 ** 6, "spatial sort every this many list rebuilds (0: never)", integer=True)
-    max_particle_steps: float = _f(MAX_PARTICLE_STEPS, 0.0, INF,
-                                   "budget: refuse a run costing more particle-steps (raise to allow)", lo_open=True)
+    sort_every: int = _f(1, 0, 10**6, "spatial sort every this many list rebuilds (0: never)", integer=True)
+    max_particle_steps: float = _f(
+        MAX_PARTICLE_STEPS, 0.0, INF, "budget: refuse a run costing more particle-steps (raise to allow)", lo_open=True
+    )
     # the material and contact fields of every scene (pydriver.theory.scene._Scene's; cooling's kn says tc_tE0)
     e: float = _phys(sc._Scene, "e")
     kn: float = _phys(sc._Scene, "kn", 0.0, _KN_DOC, lo_open=False)
@@ -108,7 +114,7 @@ class Common:
     validated_scene: InitVar[Any] = None
 
     scene = "common"
-    SCENE_CLASS: ClassVar[type] = sc._Scene
+    SCENE_CLASS: ClassVar[type[sc._Scene]] = sc._Scene
     #: the DEM's stiffness keys: kn > 0 overrides; else kstar (sheared scenes) or tc_tE0 (cooling)
     STIFFNESS: ClassVar[tuple[str, ...]] = ("kn",)
 
@@ -175,16 +181,19 @@ class Common:
             if md["int"] and float(v) != int(v):
                 raise ValueError(f"{f.name}={v!r} is not an integer: allowed {rng}")
             if (v <= lo if md["lo_open"] else v < lo) or v > hi:
-                shown = f"{v:.6g}" if isinstance(v, int) and abs(v) >= 10 ** 16 else repr(v)  # not 300 digits
+                shown = f"{v:.6g}" if isinstance(v, int) and abs(v) >= 10**16 else repr(v)  # not 300 digits
                 raise ValueError(f"{f.name}={shown} is out of range: allowed {rng}")
 
     def _dem_rules(self) -> None:
         """The DEM's own rules beyond the scene's (none here)."""
 
-    def _placement_rule(self) -> None:
-        if self.phi > PHI_PLACE:
-            raise ParameterError("phi", self.phi, f"(0, {PHI_PLACE:g}] in the DEM (its random overlap-free start; "
-                                 f"the scene allows phi < {sc.PHI_MAX:g})")
+    def _placement_rule(self, phi: float) -> None:
+        if phi > PHI_PLACE:
+            raise ParameterError(
+                "phi",
+                phi,
+                f"(0, {PHI_PLACE:g}] in the DEM (its random overlap-free start; the scene allows phi < {PHI_MAX:g})",
+            )
 
     def to_dict(self) -> dict:
         return {f.name: getattr(self, f.name) for f in fields(self)}
@@ -199,8 +208,10 @@ def _check_dt(dt: float, t_min: float) -> float:
     if dt == 0.0:
         return t_min / 50.0
     if dt > t_min / 50.0 * (1 + 1e-12):
-        raise ValueError(f"dt={dt!r} is too large: allowed 0 < dt <= t_DEM/50 = {t_min / 50.0:.6g} "
-                         f"(t_DEM = {t_min:.6g} s of the lightest pair, from k_n and e)")
+        raise ValueError(
+            f"dt={dt!r} is too large: allowed 0 < dt <= t_DEM/50 = {t_min / 50.0:.6g} "
+            f"(t_DEM = {t_min:.6g} s of the lightest pair, from k_n and e)"
+        )
     return dt
 
 
@@ -226,15 +237,26 @@ def _diameters(n: int, d: float, pd: float, rng: np.random.Generator, p: Common 
 @dataclass(frozen=True)
 class SimpleShear(Common):
     """Homogeneous simple shear in a periodic cubic box with Lees-Edwards boundaries (paper Sec. IV.A)."""
+
     S = sc.SimpleShearScene
     kstar: float = _phys(S, "kstar")
     phi: float = _phys(S, "phi")
     gammadot: float = _phys(S, "gammadot")
     particles: int = _phys(S, "particles")
     # the DEM's T0 is T0/(gammadot d)^2: the scene's default at its gammadot and d (1)
-    T0: float = field(default=sc.SimpleShearScene().T0_star, metadata={
-        "doc": "initial temperature over (gammadot d)^2 (the scene's T0 / (gammadot d)^2)", "unit": "-",
-        "scene": "T0", "lo": 0.0, "hi": INF, "lo_open": True, "hi_open": True, "int": False})
+    T0: float = field(
+        default=sc.SimpleShearScene().T0_star,
+        metadata={
+            "doc": "initial temperature over (gammadot d)^2 (the scene's T0 / (gammadot d)^2)",
+            "unit": "-",
+            "scene": "T0",
+            "lo": 0.0,
+            "hi": INF,
+            "lo_open": True,
+            "hi_open": True,
+            "int": False,
+        },
+    )
     strain: float = _f(100.0, 0.0, INF, "total shear strain", lo_open=True)
     steps: int = _f(0, 0, MAX_STEPS, "number of steps (0: from strain or time)", integer=True)
     time: float = _f(0.0, 0.0, INF, "simulated time (0: from strain)")
@@ -258,15 +280,18 @@ class SimpleShear(Common):
         except ParameterError as exc:
             if exc.name != "T0":
                 raise
-            raise ParameterError("T0", self.T0, f"a T0 whose T0 (gammadot d)^2 in m^2/s^2 is in range ({exc})") from None
+            raise ParameterError(
+                "T0", self.T0, f"a T0 whose T0 (gammadot d)^2 in m^2/s^2 is in range ({exc})"
+            ) from None
 
     def _dem_rules(self) -> None:
-        self._placement_rule()
+        self._placement_rule(self.phi)
 
 
 @dataclass(frozen=True)
 class PlaneShear(Common):
     """Plane shear between two walls of glued particles moving at -U/2 and +U/2 (paper Table II)."""
+
     S = sc.PlaneShearScene
     kstar: float = _phys(S, "kstar")
     U: float = _phys(S, "U")
@@ -280,7 +305,7 @@ class PlaneShear(Common):
     time: float = _f(60.0, 0.0, INF, "shear time after the elastic phase (s)", lo_open=True)
     steps: int = _f(0, 0, MAX_STEPS, "shear steps (0: from time)", integer=True)
     elastic_time: float = _f(1.0, 0.0, INF, "elastic (e = 1, walls at rest) randomisation phase (s)")
-    slices: int = _f(20, 1, 10 ** 4, "slices in y for the profiles", integer=True)
+    slices: int = _f(20, 1, 10**4, "slices in y for the profiles", integer=True)
     del S
 
     scene = "plane-shear"
@@ -291,14 +316,17 @@ class PlaneShear(Common):
         # fewer free particles leave slices (the four core ones among them) empty: T_core and the steady test are NaN
         need = int(self.wall_count) + MIN_FREE_PER_SLICE * int(self.slices)
         if int(self.particles) < need:
-            raise ValueError(f"particles={self.particles!r} is out of range: allowed particles >= wall_count + "
-                             f"{MIN_FREE_PER_SLICE} x slices = {need} (at least {MIN_FREE_PER_SLICE} free "
-                             f"particles per slice; wall_count = {self.wall_count}, slices = {self.slices})")
+            raise ValueError(
+                f"particles={self.particles!r} is out of range: allowed particles >= wall_count + "
+                f"{MIN_FREE_PER_SLICE} x slices = {need} (at least {MIN_FREE_PER_SLICE} free "
+                f"particles per slice; wall_count = {self.wall_count}, slices = {self.slices})"
+            )
 
 
 @dataclass(frozen=True)
 class Cooling(Common):
     """Homogeneous cooling in a periodic box (Haff's law check)."""
+
     S = sc.CoolingScene
     kn: float = _phys(S, "kn", 0.0, "; 0: from tc_tE0, > 0 overrides it", lo_open=False)
     tc_tE0: float = _phys(S, "tc_tE0", doc="; used when kn = 0")
@@ -315,7 +343,7 @@ class Cooling(Common):
     STIFFNESS = ("kn", "tc_tE0")
 
     def _dem_rules(self) -> None:
-        self._placement_rule()
+        self._placement_rule(self.phi)
 
 
 SCENES: dict[str, type[Common]] = {"simple-shear": SimpleShear, "plane-shear": PlaneShear, "cooling": Cooling}
@@ -338,17 +366,18 @@ def haff(t_over_tE: np.ndarray, e: float) -> np.ndarray:
 @dataclass
 class Built:
     """A constructed system plus what the runner needs to know about its scene."""
+
     system: System
     t_dem: float
-    gammadot: float              # scale of the stars (0 for cooling)
+    gammadot: float  # scale of the stars (0 for cooling)
     total_steps: int
     elastic_steps: int = 0
     wall_velocity: float = 0.0
     n_free: int = 0
     n_wall: int = 0
     info: dict = field(default_factory=dict)
-    shear_e: float | None = None       # plane shear: the restitution of the shear phase (None: one phase only)
-    y_mid: float = 0.0                 # plane shear: the plane between the walls (lower and upper wall)
+    shear_e: float | None = None  # plane shear: the restitution of the shear phase (None: one phase only)
+    y_mid: float = 0.0  # plane shear: the plane between the walls (lower and upper wall)
 
     def set_phase(self, shearing: bool) -> None:
         """Plane shear: the elastic phase (e = 1, walls at rest) or the shear (e, walls at -+U/2, the affine
@@ -358,7 +387,7 @@ class Built:
         if self.shear_e is None:
             return
         s = self.system
-        s.c_pref = dashpot_prefactor(self.shear_e) if shearing else 0.0
+        s.c_pref = lsd_prefactor(self.shear_e) if shearing else 0.0  # the scene's e, validated once
         w = s.free == 0
         want = self.wall_velocity if shearing else 0.0
         new_vx = np.where(s.pos[:, 1] > self.y_mid, want, -want)
@@ -398,31 +427,54 @@ def _steps(p, dt: float, t_total: float, length: str, given: bool = True) -> int
         return 0
     n = t_total / dt if dt > 0 else math.inf
     if not n <= MAX_STEPS:  # nan too
-        raise ValueError(f"{length}={getattr(p, length)!r} is too large for dt={dt:.6g} s: it gives {n:.3g} steps, "
-                         f"allowed at most {MAX_STEPS:.0e} (a shorter {length}, or a larger dt: dt, kn or kstar)")
+        raise ValueError(
+            f"{length}={getattr(p, length)!r} is too large for dt={dt:.6g} s: it gives {n:.3g} steps, "
+            f"allowed at most {MAX_STEPS:.0e} (a shorter {length}, or a larger dt: dt, kn or kstar)"
+        )
     return max(1, int(round(n)))
 
 
 def _build_shear(p: SimpleShear, rng: np.random.Generator) -> Built:
     n = int(p.particles)
     dia = _diameters(n, p.d, p.polydispersity, rng, p)
-    vol = float(np.sum(math.pi * dia ** 3 / 6.0))
+    vol = float(np.sum(math.pi * dia**3 / 6.0))
     L = (vol / p.phi) ** (1.0 / 3.0)
-    m = p.rho * math.pi * dia ** 3 / 6.0
-    m0 = p.rho * math.pi * p.d ** 3 / 6.0
+    m = p.rho * math.pi * dia**3 / 6.0
+    m0 = p.rho * math.pi * p.d**3 / 6.0
     kn = p.kn if p.kn > 0 else kn_from_kstar(p.kstar, p.rho, p.d, p.gammadot)
-    t_dem = lsd_time(kn, p.e, m0 / 2.0)
-    t_min = lsd_time(kn, p.e, _lightest_pair(m, walls=False))
+    t_dem = float(lsd_time(kn, p.e, m0 / 2.0))
+    t_min = float(lsd_time(kn, p.e, _lightest_pair(m, walls=False)))
     dt = _check_dt(p.dt, t_min)
     geo = Geometry(L, L, L, periodic_y=True, lees_edwards=True, gammadot=p.gammadot)
     pos = place(n, 0.5 * dia, [0, 0, 0], [L, L, L], (True, True, True), rng)
     vel = maxwellian(m, p.T0 * (p.gammadot * p.d) ** 2, rng)
     vel[:, 0] += p.gammadot * (pos[:, 1] - geo.yc)  # on the linear profile
-    sysm = System(geo, pos, vel, 0.5 * dia, m, np.ones(n, np.int8), kn, p.e, dt, p.skin * p.d,
-                  track_contacts=True, sort_every=p.sort_every, mu=p.mu, kt_ratio=p.kt_ratio)
+    sysm = System(
+        geo,
+        pos,
+        vel,
+        0.5 * dia,
+        m,
+        np.ones(n, np.int8),
+        kn,
+        p.e,
+        dt,
+        p.skin * p.d,
+        track_contacts=True,
+        sort_every=p.sort_every,
+        mu=p.mu,
+        kt_ratio=p.kt_ratio,
+        e_checked=True,
+    )
     t_total = p.time if p.time > 0 else p.strain / p.gammadot
-    return Built(sysm, t_dem, p.gammadot, _steps(p, dt, t_total, "time" if p.time > 0 else "strain"), n_free=n,
-                 info={"L": L, "kn": kn, "dt": dt, "t_dem": t_dem, "t_dem_min": t_min, "phi": vol / L ** 3})
+    return Built(
+        sysm,
+        t_dem,
+        p.gammadot,
+        _steps(p, dt, t_total, "time" if p.time > 0 else "strain"),
+        n_free=n,
+        info={"L": L, "kn": kn, "dt": dt, "t_dem": t_dem, "t_dem_min": t_min, "phi": vol / L**3},
+    )
 
 
 def _build_plane(p: PlaneShear, rng: np.random.Generator) -> Built:
@@ -444,12 +496,12 @@ def _build_plane(p: PlaneShear, rng: np.random.Generator) -> Built:
     nw = walls.shape[0]
     dia = _diameters(nfree, d, p.polydispersity, rng, p)
     pos_f = place(nfree, 0.5 * dia, [0.0, 0.5 * d, 0.0], [p.L, p.H - 0.5 * d, p.W], (True, False, True), rng)
-    m_f = p.rho * math.pi * dia ** 3 / 6.0
-    m0 = p.rho * math.pi * d ** 3 / 6.0
+    m_f = p.rho * math.pi * dia**3 / 6.0
+    m0 = p.rho * math.pi * d**3 / 6.0
     gd = p.U / p.H
     kn = p.kn if p.kn > 0 else kn_from_kstar(p.kstar, p.rho, d, gd)
-    t_dem = lsd_time(kn, p.e, m0 / 2.0)
-    t_min = lsd_time(kn, p.e, _lightest_pair(m_f, walls=nw > 0))
+    t_dem = float(lsd_time(kn, p.e, m0 / 2.0))
+    t_min = float(lsd_time(kn, p.e, _lightest_pair(m_f, walls=nw > 0)))
     dt = _check_dt(p.dt, t_min)
     vel_f = maxwellian(m_f, p.T0, rng)
     # wall particles first: the half list then puts every free-wall pair in a wall row, which is how
@@ -461,24 +513,56 @@ def _build_plane(p: PlaneShear, rng: np.random.Generator) -> Built:
     free = np.concatenate([np.zeros(nw, np.int8), np.ones(nfree, np.int8)])
     # cells span the wall particles' full extent; the affine reference is switched on with the shear
     geo = Geometry(p.L, p.H, p.W, periodic_y=False, lees_edwards=False, gammadot=0.0, ylo=-d, ylen=p.H + 2 * d)
-    sysm = System(geo, pos, vel, radius, mass, free, kn, 1.0, dt, p.skin * d, track_contacts=True,
-                  sort_every=p.sort_every, mu=p.mu, kt_ratio=p.kt_ratio)
+    sysm = System(
+        geo,
+        pos,
+        vel,
+        radius,
+        mass,
+        free,
+        kn,
+        1.0,
+        dt,
+        p.skin * d,
+        track_contacts=True,
+        sort_every=p.sort_every,
+        mu=p.mu,
+        kt_ratio=p.kt_ratio,
+        e_checked=True,
+    )
     el_steps = _steps(p, dt, p.elastic_time, "elastic_time", given=False)
-    phi_box = float(np.sum(math.pi * dia ** 3 / 6.0)) / (p.L * p.H * p.W)
-    return Built(sysm, t_dem, gd, _steps(p, dt, p.time, "time"), elastic_steps=el_steps, wall_velocity=0.5 * p.U,
-                 n_free=nfree, n_wall=nw, shear_e=p.e, y_mid=0.5 * p.H,
-                 info={"kn": kn, "dt": dt, "t_dem": t_dem, "t_dem_min": t_min, "phi_box": phi_box,
-                       "wall_particles": nw, "wall_particles_per_wall": [int(low.shape[0]), int(up.shape[0])],
-                       "wall_lattice": p.wall_lattice})
+    phi_box = float(np.sum(math.pi * dia**3 / 6.0)) / (p.L * p.H * p.W)
+    return Built(
+        sysm,
+        t_dem,
+        gd,
+        _steps(p, dt, p.time, "time"),
+        elastic_steps=el_steps,
+        wall_velocity=0.5 * p.U,
+        n_free=nfree,
+        n_wall=nw,
+        shear_e=p.e,
+        y_mid=0.5 * p.H,
+        info={
+            "kn": kn,
+            "dt": dt,
+            "t_dem": t_dem,
+            "t_dem_min": t_min,
+            "phi_box": phi_box,
+            "wall_particles": nw,
+            "wall_particles_per_wall": [int(low.shape[0]), int(up.shape[0])],
+            "wall_lattice": p.wall_lattice,
+        },
+    )
 
 
 def _build_cooling(p: Cooling, rng: np.random.Generator) -> Built:
     n = int(p.particles)
     dia = _diameters(n, p.d, p.polydispersity, rng, p)
-    vol = float(np.sum(math.pi * dia ** 3 / 6.0))
+    vol = float(np.sum(math.pi * dia**3 / 6.0))
     L = (vol / p.phi) ** (1.0 / 3.0)
-    m = p.rho * math.pi * dia ** 3 / 6.0
-    m0 = p.rho * math.pi * p.d ** 3 / 6.0
+    m = p.rho * math.pi * dia**3 / 6.0
+    m0 = p.rho * math.pi * p.d**3 / 6.0
     from pydriver.theory.closures import collision_rate
 
     tE0 = 1.0 / float(collision_rate(p.phi, p.T0, p.d))  # eq. 9 as printed
@@ -486,19 +570,39 @@ def _build_cooling(p: Cooling, rng: np.random.Generator) -> Built:
         kn = p.kn
     else:
         # invert t_DEM = tc_tE0 * t_E0 for k_n
-        kn = (math.pi ** 2 + math.log(p.e) ** 2) * (m0 / 2.0) / (p.tc_tE0 * tE0) ** 2
-    t_dem = lsd_time(kn, p.e, m0 / 2.0)
-    t_min = lsd_time(kn, p.e, _lightest_pair(m, walls=False))
+        kn = (math.pi**2 + math.log(p.e) ** 2) * (m0 / 2.0) / (p.tc_tE0 * tE0) ** 2
+    t_dem = float(lsd_time(kn, p.e, m0 / 2.0))
+    t_min = float(lsd_time(kn, p.e, _lightest_pair(m, walls=False)))
     dt = _check_dt(p.dt, t_min)
     geo = Geometry(L, L, L, periodic_y=True, lees_edwards=False, gammadot=0.0)
     pos = place(n, 0.5 * dia, [0, 0, 0], [L, L, L], (True, True, True), rng)
     vel = maxwellian(m, p.T0, rng)
-    sysm = System(geo, pos, vel, 0.5 * dia, m, np.ones(n, np.int8), kn, p.e, dt, p.skin * p.d,
-                  track_contacts=True, sort_every=p.sort_every, mu=p.mu, kt_ratio=p.kt_ratio)
+    sysm = System(
+        geo,
+        pos,
+        vel,
+        0.5 * dia,
+        m,
+        np.ones(n, np.int8),
+        kn,
+        p.e,
+        dt,
+        p.skin * p.d,
+        track_contacts=True,
+        sort_every=p.sort_every,
+        mu=p.mu,
+        kt_ratio=p.kt_ratio,
+        e_checked=True,
+    )
     t_total = p.time if p.time > 0 else p.time_tE * tE0
-    return Built(sysm, t_dem, 0.0, _steps(p, dt, t_total, "time" if p.time > 0 else "time_tE"), n_free=n,
-                 info={"L": L, "kn": kn, "dt": dt, "t_dem": t_dem, "t_dem_min": t_min, "t_E0": tE0,
-                       "phi": vol / L ** 3})
+    return Built(
+        sysm,
+        t_dem,
+        0.0,
+        _steps(p, dt, t_total, "time" if p.time > 0 else "time_tE"),
+        n_free=n,
+        info={"L": L, "kn": kn, "dt": dt, "t_dem": t_dem, "t_dem_min": t_min, "t_E0": tE0, "phi": vol / L**3},
+    )
 
 
 # ------------------------------------------------------------------ from the one scene model
@@ -521,8 +625,16 @@ def _scene_kwargs(scene: Any) -> dict[str, Any]:
     if isinstance(scene, sc.SimpleShearScene):
         out.update(phi=scene.phi, particles=scene.particles, gammadot=scene.gammadot, T0=scene.T0_star)
     elif isinstance(scene, sc.PlaneShearScene):
-        out.update(U=scene.U, H=scene.H, L=scene.L, W=scene.W, particles=scene.n_particles,
-                   wall_count=scene.wall_count, wall_lattice=scene.wall_lattice, T0=scene.T0)
+        out.update(
+            U=scene.U,
+            H=scene.H,
+            L=scene.L,
+            W=scene.W,
+            particles=scene.n_particles,
+            wall_count=scene.wall_count,
+            wall_lattice=scene.wall_lattice,
+            T0=scene.T0,
+        )
     elif isinstance(scene, sc.CoolingScene):
         out.update(phi=scene.phi, particles=scene.particles, T0=scene.T0)
     else:

@@ -5,21 +5,41 @@ continues bit-identically. Every kernel is race-free (per-particle writes, or pe
 order), so a run is deterministic for a given seed and thread count. Scratch buffers (force accumulators, the list's
 capacity) are not state: they are all-zero, or overwritten, between steps.
 """
+
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import InitVar, dataclass, field
 
 import numpy as np
 
 from . import neighbour as nbm
 from .boundaries import Geometry
-from .contact import dashpot_prefactor
+from .contact import dashpot_prefactor, lsd_prefactor
 from .integrator import cross_block, kernels
 from .records import Contacts, Frame, Grid, Law, Particles, Work
 
-_ARRAYS = ("pos", "vel", "force", "radius", "mass", "inv_mass", "free", "ids", "ref", "aff",
-           "nb_off", "nb_idx", "nb_img", "nb_start", "dur_sum", "dur_cnt",
-           "omega", "torque", "inv_inertia", "nb_xi")
+_ARRAYS = (
+    "pos",
+    "vel",
+    "force",
+    "radius",
+    "mass",
+    "inv_mass",
+    "free",
+    "ids",
+    "ref",
+    "aff",
+    "nb_off",
+    "nb_idx",
+    "nb_img",
+    "nb_start",
+    "dur_sum",
+    "dur_cnt",
+    "omega",
+    "torque",
+    "inv_inertia",
+    "nb_xi",
+)
 _SCALARS = ("t", "t_build", "shift0", "steps", "n_builds", "pair_steps")
 _EMPTY = np.zeros(0)
 _EMPTY3 = np.zeros((0, 3))
@@ -38,16 +58,19 @@ class System:
     dt: float
     skin: float
     track_contacts: bool = False
-    sort_every: int = 1           # spatial sort (cache locality) every this many rebuilds; 0 = never
-    mu: float = 0.0               # Coulomb friction; 0 = frictionless: no tangential force, no rotation at all
-    kt_ratio: float = 2.0 / 7.0   # k_t / k_n (paper: 2/7, gamma_t = 0)
+    sort_every: int = 1  # spatial sort (cache locality) every this many rebuilds; 0 = never
+    mu: float = 0.0  # Coulomb friction; 0 = frictionless: no tangential force, no rotation at all
+    kt_ratio: float = 2.0 / 7.0  # k_t / k_n (paper: 2/7, gamma_t = 0)
     t: float = 0.0
     steps: int = 0
     n_builds: int = 0
-    pair_steps: int = 0           # sum over steps of listed pairs (diagnostic)
-    force: np.ndarray = field(default=None)  # type: ignore[assignment]
+    pair_steps: int = 0  # sum over steps of listed pairs (diagnostic)
+    force: np.ndarray = field(default_factory=lambda: np.zeros((0, 3)))  # (n, 3) zeros unless given that shape
+    # e already validated (dem.scenes.build: the scene's field, checked at its construction): the dashpot's
+    # formula without a second range check; a direct caller keeps dashpot_prefactor's check
+    e_checked: InitVar[bool] = False
 
-    def __post_init__(self) -> None:
+    def __post_init__(self, e_checked: bool) -> None:
         n = self.pos.shape[0]
         self.pos = np.ascontiguousarray(self.pos, dtype=np.float64)
         self.vel = np.ascontiguousarray(self.vel, dtype=np.float64)
@@ -56,7 +79,7 @@ class System:
         self.free = np.ascontiguousarray(self.free, dtype=np.int8)
         self.inv_mass = np.where(self.free != 0, 1.0 / self.mass, 0.0)
         self.ids = np.arange(n, dtype=np.int64)
-        if self.force is None:
+        if self.force.shape != (n, 3):
             self.force = np.zeros((n, 3))
         self.ref = self.pos.copy()
         self.aff = np.zeros(n)
@@ -65,9 +88,9 @@ class System:
         self.omega = np.zeros((n, 3))
         self.torque = np.zeros((n, 3))
         # solid spheres, I = 2/5 m r^2; walls do not rotate
-        self.inv_inertia = np.where(self.free != 0, 1.0 / (0.4 * self.mass * self.radius ** 2), 0.0)
+        self.inv_inertia = np.where(self.free != 0, 1.0 / (0.4 * self.mass * self.radius**2), 0.0)
         self.nb_xi = np.zeros((0, 3))
-        self.c_pref = dashpot_prefactor(self.e)
+        self.c_pref = lsd_prefactor(self.e) if e_checked else dashpot_prefactor(self.e)
         self.rc_max = 2.0 * float(self.radius.max())
         self.t_build = self.t
         self.shift0 = 0.0
@@ -75,12 +98,12 @@ class System:
         self.nb_idx = np.zeros(0, dtype=np.int32)
         self.nb_img = np.zeros(0, dtype=np.uint8)
         self.nb_start = np.zeros(0)
-        self._lists: list = []      # two (off, idx, img) buffer sets, alternated: the old list survives a rebuild
+        self._lists: list = []  # two (off, idx, img) buffer sets, alternated: the old list survives a rebuild
         self._cur = 0
         self._lists_n = n
         self._scratch: dict = {}
         self._defer_key: tuple | None = None
-        self._list_gen = 0          # counts list changes (rebuilds, loaded states): the deferred set follows it
+        self._list_gen = 0  # counts list changes (rebuilds, loaded states): the deferred set follows it
         self._dlist = np.zeros(0, dtype=np.int64)
         self._check_box()
         self.rebuild(sort=self.sort_every > 0)
@@ -156,6 +179,7 @@ class System:
         need = max(int(self.nb_off[-1]) + int(self.nb_off[-1]) // 8, 8 * n)
         fric = self.mu > 0.0
         import numba
+
         nblk = numba.get_num_threads()
         off, idx, img = self._list_buffers(need)
         sc_idx, sc_img = self._scan_scratch(nblk, idx.shape[0])
@@ -170,8 +194,9 @@ class System:
         img = img[:m]
         start = np.full(m, -1.0) if self.track_contacts else np.zeros(0)
         carry = (self.track_contacts or fric) and self.nb_idx.shape[0] > 0
-        hmap = nbm.history_map(self.nb_off, self.nb_idx, off, idx, perm) if carry else None
-        found = hmap >= 0 if carry else None
+        # without carry: empty, and read only where carry holds
+        hmap = nbm.history_map(self.nb_off, self.nb_idx, off, idx, perm) if carry else np.zeros(0, np.int64)
+        found = hmap >= 0
         if self.track_contacts and carry and self.nb_start.shape[0] == self.nb_idx.shape[0]:
             start[found] = self.nb_start[hmap[found]]
         if fric:
@@ -190,16 +215,38 @@ class System:
 
     def particles(self) -> Particles:
         """The per-particle arrays as one record (views, not copies) for the kernels."""
-        return Particles(self.pos, self.vel, self.force, self.omega, self.torque, self.inv_mass, self.inv_inertia,
-                         self.radius, self.mass, self.free, self.ids, self.ref, self.aff, self.dur_sum, self.dur_cnt)
+        return Particles(
+            self.pos,
+            self.vel,
+            self.force,
+            self.omega,
+            self.torque,
+            self.inv_mass,
+            self.inv_inertia,
+            self.radius,
+            self.mass,
+            self.free,
+            self.ids,
+            self.ref,
+            self.aff,
+            self.dur_sum,
+            self.dur_cnt,
+        )
 
     def law(self) -> Law:
         return Law(float(self.k_n), float(self.c_pref), float(self.kt_ratio * self.k_n), float(self.mu))
 
     def frame(self) -> Frame:
         g = self.geo
-        return Frame(g.box, float(g.yc), float(g.gammadot), float(g.shear_velocity), float(self.dt), float(self.skin),
-                     float(self.rc_max))
+        return Frame(
+            g.box,
+            float(g.yc),
+            float(g.gammadot),
+            float(g.shear_velocity),
+            float(self.dt),
+            float(self.skin),
+            float(self.rc_max),
+        )
 
     def _contacts(self, nblk: int, xi: np.ndarray | None = None) -> Contacts:
         """The list as one record; the particles of pairs across the nblk thread blocks (recomputed when the
@@ -210,39 +257,69 @@ class System:
             self._dlist = cross_block(self.nb_off, self.nb_idx, nblk, defer)
             self._defer_key = key
         fric = self.mu > 0.0
-        return Contacts(self.nb_off, self.nb_idx, self.nb_img, self.nb_start if self.track_contacts else _EMPTY,
-                        (self.nb_xi if xi is None else xi) if fric else _EMPTY3, self._scratch["defer"], self._dlist)
+        return Contacts(
+            self.nb_off,
+            self.nb_idx,
+            self.nb_img,
+            self.nb_start if self.track_contacts else _EMPTY,
+            (self.nb_xi if xi is None else xi) if fric else _EMPTY3,
+            self._scratch["defer"],
+            self._dlist,
+        )
 
     def _work(self, nblk: int) -> Work:
         """Scratch for the step: one force (and torque) buffer per thread block, all-zero between steps."""
         n = self.n
         nr = n if self.mu > 0.0 else 0
-        return Work(self._tmp("buf", (nblk, n, 3)), self._tmp("tbuf", (nblk, nr, 3)), self._tmp("d2blk", (nblk,)),
-                    self._tmp("tab", (4, nbm.N_CODES)))
+        return Work(
+            self._tmp("buf", (nblk, n, 3)),
+            self._tmp("tbuf", (nblk, nr, 3)),
+            self._tmp("d2blk", (nblk,)),
+            self._tmp("tab", (4, nbm.N_CODES)),
+        )
 
     def _kernels(self, track: bool):
         return kernels(self.mu > 0.0, track)
 
     def _initial_forces(self) -> None:
         import numba
+
         nblk = numba.get_num_threads()
         g = self.geo
         fric = self.mu > 0.0
         xi = self.nb_xi.copy() if fric else None  # an evaluation, not a step: history untouched
         forces, _ = self._kernels(False)
-        forces(self.particles(), self._contacts(nblk, xi), self.law(), self._work(nblk), self.frame(),
-               self.shift0 + g.shear_velocity * (self.t - self.t_build), self.t)
+        forces(
+            self.particles(),
+            self._contacts(nblk, xi),
+            self.law(),
+            self._work(nblk),
+            self.frame(),
+            self.shift0 + g.shear_velocity * (self.t - self.t_build),
+            self.t,
+        )
 
     def run(self, nsteps: int) -> None:
         """Advance nsteps velocity-Verlet steps (rebuilding the list whenever the skin test asks)."""
         import numba
+
         left = int(nsteps)
         mid = False
         _, advance = self._kernels(self.track_contacts)
         while left > 0:
             nblk = numba.get_num_threads()
-            done, need, t = advance(left, mid, self.particles(), self._contacts(nblk), self.law(), self._work(nblk),
-                                    self.frame(), self.t, self.t_build, self.shift0)
+            done, need, t = advance(
+                left,
+                mid,
+                self.particles(),
+                self._contacts(nblk),
+                self.law(),
+                self._work(nblk),
+                self.frame(),
+                self.t,
+                self.t_build,
+                self.shift0,
+            )
             self.t = t
             self.steps += done
             self.pair_steps += done * int(self.nb_off[-1])

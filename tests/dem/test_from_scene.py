@@ -1,4 +1,5 @@
 """dem.scenes.from_scene: the DEM dataclass for a pydriver.theory.scene scene, its derived values the scene's."""
+
 from __future__ import annotations
 
 import dataclasses
@@ -11,10 +12,16 @@ import dem.scenes as ds
 from pydriver.theory import scene as sc
 from pydriver.theory.validation import ParameterError
 
-SCENES = [sc.SimpleShearScene(), sc.SimpleShearScene(tc=1e-4, mu=0.3, e=0.8, d=0.002, gammadot=3.0),
-          sc.PlaneShearScene(), sc.PlaneShearScene(phi_mean=0.3, kn=2e4), sc.CoolingScene(),
-          sc.CoolingScene(kn=50.0, phi=0.1), sc.CoolingScene(tc=0.02),
-          sc.CoolingScene(psd="lognormal", psd_d50=0.008, psd_spread=0.2)]
+SCENES = [
+    sc.SimpleShearScene(),
+    sc.SimpleShearScene(tc=1e-4, mu=0.3, e=0.8, d=0.002, gammadot=3.0),
+    sc.PlaneShearScene(),
+    sc.PlaneShearScene(phi_mean=0.3, kn=2e4),
+    sc.CoolingScene(),
+    sc.CoolingScene(kn=50.0, phi=0.1),
+    sc.CoolingScene(tc=0.02),
+    sc.CoolingScene(psd="lognormal", psd_d50=0.008, psd_spread=0.2),
+]
 
 
 @pytest.mark.parametrize("scene", SCENES, ids=lambda s: f"{s.NAME}-{s.identity()[:6]}")
@@ -29,7 +36,7 @@ def test_the_dem_builds_the_scenes_state(scene, dem_build) -> None:
     if isinstance(scene, sc.PlaneShearScene):
         assert (b.gammadot, b.n_free) == (scene.gammadot, scene.n_free)
         box = scene.L * scene.H * scene.W  # phi_mean's count rounds: the fraction of the count
-        assert b.info["phi_box"] == pytest.approx(scene.n_free * np.pi * scene.d ** 3 / 6.0 / box, rel=1e-12)
+        assert b.info["phi_box"] == pytest.approx(scene.n_free * np.pi * scene.d**3 / 6.0 / box, rel=1e-12)
     elif scene.psd == "none":  # with a psd the box holds the sampled volume, the scene's is at d
         assert b.info["L"] == pytest.approx(scene.box_side, rel=1e-12)
     if isinstance(scene, sc.SimpleShearScene):
@@ -77,8 +84,16 @@ def test_the_scenes_defaults_in_numbers() -> None:
     s, c, p = ds.SimpleShear(), ds.Cooling(), ds.PlaneShear()
     assert (s.phi, s.d, s.rho, s.kstar, s.gammadot, s.T0, s.particles) == (0.5, 0.008, 2700.0, 1e5, 1.0, 1.0, 2000)
     assert (c.phi, c.d, c.rho, c.T0, c.tc_tE0, c.particles) == (0.05, 0.008, 2700.0, 1e-4, 0.01, 1000)
-    assert (p.kstar, p.d, p.rho, p.U, p.H, p.particles, p.wall_count, p.T0) == (2e5, 0.008, 2700.0, 0.2, 0.2,
-                                                                                 7500, 695, 1e-4)
+    assert (p.kstar, p.d, p.rho, p.U, p.H, p.particles, p.wall_count, p.T0) == (
+        2e5,
+        0.008,
+        2700.0,
+        0.2,
+        0.2,
+        7500,
+        695,
+        1e-4,
+    )
 
 
 def test_a_physical_value_is_validated_by_the_scene() -> None:
@@ -199,20 +214,41 @@ def test_one_check_of_e_from_the_command_line_to_the_solvers_dictionary(e_checks
 
 
 @pytest.mark.parametrize("name", list(sc.SCENES))
-def test_one_check_of_e_from_the_command_line_to_the_dems_system(e_checks, dem_build, name) -> None:
-    """`pydriver dem NAME --set e=0.8`: dem.cli types it, the scene checks it, the DEM's dataclass and build()
-    take it unchecked, up to the System (whose dashpot_prefactor guards a direct caller of dem.system.System:
-    dem/contact.py, outside this walk's files, is the one further check, counted here by name)."""
+def test_one_check_of_e_from_the_command_line_to_the_dems_system(e_checks, name) -> None:
+    """`pydriver dem NAME --set e=0.8`: dem.cli types it, the scene checks it, the DEM's dataclass, build() and
+    the real dem.system.System it makes (the dashpot by dem.contact.lsd_prefactor, the formula alone) take it
+    unchecked, and so does plane shear's switch to its shear phase: one range check of e on the DEM's walk."""
     from dem.cli import parse
+    from dem.contact import lsd_prefactor
 
     places = e_checks
-    extra = ["particles=1000"] if name == "plane-shear" else ["particles=50"]
+    extra = ["particles=1000"] if name == "plane-shear" else ["particles=50", "phi=0.3"]  # a small real box
     p, _ = parse([name, "--set", "e=0.8", *extra])
-    dem_build(p)
-    assert places == [SCENE_CHECK] and p.e == 0.8
+    built = ds.build(p)
+    built.set_phase(True)  # plane shear: the shear phase's dashpot (nothing for the scenes of one phase)
+    assert places == [SCENE_CHECK] and p.e == 0.8  # exactly one: the scene's construction
+    assert built.system.c_pref == lsd_prefactor(0.8)  # the scene's e reached the System's dashpot
     places.clear()
     ds.from_scene(sc.SCENES[name](e=0.8))
     assert places == [SCENE_CHECK]  # the scene's construction; from_scene takes it as it is
+
+
+def test_a_direct_caller_of_the_dashpot_or_the_system_still_gets_the_one_line_error(e_checks) -> None:
+    """Outside a scene's walk: dem.contact.dashpot_prefactor and dem.system.System (without e_checked) check e
+    once, with the scene's one-line message; lsd_prefactor is the same formula, bit for bit."""
+    from conftest import make_system
+
+    from dem.boundaries import Geometry
+    from dem.contact import dashpot_prefactor, lsd_prefactor
+
+    message = r"^e = 1.5 is out of range: allowed \(0, 1\]$"
+    with pytest.raises(ParameterError, match=message):
+        dashpot_prefactor(1.5)
+    with pytest.raises(ParameterError, match=message):
+        make_system([[1.0, 1.0, 1.0]], [[0.0, 0.0, 0.0]], Geometry(10.0, 10.0, 10.0), e=1.5, dt=1e-3)
+    assert e_checks == ["dem/contact.py:dashpot_prefactor"] * 2  # one check each
+    for e in (1e-6, 0.1, 0.5, 0.7, 0.8, 0.9, 0.95, 0.99, 1.0):
+        assert lsd_prefactor(e) == dashpot_prefactor(e)
 
 
 def test_a_formula_called_directly_still_refuses_a_bad_e() -> None:
@@ -248,10 +284,12 @@ def test_one_check_of_e_from_a_sweep_file_to_the_run_input(e_checks, dem_build, 
     from pydriver.study.sweeps import load_sweep
 
     path = tmp_path / "s.toml"
-    path.write_text(f'scene = "simple-shear"\nmodel = "{model}"\nbackend = "{backend}"\n[parameters]\n'
-                    'e = [0.8, 0.7]\nparticles = 50\n' if backend == "dem" else
-                    f'scene = "simple-shear"\nmodel = "{model}"\nbackend = "{backend}"\n[parameters]\n'
-                    'e = [0.8, 0.7]\n')
+    path.write_text(
+        f'scene = "simple-shear"\nmodel = "{model}"\nbackend = "{backend}"\n[parameters]\n'
+        "e = [0.8, 0.7]\nparticles = 50\n"
+        if backend == "dem"
+        else f'scene = "simple-shear"\nmodel = "{model}"\nbackend = "{backend}"\n[parameters]\ne = [0.8, 0.7]\n'
+    )
     sweep = load_sweep(path)
     assert e_checks == [SCENE_CHECK, SCENE_CHECK]  # one per case
     for case_id, built in sweep.built.items():
