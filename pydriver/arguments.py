@@ -60,3 +60,8 @@ def number(name: str, low: float, high: float, low_open: bool = True, high_open:
         return value
 
     return parse
+
+
+def add_set_option(parser: argparse.ArgumentParser, help: str) -> None:
+    """`--set KEY=VALUE ...` (repeatable, collected into `sets`): the one spelling every command takes."""
+    parser.add_argument("--set", dest="sets", action="extend", nargs="+", default=[], metavar="KEY=VALUE", help=help)

@@ -23,6 +23,7 @@ from pydriver.arguments import (
     EXIT_NO_STEADY_STATE,
     OneLineParser,
     UsageError,
+    add_set_option,
     number,
 )
 
@@ -74,15 +75,7 @@ def _build_parser() -> OneLineParser:
     scene_sub = scene.add_subparsers(dest="action", required=True, parser_class=OneLineParser)
     show = scene_sub.add_parser("show", help="print a scene with its derived quantities and units")
     show.add_argument("name", help="simple-shear, plane-shear or cooling")
-    show.add_argument(
-        "--set",
-        dest="sets",
-        action="extend",
-        nargs="+",
-        default=[],
-        metavar="KEY=VALUE",
-        help="change a field of the scene (pydriver/theory/scene.py)",
-    )
+    add_set_option(show, "change a field of the scene (pydriver/theory/scene.py)")
     show.add_argument("--json", action="store_true")
 
     compare = sub.add_parser("compare", help="one scene on several engines, side by side, with the 2-sigma verdict")
@@ -95,14 +88,9 @@ def _build_parser() -> OneLineParser:
     compare.add_argument(
         "--model-set", default="kt,mkt,ekt", help="the continuum models run on theory and openfoam (default kt,mkt,ekt)"
     )
-    compare.add_argument(
-        "--set",
-        dest="sets",
-        action="extend",
-        nargs="+",
-        default=[],
-        metavar="KEY=VALUE",
-        help="a field of the scene, the continuum model, granularFoam's or the DEM's numerics "
+    add_set_option(
+        compare,
+        "a field of the scene, the continuum model, granularFoam's or the DEM's numerics "
         "(a key two declare takes a prefix: foam.processes, dem.processes)",
     )
     compare.add_argument("--out", default=None, help="keep the runs' files here (default: a temporary folder)")
@@ -134,15 +122,7 @@ def _build_parser() -> OneLineParser:
     size.add_argument("--quick", action="store_true", help="default: small sizes, minutes")
     size.add_argument("--full", action="store_true", help="the paper's sizes, hours")
     reproduce.add_argument("--out", default="results", help="output folder (default: results)")
-    reproduce.add_argument(
-        "--set",
-        dest="sets",
-        action="extend",
-        nargs="+",
-        default=[],
-        metavar="KEY=VALUE",
-        help="change one size of the chosen level, e.g. dem_shear_strain=50 (the report says so)",
-    )
+    add_set_option(reproduce, "change one size of the chosen level, e.g. dem_shear_strain=50 (the report says so)")
     report = sub.add_parser("report", help="the k* map: collect DEM simple-shear runs into the store, render the map")
     report_sub = report.add_subparsers(dest="action", required=True, parser_class=OneLineParser)
     collect = report_sub.add_parser(

@@ -20,7 +20,7 @@ from pathlib import Path
 
 import numpy as np
 
-from pydriver.arguments import EXIT_NO_STEADY_STATE, OneLineParser, UsageError
+from pydriver.arguments import EXIT_NO_STEADY_STATE, OneLineParser, UsageError, add_set_option
 from pydriver.foam import case_writer, dictionaries, scenes
 from pydriver.foam import env as foam_env
 from pydriver.foam import read as foam_read
@@ -39,14 +39,9 @@ def _parser() -> argparse.ArgumentParser:
     ap = OneLineParser(prog="pydriver run", description="Run a scene with the OpenFOAM solver granularFoam")
     ap.add_argument("scene", choices=scenes.SCENES, nargs="?", help="the scene (not with --existing)")
     ap.add_argument("--model", default="kt", choices=scenes.MODELS)
-    ap.add_argument(
-        "--set",
-        dest="sets",
-        action="extend",
-        nargs="+",
-        default=[],
-        metavar="KEY=VALUE",
-        help="a parameter (repeatable); keys per scene: "
+    add_set_option(
+        ap,
+        "a parameter (repeatable); keys per scene: "
         + "; ".join(f"{s}: {', '.join(sorted(scenes.keys(s)))}" for s in scenes.SCENES)
         + "; with --existing: FILE:ENTRY/SUB=VALUE, an entry of the case's dictionaries",
     )
