@@ -87,6 +87,10 @@ class Sizes:
     size_particles: tuple[int, ...] = (250,)             # besides dem_shear_particles, for the size effect
     fit_time_limit: float = 60.0                         # s per BVP solve while fitting the specularity
     stability: str = "quick"                             # the stability matrix: full | quick | smoke
+    kmap_kstars: tuple[float, ...] = ()                  # the k* map's other stiffnesses (kstar's points are
+                                                         # the DEM simple shear's): DEM at N, strain above
+    kmap_e: tuple[float, ...] = ()                       # their e and phi; empty: the map's grid at that k*
+    kmap_phi: tuple[float, ...] = ()                     # (pydriver.report.kstar_map.GRID)
     # fmt: on
 
     def plane_scene(self, **changes: Any) -> PlaneShearScene:
@@ -156,6 +160,7 @@ FULL = Sizes(
     stability="quick",
     stiffness_kstars=(2e4, 5e4, 1e5, 2e5, 5e5, 1e6),
     size_particles=(1000,),
+    kmap_kstars=(2e4, 1e6, 1e7),
 )
 # seconds-scale, for the end-to-end test: every part runs for real, on tiny systems
 TEST = Sizes(
@@ -183,6 +188,9 @@ TEST = Sizes(
     plane_density_time=1.5,
     plane_walls=("square",),
     dem_shear_kstar_alt=2e5,
+    kmap_kstars=(2e4,),
+    kmap_e=(0.9,),
+    kmap_phi=(0.3,),
 )
 SIZES = {"quick": QUICK, "full": FULL, "test": TEST}
 
@@ -504,6 +512,12 @@ def reproduce(out: str | Path = "results", size: str = "quick", overrides: dict[
 
     stability_rows = stability.run_matrix(out / "stability", sizes.stability)
 
+    # 8b. the k* map: the DEM simple shear over stiffness, and its page (docs/report.md, "The k* map") -----
+    kmap_page = None
+    if sizes.kmap_kstars:
+        part("the k* map (DEM simple shear over stiffness)")
+        kmap_page = _kstar_map(out, sizes, sweep)
+
     # 9. figures, errors, report ------------------------------------------------------------------------
     part("figures, error table, validity map, trade-off, report")
     fig4 = plots.simple_shear_overlay(out, shear_foam, shear_dem, sizes.kstar)
@@ -589,10 +603,65 @@ def reproduce(out: str | Path = "results", size: str = "quick", overrides: dict[
     )
     write_text_atomic(out / "report.md", report)
     _say(f"report: {out / 'report.md'} ({time.perf_counter() - wall0:.0f} s)")
+    if kmap_page is not None:
+        _say(f"k* map: {kmap_page}")
     if failed:
         _say(f"{len(failed)} run(s) failed (listed in the report): exit 1")
         return 1
     return 0
+
+
+def _kstar_map(
+    out: Path, sizes: Sizes, sweep: Callable[[str, dict[str, Any], int], list[dict[str, Any]]]
+) -> Path | None:
+    """The DEM simple shear at each of sizes.kmap_kstars (on the map's grid unless kmap_e/kmap_phi say), then
+    every DEM simple-shear case of this reproduction collected into out/dem-simple-shear.csv and the page
+    out/kstar-map.md (with figures/kstar-regime-map.png) rendered from it; kstar's points are the DEM simple
+    shear's own sweep. None (and said) where no run finished."""
+    from pydriver.report import kstar_map
+
+    for k in sizes.kmap_kstars:
+        grid_e, grid_phi = kstar_map.GRID.get(k, ((), ()))
+        es, phis = sizes.kmap_e or grid_e, sizes.kmap_phi or grid_phi
+        if not es or not phis:
+            _say(f"  k* = {k:g}: not on the map's grid and no kmap_e/kmap_phi given: skipped")
+            continue
+        params = {
+            "e": list(es),
+            "phi": list(phis),
+            "kstar": k,
+            "particles": sizes.dem_shear_particles,
+            "strain": sizes.dem_shear_strain,
+            "threads": 1,
+        }
+        sweep(f"simple-shear-dem-kmap-{k:g}", {"scene": "simple-shear", "model": "dem", "parameters": params}, 2)
+    folders = sorted(p for p in (out / "sweeps").glob("simple-shear-dem*") if (p / "cases").is_dir())
+    store, page = out / "dem-simple-shear.csv", out / "kstar-map.md"
+    counts = kstar_map.collect(folders, store, commit=_commit())
+    _say(f"  collected into {store}: {counts}")
+    try:
+        kstar_map.render(store, page, command=f"pydriver report kmap --data {store} --to {page}")
+    except FileNotFoundError:
+        _say("  no DEM simple-shear run finished: no k* map")
+        return None
+    return page
+
+
+def _commit() -> str | None:
+    """The checkout's short commit, for the runs' provenance (None outside a git checkout)."""
+    import subprocess
+
+    try:
+        done = subprocess.run(
+            ["git", "rev-parse", "--short", "HEAD"],
+            cwd=Path(__file__).resolve().parent,
+            capture_output=True,
+            text=True,
+            check=True,
+        )
+    except (OSError, subprocess.CalledProcessError):
+        return None
+    return done.stdout.strip() or None
 
 
 def _plane_dem(

@@ -257,3 +257,37 @@ def test_dem_core_error_scales_with_the_runs_own_shear_rate_and_diameter() -> No
     assert _dem_core_error(paper) == pytest.approx(2**0.5 * 0.01 * (1.0 * 0.008) ** 2, rel=1e-12)
     assert _dem_core_error(other) == pytest.approx(2**0.5 * 0.01 * (4.0 * 0.004) ** 2, rel=1e-12)
     assert _dem_core_error({"params": {}, "outputs": {"T_star_err": float("nan")}}) is None
+
+
+def test_kstar_map_collects_every_dem_simple_shear_case_and_renders_its_page(reproduction: Path) -> None:
+    """The k* map part: its own sweep at TEST.kmap_kstars, then every finished DEM simple-shear case of the
+    reproduction in the store, each row's T* the case's own result, and the page and figure rendered."""
+    cases = [
+        json.loads(p.read_text())
+        for p in (reproduction / "sweeps").glob("simple-shear-dem*/cases/*/result.json")
+        if json.loads(p.read_text()).get("status") == "done"
+    ]
+    rows = _rows(reproduction / "dem-simple-shear.csv")
+    assert len(rows) == len(
+        {
+            (
+                c["params"]["kstar"],
+                c["params"]["e"],
+                c["params"]["phi"],
+                c["params"]["particles"],
+                c["params"]["strain"],
+            )
+            for c in cases
+        }
+    )
+    (k,) = TEST.kmap_kstars
+    (row,) = [r for r in rows if float(r["kstar"]) == k]
+    (kmap_case,) = list((reproduction / "sweeps" / f"simple-shear-dem-kmap-{k:g}" / "cases").glob("*/result.json"))
+    assert float(row["e"]) == TEST.kmap_e[0] and float(row["phi"]) == TEST.kmap_phi[0]
+    # the stiffness scan runs the same point (the same scene and numerics): the store keeps one row of the two
+    same = [c["outputs"]["T_star"] for c in cases if c["params"]["kstar"] == k]
+    assert json.loads(kmap_case.read_text())["outputs"]["T_star"] in same
+    assert any(math.isclose(float(row["T_star"]), t, rel_tol=1e-6) for t in same)
+    page = (reproduction / "kstar-map.md").read_text()
+    assert "# The k* map" in page and "figures/kstar-regime-map.png" in page
+    assert (reproduction / "figures" / "kstar-regime-map.png").read_bytes()[:4] == b"\x89PNG"
