@@ -7,6 +7,7 @@ from unittest import mock
 
 import numpy as np
 import pytest
+from conftest import make_system  # tests/dem/conftest.py: at import, while it is the conftest module named so
 
 import dem.scenes as ds
 from pydriver.theory import scene as sc
@@ -236,8 +237,6 @@ def test_one_check_of_e_from_the_command_line_to_the_dems_system(e_checks, name)
 def test_a_direct_caller_of_the_dashpot_or_the_system_still_gets_the_one_line_error(e_checks) -> None:
     """Outside a scene's walk: dem.contact.dashpot_prefactor and dem.system.System (without e_checked) check e
     once, with the scene's one-line message; lsd_prefactor is the same formula, bit for bit."""
-    from conftest import make_system
-
     from dem.boundaries import Geometry
     from dem.contact import dashpot_prefactor, lsd_prefactor
 
