@@ -217,7 +217,7 @@ def main(argv: list[str] | None = None) -> int:
         from .runner import _set_threads
         from .scenes import build
 
-        _set_threads(params.threads)  # the system's first forces are summed at the run's thread count
+        _set_threads(params.threads, params.particles)  # the system's first forces are summed at the run's thread count
         try:
             with np.errstate(over="raise", invalid="raise", divide="raise"):  # an error, not a warning line
                 built = build(params)  # checks dt against t_DEM/50, the box size; the run takes this system

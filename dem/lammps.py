@@ -455,7 +455,7 @@ def run(
     if lmp is None:
         raise FileNotFoundError("LAMMPS `lmp` not found: install Debian's lammps (python3 -m pydriver setup)")
     wall0 = time.perf_counter()
-    set_threads(p.threads)  # the probes' numba threads, as dem's runner
+    set_threads(p.threads, getattr(p, "particles", 0))  # the probes' numba threads, as dem's runner
     b = build(p) if built is None else built  # built: as dem.runner.run's
     s = b.system
     total_ps = s.n * (b.total_steps + b.elastic_steps)

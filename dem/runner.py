@@ -62,7 +62,7 @@ def run(
         bad dt before anything runs); None: built here.
     """
     wall0 = time.perf_counter()
-    threads = _set_threads(p.threads)
+    threads = _set_threads(p.threads, getattr(p, "particles", 0))  # every scene has particles; Common does not
     b = build(p) if built is None else built
     s = b.system
     outp = Path(out) if out is not None else None

@@ -159,12 +159,27 @@ class Result:
         return d
 
 
-def set_threads(n: int) -> int:
+#: threads = 0 (auto) runs one thread below this many particles and every core from there: on the idle
+#: 2-core machine two threads were 0.84x of one at N = 5000, 1.04x at 1e4, 1.4x at 2e4 (docs/dem.md)
+AUTO_THREADS_FROM = 10_000
+
+
+def auto_threads(n: int, particles: int, most: int) -> int:
+    """The thread count a run uses: n, or for n = 0 (auto) one thread below AUTO_THREADS_FROM particles and
+    `most` (numba's, the cores here) from there."""
+    if int(n) != 0:
+        return int(n)
+    return 1 if particles < AUTO_THREADS_FROM else most
+
+
+def set_threads(n: int, particles: int = 0) -> int:
+    """Set numba's thread count for a run of `particles` (n = 0: auto_threads); returns the count that runs."""
     import warnings
 
     import numba
 
     most = numba.config.NUMBA_NUM_THREADS  # type: ignore[attr-defined]  # numba.config sets its names at run time
+    n = auto_threads(n, particles, most)
     if int(n) > most:  # said, not silent: the run's cost estimate and its metadata use the count that runs
         warnings.warn(
             f"threads={int(n)} is more than numba's {most} (NUMBA_NUM_THREADS, the cores here): running {most} threads",

@@ -89,7 +89,7 @@ class Common:
     dt: float = _f(0.0, 0.0, INF, "time step (0: t_DEM/50; at most t_DEM/50)")
     skin: float = _f(0.1, 0.0, 2.0, "Verlet skin in diameters", lo_open=True)
     seed: int = _f(1, 0, 2**63 - 1, "random seed", integer=True)
-    threads: int = _f(1, 1, 1024, "numba threads", integer=True)
+    threads: int = _f(0, 0, 1024, "numba threads (0: auto, one below 10000 particles, else every core)", integer=True)
     frames: int = _f(0, 0, INF, "write a VTU frame every this many steps (0: none)", integer=True)
     samples: int = _f(400, 8, 10**7, "number of probe samples over the run", integer=True)
     avg_from: float = _f(0.5, 0.0, 0.95, "fraction of the run after which averages start")

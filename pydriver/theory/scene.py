@@ -989,7 +989,15 @@ class DemNumerics(_Validated):
     )
     skin: float = param(0.1, "d", "Verlet skin in diameters", group="numerics", high=2.0, high_open=False)
     threads: int = param(
-        1, "-", "numba threads", group="numerics", kind=int, low=1, low_open=False, high=1024, high_open=False
+        0,
+        "-",
+        "numba threads (0: auto, one below 10000 particles, else every core; docs/dem.md)",
+        group="numerics",
+        kind=int,
+        low=0,
+        low_open=False,
+        high=1024,
+        high_open=False,
     )
     processes: int = param(
         1,

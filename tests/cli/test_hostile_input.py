@@ -316,7 +316,7 @@ def test_dem_rerun_into_its_out_continues_from_the_checkpoint(tmp_path: Path) ->
 
     sets = ["particles=64", "phi=0.3", "kstar=1e3", "strain=2", "samples=20", "threads=1"]
     out = tmp_path / "run"
-    run(SimpleShear(particles=64, phi=0.3, kstar=1e3, strain=2.0, samples=20), out=out, stop_after_chunks=7)
+    run(SimpleShear(particles=64, phi=0.3, kstar=1e3, strain=2.0, samples=20, threads=1), out=out, stop_after_chunks=7)
     again = pydriver("dem", "simple-shear", "--set", *sets, "--out", str(out), "--json")
     assert again.returncode == 0, again.stderr
     assert json.loads(again.stdout.strip().splitlines()[-1])["resumed_from_chunk"] == 7

@@ -186,7 +186,7 @@ def test_e_is_validated_once_from_the_dataclass_to_the_built_system(monkeypatch,
         raise Built
 
     monkeypatch.setattr(dem.runner, "build", build)
-    monkeypatch.setattr(dem.runner, "_set_threads", lambda n: 1)
+    monkeypatch.setattr(dem.runner, "_set_threads", lambda n, particles=0: 1)
     with pytest.raises(Built):
         dem.run(ds.SimpleShear(e=0.95, particles=64, phi=0.3, strain=0.2, samples=10))
     assert e_checks() == [0.95] and len(scenes) == 1 and len(built) == 1 and systems[0].e == 0.95
