@@ -192,7 +192,7 @@ def _units(case: Path) -> str:
 
 def run_row(case: Path, commit: str | None = None) -> dict[str, Any] | None:
     """The store's row of one finished DEM simple-shear case folder (None: not one). The date is the UTC day
-    its result.json was written; the commit is the one given (the case folder does not record it)."""
+    its result.json was written; the commit is the one given, else the one the case recorded (sweeps record it)."""
     record = json.loads((case / "result.json").read_text())
     if record.get("status") != "done" or record.get("scene") != "simple-shear" or record.get("model") != "dem":
         return None
@@ -218,7 +218,7 @@ def run_row(case: Path, commit: str | None = None) -> dict[str, Any] | None:
         "identity": record.get("identity") or None,
         "case_id": record.get("case_id"),
         "units": _units(case),
-        "commit": commit or "unknown",
+        "commit": commit or record.get("commit") or "unknown",
         "date": when.date().isoformat(),
         "source": case.parent.parent.name + "/" + case.name,
     }

@@ -637,7 +637,7 @@ def _kstar_map(
         sweep(f"simple-shear-dem-kmap-{k:g}", {"scene": "simple-shear", "model": "dem", "parameters": params}, 2)
     folders = sorted(p for p in (out / "sweeps").glob("simple-shear-dem*") if (p / "cases").is_dir())
     store, page = out / "dem-simple-shear.csv", out / "kstar-map.md"
-    counts = kstar_map.collect(folders, store, commit=_commit())
+    counts = kstar_map.collect(folders, store)  # each case's result.json records its commit
     _say(f"  collected into {store}: {counts}")
     try:
         kstar_map.render(store, page, command=f"pydriver report kmap --data {store} --to {page}")
@@ -645,23 +645,6 @@ def _kstar_map(
         _say("  no DEM simple-shear run finished: no k* map")
         return None
     return page
-
-
-def _commit() -> str | None:
-    """The checkout's short commit, for the runs' provenance (None outside a git checkout)."""
-    import subprocess
-
-    try:
-        done = subprocess.run(
-            ["git", "rev-parse", "--short", "HEAD"],
-            cwd=Path(__file__).resolve().parent,
-            capture_output=True,
-            text=True,
-            check=True,
-        )
-    except (OSError, subprocess.CalledProcessError):
-        return None
-    return done.stdout.strip() or None
 
 
 def _plane_dem(

@@ -19,6 +19,7 @@ from __future__ import annotations
 import csv
 import errno
 import fcntl
+import functools
 import hashlib
 import inspect
 import io
@@ -29,6 +30,7 @@ import os
 import re
 import shutil
 import signal
+import subprocess
 import sys
 import time
 import tomllib
@@ -393,6 +395,24 @@ def _storage_faults(where: Path) -> Iterator[None]:
         raise fault from exc
 
 
+@functools.cache
+def checkout_commit() -> str | None:
+    """The code's commit, `git describe --always --dirty` of the checkout pydriver runs from (None outside a
+    git checkout): recorded in each case's result.json, so that a stored run says what code made it."""
+    try:
+        done = subprocess.run(
+            ["git", "describe", "--always", "--dirty", "--abbrev=7"],
+            cwd=Path(__file__).resolve().parent,
+            capture_output=True,
+            text=True,
+            check=True,
+            timeout=30,
+        )
+    except (OSError, subprocess.SubprocessError):
+        return None
+    return done.stdout.strip() or None
+
+
 def _numba_threads_started() -> bool:
     """Whether numba has started its thread pool in this process (a parallel kernel ran, or the thread
     count was read or set). With the GNU OpenMP layer such a process forks children that abort in their
@@ -477,6 +497,7 @@ def run_case(case: Case, case_dir: Path) -> dict[str, Any]:
         "params": case.params,
         "case_id": case.case_id,
         "identity": None,
+        "commit": checkout_commit(),
     }
     caught: list[warnings.WarningMessage] = []
     try:

@@ -300,3 +300,25 @@ def test_a_dem_sweep_after_a_dem_case_in_this_process_keeps_its_workers() -> Non
     )
     assert run.returncode == 0, run.stderr[-2000:]
     assert run.stdout.split()[-5:] == ["1", "2", "0", "2", "0"], run.stdout
+
+
+def test_each_case_records_the_commit_of_the_code_that_ran_it(tmp_path: Path) -> None:
+    """result.json says what code made the run (`git describe --always --dirty` of this checkout), and the
+    k* map's store takes it from there when `collect` is given no --commit."""
+    from pydriver.report.kstar_map import run_row
+
+    (tmp_path / "s.toml").write_text(SWEEP)
+    run_sweep(load_sweep(tmp_path / "s.toml"), tmp_path / "out", progress=False)
+    records = [json.loads(p.read_text()) for p in (tmp_path / "out" / "cases").glob("*/result.json")]
+    head = subprocess.run(
+        ["git", "rev-parse", "--short=7", "HEAD"], cwd=Path(__file__).parent, capture_output=True, text=True
+    ).stdout.strip()
+    assert records and all(r["commit"].startswith(head) for r in records), (head, records[0]["commit"])
+    case = tmp_path / "dem-case"
+    case.mkdir()
+    fake = {"status": "done", "scene": "simple-shear", "model": "dem", "commit": "abc1234-dirty", "case_id": "x",
+            "params": {"kstar": 1e5, "e": 0.9, "phi": 0.5, "particles": 64, "strain": 2.0},
+            "outputs": {"T_star": 1.0, "T_star_err": 0.01, "steady": True}}  # fmt: skip
+    (case / "result.json").write_text(json.dumps(fake))
+    assert run_row(case)["commit"] == "abc1234-dirty"
+    assert run_row(case, commit="given")["commit"] == "given"
