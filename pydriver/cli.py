@@ -131,7 +131,11 @@ def _build_parser() -> OneLineParser:
     )
     collect.add_argument("folders", nargs="+", metavar="SWEEP_DIR")
     collect.add_argument("--to", default="docs/data/dem-simple-shear.csv", help="the store (CSV)")
-    collect.add_argument("--commit", default=None, help="the commit the runs ran at, for cases that do not record it (sweeps record it since 78c2780)")
+    collect.add_argument(
+        "--commit",
+        default=None,
+        help="the commit the runs ran at, for cases that do not record it (sweeps record it since 78c2780)",
+    )
     kmap = report_sub.add_parser("kmap", help="render the k* map page and its regime figure from the store")
     kmap.add_argument("--data", default="docs/data/dem-simple-shear.csv", help="the store (CSV)")
     kmap.add_argument("--to", default="docs/kstar-map.md", help="the page (Markdown)")
