@@ -434,6 +434,14 @@ def _steps(p, dt: float, t_total: float, length: str, given: bool = True) -> int
     return max(1, int(round(n)))
 
 
+def _system(p: Common, geo, pos, vel, radius, mass, free, kn: float, e: float, dt: float) -> System:
+    """The System of a scene's particles: its skin, sort, friction, contact tracking; e validated by the scene."""
+    return System(
+        geo, pos, vel, radius, mass, free, kn, e, dt, p.skin * p.d,
+        track_contacts=True, sort_every=p.sort_every, mu=p.mu, kt_ratio=p.kt_ratio, e_checked=True,
+    )  # fmt: skip
+
+
 def _build_shear(p: SimpleShear, rng: np.random.Generator) -> Built:
     n = int(p.particles)
     dia = _diameters(n, p.d, p.polydispersity, rng, p)
@@ -449,23 +457,7 @@ def _build_shear(p: SimpleShear, rng: np.random.Generator) -> Built:
     pos = place(n, 0.5 * dia, [0, 0, 0], [L, L, L], (True, True, True), rng)
     vel = maxwellian(m, p.T0 * (p.gammadot * p.d) ** 2, rng)
     vel[:, 0] += p.gammadot * (pos[:, 1] - geo.yc)  # on the linear profile
-    sysm = System(
-        geo,
-        pos,
-        vel,
-        0.5 * dia,
-        m,
-        np.ones(n, np.int8),
-        kn,
-        p.e,
-        dt,
-        p.skin * p.d,
-        track_contacts=True,
-        sort_every=p.sort_every,
-        mu=p.mu,
-        kt_ratio=p.kt_ratio,
-        e_checked=True,
-    )
+    sysm = _system(p, geo, pos, vel, 0.5 * dia, m, np.ones(n, np.int8), kn, p.e, dt)
     t_total = p.time if p.time > 0 else p.strain / p.gammadot
     return Built(
         sysm,
@@ -513,23 +505,7 @@ def _build_plane(p: PlaneShear, rng: np.random.Generator) -> Built:
     free = np.concatenate([np.zeros(nw, np.int8), np.ones(nfree, np.int8)])
     # cells span the wall particles' full extent; the affine reference is switched on with the shear
     geo = Geometry(p.L, p.H, p.W, periodic_y=False, lees_edwards=False, gammadot=0.0, ylo=-d, ylen=p.H + 2 * d)
-    sysm = System(
-        geo,
-        pos,
-        vel,
-        radius,
-        mass,
-        free,
-        kn,
-        1.0,
-        dt,
-        p.skin * d,
-        track_contacts=True,
-        sort_every=p.sort_every,
-        mu=p.mu,
-        kt_ratio=p.kt_ratio,
-        e_checked=True,
-    )
+    sysm = _system(p, geo, pos, vel, radius, mass, free, kn, 1.0, dt)  # e = 1 in the elastic phase
     el_steps = _steps(p, dt, p.elastic_time, "elastic_time", given=False)
     phi_box = float(np.sum(math.pi * dia**3 / 6.0)) / (p.L * p.H * p.W)
     return Built(
@@ -577,23 +553,7 @@ def _build_cooling(p: Cooling, rng: np.random.Generator) -> Built:
     geo = Geometry(L, L, L, periodic_y=True, lees_edwards=False, gammadot=0.0)
     pos = place(n, 0.5 * dia, [0, 0, 0], [L, L, L], (True, True, True), rng)
     vel = maxwellian(m, p.T0, rng)
-    sysm = System(
-        geo,
-        pos,
-        vel,
-        0.5 * dia,
-        m,
-        np.ones(n, np.int8),
-        kn,
-        p.e,
-        dt,
-        p.skin * p.d,
-        track_contacts=True,
-        sort_every=p.sort_every,
-        mu=p.mu,
-        kt_ratio=p.kt_ratio,
-        e_checked=True,
-    )
+    sysm = _system(p, geo, pos, vel, 0.5 * dia, m, np.ones(n, np.int8), kn, p.e, dt)
     t_total = p.time if p.time > 0 else p.time_tE * tE0
     return Built(
         sysm,
