@@ -157,11 +157,20 @@ def _numbers(obj, prefix: str = "") -> dict[str, object]:
     return out
 
 
+def _series_before_slip(text: str) -> str:
+    """The time series as recorded before plane shear's last column `slip` (2026-12-24) was added: the
+    digests stay those of the trajectory."""
+    lines = text.splitlines(keepends=True)
+    if not lines or not lines[0].rstrip("\n").endswith(",slip"):
+        return text
+    return "".join(line[: line.rindex(",")] + "\n" for line in lines)
+
+
 def _dem_digest(out: Path) -> str:
     """sha256 of the run's time series and final state (positions, velocities): bit-identity of the run."""
     import numpy as np
 
-    h = hashlib.sha256((out / "timeseries.csv").read_bytes())
+    h = hashlib.sha256(_series_before_slip((out / "timeseries.csv").read_text()).encode())
     ck = out / "checkpoint.npz"
     if ck.exists():
         with np.load(ck) as c:

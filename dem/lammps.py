@@ -446,7 +446,16 @@ def run(
     them), with the deck, data file and LAMMPS log under out/lammps/. FileNotFoundError without `lmp`.
     """
     from .output import FrameWriter
-    from .sampling import Progress, averaging_start, check_budget, sample_loop, set_threads, summarise, write_outputs
+    from .sampling import (
+        SERIES,
+        Progress,
+        averaging_start,
+        check_budget,
+        sample_loop,
+        set_threads,
+        summarise,
+        write_outputs,
+    )
 
     if isinstance(processes, bool) or not isinstance(processes, int) or not 1 <= processes <= MAX_PROCESSES:
         raise ValueError(f"processes={processes!r} is out of range: allowed integer 1 <= processes <= {MAX_PROCESSES}")
@@ -483,7 +492,7 @@ def run(
         )
         for st in plan.sample_steps(k)
     ]
-    state: dict[str, list] = {k: [] for k in ("t", "T", "p", "tau", "Eel", "Ekin", "contacts", "Tcore")}
+    state: dict[str, list] = {k: [] for k in SERIES}
     prof_acc: dict[str, np.ndarray] = {}
     n_el = plan.info["n_el_chunks"]
     avg_chunk0 = averaging_start(p, n_el, plan.info["n_chunks"])

@@ -18,6 +18,7 @@ import numpy as np
 from .output import CheckpointError, FrameWriter, dumps, load_checkpoint, save_checkpoint
 from .sampling import (
     ASSUMED_RATE,
+    SERIES,
     Progress,
     Result,
     averaging_start,
@@ -79,7 +80,7 @@ def run(
             file=_sys.stderr,
         )
     avg_chunk0 = averaging_start(p, n_el_chunks, len(plan) - n_el_chunks)
-    state: dict[str, list] = {"t": [], "T": [], "p": [], "tau": [], "Eel": [], "Ekin": [], "contacts": [], "Tcore": []}
+    state: dict[str, list] = {k: [] for k in SERIES}
     prof_acc: dict[str, np.ndarray] = {}
     n_prof = 0
     start = 0
@@ -94,8 +95,8 @@ def run(
         except (KeyError, ValueError, TypeError) as exc:
             raise CheckpointError(f"checkpoint {restart} lacks the system state ({type(exc).__name__}: {exc})") from exc
         t_avg0 = float(meta["t_avg0"]) if meta.get("t_avg0") is not None else float("nan")
-        for k in state:
-            state[k] = list(arrays["ser_" + k])
+        for k in state:  # a checkpoint written before a series was recorded continues it with NaN
+            state[k] = list(arrays["ser_" + k]) if "ser_" + k in arrays else [float("nan")] * len(arrays["ser_t"])
         n_prof = int(meta["n_prof"])
         prof_acc = {k[5:]: v for k, v in arrays.items() if k.startswith("prof_")}
         frame_entries = meta.get("frames") or []
@@ -259,7 +260,9 @@ def _check_restart(path: Path, arrays: dict, meta: dict, p: Common, n_plan: int,
     chunk = meta.get("chunk")
     if not isinstance(chunk, int) or not 0 <= chunk <= n_plan:
         raise CheckpointError(f"checkpoint {path} has chunk {chunk!r}: allowed 0 <= chunk <= {n_plan}")
-    for k in state:  # one sample per chunk done, in every series
+    for k in state:  # one sample per chunk done, in every series (slip: absent from the older checkpoints)
+        if k == "slip" and "ser_slip" not in arrays:
+            continue
         if ("ser_" + k) not in arrays or len(arrays["ser_" + k]) != chunk:
             raise CheckpointError(f"checkpoint {path} has an incomplete series {k!r}")
     if not isinstance(meta.get("n_prof"), int):

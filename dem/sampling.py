@@ -152,6 +152,8 @@ class Result:
                     "t_dem_measured_wall",
                     "tc_ratio_wall",
                     "steady_since",
+                    "slip",
+                    "slip_err",
                     "t_avg0",
                 )
             }
@@ -245,6 +247,18 @@ def check_budget(p: Common, particles: int, steps: int, threads: int = 1) -> Non
     )
 
 
+SERIES = ("t", "T", "p", "tau", "Eel", "Ekin", "contacts", "Tcore", "slip")  # what each probe sample records
+
+
+def wall_slip(y: np.ndarray, ux: np.ndarray, U: float, H: float) -> float:
+    """Mean |u_wall - u| over both walls (at y = 0 and H, moving at -U/2 and +U/2), u extrapolated linearly
+    to each wall from its two nearest slices; linear, so the mean of the samples' slips is the slip of the
+    window-averaged profile (pydriver's dem_wall_slip)."""
+    bottom = ux[0] - (ux[1] - ux[0]) / (y[1] - y[0]) * y[0]
+    top = ux[-1] + (ux[-1] - ux[-2]) / (y[-1] - y[-2]) * (H - y[-1])
+    return float(0.5 * (abs(bottom + 0.5 * U) + abs(0.5 * U - top)))
+
+
 def record_sample(s, p, yc_plane: float, t: float, state: dict, prof_acc: dict, averaging: bool) -> int:
     """Probe one state of either engine into the series of `state` (T, the core T, p, tau, energies,
     contacts at time t); plane shear inside the averaging window also adds its slice profiles to
@@ -259,6 +273,7 @@ def record_sample(s, p, yc_plane: float, t: float, state: dict, prof_acc: dict, 
         core = slice(max(0, mid - 2), min(p.slices, mid + 2))
         state["T"].append(float(np.nanmean(prof["T"])))
         state["Tcore"].append(float(np.nanmean(prof["T"][core])))
+        state["slip"].append(wall_slip(prof["y"], prof["ux"], p.U, p.H))
         state["p"].append(0.5 * (fu[1] - fl[1]) / A)
         state["tau"].append(0.5 * (-fu[0] + fl[0]) / A)
         state["Ekin"].append(1.5 * float(np.nansum(prof["mass"] * prof["T"])))
@@ -271,6 +286,7 @@ def record_sample(s, p, yc_plane: float, t: float, state: dict, prof_acc: dict, 
         snap = snapshot(s)
         state["T"].append(snap.T)
         state["Tcore"].append(snap.T)
+        state["slip"].append(float("nan"))
         state["p"].append(snap.p)
         state["tau"].append(snap.tau)
         state["Ekin"].append(snap.E_kin)
@@ -319,6 +335,8 @@ def summarise(p, b: Built, s, state, prof_acc, n_prof, avg_chunk0, t_avg0, rate,
         Ts, Terr = block_average(Tw)
         ps, pe = block_average(np.asarray(state["p"])[win] / ssc)
         ts, te = block_average(np.asarray(state["tau"])[win] / ssc)
+        if isinstance(p, PlaneShear):  # the wall slip with its block error, for the specularity fit
+            info["slip"], info["slip_err"] = block_average(np.asarray(state["slip"])[win])
         st = steady_state_test(Tw)
         steady = bool(st["steady"])
         info["steady_detail"] = st
@@ -403,6 +421,8 @@ def write_outputs(outp: Path, p, b: Built, res: Result, state, threads: int) -> 
     with np.errstate(invalid="ignore", divide="ignore"):
         cols["elastic_fraction"] = Eel / (Eel + Ekin)
     cols["contacts"] = ser["contacts"]
+    if isinstance(p, PlaneShear):
+        cols["slip"] = ser["slip"]  # m/s; the last column, after those of the runs recorded before it
     write_csv(outp / "timeseries.csv", cols)
     if res.profiles:
         pr = res.profiles

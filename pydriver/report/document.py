@@ -125,30 +125,30 @@ def _plane_reading(findings: dict[str, Any], plane_dem: dict, fmt: Callable) -> 
     )
 
 
-def _density_reading(density: dict[tuple[float, str], dict[str, Any]], fmt: Callable) -> str:
+def _density_reading(density: dict[tuple[float, float, str], dict[str, Any]], fmt: Callable) -> str:
     if not density:
         return (
             "Other mean solid fractions and walls: not run at these sizes (the full reproduction runs phi_mean "
-            "0.19 and 0.35, and the square wall)."
+            "0.19 and 0.35, and the square wall at every e)."
         )
     lines = [
-        "Plane shear at other mean solid fractions and on other wall lattices (e = 0.9; Psi fitted to each "
-        "DEM slip, so per wall):",
+        "Plane shear at other mean solid fractions (e = 0.9) and on other wall lattices (every e); Psi fitted "
+        "to each DEM slip, so per box:",
         "",
-        "| phi_mean | wall | source | phi_core | T_core (m^2/s^2) |",
-        "|---|---|---|---|---|",
+        "| e | phi_mean | wall | source | phi_core | T_core (m^2/s^2) |",
+        "|---|---|---|---|---|---|",
     ]
     claims = []
-    for (phi_mean, wall), d in sorted(density.items()):
+    for (e, phi_mean, wall), d in sorted(density.items()):
         for model in ("dem", "kt", "mkt", "ekt"):
             c = d["cores"].get(model)
             if c is not None:
-                lines.append(f"| {phi_mean:g} | {wall} | {model.upper()} | {fmt(c.phi)} | {fmt(c.T)} |")
+                lines.append(f"| {e:g} | {phi_mean:g} | {wall} | {model.upper()} | {fmt(c.phi)} | {fmt(c.T)} |")
         models = {m: c for m, c in d["cores"].items() if m != "dem"}
         steady = "steady" if d["steady"] else "NOT steady by its test"
         claims.append(
-            f"- phi_mean = {phi_mean:g}, {wall} wall (DEM {steady}; Psi = {fmt(d['psi']['psi'])}, "
-            f"{d['psi']['note']}): " + readings.core_temperature_reading(0.9, d["cores"].get("dem"), models)
+            f"- e = {e:g}, phi_mean = {phi_mean:g}, {wall} wall (DEM {steady}; Psi = {fmt(d['psi']['psi'])}, "
+            f"{d['psi']['note']}): " + readings.core_temperature_reading(e, d["cores"].get("dem"), models)
         )
     return "\n".join(lines) + "\n\n" + "\n".join(claims)
 

@@ -69,7 +69,7 @@ class Sizes:
     plane_density_phi: tuple[float, ...] = ()            # more phi_mean at e = 0.9 (the paper's 0.19, 0.35)
     plane_density_time: float = 0.0                      # their s of shear (0: plane_time); looser boxes
                                                          # relax for longer (docs/dem.md)
-    plane_walls: tuple[str, ...] = ()                    # more wall lattices at e = 0.9, plane_phi_mean (the
+    plane_walls: tuple[str, ...] = ()                    # more wall lattices at every e, plane_phi_mean (the
                                                          # paper gives none; docs/dem.md "Plane shear walls")
     dem_shear_kstar_alt: float | None = None             # DEM simple shear again at e = 0.9, this k*
     plane_L: float = 0.1                                 # box length and width (the profiles are 1D in y)
@@ -429,9 +429,11 @@ def reproduce(out: str | Path = "results", size: str = "quick", overrides: dict[
     # two side by side on one thread each (at 7500 particles two one-thread runs do 1.3x the work of one
     # two-thread run, docs/dem.md; at ~1000 particles the second thread buys nothing)
     part("plane shear, DEM")
-    extra = [(phi_mean, "staggered") for phi_mean in sizes.plane_density_phi]
-    extra += [(sizes.plane_phi_mean, wall) for wall in sizes.plane_walls if wall != "staggered"]
-    boxes = [(e, sizes.plane_phi_mean, "staggered") for e in sizes.plane_e] + [(0.9, pm, w) for pm, w in extra]
+    # the looser boxes at e = 0.9 (the paper's), every other wall lattice at every e
+    extra = [(0.9, phi_mean, "staggered") for phi_mean in sizes.plane_density_phi]
+    walls = [wall for wall in sizes.plane_walls if wall != "staggered"]
+    extra += [(e, sizes.plane_phi_mean, wall) for wall in walls for e in sizes.plane_e]
+    boxes = [(e, sizes.plane_phi_mean, "staggered") for e in sizes.plane_e] + extra
     plane_records = _plane_dem(sweep, sizes, boxes)
     plane_dem: dict[float, dict[str, Any]] = {
         e: plane_records[(e, sizes.plane_phi_mean, "staggered")] for e in sizes.plane_e
@@ -461,22 +463,22 @@ def reproduce(out: str | Path = "results", size: str = "quick", overrides: dict[
             workers=2,
         )
 
-    # 6b. plane shear at other mean solid fractions and on other walls (e = 0.9): Psi fitted to the DEM,
+    # 6b. plane shear at other mean solid fractions and on other walls: Psi fitted to the DEM,
     # KT/MKT/EKT; the default wall keeps its case names, another wall is named in its own
-    density: dict[tuple[float, str], dict[str, Any]] = {}
+    density: dict[tuple[float, float, str], dict[str, Any]] = {}
     if extra:
         part("plane shear, other phi_mean and walls (OpenFOAM)")
-    for phi_mean, wall in extra:
+    for e, phi_mean, wall in extra:
         suffix = f"-phi{phi_mean:g}" + ("" if wall == "staggered" else f"-{wall}")
-        dem_rec = plane_records[(0.9, phi_mean, wall)]
-        fit = _fit_specularity(0.9, dem_rec, sizes, phi_mean)
+        dem_rec = plane_records[(e, phi_mean, wall)]
+        fit = _fit_specularity(e, dem_rec, sizes, phi_mean)
         foam = sweep(
-            f"plane-shear-openfoam-e0.9{suffix}",
+            f"plane-shear-openfoam-e{e:g}{suffix}",
             {
                 "scene": "plane-shear",
                 "model": ["kt", "mkt", "ekt"],
                 "parameters": {
-                    "e": 0.9,
+                    "e": e,
                     "phi_mean": phi_mean,
                     "specularity": fit["psi"],
                     "kstar": sizes.plane_kstar,
@@ -485,7 +487,7 @@ def reproduce(out: str | Path = "results", size: str = "quick", overrides: dict[
             },
             workers=2,
         )
-        density[(phi_mean, wall)] = {"dem": dem_rec, "psi": fit, "foam": foam}
+        density[(e, phi_mean, wall)] = {"dem": dem_rec, "psi": fit, "foam": foam}
 
     # 7. mesh refinement -----------------------------------------------------------------------------
     part("mesh refinement (OpenFOAM plane shear, MKT)")
@@ -1060,13 +1062,13 @@ def _stiffness_scan(
 
 
 def _density_cores(
-    density: dict[tuple[float, str], dict[str, Any]], mesh_rel: float | None = None
-) -> dict[tuple[float, str], dict[str, Any]]:
-    """For each extra (phi_mean, wall lattice): the cores of the DEM and of each model (with the mesh error
+    density: dict[tuple[float, float, str], dict[str, Any]], mesh_rel: float | None = None
+) -> dict[tuple[float, float, str], dict[str, Any]]:
+    """For each extra box (e, phi_mean, wall lattice): the cores of the DEM and of each model (with the mesh error
     mesh_rel, as _cores), the fitted specularity and the DEM's wall slip."""
     from pydriver.report.readings import Core
 
-    found: dict[tuple[float, str], dict[str, Any]] = {}
+    found: dict[tuple[float, float, str], dict[str, Any]] = {}
     for key, parts in density.items():
         cores: dict[str, Any] = {}
         if parts["dem"]["status"] == "done":
