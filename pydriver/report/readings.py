@@ -36,6 +36,18 @@ DILUTE_PHI = 0.1              # below this the dilute (no Enskog factor) uniform
 # fmt: on
 
 Ranking = Literal["a", "b", "indistinguishable", "undecided"]
+Support = Literal["confirmed", "refuted", "partly", "undecided"]
+
+
+@dataclass(frozen=True)
+class Claim:
+    """One row of the results page's claim table: the paper's claim, the verdict computed from the stored
+    runs, the numbers that decide it, and the verdict's direction (for the summary paragraph)."""
+
+    claim: str  # the paper's claim, as the table states it
+    verdict: str  # the verdict words, computed
+    evidence: str  # the sentence with the numbers that decide it
+    support: Support  # which way the verdict goes
 
 
 def _pct(x: float) -> str:
