@@ -337,6 +337,18 @@ def map_points(rows: Sequence[dict[str, Any]], theory: Any = theory_at) -> list[
     return [map_point(r, theory) for _, r in sorted(best.items())]
 
 
+def on_grid(p: MapPoint, grid: dict = GRID) -> bool:
+    """Whether a point (already at the grid's size, map_points) is one of the grid's (k*, e, phi)."""
+    es, phis = grid.get(p.kstar, ((), ()))
+    return p.e in es and p.phi in phis
+
+
+def grid_split(points: Sequence[MapPoint], grid: dict = GRID) -> tuple[list[MapPoint], list[MapPoint]]:
+    """(on the grid, off it): the map's threshold, figure and counts judge only the first; the store also
+    holds runs at other (k*, e, phi), e.g. the 2026-12-18 k* = 1e5 table's e = 0.8 and phi 0.1-0.3."""
+    return [p for p in points if on_grid(p, grid)], [p for p in points if not on_grid(p, grid)]
+
+
 def missing(points: Sequence[MapPoint], grid: dict = GRID) -> dict[float, list[tuple[float, float]]]:
     """The grid's (e, phi) with no stored run, per k*."""
     have = {(p.kstar, p.e, p.phi) for p in points}
@@ -474,6 +486,11 @@ def _f(x: float | None, spec: str) -> str:
     return "-" if x is None or not math.isfinite(x) else format(x, spec)
 
 
+def _steady_word(p: MapPoint) -> str:
+    """yes / no, or "-" where the stored row has no steady test (runs put in from a printed table)."""
+    return "yes" if p.steady else "-" if p.row and p.row.get("steady") is None else "no"
+
+
 def point_table(points: Sequence[MapPoint]) -> str:
     lines = [
         "| e | phi | DEM T* | +- (judged) | steady | KT | MKT | EKT | verdict | MKT within 2 sigma | t'/t_DEM |",
@@ -482,7 +499,7 @@ def point_table(points: Sequence[MapPoint]) -> str:
     for p in sorted(points, key=lambda p: (p.e, p.phi)):
         w = p.mkt_within
         lines.append(
-            f"| {p.e:g} | {p.phi:g} | {p.T:.4g} | {_f(p.sigma, '.2g')} | {'yes' if p.steady else 'no'} | "
+            f"| {p.e:g} | {p.phi:g} | {p.T:.4g} | {_f(p.sigma, '.2g')} | {_steady_word(p)} | "
             f"{_rel(p.kt, p.T)} | {_rel(p.mkt, p.T)} | {_rel(p.ekt, p.T)} | {p.verdict} | "
             f"{'-' if w is None else 'yes' if w else 'no'} | {_f(p.tc_ratio, '.3f')} |"
         )
@@ -533,13 +550,14 @@ def boundary_segments(
 def regime_figure(points: Sequence[MapPoint], png: str | os.PathLike, grid: dict = GRID) -> None:
     """The regime map: k* (log) against phi, one panel per e; each point coloured by its verdict and marked
     with its t'/t_DEM; grid points not yet run as grey crosses; dashed, the boundary where MKT stops being
-    closer than KT (boundary_segments)."""
+    closer than KT (boundary_segments). Points off the grid are left out (grid_split)."""
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    es = sorted({p.e for p in points} | {e for es_, _ in grid.values() for e in es_})
+    points = [p for p in points if on_grid(p, grid)]
+    es = sorted({e for es_, _ in grid.values() for e in es_})
     fig, axes = plt.subplots(1, len(es), figsize=(3.0 * len(es), 4.0), sharey=True, squeeze=False)
     gone = missing(points, grid)
     for ax, e in zip(axes[0], es):
@@ -610,36 +628,27 @@ def render_page(
     theory: Any = theory_at,
     grid: dict = GRID,
 ) -> tuple[str, list[MapPoint]]:
-    """The page's Markdown and the points it judged."""
-    points = map_points(rows, theory)
+    """The page's Markdown and the points it judged (the grid's; off-grid runs are tabled apart)."""
+    points, off = grid_split(map_points(rows, theory), grid)
     gone = missing(points, grid)
     n_grid = sum(len(es) * len(ph) for es, ph in grid.values())
     n_missing = sum(len(v) for v in gone.values())
     dates = sorted({r["date"] for r in rows if r.get("date")})
-    es = sorted({p.e for p in points} | {e for es_, _ in grid.values() for e in es_})
-    thresholds = {}
-    for e in es:
-        within_at: dict[float, dict[float, bool | None]] = {}
-        detail: dict[float, dict[float, str]] = {}
-        for p in points:
-            if p.e == e:
-                within_at.setdefault(p.kstar, {})[p.phi] = p.mkt_within
-                if p.sigma is not None:
-                    detail.setdefault(p.kstar, {})[p.phi] = (
-                        "no steady state"
-                        if p.mkt is None
-                        else f"{_rel(p.mkt, p.T)} against 2 sigma = {SEPARATION_SIGMAS * p.sigma / p.T:.1%}"
-                    )
-        grid_phis = {k: phis for k, (ees, phis) in grid.items() if e in ees}
-        thresholds[e] = threshold(e, within_at, grid_phis, detail)
-    counts = {v: sum(p.verdict == v for p in points) for v in VERDICTS}
+    es = sorted({e for es_, _ in grid.values() for e in es_})
+    thresholds = thresholds_per_e(points, grid)
+    counts = verdict_counts(points)
     out = [
         "# The k* map: KT, MKT and EKT against the DEM simple shear over stiffness",
         "",
         f'Rendered from `{data_name}` by `{command}`; do not edit by hand (docs/report.md, "The k* map"). '
-        f"Data as of {dates[-1] if dates else 'no run'}: {len(rows)} stored run(s), {len(points)} on the map's "
-        f"grid size (N = {GRID_PARTICLES}, strain >= {GRID_MIN_STRAIN:g}); the grid has {n_grid} points, "
-        f"{n_grid - n_missing} of them run and {n_missing} still missing.",
+        f"Data as of {dates[-1] if dates else 'no run'}: {len(rows)} stored run(s), {len(points) + len(off)} on the "
+        f"map's grid size (N = {GRID_PARTICLES}, strain >= {GRID_MIN_STRAIN:g}); the grid has {n_grid} points, "
+        f"{n_grid - n_missing} of them run and {n_missing} still missing"
+        + (
+            f"; {len(off)} run(s) of that size lie off the grid and are left out of the map (tabled at the end)."
+            if off
+            else "."
+        ),
         "",
         "Where the runs come from (the commit, date and units each ran at; T*, p*, tau* and t'/t_DEM are the "
         "same physics in reduced and in SI units at the same k*):",
@@ -684,18 +693,52 @@ def render_page(
         ]
     else:
         out += ["None: every grid point is stored."]
-    extra = [p for p in points if p.kstar not in grid or p.e not in grid[p.kstar][0] or p.phi not in grid[p.kstar][1]]
     out += [
         "",
         "## The points, per k*",
         "",
         "Relative deviation of each model's T* from the DEM's, (model - DEM)/DEM; \"+-\" the DEM's judged "
-        "error (absolute, in T*)."
-        + (f" {len(extra)} stored point(s) lie off the grid and are tabled too." if extra else ""),
+        "error (absolute, in T*).",
     ]
     for k in sorted({p.kstar for p in points}):
         out += ["", f"### k* = {_k(k)}", "", point_table([p for p in points if p.kstar == k])]
+    if off:
+        out += [
+            "",
+            "## Stored runs off the grid",
+            "",
+            f"{len(off)} run(s) at the map's size but at a (k*, e, phi) not on its grid: each judged as above, "
+            "left out of the threshold, the figure and the counts.",
+        ]
+        for k in sorted({p.kstar for p in off}):
+            out += ["", f"### k* = {_k(k)} (off the grid)", "", point_table([p for p in off if p.kstar == k])]
     return "\n".join(out) + "\n", points
+
+
+def thresholds_per_e(points: Sequence[MapPoint], grid: dict = GRID) -> dict[float, tuple[str, str]]:
+    """threshold() (kind, sentence) at every e of the grid, from the grid's points only (grid_split)."""
+    points = [p for p in points if on_grid(p, grid)]
+    found = {}
+    for e in sorted({e for es_, _ in grid.values() for e in es_}):
+        within_at: dict[float, dict[float, bool | None]] = {}
+        detail: dict[float, dict[float, str]] = {}
+        for p in points:
+            if p.e == e:
+                within_at.setdefault(p.kstar, {})[p.phi] = p.mkt_within
+                if p.sigma is not None:
+                    detail.setdefault(p.kstar, {})[p.phi] = (
+                        "no steady state"
+                        if p.mkt is None
+                        else f"{_rel(p.mkt, p.T)} against 2 sigma = {SEPARATION_SIGMAS * p.sigma / p.T:.1%}"
+                    )
+        grid_phis = {k: phis for k, (ees, phis) in grid.items() if e in ees}
+        found[e] = threshold(e, within_at, grid_phis, detail)
+    return found
+
+
+def verdict_counts(points: Sequence[MapPoint]) -> dict[str, int]:
+    """How many points carry each verdict word (VERDICTS' order)."""
+    return {v: sum(p.verdict == v for p in points) for v in VERDICTS}
 
 
 def render(
@@ -711,6 +754,6 @@ def render(
     data_name = os.path.relpath(data, to.parent)
     command = command or f"pydriver report kmap --data {data} --to {to}"
     text, points = render_page(rows, data_name, os.path.relpath(figure, to.parent), command)
-    regime_figure(points, figure)
+    regime_figure(points, figure)  # render_page's points: the grid's only
     write_text_atomic(to, text)
     return points
