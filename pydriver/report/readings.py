@@ -19,9 +19,10 @@ away, or no DEM error bar: "undecided".
 
 from __future__ import annotations
 
+import functools
 import math
-from collections.abc import Sequence
-from dataclasses import dataclass
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field
 from typing import Literal, TypeGuard
 
 # fmt: off
@@ -48,6 +49,8 @@ class Claim:
     verdict: str  # the verdict words, computed
     evidence: str  # the sentence with the numbers that decide it
     support: Support  # which way the verdict goes
+    key: str = ""  # which claim this is (what_this_says finds its sentence's claim by it); "" for others
+    numbers: Mapping[str, float] = field(default_factory=dict)  # the figures what_this_says quotes
 
 
 def _pct(x: float) -> str:
@@ -109,8 +112,8 @@ def collision_frequency_reading(ratio_at_062: float, ratio_at_05: float) -> str:
     return (
         f"The paper says eq. 9 and Kumaran's expression agree to {_pct(PAPER_FIG1_AGREEMENT)} up to phi = 0.62. "
         f"With Torquato's g0, Kumaran's value is {ratio_at_062:.2f} times eq. 9 at phi = 0.62 (a difference of "
-        f"{_pct(off)}) and {ratio_at_05:.2f} times at 0.5; Enskog's rate, twice eq. 9, is "
-        f"{ratio_at_062 / 2:.2f} times Kumaran's at 0.62. {verdict}; the paper does not state the scaling of "
+        f"{_pct(off)}) and {ratio_at_05:.2f} times at 0.5; at 0.62 it is {ratio_at_062 / 2:.2f} times Enskog's "
+        f"rate (twice eq. 9). {verdict}; the paper does not state the scaling of "
         f"its nu*."
     )
 
@@ -380,12 +383,16 @@ def tradeoff_reading(rows: Sequence[dict]) -> str:
 
 # ------------------------------------------------------------------ the validity map and the stiffness scan
 def validity_reading(rows: Sequence[dict]) -> str:
-    """rows: e, phi, ratio, ratio_low, ratio_high (t_c/t_DEM matching the DEM, range from its error bar)."""
+    """rows: e, phi, ratio, ratio_low, ratio_high (t_c/t_DEM matching the DEM, range from its error bar), and
+    optionally undecided (True: the point has no error bar, so no range)."""
     if not rows:
         return "No DEM point completed: no validity map."
-    holds, above, below, cold = [], [], [], []
+    holds, above, below, cold, undecided = [], [], [], [], []
     for r in sorted(rows, key=lambda r: (r["e"], r["phi"])):
         tag = f"(e = {r['e']:g}, phi = {r['phi']:g})"
+        if r.get("undecided"):  # no judged error (not shown steady, no drift stored): no range
+            undecided.append(tag)
+            continue
         if not math.isfinite(r["ratio"]):
             cold.append(tag)
             continue
@@ -398,9 +405,13 @@ def validity_reading(rows: Sequence[dict]) -> str:
         else:
             below.append(f"{tag} {r['ratio']:.2g}")
     parts = [
-        f"t_c = t_DEM lies within the DEM's error at {len(holds)} of {len(rows)} point(s)"
+        f"t_c = t_DEM lies within the DEM's error at {len(holds)} of {len(rows) - len(undecided)} point(s)"
         + (f": {', '.join(holds)}" if holds else "")
     ]
+    if undecided:
+        parts.append(
+            f"undecided (a run not shown steady, with no drift stored: no error bar) at {', '.join(undecided)}"
+        )
     if above:
         parts.append(f"a longer t_c is needed at {', '.join(above)}")
     if below:
@@ -508,3 +519,845 @@ def stiffness_response_reading(rows: Sequence[dict]) -> str:
     if differ:
         text += f"; it does not at {'; '.join(differ)}"
     return text + "."
+
+
+# ------------------------------------------------------------------ the results page's claims, from the store
+# The results page (docs/results.md) renders its claim table from the stored DEM simple-shear runs
+# (docs/data/dem-simple-shear.csv, kstar_map.read_store's rows): each claim_* function below takes those rows,
+# computes KT, MKT (t_c = t_DEM) and EKT with pydriver.theory, and returns a Claim whose verdict words follow
+# from the numbers by the rule its docstring states.
+
+# fmt: off
+STORE_PARTICLES = 2000        # the paper's N: the page reads the runs at this size (as the k* map does)
+STORE_MIN_STRAIN = 100.0      # and at least this strain after the start
+KT_DILUTE_PHI = 0.4           # "KT matches the DEM below phi = 0.4": judged at phi <= this
+KT_DENSE_PHI = 0.5            # "KT departs from the DEM above phi = 0.5": judged at phi > this
+SOFTNESS_POINT = (0.5, 0.9)   # (phi, e) of the stiffness scan
+REFERENCE_KSTAR = 1e5         # the paper's stiffness: the stiffness response is T*(k*)/T*(this)
+CONTACT_START_TOLERANCE = 0.05  # "t'/t_DEM rises from 1": within this of 1 at the most dilute point
+PHI_MATCH = 1e-9              # two stored solid fractions are the same point within this
+# fmt: on
+
+_SUPPORT_WORDS: dict[str, str] = {
+    "confirmed": "confirmed",
+    "refuted": "refuted",
+    "partly": "partly confirmed",
+    "undecided": "undecided",
+}
+
+
+def share_support(n_for: int, n_decided: int) -> Support:
+    """The verdict of a claim judged point by point: "confirmed" where it holds at every decided point,
+    "refuted" where it holds at fewer than a third of them, "partly" in between, "undecided" with none."""
+    if n_decided == 0:
+        return "undecided"
+    if n_for == n_decided:
+        return "confirmed"
+    if 3 * n_for < n_decided:
+        return "refuted"
+    return "partly"
+
+
+def _kfmt(k: float) -> str:
+    exp = int(math.floor(math.log10(k)))
+    mant = k / 10**exp
+    return f"1e{exp}" if abs(mant - 1) < 1e-9 else f"{mant:g}e{exp}"
+
+
+def _same(a: float, b: float) -> bool:
+    return abs(a - b) <= PHI_MATCH * max(1.0, abs(a), abs(b))
+
+
+def stored_points(rows: Sequence[dict], kstar: float) -> dict[tuple[float, float], dict]:
+    """One stored run per (e, phi) at this k*, at the paper's size (N = 2000, strain >= 100): where a point ran
+    more than once, the longest run, then the latest (the k* map's choice)."""
+    best: dict[tuple[float, float], dict] = {}
+    for r in rows:
+        if r.get("kstar") is None or not _same(float(r["kstar"]), kstar) or r.get("T_star") is None:
+            continue
+        if r.get("particles") != STORE_PARTICLES or (r.get("strain") or 0.0) < STORE_MIN_STRAIN:
+            continue
+        key = (float(r["e"]), float(r["phi"]))
+        if key not in best or (r["strain"], r.get("date") or "") > (best[key]["strain"], best[key].get("date") or ""):
+            best[key] = r
+    return dict(sorted(best.items()))
+
+
+def dem_sigma(row: dict) -> float | None:
+    """A stored run's judged error of T* (absolute): its block error if it passed its steady test, else the
+    larger of that and its drift trend_rel x T*; None where such a run has no drift stored (or the test's
+    outcome is not stored: such a run is not shown steady)."""
+    t = float(row["T_star"])
+    err = row.get("T_star_err")
+    drift = row.get("trend_rel")
+    rel = judged_error(None if err is None else err / t, row.get("steady") is True, drift)
+    return None if rel is None else rel * t
+
+
+@functools.lru_cache(maxsize=4096)
+def model_T(model: str, phi: float, e: float, kstar: float | None = None) -> float | None:
+    """The steady T* of homogeneous simple shear by pydriver.theory (MKT: t_c = t_DEM at this k*); None
+    where the model has no steady state (thermal runaway)."""
+    from pydriver.theory.homogeneous import simple_shear
+
+    state = simple_shear(phi, e, model, kstar=kstar if model == "mkt" else None)  # type: ignore[arg-type]
+    if not state.steady or state.T_star is None or not math.isfinite(state.T_star):
+        return None
+    return float(state.T_star)
+
+
+def _dev(model: float | None, dem: float) -> float | None:
+    return None if model is None else (model - dem) / dem
+
+
+def _per_e(status: dict[float, str]) -> tuple[str, Support]:
+    """Words and support of a claim judged per e: status e -> "holds", "fails" or "open" (not decided)."""
+    holds = [e for e, s in sorted(status.items()) if s == "holds"]
+    fails = [e for e, s in sorted(status.items()) if s == "fails"]
+    open_ = [e for e, s in sorted(status.items()) if s == "open"]
+
+    def es(v: list[float]) -> str:
+        return ", ".join(f"{e:g}" for e in v)
+
+    if not holds and not fails:
+        return "undecided" + (f" (no decided point at e = {es(open_)})" if open_ else " (no point)"), "undecided"
+    if holds and not fails:
+        words, support = ("confirmed at every e" if not open_ else f"confirmed at e = {es(holds)}"), "confirmed"
+    elif fails and not holds:
+        words, support = ("refuted at every e" if not open_ else f"refuted at e = {es(fails)}"), "refuted"
+    else:
+        words, support = f"holds at e = {es(holds)}; refuted at e = {es(fails)}", "partly"
+    if open_:
+        words += f"; undecided at e = {es(open_)}"
+    return words, support  # type: ignore[return-value]
+
+
+# ------------------------------------------------------------------ Fig. 1 and Fig. 2 as claims
+def collision_frequency_ratios(phis: Sequence[float] | None = None) -> list[tuple[float, float]]:
+    """(phi, Kumaran's nu* / eq. 9's nu*) over phi = 0.3 ... 0.62 (plots.collision_frequency's range), with
+    Torquato's g0: eq. 9 is 12 phi g0 / sqrt(pi) (closures.collision_rate at d = T = 1), Kumaran's
+    11.039 / (0.64 - phi)."""
+    from pydriver.theory.closures import collision_rate
+
+    grid = [0.3 + i * 0.002 for i in range(161)] if phis is None else list(phis)
+    return [(phi, 11.039 / (0.64 - phi) / float(collision_rate(phi, 1.0, 1.0))) for phi in grid]
+
+
+def claim_collision_frequency(ratios: Sequence[tuple[float, float]] | None = None) -> Claim:
+    """Fig. 1: eq. 9 and Kumaran's collision rate agree to 7 % up to phi = 0.62. ratios: (phi, Kumaran / eq. 9)
+    (default collision_frequency_ratios()). Confirmed where |ratio - 1| <= 7 % at every phi of the range,
+    partly where at some, refuted where at none."""
+    pts = sorted(collision_frequency_ratios() if ratios is None else ratios)
+    claim = "Eq. 9 and Kumaran's collision rate agree to 7 % up to phi = 0.62 (Fig. 1)"
+    if not pts:
+        return Claim(claim, "undecided", "No ratio computed.", "undecided", key="collision_frequency")
+    inside = [p for p, r in pts if abs(r - 1.0) <= PAPER_FIG1_AGREEMENT]
+    support: Support = "confirmed" if len(inside) == len(pts) else "partly" if inside else "refuted"
+    top = pts[-1]
+    at05 = min(pts, key=lambda pr: abs(pr[0] - 0.5))
+    worst = max(pts, key=lambda pr: abs(pr[1] - 1.0))
+    verdict = {
+        "confirmed": f"confirmed (within {_pct(PAPER_FIG1_AGREEMENT)} at every phi from {pts[0][0]:g} to {top[0]:g})",
+        "refuted": f"refuted (outside {_pct(PAPER_FIG1_AGREEMENT)} at every phi from {pts[0][0]:g} to {top[0]:g})",
+        "partly": f"partly (within {_pct(PAPER_FIG1_AGREEMENT)} at {len(inside)} of {len(pts)} phi, from "
+        f"{min(inside, default=0.0):g} to {max(inside, default=0.0):g})",
+    }[support]
+    evidence = (
+        f"Kumaran / eq. 9 = {top[1]:.2f} at phi = {top[0]:g} and {at05[1]:.2f} at {at05[0]:g}, with Torquato's g0 "
+        f"(the largest difference {_pct(abs(worst[1] - 1.0))}, at phi = {worst[0]:.3g}). At {top[0]:g} Kumaran's "
+        f"rate is {top[1] / 2:.2f}x Enskog's (twice eq. 9). The paper's scaling of nu* is not stated."
+    )
+    numbers = {"ratio_top": top[1], "phi_top": top[0], "ratio_at_05": at05[1], "n_within": float(len(inside))}
+    return Claim(claim, verdict, evidence, support, key="collision_frequency", numbers=numbers)
+
+
+def k_forms_gaps() -> tuple[float, float]:
+    """The largest |K_eq12 - K_Luding| over tau_c in [0, 1] (201 points, as plots.k_forms), read with
+    x = sqrt(pi) tau_c and as eq. 15 is printed, x = sqrt(pi tau_c)."""
+    from pydriver.theory.closures import k_of_tau
+
+    taus = [i / 200 for i in range(201)]
+    exp = [float(k_of_tau(t, "exponential")) for t in taus]
+    gaps = [max(abs(float(k_of_tau(t, form)) - k) for t, k in zip(taus, exp)) for form in ("luding", "luding-printed")]
+    return gaps[0], gaps[1]
+
+
+def claim_k_forms(gaps: tuple[float, float] | None = None, tolerance: float = 0.02) -> Claim:
+    """Fig. 2: eq. 12, K = exp(-2 tau_c), fits Luding's K. gaps: (sqrt(pi) tau_c reading, printed reading),
+    default k_forms_gaps(). Confirmed where both readings agree within the tolerance, partly where one does,
+    refuted where neither does."""
+    g_sqrt, g_printed = k_forms_gaps() if gaps is None else gaps
+    agree = [g <= tolerance for g in (g_sqrt, g_printed)]
+    support: Support = "confirmed" if all(agree) else "partly" if any(agree) else "refuted"
+    which = "x = sqrt(pi) tau_c" if agree[0] else "x = sqrt(pi tau_c)"
+    verdict = {
+        "confirmed": f"confirmed in both readings of eq. 15 (tolerance {tolerance:g} in K)",
+        "partly": f"confirmed only when eq. 15 is read with {which} (tolerance {tolerance:g} in K)",
+        "refuted": f"refuted in both readings of eq. 15 at the tolerance {tolerance:g} in K",
+    }[support]
+    evidence = k_forms_reading(g_sqrt, g_printed, tolerance) + " Largest gaps over tau_c in [0, 1]."
+    return Claim(
+        "Eq. 12, K = exp(-2 tau_c), fits Luding's K (Fig. 2)",
+        verdict,
+        evidence,
+        support,
+        key="k_forms",
+        numbers={"gap_sqrt_pi": g_sqrt, "gap_printed": g_printed},
+    )
+
+
+# ------------------------------------------------------------------ simple shear against KT and MKT
+@dataclass(frozen=True)
+class StoredPoint:
+    """One stored DEM point with the three models' steady T* (None: no steady state)."""
+
+    kstar: float
+    e: float
+    phi: float
+    T: float
+    sigma: float | None  # dem_sigma: the judged error, absolute; None: not decided
+    steady: bool
+    kt: float | None
+    mkt: float | None
+    ekt: float | None
+    row: dict
+
+    @property
+    def kt_dev(self) -> float | None:
+        return _dev(self.kt, self.T)
+
+    @property
+    def mkt_dev(self) -> float | None:
+        return _dev(self.mkt, self.T)
+
+    def within(self, model: float | None) -> bool | None:
+        """model within 2 sigma of the DEM (None: no judged error; a runaway never is)."""
+        if self.sigma is None:
+            return None
+        return model is not None and abs(model - self.T) <= SEPARATION_SIGMAS * self.sigma
+
+
+def judged_points(rows: Sequence[dict], kstar: float = REFERENCE_KSTAR) -> list[StoredPoint]:
+    """The stored points at this k* (stored_points), each with its judged error and KT, MKT, EKT."""
+    out = []
+    for (e, phi), r in stored_points(rows, kstar).items():
+        out.append(
+            StoredPoint(
+                kstar,
+                e,
+                phi,
+                float(r["T_star"]),
+                dem_sigma(r),
+                r.get("steady") is True,
+                model_T("kt", phi, e),
+                model_T("mkt", phi, e, kstar),
+                model_T("ekt", phi, e),
+                r,
+            )
+        )
+    return out
+
+
+def _tag(p: StoredPoint) -> str:
+    return f"({p.e:g}, {p.phi:g})"
+
+
+def claim_kt_dilute(rows: Sequence[dict], kstar: float = REFERENCE_KSTAR) -> Claim:
+    """KT matches the DEM below phi = 0.4: at each e, every stored point with phi <= 0.4 that has a judged
+    error, KT within 2 sigma of the DEM (sigma: dem_sigma). An e holds where KT is within at every decided
+    point, fails where it is outside at one, is undecided without a decided point; the claim is confirmed
+    where every e holds, refuted where none does, partly otherwise (_per_e). The largest |KT/DEM - 1| per e
+    is stated with it, and the Grad-order dilute limit T_Grad/T_NS against DEM/KT at the lowest phi."""
+    from pydriver.theory.dilute_usf import grad_over_navier_stokes
+
+    claim = f"KT matches the DEM below phi = {KT_DILUTE_PHI:g}"
+    pts = [p for p in judged_points(rows, kstar) if p.phi <= KT_DILUTE_PHI + PHI_MATCH and p.kt is not None]
+    if not pts:
+        return Claim(
+            claim, "undecided (no stored point)", "No DEM point at these solid fractions.", "undecided", "kt_dilute"
+        )
+    status: dict[float, str] = {}
+    parts, grad_parts = [], []
+    numbers: dict[str, float] = {}
+    worst_all: StoredPoint | None = None
+    for e in sorted({p.e for p in pts}):
+        col = [p for p in pts if p.e == e]
+        decided = [p for p in col if p.sigma is not None]
+        outside = [p for p in decided if not p.within(p.kt)]
+        status[e] = "open" if not decided else "fails" if outside else "holds"
+        worst = max(col, key=lambda p: abs(p.kt_dev or 0.0))
+        if worst_all is None or abs(worst.kt_dev or 0.0) > abs(worst_all.kt_dev or 0.0):
+            worst_all = worst
+        dev = worst.kt_dev or 0.0
+        sig = "no judged error" if worst.sigma is None else f"{abs(dev) * worst.T / worst.sigma:.1f} sigma"
+        parts.append(
+            f"e = {e:g}: up to {dev:+.1%} at phi = {worst.phi:g} ({sig}); KT outside 2 sigma at "
+            f"{len(outside)} of {len(decided)} decided point(s)"
+            + (f", {len(col) - len(decided)} undecided" if len(col) > len(decided) else "")
+        )
+        low = min(col, key=lambda p: p.phi)
+        if low.kt:
+            grad_parts.append(
+                f"{float(grad_over_navier_stokes(e)):.2f} against {low.T / low.kt:.2f} (phi = {low.phi:g})"
+            )
+    words, support = _per_e(status)
+    assert worst_all is not None
+    numbers.update(
+        worst_dev=worst_all.kt_dev or 0.0,
+        worst_e=worst_all.e,
+        worst_phi=worst_all.phi,
+        n_hot=float(sum((p.kt_dev or 0.0) > 0 for p in pts)),
+        n_points=float(len(pts)),
+    )
+    evidence = (
+        f"(KT - DEM)/DEM at phi <= {KT_DILUTE_PHI:g}, the largest per e: " + "; ".join(parts) + ". KT is above the "
+        f"DEM at {int(numbers['n_hot'])} of {len(pts)} point(s). The dilute Grad-order limit of uniform shear, "
+        "T_Grad/T_NS, against DEM/KT at the lowest phi: " + ", ".join(grad_parts) + " (KT's dilute end is the "
+        "Navier-Stokes value)."
+    )
+    return Claim(claim, words, evidence, support, "kt_dilute", numbers)
+
+
+def claim_kt_dense(rows: Sequence[dict], kstar: float = REFERENCE_KSTAR) -> Claim:
+    """KT departs from the DEM above phi = 0.5, most at high e. Two parts: (a) per e, KT outside 2 sigma of
+    the DEM at every decided point with phi > 0.5 (an e "holds", "fails" or is undecided, as in _per_e);
+    (b) at each phi > 0.5 stored at every e, |KT/DEM - 1| is largest at the highest e. Confirmed where (a)
+    holds at every e and (b) at every such phi; refuted where (a) holds at no e; partly otherwise."""
+    claim = f"KT departs from the DEM above phi = {KT_DENSE_PHI:g}, most at high e"
+    pts = [p for p in judged_points(rows, kstar) if p.phi > KT_DENSE_PHI + PHI_MATCH and p.kt is not None]
+    if not pts:
+        return Claim(
+            claim, "undecided (no stored point)", "No DEM point above that solid fraction.", "undecided", "kt_dense"
+        )
+    es = sorted({p.e for p in pts})
+    status: dict[float, str] = {}
+    for e in es:
+        decided = [p for p in pts if p.e == e and p.sigma is not None]
+        status[e] = "open" if not decided else "holds" if all(not p.within(p.kt) for p in decided) else "fails"
+    words_a, support_a = _per_e(status)
+    by_phi: dict[float, dict[float, StoredPoint]] = {}
+    for p in pts:
+        by_phi.setdefault(p.phi, {})[p.e] = p
+    most, parts = [], []
+    for phi, at in sorted(by_phi.items()):
+        parts.append(f"phi = {phi:g}: " + ", ".join(f"{abs(at[e].kt_dev or 0.0):.0%} (e = {e:g})" for e in sorted(at)))
+        if len(at) == len(es):
+            top = max(at.values(), key=lambda p: abs(p.kt_dev or 0.0))
+            most.append((phi, top.e))
+    at_high = [phi for phi, e in most if e == es[-1]]
+    if support_a == "refuted":
+        support: Support = "refuted"
+    elif support_a == "confirmed" and most and len(at_high) == len(most):
+        support = "confirmed"
+    elif support_a == "undecided":
+        support = "undecided"
+    else:
+        support = "partly"
+    b_words = (
+        f"largest at the highest e, {es[-1]:g}, at every phi above {KT_DENSE_PHI:g}"
+        if most and len(at_high) == len(most)
+        else "largest at " + ", ".join(f"e = {e:g} (phi = {phi:g})" for phi, e in most)
+        if most
+        else "not compared across e (no phi stored at every e)"
+    )
+    verdict = f"departs: {words_a}; the departure is {b_words}"
+    cold = sum((p.kt_dev or 0.0) < 0 for p in pts)
+    evidence = (
+        f"|KT/DEM - 1| above phi = {KT_DENSE_PHI:g}: " + "; ".join(parts) + f". KT is below the DEM (too cold) at "
+        f"{cold} of {len(pts)} point(s); 2 sigma of the DEM is {min(2 * p.sigma / p.T for p in pts if p.sigma):.1%} "
+        f"to {max(2 * p.sigma / p.T for p in pts if p.sigma):.1%} there."
+        if any(p.sigma for p in pts)
+        else f"|KT/DEM - 1| above phi = {KT_DENSE_PHI:g}: " + "; ".join(parts) + "."
+    )
+    numbers = {
+        "n_cold": float(cold),
+        "n_points": float(len(pts)),
+        "n_phi_most_at_high_e": float(len(at_high)),
+        "n_phi_compared": float(len(most)),
+        "highest_e": es[-1],
+        "n_e_depart": float(sum(v == "holds" for v in status.values())),
+        "n_e_decided": float(sum(v != "open" for v in status.values())),
+    }
+    return Claim(claim, verdict, evidence, support, "kt_dense", numbers)
+
+
+def claim_mkt_dense(rows: Sequence[dict], kstar: float = REFERENCE_KSTAR) -> Claim:
+    """MKT with t_c = t_DEM matches the DEM up to phi = 0.57: at every stored point with phi <= 0.57, MKT
+    against KT by closer() with the DEM's judged error: "MKT closer", "KT closer", "not told apart",
+    "undecided" (no judged error), and "MKT runs away" (no steady state where the DEM has one: counts
+    against MKT). Decided: every point but the undecided. The verdict is share_support(MKT closer, decided):
+    confirmed where MKT is closer at every decided point, refuted where at fewer than a third, partly
+    otherwise. How far MKT overshoots, and where it runs away above 0.57 too, is stated beside it."""
+    claim = f"MKT with t_c = t_DEM matches the DEM up to phi = {PAPER_MKT_LIMIT_PHI:g}"
+    everything = judged_points(rows, kstar)
+    pts = [p for p in everything if p.phi <= PAPER_MKT_LIMIT_PHI + PHI_MATCH]
+    groups: dict[str, list[StoredPoint]] = {k: [] for k in ("mkt", "kt", "tie", "undecided", "runaway")}
+    for p in pts:
+        r = closer(p.T, p.sigma, p.mkt, p.kt)
+        kind = (
+            "undecided"
+            if r == "undecided"
+            else "runaway"
+            if p.mkt is None
+            else {"a": "mkt", "b": "kt", "indistinguishable": "tie"}[r]
+        )
+        groups[kind].append(p)
+    decided = len(pts) - len(groups["undecided"])
+    support = share_support(len(groups["mkt"]), decided)
+    verdict = (
+        f"{_SUPPORT_WORDS[support]} at k* = {_kfmt(kstar)} (MKT closer at {len(groups['mkt'])} of {decided} decided "
+        f"point(s))"
+    )
+
+    def listed(v: list[StoredPoint]) -> str:
+        return f": {', '.join(_tag(p) for p in v)}" if v else ""
+
+    finite = [p for p in pts if p.mkt is not None]
+    over = max(finite, key=lambda p: p.mkt_dev or 0.0) if finite else None
+    runaway_all = [p for p in everything if p.mkt is None and p.kt is not None]
+    evidence = (
+        f"By the 2-sigma rule (closer, DEM sigma judged), at the {len(pts)} point(s) with phi <= "
+        f"{PAPER_MKT_LIMIT_PHI:g}: MKT is closer than KT at {len(groups['mkt'])}{listed(groups['mkt'])}; KT at "
+        f"{len(groups['kt'])}; not told apart at {len(groups['tie'])}{listed(groups['tie'])}; MKT runs away at "
+        f"{len(groups['runaway'])}{listed(groups['runaway'])}; undecided (a run not shown steady, no drift "
+        f"stored) at {len(groups['undecided'])}{listed(groups['undecided'])}. MKT is within 2 sigma of the DEM at "
+        f"{sum(p.within(p.mkt) is True for p in pts)}."
+        + (f" Its largest excess: {over.mkt_dev:+.0%} at {_tag(over)}." if over is not None and over.mkt_dev else "")
+        + (
+            f" Over every phi, MKT has no steady state at {len(runaway_all)} point(s){listed(runaway_all)}."
+            if runaway_all
+            else ""
+        )
+    )
+    numbers = {
+        "n_mkt": float(len(groups["mkt"])),
+        "n_kt": float(len(groups["kt"])),
+        "n_tie": float(len(groups["tie"])),
+        "n_undecided": float(len(groups["undecided"])),
+        "n_runaway": float(len(groups["runaway"])),
+        "n_decided": float(decided),
+        "n_runaway_all": float(len(runaway_all)),
+        "n_runaway_dem_steady": float(sum(p.steady for p in runaway_all)),
+        "kstar": kstar,
+    }
+    if over is not None and over.mkt_dev is not None:
+        numbers.update(max_excess=over.mkt_dev, max_excess_e=over.e, max_excess_phi=over.phi)
+    return Claim(claim, verdict, evidence, support, "mkt_dense", numbers)
+
+
+# ------------------------------------------------------------------ stiffness
+def _ratio_err(a: float, sa: float | None, b: float, sb: float | None) -> float | None:
+    """The error of a / b from the two judged errors (independent runs); None where either has none."""
+    if sa is None or sb is None:
+        return None
+    return (a / b) * math.hypot(sa / a, sb / b)
+
+
+def claim_softness(rows: Sequence[dict], phi: float = SOFTNESS_POINT[0], e: float = SOFTNESS_POINT[1]) -> Claim:
+    """MKT's softness correction: T* rises as particles soften, at (phi, e) over every stored k*. The DEM's
+    rise is T*(softest)/T*(stiffest) - 1 between the softest and the stiffest k* that have a judged error,
+    with the error of that ratio; MKT's (t_c = t_DEM) over the same two k*. Refuted where the DEM does not
+    rise beyond 2 sigma (or falls); partly where it rises but MKT's rise is outside 2 sigma of the DEM's
+    (the direction holds, the size does not); confirmed where MKT's rise is within 2 sigma of the DEM's;
+    undecided with fewer than two k* with a judged error, or MKT without a steady state at one of them."""
+    claim = "MKT's softness correction: T* rises as particles soften"
+    at: list[tuple[float, dict]] = []
+    for k in sorted({float(r["kstar"]) for r in rows if r.get("kstar") is not None}):
+        got = stored_points(rows, k).get((e, phi)) or next(
+            (r for (ee, pp), r in stored_points(rows, k).items() if _same(ee, e) and _same(pp, phi)), None
+        )
+        if got is not None:
+            at.append((k, got))
+    listed = []
+    for k, r in at:
+        s = dem_sigma(r)
+        m = model_T("mkt", phi, e, k)
+        listed.append(
+            f"{float(r['T_star']):.4g} +- "
+            + (f"{s:.2g}" if s is not None else f"{r.get('T_star_err') or math.nan:.2g} (block error; not judged)")
+            + f" (k* = {_kfmt(k)}; MKT {'runaway' if m is None else format(m, '.3g')})"
+        )
+    judged = [(k, r) for k, r in at if dem_sigma(r) is not None]
+    kt = model_T("kt", phi, e)
+    head = f"At phi = {phi:g}, e = {e:g}, DEM T* against k*: " + ", ".join(listed) + "."
+    tail = f" KT gives {kt:.3g} at every k*." if kt is not None else ""
+    if len(judged) < 2:
+        return Claim(claim, "undecided (fewer than two k* with a judged error)", head + tail, "undecided", "softness")
+    (k_soft, r_soft), (k_stiff, r_stiff) = judged[0], judged[-1]
+    t_soft, t_stiff = float(r_soft["T_star"]), float(r_stiff["T_star"])
+    rise = t_soft / t_stiff - 1.0
+    err = _ratio_err(t_soft, dem_sigma(r_soft), t_stiff, dem_sigma(r_stiff))
+    assert err is not None
+    m_soft, m_stiff = model_T("mkt", phi, e, k_soft), model_T("mkt", phi, e, k_stiff)
+    m_rise = None if m_soft is None or m_stiff is None else m_soft / m_stiff - 1.0
+    rises = rise > SEPARATION_SIGMAS * err
+    size = f"{_kfmt(k_stiff)} down to {_kfmt(k_soft)}"
+    dem_words = (
+        f"the DEM's T* rises by {_pct(rise)} +- {_pct(err)} from k* = {size}"
+        if rises
+        else f"the DEM's T* changes by {rise:+.1%} +- {_pct(err)} from k* = {size}, "
+        + ("a fall" if rise < -SEPARATION_SIGMAS * err else "within 2 sigma of no change")
+    )
+    if m_rise is None:
+        support: Support = "undecided"
+        verdict = f"undecided: MKT has no steady state at k* = {_kfmt(k_soft if m_soft is None else k_stiff)}"
+    elif not rises:
+        support, verdict = "refuted", f"refuted at phi = {phi:g}, e = {e:g}: {dem_words}"
+    elif abs(m_rise - rise) <= SEPARATION_SIGMAS * err:
+        support, verdict = (
+            "confirmed",
+            f"confirmed at phi = {phi:g}, e = {e:g}: MKT's rise is within 2 sigma of the DEM's",
+        )
+    else:
+        support = "partly"
+        verdict = (
+            f"partly: the DEM's T* rises, by {'less' if m_rise > rise else 'more'} than MKT's (refuted in size at "
+            f"phi = {phi:g}, e = {e:g})"
+        )
+    evidence = (
+        head
+        + f" {dem_words[0].upper()}{dem_words[1:]}"
+        + (
+            f"; MKT with t_c = t_DEM {'rises' if m_rise >= 0 else 'falls'} by {_pct(abs(m_rise))}."
+            if m_rise is not None
+            else "."
+        )
+        + tail
+    )
+    numbers = {"dem_rise": rise, "dem_rise_err": err, "kstar_soft": k_soft, "kstar_stiff": k_stiff, "phi": phi, "e": e}
+    if m_rise is not None:
+        numbers["mkt_rise"] = m_rise
+    return Claim(claim, verdict, evidence, support, "softness", numbers)
+
+
+def claim_stiffness_response(
+    rows: Sequence[dict], kstars: Sequence[float] = (2e4, 1e6), reference: float = REFERENCE_KSTAR
+) -> Claim:
+    """MKT's response to stiffness over phi: at every (e, phi) stored at the reference k* and at another k*
+    of kstars, T*(k*)/T*(reference) for the DEM (its error from the two judged errors) and for MKT; MKT's
+    response matches where it is within 2 sigma of the DEM's (an MKT without a steady state at either k*
+    does not). Decided: the pairs whose DEM ratio has an error. share_support(matching, decided): confirmed
+    at every decided pair, refuted at fewer than a third, partly otherwise. KT's response is exactly 1;
+    how often the DEM's differs from 1 beyond 2 sigma is stated beside it."""
+    claim = "MKT's response to stiffness: T*(k*)/T*(1e5) over phi, DEM against MKT"
+    ref = stored_points(rows, reference)
+    match: list[str] = []
+    differ: list[str] = []
+    undecided: list[str] = []
+    dem_moves = 0
+    lines = []
+    for k in kstars:
+        other = stored_points(rows, k)
+        for e in sorted({ee for ee, _ in other}):
+            parts = []
+            for (ee, phi), r in other.items():
+                if ee != e or (e, phi) not in ref:
+                    continue
+                r0 = ref[(e, phi)]
+                t, t0 = float(r["T_star"]), float(r0["T_star"])
+                ratio = t / t0
+                err = _ratio_err(t, dem_sigma(r), t0, dem_sigma(r0))
+                m, m0 = model_T("mkt", phi, e, k), model_T("mkt", phi, e, reference)
+                m_ratio = None if m is None or m0 is None else m / m0
+                tag = f"(k* = {_kfmt(k)}, e = {e:g}, phi = {phi:g})"
+                if err is None:
+                    undecided.append(tag)
+                else:
+                    dem_moves += abs(ratio - 1.0) > SEPARATION_SIGMAS * err
+                    ok = m_ratio is not None and abs(m_ratio - ratio) <= SEPARATION_SIGMAS * err
+                    (match if ok else differ).append(tag)
+                parts.append(
+                    f"{phi:g}: {ratio:.3f}"
+                    + (f" +- {err:.2g}" if err is not None else " (undecided)")
+                    + f" / {'runaway' if m_ratio is None else format(m_ratio, '.3f')}"
+                )
+            if parts:
+                lines.append(f"k* = {_kfmt(k)}, e = {e:g}: " + ", ".join(parts))
+    decided = len(match) + len(differ)
+    support = share_support(len(match), decided)
+    verdict = (
+        f"{_SUPPORT_WORDS[support]}: MKT's response is within 2 sigma of the DEM's at {len(match)} of {decided} "
+        f"decided (k*, e, phi)"
+    )
+    evidence = (
+        f"T*(k*)/T*({_kfmt(reference)}), DEM +- error / MKT, by phi: "
+        + "; ".join(lines)
+        + f". Within 2 sigma at {len(match)}"
+        + (f": {', '.join(match)}" if match else "")
+        + f"; undecided at {len(undecided)}. The DEM's ratio differs from 1 (KT's) beyond 2 sigma at {dem_moves} "
+        f"of {decided}."
+    )
+    numbers = {"n_match": float(len(match)), "n_decided": float(decided), "n_dem_moves": float(dem_moves)}
+    return Claim(claim, verdict, evidence, support, "stiffness_response", numbers)
+
+
+# ------------------------------------------------------------------ the regime (Fig. 3)
+def _at_phi(rows: Sequence[dict], kstar: float, phi: float) -> dict[float, dict]:
+    return {e: r for (e, p), r in stored_points(rows, kstar).items() if _same(p, phi)}
+
+
+def claim_elastic_share(
+    rows: Sequence[dict], kstar: float = REFERENCE_KSTAR, phi: float = PAPER_MKT_LIMIT_PHI
+) -> Claim:
+    """More than 45 % of the energy is elastic at phi = 0.57: per e, the stored elastic share E_el/(E_el +
+    E_kin) at that phi above 45 % or not (no error is stored; an e without it is undecided); _per_e."""
+    claim = f"More than {PAPER_ELASTIC_FRACTION:.0%} of the energy is elastic at phi = {phi:g}"
+    at = _at_phi(rows, kstar, phi)
+    status = {
+        e: "open"
+        if r.get("elastic_fraction") is None
+        else "holds"
+        if r["elastic_fraction"] > PAPER_ELASTIC_FRACTION
+        else "fails"
+        for e, r in at.items()
+    }
+    words, support = _per_e(status)
+    shares = {e: r["elastic_fraction"] for e, r in at.items() if r.get("elastic_fraction") is not None}
+    evidence = (
+        f"The elastic share E_el / (E_el + E_kin) at phi = {phi:g}, k* = {_kfmt(kstar)}: "
+        + (", ".join(f"{_pct(s)} (e = {e:g})" for e, s in sorted(shares.items())) if shares else "none stored")
+        + "."
+    )
+    numbers = {"max_share": max(shares.values())} if shares else {}
+    return Claim(claim, f"{words} at k* = {_kfmt(kstar)}", evidence, support, "elastic_share", numbers)
+
+
+def claim_contact_time(rows: Sequence[dict], kstar: float = REFERENCE_KSTAR) -> Claim:
+    """t'/t_DEM rises from 1 to 1.5 in the inertial regime; 2 marks departure at 0.57 (Fig. 3). Per e: (a) the
+    rise, t'/t_DEM within CONTACT_START_TOLERANCE of 1 at the most dilute stored point and larger at the
+    densest; (b) the departure, t'/t_DEM >= 2 at phi = 0.57. Confirmed where both hold at every e; refuted
+    where neither holds at any e; partly otherwise; undecided without a stored ratio. Where the ratio crosses
+    1.5 and 2 (linear interpolation in phi) is stated per e."""
+    claim = (
+        f"t'/t_DEM rises from 1 to {PAPER_INERTIAL_RATIO:g} in the inertial regime; {PAPER_DEPARTURE_RATIO:g} marks "
+        f"departure at {PAPER_MKT_LIMIT_PHI:g} (Fig. 3)"
+    )
+    by_e: dict[float, list[tuple[float, float]]] = {}
+    for (e, phi), r in stored_points(rows, kstar).items():
+        if r.get("tc_ratio") is not None:
+            by_e.setdefault(e, []).append((phi, float(r["tc_ratio"])))
+    if not by_e:
+        return Claim(claim, "undecided (no t'/t_DEM stored)", "No stored t'/t_DEM.", "undecided", "contact_time")
+    rise_ok, depart_ok, parts, at057 = [], [], [], []
+    for e, pts in sorted(by_e.items()):
+        pts.sort()
+        rises = abs(pts[0][1] - 1.0) <= CONTACT_START_TOLERANCE and pts[-1][1] > pts[0][1]
+        near = [v for p, v in pts if _same(p, PAPER_MKT_LIMIT_PHI)]
+        departs = bool(near) and near[0] >= PAPER_DEPARTURE_RATIO
+        rise_ok.append(rises)
+        depart_ok.append(departs)
+        if near:
+            at057.append(f"{near[0]:.2f} (e = {e:g})")
+        c15 = _crossing([p for p, _ in pts], [v for _, v in pts], PAPER_INERTIAL_RATIO)
+        c2 = _crossing([p for p, _ in pts], [v for _, v in pts], PAPER_DEPARTURE_RATIO)
+        parts.append(
+            f"e = {e:g}: {pts[0][1]:.3f} at phi = {pts[0][0]:g} to {pts[-1][1]:.3f} at {pts[-1][0]:g}, "
+            + (f"1.5 at phi ~ {c15:.3f}" if c15 is not None else "below 1.5 throughout")
+            + (f", 2 at phi ~ {c2:.3f}" if c2 is not None else ", never 2")
+        )
+    both = [a and b for a, b in zip(rise_ok, depart_ok)]
+    if all(both):
+        support: Support = "confirmed"
+    elif not any(rise_ok) and not any(depart_ok):
+        support = "refuted"
+    else:
+        support = "partly"
+    verdict = (
+        (
+            "the rise from 1 holds at every e"
+            if all(rise_ok)
+            else f"the rise from 1 holds at {sum(rise_ok)} of {len(rise_ok)} e"
+        )
+        + "; "
+        + (
+            f"t'/t_DEM reaches {PAPER_DEPARTURE_RATIO:g} by phi = {PAPER_MKT_LIMIT_PHI:g} at every e"
+            if all(depart_ok)
+            else f"no departure by {PAPER_MKT_LIMIT_PHI:g}"
+            if not any(depart_ok)
+            else f"t'/t_DEM reaches {PAPER_DEPARTURE_RATIO:g} by {PAPER_MKT_LIMIT_PHI:g} at {sum(depart_ok)} of "
+            f"{len(depart_ok)} e"
+        )
+        + f" ({_SUPPORT_WORDS[support]})"
+    )
+    evidence = (
+        f"t'/t_DEM at phi = {PAPER_MKT_LIMIT_PHI:g}: "
+        + (", ".join(at057) if at057 else "not stored")
+        + ". "
+        + "; ".join(parts)
+        + "."
+    )
+    numbers = {"n_rise": float(sum(rise_ok)), "n_depart": float(sum(depart_ok)), "n_e": float(len(by_e))}
+    return Claim(claim, verdict, evidence, support, "contact_time", numbers)
+
+
+# ------------------------------------------------------------------ the validity map, judged errors
+def validity_rows(rows: Sequence[dict], kstar: float = REFERENCE_KSTAR) -> list[dict]:
+    """The validity map's rows (validity_reading's: e, phi, ratio, ratio_low, ratio_high) from the stored
+    runs at this k*, the range from T*_DEM -+ its judged error (dem_sigma: for a run not shown steady its
+    drift, where larger than its block error); "undecided": True where a run has no judged error."""
+    from pydriver.theory.validity import contact_time_for
+
+    out = []
+    for (e, phi), r in stored_points(rows, kstar).items():
+        t = float(r["T_star"])
+        s = dem_sigma(r)
+        fit = contact_time_for(t, phi, e, kstar=kstar)
+        low = contact_time_for(t - s, phi, e, kstar=kstar).ratio if s is not None else math.nan
+        high = contact_time_for(t + s, phi, e, kstar=kstar).ratio if s is not None else math.nan
+        out.append(
+            {
+                "e": e,
+                "phi": phi,
+                "T_star": t,
+                "sigma": s,
+                "ratio": fit.ratio,
+                "ratio_low": low,
+                "ratio_high": high,
+                "undecided": s is None,
+            }
+        )
+    return out
+
+
+def validity_range_reading(rows: Sequence[dict], kstar: float = REFERENCE_KSTAR) -> str:
+    """The validity map's reading from the stored runs with the judged error (validity_rows): where
+    t_c = t_DEM lies inside the range that T*_DEM -+ sigma gives, where a longer or shorter t_c is needed,
+    and where the DEM is colder than KT."""
+    return validity_reading(validity_rows(rows, kstar))
+
+
+# ------------------------------------------------------------------ the summary paragraph
+_SUPPORTS = {
+    "confirmed": "supports",
+    "partly": "partly supports",
+    "refuted": "does not support",
+    "undecided": "does not yet decide",
+}
+
+
+def what_this_says(
+    claims: Sequence[Claim],
+    thresholds: Mapping[float, float | None] | None = None,
+    verdict_counts: Mapping[str, int] | None = None,
+) -> str:
+    """The results page's "What this says" paragraph, one sentence per claim found (by Claim.key), each
+    from that claim's support and numbers; thresholds (e -> the k* map's threshold k*, None: none found in
+    the range or not decided) and verdict_counts (the map's verdict -> number of points) add the k* map's
+    sentence. A claim of another key (the plane shear's) adds its own claim and verdict words."""
+    by = {c.key: c for c in claims if c.key}
+    out: list[str] = []
+    if "mkt_dense" in by:
+        c, n = by["mkt_dense"], by["mkt_dense"].numbers
+        out.append(
+            f"At the paper's own stiffness (k* = {_kfmt(n.get('kstar', REFERENCE_KSTAR))}) the simple-shear DEM "
+            f"{_SUPPORTS[c.support]} MKT with t_c = t_DEM up to phi = {PAPER_MKT_LIMIT_PHI:g}: MKT is closer than "
+            f"KT at {int(n.get('n_mkt', 0))} of {int(n.get('n_decided', 0))} decided point(s)."
+        )
+    if "kt_dilute" in by:
+        c, n = by["kt_dilute"], by["kt_dilute"].numbers
+        dev = n.get("worst_dev", 0.0)
+        hot = n.get("n_hot", 0.0)
+        side = (
+            "too hot, not too cold"
+            if 2 * hot > n.get("n_points", 0.0)
+            else "too cold"
+            if 2 * hot < n.get("n_points", 0.0)
+            else "too hot as often as too cold"
+        )
+        out.append(
+            f"In the dilute to moderate range (phi <= {KT_DILUTE_PHI:g}) KT "
+            + ("matches the DEM within its error" if c.support == "confirmed" else f"is mostly {side}")
+            + f" ({int(hot)} of {int(n.get('n_points', 0))} points above the DEM), by up to {abs(dev):.0%} at "
+            f"e = {n.get('worst_e', math.nan):g}, phi = {n.get('worst_phi', math.nan):g}."
+        )
+    if "kt_dense" in by:
+        c, n = by["kt_dense"], by["kt_dense"].numbers
+        cold, total = int(n.get("n_cold", 0)), int(n.get("n_points", 0))
+        high = int(n.get("n_phi_most_at_high_e", 0)), int(n.get("n_phi_compared", 0))
+        departs, decided_e = int(n.get("n_e_depart", 0)), int(n.get("n_e_decided", 0))
+        out.append(
+            f"Above phi = {KT_DENSE_PHI:g} KT departs from the DEM beyond 2 sigma at every point "
+            + (
+                "at every e"
+                if departs == decided_e
+                else "at no e"
+                if departs == 0
+                else f"at {departs} of {decided_e} e"
+            )
+            + f"; it is too cold at {cold} of {total} point(s), and the departure is largest at the highest e at "
+            f"{high[0]} of {high[1]} solid fraction(s)."
+        )
+    if "mkt_dense" in by:
+        n = by["mkt_dense"].numbers
+        if "max_excess" in n:
+            ex = n["max_excess"]
+            out.append(
+                f"MKT's largest {'excess over' if ex > 0 else 'shortfall below'} the DEM at phi <= "
+                f"{PAPER_MKT_LIMIT_PHI:g} is {abs(ex):.0%} (e = {n['max_excess_e']:g}, phi = {n['max_excess_phi']:g})"
+                + (
+                    f", and it has no steady state at {int(n.get('n_runaway_all', 0))} point(s), "
+                    f"{int(n.get('n_runaway_dem_steady', 0))} of them steady in the DEM."
+                    if n.get("n_runaway_all")
+                    else ", and it has a steady state at every point."
+                )
+            )
+    if "softness" in by:
+        c, n = by["softness"], by["softness"].numbers
+        if "dem_rise" in n:
+            out.append(
+                f"The DEM's T* at phi = {n['phi']:g}, e = {n['e']:g} changes by {n['dem_rise']:+.1%} +- "
+                f"{_pct(n['dem_rise_err'])} between k* = {_kfmt(n['kstar_stiff'])} and {_kfmt(n['kstar_soft'])}"
+                + (f", against {n['mkt_rise']:+.0%} for MKT" if "mkt_rise" in n else "")
+                + {
+                    "confirmed": ": the temperature set by the contact time that MKT rests on is what the DEM shows.",
+                    "partly": ": the DEM heats as the particles soften, but not by MKT's amount.",
+                    "refuted": ": the temperature set by the contact time that MKT rests on is not what the DEM "
+                    "shows at these stiffnesses.",
+                    "undecided": ".",
+                }[c.support]
+            )
+    if "stiffness_response" in by:
+        n = by["stiffness_response"].numbers
+        out.append(
+            f"Over phi and e, MKT's response to k* is within 2 sigma of the DEM's at {int(n.get('n_match', 0))} of "
+            f"{int(n.get('n_decided', 0))} decided pair(s)."
+        )
+    if thresholds:
+        found = {e: k for e, k in sorted(thresholds.items()) if k is not None}
+        none = [e for e, k in sorted(thresholds.items()) if k is None]
+        if found:
+            s = "Over stiffness (the k* map) MKT is within 2 sigma of the DEM at every phi <= 0.57 from " + ", ".join(
+                f"k* = {_kfmt(k)} at e = {e:g}" for e, k in found.items()
+            )
+            s += f", and from no k* of the range at e = {', '.join(f'{e:g}' for e in none)}" if none else ""
+        else:
+            s = "Over stiffness (the k* map) no k* of the range makes MKT match the DEM up to phi = 0.57 at any e"
+        out.append(s + ".")
+    if verdict_counts:
+        total = sum(verdict_counts.values())
+        out.append(
+            f"Of the map's {total} point(s): " + ", ".join(f"{v} {n}" for v, n in verdict_counts.items() if n) + "."
+        )
+    for key in ("elastic_share", "contact_time", "collision_frequency", "k_forms"):
+        if key in by:
+            c = by[key]
+            out.append(f"{c.claim}: {c.verdict}.")
+    for c in claims:
+        if c.key not in _OWN_KEYS:
+            out.append(f"{c.claim}: {c.verdict}.")
+    return " ".join(out)
+
+
+_OWN_KEYS = frozenset(
+    {
+        "collision_frequency",
+        "k_forms",
+        "kt_dilute",
+        "kt_dense",
+        "mkt_dense",
+        "softness",
+        "stiffness_response",
+        "elastic_share",
+        "contact_time",
+    }
+)
