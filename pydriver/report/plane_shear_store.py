@@ -1,0 +1,774 @@
+"""The plane-shear store: the DEM boxes between bumpy walls, kept in a versioned store, and the continuum
+cores judged against them (docs/report.md, "The plane-shear store").
+
+The store (`docs/data/dem-plane-shear.csv`) holds one row per DEM box: its point (e, phi_mean, wall
+lattice, particles, box size, k*, shear time), its core (phi and T at y = H/2 with the core-T error and
+drift), its steady test, its wall slip with its block error, the run's identity and the commit, date and
+units it ran at. Each box's window-averaged profile lies beside it in `dem-plane-shear-profiles.csv` (long
+format: the box's key, then y, ux, T, phi per slice). `collect` fills both from sweep output folders.
+
+`box_cores` fits the specularity Psi to the box's DEM wall slip (the MKT BVP, as the paper calibrates it)
+and solves each model's steady 1D problem at it (pydriver.theory.plane_shear_bvp); `plane_table` and
+`plane_claims` turn the cores into the results page's table and its two plane-shear claims. Every verdict
+word is computed here from numbers (tests/report/test_plane_shear_store.py flips each one).
+"""
+
+from __future__ import annotations
+
+import csv
+import datetime as dt
+import json
+import math
+import os
+import time
+from collections.abc import Iterable, Mapping, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, TypeGuard, cast
+
+import numpy as np
+
+from pydriver.atomic import write_atomic
+from pydriver.report.kstar_map import _case_dirs, _cell
+from pydriver.report.readings import PHI_CORE_TOLERANCE, SEPARATION_SIGMAS, Core, closer, judged_error
+
+#: the core-T definitions a row may name (column `core`); the store writes CORE
+CORE_DEFINITIONS = {
+    "H/2-interp": (
+        "the window-averaged DEM profile at y = H/2 (interpolated between the two middle slices); its error "
+        "sqrt(2) x the block error of the four middle slices' T series (the two slices it interpolates hold "
+        "half their particles)"
+    ),
+}
+CORE = "H/2-interp"
+
+#: the store's columns, in order
+COLUMNS = [
+    "e",
+    "phi_mean",
+    "wall",
+    "particles",
+    "L",
+    "W",
+    "H",
+    "U",
+    "d",
+    "rho",
+    "kstar",
+    "time",
+    "t_avg0",
+    "phi_core",
+    "T_core",
+    "T_core_err",
+    "T_core_drift",
+    "steady",
+    "steady_since",
+    "slip",
+    "slip_err",
+    "core",
+    "identity",
+    "case_id",
+    "units",
+    "commit",
+    "date",
+    "source",
+]
+#: a box's point: what two runs of the same physics share (the merge key of a row without a scene identity)
+KEY = ("e", "phi_mean", "wall", "particles", "L", "W", "kstar", "time")
+_FLOATS = {
+    "e",
+    "phi_mean",
+    "L",
+    "W",
+    "H",
+    "U",
+    "d",
+    "rho",
+    "kstar",
+    "time",
+    "t_avg0",
+    "phi_core",
+    "T_core",
+    "T_core_err",
+    "T_core_drift",
+    "steady_since",
+    "slip",
+    "slip_err",
+}
+#: the profile store's columns: the box's key and identity, then one slice
+PROFILE_COLUMNS = [*KEY, "identity", "y", "ux", "T", "phi"]
+
+#: the paper's DEM core solid fraction per e (Sec. IV.B: ~0.57 at e = 0.9, ~0.53 at e = 0.95)
+PAPER_CORE_PHI = {0.9: 0.57, 0.95: 0.53}
+#: the paper's plane-shear claims, as the results page quotes them
+CLAIM_CORE_PHI = "Plane shear: dense cores reach phi ~ 0.57 (e = 0.9) and ~0.53 (e = 0.95)"
+CLAIM_CORE_T = "Plane shear: KT is too cold in the core, MKT is right (Figs. 7, 10)"
+
+
+# ------------------------------------------------------------------ the store
+def _parse(name: str, text: str) -> Any:
+    if text == "":
+        return None
+    if name in _FLOATS:
+        return float(text)
+    if name == "particles":
+        return int(text)
+    if name == "steady":
+        return text == "true"
+    return text
+
+
+def read_store(path: str | os.PathLike) -> list[dict[str, Any]]:
+    """The stored boxes (an absent file: none)."""
+    path = Path(path)
+    if not path.exists():
+        return []
+    with path.open(newline="") as handle:
+        return [{k: _parse(k, row.get(k, "")) for k in COLUMNS} for row in csv.DictReader(handle)]
+
+
+def _order(row: Mapping[str, Any]) -> tuple:
+    return tuple(row[k] for k in KEY) + (row.get("date") or "", row.get("identity") or "")
+
+
+def write_store(path: str | os.PathLike, rows: Iterable[Mapping[str, Any]]) -> None:
+    """Write the store atomically, sorted by point (the same boxes give the same file)."""
+    ordered = sorted(rows, key=_order)
+
+    def write(handle: Any) -> None:
+        writer = csv.writer(handle, lineterminator="\n")
+        writer.writerow(COLUMNS)
+        writer.writerows([_cell(r.get(k)) for k in COLUMNS] for r in ordered)
+
+    Path(path).parent.mkdir(parents=True, exist_ok=True)
+    write_atomic(path, write)
+
+
+def profiles_path(store: str | os.PathLike) -> Path:
+    """The profile store beside a box store: dem-plane-shear.csv -> dem-plane-shear-profiles.csv."""
+    store = Path(store)
+    return store.with_name(store.stem + "-profiles" + store.suffix)
+
+
+@dataclass(frozen=True)
+class BoxProfile:
+    """A DEM box's window-averaged y-profile: y (m), ux (m/s), T (m^2/s^2), phi, one entry per slice."""
+
+    y: np.ndarray
+    ux: np.ndarray
+    T: np.ndarray
+    phi: np.ndarray
+
+    def at(self, y: float) -> tuple[float, float, float]:
+        """(ux, T, phi) at height y, linear between slice centres."""
+        return (
+            float(np.interp(y, self.y, self.ux)),
+            float(np.interp(y, self.y, self.T)),
+            float(np.interp(y, self.y, self.phi)),
+        )
+
+    def core(self, H: float) -> tuple[float, float]:
+        """(phi, T) at y = H/2 (CORE: between the two middle slices)."""
+        _, T, phi = self.at(H / 2)
+        return phi, T
+
+    def wall_slip(self, U: float, H: float) -> float:
+        """Mean |u_wall - u extrapolated to the wall| over both walls, from the two slices nearest each (the
+        DEM's own per-sample definition, dem/sampling.py wall_slip; linear, so it is the mean of the samples')."""
+        y, u = self.y, self.ux
+        bottom = u[0] - (u[1] - u[0]) / (y[1] - y[0]) * y[0]
+        top = u[-1] + (u[-1] - u[-2]) / (y[-1] - y[-2]) * (H - y[-1])
+        return float(0.5 * (abs(bottom + 0.5 * U) + abs(0.5 * U - top)))
+
+
+def box_id(row: Mapping[str, Any]) -> str:
+    """The name that ties a box's row to its profile: its scene identity, else its point."""
+    if row.get("identity"):
+        return str(row["identity"])
+    return "|".join(_cell(float(row[k]) if k not in ("wall", "particles") else row[k]) for k in KEY)
+
+
+def read_profiles(path: str | os.PathLike) -> dict[str, BoxProfile]:
+    """The stored profiles by box_id (an absent file: none)."""
+    path = Path(path)
+    if not path.exists():
+        return {}
+    slices: dict[str, list[tuple[float, float, float, float]]] = {}
+    with path.open(newline="") as handle:
+        for raw in csv.DictReader(handle):
+            row = {k: _parse(k, raw.get(k, "")) for k in PROFILE_COLUMNS}
+            slices.setdefault(box_id(row), []).append(
+                tuple(math.nan if raw[k] == "" else float(raw[k]) for k in ("y", "ux", "T", "phi"))  # type: ignore[arg-type]  # four floats
+            )
+    out = {}
+    for key, got in slices.items():
+        a = np.array(sorted(got))
+        out[key] = BoxProfile(a[:, 0], a[:, 1], a[:, 2], a[:, 3])
+    return out
+
+
+def write_profiles(
+    path: str | os.PathLike, rows: Sequence[Mapping[str, Any]], profiles: Mapping[str, BoxProfile]
+) -> None:
+    """Write the profiles of the boxes `rows` (those that have one), atomically, in the store's order."""
+    lines = []
+    for r in sorted(rows, key=_order):
+        prof = profiles.get(box_id(r))
+        if prof is None:
+            continue
+        head = [_cell(r.get(k)) for k in (*KEY, "identity")]
+        lines += [head + [_cell(float(v)) for v in s] for s in zip(prof.y, prof.ux, prof.T, prof.phi)]
+
+    def write(handle: Any) -> None:
+        writer = csv.writer(handle, lineterminator="\n")
+        writer.writerow(PROFILE_COLUMNS)
+        writer.writerows(lines)
+
+    Path(path).parent.mkdir(parents=True, exist_ok=True)
+    write_atomic(path, write)
+
+
+def _point(row: Mapping[str, Any]) -> tuple:
+    return tuple(str(row[k]) if k == "wall" else float(row[k]) for k in KEY)
+
+
+def merge(
+    stored: Sequence[dict[str, Any]], new: Sequence[dict[str, Any]]
+) -> tuple[list[dict[str, Any]], dict[str, int], set[int]]:
+    """The store with the new rows merged in: a new row replaces the stored row of the same scene identity,
+    else the stored row of the same point (KEY) that has no identity or the same; otherwise it is added. A
+    row equal to the stored one changes nothing. Returns (rows, counts, the indices of rows that came new:
+    their profiles replace the stored ones)."""
+    rows = [dict(r) for r in stored]
+    fresh: set[int] = set()
+    counts = {"added": 0, "replaced": 0, "unchanged": 0}
+    for n in new:
+        at = next((i for i, r in enumerate(rows) if n.get("identity") and r.get("identity") == n["identity"]), None)
+        if at is None:
+            at = next(
+                (
+                    i
+                    for i, r in enumerate(rows)
+                    if _point(r) == _point(n) and (not r.get("identity") or r.get("identity") == n.get("identity"))
+                ),
+                None,
+            )
+        if at is None:
+            rows.append(dict(n))
+            fresh.add(len(rows) - 1)
+            counts["added"] += 1
+        elif all(_cell(rows[at].get(k)) == _cell(n.get(k)) for k in COLUMNS):
+            counts["unchanged"] += 1
+        else:
+            rows[at] = dict(n)
+            fresh.add(at)
+            counts["replaced"] += 1
+    return rows, counts, fresh
+
+
+def _dem_folder(case: Path, outputs: Mapping[str, Any]) -> Path:
+    """The DEM output folder of a case: outputs.out where it still exists, else the case folder (a sweep
+    copied elsewhere keeps its files beside result.json)."""
+    out = outputs.get("out")
+    if out and (Path(out) / "profiles.csv").is_file():
+        return Path(out)
+    return case
+
+
+def _profile_file(path: Path) -> BoxProfile:
+    with path.open(newline="") as handle:
+        rows = list(csv.DictReader(handle))
+    if not rows:
+        raise ValueError(f"{path}: no rows")
+
+    def col(name: str) -> np.ndarray:
+        return np.array([float(r[name]) if r[name] not in ("", "nan") else math.nan for r in rows])
+
+    return BoxProfile(col("y"), col("ux"), col("T"), col("phi"))
+
+
+def read_case(case: str | os.PathLike, commit: str | None = None) -> tuple[dict[str, Any], BoxProfile] | None:
+    """The store's row and the profile of one finished DEM plane-shear case folder (None: not one). The
+    date is the UTC day its result.json was written; the commit the one given, else the one the case
+    recorded (sweeps record it)."""
+    case = Path(case)
+    record = json.loads((case / "result.json").read_text())
+    if record.get("status") != "done" or record.get("scene") != "plane-shear" or record.get("model") != "dem":
+        return None
+    p, o = record.get("params", {}), record.get("outputs", {})
+    folder = _dem_folder(case, o)
+    meta_file = folder / "metadata.json"
+    meta = json.loads(meta_file.read_text()) if meta_file.is_file() else {}
+    run = {**_scene_defaults(), **meta.get("params", {}), **p}  # what the DEM ran: its metadata, the sweep's
+    profile = _profile_file(folder / "profiles.csv")
+    H, U, d = float(run["H"]), float(run["U"]), float(run["d"])
+    scale = (U / H * d) ** 2  # (gammadot d)^2: m^2/s^2 per unit T*
+    phi_core, T_core = profile.core(H)
+    err, trend = o.get("T_star_err"), (o.get("steady_detail") or {}).get("trend")
+    slip = o.get("slip")
+    when = dt.datetime.fromtimestamp((case / "result.json").stat().st_mtime, dt.UTC)
+    row: dict[str, Any] = {
+        "e": float(run["e"]),
+        # the free particles' mean fraction over the box, at the sweep's precision (phi_mean 0.456 -> 6804 free)
+        "phi_mean": round(float(o["phi_box"]), 3) if o.get("phi_box") is not None else None,
+        "wall": str(o.get("wall_lattice") or run.get("wall_lattice") or "staggered"),
+        "particles": int(run["particles"]),
+        "L": float(run["L"]),
+        "W": float(run["W"]),
+        "H": H,
+        "U": U,
+        "d": d,
+        "rho": float(run["rho"]),
+        "kstar": float(run["kstar"]),
+        "time": float(run["time"]),
+        "t_avg0": o.get("t_avg0"),
+        "phi_core": phi_core,
+        "T_core": T_core,
+        "T_core_err": math.sqrt(2.0) * err * scale if _num(err) else None,
+        "T_core_drift": abs(trend) * scale if _num(trend) else None,
+        "steady": bool(o.get("steady")),
+        "steady_since": o.get("steady_since"),
+        # the DEM's mean of its per-sample slips (dem/sampling.py); before it recorded one, the profile's
+        "slip": float(slip) if _num(slip) else profile.wall_slip(U, H),
+        "slip_err": float(o["slip_err"]) if _num(o.get("slip_err")) else None,
+        "core": CORE,
+        "identity": record.get("identity") or None,
+        "case_id": record.get("case_id"),
+        "units": f"SI (d = {d:g} m, rho = {float(run['rho']):g} kg/m^3, U = {U:g} m/s, H = {H:g} m)",
+        "commit": commit or record.get("commit") or "unknown",
+        "date": when.date().isoformat(),
+        "source": case.parent.parent.name + "/" + case.name,
+    }
+    if row["phi_mean"] is None:
+        row["phi_mean"] = round(_phi_mean(run, o), 3)
+    return row, profile
+
+
+def _num(x: Any) -> TypeGuard[float]:
+    return isinstance(x, (int, float)) and not isinstance(x, bool) and math.isfinite(x)
+
+
+def _scene_defaults() -> dict[str, Any]:
+    """The plane-shear scene's defaults, for a run whose metadata leaves a key out (the report may not import
+    the DEM: pydriver.theory.scene holds the same defaults)."""
+    from pydriver.theory.scene import PlaneShearScene
+
+    s = PlaneShearScene()
+    keys = ("d", "rho", "U", "H", "L", "W", "wall_count", "wall_lattice", "e", "kstar")
+    return {k: getattr(s, k) for k in keys}
+
+
+def _phi_mean(run: Mapping[str, Any], outputs: Mapping[str, Any]) -> float:
+    """The free particles' fraction over the box where the run did not record phi_box."""
+    n_free = outputs.get("n_free", int(run["particles"]) - int(run.get("wall_count", 0)))
+    return float(n_free) * math.pi * float(run["d"]) ** 3 / 6 / (float(run["L"]) * float(run["H"]) * float(run["W"]))
+
+
+def run_row(case: str | os.PathLike, commit: str | None = None) -> dict[str, Any] | None:
+    """The store's row of one finished DEM plane-shear case folder (None: not one)."""
+    got = read_case(case, commit)
+    return None if got is None else got[0]
+
+
+def collect(
+    folders: Sequence[str | os.PathLike],
+    to: str | os.PathLike,
+    commit: str | None = None,
+    profiles_to: str | os.PathLike | None = None,
+) -> dict[str, int]:
+    """Merge the finished DEM plane-shear cases of the sweep output folders (or case folders) into the
+    store `to` and their profiles into `profiles_to` (default: profiles_path(to)), both written atomically
+    and only when something changed (idempotent). Returns the counts: added, replaced, unchanged, skipped
+    (unfinished or not a DEM plane-shear case)."""
+    profiles_to = profiles_path(to) if profiles_to is None else Path(profiles_to)
+    new: list[dict[str, Any]] = []
+    new_profiles: list[BoxProfile] = []
+    skipped = 0
+    for folder in folders:
+        folder = Path(folder)
+        if not folder.is_dir():
+            raise FileNotFoundError(2, "no such sweep output folder", str(folder))
+        for case in _case_dirs(folder):
+            got = read_case(case, commit)
+            if got is None:
+                skipped += 1
+            else:
+                new.append(got[0])
+                new_profiles.append(got[1])
+    stored = read_store(to)
+    old_profiles = read_profiles(profiles_to)
+    rows, counts, fresh = merge(stored, new)
+    by_new = {box_id(r): p for r, p in zip(new, new_profiles)}
+    profiles = {
+        box_id(r): by_new[box_id(r)] if i in fresh else old_profiles[box_id(r)]
+        for i, r in enumerate(rows)
+        if (by_new if i in fresh else old_profiles).get(box_id(r)) is not None
+    }
+    if counts["added"] or counts["replaced"] or not Path(to).exists():
+        write_store(to, rows)
+    if counts["added"] or counts["replaced"] or not profiles_to.exists():
+        write_profiles(profiles_to, rows, profiles)
+    return {**counts, "skipped": skipped}
+
+
+def stored_boxes(store: str | os.PathLike) -> list[tuple[dict[str, Any], BoxProfile | None]]:
+    """Every stored box with its profile (None where the profile store has none), in the store's order."""
+    profiles = read_profiles(profiles_path(store))
+    return [(r, profiles.get(box_id(r))) for r in read_store(store)]
+
+
+# ------------------------------------------------------------------ the continuum at a box
+@dataclass(frozen=True)
+class SpecularityFit:
+    """Psi of the steady MKT BVP whose wall slip equals the DEM's, and at the slip +- 2 slip_err."""
+
+    psi: float | None  # None: the fit failed (the box is undecided; no Psi is assumed)
+    dem_slip: float
+    bvp_slip: float | None
+    note: str  # "fitted", or why not
+    psi_low_slip: float | None = None  # Psi at slip + 2 slip_err (more slip: smaller Psi)
+    psi_high_slip: float | None = None  # Psi at slip - 2 slip_err
+
+
+@dataclass(frozen=True)
+class ModelCore:
+    """One model's steady core at a box: phi and T at y = H/2 with T's own (numerical) error, and its slip."""
+
+    model: str
+    status: str  # the BVP's status: "converged", "no_steady_state" (a runaway), "not_converged", ...
+    phi_core: float | None = None
+    T_core: float | None = None  # m^2/s^2; None without a steady solution
+    T_err: float | None = None  # the solver's own error of T_core (m^2/s^2)
+    slip: float | None = None  # m/s
+    T_band: tuple[float | None, float | None] = (None, None)  # T_core at psi_low_slip, psi_high_slip
+
+    @property
+    def steady(self) -> bool:
+        return self.T_core is not None and math.isfinite(self.T_core)
+
+
+@dataclass(frozen=True)
+class BoxCores:
+    """A DEM box and every model's core at its fitted Psi."""
+
+    row: dict[str, Any]
+    dem: Core  # the DEM's core (T with T_err, steady, T_drift)
+    dem_sigma: float | None  # the DEM core T's judged error (readings.judged_error), m^2/s^2
+    fit: SpecularityFit
+    models: dict[str, ModelCore] = field(default_factory=dict)
+    seconds: float = 0.0  # compute time of box_cores
+
+    @property
+    def e(self) -> float:
+        return float(self.row["e"])
+
+    @property
+    def phi_mean(self) -> float:
+        return float(self.row["phi_mean"])
+
+    @property
+    def wall(self) -> str:
+        return str(self.row["wall"])
+
+
+def dem_core(row: Mapping[str, Any]) -> tuple[Core, float | None]:
+    """The DEM's core of a stored box and its judged error (the block error, or for a box not shown steady
+    the larger of that and its drift)."""
+    core = Core(
+        T=float(row["T_core"]),
+        phi=float(row["phi_core"]),
+        T_err=row.get("T_core_err"),
+        steady=bool(row.get("steady")),
+        T_drift=row.get("T_core_drift"),
+    )
+    return core, judged_error(core.T_err, core.steady, core.T_drift)
+
+
+def bvp_case(row: Mapping[str, Any], model: str, specularity: float) -> Any:
+    """The plane-shear BVP case of a box: its material, gap, wall speed, phi_mean and, for MKT, t_c = t_DEM
+    of the DEM's own contact law at its k* (gammadot = U/H, as the DEM)."""
+    from pydriver.theory.closures import Granular, lsd_contact_time
+    from pydriver.theory.contact import kn_from_kstar
+    from pydriver.theory.plane_shear_bvp import PlaneShearCase
+
+    mat = Granular(d=float(row["d"]), rho=float(row["rho"]), e=float(row["e"]))
+    H, U = float(row["H"]), float(row["U"])
+    t_c = 0.0
+    if model == "mkt":
+        t_c = float(lsd_contact_time(kn_from_kstar(float(row["kstar"]), mat.rho, mat.d, U / H), mat.e, mat))
+    return PlaneShearCase(
+        mat=mat,
+        model=cast(Any, model),  # a name PlaneShearCase checks (kt, mkt, ekt)
+        t_c=t_c,
+        H=H,
+        U=U,
+        phi_mean=float(row["phi_mean"]),
+        specularity=specularity,
+    )
+
+
+def box_cores(
+    row: Mapping[str, Any],
+    profile: BoxProfile | None = None,
+    models: Sequence[str] = ("kt", "mkt", "ekt"),
+    band: bool = True,
+    time_limit: float = 120.0,
+) -> BoxCores:
+    """The DEM core of a box, Psi fitted to its wall slip (the MKT BVP; also at slip +- 2 slip_err when
+    band), and each model's steady core at that Psi with its numerical error (BVP). A fit that fails leaves
+    Psi None and every model unsolved: the box is undecided, no Psi is assumed.
+
+    profile: the box's stored profile (only for a row whose slip is missing)."""
+    t0 = time.perf_counter()
+    row = dict(row)
+    if row.get("slip") is None and profile is not None:
+        row["slip"] = profile.wall_slip(float(row["U"]), float(row["H"]))
+    dem, sigma = dem_core(row)
+    fit, anchors = fit_psi(row, band=band, time_limit=time_limit)
+    cores: dict[str, ModelCore] = {}
+    if fit.psi is not None:
+        for model in models:
+            cores[model] = model_core(row, model, fit, anchors, time_limit=time_limit)
+    return BoxCores(dict(row), dem, sigma, fit, cores, time.perf_counter() - t0)
+
+
+# ------------------------------------------------------------------ Psi from the DEM slip
+def _solve(case: Any, initial: Any, time_limit: float, tol: float = 1e-8, n_points: int = 201) -> Any:
+    from pydriver.theory.plane_shear_bvp import solve
+
+    sol = solve(case, n_points, tol, initial=initial, time_limit=time_limit) if initial is not None else None
+    if sol is None or not sol.converged:
+        sol = solve(case, n_points, tol, time_limit=time_limit)  # from scratch: the solver's own continuation
+    return sol
+
+
+#: brentq's tolerance on ln Psi (Psi to 0.01 %: the cores move far less than the slip's own error moves them)
+PSI_XTOL = 1e-4
+
+
+def fit_psi(
+    row: Mapping[str, Any], band: bool = True, time_limit: float = 120.0
+) -> tuple[SpecularityFit, dict[float, Any]]:
+    """Psi of the steady MKT solution whose wall slip is the DEM's (and, with band, at slip -+ 2 slip_err).
+
+    The slip falls monotonically with Psi (docs/model.md 6.3). Psi is marched down from 1 in steps of a
+    factor 2, each solve started from the last (a continuation in Psi that reaches small Psi where a cold
+    start at Psi = 0.01 stalls, as at phi_mean 0.35), until the slip passes the target; then brentq on ln
+    Psi inside that step, each solve from the nearest solved Psi. Returns the fit and every converged MKT
+    solution by Psi (the anchors the models' solves start from)."""
+    from scipy.optimize import brentq
+
+    target = float(row["slip"]) if row.get("slip") is not None else math.nan
+    anchors: dict[float, Any] = {}
+    if not math.isfinite(target) or target <= 0 or target >= float(row["U"]) / 2:
+        return SpecularityFit(None, target, None, f"no usable DEM slip ({target:g} m/s)"), anchors
+    deadline = time.monotonic() + time_limit
+
+    def run(psi: float) -> Any:
+        if psi in anchors:
+            return anchors[psi]
+        near = min(anchors, key=lambda p: abs(math.log(p / psi)), default=None)
+        left = max(5.0, deadline - time.monotonic())
+        sol = _solve(bvp_case(row, "mkt", psi), anchors.get(near) if near else None, left)
+        if not sol.converged:
+            raise RuntimeError(f"MKT at Psi = {psi:.3g}: [{sol.status}] {sol.message}")
+        anchors[psi] = sol
+        return sol
+
+    def slip_at(log_psi: float) -> float:
+        return float(run(math.exp(log_psi)).slip_velocity)
+
+    def root(slip: float) -> float:
+        """ln Psi at which the MKT slip is `slip`, within the marched steps (extending them as needed)."""
+        psis = sorted(anchors)
+        if not psis:
+            psis = [1.0]
+            run(1.0)
+        while anchors[psis[0]].slip_velocity < slip:  # smallest Psi still slips too little: go lower
+            if psis[0] <= 1e-3 or time.monotonic() > deadline:
+                raise ValueError(f"slip {slip:.3g} m/s not reached down to Psi = {psis[0]:.3g}")
+            run(psis[0] / 2)
+            psis = sorted(anchors)
+        if anchors[psis[-1]].slip_velocity > slip:
+            raise ValueError(f"slip {slip:.3g} m/s exceeds the MKT slip at Psi = 1")
+        lo = max(p for p in psis if anchors[p].slip_velocity >= slip)
+        hi = min(p for p in psis if p > lo)
+        return float(brentq(lambda x: slip_at(x) - slip, math.log(lo), math.log(hi), xtol=PSI_XTOL))
+
+    try:
+        psi = math.exp(root(target))
+    except (ValueError, RuntimeError) as exc:
+        return SpecularityFit(None, target, None, f"fit failed: {exc}"), anchors
+    low = high = None
+    err = row.get("slip_err")
+    if band and _num(err) and err > 0:
+        try:
+            low = math.exp(root(target + 2 * err))
+        except (ValueError, RuntimeError):
+            low = None
+        try:
+            high = math.exp(root(max(target - 2 * err, 1e-6)))
+        except (ValueError, RuntimeError):
+            high = None
+    return SpecularityFit(psi, target, float(anchors[psi].slip_velocity), "fitted", low, high), anchors
+
+
+# ------------------------------------------------------------------ one model at the fitted Psi
+#: the BVP's collocation tolerance for the cores; the check re-solves at BVP_TOL_CHECK on a mesh thinned to
+#: 2 x CHECK_POINTS nodes, and the change of T_core is the cores' own error (an upper bound of the tight one's)
+BVP_TOL = 1e-8
+BVP_TOL_CHECK = 1e-5
+CHECK_POINTS = 11
+
+
+def model_core(
+    row: Mapping[str, Any], model: str, fit: SpecularityFit, anchors: Mapping[float, Any], time_limit: float = 120.0
+) -> ModelCore:
+    """A model's steady core at the fitted Psi (the MKT solutions of the fit start it). Its error: the larger
+    of BVP_TOL x |T_core| and the change of T_core from the BVP_TOL solve to the BVP_TOL_CHECK check. At the
+    slip band's Psi too, where fitted."""
+    assert fit.psi is not None
+
+    def at(psi: float) -> Any:
+        near = min(anchors, key=lambda p: abs(math.log(p / psi)), default=None)
+        return _solve(bvp_case(row, model, psi), anchors.get(near) if near else None, time_limit, BVP_TOL)
+
+    sol = at(fit.psi)
+    if not sol.converged:
+        return ModelCore(model, sol.status)
+    check = _solve(bvp_case(row, model, fit.psi), sol, time_limit, BVP_TOL_CHECK, CHECK_POINTS)
+    err = max(abs(check.T_core - sol.T_core), BVP_TOL * abs(sol.T_core)) if check.converged else None
+    band: list[float | None] = []
+    for psi in (fit.psi_low_slip, fit.psi_high_slip):
+        got = at(psi) if psi is not None else None
+        band.append(float(got.T_core) if got is not None and got.converged else None)
+    return ModelCore(
+        model,
+        sol.status,
+        float(sol.phi_core),
+        float(sol.T_core),
+        err,
+        float(sol.slip_velocity),
+        (band[0], band[1]),
+    )
+
+
+# ------------------------------------------------------------------ the results page's pieces
+@dataclass(frozen=True)
+class Claim:
+    """One of the paper's claims, its verdict words (computed) and the evidence they rest on."""
+
+    claim: str
+    verdict: str
+    evidence: str
+
+
+def _g(x: float | None, spec: str = ".3g") -> str:
+    return "-" if x is None or not math.isfinite(x) else format(x, spec)
+
+
+def _pm(x: float | None, err: float | None, spec: str = ".3g") -> str:
+    if x is None or not math.isfinite(x):
+        return "-"
+    return format(x, spec) + ("" if err is None or not math.isfinite(err) else " +- " + format(err, ".2g"))
+
+
+def plane_table(boxes: Sequence[BoxCores], models: Sequence[str] | None = None) -> str:
+    """The boxes' cores: per box the DEM and every model's phi_core, T_core (with its error) and wall slip,
+    the DEM's steady test and the fitted Psi; the header names the core-T definition."""
+    models = list(models) if models is not None else list(dict.fromkeys(m for b in boxes for m in b.models))
+    defined = sorted({str(b.row.get("core") or CORE) for b in boxes}) or [CORE]
+    head = ["e", "phi_mean", "wall", "steady", "Psi (slip +- 2 sigma)", "DEM phi_core", "DEM T_core", "DEM slip"]
+    for m in models:
+        head += [f"{m.upper()} phi_core", f"{m.upper()} T_core", f"{m.upper()} slip"]
+    lines = [
+        "Core at y = H/2 ("
+        + "; ".join(f"`{c}`: {CORE_DEFINITIONS.get(c, 'unknown definition')}" for c in defined)
+        + "); T in m^2/s^2, slip in m/s; a model's T error its BVP tolerance check.",
+        "",
+        "| " + " | ".join(head) + " |",
+        "|" + "---|" * len(head),
+    ]
+    for b in sorted(boxes, key=lambda b: (b.wall, b.e, b.phi_mean)):
+        f = b.fit
+        psi = (
+            f"undecided ({f.note})" if f.psi is None else f"{f.psi:.3g} ({_g(f.psi_high_slip)} - {_g(f.psi_low_slip)})"
+        )
+        cells = [
+            f"{b.e:g}",
+            f"{b.phi_mean:g}",
+            b.wall,
+            "yes" if b.dem.steady else "no",
+            psi,
+            f"{b.dem.phi:.3f}",
+            _pm(b.dem.T, b.dem_sigma),
+            _pm(b.row.get("slip"), b.row.get("slip_err")),
+        ]
+        for m in models:
+            c = b.models.get(m)
+            if c is None:
+                cells += ["-", "-", "-"]
+            elif not c.steady:
+                cells += [c.status, c.status, "-"]
+            else:
+                cells += [_g(c.phi_core, ".3f"), _pm(c.T_core, c.T_err), _g(c.slip)]
+        lines.append("| " + " | ".join(cells) + " |")
+    return "\n".join(lines)
+
+
+def core_phi_verdict(dem_phi: float, paper_phi: float) -> str:
+    """ "within" or "outside" PHI_CORE_TOLERANCE of the paper's core fraction."""
+    return "within" if abs(dem_phi - paper_phi) <= PHI_CORE_TOLERANCE else "outside"
+
+
+def core_t_verdict(b: BoxCores) -> tuple[str, str]:
+    """(verdict, evidence) of "KT too cold in the core, MKT right" at one box, by the 2-sigma rule: KT
+    "too cold" where the DEM lies more than 2 sigma above it (sigma^2 = sigma_DEM^2 + sigma_KT^2), and MKT
+    against KT by readings.closer with both models' own errors."""
+    if b.fit.psi is None:
+        return "undecided", f"no Psi ({b.fit.note})"
+    kt, mkt = b.models.get("kt"), b.models.get("mkt")
+    if kt is None or mkt is None:
+        return "undecided", "KT or MKT not solved"
+    if b.dem_sigma is None:
+        return "undecided", "the DEM core has no error bar (not shown steady, no drift measured)"
+    T, s = b.dem.T, b.dem_sigma
+    if kt.steady:
+        assert kt.T_core is not None
+        s_kt = math.hypot(s, kt.T_err or 0.0)
+        cold = (
+            "KT too cold"
+            if T - kt.T_core > SEPARATION_SIGMAS * s_kt
+            else "KT too hot"
+            if kt.T_core - T > SEPARATION_SIGMAS * s_kt
+            else "KT not told apart from the DEM"
+        )
+    else:
+        cold = f"KT {kt.status}"
+    r = closer(T, s, mkt.T_core, kt.T_core, mkt.T_err, kt.T_err)
+    said = {"a": "MKT closer", "b": "KT closer", "indistinguishable": "not told apart", "undecided": "undecided"}[r]
+    evidence = (
+        f"DEM {T:.3g} +- {s:.2g} (judged, {'steady' if b.dem.steady else 'not steady: drift counted'}), "
+        f"KT {_g(kt.T_core)}, MKT {_g(mkt.T_core)} m^2/s^2 at Psi = {b.fit.psi:.3g}"
+    )
+    return f"{cold}; {said}", evidence
+
+
+def plane_claims(boxes: Sequence[BoxCores]) -> list[Claim]:
+    """The paper's two plane-shear claims judged at the stored boxes: the dense core's phi at phi_mean 0.456
+    per e and wall (PAPER_CORE_PHI, within PHI_CORE_TOLERANCE), and the core T per box (core_t_verdict)."""
+    claims: list[Claim] = []
+    dense = [b for b in boxes if b.e in PAPER_CORE_PHI and abs(b.phi_mean - 0.456) < 5e-3]
+    for wall in sorted({b.wall for b in dense}):
+        here = sorted((b for b in dense if b.wall == wall), key=lambda b: b.e)
+        words = [f"e = {b.e:g}: {core_phi_verdict(b.dem.phi, PAPER_CORE_PHI[b.e])}" for b in here]
+        evidence = "; ".join(
+            f"e = {b.e:g}: DEM core phi {b.dem.phi:.3f} against the paper's {PAPER_CORE_PHI[b.e]:g} "
+            f"(tolerance {PHI_CORE_TOLERANCE:g})"
+            for b in here
+        )
+        claims.append(Claim(f"{CLAIM_CORE_PHI} [{wall} wall]", "; ".join(words), evidence))
+    for b in sorted(boxes, key=lambda b: (b.wall, b.e, b.phi_mean)):
+        verdict, evidence = core_t_verdict(b)
+        claims.append(Claim(f"{CLAIM_CORE_T} [e = {b.e:g}, phi_mean {b.phi_mean:g}, {b.wall} wall]", verdict, evidence))
+    return claims
