@@ -123,14 +123,22 @@ def _build_parser() -> OneLineParser:
     size.add_argument("--full", action="store_true", help="the paper's sizes, hours")
     reproduce.add_argument("--out", default="results", help="output folder (default: results)")
     add_set_option(reproduce, "change one size of the chosen level, e.g. dem_shear_strain=50 (the report says so)")
-    report = sub.add_parser("report", help="the k* map: collect DEM simple-shear runs into the store, render the map")
+    report = sub.add_parser(
+        "report", help="the versioned stores of DEM runs and the pages rendered from them (docs/report.md)"
+    )
     report_sub = report.add_subparsers(dest="action", required=True, parser_class=OneLineParser)
     collect = report_sub.add_parser(
         "collect",
-        help="merge the finished DEM simple-shear cases of sweep output folders into the store (atomic, idempotent)",
+        help="merge the finished DEM simple-shear (and plane-shear) cases of sweep output folders into the stores "
+        "(atomic, idempotent)",
     )
     collect.add_argument("folders", nargs="+", metavar="SWEEP_DIR")
-    collect.add_argument("--to", default="docs/data/dem-simple-shear.csv", help="the store (CSV)")
+    collect.add_argument("--to", default="docs/data/dem-simple-shear.csv", help="the simple-shear store (CSV)")
+    collect.add_argument(
+        "--to-plane",
+        default=None,
+        help="the plane-shear store (CSV; its profiles beside it): default dem-plane-shear.csv beside --to",
+    )
     collect.add_argument(
         "--commit",
         default=None,
@@ -140,6 +148,18 @@ def _build_parser() -> OneLineParser:
     kmap.add_argument("--data", default="docs/data/dem-simple-shear.csv", help="the store (CSV)")
     kmap.add_argument("--to", default="docs/kstar-map.md", help="the page (Markdown)")
     kmap.add_argument("--figure", default=None, help="the figure (default: figures/kstar-regime-map.png beside it)")
+    results = report_sub.add_parser("results", help="render the results page (docs/results.md) from the stores")
+    results.add_argument("--data", default="docs/data", help="the folder of the stores (dem-simple-shear.csv, ...)")
+    results.add_argument("--to", default="docs/results.md", help="the page (Markdown)")
+    results.add_argument("--figures", default=None, help="the figures' folder (default: figures/ beside the page)")
+    results.add_argument(
+        "--no-plane-models",
+        action="store_true",
+        help="leave out the plane-shear cores' continuum solves (quicker; the page says so)",
+    )
+    calibrated = report_sub.add_parser("calibrated", help="render the calibrated-closures page from the store")
+    calibrated.add_argument("--data", default="docs/data/dem-simple-shear.csv", help="the simple-shear store (CSV)")
+    calibrated.add_argument("--to", default="docs/calibrated-closures.md", help="the page (Markdown)")
     return parser
 
 
@@ -224,15 +244,7 @@ def main(argv: Sequence[str] | None = None) -> int:
 
             return commands.stability(args.out, "full" if args.full else "quick", args.json)
         if args.command == "report":
-            from pydriver.report import kstar_map
-
-            if args.action == "collect":
-                counts = kstar_map.collect(args.folders, args.to, args.commit)
-                print(f"{args.to}: " + ", ".join(f"{n} {what}" for what, n in counts.items()))
-                return 0
-            points = kstar_map.render(args.data, args.to, args.figure)
-            print(f"{args.to}: {len(points)} point(s) judged")
-            return 0
+            return _report(args)
         if args.command == "reproduce":
             from pydriver.study.reproduce import reproduce
 
@@ -258,6 +270,42 @@ def main(argv: Sequence[str] | None = None) -> int:
         print(f"pydriver: interrupted{_resumes(argv)}", file=sys.stderr)
         return EXIT_INTERRUPTED
     parser.error(f"unknown command {args.command}")
+
+
+def _report(args: argparse.Namespace) -> int:
+    """`pydriver report collect | kmap | results | calibrated`."""
+    from pathlib import Path
+
+    from pydriver.report import kstar_map
+
+    if args.action == "collect":
+        counts = kstar_map.collect(args.folders, args.to, args.commit)
+        print(f"{args.to}: " + ", ".join(f"{n} {what}" for what, n in counts.items()))
+        from pydriver.report import results_page
+
+        store = results_page.optional_module("plane_shear_store")  # the plane-shear store's module, where it has landed
+        if store is not None:
+            to_plane = Path(args.to_plane) if args.to_plane else Path(args.to).parent / results_page.PLANE_STORE
+            plane = store.collect(args.folders, to_plane, args.commit)
+            print(f"{to_plane}: " + ", ".join(f"{n} {what}" for what, n in plane.items()))
+        return 0
+    if args.action == "kmap":
+        points = kstar_map.render(args.data, args.to, args.figure)
+        print(f"{args.to}: {len(points)} point(s) judged")
+        return 0
+    if args.action == "results":
+        from pydriver.report import results_page
+
+        page = results_page.render(args.data, args.to, args.figures, plane_models=not args.no_plane_models)
+        print(f"{page}: rendered from {args.data}")
+        return 0
+    from pydriver.report import calibrated_closures
+
+    if not Path(args.data).is_file():
+        raise ValueError(f"--data {args.data!r}: no such store (the simple-shear CSV)")
+    calibrated_closures.render(args.data, args.to)
+    print(f"{args.to}: rendered from {args.data}")
+    return 0
 
 
 def _output_folder(argv: list[str]) -> str:

@@ -23,7 +23,7 @@ from pathlib import Path
 from typing import Any
 
 from pydriver.atomic import write_atomic, write_text_atomic
-from pydriver.report.readings import PAPER_MKT_LIMIT_PHI, SEPARATION_SIGMAS, closer, judged_error
+from pydriver.report.readings import PAPER_MKT_LIMIT_PHI, SEPARATION_SIGMAS, Claim, Support, closer, judged_error
 
 #: the store's columns, in order
 COLUMNS = [
@@ -372,20 +372,41 @@ def threshold_reading(
     return threshold(e, within_at, grid_phis, detail)[1]
 
 
+@dataclass(frozen=True)
+class Threshold:
+    """threshold()'s outcome at one e: its kind, its sentence, and the threshold k* where one is found."""
+
+    e: float
+    kind: str  # "holds", "none", "open" or "empty" (threshold())
+    sentence: str
+    kstar: float | None  # the smallest k* from which MKT holds (kind "holds"), else None
+
+
 def threshold(
     e: float,
     within_at: dict[float, dict[float, bool | None]],
     grid_phis: dict[float, Sequence[float]],
     detail: dict[float, dict[float, str]] | None = None,
 ) -> tuple[str, str]:
+    """threshold_of()'s (kind, sentence)."""
+    found = threshold_of(e, within_at, grid_phis, detail)
+    return found.kind, found.sentence
+
+
+def threshold_of(
+    e: float,
+    within_at: dict[float, dict[float, bool | None]],
+    grid_phis: dict[float, Sequence[float]],
+    detail: dict[float, dict[float, str]] | None = None,
+) -> Threshold:
     """The smallest k* from which MKT is within 2 sigma of the DEM at every phi <= 0.57, at one e.
 
     within_at: k* -> phi -> within (True/False; None: the DEM point has no error bar); grid_phis: k* -> the
     grid's phi at this e (a grid phi without a stored point is missing). A k* holds where every phi <= 0.57
     there is stored and within; it fails where any stored one is not; else it is open. The threshold is the
     smallest k* such that it and every stiffer k* hold. detail: k* -> phi -> words put in brackets after a
-    phi where MKT is outside (its deviation against 2 sigma). Returns (kind, sentence), kind "holds" (a threshold
-    found), "none" (none in the range), "open" (not decided yet) or "empty"."""
+    phi where MKT is outside (its deviation against 2 sigma). kind: "holds" (a threshold found), "none" (none
+    in the range), "open" (not decided yet) or "empty"."""
     ks = sorted(set(within_at) | set(grid_phis))
     status: dict[float, str] = {}
     why: dict[float, str] = {}
@@ -416,7 +437,7 @@ def threshold(
         else:
             status[k] = "holds"
     if not status:
-        return "empty", f"e = {e:g}: no k* with points at phi <= {PAPER_MKT_LIMIT_PHI:g}."
+        return Threshold(e, "empty", f"e = {e:g}: no k* with points at phi <= {PAPER_MKT_LIMIT_PHI:g}.", None)
     ks = sorted(status)
     held = []
     for k in reversed(ks):
@@ -427,8 +448,12 @@ def threshold(
     if not held:
         top = ks[-1]
         if status[top] == "fails":
-            return "none", f"e = {e:g}: none in the range: at the stiffest k* = {_k(top)} MKT is {why[top]}."
-        return "open", f"e = {e:g}: not decided yet: at the stiffest k* = {_k(top)} the DEM point is {why[top]}."
+            return Threshold(
+                e, "none", f"e = {e:g}: none in the range: at the stiffest k* = {_k(top)} MKT is {why[top]}.", None
+            )
+        return Threshold(
+            e, "open", f"e = {e:g}: not decided yet: at the stiffest k* = {_k(top)} the DEM point is {why[top]}.", None
+        )
     text = (
         f"e = {e:g}: from k* = {_k(held[-1])}: MKT is within 2 sigma of the DEM at every phi <= "
         f"{PAPER_MKT_LIMIT_PHI:g} at k* = {', '.join(_k(k) for k in reversed(held))}"
@@ -439,7 +464,7 @@ def threshold(
             if status[below] == "fails"
             else f"; at k* = {_k(below)} the DEM point is {why[below]}, so the threshold may be lower"
         )
-    return "holds", text + "."
+    return Threshold(e, "holds", text + ".", held[-1])
 
 
 def boundary_reading(e: float, points: Sequence[MapPoint]) -> str:
@@ -669,10 +694,10 @@ def render_page(
         f"{PAPER_MKT_LIMIT_PHI:g} of the grid (and at every stiffer k*):",
         "",
     ]
-    out += [f"- {thresholds[e][1]}" for e in es]
+    out += [f"- {thresholds[e].sentence}" for e in es]
     out += [
         "",
-        claim_reading({e: kind for e, (kind, _) in thresholds.items()}),
+        claim_reading({e: t.kind for e, t in thresholds.items()}),
         "",
         "## The regime map",
         "",
@@ -715,8 +740,8 @@ def render_page(
     return "\n".join(out) + "\n", points
 
 
-def thresholds_per_e(points: Sequence[MapPoint], grid: dict = GRID) -> dict[float, tuple[str, str]]:
-    """threshold() (kind, sentence) at every e of the grid, from the grid's points only (grid_split)."""
+def thresholds_per_e(points: Sequence[MapPoint], grid: dict = GRID) -> dict[float, Threshold]:
+    """threshold_of() at every e of the grid, from the grid's points only (grid_split)."""
     points = [p for p in points if on_grid(p, grid)]
     found = {}
     for e in sorted({e for es_, _ in grid.values() for e in es_}):
@@ -732,8 +757,40 @@ def thresholds_per_e(points: Sequence[MapPoint], grid: dict = GRID) -> dict[floa
                         else f"{_rel(p.mkt, p.T)} against 2 sigma = {SEPARATION_SIGMAS * p.sigma / p.T:.1%}"
                     )
         grid_phis = {k: phis for k, (ees, phis) in grid.items() if e in ees}
-        found[e] = threshold(e, within_at, grid_phis, detail)
+        found[e] = threshold_of(e, within_at, grid_phis, detail)
     return found
+
+
+def map_claim(thresholds: dict[float, Threshold]) -> Claim:
+    """The results page's row for the map: "MKT holds at large stiffness", judged by the per-e threshold.
+    Confirmed where a threshold is found at every e, partly at some, refuted where none is in the range at
+    every e, undecided where no e is decided (open or empty)."""
+    kinds = [t.kind for t in thresholds.values()]
+    holds = [e for e, t in sorted(thresholds.items()) if t.kind == "holds"]
+    decided = [k for k in kinds if k in ("holds", "none")]
+    support: Support
+    if not decided:
+        support, verdict = "undecided", "undecided: no e decided yet"
+    elif len(holds) == len(kinds):
+        support, verdict = "confirmed", "confirmed at every e"
+    elif holds:
+        support, verdict = "partly", "holds at e = " + ", ".join(f"{e:g}" for e in holds) + " only"
+    elif len(decided) == len(kinds):
+        support, verdict = "refuted", "refuted: no threshold in the range at any e"
+    else:
+        support, verdict = "undecided", "not refuted yet: no threshold where decided, the rest open"
+    evidence = " ".join(
+        f"{t.sentence.split(':', 1)[0]}: "
+        + (f"from k* = {_k(t.kstar)}" if t.kstar is not None else t.sentence.split(": ", 2)[1])
+        + "."
+        for _, t in sorted(thresholds.items())
+    )
+    return Claim(
+        "MKT with t_c = t_DEM holds at large stiffness, in the inertial regime (the k* map's per-e threshold)",
+        verdict,
+        evidence + " " + claim_reading({e: t.kind for e, t in thresholds.items()}),
+        support,
+    )
 
 
 def verdict_counts(points: Sequence[MapPoint]) -> dict[str, int]:

@@ -1,0 +1,479 @@
+"""The results page (docs/results.md): the paper's claims judged from the versioned stores, rendered by code.
+
+    pydriver report results --data docs/data --to docs/results.md
+
+It reads the stores in one folder: `dem-simple-shear.csv` (pydriver.report.kstar_map's store) and, where
+they exist, `dem-plane-shear.csv` with `dem-plane-shear-profiles.csv` (pydriver.report.plane_shear_store).
+Every verdict on the page is computed here or by the functions it calls (readings' claim functions, the k*
+map's threshold, the plane-shear store's claims, the calibrated closures' held-out scores); nothing about the
+outcome is typed in. The page carries no render date, only the dates stored with the runs, so the same stores
+give the same bytes (docs/report.md, "The results page").
+"""
+
+from __future__ import annotations
+
+import importlib
+import math
+import os
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from pydriver.atomic import write_text_atomic
+from pydriver.report import kstar_map, readings
+from pydriver.report.readings import Claim
+
+SIMPLE_STORE = "dem-simple-shear.csv"
+PLANE_STORE = "dem-plane-shear.csv"
+PLANE_PROFILES = "dem-plane-shear-profiles.csv"
+FIGURE = "results-regime-map.png"  # its own name: the k* map page's figure may come from another store
+TABLE_KSTAR = 1e5  # the paper's stiffness: the DEM table, the validity map and the claims at it
+SUPPORTS = ("confirmed", "partly", "refuted", "undecided")
+
+
+@dataclass
+class Stores:
+    """What the page is rendered from: the simple-shear rows and, where stored, the plane-shear boxes."""
+
+    simple: list[dict[str, Any]]
+    plane_rows: list[dict[str, Any]] | None = None  # None: no plane-shear store in the folder
+    boxes: Any = None  # plane_shear_store's boxes (box_cores), None without a store
+    plane_note: str = ""  # why the plane-shear section is empty or partial, one line
+    notes: list[str] = field(default_factory=list)
+
+
+def optional_module(name: str) -> Any | None:
+    """A report module that another work stream may not have landed yet (None where it is absent)."""
+    try:
+        return importlib.import_module(f"pydriver.report.{name}")
+    except ModuleNotFoundError as exc:
+        if exc.name != f"pydriver.report.{name}":
+            raise
+        return None
+
+
+def load(data_dir: str | os.PathLike[str], plane_models: bool = True) -> Stores:
+    """Read the stores of data_dir. plane_models=False leaves out the plane-shear cores' continuum solves
+    (the page says so): the quick render while editing."""
+    data_dir = Path(data_dir)
+    if not data_dir.is_dir():
+        raise ValueError(f"--data {str(data_dir)!r}: no such folder (it holds {SIMPLE_STORE})")
+    simple_path = data_dir / SIMPLE_STORE
+    if not simple_path.is_file():
+        raise ValueError(f"--data {str(data_dir)!r}: no {SIMPLE_STORE} in it (collect runs first)")
+    stores = Stores(simple=kstar_map.read_store(simple_path))
+    plane_path = data_dir / PLANE_STORE
+    store = optional_module("plane_shear_store")
+    if not plane_path.is_file():
+        stores.plane_note = f"No plane-shear runs are stored (`{PLANE_STORE}` is not in the data folder)."
+        return stores
+    if store is None:
+        stores.plane_note = f"`{PLANE_STORE}` is stored, but this checkout has no pydriver.report.plane_shear_store."
+        return stores
+    stores.plane_rows = store.read_store(plane_path)
+    if not stores.plane_rows:
+        stores.plane_note = f"No plane-shear runs are stored (`{PLANE_STORE}` has no rows)."
+        return stores
+    stores.boxes = _box_cores(store, stores.plane_rows, data_dir / PLANE_PROFILES, plane_models)
+    if not plane_models:
+        stores.plane_note = "Rendered with --no-plane-models: the continuum cores are not solved, so KT, MKT, EKT "
+        stores.plane_note += "are left out of the plane-shear table and its claims."
+    return stores
+
+
+def _box_cores(store: Any, rows: list[dict[str, Any]], profiles: Path, plane_models: bool) -> Any:
+    """plane_shear_store.box_cores with what it takes (the profiles store, the models switch)."""
+    import inspect
+
+    params = inspect.signature(store.box_cores).parameters
+    kwargs: dict[str, Any] = {}
+    if "profiles" in params:
+        kwargs["profiles"] = store.read_profiles(profiles) if hasattr(store, "read_profiles") else profiles
+    if "models" in params:
+        kwargs["models"] = plane_models
+    return store.box_cores(rows, **kwargs)
+
+
+# ------------------------------------------------------------------ the claims
+def _claim_calls(rows: list[dict[str, Any]]) -> list[tuple[str, Callable[[], Claim]]]:
+    """readings' claim functions, in the page's order, each with its arguments."""
+    k = TABLE_KSTAR
+
+    def call(name: str, *args: Any, **kwargs: Any) -> Callable[[], Claim]:
+        return lambda: getattr(readings, name)(*args, **kwargs)
+
+    return [
+        ("claim_collision_frequency", call("claim_collision_frequency")),
+        ("claim_k_forms", call("claim_k_forms")),
+        ("claim_kt_dilute", call("claim_kt_dilute", rows, kstar=k)),
+        ("claim_kt_dense", call("claim_kt_dense", rows, kstar=k)),
+        ("claim_mkt_dense", call("claim_mkt_dense", rows, kstar=k)),
+        ("claim_softness", call("claim_softness", rows)),
+        ("claim_stiffness_response", call("claim_stiffness_response", rows)),
+        ("claim_elastic_share", call("claim_elastic_share", rows, kstar=k)),
+        ("claim_contact_time", call("claim_contact_time", rows, kstar=k)),
+    ]
+
+
+def simple_claims(rows: list[dict[str, Any]]) -> list[Claim]:
+    """The simple-shear and theory claims (readings' claim functions); a function not in this checkout yet
+    gives an "undecided" row that names it."""
+    found = []
+    for name, call in _claim_calls(rows):
+        if not hasattr(readings, name):
+            found.append(Claim(name, "undecided", f"readings.{name} is not in this checkout.", "undecided"))
+            continue
+        found.append(call())
+    return found
+
+
+def plane_claims(stores: Stores) -> list[Claim]:
+    store = optional_module("plane_shear_store")
+    if stores.boxes is None or store is None:
+        return []
+    return list(store.plane_claims(stores.boxes))
+
+
+def claim_table(claims: Sequence[Claim]) -> str:
+    lines = ["| claim (paper) | verdict | the numbers that decide it |", "|---|---|---|"]
+    for c in claims:
+        lines.append(f"| {_cell(c.claim)} | **{_cell(c.verdict)}** | {_cell(c.evidence)} |")
+    return "\n".join(lines)
+
+
+def _cell(text: str) -> str:
+    return " ".join(str(text).split()).replace("|", "\\|")
+
+
+def support_counts(claims: Sequence[Claim]) -> str:
+    counts = {s: sum(c.support == s for c in claims) for s in SUPPORTS}
+    return f"{len(claims)} claim(s): " + ", ".join(f"{n} {s}" for s, n in counts.items()) + "."
+
+
+# ------------------------------------------------------------------ the simple-shear tables at k* = 1e5
+def table_points(rows: Sequence[dict[str, Any]], kstar: float = TABLE_KSTAR) -> list[kstar_map.MapPoint]:
+    """Every stored run at this k* (any size), judged as the k* map judges a point, sorted by point."""
+    found = [
+        kstar_map.map_point(r)
+        for r in rows
+        if r.get("kstar") is not None and math.isclose(r["kstar"], kstar) and r.get("T_star") is not None
+    ]
+    return sorted(found, key=lambda p: (p.e, p.phi, p.row.get("particles") or 0, p.row.get("strain") or 0.0))
+
+
+def _f(x: float | None, spec: str) -> str:
+    return "-" if x is None or not math.isfinite(x) else format(x, spec)
+
+
+def _steady(row: dict[str, Any]) -> str:
+    value = row.get("steady")
+    return "-" if value is None else "yes" if value else "no"
+
+
+def dem_table(points: Sequence[kstar_map.MapPoint]) -> str:
+    """The DEM at k* = 1e5 beside KT, MKT (t_c = t_DEM) and EKT's T*: one row per stored run."""
+    if not points:
+        return f"No DEM simple-shear run at k* = {kstar_map._k(TABLE_KSTAR)} is stored."
+    lines = [
+        "| e | phi | N | strain | DEM T* | +- | steady | KT | MKT | EKT | t'/t_DEM | elastic share | date |",
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|",
+    ]
+    for p in points:
+        r = p.row
+        lines.append(
+            f"| {p.e:g} | {p.phi:g} | {r.get('particles')} | {_f(r.get('strain'), 'g')} | {p.T:.4g} | "
+            f"{_f(r.get('T_star_err'), '.2g')} | {_steady(r)} | {_f(p.kt, '.4g')} | "
+            f"{'runaway' if p.mkt is None else _f(p.mkt, '.4g')} | {_f(p.ekt, '.4g')} | "
+            f"{_f(r.get('tc_ratio'), '.3f')} | {_f(r.get('elastic_fraction'), '.3f')} | {r.get('date') or '-'} |"
+        )
+    shown = sum(r.row.get("steady") is True for r in points)
+    unknown = sum(r.row.get("steady") is None for r in points)
+    return (
+        f"{shown} of the {len(points)} run(s) pass their steady test"
+        + (f'; {unknown} were stored without its outcome ("-")' if unknown else "")
+        + '. T* = T/(gammadot d)^2; "+-" the block error; a run not shown steady is judged against its drift '
+        "where stored (docs/report.md).\n\n" + "\n".join(lines)
+    )
+
+
+def validity_rows(points: Sequence[kstar_map.MapPoint], kstar: float = TABLE_KSTAR) -> list[dict[str, Any]]:
+    """For each point, the t_c/t_DEM that makes MKT's T* equal the DEM's, its range from T* -+ the block error
+    (pydriver.theory.validity, as reproduce's validity map)."""
+    from pydriver.theory.validity import contact_time_for
+
+    rows = []
+    for p in points:
+        err = p.row.get("T_star_err")
+        err = err if err is not None and math.isfinite(err) else math.nan
+        fit = contact_time_for(p.T, p.phi, p.e, kstar=kstar)
+        low = contact_time_for(p.T - err, p.phi, p.e, kstar=kstar).ratio if math.isfinite(err) else math.nan
+        high = contact_time_for(p.T + err, p.phi, p.e, kstar=kstar).ratio if math.isfinite(err) else math.nan
+        rows.append({"e": p.e, "phi": p.phi, "ratio": fit.ratio, "ratio_low": low, "ratio_high": high})
+    return rows
+
+
+def validity_table(rows: Sequence[dict[str, Any]]) -> str:
+    if not rows:
+        return "No DEM point at this stiffness: no validity map."
+    es = sorted({r["e"] for r in rows})
+    phis = sorted({r["phi"] for r in rows})
+    at = {(r["e"], r["phi"]): r for r in rows}
+    lines = ["| e | " + " | ".join(f"phi = {p:g}" for p in phis) + " |", "|---|" + "---|" * len(phis)]
+    for e in es:
+        cells = []
+        for phi in phis:
+            r = at.get((e, phi))
+            if r is None:
+                cells.append("")
+            elif not math.isfinite(r["ratio"]):
+                cells.append("none (DEM below KT)")
+            else:
+                cells.append(f"{r['ratio']:.2f} ({_f(r['ratio_low'], '.2f')}-{_f(r['ratio_high'], '.2f')})")
+        lines.append(f"| {e:g} | " + " | ".join(cells) + " |")
+    return "\n".join(lines)
+
+
+# ------------------------------------------------------------------ the calibrated closures
+def calibrated_section(data_dir: Path, stores: Stores) -> str:
+    """The calibrated closures' held-out scores: calibrated_closures.held_out_section where it exists (the
+    plane-shear cores too), else the simple-shear held-out scores from its fit and scoring functions."""
+    from pydriver.report import calibrated_closures as cc
+
+    section = getattr(cc, "held_out_section", None)
+    if section is not None:
+        return str(section(stores.simple, stores.boxes))
+    from pydriver.theory.calibrated import NAMES, VARIANTS
+
+    points = cc.read_points(data_dir / SIMPLE_STORE)
+    train, held = cc.split(points)
+    if not cc._usable(train) or not held:
+        return "No training or no held-out runs stored: no calibrated closure is judged."
+    fits = [cc.fit(v, train) for v in VARIANTS]
+    held_m = [(p, cc.models_at(p, fits)) for p in held]
+    lines = [
+        f"Fitted on the {len(train)} run(s) at k* = {kstar_map._k(cc.TRAINING_KSTAR)}, judged on the {len(held)} "
+        'held-out run(s) at every other k* (simple shear; the names say "calibrated": their constants come '
+        "from the DEM). Pairwise by readings.closer:",
+        "",
+        "| calibrated closure | constants | against | closer | not told apart | worse | undecided |",
+        "|---|---|---|---|---|---|---|",
+    ]
+    scores = {}
+    for f in fits:
+        name = NAMES[f.variant]
+        for b in cc.BASELINES:
+            s = scores[(name, b)] = cc.score(held_m, name, b)
+            consts = ", ".join(f"c{i + 1} = {c:.4g}" for i, c in enumerate(f.constants))
+            lines.append(f"| {name} | {consts} | {b} | {s.wins} | {s.ties} | {s.losses} | {s.undecided} |")
+    rmses = {n: cc.rms(held_m, n) for n in list(cc.BASELINES) + [NAMES[f.variant] for f in fits]}
+    lines += ["", "| model | held-out RMS of T* | steady points | runaways |", "|---|---|---|---|"]
+    lines += [f"| {n} | {_f(100 * r, '.1f')}% | {k} | {run} |" for n, (r, k, run) in rmses.items()]
+    return "\n".join(lines) + "\n\n" + cc.conclusion(fits, scores, rmses)
+
+
+# ------------------------------------------------------------------ provenance
+def _source_group(row: dict[str, Any]) -> str:
+    """Where a row came from: a collected case's sweep folder, else the stored source as written."""
+    source = str(row.get("source") or "")
+    return source.split("/")[0] if row.get("identity") else source or "-"
+
+
+def provenance(simple: Sequence[dict[str, Any]], plane: Sequence[dict[str, Any]] | None) -> str:
+    """Per store, the runs grouped by the commit, date, units and source they were stored with."""
+    lines = ["| store | runs | k* | commit | date | units | from |", "|---|---|---|---|---|---|---|"]
+    for name, rows in ((SIMPLE_STORE, simple), (PLANE_STORE, plane or [])):
+        groups: dict[tuple[str, str, str, str], list[dict[str, Any]]] = {}
+        for r in rows:
+            key = (str(r.get("date") or "-"), str(r.get("commit") or "-"), str(r.get("units") or "-"), _source_group(r))
+            groups.setdefault(key, []).append(r)
+        for (date, commit, units, source), group in sorted(groups.items()):
+            ks = sorted({float(r["kstar"]) for r in group if r.get("kstar") is not None})
+            lines.append(
+                f"| {name} | {len(group)} | {', '.join(kstar_map._k(k) for k in ks) or '-'} | {commit} | {date} | "
+                f"{units} | {_cell(source)} |"
+            )
+    return "\n".join(lines)
+
+
+def _runs_line(simple: Sequence[dict[str, Any]], plane: Sequence[dict[str, Any]] | None) -> str:
+    rows = list(simple) + list(plane or [])
+    dates = sorted({str(r["date"]) for r in rows if r.get("date")})
+    commits = sorted({str(r["commit"]) for r in rows if r.get("commit")})
+    machines = sorted({str(r["machine"]) for r in rows if r.get("machine")})
+    return (
+        f"Stored runs: {len(simple)} DEM simple shear, {len(plane or [])} DEM plane shear; dated "
+        + (f"{dates[0]} to {dates[-1]}" if len(dates) > 1 else dates[0] if dates else "not at all")
+        + f"; at commit(s) {', '.join(commits) or 'none recorded'}; machine(s): "
+        + (", ".join(machines) if machines else "not recorded in the stores")
+        + " (the Provenance section at the end gives each group)."
+    )
+
+
+# ------------------------------------------------------------------ the page
+def render_page(
+    stores: Stores,
+    data_dir: Path,
+    data_name: str,
+    figure_name: str,
+    command: str,
+    kmap_page: str | None = None,
+) -> tuple[str, list[kstar_map.MapPoint]]:
+    """The page's Markdown and the k* map's grid points (for the figure)."""
+    rows = stores.simple
+    points, off = kstar_map.grid_split(kstar_map.map_points(rows))
+    thresholds = kstar_map.thresholds_per_e(points)
+    kmap_claim = kstar_map.map_claim(thresholds)
+    claims = simple_claims(rows) + plane_claims(stores) + [kmap_claim]
+    at_k = table_points(rows)
+    validity = validity_rows([p for p in at_k if _map_size(p.row)])
+    out = [
+        "# When MKT helps: the paper's claims against the stored runs",
+        "",
+        f'Rendered from `{data_name}` by `{command}`; do not edit by hand (docs/report.md, "The results page"). '
+        + _runs_line(rows, stores.plane_rows),
+        "",
+        "## The paper's claims, one by one",
+        "",
+        "Every verdict below is computed from the stored runs (pydriver/report/readings.py's claim functions, the "
+        "plane-shear store's claims, the k* map's threshold); a model is closer than another only where the DEM "
+        "lies more than 2 sigma from the two models' midpoint, on its side (docs/report.md). " + support_counts(claims),
+        "",
+        claim_table(claims),
+        "",
+        "## The k* map: where MKT helps",
+        "",
+        f"The DEM simple shear over stiffness, judged at the map's grid points (N = {kstar_map.GRID_PARTICLES}, "
+        f"strain >= {kstar_map.GRID_MIN_STRAIN:g}; {len(points)} stored, {len(off)} stored run(s) of that size "
+        "off the grid left out). "
+        + (
+            f"The detailed page: [{kmap_page}]({kmap_page})."
+            if kmap_page
+            else "The detailed page: `pydriver report kmap`."
+        ),
+        "",
+        f"The threshold per e: the smallest k* from which MKT (t_c = t_DEM) is within 2 sigma of the DEM at every "
+        f"grid phi <= {readings.PAPER_MKT_LIMIT_PHI:g}, there and at every stiffer k*:",
+        "",
+        "| e | threshold k* | reading |",
+        "|---|---|---|",
+    ]
+    for e, t in sorted(thresholds.items()):
+        value = (
+            kstar_map._k(t.kstar)
+            if t.kstar is not None
+            else {"none": "none in the range", "open": "not decided yet"}.get(t.kind, "no points")
+        )
+        out.append(f"| {e:g} | {value} | {_cell(t.sentence.split(': ', 1)[1])} |")
+    counts = kstar_map.verdict_counts(points)
+    out += [
+        "",
+        kstar_map.claim_reading({e: t.kind for e, t in thresholds.items()}),
+        "",
+        f"![regime map]({figure_name})",
+        "",
+        "Each grid point coloured by its verdict (MKT against KT, EKT where it is closest of the three) and labelled "
+        "with its measured t'/t_DEM; grey crosses: grid points not run yet; dashed: where MKT stops being closer "
+        f"than KT. Verdicts over the {len(points)} grid point(s): "
+        + ", ".join(f"{v} {n}" for v, n in counts.items())
+        + ".",
+        "",
+    ]
+    out += [
+        f"- {kstar_map.boundary_reading(e, [p for p in points if p.e == e])}"
+        for e in sorted(thresholds)
+        if any(p.e == e for p in points)
+    ]
+    out += ["", "## Plane shear between bumpy walls", ""]
+    store = optional_module("plane_shear_store")
+    if stores.boxes is not None and store is not None:
+        out += [
+            "The core is y = H/2, its T the mean over the two middle slices of the DEM profile (the plane-shear "
+            "store's core-T definition, pydriver/report/plane_shear_store.py); its error the block error of the "
+            "core-T series, or for a box not shown steady its drift across the averaging window where larger.",
+            "",
+            str(store.plane_table(stores.boxes)),
+        ]
+        if stores.plane_note:
+            out += ["", stores.plane_note]
+    else:
+        out += [stores.plane_note]
+    out += [
+        "",
+        f"## The MKT validity map at k* = {kstar_map._k(TABLE_KSTAR)} (a diagnostic, not a model)",
+        "",
+        "For each stored DEM point at the paper's size, the t_c/t_DEM that makes MKT's steady T* equal the DEM's "
+        "(pydriver/theory/validity.py); in brackets the range from T*_DEM +- its block error.",
+        "",
+        validity_table(validity),
+        "",
+        readings.validity_reading(validity),
+        "",
+        f"## The DEM simple shear at k* = {kstar_map._k(TABLE_KSTAR)}",
+        "",
+        dem_table(at_k),
+        "",
+        "## The calibrated closures, held out",
+        "",
+        calibrated_section(data_dir, stores),
+        "",
+        "## What this says",
+        "",
+        what_this_says(claims, thresholds, counts),
+        "",
+        "## Provenance",
+        "",
+        "Where the stored runs come from, from the stores' date, commit, units and source columns (a collected "
+        "case names its sweep folder; a row put in from a printed table names that table):",
+        "",
+        provenance(rows, stores.plane_rows),
+    ]
+    return "\n".join(out) + "\n", points
+
+
+def _map_size(row: dict[str, Any]) -> bool:
+    return row.get("particles") == kstar_map.GRID_PARTICLES and (row.get("strain") or 0.0) >= kstar_map.GRID_MIN_STRAIN
+
+
+def what_this_says(
+    claims: Sequence[Claim], thresholds: dict[float, kstar_map.Threshold], counts: dict[str, int]
+) -> str:
+    """readings.what_this_says (the claims, the map's threshold k* per e and its verdict counts) where it
+    exists; else the claims named by direction."""
+    summary = getattr(readings, "what_this_says", None)
+    if summary is not None:
+        return str(summary(claims, {e: t.kstar for e, t in thresholds.items()}, counts))
+    by = {s: [c.claim for c in claims if c.support == s] for s in SUPPORTS}
+    return " ".join(f"{s.capitalize()}: " + "; ".join(names) + "." for s, names in by.items() if names)
+
+
+def render(
+    data_dir: str | os.PathLike[str],
+    to: str | os.PathLike[str],
+    figures_dir: str | os.PathLike[str] | None = None,
+    plane_models: bool = True,
+    command: str | None = None,
+) -> Path:
+    """Write the page `to` (atomically) and its regime figure (figures_dir, default figures/ beside the page)
+    from the stores in data_dir; returns the page's path."""
+    data_dir, to = Path(data_dir), Path(to)
+    figures = Path(figures_dir) if figures_dir is not None else to.parent / "figures"
+    stores = load(data_dir, plane_models)
+    if command is None:
+        command = f"pydriver report results --data {data_dir} --to {to}" + (
+            "" if plane_models else " --no-plane-models"
+        )
+    kmap = to.parent / "kstar-map.md"
+    text, points = render_page(
+        stores,
+        data_dir,
+        os.path.relpath(data_dir, to.parent),
+        os.path.relpath(figures / FIGURE, to.parent),
+        command,
+        kmap.name if kmap.is_file() else None,
+    )
+    figures.mkdir(parents=True, exist_ok=True)
+    kstar_map.regime_figure(points, figures / FIGURE)
+    to.parent.mkdir(parents=True, exist_ok=True)
+    write_text_atomic(to, text)
+    return to
