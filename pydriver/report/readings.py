@@ -53,8 +53,12 @@ class Claim:
     numbers: Mapping[str, float] = field(default_factory=dict)  # the figures what_this_says quotes
 
 
-def _pct(x: float) -> str:
-    return f"{100 * x:.1f} %"
+def _pct(x: float, digits: int = 1) -> str:
+    return f"{100 * x:.{digits}f} %"
+
+
+def _spct(x: float, digits: int = 1) -> str:
+    return f"{100 * x:+.{digits}f} %"
 
 
 def _finite(x: float | None) -> TypeGuard[float]:
@@ -764,56 +768,70 @@ def _tag(p: StoredPoint) -> str:
 
 def claim_kt_dilute(rows: Sequence[dict], kstar: float = REFERENCE_KSTAR) -> Claim:
     """KT matches the DEM below phi = 0.4: at each e, every stored point with phi <= 0.4 that has a judged
-    error, KT within 2 sigma of the DEM (sigma: dem_sigma). An e holds where KT is within at every decided
-    point, fails where it is outside at one, is undecided without a decided point; the claim is confirmed
-    where every e holds, refuted where none does, partly otherwise (_per_e). The largest |KT/DEM - 1| per e
-    is stated with it, and the Grad-order dilute limit T_Grad/T_NS against DEM/KT at the lowest phi."""
+    error (dem_sigma; the others are undecided), KT within 2 sigma of the DEM. An e holds where KT is within
+    at every decided point, fails where it is outside at one, is undecided without a decided point; the
+    claim is confirmed where every e holds, refuted where none does, partly otherwise (_per_e). The verdict
+    quotes the largest |KT/DEM - 1| per e over the decided points (numbers "max_abs_dev@<e>"); the evidence
+    adds the undecided points and, as context, the Grad-order dilute limit T_Grad/T_NS of uniform shear
+    against DEM/KT at the lowest phi (KT's dilute end is the Navier-Stokes value)."""
     from pydriver.theory.dilute_usf import grad_over_navier_stokes
 
     claim = f"KT matches the DEM below phi = {KT_DILUTE_PHI:g}"
     pts = [p for p in judged_points(rows, kstar) if p.phi <= KT_DILUTE_PHI + PHI_MATCH and p.kt is not None]
     if not pts:
-        return Claim(
-            claim, "undecided (no stored point)", "No DEM point at these solid fractions.", "undecided", "kt_dilute"
-        )
+        return Claim(claim, "undecided (no stored point)", "No DEM point at phi <= 0.4.", "undecided", "kt_dilute")
     status: dict[float, str] = {}
-    parts, grad_parts = [], []
+    parts: list[str] = []
+    largest: list[str] = []
+    grad_parts: list[str] = []
     numbers: dict[str, float] = {}
-    worst_all: StoredPoint | None = None
+    decided_all = [p for p in pts if p.sigma is not None]
     for e in sorted({p.e for p in pts}):
         col = [p for p in pts if p.e == e]
         decided = [p for p in col if p.sigma is not None]
         outside = [p for p in decided if not p.within(p.kt)]
         status[e] = "open" if not decided else "fails" if outside else "holds"
-        worst = max(col, key=lambda p: abs(p.kt_dev or 0.0))
-        if worst_all is None or abs(worst.kt_dev or 0.0) > abs(worst_all.kt_dev or 0.0):
-            worst_all = worst
-        dev = worst.kt_dev or 0.0
-        sig = "no judged error" if worst.sigma is None else f"{abs(dev) * worst.T / worst.sigma:.1f} sigma"
-        parts.append(
-            f"e = {e:g}: up to {dev:+.1%} at phi = {worst.phi:g} ({sig}); KT outside 2 sigma at "
-            f"{len(outside)} of {len(decided)} decided point(s)"
-            + (f", {len(col) - len(decided)} undecided" if len(col) > len(decided) else "")
-        )
+        if decided:
+            worst = max(decided, key=lambda p: abs(p.kt_dev or 0.0))
+            dev = worst.kt_dev or 0.0
+            assert worst.sigma is not None
+            numbers[f"max_abs_dev@{e:g}"] = abs(dev)
+            largest.append(f"{_pct(abs(dev))} at e = {e:g}")
+            parts.append(
+                f"e = {e:g}: KT outside 2 sigma at {len(outside)} of {len(decided)} decided point(s), the largest "
+                f"{_spct(dev)} at phi = {worst.phi:g} ({abs(dev) * worst.T / worst.sigma:.1f} sigma)"
+            )
+        open_ = [p for p in col if p.sigma is None]
+        if open_:
+            parts.append(
+                f"e = {e:g}, undecided (not shown steady, no drift stored): "
+                + ", ".join(f"phi = {p.phi:g} ({_spct(p.kt_dev or 0.0)})" for p in open_)
+            )
         low = min(col, key=lambda p: p.phi)
         if low.kt:
             grad_parts.append(
-                f"{float(grad_over_navier_stokes(e)):.2f} against {low.T / low.kt:.2f} (phi = {low.phi:g})"
+                f"{float(grad_over_navier_stokes(e)):.2f} against {low.T / low.kt:.2f} (e = {e:g}, phi = {low.phi:g})"
             )
     words, support = _per_e(status)
-    assert worst_all is not None
+    if largest:
+        words += " (the largest |KT/DEM - 1| over the decided points: " + ", ".join(largest) + ")"
+    worst_all = max(decided_all or pts, key=lambda p: abs(p.kt_dev or 0.0))
     numbers.update(
         worst_dev=worst_all.kt_dev or 0.0,
         worst_e=worst_all.e,
         worst_phi=worst_all.phi,
         n_hot=float(sum((p.kt_dev or 0.0) > 0 for p in pts)),
         n_points=float(len(pts)),
+        n_e_holds=float(sum(v == "holds" for v in status.values())),
+        n_e_decided=float(sum(v != "open" for v in status.values())),
     )
     evidence = (
-        f"(KT - DEM)/DEM at phi <= {KT_DILUTE_PHI:g}, the largest per e: " + "; ".join(parts) + ". KT is above the "
-        f"DEM at {int(numbers['n_hot'])} of {len(pts)} point(s). The dilute Grad-order limit of uniform shear, "
-        "T_Grad/T_NS, against DEM/KT at the lowest phi: " + ", ".join(grad_parts) + " (KT's dilute end is the "
-        "Navier-Stokes value)."
+        f"(KT - DEM)/DEM at phi <= {KT_DILUTE_PHI:g} against 2 sigma of the DEM (judged): "
+        + "; ".join(parts)
+        + f". KT is above the DEM at {int(numbers['n_hot'])} of {len(pts)} point(s). The dilute Grad-order limit "
+        "of uniform shear, T_Grad/T_NS, against DEM/KT at the lowest phi: "
+        + ", ".join(grad_parts)
+        + " (KT's dilute end is the Navier-Stokes value)."
     )
     return Claim(claim, words, evidence, support, "kt_dilute", numbers)
 
@@ -840,7 +858,8 @@ def claim_kt_dense(rows: Sequence[dict], kstar: float = REFERENCE_KSTAR) -> Clai
         by_phi.setdefault(p.phi, {})[p.e] = p
     most, parts = [], []
     for phi, at in sorted(by_phi.items()):
-        parts.append(f"phi = {phi:g}: " + ", ".join(f"{abs(at[e].kt_dev or 0.0):.0%} (e = {e:g})" for e in sorted(at)))
+        devs = ", ".join(f"{_pct(abs(at[e].kt_dev or 0.0), 0)} (e = {e:g})" for e in sorted(at))
+        parts.append(f"phi = {phi:g}: {devs}")
         if len(at) == len(es):
             top = max(at.values(), key=lambda p: abs(p.kt_dev or 0.0))
             most.append((phi, top.e))
@@ -853,21 +872,35 @@ def claim_kt_dense(rows: Sequence[dict], kstar: float = REFERENCE_KSTAR) -> Clai
         support = "undecided"
     else:
         support = "partly"
-    b_words = (
-        f"largest at the highest e, {es[-1]:g}, at every phi above {KT_DENSE_PHI:g}"
-        if most and len(at_high) == len(most)
-        else "largest at " + ", ".join(f"e = {e:g} (phi = {phi:g})" for phi, e in most)
-        if most
-        else "not compared across e (no phi stored at every e)"
+    not_high = [(phi, e) for phi, e in most if e != es[-1]]
+    if not most:
+        b_words = "not compared across e (no phi above 0.5 stored at every e)"
+    else:
+        b_words = (
+            f"largest at the highest e ({es[-1]:g}) at phi = {', '.join(f'{phi:g}' for phi in at_high)}"
+            if at_high
+            else f"largest at the highest e ({es[-1]:g}) at no phi"
+        ) + "".join(f"; at e = {e:g} at phi = {phi:g}" for phi, e in not_high)
+    fails_e = [e for e in es if status[e] == "fails"]
+    holds_e = [e for e in es if status[e] == "holds"]
+    where = (
+        "at every e"
+        if len(holds_e) == len(es)
+        else "at no e"
+        if not holds_e
+        else f"at e = {', '.join(f'{e:g}' for e in holds_e)}"
+    ) + (f" (not at e = {', '.join(f'{e:g}' for e in fails_e)})" if fails_e and holds_e else "")
+    verdict = (
+        f"{_SUPPORT_WORDS[support]}: KT departs beyond 2 sigma at every point above phi = {KT_DENSE_PHI:g} "
+        f"{where}; the departure is {b_words}"
     )
-    verdict = f"departs: {words_a}; the departure is {b_words}"
     cold = sum((p.kt_dev or 0.0) < 0 for p in pts)
+    bars = [2 * p.sigma / p.T for p in pts if p.sigma is not None]
     evidence = (
-        f"|KT/DEM - 1| above phi = {KT_DENSE_PHI:g}: " + "; ".join(parts) + f". KT is below the DEM (too cold) at "
-        f"{cold} of {len(pts)} point(s); 2 sigma of the DEM is {min(2 * p.sigma / p.T for p in pts if p.sigma):.1%} "
-        f"to {max(2 * p.sigma / p.T for p in pts if p.sigma):.1%} there."
-        if any(p.sigma for p in pts)
-        else f"|KT/DEM - 1| above phi = {KT_DENSE_PHI:g}: " + "; ".join(parts) + "."
+        f"|KT/DEM - 1| above phi = {KT_DENSE_PHI:g}: "
+        + "; ".join(parts)
+        + f". KT is below the DEM (too cold) at {cold} of {len(pts)} point(s)"
+        + (f"; 2 sigma of the DEM is {_pct(min(bars))} to {_pct(max(bars))} there." if bars else ".")
     )
     numbers = {
         "n_cold": float(cold),
@@ -922,7 +955,7 @@ def claim_mkt_dense(rows: Sequence[dict], kstar: float = REFERENCE_KSTAR) -> Cla
         f"{len(groups['runaway'])}{listed(groups['runaway'])}; undecided (a run not shown steady, no drift "
         f"stored) at {len(groups['undecided'])}{listed(groups['undecided'])}. MKT is within 2 sigma of the DEM at "
         f"{sum(p.within(p.mkt) is True for p in pts)}."
-        + (f" Its largest excess: {over.mkt_dev:+.0%} at {_tag(over)}." if over is not None and over.mkt_dev else "")
+        + (f" Its largest excess: {_spct(over.mkt_dev, 0)} at {_tag(over)}." if over and over.mkt_dev else "")
         + (
             f" Over every phi, MKT has no steady state at {len(runaway_all)} point(s){listed(runaway_all)}."
             if runaway_all
@@ -995,7 +1028,7 @@ def claim_softness(rows: Sequence[dict], phi: float = SOFTNESS_POINT[0], e: floa
     dem_words = (
         f"the DEM's T* rises by {_pct(rise)} +- {_pct(err)} from k* = {size}"
         if rises
-        else f"the DEM's T* changes by {rise:+.1%} +- {_pct(err)} from k* = {size}, "
+        else f"the DEM's T* changes by {_spct(rise)} +- {_pct(err)} from k* = {size}, "
         + ("a fall" if rise < -SEPARATION_SIGMAS * err else "within 2 sigma of no change")
     )
     if m_rise is None:
@@ -1101,7 +1134,7 @@ def claim_elastic_share(
 ) -> Claim:
     """More than 45 % of the energy is elastic at phi = 0.57: per e, the stored elastic share E_el/(E_el +
     E_kin) at that phi above 45 % or not (no error is stored; an e without it is undecided); _per_e."""
-    claim = f"More than {PAPER_ELASTIC_FRACTION:.0%} of the energy is elastic at phi = {phi:g}"
+    claim = f"More than {_pct(PAPER_ELASTIC_FRACTION, 0)} of the energy is elastic at phi = {phi:g}"
     at = _at_phi(rows, kstar, phi)
     status = {
         e: "open"
@@ -1177,8 +1210,8 @@ def claim_contact_time(rows: Sequence[dict], kstar: float = REFERENCE_KSTAR) -> 
             else f"t'/t_DEM reaches {PAPER_DEPARTURE_RATIO:g} by {PAPER_MKT_LIMIT_PHI:g} at {sum(depart_ok)} of "
             f"{len(depart_ok)} e"
         )
-        + f" ({_SUPPORT_WORDS[support]})"
     )
+    verdict = f"{_SUPPORT_WORDS[support]}: {verdict}"
     evidence = (
         f"t'/t_DEM at phi = {PAPER_MKT_LIMIT_PHI:g}: "
         + (", ".join(at057) if at057 else "not stored")
@@ -1254,20 +1287,26 @@ def what_this_says(
             f"KT at {int(n.get('n_mkt', 0))} of {int(n.get('n_decided', 0))} decided point(s)."
         )
     if "kt_dilute" in by:
-        c, n = by["kt_dilute"], by["kt_dilute"].numbers
-        dev = n.get("worst_dev", 0.0)
-        hot = n.get("n_hot", 0.0)
+        n = by["kt_dilute"].numbers
+        hot, total = int(n.get("n_hot", 0)), int(n.get("n_points", 0))
+        holds, decided_e = int(n.get("n_e_holds", 0)), int(n.get("n_e_decided", 0))
         side = (
-            "too hot, not too cold"
-            if 2 * hot > n.get("n_points", 0.0)
-            else "too cold"
-            if 2 * hot < n.get("n_points", 0.0)
-            else "too hot as often as too cold"
+            "above the DEM (too hot, not too cold)"
+            if 2 * hot > total
+            else "below the DEM (too cold)"
+            if 2 * hot < total
+            else "above the DEM as often as below"
         )
         out.append(
             f"In the dilute to moderate range (phi <= {KT_DILUTE_PHI:g}) KT "
-            + ("matches the DEM within its error" if c.support == "confirmed" else f"is mostly {side}")
-            + f" ({int(hot)} of {int(n.get('n_points', 0))} points above the DEM), by up to {abs(dev):.0%} at "
+            + (
+                "is within 2 sigma of the DEM at every point, at every e"
+                if holds == decided_e and decided_e
+                else "is outside 2 sigma of the DEM at some point at every e"
+                if holds == 0
+                else f"is within 2 sigma of the DEM at every point at {holds} of {decided_e} e only"
+            )
+            + f"; it is {side} at {hot} of {total} point(s), by up to {_pct(abs(n.get('worst_dev', 0.0)))} at "
             f"e = {n.get('worst_e', math.nan):g}, phi = {n.get('worst_phi', math.nan):g}."
         )
     if "kt_dense" in by:
@@ -1293,7 +1332,8 @@ def what_this_says(
             ex = n["max_excess"]
             out.append(
                 f"MKT's largest {'excess over' if ex > 0 else 'shortfall below'} the DEM at phi <= "
-                f"{PAPER_MKT_LIMIT_PHI:g} is {abs(ex):.0%} (e = {n['max_excess_e']:g}, phi = {n['max_excess_phi']:g})"
+                f"{PAPER_MKT_LIMIT_PHI:g} is {_pct(abs(ex), 0)} (e = {n['max_excess_e']:g}, phi = "
+                f"{n['max_excess_phi']:g})"
                 + (
                     f", and it has no steady state at {int(n.get('n_runaway_all', 0))} point(s), "
                     f"{int(n.get('n_runaway_dem_steady', 0))} of them steady in the DEM."
@@ -1305,9 +1345,9 @@ def what_this_says(
         c, n = by["softness"], by["softness"].numbers
         if "dem_rise" in n:
             out.append(
-                f"The DEM's T* at phi = {n['phi']:g}, e = {n['e']:g} changes by {n['dem_rise']:+.1%} +- "
+                f"The DEM's T* at phi = {n['phi']:g}, e = {n['e']:g} changes by {_spct(n['dem_rise'])} +- "
                 f"{_pct(n['dem_rise_err'])} between k* = {_kfmt(n['kstar_stiff'])} and {_kfmt(n['kstar_soft'])}"
-                + (f", against {n['mkt_rise']:+.0%} for MKT" if "mkt_rise" in n else "")
+                + (f", against {_spct(n['mkt_rise'], 0)} for MKT" if "mkt_rise" in n else "")
                 + {
                     "confirmed": ": the temperature set by the contact time that MKT rests on is what the DEM shows.",
                     "partly": ": the DEM heats as the particles soften, but not by MKT's amount.",
@@ -1329,9 +1369,17 @@ def what_this_says(
             s = "Over stiffness (the k* map) MKT is within 2 sigma of the DEM at every phi <= 0.57 from " + ", ".join(
                 f"k* = {_kfmt(k)} at e = {e:g}" for e, k in found.items()
             )
-            s += f", and from no k* of the range at e = {', '.join(f'{e:g}' for e in none)}" if none else ""
+            s += (
+                f"; no threshold is found (none in the range, or not decided yet) at e = "
+                f"{', '.join(f'{e:g}' for e in none)}"
+                if none
+                else ""
+            )
         else:
-            s = "Over stiffness (the k* map) no k* of the range makes MKT match the DEM up to phi = 0.57 at any e"
+            s = (
+                "Over stiffness (the k* map) no threshold k* is found at any e (none in the range, or not decided "
+                "yet): MKT is not within 2 sigma of the DEM at every phi <= 0.57 from any k* on"
+            )
         out.append(s + ".")
     if verdict_counts:
         total = sum(verdict_counts.values())
