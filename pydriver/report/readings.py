@@ -948,6 +948,12 @@ def claim_mkt_dense(rows: Sequence[dict], kstar: float = REFERENCE_KSTAR) -> Cla
     finite = [p for p in pts if p.mkt is not None]
     over = max(finite, key=lambda p: p.mkt_dev or 0.0) if finite else None
     runaway_all = [p for p in everything if p.mkt is None and p.kt is not None]
+    # EKT, the paper's alternative, closest of the three: closer than KT and than MKT (the k* map's "EKT closest")
+    ekt_best = [
+        p
+        for p in pts
+        if p.ekt is not None and closer(p.T, p.sigma, p.ekt, p.kt) == "a" and closer(p.T, p.sigma, p.ekt, p.mkt) == "a"
+    ]
     evidence = (
         f"By the 2-sigma rule (closer, DEM sigma judged), at the {len(pts)} point(s) with phi <= "
         f"{PAPER_MKT_LIMIT_PHI:g}: MKT is closer than KT at {len(groups['mkt'])}{listed(groups['mkt'])}; KT at "
@@ -961,6 +967,12 @@ def claim_mkt_dense(rows: Sequence[dict], kstar: float = REFERENCE_KSTAR) -> Cla
             if runaway_all
             else ""
         )
+        + f" EKT is closer than both at {len(ekt_best)}"
+        + (
+            ": " + ", ".join(f"{_tag(p)} ({_spct(_dev(p.ekt, p.T) or 0.0)})" for p in ekt_best) + "."
+            if ekt_best
+            else "."
+        )
     )
     numbers = {
         "n_mkt": float(len(groups["mkt"])),
@@ -972,6 +984,7 @@ def claim_mkt_dense(rows: Sequence[dict], kstar: float = REFERENCE_KSTAR) -> Cla
         "n_runaway_all": float(len(runaway_all)),
         "n_runaway_dem_steady": float(sum(p.steady for p in runaway_all)),
         "kstar": kstar,
+        "n_ekt_closest": float(len(ekt_best)),
     }
     if over is not None and over.mkt_dev is not None:
         numbers.update(max_excess=over.mkt_dev, max_excess_e=over.e, max_excess_phi=over.phi)
@@ -1341,6 +1354,16 @@ def what_this_says(
                     else ", and it has a steady state at every point."
                 )
             )
+    if "mkt_dense" in by:
+        n = by["mkt_dense"].numbers
+        k = int(n.get("n_ekt_closest", 0))
+        out.append(
+            f"EKT, the paper's alternative, is the closest of the three models at {k} of "
+            f"{int(n.get('n_decided', 0))} decided point(s) with phi <= {PAPER_MKT_LIMIT_PHI:g}."
+            if k
+            else f"EKT, the paper's alternative, is the closest of the three at no point with phi <= "
+            f"{PAPER_MKT_LIMIT_PHI:g}."
+        )
     if "softness" in by:
         c, n = by["softness"], by["softness"].numbers
         if "dem_rise" in n:

@@ -506,6 +506,19 @@ def test_what_this_says_mkt_excess_sentence_follows_the_numbers() -> None:
     assert "shortfall below the DEM" in text and "has a steady state at every point" in text
 
 
+def test_what_this_says_ekt_sentence_follows_the_count() -> None:
+    text = rd.what_this_says([_claim("mkt_dense", "refuted", n_decided=32.0, n_ekt_closest=2.0)])
+    assert "closest of the three models at 2 of 32 decided point(s)" in text
+    assert "closest of the three at no point" in rd.what_this_says([_claim("mkt_dense", "refuted", n_decided=3.0)])
+
+
+def test_claim_mkt_dense_counts_where_ekt_is_closest() -> None:
+    at_ekt = _row(0.7, 0.57, rd.model_T("ekt", 0.57, 0.7) or math.nan, 0.002)
+    c = rd.claim_mkt_dense([at_ekt])
+    assert c.numbers["n_ekt_closest"] == 1 and "EKT is closer than both at 1: (0.7, 0.57) (+0.0 %)" in c.evidence
+    assert rd.claim_mkt_dense([_row(0.7, 0.57, _kt(0.7, 0.57))]).numbers["n_ekt_closest"] == 0
+
+
 def test_what_this_says_softness_sentence_follows_the_support() -> None:
     n = {"dem_rise": 0.007, "dem_rise_err": 0.004, "kstar_soft": 2e4, "kstar_stiff": 1e7, "phi": 0.5, "e": 0.9}
     text = rd.what_this_says([_claim("softness", "refuted", mkt_rise=0.79, **n)])
