@@ -71,28 +71,27 @@ def load(data_dir: str | os.PathLike[str], plane_models: bool = True) -> Stores:
     if store is None:
         stores.plane_note = f"`{PLANE_STORE}` is stored, but this checkout has no pydriver.report.plane_shear_store."
         return stores
-    stores.plane_rows = store.read_store(plane_path)
-    if not stores.plane_rows:
+    boxes = store.stored_boxes(plane_path)  # (row, profile) per box; the profiles from PLANE_PROFILES
+    stores.plane_rows = [row for row, _ in boxes]
+    if not boxes:
         stores.plane_note = f"No plane-shear runs are stored (`{PLANE_STORE}` has no rows)."
         return stores
-    stores.boxes = _box_cores(store, stores.plane_rows, data_dir / PLANE_PROFILES, plane_models)
-    if not plane_models:
-        stores.plane_note = "Rendered with --no-plane-models: the continuum cores are not solved, so KT, MKT, EKT "
-        stores.plane_note += "are left out of the plane-shear table and its claims."
+    if plane_models:
+        stores.boxes = [store.box_cores(row, profile) for row, profile in boxes]
+    else:  # the DEM's cores only: no Psi fitted, no model solved (plane_table shows them undecided)
+        stores.boxes = [_dem_only(store, row) for row, _ in boxes]
+        stores.plane_note = (
+            "Rendered with --no-plane-models: no Psi is fitted and no continuum core solved, so the models' "
+            "columns and the plane-shear claims are undecided here."
+        )
     return stores
 
 
-def _box_cores(store: Any, rows: list[dict[str, Any]], profiles: Path, plane_models: bool) -> Any:
-    """plane_shear_store.box_cores with what it takes (the profiles store, the models switch)."""
-    import inspect
-
-    params = inspect.signature(store.box_cores).parameters
-    kwargs: dict[str, Any] = {}
-    if "profiles" in params:
-        kwargs["profiles"] = store.read_profiles(profiles) if hasattr(store, "read_profiles") else profiles
-    if "models" in params:
-        kwargs["models"] = plane_models
-    return store.box_cores(rows, **kwargs)
+def _dem_only(store: Any, row: dict[str, Any]) -> Any:
+    """A box's cores without the continuum: the DEM's core, Psi not fitted."""
+    dem, sigma = store.dem_core(row)
+    fit = store.SpecularityFit(None, row.get("slip") or math.nan, None, "not fitted: --no-plane-models")
+    return store.BoxCores(dict(row), dem, sigma, fit, {})
 
 
 # ------------------------------------------------------------------ the claims
@@ -129,10 +128,28 @@ def simple_claims(rows: list[dict[str, Any]]) -> list[Claim]:
 
 
 def plane_claims(stores: Stores) -> list[Claim]:
+    """The plane-shear store's claims, as readings.Claim rows (support from the claim where it carries one,
+    else from its verdict's leading word)."""
     store = optional_module("plane_shear_store")
     if stores.boxes is None or store is None:
         return []
-    return list(store.plane_claims(stores.boxes))
+    found = []
+    for c in store.plane_claims(stores.boxes):
+        support = getattr(c, "support", None) or _support_of(c.verdict)
+        found.append(c if isinstance(c, Claim) else Claim(c.claim, c.verdict, c.evidence, support))
+    return found
+
+
+def _support_of(verdict: str) -> readings.Support:
+    """The direction of a verdict that names none, from its first word (the plane-shear store's words)."""
+    first = verdict.split()[0].strip(":;,()").lower() if verdict.split() else ""
+    if first in ("supported", "confirmed", "holds"):
+        return "confirmed"
+    if first in ("refuted", "not", "unsupported"):
+        return "refuted"
+    if first in ("partly", "split", "mixed"):
+        return "partly"
+    return "undecided"
 
 
 def claim_table(claims: Sequence[Claim]) -> str:
@@ -242,7 +259,10 @@ def calibrated_section(data_dir: Path, stores: Stores) -> str:
 
     section = getattr(cc, "held_out_section", None)
     if section is not None:
-        return str(section(stores.simple, stores.boxes))
+        try:
+            return str(section(stores.simple, stores.boxes or []))
+        except ValueError as exc:  # no training point with a judged error: nothing to fit
+            return f"No calibrated closure is judged: {exc}."
     from pydriver.theory.calibrated import NAMES, VARIANTS
 
     points = cc.read_points(data_dir / SIMPLE_STORE)
@@ -388,9 +408,9 @@ def render_page(
     store = optional_module("plane_shear_store")
     if stores.boxes is not None and store is not None:
         out += [
-            "The core is y = H/2, its T the mean over the two middle slices of the DEM profile (the plane-shear "
-            "store's core-T definition, pydriver/report/plane_shear_store.py); its error the block error of the "
-            "core-T series, or for a box not shown steady its drift across the averaging window where larger.",
+            f"{len(stores.boxes)} stored DEM box(es) (`{PLANE_STORE}`, profiles in `{PLANE_PROFILES}`), Psi fitted "
+            "to each box's DEM wall slip with the steady MKT BVP and every model's steady core solved at it "
+            "(pydriver/report/plane_shear_store.py; the header names the core-T definition):",
             "",
             str(store.plane_table(stores.boxes)),
         ]

@@ -607,6 +607,7 @@ def reproduce(out: str | Path = "results", size: str = "quick", overrides: dict[
     _say(f"report: {out / 'report.md'} ({time.perf_counter() - wall0:.0f} s)")
     if kmap_page is not None:
         _say(f"k* map: {kmap_page}")
+    _say(f"results page: {_results_page(out)}")
     if failed:
         _say(f"{len(failed)} run(s) failed (listed in the report): exit 1")
         return 1
@@ -647,6 +648,27 @@ def _kstar_map(
         _say("  no DEM simple-shear run finished: no k* map")
         return None
     return page
+
+
+def _results_page(out: Path) -> Path:
+    """This reproduction's DEM runs collected into the versioned stores' layout, out/data/ (every DEM simple-shear
+    sweep into dem-simple-shear.csv; the plane-shear DEM sweep into dem-plane-shear.csv and its profiles, where
+    pydriver.report.plane_shear_store is in the checkout), and out/results.md rendered from them by the
+    renderer of docs/results.md (pydriver report results)."""
+    from pydriver.report import kstar_map, results_page
+
+    data = out / "data"
+    sweeps = out / "sweeps"
+    simple = sorted(p for p in sweeps.glob("simple-shear-dem*") if (p / "cases").is_dir())
+    to = data / results_page.SIMPLE_STORE
+    _say(f"  collected into {to}: {kstar_map.collect(simple, to)}")
+    store = results_page.optional_module("plane_shear_store")
+    plane = [p for p in [sweeps / "plane-shear-dem"] if (p / "cases").is_dir()]
+    if store is not None and plane:
+        to = data / results_page.PLANE_STORE
+        _say(f"  collected into {to}: {store.collect(plane, to)}")
+    page = out / "results.md"
+    return results_page.render(data, page, command=f"pydriver report results --data {data} --to {page}")
 
 
 def _plane_dem(

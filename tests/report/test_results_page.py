@@ -193,3 +193,50 @@ def test_cli_results_and_calibrated(tmp_path: Path, capsys: pytest.CaptureFixtur
     assert "# When MKT helps" in page.read_text() and "--no-plane-models" in page.read_text()
     assert main(["report", "calibrated", "--data", str(data / rp.SIMPLE_STORE), "--to", str(tmp_path / "c.md")]) == 0
     assert "# Calibrated contact closures" in (tmp_path / "c.md").read_text()
+
+
+def _plane_row(**changes: Any) -> dict[str, Any]:
+    """One stored plane-shear box: the paper's e = 0.9 box at its 2026-12-18 numbers (docs/results.md of then)."""
+    row = {
+        "e": 0.9,
+        "phi_mean": 0.456,
+        "wall": "staggered",
+        "particles": 7500,
+        "L": 0.2,
+        "W": 0.1,
+        "H": 0.2,
+        "U": 0.2,
+        "d": 0.008,
+        "rho": 2700.0,
+        "kstar": 2e5,
+        "time": 360.0,
+        "t_avg0": 180.0,
+        "phi_core": 0.588,
+        "T_core": 8.36e-6,
+        "T_core_err": 0.10e-6,
+        "T_core_drift": 0.28e-6,
+        "steady": False,
+        "slip": 0.0343,
+        "slip_err": 0.0005,
+        "core": "H/2-interp",
+        "commit": "3c41dae",
+        "date": "2026-12-18",
+        "units": "SI",
+        "source": "plane-shear-dem/box",
+    }
+    return {**row, **changes}
+
+
+def test_a_stored_plane_box_is_tabled_and_dated(tmp_path: Path) -> None:
+    store = pytest.importorskip("pydriver.report.plane_shear_store")
+    data = _data(tmp_path / "data", _rows())
+    store.write_store(data / rp.PLANE_STORE, [_plane_row()])
+    text = rp.render(data, tmp_path / "results.md", plane_models=False).read_text()
+    section = text.split("## Plane shear between bumpy walls", 1)[1].split("\n## ", 1)[0]
+    assert "1 stored DEM box(es)" in section and "`H/2-interp`" in section and "--no-plane-models" in section
+    box = next(line for line in section.splitlines() if line.startswith("| 0.9 | 0.456 | staggered |"))
+    assert "| no |" in box and "0.588" in box and "undecided (not fitted: --no-plane-models)" in box
+    assert "1 DEM plane shear" in text and "| dem-plane-shear.csv | 1 | 2e5 | 3c41dae | 2026-12-18 |" in text
+    # the plane-shear claims are rows of the claim table, undecided without the models
+    for claim in store.plane_claims(rp.load(data, plane_models=False).boxes):
+        assert _verdict(text, rp._cell(claim.claim)) == rp._cell(claim.verdict)
