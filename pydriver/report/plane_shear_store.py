@@ -721,54 +721,95 @@ def core_phi_verdict(dem_phi: float, paper_phi: float) -> str:
     return "within" if abs(dem_phi - paper_phi) <= PHI_CORE_TOLERANCE else "outside"
 
 
+def _overall(parts: Sequence[bool | None]) -> str:
+    """The claim's word from its parts (True: holds, False: fails, None: not told apart or not run):
+    "supported" (every part holds), "not supported" (none holds, one fails), "undecided" (none holds, none
+    fails), else "partly supported"."""
+    if parts and all(p is True for p in parts):
+        return "supported"
+    if not any(p is True for p in parts):
+        return "not supported" if any(p is False for p in parts) else "undecided"
+    return "partly supported"
+
+
+def _kt_side(dem: float, sigma: float, kt: ModelCore) -> str:
+    """KT's core T against the DEM's by 2 sigma (sigma^2 = sigma_DEM^2 + sigma_KT^2)."""
+    if not kt.steady:
+        return f"KT {kt.status}"
+    assert kt.T_core is not None
+    s_kt = math.hypot(sigma, kt.T_err or 0.0)
+    if dem - kt.T_core > SEPARATION_SIGMAS * s_kt:
+        return "KT too cold"
+    if kt.T_core - dem > SEPARATION_SIGMAS * s_kt:
+        return "KT too hot"
+    return "KT not told apart from the DEM"
+
+
+_CLOSER_WORDS = {"a": "MKT closer", "b": "KT closer", "indistinguishable": "not told apart", "undecided": "undecided"}
+
+
 def core_t_verdict(b: BoxCores) -> tuple[str, str]:
-    """(verdict, evidence) of "KT too cold in the core, MKT right" at one box, by the 2-sigma rule: KT
-    "too cold" where the DEM lies more than 2 sigma above it (sigma^2 = sigma_DEM^2 + sigma_KT^2), and MKT
-    against KT by readings.closer with both models' own errors."""
+    """(verdict, evidence) of "KT too cold in the core, MKT right" at one box: KT "too cold" where the DEM
+    lies more than 2 sigma above it (sigma^2 = sigma_DEM^2 + sigma_KT^2), MKT "right" where readings.closer
+    (both models' own errors, the DEM's judged error) finds it closer than KT; _overall words the two parts,
+    "undecided" also where there is no Psi, a model is not solved or the DEM core has no error bar. The
+    evidence adds closer's word at the Psi of slip -+ 2 slip_err."""
     if b.fit.psi is None:
-        return "undecided", f"no Psi ({b.fit.note})"
+        return "undecided", f"no Psi: {b.fit.note}"
     kt, mkt = b.models.get("kt"), b.models.get("mkt")
     if kt is None or mkt is None:
         return "undecided", "KT or MKT not solved"
     if b.dem_sigma is None:
-        return "undecided", "the DEM core has no error bar (not shown steady, no drift measured)"
+        return "undecided", "the DEM core has no error bar (not shown steady, and no drift measured)"
     T, s = b.dem.T, b.dem_sigma
-    if kt.steady:
-        assert kt.T_core is not None
-        s_kt = math.hypot(s, kt.T_err or 0.0)
-        cold = (
-            "KT too cold"
-            if T - kt.T_core > SEPARATION_SIGMAS * s_kt
-            else "KT too hot"
-            if kt.T_core - T > SEPARATION_SIGMAS * s_kt
-            else "KT not told apart from the DEM"
-        )
-    else:
-        cold = f"KT {kt.status}"
+    cold = _kt_side(T, s, kt)
     r = closer(T, s, mkt.T_core, kt.T_core, mkt.T_err, kt.T_err)
-    said = {"a": "MKT closer", "b": "KT closer", "indistinguishable": "not told apart", "undecided": "undecided"}[r]
+    # KT too cold: holds; too hot or running away: fails; not told apart: neither. MKT closer: holds; KT
+    # closer: fails; not told apart or undecided: neither
+    parts: list[bool | None] = [
+        True if cold == "KT too cold" else None if cold == "KT not told apart from the DEM" else False,
+        True if r == "a" else False if r == "b" else None,
+    ]
+    band = []
+    for name, i in (("slip + 2 sigma", 0), ("slip - 2 sigma", 1)):
+        kb, mb = kt.T_band[i], mkt.T_band[i]
+        if kb is not None or mb is not None:
+            band.append(f"{name}: {_CLOSER_WORDS[closer(T, s, mb, kb, mkt.T_err, kt.T_err)]}")
     evidence = (
-        f"DEM {T:.3g} +- {s:.2g} (judged, {'steady' if b.dem.steady else 'not steady: drift counted'}), "
-        f"KT {_g(kt.T_core)}, MKT {_g(mkt.T_core)} m^2/s^2 at Psi = {b.fit.psi:.3g}"
+        f"DEM {T:.3g} +- {s:.2g} m^2/s^2 (judged error; "
+        f"{'steady' if b.dem.steady else 'not shown steady: its drift counted'}), KT {_g(kt.T_core)}, MKT "
+        f"{_g(mkt.T_core)} at Psi = {b.fit.psi:.3g}" + (f"; at the Psi of {', '.join(band)}" if band else "")
     )
-    return f"{cold}; {said}", evidence
+    return f"{_overall(parts)} ({cold}; {_CLOSER_WORDS[r]})", evidence
 
 
-def plane_claims(boxes: Sequence[BoxCores]) -> list[Claim]:
-    """The paper's two plane-shear claims judged at the stored boxes: the dense core's phi at phi_mean 0.456
-    per e and wall (PAPER_CORE_PHI, within PHI_CORE_TOLERANCE), and the core T per box (core_t_verdict)."""
+def plane_claims(boxes: Sequence[BoxCores], dense_phi_mean: float = 0.456) -> list[Claim]:
+    """The paper's two plane-shear claims at the stored boxes: (a) the dense core's phi at phi_mean
+    dense_phi_mean per wall, each e of PAPER_CORE_PHI within PHI_CORE_TOLERANCE ("supported" at every e
+    run, "partly" at some, "undecided" where an e has no box); (b) the core T per box (core_t_verdict)."""
     claims: list[Claim] = []
-    dense = [b for b in boxes if b.e in PAPER_CORE_PHI and abs(b.phi_mean - 0.456) < 5e-3]
+    dense = [b for b in boxes if abs(b.phi_mean - dense_phi_mean) < 5e-3]
     for wall in sorted({b.wall for b in dense}):
-        here = sorted((b for b in dense if b.wall == wall), key=lambda b: b.e)
-        words = [f"e = {b.e:g}: {core_phi_verdict(b.dem.phi, PAPER_CORE_PHI[b.e])}" for b in here]
-        evidence = "; ".join(
-            f"e = {b.e:g}: DEM core phi {b.dem.phi:.3f} against the paper's {PAPER_CORE_PHI[b.e]:g} "
-            f"(tolerance {PHI_CORE_TOLERANCE:g})"
-            for b in here
+        parts: list[bool | None] = []
+        words, evidence = [], []
+        for e, paper in sorted(PAPER_CORE_PHI.items()):
+            here = [b for b in dense if b.wall == wall and abs(b.e - e) < 1e-9]
+            if not here:
+                parts.append(None)
+                words.append(f"e = {e:g}: no box")
+                continue
+            b = max(here, key=lambda b: (b.row.get("time") or 0.0, b.row.get("date") or ""))  # the longest, latest
+            said = core_phi_verdict(b.dem.phi, paper)
+            parts.append(said == "within")
+            words.append(f"e = {e:g}: {said}")
+            evidence.append(
+                f"e = {e:g}: DEM core phi {b.dem.phi:.3f} against the paper's ~{paper:g} (tolerance "
+                f"{PHI_CORE_TOLERANCE:g}; {'steady' if b.dem.steady else 'not shown steady'})"
+            )
+        claims.append(
+            Claim(f"{CLAIM_CORE_PHI} [{wall} wall]", f"{_overall(parts)} ({'; '.join(words)})", "; ".join(evidence))
         )
-        claims.append(Claim(f"{CLAIM_CORE_PHI} [{wall} wall]", "; ".join(words), evidence))
     for b in sorted(boxes, key=lambda b: (b.wall, b.e, b.phi_mean)):
-        verdict, evidence = core_t_verdict(b)
-        claims.append(Claim(f"{CLAIM_CORE_T} [e = {b.e:g}, phi_mean {b.phi_mean:g}, {b.wall} wall]", verdict, evidence))
+        verdict, said = core_t_verdict(b)
+        claims.append(Claim(f"{CLAIM_CORE_T} [e = {b.e:g}, phi_mean {b.phi_mean:g}, {b.wall} wall]", verdict, said))
     return claims
