@@ -12,6 +12,8 @@ from __future__ import annotations
 import os
 from pathlib import Path
 
+from pydriver.theory import calibrated
+
 FOAM_HEADER = """/*--------------------------------*- C++ -*----------------------------------*\\
   granularFoam case, written by pydriver.foam.case_writer (scene {scene}, model {model})
 \\*---------------------------------------------------------------------------*/
@@ -29,6 +31,9 @@ FoamFile
 G0_WORDS = {"torquato": "torquato", "carnahan-starling": "carnahanStarling"}
 K_WORDS = {"exponential": "exponential", "luding": "luding", "luding-printed": "ludingPrinted"}
 EKT_WORDS = {"sedfoam": "sedfoam", "f3-f2": "f3f2"}
+#: granularFoam's `model` word of each pydriver model (the calibrated t_DEM variant is MKT with KForm
+#: calibratedTDEM: docs/solver.md)
+MODEL_WORDS = {"kt": "KT", "mkt": "MKT", "ekt": "EKT", "mkt-cal-tdem": "MKT", "mkt-cal-shear": "MKTcalibratedShearTime"}
 
 
 def _num(x: float) -> str:
@@ -50,15 +55,21 @@ def _header(p: dict, cls: str, obj: str, location: str | None = None) -> str:
 def granular_properties(p: dict) -> str:
     equations = "(alpha U Theta)" if p["scene"] == "plane-shear" else "(Theta)"
     lines = [
-        f"model       {p['model'].upper()};",
+        f"model       {MODEL_WORDS[p['model']]};",
         f"d           [0 1 0 0 0 0 0] {_num(p['d'])};",
         f"rho         [1 -3 0 0 0 0 0] {_num(p['rho'])};",
         f"e           {_num(p['e'])};",
         f"g0Form      {G0_WORDS[p['g0_form']]};",
         f"muForm      {p['mu_form']};",
     ]
-    if p["model"] == "mkt":
-        lines.append(f"KForm       {K_WORDS[p['k_form']]};")
+    if p["model"] in calibrated.VARIANT_OF:  # the fitted constants (calibrated.FITTED unless the caller's)
+        variant = calibrated.VARIANT_OF[p["model"]]
+        entries = calibrated.foam_entries(variant, tuple(p["calibrated"]))
+        lines.append(f"KForm       {'calibratedTDEM' if variant == 'tdem' else 'exponential'};")
+        lines += [f"{k:<11} {_num(v)};" for k, v in entries.items()]
+    if p["model"] in ("mkt", "mkt-cal-tdem"):
+        if p["model"] == "mkt":
+            lines.append(f"KForm       {K_WORDS[p['k_form']]};")
         if "tc" in p:
             lines.append(f"tc          [0 0 1 0 0 0 0] {_num(p['tc'])};")
         else:

@@ -26,7 +26,7 @@ from pydriver.foam import env as foam_env
 from pydriver.foam import read as foam_read
 from pydriver.foam import run as foam_run
 from pydriver.foam.dictionaries import DictionaryError
-from pydriver.theory import material
+from pydriver.theory import calibrated, material
 from pydriver.theory.validation import PHI_MAX, PHI_NEAR_PACKING, ParameterError
 
 
@@ -344,7 +344,13 @@ def run_parameters(
         phi = float(fields.alpha[0])
         gd, d, rho = p["gammadot"], p["d"], p["rho"]
         tr = transport(phi, T, mat)
-        K = float(contact_correction(phi, T, d, p["t_c"], p["g0_form"], p["k_form"])) if model == "mkt" else 1.0
+        K = (
+            float(contact_correction(phi, T, d, p["t_c"], p["g0_form"], p["k_form"]))
+            if model == "mkt" or model in calibrated.VARIANT_OF
+            else 1.0
+        )
+        if model in calibrated.VARIANT_OF:  # the factor on the dissipation (1 + c2 (1 - e^2) of the shear-time one)
+            K *= calibrated.dissipation_factor(calibrated.VARIANT_OF[model], p["e"], tuple(p["calibrated"]))
         scale = rho * (gd * d) ** 2
         out.update(
             steady=bool(res.steady),
@@ -519,6 +525,11 @@ def _failed_exit(p: dict, exc: Exception) -> int:
         return 1
     from pydriver.theory.homogeneous import simple_shear
 
+    if model in calibrated.VARIANT_OF:  # the calibrated MKT variants' own balance (t_c of the case)
+        v = calibrated.VARIANT_OF[model]
+        boost = calibrated.dissipation_factor(v, p["e"], tuple(p["calibrated"]))
+        root = calibrated.steady_root(calibrated.balance_at(p["phi"], p["e"], p["tau"], boost))
+        return 1 if root is not None else EXIT_NO_STEADY_STATE
     state = simple_shear(
         p["phi"],
         p["e"],

@@ -20,14 +20,14 @@ from typing import Any
 
 import numpy as np
 
-from pydriver.theory import closures
+from pydriver.theory import calibrated, closures
 from pydriver.theory import scene as scene_model
 from pydriver.theory.contact import lsd_time, sphere_mass
 from pydriver.theory.scene import ContinuumModel, FoamNumerics, Spec
 from pydriver.theory.validation import ParameterError
 
 SCENES = ("simple-shear", "plane-shear", "cooling")
-MODELS = ("kt", "mkt", "ekt")
+MODELS = scene_model.MODELS + scene_model.FOAM_ONLY_MODELS  # the calibrated MKT variants too (docs/solver.md)
 
 #: FoamNumerics' fields each scene's case takes (the others do not apply to it)
 NUMERICS_KEYS = {
@@ -214,8 +214,14 @@ def _parameters(s, m: ContinuumModel, f: FoamNumerics, t_start: float | None) ->
         p["gammadot"] = p["U"] / p["H"]
         p.setdefault("e_wall", p["e"])
 
-    # the MKT cutoff time
-    if model == "mkt":
+    # the MKT cutoff time (the calibrated t_DEM variant: c1 times it; the shear-time one: c1/gammadot)
+    if model in calibrated.VARIANT_OF:
+        if p["k_form"] != "exponential":
+            raise ParameterError("k_form", p["k_form"], f"exponential for model {model} (the form of its fit)")
+        if model == "mkt-cal-shear" and scene == "cooling":
+            raise ParameterError("model", model, "a sheared scene (its cutoff is gammadot t_c = c1): not cooling")
+        p.setdefault("calibrated", calibrated.FITTED[calibrated.VARIANT_OF[model]])
+    if model in ("mkt", "mkt-cal-tdem"):
         if "tc" in p:
             p["t_c"] = float(p["tc"])
         else:
@@ -223,6 +229,10 @@ def _parameters(s, m: ContinuumModel, f: FoamNumerics, t_start: float | None) ->
                 p["kn"] = p["kstar"] * p["rho"] * p["d"] ** 3 * p["gammadot"] ** 2
             # t_DEM of the validated scene (contact.lsd_time: its formula, e not checked a second time)
             p["t_c"] = float(lsd_time(p["kn"], p["e"], sphere_mass(p["d"], p["rho"]) / 2.0))
+        if model == "mkt-cal-tdem":
+            p["t_c"] *= p["calibrated"][0]
+    elif model == "mkt-cal-shear" and p.get("gammadot", 0.0) > 0:
+        p["t_c"] = p["calibrated"][0] / p["gammadot"]  # the wall's U/H in plane shear; the local rate varies
     else:
         p["t_c"] = 0.0
     if "gammadot" in p and p["gammadot"] > 0:

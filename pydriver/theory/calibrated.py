@@ -36,6 +36,17 @@ VARIANTS: tuple[Variant, ...] = ("tdem", "shear")
 NAMES: dict[Variant, str] = {"tdem": "MKT-calibrated t_DEM", "shear": "MKT-calibrated shear-time"}
 #: the number of constants of each
 N_CONSTANTS: dict[Variant, int] = {"tdem": 1, "shear": 2}
+#: pydriver's model names of the variants (`pydriver run --model`, granularFoam's cases: docs/solver.md)
+MODEL_NAMES: dict[Variant, str] = {"tdem": "mkt-cal-tdem", "shear": "mkt-cal-shear"}
+VARIANT_OF: dict[str, Variant] = {name: v for v, name in MODEL_NAMES.items()}
+#: the constants of pydriver.report.calibrated_closures.fit on the training set of docs/data/dem-simple-shear.csv,
+#: the values the case writer gives granularFoam by default (its dictionary entries: `foam_entries`). Copied once
+#: from the fit as it prints them (repr); tests/report/test_calibrated_closures.py refits the store and fails
+#: when these are stale, and the page's plane-shear runs take the fit's own values.
+FITTED: dict[Variant, tuple[float, ...]] = {
+    "tdem": (0.227639598040923,),
+    "shear": (0.001155572384583312, -0.03569620426974919),
+}
 SQRT_PI = math.sqrt(math.pi)
 
 
@@ -62,18 +73,28 @@ def tc_gammadot(variant: Variant, kstar: float, e: float, constants: tuple[float
     return c1
 
 
-def balance(variant: Variant, phi: float, e: float, kstar: float, constants: tuple[float, ...]) -> Balance:
-    """The steady balance of a variant at (phi, e, k*)."""
+def dissipation_factor(variant: Variant, e: float, constants: tuple[float, ...]) -> float:
+    """The constant factor on the dissipation: 1 + c2 (1 - e^2) for `shear`, 1 for `tdem`."""
     _check(variant, constants)
-    kt = simple_shear(phi, e, "kt")
-    if kt.T_star is None:
-        raise ParameterError("e", e, "below 1: KT has no steady simple shear at e = 1")
     boost = 1.0 + constants[1] * (1.0 - e * e) if variant == "shear" else 1.0
     if boost <= 0.0:
         raise ParameterError("constants", constants, f"a positive dissipation factor 1 + c2 (1 - e^2) (got {boost})")
-    tc = tc_gammadot(variant, kstar, e, constants)
-    rate = 2.0 * tc * float(closures.collision_rate(phi, 1.0, 1.0))
+    return boost
+
+
+def balance_at(phi: float, e: float, tc_gammadot: float, boost: float) -> Balance:
+    """The steady balance at (phi, e) for a cutoff gammadot t_c and a dissipation factor."""
+    kt = simple_shear(phi, e, "kt")
+    if kt.T_star is None:
+        raise ParameterError("e", e, "below 1: KT has no steady simple shear at e = 1")
+    rate = 2.0 * tc_gammadot * float(closures.collision_rate(phi, 1.0, 1.0))
     return Balance(float(kt.T_star), boost, rate)
+
+
+def balance(variant: Variant, phi: float, e: float, kstar: float, constants: tuple[float, ...]) -> Balance:
+    """The steady balance of a variant at (phi, e, k*)."""
+    boost = dissipation_factor(variant, e, constants)
+    return balance_at(phi, e, tc_gammadot(variant, kstar, e, constants), boost)
 
 
 def steady_root(b: Balance) -> float | None:
@@ -111,3 +132,13 @@ def _check(variant: str, constants: tuple[float, ...]) -> None:
         raise ParameterError("constants", constants, f"{want} number(s) for variant {variant}")
     if constants[0] < 0.0 or not all(math.isfinite(c) for c in constants):
         raise ParameterError("constants", constants, "finite, with c1 >= 0 (a cutoff time is not negative)")
+
+
+def foam_entries(variant: Variant, constants: tuple[float, ...]) -> dict[str, float]:
+    """granularFoam's dictionary entries of a variant's constants (docs/solver.md): `tdem`: model MKT with
+    KForm calibratedTDEM and tcFactor = c1 (t_c = c1 t_DEM); `shear`: model MKTcalibratedShearTime with
+    gammadotTc = c1 and inelasticityFactor = c2."""
+    _check(variant, constants)
+    if variant == "tdem":
+        return {"tcFactor": constants[0]}
+    return {"gammadotTc": constants[0], "inelasticityFactor": constants[1]}

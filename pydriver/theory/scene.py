@@ -38,7 +38,7 @@ from typing import Any, ClassVar, Self, cast
 
 import numpy as np
 
-from pydriver.theory import closures
+from pydriver.theory import calibrated, closures
 from pydriver.theory.contact import kn_from_kstar, lsd_damping, lsd_time, sphere_mass
 from pydriver.theory.material import PSD_FORMS, SizeDistribution, sauter_mean
 from pydriver.theory.plane_shear_bvp import ENERGY_BCS
@@ -47,6 +47,8 @@ from pydriver.theory.walls import WALL_FORMS
 
 GROUPS = ("material", "contact", "geometry", "driving", "initial")
 MODELS = ("kt", "mkt", "ekt")
+#: granularFoam's models beyond MODELS: the calibrated MKT variants (pydriver.theory.calibrated, docs/solver.md)
+FOAM_ONLY_MODELS = tuple(calibrated.MODEL_NAMES.values())
 WALL_LATTICES = ("staggered", "square", "random")  # the DEM's walls (dem.boundaries.WALL_LATTICES)
 MAX_PARTICLES = 10**8  # the DEM's limit on a particle count, also on the wall particles a box implies
 MAX_STEPS = 10**15  # the DEM's limit on the steps of one run
@@ -876,10 +878,12 @@ class ContinuumModel(_Validated):
     model: str = param(
         "mkt",
         "-",
-        "kinetic theory: kt, mkt (K-corrected dissipation) or ekt (Jenkins)",
+        "kinetic theory: kt, mkt (K-corrected dissipation) or ekt (Jenkins); granularFoam also "
+        + ", ".join(FOAM_ONLY_MODELS)
+        + " (calibrated MKT)",
         group="model",
         kind=str,
-        choices=MODELS,
+        choices=MODELS + FOAM_ONLY_MODELS,
     )
     g0_form: str = param(
         "torquato",
