@@ -30,6 +30,8 @@ PLANE_PROFILES = "dem-plane-shear-profiles.csv"
 FIGURE = "results-regime-map.png"  # its own name: the k* map page's figure may come from another store
 TABLE_KSTAR = 1e5  # the paper's stiffness: the DEM table, the validity map and the claims at it
 SUPPORTS = ("confirmed", "partly", "refuted", "undecided")
+#: the last hand-written docs/results.md (2026-12-18's reading), which some stored rows name as their source
+HAND_PAGE = ("docs/results.md of 2026-12-18", "570974a")
 
 
 @dataclass
@@ -448,6 +450,12 @@ def render_page(
         "",
         provenance(rows, stores.plane_rows),
     ]
+    if any(str(r.get("source") or "").startswith(HAND_PAGE[0]) for r in rows + (stores.plane_rows or [])):
+        out += [
+            "",
+            f'A row from "{HAND_PAGE[0]}" was put in from the hand-written page this one replaced: '
+            f"`git show {HAND_PAGE[1]}:docs/results.md` (with that run's commands and wall times).",
+        ]
     return "\n".join(out) + "\n", points
 
 
@@ -487,7 +495,7 @@ def render(
     text, points = render_page(
         stores,
         data_dir,
-        os.path.relpath(data_dir, to.parent),
+        str(data_dir),
         os.path.relpath(figures / FIGURE, to.parent),
         command,
         kmap.name if kmap.is_file() else None,
