@@ -27,7 +27,7 @@ import numpy as np
 from scipy.optimize import least_squares
 
 from pydriver.atomic import write_text_atomic
-from pydriver.report.readings import SEPARATION_SIGMAS, closer, judged_error
+from pydriver.report.readings import SEPARATION_SIGMAS, Core, closer, judged_error
 from pydriver.theory import calibrated
 from pydriver.theory.calibrated import NAMES, VARIANTS, Variant
 from pydriver.theory.homogeneous import simple_shear
@@ -63,19 +63,36 @@ def _num(text: str | None) -> float | None:
     return None if text is None or text == "" else float(text)
 
 
+def _text(v: Any) -> str:
+    return "" if v is None else "true" if v is True else "false" if v is False else str(v)
+
+
+def as_points(rows: Sequence[Any]) -> list[Point]:
+    """Points as they are, or read_points of store rows (text as csv gives them, or typed as
+    kstar_map.read_store gives them)."""
+    if all(isinstance(r, Point) for r in rows):
+        return list(rows)
+    return points_from_rows([{k: _text(v) for k, v in r.items()} for r in rows])
+
+
 def read_points(path: str | os.PathLike[str]) -> list[Point]:
     """The store's runs of the map's size (N = 2000, strain >= 100), one per (k*, e, phi): the longest run,
     then the latest."""
-    best: dict[tuple[float, float, float], dict[str, str]] = {}
     with Path(path).open(newline="") as handle:
-        for row in csv.DictReader(handle):
-            strain = _num(row.get("strain")) or 0.0
-            if int(row["particles"]) != GRID_PARTICLES or strain < GRID_MIN_STRAIN or not row.get("T_star"):
-                continue
-            key = (float(row["kstar"]), float(row["e"]), float(row["phi"]))
-            old = best.get(key)
-            if old is None or (strain, row.get("date") or "") > (float(old["strain"]), old.get("date") or ""):
-                best[key] = row
+        return points_from_rows(list(csv.DictReader(handle)))
+
+
+def points_from_rows(rows: Sequence[dict[str, str]]) -> list[Point]:
+    """read_points of the store's rows as text."""
+    best: dict[tuple[float, float, float], dict[str, str]] = {}
+    for row in rows:
+        strain = _num(row.get("strain")) or 0.0
+        if int(float(row["particles"])) != GRID_PARTICLES or strain < GRID_MIN_STRAIN or not row.get("T_star"):
+            continue
+        key = (float(row["kstar"]), float(row["e"]), float(row["phi"]))
+        old = best.get(key)
+        if old is None or (strain, row.get("date") or "") > (float(old["strain"]), old.get("date") or ""):
+            best[key] = row
     points = []
     for (kstar, e, phi), row in sorted(best.items()):
         T = float(row["T_star"])
@@ -208,6 +225,278 @@ def beats(s: Score) -> bool:
     return s.wins > s.losses
 
 
+# ------------------------------------------------------------------ held out: plane-shear cores through granularFoam
+#: the report's plane-shear mesh (docs/results.md: 40 cells) and the finer one whose core gives the mesh error
+PLANE_CELLS = 40
+PLANE_FINE_CELLS = 160
+#: pydriver's granularFoam model of each name on the page
+FOAM_MODELS: dict[str, str] = {
+    "KT": "kt",
+    "MKT": "mkt",
+    "EKT": "ekt",
+    **{NAMES[v]: calibrated.MODEL_NAMES[v] for v in VARIANTS},
+}
+
+
+@dataclass(frozen=True)
+class PlaneBox:
+    """One plane-shear DEM box, held out: its point (the store's row: e, phi_mean, kstar and the box's d, rho,
+    U, H, L, W where it gives them), its core (readings.Core) with the judged error, and the specularity Psi
+    fitted to its wall slip (pydriver.report.plane_shear_store; None: no fit, the box is undecided)."""
+
+    row: dict[str, Any]
+    dem: Core
+    dem_sigma: float | None
+    psi: float | None
+
+    @property
+    def label(self) -> str:
+        wall = f", {self.row['wall']}" if self.row.get("wall") else ""
+        return f"e = {float(self.row['e']):g}, phi_mean {float(self.row['phi_mean']):g}{wall}"
+
+
+def as_box(box: Any) -> PlaneBox:
+    """A PlaneBox of a PlaneBox or of plane_shear_store's BoxCores (its row, DEM core, judged error, fit.psi)."""
+    if isinstance(box, PlaneBox):
+        return box
+    return PlaneBox(dict(box.row), box.dem, box.dem_sigma, getattr(box.fit, "psi", None))
+
+
+#: a granularFoam plane-shear core: (T_core, phi_core, wall seconds), or None where the run has no steady state
+FoamCore = tuple[float, float, float] | None
+PlaneRunner = Callable[[PlaneBox, str, "tuple[float, ...] | None", int], FoamCore]
+
+#: the scene keys a store row may set (the rest: PlaneShearScene's defaults)
+_BOX_KEYS = ("e", "phi_mean", "kstar", "d", "rho", "U", "H", "L", "W")
+
+
+def foam_plane_core(
+    box: PlaneBox, model: str, constants: tuple[float, ...] | None, cells: int, workdir: Path | None = None
+) -> FoamCore:
+    """granularFoam's steady plane-shear core of `model` (pydriver's name) at the box's e, phi_mean, k* and
+    Psi, on `cells` cells; the calibrated variants with `constants` (None: calibrated.FITTED). None where the
+    run ends without a steady state (runaway, no convergence)."""
+    import tempfile
+
+    from pydriver.foam import command, scenes
+    from pydriver.foam.run import FoamRunError
+    from pydriver.theory import scene as sc
+
+    if box.psi is None:
+        raise ValueError(f"box {box.label}: no fitted specularity Psi to run granularFoam at")
+    values = {k: float(box.row[k]) for k in _BOX_KEYS if box.row.get(k) is not None}
+    scene = sc.PlaneShearScene.from_dict(values)
+    p = scenes.case_parameters(scene, sc.ContinuumModel(model=model, specularity=box.psi), sc.FoamNumerics(cells=cells))
+    if constants is not None and model in calibrated.VARIANT_OF:
+        p["calibrated"] = tuple(constants)
+    with tempfile.TemporaryDirectory(dir=workdir) as tmp:
+        try:
+            out = command.run_parameters(p, Path(tmp) / "case", show_progress=False)
+        except FoamRunError:
+            return None
+    if not out.get("steady") or out.get("T_core") is None:
+        return None
+    return float(out["T_core"]), float(out["phi_core"]), float(out["wall_s"])
+
+
+@dataclass(frozen=True)
+class PlaneScore:
+    """A held-out plane-shear box: each model's core (T_err its mesh error, |T(cells) - T(fine cells)|; None:
+    no steady state) and the wall seconds of its two runs."""
+
+    box: PlaneBox
+    models: dict[str, Core | None]
+    wall_s: dict[str, float]
+    cells: tuple[int, int] = (PLANE_CELLS, PLANE_FINE_CELLS)  # the mesh of the core, the mesh of its error
+
+
+def plane_scores(
+    boxes: Sequence[Any],
+    fits: Sequence[Fit] | None = None,
+    cells: int = PLANE_CELLS,
+    fine_cells: int = PLANE_FINE_CELLS,
+    run: PlaneRunner | None = None,
+) -> list[PlaneScore]:
+    """For each plane-shear DEM box (PlaneBox or plane_shear_store.BoxCores) with a fitted Psi: KT, MKT, EKT
+    and the two calibrated variants (the fits' constants; None: calibrated.FITTED) through granularFoam at
+    its e, phi_mean, k* and Psi, each core with its mesh error (the core T at `cells` against `fine_cells`).
+    A box without Psi has no models (undecided)."""
+    runner: PlaneRunner = run or foam_plane_core
+    constants = {NAMES[f.variant]: f.constants for f in fits or ()}
+    out = []
+    for b in map(as_box, boxes):
+        models: dict[str, Core | None] = {}
+        seconds: dict[str, float] = {}
+        if b.psi is not None:
+            for name, model in FOAM_MODELS.items():
+                c = constants.get(name)
+                coarse, fine = runner(b, model, c, cells), runner(b, model, c, fine_cells)
+                seconds[name] = sum(r[2] for r in (coarse, fine) if r is not None)
+                models[name] = (
+                    None
+                    if coarse is None
+                    else Core(T=coarse[0], phi=coarse[1], T_err=None if fine is None else abs(coarse[0] - fine[0]))
+                )
+        out.append(PlaneScore(b, models, seconds, (cells, fine_cells)))
+    return out
+
+
+def plane_pairwise(s: PlaneScore, name: str, other: str) -> str:
+    """name against other at a box by readings.closer, each model's mesh error included: "closer", "worse",
+    "not told apart" or "undecided" (no Psi, no DEM error bar)."""
+    if name not in s.models or other not in s.models:
+        return "undecided"
+    a, b = s.models[name], s.models[other]
+    return WORDS[
+        closer(
+            s.box.dem.T,
+            s.box.dem_sigma,
+            None if a is None else a.T,
+            None if b is None else b.T,
+            None if a is None else a.T_err,
+            None if b is None else b.T_err,
+        )
+    ]
+
+
+def plane_score(scores: Sequence[PlaneScore], name: str, other: str) -> Score:
+    words = [plane_pairwise(s, name, other) for s in scores]
+    return Score(words.count("closer"), words.count("not told apart"), words.count("worse"), words.count("undecided"))
+
+
+def _add(a: Score, b: Score) -> Score:
+    return Score(a.wins + b.wins, a.ties + b.ties, a.losses + b.losses, a.undecided + b.undecided)
+
+
+def _pm(x: float, err: float | None) -> str:
+    return _g(x) if err is None else f"{_g(x)} +- {err:.2g}"
+
+
+def held_out_section(
+    simple_rows: Sequence[Any],
+    plane_boxes: Sequence[Any],
+    fits: Sequence[Fit] | None = None,
+    scores: Sequence[PlaneScore] | None = None,
+    run: PlaneRunner | None = None,
+    simple_table: bool = True,
+    heading: str = "### Calibrated closures (fitted on the k* = 1e5 simple shear), held out",
+) -> str:
+    """Markdown for the results page: the calibrated variants' held-out scores on simple shear (the store's
+    rows other than k* = 1e5: Points, or the store's rows as kstar_map.read_store gives them) and on the
+    plane-shear cores through granularFoam (plane_scores of plane_boxes, or the given scores), point by
+    point with the verdicts, and whether any candidate beats both KT and EKT on the held-out set."""
+    train, held = split(as_points(simple_rows))
+    fits = list(fits) if fits is not None else [fit(v, train) for v in VARIANTS]
+    held_m = [(p, models_at(p, fits)) for p in held]
+    plane = list(scores) if scores is not None else plane_scores(plane_boxes, fits, run=run)
+    cal = [NAMES[f.variant] for f in fits]
+    names = list(BASELINES) + cal
+    simple_s = {(n, b): score(held_m, n, b) for n in cal for b in BASELINES}
+    plane_s = {(n, b): plane_score(plane, n, b) for n in cal for b in BASELINES}
+    mesh = plane[0].cells if plane else (PLANE_CELLS, PLANE_FINE_CELLS)
+    out = [
+        heading,
+        "",
+        f"Both candidates are calibrated: {' and '.join(cal)} have their constants fitted to the DEM "
+        f"({'; '.join(f'{NAMES[f.variant]}: ' + _constants(f) for f in fits)}; "
+        "docs/calibrated-closures.md). Held out: the simple-shear runs at every other k* "
+        f"({len(held)} points) and the plane-shear DEM boxes' cores ({len(plane)} box(es)), "
+        "granularFoam at each box's e, phi_mean, k* and fitted Psi on "
+        f"{mesh[0]} cells, its mesh error the change to {mesh[1]} cells. Verdicts by "
+        "`readings.closer` (2 sigma, the DEM's judged error and the continuum's mesh error).",
+        "",
+        "| calibrated closure | against | simple shear: closer / not told apart / worse / undecided | "
+        "plane shear: closer / not told apart / worse / undecided | both |",
+        "|---|---|---|---|---|",
+    ]
+    for n in cal:
+        for b in BASELINES:
+            a, c = simple_s[(n, b)], plane_s[(n, b)]
+            t = _add(a, c)
+            out.append(
+                f"| {n} | {b} | {a.wins} / {a.ties} / {a.losses} / {a.undecided} | "
+                f"{c.wins} / {c.ties} / {c.losses} / {c.undecided} | {t.wins} / {t.ties} / {t.losses} / {t.undecided} |"
+            )
+    out += ["", held_out_conclusion(cal, simple_s, plane_s, bool(plane)), ""]
+    if not plane:
+        out += ["No plane-shear DEM box was given: the plane-shear cores are not judged here.", ""]
+    else:
+        out += [
+            "Plane-shear cores (m^2/s^2; a model's +- its mesh error; the verdicts: calibrated against KT / MKT / "
+            "EKT):",
+            "",
+        ]
+        head = ["box", "k*", "Psi", "DEM T_core"] + names + [f"{n} vs KT / MKT / EKT" for n in cal]
+        out += ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+        for ps in plane:
+            box = ps.box
+            cells = [
+                box.label,
+                _k(float(box.row["kstar"])) if box.row.get("kstar") is not None else "-",
+                "no fit" if box.psi is None else f"{box.psi:.3g}",
+                _pm(box.dem.T, box.dem_sigma),
+            ]
+            for n in names:
+                if n not in ps.models:
+                    cells.append("-")
+                    continue
+                core = ps.models[n]
+                cells.append("runaway" if core is None else f"{_pm(core.T, core.T_err)} ({_rel(core.T, box.dem.T)})")
+            cells += [" / ".join(plane_pairwise(ps, n, o) for o in BASELINES) for n in cal]
+            out.append("| " + " | ".join(cells) + " |")
+        out.append("")
+    if not simple_table:
+        return "\n".join(out) + "\n"
+    out += ["Simple shear, held out ((model - DEM)/DEM; the verdicts as above):", ""]
+    head = ["k*", "e", "phi", "DEM T*", "+-"] + names + [f"{n} vs KT / MKT / EKT" for n in cal]
+    out += ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+    for p, m in held_m:
+        row = [_k(p.kstar), f"{p.e:g}", f"{p.phi:g}", _g(p.T), "-" if p.sigma is None else f"{p.sigma:.2g}"]
+        row += [_rel(m[n], p.T) for n in names]
+        row += [" / ".join(pairwise(p, m, n, o) for o in BASELINES) for n in cal]
+        out.append("| " + " | ".join(row) + " |")
+    return "\n".join(out) + "\n"
+
+
+def held_out_conclusion(
+    cal: Sequence[str],
+    simple_s: dict[tuple[str, str], Score],
+    plane_s: dict[tuple[str, str], Score],
+    with_plane: bool = True,
+) -> str:
+    """Whether a calibrated candidate beats KT and EKT on the whole held-out set (simple shear and plane-shear
+    cores together: closer at more points than worse), and on each part; with_plane False: no plane-shear box
+    was judged (the set is the simple shear's only, and the sentence says so)."""
+    winners, lines = [], []
+    for n in cal:
+        parts = []
+        for b in ("KT", "EKT"):
+            s, p = simple_s[(n, b)], plane_s[(n, b)]
+            t = _add(s, p)
+            parts.append(
+                f"{'beats' if beats(t) else 'does not beat'} {b} (closer at {t.wins}, worse at {t.losses}; "
+                f"simple shear {s.wins}-{s.losses}, plane shear {p.wins}-{p.losses})"
+            )
+        if all(beats(_add(simple_s[(n, b)], plane_s[(n, b)])) for b in ("KT", "EKT")):
+            winners.append(n)
+        lines.append(f"- {n} " + " and ".join(parts) + ".")
+    where = "" if with_plane else " (simple shear only: no plane-shear box judged)"
+    if winners:
+        head = (
+            f"On the held-out set{where}, {' and '.join(winners)} beat{'s' if len(winners) == 1 else ''} both EKT "
+            "and KT."
+        )
+    else:
+        head = f"No candidate beats EKT and KT on the held-out set{where}."
+    return head + "\n\n" + "\n".join(lines)
+
+
+def _constants(f: Fit) -> str:
+    if f.variant == "tdem":
+        return f"c1 = {_g(f.constants[0])}"
+    return f"c1 = gammadot t_c = {_g(f.constants[0])}, c2 = {_g(f.constants[1])}"
+
+
 # ------------------------------------------------------------------ the page
 def _rel(model: float | None, dem: float) -> str:
     return "runaway" if model is None else f"{100 * (model - dem) / dem:+.1f}%"
@@ -303,9 +592,14 @@ def render_page(
     command: str,
     today: dt.date,
     fit_fn: Callable[[Variant, Sequence[Point]], Fit] = fit,
+    plane_boxes: Sequence[Any] | None = None,
+    run: PlaneRunner | None = None,
 ) -> str:
+    """The page; plane_boxes (PlaneBox or plane_shear_store.BoxCores; None: no plane-shear store given) are
+    judged through granularFoam at the fit's constants (plane_scores)."""
     train, held = split(points)
     fits = [fit_fn(v, train) for v in VARIANTS]
+    plane = None if plane_boxes is None else plane_scores(plane_boxes, fits, run=run)
     names = list(BASELINES) + [NAMES[f.variant] for f in fits]
     held_m = [(p, models_at(p, fits)) for p in held]
     train_m = [(p, models_at(p, fits)) for p in train]
@@ -316,9 +610,14 @@ def render_page(
     out = [
         "# Calibrated contact closures: fitted on k* = 1e5, judged on the other k*",
         "",
-        f"Rendered on {today.isoformat()} from `{data_name}` by `{command}`; do not edit by hand. Homogeneous simple "
-        "shear only: the plane-shear cores through granularFoam (the issue's other held-out set, which needs the "
-        "closures as a selectable granularFoam model) are not judged here.",
+        f"Rendered on {today.isoformat()} from `{data_name}` by `{command}`; do not edit by hand. "
+        + (
+            "The plane-shear cores through granularFoam (the issue's other held-out set) are not judged on this "
+            'page: no plane-shear store was given (`--plane`); the section "Held out on both sets" says so.'
+            if plane is None
+            else f"The plane-shear cores of {len(plane)} DEM box(es) through granularFoam are judged in the "
+            'section "Held out on both sets".'
+        ),
         "",
         f"- Training set: the {len(train)} run(s) at k* = {_k(TRAINING_KSTAR)} "
         f"({len(_usable(train))} with a judged error, used in the fit).",
@@ -390,10 +689,10 @@ def render_page(
     ]
     for n in names:
         st = [standing(p, m, n) for p, m in held_m]
-        r, k, run = rmses[n]
+        r, k, runaways = rmses[n]
         out.append(
             f"| {n} | {st.count('closest')} | {st.count('not told apart')} | {st.count('worse')} | "
-            f"{st.count('undecided')} | {100 * r:.1f}% | {k} | {run} | {100 * rmses_train[n][0]:.1f}% |"
+            f"{st.count('undecided')} | {100 * r:.1f}% | {k} | {runaways} | {100 * rmses_train[n][0]:.1f}% |"
         )
     shear_fit = [f for f in fits if f.variant == "shear"]
     out += ["", "## What this says", "", conclusion(fits, scores, rmses), ""]
@@ -412,6 +711,21 @@ def render_page(
         cells += [_rel(m[n], p.T) for n in names]
         cells += [" / ".join(pairwise(p, m, NAMES[f.variant], b) for b in BASELINES) for f in fits]
         out.append("| " + " | ".join(cells) + " |")
+    out += [
+        "",
+        held_out_section(
+            points,
+            [],
+            fits=fits,
+            scores=plane or [],
+            simple_table=False,
+            heading="## Held out on both sets: simple shear and the plane-shear cores",
+        ).rstrip("\n"),
+        "",
+        "## In granularFoam",
+        "",
+        granularfoam_reading(fits),
+    ]
     out += ["", "## The training points", "", "(model - DEM)/DEM at the fitted constants.", ""]
     head = ["e", "phi", "DEM T*", "+-"] + names
     out += ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
@@ -421,9 +735,55 @@ def render_page(
     return "\n".join(out) + "\n"
 
 
-def render(data: str | os.PathLike[str], to: str | os.PathLike[str], today: dt.date | None = None) -> str:
-    command = f".venv/bin/python -m pydriver.report.calibrated_closures --data {data} --to {to}"
-    page = render_page(read_points(data), str(data), command, today or dt.datetime.now(dt.UTC).date())
+def granularfoam_reading(fits: Sequence[Fit]) -> str:
+    """The models' names in pydriver and granularFoam, and whether the case writer's constants
+    (calibrated.FITTED) are this fit's."""
+    lines = []
+    for f in fits:
+        stored = calibrated.FITTED[f.variant]
+        same = len(stored) == len(f.constants) and all(
+            math.isclose(a, b, rel_tol=FITTED_RTOL) for a, b in zip(stored, f.constants, strict=True)
+        )
+        entries = ", ".join(f"{k} {_g(v)}" for k, v in calibrated.foam_entries(f.variant, f.constants).items())
+        lines.append(
+            f"- {NAMES[f.variant]}: `pydriver run SCENE --model {calibrated.MODEL_NAMES[f.variant]}`; "
+            "granularProperties "
+            + (
+                "`model MKT; KForm calibratedTDEM;` with kn from k*"
+                if f.variant == "tdem"
+                else "`model MKTcalibratedShearTime; KForm exponential;`"
+            )
+            + f" and {entries}. The case writer's constants (pydriver.theory.calibrated.FITTED) "
+            + ("are this fit's." if same else f"differ from this fit's ({stored}): copy the fit's into FITTED.")
+        )
+    return "\n".join(lines)
+
+
+#: calibrated.FITTED agrees with the fit to this relative tolerance (the optimiser's own, xtol 1e-12, is tighter)
+FITTED_RTOL = 1e-6
+
+
+def plane_boxes_from_store(store: str | os.PathLike[str]) -> list[Any]:
+    """The plane-shear store's boxes with Psi fitted to each DEM wall slip (plane_shear_store.box_cores with
+    no model solved: only the fit)."""
+    from pydriver.report import plane_shear_store as pss
+
+    return [pss.box_cores(row, profile, models=(), band=False) for row, profile in pss.stored_boxes(store)]
+
+
+def render(
+    data: str | os.PathLike[str],
+    to: str | os.PathLike[str],
+    today: dt.date | None = None,
+    plane: str | os.PathLike[str] | None = None,
+) -> str:
+    command = f".venv/bin/python -m pydriver.report.calibrated_closures --data {data} --to {to}" + (
+        f" --plane {plane}" if plane is not None else ""
+    )
+    boxes = None if plane is None else plane_boxes_from_store(plane)
+    page = render_page(
+        read_points(data), str(data), command, today or dt.datetime.now(dt.UTC).date(), plane_boxes=boxes
+    )
     write_text_atomic(to, page)
     return page
 
@@ -432,8 +792,11 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--data", default="docs/data/dem-simple-shear.csv")
     parser.add_argument("--to", default="docs/calibrated-closures.md")
+    parser.add_argument(
+        "--plane", default=None, help="the plane-shear store (docs/data/dem-plane-shear.csv): judge its boxes' cores"
+    )
     args = parser.parse_args(argv)
-    render(args.data, args.to)
+    render(args.data, args.to, plane=args.plane)
     print(f"wrote {args.to}")
     return 0
 

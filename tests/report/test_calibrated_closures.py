@@ -8,6 +8,8 @@ from pathlib import Path
 import pytest
 
 from pydriver.report import calibrated_closures as cc
+from pydriver.report import kstar_map
+from pydriver.report.readings import Core
 from pydriver.theory import calibrated
 
 DATA = Path(__file__).resolve().parents[2] / "docs" / "data" / "dem-simple-shear.csv"
@@ -101,8 +103,10 @@ def test_page_renders_dated_and_names_the_sets(tmp_path):
     train, held = cc.split(cc.read_points(DATA))
     assert f"Training set: the {len(train)} run(s) at k* = 1e5" in page
     assert f"Held-out set: the {len(held)} run(s)" in page
-    assert "Held-out set:" in page and "2e4, 1e6, 1e7" in page
-    assert "not judged here" in page  # plane shear out of scope
+    assert ", ".join(cc._k(k) for k in sorted({p.kstar for p in held})) in page
+    assert "no plane-shear store was given" in page  # no --plane: the plane-shear cores are not judged
+    assert "No plane-shear DEM box was given" in page
+    assert "pydriver.theory.calibrated.FITTED) are this fit's" in page
     for name in calibrated.NAMES.values():
         assert "calibrated" in name and name in page
 
@@ -118,3 +122,91 @@ def test_fit_quality_reading_flips():
     assert "about within" in cc.fit_quality_reading(good)
     bad = [cc.Fit("tdem", (1.0,), 900.0, 10), cc.Fit("shear", (0.002, 0.0), 800.0, 10)]
     assert "neither describes" in cc.fit_quality_reading(bad)
+
+
+def test_fitted_constants_are_the_fit():
+    """calibrated.FITTED, what the case writer gives granularFoam, is the fit of the store's training set."""
+    train, _ = cc.split(cc.read_points(DATA))
+    for v in calibrated.VARIANTS:
+        got = cc.fit(v, train).constants
+        assert got == pytest.approx(calibrated.FITTED[v], rel=cc.FITTED_RTOL), (v, got)
+
+
+def test_store_rows_give_the_same_points():
+    """held_out_section takes the store's rows as kstar_map.read_store types them, or the csv's text."""
+    assert cc.as_points(kstar_map.read_store(DATA)) == cc.read_points(DATA)
+
+
+# ------------------------------------------------------------------ held out: plane shear (a fake granularFoam)
+TDEM, SHEAR = calibrated.NAMES["tdem"], calibrated.NAMES["shear"]
+FITS = [cc.Fit("tdem", calibrated.FITTED["tdem"], 0.0, 1), cc.Fit("shear", calibrated.FITTED["shear"], 0.0, 1)]
+
+
+def _box(T=1.0, sigma=0.01, psi=0.1):
+    row = {"e": 0.9, "phi_mean": 0.46, "kstar": 2e5, "wall": "staggered"}
+    return cc.PlaneBox(row, Core(T=T, phi=0.58, T_err=sigma, steady=True), sigma, psi)
+
+
+def _runner(cores, fine_shift=0.0):
+    """A fake granularFoam: T per pydriver model; the fine mesh's core shifted by fine_shift (the mesh error)."""
+    calls = []
+
+    def run(box, model, constants, cells):
+        calls.append((model, constants, cells))
+        T = cores[model]
+        if T is None:
+            return None
+        return (T + (fine_shift if cells == cc.PLANE_FINE_CELLS else 0.0), 0.58, 0.1)
+
+    return run, calls
+
+
+def test_plane_scores_follow_the_numbers():
+    run, calls = _runner({"kt": 0.8, "mkt": 1.3, "ekt": 0.85, "mkt-cal-tdem": 0.99, "mkt-cal-shear": None})
+    (s,) = cc.plane_scores([_box()], FITS, run=run)
+    assert {m for m, _, _ in calls} == set(cc.FOAM_MODELS.values())
+    assert {c for m, c, _ in calls if m == "mkt-cal-tdem"} == {calibrated.FITTED["tdem"]}  # the fit's constants
+    assert {n for _, _, n in calls} == {cc.PLANE_CELLS, cc.PLANE_FINE_CELLS}
+    assert [cc.plane_pairwise(s, TDEM, b) for b in cc.BASELINES] == ["closer", "closer", "closer"]
+    assert [cc.plane_pairwise(s, SHEAR, b) for b in cc.BASELINES] == ["worse", "worse", "worse"]  # a runaway
+    assert s.models["KT"] is not None and s.models["KT"].T_err == 0.0
+
+
+def test_plane_mesh_error_enters_the_verdict():
+    cores = {"kt": 0.9, "mkt": 1.3, "ekt": 0.9, "mkt-cal-tdem": 0.97, "mkt-cal-shear": 0.97}
+    (sharp,) = cc.plane_scores([_box()], FITS, run=_runner(cores)[0])
+    assert cc.plane_pairwise(sharp, TDEM, "KT") == "closer"
+    (blurred,) = cc.plane_scores([_box()], FITS, run=_runner(cores, fine_shift=0.1)[0])
+    assert blurred.models["KT"] is not None and blurred.models["KT"].T_err == pytest.approx(0.1)
+    assert cc.plane_pairwise(blurred, TDEM, "KT") == "not told apart"
+
+
+def test_box_without_psi_is_undecided():
+    run, calls = _runner(dict.fromkeys(cc.FOAM_MODELS.values(), 1.0))
+    (s,) = cc.plane_scores([_box(psi=None)], FITS, run=run)
+    assert not calls and s.models == {}
+    assert cc.plane_pairwise(s, TDEM, "KT") == "undecided"
+
+
+def test_held_out_section_says_what_the_numbers_say():
+    held = [cc.Point(2e4, 0.9, 0.5, 1.0, 0.001, True)]
+    train = synthetic("tdem", (0.4,))
+    lose, _ = _runner({"kt": 1.0, "mkt": 1.3, "ekt": 1.0, "mkt-cal-tdem": 1.5, "mkt-cal-shear": 1.5})
+    text = cc.held_out_section(train + held, [_box()] * 3, fits=FITS, run=lose)
+    assert "No candidate beats EKT and KT on the held-out set." in text
+    assert TDEM in text and SHEAR in text and "calibrated" in text
+    assert text.count("| e = 0.9, phi_mean 0.46, staggered |") == 3
+    win, _ = _runner({"kt": 0.5, "mkt": 2.0, "ekt": 0.5, "mkt-cal-tdem": 1.0, "mkt-cal-shear": 1.0})
+    text = cc.held_out_section(train + held, [_box()] * 3, fits=FITS, run=win)
+    assert "beat both EKT and KT" in text and "No candidate" not in text
+    assert "closer / closer / closer" in text
+    none = cc.held_out_section(train + held, [], fits=FITS)
+    assert "No plane-shear DEM box was given" in none and "simple shear only" in none
+
+
+def test_held_out_section_numbers_are_the_models():
+    """Every number of the plane table comes from the runs: the DEM core and each model's deviation."""
+    run, _ = _runner({"kt": 0.8, "mkt": 1.3, "ekt": 0.85, "mkt-cal-tdem": 0.99, "mkt-cal-shear": 1.02})
+    text = cc.held_out_section(synthetic("tdem", (0.4,)), [_box(T=1.0)], fits=FITS, run=run)
+    for T in (0.8, 1.3, 0.85, 0.99, 1.02):
+        assert f"{cc._g(T)} +- 0 ({100 * (T - 1.0):+.1f}%)" in text
