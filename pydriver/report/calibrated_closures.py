@@ -399,7 +399,8 @@ def held_out_section(
         "",
         f"Both candidates are calibrated: {' and '.join(cal)} have their constants fitted to the DEM "
         f"({'; '.join(f'{NAMES[f.variant]}: ' + _constants(f) for f in fits)}; "
-        "docs/calibrated-closures.md). Held out: the simple-shear runs at every other k* "
+        "fitted on the k* = 1e5 simple shear by pydriver.report.calibrated_closures). Held out: the simple-shear "
+        "runs at every other k* "
         f"({len(held)} points) and the plane-shear DEM boxes' cores ({len(plane)} box(es)), "
         "granularFoam at each box's e, phi_mean, k* and fitted Psi on "
         f"{mesh[0]} cells, its mesh error the change to {mesh[1]} cells. Verdicts by "

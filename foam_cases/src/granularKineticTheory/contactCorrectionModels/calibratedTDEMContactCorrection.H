@@ -11,7 +11,7 @@ Description
     the case writer copies into the dictionary:
         model     MKT;
         KForm     calibratedTDEM;
-        tcFactor  0.2273;           // t_c = tcFactor t_DEM, >= 0
+        tcFactor  c1;               // t_c = c1 t_DEM, c1 >= 0
         kn        [1 0 -2 0 0 0 0] 138.24;
 
 SourceFiles

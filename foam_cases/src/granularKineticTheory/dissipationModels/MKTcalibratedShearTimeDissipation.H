@@ -14,8 +14,8 @@ Description
     (pydriver/theory/calibrated.py, FITTED), which the case writer copies
     into the dictionary:
         model               MKTcalibratedShearTime;
-        gammadotTc          0.001146;   // c1 >= 0
-        inelasticityFactor  -0.2369;    // c2: 1 + c2 (1 - e^2) > 0
+        gammadotTc          c1;     // c1 >= 0
+        inelasticityFactor  c2;     // 1 + c2 (1 - e^2) > 0
 
     gammadot, the local shear rate: the entry 'shearRate' where the case has
     one (the homogeneous scenes, equations (Theta)); else, with U solved,
