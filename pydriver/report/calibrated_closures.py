@@ -226,9 +226,11 @@ def beats(s: Score) -> bool:
 
 
 # ------------------------------------------------------------------ held out: plane-shear cores through granularFoam
-#: the report's plane-shear mesh (docs/results.md: 40 cells) and the finer one whose core gives the mesh error
-PLANE_CELLS = 40
-PLANE_FINE_CELLS = 160
+#: granularFoam's plane-shear mesh of the cores, and the coarser one whose change gives their mesh error (an
+#: upper bound, second order; as plane_shear_store's granularFoam cores: MKT at e = 0.9, phi_mean 0.456 moves
+#: 0.13 % from 160 to 320 cells)
+PLANE_CELLS = 320
+PLANE_COARSE_CELLS = 160
 #: pydriver's granularFoam model of each name on the page
 FOAM_MODELS: dict[str, str] = {
     "KT": "kt",
@@ -248,6 +250,9 @@ class PlaneBox:
     dem: Core
     dem_sigma: float | None
     psi: float | None
+    #: granularFoam's cores already computed for the box (plane_shear_store.box_cores with every FOAM_MODELS
+    #: model, solver "foam"), by page name (None: no steady state); None: plane_scores runs them
+    cores: dict[str, Core | None] | None = None
 
     @property
     def label(self) -> str:
@@ -256,10 +261,22 @@ class PlaneBox:
 
 
 def as_box(box: Any) -> PlaneBox:
-    """A PlaneBox of a PlaneBox or of plane_shear_store's BoxCores (its row, DEM core, judged error, fit.psi)."""
+    """A PlaneBox of a PlaneBox or of plane_shear_store's BoxCores (its row, DEM core, judged error, fit.psi;
+    its granularFoam cores where it has every model's: the page and the results page then show the same)."""
     if isinstance(box, PlaneBox):
         return box
-    return PlaneBox(dict(box.row), box.dem, box.dem_sigma, getattr(box.fit, "psi", None))
+    cores = None
+    models = getattr(box, "models", None) or {}
+    if getattr(box, "solver", None) == "foam" and all(m in models for m in FOAM_MODELS.values()):
+        cores = {}
+        for name, model in FOAM_MODELS.items():
+            mc = models[model]
+            cores[name] = (
+                None
+                if mc.T_core is None or not math.isfinite(mc.T_core)
+                else Core(T=mc.T_core, phi=mc.phi_core, T_err=mc.T_err)
+            )
+    return PlaneBox(dict(box.row), box.dem, box.dem_sigma, getattr(box.fit, "psi", None), cores)
 
 
 #: a granularFoam plane-shear core: (T_core, phi_core, wall seconds), or None where the run has no steady state
@@ -301,43 +318,51 @@ def foam_plane_core(
 
 @dataclass(frozen=True)
 class PlaneScore:
-    """A held-out plane-shear box: each model's core (T_err its mesh error, |T(cells) - T(fine cells)|; None:
-    no steady state) and the wall seconds of its two runs."""
+    """A held-out plane-shear box: each model's core (T_err its mesh error, |T(cells) - T(coarse cells)|; None:
+    no steady state) and the wall seconds of its two runs (none where the box brought its cores)."""
 
     box: PlaneBox
     models: dict[str, Core | None]
     wall_s: dict[str, float]
-    cells: tuple[int, int] = (PLANE_CELLS, PLANE_FINE_CELLS)  # the mesh of the core, the mesh of its error
+    cells: tuple[int, int] = (PLANE_CELLS, PLANE_COARSE_CELLS)  # the mesh of the core, the mesh of its error
 
 
 def plane_scores(
     boxes: Sequence[Any],
     fits: Sequence[Fit] | None = None,
     cells: int = PLANE_CELLS,
-    fine_cells: int = PLANE_FINE_CELLS,
+    coarse_cells: int = PLANE_COARSE_CELLS,
     run: PlaneRunner | None = None,
 ) -> list[PlaneScore]:
     """For each plane-shear DEM box (PlaneBox or plane_shear_store.BoxCores) with a fitted Psi: KT, MKT, EKT
     and the two calibrated variants (the fits' constants; None: calibrated.FITTED) through granularFoam at
-    its e, phi_mean, k* and Psi, each core with its mesh error (the core T at `cells` against `fine_cells`).
-    A box without Psi has no models (undecided)."""
+    its e, phi_mean, k* and Psi, each core T at `cells` with its mesh error (the change from `coarse_cells`).
+    A box that brings every model's granularFoam core (as_box) keeps them where the fits' constants are
+    calibrated.FITTED (what its runs took). A box without Psi has no models (undecided)."""
     runner: PlaneRunner = run or foam_plane_core
     constants = {NAMES[f.variant]: f.constants for f in fits or ()}
+    fitted = all(
+        math.isclose(a, b, rel_tol=FITTED_RTOL)
+        for f in fits or ()
+        for a, b in zip(calibrated.FITTED[f.variant], f.constants, strict=True)
+    )
     out = []
     for b in map(as_box, boxes):
         models: dict[str, Core | None] = {}
         seconds: dict[str, float] = {}
-        if b.psi is not None:
+        if b.psi is not None and b.cores is not None and fitted and run is None:
+            models = dict(b.cores)
+        elif b.psi is not None:
             for name, model in FOAM_MODELS.items():
                 c = constants.get(name)
-                coarse, fine = runner(b, model, c, cells), runner(b, model, c, fine_cells)
-                seconds[name] = sum(r[2] for r in (coarse, fine) if r is not None)
+                fine, coarse = runner(b, model, c, cells), runner(b, model, c, coarse_cells)
+                seconds[name] = sum(r[2] for r in (fine, coarse) if r is not None)
                 models[name] = (
                     None
-                    if coarse is None
-                    else Core(T=coarse[0], phi=coarse[1], T_err=None if fine is None else abs(coarse[0] - fine[0]))
+                    if fine is None
+                    else Core(T=fine[0], phi=fine[1], T_err=None if coarse is None else abs(fine[0] - coarse[0]))
                 )
-        out.append(PlaneScore(b, models, seconds, (cells, fine_cells)))
+        out.append(PlaneScore(b, models, seconds, (cells, coarse_cells)))
     return out
 
 
@@ -393,7 +418,7 @@ def held_out_section(
     names = list(BASELINES) + cal
     simple_s = {(n, b): score(held_m, n, b) for n in cal for b in BASELINES}
     plane_s = {(n, b): plane_score(plane, n, b) for n in cal for b in BASELINES}
-    mesh = plane[0].cells if plane else (PLANE_CELLS, PLANE_FINE_CELLS)
+    mesh = plane[0].cells if plane else (PLANE_CELLS, PLANE_COARSE_CELLS)
     out = [
         heading,
         "",
@@ -403,7 +428,7 @@ def held_out_section(
         "runs at every other k* "
         f"({len(held)} points) and the plane-shear DEM boxes' cores ({len(plane)} box(es)), "
         "granularFoam at each box's e, phi_mean, k* and fitted Psi on "
-        f"{mesh[0]} cells, its mesh error the change to {mesh[1]} cells. Verdicts by "
+        f"{mesh[0]} cells, its mesh error the change from {mesh[1]} cells. Verdicts by "
         "`readings.closer` (2 sigma, the DEM's judged error and the continuum's mesh error).",
         "",
         "| calibrated closure | against | simple shear: closer / not told apart / worse / undecided | "

@@ -230,10 +230,10 @@ def test_plane_shear_converges_and_uses_the_local_shear_rate(tmp_path):
     assert "model MKTcalibratedShearTime" in log
 
 
-def test_plane_scores_run_every_model_through_granularfoam():
+def test_plane_scores_run_every_model_through_granularfoam(tmp_path):
     """pydriver.report.calibrated_closures.plane_scores on one box (the paper's e = 0.9 box at k* = 2e5 and a
     Psi, with a DEM core made up for the test): the five models through granularFoam, each core with its mesh
-    error (40 against 160 cells), the calibrated variants at the constants given."""
+    error (320 against 160 cells), the calibrated variants at the constants given."""
     from pydriver.report import calibrated_closures as cc
     from pydriver.report.readings import Core
 
@@ -244,9 +244,10 @@ def test_plane_scores_run_every_model_through_granularfoam():
     assert set(s.models) == set(cc.FOAM_MODELS)
     for name, core in s.models.items():
         assert core is not None and core.T > 0 and core.T_err is not None and core.T_err < 0.1 * core.T, name
-    # the same model, the same core as a direct run at 40 cells
-    p = scenes.resolve("plane-shear", "mkt-cal-shear", {"e": 0.9, "phi_mean": 0.46, "kstar": 2e5, "specularity": 0.1})
-    direct = cc.foam_plane_core(box, "mkt-cal-shear", None, cc.PLANE_CELLS)
-    assert direct is not None and s.models[cc.NAMES["shear"]] is not None
-    assert direct[0] == pytest.approx(s.models[cc.NAMES["shear"]].T, rel=1e-12)
-    assert p["cells"] == cc.PLANE_CELLS
+    # the same core as a direct run of the scene at the box's point and Psi
+    sets = {"e": 0.9, "phi_mean": 0.46, "kstar": 2e5, "specularity": 0.1, "cells": cc.PLANE_CELLS}
+    direct = run_cli.run_parameters(
+        scenes.resolve("plane-shear", "mkt-cal-shear", sets), tmp_path / "direct", show_progress=False
+    )
+    core = s.models[cc.NAMES["shear"]]
+    assert core is not None and direct["T_core"] == pytest.approx(core.T, rel=1e-12)

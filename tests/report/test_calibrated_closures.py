@@ -148,7 +148,7 @@ def _box(T=1.0, sigma=0.01, psi=0.1):
 
 
 def _runner(cores, fine_shift=0.0):
-    """A fake granularFoam: T per pydriver model; the fine mesh's core shifted by fine_shift (the mesh error)."""
+    """A fake granularFoam: T per pydriver model; the coarse mesh's core shifted by fine_shift (the mesh error)."""
     calls = []
 
     def run(box, model, constants, cells):
@@ -156,7 +156,7 @@ def _runner(cores, fine_shift=0.0):
         T = cores[model]
         if T is None:
             return None
-        return (T + (fine_shift if cells == cc.PLANE_FINE_CELLS else 0.0), 0.58, 0.1)
+        return (T + (fine_shift if cells == cc.PLANE_COARSE_CELLS else 0.0), 0.58, 0.1)
 
     return run, calls
 
@@ -166,7 +166,7 @@ def test_plane_scores_follow_the_numbers():
     (s,) = cc.plane_scores([_box()], FITS, run=run)
     assert {m for m, _, _ in calls} == set(cc.FOAM_MODELS.values())
     assert {c for m, c, _ in calls if m == "mkt-cal-tdem"} == {calibrated.FITTED["tdem"]}  # the fit's constants
-    assert {n for _, _, n in calls} == {cc.PLANE_CELLS, cc.PLANE_FINE_CELLS}
+    assert {n for _, _, n in calls} == {cc.PLANE_CELLS, cc.PLANE_COARSE_CELLS}
     assert [cc.plane_pairwise(s, TDEM, b) for b in cc.BASELINES] == ["closer", "closer", "closer"]
     assert [cc.plane_pairwise(s, SHEAR, b) for b in cc.BASELINES] == ["worse", "worse", "worse"]  # a runaway
     assert s.models["KT"] is not None and s.models["KT"].T_err == 0.0
@@ -210,3 +210,33 @@ def test_held_out_section_numbers_are_the_models():
     text = cc.held_out_section(synthetic("tdem", (0.4,)), [_box(T=1.0)], fits=FITS, run=run)
     for T in (0.8, 1.3, 0.85, 0.99, 1.02):
         assert f"{cc._g(T)} +- 0 ({100 * (T - 1.0):+.1f}%)" in text
+
+
+def test_a_box_with_its_foam_cores_keeps_them():
+    """plane_shear_store.BoxCores that bring every model's granularFoam core: plane_scores runs nothing and
+    shows those cores (the results page's plane table and this section agree); other constants than FITTED,
+    or a BVP box, are run."""
+    from types import SimpleNamespace
+
+    def mc(T):
+        return SimpleNamespace(T_core=T, phi_core=0.58, T_err=0.001)
+
+    cores = {"kt": 0.8, "mkt": 1.3, "ekt": 0.85, "mkt-cal-tdem": 0.99, "mkt-cal-shear": None}
+    b = _box()
+    stored = SimpleNamespace(
+        row=b.row,
+        dem=b.dem,
+        dem_sigma=b.dem_sigma,
+        fit=SimpleNamespace(psi=0.1),
+        solver="foam",
+        models={m: mc(T) if T is not None else mc(None) for m, T in cores.items()},
+    )
+    (s,) = cc.plane_scores([stored], FITS)
+    assert s.wall_s == {} and s.models[SHEAR] is None
+    assert s.models[TDEM] == Core(T=0.99, phi=0.58, T_err=0.001)
+    assert cc.as_box(SimpleNamespace(**{**vars(stored), "solver": "bvp"})).cores is None  # BVP cores: run
+    other = [cc.Fit("tdem", (0.5,), 0.0, 1), FITS[1]]
+    run, calls = _runner(dict.fromkeys(cc.FOAM_MODELS.values(), 1.0))
+    assert cc.as_box(stored).cores is not None
+    (s,) = cc.plane_scores([cc.as_box(stored)], other, run=run)
+    assert {c for m, c, _ in calls if m == "mkt-cal-tdem"} == {(0.5,)}
