@@ -435,7 +435,7 @@ class ModelCore:
     """One model's steady core at a box: phi and T at y = H/2 with T's own (numerical) error, and its slip."""
 
     model: str
-    status: str  # the BVP's status: "converged", "no_steady_state" (a runaway), "not_converged", ...
+    status: str  # BVP: "converged", "no_steady_state" (a runaway), ...; granularFoam: "steady", "runaway", ...
     phi_core: float | None = None
     T_core: float | None = None  # m^2/s^2; None without a steady solution
     T_err: float | None = None  # the solver's own error of T_core (m^2/s^2)
@@ -457,6 +457,7 @@ class BoxCores:
     fit: SpecularityFit
     models: dict[str, ModelCore] = field(default_factory=dict)
     seconds: float = 0.0  # compute time of box_cores
+    solver: str = "foam"  # the models' solver: "foam" (granularFoam) or "bvp" (SOLVERS)
 
     @property
     def e(self) -> float:
@@ -507,18 +508,28 @@ def bvp_case(row: Mapping[str, Any], model: str, specularity: float) -> Any:
     )
 
 
+#: the continuum solvers box_cores can use: granularFoam (the product) or scipy's BVP (its reference)
+SOLVERS = ("foam", "bvp")
+
+
 def box_cores(
     row: Mapping[str, Any],
     profile: BoxProfile | None = None,
     models: Sequence[str] = ("kt", "mkt", "ekt"),
     band: bool = True,
     time_limit: float = 120.0,
+    solver: str = "foam",
+    workdir: str | os.PathLike | None = None,
 ) -> BoxCores:
     """The DEM core of a box, Psi fitted to its wall slip (the MKT BVP; also at slip +- 2 slip_err when
-    band), and each model's steady core at that Psi with its numerical error (BVP). A fit that fails leaves
-    Psi None and every model unsolved: the box is undecided, no Psi is assumed.
+    band), and each model's steady core at that Psi with its own numerical error: granularFoam (solver
+    "foam", any model its case writer knows, in case folders under workdir, default a temporary folder;
+    foam_core) or the BVP ("bvp": kt, mkt, ekt; model_core). A fit that fails leaves Psi None and every model
+    unsolved: the box is undecided, no Psi is assumed.
 
     profile: the box's stored profile (only for a row whose slip is missing)."""
+    if solver not in SOLVERS:
+        raise ValueError(f"solver {solver!r}: one of {', '.join(SOLVERS)}")
     t0 = time.perf_counter()
     row = dict(row)
     if row.get("slip") is None and profile is not None:
@@ -526,19 +537,82 @@ def box_cores(
     dem, sigma = dem_core(row)
     fit, anchors = fit_psi(row, band=band, time_limit=time_limit)
     cores: dict[str, ModelCore] = {}
-    if fit.psi is not None:
+    if fit.psi is not None and solver == "bvp":
         for model in models:
             cores[model] = model_core(row, model, fit, anchors, time_limit=time_limit)
-    return BoxCores(dict(row), dem, sigma, fit, cores, time.perf_counter() - t0)
+    elif fit.psi is not None:
+        import tempfile
+
+        with tempfile.TemporaryDirectory(prefix="plane-cores-", dir=workdir) as tmp:
+            for model in models:
+                cores[model] = foam_core(row, model, fit, Path(tmp) / model)
+    return BoxCores(dict(row), dem, sigma, fit, cores, time.perf_counter() - t0, solver)
+
+
+#: granularFoam's meshes for the cores: the fine one's T_core, its change from the coarse one its error
+#: (second order: the change is about 4/3 of the coarse mesh's error and 4x the fine one's, an upper bound;
+#: MKT at e = 0.9, phi_mean 0.456: 0.13 % from 160 to 320 cells, 0.03 % from 320 to 640)
+FOAM_CELLS = 320
+FOAM_CELLS_COARSE = 160
+
+
+def _foam_run(row: Mapping[str, Any], model: str, psi: float, case: Path, cells: int) -> dict[str, Any]:
+    """One granularFoam plane-shear case of the box at Psi (pydriver.foam.command.run_scene): its summary,
+    or {"steady": False, "reason": ...} where the solver stopped (a runaway among them)."""
+    from pydriver.foam import run as foam_run
+    from pydriver.foam.command import run_scene
+
+    params = {k: float(row[k]) for k in ("e", "phi_mean", "kstar", "H", "U", "L", "W", "d", "rho")}
+    params.update(specularity=psi, cells=cells)
+    try:
+        return run_scene("plane-shear", model, params, case=case, show_progress=False, force=True)
+    except foam_run.FoamRunError as exc:
+        return {"steady": False, "reason": exc.end_reason or "failed"}
+
+
+def foam_core(row: Mapping[str, Any], model: str, fit: SpecularityFit, case: Path) -> ModelCore:
+    """A model's granularFoam core at the fitted Psi on FOAM_CELLS cells, its error the change from
+    FOAM_CELLS_COARSE; at the slip band's Psi too (fine mesh), where fitted. A run that does not reach its
+    steady state (a runaway among them) has no core."""
+    assert fit.psi is not None
+    fine = _foam_run(row, model, fit.psi, case / f"cells{FOAM_CELLS}", FOAM_CELLS)
+    if not fine.get("steady"):
+        return ModelCore(model, str(fine.get("end_reason") or fine.get("reason") or "not steady"))
+    coarse = _foam_run(row, model, fit.psi, case / f"cells{FOAM_CELLS_COARSE}", FOAM_CELLS_COARSE)
+    err = abs(float(coarse["T_core"]) - float(fine["T_core"])) if coarse.get("steady") else None
+    band: list[float | None] = []
+    for i, psi in enumerate((fit.psi_low_slip, fit.psi_high_slip)):
+        got = _foam_run(row, model, psi, case / f"band{i}", FOAM_CELLS) if psi is not None else {}
+        band.append(float(got["T_core"]) if got.get("steady") else None)
+    return ModelCore(
+        model,
+        "steady",
+        float(fine["phi_core"]),
+        float(fine["T_core"]),
+        err,
+        float(fine["slip"]),
+        (band[0], band[1]),
+    )
 
 
 # ------------------------------------------------------------------ Psi from the DEM slip
+#: a first try's time limit (s): a solve that is slow from one start (5-30 s now and then, from a neighbour's
+#: solution or from the uniform state alike) is then tried from the other before either gets the full limit
+QUICK_LIMIT = 1.0
+
+
 def _solve(case: Any, initial: Any, time_limit: float, tol: float = 1e-8, n_points: int = 201) -> Any:
+    """The BVP's steady solution of `case`: from `initial` (a neighbour's solution) and from the uniform state
+    (the solver's own continuation), each first within QUICK_LIMIT seconds, then within time_limit."""
     from pydriver.theory.plane_shear_bvp import solve
 
-    sol = solve(case, n_points, tol, initial=initial, time_limit=time_limit) if initial is not None else None
-    if sol is None or not sol.converged:
-        sol = solve(case, n_points, tol, time_limit=time_limit)  # from scratch: the solver's own continuation
+    starts = [initial, None] if initial is not None else [None]
+    sol = None
+    for limit in (QUICK_LIMIT, time_limit):
+        for start in starts:
+            sol = solve(case, n_points, tol, initial=start, time_limit=limit)
+            if sol.converged:
+                return sol
     return sol
 
 
@@ -673,6 +747,12 @@ def _pm(x: float | None, err: float | None, spec: str = ".3g") -> str:
     return format(x, spec) + ("" if err is None or not math.isfinite(err) else " +- " + format(err, ".2g"))
 
 
+_SOLVER_WORDS = {
+    "foam": f"granularFoam on {FOAM_CELLS} cells, T's error its change from {FOAM_CELLS_COARSE} cells",
+    "bvp": "scipy's BVP, T's error its change at a looser tolerance",
+}
+
+
 def plane_table(boxes: Sequence[BoxCores], models: Sequence[str] | None = None) -> str:
     """The boxes' cores: per box the DEM and every model's phi_core, T_core (with its error) and wall slip,
     the DEM's steady test and the fitted Psi; the header names the core-T definition."""
@@ -684,7 +764,10 @@ def plane_table(boxes: Sequence[BoxCores], models: Sequence[str] | None = None) 
     lines = [
         "Core at y = H/2 ("
         + "; ".join(f"`{c}`: {CORE_DEFINITIONS.get(c, 'unknown definition')}" for c in defined)
-        + "); T in m^2/s^2, slip in m/s; a model's T error its BVP tolerance check.",
+        + "); T in m^2/s^2, slip in m/s. Psi is fitted to the DEM slip with the MKT BVP (in brackets: at the "
+        "slip +- 2 of its block errors). The models: "
+        + "; ".join(_SOLVER_WORDS[v] for v in sorted({b.solver for b in boxes}) if v in _SOLVER_WORDS)
+        + "; in brackets each model's T at the two Psi of the slip's band.",
         "",
         "| " + " | ".join(head) + " |",
         "|" + "---|" * len(head),
@@ -692,7 +775,7 @@ def plane_table(boxes: Sequence[BoxCores], models: Sequence[str] | None = None) 
     for b in sorted(boxes, key=lambda b: (b.wall, b.e, b.phi_mean)):
         f = b.fit
         psi = (
-            f"undecided ({f.note})" if f.psi is None else f"{f.psi:.3g} ({_g(f.psi_high_slip)} - {_g(f.psi_low_slip)})"
+            f"undecided ({f.note})" if f.psi is None else f"{f.psi:.3g} ({_g(f.psi_low_slip)} - {_g(f.psi_high_slip)})"
         )
         cells = [
             f"{b.e:g}",
@@ -711,7 +794,9 @@ def plane_table(boxes: Sequence[BoxCores], models: Sequence[str] | None = None) 
             elif not c.steady:
                 cells += [c.status, c.status, "-"]
             else:
-                cells += [_g(c.phi_core, ".3f"), _pm(c.T_core, c.T_err), _g(c.slip)]
+                lo, hi = c.T_band
+                spread = f" [{_g(lo)}, {_g(hi)}]" if lo is not None or hi is not None else ""
+                cells += [_g(c.phi_core, ".3f"), _pm(c.T_core, c.T_err) + spread, _g(c.slip)]
         lines.append("| " + " | ".join(cells) + " |")
     return "\n".join(lines)
 
@@ -813,3 +898,22 @@ def plane_claims(boxes: Sequence[BoxCores], dense_phi_mean: float = 0.456) -> li
         verdict, said = core_t_verdict(b)
         claims.append(Claim(f"{CLAIM_CORE_T} [e = {b.e:g}, phi_mean {b.phi_mean:g}, {b.wall} wall]", verdict, said))
     return claims
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """`python -m pydriver.report.plane_shear_store SWEEP_DIR... --to docs/data/dem-plane-shear.csv
+    [--commit HASH]`: collect (the CLI has no plane-shear collect of its own yet)."""
+    import argparse
+
+    parser = argparse.ArgumentParser(prog="python -m pydriver.report.plane_shear_store", description=collect.__doc__)
+    parser.add_argument("folders", nargs="+", help="sweep output folders (or case folders)")
+    parser.add_argument("--to", default="docs/data/dem-plane-shear.csv", help="the box store (profiles beside it)")
+    parser.add_argument("--commit", default=None, help="the commit of cases that did not record theirs")
+    args = parser.parse_args(argv)
+    counts = collect(args.folders, args.to, args.commit)
+    print(", ".join(f"{k} {v}" for k, v in counts.items()) + f": {args.to}, {profiles_path(args.to)}")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -257,13 +257,31 @@ def test_box_cores_fits_the_slip_and_solves_each_model() -> None:
         "slip": 0.05,
         "slip_err": None,
     }
-    b = ps.box_cores(row, models=("kt", "mkt"))
+    b = ps.box_cores(row, models=("kt", "mkt"), solver="bvp")
     assert b.fit.psi is not None and b.fit.note == "fitted"
     direct = solve(ps.bvp_case(row, "mkt", b.fit.psi))
     assert direct.converged and direct.slip_velocity == pytest.approx(0.05, rel=1e-3)
     kt = solve(ps.bvp_case(row, "kt", b.fit.psi))
     assert b.models["kt"].T_core == pytest.approx(kt.T_core, rel=1e-5)
     assert b.models["mkt"].T_err is not None and b.models["mkt"].T_err < 1e-3 * direct.T_core
+
+
+@pytest.mark.openfoam
+def test_foam_cores_agree_with_the_bvp_within_their_mesh_error(tmp_path: Path) -> None:
+    """granularFoam's cores at the fitted Psi against the BVP's (the independent reference), phi_mean 0.19:
+    within 4 x the mesh error box_cores states (second order: the change from the coarse mesh is about 4x
+    the fine mesh's own error)."""
+    row = {"e": 0.9, "phi_mean": 0.19, "wall": "staggered", "H": H, "U": U, "d": D, "rho": 2700.0, "kstar": 2e5}
+    row.update(L=0.2, W=0.1, phi_core=0.28, T_core=2.5e-5, T_core_err=1e-6, steady=True, slip=0.05, slip_err=None)
+    foam = ps.box_cores(row, models=("kt", "mkt"), workdir=tmp_path)
+    bvp = ps.box_cores(row, models=("kt", "mkt"), solver="bvp")
+    assert foam.fit == bvp.fit
+    for m in ("kt", "mkt"):
+        f, b = foam.models[m], bvp.models[m]
+        assert f.T_core is not None and b.T_core is not None and f.T_err is not None
+        assert 0 < f.T_err < 0.01 * f.T_core
+        assert abs(f.T_core - b.T_core) <= 4 * f.T_err
+    assert "granularFoam" in ps.plane_table([foam])
 
 
 def test_box_cores_undecided_where_the_slip_cannot_be_fitted() -> None:
