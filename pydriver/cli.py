@@ -281,12 +281,13 @@ def _report(args: argparse.Namespace) -> int:
     if args.action == "collect":
         counts = kstar_map.collect(args.folders, args.to, args.commit)
         print(f"{args.to}: " + ", ".join(f"{n} {what}" for what, n in counts.items()))
-        from pydriver.report import results_page
+        from pydriver.report import plane_shear_store, results_page
 
-        store = results_page.optional_module("plane_shear_store")  # the plane-shear store's module, where it has landed
-        if store is not None:
-            to_plane = Path(args.to_plane) if args.to_plane else Path(args.to).parent / results_page.PLANE_STORE
-            plane = store.collect(args.folders, to_plane, args.commit)
+        to_plane = Path(args.to_plane) if args.to_plane else Path(args.to).parent / results_page.PLANE_STORE
+        if to_plane.exists() or any(
+            _is_plane_dem(case) for f in args.folders for case in kstar_map._case_dirs(Path(f))
+        ):
+            plane = plane_shear_store.collect(args.folders, to_plane, args.commit)  # no store made for none
             print(f"{to_plane}: " + ", ".join(f"{n} {what}" for what, n in plane.items()))
         return 0
     if args.action == "kmap":
@@ -306,6 +307,15 @@ def _report(args: argparse.Namespace) -> int:
     calibrated_closures.render(args.data, args.to)
     print(f"{args.to}: rendered from {args.data}")
     return 0
+
+
+def _is_plane_dem(case: object) -> bool:
+    """Whether a finished case folder holds a DEM plane-shear run (report collect's plane store)."""
+    import json
+    from pathlib import Path
+
+    record = json.loads((Path(str(case)) / "result.json").read_text())
+    return record.get("scene") == "plane-shear" and record.get("model") == "dem"
 
 
 def _output_folder(argv: list[str]) -> str:

@@ -12,16 +12,15 @@ give the same bytes (docs/report.md, "The results page").
 
 from __future__ import annotations
 
-import importlib
 import math
 import os
-from collections.abc import Callable, Sequence
-from dataclasses import dataclass, field
+from collections.abc import Sequence
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
 from pydriver.atomic import write_text_atomic
-from pydriver.report import kstar_map, readings
+from pydriver.report import kstar_map, plane_shear_store, readings
 from pydriver.report.readings import Claim
 
 SIMPLE_STORE = "dem-simple-shear.csv"
@@ -40,19 +39,8 @@ class Stores:
 
     simple: list[dict[str, Any]]
     plane_rows: list[dict[str, Any]] | None = None  # None: no plane-shear store in the folder
-    boxes: Any = None  # plane_shear_store's boxes (box_cores), None without a store
+    boxes: list[plane_shear_store.BoxCores] | None = None  # box_cores of each stored box; None: no store
     plane_note: str = ""  # why the plane-shear section is empty or partial, one line
-    notes: list[str] = field(default_factory=list)
-
-
-def optional_module(name: str) -> Any | None:
-    """A report module that another work stream may not have landed yet (None where it is absent)."""
-    try:
-        return importlib.import_module(f"pydriver.report.{name}")
-    except ModuleNotFoundError as exc:
-        if exc.name != f"pydriver.report.{name}":
-            raise
-        return None
 
 
 def load(data_dir: str | os.PathLike[str], plane_models: bool = True) -> Stores:
@@ -66,12 +54,9 @@ def load(data_dir: str | os.PathLike[str], plane_models: bool = True) -> Stores:
         raise ValueError(f"--data {str(data_dir)!r}: no {SIMPLE_STORE} in it (collect runs first)")
     stores = Stores(simple=kstar_map.read_store(simple_path))
     plane_path = data_dir / PLANE_STORE
-    store = optional_module("plane_shear_store")
+    store = plane_shear_store
     if not plane_path.is_file():
         stores.plane_note = f"No plane-shear runs are stored (`{PLANE_STORE}` is not in the data folder)."
-        return stores
-    if store is None:
-        stores.plane_note = f"`{PLANE_STORE}` is stored, but this checkout has no pydriver.report.plane_shear_store."
         return stores
     boxes = store.stored_boxes(plane_path)  # (row, profile) per box; the profiles from PLANE_PROFILES
     stores.plane_rows = [row for row, _ in boxes]
@@ -81,7 +66,7 @@ def load(data_dir: str | os.PathLike[str], plane_models: bool = True) -> Stores:
     if plane_models:
         stores.boxes = [store.box_cores(row, profile) for row, profile in boxes]
     else:  # the DEM's cores only: no Psi fitted, no model solved (plane_table shows them undecided)
-        stores.boxes = [_dem_only(store, row) for row, _ in boxes]
+        stores.boxes = [_dem_only(row) for row, _ in boxes]
         stores.plane_note = (
             "Rendered with --no-plane-models: no Psi is fitted and no continuum core solved, so the models' "
             "columns and the plane-shear claims are undecided here."
@@ -89,57 +74,43 @@ def load(data_dir: str | os.PathLike[str], plane_models: bool = True) -> Stores:
     return stores
 
 
-def _dem_only(store: Any, row: dict[str, Any]) -> Any:
+def _dem_only(row: dict[str, Any]) -> plane_shear_store.BoxCores:
     """A box's cores without the continuum: the DEM's core, Psi not fitted."""
-    dem, sigma = store.dem_core(row)
-    fit = store.SpecularityFit(None, row.get("slip") or math.nan, None, "not fitted: --no-plane-models")
-    return store.BoxCores(dict(row), dem, sigma, fit, {})
+    dem, sigma = plane_shear_store.dem_core(row)
+    slip = row.get("slip")
+    fit = plane_shear_store.SpecularityFit(
+        None, math.nan if slip is None else float(slip), None, "not fitted: --no-plane-models"
+    )
+    return plane_shear_store.BoxCores(dict(row), dem, sigma, fit, {})
 
 
 # ------------------------------------------------------------------ the claims
-def _claim_calls(rows: list[dict[str, Any]]) -> list[tuple[str, Callable[[], Claim]]]:
-    """readings' claim functions, in the page's order, each with its arguments."""
-    k = TABLE_KSTAR
-
-    def call(name: str, *args: Any, **kwargs: Any) -> Callable[[], Claim]:
-        return lambda: getattr(readings, name)(*args, **kwargs)
-
-    return [
-        ("claim_collision_frequency", call("claim_collision_frequency")),
-        ("claim_k_forms", call("claim_k_forms")),
-        ("claim_kt_dilute", call("claim_kt_dilute", rows, kstar=k)),
-        ("claim_kt_dense", call("claim_kt_dense", rows, kstar=k)),
-        ("claim_mkt_dense", call("claim_mkt_dense", rows, kstar=k)),
-        ("claim_softness", call("claim_softness", rows)),
-        ("claim_stiffness_response", call("claim_stiffness_response", rows)),
-        ("claim_elastic_share", call("claim_elastic_share", rows, kstar=k)),
-        ("claim_contact_time", call("claim_contact_time", rows, kstar=k)),
-    ]
-
-
 def simple_claims(rows: list[dict[str, Any]]) -> list[Claim]:
-    """The simple-shear and theory claims (readings' claim functions); a function not in this checkout yet
-    gives an "undecided" row that names it."""
-    found = []
-    for name, call in _claim_calls(rows):
-        if not hasattr(readings, name):
-            found.append(Claim(name, "undecided", f"readings.{name} is not in this checkout.", "undecided"))
-            continue
-        found.append(call())
-    return found
+    """The theory and simple-shear claims (readings' claim functions), in the page's order."""
+    k = TABLE_KSTAR
+    return [
+        readings.claim_collision_frequency(),
+        readings.claim_k_forms(),
+        readings.claim_kt_dilute(rows, kstar=k),
+        readings.claim_kt_dense(rows, kstar=k),
+        readings.claim_mkt_dense(rows, kstar=k),
+        readings.claim_softness(rows),
+        readings.claim_stiffness_response(rows),
+        readings.claim_elastic_share(rows, kstar=k),
+        readings.claim_contact_time(rows, kstar=k),
+    ]
 
 
 def plane_claims(stores: Stores) -> list[Claim]:
     """The plane-shear store's claims, as readings.Claim rows (support from the claim where it carries one,
     else from its verdict's leading word)."""
-    store = optional_module("plane_shear_store")
-    if stores.boxes is None or store is None:
+    if stores.boxes is None:
         return []
-    found = []
-    for c in store.plane_claims(stores.boxes):
-        support = getattr(c, "support", None) or _support_of(c.verdict)
-        found.append(c if isinstance(c, Claim) else Claim(c.claim, c.verdict, c.evidence, support))
-    return found
+    # the store's own Claim (claim, verdict, evidence) carries no direction: it follows from the verdict's words
+    return [
+        Claim(c.claim, c.verdict, c.evidence, getattr(c, "support", None) or _support_of(c.verdict))
+        for c in plane_shear_store.plane_claims(stores.boxes)
+    ]
 
 
 def _support_of(verdict: str) -> readings.Support:
@@ -407,14 +378,13 @@ def render_page(
         if any(p.e == e for p in points)
     ]
     out += ["", "## Plane shear between bumpy walls", ""]
-    store = optional_module("plane_shear_store")
-    if stores.boxes is not None and store is not None:
+    if stores.boxes is not None:
         out += [
             f"{len(stores.boxes)} stored DEM box(es) (`{PLANE_STORE}`, profiles in `{PLANE_PROFILES}`), Psi fitted "
             "to each box's DEM wall slip with the steady MKT BVP and every model's steady core solved at it "
             "(pydriver/report/plane_shear_store.py; the header names the core-T definition):",
             "",
-            str(store.plane_table(stores.boxes)),
+            plane_shear_store.plane_table(stores.boxes),
         ]
         if stores.plane_note:
             out += ["", stores.plane_note]
@@ -466,13 +436,8 @@ def _map_size(row: dict[str, Any]) -> bool:
 def what_this_says(
     claims: Sequence[Claim], thresholds: dict[float, kstar_map.Threshold], counts: dict[str, int]
 ) -> str:
-    """readings.what_this_says (the claims, the map's threshold k* per e and its verdict counts) where it
-    exists; else the claims named by direction."""
-    summary = getattr(readings, "what_this_says", None)
-    if summary is not None:
-        return str(summary(claims, {e: t.kstar for e, t in thresholds.items()}, counts))
-    by = {s: [c.claim for c in claims if c.support == s] for s in SUPPORTS}
-    return " ".join(f"{s.capitalize()}: " + "; ".join(names) + "." for s, names in by.items() if names)
+    """readings.what_this_says of the claims, the map's threshold k* per e and its verdict counts."""
+    return readings.what_this_says(claims, {e: t.kstar for e, t in thresholds.items()}, counts)
 
 
 def render(

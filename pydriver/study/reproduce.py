@@ -652,21 +652,20 @@ def _kstar_map(
 
 def _results_page(out: Path) -> Path:
     """This reproduction's DEM runs collected into the versioned stores' layout, out/data/ (every DEM simple-shear
-    sweep into dem-simple-shear.csv; the plane-shear DEM sweep into dem-plane-shear.csv and its profiles, where
-    pydriver.report.plane_shear_store is in the checkout), and out/results.md rendered from them by the
+    sweep into dem-simple-shear.csv; the plane-shear DEM sweep into dem-plane-shear.csv and its profiles), and
+    out/results.md rendered from them by the
     renderer of docs/results.md (pydriver report results)."""
-    from pydriver.report import kstar_map, results_page
+    from pydriver.report import kstar_map, plane_shear_store, results_page
 
     data = out / "data"
     sweeps = out / "sweeps"
     simple = sorted(p for p in sweeps.glob("simple-shear-dem*") if (p / "cases").is_dir())
     to = data / results_page.SIMPLE_STORE
     _say(f"  collected into {to}: {kstar_map.collect(simple, to)}")
-    store = results_page.optional_module("plane_shear_store")
     plane = [p for p in [sweeps / "plane-shear-dem"] if (p / "cases").is_dir()]
-    if store is not None and plane:
+    if plane:
         to = data / results_page.PLANE_STORE
-        _say(f"  collected into {to}: {store.collect(plane, to)}")
+        _say(f"  collected into {to}: {plane_shear_store.collect(plane, to)}")
     page = out / "results.md"
     return results_page.render(data, page, command=f"pydriver report results --data {data} --to {page}")
 

@@ -240,3 +240,28 @@ def test_a_stored_plane_box_is_tabled_and_dated(tmp_path: Path) -> None:
     # the plane-shear claims are rows of the claim table, undecided without the models
     for claim in store.plane_claims(rp.load(data, plane_models=False).boxes):
         assert _verdict(text, rp._cell(claim.claim)) == rp._cell(claim.verdict)
+
+
+def test_cli_collect_makes_no_plane_store_without_plane_cases(tmp_path: Path, capsys: pytest.CaptureFixture) -> None:
+    import json
+
+    from pydriver.cli import main
+
+    case = tmp_path / "sweep" / "cases" / "a"
+    case.mkdir(parents=True)
+    record = {
+        "scene": "simple-shear",
+        "model": "dem",
+        "status": "done",
+        "case_id": "a",
+        "identity": "id-a",
+        "params": {"e": 0.9, "kstar": 1e5, "particles": 2000, "phi": 0.5, "strain": 100.0},
+        "outputs": {"T_star": 0.94, "T_star_err": 0.004, "steady": True, "tc_ratio": 1.03},
+    }
+    (case / "result.json").write_text(json.dumps(record))
+    to = tmp_path / "data" / rp.SIMPLE_STORE
+    assert main(["report", "collect", str(tmp_path / "sweep"), "--to", str(to)]) == 0
+    assert "1 added" in capsys.readouterr().out
+    assert to.is_file() and not (to.parent / rp.PLANE_STORE).exists()
+    assert main(["report", "collect", str(tmp_path / "nowhere"), "--to", str(to)]) == 1
+    assert len(capsys.readouterr().err.strip().splitlines()) == 1
