@@ -289,8 +289,8 @@ def _profile_file(path: Path) -> BoxProfile:
 
 def read_case(case: str | os.PathLike, commit: str | None = None) -> tuple[dict[str, Any], BoxProfile] | None:
     """The store's row and the profile of one finished DEM plane-shear case folder (None: not one). The
-    date is the UTC day its result.json was written; the commit the one given, else the one the case
-    recorded (sweeps record it)."""
+    date is the UTC day its result.json was written; the commit the one the case recorded (sweeps record it),
+    else the one given, else "unknown"."""
     case = Path(case)
     record = json.loads((case / "result.json").read_text())
     if record.get("status") != "done" or record.get("scene") != "plane-shear" or record.get("model") != "dem":
@@ -335,7 +335,7 @@ def read_case(case: str | os.PathLike, commit: str | None = None) -> tuple[dict[
         "identity": record.get("identity") or None,
         "case_id": record.get("case_id"),
         "units": f"SI (d = {d:g} m, rho = {float(run['rho']):g} kg/m^3, U = {U:g} m/s, H = {H:g} m)",
-        "commit": commit or record.get("commit") or "unknown",
+        "commit": record.get("commit") or commit or "unknown",  # the case's own, as --commit's help says
         "date": when.date().isoformat(),
         "source": case.parent.parent.name + "/" + case.name,
     }

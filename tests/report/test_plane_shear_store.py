@@ -116,6 +116,17 @@ def test_old_case_without_slip_takes_the_profile_slip_and_moved_out(tmp_path: Pa
     assert row["slip_err"] is None
 
 
+def test_commit_given_only_where_the_case_has_none(tmp_path: Path) -> None:
+    sweep = tmp_path / "sw"
+    case = _write_case(sweep, "c1")
+    assert (ps.run_row(case, "given") or {})["commit"] == "abc1234"
+    record = json.loads((case / "result.json").read_text())
+    del record["commit"]
+    (case / "result.json").write_text(json.dumps(record))
+    assert (ps.run_row(case, "given") or {})["commit"] == "given"
+    assert (ps.run_row(case) or {})["commit"] == "unknown"
+
+
 def test_round_trip_and_idempotent(tmp_path: Path) -> None:
     sweep = tmp_path / "sw"
     _write_case(sweep, "c1")
