@@ -14,7 +14,7 @@ from __future__ import annotations
 
 import math
 import os
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -64,7 +64,7 @@ def load(data_dir: str | os.PathLike[str], plane_models: bool = True) -> Stores:
         stores.plane_note = f"No plane-shear runs are stored (`{PLANE_STORE}` has no rows)."
         return stores
     if plane_models:
-        stores.boxes = [store.box_cores(row, profile) for row, profile in boxes]
+        stores.boxes = _in_parallel(_box_cores, boxes)
     else:  # the DEM's cores only: no Psi fitted, no model solved (plane_table shows them undecided)
         stores.boxes = [_dem_only(row) for row, _ in boxes]
         stores.plane_note = (
@@ -72,6 +72,23 @@ def load(data_dir: str | os.PathLike[str], plane_models: bool = True) -> Stores:
             "columns and the plane-shear claims are undecided here."
         )
     return stores
+
+
+def _box_cores(box: tuple[dict[str, Any], Any]) -> plane_shear_store.BoxCores:
+    return plane_shear_store.box_cores(*box)
+
+
+def _in_parallel(fn: Callable[[Any], Any], items: Sequence[Any]) -> list[Any]:
+    """fn over items, one process per core (each box's Psi fit and solves take ~20 s, independent of the others);
+    spawned, not forked: the caller (reproduce) may have started numba's OpenMP threads (docs/working-here.md)."""
+    if len(items) < 2:
+        return [fn(item) for item in items]
+    import multiprocessing
+    from concurrent.futures import ProcessPoolExecutor
+
+    workers = min(len(items), os.cpu_count() or 1)
+    with ProcessPoolExecutor(workers, mp_context=multiprocessing.get_context("spawn")) as pool:
+        return list(pool.map(fn, items))  # in the items' order: the page does not depend on which finished first
 
 
 def _dem_only(row: dict[str, Any]) -> plane_shear_store.BoxCores:
@@ -397,9 +414,7 @@ def render_page(
         "For each stored DEM point at the paper's size, the t_c/t_DEM that makes MKT's steady T* equal the DEM's "
         "(pydriver/theory/validity.py); in brackets the range from T*_DEM +- its block error.",
         "",
-        validity_table(validity),
-        "",
-        readings.validity_reading(validity),
+        validity_table(validity) + ("\n\n" + readings.validity_reading(validity) if validity else ""),
         "",
         f"## The DEM simple shear at k* = {kstar_map._k(TABLE_KSTAR)}",
         "",

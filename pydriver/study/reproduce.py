@@ -607,7 +607,8 @@ def reproduce(out: str | Path = "results", size: str = "quick", overrides: dict[
     _say(f"report: {out / 'report.md'} ({time.perf_counter() - wall0:.0f} s)")
     if kmap_page is not None:
         _say(f"k* map: {kmap_page}")
-    _say(f"results page: {_results_page(out)}")
+    # the test size's boxes are too small for granularFoam's cores to settle fast (26 min for three): no models
+    _say(f"results page: {_results_page(out, plane_models=not sizes.name.startswith('test'))}")
     if failed:
         _say(f"{len(failed)} run(s) failed (listed in the report): exit 1")
         return 1
@@ -650,11 +651,11 @@ def _kstar_map(
     return page
 
 
-def _results_page(out: Path) -> Path:
+def _results_page(out: Path, plane_models: bool = True) -> Path:
     """This reproduction's DEM runs collected into the versioned stores' layout, out/data/ (every DEM simple-shear
     sweep into dem-simple-shear.csv; the plane-shear DEM sweep into dem-plane-shear.csv and its profiles), and
     out/results.md rendered from them by the
-    renderer of docs/results.md (pydriver report results)."""
+    renderer of docs/results.md (pydriver report results; plane_models=False: --no-plane-models)."""
     from pydriver.report import kstar_map, plane_shear_store, results_page
 
     data = out / "data"
@@ -667,7 +668,8 @@ def _results_page(out: Path) -> Path:
         to = data / results_page.PLANE_STORE
         _say(f"  collected into {to}: {plane_shear_store.collect(plane, to)}")
     page = out / "results.md"
-    return results_page.render(data, page, command=f"pydriver report results --data {data} --to {page}")
+    command = f"pydriver report results --data {data} --to {page}" + ("" if plane_models else " --no-plane-models")
+    return results_page.render(data, page, plane_models=plane_models, command=command)
 
 
 def _plane_dem(

@@ -291,3 +291,51 @@ def test_kstar_map_collects_every_dem_simple_shear_case_and_renders_its_page(rep
     page = (reproduction / "kstar-map.md").read_text()
     assert "# The k* map" in page and "figures/kstar-regime-map.png" in page
     assert (reproduction / "figures" / "kstar-regime-map.png").read_bytes()[:4] == b"\x89PNG"
+
+
+def test_results_page_is_rendered_from_the_runs_own_stores(reproduction: Path) -> None:
+    """results.md: the page of docs/results.md, rendered from this run's own stores (out/data/); its DEM table
+    at k* = 1e5 holds every DEM simple-shear case at that k*, each T* and error the case's own result."""
+    from pydriver.report.results_page import PLANE_STORE, SIMPLE_STORE
+
+    page = (reproduction / "results.md").read_text()
+    assert page.startswith("# When MKT helps") and "do not edit by hand" in page
+    assert (reproduction / "data" / SIMPLE_STORE).is_file()
+    plane = [r for r in _results(reproduction, "plane-shear-dem") if r["status"] == "done"]
+    if (reproduction / "data" / PLANE_STORE).is_file():
+        assert len(_rows(reproduction / "data" / PLANE_STORE)) == len(plane)
+    table = page.split("## The DEM simple shear at k* = 1e5", 1)[1].split("\n## ", 1)[0]
+    lines = [line for line in table.splitlines() if line.startswith("| ") and not line.startswith("| e |")]
+    cases = [
+        json.loads(p.read_text())
+        for p in (reproduction / "sweeps").glob("simple-shear-dem*/cases/*/result.json")
+        if json.loads(p.read_text()).get("status") == "done" and json.loads(p.read_text())["params"]["kstar"] == 1e5
+    ]
+    points = {
+        (c["params"]["e"], c["params"]["phi"], c["params"]["particles"], c["params"]["strain"]): c["outputs"]
+        for c in cases
+    }
+    assert cases and len(lines) == len(points)
+    for line in lines:
+        cells = [c.strip() for c in line.strip("|").split("|")]
+        o = points[(float(cells[0]), float(cells[1]), int(cells[2]), float(cells[3]))]
+        assert float(cells[4]) == pytest.approx(o["T_star"], rel=5e-4)
+        assert float(cells[5]) == pytest.approx(o["T_star_err"], rel=5e-2)
+        assert cells[6] == ("yes" if o["steady"] else "no")
+
+
+def test_report_collect_fills_both_stores_as_the_reproduction_did(
+    reproduction: Path, tmp_path: Path, capsys: pytest.CaptureFixture
+) -> None:
+    """`pydriver report collect` of the run's DEM sweeps: the simple-shear store at --to and the plane-shear
+    store beside it, row for row those the reproduction collected into out/data/."""
+    from pydriver.cli import main
+    from pydriver.report.results_page import PLANE_STORE, SIMPLE_STORE
+
+    sweeps = sorted(str(p) for p in (reproduction / "sweeps").glob("*-dem*") if (p / "cases").is_dir())
+    to = tmp_path / "data" / SIMPLE_STORE
+    assert main(["report", "collect", *sweeps, "--to", str(to)]) == 0
+    assert _rows(to) == _rows(reproduction / "data" / SIMPLE_STORE)
+    if (reproduction / "data" / PLANE_STORE).is_file():
+        assert _rows(tmp_path / "data" / PLANE_STORE) == _rows(reproduction / "data" / PLANE_STORE)
+        assert f"{tmp_path / 'data' / PLANE_STORE}:" in capsys.readouterr().out
