@@ -44,8 +44,8 @@ VARIANT_OF: dict[str, Variant] = {name: v for v, name in MODEL_NAMES.items()}
 #: from the fit as it prints them (repr); tests/report/test_calibrated_closures.py refits the store and fails
 #: when these are stale, and the page's plane-shear runs take the fit's own values.
 FITTED: dict[Variant, tuple[float, ...]] = {
-    "tdem": (0.227639598040923,),
-    "shear": (0.001155572384583312, -0.03569620426974919),
+    "tdem": (0.228220815794093,),
+    "shear": (0.0011560340578500624, -0.09297117756792878),
 }
 SQRT_PI = math.sqrt(math.pi)
 
