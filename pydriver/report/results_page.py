@@ -204,22 +204,6 @@ def dem_table(points: Sequence[kstar_map.MapPoint]) -> str:
     )
 
 
-def validity_rows(points: Sequence[kstar_map.MapPoint], kstar: float = TABLE_KSTAR) -> list[dict[str, Any]]:
-    """For each point, the t_c/t_DEM that makes MKT's T* equal the DEM's, its range from T* -+ the block error
-    (pydriver.theory.validity, as reproduce's validity map)."""
-    from pydriver.theory.validity import contact_time_for
-
-    rows = []
-    for p in points:
-        err = p.row.get("T_star_err")
-        err = err if err is not None and math.isfinite(err) else math.nan
-        fit = contact_time_for(p.T, p.phi, p.e, kstar=kstar)
-        low = contact_time_for(p.T - err, p.phi, p.e, kstar=kstar).ratio if math.isfinite(err) else math.nan
-        high = contact_time_for(p.T + err, p.phi, p.e, kstar=kstar).ratio if math.isfinite(err) else math.nan
-        rows.append({"e": p.e, "phi": p.phi, "ratio": fit.ratio, "ratio_low": low, "ratio_high": high})
-    return rows
-
-
 def validity_table(rows: Sequence[dict[str, Any]]) -> str:
     if not rows:
         return "No DEM point at this stiffness: no validity map."
@@ -235,6 +219,8 @@ def validity_table(rows: Sequence[dict[str, Any]]) -> str:
                 cells.append("")
             elif not math.isfinite(r["ratio"]):
                 cells.append("none (DEM below KT)")
+            elif r.get("undecided"):
+                cells.append(f"{r['ratio']:.2f} (no judged error)")
             else:
                 cells.append(f"{r['ratio']:.2f} ({_f(r['ratio_low'], '.2f')}-{_f(r['ratio_high'], '.2f')})")
         lines.append(f"| {e:g} | " + " | ".join(cells) + " |")
@@ -336,7 +322,7 @@ def render_page(
     kmap_claim = kstar_map.map_claim(thresholds)
     claims = simple_claims(rows) + plane_claims(stores) + [kmap_claim]
     at_k = table_points(rows)
-    validity = validity_rows([p for p in at_k if _map_size(p.row)])
+    validity = readings.validity_rows(rows, TABLE_KSTAR)  # the range from the judged error, as every verdict
     out = [
         "# When MKT helps: the paper's claims against the stored runs",
         "",
@@ -412,7 +398,8 @@ def render_page(
         f"## The MKT validity map at k* = {kstar_map._k(TABLE_KSTAR)} (a diagnostic, not a model)",
         "",
         "For each stored DEM point at the paper's size, the t_c/t_DEM that makes MKT's steady T* equal the DEM's "
-        "(pydriver/theory/validity.py); in brackets the range from T*_DEM +- its block error.",
+        "(pydriver/theory/validity.py); in brackets the range from T*_DEM +- its judged error (the block error; for "
+        "a run not shown steady, its drift across the window where larger), as every verdict uses.",
         "",
         validity_table(validity) + ("\n\n" + readings.validity_reading(validity) if validity else ""),
         "",
