@@ -217,10 +217,13 @@ def _tradeoff_table(rows: list[dict], fmt: Callable) -> str:
 
 def _size_note(name: str) -> str:
     if name.startswith("full"):
-        return "These are the paper's sizes; docs/results.md keeps the dated verdicts of such a run."
+        return (
+            "These are the paper's sizes; results.md beside this report is the claim page rendered from this "
+            "run's stores (docs/results.md is the same page from the versioned stores in docs/data)."
+        )
     return (
         "These sizes are smaller than the paper's (fewer particles, shorter runs): every verdict below is "
-        "indicative. The verdicts at the paper's sizes are in docs/results.md."
+        "indicative. The verdicts at the paper's sizes are in docs/results.md (rendered from docs/data)."
     )
 
 
