@@ -277,6 +277,7 @@ def _report(args: argparse.Namespace) -> int:
     from pathlib import Path
 
     from pydriver.report import kstar_map
+    from pydriver.report.store import case_dirs
 
     if args.action == "collect":
         counts = kstar_map.collect(args.folders, args.to, args.commit)
@@ -284,9 +285,7 @@ def _report(args: argparse.Namespace) -> int:
         from pydriver.report import plane_shear_store, results_page
 
         to_plane = Path(args.to_plane) if args.to_plane else Path(args.to).parent / results_page.PLANE_STORE
-        if to_plane.exists() or any(
-            _is_plane_dem(case) for f in args.folders for case in kstar_map._case_dirs(Path(f))
-        ):
+        if to_plane.exists() or any(_is_plane_dem(case) for f in args.folders for case in case_dirs(Path(f))):
             plane = plane_shear_store.collect(args.folders, to_plane, args.commit)  # no store made for none
             print(f"{to_plane}: " + ", ".join(f"{n} {what}" for what, n in plane.items()))
         return 0

@@ -12,7 +12,6 @@ regime-map figure and the per-e threshold. Every sentence of the page is compute
 
 from __future__ import annotations
 
-import csv
 import datetime as dt
 import json
 import math
@@ -24,6 +23,7 @@ from typing import Any
 
 from pydriver.atomic import write_atomic, write_text_atomic
 from pydriver.report.readings import PAPER_MKT_LIMIT_PHI, SEPARATION_SIGMAS, Claim, Support, closer, judged_error
+from pydriver.report.store import Layout, case_dirs
 
 #: the store's columns, in order
 COLUMNS = [
@@ -90,52 +90,17 @@ VERDICTS = {
 
 
 # ------------------------------------------------------------------ the store
-def _cell(value: Any) -> str:
-    if value is None:
-        return ""
-    if isinstance(value, bool):
-        return "true" if value else "false"
-    if isinstance(value, float):
-        return "" if not math.isfinite(value) else format(value, ".8g")
-    return str(value)
-
-
-def _parse(name: str, text: str) -> Any:
-    if text == "":
-        return None
-    if name in _FLOATS:
-        return float(text)
-    if name == "particles":
-        return int(text)
-    if name == "steady":
-        return text == "true"
-    return text
+LAYOUT = Layout(COLUMNS, _FLOATS, KEY)
 
 
 def read_store(path: str | os.PathLike) -> list[dict[str, Any]]:
     """The stored runs (an absent file: none)."""
-    path = Path(path)
-    if not path.exists():
-        return []
-    with path.open(newline="") as handle:
-        return [{k: _parse(k, row.get(k, "")) for k in COLUMNS} for row in csv.DictReader(handle)]
-
-
-def _order(row: dict[str, Any]) -> tuple:
-    return tuple(row[k] for k in KEY) + (row.get("date") or "", row.get("identity") or "")
+    return LAYOUT.read(path)
 
 
 def write_store(path: str | os.PathLike, rows: Iterable[dict[str, Any]]) -> None:
     """Write the store atomically, sorted by point (the same runs give the same file)."""
-    ordered = sorted(rows, key=_order)
-
-    def write(handle: Any) -> None:
-        writer = csv.writer(handle, lineterminator="\n")
-        writer.writerow(COLUMNS)
-        writer.writerows([_cell(r.get(k)) for k in COLUMNS] for r in ordered)
-
-    Path(path).parent.mkdir(parents=True, exist_ok=True)
-    write_atomic(path, write)
+    LAYOUT.write(path, rows)
 
 
 def _point(row: dict[str, Any]) -> tuple:
@@ -164,19 +129,12 @@ def merge(
         if at is None:
             rows.append(dict(n))
             counts["added"] += 1
-        elif all(_cell(rows[at].get(k)) == _cell(n.get(k)) for k in COLUMNS):
+        elif LAYOUT.same(rows[at], n):
             counts["unchanged"] += 1
         else:
             rows[at] = dict(n)
             counts["replaced"] += 1
     return rows, counts
-
-
-def _case_dirs(folder: Path) -> list[Path]:
-    """The finished case folders under a sweep output folder (or the folder itself, if it is one)."""
-    if (folder / "result.json").is_file():
-        return [folder]
-    return sorted(p.parent for p in folder.glob("cases/*/result.json"))
 
 
 def _units(case: Path) -> str:
@@ -233,7 +191,7 @@ def collect(folders: Sequence[str | os.PathLike], to: str | os.PathLike, commit:
         folder = Path(folder)
         if not folder.is_dir():
             raise FileNotFoundError(2, "no such sweep output folder", str(folder))
-        for case in _case_dirs(folder):
+        for case in case_dirs(folder):
             row = run_row(case, commit)
             if row is None:
                 skipped += 1

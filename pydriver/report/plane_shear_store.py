@@ -29,8 +29,16 @@ from typing import Any, TypeGuard, cast
 import numpy as np
 
 from pydriver.atomic import write_atomic
-from pydriver.report.kstar_map import _case_dirs, _cell
-from pydriver.report.readings import PHI_CORE_TOLERANCE, SEPARATION_SIGMAS, Core, closer, judged_error
+from pydriver.report.readings import (
+    PHI_CORE_TOLERANCE,
+    SEPARATION_SIGMAS,
+    Claim,
+    Core,
+    Support,
+    closer,
+    judged_error,
+)
+from pydriver.report.store import Layout, case_dirs, cell
 
 #: the core-T definitions a row may name (column `core`); the store writes CORE
 CORE_DEFINITIONS = {
@@ -106,42 +114,17 @@ CLAIM_CORE_T = "Plane shear: KT is too cold in the core, MKT is right (Figs. 7, 
 
 
 # ------------------------------------------------------------------ the store
-def _parse(name: str, text: str) -> Any:
-    if text == "":
-        return None
-    if name in _FLOATS:
-        return float(text)
-    if name == "particles":
-        return int(text)
-    if name == "steady":
-        return text == "true"
-    return text
+LAYOUT = Layout(COLUMNS, _FLOATS, KEY)
 
 
 def read_store(path: str | os.PathLike) -> list[dict[str, Any]]:
     """The stored boxes (an absent file: none)."""
-    path = Path(path)
-    if not path.exists():
-        return []
-    with path.open(newline="") as handle:
-        return [{k: _parse(k, row.get(k, "")) for k in COLUMNS} for row in csv.DictReader(handle)]
-
-
-def _order(row: Mapping[str, Any]) -> tuple:
-    return tuple(row[k] for k in KEY) + (row.get("date") or "", row.get("identity") or "")
+    return LAYOUT.read(path)
 
 
 def write_store(path: str | os.PathLike, rows: Iterable[Mapping[str, Any]]) -> None:
     """Write the store atomically, sorted by point (the same boxes give the same file)."""
-    ordered = sorted(rows, key=_order)
-
-    def write(handle: Any) -> None:
-        writer = csv.writer(handle, lineterminator="\n")
-        writer.writerow(COLUMNS)
-        writer.writerows([_cell(r.get(k)) for k in COLUMNS] for r in ordered)
-
-    Path(path).parent.mkdir(parents=True, exist_ok=True)
-    write_atomic(path, write)
+    LAYOUT.write(path, rows)
 
 
 def profiles_path(store: str | os.PathLike) -> Path:
@@ -185,7 +168,7 @@ def box_id(row: Mapping[str, Any]) -> str:
     """The name that ties a box's row to its profile: its scene identity, else its point."""
     if row.get("identity"):
         return str(row["identity"])
-    return "|".join(_cell(float(row[k]) if k not in ("wall", "particles") else row[k]) for k in KEY)
+    return "|".join(cell(float(row[k]) if k not in ("wall", "particles") else row[k]) for k in KEY)
 
 
 def read_profiles(path: str | os.PathLike) -> dict[str, BoxProfile]:
@@ -196,7 +179,7 @@ def read_profiles(path: str | os.PathLike) -> dict[str, BoxProfile]:
     slices: dict[str, list[tuple[float, float, float, float]]] = {}
     with path.open(newline="") as handle:
         for raw in csv.DictReader(handle):
-            row = {k: _parse(k, raw.get(k, "")) for k in PROFILE_COLUMNS}
+            row = {k: LAYOUT.parse(k, raw.get(k, "")) for k in PROFILE_COLUMNS}
             slices.setdefault(box_id(row), []).append(
                 tuple(math.nan if raw[k] == "" else float(raw[k]) for k in ("y", "ux", "T", "phi"))  # type: ignore[arg-type]  # four floats
             )
@@ -212,12 +195,12 @@ def write_profiles(
 ) -> None:
     """Write the profiles of the boxes `rows` (those that have one), atomically, in the store's order."""
     lines = []
-    for r in sorted(rows, key=_order):
+    for r in sorted(rows, key=LAYOUT.order):
         prof = profiles.get(box_id(r))
         if prof is None:
             continue
-        head = [_cell(r.get(k)) for k in (*KEY, "identity")]
-        lines += [head + [_cell(float(v)) for v in s] for s in zip(prof.y, prof.ux, prof.T, prof.phi)]
+        head = [cell(r.get(k)) for k in (*KEY, "identity")]
+        lines += [head + [cell(float(v)) for v in s] for s in zip(prof.y, prof.ux, prof.T, prof.phi)]
 
     def write(handle: Any) -> None:
         writer = csv.writer(handle, lineterminator="\n")
@@ -257,7 +240,7 @@ def merge(
             rows.append(dict(n))
             fresh.add(len(rows) - 1)
             counts["added"] += 1
-        elif all(_cell(rows[at].get(k)) == _cell(n.get(k)) for k in COLUMNS):
+        elif LAYOUT.same(rows[at], n):
             counts["unchanged"] += 1
         else:
             rows[at] = dict(n)
@@ -388,7 +371,7 @@ def collect(
         folder = Path(folder)
         if not folder.is_dir():
             raise FileNotFoundError(2, "no such sweep output folder", str(folder))
-        for case in _case_dirs(folder):
+        for case in case_dirs(folder):
             got = read_case(case, commit)
             if got is None:
                 skipped += 1
@@ -728,15 +711,6 @@ def model_core(
 
 
 # ------------------------------------------------------------------ the results page's pieces
-@dataclass(frozen=True)
-class Claim:
-    """One of the paper's claims, its verdict words (computed) and the evidence they rest on."""
-
-    claim: str
-    verdict: str
-    evidence: str
-
-
 def _g(x: float | None, spec: str = ".3g") -> str:
     return "-" if x is None or not math.isfinite(x) else format(x, spec)
 
@@ -804,6 +778,19 @@ def plane_table(boxes: Sequence[BoxCores], models: Sequence[str] | None = None) 
 def core_phi_verdict(dem_phi: float, paper_phi: float) -> str:
     """ "within" or "outside" PHI_CORE_TOLERANCE of the paper's core fraction."""
     return "within" if abs(dem_phi - paper_phi) <= PHI_CORE_TOLERANCE else "outside"
+
+
+#: the direction (readings.Support) of each word _overall gives
+SUPPORT_OF: dict[str, Support] = {
+    "supported": "confirmed",
+    "partly supported": "partly",
+    "not supported": "refuted",
+    "undecided": "undecided",
+}
+
+
+def _claim(claim: str, overall: str, verdict: str, evidence: str) -> Claim:
+    return Claim(claim, verdict, evidence, SUPPORT_OF[overall])
 
 
 def _overall(parts: Sequence[bool | None]) -> str:
@@ -891,12 +878,15 @@ def plane_claims(boxes: Sequence[BoxCores], dense_phi_mean: float = 0.456) -> li
                 f"e = {e:g}: DEM core phi {b.dem.phi:.3f} against the paper's ~{paper:g} (tolerance "
                 f"{PHI_CORE_TOLERANCE:g}; {'steady' if b.dem.steady else 'not shown steady'})"
             )
+        overall = _overall(parts)
         claims.append(
-            Claim(f"{CLAIM_CORE_PHI} [{wall} wall]", f"{_overall(parts)} ({'; '.join(words)})", "; ".join(evidence))
+            _claim(f"{CLAIM_CORE_PHI} [{wall} wall]", overall, f"{overall} ({'; '.join(words)})", "; ".join(evidence))
         )
     for b in sorted(boxes, key=lambda b: (b.wall, b.e, b.phi_mean)):
         verdict, said = core_t_verdict(b)
-        claims.append(Claim(f"{CLAIM_CORE_T} [e = {b.e:g}, phi_mean {b.phi_mean:g}, {b.wall} wall]", verdict, said))
+        overall = next(w for w in sorted(SUPPORT_OF, key=len, reverse=True) if verdict.startswith(w))
+        where = f"[e = {b.e:g}, phi_mean {b.phi_mean:g}, {b.wall} wall]"
+        claims.append(_claim(f"{CLAIM_CORE_T} {where}", overall, verdict, said))
     return claims
 
 

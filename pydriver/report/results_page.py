@@ -119,27 +119,8 @@ def simple_claims(rows: list[dict[str, Any]]) -> list[Claim]:
 
 
 def plane_claims(stores: Stores) -> list[Claim]:
-    """The plane-shear store's claims, as readings.Claim rows (support from the claim where it carries one,
-    else from its verdict's leading word)."""
-    if stores.boxes is None:
-        return []
-    # the store's own Claim (claim, verdict, evidence) carries no direction: it follows from the verdict's words
-    return [
-        Claim(c.claim, c.verdict, c.evidence, getattr(c, "support", None) or _support_of(c.verdict))
-        for c in plane_shear_store.plane_claims(stores.boxes)
-    ]
-
-
-def _support_of(verdict: str) -> readings.Support:
-    """The direction of a verdict that names none, from its first word (the plane-shear store's words)."""
-    first = verdict.split()[0].strip(":;,()").lower() if verdict.split() else ""
-    if first in ("supported", "confirmed", "holds"):
-        return "confirmed"
-    if first in ("refuted", "not", "unsupported"):
-        return "refuted"
-    if first in ("partly", "split", "mixed"):
-        return "partly"
-    return "undecided"
+    """The plane-shear store's claims (readings.Claim rows, their support computed there)."""
+    return [] if stores.boxes is None else plane_shear_store.plane_claims(stores.boxes)
 
 
 def claim_table(claims: Sequence[Claim]) -> str:

@@ -1,0 +1,80 @@
+"""The versioned run stores' CSV files (docs/data): one row per run, typed on reading, written atomically and
+sorted by the run's point so that the same runs give the same bytes. Shared by the simple-shear store
+(pydriver.report.kstar_map) and the plane-shear store (pydriver.report.plane_shear_store)."""
+
+from __future__ import annotations
+
+import csv
+import math
+import os
+from collections.abc import Collection, Iterable, Mapping, Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from pydriver.atomic import write_atomic
+
+
+def cell(value: Any) -> str:
+    """A value as the store writes it: empty for None or a non-finite float, 8 significant digits."""
+    if value is None:
+        return ""
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, float):
+        return "" if not math.isfinite(value) else format(value, ".8g")
+    return str(value)
+
+
+def case_dirs(folder: Path) -> list[Path]:
+    """The finished case folders under a sweep output folder (or the folder itself, if it is one)."""
+    if (folder / "result.json").is_file():
+        return [folder]
+    return sorted(p.parent for p in folder.glob("cases/*/result.json"))
+
+
+@dataclass(frozen=True)
+class Layout:
+    """A store's columns, which of them are floats, and the columns of a run's point (its sort key)."""
+
+    columns: Sequence[str]
+    floats: Collection[str]
+    key: Sequence[str]
+
+    def parse(self, name: str, text: str) -> Any:
+        if text == "":
+            return None
+        if name in self.floats:
+            return float(text)
+        if name == "particles":
+            return int(text)
+        if name == "steady":
+            return text == "true"
+        return text
+
+    def read(self, path: str | os.PathLike) -> list[dict[str, Any]]:
+        """The stored rows (an absent file: none)."""
+        path = Path(path)
+        if not path.exists():
+            return []
+        with path.open(newline="") as handle:
+            return [{k: self.parse(k, row.get(k, "")) for k in self.columns} for row in csv.DictReader(handle)]
+
+    def order(self, row: Mapping[str, Any]) -> tuple:
+        return tuple(row[k] for k in self.key) + (row.get("date") or "", row.get("identity") or "")
+
+    def write(self, path: str | os.PathLike, rows: Iterable[Mapping[str, Any]]) -> None:
+        """Write the store atomically, sorted by point."""
+        ordered = sorted(rows, key=self.order)
+
+        def write(handle: Any) -> None:
+            writer = csv.writer(handle, lineterminator="\n")
+            writer.writerow(self.columns)
+            writer.writerows([cell(r.get(k)) for k in self.columns] for r in ordered)
+
+        Path(path).parent.mkdir(parents=True, exist_ok=True)
+        write_atomic(path, write)
+
+    def same(self, a: Mapping[str, Any], b: Mapping[str, Any]) -> bool:
+        """Whether two rows would be written alike."""
+        return all(cell(a.get(k)) == cell(b.get(k)) for k in self.columns)
