@@ -160,6 +160,11 @@ def _build_parser() -> OneLineParser:
     calibrated = report_sub.add_parser("calibrated", help="render the calibrated-closures page from the store")
     calibrated.add_argument("--data", default="docs/data/dem-simple-shear.csv", help="the simple-shear store (CSV)")
     calibrated.add_argument("--to", default="docs/calibrated-closures.md", help="the page (Markdown)")
+    calibrated.add_argument(
+        "--plane",
+        default=None,
+        help="the plane-shear store (CSV) whose boxes the closures are judged on too, through granularFoam",
+    )
     return parser
 
 
@@ -303,8 +308,10 @@ def _report(args: argparse.Namespace) -> int:
 
     if not Path(args.data).is_file():
         raise ValueError(f"--data {args.data!r}: no such store (the simple-shear CSV)")
-    calibrated_closures.render(args.data, args.to)
-    print(f"{args.to}: rendered from {args.data}")
+    if args.plane is not None and not Path(args.plane).is_file():
+        raise ValueError(f"--plane {args.plane!r}: no such store (the plane-shear CSV)")
+    calibrated_closures.render(args.data, args.to, plane=args.plane)
+    print(f"{args.to}: rendered from {args.data}" + (f" and {args.plane}" if args.plane else ""))
     return 0
 
 
