@@ -103,37 +103,11 @@ def write_store(path: str | os.PathLike, rows: Iterable[dict[str, Any]]) -> None
     LAYOUT.write(path, rows)
 
 
-def _point(row: dict[str, Any]) -> tuple:
-    return tuple(float(row[k]) for k in KEY)
-
-
 def merge(
     stored: Sequence[dict[str, Any]], new: Sequence[dict[str, Any]]
 ) -> tuple[list[dict[str, Any]], dict[str, int]]:
-    """The store with the new rows merged in: a new row replaces the stored row of the same scene identity,
-    else the stored row of the same point (KEY) that has no identity or the same; otherwise it is added. A
-    row equal to the stored one changes nothing, so collecting the same folders twice is a no-op."""
-    rows = [dict(r) for r in stored]
-    counts = {"added": 0, "replaced": 0, "unchanged": 0}
-    for n in new:
-        at = next((i for i, r in enumerate(rows) if n.get("identity") and r.get("identity") == n["identity"]), None)
-        if at is None:
-            at = next(
-                (
-                    i
-                    for i, r in enumerate(rows)
-                    if _point(r) == _point(n) and (not r.get("identity") or r.get("identity") == n.get("identity"))
-                ),
-                None,
-            )
-        if at is None:
-            rows.append(dict(n))
-            counts["added"] += 1
-        elif LAYOUT.same(rows[at], n):
-            counts["unchanged"] += 1
-        else:
-            rows[at] = dict(n)
-            counts["replaced"] += 1
+    """The store with the new rows merged in (store.Layout.merge: by scene identity, then by point)."""
+    rows, counts, _ = LAYOUT.merge(stored, new)
     return rows, counts
 
 

@@ -211,42 +211,12 @@ def write_profiles(
     write_atomic(path, write)
 
 
-def _point(row: Mapping[str, Any]) -> tuple:
-    return tuple(str(row[k]) if k == "wall" else float(row[k]) for k in KEY)
-
-
 def merge(
-    stored: Sequence[dict[str, Any]], new: Sequence[dict[str, Any]]
+    stored: Sequence[Mapping[str, Any]], new: Sequence[Mapping[str, Any]]
 ) -> tuple[list[dict[str, Any]], dict[str, int], set[int]]:
-    """The store with the new rows merged in: a new row replaces the stored row of the same scene identity,
-    else the stored row of the same point (KEY) that has no identity or the same; otherwise it is added. A
-    row equal to the stored one changes nothing. Returns (rows, counts, the indices of rows that came new:
-    their profiles replace the stored ones)."""
-    rows = [dict(r) for r in stored]
-    fresh: set[int] = set()
-    counts = {"added": 0, "replaced": 0, "unchanged": 0}
-    for n in new:
-        at = next((i for i, r in enumerate(rows) if n.get("identity") and r.get("identity") == n["identity"]), None)
-        if at is None:
-            at = next(
-                (
-                    i
-                    for i, r in enumerate(rows)
-                    if _point(r) == _point(n) and (not r.get("identity") or r.get("identity") == n.get("identity"))
-                ),
-                None,
-            )
-        if at is None:
-            rows.append(dict(n))
-            fresh.add(len(rows) - 1)
-            counts["added"] += 1
-        elif LAYOUT.same(rows[at], n):
-            counts["unchanged"] += 1
-        else:
-            rows[at] = dict(n)
-            fresh.add(at)
-            counts["replaced"] += 1
-    return rows, counts, fresh
+    """The store with the new rows merged in (store.Layout.merge: by scene identity, then by point); also the
+    indices of the rows that came new: their profiles replace the stored ones."""
+    return LAYOUT.merge(stored, new)
 
 
 def _dem_folder(case: Path, outputs: Mapping[str, Any]) -> Path:

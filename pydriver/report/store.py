@@ -78,3 +78,41 @@ class Layout:
     def same(self, a: Mapping[str, Any], b: Mapping[str, Any]) -> bool:
         """Whether two rows would be written alike."""
         return all(cell(a.get(k)) == cell(b.get(k)) for k in self.columns)
+
+    def point(self, row: Mapping[str, Any]) -> tuple:
+        """The run's point: its key columns, numbers compared as floats."""
+        return tuple(float(row[k]) if k in self.floats or k == "particles" else str(row[k]) for k in self.key)
+
+    def merge(
+        self, stored: Sequence[Mapping[str, Any]], new: Sequence[Mapping[str, Any]]
+    ) -> tuple[list[dict[str, Any]], dict[str, int], set[int]]:
+        """The store with the new rows merged in: a new row replaces the stored row of the same scene identity,
+        else the stored row of the same point that has no identity or the same; otherwise it is added. A row
+        written alike changes nothing, so collecting the same folders twice is a no-op. Returns (rows, counts,
+        the indices of the rows that came new)."""
+        rows = [dict(r) for r in stored]
+        fresh: set[int] = set()
+        counts = {"added": 0, "replaced": 0, "unchanged": 0}
+        for n in new:
+            ident = n.get("identity")
+            at = next((i for i, r in enumerate(rows) if ident and r.get("identity") == ident), None)
+            if at is None:
+                at = next(
+                    (
+                        i
+                        for i, r in enumerate(rows)
+                        if self.point(r) == self.point(n) and (not r.get("identity") or r.get("identity") == ident)
+                    ),
+                    None,
+                )
+            if at is None:
+                rows.append(dict(n))
+                fresh.add(len(rows) - 1)
+                counts["added"] += 1
+            elif self.same(rows[at], n):
+                counts["unchanged"] += 1
+            else:
+                rows[at] = dict(n)
+                fresh.add(at)
+                counts["replaced"] += 1
+        return rows, counts, fresh
