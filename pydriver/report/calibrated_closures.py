@@ -419,9 +419,7 @@ def held_out_section(
     simple_s = {(n, b): score(held_m, n, b) for n in cal for b in BASELINES}
     plane_s = {(n, b): plane_score(plane, n, b) for n in cal for b in BASELINES}
     mesh = plane[0].cells if plane else (PLANE_CELLS, PLANE_COARSE_CELLS)
-    out = [
-        heading,
-        "",
+    out = ([heading, ""] if heading else []) + [  # the results page gives the section its own heading
         f"Both candidates are calibrated: {' and '.join(cal)} have their constants fitted to the DEM "
         f"({'; '.join(f'{NAMES[f.variant]}: ' + _constants(f) for f in fits)}; "
         "fitted on the k* = 1e5 simple shear by pydriver.report.calibrated_closures). Held out: the simple-shear "

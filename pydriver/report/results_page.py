@@ -209,44 +209,15 @@ def validity_table(rows: Sequence[dict[str, Any]]) -> str:
 
 
 # ------------------------------------------------------------------ the calibrated closures
-def calibrated_section(data_dir: Path, stores: Stores) -> str:
-    """The calibrated closures' held-out scores: calibrated_closures.held_out_section where it exists (the
-    plane-shear cores too), else the simple-shear held-out scores from its fit and scoring functions."""
+def calibrated_section(stores: Stores) -> str:
+    """The calibrated closures' held-out scores (calibrated_closures.held_out_section: the simple shear at the
+    other k* and the plane-shear cores), under the page's own heading."""
     from pydriver.report import calibrated_closures as cc
 
-    section = getattr(cc, "held_out_section", None)
-    if section is not None:
-        try:
-            return str(section(stores.simple, stores.boxes or []))
-        except ValueError as exc:  # no training point with a judged error: nothing to fit
-            return f"No calibrated closure is judged: {exc}."
-    from pydriver.theory.calibrated import NAMES, VARIANTS
-
-    points = cc.read_points(data_dir / SIMPLE_STORE)
-    train, held = cc.split(points)
-    if not cc._usable(train) or not held:
-        return "No training or no held-out runs stored: no calibrated closure is judged."
-    fits = [cc.fit(v, train) for v in VARIANTS]
-    held_m = [(p, cc.models_at(p, fits)) for p in held]
-    lines = [
-        f"Fitted on the {len(train)} run(s) at k* = {kstar_map._k(cc.TRAINING_KSTAR)}, judged on the {len(held)} "
-        'held-out run(s) at every other k* (simple shear; the names say "calibrated": their constants come '
-        "from the DEM). Pairwise by readings.closer:",
-        "",
-        "| calibrated closure | constants | against | closer | not told apart | worse | undecided |",
-        "|---|---|---|---|---|---|---|",
-    ]
-    scores = {}
-    for f in fits:
-        name = NAMES[f.variant]
-        for b in cc.BASELINES:
-            s = scores[(name, b)] = cc.score(held_m, name, b)
-            consts = ", ".join(f"c{i + 1} = {c:.4g}" for i, c in enumerate(f.constants))
-            lines.append(f"| {name} | {consts} | {b} | {s.wins} | {s.ties} | {s.losses} | {s.undecided} |")
-    rmses = {n: cc.rms(held_m, n) for n in list(cc.BASELINES) + [NAMES[f.variant] for f in fits]}
-    lines += ["", "| model | held-out RMS of T* | steady points | runaways |", "|---|---|---|---|"]
-    lines += [f"| {n} | {_f(100 * r, '.1f')}% | {k} | {run} |" for n, (r, k, run) in rmses.items()]
-    return "\n".join(lines) + "\n\n" + cc.conclusion(fits, scores, rmses)
+    try:
+        return cc.held_out_section(stores.simple, stores.boxes or [], heading="")
+    except ValueError as exc:  # no training point with a judged error: nothing to fit
+        return f"No calibrated closure is judged: {exc}."
 
 
 # ------------------------------------------------------------------ provenance
@@ -390,7 +361,7 @@ def render_page(
         "",
         "## The calibrated closures, held out",
         "",
-        calibrated_section(data_dir, stores),
+        calibrated_section(stores),
         "",
         "## What this says",
         "",
