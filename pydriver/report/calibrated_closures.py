@@ -14,7 +14,6 @@ here; nothing about the outcome is typed in.
 from __future__ import annotations
 
 import argparse
-import csv
 import datetime as dt
 import math
 import os
@@ -27,14 +26,12 @@ import numpy as np
 from scipy.optimize import least_squares
 
 from pydriver.atomic import write_text_atomic
-from pydriver.report.readings import SEPARATION_SIGMAS, Core, closer, judged_error
+from pydriver.report.readings import SEPARATION_SIGMAS, Core, best_runs, closer, dem_sigma
 from pydriver.theory import calibrated
 from pydriver.theory.calibrated import NAMES, VARIANTS, Variant
 from pydriver.theory.homogeneous import simple_shear
 
 TRAINING_KSTAR = 1e5  # the declared training set: the k* = 1e5 simple-shear runs
-GRID_PARTICLES = 2000  # the k* map's runs (N = 2000, strain >= 100)
-GRID_MIN_STRAIN = 100.0
 BASELINES = ("KT", "MKT", "EKT")
 #: the fit's starting points (several, the best kept) and bounds per variant
 STARTS: dict[Variant, list[tuple[float, ...]]] = {
@@ -59,48 +56,27 @@ class Point:
     steady: bool
 
 
-def _num(text: str | None) -> float | None:
-    return None if text is None or text == "" else float(text)
-
-
-def _text(v: Any) -> str:
-    return "" if v is None else "true" if v is True else "false" if v is False else str(v)
-
-
 def as_points(rows: Sequence[Any]) -> list[Point]:
-    """Points as they are, or read_points of store rows (text as csv gives them, or typed as
-    kstar_map.read_store gives them)."""
+    """Points as they are, or points_from_rows of the store's rows (typed, as kstar_map.read_store gives them)."""
     if all(isinstance(r, Point) for r in rows):
         return list(rows)
-    return points_from_rows([{k: _text(v) for k, v in r.items()} for r in rows])
+    return points_from_rows(rows)
 
 
 def read_points(path: str | os.PathLike[str]) -> list[Point]:
     """The store's runs of the map's size (N = 2000, strain >= 100), one per (k*, e, phi): the longest run,
     then the latest."""
-    with Path(path).open(newline="") as handle:
-        return points_from_rows(list(csv.DictReader(handle)))
+    from pydriver.report.kstar_map import read_store
+
+    return points_from_rows(read_store(path))
 
 
-def points_from_rows(rows: Sequence[dict[str, str]]) -> list[Point]:
-    """read_points of the store's rows as text."""
-    best: dict[tuple[float, float, float], dict[str, str]] = {}
-    for row in rows:
-        strain = _num(row.get("strain")) or 0.0
-        if int(float(row["particles"])) != GRID_PARTICLES or strain < GRID_MIN_STRAIN or not row.get("T_star"):
-            continue
-        key = (float(row["kstar"]), float(row["e"]), float(row["phi"]))
-        old = best.get(key)
-        if old is None or (strain, row.get("date") or "") > (float(old["strain"]), old.get("date") or ""):
-            best[key] = row
-    points = []
-    for (kstar, e, phi), row in sorted(best.items()):
-        T = float(row["T_star"])
-        err = _num(row.get("T_star_err"))
-        steady = row.get("steady") == "true"
-        rel = judged_error(None if err is None else err / T, steady, _num(row.get("trend_rel")))
-        points.append(Point(kstar, e, phi, T, None if rel is None else rel * T, steady))
-    return points
+def points_from_rows(rows: Sequence[dict[str, Any]]) -> list[Point]:
+    """The Points of the store's typed rows: readings.best_runs, with each run's judged error (dem_sigma)."""
+    return [
+        Point(kstar, e, phi, float(row["T_star"]), dem_sigma(row), row.get("steady") is True)
+        for (kstar, e, phi), row in best_runs(rows).items()
+    ]
 
 
 def split(points: Sequence[Point]) -> tuple[list[Point], list[Point]]:

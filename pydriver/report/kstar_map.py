@@ -22,7 +22,17 @@ from pathlib import Path
 from typing import Any
 
 from pydriver.atomic import write_atomic, write_text_atomic
-from pydriver.report.readings import PAPER_MKT_LIMIT_PHI, SEPARATION_SIGMAS, Claim, Support, closer, judged_error
+from pydriver.report.readings import (
+    PAPER_MKT_LIMIT_PHI,
+    SEPARATION_SIGMAS,
+    STORE_MIN_STRAIN,
+    STORE_PARTICLES,
+    Claim,
+    Support,
+    best_runs,
+    closer,
+    dem_sigma,
+)
 from pydriver.report.store import Layout, case_dirs
 
 #: the store's columns, in order
@@ -75,8 +85,8 @@ GRID: dict[float, tuple[tuple[float, ...], tuple[float, ...]]] = {
     1e6: ((0.7, 0.9, 0.95, 0.99), _PHIS),
     1e7: ((0.9, 0.99), (0.5, 0.57)),
 }
-GRID_PARTICLES = 2000
-GRID_MIN_STRAIN = 100.0
+GRID_PARTICLES = STORE_PARTICLES  # the grid's runs are the paper's size (readings.at_paper_size)
+GRID_MIN_STRAIN = STORE_MIN_STRAIN
 
 #: the verdict of one point, in the figure's colours
 VERDICTS = {
@@ -236,17 +246,13 @@ class MapPoint:
 
 
 def map_point(row: dict[str, Any], theory: Any = theory_at) -> MapPoint:
-    T = float(row["T_star"])
-    rel = judged_error(
-        row["T_star_err"] / T if row.get("T_star_err") is not None else None, bool(row["steady"]), row.get("trend_rel")
-    )
     kt, mkt, ekt = theory(row["kstar"], row["e"], row["phi"])
     return MapPoint(
         row["kstar"],
         row["e"],
         row["phi"],
-        T,
-        None if rel is None else rel * T,
+        float(row["T_star"]),
+        dem_sigma(row),
         bool(row["steady"]),
         row.get("tc_ratio"),
         kt,
@@ -258,15 +264,8 @@ def map_point(row: dict[str, Any], theory: Any = theory_at) -> MapPoint:
 
 def map_points(rows: Sequence[dict[str, Any]], theory: Any = theory_at) -> list[MapPoint]:
     """One point per (k*, e, phi) of the rows at the grid's size (N = 2000, strain >= 100): where a point
-    ran more than once, the longest run, then the latest."""
-    best: dict[tuple, dict] = {}
-    for r in rows:
-        if r["particles"] != GRID_PARTICLES or r["strain"] < GRID_MIN_STRAIN or r.get("T_star") is None:
-            continue
-        key = (r["kstar"], r["e"], r["phi"])
-        if key not in best or (r["strain"], r.get("date") or "") > (best[key]["strain"], best[key].get("date") or ""):
-            best[key] = r
-    return [map_point(r, theory) for _, r in sorted(best.items())]
+    ran more than once, the longest run, then the latest (readings.best_runs)."""
+    return [map_point(r, theory) for r in best_runs(rows).values()]
 
 
 def on_grid(p: MapPoint, grid: dict = GRID) -> bool:

@@ -572,18 +572,39 @@ def _same(a: float, b: float) -> bool:
     return abs(a - b) <= PHI_MATCH * max(1.0, abs(a), abs(b))
 
 
-def stored_points(rows: Sequence[dict], kstar: float) -> dict[tuple[float, float], dict]:
-    """One stored run per (e, phi) at this k*, at the paper's size (N = 2000, strain >= 100): where a point ran
-    more than once, the longest run, then the latest (the k* map's choice)."""
-    best: dict[tuple[float, float], dict] = {}
+def at_paper_size(row: dict) -> bool:
+    """Whether a stored run has the paper's size (N = 2000, strain >= 100) and a T*: the runs every reading,
+    the k* map and the calibrated fit use."""
+    return (
+        row.get("particles") == STORE_PARTICLES
+        and (row.get("strain") or 0.0) >= STORE_MIN_STRAIN
+        and row.get("T_star") is not None
+    )
+
+
+def _longer_or_later(row: dict, than: dict | None) -> bool:
+    """Where a point ran more than once: the longest run, then the latest."""
+    return than is None or (row["strain"], row.get("date") or "") > (than["strain"], than.get("date") or "")
+
+
+def best_runs(rows: Sequence[dict]) -> dict[tuple[float, float, float], dict]:
+    """One stored run per (k*, e, phi) at the paper's size (at_paper_size): the longest, then the latest."""
+    best: dict[tuple[float, float, float], dict] = {}
     for r in rows:
-        if r.get("kstar") is None or not _same(float(r["kstar"]), kstar) or r.get("T_star") is None:
+        if not at_paper_size(r):
             continue
-        if r.get("particles") != STORE_PARTICLES or (r.get("strain") or 0.0) < STORE_MIN_STRAIN:
-            continue
-        key = (float(r["e"]), float(r["phi"]))
-        if key not in best or (r["strain"], r.get("date") or "") > (best[key]["strain"], best[key].get("date") or ""):
+        key = (float(r["kstar"]), float(r["e"]), float(r["phi"]))
+        if _longer_or_later(r, best.get(key)):
             best[key] = r
+    return dict(sorted(best.items()))
+
+
+def stored_points(rows: Sequence[dict], kstar: float) -> dict[tuple[float, float], dict]:
+    """One stored run per (e, phi) at this k*, at the paper's size (best_runs: the k* map's choice)."""
+    best: dict[tuple[float, float], dict] = {}
+    for (k, e, phi), r in best_runs(rows).items():
+        if _same(k, kstar) and _longer_or_later(r, best.get((e, phi))):
+            best[(e, phi)] = r
     return dict(sorted(best.items()))
 
 

@@ -383,10 +383,6 @@ def render_page(
     return "\n".join(out) + "\n", points
 
 
-def _map_size(row: dict[str, Any]) -> bool:
-    return row.get("particles") == kstar_map.GRID_PARTICLES and (row.get("strain") or 0.0) >= kstar_map.GRID_MIN_STRAIN
-
-
 def what_this_says(
     claims: Sequence[Claim], thresholds: dict[float, kstar_map.Threshold], counts: dict[str, int]
 ) -> str:
