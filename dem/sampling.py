@@ -16,6 +16,8 @@ from typing import Any, Protocol
 
 import numpy as np
 
+from pydriver.theory.walls import profile_wall_slip
+
 from .output import write_csv, write_json
 from .probes import block_average, contact_stats, slice_profiles, snapshot, steady_since, steady_state_test, wall_forces
 from .scenes import Built, Common, Cooling, PlaneShear, haff
@@ -250,15 +252,6 @@ def check_budget(p: Common, particles: int, steps: int, threads: int = 1) -> Non
 SERIES = ("t", "T", "p", "tau", "Eel", "Ekin", "contacts", "Tcore", "slip")  # what each probe sample records
 
 
-def wall_slip(y: np.ndarray, ux: np.ndarray, U: float, H: float) -> float:
-    """Mean |u_wall - u| over both walls (at y = 0 and H, moving at -U/2 and +U/2), u extrapolated linearly
-    to each wall from its two nearest slices; linear, so the mean of the samples' slips is the slip of the
-    window-averaged profile (pydriver's dem_wall_slip)."""
-    bottom = ux[0] - (ux[1] - ux[0]) / (y[1] - y[0]) * y[0]
-    top = ux[-1] + (ux[-1] - ux[-2]) / (y[-1] - y[-2]) * (H - y[-1])
-    return float(0.5 * (abs(bottom + 0.5 * U) + abs(0.5 * U - top)))
-
-
 def record_sample(s, p, yc_plane: float, t: float, state: dict, prof_acc: dict, averaging: bool) -> int:
     """Probe one state of either engine into the series of `state` (T, the core T, p, tau, energies,
     contacts at time t); plane shear inside the averaging window also adds its slice profiles to
@@ -273,7 +266,7 @@ def record_sample(s, p, yc_plane: float, t: float, state: dict, prof_acc: dict, 
         core = slice(max(0, mid - 2), min(p.slices, mid + 2))
         state["T"].append(float(np.nanmean(prof["T"])))
         state["Tcore"].append(float(np.nanmean(prof["T"][core])))
-        state["slip"].append(wall_slip(prof["y"], prof["ux"], p.U, p.H))
+        state["slip"].append(profile_wall_slip(prof["y"], prof["ux"], p.U, p.H))
         state["p"].append(0.5 * (fu[1] - fl[1]) / A)
         state["tau"].append(0.5 * (-fu[0] + fl[0]) / A)
         state["Ekin"].append(1.5 * float(np.nansum(prof["mass"] * prof["T"])))

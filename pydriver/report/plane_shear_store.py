@@ -39,6 +39,7 @@ from pydriver.report.readings import (
     judged_error,
 )
 from pydriver.report.store import Layout, case_dirs, cell
+from pydriver.theory.walls import profile_wall_slip
 
 #: the core-T definitions a row may name (column `core`); the store writes CORE
 CORE_DEFINITIONS = {
@@ -156,12 +157,8 @@ class BoxProfile:
         return phi, T
 
     def wall_slip(self, U: float, H: float) -> float:
-        """Mean |u_wall - u extrapolated to the wall| over both walls, from the two slices nearest each (the
-        DEM's own per-sample definition, dem/sampling.py wall_slip; linear, so it is the mean of the samples')."""
-        y, u = self.y, self.ux
-        bottom = u[0] - (u[1] - u[0]) / (y[1] - y[0]) * y[0]
-        top = u[-1] + (u[-1] - u[-2]) / (y[-1] - y[-2]) * (H - y[-1])
-        return float(0.5 * (abs(bottom + 0.5 * U) + abs(0.5 * U - top)))
+        """The profile's wall slip (pydriver.theory.walls.profile_wall_slip, the DEM's own per-sample one)."""
+        return profile_wall_slip(self.y, self.ux, U, H)
 
 
 def box_id(row: Mapping[str, Any]) -> str:

@@ -76,11 +76,11 @@ def profile_errors(model: Profile, dem: Profile, exclude_wall_slices: int = 1) -
 
 
 def dem_wall_slip(dem: Profile, U: float, H: float) -> float:
-    """Mean |u_wall - u(extrapolated to the wall)| over both walls (walls at y = 0 and H move at -U/2, +U/2)."""
-    y, u = dem.y, dem.u
-    bottom = u[0] - (u[1] - u[0]) / (y[1] - y[0]) * y[0]
-    top = u[-1] + (u[-1] - u[-2]) / (y[-1] - y[-2]) * (H - y[-1])
-    return 0.5 * (abs(bottom - (-0.5 * U)) + abs(0.5 * U - top))
+    """The DEM profile's wall slip (pydriver.theory.walls.profile_wall_slip: walls at y = 0 and H moving at
+    -U/2, +U/2)."""
+    from pydriver.theory.walls import profile_wall_slip
+
+    return profile_wall_slip(dem.y, dem.u, U, H)
 
 
 def relative_error(model: float | None, reference: float | None) -> float:

@@ -140,6 +140,17 @@ def net_wall_heat_flux(
     return net
 
 
+def profile_wall_slip(y: np.ndarray, u: np.ndarray, U: float, H: float) -> float:
+    """The wall slip of a sampled velocity profile (a DEM's slices at heights y, walls at y = 0 and H moving at
+    -U/2 and +U/2): the mean over both walls of |u_wall - u|, u extrapolated linearly to each wall from its two
+    nearest samples. Linear in u, so the mean of samples' slips is the slip of their mean profile (while no
+    sample's wall side changes sign). The one definition of the DEM's slip: dem's probes, the stores, the
+    comparisons."""
+    bottom = u[0] - (u[1] - u[0]) / (y[1] - y[0]) * y[0]
+    top = u[-1] + (u[-1] - u[-2]) / (y[-1] - y[-2]) * (H - y[-1])
+    return float(0.5 * (abs(bottom + 0.5 * U) + abs(0.5 * U - top)))
+
+
 __all__ = [
     "PHI_C",
     "PHI_MAX",
@@ -152,4 +163,5 @@ __all__ = [
     "slip_generation",
     "wall_dissipation",
     "net_wall_heat_flux",
+    "profile_wall_slip",
 ]

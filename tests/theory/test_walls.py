@@ -107,3 +107,16 @@ def test_fit_specularity_round_trip():
     assert sol.slip_velocity == pytest.approx(target, rel=1e-6)
     with pytest.raises(ValueError):
         fit_specularity(case, 0.099, bracket=(0.1, 0.8))
+
+
+@pytest.mark.parametrize("slip", [0.0, 0.013, 0.04])
+def test_profile_wall_slip_of_a_linear_profile_with_a_known_slip(slip: float) -> None:
+    """Slice centres of a linear profile that lags each wall (at -U/2 and +U/2) by `slip`: the extrapolation
+    to the walls gives it back exactly; walls slipping unequally give their mean."""
+    U, H = 0.2, 0.2
+    y = (np.arange(20) + 0.5) * H / 20
+    u = (U / 2 - slip) * (2 * y / H - 1)
+    assert walls.profile_wall_slip(y, u, U, H) == pytest.approx(slip, abs=1e-15)
+    shifted = u + 0.005  # the bottom wall lags by slip + 0.005, the top by slip - 0.005: |.| of each, averaged
+    expected = 0.5 * (slip + 0.005 + abs(slip - 0.005))
+    assert walls.profile_wall_slip(y, shifted, U, H) == pytest.approx(expected, abs=1e-15)
