@@ -165,7 +165,7 @@ def box_id(row: Mapping[str, Any]) -> str:
     """The name that ties a box's row to its profile: its scene identity, else its point."""
     if row.get("identity"):
         return str(row["identity"])
-    return "|".join(cell(float(row[k]) if k not in ("wall", "particles") else row[k]) for k in KEY)
+    return "|".join(cell(v) for v in LAYOUT.point(row))
 
 
 def read_profiles(path: str | os.PathLike) -> dict[str, BoxProfile]:
