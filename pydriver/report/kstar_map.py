@@ -32,6 +32,7 @@ from pydriver.report.readings import (
     best_runs,
     closer,
     dem_sigma,
+    fmt,
 )
 from pydriver.report.store import Layout, case_dirs
 
@@ -438,10 +439,6 @@ def _rel(model: float | None, dem: float) -> str:
     return "runaway" if model is None or not math.isfinite(model) else f"{(model - dem) / dem:+.1%}"
 
 
-def _f(x: float | None, spec: str) -> str:
-    return "-" if x is None or not math.isfinite(x) else format(x, spec)
-
-
 def _steady_word(p: MapPoint) -> str:
     """yes / no, or "-" where the stored row has no steady test (runs put in from a printed table)."""
     return "yes" if p.steady else "-" if p.row and p.row.get("steady") is None else "no"
@@ -455,9 +452,9 @@ def point_table(points: Sequence[MapPoint]) -> str:
     for p in sorted(points, key=lambda p: (p.e, p.phi)):
         w = p.mkt_within
         lines.append(
-            f"| {p.e:g} | {p.phi:g} | {p.T:.4g} | {_f(p.sigma, '.2g')} | {_steady_word(p)} | "
+            f"| {p.e:g} | {p.phi:g} | {p.T:.4g} | {fmt(p.sigma, '.2g')} | {_steady_word(p)} | "
             f"{_rel(p.kt, p.T)} | {_rel(p.mkt, p.T)} | {_rel(p.ekt, p.T)} | {p.verdict} | "
-            f"{'-' if w is None else 'yes' if w else 'no'} | {_f(p.tc_ratio, '.3f')} |"
+            f"{'-' if w is None else 'yes' if w else 'no'} | {fmt(p.tc_ratio, '.3f')} |"
         )
     return "\n".join(lines)
 

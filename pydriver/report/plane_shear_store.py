@@ -36,6 +36,7 @@ from pydriver.report.readings import (
     Core,
     Support,
     closer,
+    fmt,
     judged_error,
 )
 from pydriver.report.store import Layout, case_dirs, cell
@@ -678,8 +679,6 @@ def model_core(
 
 
 # ------------------------------------------------------------------ the results page's pieces
-def _g(x: float | None, spec: str = ".3g") -> str:
-    return "-" if x is None or not math.isfinite(x) else format(x, spec)
 
 
 def _pm(x: float | None, err: float | None, spec: str = ".3g") -> str:
@@ -715,9 +714,8 @@ def plane_table(boxes: Sequence[BoxCores], models: Sequence[str] | None = None) 
     ]
     for b in sorted(boxes, key=lambda b: (b.wall, b.e, b.phi_mean)):
         f = b.fit
-        psi = (
-            f"undecided ({f.note})" if f.psi is None else f"{f.psi:.3g} ({_g(f.psi_low_slip)} - {_g(f.psi_high_slip)})"
-        )
+        band = f"({fmt(f.psi_low_slip)} - {fmt(f.psi_high_slip)})"
+        psi = f"undecided ({f.note})" if f.psi is None else f"{f.psi:.3g} {band}"
         cells = [
             f"{b.e:g}",
             f"{b.phi_mean:g}",
@@ -736,8 +734,8 @@ def plane_table(boxes: Sequence[BoxCores], models: Sequence[str] | None = None) 
                 cells += [c.status, c.status, "-"]
             else:
                 lo, hi = c.T_band
-                spread = f" [{_g(lo)}, {_g(hi)}]" if lo is not None or hi is not None else ""
-                cells += [_g(c.phi_core, ".3f"), _pm(c.T_core, c.T_err) + spread, _g(c.slip)]
+                spread = f" [{fmt(lo)}, {fmt(hi)}]" if lo is not None or hi is not None else ""
+                cells += [fmt(c.phi_core, ".3f"), _pm(c.T_core, c.T_err) + spread, fmt(c.slip)]
         lines.append("| " + " | ".join(cells) + " |")
     return "\n".join(lines)
 
@@ -816,8 +814,8 @@ def core_t_verdict(b: BoxCores) -> tuple[str, str]:
             band.append(f"{name}: {_CLOSER_WORDS[closer(T, s, mb, kb, mkt.T_err, kt.T_err)]}")
     evidence = (
         f"DEM {T:.3g} +- {s:.2g} m^2/s^2 (judged error; "
-        f"{'steady' if b.dem.steady else 'not shown steady: its drift counted'}), KT {_g(kt.T_core)}, MKT "
-        f"{_g(mkt.T_core)} at Psi = {b.fit.psi:.3g}" + (f"; at the Psi of {', '.join(band)}" if band else "")
+        f"{'steady' if b.dem.steady else 'not shown steady: its drift counted'}), KT {fmt(kt.T_core)}, MKT "
+        f"{fmt(mkt.T_core)} at Psi = {b.fit.psi:.3g}" + (f"; at the Psi of {', '.join(band)}" if band else "")
     )
     return f"{_overall(parts)} ({cold}; {_CLOSER_WORDS[r]})", evidence
 

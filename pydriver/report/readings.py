@@ -179,7 +179,7 @@ def shear_verdicts(points: Sequence[ShearPoint]) -> str:
             verdict = {"a": "MKT closer", "b": "KT closer", "indistinguishable": "not told apart"}[r]
             if runaway:
                 verdict += f" ({runaway[0]} has no steady state)"
-        err = _num(judged_error(p.dem_rel_err, p.dem_steady, p.dem_drift_rel))
+        err = fmt(judged_error(p.dem_rel_err, p.dem_steady, p.dem_drift_rel))
         if not p.dem_steady and r != "undecided":
             verdict += " (DEM not shown steady: judged against its drift)"
         lines.append(
@@ -223,8 +223,9 @@ def _claim(support: int, total: int) -> str:
     return f"partly supported ({support}/{total})"
 
 
-def _num(x: float | None) -> str:
-    return "-" if x is None or not math.isfinite(x) else f"{x:.3g}"
+def fmt(x: float | None, spec: str = ".3g") -> str:
+    """A number as the pages print it: '-' for none or a non-finite one."""
+    return "-" if x is None or not math.isfinite(x) else format(x, spec)
 
 
 def _crossing(phis: Sequence[float], values: Sequence[float], level: float) -> float | None:

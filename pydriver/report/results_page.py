@@ -21,7 +21,7 @@ from typing import Any
 
 from pydriver.atomic import write_text_atomic
 from pydriver.report import kstar_map, plane_shear_store, readings
-from pydriver.report.readings import Claim
+from pydriver.report.readings import Claim, fmt
 
 SIMPLE_STORE = "dem-simple-shear.csv"
 PLANE_STORE = "dem-plane-shear.csv"
@@ -150,10 +150,6 @@ def table_points(rows: Sequence[dict[str, Any]], kstar: float = TABLE_KSTAR) -> 
     return sorted(found, key=lambda p: (p.e, p.phi, p.row.get("particles") or 0, p.row.get("strain") or 0.0))
 
 
-def _f(x: float | None, spec: str) -> str:
-    return "-" if x is None or not math.isfinite(x) else format(x, spec)
-
-
 def _steady(row: dict[str, Any]) -> str:
     value = row.get("steady")
     return "-" if value is None else "yes" if value else "no"
@@ -170,10 +166,10 @@ def dem_table(points: Sequence[kstar_map.MapPoint]) -> str:
     for p in points:
         r = p.row
         lines.append(
-            f"| {p.e:g} | {p.phi:g} | {r.get('particles')} | {_f(r.get('strain'), 'g')} | {p.T:.4g} | "
-            f"{_f(r.get('T_star_err'), '.2g')} | {_steady(r)} | {_f(p.kt, '.4g')} | "
-            f"{'runaway' if p.mkt is None else _f(p.mkt, '.4g')} | {_f(p.ekt, '.4g')} | "
-            f"{_f(r.get('tc_ratio'), '.3f')} | {_f(r.get('elastic_fraction'), '.3f')} | {r.get('date') or '-'} |"
+            f"| {p.e:g} | {p.phi:g} | {r.get('particles')} | {fmt(r.get('strain'), 'g')} | {p.T:.4g} | "
+            f"{fmt(r.get('T_star_err'), '.2g')} | {_steady(r)} | {fmt(p.kt, '.4g')} | "
+            f"{'runaway' if p.mkt is None else fmt(p.mkt, '.4g')} | {fmt(p.ekt, '.4g')} | "
+            f"{fmt(r.get('tc_ratio'), '.3f')} | {fmt(r.get('elastic_fraction'), '.3f')} | {r.get('date') or '-'} |"
         )
     shown = sum(r.row.get("steady") is True for r in points)
     unknown = sum(r.row.get("steady") is None for r in points)
@@ -203,7 +199,7 @@ def validity_table(rows: Sequence[dict[str, Any]]) -> str:
             elif r.get("undecided"):
                 cells.append(f"{r['ratio']:.2f} (no judged error)")
             else:
-                cells.append(f"{r['ratio']:.2f} ({_f(r['ratio_low'], '.2f')}-{_f(r['ratio_high'], '.2f')})")
+                cells.append(f"{r['ratio']:.2f} ({fmt(r['ratio_low'], '.2f')}-{fmt(r['ratio_high'], '.2f')})")
         lines.append(f"| {e:g} | " + " | ".join(cells) + " |")
     return "\n".join(lines)
 
