@@ -226,8 +226,8 @@ class PlaneBox:
     dem: Core
     dem_sigma: float | None
     psi: float | None
-    #: granularFoam's cores already computed for the box (plane_shear_store.box_cores with every FOAM_MODELS
-    #: model, solver "foam"), by page name (None: no steady state); None: plane_scores runs them
+    #: granularFoam's cores already computed for the box (plane_shear_store.box_cores, solver "foam"), by page
+    #: name (None: no steady state); a model missing here (or cores None): plane_scores runs it
     cores: dict[str, Core | None] | None = None
 
     @property
@@ -238,20 +238,19 @@ class PlaneBox:
 
 def as_box(box: Any) -> PlaneBox:
     """A PlaneBox of a PlaneBox or of plane_shear_store's BoxCores (its row, DEM core, judged error, fit.psi;
-    its granularFoam cores where it has every model's: the page and the results page then show the same)."""
+    its granularFoam cores of the models it has: the page and the results page then show the same)."""
     if isinstance(box, PlaneBox):
         return box
     cores = None
     models = getattr(box, "models", None) or {}
-    if getattr(box, "solver", None) == "foam" and all(m in models for m in FOAM_MODELS.values()):
-        cores = {}
-        for name, model in FOAM_MODELS.items():
-            mc = models[model]
-            cores[name] = (
-                None
-                if mc.T_core is None or not math.isfinite(mc.T_core)
-                else Core(T=mc.T_core, phi=mc.phi_core, T_err=mc.T_err)
-            )
+    if getattr(box, "solver", None) == "foam":
+        cores = {
+            name: None
+            if mc.T_core is None or not math.isfinite(mc.T_core)
+            else Core(T=mc.T_core, phi=mc.phi_core, T_err=mc.T_err)
+            for name, model in FOAM_MODELS.items()
+            if (mc := models.get(model)) is not None
+        } or None
     return PlaneBox(dict(box.row), box.dem, box.dem_sigma, getattr(box.fit, "psi", None), cores)
 
 
@@ -313,8 +312,9 @@ def plane_scores(
     """For each plane-shear DEM box (PlaneBox or plane_shear_store.BoxCores) with a fitted Psi: KT, MKT, EKT
     and the two calibrated variants (the fits' constants; None: calibrated.FITTED) through granularFoam at
     its e, phi_mean, k* and Psi, each core T at `cells` with its mesh error (the change from `coarse_cells`).
-    A box that brings every model's granularFoam core (as_box) keeps them where the fits' constants are
-    calibrated.FITTED (what its runs took). A box without Psi has no models (undecided)."""
+    A box that brings granularFoam cores (as_box) keeps them: KT's, MKT's and EKT's always, a calibrated
+    variant's where the fits' constants are calibrated.FITTED (what its runs took); only the others are run.
+    A box without Psi has no models (undecided)."""
     runner: PlaneRunner = run or foam_plane_core
     constants = {NAMES[f.variant]: f.constants for f in fits or ()}
     fitted = all(
@@ -326,10 +326,12 @@ def plane_scores(
     for b in map(as_box, boxes):
         models: dict[str, Core | None] = {}
         seconds: dict[str, float] = {}
-        if b.psi is not None and b.cores is not None and fitted and run is None:
-            models = dict(b.cores)
-        elif b.psi is not None:
+        brought = dict(b.cores or {}) if run is None else {}
+        if b.psi is not None:
             for name, model in FOAM_MODELS.items():
+                if name in brought and (fitted or model not in calibrated.VARIANT_OF):
+                    models[name] = brought[name]  # the same granularFoam case, already run
+                    continue
                 c = constants.get(name)
                 fine, coarse = runner(b, model, c, cells), runner(b, model, c, coarse_cells)
                 seconds[name] = sum(r[2] for r in (fine, coarse) if r is not None)
