@@ -36,47 +36,32 @@ from pydriver.report.readings import (
 )
 from pydriver.report.store import Layout, case_dirs
 
-#: the store's columns, in order
-COLUMNS = [
-    "kstar",
-    "e",
-    "phi",
-    "particles",
-    "strain",
-    "T_star",
-    "T_star_err",
-    "steady",
-    "trend_rel",
-    "tc_ratio",
-    "p_star",
-    "p_star_err",
-    "tau_star",
-    "tau_star_err",
-    "elastic_fraction",
-    "identity",
-    "case_id",
-    "units",
-    "commit",
-    "date",
-    "source",
-]
+#: the store's columns, in order, with their types
+COLUMNS: dict[str, type] = {
+    "kstar": float,
+    "e": float,
+    "phi": float,
+    "particles": int,
+    "strain": float,
+    "T_star": float,
+    "T_star_err": float,
+    "steady": bool,
+    "trend_rel": float,
+    "tc_ratio": float,
+    "p_star": float,
+    "p_star_err": float,
+    "tau_star": float,
+    "tau_star_err": float,
+    "elastic_fraction": float,
+    "identity": str,
+    "case_id": str,
+    "units": str,
+    "commit": str,
+    "date": str,
+    "source": str,
+}
 #: a run's point: what two runs of the same physics share (the merge key of a run without a scene identity)
 KEY = ("kstar", "e", "phi", "particles", "strain")
-_FLOATS = {
-    "kstar",
-    "e",
-    "phi",
-    "strain",
-    "T_star",
-    "T_star_err",
-    "trend_rel",
-    "tc_ratio",
-    "p_star",
-    "p_star_err",
-    "tau_star",
-    "tau_star_err",
-    "elastic_fraction",
-}
 
 #: the map's grid (the "When MKT helps" issue): k* -> (e values, phi values); N = 2000, strain >= 100
 _PHIS = (0.4, 0.5, 0.55, 0.57, 0.6)
@@ -101,7 +86,7 @@ VERDICTS = {
 
 
 # ------------------------------------------------------------------ the store
-LAYOUT = Layout(COLUMNS, _FLOATS, KEY)
+LAYOUT = Layout(COLUMNS, KEY)
 
 
 def read_store(path: str | os.PathLike) -> list[dict[str, Any]]:

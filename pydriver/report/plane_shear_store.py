@@ -52,61 +52,48 @@ CORE_DEFINITIONS = {
 }
 CORE = "H/2-interp"
 
-#: the store's columns, in order
-COLUMNS = [
-    "e",
-    "phi_mean",
-    "wall",
-    "particles",
-    "L",
-    "W",
-    "H",
-    "U",
-    "d",
-    "rho",
-    "kstar",
-    "time",
-    "t_avg0",
-    "phi_core",
-    "T_core",
-    "T_core_err",
-    "T_core_drift",
-    "steady",
-    "steady_since",
-    "slip",
-    "slip_err",
-    "core",
-    "identity",
-    "case_id",
-    "units",
-    "commit",
-    "date",
-    "source",
-]
+#: the store's columns, in order, with their types
+COLUMNS: dict[str, type] = {
+    "e": float,
+    "phi_mean": float,
+    "wall": str,
+    "particles": int,
+    "L": float,
+    "W": float,
+    "H": float,
+    "U": float,
+    "d": float,
+    "rho": float,
+    "kstar": float,
+    "time": float,
+    "t_avg0": float,
+    "phi_core": float,
+    "T_core": float,
+    "T_core_err": float,
+    "T_core_drift": float,
+    "steady": bool,
+    "steady_since": float,
+    "slip": float,
+    "slip_err": float,
+    "core": str,
+    "identity": str,
+    "case_id": str,
+    "units": str,
+    "commit": str,
+    "date": str,
+    "source": str,
+}
 #: a box's point: what two runs of the same physics share (the merge key of a row without a scene identity)
 KEY = ("e", "phi_mean", "wall", "particles", "L", "W", "kstar", "time")
-_FLOATS = {
-    "e",
-    "phi_mean",
-    "L",
-    "W",
-    "H",
-    "U",
-    "d",
-    "rho",
-    "kstar",
-    "time",
-    "t_avg0",
-    "phi_core",
-    "T_core",
-    "T_core_err",
-    "T_core_drift",
-    "steady_since",
-    "slip",
-    "slip_err",
-}
 #: the profile store's columns: the box's key and identity, then one slice
-PROFILE_COLUMNS = [*KEY, "identity", "y", "ux", "T", "phi"]
+PROFILE_COLUMNS: dict[str, type] = {
+    **{k: COLUMNS[k] for k in KEY},
+    "identity": str,
+    "y": float,
+    "ux": float,
+    "T": float,
+    "phi": float,
+}
 
 #: the paper's DEM core solid fraction per e (Sec. IV.B: ~0.57 at e = 0.9, ~0.53 at e = 0.95)
 PAPER_CORE_PHI = {0.9: 0.57, 0.95: 0.53}
@@ -116,7 +103,8 @@ CLAIM_CORE_T = "Plane shear: KT is too cold in the core, MKT is right (Figs. 7, 
 
 
 # ------------------------------------------------------------------ the store
-LAYOUT = Layout(COLUMNS, _FLOATS, KEY)
+LAYOUT = Layout(COLUMNS, KEY)
+PROFILE_LAYOUT = Layout(PROFILE_COLUMNS, KEY)
 
 
 def read_store(path: str | os.PathLike) -> list[dict[str, Any]]:
@@ -177,10 +165,9 @@ def read_profiles(path: str | os.PathLike) -> dict[str, BoxProfile]:
     slices: dict[str, list[tuple[float, float, float, float]]] = {}
     with path.open(newline="") as handle:
         for raw in csv.DictReader(handle):
-            row = {k: LAYOUT.parse(k, raw.get(k, "")) for k in PROFILE_COLUMNS}
-            slices.setdefault(box_id(row), []).append(
-                tuple(math.nan if raw[k] == "" else float(raw[k]) for k in ("y", "ux", "T", "phi"))  # type: ignore[arg-type]  # four floats
-            )
+            row = {k: PROFILE_LAYOUT.parse(k, raw.get(k, "")) for k in PROFILE_COLUMNS}
+            y, ux, T, phi = (math.nan if row[k] is None else row[k] for k in ("y", "ux", "T", "phi"))
+            slices.setdefault(box_id(row), []).append((y, ux, T, phi))
     out = {}
     for key, got in slices.items():
         a = np.array(sorted(got))
@@ -202,7 +189,7 @@ def write_profiles(
 
     def write(handle: Any) -> None:
         writer = csv.writer(handle, lineterminator="\n")
-        writer.writerow(PROFILE_COLUMNS)
+        writer.writerow(list(PROFILE_COLUMNS))
         writer.writerows(lines)
 
     Path(path).parent.mkdir(parents=True, exist_ok=True)

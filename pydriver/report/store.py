@@ -7,7 +7,7 @@ from __future__ import annotations
 import csv
 import math
 import os
-from collections.abc import Collection, Iterable, Mapping, Sequence
+from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -35,22 +35,19 @@ def case_dirs(folder: Path) -> list[Path]:
 
 @dataclass(frozen=True)
 class Layout:
-    """A store's columns, which of them are floats, and the columns of a run's point (its sort key)."""
+    """A store's columns in order, each with its type (float, int, bool or str), and the columns of a run's
+    point (its sort key)."""
 
-    columns: Sequence[str]
-    floats: Collection[str]
+    columns: Mapping[str, type]
     key: Sequence[str]
 
     def parse(self, name: str, text: str) -> Any:
         if text == "":
             return None
-        if name in self.floats:
-            return float(text)
-        if name == "particles":
-            return int(text)
-        if name == "steady":
+        kind = self.columns[name]
+        if kind is bool:
             return text == "true"
-        return text
+        return kind(text)
 
     def read(self, path: str | os.PathLike) -> list[dict[str, Any]]:
         """The stored rows (an absent file: none)."""
@@ -69,7 +66,7 @@ class Layout:
 
         def write(handle: Any) -> None:
             writer = csv.writer(handle, lineterminator="\n")
-            writer.writerow(self.columns)
+            writer.writerow(list(self.columns))
             writer.writerows([cell(r.get(k)) for k in self.columns] for r in ordered)
 
         Path(path).parent.mkdir(parents=True, exist_ok=True)
@@ -81,7 +78,7 @@ class Layout:
 
     def point(self, row: Mapping[str, Any]) -> tuple:
         """The run's point: its key columns, numbers compared as floats."""
-        return tuple(float(row[k]) if k in self.floats or k == "particles" else str(row[k]) for k in self.key)
+        return tuple(float(row[k]) if self.columns[k] in (float, int) else str(row[k]) for k in self.key)
 
     def merge(
         self, stored: Sequence[Mapping[str, Any]], new: Sequence[Mapping[str, Any]]
