@@ -6,11 +6,11 @@ are decided by the numbers here, never written in advance.
 
 from __future__ import annotations
 
-from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
 from pydriver.report import readings
+from pydriver.report.readings import fmt
 from pydriver.report.stability_table import summary_markdown
 
 PAPER_CORE_PHI = {0.95: 0.53, 0.9: 0.57}  # the paper's DEM core solid fractions (Fig. 9)
@@ -76,7 +76,7 @@ def _regime_reading(shear_dem: list[dict]) -> str:
     return readings.regime_reading(points)
 
 
-def _plane_reading(findings: dict[str, Any], plane_dem: dict, fmt: Callable) -> str:
+def _plane_reading(findings: dict[str, Any], plane_dem: dict) -> str:
     lines = [
         "| e | source | phi_core | T_core (m^2/s^2) | wall slip (m/s) | L2 error T | L2 error u | L2 error phi |",
         "|---|---|---|---|---|---|---|---|",
@@ -125,7 +125,7 @@ def _plane_reading(findings: dict[str, Any], plane_dem: dict, fmt: Callable) -> 
     )
 
 
-def _density_reading(density: dict[tuple[float, float, str], dict[str, Any]], fmt: Callable) -> str:
+def _density_reading(density: dict[tuple[float, float, str], dict[str, Any]]) -> str:
     if not density:
         return (
             "Other mean solid fractions and walls: not run at these sizes (the full reproduction runs phi_mean "
@@ -153,7 +153,7 @@ def _density_reading(density: dict[tuple[float, float, str], dict[str, Any]], fm
     return "\n".join(lines) + "\n\n" + "\n".join(claims)
 
 
-def shear_point_table(rows: list[dict], fmt: Callable) -> str:
+def shear_point_table(rows: list[dict]) -> str:
     """The DEM's simple-shear points beside KT, MKT and EKT (T* = T/(gammadot d)^2)."""
     if not rows:
         return "No DEM simple-shear point finished."
@@ -175,7 +175,7 @@ def shear_point_table(rows: list[dict], fmt: Callable) -> str:
     )
 
 
-def _error_table(errors: list[dict], fmt: Callable) -> str:
+def _error_table(errors: list[dict]) -> str:
     lines = [
         "| scene | case | model | quantity | error | model wall s | reference | reference wall s | note |",
         "|---|---|---|---|---|---|---|---|---|",
@@ -188,7 +188,7 @@ def _error_table(errors: list[dict], fmt: Callable) -> str:
     return "\n".join(lines)
 
 
-def _validity_table(rows: list[dict], fmt: Callable) -> str:
+def _validity_table(rows: list[dict]) -> str:
     lines = [
         "| e | phi | DEM T* | KT T* | t_c/t_DEM matching the DEM | range from the DEM's error | note |",
         "|---|---|---|---|---|---|---|",
@@ -202,7 +202,7 @@ def _validity_table(rows: list[dict], fmt: Callable) -> str:
     return "\n".join(lines)
 
 
-def _tradeoff_table(rows: list[dict], fmt: Callable) -> str:
+def _tradeoff_table(rows: list[dict]) -> str:
     lines = [
         "| scene | case | model | error against the DEM | model wall s | DEM wall s for the same error |",
         "|---|---|---|---|---|---|",
@@ -258,7 +258,6 @@ def build_report(
     plane_dem: dict,
     plane_foam: dict,
     wall_s: float,
-    fmt: Callable,
 ) -> str:
     thresholds = "\n".join(f"| {e:g} | {k:.3g} |" for e, k in findings["thresholds"])
     fig1 = figs["fig1"]
@@ -297,7 +296,7 @@ Wall time of this reproduction: {wall_s:.0f} s (parts found complete from an ear
 
 {_shear_reading(findings["errors"])}
 
-{shear_point_table(findings.get("shear_points", []), fmt)}
+{shear_point_table(findings.get("shear_points", []))}
 
 Theory alone (closures, every e, up to phi = 0.62):
 
@@ -313,7 +312,7 @@ Theory alone (closures, every e, up to phi = 0.62):
 
 {readings.validity_reading(findings["validity"])}
 
-{_validity_table(findings["validity"], fmt)}
+{_validity_table(findings["validity"])}
 
 ### MKT's sensitivity to stiffness against the DEM's
 {_img(figs["fig_stiffness"], "stiffness scan")}
@@ -342,9 +341,9 @@ Smallest stiffness with an MKT steady state at phi = 0.57 (below it: thermal run
 
 {_img(figs["fig10"], "fig10")}
 
-{_plane_reading(findings, plane_dem, fmt)}
+{_plane_reading(findings, plane_dem)}
 
-{_density_reading(findings.get("density", {}), fmt)}
+{_density_reading(findings.get("density", {}))}
 
 ## 6. Error against run time
 What each method costs for a given accuracy: the DEM's statistical error falls with the length of its
@@ -352,7 +351,7 @@ average; a continuum model's error against the converged DEM does not fall with 
 
 {_img(figs["fig_tradeoff"], "error trade-off")}
 
-{_tradeoff_table(findings["tradeoff"], fmt)}
+{_tradeoff_table(findings["tradeoff"])}
 
 {readings.tradeoff_reading(findings["tradeoff"])}
 
@@ -360,7 +359,7 @@ Every run of this reproduction, with its error against its reference:
 
 {_img(figs["fig_err"], "error vs run time")}
 
-{_error_table(findings["errors"], fmt)}
+{_error_table(findings["errors"])}
 
 ## 7. Numerical stability on stiff and extreme cases
 

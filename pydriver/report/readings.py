@@ -223,9 +223,11 @@ def _claim(support: int, total: int) -> str:
     return f"partly supported ({support}/{total})"
 
 
-def fmt(x: float | None, spec: str = ".3g") -> str:
-    """A number as the pages print it: '-' for none or a non-finite one."""
-    return "-" if x is None or not math.isfinite(x) else format(x, spec)
+def fmt(x: object, spec: str = ".3g") -> str:
+    """A value as the pages print it: a number in spec, '-' for none or a non-finite number, text as it is."""
+    if x is None or (isinstance(x, float) and not math.isfinite(x)):
+        return "-"
+    return format(x, spec) if isinstance(x, (int, float)) else str(x)
 
 
 def _crossing(phis: Sequence[float], values: Sequence[float], level: float) -> float | None:

@@ -42,7 +42,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING, Any, cast
 
-from pydriver.report.readings import Ranking, closer, judged_error
+from pydriver.report.readings import Ranking, closer, fmt, judged_error
 from pydriver.theory import scene as sc
 from pydriver.theory.validation import ParameterError
 
@@ -779,10 +779,6 @@ def compare(
 
 
 # ------------------------------------------------------------------ text
-def _fmt(x: float | None, spec: str = ".4g") -> str:
-    return "-" if x is None or not math.isfinite(x) else format(x, spec)
-
-
 def scene_table(scene: sc._Scene) -> str:
     """The scene's fields and derived quantities with their units, one per line."""
     info = scene.describe()
@@ -808,7 +804,7 @@ def comparison_table(c: Comparison) -> str:
     """The columns side by side, each model's error against each particle engine, the verdicts, wall times."""
     qs = QUANTITIES[c.scene.NAME]
     cols = list(c.columns)
-    cells = [[_cell(col, q) for q, _ in qs] + [_fmt(col.wall_s, ".3g")] for col in cols]
+    cells = [[_cell(col, q) for q, _ in qs] + [fmt(col.wall_s)] for col in cols]
     widths = [max(len(col.label), *(len(x) for x in cell)) + 2 for col, cell in zip(cols, cells)]
     lines = [
         f"{c.scene.NAME} (scene {c.scene.identity()}): "
@@ -864,7 +860,7 @@ def comparison_table(c: Comparison) -> str:
 
 def _cell(col: Column, q: str) -> str:
     v, err = col.values.get(q), col.errors.get(q)
-    return _fmt(v) if err is None else f"{_fmt(v)} +- {_fmt(err, '.2g')}"
+    return fmt(v, ".4g") if err is None else f"{fmt(v, '.4g')} +- {fmt(err, '.2g')}"
 
 
 def _pct(x: float | None, signed: bool = True) -> str:

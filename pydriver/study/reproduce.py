@@ -601,7 +601,6 @@ def reproduce(out: str | Path = "results", size: str = "quick", overrides: dict[
         plane_dem=plane_dem,
         plane_foam=plane_foam,
         wall_s=time.perf_counter() - wall0,
-        fmt=_fmt,
     )
     write_text_atomic(out / "report.md", report)
     _say(f"report: {out / 'report.md'} ({time.perf_counter() - wall0:.0f} s)")
@@ -1223,12 +1222,6 @@ def _dem_core_drift(record: dict[str, Any]) -> float | None:
     if not isinstance(trend, float) or not math.isfinite(trend):
         return None
     return abs(trend) * _core_scale(record)
-
-
-def _fmt(x: Any, spec: str = ".3g") -> str:
-    if x is None or (isinstance(x, float) and not math.isfinite(x)):
-        return "-"
-    return format(x, spec) if isinstance(x, (int, float)) else str(x)
 
 
 if __name__ == "__main__":
