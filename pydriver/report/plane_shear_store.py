@@ -233,8 +233,18 @@ def read_case(case: str | os.PathLike, commit: str | None = None) -> tuple[dict[
     record = json.loads((case / "result.json").read_text())
     if record.get("status") != "done" or record.get("scene") != "plane-shear" or record.get("model") != "dem":
         return None
+    row, profile = box_row(record, _dem_folder(case, record.get("outputs", {})))
+    when = dt.datetime.fromtimestamp((case / "result.json").stat().st_mtime, dt.UTC)
+    row["commit"] = record.get("commit") or commit or "unknown"  # the case's own, as --commit's help says
+    row["date"] = when.date().isoformat()
+    row["source"] = case.parent.parent.name + "/" + case.name
+    return row, profile
+
+
+def box_row(record: Mapping[str, Any], folder: Path) -> tuple[dict[str, Any], BoxProfile]:
+    """The store's row (all but commit, date and source) and the profile of a finished DEM plane-shear run,
+    its record as the sweep wrote it and its files (profiles.csv, metadata.json) in folder."""
     p, o = record.get("params", {}), record.get("outputs", {})
-    folder = _dem_folder(case, o)
     meta_file = folder / "metadata.json"
     meta = json.loads(meta_file.read_text()) if meta_file.is_file() else {}
     run = {**_scene_defaults(), **meta.get("params", {}), **p}  # what the DEM ran: its metadata, the sweep's
@@ -244,7 +254,6 @@ def read_case(case: str | os.PathLike, commit: str | None = None) -> tuple[dict[
     phi_core, T_core = profile.core(H)
     err, trend = o.get("T_star_err"), (o.get("steady_detail") or {}).get("trend")
     slip = o.get("slip")
-    when = dt.datetime.fromtimestamp((case / "result.json").stat().st_mtime, dt.UTC)
     row: dict[str, Any] = {
         "e": float(run["e"]),
         # the free particles' mean fraction over the box, at the sweep's precision (phi_mean 0.456 -> 6804 free)
@@ -273,9 +282,6 @@ def read_case(case: str | os.PathLike, commit: str | None = None) -> tuple[dict[
         "identity": record.get("identity") or None,
         "case_id": record.get("case_id"),
         "units": f"SI (d = {d:g} m, rho = {float(run['rho']):g} kg/m^3, U = {U:g} m/s, H = {H:g} m)",
-        "commit": record.get("commit") or commit or "unknown",  # the case's own, as --commit's help says
-        "date": when.date().isoformat(),
-        "source": case.parent.parent.name + "/" + case.name,
     }
     if row["phi_mean"] is None:
         row["phi_mean"] = round(_phi_mean(run, o), 3)

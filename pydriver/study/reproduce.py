@@ -1088,20 +1088,14 @@ def _density_cores(
 ) -> dict[tuple[float, float, str], dict[str, Any]]:
     """For each extra box (e, phi_mean, wall lattice): the cores of the DEM and of each model (with the mesh error
     mesh_rel, as _cores), the fitted specularity and the DEM's wall slip."""
-    from pydriver.report.readings import Core
-
     found: dict[tuple[float, float, str], dict[str, Any]] = {}
     for key, parts in density.items():
         cores: dict[str, Any] = {}
         if parts["dem"]["status"] == "done":
-            profile = Profile.from_dem(Path(parts["dem"]["outputs"]["out"]) / "profiles.csv")
-            cores["dem"] = _dem_core(parts["dem"], profile)
+            cores["dem"] = _dem_core(parts["dem"])
         for rec in parts["foam"]:
             if rec["status"] == "done":
-                c = Profile.from_continuum(rec["outputs"]["profiles"]).core(PLANE_SCENE.H)
-                cores[rec["model"]] = Core(
-                    T=c["T_core"], phi=c["phi_core"], T_err=None if mesh_rel is None else mesh_rel * abs(c["T_core"])
-                )
+                cores[rec["model"]] = _model_core(Profile.from_continuum(rec["outputs"]["profiles"]), mesh_rel)
         found[key] = {
             "cores": cores,
             "psi": parts["psi"],
@@ -1150,19 +1144,22 @@ def _stiffness_alt(dem_a, dem_b, foam_a, foam_b, sizes: Sizes) -> list[dict[str,
 def _cores(plane_dem, profiles, mesh_rel: float | None = None) -> dict[tuple[float, str], Any]:
     """The core of every plane-shear profile, the DEM's with its error bar when its profile has one, a
     continuum's with its mesh error (mesh_rel, relative, times its core T; None: not measured, taken as 0)."""
-    from pydriver.report.readings import Core
-
     cores = {}
     for e, profs in profiles.items():
         for model, prof in profs.items():
             if model == "dem":
-                cores[(e, model)] = _dem_core(plane_dem[e], prof)
+                cores[(e, model)] = _dem_core(plane_dem[e])
             else:
-                c = prof.core(PLANE_SCENE.H)
-                cores[(e, model)] = Core(
-                    T=c["T_core"], phi=c["phi_core"], T_err=None if mesh_rel is None else mesh_rel * abs(c["T_core"])
-                )
+                cores[(e, model)] = _model_core(prof, mesh_rel)
     return cores
+
+
+def _model_core(profile: Profile, mesh_rel: float | None) -> Any:
+    """A continuum profile's core (y = H/2) with its mesh error mesh_rel (relative; None: not measured)."""
+    from pydriver.report.readings import Core
+
+    c = profile.core(PLANE_SCENE.H)
+    return Core(T=c["T_core"], phi=c["phi_core"], T_err=None if mesh_rel is None else mesh_rel * abs(c["T_core"]))
 
 
 def _mesh_core_error(mesh: list[dict[str, Any]], cells: int) -> float | None:
@@ -1182,46 +1179,13 @@ def _mesh_core_error(mesh: list[dict[str, Any]], cells: int) -> float | None:
     return abs(core[at] - core[finest]) / abs(core[finest]) if core[finest] else None
 
 
-def _dem_core(record: dict[str, Any], profile: Profile) -> Any:
-    """A plane-shear DEM run's core (y = H/2) with its error bar, its steady verdict and its drift."""
-    from pydriver.report.readings import Core
+def _dem_core(record: dict[str, Any]) -> Any:
+    """A plane-shear DEM run's core (y = H/2) with its error bar, its steady verdict and its drift, as the
+    plane-shear store reads the run (plane_shear_store.box_row, dem_core)."""
+    from pydriver.report.plane_shear_store import box_row, dem_core
 
-    c = profile.core(PLANE_SCENE.H)
-    return Core(
-        T=c["T_core"],
-        phi=c["phi_core"],
-        T_err=_dem_core_error(record),
-        steady=bool(record["outputs"].get("steady")),
-        T_drift=_dem_core_drift(record),
-    )
-
-
-def _core_scale(record: dict[str, Any]) -> float:
-    """(gammadot d)^2 of a plane-shear DEM run (m^2/s^2 per unit T*): its own U/H and d, the scene's defaults
-    where the run left them out."""
-    from dem.scenes import PlaneShear
-
-    run = {**PlaneShear().to_dict(), **record.get("params", {})}
-    return (float(run["U"]) / float(run["H"]) * float(run["d"])) ** 2
-
-
-def _dem_core_error(record: dict[str, Any]) -> float | None:
-    """The statistical error of a plane-shear DEM core T (m^2/s^2), from the block error of its core-T
-    series (the four middle slices' T, T_star_err, scaled back by (gammadot d)^2). The core at H/2
-    interpolates the two middle slices, half the particles of the four: sqrt(2) times."""
-    err = record.get("outputs", {}).get("T_star_err")
-    if not isinstance(err, float) or not math.isfinite(err):
-        return None
-    return math.sqrt(2.0) * err * _core_scale(record)
-
-
-def _dem_core_drift(record: dict[str, Any]) -> float | None:
-    """The fitted change of a plane-shear DEM core T across its averaging window (m^2/s^2), from its steady
-    test (the core-T series' trend, in T*)."""
-    trend = (record.get("outputs", {}).get("steady_detail") or {}).get("trend")
-    if not isinstance(trend, float) or not math.isfinite(trend):
-        return None
-    return abs(trend) * _core_scale(record)
+    row, _ = box_row(record, Path(record["outputs"]["out"]))
+    return dem_core(row)[0]
 
 
 if __name__ == "__main__":

@@ -83,6 +83,24 @@ def _write_case(
 
 
 # ------------------------------------------------------------------ the store
+def test_box_row_scales_the_core_error_with_the_runs_own_shear_rate_and_diameter(tmp_path: Path) -> None:
+    """T = T* (gammadot d)^2 with gammadot = U/H of the run itself: the paper's scene (1/s, 8 mm) from the
+    scene's defaults, another from the run's parameters (4/s, 4 mm)."""
+    y = (np.arange(20) + 0.5) / 20
+    (tmp_path / "profiles.csv").write_text(
+        "y,ux,T,phi\n" + "".join(f"{float(v * H)!r},0.0,1e-05,0.5\n" for v in y), encoding="utf-8"
+    )
+    outputs = {"T_star_err": 0.01, "steady_detail": {"trend": -0.02}, "phi_box": 0.456}
+    run = {"e": 0.9, "particles": 100, "time": 1.0, "L": 0.2, "W": 0.1, "kstar": 2e5}
+    paper, _ = ps.box_row({"params": run, "outputs": outputs}, tmp_path)
+    assert paper["T_core_err"] == pytest.approx(2**0.5 * 0.01 * (1.0 * 0.008) ** 2, rel=1e-12)
+    assert paper["T_core_drift"] == pytest.approx(0.02 * (1.0 * 0.008) ** 2, rel=1e-12)
+    other, _ = ps.box_row({"params": {**run, "U": 0.6, "H": 0.15, "d": 0.004}, "outputs": outputs}, tmp_path)
+    assert other["T_core_err"] == pytest.approx(2**0.5 * 0.01 * (4.0 * 0.004) ** 2, rel=1e-12)
+    unmeasured, _ = ps.box_row({"params": run, "outputs": {**outputs, "T_star_err": float("nan")}}, tmp_path)
+    assert unmeasured["T_core_err"] is None
+
+
 def test_collect_reads_a_case_as_worked_by_hand(tmp_path: Path) -> None:
     sweep = tmp_path / "plane-shear-dem"
     _write_case(sweep, "c1", T_mid=(1.0e-5, 1.2e-5), T_star_err=0.01, trend=0.02)

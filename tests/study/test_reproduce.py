@@ -248,17 +248,6 @@ def test_report_tables_the_dem_points_beside_the_theory(reproduction: Path) -> N
     assert "carries no error bar" not in report and report.count("DEM error ") >= 3
 
 
-def test_dem_core_error_scales_with_the_runs_own_shear_rate_and_diameter() -> None:
-    """T = T* (gammadot d)^2 with gammadot = U/H of the run itself (the paper's scene: 1/s, 8 mm)."""
-    from pydriver.study.reproduce import _dem_core_error
-
-    paper = {"params": {"e": 0.9}, "outputs": {"T_star_err": 0.01}}
-    other = {"params": {"U": 0.6, "H": 0.15, "d": 0.004}, "outputs": {"T_star_err": 0.01}}
-    assert _dem_core_error(paper) == pytest.approx(2**0.5 * 0.01 * (1.0 * 0.008) ** 2, rel=1e-12)
-    assert _dem_core_error(other) == pytest.approx(2**0.5 * 0.01 * (4.0 * 0.004) ** 2, rel=1e-12)
-    assert _dem_core_error({"params": {}, "outputs": {"T_star_err": float("nan")}}) is None
-
-
 def test_kstar_map_collects_every_dem_simple_shear_case_and_renders_its_page(reproduction: Path) -> None:
     """The k* map part: its own sweep at TEST.kmap_kstars, then every finished DEM simple-shear case of the
     reproduction in the store, each row's T* the case's own result, and the page and figure rendered."""
