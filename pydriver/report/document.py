@@ -103,7 +103,7 @@ def _plane_reading(findings: dict[str, Any], plane_dem: dict) -> str:
         dem = findings["cores"].get((e, "dem"))
         models = {m: c for (ee, m), c in findings["cores"].items() if ee == e and m != "dem"}
         claims.append("- " + readings.core_phi_reading(e, paper_phi, dem))
-        claims.append("  " + readings.core_temperature_reading(e, dem, models))
+        claims.append("  " + _core_temperature_reading(e, dem, models, findings["psi"].get(e)))
     psi = "; ".join(
         f"e = {e:g}: Psi = {fmt(v['psi'])} (DEM slip {fmt(v.get('dem_slip'))} m/s; {v['note']})"
         for e, v in findings["psi"].items()
@@ -120,9 +120,19 @@ def _plane_reading(findings: dict[str, Any], plane_dem: dict) -> str:
     claims.append(f"\nIs the scene dry granular flow? {air or 'no DEM run to judge it at'}.")
     return (
         "\n".join(lines) + "\n\n" + "\n".join(claims) + f"\n\nSpecularity fitted to the DEM slip with the "
-        f"steady MKT solution (pydriver.theory.specularity.fit_specularity), then used for every model: {psi}. "
+        f"steady MKT solution (pydriver.theory.specularity.SpecularityMarch, as the results page fits it), then used for every model: {psi}. "
         f"DEM steady-state test at the end of the run: {steady}."
     )
+
+
+def _core_temperature_reading(e: float, dem: Any, models: dict[str, Any], psi: dict[str, Any] | None) -> str:
+    """readings.core_temperature_reading where Psi was fitted to the DEM slip; no verdict at an assumed Psi."""
+    if psi is not None and psi.get("note") != "fitted":
+        return (
+            f"e = {e:g}: no verdict on the core temperature, since Psi was not fitted to the DEM slip "
+            f"({psi.get('note')}); the models' rows above ran at that assumed Psi"
+        )
+    return readings.core_temperature_reading(e, dem, models)
 
 
 def _density_reading(density: dict[tuple[float, float, str], dict[str, Any]]) -> str:
@@ -148,7 +158,7 @@ def _density_reading(density: dict[tuple[float, float, str], dict[str, Any]]) ->
         steady = "steady" if d["steady"] else "NOT steady by its test"
         claims.append(
             f"- e = {e:g}, phi_mean = {phi_mean:g}, {wall} wall (DEM {steady}; Psi = {fmt(d['psi']['psi'])}, "
-            f"{d['psi']['note']}): " + readings.core_temperature_reading(e, d["cores"].get("dem"), models)
+            f"{d['psi']['note']}): " + _core_temperature_reading(e, d["cores"].get("dem"), models, d["psi"])
         )
     return "\n".join(lines) + "\n\n" + "\n".join(claims)
 

@@ -24,7 +24,7 @@ import time
 from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, TypeGuard, cast
+from typing import TYPE_CHECKING, Any, TypeGuard, cast
 
 import numpy as np
 
@@ -41,6 +41,9 @@ from pydriver.report.readings import (
 )
 from pydriver.report.store import Layout, case_dirs, cell
 from pydriver.theory.walls import profile_wall_slip
+
+if TYPE_CHECKING:  # the BVP (scipy) loads only where a fit runs
+    from pydriver.theory.specularity import SpecularityMarch
 
 #: the core-T definitions a row may name (column `core`); the store writes CORE
 CORE_DEFINITIONS = {
@@ -479,11 +482,11 @@ def box_cores(
     if row.get("slip") is None and profile is not None:
         row["slip"] = profile.wall_slip(float(row["U"]), float(row["H"]))
     dem, sigma = dem_core(row)
-    fit, anchors = fit_psi(row, band=band, time_limit=time_limit)
+    fit, march = fit_psi(row, band=band, time_limit=time_limit)
     cores: dict[str, ModelCore] = {}
     if fit.psi is not None and solver == "bvp":
         for model in models:
-            cores[model] = model_core(row, model, fit, anchors, time_limit=time_limit)
+            cores[model] = model_core(row, model, fit, march, time_limit=time_limit)
     elif fit.psi is not None:
         import tempfile
 
@@ -540,95 +543,34 @@ def foam_core(row: Mapping[str, Any], model: str, fit: SpecularityFit, case: Pat
 
 
 # ------------------------------------------------------------------ Psi from the DEM slip
-#: a first try's time limit (s): a solve that is slow from one start (5-30 s now and then, from a neighbour's
-#: solution or from the uniform state alike) is then tried from the other before either gets the full limit
-QUICK_LIMIT = 1.0
-
-
-def _solve(case: Any, initial: Any, time_limit: float, tol: float = 1e-8, n_points: int = 201) -> Any:
-    """The BVP's steady solution of `case`: from `initial` (a neighbour's solution) and from the uniform state
-    (the solver's own continuation), each first within QUICK_LIMIT seconds, then within time_limit."""
-    from pydriver.theory.plane_shear_bvp import solve
-
-    starts = [initial, None] if initial is not None else [None]
-    sol = None
-    for limit in (QUICK_LIMIT, time_limit):
-        for start in starts:
-            sol = solve(case, n_points, tol, initial=start, time_limit=limit)
-            if sol.converged:
-                return sol
-    return sol
-
-
-#: brentq's tolerance on ln Psi (Psi to 0.01 %: the cores move far less than the slip's own error moves them)
-PSI_XTOL = 1e-4
-
-
 def fit_psi(
     row: Mapping[str, Any], band: bool = True, time_limit: float = 120.0
-) -> tuple[SpecularityFit, dict[float, Any]]:
-    """Psi of the steady MKT solution whose wall slip is the DEM's (and, with band, at slip -+ 2 slip_err).
+) -> tuple[SpecularityFit, SpecularityMarch]:
+    """Psi of the steady MKT solution whose wall slip is the DEM's (and, with band, at slip -+ 2 slip_err),
+    by pydriver.theory.specularity.SpecularityMarch (a continuation in Psi from 1 down, then brentq on ln Psi).
+    Returns the fit and the march, whose converged MKT solutions start the models' solves."""
+    from pydriver.theory.specularity import SpecularityMarch
 
-    The slip falls monotonically with Psi (docs/model.md 6.3). Psi is marched down from 1 in steps of a
-    factor 2, each solve started from the last (a continuation in Psi that reaches small Psi where a cold
-    start at Psi = 0.01 stalls, as at phi_mean 0.35), until the slip passes the target; then brentq on ln
-    Psi inside that step, each solve from the nearest solved Psi. Returns the fit and every converged MKT
-    solution by Psi (the anchors the models' solves start from)."""
-    from scipy.optimize import brentq
-
+    march = SpecularityMarch(bvp_case(row, "mkt", 1.0), time_limit=time_limit)
     target = float(row["slip"]) if row.get("slip") is not None else math.nan
-    anchors: dict[float, Any] = {}
     if not math.isfinite(target) or target <= 0 or target >= float(row["U"]) / 2:
-        return SpecularityFit(None, target, None, f"no usable DEM slip ({target:g} m/s)"), anchors
-    deadline = time.monotonic() + time_limit
-
-    def run(psi: float) -> Any:
-        if psi in anchors:
-            return anchors[psi]
-        near = min(anchors, key=lambda p: abs(math.log(p / psi)), default=None)
-        left = max(5.0, deadline - time.monotonic())
-        sol = _solve(bvp_case(row, "mkt", psi), anchors.get(near) if near else None, left)
-        if not sol.converged:
-            raise RuntimeError(f"MKT at Psi = {psi:.3g}: [{sol.status}] {sol.message}")
-        anchors[psi] = sol
-        return sol
-
-    def slip_at(log_psi: float) -> float:
-        return float(run(math.exp(log_psi)).slip_velocity)
-
-    def root(slip: float) -> float:
-        """ln Psi at which the MKT slip is `slip`, within the marched steps (extending them as needed)."""
-        psis = sorted(anchors)
-        if not psis:
-            psis = [1.0]
-            run(1.0)
-        while anchors[psis[0]].slip_velocity < slip:  # smallest Psi still slips too little: go lower
-            if psis[0] <= 1e-3 or time.monotonic() > deadline:
-                raise ValueError(f"slip {slip:.3g} m/s not reached down to Psi = {psis[0]:.3g}")
-            run(psis[0] / 2)
-            psis = sorted(anchors)
-        if anchors[psis[-1]].slip_velocity > slip:
-            raise ValueError(f"slip {slip:.3g} m/s exceeds the MKT slip at Psi = 1")
-        lo = max(p for p in psis if anchors[p].slip_velocity >= slip)
-        hi = min(p for p in psis if p > lo)
-        return float(brentq(lambda x: slip_at(x) - slip, math.log(lo), math.log(hi), xtol=PSI_XTOL))
-
+        return SpecularityFit(None, target, None, f"no usable DEM slip ({target:g} m/s)"), march
     try:
-        psi = math.exp(root(target))
+        psi = march.psi_for(target)
     except (ValueError, RuntimeError) as exc:
-        return SpecularityFit(None, target, None, f"fit failed: {exc}"), anchors
+        return SpecularityFit(None, target, None, f"fit failed: {exc}"), march
     low = high = None
     err = row.get("slip_err")
     if band and _num(err) and err > 0:
         try:
-            low = math.exp(root(target + 2 * err))
+            low = march.psi_for(target + 2 * err)
         except (ValueError, RuntimeError):
             low = None
         try:
-            high = math.exp(root(max(target - 2 * err, 1e-6)))
+            high = march.psi_for(max(target - 2 * err, 1e-6))
         except (ValueError, RuntimeError):
             high = None
-    return SpecularityFit(psi, target, float(anchors[psi].slip_velocity), "fitted", low, high), anchors
+    return SpecularityFit(psi, target, float(march.anchors[psi].slip_velocity), "fitted", low, high), march
 
 
 # ------------------------------------------------------------------ one model at the fitted Psi
@@ -640,21 +582,22 @@ CHECK_POINTS = 11
 
 
 def model_core(
-    row: Mapping[str, Any], model: str, fit: SpecularityFit, anchors: Mapping[float, Any], time_limit: float = 120.0
+    row: Mapping[str, Any], model: str, fit: SpecularityFit, march: SpecularityMarch, time_limit: float = 120.0
 ) -> ModelCore:
-    """A model's steady core at the fitted Psi (the MKT solutions of the fit start it). Its error: the larger
-    of BVP_TOL x |T_core| and the change of T_core from the BVP_TOL solve to the BVP_TOL_CHECK check. At the
-    slip band's Psi too, where fitted."""
+    """A model's steady core at the fitted Psi (the MKT solutions of the fit's march start it). Its error: the
+    larger of BVP_TOL x |T_core| and the change of T_core from the BVP_TOL solve to the BVP_TOL_CHECK check. At
+    the slip band's Psi too, where fitted."""
+    from pydriver.theory.specularity import solve_from
+
     assert fit.psi is not None
 
     def at(psi: float) -> Any:
-        near = min(anchors, key=lambda p: abs(math.log(p / psi)), default=None)
-        return _solve(bvp_case(row, model, psi), anchors.get(near) if near else None, time_limit, BVP_TOL)
+        return solve_from(bvp_case(row, model, psi), march.nearest(psi), time_limit, BVP_TOL)
 
     sol = at(fit.psi)
     if not sol.converged:
         return ModelCore(model, sol.status)
-    check = _solve(bvp_case(row, model, fit.psi), sol, time_limit, BVP_TOL_CHECK, CHECK_POINTS)
+    check = solve_from(bvp_case(row, model, fit.psi), sol, time_limit, BVP_TOL_CHECK, CHECK_POINTS)
     err = max(abs(check.T_core - sol.T_core), BVP_TOL * abs(sol.T_core)) if check.converged else None
     band: list[float | None] = []
     for psi in (fit.psi_low_slip, fit.psi_high_slip):

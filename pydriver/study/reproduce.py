@@ -441,7 +441,7 @@ def reproduce(out: str | Path = "results", size: str = "quick", overrides: dict[
 
     # 5. specularity from the DEM slip ---------------------------------------------------------------
     part("specularity fitted to the DEM wall slip")
-    psi = {e: _fit_specularity(e, plane_dem[e], sizes) for e in sizes.plane_e}
+    psi = {e: _fit_specularity(plane_dem[e], sizes) for e in sizes.plane_e}
 
     # 6. plane shear, OpenFOAM ---------------------------------------------------------------------
     part("plane shear, OpenFOAM (KT, MKT, EKT)")
@@ -471,7 +471,7 @@ def reproduce(out: str | Path = "results", size: str = "quick", overrides: dict[
     for e, phi_mean, wall in extra:
         suffix = f"-phi{phi_mean:g}" + ("" if wall == "staggered" else f"-{wall}")
         dem_rec = plane_records[(e, phi_mean, wall)]
-        fit = _fit_specularity(e, dem_rec, sizes, phi_mean)
+        fit = _fit_specularity(dem_rec, sizes)
         foam = sweep(
             f"plane-shear-openfoam-e{e:g}{suffix}",
             {
@@ -721,35 +721,26 @@ def _plane_dem(
     return by_box
 
 
-def _fit_specularity(
-    e: float, dem_record: dict[str, Any], sizes: Sizes, phi_mean: float | None = None
-) -> dict[str, Any]:
-    """Psi of the steady MKT solution whose wall slip equals the DEM's (the paper's calibration)."""
-    from pydriver.theory.closures import Granular, lsd_contact_time
-    from pydriver.theory.plane_shear_bvp import PlaneShearCase
-    from pydriver.theory.specularity import fit_specularity
+#: the specularity the continuum runs at where none could be fitted to the DEM slip (no verdict is drawn there)
+ASSUMED_PSI = 0.1
+
+
+def _fit_specularity(dem_record: dict[str, Any], sizes: Sizes) -> dict[str, Any]:
+    """Psi of the steady MKT solution whose wall slip equals the DEM's (the paper's calibration), as the
+    results page fits it (plane_shear_store.fit_psi on the run's own box); ASSUMED_PSI where it cannot."""
+    from pydriver.report.plane_shear_store import box_row, fit_psi
 
     if dem_record["status"] != "done":
-        return {"psi": 0.1, "dem_slip": math.nan, "note": f"DEM failed ({dem_record.get('reason')}); Psi = 0.1"}
-    dem = Profile.from_dem(Path(dem_record["outputs"]["out"]) / "profiles.csv")
-    box = sizes.plane_scene()
-    slip = dem_wall_slip(dem, U=box.U, H=box.H)
-    mat = Granular(d=box.d, rho=box.rho, e=e)
-    from dem.contact import kn_from_kstar
-
-    kn = kn_from_kstar(sizes.plane_kstar, mat.rho, mat.d, box.U / box.H)  # gammadot = U/H, as the DEM
-    case = PlaneShearCase(
-        mat=mat,
-        model="mkt",
-        t_c=float(lsd_contact_time(kn, e, mat)),
-        phi_mean=sizes.plane_phi_mean if phi_mean is None else phi_mean,
-    )
-    try:
-        value, solution = fit_specularity(case, slip, time_limit=sizes.fit_time_limit)
-        return {"psi": value, "dem_slip": slip, "bvp_slip": solution.slip_velocity, "note": "fitted"}
-    except (ValueError, RuntimeError) as exc:
-        fallback = 0.1
-        return {"psi": fallback, "dem_slip": slip, "note": f"fit failed ({exc}); Psi = {fallback}"}
+        return {
+            "psi": ASSUMED_PSI,
+            "dem_slip": math.nan,
+            "note": f"DEM failed ({dem_record.get('reason')}); Psi = {ASSUMED_PSI} assumed",
+        }
+    row, _ = box_row(dem_record, Path(dem_record["outputs"]["out"]))
+    fit, _ = fit_psi(row, band=False, time_limit=sizes.fit_time_limit)
+    if fit.psi is None:  # the models still run (their profiles), judged nowhere
+        return {"psi": ASSUMED_PSI, "dem_slip": fit.dem_slip, "note": f"{fit.note}; Psi = {ASSUMED_PSI} assumed"}
+    return {"psi": fit.psi, "dem_slip": fit.dem_slip, "bvp_slip": fit.bvp_slip, "note": "fitted"}
 
 
 def _plane_profiles(

@@ -70,3 +70,20 @@ def test_mesh_core_error_is_40_against_the_finest(monkeypatch: pytest.MonkeyPatc
     got = reproduce._cores({}, profiles, 0.02)
     assert got[(0.9, "kt")].T_err == pytest.approx(0.04) and got[(0.9, "mkt")].T_err == pytest.approx(0.06)
     assert reproduce._cores({}, profiles, None)[(0.9, "kt")].T_err is None
+
+
+def test_reproduction_report_draws_no_core_verdict_at_an_assumed_psi() -> None:
+    """The reproduction's plane-shear claim: a verdict where Psi was fitted to the DEM slip, none where the
+    models ran at the assumed Psi (the fit failed), the same cores either way."""
+    from pydriver.report import document
+    from pydriver.report.readings import Core
+
+    dem = Core(T=1.0e-5, phi=0.57, T_err=1e-7, steady=True)
+    models = {"kt": Core(T=0.6e-5, phi=0.57), "mkt": Core(T=1.01e-5, phi=0.57)}
+    fitted = document._core_temperature_reading(0.9, dem, models, {"psi": 0.1, "note": "fitted"})
+    assert "underpredicts" in fitted and "closer to it than KT" in fitted
+    assumed = document._core_temperature_reading(
+        0.9, dem, models, {"psi": 0.1, "note": "fit failed (slip 0.09 m/s not reached); Psi = 0.1 assumed"}
+    )
+    assert assumed.startswith("e = 0.9: no verdict") and "not reached" in assumed
+    assert "underpredicts" not in assumed

@@ -211,7 +211,8 @@ def test_specularity_fit_recovers_known_psi_from_continuum_fake_dem(tmp_path: Pa
         writer = csv.writer(handle)
         writer.writerow(["y", "ux", "T", "phi"])
         writer.writerows(zip(fake.y, fake.u, fake.T, fake.phi))
-    fit = _fit_specularity(0.9, {"status": "done", "outputs": {"out": str(dem_dir)}}, QUICK)
+    box = {"e": 0.9, "particles": 7500, "time": 1.0, "L": 0.2, "W": 0.1, "kstar": 2e5}
+    fit = _fit_specularity({"status": "done", "params": box, "outputs": {"out": str(dem_dir), "phi_box": 0.456}}, QUICK)
     assert fit["note"] == "fitted"
     # the slip of 20 slice means extrapolated to the wall differs slightly from the true wall slip
     assert fit["dem_slip"] == pytest.approx(out["slip"], rel=0.03)
