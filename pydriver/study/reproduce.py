@@ -85,7 +85,7 @@ class Sizes:
     probe_phi: float = 0.5                               # scan, system size, DEM error against run length
     stiffness_kstars: tuple[float, ...] = (2e4, 1e5, 1e6)
     size_particles: tuple[int, ...] = (250,)             # besides dem_shear_particles, for the size effect
-    fit_time_limit: float = 60.0                         # s per BVP solve while fitting the specularity
+    fit_time_limit: float = 120.0                        # s for all BVP solves of one specularity fit
     stability: str = "quick"                             # the stability matrix: full | quick | smoke
     kmap_kstars: tuple[float, ...] = ()                  # the k* map's other stiffnesses (kstar's points are
                                                          # the DEM simple shear's): DEM at N, strain above
@@ -178,7 +178,6 @@ TEST = Sizes(
     plane_cells=10,
     mesh_cells=(5, 10),
     threads=1,
-    fit_time_limit=5.0,
     stability="smoke",
     probe_e=0.9,
     probe_phi=0.3,
