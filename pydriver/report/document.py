@@ -120,7 +120,8 @@ def _plane_reading(findings: dict[str, Any], plane_dem: dict) -> str:
     claims.append(f"\nIs the scene dry granular flow? {air or 'no DEM run to judge it at'}.")
     return (
         "\n".join(lines) + "\n\n" + "\n".join(claims) + f"\n\nSpecularity fitted to the DEM slip with the "
-        f"steady MKT solution (pydriver.theory.specularity.SpecularityMarch, as the results page fits it), then used for every model: {psi}. "
+        f"steady MKT solution (pydriver.theory.specularity.SpecularityMarch, as the results page fits it), "
+        f"then used for every model: {psi}. "
         f"DEM steady-state test at the end of the run: {steady}."
     )
 

@@ -34,7 +34,7 @@ from pydriver.report.readings import (
     dem_sigma,
     fmt,
 )
-from pydriver.report.store import Layout, case_dirs
+from pydriver.report.store import PROVENANCE, Layout, case_dirs
 
 #: the store's columns, in order, with their types
 COLUMNS: dict[str, type] = {
@@ -53,12 +53,7 @@ COLUMNS: dict[str, type] = {
     "tau_star": float,
     "tau_star_err": float,
     "elastic_fraction": float,
-    "identity": str,
-    "case_id": str,
-    "units": str,
-    "commit": str,
-    "date": str,
-    "source": str,
+    **PROVENANCE,
 }
 #: a run's point: what two runs of the same physics share (the merge key of a run without a scene identity)
 KEY = ("kstar", "e", "phi", "particles", "strain")

@@ -39,7 +39,7 @@ from pydriver.report.readings import (
     fmt,
     judged_error,
 )
-from pydriver.report.store import Layout, case_dirs, cell
+from pydriver.report.store import PROVENANCE, Layout, case_dirs, cell
 from pydriver.theory.walls import profile_wall_slip
 
 if TYPE_CHECKING:  # the BVP (scipy) loads only where a fit runs
@@ -79,12 +79,7 @@ COLUMNS: dict[str, type] = {
     "slip": float,
     "slip_err": float,
     "core": str,
-    "identity": str,
-    "case_id": str,
-    "units": str,
-    "commit": str,
-    "date": str,
-    "source": str,
+    **PROVENANCE,
 }
 #: a box's point: what two runs of the same physics share (the merge key of a row without a scene identity)
 KEY = ("e", "phi_mean", "wall", "particles", "L", "W", "kstar", "time")

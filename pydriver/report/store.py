@@ -14,6 +14,17 @@ from typing import Any
 
 from pydriver.atomic import write_atomic
 
+#: the columns every store ends with: where a row came from (scene identity, sweep case, units, commit, UTC
+#: day, source folder or document)
+PROVENANCE: dict[str, type] = {
+    "identity": str,
+    "case_id": str,
+    "units": str,
+    "commit": str,
+    "date": str,
+    "source": str,
+}
+
 
 def cell(value: Any) -> str:
     """A value as the store writes it: empty for None or a non-finite float, 8 significant digits."""
