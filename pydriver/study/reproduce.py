@@ -214,11 +214,15 @@ def _sweep(out: Path, name: str, spec: dict[str, Any], workers: int) -> tuple[Sw
 
     sweep = sweep_from_dict(spec, source=f"reproduce:{name}")
     start = time.perf_counter()
-    summary = run_sweep(sweep, out / "sweeps" / name, workers=workers, progress=False)
+    # a point another part already ran (the stiffness scan's k* on the k* map, at the grid's e and phi) is
+    # copied from that part's sweep, not run twice
+    others = sorted(p for p in (out / "sweeps").glob("*") if p.is_dir() and p.name != name)
+    summary = run_sweep(sweep, out / "sweeps" / name, workers=workers, progress=False, reuse_from=others)
     records = [r for c in sweep.cases() if (r := read_result(out / "sweeps" / name / "cases" / c.case_id))]
+    reused = f", {summary.cases_reused} of them from other parts" if summary.cases_reused else ""
     _say(
-        f"{name}: {summary.cases_total} cases ({summary.cases_skipped} found complete, {summary.cases_done} run, "
-        f"{summary.cases_failed} failed) in {time.perf_counter() - start:.0f} s"
+        f"{name}: {summary.cases_total} cases ({summary.cases_skipped} found complete{reused}, "
+        f"{summary.cases_done} run, {summary.cases_failed} failed) in {time.perf_counter() - start:.0f} s"
     )
     for failure in summary.failures:
         _say(f"  failed: {failure['case_id']}: {failure['reason'][:300]}")

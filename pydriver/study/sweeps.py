@@ -36,7 +36,7 @@ import time
 import tomllib
 import traceback
 import warnings
-from collections.abc import Callable, Iterator
+from collections.abc import Callable, Iterator, Sequence
 from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
 from contextlib import ExitStack, contextmanager
 from dataclasses import dataclass, field
@@ -139,6 +139,7 @@ class SweepSummary:
     cases_done: int = 0
     cases_skipped: int = 0
     cases_failed: int = 0
+    cases_reused: int = 0  # of cases_skipped: copied from another sweep folder (run_sweep's reuse_from)
     table: str = ""
     out: str = ""
     failures: list[dict[str, str]] = field(default_factory=list)
@@ -679,9 +680,12 @@ def run_sweep(
     progress: bool = True,
     on_case: Callable[[dict[str, Any]], None] | None = None,
     scheduler: str | None = None,
+    reuse_from: Sequence[str | Path] = (),
 ) -> SweepSummary:
     """Run every case not yet complete, `workers` at a time (or on the dask scheduler at `scheduler`, an
-    address or a scheduler file); return the counts and the table path."""
+    address or a scheduler file); return the counts and the table path. A case that a sweep folder of
+    `reuse_from` finished (the same case id: scene, model, backend and parameters) is copied from there and
+    counts as found complete (reuse_finished)."""
     if workers < 1:
         raise ParameterError("workers", workers, "an integer >= 1")
     if scheduler is not None and workers != 1:
@@ -706,7 +710,36 @@ def run_sweep(
                     "source": sweep.source,
                 },
             )
-        return _run_locked(sweep, out, workers, retry_failed, progress, on_case, scheduler)
+            reused = reuse_finished(sweep, out, reuse_from)
+        summary = _run_locked(sweep, out, workers, retry_failed, progress, on_case, scheduler)
+        summary.cases_reused = reused
+        return summary
+
+
+def reuse_finished(sweep: Sweep, out: Path, others: Sequence[str | Path]) -> int:
+    """Copy into the sweep folder `out` each of its cases that is not complete there but finished ("done") in
+    one of the other sweep folders (the first that has it, by case id); returns how many. Each copy is made
+    beside its place and renamed into it, so a case folder is whole or absent."""
+    copied = 0
+    for case in sweep.cases():
+        target = out / "cases" / case.case_id
+        if read_result(target) is not None:
+            continue
+        for other in others:
+            source = Path(other).resolve() / "cases" / case.case_id
+            if source.parent.parent == out:
+                continue
+            found = read_result(source)
+            if found is None or found.get("status") != "done":
+                continue
+            partial = target.with_name(target.name + ".copying")
+            shutil.rmtree(partial, ignore_errors=True)
+            shutil.copytree(source, partial)
+            shutil.rmtree(target, ignore_errors=True)  # an unfinished attempt's folder
+            os.replace(partial, target)
+            copied += 1
+            break
+    return copied
 
 
 def _run_locked(

@@ -322,3 +322,32 @@ def test_each_case_records_the_commit_of_the_code_that_ran_it(tmp_path: Path) ->
     (case / "result.json").write_text(json.dumps(fake))
     assert run_row(case)["commit"] == "abc1234-dirty"
     assert run_row(case, commit="given")["commit"] == "given"
+
+
+def test_a_case_another_sweep_finished_is_copied_not_rerun(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    """run_sweep's reuse_from: the cases a sibling sweep finished (same case id) are copied whole and count as
+    found complete; the others run; a failed case there is run again here; results equal a fresh sweep's."""
+    from pydriver.study.backends import TheoryBackend
+
+    real = TheoryBackend._run
+    ran: list[float] = []
+
+    def counted(self: TheoryBackend, scene: str, model: str, params: dict, case_dir: Path) -> dict:
+        ran.append(params["phi"])
+        if params["phi"] == 0.3 and case_dir.parent.parent.name == "first":
+            raise RuntimeError("failed in the first sweep")
+        return real(self, scene, model, params, case_dir)
+
+    monkeypatch.setattr(TheoryBackend, "_run", counted)
+    spec = {"scene": "simple-shear", "model": "kt", "backend": "theory", "parameters": {"e": 0.9, "phi": [0.1, 0.3]}}
+    first = run_sweep(sweep_from_dict(spec), tmp_path / "first", progress=False)
+    assert (first.cases_done, first.cases_failed) == (1, 1)
+    ran.clear()
+    wider = {**spec, "parameters": {"e": 0.9, "phi": [0.1, 0.3, 0.5]}}
+    second = run_sweep(sweep_from_dict(wider), tmp_path / "second", progress=False, reuse_from=[tmp_path / "first"])
+    assert sorted(ran) == [0.3, 0.5]  # phi = 0.1 copied; 0.3 failed there, so run here
+    assert (second.cases_skipped, second.cases_reused, second.cases_done) == (1, 1, 2)
+    fresh = run_sweep(sweep_from_dict(wider), tmp_path / "fresh", progress=False)
+    timeless = [[{k: v for k, v in r.items() if k != "wall_s"} for r in _table(Path(s.table))] for s in (second, fresh)]
+    assert timeless[0] == timeless[1]
+    assert not list((tmp_path / "second" / "cases").glob("*.copying"))
