@@ -25,6 +25,7 @@ from pydriver.atomic import write_atomic, write_text_atomic
 from pydriver.report.readings import (
     PAPER_MKT_LIMIT_PHI,
     SEPARATION_SIGMAS,
+    STORE_MIN_STRAIN,
     STORE_PARTICLES,
     Claim,
     Support,
@@ -32,7 +33,6 @@ from pydriver.report.readings import (
     closer,
     dem_sigma,
     fmt,
-    min_strain_words,
 )
 from pydriver.report.store import PROVENANCE, Layout, case_dirs
 
@@ -58,8 +58,7 @@ COLUMNS: dict[str, type] = {
 #: a run's point: what two runs of the same physics share (the merge key of a run without a scene identity)
 KEY = ("kstar", "e", "phi", "particles", "strain")
 
-#: the map's grid (the "When MKT helps" issue): k* -> (e values, phi values); N = 2000, strain >= 100 (30 at
-#: k* = 1e7: readings.min_strain)
+#: the map's grid (the "When MKT helps" issue): k* -> (e values, phi values); N = 2000, strain >= 100
 _PHIS = (0.4, 0.5, 0.55, 0.57, 0.6)
 GRID: dict[float, tuple[tuple[float, ...], tuple[float, ...]]] = {
     2e4: ((0.7, 0.9, 0.95, 0.99), _PHIS),
@@ -68,6 +67,7 @@ GRID: dict[float, tuple[tuple[float, ...], tuple[float, ...]]] = {
     1e7: ((0.9, 0.99), (0.5, 0.57)),
 }
 GRID_PARTICLES = STORE_PARTICLES  # the grid's runs are the paper's size (readings.at_paper_size)
+GRID_MIN_STRAIN = STORE_MIN_STRAIN
 
 #: the verdict of one point, in the figure's colours
 VERDICTS = {
@@ -244,7 +244,7 @@ def map_point(row: dict[str, Any], theory: Any = theory_at) -> MapPoint:
 
 
 def map_points(rows: Sequence[dict[str, Any]], theory: Any = theory_at) -> list[MapPoint]:
-    """One point per (k*, e, phi) of the rows at the grid's size (N = 2000, readings.min_strain): where a point
+    """One point per (k*, e, phi) of the rows at the grid's size (N = 2000, strain >= 100): where a point
     ran more than once, the longest run, then the latest (readings.best_runs)."""
     return [map_point(r, theory) for r in best_runs(rows).values()]
 
@@ -575,7 +575,7 @@ def render_page(
         "",
         f'Rendered from `{data_name}` by `{command}`; do not edit by hand (docs/report.md, "The k* map"). '
         f"Data as of {dates[-1] if dates else 'no run'}: {len(rows)} stored run(s), {len(points) + len(off)} on the "
-        f"map's grid size (N = {GRID_PARTICLES}, {min_strain_words()}); the grid has {n_grid} points, "
+        f"map's grid size (N = {GRID_PARTICLES}, strain >= {GRID_MIN_STRAIN:g}); the grid has {n_grid} points, "
         f"{n_grid - n_missing} of them run and {n_missing} still missing"
         + (
             f"; {len(off)} run(s) of that size lie off the grid and are left out of the map (tabled at the end)."

@@ -536,7 +536,7 @@ def stiffness_response_reading(rows: Sequence[dict]) -> str:
 
 # fmt: off
 STORE_PARTICLES = 2000        # the paper's N: the page reads the runs at this size (as the k* map does)
-STORE_MIN_STRAIN = 100.0      # and at least this strain after the start (SHORT_RUN_STRAIN: where less)
+STORE_MIN_STRAIN = 100.0      # and at least this strain after the start
 KT_DILUTE_PHI = 0.4           # "KT matches the DEM below phi = 0.4": judged at phi <= this
 KT_DENSE_PHI = 0.5            # "KT departs from the DEM above phi = 0.5": judged at phi > this
 SOFTNESS_POINT = (0.5, 0.9)   # (phi, e) of the stiffness scan
@@ -575,31 +575,12 @@ def _same(a: float, b: float) -> bool:
     return abs(a - b) <= PHI_MATCH * max(1.0, abs(a), abs(b))
 
 
-#: the k* at which the full reproduction runs shorter than STORE_MIN_STRAIN, and the strain it runs and the
-#: readings accept there: its steps grow as sqrt(k*), and at k* = 1e7 strain 30 (averaged over 15-30) gave
-#: the strain-100 T* within 0.8 % at all four stored points (docs/dem.md, "Run length at large k*"); each
-#: run's own trend test still judges it
-SHORT_RUN_STRAIN: dict[float, float] = {1e7: 30.0}
-
-
-def min_strain(kstar: float) -> float:
-    """The least strain after the start that a stored run at kstar needs to count (STORE_MIN_STRAIN, or less
-    where SHORT_RUN_STRAIN says)."""
-    return next((v for k, v in SHORT_RUN_STRAIN.items() if _same(k, kstar)), STORE_MIN_STRAIN)
-
-
-def min_strain_words() -> str:
-    """The run-length rule in the pages' words: "strain >= 100 (>= 30 at k* = 1e7)"."""
-    short = ", ".join(f">= {v:g} at k* = {_kfmt(k)}" for k, v in sorted(SHORT_RUN_STRAIN.items()))
-    return f"strain >= {STORE_MIN_STRAIN:g}" + (f" ({short})" if short else "")
-
-
 def at_paper_size(row: dict) -> bool:
-    """Whether a stored run has the paper's size (N = 2000, strain >= min_strain(k*)) and a T*: the runs every
-    reading, the k* map and the calibrated fit use."""
+    """Whether a stored run has the paper's size (N = 2000, strain >= 100) and a T*: the runs every reading,
+    the k* map and the calibrated fit use."""
     return (
         row.get("particles") == STORE_PARTICLES
-        and (row.get("strain") or 0.0) >= min_strain(float(row.get("kstar") or 0.0))
+        and (row.get("strain") or 0.0) >= STORE_MIN_STRAIN
         and row.get("T_star") is not None
     )
 

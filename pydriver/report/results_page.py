@@ -21,7 +21,7 @@ from typing import Any
 
 from pydriver.atomic import write_text_atomic
 from pydriver.report import kstar_map, plane_shear_store, readings
-from pydriver.report.readings import Claim, fmt, min_strain_words
+from pydriver.report.readings import Claim, fmt
 
 SIMPLE_STORE = "dem-simple-shear.csv"
 PLANE_STORE = "dem-plane-shear.csv"
@@ -288,7 +288,7 @@ def render_page(
         "## The k* map: where MKT helps",
         "",
         f"The DEM simple shear over stiffness, judged at the map's grid points (N = {kstar_map.GRID_PARTICLES}, "
-        f"{min_strain_words()}; {len(points)} stored, {len(off)} stored run(s) of that size "
+        f"strain >= {kstar_map.GRID_MIN_STRAIN:g}; {len(points)} stored, {len(off)} stored run(s) of that size "
         "off the grid left out). "
         + (
             f"The detailed page: [{kmap_page}]({kmap_page})."

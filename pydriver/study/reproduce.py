@@ -124,12 +124,6 @@ class Sizes:
             )
             + f"; OpenFOAM plane shear {self.plane_cells} cells; mesh study "
             f"{list(self.mesh_cells)} cells"
-            + (
-                "; DEM k* map at k* = "
-                + ", ".join(f"{k:g} (strain {_kmap_strain(self, k):g})" for k in self.kmap_kstars)
-                if self.kmap_kstars
-                else ""
-            )
         )
 
 
@@ -643,7 +637,7 @@ def _kstar_map(
             "phi": list(phis),
             "kstar": k,
             "particles": sizes.dem_shear_particles,
-            "strain": _kmap_strain(sizes, k),
+            "strain": sizes.dem_shear_strain,
             "threads": 1,
         }
         sweep(f"simple-shear-dem-kmap-{k:g}", {"scene": "simple-shear", "model": "dem", "parameters": params}, 2)
@@ -657,15 +651,6 @@ def _kstar_map(
         _say("  no DEM simple-shear run finished: no k* map")
         return None
     return page
-
-
-def _kmap_strain(sizes: Sizes, kstar: float) -> float:
-    """The k* map's strain at kstar: the size's, shortened where readings.SHORT_RUN_STRAIN names kstar (the
-    full reproduction's 3 h budget; the readings accept that strain there)."""
-    from pydriver.report import readings
-
-    short = readings.min_strain(kstar)
-    return min(sizes.dem_shear_strain, short) if short < readings.STORE_MIN_STRAIN else sizes.dem_shear_strain
 
 
 def _results_page(out: Path, plane_models: bool = True) -> Path:

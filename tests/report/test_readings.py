@@ -610,26 +610,3 @@ def test_mkt_dense_on_the_store_against_a_direct_count() -> None:
     assert (c.numbers["n_mkt"], c.numbers["n_decided"]) == (mkt_closer, decided)
     assert c.support == rd.share_support(mkt_closer, decided)
     assert f"MKT closer at {mkt_closer} of {decided} decided" in c.verdict
-
-
-def test_short_runs_count_only_at_the_stiffness_that_allows_them() -> None:
-    """A run counts at strain >= 100, or >= 30 at k* = 1e7 (SHORT_RUN_STRAIN); both sides of each limit."""
-    row = {"particles": 2000, "T_star": 1.0}
-    assert rd.at_paper_size({**row, "kstar": 1e7, "strain": 30.0})
-    assert not rd.at_paper_size({**row, "kstar": 1e7, "strain": 29.0})
-    assert not rd.at_paper_size({**row, "kstar": 1e6, "strain": 30.0})
-    assert rd.at_paper_size({**row, "kstar": 1e6, "strain": 100.0})
-    assert not rd.at_paper_size({**row, "kstar": 1e5, "strain": 99.0})
-    assert rd.min_strain_words() == "strain >= 100 (>= 30 at k* = 1e7)"
-
-
-def test_full_reproduction_runs_the_short_strain_only_where_the_readings_accept_it() -> None:
-    from dataclasses import replace
-
-    from pydriver.study.reproduce import FULL, _kmap_strain
-
-    for k in FULL.kmap_kstars:
-        strain = _kmap_strain(FULL, k)
-        assert strain >= rd.min_strain(k)
-        assert strain == (30.0 if k == 1e7 else FULL.dem_shear_strain)
-    assert _kmap_strain(replace(FULL, dem_shear_strain=20.0), 1e7) == 20.0  # never longer than asked
