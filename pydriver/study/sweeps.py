@@ -710,7 +710,7 @@ def run_sweep(
                     "source": sweep.source,
                 },
             )
-            reused = reuse_finished(sweep, out, reuse_from)
+            reused = reuse_finished(sweep, out, reuse_from) if reuse_from else 0
         summary = _run_locked(sweep, out, workers, retry_failed, progress, on_case, scheduler)
         summary.cases_reused = reused
         return summary
