@@ -101,6 +101,12 @@ def test_theory_backend_checks_every_case_at_load(tmp_path: Path) -> None:
 
 
 # ------------------------------------------------------------------ Ctrl-C
+def _sigint_default() -> None:
+    """In the child: Ctrl-C as a terminal delivers it, where this run was started with SIGINT ignored (a
+    background job of a non-interactive shell), which the command would inherit and keep."""
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+
+
 def _interrupt_when(proc: subprocess.Popen, ready: Any, limit: float = 120.0) -> tuple[int, str, str]:
     """SIGINT to the process group (as a terminal's Ctrl-C) once ready() holds; (rc, stdout, stderr)."""
     start = time.monotonic()
@@ -159,6 +165,7 @@ def test_ctrl_c_during_a_sweep_is_one_line_exit_130_and_resumes(tmp_path: Path, 
         stderr=subprocess.PIPE,
         text=True,
         start_new_session=True,
+        preexec_fn=_sigint_default,
     )
 
     def ready() -> bool:
@@ -202,6 +209,7 @@ def test_ctrl_c_during_stability_is_one_line_exit_130(tmp_path: Path) -> None:
         stderr=subprocess.PIPE,
         text=True,
         start_new_session=True,
+        preexec_fn=_sigint_default,
     )
     rc, _, err = _interrupt_when(proc, lambda: (tmp_path / "st" / "cases").is_dir(), limit=60)
     assert rc == 130 and "interrupted" in one_line(err), err
@@ -217,6 +225,7 @@ def test_ctrl_c_during_run_is_one_line_exit_130(tmp_path: Path) -> None:
         stderr=subprocess.PIPE,
         text=True,
         start_new_session=True,
+        preexec_fn=_sigint_default,
     )
     rc, _, err = _interrupt_when(proc, lambda: (case / "log.granularFoam").is_file())
     assert rc == 130 and "interrupted" in one_line(err), err
