@@ -16,7 +16,7 @@ import warnings
 from dataclasses import fields
 from pathlib import Path
 
-from pydriver.arguments import OneLineParser, UsageError
+from pydriver.arguments import OneLineParser, UsageError, forget_interrupt_seen_in_exec
 
 ALIASES = {"N": "particles", "n": "particles", "k_n": "kn", "k*": "kstar", "restitution": "e"}
 CHECKPOINT_WALL_S = 30.0  # a killed run loses at most about this much work; a checkpoint costs milliseconds
@@ -267,6 +267,7 @@ def main(argv: list[str] | None = None) -> int:
         print(f"dem: error: {exc}", file=sys.stderr)
         return 1
     except KeyboardInterrupt:
+        forget_interrupt_seen_in_exec()
         print(
             "dem: interrupted: rerunning the same command with the same --out continues from the last checkpoint",
             file=sys.stderr,

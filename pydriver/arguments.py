@@ -18,6 +18,14 @@ EXIT_NO_STEADY_STATE = 3  # the physics has no steady state (MKT's thermal runaw
 EXIT_INTERRUPTED = 130  # Ctrl-C (SIGINT), as a shell reports it: what was complete is kept and resumes
 
 
+def forget_interrupt_seen_in_exec() -> None:
+    """CPython (3.11 here) marks a KeyboardInterrupt that passed through exec() or eval() of a string (a
+    dataclass or namedtuple being made during a lazy import) as unhandled, and `python -m` then ends the
+    process by SIGINT (exit -2) though we caught it: 1 Ctrl-C in 8 did, in the first second of a stability
+    run. Executing a string resets that mark, so the exit code stays 130 (EXIT_INTERRUPTED)."""
+    exec("pass")  # a constant string: it resets the interpreter's mark, nothing else
+
+
 class UsageError(ValueError):
     """Bad command-line input; `prog: error: message` is the one line the user sees."""
 

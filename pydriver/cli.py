@@ -24,6 +24,7 @@ from pydriver.arguments import (
     OneLineParser,
     UsageError,
     add_set_option,
+    forget_interrupt_seen_in_exec,
     number,
 )
 
@@ -272,6 +273,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         print(f"pydriver: error: cannot write {where}: {exc.strerror or exc}", file=sys.stderr)
         return EXIT_FAILED
     except KeyboardInterrupt:  # Ctrl-C: one line, not a traceback; complete cases and checkpoints are kept
+        forget_interrupt_seen_in_exec()
         print(f"pydriver: interrupted{_resumes(argv)}", file=sys.stderr)
         return EXIT_INTERRUPTED
     parser.error(f"unknown command {args.command}")

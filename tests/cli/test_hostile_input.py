@@ -215,6 +215,38 @@ def test_ctrl_c_during_stability_is_one_line_exit_130(tmp_path: Path) -> None:
     assert rc == 130 and "interrupted" in one_line(err), err
 
 
+@pytest.mark.parametrize(
+    ("cli", "patched", "argv"),
+    [
+        ("pydriver.cli", "pydriver.study.commands.run_matrix", ["stability", "--out", "st"]),
+        ("dem.cli", "dem.runner.run", ["simple-shear", "--quiet", "--out", "dem-out"]),
+    ],
+)
+def test_ctrl_c_inside_a_string_exec_still_exits_130(tmp_path: Path, cli: str, patched: str, argv: list[str]) -> None:
+    """The stability test above failed 1 in 8: a Ctrl-C that reaches Python inside exec() of a string (a
+    dataclass made during a lazy import) is marked unhandled by CPython, and `python -m` then died by SIGINT
+    (-2) after printing the line. Here the interrupt is raised there on purpose, so no timing decides it."""
+    module, name = patched.rsplit(".", 1)
+    (tmp_path / "interrupted_in_exec.py").write_text(
+        "import importlib, sys\n"
+        f"cli = importlib.import_module({cli!r})\n"
+        "def interrupted(*args, **kwargs):\n"
+        "    exec('raise KeyboardInterrupt')\n"
+        f"setattr(importlib.import_module({module!r}), {name!r}, interrupted)\n"
+        f"sys.exit(cli.main({argv!r}))\n"
+    )
+    env = {**os.environ, "PYTHONPATH": os.pathsep.join([str(REPO), str(tmp_path)])}
+    done = subprocess.run(
+        [sys.executable, "-m", "interrupted_in_exec"],
+        cwd=tmp_path,
+        env=env,
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
+    assert done.returncode == 130 and "interrupted" in one_line(done.stderr), (done.returncode, done.stderr)
+
+
 @needs_solver
 def test_ctrl_c_during_run_is_one_line_exit_130(tmp_path: Path) -> None:
     case = tmp_path / "case"
