@@ -398,20 +398,27 @@ def _storage_faults(where: Path) -> Iterator[None]:
 
 @functools.cache
 def checkout_commit() -> str | None:
-    """The code's commit, `git describe --always --dirty` of the checkout pydriver runs from (None outside a
-    git checkout): recorded in each case's result.json, so that a stored run says what code made it."""
+    """The code's commit, as `git describe --always --dirty` names it, of the checkout pydriver runs from (None
+    outside a git checkout): recorded in each case's result.json, so that a stored run says what code made it."""
+    return describe_checkout(Path(__file__).resolve().parent)
+
+
+def describe_checkout(where: Path) -> str | None:
+    """`git describe --always --abbrev=7`, with `-dirty` where a tracked file differs from HEAD, taking no
+    lock: `describe --dirty` rewrites the index under .git/index.lock, and a Ctrl-C that killed it there left
+    the lock behind, so that the user's next git command failed. `status --no-optional-locks` writes nothing."""
+
+    def git(*args: str) -> str:
+        return subprocess.run(
+            ["git", "--no-optional-locks", *args], cwd=where, capture_output=True, text=True, check=True, timeout=30
+        ).stdout.strip()
+
     try:
-        done = subprocess.run(
-            ["git", "describe", "--always", "--dirty", "--abbrev=7"],
-            cwd=Path(__file__).resolve().parent,
-            capture_output=True,
-            text=True,
-            check=True,
-            timeout=30,
-        )
+        name = git("describe", "--always", "--abbrev=7")
+        dirty = git("status", "--porcelain", "--untracked-files=no", "--ignore-submodules")
     except (OSError, subprocess.SubprocessError):
         return None
-    return done.stdout.strip() or None
+    return (name + "-dirty" if dirty else name) or None
 
 
 def _numba_threads_started() -> bool:

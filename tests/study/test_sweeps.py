@@ -324,6 +324,46 @@ def test_each_case_records_the_commit_of_the_code_that_ran_it(tmp_path: Path) ->
     assert run_row(case, commit="given")["commit"] == "given"
 
 
+def test_the_commit_is_read_as_git_describe_dirty_names_it_without_touching_the_index(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """describe_checkout against `git describe --always --dirty` itself, clean, stat-only touched, edited and
+    staged; and it leaves .git/index as it was (describe --dirty rewrites it under a lock that a Ctrl-C could
+    leave behind): a stat-only change is what makes git want to rewrite it."""
+    import os
+
+    from pydriver.study.sweeps import describe_checkout
+
+    def git(*args: str) -> str:
+        env = {**os.environ, "GIT_AUTHOR_NAME": "t", "GIT_AUTHOR_EMAIL": "t@t", "GIT_COMMITTER_NAME": "t",
+               "GIT_COMMITTER_EMAIL": "t@t"}  # fmt: skip
+        return subprocess.run(["git", *args], cwd=tmp_path, env=env, capture_output=True, text=True, check=True).stdout
+
+    git("init", "-q")
+    (tmp_path / "a.txt").write_text("one\n")
+    git("add", "a.txt")
+    git("commit", "-q", "-m", "first")
+    index = tmp_path / ".git" / "index"
+    for change in ("clean", "touched", "edited", "staged"):
+        if change == "touched":
+            os.utime(tmp_path / "a.txt", (1e9, 1e9))  # same content, other stat: git would refresh the index
+        if change == "edited":
+            (tmp_path / "a.txt").write_text("two\n")
+        if change == "staged":
+            git("add", "a.txt")
+        before = (index.read_bytes(), index.stat().st_mtime_ns)
+        ours = describe_checkout(tmp_path)
+        assert (index.read_bytes(), index.stat().st_mtime_ns) == before, change
+        assert not (tmp_path / ".git" / "index.lock").exists()
+        assert ours == git("describe", "--always", "--dirty", "--abbrev=7").strip(), change
+        assert ours is not None and ours.endswith("-dirty") == (change in ("edited", "staged")), (change, ours)
+    outside = tmp_path / "nogit"
+    outside.mkdir()
+    monkeypatch.setenv("GIT_CEILING_DIRECTORIES", str(tmp_path.parent))  # no checkout above, wherever /tmp is
+    monkeypatch.setenv("GIT_DIR", str(outside / "none"))
+    assert describe_checkout(outside) is None
+
+
 def test_a_case_another_sweep_finished_is_copied_not_rerun(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
     """run_sweep's reuse_from: the cases a sibling sweep finished (same case id) are copied whole and count as
     found complete; the others run; a failed case there is run again here; results equal a fresh sweep's."""
