@@ -34,7 +34,7 @@ from pydriver.report.readings import (
     dem_sigma,
     fmt,
 )
-from pydriver.report.store import PROVENANCE, Layout, case_dirs
+from pydriver.report.store import PROVENANCE, Layout, case_dirs, case_source
 
 #: the store's columns, in order, with their types
 COLUMNS: dict[str, type] = {
@@ -143,7 +143,7 @@ def run_row(case: Path, commit: str | None = None) -> dict[str, Any] | None:
         "units": _units(case),
         "commit": commit or record.get("commit") or "unknown",
         "date": when.date().isoformat(),
-        "source": case.parent.parent.name + "/" + case.name,
+        "source": case_source(case, record),
     }
 
 

@@ -39,7 +39,7 @@ from pydriver.report.readings import (
     fmt,
     judged_error,
 )
-from pydriver.report.store import PROVENANCE, Layout, case_dirs, cell
+from pydriver.report.store import PROVENANCE, Layout, case_dirs, case_source, cell
 from pydriver.theory.walls import profile_wall_slip
 
 if TYPE_CHECKING:  # the BVP (scipy) loads only where a fit runs
@@ -235,7 +235,7 @@ def read_case(case: str | os.PathLike, commit: str | None = None) -> tuple[dict[
     when = dt.datetime.fromtimestamp((case / "result.json").stat().st_mtime, dt.UTC)
     row["commit"] = record.get("commit") or commit or "unknown"  # the case's own, as --commit's help says
     row["date"] = when.date().isoformat()
-    row["source"] = case.parent.parent.name + "/" + case.name
+    row["source"] = case_source(case, record)
     return row, profile
 
 

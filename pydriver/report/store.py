@@ -37,6 +37,13 @@ def cell(value: Any) -> str:
     return str(value)
 
 
+def case_source(case: Path, record: Mapping[str, Any]) -> str:
+    """A row's `source`: `sweep/case` of the folder where the run ran, a copy's original (`reused_from`, set
+    where a sweep reused another's case), so that the run and its copy make one row, not a replaced one."""
+    ran = Path(record["reused_from"]) if record.get("reused_from") else case
+    return ran.parent.parent.name + "/" + ran.name
+
+
 def case_dirs(folder: Path) -> list[Path]:
     """The finished case folders under a sweep output folder (or the folder itself, if it is one)."""
     if (folder / "result.json").is_file():

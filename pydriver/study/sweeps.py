@@ -742,11 +742,28 @@ def reuse_finished(sweep: Sweep, out: Path, others: Sequence[str | Path]) -> int
             partial = target.with_name(target.name + ".copying")
             shutil.rmtree(partial, ignore_errors=True)
             shutil.copytree(source, partial)
+            _relocate_copy(partial, source, target)
             shutil.rmtree(target, ignore_errors=True)  # an unfinished attempt's folder
             os.replace(partial, target)
             copied += 1
             break
     return copied
+
+
+def _relocate_copy(copy: Path, source: Path, target: Path) -> None:
+    """A copied case's result.json names its own folder, not the one it was copied from (its outputs' paths,
+    as run_case reports them), and says where it ran (`reused_from`, kept from a copy of a copy, so that a
+    store credits the run once); its mtime, the run's date in the stores, stays the run's."""
+    result = copy / RESULT_FILE
+    written = result.stat()
+    record = json.loads(result.read_text())
+    record["outputs"] = {
+        k: (v.replace(str(source), str(target)) if isinstance(v, str) else v)
+        for k, v in record.get("outputs", {}).items()
+    }
+    record.setdefault("reused_from", str(source))
+    _write_json_atomic(result, record)
+    os.utime(result, ns=(written.st_atime_ns, written.st_mtime_ns))
 
 
 def _run_locked(

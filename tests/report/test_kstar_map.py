@@ -182,6 +182,25 @@ def _case(
     return case
 
 
+def test_a_run_and_the_copy_another_sweep_reused_make_one_row_credited_where_it_ran(tmp_path: Path) -> None:
+    """A sweep that reused a sibling's case holds a copy (sweeps.reuse_finished): collected with the original,
+    it is the same row, not a replacement, and the row's source is the sweep that ran it, in either order."""
+    import shutil
+
+    from pydriver.study import sweeps
+
+    ran = _case(tmp_path / "grid", "a", identity="id-a")
+    copy = tmp_path / "scan" / "cases" / "a"
+    shutil.copytree(ran, copy)
+    sweeps._relocate_copy(copy, ran, copy)  # as reuse_finished makes it
+    assert json.loads((copy / "result.json").read_text())["reused_from"] == str(ran)
+    for order in ([tmp_path / "grid", tmp_path / "scan"], [tmp_path / "scan", tmp_path / "grid"]):
+        store = tmp_path / f"store-{order[0].name}.csv"
+        assert km.collect(order, store) == {"added": 1, "replaced": 0, "unchanged": 1, "skipped": 0}
+        (row,) = km.read_store(store)
+        assert row["source"] == "grid/a" and row["date"] == km.run_row(ran)["date"]
+
+
 def test_collect_is_idempotent_and_merges_by_identity_or_point(tmp_path: Path) -> None:
     sweep = tmp_path / "out"
     _case(sweep, "a", phi=0.5, identity="id-a")

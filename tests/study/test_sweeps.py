@@ -376,7 +376,7 @@ def test_a_case_another_sweep_finished_is_copied_not_rerun(tmp_path: Path, monke
         ran.append(params["phi"])
         if params["phi"] == 0.3 and case_dir.parent.parent.name == "first":
             raise RuntimeError("failed in the first sweep")
-        return real(self, scene, model, params, case_dir)
+        return {**real(self, scene, model, params, case_dir), "folder": str(case_dir)}  # a path, as the DEM's out
 
     monkeypatch.setattr(TheoryBackend, "_run", counted)
     spec = {"scene": "simple-shear", "model": "kt", "backend": "theory", "parameters": {"e": 0.9, "phi": [0.1, 0.3]}}
@@ -388,6 +388,15 @@ def test_a_case_another_sweep_finished_is_copied_not_rerun(tmp_path: Path, monke
     assert sorted(ran) == [0.3, 0.5]  # phi = 0.1 copied; 0.3 failed there, so run here
     assert (second.cases_skipped, second.cases_reused, second.cases_done) == (1, 1, 2)
     fresh = run_sweep(sweep_from_dict(wider), tmp_path / "fresh", progress=False)
-    timeless = [[{k: v for k, v in r.items() if k != "wall_s"} for r in _table(Path(s.table))] for s in (second, fresh)]
+    timeless = [
+        [{k: v for k, v in r.items() if k not in ("wall_s", "folder")} for r in _table(Path(s.table))]
+        for s in (second, fresh)
+    ]
     assert timeless[0] == timeless[1]
     assert not list((tmp_path / "second" / "cases").glob("*.copying"))
+    # the copy names its own folder and the one it ran in; its date (mtime) is the run's
+    (copied,) = [c for c in (tmp_path / "first" / "cases").iterdir() if read_result(c)["status"] == "done"]
+    copy = tmp_path / "second" / "cases" / copied.name
+    record = read_result(copy)
+    assert record["outputs"]["folder"] == str(copy) and record["reused_from"] == str(copied)
+    assert (copy / "result.json").stat().st_mtime_ns == (copied / "result.json").stat().st_mtime_ns
