@@ -7,8 +7,10 @@ seen along z (x across, y up), walls grey and free particles coloured by their s
 
 from __future__ import annotations
 
+import contextlib
+import ctypes.util
 import os
-from collections.abc import Sequence
+from collections.abc import Iterator, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -48,6 +50,27 @@ def render_sections(
     frames: Sequence[tuple[str, str | Path]], png: str | Path, window: tuple[int, int] = (1200, 600)
 ) -> list[Section]:
     """Render one panel per (title, vtu) side by side into png; return the sections drawn."""
+    with _headless_window():
+        return _render(frames, png, window)
+
+
+@contextlib.contextmanager
+def _headless_window() -> Iterator[None]:
+    """Without an X display, VTK tries X first and prints 'bad X server connection' before it falls back to
+    EGL: ask for EGL directly where its library is (a user's VTK_DEFAULT_OPENGL_WINDOW wins), for this
+    render only, so that no program started later (pvbatch) inherits the choice."""
+    key = "VTK_DEFAULT_OPENGL_WINDOW"
+    if os.environ.get("DISPLAY") or key in os.environ or not ctypes.util.find_library("EGL"):
+        yield
+        return
+    os.environ[key] = "vtkEGLRenderWindow"
+    try:
+        yield
+    finally:
+        os.environ.pop(key, None)
+
+
+def _render(frames: Sequence[tuple[str, str | Path]], png: str | Path, window: tuple[int, int]) -> list[Section]:
     import pyvista as pv
 
     pv.OFF_SCREEN = True

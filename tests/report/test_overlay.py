@@ -121,3 +121,44 @@ def test_the_colour_bar_has_a_title_with_the_unit_and_numbers(tmp_path: Path, mo
     assert bar["DrawTickLabels"] == 1 and bar["AddRangeLabels"] == 1 and bar["Visibility"] == 1
     assert "e" in bar["LabelFormat"] and "e" in bar["RangeLabelFormat"]
     assert bar["TitleColor"] == bar["LabelColor"] == [0.0, 0.0, 0.0]  # dark on the white background
+
+
+def test_fig6_sections_render_headless_without_vtk_warnings(tmp_path: Path) -> None:
+    """Fig. 6 in a process without an X display, as the reproduction on a server: a non-blank PNG, the slab
+    the particles within half a diameter of the mid-plane (counted here from the positions) plus the wall row
+    nearest it, and, where EGL is installed, no 'bad X server connection' from VTK trying X first."""
+    import ctypes.util
+    import json
+    import os
+    import subprocess
+    import sys
+
+    import meshio
+
+    d = 0.008
+    _particles(tmp_path / "dem", L=0.2, H=0.2, W=0.1, d=d)
+    (vtu,) = sorted((tmp_path / "dem").rglob("*.vtu"))
+    png = tmp_path / "fig6.png"
+    code = (
+        "import json, sys\n"
+        "from pydriver.report.render import render_sections\n"
+        f"(s,) = render_sections([('t = 0', {str(vtu)!r})], {str(png)!r}, window=(400, 400))\n"
+        "print(json.dumps({'n': len(s.radius), 'walls': int(s.wall.sum())}))\n"
+    )
+    env = {k: v for k, v in os.environ.items() if k not in ("DISPLAY", "VTK_DEFAULT_OPENGL_WINDOW")}
+    run = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, timeout=300)
+    assert run.returncode == 0, run.stderr[-2000:]
+    if ctypes.util.find_library("EGL"):
+        assert "bad X server" not in run.stderr, run.stderr[-2000:]
+    found = json.loads(run.stdout.strip().splitlines()[-1])
+    mesh = meshio.read(vtu)
+    pos, wall = mesh.points, np.asarray(mesh.point_data["wall"], bool)
+    z_mid = 0.5 * (pos[:, 2].min() + pos[:, 2].max())
+    dz = np.abs(pos[:, 2] - z_mid)
+    free_in_slab = int(np.sum(~wall & (dz < 0.5 * d)))
+    nearest_walls = int(np.sum(wall & (dz <= dz[wall].min() + 1e-9 * d)))
+    assert found == {"n": free_in_slab + nearest_walls, "walls": nearest_walls}
+    import matplotlib.image as mpimg
+
+    image = mpimg.imread(png)[..., :3]
+    assert image.shape[:2] == (400, 400) and np.ptp(image) > 0.2  # drawn, not one flat colour
