@@ -10,6 +10,7 @@ from __future__ import annotations
 import hashlib
 import os
 import shutil
+import signal
 import subprocess
 import sys
 import time
@@ -42,6 +43,9 @@ EXTRA_LNINCLUDE = [
 ]
 
 
+INTERRUPT_GRACE_S = 300.0  # how long an interrupted step's program may take to stop (dpkg finishing a package)
+
+
 class SetupError(RuntimeError):
     """A setup step failed; the message names the step and what to do."""
 
@@ -61,7 +65,7 @@ def _run(
     """Run one command of a step; on failure raise SetupError naming the step, the hint and the log tail."""
     shell = isinstance(cmd, str)
     try:
-        proc = subprocess.run(
+        proc = subprocess.Popen(
             cmd,
             shell=shell,
             env=env,
@@ -73,13 +77,38 @@ def _run(
         )
     except FileNotFoundError as exc:
         raise SetupError(f"step '{step}' failed: {exc}. {hint}") from None
+    try:
+        output, _ = proc.communicate()
+    except KeyboardInterrupt:
+        _let_finish(step, proc)
+        raise
     if log is not None:
         log.parent.mkdir(parents=True, exist_ok=True)
-        log.write_text(proc.stdout)
+        log.write_text(output)
     if proc.returncode != 0:
-        tail = "\n".join(proc.stdout.strip().splitlines()[-15:])
+        tail = "\n".join(output.strip().splitlines()[-15:])
         where = f" (full log: {log})" if log else ""
         raise SetupError(f"step '{step}' failed with exit code {proc.returncode}{where}:\n{tail}\n-> {hint}")
+
+
+def _let_finish(step: str, proc: subprocess.Popen[str]) -> None:
+    """Ctrl-C during a step: the program is given INTERRUPT_GRACE_S to stop by itself, instead of subprocess's
+    SIGKILL 0.25 s later (apt-get and dpkg killed outright leave dpkg's database half-configured). A terminal's
+    Ctrl-C has reached it too; one that reached only this process is passed on after 2 s. A second Ctrl-C
+    kills it at once."""
+    _say(f"interrupted: letting step '{step}' stop cleanly (Ctrl-C again to kill it now)")
+    try:
+        try:
+            proc.communicate(timeout=2.0)
+        except subprocess.TimeoutExpired:
+            proc.send_signal(signal.SIGINT)
+            proc.communicate(timeout=INTERRUPT_GRACE_S)
+    except subprocess.TimeoutExpired:
+        proc.kill()
+        proc.communicate()
+    except KeyboardInterrupt:
+        proc.kill()
+        proc.communicate()
 
 
 def _stamp_ok(stamp: Path, key: str) -> bool:
@@ -375,6 +404,15 @@ def main(argv: list[str] | None = None) -> int:
     except SetupError as exc:
         print(f"setup: {exc}", file=sys.stderr)
         return 1
+    except KeyboardInterrupt:  # one line, not a traceback; each finished step's stamp is kept
+        from pydriver.arguments import EXIT_INTERRUPTED, forget_interrupt_seen_in_exec
+
+        forget_interrupt_seen_in_exec()
+        print(
+            "setup: interrupted: the steps completed are kept, and rerunning the same command continues",
+            file=sys.stderr,
+        )
+        return EXIT_INTERRUPTED
     return 0
 
 
