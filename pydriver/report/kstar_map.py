@@ -155,7 +155,7 @@ def collect(folders: Sequence[str | os.PathLike], to: str | os.PathLike, commit:
     for folder in folders:
         folder = Path(folder)
         if not folder.is_dir():
-            raise FileNotFoundError(2, "no such sweep output folder", str(folder))
+            raise ValueError(f"{str(folder)!r}: no such sweep output folder (give the --out of a sweep)")
         for case in case_dirs(folder):
             row = run_row(case, commit)
             if row is None:
@@ -706,6 +706,10 @@ def verdict_counts(points: Sequence[MapPoint]) -> dict[str, int]:
     return {v: sum(p.verdict == v for p in points) for v in VERDICTS}
 
 
+class NoStoredRuns(ValueError):
+    """The store has no run (missing or empty): nothing to render."""
+
+
 def render(
     data: str | os.PathLike, to: str | os.PathLike, figure: str | os.PathLike | None = None, command: str | None = None
 ) -> list[MapPoint]:
@@ -715,7 +719,7 @@ def render(
     figure = Path(figure) if figure is not None else to.parent / "figures" / "kstar-regime-map.png"
     rows = read_store(data)
     if not rows:
-        raise FileNotFoundError(2, "no stored runs (collect some first)", str(data))
+        raise NoStoredRuns(f"--data {str(data)!r}: no stored runs in it (`pydriver report collect` adds some)")
     data_name = os.path.relpath(data, to.parent)
     command = command or f"pydriver report kmap --data {data} --to {to}"
     text, points = render_page(rows, data_name, os.path.relpath(figure, to.parent), command)

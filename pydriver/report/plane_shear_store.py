@@ -329,7 +329,7 @@ def collect(
     for folder in folders:
         folder = Path(folder)
         if not folder.is_dir():
-            raise FileNotFoundError(2, "no such sweep output folder", str(folder))
+            raise ValueError(f"{str(folder)!r}: no such sweep output folder (give the --out of a sweep)")
         for case in case_dirs(folder):
             got = read_case(case, commit)
             if got is None:

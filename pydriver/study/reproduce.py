@@ -647,7 +647,7 @@ def _kstar_map(
     _say(f"  collected into {store}: {counts}")
     try:
         kstar_map.render(store, page, command=f"pydriver report kmap --data {store} --to {page}")
-    except FileNotFoundError:
+    except kstar_map.NoStoredRuns:
         _say("  no DEM simple-shear run finished: no k* map")
         return None
     return page

@@ -680,3 +680,20 @@ def test_a_bad_e_in_a_sweep_file_is_one_line_before_anything_runs(tmp_path: Path
     line = one_line(run.stderr)
     assert run.returncode == 2 and "e = 1.5 is out of range: allowed (0, 1]" in line, run.stderr
     assert not (tmp_path / "out").exists()
+
+
+@pytest.mark.parametrize(
+    ("argv", "named"),
+    [
+        (["report", "kmap", "--data", "{tmp}/none.csv", "--to", "{tmp}/page.md"], "--data"),
+        (["report", "collect", "{tmp}/nowhere", "--to", "{tmp}/page.csv"], "nowhere"),
+        (["report", "results", "--data", "{tmp}/none", "--to", "{tmp}/page.md"], "--data"),
+        (["report", "calibrated", "--data", "{tmp}/none.csv", "--to", "{tmp}/page.md"], "--data"),
+    ],
+    ids=["kmap", "collect", "results", "calibrated"],
+)
+def test_report_from_a_missing_input_is_refused_naming_it(tmp_path: Path, argv: list[str], named: str) -> None:
+    """A missing store or sweep folder is bad input (exit 2, naming it): it was 'cannot write <input>', exit 1,
+    from the handler of unwritable outputs. Nothing is written."""
+    assert_refused([a.format(tmp=tmp_path) for a in argv], named)
+    assert not list(tmp_path.iterdir())

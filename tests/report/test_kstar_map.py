@@ -258,7 +258,7 @@ def test_collect_is_idempotent_and_merges_by_identity_or_point(tmp_path: Path) -
     _case(sweep, "e", phi=0.55, identity="id-e")
     assert km.collect([sweep], store, commit="b4f12fb") == {"added": 1, "replaced": 1, "unchanged": 0, "skipped": 2}
     assert [r["T_star"] for r in km.read_store(store) if r["kstar"] == 1e6] == [1.01, 1.0]  # sorted by phi
-    with pytest.raises(FileNotFoundError):
+    with pytest.raises(ValueError, match="nowhere'?: no such sweep output folder"):
         km.collect([tmp_path / "nowhere"], store)
 
 
@@ -321,4 +321,6 @@ def test_cli_collects_and_renders(tmp_path: Path, capsys: pytest.CaptureFixture)
     text = page.read_text()
     assert "k* = 1e6" in text and "(e = 0.99, phi = 0.6)" in text  # the rest of the grid: missing
     assert (tmp_path / "docs" / "figures" / "kstar-regime-map.png").is_file()
-    assert main(["report", "kmap", "--data", str(tmp_path / "none.csv"), "--to", str(page)]) == 1
+    assert (
+        main(["report", "kmap", "--data", str(tmp_path / "none.csv"), "--to", str(page)]) == 2
+    )  # bad input, named (tests/cli/test_hostile_input.py)

@@ -263,5 +263,5 @@ def test_cli_collect_makes_no_plane_store_without_plane_cases(tmp_path: Path, ca
     assert main(["report", "collect", str(tmp_path / "sweep"), "--to", str(to)]) == 0
     assert "1 added" in capsys.readouterr().out
     assert to.is_file() and not (to.parent / rp.PLANE_STORE).exists()
-    assert main(["report", "collect", str(tmp_path / "nowhere"), "--to", str(to)]) == 1
+    assert main(["report", "collect", str(tmp_path / "nowhere"), "--to", str(to)]) == 2  # bad input
     assert len(capsys.readouterr().err.strip().splitlines()) == 1
