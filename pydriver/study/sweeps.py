@@ -45,7 +45,7 @@ from typing import Any
 
 from pydriver.atomic import write_csv_atomic, write_json_atomic
 from pydriver.study.backends import BACKENDS, Backend, CaseBackend, case_identity, check_text
-from pydriver.theory.validation import ParameterError
+from pydriver.theory.validation import MissingParameter, ParameterError
 
 SCENES: tuple[str, ...] = ("simple-shear", "plane-shear", "cooling")
 CONTINUUM_MODELS: tuple[str, ...] = ("kt", "mkt", "ekt")
@@ -203,8 +203,12 @@ def sweep_from_dict(data: dict[str, Any], source: str = "<python>") -> Sweep:
             "top-level keys scene, model, parameters, points, backend (or case = a template case folder)",
         )
     scene = data.get("scene")
+    if scene is None:
+        raise MissingParameter("scene", "one of " + ", ".join(SCENES) + " (or case = a template case folder)")
     if scene not in SCENES:
         raise ParameterError("scene", scene, "one of " + ", ".join(SCENES))
+    if data.get("model") is None:
+        raise MissingParameter("model", "one or a list of " + ", ".join(MODELS))
     models = data.get("model")
     models = (models,) if isinstance(models, str) else tuple(models or ())
     if not models or any(m not in MODELS for m in models):

@@ -19,6 +19,14 @@ class ParameterError(ValueError):
         super().__init__(f"{name} = {value!r} is out of range: allowed {allowed}")
 
 
+class MissingParameter(ParameterError):
+    """A required parameter not given at all; str(): `name is missing: allowed ...`."""
+
+    def __init__(self, name: str, allowed: str):
+        self.name, self.value, self.allowed = name, None, allowed
+        ValueError.__init__(self, f"{name} is missing: allowed {allowed}")
+
+
 class NearPackingWarning(UserWarning):
     """Solid fraction above PHI_NEAR_PACKING: g0 is large and the theory is at its edge."""
 

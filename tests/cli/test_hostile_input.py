@@ -697,3 +697,16 @@ def test_report_from_a_missing_input_is_refused_naming_it(tmp_path: Path, argv: 
     from the handler of unwritable outputs. Nothing is written."""
     assert_refused([a.format(tmp=tmp_path) for a in argv], named)
     assert not list(tmp_path.iterdir())
+
+
+@pytest.mark.parametrize(
+    ("text", "named"),
+    [("", "scene is missing"), ('scene = "simple-shear"\n[parameters]\ne = 0.9\n', "model is missing")],
+    ids=["empty-file", "no-model"],
+)
+def test_a_sweep_file_without_scene_or_model_says_which_is_missing(tmp_path: Path, text: str, named: str) -> None:
+    """An empty sweep file said `scene = None is out of range`, a file without a model `model = () is out of
+    range`: the key is missing, and the line says so and what it may be."""
+    (tmp_path / "s.toml").write_text(text)
+    assert_refused(["sweep", str(tmp_path / "s.toml"), "--out", str(tmp_path / "out")], named)
+    assert not (tmp_path / "out").exists()
