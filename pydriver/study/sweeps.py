@@ -683,6 +683,12 @@ def _cell(value: Any) -> Any:
     return value
 
 
+def max_workers() -> int:
+    """The most local workers a sweep takes: twice the cores (at least 2). The cases are CPU-bound, so more
+    only queue, and a forked pool starts every worker at once (--workers 100000 forked 100000 processes)."""
+    return max(2, 2 * (os.cpu_count() or 1))
+
+
 def run_sweep(
     sweep: Sweep,
     out: str | Path,
@@ -697,8 +703,11 @@ def run_sweep(
     address or a scheduler file); return the counts and the table path. A case that a sweep folder of
     `reuse_from` finished (the same case id: scene, model, backend and parameters) is copied from there and
     counts as found complete (reuse_finished)."""
-    if workers < 1:
-        raise ParameterError("workers", workers, "an integer >= 1")
+    most = max_workers()
+    if not 1 <= workers <= most:
+        raise ParameterError(
+            "workers", workers, f"an integer in [1, {most}] (twice this machine's cores; beyond: --scheduler)"
+        )
     if scheduler is not None and workers != 1:
         raise ParameterError(
             "workers",
@@ -826,7 +835,7 @@ def _run_locked(
             record(run_case_here(case, out / "cases" / case.case_id))
     else:
         fault: StorageFault | None = None
-        with _pool(workers, todo) as pool:
+        with _pool(min(workers, len(todo)), todo) as pool:  # a forked pool starts all its workers at once
             pending: set[Future] = {pool.submit(run_case, c, out / "cases" / c.case_id) for c in todo}
             try:
                 while pending:

@@ -710,3 +710,26 @@ def test_a_sweep_file_without_scene_or_model_says_which_is_missing(tmp_path: Pat
     (tmp_path / "s.toml").write_text(text)
     assert_refused(["sweep", str(tmp_path / "s.toml"), "--out", str(tmp_path / "out")], named)
     assert not (tmp_path / "out").exists()
+
+
+def test_workers_beyond_twice_the_cores_are_refused_and_a_pool_never_outnumbers_its_cases(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """--workers 100000 forked 100000 processes for a sweep of two cases (a forked pool starts all its workers
+    at once): now more than twice the cores is refused by name, and a pool has at most one worker per case."""
+    import os
+
+    most = max(2, 2 * (os.cpu_count() or 1))
+    sweep_file = tmp_path / "s.toml"
+    _theory_grid(sweep_file, 3)
+    assert_refused(["sweep", str(sweep_file), "--out", str(tmp_path / "a"), "--workers", str(most + 1)], "workers")
+    sizes: list[int] = []
+    real_pool = sweeps._pool
+
+    def counted(workers: int, cases: list[Case]) -> Any:
+        sizes.append(workers)
+        return real_pool(workers, cases)
+
+    monkeypatch.setattr(sweeps, "_pool", counted)
+    summary = run_sweep(sweeps.load_sweep(sweep_file), tmp_path / "b", workers=most, progress=False)
+    assert summary.cases_done == 3 and sizes == [min(most, 3)]
