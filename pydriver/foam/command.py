@@ -47,7 +47,11 @@ def _parser() -> argparse.ArgumentParser:
     )
     ap.add_argument("--case", default=None, help="case directory (default: runs/<scene>-<model>-<time>)")
     ap.add_argument("--json", action="store_true", help="print one JSON object")
-    ap.add_argument("--force", action="store_true", help="replace an existing case folder")
+    ap.add_argument(
+        "--force",
+        action="store_true",
+        help="replace an existing OpenFOAM case folder (one with system/controlDict; nothing else is deleted)",
+    )
     ap.add_argument(
         "--existing",
         action="store_true",
@@ -280,6 +284,32 @@ def run_scene(
     return run_parameters(scenes.resolve(scene, model, params), case, show_progress=show_progress, force=force)
 
 
+def _clear_for_writing(case: Path, force: bool) -> None:
+    """The case folder may be written: new, empty, or (with force) an OpenFOAM case, which is deleted first.
+    force deletes nothing else: a file, or a folder without system/controlDict (a home folder given by
+    mistake), is refused with the files left alone."""
+    if not case.exists():
+        return
+    if not case.is_dir():
+        raise ParameterError("case", str(case), "a folder (this is a file; --force never deletes one)")
+    if not any(case.iterdir()):
+        return
+    if not force:
+        raise ParameterError(
+            "case", str(case), "a new or empty folder (it exists and holds files; --force replaces an OpenFOAM case)"
+        )
+    if not (case / "system" / "controlDict").is_file():
+        raise ParameterError(
+            "case",
+            str(case),
+            "an OpenFOAM case folder (with system/controlDict) for --force to replace: this folder holds other "
+            "files, and --force deletes no folder but a case",
+        )
+    import shutil
+
+    shutil.rmtree(case)
+
+
 def run_parameters(
     p: dict, case: str | Path | None = None, show_progress: bool | None = None, force: bool = False
 ) -> dict:
@@ -288,14 +318,7 @@ def run_parameters(
     scene, model = str(p["scene"]), str(p["model"])
     case = Path(case) if case is not None else _default_case(scene, model)
     check_case_path(case)
-    if case.exists() and (not case.is_dir() or any(case.iterdir())):
-        if not force:
-            raise ParameterError(
-                "case", str(case), "a new or empty folder (it exists and holds files; --force replaces it)"
-            )
-        import shutil
-
-        shutil.rmtree(case) if case.is_dir() else case.unlink()
+    _clear_for_writing(case, force)
     initial, coarse = _coarse_start(p, case)
     case_writer.write_case(p, case, initial=initial)
     processes = int(p["processes"])

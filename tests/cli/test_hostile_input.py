@@ -733,3 +733,32 @@ def test_workers_beyond_twice_the_cores_are_refused_and_a_pool_never_outnumbers_
     monkeypatch.setattr(sweeps, "_pool", counted)
     summary = run_sweep(sweeps.load_sweep(sweep_file), tmp_path / "b", workers=most, progress=False)
     assert summary.cases_done == 3 and sizes == [min(most, 3)]
+
+
+def test_force_replaces_an_openfoam_case_and_never_deletes_anything_else(tmp_path: Path) -> None:
+    """`run --case X --force` deleted X whatever it was: a file (unlinked) or any folder (`--case ~ --force`
+    took the home folder). It now replaces only a folder with system/controlDict; a file or another folder is
+    refused by name and left as it was. The replaced case is checked by the solver's own run where built."""
+    paper = tmp_path / "thesis.tex"
+    paper.write_text("keep me")
+    home = tmp_path / "home"
+    (home / "notes").mkdir(parents=True)
+    (home / "notes" / "a.txt").write_text("keep me too")
+
+    def refused(*args: str) -> str:
+        done = pydriver("run", "simple-shear", "--model", "kt", *args)
+        assert done.returncode == 2 and len(done.stderr.strip().splitlines()) == 1, done.stderr
+        return done.stderr
+
+    for target in (paper, home):
+        assert "case" in refused("--case", str(target), "--force")
+    assert paper.read_text() == "keep me" and (home / "notes" / "a.txt").read_text() == "keep me too"
+    case = tmp_path / "case"
+    (case / "system").mkdir(parents=True)
+    (case / "system" / "controlDict").write_text("FoamFile {}\n")
+    (case / "stale.txt").write_text("from an earlier run")
+    assert "--force" in refused("--case", str(case))  # a case, but without --force
+    from pydriver.foam.command import _clear_for_writing
+
+    _clear_for_writing(case, force=True)
+    assert not case.exists()

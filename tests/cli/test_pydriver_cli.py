@@ -113,7 +113,11 @@ def test_version() -> None:
 def test_run_never_overwrites_a_folder_that_holds_something(tmp_path: Path) -> None:
     (tmp_path / "thesis.txt").write_text("precious")
     run = pydriver("run", "simple-shear", "--case", str(tmp_path), "--json")
-    assert run.returncode == 2 and "--force replaces it" in run.stderr and len(run.stderr.strip().splitlines()) == 1
+    assert (
+        run.returncode == 2
+        and "--force replaces an OpenFOAM case" in run.stderr
+        and len(run.stderr.strip().splitlines()) == 1
+    )
     assert (tmp_path / "thesis.txt").read_text() == "precious"
 
 
