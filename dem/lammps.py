@@ -473,8 +473,13 @@ def run(
 
     outp = Path(out) if out is not None else None
     folder = (outp / "lammps") if outp is not None else Path(tempfile.mkdtemp(prefix="dem_lammps_"))
-    if folder.exists():
-        shutil.rmtree(folder)  # a rerun into the same folder must not read the last run's dumps
+    if folder.exists():  # a rerun into the same folder must not read the last run's dumps
+        if any(folder.iterdir()) and not (folder / "in.scene").is_file():
+            raise ValueError(
+                f"out={str(outp)!r}: its lammps/ folder is not one this engine wrote (no in.scene): "
+                f"give another --out; it is left as it is"
+            )
+        shutil.rmtree(folder)
     plan = write_scene(p, b, folder)
     cmd = launch_command(lmp, processes)
     if progress:

@@ -196,6 +196,25 @@ def test_cli_engine_lammps(tmp_path, capsys):
     assert len(read_csv(out / "timeseries.csv")["T_star"]) == 10
 
 
+@needs_lmp
+def test_a_rerun_replaces_its_own_lammps_folder_and_nobody_elses(tmp_path, capsys):
+    """`--out X` reruns into X/lammps (the last run's dumps removed first), but a lammps/ folder this engine did
+    not write (no in.scene: a user's own LAMMPS work under the --out they gave) is refused and kept."""
+    args = ["simple-shear", "--engine", "lammps", "--set", "phi=0.3", "d=1", "rho=1", "T0=1", "particles=100"]
+    args += ["strain=0.1", "kstar=1e4", "samples=8", "processes=1", "--quiet"]
+    out = tmp_path / "run"
+    assert main([*args, "--out", str(out)]) == 0
+    assert main([*args, "--out", str(out)]) == 0  # its own folder: replaced
+    mine = tmp_path / "mine"
+    (mine / "lammps").mkdir(parents=True)
+    (mine / "lammps" / "in.melt").write_text("my own deck")
+    capsys.readouterr()
+    assert main([*args, "--out", str(mine)]) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and "not one this engine wrote" in err
+    assert (mine / "lammps" / "in.melt").read_text() == "my own deck"
+
+
 @pytest.mark.parametrize(
     "args, words",
     [
