@@ -298,7 +298,8 @@ def _clear_for_writing(case: Path, force: bool) -> None:
         raise ParameterError(
             "case", str(case), "a new or empty folder (it exists and holds files; --force replaces an OpenFOAM case)"
         )
-    if not (case / "system" / "controlDict").is_file():
+    is_case = (case / "system" / "controlDict").is_file() or (case / "constant" / "granularProperties").is_file()
+    if not is_case:  # granularProperties: the first file write_case writes, so a write cut short is a case too
         raise ParameterError(
             "case",
             str(case),

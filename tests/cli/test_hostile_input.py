@@ -762,3 +762,8 @@ def test_force_replaces_an_openfoam_case_and_never_deletes_anything_else(tmp_pat
 
     _clear_for_writing(case, force=True)
     assert not case.exists()
+    cut_short = tmp_path / "cut-short"  # write_case's first file only: an interrupted write is a case too
+    (cut_short / "constant").mkdir(parents=True)
+    (cut_short / "constant" / "granularProperties").write_text("FoamFile {}\n")
+    _clear_for_writing(cut_short, force=True)
+    assert not cut_short.exists()
