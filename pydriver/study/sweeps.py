@@ -32,6 +32,7 @@ import shutil
 import signal
 import subprocess
 import sys
+import threading
 import time
 import tomllib
 import traceback
@@ -472,6 +473,33 @@ def _stop_workers(pool: ProcessPoolExecutor) -> None:
             pass
 
 
+def _wait_for_some(pending: set[Future]) -> tuple[set[Future], set[Future]]:
+    """concurrent.futures.wait(pending, FIRST_COMPLETED), with a Ctrl-C raised only once it has returned.
+    wait() takes every future's lock one by one, and a KeyboardInterrupt between two of them left some held:
+    the pool's manager thread then blocked on one, and exiting waited for it for ever (1 Ctrl-C in 8 of a
+    two-worker sweep of 1000 cases hung so). Off the main thread (no signal arrives there), or where SIGINT is
+    ignored or not Python's, it is plain wait."""
+    current = signal.getsignal(signal.SIGINT) if threading.current_thread() is threading.main_thread() else None
+    if current is None or current == signal.SIG_IGN:  # no Python handler to stand in for, or Ctrl-C ignored
+        return _as_sets(wait(pending, return_when=FIRST_COMPLETED))
+    interrupted: list[int] = []
+    previous = signal.signal(signal.SIGINT, lambda signum, _frame: interrupted.append(signum))
+    try:
+        while not interrupted:
+            finished, still = wait(pending, timeout=0.2, return_when=FIRST_COMPLETED)
+            if finished or interrupted:
+                break
+    finally:
+        signal.signal(signal.SIGINT, previous)
+    if interrupted:
+        raise KeyboardInterrupt
+    return set(finished), set(still)
+
+
+def _as_sets(done: Any) -> tuple[set[Future], set[Future]]:
+    return set(done.done), set(done.not_done)
+
+
 def run_case_here(case: Case, case_dir: Path) -> dict[str, Any]:
     """run_case for a caller that may fork workers later (a sweep, the stability matrix): a DEM case runs
     in a forked child, so that numba never starts its threads in this process (see _numba_threads_started;
@@ -481,7 +509,10 @@ def run_case_here(case: Case, case_dir: Path) -> dict[str, Any]:
         return run_case(case, case_dir)
     with _pool(1, [case]) as child:
         try:
-            return child.submit(run_case, case, case_dir).result()
+            pending = {child.submit(run_case, case, case_dir)}
+            while pending:
+                finished, pending = _wait_for_some(pending)
+            return finished.pop().result()
         except KeyboardInterrupt:
             _stop_workers(child)
             raise
@@ -839,7 +870,7 @@ def _run_locked(
             pending: set[Future] = {pool.submit(run_case, c, out / "cases" / c.case_id) for c in todo}
             try:
                 while pending:
-                    finished, pending = wait(pending, return_when=FIRST_COMPLETED)
+                    finished, pending = _wait_for_some(pending)
                     for fut in finished:
                         if fut.cancelled():
                             continue
