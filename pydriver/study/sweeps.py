@@ -481,7 +481,8 @@ def _wait_for_some(pending: set[Future]) -> tuple[set[Future], set[Future]]:
     ignored or not Python's, it is plain wait."""
     current = signal.getsignal(signal.SIGINT) if threading.current_thread() is threading.main_thread() else None
     if current is None or current == signal.SIG_IGN:  # no Python handler to stand in for, or Ctrl-C ignored
-        return _as_sets(wait(pending, return_when=FIRST_COMPLETED))
+        done, not_done = wait(pending, return_when=FIRST_COMPLETED)
+        return set(done), set(not_done)
     interrupted: list[int] = []
     previous = signal.signal(signal.SIGINT, lambda signum, _frame: interrupted.append(signum))
     try:
@@ -496,10 +497,6 @@ def _wait_for_some(pending: set[Future]) -> tuple[set[Future], set[Future]]:
     return set(finished), set(still)
 
 
-def _as_sets(done: Any) -> tuple[set[Future], set[Future]]:
-    return set(done.done), set(done.not_done)
-
-
 def run_case_here(case: Case, case_dir: Path) -> dict[str, Any]:
     """run_case for a caller that may fork workers later (a sweep, the stability matrix): a DEM case runs
     in a forked child, so that numba never starts its threads in this process (see _numba_threads_started;
@@ -509,10 +506,9 @@ def run_case_here(case: Case, case_dir: Path) -> dict[str, Any]:
         return run_case(case, case_dir)
     with _pool(1, [case]) as child:
         try:
-            pending = {child.submit(run_case, case, case_dir)}
-            while pending:
-                finished, pending = _wait_for_some(pending)
-            return finished.pop().result()
+            future = child.submit(run_case, case, case_dir)
+            _wait_for_some({future})  # returns once it is done (a Ctrl-C raised only after the wait)
+            return future.result()
         except KeyboardInterrupt:
             _stop_workers(child)
             raise
@@ -558,7 +554,7 @@ def run_case(case: Case, case_dir: Path) -> dict[str, Any]:
             else:  # a backend (a test's, a user's subclass) whose run builds for itself
                 outputs = backend.run(case.scene, case.model, dict(case.params), work)
         # paths inside the work folder are reported where they will be after the rename below
-        outputs = {k: (v.replace(str(work), str(case_dir)) if isinstance(v, str) else v) for k, v in outputs.items()}
+        outputs = _moved(outputs, work, case_dir)
         record.update(status="done", outputs=outputs, reason=None)
     except (ParameterError, ValueError, RuntimeError, ArithmeticError, OSError) as exc:
         fault = storage_fault(exc, work, judge_free_space=True)
@@ -794,6 +790,11 @@ def reuse_finished(sweep: Sweep, out: Path, others: Sequence[str | Path]) -> int
     return copied
 
 
+def _moved(outputs: dict[str, Any], old: Path, new: Path) -> dict[str, Any]:
+    """A case's outputs with the paths into folder `old` pointing into `new` (the case folder moved there)."""
+    return {k: (v.replace(str(old), str(new)) if isinstance(v, str) else v) for k, v in outputs.items()}
+
+
 def _relocate_copy(copy: Path, source: Path, target: Path) -> None:
     """A copied case's result.json names its own folder, not the one it was copied from (its outputs' paths,
     as run_case reports them), and says where it ran (`reused_from`, kept from a copy of a copy, so that a
@@ -801,10 +802,7 @@ def _relocate_copy(copy: Path, source: Path, target: Path) -> None:
     result = copy / RESULT_FILE
     written = result.stat()
     record = json.loads(result.read_text())
-    record["outputs"] = {
-        k: (v.replace(str(source), str(target)) if isinstance(v, str) else v)
-        for k, v in record.get("outputs", {}).items()
-    }
+    record["outputs"] = _moved(record.get("outputs", {}), source, target)
     record.setdefault("reused_from", str(source))
     _write_json_atomic(result, record)
     os.utime(result, ns=(written.st_atime_ns, written.st_mtime_ns))
